@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.25)
+project(stickslip VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Stick and non-stick periodic motions of forced oscillators with dry friction")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(STICKSLIP_BUILD_TESTS "Build the Boost.Test suites" ${PROJECT_IS_TOP_LEVEL})
+option(STICKSLIP_BUILD_CLI "Build the stickslip program" ON)
+option(STICKSLIP_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+
+include(GNUInstallDirs)
+include(cmake/Dependencies.cmake)
+
+add_subdirectory(lib)
+add_subdirectory(structures)
+add_subdirectory(solvers)
+if(STICKSLIP_BUILD_CLI)
+  add_subdirectory(cli)
+endif()
+if(STICKSLIP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(STICKSLIP_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+include(cmake/Install.cmake)

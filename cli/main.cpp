@@ -1,0 +1,41 @@
+// The stickslip program: wires the library's layers to the command line (../shared/design/CLI.md).
+// Exit status: 0 success; 1 no answer (reason on stderr); 2 bad usage or input (one line).
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <vector>
+
+#include "commands.hpp"
+#include "stickslip/error.hpp"
+
+int main(int argc, char** argv) {
+  using namespace stickslip::cli;
+  CLI::App app{"stickslip: periodic stick-slip motions of a forced oscillator with dry friction (Luo & Gegg 2006)"};
+  app.require_subcommand(1);
+  std::vector<std::unique_ptr<Command>> commands;
+  commands.push_back(add_simulate(app));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string msg = e.what();
+    if (dynamic_cast<const CLI::ConversionError*>(&e)) msg += " (a number is required)";
+    std::cerr << "stickslip: " << msg << '\n';
+    return 2;
+  }
+  try {
+    for (auto& c : commands) {
+      const int rc = c->run();
+      if (rc >= 0) return rc;
+    }
+  } catch (const stickslip::InputError& e) {
+    std::cerr << "stickslip: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "stickslip: internal error: " << e.what() << '\n';
+    return 1;
+  }
+  return 2;
+}

@@ -1,0 +1,23 @@
+// Plots are drawn by gnuplot (Debian's gnuplot-nox, pngcairo terminal): the program writes the
+// data and a script to a temporary directory and runs gnuplot on it.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace stickslip::cli {
+
+// A data block: named columns, one row per sample.
+struct PlotData {
+  std::string name;  // file name inside the temporary directory, e.g. "trajectory.dat"
+  std::vector<std::vector<double>> rows;
+};
+
+// Runs `script` (gnuplot commands; data files are referred to by name, in the working
+// directory) after writing the data files. Returns an empty string on success, else the reason.
+std::string run_gnuplot(const std::string& script, const std::vector<PlotData>& data);
+
+// The gnuplot string literal for a text (quotes and backslashes escaped).
+std::string gnuplot_quote(const std::string& text);
+
+}  // namespace stickslip::cli

@@ -1,0 +1,190 @@
+// stickslip simulate: the event-driven exact simulation and its steady state.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <numbers>
+#include <sstream>
+
+#include "commands.hpp"
+#include "output.hpp"
+#include "plot.hpp"
+#include "scene.hpp"
+#include "stickslip/error.hpp"
+#include "stickslip/simulator.hpp"
+#include "stickslip/structure.hpp"
+
+namespace stickslip::cli {
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+std::string steady_label(const SteadyState& s) {
+  switch (s.kind) {
+    case SteadyKind::periodic: return Structure::from_maps(s.maps, s.periods).describe();
+    case SteadyKind::no_contact: return "no motion reaches y = V (NM)";
+    case SteadyKind::stuck: return "the mass sticks to the belt";
+    case SteadyKind::unsettled: return "not settled";
+  }
+  return "?";
+}
+
+std::string steady_kind_name(SteadyKind k) {
+  switch (k) {
+    case SteadyKind::periodic: return "periodic";
+    case SteadyKind::no_contact: return "no-contact";
+    case SteadyKind::stuck: return "stuck";
+    case SteadyKind::unsettled: return "unsettled";
+  }
+  return "?";
+}
+
+// One period's points, rotated so the canonical rotation's first map comes first.
+std::vector<SwitchingPoint> canonical_points(const SteadyState& s) {
+  if (s.kind != SteadyKind::periodic) return {};
+  const Structure st = Structure::from_maps(s.maps, s.periods);
+  const std::size_t r = st.canonical_offset(), n = s.points.size();
+  std::vector<SwitchingPoint> out;
+  for (std::size_t k = 0; k < n; ++k) out.push_back(s.points[(k + r) % n]);
+  return out;
+}
+
+class Simulate : public Command {
+ public:
+  explicit Simulate(CLI::App& app) {
+    sub_ = app.add_subcommand("simulate", "event-driven exact simulation; reports the steady-state structure");
+    scene_.add_to(*sub_);
+    sub_->add_option("--x0", x0_, "initial displacement (default 0)");
+    sub_->add_option("--y0", y0_, "initial velocity (default V)");
+    sub_->add_option("--phase0", phase0_, "initial phase Ωt (default 0)");
+    sub_->add_option("--periods", periods_, "simulated excitation periods (default 400)");
+    sub_->add_option("--samples", samples_, "dense samples per excitation period for --csv/--plot (default 200)");
+    sub_->add_option("--csv", csv_, "write the dense trajectory: t,x,y,F1,F2,map");
+    sub_->add_option("--plot", plot_, "draw x, y, forces against time and the phase plane (PNG)");
+  }
+
+  int run() override {
+    if (!sub_->parsed()) return -1;
+    const Scene scene = scene_.resolve();
+    const Parameters& p = scene.params;
+    State init{scene.x0.value_or(0.0), scene.y0.value_or(p.V), scene.phase0.value_or(0.0)};
+    if (sub_->count("--x0")) init.x = x0_;
+    if (sub_->count("--y0")) init.y = y0_;
+    if (sub_->count("--phase0")) init.phase = phase0_;
+    SimulateOptions so;
+    so.periods = periods_;
+    if (!csv_.empty() || !plot_.empty()) so.samples_per_period = samples_;
+    const auto t0 = std::chrono::steady_clock::now();
+    const SimulationResult r = simulate(p, init, so);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const std::vector<SwitchingPoint> points = canonical_points(r.steady);
+
+    if (!csv_.empty()) write_csv(r);
+    if (!plot_.empty()) {
+      const std::string why = draw(p, r);
+      if (!why.empty()) {
+        std::cerr << "stickslip simulate: --plot " << plot_ << ": " << why << '\n';
+        return 1;
+      }
+    }
+    if (scene_.json()) {
+      nlohmann::json j;
+      j["structure"] = r.steady.kind == SteadyKind::periodic
+                           ? nlohmann::json(Structure::from_maps(r.steady.maps, r.steady.periods).str())
+                           : nlohmann::json(nullptr);
+      j["periods"] = r.steady.periods;
+      j["parameters"] = to_json(p);
+      j["points"] = nlohmann::json::array();
+      for (const SwitchingPoint& q : points) j["points"].push_back(to_json(q, true));
+      j["steady"] = steady_kind_name(r.steady.kind);
+      if (r.steady.kind != SteadyKind::periodic) j["reason"] = r.steady.reason;
+      j["closure"] = r.steady.kind == SteadyKind::periodic ? nlohmann::json(r.steady.closure) : nlohmann::json(nullptr);
+      j["initial"] = {{"x0", init.x}, {"y0", init.y}, {"phase0", init.phase}};
+      j["simulated_periods"] = periods_;
+      j["maps_applied"] = r.points.size();
+      j["time_ms"] = ms;
+      std::cout << j.dump(2) << '\n';
+    } else {
+      std::cout << "parameters: " << p.str() << '\n'
+                << "initial state: x0 = " << num(init.x) << ", y0 = " << num(init.y) << ", phase0 = " << num(init.phase)
+                << "; " << num(periods_) << " excitation periods simulated (" << r.points.size() << " maps, "
+                << fixed(ms, 1) << " ms)\n"
+                << "steady state: " << steady_label(r.steady);
+      if (r.steady.kind == SteadyKind::periodic) std::cout << " (closure " << num(r.steady.closure, 2) << ")";
+      else std::cout << ": " << r.steady.reason;
+      std::cout << '\n';
+      if (!points.empty()) {
+        std::cout << "switching points of one period (each the start of its map; phase = Ωt mod 2π):\n"
+                  << "  map            x          phase             F1             F2   duration\n";
+        for (const SwitchingPoint& q : points)
+          std::cout << "  " << map_name(q.map) << "  " << fixed(q.x, 10, 15) << fixed(reduced_phase(q.phase), 10, 15)
+                    << fixed(q.F1, 6, 15) << fixed(q.F2, 6, 15) << fixed(q.duration, 6, 11) << '\n';
+      }
+    }
+    if (r.steady.kind == SteadyKind::unsettled) {
+      std::cerr << "stickslip simulate: " << r.steady.reason << '\n';
+      return 1;
+    }
+    return 0;
+  }
+
+ private:
+  void write_csv(const SimulationResult& r) const {
+    std::ofstream out(csv_);
+    if (!out) throw InputError("--csv " + csv_ + ": cannot write the file");
+    out.precision(12);
+    out << "t,x,y,F1,F2,map\n";
+    for (const TrajectorySample& s : r.samples)
+      out << s.t << ',' << s.x << ',' << s.y << ',' << s.F1 << ',' << s.F2 << ',' << s.map << '\n';
+  }
+
+  // The paper's Figs. 17-22: x, y and forces against time over the last periods, and the phase
+  // plane, switching points marked.
+  std::string draw(const Parameters& p, const SimulationResult& r) const {
+    const int N = std::max(1, r.steady.periods);
+    const double t_end = r.final_state.phase / p.omega;
+    const double t_from = t_end - 2.0 * N * kTwoPi / p.omega;
+    PlotData traj{"trajectory.dat", {}}, sw{"switching.dat", {}};
+    for (const TrajectorySample& s : r.samples)
+      if (s.t >= t_from) traj.rows.push_back({s.t, s.x, s.y, s.F1, s.F2, double(s.map)});
+    for (const SwitchingPoint& q : r.points)
+      if (q.phase / p.omega >= t_from) sw.rows.push_back({q.phase / p.omega, q.x, p.V, q.F1, q.F2, double(q.map)});
+    const std::string title = r.steady.kind == SteadyKind::periodic
+                                  ? "P_{" + Structure::from_maps(r.steady.maps, r.steady.periods).str() + "}"
+                                  : "not periodic";
+    std::ostringstream gp;
+    gp << "set terminal pngcairo size 1400,1000 font 'Sans,11'\n"
+       << "set output " << gnuplot_quote(std::filesystem::absolute(plot_).string()) << "\n"
+       << "set multiplot layout 2,2 title " << gnuplot_quote(title + "   Ω = " + num(p.omega) + ",  " + p.str()) << "\n"
+       << "set grid\nset key top right\n"
+       << "set xlabel 't'\nset ylabel 'x'\n"
+       << "plot 'trajectory.dat' u 1:2 w l lw 1.5 lc rgb '#1f4e9c' t 'displacement', "
+          "'switching.dat' u 1:2 w p pt 7 ps 1.2 lc rgb 'black' t 'switching points'\n"
+       << "set ylabel 'y = dx/dt'\n"
+       << "plot 'trajectory.dat' u 1:3 w l lw 1.5 lc rgb '#1f4e9c' t 'velocity', " << p.V
+       << " w l dt 2 lc rgb 'gray40' t 'belt speed V', 'switching.dat' u 1:3 w p pt 7 ps 1.2 lc rgb 'black' t ''\n"
+       << "set ylabel 'force'\n"
+       << "plot 'trajectory.dat' u 1:4 w l lw 1.5 lc rgb '#c0392b' t 'F_1', 'trajectory.dat' u 1:5 w l lw 1.5 lc rgb "
+          "'#27ae60' t 'F_2', 0 w l dt 2 lc rgb 'gray40' t '', 'switching.dat' u 1:4 w p pt 7 ps 1 lc rgb 'black' t '', "
+          "'switching.dat' u 1:5 w p pt 6 ps 1 lc rgb 'black' t ''\n"
+       << "set xlabel 'x'\nset ylabel 'y'\n"
+       << "plot 'trajectory.dat' u 2:3 w l lw 1.5 lc rgb '#1f4e9c' t 'phase trajectory', " << p.V
+       << " w l dt 2 lc rgb 'gray40' t 'y = V', 'switching.dat' u 2:3 w p pt 7 ps 1.4 lc rgb 'black' t 'switching points'\n"
+       << "unset multiplot\n";
+    return run_gnuplot(gp.str(), {traj, sw});
+  }
+
+  CLI::App* sub_ = nullptr;
+  SceneOptions scene_;
+  double x0_ = 0.0, y0_ = 0.0, phase0_ = 0.0, periods_ = 400.0;
+  int samples_ = 200;
+  std::string csv_, plot_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> add_simulate(CLI::App& app) { return std::make_unique<Simulate>(app); }
+
+}  // namespace stickslip::cli

@@ -1,0 +1,15 @@
+# lib/: the physics. Knows nothing of structures or solvers.
+add_library(stickslip_physics
+  parameters.cpp
+  flow.cpp
+  force_criteria.cpp
+  flight_map.cpp
+  stick_map.cpp
+  simulator.cpp)
+add_library(stickslip::physics ALIAS stickslip_physics)
+target_include_directories(stickslip_physics PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(stickslip_physics PUBLIC Eigen3::Eigen)
+target_compile_options(stickslip_physics PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
+set_target_properties(stickslip_physics PROPERTIES EXPORT_NAME physics OUTPUT_NAME stickslip_physics)

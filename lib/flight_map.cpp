@@ -1,0 +1,99 @@
+#include "stickslip/flight_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace stickslip {
+
+FlightMap::FlightMap(const Parameters& p, int alpha)
+    : osc_(p.oscillator(alpha)), alpha_(alpha), sigma_(alpha == 1 ? 1.0 : -1.0), V_(p.V) {
+  xeq_ = -osc_.b / osc_.c;
+  sqrt_c_ = std::sqrt(osc_.c);
+  mu_ = std::max(0.0, -2.0 * osc_.d);
+  // A quarter of the fastest time scale: most steps are certified by test 1 or 2 at once.
+  const double rate = std::max({osc_.omega, sqrt_c_, std::abs(osc_.d)});
+  step_ = make_propagator(osc_, 0.5 / rate);
+}
+
+RootSample FlightMap::sample(double t, double x, double y, double cos_phase, double sin_phase) const {
+  const double a = osc_.A0 * cos_phase - osc_.b - 2.0 * osc_.d * y - osc_.c * x;  // F_α (Eq. 33)
+  const double a1 = -osc_.A0 * osc_.omega * sin_phase - 2.0 * osc_.d * a - osc_.c * y;
+  return RootSample{t, sigma_ * (y - V_), sigma_ * a, sigma_ * a1, x, y};
+}
+
+double FlightMap::bound3(const RootSample& a, const RootSample& b) const {
+  const double s = b.t - a.t;
+  const double A = std::abs(osc_.A0);
+  const double u = sqrt_c_ * (a.x - xeq_);
+  const double w = std::sqrt(u * u + a.y * a.y);
+  const double B = (mu_ > 0.0 ? std::exp(mu_ * s) : 1.0) * (w + A * s);
+  const double d2 = 2.0 * std::abs(osc_.d);
+  const double M1 = A + (d2 + sqrt_c_) * B;
+  const double M2 = A * osc_.omega + d2 * M1 + osc_.c * B;
+  return (A * osc_.omega * osc_.omega + d2 * M2 + osc_.c * M1) * (1.0 + 1e-12);
+}
+
+Arrival FlightMap::operator()(double x0, double y0, double phase0, double horizon, bool tangent_start) const {
+  Arrival out;
+  auto at = [&](double t) {
+    const double phase = phase0 + osc_.omega * t;
+    const double c = std::cos(phase), s = std::sin(phase);
+    const PhaseState<double> z = advance_to(osc_, make_propagator(osc_, t), x0, y0, c, s);
+    return sample(t, z.x, z.y, c, s);
+  };
+  RootSample a = sample(0.0, x0, y0, std::cos(phase0), std::sin(phase0));
+  if (a.g == 0.0) {
+    if (tangent_start) a.g1 = 0.0;  // F_α = 0 at a stick's end by construction
+    if (!(a.g1 > 0.0 || (a.g1 == 0.0 && a.g2 > 0.0))) {
+      out.end = FlightEnd::leaves_domain;
+      out.x = x0;
+      out.y = y0;
+      out.phase = phase0;
+      out.force = sigma_ * a.g1;
+      return out;
+    }
+  } else if (a.g < 0.0) {
+    out.end = FlightEnd::leaves_domain;
+    return out;
+  }
+  auto bound = [&](const RootSample& l, const RootSample& r) { return bound3(l, r); };
+  const double h = step_.tau;
+  for (long k = 0;; ++k) {
+    const double t_next = (k + 1) * h;
+    RootSample b;
+    if (t_next >= horizon) {
+      b = at(horizon);
+    } else {
+      const double phase = phase0 + osc_.omega * t_next;
+      const double c = std::cos(phase), s = std::sin(phase);
+      const PhaseState<double> z = advance_to(osc_, step_, a.x, a.y, c, s);
+      b = sample(t_next, z.x, z.y, c, s);
+    }
+    if (auto br = first_root_in(a, b, at, bound, out.stats)) {
+      const RootSample r = locate_root(*br, at, out.stats);
+      out.end = FlightEnd::returned;
+      out.duration = r.t;
+      out.x = r.x;
+      out.y = V_;
+      out.phase = phase0 + osc_.omega * r.t;
+      out.force = sigma_ * r.g1;
+      return out;
+    }
+    if (out.stats.degenerate) {
+      out.end = FlightEnd::degenerate;
+      return out;
+    }
+    if (b.t >= horizon) {
+      out.end = FlightEnd::horizon;
+      out.duration = b.t;
+      out.x = b.x;
+      out.y = b.y;
+      out.phase = phase0 + osc_.omega * b.t;
+      out.force = sigma_ * b.g1;
+      return out;
+    }
+    a = b;
+  }
+}
+
+}  // namespace stickslip

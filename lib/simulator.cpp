@@ -1,0 +1,255 @@
+#include "stickslip/simulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "stickslip/error.hpp"
+#include "stickslip/flight_map.hpp"
+#include "stickslip/force_criteria.hpp"
+#include "stickslip/stick_map.hpp"
+
+namespace stickslip {
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
+// Dense output of one segment on the global grid φ = k Δφ.
+class Sampler {
+ public:
+  Sampler(const Parameters& p, const SimulateOptions& o, std::vector<TrajectorySample>& out)
+      : p_(p), out_(out), dphi_(o.samples_per_period > 0 ? kTwoPi / o.samples_per_period : 0.0) {}
+
+  void flight(int alpha, double x0, double y0, double phase0, double phase1) {
+    if (dphi_ == 0.0) return;
+    const LinearOscillator<double> osc = p_.oscillator(alpha);
+    emit(phase0, phase1, alpha, [&](double phase, double& x, double& y) {
+      const PhaseState<double> z = stickslip::flow(osc, x0, y0, phase0, (phase - phase0) / p_.omega);
+      x = z.x;
+      y = z.y;
+    });
+  }
+  void stick(double x0, double phase0, double phase1) {
+    if (dphi_ == 0.0) return;
+    emit(phase0, phase1, 0, [&](double phase, double& x, double& y) {
+      x = x0 + p_.V * (phase - phase0) / p_.omega;
+      y = p_.V;
+    });
+  }
+
+ private:
+  template <class F>
+  void emit(double phase0, double phase1, int map, F&& state_at) {
+    auto push = [&](double phase) {
+      TrajectorySample s;
+      s.t = phase / p_.omega;
+      state_at(phase, s.x, s.y);
+      const double c = std::cos(phase);
+      s.F1 = p_.A0 * c - p_.domain[0].b - 2.0 * p_.domain[0].d * s.y - p_.domain[0].c * s.x;
+      s.F2 = p_.A0 * c - p_.domain[1].b - 2.0 * p_.domain[1].d * s.y - p_.domain[1].c * s.x;
+      s.map = map;
+      out_.push_back(s);
+    };
+    push(phase0);
+    for (double k = std::floor(phase0 / dphi_) + 1.0; k * dphi_ < phase1; k += 1.0) push(k * dphi_);
+    push(phase1);
+  }
+
+  const Parameters& p_;
+  std::vector<TrajectorySample>& out_;
+  double dphi_;
+};
+
+// Which map starts from a state on the boundary: by the forces there (Eq. 38).
+int map_from_boundary(const Parameters& p, double x, double phase) {
+  const BoundaryForces f = boundary_forces(p, x, phase);
+  if (f.F1 > 0.0) return 1;
+  if (f.F2 < 0.0) return 2;
+  return 0;
+}
+
+}  // namespace
+
+bool SimulateOptions::is_valid(std::string* why) const {
+  auto fail = [&](std::string m) {
+    if (why) *why = std::move(m);
+    return false;
+  };
+  if (!(std::isfinite(periods) && periods > 0.0 && periods <= 1e7))
+    return fail("periods = " + fmt(periods) + " must be in (0, 1e7]");
+  if (samples_per_period < 0 || samples_per_period > 100000)
+    return fail("samples per period = " + std::to_string(samples_per_period) + " must be in [0, 100000]");
+  if (samples_per_period > 0 && periods * samples_per_period > 5e7)
+    return fail("periods x samples per period = " + fmt(periods * samples_per_period) + " must be at most 5e7");
+  if (!(tolerance > 0.0 && tolerance < 1.0)) return fail("tolerance = " + fmt(tolerance) + " must be in (0, 1)");
+  if (max_word < 1 || max_word > 4096) return fail("max word = " + std::to_string(max_word) + " must be in [1, 4096]");
+  if (max_switches < 1) return fail("max switches must be positive");
+  return true;
+}
+
+SimulationResult simulate(const Parameters& p, const State& initial, const SimulateOptions& options) {
+  p.validate();
+  std::string why;
+  if (!options.is_valid(&why)) throw InputError("simulate: " + why);
+  if (!std::isfinite(initial.x) || !std::isfinite(initial.y) || !std::isfinite(initial.phase))
+    throw InputError("simulate: the initial state (x0, y0, phase0) = (" + fmt(initial.x) + ", " + fmt(initial.y) +
+                     ", " + fmt(initial.phase) + ") must be finite");
+
+  const FlightMap flight[2] = {FlightMap(p, 1), FlightMap(p, 2)};
+  const StickMap stick(p);
+  SimulationResult r;
+  Sampler sampler(p, options, r.samples);
+  const double phase_end = initial.phase + kTwoPi * options.periods;
+
+  double x = initial.x, y = initial.y, phase = initial.phase;
+  int mode = (y > p.V) ? 1 : (y < p.V) ? 2 : map_from_boundary(p, x, phase);
+  bool tangent = false;
+  long zero_steps = 0;
+  r.stopped = "reached the end of the simulated time";
+
+  auto push_point = [&](int map) {
+    const BoundaryForces f = boundary_forces(p, x, phase);
+    r.points.push_back(SwitchingPoint{map, x, phase, f.F1, f.F2, 0.0});
+  };
+  auto close_point = [&](double phase1) {
+    if (!r.points.empty()) r.points.back().duration = phase1 - r.points.back().phase;
+  };
+
+  for (long n = 0; phase < phase_end; ++n) {
+    if (n >= options.max_switches) {
+      r.stopped = "stopped after " + std::to_string(n) + " maps (chattering)";
+      break;
+    }
+    const double remaining = (phase_end - phase) / p.omega;
+    const double phase_before = phase;
+    if (mode == 0) {
+      push_point(0);
+      const StickEnd e = stick(x, phase, remaining);
+      sampler.stick(x, phase, e.phase);
+      close_point(e.phase);
+      x = e.x;
+      phase = e.phase;
+      if (!e.ended) {
+        if (e.duration * p.omega > 0.25 * kTwoPi * options.periods) {
+          r.stopped = "the mass sticks to the belt until the end";
+          r.steady.kind = SteadyKind::stuck;
+        }
+        break;
+      }
+      mode = e.leaves_to;
+      tangent = true;
+    } else {
+      const bool on_boundary = (y == p.V);
+      if (on_boundary) push_point(mode);
+      const Arrival a = flight[mode - 1](x, y, phase, remaining, tangent && on_boundary);
+      if (a.end == FlightEnd::leaves_domain) {
+        r.stopped = "a flight in domain " + std::to_string(mode) + " could not start at x = " + fmt(x) +
+                    ", phase = " + fmt(phase) + " (the force points out of the domain)";
+        break;
+      }
+      if (a.end == FlightEnd::degenerate) {
+        r.stopped = "a degenerate tangency with y = V near phase " + fmt(phase) + " could not be decided";
+        break;
+      }
+      sampler.flight(mode, x, y, phase, a.phase);
+      if (on_boundary) close_point(a.phase);
+      x = a.x;
+      y = a.y;
+      phase = a.phase;
+      if (!a.returned()) break;  // no return within the simulated time
+      const BoundaryForces f = boundary_forces(p, x, phase);
+      // Arriving from Ω1 (F1 ≤ 0): cross if F2 < 0, else stick. From Ω2 (F2 ≥ 0): cross if F1 > 0.
+      if (mode == 1) mode = (f.F2 < 0.0) ? 2 : 0;
+      else mode = (f.F1 > 0.0) ? 1 : 0;
+      tangent = false;
+    }
+    zero_steps = (phase == phase_before) ? zero_steps + 1 : 0;
+    if (zero_steps > 16) {
+      r.stopped = "zero-length segments repeat at phase " + fmt(phase) + " (chattering)";
+      break;
+    }
+  }
+  r.final_state = State{x, y, phase};
+  r.final_map = mode;
+
+  if (r.steady.kind == SteadyKind::stuck) {
+    r.steady.reason = "the mass sticks to the belt from phase " + fmt(r.points.back().phase) + " on";
+    return r;
+  }
+  const double span = phase_end - initial.phase;
+  const double last_contact = r.points.empty() ? initial.phase : r.points.back().phase + r.points.back().duration;
+  if (r.points.empty() || phase_end - last_contact > 0.25 * span) {
+    r.steady.kind = SteadyKind::no_contact;
+    r.steady.reason = r.points.empty()
+                          ? "the motion never reaches y = V"
+                          : "the motion has not reached y = V for the last " +
+                                fmt((phase_end - last_contact) / kTwoPi) + " excitation periods";
+    return r;
+  }
+  r.steady = detect_steady_state(r.points, options);
+  return r;
+}
+
+SteadyState detect_steady_state(const std::vector<SwitchingPoint>& pts, const SimulateOptions& options) {
+  SteadyState best;
+  best.kind = SteadyKind::unsettled;
+  best.closure = INFINITY;
+  const long J = static_cast<long>(pts.size());
+  for (long n = 1; n <= options.max_word && 3 * n <= J; ++n) {
+    long N = -1;
+    double closure = 0.0;
+    bool ok = true;
+    for (long j = J - 2 * n; j < J && ok; ++j) {
+      const SwitchingPoint& a = pts[j - n];
+      const SwitchingPoint& b = pts[j];
+      if (a.map != b.map) {
+        ok = false;
+        break;
+      }
+      const double dphi = b.phase - a.phase;
+      const long Nj = std::lround(dphi / kTwoPi);
+      if (Nj < 1 || (N >= 0 && Nj != N)) {
+        ok = false;
+        break;
+      }
+      N = Nj;
+      closure = std::max({closure, std::abs(b.x - a.x) / (1.0 + std::abs(b.x)),
+                          std::abs(dphi - kTwoPi * Nj) / (kTwoPi * Nj)});
+    }
+    if (!ok) continue;
+    if (closure < best.closure) {
+      best.closure = closure;
+      best.periods = static_cast<int>(N);
+      best.maps.clear();
+      best.points.assign(pts.end() - n, pts.end());
+      for (const SwitchingPoint& s : best.points) best.maps.push_back(s.map);
+    }
+    if (closure <= options.tolerance) {
+      best.kind = SteadyKind::periodic;
+      // The last point's map may not have ended: take durations from the previous repeat.
+      for (long k = 0; k < n; ++k) best.points[k].duration = pts[J - 2 * n + k].duration;
+      best.reason.clear();
+      return best;
+    }
+  }
+  if (best.maps.empty()) {
+    best.reason = "no repeating sequence of switching points within the simulated time";
+  } else {
+    best.reason = "the switching points have not settled within the simulated time (closest repetition: " +
+                  std::to_string(best.maps.size()) + " maps, closure " + fmt(best.closure) + ")";
+    best.maps.clear();
+    best.points.clear();
+  }
+  return best;
+}
+
+}  // namespace stickslip

@@ -1,0 +1,71 @@
+#include "stickslip/stick_map.hpp"
+
+#include <cmath>
+
+namespace stickslip {
+
+StickMap::StickMap(const Parameters& p) : p_(p) {}
+
+double StickMap::boundary_force(int alpha, double x, double phase) const {
+  const DomainCoefficients& k = p_.coefficients(alpha);
+  return p_.A0 * std::cos(phase) - k.b - 2.0 * k.d * p_.V - k.c * x;
+}
+
+// Both exits are watched in the same steps, so the search ends at the earliest one:
+// G1 = -F1 and G2 = F2 are positive while sticking; G_α = 0 ends the stick towards Ω_α.
+StickEnd StickMap::operator()(double x0, double phase0, double horizon) const {
+  StickEnd out;
+  const double W = p_.omega;
+  auto at = [&](int alpha, double t) {
+    const double sigma = (alpha == 1) ? -1.0 : 1.0;
+    const double phase = phase0 + W * t;
+    const double x = x0 + p_.V * t;
+    const double s = std::sin(phase), c = std::cos(phase);
+    RootSample r;
+    r.t = t;
+    r.x = x;
+    r.g = sigma * boundary_force(alpha, x, phase);
+    r.g1 = sigma * (-p_.A0 * W * s - p_.coefficients(alpha).c * p_.V);
+    r.g2 = sigma * (-p_.A0 * W * W * c);
+    return r;
+  };
+  auto at1 = [&](double t) { return at(1, t); };
+  auto at2 = [&](double t) { return at(2, t); };
+  const double M3 = std::abs(p_.A0) * W * W * W * (1.0 + 1e-12);
+  auto bound = [&](const RootSample&, const RootSample&) { return M3; };
+  auto finish = [&](const RootSample& r, int alpha) {
+    out.ended = true;
+    out.leaves_to = alpha;
+    out.duration = r.t;
+    out.x = r.x;
+    out.phase = phase0 + W * r.t;
+    out.F1 = boundary_force(1, out.x, out.phase);
+    out.F2 = boundary_force(2, out.x, out.phase);
+    return out;
+  };
+  RootSample a1 = at1(0.0), a2 = at2(0.0);
+  if (a2.g <= 0.0) return finish(a2, 2);  // on the edge of the stick region: ends at once
+  if (a1.g <= 0.0) return finish(a1, 1);
+  const double h = 0.5 / W;
+  for (long k = 0;; ++k) {
+    const double t = std::min(horizon, (k + 1) * h);
+    const RootSample b1 = at1(t), b2 = at2(t);
+    const auto r1 = first_root_in(a1, b1, at1, bound, out.stats);
+    const auto r2 = first_root_in(a2, b2, at2, bound, out.stats);
+    if (r1 || r2) {
+      const RootSample e1 = r1 ? locate_root(*r1, at1, out.stats) : RootSample{};
+      const RootSample e2 = r2 ? locate_root(*r2, at2, out.stats) : RootSample{};
+      if (r2 && (!r1 || e2.t <= e1.t)) return finish(e2, 2);
+      return finish(e1, 1);
+    }
+    if (t >= horizon || out.stats.degenerate) break;
+    a1 = b1;
+    a2 = b2;
+  }
+  out.duration = horizon;
+  out.x = x0 + p_.V * horizon;
+  out.phase = phase0 + W * horizon;
+  return out;
+}
+
+}  // namespace stickslip

@@ -1,0 +1,65 @@
+// The flight maps P1 and P2 (Eq. 50): from a state in (or on the edge of) Ω_α to the first
+// return to the boundary y = V under domain α's exact flow.
+//
+// Why no earlier return is missed: the flight is walked in steps with G = ±(y - V) > 0 inside
+// the domain, and each step is certified by first_root_in (first_root.hpp), using the rigorous
+// bound on |G'''| = |x''''| below. Near-grazing flights are decided by locating and evaluating
+// the interior extremum of y, never by sampling.
+//
+// The bound: with w = (√c (x - x_eq), y), x_eq = -b/c, the flow is w' = K w + (0, A0 cos φ) with
+// K = [[0, √c], [-√c, -2d]], whose symmetric part has largest eigenvalue μ = max(0, -2d). So
+// |w(τ)| ≤ e^{μ s}(|w(a)| + |A0| s) over a step of length s; from it |y|, |c(x - x_eq)|, then
+// |x''| = |F|, |x'''| and |x''''| are bounded (x'''' = -A0Ω² cos φ - 2d x''' - c x'').
+#pragma once
+
+#include "stickslip/first_root.hpp"
+#include "stickslip/flow.hpp"
+#include "stickslip/parameters.hpp"
+
+namespace stickslip {
+
+enum class FlightEnd {
+  returned,       // reached y = V: the arrival point is valid
+  horizon,        // no return within the given horizon
+  degenerate,     // a degenerate tangency (G = G' = G'' = 0) could not be decided
+  leaves_domain,  // the start does not enter Ω_α (the force points out of the domain)
+};
+
+struct Arrival {
+  FlightEnd end = FlightEnd::horizon;
+  double duration = 0.0;  // τ, in time
+  double x = 0.0;         // end state; y = V exactly when returned
+  double y = 0.0;
+  double phase = 0.0;     // Ω t at the end, not reduced
+  double force = 0.0;     // F_α at the end (the arrival velocity's rate, x'')
+  RootSearchStats stats;
+  bool returned() const { return end == FlightEnd::returned; }
+};
+
+class FlightMap {
+ public:
+  // α ∈ {1, 2}. The parameters must be valid.
+  FlightMap(const Parameters& p, int alpha);
+
+  // The first return from (x0, y0) at phase φ0, within `horizon` time. On the boundary
+  // (y0 = V) the flight must leave into Ω_α: F_α > 0 for α = 1 (< 0 for α = 2), or, when
+  // `tangent_start` (a stick ending, F_α = 0 by construction), dF_α/dt of that sign.
+  Arrival operator()(double x0, double y0, double phase0, double horizon, bool tangent_start = false) const;
+
+  int alpha() const { return alpha_; }
+  const LinearOscillator<double>& oscillator() const { return osc_; }
+  double step() const { return step_.tau; }
+
+ private:
+  RootSample sample(double t, double x, double y, double cos_phase, double sin_phase) const;
+  double bound3(const RootSample& a, const RootSample& b) const;
+
+  LinearOscillator<double> osc_;
+  int alpha_;
+  double sigma_;  // +1 in Ω1 (y > V), -1 in Ω2
+  double V_;
+  double xeq_, sqrt_c_, mu_;
+  Propagator<double> step_;
+};
+
+}  // namespace stickslip

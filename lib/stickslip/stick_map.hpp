@@ -1,0 +1,38 @@
+// The stick map P0 (Eqs. 46-47, 51-52): the mass moves with the belt, x = x0 + V τ, while
+// F1 < 0 < F2 (Eq. 38); the stick ends at the first time F1 rises to 0 (the mass leaves into
+// Ω1) or F2 falls to 0 (into Ω2), Eq. 39. The first such time is certified as for flights
+// (first_root.hpp), with the exact bound |d³F_α/dτ³| ≤ |A0| Ω³.
+#pragma once
+
+#include "stickslip/first_root.hpp"
+#include "stickslip/parameters.hpp"
+
+namespace stickslip {
+
+struct StickEnd {
+  bool ended = false;     // false: the stick lasts past the horizon
+  double duration = 0.0;  // τ, in time
+  double x = 0.0;
+  double phase = 0.0;     // Ω t at the end, not reduced
+  int leaves_to = 0;      // 1 or 2: the domain the mass enters (Eq. 39)
+  double F1 = 0.0;        // forces at the end (one of them is zero)
+  double F2 = 0.0;
+  RootSearchStats stats;
+};
+
+class StickMap {
+ public:
+  explicit StickMap(const Parameters& p);
+
+  // From a stick point (x0, V) at phase φ0 (F1 < 0 < F2) to the stick's end, within `horizon`.
+  // A start on the edge of the stick region (F1 ≥ 0 or F2 ≤ 0) ends at once.
+  StickEnd operator()(double x0, double phase0, double horizon) const;
+
+  // F_α on the boundary at (x, φ) (Eq. 47).
+  double boundary_force(int alpha, double x, double phase) const;
+
+ private:
+  Parameters p_;
+};
+
+}  // namespace stickslip

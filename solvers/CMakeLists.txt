@@ -1,0 +1,14 @@
+# solvers/: Newton, Ceres and NLopt drivers; continuation; events; atlas.
+add_library(stickslip_solvers INTERFACE)
+add_library(stickslip::solvers ALIAS stickslip_solvers)
+target_include_directories(stickslip_solvers INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(stickslip_solvers INTERFACE stickslip_structures)
+set_target_properties(stickslip_solvers PROPERTIES EXPORT_NAME solvers)
+
+# The umbrella target users link: stickslip::stickslip.
+add_library(stickslip INTERFACE)
+add_library(stickslip::stickslip ALIAS stickslip)
+target_link_libraries(stickslip INTERFACE stickslip_solvers)
+set_target_properties(stickslip PROPERTIES EXPORT_NAME stickslip)

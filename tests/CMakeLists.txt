@@ -1,0 +1,41 @@
+find_package(Boost 1.74 REQUIRED COMPONENTS unit_test_framework)
+
+set(STICKSLIP_REFERENCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/reference)
+set(STICKSLIP_EXAMPLES_DIR ${PROJECT_SOURCE_DIR}/examples)
+
+# One Boost.Test executable per suite, each registered with ctest.
+function(stickslip_test name)
+  add_executable(${name} ${name}.cpp ${ARGN})
+  target_link_libraries(${name} PRIVATE stickslip Boost::unit_test_framework)
+  target_compile_definitions(${name} PRIVATE BOOST_TEST_DYN_LINK
+    STICKSLIP_REFERENCE_DIR="${STICKSLIP_REFERENCE_DIR}" STICKSLIP_EXAMPLES_DIR="${STICKSLIP_EXAMPLES_DIR}")
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  add_test(NAME ${name} COMMAND ${name} --log_level=message)
+endfunction()
+
+stickslip_test(test_flow)
+target_link_libraries(test_flow PRIVATE Ceres::ceres)
+stickslip_test(test_maps)
+stickslip_test(test_grammar)
+stickslip_test(test_simulator)
+
+# The parser's libFuzzer target, built with Debian's clang and run for a fixed time by ctest.
+find_program(STICKSLIP_CLANGXX NAMES clang++-14 clang++)
+if(STICKSLIP_CLANGXX)
+  set(fuzz_bin ${CMAKE_CURRENT_BINARY_DIR}/fuzz_structure)
+  set(fuzz_src ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_structure.cpp
+               ${PROJECT_SOURCE_DIR}/structures/grammar.cpp ${PROJECT_SOURCE_DIR}/structures/structure.cpp)
+  add_custom_command(OUTPUT ${fuzz_bin}
+    COMMAND ${STICKSLIP_CLANGXX} -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+            -I${PROJECT_SOURCE_DIR}/lib -I${PROJECT_SOURCE_DIR}/structures
+            ${fuzz_src} -o ${fuzz_bin}
+    DEPENDS ${fuzz_src} ${PROJECT_SOURCE_DIR}/structures/stickslip/grammar.hpp ${PROJECT_SOURCE_DIR}/structures/stickslip/structure.hpp
+    COMMENT "Building the structure-parser fuzzer with clang")
+  add_custom_target(fuzz_structure ALL DEPENDS ${fuzz_bin})
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus)
+  add_test(NAME fuzz_structure_parser
+    COMMAND ${fuzz_bin} -max_total_time=20 -max_len=1200 -timeout=5 -rss_limit_mb=2048 -print_final_stats=1
+            ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
+else()
+  message(WARNING "clang++ not found: the parser fuzzer is not built (install clang and libclang-rt-14-dev)")
+endif()

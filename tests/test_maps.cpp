@@ -1,0 +1,239 @@
+// The maps P1, P2 (first return to y = V) and P0 (stick to its end), and the force criteria.
+// The independent route is brute force: dense sampling of the exact flow, or closed-form
+// construction of near-grazing flights whose true first return is known.
+#define BOOST_TEST_MODULE maps
+#include <boost/test/unit_test.hpp>
+#include <cmath>
+#include <optional>
+#include <random>
+
+#include "stickslip/flight_map.hpp"
+#include "stickslip/force_criteria.hpp"
+#include "stickslip/stick_map.hpp"
+
+using namespace stickslip;
+
+namespace {
+
+// First sign change of y(τ) - V on a uniform grid of n steps, refined by bisection.
+std::optional<double> brute_first_return(const Parameters& p, int alpha, double x0, double y0, double phase0,
+                                         double horizon, int n) {
+  const LinearOscillator<double> o = p.oscillator(alpha);
+  const double sigma = alpha == 1 ? 1.0 : -1.0;
+  auto g = [&](double t) { return sigma * (flow(o, x0, y0, phase0, t).y - p.V); };
+  double tl = 0.0;
+  for (int k = 1; k <= n; ++k) {
+    double tr = horizon * k / n;
+    if (g(tr) <= 0.0) {
+      if (k == 1 && y0 == p.V) tl = horizon * 1e-9;  // skip the trivial root at τ = 0
+      for (int it = 0; it < 200 && tr - tl > 1e-15 * tr; ++it) {
+        const double m = 0.5 * (tl + tr);
+        (g(m) > 0.0 ? tl : tr) = m;
+      }
+      return 0.5 * (tl + tr);
+    }
+    tl = tr;
+  }
+  return std::nullopt;
+}
+
+Parameters random_scene(std::mt19937_64& gen) {
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  Parameters p = Parameters::paper();
+  p.omega = std::pow(10.0, -0.5 + 2.5 * U(gen));
+  p.A0 = 20.0 + 150.0 * U(gen);
+  p.domain[0].d = 2.0 * U(gen);
+  p.domain[1].d = 0.5 * U(gen);
+  p.domain[0].c = 5.0 + 60.0 * U(gen);
+  p.domain[1].c = p.domain[0].c;
+  p.set(Param::b, 5.0 + 40.0 * U(gen));
+  return p;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(flight_first_return_matches_dense_sampling) {
+  std::mt19937_64 gen(42);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  int compared = 0, finer = 0;
+  for (int i = 0; i < 400; ++i) {
+    const Parameters p = random_scene(gen);
+    const int alpha = 1 + (i % 2);
+    const double phase0 = 2.0 * M_PI * U(gen);
+    // A crossing start: the force points into Ω_α.
+    const BoundaryForces f = boundary_forces(p, 0.0, phase0);
+    const double F = alpha == 1 ? f.F1 : f.F2;
+    const double x0 = (alpha == 1 ? (F - 5.0 - 10.0 * U(gen)) : (F + 5.0 + 10.0 * U(gen))) / p.coefficients(alpha).c;
+    const double horizon = 3.0 * 2.0 * M_PI / p.omega;
+    const FlightMap map(p, alpha);
+    const Arrival a = map(x0, p.V, phase0, horizon);
+    BOOST_REQUIRE(a.end != FlightEnd::leaves_domain);
+    const auto brute = brute_first_return(p, alpha, x0, p.V, phase0, horizon, 20000);
+    if (!brute) {
+      BOOST_TEST(!a.returned(), "case " << i << ": the map returns at " << a.duration << ", dense sampling never");
+      continue;
+    }
+    BOOST_REQUIRE(a.returned());
+    if (a.duration < *brute - 1e-9) {
+      // The map found an earlier return that the grid stepped over: it must be a real root.
+      const double y = flow(p.oscillator(alpha), x0, p.V, phase0, a.duration).y;
+      BOOST_TEST(std::abs(y - p.V) <= 1e-9);
+      ++finer;
+      continue;
+    }
+    BOOST_TEST(std::abs(a.duration - *brute) <= 1e-10 * (1.0 + *brute), "case " << i);
+    ++compared;
+  }
+  BOOST_TEST_MESSAGE(compared << " flights agree with dense sampling, " << finer << " earlier returns found between grid points");
+  BOOST_TEST(compared > 350);
+}
+
+// A flight in Ω1 whose interior minimum y_m sits at V + δ: for δ < 0 the flight dips below the
+// boundary for a time ~ 2√(2|δ|/y'') and must return there; for δ > 0 it must fly past.
+BOOST_AUTO_TEST_CASE(near_grazing_flights_are_decided_exactly) {
+  Parameters p = Parameters::paper();
+  p.omega = 2.4;
+  const LinearOscillator<double> o = p.oscillator(1);
+  const double x0 = -1.0, y0 = 6.0, phase0 = 0.3;
+  // The first interior minimum of y: the first root of F1 along the flow with F1 rising, by
+  // bisection on a fine grid (independent of the map's certification).
+  auto acc = [&](double t) {
+    const PhaseState<double> z = flow(o, x0, y0, phase0, t);
+    return force(o, z.x, z.y, phase0 + o.omega * t);
+  };
+  double tl = 0.0, tr = 0.0;
+  bool found = false;
+  for (int k = 1; k <= 100000 && !found; ++k) {
+    tr = 3.0 * k / 100000;
+    if (acc(tl) < 0.0 && acc(tr) >= 0.0) found = true;
+    else tl = tr;
+  }
+  BOOST_REQUIRE(found);
+  for (int it = 0; it < 200; ++it) {
+    const double m = 0.5 * (tl + tr);
+    (acc(m) < 0.0 ? tl : tr) = m;
+  }
+  const double tm = 0.5 * (tl + tr);
+  const PhaseState<double> zm = flow(o, x0, y0, phase0, tm);
+  const double ypp = -o.A0 * o.omega * std::sin(phase0 + o.omega * tm) - o.c * zm.y;  // y'' at the minimum (F1 = 0)
+  BOOST_REQUIRE(ypp > 0.0);
+  for (double delta : {-1e-4, -1e-8, -1e-11, 1e-11, 1e-8}) {
+    Parameters q = p;
+    q.V = zm.y + (-delta);  // minimum at V + δ
+    const Arrival a = FlightMap(q, 1)(x0, y0, phase0, 3.0);
+    if (delta < 0.0) {
+      BOOST_REQUIRE(a.returned());
+      const double expected = tm - std::sqrt(2.0 * -delta / ypp);
+      BOOST_TEST(std::abs(a.duration - expected) <= 1e-3 * std::sqrt(-delta / ypp) + 1e-9, "delta " << delta);
+    } else {
+      BOOST_TEST((!a.returned() || a.duration > tm + 1e-3), "delta " << delta << " returned at " << a.duration);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(flight_start_must_enter_the_domain) {
+  const Parameters p = Parameters::paper();
+  const BoundaryForces f = boundary_forces(p, 0.0, 1.0);
+  // At x = 0, φ = 1: F1 = 90 cos 1 - 32 = 16.6 > 0, F2 > 0: the flow enters Ω1, not Ω2.
+  BOOST_REQUIRE(f.F1 > 0.0);
+  BOOST_TEST(FlightMap(p, 1)(0.0, p.V, 1.0, 10.0).returned());
+  BOOST_TEST((FlightMap(p, 2)(0.0, p.V, 1.0, 10.0).end == FlightEnd::leaves_domain));
+  // A state inside the other domain is refused too.
+  BOOST_TEST((FlightMap(p, 1)(0.0, p.V - 0.5, 1.0, 10.0).end == FlightEnd::leaves_domain));
+}
+
+BOOST_AUTO_TEST_CASE(flight_without_return_reports_the_horizon) {
+  Parameters p = Parameters::paper();
+  p.A0 = 1.0;  // weak excitation: a flight from high above never comes back to y = V = 1 ...
+  p.V = -50.0;  // ... when the belt runs far below the oscillation
+  const Arrival a = FlightMap(p, 1)(0.0, 0.0, 0.0, 100.0);
+  BOOST_TEST((a.end == FlightEnd::horizon));
+  BOOST_TEST(a.duration == 100.0);
+}
+
+BOOST_AUTO_TEST_CASE(stick_ends_where_dense_sampling_says) {
+  std::mt19937_64 gen(3);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  int n = 0;
+  for (int i = 0; i < 300; ++i) {
+    const Parameters p = random_scene(gen);
+    const double phase0 = 2.0 * M_PI * U(gen);
+    const BoundaryForces f0 = boundary_forces(p, 0.0, phase0);
+    // Place x0 so that F1 < 0 < F2 (a stick point).
+    const double gap = f0.F2 - f0.F1;
+    const double target_F1 = -gap * (0.05 + 0.9 * U(gen));
+    const double x0 = (f0.F1 - target_F1) / p.coefficients(1).c;
+    const StickMap stick(p);
+    const double horizon = 3.0 * 2.0 * M_PI / p.omega;
+    const StickEnd e = stick(x0, phase0, horizon);
+    // Brute force on a grid of 50000 steps.
+    double t_end = -1.0;
+    int side = 0;
+    for (int k = 1; k <= 50000; ++k) {
+      const double t = horizon * k / 50000;
+      const double F1 = stick.boundary_force(1, x0 + p.V * t, phase0 + p.omega * t);
+      const double F2 = stick.boundary_force(2, x0 + p.V * t, phase0 + p.omega * t);
+      if (F1 >= 0.0 || F2 <= 0.0) {
+        t_end = t;
+        side = (F1 >= 0.0) ? 1 : 2;
+        break;
+      }
+    }
+    if (t_end < 0.0) {
+      BOOST_TEST(!e.ended);
+      continue;
+    }
+    BOOST_REQUIRE(e.ended);
+    if (e.duration < t_end - horizon / 50000 - 1e-12) {
+      // An exit the grid stepped over; it must be a real zero of the exit force.
+      BOOST_TEST(std::abs(e.leaves_to == 1 ? e.F1 : e.F2) <= 1e-9);
+      continue;
+    }
+    BOOST_TEST(e.leaves_to == side, "case " << i);
+    BOOST_TEST(std::abs(e.duration - t_end) <= horizon / 50000 + 1e-12, "case " << i);
+    BOOST_TEST(std::abs(e.leaves_to == 1 ? e.F1 : e.F2) <= 1e-10);
+    ++n;
+  }
+  BOOST_TEST(n > 250);
+}
+
+BOOST_AUTO_TEST_CASE(force_criteria_classify_every_kind) {
+  const Parameters p = Parameters::paper();  // F2 - F1 = 62 on the boundary
+  const double phase = 0.7;
+  const BoundaryForces at0 = boundary_forces(p, 0.0, phase);
+  // x that puts F1 at a chosen value (F1 decreases with x at rate c1 = 30).
+  auto x_for_F1 = [&](double F1) { return (at0.F1 - F1) / p.coefficients(1).c; };
+  auto kind = [&](double F1, Approach from) { return classify_boundary_point(p, x_for_F1(F1), phase, from, 1e-9).kind; };
+  BOOST_TEST((kind(-70.0, Approach::from_domain_1) == BoundaryKind::crossing_1_to_2));  // F1 = -70, F2 = -8
+  BOOST_TEST((kind(10.0, Approach::from_domain_2) == BoundaryKind::crossing_2_to_1));
+  BOOST_TEST((kind(-20.0, Approach::from_domain_1) == BoundaryKind::stick));            // F1 = -20 < 0 < F2 = 42
+  const BoundaryPoint s = classify_boundary_point(p, x_for_F1(-20.0), phase, Approach::from_stick, 1e-9);
+  BOOST_TEST(std::abs(s.margin - 20.0) < 1e-9);  // the nearer force decides the margin
+  // F1 = 0: its rate decides. dF1/dt = -c1 V - A0 Ω sin φ at y = V.
+  const double DF1 = -p.coefficients(1).c * p.V - p.A0 * p.omega * std::sin(phase);
+  BOOST_REQUIRE(DF1 < 0.0);  // at φ = 0.7, Ω = 4, the force F1 is falling
+  BOOST_TEST((kind(0.0, Approach::from_stick) == BoundaryKind::stick));
+  // A phase where F1 rises: the stick ends towards Ω1; arriving from Ω1 it is a grazing.
+  const double rising = 4.0;
+  const BoundaryForces r0 = boundary_forces(p, 0.0, rising);
+  BOOST_REQUIRE(r0.DF1 > 0.0);
+  const double xr = r0.F1 / p.coefficients(1).c;
+  BOOST_TEST((classify_boundary_point(p, xr, rising, Approach::from_stick, 1e-9).kind == BoundaryKind::stick_end_to_1));
+  BOOST_TEST((classify_boundary_point(p, xr, rising, Approach::from_domain_1, 1e-9).kind == BoundaryKind::grazing_1));
+  // F2 = 0 while falling: stick end towards Ω2, or a grazing in Ω2.
+  double falling = 0.7;
+  const BoundaryForces f0 = boundary_forces(p, 0.0, falling);
+  BOOST_REQUIRE(f0.DF2 < 0.0);
+  const double xf = f0.F2 / p.coefficients(2).c;
+  BOOST_TEST((classify_boundary_point(p, xf, falling, Approach::from_stick, 1e-9).kind == BoundaryKind::stick_end_to_2));
+  BOOST_TEST((classify_boundary_point(p, xf, falling, Approach::from_domain_2, 1e-9).kind == BoundaryKind::grazing_2));
+  // A source (F1 > 0 > F2) needs F2 - F1 < 0, which only unequal stiffnesses allow, far out:
+  // c2 = 20, A0 = 200 at φ = π, x = -8 gives F1 = 8, F2 = -10.
+  Parameters q = p;
+  q.domain[1].c = 20.0;
+  q.A0 = 200.0;
+  const BoundaryPoint src = classify_boundary_point(q, -8.0, M_PI, Approach::from_domain_1);
+  BOOST_TEST(std::abs(src.forces.F1 - 8.0) < 1e-9);
+  BOOST_TEST(std::abs(src.forces.F2 + 10.0) < 1e-9);
+  BOOST_TEST((src.kind == BoundaryKind::repelling));
+}

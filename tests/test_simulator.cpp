@@ -1,0 +1,241 @@
+// The event-driven simulator on the paper's Table 2: from each printed initial condition it
+// settles on a structure, compared with the paper's label up to rotation, and its switching
+// points close on the printed initial condition to the precision the paper prints. Where the
+// exact simulation and the paper disagree, the test asserts the simulation and the evidence.
+#define BOOST_TEST_MODULE simulator
+#include <Eigen/Dense>
+#include <boost/test/unit_test.hpp>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "reference_tables.hpp"
+#include "stickslip/force_criteria.hpp"
+#include "stickslip/simulator.hpp"
+#include "stickslip/structure.hpp"
+
+using namespace stickslip;
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+namespace {
+
+SimulationResult run(const Parameters& p, double x, double phase, double periods = 400) {
+  SimulateOptions o;
+  o.periods = periods;
+  return simulate(p, State{x, p.V, phase}, o);
+}
+
+double phase_distance(double a, double b) {
+  const double d = std::fmod(std::abs(a - b), kTwoPi);
+  return std::min(d, kTwoPi - d);
+}
+
+// The steady-state switching point nearest the paper's initial condition.
+const SwitchingPoint& nearest(const SteadyState& s, double x, double phase) {
+  const SwitchingPoint* best = &s.points.front();
+  for (const SwitchingPoint& q : s.points)
+    if (std::abs(q.x - x) + phase_distance(q.phase, phase) < std::abs(best->x - x) + phase_distance(best->phase, phase))
+      best = &q;
+  return *best;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(table2_structures) {
+  // Our exact simulation agrees with the paper's label (up to rotation) on every row but two:
+  //  18d  the paper prints the grazing structure 22010 at Ω = 1.16; the orbit there already has
+  //       the new stick, of phase length 0.0155 (the arrival at x = -0.934 has F1 = -60.5 < 0 <
+  //       F2 = 1.48: Eq. 38 says stick), so it is (02)^2 01 just past the grazing. At Ω = 1.15,
+  //       the caption's value, it is 0201 just before the grazing (checked below).
+  //  21   the paper prints 2101; the P1 flight arrives at x = 0.87425 with F1 = -7.98 < 0 < F2 =
+  //       +0.0224, so by Eq. 38 the mass sticks, for a phase length 0.0019, before leaving into
+  //       Ω2: the orbit is 2(01)^2. The paper's crossing is a stick it did not resolve.
+  const std::map<std::string, std::string> ours_differs = {{"18d", "(02)^2 01"}, {"21", "2(01)^2"}};
+  for (const auto& row : reference::table2()) {
+    const SimulationResult r = run(row.params, row.x, row.phase);
+    BOOST_REQUIRE_MESSAGE(r.steady.kind == SteadyKind::periodic, row.figure << ": " << r.steady.reason);
+    const Structure seen = Structure::from_maps(r.steady.maps, r.steady.periods);
+    BOOST_TEST_MESSAGE(row.figure << ": simulated " << seen.describe() << ", paper " << row.structure);
+    if (auto d = ours_differs.find(row.figure); d != ours_differs.end()) {
+      BOOST_TEST(seen.str() == d->second, row.figure);
+      BOOST_TEST(!(seen == Structure::parse(row.structure)), row.figure);
+    } else {
+      BOOST_TEST((seen == Structure::parse(row.structure)), row.figure << ": simulated " << seen.str());
+      if (!row.alt_structure.empty() && !Structure::parse(row.alt_structure).is_grazing())
+        BOOST_TEST((seen == Structure::parse(row.alt_structure)), row.figure);
+    }
+    BOOST_TEST(seen.periods() == 1, row.figure);
+    BOOST_TEST(r.steady.closure <= 1e-9, row.figure);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(table2_row21_is_a_stick_the_paper_missed) {
+  const auto rows = reference::table2();
+  const auto row = *std::find_if(rows.begin(), rows.end(), [](const auto& r) { return r.figure == "21"; });
+  const SimulationResult r = run(row.params, row.x, row.phase);
+  // The short stick: a P0 whose start has F1 < 0 < F2 with F2 small, lasting < 0.01 in phase.
+  bool found = false;
+  for (const SwitchingPoint& q : r.steady.points) {
+    if (q.map != 0 || q.duration > 0.01) continue;
+    found = true;
+    BOOST_TEST(q.F1 < -7.0);
+    BOOST_TEST(q.F2 > 0.02);
+    BOOST_TEST(q.F2 < 0.03);
+    BOOST_TEST((classify_boundary_point(row.params, q.x, q.phase, Approach::from_domain_1).kind == BoundaryKind::stick));
+  }
+  BOOST_TEST(found);
+}
+
+BOOST_AUTO_TEST_CASE(table2_row18d_belongs_to_the_caption_frequency) {
+  // At the caption's Ω = 1.15 the orbit is 0201 and its stick starts at the printed x.
+  const auto rows = reference::table2();
+  auto row = *std::find_if(rows.begin(), rows.end(), [](const auto& r) { return r.figure == "18d"; });
+  row.params.omega = 1.15;
+  const SimulationResult r = run(row.params, row.x, row.phase);
+  BOOST_REQUIRE(r.steady.kind == SteadyKind::periodic);
+  BOOST_TEST(Structure::from_maps(r.steady.maps).str() == "0201");
+  const SwitchingPoint& q = nearest(r.steady, row.x, row.phase);
+  BOOST_TEST(q.map == 0);
+  BOOST_TEST(std::abs(q.x - row.x) <= reference::printed_precision(row.x_text));
+  // The printed phase 3.812031430 is not on this orbit: the stick at that x starts at 3.24729.
+  BOOST_TEST(phase_distance(q.phase, 3.2472860329) < 1e-8);
+  BOOST_TEST(phase_distance(q.phase, row.phase) > 0.5);
+}
+
+BOOST_AUTO_TEST_CASE(table2_initial_conditions_close) {
+  // Each printed initial condition is a switching point of the simulated orbit, to one unit of
+  // the last printed digit (the paper rounds its own, less converged, values), except where listed with the gap and its reason:
+  //  17a  the paper's point (0.7151659580, 0.5549996200) is not a fixed point: one period from it
+  //       moves x by 1.5e-6 (checked below, and by an independent long-double integration);
+  //       the simulated orbit passes (0.7151834109, 0.5550324345), 1.7e-5 / 3.3e-5 away.
+  //  18d  the point is on the orbit at Ω = 1.15, not 1.16 (see above).
+  //  19   phase 3.776978988 vs ours 3.7769789895 (1.5e-9, three units of the last digit).
+  //  20   the table's x = -0.8285986540 vs ours -0.8285985641: the caption's -0.8285985640 is
+  //       right (ERRATA.md).
+  //  21   phase 3.055083416 vs ours 3.0550834142 (1.8e-9).
+  const std::map<std::string, std::pair<double, double>> gaps = {{"17a", {2e-5, 4e-5}},
+                                                                 {"19", {1e-9, 2e-9}},
+                                                                 {"20", {1e-7, 1e-7}},
+                                                                 {"21", {1e-9, 2e-9}}};
+  for (const auto& row : reference::table2()) {
+    if (row.figure == "18d") continue;
+    const SimulationResult r = run(row.params, row.x, row.phase);
+    BOOST_REQUIRE(r.steady.kind == SteadyKind::periodic);
+    const SwitchingPoint& q = nearest(r.steady, row.x, row.phase);
+    double tx = 2 * reference::printed_precision(row.x_text), tp = 2 * reference::printed_precision(row.phase_text);
+    if (auto g = gaps.find(row.figure); g != gaps.end()) {
+      BOOST_TEST((std::abs(q.x - row.x) > tx || phase_distance(q.phase, row.phase) > tp), row.figure << ": gap no longer needed");
+      tx = g->second.first;
+      tp = g->second.second;
+    }
+    BOOST_TEST(std::abs(q.x - row.x) <= tx, row.figure << ": x " << q.x << " vs " << row.x_text);
+    BOOST_TEST(phase_distance(q.phase, row.phase) <= tp, row.figure << ": phase " << std::fmod(q.phase, kTwoPi) << " vs " << row.phase_text);
+  }
+}
+
+namespace {
+// One period of P201 at Ω = 70 by an independent route: long-double matrix exponentials for the
+// flights, first returns and the stick's end by bisection on a fine grid.
+struct Independent {
+  long double A0 = 90, W = 70, V = 1;
+  void flow(long double d, long double b, long double x0, long double y0, long double ph0, long double tau,
+            long double& x, long double& y) const {
+    using M5 = Eigen::Matrix<long double, 5, 5>;
+    using V5 = Eigen::Matrix<long double, 5, 1>;
+    M5 M = M5::Zero();
+    M(0, 1) = 1;
+    M(1, 0) = -30;
+    M(1, 1) = -2 * d;
+    M(1, 2) = A0;
+    M(1, 4) = -b;
+    M(2, 3) = -W;
+    M(3, 2) = W;
+    V5 z;
+    z << x0, y0, std::cos(ph0), std::sin(ph0), 1;
+    z = (M * tau).exp() * z;
+    x = z(0);
+    y = z(1);
+  }
+  template <class G>
+  long double first_zero(G&& g, long double T, int n) const {
+    long double tl = T * 1e-6L / n;
+    for (int k = 1; k <= n; ++k) {
+      long double tr = T * k / n;
+      if (g(tr) <= 0) {
+        for (int it = 0; it < 90; ++it) {
+          const long double m = (tl + tr) / 2;
+          (g(m) > 0 ? tl : tr) = m;
+        }
+        return tr;
+      }
+      tl = tr;
+    }
+    return -1;
+  }
+  // P1, P0 (ending towards Ω2), P2 from (x, φ); returns the end point.
+  std::pair<long double, long double> period(long double x, long double ph) const {
+    const long double T = 4 * std::numbers::pi_v<long double> / W;
+    long double xx, yy;
+    const long double t1 = first_zero([&](long double t) { flow(1, 30, x, V, ph, t, xx, yy); return yy - V; }, T, 4000);
+    flow(1, 30, x, V, ph, t1, xx, yy);
+    const long double x1 = xx, p1 = ph + W * t1;
+    const long double t2 = first_zero([&](long double t) { return A0 * std::cos(p1 + W * t) + 30 - 30 * (x1 + V * t); }, T, 40000);
+    const long double x2 = x1 + V * t2, p2 = p1 + W * t2;
+    const long double t3 = first_zero([&](long double t) { flow(0, -30, x2, V, p2, t, xx, yy); return V - yy; }, T, 4000);
+    flow(0, -30, x2, V, p2, t3, xx, yy);
+    return {xx, p2 + W * t3 - 2 * std::numbers::pi_v<long double>};
+  }
+};
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(table2_row17a_the_paper_point_is_not_periodic) {
+  const auto rows = reference::table2();
+  const auto row = *std::find_if(rows.begin(), rows.end(), [](const auto& r) { return r.figure == "17a"; });
+  const SimulationResult r = run(row.params, row.x, row.phase);
+  const SwitchingPoint& q = nearest(r.steady, row.x, row.phase);
+  const Independent ind;
+  const auto [xo, po] = ind.period(q.x, std::fmod(q.phase, kTwoPi));
+  BOOST_TEST(std::abs(xo - q.x) < 1e-9);  // the simulated orbit closes by the independent route
+  BOOST_TEST(std::abs(po - std::fmod(q.phase, kTwoPi)) < 1e-9);
+  const auto [xp, pp] = ind.period(row.x, row.phase);
+  BOOST_TEST(std::abs(xp - row.x) > 1e-6);  // the paper's point does not
+  BOOST_TEST(std::abs(pp - row.phase) > 1e-6);
+}
+
+BOOST_AUTO_TEST_CASE(steady_states_that_are_not_periodic) {
+  Parameters p = Parameters::paper();
+  // Above Ω = 90.33 the forced response stays below the belt speed (the paper's NM): started on
+  // Ω2's forced response x = 1 + A0 cos φ/(c2 - Ω²), y = 0, the undamped domain keeps it there.
+  p.omega = 150.0;
+  SimulationResult r = simulate(p, State{1.0 + p.A0 / (30.0 - 150.0 * 150.0), 0.0, 0.0}, SimulateOptions{});
+  BOOST_TEST((r.steady.kind == SteadyKind::no_contact), r.steady.reason);
+  BOOST_TEST(r.points.empty());
+  // Resting on the belt for good: V = 0 (belt at rest), weak forcing, stick from the start.
+  p = Parameters::paper();
+  p.V = 0.0;
+  p.A0 = 1.0;
+  r = simulate(p, State{0.0, 0.0, 0.0}, SimulateOptions{});
+  BOOST_TEST((r.steady.kind == SteadyKind::stuck), r.steady.reason);
+  // Too short to settle.
+  p = Parameters::paper();
+  SimulateOptions shortrun;
+  shortrun.periods = 2.0;
+  r = simulate(p, State{0.0, 5.0, 0.0}, shortrun);
+  BOOST_TEST((r.steady.kind == SteadyKind::unsettled));
+  BOOST_TEST(!r.steady.reason.empty());
+}
+
+BOOST_AUTO_TEST_CASE(bad_input_is_refused) {
+  Parameters p = Parameters::paper();
+  p.omega = 0.0;
+  BOOST_CHECK_THROW(simulate(p, State{}, {}), InputError);
+  p = Parameters::paper();
+  p.set(Param::b, -2.0);  // F2 - F1 = -4 + 2 < 0: the boundary repels
+  BOOST_CHECK_THROW(simulate(p, State{}, {}), InputError);
+  p = Parameters::paper();
+  BOOST_CHECK_THROW(simulate(p, State{NAN, 1.0, 0.0}, {}), InputError);
+  SimulateOptions o;
+  o.periods = -1;
+  BOOST_CHECK_THROW(simulate(p, State{}, o), InputError);
+}
