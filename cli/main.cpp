@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::vector<std::unique_ptr<Command>> commands;
   commands.push_back(add_simulate(app));
+  commands.push_back(add_solve(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

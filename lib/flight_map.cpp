@@ -21,16 +21,75 @@ RootSample FlightMap::sample(double t, double x, double y, double cos_phase, dou
   return RootSample{t, sigma_ * (y - V_), sigma_ * a, sigma_ * a1, x, y};
 }
 
-double FlightMap::bound3(const RootSample& a, const RootSample& b) const {
-  const double s = b.t - a.t;
-  const double A = std::abs(osc_.A0);
+void FlightMap::bounds(const RootSample& a, double s, double M[4]) const {
+  const double A = std::abs(osc_.A0), W = osc_.omega;
   const double u = sqrt_c_ * (a.x - xeq_);
   const double w = std::sqrt(u * u + a.y * a.y);
-  const double B = (mu_ > 0.0 ? std::exp(mu_ * s) : 1.0) * (w + A * s);
+  const double B = (mu_ > 0.0 ? std::exp(mu_ * s) : 1.0) * (w + A * s);  // |y|, √c|x - x_eq| ≤ B
   const double d2 = 2.0 * std::abs(osc_.d);
-  const double M1 = A + (d2 + sqrt_c_) * B;
-  const double M2 = A * osc_.omega + d2 * M1 + osc_.c * B;
-  return (A * osc_.omega * osc_.omega + d2 * M2 + osc_.c * M1) * (1.0 + 1e-12);
+  M[0] = A + (d2 + sqrt_c_) * B;                   // |x''| = |F|
+  M[1] = A * W + d2 * M[0] + osc_.c * B;           // |x'''|
+  M[2] = A * W * W + d2 * M[1] + osc_.c * M[0];    // |x''''|
+  M[3] = A * W * W * W + d2 * M[2] + osc_.c * M[1];  // |x'''''|
+  for (int i = 0; i < 4; ++i) M[i] *= 1.0 + 1e-12;
+}
+
+double FlightMap::bound3(const RootSample& a, const RootSample& b) const {
+  double M[4];
+  bounds(a, b.t - a.t, M);
+  return M[2];
+}
+
+std::vector<FlightMap::Minimum> FlightMap::interior_minima(double x0, double y0, double phase0, double tau,
+                                                           bool tangent_start) const {
+  std::vector<Minimum> out;
+  // H = s G' with its derivatives; s flips at each root so that H > 0 left of the next root.
+  double s = 1.0;
+  auto derivative_sample = [&](double t) {
+    const double phase = phase0 + osc_.omega * t;
+    const double c = std::cos(phase), sn = std::sin(phase);
+    const PhaseState<double> z = advance_to(osc_, make_propagator(osc_, t), x0, y0, c, sn);
+    const RootSample g = sample(t, z.x, z.y, c, sn);
+    const double a = sigma_ * g.g1, a1 = sigma_ * g.g2;
+    const double a2 = -osc_.A0 * osc_.omega * osc_.omega * c - 2.0 * osc_.d * a1 - osc_.c * a;
+    return RootSample{t, s * g.g1, s * g.g2, s * sigma_ * a2, z.x, z.y};
+  };
+  auto bound = [&](const RootSample& l, const RootSample& r) {
+    double M[4];
+    bounds(l, r.t - l.t, M);
+    return M[3];
+  };
+  RootSearchStats stats;
+  RootSample a = derivative_sample(0.0);
+  if (tangent_start && y0 == V_) a.g = 0.0;  // G'(0) = F_α = 0 at a stick's end
+  if (a.g < 0.0 || (a.g == 0.0 && a.g1 < 0.0)) {  // G' starts negative: H = -G'
+    s = -1.0;
+    a = derivative_sample(0.0);
+    if (tangent_start && y0 == V_) a.g = 0.0;
+  }
+  const double h = step_.tau;
+  double t = 0.0;
+  while (t < tau && out.size() < 1000) {
+    const double t_next = std::min(tau, t + h);
+    const RootSample b = derivative_sample(t_next);
+    if (auto br = first_root_in(a, b, derivative_sample, bound, stats)) {
+      const RootSample r = locate_root(*br, derivative_sample, stats);
+      if (r.t >= tau) break;
+      if (s < 0.0) {  // G' rose through zero: a local minimum of G
+        const double phase = phase0 + osc_.omega * r.t;
+        out.push_back(Minimum{r.t, sample(r.t, r.x, r.y, std::cos(phase), std::sin(phase)).g});
+      }
+      s = -s;
+      a = derivative_sample(r.t);
+      a.g = 0.0;
+      t = r.t;
+      continue;
+    }
+    if (stats.degenerate) break;
+    a = b;
+    t = t_next;
+  }
+  return out;
 }
 
 Arrival FlightMap::operator()(double x0, double y0, double phase0, double horizon, bool tangent_start) const {

@@ -13,7 +13,14 @@ double StickMap::boundary_force(int alpha, double x, double phase) const {
 
 // Both exits are watched in the same steps, so the search ends at the earliest one:
 // G1 = -F1 and G2 = F2 are positive while sticking; G_α = 0 ends the stick towards Ω_α.
-StickEnd StickMap::operator()(double x0, double phase0, double horizon) const {
+StickEnd StickMap::operator()(double x0, double phase0, double horizon) const { return search(0, x0, phase0, horizon); }
+
+StickEnd StickMap::towards(int alpha, double x0, double phase0, double horizon) const {
+  return search(alpha, x0, phase0, horizon);
+}
+
+// only = 0: both exits; 1 or 2: that exit alone.
+StickEnd StickMap::search(int only, double x0, double phase0, double horizon) const {
   StickEnd out;
   const double W = p_.omega;
   auto at = [&](int alpha, double t) {
@@ -44,14 +51,15 @@ StickEnd StickMap::operator()(double x0, double phase0, double horizon) const {
     return out;
   };
   RootSample a1 = at1(0.0), a2 = at2(0.0);
-  if (a2.g <= 0.0) return finish(a2, 2);  // on the edge of the stick region: ends at once
-  if (a1.g <= 0.0) return finish(a1, 1);
+  const bool watch1 = only != 2, watch2 = only != 1;
+  if (watch2 && a2.g <= 0.0) return finish(a2, 2);  // on the edge of the stick region: ends at once
+  if (watch1 && a1.g <= 0.0) return finish(a1, 1);
   const double h = 0.5 / W;
   for (long k = 0;; ++k) {
     const double t = std::min(horizon, (k + 1) * h);
     const RootSample b1 = at1(t), b2 = at2(t);
-    const auto r1 = first_root_in(a1, b1, at1, bound, out.stats);
-    const auto r2 = first_root_in(a2, b2, at2, bound, out.stats);
+    const auto r1 = watch1 ? first_root_in(a1, b1, at1, bound, out.stats) : std::nullopt;
+    const auto r2 = watch2 ? first_root_in(a2, b2, at2, bound, out.stats) : std::nullopt;
     if (r1 || r2) {
       const RootSample e1 = r1 ? locate_root(*r1, at1, out.stats) : RootSample{};
       const RootSample e2 = r2 ? locate_root(*r2, at2, out.stats) : RootSample{};

@@ -12,6 +12,8 @@
 // |x''| = |F|, |x'''| and |x''''| are bounded (x'''' = -A0Ω² cos φ - 2d x''' - c x'').
 #pragma once
 
+#include <vector>
+
 #include "stickslip/first_root.hpp"
 #include "stickslip/flow.hpp"
 #include "stickslip/parameters.hpp"
@@ -46,12 +48,23 @@ class FlightMap {
   // `tangent_start` (a stick ending, F_α = 0 by construction), dF_α/dt of that sign.
   Arrival operator()(double x0, double y0, double phase0, double horizon, bool tangent_start = false) const;
 
+  // The interior local minima of G = ±(y - V) (the flight's closest approaches to the boundary
+  // between its ends) on (0, τ), certified like the first return: the roots of G' are found by
+  // first_root_in one level of derivatives up. A minimum with G → 0 is a grazing (Eqs. 44-45).
+  struct Minimum {
+    double t = 0.0;
+    double g = 0.0;  // distance to the boundary, ±(y - V) > 0 inside the domain
+  };
+  std::vector<Minimum> interior_minima(double x0, double y0, double phase0, double tau, bool tangent_start = false) const;
+
   int alpha() const { return alpha_; }
   const LinearOscillator<double>& oscillator() const { return osc_; }
   double step() const { return step_.tau; }
 
  private:
   RootSample sample(double t, double x, double y, double cos_phase, double sin_phase) const;
+  // Bounds on |x''|, |x'''|, |x''''|, |x'''''| over a step from state a of length s.
+  void bounds(const RootSample& a, double s, double M[4]) const;
   double bound3(const RootSample& a, const RootSample& b) const;
 
   LinearOscillator<double> osc_;

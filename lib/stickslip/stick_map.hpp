@@ -27,11 +27,16 @@ class StickMap {
   // From a stick point (x0, V) at phase φ0 (F1 < 0 < F2) to the stick's end, within `horizon`.
   // A start on the edge of the stick region (F1 ≥ 0 or F2 ≤ 0) ends at once.
   StickEnd operator()(double x0, double phase0, double horizon) const;
+  // The end towards Ω_alpha only (the first zero of that exit force), ignoring the other exit:
+  // what a structure prescribes, used when shooting along a given word.
+  StickEnd towards(int alpha, double x0, double phase0, double horizon) const;
 
   // F_α on the boundary at (x, φ) (Eq. 47).
   double boundary_force(int alpha, double x, double phase) const;
 
  private:
+  StickEnd search(int only, double x0, double phase0, double horizon) const;
+
   Parameters p_;
 };
 

@@ -1,0 +1,169 @@
+// stickslip solve: the periodic orbit of a structure, with admissibility and stability.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <numbers>
+
+#include "commands.hpp"
+#include "output.hpp"
+#include "scene.hpp"
+#include "stickslip/error.hpp"
+#include "stickslip/simulator.hpp"
+#include "stickslip/solve.hpp"
+
+namespace stickslip::cli {
+
+namespace {
+
+std::string status_name(OrbitStatus s) {
+  switch (s) {
+    case OrbitStatus::admissible: return "admissible";
+    case OrbitStatus::inadmissible: return "inadmissible";
+    case OrbitStatus::not_converged: return "not converged";
+  }
+  return "?";
+}
+
+nlohmann::json stability_json(const Stability& st) {
+  nlohmann::json e = nlohmann::json::array();
+  for (const auto& l : st.eigenvalues) e.push_back({{"re", l.real()}, {"im", l.imag()}});
+  return e;
+}
+
+// What the simulator sees instead, for the one-line reason of a failed solve.
+std::string simulated_instead(const Parameters& p) {
+  const SimulationResult r = simulate(p, State{0.0, p.V, 0.0}, SimulateOptions{});
+  switch (r.steady.kind) {
+    case SteadyKind::periodic: return "the simulated steady state is " + Structure::from_maps(r.steady.maps, r.steady.periods).describe();
+    case SteadyKind::no_contact: return "the simulated motion does not reach y = V";
+    case SteadyKind::stuck: return "the simulated mass sticks to the belt";
+    case SteadyKind::unsettled: return "the simulation does not settle";
+  }
+  return "";
+}
+
+class Solve : public Command {
+ public:
+  explicit Solve(CLI::App& app) {
+    sub_ = app.add_subcommand("solve", "solve a structure's periodic orbit; admissibility and stability");
+    scene_.add_to(*sub_);
+    sub_->add_option("--structure", structure_, "mapping structure in the paper's notation, e.g. \"(02)^2 01\"");
+    sub_->add_option("--periods", periods_, "excitation periods N of the orbit (default 1)")->check(CLI::Range(1, 4096));
+    sub_->add_option("--guess", guess_, "first switching point X,PHASE (the start of the first applied map)")
+        ->delimiter(',')
+        ->expected(2);
+    sub_->add_option("--solver", solver_, "newton (default) or ceres")->check(CLI::IsMember({"newton", "ceres"}));
+    sub_->add_option("--tol", tol_, "scaled residual tolerance (default 1e-12)");
+  }
+
+  int run() override {
+    if (!sub_->parsed()) return -1;
+    const Scene scene = scene_.resolve();
+    const Parameters& p = scene.params;
+    std::string text = structure_;
+    if (text.empty() && scene.structure) text = *scene.structure;
+    if (text.empty()) throw InputError("solve: --structure is required (e.g. --structure 201), or [orbit] structure in the scene");
+    const int N = sub_->count("--periods") ? periods_ : scene.periods;
+    const Structure s = Structure::parse(text, N);
+    SolveOptions so;
+    so.solver = solver_ == "ceres" ? SolverKind::ceres : SolverKind::newton;
+    if (sub_->count("--tol")) {
+      if (!(tol_ > 0.0 && tol_ < 1.0)) throw InputError("solve: --tol " + num(tol_) + " must be in (0, 1)");
+      so.tolerance = tol_;
+    }
+    if (guess_.size() == 2) so.guess = Eigen::Vector2d(guess_[0], guess_[1]);
+    else if (scene.guess && structure_.empty()) so.guess = Eigen::Vector2d((*scene.guess)[0], (*scene.guess)[1]);
+    const Orbit o = solve(s, p, so);
+    std::string why = o.reason;
+    if (!o.ok() && why.find("simulated") == std::string::npos) why += "; " + simulated_instead(p);
+
+    if (scene_.json()) {
+      nlohmann::json j;
+      j["structure"] = s.str();
+      j["structure_as_given"] = s.word();
+      j["periods"] = s.periods();
+      j["parameters"] = to_json(p);
+      j["admissible"] = o.ok();
+      j["status"] = status_name(o.status);
+      j["points"] = nlohmann::json::array();
+      for (const OrbitPoint& q : o.points)
+        j["points"].push_back({{"map", q.map}, {"x", q.x}, {"phase", reduced_phase(q.phase)}, {"duration", q.duration},
+                               {"F1", q.F1}, {"F2", q.F2}});
+      j["eigenvalues"] = o.status == OrbitStatus::not_converged ? nlohmann::json::array() : stability_json(o.stability);
+      j["stable"] = o.status != OrbitStatus::not_converged && o.stability.stable;
+      j["bifurcation_tests"] = {{"saddle_node", o.stability.saddle_node},
+                                {"period_doubling", o.stability.period_doubling},
+                                {"neimark_sacker", o.stability.neimark_sacker}};
+      j["residual"] = o.residual;
+      j["admissibility"] = nlohmann::json::array();
+      for (const auto& c : o.admissibility.checks)
+        j["admissibility"].push_back({{"condition", c.condition}, {"map", c.map}, {"margin", c.margin}, {"ok", c.ok}, {"detail", c.detail}});
+      j["seed"] = seed_kind_name(o.seed);
+      j["seed_detail"] = o.seed_detail;
+      j["solver"] = {{"name", solver_}, {"stop", solver_stop_name(o.solver.stop)}, {"iterations", o.solver.iterations},
+                     {"report", o.solver.brief_report()}};
+      j["time_ms"] = o.time_ms;
+      if (!o.ok()) j["reason"] = why;
+      j["attempts"] = o.attempts;
+      std::cout << j.dump(2) << '\n';
+    } else {
+      print_text(s, p, o);
+    }
+    if (!o.ok()) {
+      std::cerr << "stickslip solve: no admissible orbit of " << s.str() << " at omega = " << num(p.omega) << ": " << why
+                << '\n';
+      return 1;
+    }
+    return 0;
+  }
+
+ private:
+  void print_text(const Structure& s, const Parameters& p, const Orbit& o) const {
+    std::cout << "structure " << s.str() << " (as given " << s.word() << "), N = " << s.periods() << ": "
+              << status_name(o.status);
+    if (o.status != OrbitStatus::not_converged) std::cout << ", " << (o.stability.stable ? "stable" : "unstable");
+    std::cout << "\nparameters: " << p.str() << '\n'
+              << "seed: " << seed_kind_name(o.seed) << " (" << o.seed_detail << ")\n"
+              << "solver: " << solver_ << ", " << o.solver.brief_report() << "; " << fixed(o.time_ms, 2) << " ms\n";
+    if (o.status == OrbitStatus::not_converged) return;
+    std::cout << "switching points (application order; phase = Ωt mod 2π; duration in phase):\n"
+              << "  map            x          phase       duration             F1             F2\n";
+    for (const OrbitPoint& q : o.points)
+      std::cout << "  " << map_name(q.map) << "  " << fixed(q.x, 10, 15) << fixed(reduced_phase(q.phase), 10, 15)
+                << fixed(q.duration, 8, 15) << fixed(q.F1, 6, 15) << fixed(q.F2, 6, 15) << '\n';
+    const Stability& st = o.stability;
+    std::cout << "eigenvalues of DP: ";
+    for (int i = 0; i < 2; ++i) {
+      const auto l = st.eigenvalues[i];
+      std::cout << (i ? ", " : "") << num(l.real(), 8);
+      if (l.imag() != 0.0) std::cout << (l.imag() > 0 ? " + " : " - ") << num(std::abs(l.imag()), 8) << "i";
+    }
+    std::cout << "  (|λ|max = " << num(st.spectral_radius, 6) << ")\n"
+              << "bifurcation tests: det-tr+1 = " << num(st.saddle_node, 6) << " (saddle-node), det+tr+1 = "
+              << num(st.period_doubling, 6) << " (period doubling), det-1 = " << num(st.neimark_sacker, 6)
+              << " (Neimark-Sacker)\n"
+              << "residual (scaled): " << num(o.residual, 3) << '\n';
+    std::size_t met = 0;
+    for (const auto& c : o.admissibility.checks) met += c.ok;
+    std::cout << "admissibility: " << met << " of " << o.admissibility.checks.size() << " conditions met";
+    if (const AdmissibilityCheck* f = o.admissibility.first_failure())
+      std::cout << "; first broken: " << f->condition << " at map " << f->map + 1 << ": " << f->detail << " (margin "
+                << num(f->margin, 4) << ")";
+    else if (const AdmissibilityCheck* t = o.admissibility.tightest())
+      std::cout << "; closest to failing: " << t->condition << " at map " << t->map + 1 << ": " << t->detail
+                << " (margin " << num(t->margin, 4) << ")";
+    std::cout << '\n';
+  }
+
+  CLI::App* sub_ = nullptr;
+  SceneOptions scene_;
+  std::string structure_, solver_ = "newton";
+  int periods_ = 1;
+  std::vector<double> guess_;
+  double tol_ = 1e-12;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> add_solve(CLI::App& app) { return std::make_unique<Solve>(app); }
+
+}  // namespace stickslip::cli

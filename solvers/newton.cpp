@@ -1,0 +1,111 @@
+#include "stickslip/newton.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace stickslip {
+
+std::string solver_stop_name(SolverStop s) {
+  switch (s) {
+    case SolverStop::converged: return "converged";
+    case SolverStop::singular_jacobian: return "singular Jacobian";
+    case SolverStop::no_descent: return "no descent";
+    case SolverStop::iteration_limit: return "iteration limit";
+    case SolverStop::not_finite: return "residual not finite";
+    case SolverStop::left_admissible_set: return "left the admissible set";
+  }
+  return "?";
+}
+
+std::string SolverSummary::brief_report() const {
+  std::ostringstream os;
+  os.precision(2);
+  os << std::scientific;
+  os << solver_stop_name(stop) << " after " << iterations << " iteration" << (iterations == 1 ? "" : "s")
+     << ", residual " << residual << " (from " << initial_residual << ")";
+  if (!message.empty()) os << ": " << message;
+  return os.str();
+}
+
+bool NewtonOptions::is_valid(std::string* why) const {
+  auto fail = [&](const char* m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (max_iterations < 1 || max_iterations > 10000) return fail("max iterations must be in [1, 10000]");
+  if (!(tolerance > 0.0 && tolerance < 1.0)) return fail("tolerance must be in (0, 1)");
+  if (!(step_tolerance >= 0.0 && step_tolerance < 1.0)) return fail("step tolerance must be in [0, 1)");
+  if (!(min_damping > 0.0 && min_damping <= 1.0)) return fail("min damping must be in (0, 1]");
+  return true;
+}
+
+SolverSummary newton_solve(const ResidualFunction& F, Eigen::VectorXd& z, const NewtonOptions& o,
+                           const StepLimit& limit) {
+  SolverSummary s;
+  Eigen::VectorXd r, r_trial, z_trial;
+  Eigen::MatrixXd J;
+  F(z, r, &J);
+  s.initial_residual = s.residual = r.lpNorm<Eigen::Infinity>();
+  if (!std::isfinite(s.residual)) {
+    s.stop = SolverStop::not_finite;
+    return s;
+  }
+  for (s.iterations = 0; s.iterations < o.max_iterations; ++s.iterations) {
+    const bool polishing = s.residual <= o.tolerance;  // within tolerance: only the minimum steps
+    if (polishing && s.iterations >= o.min_iterations) {
+      s.stop = SolverStop::converged;
+      return s;
+    }
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(J);
+    if (!(lu.rcond() > o.singular_rcond)) {
+      s.stop = polishing ? SolverStop::converged : SolverStop::singular_jacobian;
+      if (polishing) return s;
+      std::ostringstream os;
+      os << "reciprocal condition number " << lu.rcond();
+      s.message = os.str();
+      return s;
+    }
+    const Eigen::VectorXd dz = -lu.solve(r);
+    double alpha = limit ? std::min(1.0, limit(z, dz)) : 1.0;
+    if (!(alpha > 0.0)) {
+      s.stop = SolverStop::left_admissible_set;
+      s.message = "the Newton step would make a duration non-positive";
+      return s;
+    }
+    const double merit = r.norm();
+    bool accepted = false;
+    while (alpha >= o.min_damping) {
+      z_trial = z + alpha * dz;
+      F(z_trial, r_trial, nullptr);
+      const double trial = r_trial.norm();
+      if (std::isfinite(trial) && (trial < (1.0 - 1e-4 * alpha) * merit || r_trial.lpNorm<Eigen::Infinity>() <= o.tolerance)) {
+        accepted = true;
+        break;
+      }
+      alpha *= 0.5;
+    }
+    if (!accepted && polishing) {
+      s.stop = SolverStop::converged;  // already within tolerance; the polish step did not help
+      return s;
+    }
+    if (!accepted) {
+      s.stop = SolverStop::no_descent;
+      s.message = "the line search found no decrease along the Newton step";
+      return s;
+    }
+    z = z_trial;
+    F(z, r, &J);
+    s.residual = r.lpNorm<Eigen::Infinity>();
+    const double step = (alpha * dz).lpNorm<Eigen::Infinity>();
+    if (step <= o.step_tolerance * (1.0 + z.lpNorm<Eigen::Infinity>()) && s.residual <= 1e3 * o.tolerance) {
+      s.stop = s.residual <= o.tolerance ? SolverStop::converged : SolverStop::no_descent;
+      if (!s.converged()) s.message = "the step vanished above the tolerance (the residual's own rounding floor)";
+      ++s.iterations;
+      return s;
+    }
+  }
+  s.stop = s.residual <= o.tolerance ? SolverStop::converged : SolverStop::iteration_limit;
+  return s;
+}
+
+}  // namespace stickslip

@@ -1,0 +1,185 @@
+#include "stickslip/seeding.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <nlopt.hpp>
+#include <numbers>
+#include <sstream>
+
+#include "stickslip/force_criteria.hpp"
+#include "stickslip/shooting.hpp"
+#include "stickslip/simulator.hpp"
+
+namespace stickslip {
+
+namespace {
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+Eigen::VectorXd unknowns_from_shot(const Shot& shot, std::size_t n) {
+  Eigen::VectorXd u(2 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    u[2 * k] = shot.x[k];
+    u[2 * k + 1] = shot.phase[k];
+  }
+  return u;
+}
+}  // namespace
+
+std::string seed_kind_name(SeedKind k) {
+  switch (k) {
+    case SeedKind::guess: return "guess";
+    case SeedKind::simulation: return "simulation";
+    case SeedKind::search: return "search";
+  }
+  return "?";
+}
+
+Eigen::VectorXd rotate_unknowns(const Eigen::VectorXd& u, std::size_t offset, int periods) {
+  const std::size_t n = u.size() / 2;
+  Eigen::VectorXd v(u.size());
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t j = (k + offset) % n;
+    v[2 * k] = u[2 * j];
+    v[2 * k + 1] = u[2 * j + 1] + (k + offset >= n ? kTwoPi * periods : 0.0);
+  }
+  const double shift = kTwoPi * std::floor(v[1] / kTwoPi);
+  for (std::size_t k = 0; k < n; ++k) v[2 * k + 1] -= shift;
+  return v;
+}
+
+std::optional<Seed> seed_from_point(const EquationSystem& sys, double x0, double phase0, std::string* why) {
+  const Shooter shoot(sys.structure(), sys.parameters());
+  const Shot shot = shoot(x0, phase0);
+  if (!shot.complete) {
+    if (why) *why = shot.failure;
+    return std::nullopt;
+  }
+  Seed s;
+  s.kind = SeedKind::guess;
+  s.unknowns = unknowns_from_shot(shot, sys.maps());
+  s.detail = "the guess shot along the structure";
+  return s;
+}
+
+std::optional<Seed> seed_from_simulation(const EquationSystem& sys, double periods, std::string* seen) {
+  const Parameters& p = sys.parameters();
+  SimulateOptions o;
+  o.periods = periods;
+  const SimulationResult r = simulate(p, State{0.0, p.V, 0.0}, o);
+  const SteadyState& st = r.steady;
+  if (st.kind != SteadyKind::periodic) {
+    if (seen) *seen = st.kind == SteadyKind::no_contact ? "no motion reaches y = V" : st.reason;
+    return std::nullopt;
+  }
+  const Structure found = Structure::from_maps(st.maps, st.periods);
+  if (seen) *seen = found.describe();
+  const Structure& want = sys.structure();
+  if (!(found == want)) return std::nullopt;
+  const std::size_t n = want.size();
+  for (std::size_t r0 = 0; r0 < n; ++r0) {
+    bool match = true;
+    for (std::size_t k = 0; k < n && match; ++k) match = st.maps[(k + r0) % n] == want.maps()[k];
+    if (!match) continue;
+    Eigen::VectorXd u(2 * n);
+    for (std::size_t k = 0; k < n; ++k) {
+      u[2 * k] = st.points[k].x;
+      u[2 * k + 1] = st.points[k].phase;
+    }
+    Seed s;
+    s.kind = SeedKind::simulation;
+    s.unknowns = rotate_unknowns(u, r0, want.periods());
+    std::ostringstream os;
+    os << "the simulated steady state after " << periods << " periods (closure " << st.closure << ")";
+    s.detail = os.str();
+    return s;
+  }
+  return std::nullopt;
+}
+
+std::vector<Seed> seeds_from_search(const EquationSystem& sys, int evaluations, int candidates) {
+  const Structure& s = sys.structure();
+  const Parameters& p = sys.parameters();
+  const std::size_t n = s.size();
+  // Start where the switching set is two-dimensional: at a stick's start if there is one, else at
+  // a crossing. (A stick's end is a curve, F_α = 0.)
+  std::size_t offset = 0;
+  for (std::size_t k = 0; k < n; ++k)
+    if (s.map(k) == 0) {
+      offset = k;
+      break;
+    }
+  const Structure rs = s.rotated(offset);
+  const int first = rs.map(0), before = rs.map(n - 1);
+  if (first != 0 && before == first) return {};  // a grazing start: no open set to search
+  const Shooter shoot(rs, p);
+  const double xs = sys.displacement_scale();
+  const double xr = 2.0 * xs + std::abs(p.V) * kTwoPi * s.periods() / p.omega;
+  // x where F1 = 0 and where F2 = 0 at phase φ: a stick needs x between them.
+  auto edge = [&](int a, double phase) {
+    const DomainCoefficients& k = p.coefficients(a);
+    return (p.A0 * std::cos(phase) - k.b - 2.0 * k.d * p.V) / k.c;
+  };
+  auto start_x = [&](double t, double phase) {
+    const double lo = edge(1, phase), hi = edge(2, phase);  // F1 < 0 for x > lo, F2 > 0 for x < hi
+    if (first == 0) return lo + t * (hi - lo);
+    if (first == 1) return lo - t * xr;                     // a 2 -> 1 crossing needs F1 > 0
+    return hi + t * xr;                                     // a 1 -> 2 crossing needs F2 < 0
+  };
+  struct Candidate {
+    double mismatch, t, phase;
+    Shot shot;
+  };
+  std::vector<Candidate> pool;
+  auto consider = [&](Candidate c) {
+    for (Candidate& q : pool) {
+      if (std::abs(q.t - c.t) < 0.02 && std::abs(q.phase - c.phase) < 0.02 * kTwoPi) {  // the same basin
+        if (c.mismatch < q.mismatch) q = std::move(c);
+        return;
+      }
+    }
+    pool.push_back(std::move(c));
+    std::sort(pool.begin(), pool.end(), [](const Candidate& a, const Candidate& b) { return a.mismatch < b.mismatch; });
+    if (pool.size() > static_cast<std::size_t>(candidates)) pool.pop_back();
+  };
+  auto objective = [&](const std::vector<double>& v) {
+    const double x0 = start_x(v[0], v[1]);
+    Shot shot = shoot(x0, v[1]);
+    if (!shot.complete) return 10.0 + double(n - shot.failed_map);
+    const double dx = (shot.x[n] - x0) / xs;
+    const double dphi = (shot.phase[n] - v[1] - kTwoPi * s.periods()) / kTwoPi;
+    const double mismatch = std::hypot(dx, dphi);
+    consider(Candidate{mismatch, v[0], v[1], std::move(shot)});
+    return mismatch;
+  };
+  nlopt::opt opt(nlopt::GN_DIRECT_L, 2);
+  opt.set_lower_bounds({1e-6, 0.0});
+  opt.set_upper_bounds({1.0 - 1e-6, kTwoPi});
+  opt.set_maxeval(evaluations);
+  opt.set_min_objective(
+      [](const std::vector<double>& v, std::vector<double>&, void* data) {
+        return (*static_cast<decltype(objective)*>(data))(v);
+      },
+      &objective);
+  std::vector<double> v = {0.5, std::numbers::pi};
+  double best = 0.0;
+  try {
+    opt.optimize(v, best);
+  } catch (const std::exception&) {
+    // NLopt reports "roundoff limited" and the like as exceptions; the pool holds what was found.
+  }
+  std::vector<Seed> out;
+  for (const Candidate& c : pool) {
+    Seed seed;
+    seed.kind = SeedKind::search;
+    seed.mismatch = c.mismatch;
+    seed.unknowns = rotate_unknowns(unknowns_from_shot(c.shot, n), (n - offset) % n, s.periods());
+    std::ostringstream os;
+    os.precision(3);
+    os << "NLopt DIRECT-L over the first switching point (" << evaluations << " evaluations), mismatch " << c.mismatch;
+    seed.detail = os.str();
+    out.push_back(std::move(seed));
+  }
+  return out;
+}
+
+}  // namespace stickslip

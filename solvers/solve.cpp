@@ -1,0 +1,140 @@
+#include "stickslip/solve.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "stickslip/error.hpp"
+#include "stickslip/force_criteria.hpp"
+
+namespace stickslip {
+
+bool SolveOptions::is_valid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(tolerance > 0.0 && tolerance < 1.0)) return fail("solve: tolerance must be in (0, 1)");
+  std::string w;
+  if (!newton.is_valid(&w)) return fail("solve: " + w);
+  if (!ceres.is_valid(&w)) return fail("solve: " + w);
+  if (guess && !(std::isfinite((*guess)[0]) && std::isfinite((*guess)[1])))
+    return fail("solve: the guess (x, phase) must be finite");
+  if (unknowns && !unknowns->allFinite()) return fail("solve: the full guess must be finite");
+  if (!(simulate_periods > 0.0 && simulate_periods <= 1e6)) return fail("solve: simulate periods must be in (0, 1e6]");
+  if (search_evaluations < 10 || search_evaluations > 10000000) return fail("solve: search evaluations must be in [10, 1e7]");
+  if (search_candidates < 1 || search_candidates > 1000) return fail("solve: search candidates must be in [1, 1000]");
+  return true;
+}
+
+SolverSummary converge(const EquationSystem& sys, Eigen::VectorXd& u, const SolveOptions& o) {
+  if (o.solver == SolverKind::ceres) return ceres_solve(sys, u, o.ceres, o.tolerance);
+  NewtonOptions no = o.newton;
+  no.tolerance = o.tolerance;
+  const ResidualFunction F = [&](const Eigen::VectorXd& z, Eigen::VectorXd& r, Eigen::MatrixXd* J) {
+    if (J) sys.jacobian(z, r, *J);
+    else sys.residual(z, r);
+  };
+  // Keep every duration positive (fraction to the boundary): the zero-length return is excluded.
+  const std::size_t n = sys.maps();
+  const double two_pi_n = 2.0 * M_PI * sys.structure().periods();
+  const StepLimit limit = [n, two_pi_n](const Eigen::VectorXd& z, const Eigen::VectorXd& dz) {
+    double alpha = 1.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double ph0 = z[2 * k + 1], ph1 = k + 1 < n ? z[2 * k + 3] : z[1] + two_pi_n;
+      const double d0 = dz[2 * k + 1], d1 = k + 1 < n ? dz[2 * k + 3] : dz[1];
+      const double len = ph1 - ph0, dlen = d1 - d0;
+      if (len > 0.0 && dlen < 0.0) alpha = std::min(alpha, 0.9 * len / -dlen);
+    }
+    return alpha;
+  };
+  return newton_solve(F, u, no, limit);
+}
+
+Orbit describe_orbit(const EquationSystem& sys, const Eigen::VectorXd& u) {
+  Orbit o;
+  o.structure = sys.structure();
+  o.params = sys.parameters();
+  o.unknowns = u;
+  o.residual = sys.residual_norm(u);
+  for (std::size_t k = 0; k < sys.maps(); ++k) {
+    const Eigen::Vector2d pt = sys.point(u, k);
+    const BoundaryForces f = boundary_forces(o.params, pt[0], pt[1]);
+    o.points.push_back(OrbitPoint{sys.structure().map(k), pt[0], pt[1], sys.phase_length(u, k), f.F1, f.F2});
+  }
+  o.admissibility = check_admissibility(sys, u);
+  o.stability = stability(sys, u);
+  o.status = o.admissibility.ok ? OrbitStatus::admissible : OrbitStatus::inadmissible;
+  o.reason = o.admissibility.reason();
+  return o;
+}
+
+Orbit solve(const Structure& s, const Parameters& p, const SolveOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string why;
+  if (!options.is_valid(&why)) throw InputError(why);
+  const EquationSystem sys(s, p);
+  Orbit best;
+  best.structure = s;
+  best.params = p;
+  bool have_root = false;
+  std::vector<std::string> notes;
+
+  auto attempt = [&](Seed seed) {
+    Eigen::VectorXd u = seed.unknowns;
+    const SolverSummary sum = converge(sys, u, options);
+    if (!sum.converged()) {
+      if (!have_root) {
+        best.solver = sum;
+        best.seed = seed.kind;
+        best.seed_detail = seed.detail;
+      }
+      notes.push_back(seed_kind_name(seed.kind) + " seed: " + sum.brief_report());
+      return false;
+    }
+    Orbit o = describe_orbit(sys, u);
+    o.solver = sum;
+    o.seed = seed.kind;
+    o.seed_detail = seed.detail;
+    if (o.ok() || !have_root) {
+      best = o;
+      have_root = true;
+    }
+    if (!o.ok()) notes.push_back(seed_kind_name(seed.kind) + " seed: converged to an inadmissible root: " + o.reason);
+    return o.ok();
+  };
+
+  bool done = false;
+  if (options.unknowns) {
+    if (options.unknowns->size() != static_cast<Eigen::Index>(sys.size()))
+      throw InputError("solve: the full guess has " + std::to_string(options.unknowns->size()) + " values; " +
+                       s.str() + " needs " + std::to_string(sys.size()));
+    done = attempt(Seed{SeedKind::guess, *options.unknowns, "the full guess", 0.0});
+  } else if (options.guess) {
+    if (auto seed = seed_from_point(sys, (*options.guess)[0], (*options.guess)[1], &why)) done = attempt(*seed);
+    else notes.push_back("the guess cannot be shot along " + s.str() + ": " + why);
+  }
+  if (!done && !options.unknowns && options.use_simulation) {
+    std::string seen;
+    if (auto seed = seed_from_simulation(sys, options.simulate_periods, &seen)) done = attempt(*seed);
+    else notes.push_back("the simulated steady state is " + seen);
+  }
+  if (!done && !options.unknowns && options.use_search) {
+    for (Seed& seed : seeds_from_search(sys, options.search_evaluations, options.search_candidates))
+      if ((done = attempt(std::move(seed)))) break;
+  }
+  if (!have_root) {
+    best.status = OrbitStatus::not_converged;
+    best.reason = "no root of " + s.str() + " found";
+    for (const std::string& n : notes)
+      if (n.find("simulated steady state") != std::string::npos || n.find("cannot be shot") != std::string::npos)
+        best.reason += "; " + n;
+  }
+  // The distinct outcomes of the seeds tried, for the record.
+  for (const std::string& n : notes)
+    if (std::find(best.attempts.begin(), best.attempts.end(), n) == best.attempts.end()) best.attempts.push_back(n);
+  best.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return best;
+}
+
+}  // namespace stickslip

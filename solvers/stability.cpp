@@ -1,0 +1,42 @@
+#include "stickslip/stability.hpp"
+
+#include <cmath>
+
+namespace stickslip {
+
+Stability stability_of(const Eigen::Matrix2d& DP) {
+  Stability s;
+  s.DP = DP;
+  const double tr = DP.trace(), det = DP.determinant();
+  const double disc = 0.25 * tr * tr - det;
+  if (disc >= 0.0) {
+    // Real pair, without cancellation: λ1 = tr/2 ± √disc (the larger in modulus), λ2 = det/λ1.
+    const double r = std::sqrt(disc);
+    const double l1 = tr >= 0.0 ? 0.5 * tr + r : 0.5 * tr - r;
+    const double l2 = l1 != 0.0 ? det / l1 : 0.0;
+    s.eigenvalues = {std::complex<double>(l1), std::complex<double>(l2)};
+  } else {
+    const double im = std::sqrt(-disc);
+    s.eigenvalues = {std::complex<double>(0.5 * tr, im), std::complex<double>(0.5 * tr, -im)};
+  }
+  s.spectral_radius = std::max(std::abs(s.eigenvalues[0]), std::abs(s.eigenvalues[1]));
+  s.stable = s.spectral_radius < 1.0;
+  s.saddle_node = det - tr + 1.0;
+  s.period_doubling = det + tr + 1.0;
+  s.neimark_sacker = det - 1.0;
+  return s;
+}
+
+Stability stability(const EquationSystem& sys, const Eigen::VectorXd& u) {
+  Eigen::Matrix2d DP = Eigen::Matrix2d::Identity();
+  for (std::size_t k = 0; k < sys.maps(); ++k) {
+    Eigen::Vector2d r;
+    Eigen::Matrix<double, 2, 4> J;
+    sys.map_jacobian(u, k, r, J);
+    const Eigen::Matrix2d A = J.leftCols<2>(), B = J.rightCols<2>();
+    DP = (-B.partialPivLu().solve(A)) * DP;
+  }
+  return stability_of(DP);
+}
+
+}  // namespace stickslip

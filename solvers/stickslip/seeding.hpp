@@ -1,0 +1,41 @@
+// Where a solve starts when no full guess is given (in this order): a user's single point,
+// shot along the structure; the simulator's steady state, when it has this structure up to
+// rotation; a global search with NLopt over the first switching point. The search can find
+// unstable orbits, which simulation cannot reach.
+#pragma once
+
+#include <Eigen/Dense>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "stickslip/equation_system.hpp"
+
+namespace stickslip {
+
+enum class SeedKind { guess, simulation, search };
+std::string seed_kind_name(SeedKind k);
+
+struct Seed {
+  SeedKind kind = SeedKind::guess;
+  Eigen::VectorXd unknowns;
+  std::string detail;     // e.g. "steady state after 400 periods" or "NLopt DIRECT-L, mismatch 3e-4"
+  double mismatch = 0.0;  // the shot's periodicity mismatch (search), 0 otherwise
+};
+
+// The unknowns of sys's structure rotated by `offset` (its point k = our point k + offset), with
+// φ_0 reduced to [0, 2π).
+Eigen::VectorXd rotate_unknowns(const Eigen::VectorXd& u, std::size_t offset, int periods);
+
+// One point (x0, φ0), the start of the structure's first map, shot along the structure.
+std::optional<Seed> seed_from_point(const EquationSystem& sys, double x0, double phase0, std::string* why = nullptr);
+
+// The simulator's steady state at sys's parameters, if it is sys's structure up to rotation.
+// `seen` receives what the simulator found ("2(01)^2, N = 1", "no motion reaches y = V", ...).
+std::optional<Seed> seed_from_simulation(const EquationSystem& sys, double periods, std::string* seen = nullptr);
+
+// Candidates from a global search (NLopt GN_DIRECT_L) over the first switching point,
+// minimizing the periodicity mismatch of the shot; best first, at most `candidates`.
+std::vector<Seed> seeds_from_search(const EquationSystem& sys, int evaluations, int candidates);
+
+}  // namespace stickslip

@@ -1,0 +1,79 @@
+// Solving a structure at given parameters for its periodic orbit: seed, converge (Newton or
+// Ceres), check admissibility, assess stability. The result says how it was seeded, why the
+// solver stopped, and, when no orbit was found, why.
+#pragma once
+
+#include <Eigen/Dense>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "stickslip/admissibility.hpp"
+#include "stickslip/ceres_solver.hpp"
+#include "stickslip/equation_system.hpp"
+#include "stickslip/newton.hpp"
+#include "stickslip/seeding.hpp"
+#include "stickslip/stability.hpp"
+
+namespace stickslip {
+
+enum class SolverKind { newton, ceres };
+
+struct SolveOptions {
+  SolverKind solver = SolverKind::newton;
+  double tolerance = 1e-12;  // on the scaled residual
+  NewtonOptions newton;      // its tolerance is replaced by `tolerance`
+  CeresOptions ceres;
+  std::optional<Eigen::Vector2d> guess;      // (x, φ) of the first switching point, shot along the structure
+  std::optional<Eigen::VectorXd> unknowns;   // a full guess of all switching points
+  bool use_simulation = true;                // seed from the simulated steady state
+  bool use_search = true;                    // then from a global search
+  double simulate_periods = 400.0;
+  int search_evaluations = 3000;
+  int search_candidates = 12;
+
+  bool is_valid(std::string* why) const;
+};
+
+enum class OrbitStatus {
+  admissible,     // a root that is an orbit
+  inadmissible,   // a root that breaks an admissibility condition (see admissibility)
+  not_converged,  // no root found from any seed
+};
+
+struct OrbitPoint {
+  int map = 0;          // the map starting here
+  double x = 0.0;
+  double phase = 0.0;   // Ω t, not reduced
+  double duration = 0.0;  // the map's phase length
+  double F1 = 0.0, F2 = 0.0;
+};
+
+struct Orbit {
+  Structure structure = Structure::parse("21");
+  Parameters params;
+  OrbitStatus status = OrbitStatus::not_converged;
+  std::string reason;  // why it is not admissible / not found (one line)
+  std::vector<std::string> attempts;  // what each seed led to, when more than one was tried
+  Eigen::VectorXd unknowns;
+  std::vector<OrbitPoint> points;
+  double residual = 0.0;
+  SolverSummary solver;
+  Admissibility admissibility;
+  Stability stability;
+  SeedKind seed = SeedKind::guess;
+  std::string seed_detail;
+  double time_ms = 0.0;
+  bool ok() const { return status == OrbitStatus::admissible; }
+};
+
+// Throws InputError for invalid parameters or options.
+Orbit solve(const Structure& s, const Parameters& p, const SolveOptions& options = {});
+
+// Converges sys from u with the chosen solver (durations kept positive for Newton).
+SolverSummary converge(const EquationSystem& sys, Eigen::VectorXd& u, const SolveOptions& options);
+
+// The orbit's description (points, admissibility, stability) at a converged u.
+Orbit describe_orbit(const EquationSystem& sys, const Eigen::VectorXd& u);
+
+}  // namespace stickslip

@@ -1,0 +1,183 @@
+#include "stickslip/equation_system.hpp"
+
+#include <ceres/jet.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "stickslip/flow.hpp"
+
+namespace stickslip {
+
+namespace {
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+// Parameter slots in the order of Param (without the derived b).
+constexpr int kParams = 9;
+void load(const Parameters& p, double* v) {
+  const auto all = all_params();
+  for (int i = 0; i < kParams; ++i) v[i] = p.get(all[i]);
+}
+int slot(Param q) {
+  const auto all = all_params();
+  for (int i = 0; i < kParams; ++i)
+    if (all[i] == q) return i;
+  return -1;
+}
+enum Slot { kV = 0, kA0, kOmega, kD1, kD2, kB1, kB2, kC1, kC2 };
+}  // namespace
+
+EquationSystem::EquationSystem(Structure s, const Parameters& p) : s_(std::move(s)) { set_parameters(p); }
+
+void EquationSystem::set_parameters(const Parameters& p) {
+  p.validate();
+  p_ = p;
+  double f = std::abs(p.A0);
+  double cmin = INFINITY, cmax = 0.0, dmax = 0.0;
+  for (int a = 1; a <= 2; ++a) {
+    const DomainCoefficients& k = p.coefficients(a);
+    f = std::max(f, std::abs(p.A0) + std::abs(k.b) + 2.0 * std::abs(k.d * p.V));
+    cmin = std::min(cmin, k.c);
+    cmax = std::max(cmax, k.c);
+    dmax = std::max(dmax, std::abs(k.d));
+  }
+  fs_ = std::max(f, 1e-300);
+  xs_ = std::max(fs_ / cmin, 1e-300);
+  rate_ = std::max({p.omega, std::sqrt(cmax), 2.0 * dmax});
+}
+
+int EquationSystem::contact_order(std::size_t k) const {
+  const int m = s_.map(k);
+  if (m == 0) return 0;
+  const int prev = s_.map(k + s_.size() - 1);
+  return (prev == 0 || prev == m) ? 2 : 1;
+}
+
+int EquationSystem::stick_exit(std::size_t k) const { return s_.map(k) == 0 ? s_.map(k + 1) : 0; }
+
+template <class T>
+void EquationSystem::evaluate(std::size_t k, const T* p0, const T* p1, const T* P, T* r) const {
+  using std::cos;
+  const T& x0 = p0[0];
+  const T& ph0 = p0[1];
+  const T& x1 = p1[0];
+  const T& ph1 = p1[1];
+  const T& V = P[kV];
+  const T tau = (ph1 - ph0) / P[kOmega];
+  const int m = s_.map(k);
+  if (m == 0) {
+    const int a = stick_exit(k) - 1;
+    r[0] = (x1 - x0 - V * tau) / xs_;
+    r[1] = (P[kA0] * cos(ph1) - P[kB1 + a] - 2.0 * P[kD1 + a] * V - P[kC1 + a] * x1) / fs_;  // Eq. 52
+    return;
+  }
+  const int a = m - 1;
+  const LinearOscillator<T> osc{P[kD1 + a], P[kB1 + a], P[kC1 + a], P[kA0], P[kOmega]};
+  const PhaseState<T> z = flow(osc, x0, V, ph0, tau);
+  const int order = contact_order(k);
+  r[0] = (z.x - x1) / xs_;
+  r[1] = divided_velocity_increment(osc, x0, V, ph0, tau, order, &z) / (order == 1 ? fs_ : fs_ * rate_);
+}
+
+Eigen::Vector2d EquationSystem::point(const Eigen::VectorXd& u, std::size_t k) const {
+  const std::size_t n = s_.size();
+  if (k == n) return {u[0], u[1] + kTwoPi * s_.periods()};
+  return {u[2 * k], u[2 * k + 1]};
+}
+
+double EquationSystem::phase_length(const Eigen::VectorXd& u, std::size_t k) const {
+  return point(u, k + 1)[1] - point(u, k)[1];
+}
+double EquationSystem::duration(const Eigen::VectorXd& u, std::size_t k) const { return phase_length(u, k) / p_.omega; }
+
+void EquationSystem::map_residual_at(std::size_t k, const double* p0, const double* p1, double* r, double* J0,
+                                     double* J1) const {
+  double P[kParams];
+  load(p_, P);
+  if (!J0 && !J1) {
+    evaluate(k, p0, p1, P, r);
+    return;
+  }
+  using J4 = ceres::Jet<double, 4>;
+  J4 a[2] = {J4(p0[0], 0), J4(p0[1], 1)}, b[2] = {J4(p1[0], 2), J4(p1[1], 3)}, PJ[kParams], rj[2];
+  for (int i = 0; i < kParams; ++i) PJ[i] = J4(P[i]);
+  evaluate(k, a, b, PJ, rj);
+  for (int i = 0; i < 2; ++i) {
+    r[i] = rj[i].a;
+    if (J0) {
+      J0[2 * i] = rj[i].v[0];  // row-major 2x2, as Ceres expects
+      J0[2 * i + 1] = rj[i].v[1];
+    }
+    if (J1) {
+      J1[2 * i] = rj[i].v[2];
+      J1[2 * i + 1] = rj[i].v[3];
+    }
+  }
+}
+
+void EquationSystem::map_residual(const Eigen::VectorXd& u, std::size_t k, Eigen::Vector2d& r) const {
+  const Eigen::Vector2d a = point(u, k), b = point(u, k + 1);
+  map_residual_at(k, a.data(), b.data(), r.data());
+}
+
+void EquationSystem::map_jacobian(const Eigen::VectorXd& u, std::size_t k, Eigen::Vector2d& r,
+                                  Eigen::Matrix<double, 2, 4>& J) const {
+  const Eigen::Vector2d a = point(u, k), b = point(u, k + 1);
+  double J0[4], J1[4];
+  map_residual_at(k, a.data(), b.data(), r.data(), J0, J1);
+  J << J0[0], J0[1], J1[0], J1[1], J0[2], J0[3], J1[2], J1[3];
+}
+
+void EquationSystem::residual(const Eigen::VectorXd& u, Eigen::VectorXd& r) const {
+  r.resize(size());
+  for (std::size_t k = 0; k < s_.size(); ++k) {
+    Eigen::Vector2d rk;
+    map_residual(u, k, rk);
+    r.segment<2>(2 * k) = rk;
+  }
+}
+
+void EquationSystem::jacobian(const Eigen::VectorXd& u, Eigen::VectorXd& r, Eigen::MatrixXd& J) const {
+  const std::size_t n = s_.size();
+  r.resize(2 * n);
+  J.setZero(2 * n, 2 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    Eigen::Vector2d rk;
+    Eigen::Matrix<double, 2, 4> Jk;
+    map_jacobian(u, k, rk, Jk);
+    r.segment<2>(2 * k) = rk;
+    J.block<2, 2>(2 * k, 2 * k) += Jk.leftCols<2>();
+    J.block<2, 2>(2 * k, 2 * ((k + 1) % n)) += Jk.rightCols<2>();
+  }
+}
+
+void EquationSystem::parameter_column(const Eigen::VectorXd& u, Param which, Eigen::VectorXd& column) const {
+  using J1 = ceres::Jet<double, 1>;
+  double P[kParams];
+  load(p_, P);
+  J1 PJ[kParams];
+  for (int i = 0; i < kParams; ++i) PJ[i] = J1(P[i]);
+  if (which == Param::b) {
+    PJ[kB1].v[0] = 1.0;  // b1 = b, b2 = -b
+    PJ[kB2].v[0] = -1.0;
+  } else {
+    PJ[slot(which)].v[0] = 1.0;
+  }
+  column.resize(size());
+  for (std::size_t k = 0; k < s_.size(); ++k) {
+    const Eigen::Vector2d a = point(u, k), b = point(u, k + 1);
+    const J1 pa[2] = {J1(a[0]), J1(a[1])}, pb[2] = {J1(b[0]), J1(b[1])};
+    J1 r[2];
+    evaluate(k, pa, pb, PJ, r);
+    column[2 * k] = r[0].v[0];
+    column[2 * k + 1] = r[1].v[0];
+  }
+}
+
+double EquationSystem::residual_norm(const Eigen::VectorXd& u) const {
+  Eigen::VectorXd r;
+  residual(u, r);
+  return r.lpNorm<Eigen::Infinity>();
+}
+
+}  // namespace stickslip

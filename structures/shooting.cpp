@@ -1,0 +1,48 @@
+#include "stickslip/shooting.hpp"
+
+#include <numbers>
+
+#include "stickslip/flight_map.hpp"
+#include "stickslip/stick_map.hpp"
+
+namespace stickslip {
+
+Shooter::Shooter(const Structure& s, const Parameters& p) : s_(s), p_(p) { p_.validate(); }
+
+Shot Shooter::operator()(double x0, double phase0, double horizon_periods) const {
+  const FlightMap flights[2] = {FlightMap(p_, 1), FlightMap(p_, 2)};
+  const StickMap stick(p_);
+  const double horizon = horizon_periods * 2.0 * std::numbers::pi / p_.omega;
+  Shot shot;
+  shot.x.push_back(x0);
+  shot.phase.push_back(phase0);
+  double x = x0, phase = phase0;
+  const std::size_t n = s_.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const int m = s_.map(k);
+    auto fail = [&](const std::string& why) {
+      shot.failed_map = k;
+      shot.failure = "map " + std::to_string(k + 1) + " (P" + std::to_string(m) + "): " + why;
+      return shot;
+    };
+    if (m == 0) {
+      const StickEnd e = stick.towards(s_.map(k + 1), x, phase, horizon);
+      if (!e.ended) return fail("the stick does not end within the horizon");
+      x = e.x;
+      phase = e.phase;
+    } else {
+      const int prev = s_.map(k + n - 1);
+      const Arrival a = flights[m - 1](x, p_.V, phase, horizon, prev == 0 || prev == m);
+      if (a.end == FlightEnd::leaves_domain) return fail("the flight cannot start: the force points out of its domain");
+      if (!a.returned()) return fail("no return to y = V within the horizon");
+      x = a.x;
+      phase = a.phase;
+    }
+    shot.x.push_back(x);
+    shot.phase.push_back(phase);
+  }
+  shot.complete = true;
+  return shot;
+}
+
+}  // namespace stickslip

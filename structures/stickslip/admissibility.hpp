@@ -1,0 +1,41 @@
+// When a root of the equations is an orbit. A root is admissible only if
+//   1. every duration is positive, and the phases add up to 2πN;
+//   2. every flight stays strictly inside its domain between its end points: its certified first
+//      return is its end, and its interior minima of ±(y - V) are positive (no grazing);
+//   3. every junction meets the force criterion of its kind (Eqs. 38-40): a crossing has both
+//      forces of one sign; a stick starts with F1 < 0 < F2; a stick ends when the right force
+//      reaches zero from the right side (F1 rising to 0 towards Ω1, F2 falling to 0 towards Ω2),
+//      and no earlier (the other exit stays closed during the stick);
+//   4. a grazing junction (P1 P1, P2 P2) touches: F_α = 0 there.
+// Each condition is reported with its margin (positive when met, in the units named).
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+#include "stickslip/equation_system.hpp"
+
+namespace stickslip {
+
+struct AdmissibilityCheck {
+  std::string condition;  // "duration", "flight inside domain", "crossing", "stick start", "stick end", ...
+  std::size_t map = 0;    // the map (0-based, application order) or the junction after it
+  double margin = 0.0;    // > 0 when met
+  bool ok = true;
+  std::string detail;     // what was measured, in words and numbers
+};
+
+struct Admissibility {
+  bool ok = true;
+  std::vector<AdmissibilityCheck> checks;
+  // The first check that fails, or nullptr.
+  const AdmissibilityCheck* first_failure() const;
+  // The smallest margin over all checks (the closest condition to failing) and which one.
+  const AdmissibilityCheck* tightest() const;
+  std::string reason() const;  // "" when admissible
+};
+
+Admissibility check_admissibility(const EquationSystem& sys, const Eigen::VectorXd& u);
+
+}  // namespace stickslip

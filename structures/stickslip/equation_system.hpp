@@ -1,0 +1,76 @@
+// A Structure compiled on the oscillator into its governing equations (Eqs. 51-61).
+//
+// Unknowns: the n switching points in application order, u = (x_0, φ_0, ..., x_{n-1}, φ_{n-1}),
+// φ_k = Ω t_k (not reduced). Map k takes point k to point k+1; periodicity closes the chain with
+// point n = (x_0, φ_0 + 2πN) (Eq. 57). Durations are τ_k = (φ_{k+1} - φ_k)/Ω. Each map
+// contributes two equations:
+//   P0 (Eq. 52):  x_{k+1} - x_k - V τ_k = 0,   F_α(x_{k+1}, V, φ_{k+1}) = 0,
+//                 α the domain the next map flies in (the stick ends towards it, Eq. 39);
+//   P1, P2:       X(τ_k) - x_{k+1} = 0,       (Y(τ_k) - V)/τ_k^m = 0,
+//                 (X, Y) the exact flow from (x_k, V) at φ_k, m the order of the start's contact
+//                 with y = V (1 after a crossing, 2 after a stick or a grazing). The division
+//                 removes the trivial zero-length return τ = 0 from the roots.
+// Residuals are scaled to be dimensionless: displacements by X = F/min c, forces and the m = 1
+// velocity equation by F = |A0| + max(|b_α| + 2|d_α V|), the m = 2 one by F times the fastest rate.
+// The exact Jacobian, block bidiagonal with the periodic corner, and the column of derivatives
+// with respect to any parameter come from forward-mode automatic differentiation (ceres::Jet)
+// through the same templated code.
+#pragma once
+
+#include <Eigen/Dense>
+#include <cstddef>
+
+#include "stickslip/parameters.hpp"
+#include "stickslip/structure.hpp"
+
+namespace stickslip {
+
+class EquationSystem {
+ public:
+  // Throws InputError for invalid parameters.
+  EquationSystem(Structure s, const Parameters& p);
+
+  const Structure& structure() const { return s_; }
+  const Parameters& parameters() const { return p_; }
+  void set_parameters(const Parameters& p);  // validated
+  std::size_t maps() const { return s_.size(); }
+  std::size_t size() const { return 2 * s_.size(); }
+
+  // The residual of map k alone, and its 2x4 Jacobian with respect to (x_k, φ_k, x_{k+1}, φ_{k+1}).
+  void map_residual(const Eigen::VectorXd& u, std::size_t k, Eigen::Vector2d& r) const;
+  void map_jacobian(const Eigen::VectorXd& u, std::size_t k, Eigen::Vector2d& r, Eigen::Matrix<double, 2, 4>& J) const;
+  // The same from explicit end points (used by the Ceres cost functions).
+  void map_residual_at(std::size_t k, const double* p0, const double* p1, double* r,
+                       double* jacobian0 = nullptr, double* jacobian1 = nullptr) const;
+
+  void residual(const Eigen::VectorXd& u, Eigen::VectorXd& r) const;
+  // Residual and dense Jacobian.
+  void jacobian(const Eigen::VectorXd& u, Eigen::VectorXd& r, Eigen::MatrixXd& J) const;
+  // ∂r/∂λ for the parameter `which`, at fixed phases and displacements.
+  void parameter_column(const Eigen::VectorXd& u, Param which, Eigen::VectorXd& column) const;
+  // max |r_i|: the scaled residual.
+  double residual_norm(const Eigen::VectorXd& u) const;
+
+  // Point k (k = n is point 0 shifted by 2πN), the duration of map k in time and in phase.
+  Eigen::Vector2d point(const Eigen::VectorXd& u, std::size_t k) const;
+  double duration(const Eigen::VectorXd& u, std::size_t k) const;
+  double phase_length(const Eigen::VectorXd& u, std::size_t k) const;
+  // The contact order m of flight k's start with y = V (1 or 2); 0 for a stick.
+  int contact_order(std::size_t k) const;
+  // The domain a stick k leaves to (1 or 2); 0 for a flight.
+  int stick_exit(std::size_t k) const;
+
+  // The residual scales (see above).
+  double displacement_scale() const { return xs_; }
+  double force_scale() const { return fs_; }
+
+ private:
+  template <class T>
+  void evaluate(std::size_t k, const T* p0, const T* p1, const T* params, T* r) const;
+
+  Structure s_;
+  Parameters p_;
+  double xs_ = 1.0, fs_ = 1.0, rate_ = 1.0;
+};
+
+}  // namespace stickslip
