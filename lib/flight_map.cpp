@@ -102,7 +102,9 @@ Arrival FlightMap::operator()(double x0, double y0, double phase0, double horizo
   };
   RootSample a = sample(0.0, x0, y0, std::cos(phase0), std::sin(phase0));
   if (a.g == 0.0) {
-    if (tangent_start) a.g1 = 0.0;  // F_α = 0 at a stick's end by construction
+    // F_α = 0 at a stick's end by construction: rounding is set to zero, a real force is not.
+    if (tangent_start && std::abs(a.g1) <= 1e-9 * (std::abs(osc_.A0) + std::abs(osc_.b) + osc_.c * std::abs(x0) + 1.0))
+      a.g1 = 0.0;
     if (!(a.g1 > 0.0 || (a.g1 == 0.0 && a.g2 > 0.0))) {
       out.end = FlightEnd::leaves_domain;
       out.x = x0;

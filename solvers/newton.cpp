@@ -56,6 +56,11 @@ SolverSummary newton_solve(const ResidualFunction& F, Eigen::VectorXd& z, const 
       s.stop = SolverStop::converged;
       return s;
     }
+    if (!J.allFinite()) {
+      s.stop = SolverStop::not_finite;
+      s.message = "the Jacobian is not finite";
+      return s;
+    }
     const Eigen::PartialPivLU<Eigen::MatrixXd> lu(J);
     if (!(lu.rcond() > o.singular_rcond)) {
       s.stop = polishing ? SolverStop::converged : SolverStop::singular_jacobian;

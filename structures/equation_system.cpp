@@ -29,9 +29,10 @@ enum Slot { kV = 0, kA0, kOmega, kD1, kD2, kB1, kB2, kC1, kC2 };
 
 EquationSystem::EquationSystem(Structure s, const Parameters& p) : s_(std::move(s)) { set_parameters(p); }
 
-void EquationSystem::set_parameters(const Parameters& p) {
+void EquationSystem::set_parameters(const Parameters& p, bool rescale) {
   p.validate();
   p_ = p;
+  if (!rescale) return;
   double f = std::abs(p.A0);
   double cmin = INFINITY, cmax = 0.0, dmax = 0.0;
   for (int a = 1; a <= 2; ++a) {

@@ -1,5 +1,6 @@
 #include "stickslip/shooting.hpp"
 
+#include <cmath>
 #include <numbers>
 
 #include "stickslip/flight_map.hpp"
@@ -14,6 +15,13 @@ Shot Shooter::operator()(double x0, double phase0, double horizon_periods) const
   const StickMap stick(p_);
   const double horizon = horizon_periods * 2.0 * std::numbers::pi / p_.omega;
   Shot shot;
+  // A flight that starts where a stick ends starts on the curve F_α = 0 (Eq. 39): a point given
+  // near it (a rounded initial condition) is moved onto it at the same phase.
+  const int first = s_.map(0), before = s_.map(s_.size() - 1);
+  if (first != 0 && before == 0) {
+    const DomainCoefficients& k = p_.coefficients(first);
+    x0 = (p_.A0 * std::cos(phase0) - k.b - 2.0 * k.d * p_.V) / k.c;
+  }
   shot.x.push_back(x0);
   shot.phase.push_back(phase0);
   double x = x0, phase = phase0;
@@ -41,6 +49,12 @@ Shot Shooter::operator()(double x0, double phase0, double horizon_periods) const
     shot.x.push_back(x);
     shot.phase.push_back(phase);
   }
+  for (std::size_t k = 0; k < n; ++k)
+    if (!(shot.phase[k + 1] > shot.phase[k])) {
+      shot.failed_map = k;
+      shot.failure = "map " + std::to_string(k + 1) + " has zero length";
+      return shot;
+    }
   shot.complete = true;
   return shot;
 }

@@ -13,8 +13,8 @@
 //      test that makes near-grazing flights exact: the minimum is found and evaluated, not
 //      sampled.
 //   4. Otherwise bisect. Every point has G, G' or G'' nonzero unless the tangency is degenerate
-//      (G = G' = G'' = 0), so the bounds shrink with h and the recursion ends; a depth limit
-//      reports the degenerate case instead of looping.
+//      (G = G' = G'' = 0), so the bounds shrink with h and the recursion ends; a depth limit and a
+//      budget of bisections report the degenerate case instead of looping.
 // The caller walks the segment in steps and calls first_root_in on each step.
 #pragma once
 
@@ -153,7 +153,8 @@ std::optional<RootBracket> first_root_in(const RootSample& a, const RootSample& 
     if (b.g > 0.0) return std::nullopt;
     return RootBracket{extremum(), b};                       // past the maximum, G decreases
   }
-  if (depth >= 60) {                                         // 4. degenerate: cannot decide
+  // 4. Bisect, within a depth and a total budget (loose bounds on a wild flow must not explode).
+  if (depth >= 48 || stats.bisections >= 4096) {             // degenerate: cannot decide
     stats.degenerate = true;
     return std::nullopt;
   }

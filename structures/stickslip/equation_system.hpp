@@ -32,7 +32,9 @@ class EquationSystem {
 
   const Structure& structure() const { return s_; }
   const Parameters& parameters() const { return p_; }
-  void set_parameters(const Parameters& p);  // validated
+  // Validated. With rescale = false the residual scales stay as they were, so that the residual
+  // is a smooth function of the parameters (continuation, finite differences).
+  void set_parameters(const Parameters& p, bool rescale = true);
   std::size_t maps() const { return s_.size(); }
   std::size_t size() const { return 2 * s_.size(); }
 

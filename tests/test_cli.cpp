@@ -1,0 +1,121 @@
+// The program end to end: exit statuses, the one-line messages for bad input, JSON output, and
+// the examples' expected results.
+#define BOOST_TEST_MODULE cli
+#include <boost/test/unit_test.hpp>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+
+using namespace stickslip::testing;
+
+namespace {
+// Bad input: exit 2, exactly one line on stderr that contains every expected fragment.
+void expect_bad(const std::string& args, std::initializer_list<const char*> fragments) {
+  const Run r = run_cli(args);
+  BOOST_TEST(r.status == 2, args << ": status " << r.status << ", stderr " << r.err);
+  BOOST_TEST(lines(r.err) == 1, args << ": " << r.err);
+  for (const char* f : fragments) BOOST_TEST(r.err.find(f) != std::string::npos, args << ": '" << f << "' not in " << r.err);
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(bad_parameters_exit_2_naming_the_value) {
+  expect_bad("simulate --omega -1", {"omega = -1", "> 0"});
+  expect_bad("simulate --omega 0", {"omega = 0", "> 0"});
+  expect_bad("simulate --omega nan", {"omega = nan", "finite"});
+  expect_bad("simulate --A0 inf", {"A0 = inf", "finite"});
+  expect_bad("simulate --omega abc", {"--omega", "abc", "number"});
+  expect_bad("simulate --c1 0", {"c1 = 0", "> 0"});
+  expect_bad("simulate --b -1", {"F2 - F1", "= 0", "> 0", "repel"});  // b1 - b2 + 2(d1 - d2)V = -2 + 2
+  expect_bad("simulate --foo 3", {"--foo"});
+  expect_bad("simulate --periods 0", {"periods = 0"});
+  expect_bad("solve --structure '(02)^2 0x1' --omega 1.35", {"(02)^2 0x1", "unexpected 'x' at column 9"});
+  expect_bad("solve --structure '(02' --omega 1.35", {"unbalanced parentheses"});
+  expect_bad("solve --structure '(20)^0' --omega 1.35", {"exponent at column 6"});
+  expect_bad("solve --structure 00 --omega 1.35", {"stick"});
+  expect_bad("solve --omega 1.35", {"--structure is required"});
+  expect_bad("solve --structure 21 --solver gauss", {"--solver", "gauss"});
+  expect_bad("solve --structure 21 --guess 1", {"--guess"});
+  expect_bad("simulate --scene /nonexistent.toml", {"--scene", "/nonexistent.toml"});
+  expect_bad("", {"subcommand"});
+}
+
+BOOST_AUTO_TEST_CASE(bad_scene_files_exit_2_naming_the_key) {
+  const auto p = std::filesystem::temp_directory_path() / "stickslip-bad-scene.toml";
+  {
+    std::ofstream f(p);
+    f << "[parameters]\nomega = 2.0\nfriction = 3.0\n";
+  }
+  expect_bad("simulate --scene " + p.string(), {"unknown key 'friction'", "allowed"});
+  {
+    std::ofstream f(p);
+    f << "[parameters]\nomega = \"fast\"\n";
+  }
+  expect_bad("simulate --scene " + p.string(), {"omega must be a number"});
+  {
+    std::ofstream f(p);
+    f << "[parameters\nomega = 2\n";
+  }
+  expect_bad("simulate --scene " + p.string(), {p.string().c_str()});
+  std::filesystem::remove(p);
+}
+
+BOOST_AUTO_TEST_CASE(no_admissible_orbit_exits_1_with_what_the_simulator_sees) {
+  const Run r = run_cli("solve --structure 2101 --omega 2.58 --A0 23.25 --b 3");
+  BOOST_TEST(r.status == 1);
+  BOOST_TEST(lines(r.err) == 1);
+  BOOST_TEST(r.err.find("no admissible orbit of 2101 at omega = 2.58") != std::string::npos, r.err);
+  BOOST_TEST(r.err.find("the simulated steady state is 2(01)^2") != std::string::npos, r.err);
+}
+
+BOOST_AUTO_TEST_CASE(json_is_one_document_without_nan) {
+  for (const char* args : {"simulate --omega 4 --json", "solve --structure 201 --omega 70 --json",
+                           "solve --structure 2101 --omega 2.58 --A0 23.25 --b 3 --json"}) {
+    const Run r = run_cli(args);
+    BOOST_TEST(r.out.find("NaN") == std::string::npos);
+    BOOST_TEST(r.out.find("nan") == std::string::npos);
+    const auto j = nlohmann::json::parse(r.out);  // throws if not exactly one document
+    BOOST_TEST(j.is_object(), args);
+  }
+  const auto j = nlohmann::json::parse(run_cli("simulate --omega 4 --json").out);
+  BOOST_TEST(j["structure"] == "21");
+  BOOST_TEST(j["periods"] == 1);
+  BOOST_TEST(j["points"].size() == 2u);
+  for (const auto& p : j["points"]) BOOST_TEST((p["phase"].get<double>() >= 0.0 && p["phase"].get<double>() < 2 * M_PI));
+}
+
+BOOST_AUTO_TEST_CASE(the_examples_reproduce_their_expected_orbits) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(STICKSLIP_EXAMPLES_DIR) + "/table2")) {
+    if (e.path().extension() != ".toml") continue;
+    auto expected_path = e.path();
+    expected_path.replace_extension(".expected.json");
+    const auto expected = nlohmann::json::parse(slurp(expected_path));
+    const Run r = run_cli("solve --scene " + e.path().string() + " --json");
+    BOOST_TEST(r.status == 0, e.path() << ": " << r.err);
+    const auto got = nlohmann::json::parse(r.out);
+    BOOST_TEST(got["structure"] == expected["structure"], e.path());
+    BOOST_TEST(got["admissible"] == expected["admissible"]);
+    BOOST_TEST(got["stable"] == expected["stable"]);
+    BOOST_REQUIRE(got["points"].size() == expected["points"].size());
+    for (std::size_t k = 0; k < got["points"].size(); ++k) {
+      BOOST_TEST(got["points"][k]["map"] == expected["points"][k]["map"]);
+      BOOST_TEST(std::abs(got["points"][k]["x"].get<double>() - expected["points"][k]["x"].get<double>()) <= 1e-9, e.path());
+      BOOST_TEST(std::abs(got["points"][k]["phase"].get<double>() - expected["points"][k]["phase"].get<double>()) <= 1e-9, e.path());
+    }
+    ++n;
+  }
+  BOOST_TEST(n == 12);
+}
+
+BOOST_AUTO_TEST_CASE(plots_and_csv_are_written) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto png = dir / "stickslip-test-sim.png", csv = dir / "stickslip-test-sim.csv";
+  const Run r = run_cli("simulate --omega 1.35 --periods 50 --plot " + png.string() + " --csv " + csv.string());
+  BOOST_TEST(r.status == 0, r.err);
+  BOOST_TEST(std::filesystem::file_size(png) > 10000u);
+  BOOST_TEST(slurp(csv).rfind("t,x,y,F1,F2,map\n", 0) == 0u);
+  std::filesystem::remove(png);
+  std::filesystem::remove(csv);
+}

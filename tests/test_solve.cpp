@@ -1,0 +1,197 @@
+// Periodic orbits of the paper's Table 2, solved from the paper's initial conditions and from
+// nothing; checked against the independent simulator (which never uses the equations), against
+// each other, and against the paper at its printed precision.
+#define BOOST_TEST_MODULE solve
+#include <boost/test/unit_test.hpp>
+#include <cmath>
+#include <map>
+#include <numbers>
+
+#include "reference_tables.hpp"
+#include "stickslip/simulator.hpp"
+#include "stickslip/solve.hpp"
+
+using namespace stickslip;
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+namespace {
+
+double phase_distance(double a, double b) {
+  const double d = std::fmod(std::abs(a - b), kTwoPi);
+  return std::min(d, kTwoPi - d);
+}
+
+// The structure each Table 2 row really has (see test_simulator.cpp for the two the paper
+// labels otherwise: 18d is (02)^2 01 just past a grazing, 21 is 2(01)^2 with a 0.0019 stick).
+std::string true_structure(const reference::Table2Row& row) {
+  if (row.figure == "18d") return "(02)^2 01";
+  if (row.figure == "18c") return "2010";  // the printed point starts a stick, not the P1 that "0201" starts with
+  if (row.figure == "21") return "20101";  // 2(01)^2, starting at the printed point
+  return row.structure;
+}
+
+// A switching point where the simulator's own choice of map is robust: a stick's start (an open
+// set), else a crossing.
+std::size_t robust_start(const Structure& s) {
+  for (std::size_t k = 0; k < s.size(); ++k)
+    if (s.map(k) == 0) return k;
+  return 0;
+}
+
+// The simulator from point k of an orbit, after one period (n maps): the point it arrives at.
+std::pair<double, double> simulate_one_period(const Orbit& o, std::size_t k, double dx = 0.0, double dphi = 0.0) {
+  const OrbitPoint& q = o.points[k];
+  SimulateOptions so;
+  so.periods = o.structure.periods() + 0.9;
+  const SimulationResult r = simulate(o.params, State{q.x + dx, o.params.V, q.phase + dphi}, so);
+  BOOST_REQUIRE(r.points.size() > o.points.size());
+  for (std::size_t j = 0; j < o.points.size(); ++j)
+    BOOST_REQUIRE_MESSAGE(r.points[j].map == o.points[(k + j) % o.points.size()].map, "the simulator takes another map");
+  const SwitchingPoint& e = r.points[o.points.size()];
+  return {e.x, e.phase};
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(table2_orbits_from_the_paper_guess_and_from_nothing) {
+  for (const auto& row : reference::table2()) {
+    const Structure s = Structure::parse(true_structure(row));
+    const Orbit b = solve(s, row.params);  // no guess: simulation, then search
+    BOOST_REQUIRE_MESSAGE(b.ok(), row.figure << " from nothing: " << b.reason);
+    // Row 18d's printed point lies on the orbit at Ω = 1.15 with a misprinted phase (see
+    // test_simulator.cpp): at the table's Ω = 1.16 it is no guess for any orbit.
+    SolveOptions with_guess;
+    with_guess.guess = Eigen::Vector2d(row.x, row.phase);
+    with_guess.use_simulation = with_guess.use_search = false;
+    if (row.figure == "18d") with_guess = SolveOptions{};
+    const Orbit a = solve(s, row.params, with_guess);
+    BOOST_REQUIRE_MESSAGE(a.ok(), row.figure << " from the paper's guess: " << a.reason);
+    if (row.figure != "18d") BOOST_TEST((a.seed == SeedKind::guess));
+    // Accuracy: scaled residual ≤ 1e-12.
+    BOOST_TEST(a.residual <= 1e-12, row.figure);
+    BOOST_TEST(b.residual <= 1e-12, row.figure);
+    // Both are the same orbit, in the same rotation.
+    for (std::size_t k = 0; k < a.points.size(); ++k) {
+      BOOST_TEST(std::abs(a.points[k].x - b.points[k].x) <= 1e-10, row.figure << " point " << k);
+      BOOST_TEST(phase_distance(a.points[k].phase, b.points[k].phase) <= 1e-10, row.figure << " point " << k);
+    }
+    // The independent simulator, started on the solution, reproduces it after one period.
+    const std::size_t k = robust_start(s);
+    const auto [x1, ph1] = simulate_one_period(a, k);
+    BOOST_TEST(std::abs(x1 - a.points[k].x) <= 1e-9, row.figure);
+    BOOST_TEST(std::abs(ph1 - a.points[k].phase - kTwoPi * s.periods()) <= 1e-9, row.figure);
+    // Against the paper at its printed precision (one unit of the last digit), with the gaps of
+    // test_simulator.cpp: 17a (the paper's point is not periodic), 19 and 21 (1.5e-9, 1.8e-9 in
+    // phase), 20 (the table's x misprint; the caption is right), 18d (Ω = 1.15, not 1.16).
+    const std::map<std::string, std::pair<double, double>> gaps = {
+        {"17a", {2e-5, 4e-5}}, {"19", {1e-9, 2e-9}}, {"20", {1e-7, 1e-7}}, {"21", {1e-9, 2e-9}}};
+    if (row.figure == "18d") continue;
+    double tx = 2 * reference::printed_precision(row.x_text), tp = 2 * reference::printed_precision(row.phase_text);
+    if (auto g = gaps.find(row.figure); g != gaps.end()) std::tie(tx, tp) = g->second;
+    BOOST_TEST(std::abs(a.points[0].x - row.x) <= tx, row.figure << ": x " << a.points[0].x);
+    BOOST_TEST(phase_distance(a.points[0].phase, row.phase) <= tp, row.figure << ": phase " << a.points[0].phase);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(table2_labels_the_paper_misread_are_inadmissible) {
+  const auto rows = reference::table2();
+  auto row = [&](const char* f) { return *std::find_if(rows.begin(), rows.end(), [&](const auto& r) { return r.figure == f; }); };
+  // Row 21 as printed, 2101: its root has a "crossing" where F2 = +0.0224 > 0, so the mass sticks.
+  {
+    const auto r = row("21");
+    SolveOptions o;
+    o.guess = Eigen::Vector2d(r.x, r.phase);
+    const Orbit orb = solve(Structure::parse("2101"), r.params, o);
+    BOOST_TEST((orb.status == OrbitStatus::inadmissible));
+    const AdmissibilityCheck* f = orb.admissibility.first_failure();
+    BOOST_REQUIRE(f);
+    BOOST_TEST(f->condition == "crossing");
+    BOOST_TEST(orb.points[f->map + 1].F2 > 0.02);
+    BOOST_TEST(orb.points[f->map + 1].F1 < -7.0);
+  }
+  // Row 18d as printed, 22010 (a grazing structure): at Ω = 1.16 its touch point has F2 ≠ 0.
+  {
+    const auto r = row("18d");
+    SolveOptions o;
+    o.guess = Eigen::Vector2d(r.x, r.phase);
+    const Orbit orb = solve(Structure::parse("22010"), r.params, o);
+    BOOST_TEST(!orb.ok());
+  }
+}
+
+BOOST_AUTO_TEST_CASE(stability_matches_the_simulators_return_map) {
+  struct Case {
+    const char* s;
+    double omega, A0, b;
+  };
+  for (const Case& c : {Case{"21", 4.0, 90, 30}, Case{"201", 70.0, 90, 30}, Case{"2010", 1.75, 90, 30},
+                        Case{"201020", 1.35, 90, 30}, Case{"20101", 2.74, 15, 3}}) {
+    Parameters p = Parameters::paper();
+    p.omega = c.omega;
+    p.A0 = c.A0;
+    p.set(Param::b, c.b);
+    const Structure s = Structure::parse(c.s);
+    const Orbit o = solve(s, p);
+    BOOST_REQUIRE_MESSAGE(o.ok(), c.s << ": " << o.reason);
+    // Finite differences of the simulator's return map at a robust start, in (x, φ).
+    const std::size_t k = robust_start(s);
+    const double h = 1e-6;
+    Eigen::Matrix2d FD;
+    for (int j = 0; j < 2; ++j) {
+      const auto [xp, pp] = simulate_one_period(o, k, j == 0 ? h : 0.0, j == 1 ? h : 0.0);
+      const auto [xm, pm] = simulate_one_period(o, k, j == 0 ? -h : 0.0, j == 1 ? -h : 0.0);
+      FD(0, j) = (xp - xm) / (2 * h);
+      FD(1, j) = (pp - pm) / (2 * h);
+    }
+    // The eigenvalues do not depend on the starting point; trace and determinant decide them.
+    BOOST_TEST(std::abs(FD.trace() - o.stability.DP.trace()) <= 1e-5 * (1 + std::abs(FD.trace())), c.s);
+    BOOST_TEST(std::abs(FD.determinant() - o.stability.DP.determinant()) <= 1e-5 * (1 + std::abs(FD.determinant())), c.s);
+    if (s.has_stick()) BOOST_TEST(std::abs(o.stability.DP.determinant()) < 1e-12, c.s << ": a stick gives a zero eigenvalue");
+  }
+}
+
+BOOST_AUTO_TEST_CASE(newton_and_ceres_agree) {
+  Parameters p = Parameters::paper();
+  p.omega = 1.35;
+  const Structure s = Structure::parse("(02)^2 01");
+  SolveOptions n, c;
+  c.solver = SolverKind::ceres;
+  const Orbit a = solve(s, p, n), b = solve(s, p, c);
+  BOOST_REQUIRE(a.ok());
+  BOOST_REQUIRE(b.ok());
+  BOOST_TEST((a.unknowns - b.unknowns).lpNorm<Eigen::Infinity>() <= 1e-10);
+  BOOST_TEST(b.residual <= 1e-12);
+}
+
+BOOST_AUTO_TEST_CASE(an_unstable_orbit_is_found_by_the_search) {
+  // With negative damping above the belt speed (a falling friction characteristic), d1 = -1, the
+  // non-stick orbit 21 at Ω = 4 is unstable: simulation cannot reach it, the search finds it.
+  Parameters p = Parameters::paper();
+  p.domain[0].d = -1.0;
+  const Structure s = Structure::parse("21");
+  const Orbit o = solve(s, p);
+  BOOST_REQUIRE_MESSAGE(o.ok(), o.reason);
+  BOOST_TEST((o.seed == SeedKind::search));
+  BOOST_TEST(!o.stability.stable);
+  BOOST_TEST(o.stability.spectral_radius > 1.1);
+  // The simulator confirms: one period from the orbit closes, but a perturbation of 1e-8 grows.
+  const auto [x1, ph1] = simulate_one_period(o, 0);
+  BOOST_TEST(std::abs(x1 - o.points[0].x) <= 1e-8);
+  SimulateOptions so;
+  so.periods = 60;
+  const SimulationResult r = simulate(p, State{o.points[0].x + 1e-8, p.V, o.points[0].phase}, so);
+  const bool left = r.steady.kind != SteadyKind::periodic || !(Structure::from_maps(r.steady.maps, r.steady.periods) == s) ||
+                    std::abs(r.steady.points[0].x - o.points[0].x) > 1e-3;
+  BOOST_TEST(left);
+}
+
+BOOST_AUTO_TEST_CASE(no_orbit_is_reported_with_the_reason) {
+  Parameters p = Parameters::paper();
+  p.omega = 4.0;
+  SolveOptions o;
+  o.search_evaluations = 500;
+  const Orbit orb = solve(Structure::parse("(02)^2 01"), p, o);  // at Ω = 4 only 21 exists
+  BOOST_TEST(!orb.ok());
+  BOOST_TEST(!orb.reason.empty());
+  BOOST_CHECK_THROW(solve(Structure::parse("21"), [] { Parameters q = Parameters::paper(); q.omega = -1; return q; }()), InputError);
+}
