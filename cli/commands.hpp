@@ -18,5 +18,6 @@ class Command {
 
 std::unique_ptr<Command> add_simulate(CLI::App& app);
 std::unique_ptr<Command> add_solve(CLI::App& app);
+std::unique_ptr<Command> add_continue(CLI::App& app);
 
 }  // namespace stickslip::cli

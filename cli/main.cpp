@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   std::vector<std::unique_ptr<Command>> commands;
   commands.push_back(add_simulate(app));
   commands.push_back(add_solve(app));
+  commands.push_back(add_continue(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -11,5 +11,5 @@ target_include_directories(stickslip_physics PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(stickslip_physics PUBLIC Eigen3::Eigen)
-target_compile_options(stickslip_physics PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
+target_compile_options(stickslip_physics PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>>)
 set_target_properties(stickslip_physics PROPERTIES EXPORT_NAME physics OUTPUT_NAME stickslip_physics)

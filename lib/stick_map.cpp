@@ -1,6 +1,8 @@
 #include "stickslip/stick_map.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace stickslip {
 
@@ -14,6 +16,30 @@ double StickMap::boundary_force(int alpha, double x, double phase) const {
 // Both exits are watched in the same steps, so the search ends at the earliest one:
 // G1 = -F1 and G2 = F2 are positive while sticking; G_α = 0 ends the stick towards Ω_α.
 StickEnd StickMap::operator()(double x0, double phase0, double horizon) const { return search(0, x0, phase0, horizon); }
+
+double StickMap::interior_margin(double x0, double phase0, double tau, int only) const {
+  double margin = INFINITY;
+  const double phase1 = phase0 + p_.omega * tau, guard = 1e-9 * (1.0 + std::abs(phase1 - phase0));
+  if (p_.A0 == 0.0) return margin;
+  for (int alpha = 1; alpha <= 2; ++alpha) {
+    if (only != 0 && alpha != only) continue;
+    const double s = -p_.coefficients(alpha).c * p_.V / (p_.A0 * p_.omega);
+    if (std::abs(s) > 1.0) continue;
+    const double base[2] = {std::asin(s), std::numbers::pi - std::asin(s)};
+    for (double b : base) {
+      // Every stationary phase b + 2πj inside (φ0, φ1).
+      for (double phi = b + 2.0 * std::numbers::pi * std::ceil((phase0 - b) / (2.0 * std::numbers::pi)); phi < phase1;
+           phi += 2.0 * std::numbers::pi) {
+        if (phi <= phase0 + guard || phi >= phase1 - guard) continue;
+        const double curvature = -p_.A0 * std::cos(phi);  // d²F/dφ²
+        const double F = boundary_force(alpha, x0 + p_.V * (phi - phase0) / p_.omega, phi);
+        if (alpha == 2 && curvature > 0.0) margin = std::min(margin, F);   // a minimum of F2
+        if (alpha == 1 && curvature < 0.0) margin = std::min(margin, -F);  // a maximum of F1
+      }
+    }
+  }
+  return margin;
+}
 
 StickEnd StickMap::towards(int alpha, double x0, double phase0, double horizon) const {
   return search(alpha, x0, phase0, horizon);

@@ -4,13 +4,15 @@ add_library(stickslip_solvers
   ceres_solver.cpp
   stability.cpp
   seeding.cpp
-  solve.cpp)
+  solve.cpp
+  events.cpp
+  continuation.cpp)
 add_library(stickslip::solvers ALIAS stickslip_solvers)
 target_include_directories(stickslip_solvers PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(stickslip_solvers PUBLIC stickslip_structures PRIVATE Ceres::ceres NLopt::nlopt)
-target_compile_options(stickslip_solvers PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
+target_compile_options(stickslip_solvers PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>>)
 set_target_properties(stickslip_solvers PROPERTIES EXPORT_NAME solvers)
 
 # The umbrella target users link: stickslip::stickslip.

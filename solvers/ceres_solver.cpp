@@ -41,7 +41,68 @@ class MapCost : public ceres::CostFunction {
   std::size_t k_;
 };
 
+// A whole square system with a dense Jacobian, one parameter block.
+class DenseCost : public ceres::CostFunction {
+ public:
+  DenseCost(const ResidualFunction& F, int n) : F_(F), n_(n) {
+    set_num_residuals(n);
+    mutable_parameter_block_sizes()->push_back(n);
+  }
+  bool Evaluate(double const* const* params, double* residuals, double** jacobians) const override {
+    const Eigen::Map<const Eigen::VectorXd> z(params[0], n_);
+    Eigen::VectorXd r;
+    Eigen::MatrixXd J;
+    const bool want = jacobians && jacobians[0];
+    F_(z, r, want ? &J : nullptr);
+    if (!r.allFinite() || (want && !J.allFinite())) return false;
+    Eigen::Map<Eigen::VectorXd>(residuals, n_) = r;
+    if (want) Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(jacobians[0], n_, n_) = J;
+    return true;
+  }
+
+ private:
+  const ResidualFunction& F_;
+  int n_;
+};
+
+ceres::Solver::Options solver_options(const CeresOptions& o, int max_iterations, bool sparse) {
+  ceres::Solver::Options so;
+  so.trust_region_strategy_type =
+      o.trust_region == CeresOptions::TrustRegion::dogleg ? ceres::DOGLEG : ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = sparse ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
+  so.max_num_iterations = max_iterations;
+  so.function_tolerance = o.function_tolerance;
+  so.gradient_tolerance = o.gradient_tolerance;
+  so.parameter_tolerance = o.parameter_tolerance;
+  so.initial_trust_region_radius = o.initial_trust_region_radius;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  so.num_threads = 1;
+  return so;
+}
+
 }  // namespace
+
+SolverSummary ceres_least_squares(const ResidualFunction& F, Eigen::VectorXd& z, const CeresOptions& o,
+                                  double tolerance, int max_iterations) {
+  SolverSummary out;
+  Eigen::VectorXd r;
+  F(z, r, nullptr);
+  out.initial_residual = r.lpNorm<Eigen::Infinity>();
+  ceres::Problem problem;
+  problem.AddResidualBlock(new DenseCost(F, static_cast<int>(z.size())), nullptr, z.data());
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options(o, max_iterations, false), &problem, &summary);
+  F(z, r, nullptr);
+  out.iterations = static_cast<int>(summary.iterations.size());
+  out.residual = r.lpNorm<Eigen::Infinity>();
+  out.message = summary.message;
+  if (!std::isfinite(out.residual)) out.stop = SolverStop::not_finite;
+  else if (out.residual <= tolerance) out.stop = SolverStop::converged;
+  else if (summary.termination_type == ceres::NO_CONVERGENCE) out.stop = SolverStop::iteration_limit;
+  else out.stop = SolverStop::no_descent;
+  return out;
+}
 
 bool CeresOptions::is_valid(std::string* why) const {
   auto fail = [&](const char* m) {
@@ -65,20 +126,8 @@ SolverSummary ceres_solve(const EquationSystem& sys, Eigen::VectorXd& u, const C
     if (n == 1) problem.AddResidualBlock(cost, nullptr, u.data());
     else problem.AddResidualBlock(cost, nullptr, u.data() + 2 * k, u.data() + 2 * ((k + 1) % n));
   }
-  ceres::Solver::Options so;
-  so.trust_region_strategy_type =
-      o.trust_region == CeresOptions::TrustRegion::dogleg ? ceres::DOGLEG : ceres::LEVENBERG_MARQUARDT;
-  so.linear_solver_type = n > 64 ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
-  so.max_num_iterations = o.max_iterations;
-  so.function_tolerance = o.function_tolerance;
-  so.gradient_tolerance = o.gradient_tolerance;
-  so.parameter_tolerance = o.parameter_tolerance;
-  so.initial_trust_region_radius = o.initial_trust_region_radius;
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
-  so.num_threads = 1;
   ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
+  ceres::Solve(solver_options(o, o.max_iterations, n > 64), &problem, &summary);
   out.iterations = static_cast<int>(summary.iterations.size());
   out.residual = sys.residual_norm(u);
   out.message = summary.message;

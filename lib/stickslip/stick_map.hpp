@@ -31,6 +31,12 @@ class StickMap {
   // what a structure prescribes, used when shooting along a given word.
   StickEnd towards(int alpha, double x0, double phase0, double horizon) const;
 
+  // How close a stick from (x0, φ0) of duration τ comes to ending early: the least of F2 at its
+  // interior minima and -F1 at its interior maxima (both > 0 while the mass sticks, Eq. 38).
+  // The stationary phases are explicit: dF_α/dφ = -A0 sin φ - c_α V/Ω = 0. +inf when none.
+  // only = 1 or 2 restricts it to -F1 (the exit to Ω1) or F2 (the exit to Ω2).
+  double interior_margin(double x0, double phase0, double tau, int only = 0) const;
+
   // F_α on the boundary at (x, φ) (Eq. 47).
   double boundary_force(int alpha, double x, double phase) const;
 

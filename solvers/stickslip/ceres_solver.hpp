@@ -7,6 +7,7 @@
 #include <string>
 
 #include "stickslip/equation_system.hpp"
+#include "stickslip/newton.hpp"
 #include "stickslip/solver_summary.hpp"
 
 namespace stickslip {
@@ -22,6 +23,11 @@ struct CeresOptions {
 
   bool is_valid(std::string* why) const;
 };
+
+// Any square system F(z) = 0 with its dense Jacobian (continuation's bordered system) as one
+// Ceres cost function; converged when max |r_i| ≤ tolerance.
+SolverSummary ceres_least_squares(const ResidualFunction& F, Eigen::VectorXd& z, const CeresOptions& options,
+                                  double tolerance, int max_iterations);
 
 // Solves sys(u) = 0 from u; converged when max |r_i| ≤ tolerance.
 SolverSummary ceres_solve(const EquationSystem& sys, Eigen::VectorXd& u, const CeresOptions& options, double tolerance);

@@ -1,0 +1,162 @@
+#include "branch_output.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "output.hpp"
+#include "plot.hpp"
+#include "stickslip/error.hpp"
+
+namespace stickslip::cli {
+
+nlohmann::json event_json(const Event& e, const Param&) {
+  return {{"direction", e.direction > 0 ? "up" : "down"},
+          {"event", std::string(event_kind_name(e.kind))},
+          {"value", e.value},
+          {"bracket", e.bracket},
+          {"next_structure", e.next ? nlohmann::json(e.next->str()) : nlohmann::json(nullptr)},
+          {"detail", e.detail}};
+}
+
+nlohmann::json branch_json(const Branch& b) {
+  nlohmann::json j;
+  j["structure"] = b.structure.str();
+  j["periods"] = b.structure.periods();
+  j["param"] = std::string(param_name(b.param));
+  j["parameters"] = to_json(b.params);
+  j["range"] = {b.low(), b.high()};
+  j["ends"] = nlohmann::json::array();
+  for (const BranchEnd& e : b.ends) j["ends"].push_back(event_json(e.event, b.param));
+  j["events"] = nlohmann::json::array();
+  for (const Event& e : b.events)
+    if (!is_terminal(e.kind)) j["events"].push_back(event_json(e, b.param));
+  j["unstable"] = nlohmann::json::array();
+  for (const auto& [lo, hi] : b.unstable) j["unstable"].push_back({lo, hi});
+  j["points"] = nlohmann::json::array();
+  for (const BranchPoint& p : b.points) {
+    nlohmann::json pts = nlohmann::json::array();
+    for (std::size_t k = 0; k < b.structure.size(); ++k) {
+      const double ph = p.unknowns[2 * k + 1];
+      const double ph1 = k + 1 < b.structure.size() ? p.unknowns[2 * k + 3] : p.unknowns[1] + 2.0 * M_PI * b.structure.periods();
+      pts.push_back({{"map", b.structure.map(k)}, {"x", p.unknowns[2 * k]}, {"phase", reduced_phase(ph)}, {"duration", ph1 - ph}});
+    }
+    nlohmann::json eig = nlohmann::json::array();
+    for (const auto& l : p.stability.eigenvalues) eig.push_back({{"re", l.real()}, {"im", l.imag()}});
+    j["points"].push_back({{"value", p.value}, {"points", pts}, {"eigenvalues", eig}, {"stable", p.stability.stable}});
+  }
+  j["summary"] = {{"steps", b.summary.steps}, {"rejected", b.summary.rejected}, {"time_ms", b.summary.time_ms},
+                  {"report", b.summary.brief_report()}};
+  return j;
+}
+
+void print_branch(std::ostream& os, const Branch& b) {
+  const std::string p(param_name(b.param));
+  os.precision(15);
+  os << "branch of " << b.structure.str() << " (N = " << b.structure.periods() << ") in " << p << '\n'
+     << "parameters at the start: " << b.params.str() << '\n'
+     << "range covered: " << p << " in [" << num(b.low(), 15) << ", " << num(b.high(), 15) << "]\n";
+  for (const BranchEnd& e : b.ends) {
+    os << "  " << (e.direction == Direction::up ? "up end:   " : "down end: ") << event_kind_name(e.event.kind) << " at "
+       << p << " = " << num(e.event.value, 15) << " (located to " << num(e.event.bracket, 2) << ")";
+    if (!e.event.detail.empty()) os << "; " << e.event.detail;
+    os << "; beyond: " << (e.event.next ? e.event.next->str() : std::string("not named")) << '\n';
+  }
+  for (const Event& e : b.events)
+    if (!is_terminal(e.kind))
+      os << "  passed " << event_kind_name(e.kind) << " at " << p << " = " << num(e.value, 15) << " (" << e.detail << ")"
+         << (e.next ? "; the doubled orbit " + e.next->describe() + " branches off" : "") << '\n';
+  if (b.unstable.empty()) os << "stable along the whole branch\n";
+  for (const auto& [lo, hi] : b.unstable) os << "unstable for " << p << " in [" << num(lo, 12) << ", " << num(hi, 12) << "]\n";
+  os << b.points.size() << " branch points; " << b.summary.brief_report() << '\n';
+}
+
+void write_branch_csv(const std::string& path, const Branch& b) {
+  std::ofstream out(path);
+  if (!out) throw InputError("--csv " + path + ": cannot write the file");
+  out.precision(15);
+  out << param_name(b.param) << ",stable,abs_l1,abs_l2,re_l1,re_l2";
+  for (std::size_t k = 0; k < b.structure.size(); ++k) out << ",map" << k << ",x" << k << ",phase" << k;
+  out << '\n';
+  for (const BranchPoint& p : b.points) {
+    const auto& l = p.stability.eigenvalues;
+    out << p.value << ',' << p.stability.stable << ',' << std::abs(l[0]) << ',' << std::abs(l[1]) << ',' << l[0].real()
+        << ',' << l[1].real();
+    for (std::size_t k = 0; k < b.structure.size(); ++k)
+      out << ',' << b.structure.map(k) << ',' << p.unknowns[2 * k] << ',' << reduced_phase(p.unknowns[2 * k + 1]);
+    out << '\n';
+  }
+}
+
+std::string plot_branches(const std::string& path, const std::vector<Branch>& branches, const std::string& param,
+                          const std::string& title) {
+  std::vector<PlotData> data;
+  std::ostringstream phase_plot, x_plot, abs_plot, re_plot;
+  double lo = INFINITY, hi = -INFINITY;
+  std::set<double> event_lines;
+  const char* colors[] = {"#1f4e9c", "#c0392b", "#27ae60", "#8e44ad", "#d35400", "#16a085", "#2c3e50", "#b7950b"};
+  int curve = 0;
+  for (std::size_t bi = 0; bi < branches.size(); ++bi) {
+    const Branch& b = branches[bi];
+    const std::string file = "branch" + std::to_string(bi) + ".dat";
+    PlotData d{file, {}};
+    for (const BranchPoint& p : b.points) {
+      std::vector<double> row{p.value, std::abs(p.stability.eigenvalues[0]), std::abs(p.stability.eigenvalues[1]),
+                              p.stability.eigenvalues[0].real(), p.stability.eigenvalues[1].real()};
+      for (std::size_t k = 0; k < b.structure.size(); ++k) {
+        row.push_back(p.unknowns[2 * k]);
+        row.push_back(reduced_phase(p.unknowns[2 * k + 1]));
+      }
+      d.rows.push_back(row);
+      lo = std::min(lo, p.value);
+      hi = std::max(hi, p.value);
+    }
+    data.push_back(d);
+    // Phases wrap at 2π: one file per switching point, broken where it wraps.
+    for (std::size_t k = 0; k < b.structure.size(); ++k) {
+      PlotData ph{"phase" + std::to_string(bi) + "_" + std::to_string(k) + ".dat", {}};
+      double last = NAN;
+      for (const BranchPoint& p : b.points) {
+        const double v = reduced_phase(p.unknowns[2 * k + 1]);
+        if (std::isfinite(last) && std::abs(v - last) > M_PI) ph.rows.push_back({});
+        ph.rows.push_back({p.value, v});
+        last = v;
+      }
+      data.push_back(ph);
+    }
+    for (const BranchEnd& e : b.ends)
+      if (e.event.kind != EventKind::range_end) event_lines.insert(e.event.value);
+    const std::string color = colors[bi % 8];
+    const std::string label = gnuplot_quote(b.structure.str());
+    for (std::size_t k = 0; k < b.structure.size(); ++k, ++curve) {
+      const std::string sep = curve ? ", " : "";
+      const std::string t = k == 0 ? "t " + label : "t ''";
+      phase_plot << sep << "'phase" << bi << "_" << k << ".dat' u 1:2 w lp pt 7 ps 0.4 lc rgb '" << color << "' " << t;
+      x_plot << sep << "'" << file << "' u 1:" << 6 + 2 * k << " w lp pt 7 ps 0.4 lc rgb '" << color << "' " << t;
+    }
+    const std::string sep = bi ? ", " : "";
+    abs_plot << sep << "'" << file << "' u 1:2 w l lw 2 lc rgb '" << color << "' t " << label << ", '" << file
+             << "' u 1:3 w l lw 1 dt 2 lc rgb '" << color << "' t ''";
+    re_plot << sep << "'" << file << "' u 1:4 w l lw 2 lc rgb '" << color << "' t " << label << ", '" << file
+            << "' u 1:5 w l lw 1 dt 2 lc rgb '" << color << "' t ''";
+  }
+  std::ostringstream gp;
+  const bool logx = lo > 0.0 && hi / lo > 8.0;
+  gp << "set terminal pngcairo size 1500,1000 font 'Sans,11'\n"
+     << "set output " << gnuplot_quote(std::filesystem::absolute(path).string()) << "\n"
+     << "set multiplot layout 2,2 title " << gnuplot_quote(title) << "\n"
+     << "set grid\nset key outside right top\n"
+     << (logx ? "set logscale x\n" : "") << "set xrange [" << lo << ":" << hi << "]\n";
+  for (double v : event_lines) gp << "set arrow from " << v << ", graph 0 to " << v << ", graph 1 nohead dt 2 lc rgb 'gray30'\n";
+  gp << "set xlabel '" << param << "'\nset ylabel 'switching phase {/Symbol W}t mod 2{/Symbol p}'\nset yrange [0:6.2832]\n"
+     << "plot " << phase_plot.str() << "\n"
+     << "set ylabel 'switching displacement x'\nset autoscale y\nplot " << x_plot.str() << "\n"
+     << "set ylabel '|{/Symbol l}| of DP'\nplot " << abs_plot.str() << ", 1 w l dt 3 lc rgb 'black' t ''\n"
+     << "set ylabel 'Re {/Symbol l}'\nplot " << re_plot.str() << ", 1 w l dt 3 lc rgb 'black' t '', -1 w l dt 3 lc rgb 'black' t ''\n"
+     << "unset multiplot\n";
+  return run_gnuplot(gp.str(), data);
+}
+
+}  // namespace stickslip::cli

@@ -1,0 +1,22 @@
+// Branches as text, JSON, CSV and the paper's Fig. 13/14 panels (shared by continue and atlas).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "stickslip/continuation.hpp"
+
+namespace stickslip::cli {
+
+nlohmann::json event_json(const Event& e, const Param& p);
+nlohmann::json branch_json(const Branch& b);
+void print_branch(std::ostream& os, const Branch& b);
+void write_branch_csv(const std::string& path, const Branch& b);
+// 2x2 panels: switching phases and displacements against the parameter (Fig. 13), eigenvalue
+// magnitudes and real parts (Fig. 14); terminal events as vertical lines. "" on success.
+std::string plot_branches(const std::string& path, const std::vector<Branch>& branches, const std::string& param,
+                          const std::string& title);
+
+}  // namespace stickslip::cli

@@ -1,0 +1,90 @@
+// stickslip continue: the branch of a structure in one parameter, ended by events.
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "branch_output.hpp"
+#include "commands.hpp"
+#include "output.hpp"
+#include "scene.hpp"
+#include "stickslip/continuation.hpp"
+#include "stickslip/error.hpp"
+
+namespace stickslip::cli {
+
+namespace {
+
+class Continue : public Command {
+ public:
+  explicit Continue(CLI::App& app) {
+    sub_ = app.add_subcommand("continue", "pseudo-arclength continuation of a structure until events end it");
+    scene_.add_to(*sub_);
+    sub_->add_option("--structure", structure_, "mapping structure, e.g. 201")->required();
+    sub_->add_option("--from", from_, "start value of the parameter")->required();
+    sub_->add_option("--param", param_, "the continued parameter: " + param_names() + " (default omega)");
+    sub_->add_option("--to", to_, "stop at this value (a range-end)");
+    sub_->add_option("--direction", direction_, "up, down or both (default both)")->check(CLI::IsMember({"up", "down", "both"}));
+    sub_->add_option("--tol", tol_, "event location tolerance in the parameter (default 1e-10)");
+    sub_->add_option("--solver", solver_, "corrector: newton (default) or ceres")->check(CLI::IsMember({"newton", "ceres"}));
+    sub_->add_option("--periods", periods_, "excitation periods N of the orbit (default 1)")->check(CLI::Range(1, 4096));
+    sub_->add_option("--guess", guess_, "first switching point X,PHASE at the start")->delimiter(',')->expected(2);
+    sub_->add_option("--csv", csv_, "write the branch: value, stability, eigenvalues, switching points");
+    sub_->add_option("--plot", plot_, "draw Fig. 13 (switching phases, displacements) and Fig. 14 (eigenvalues) panels");
+  }
+
+  int run() override {
+    if (!sub_->parsed()) return -1;
+    Scene scene = scene_.resolve();
+    const auto param = param_from_name(param_);
+    if (!param) throw InputError("continue: --param " + param_ + " is not a parameter; allowed: " + param_names());
+    ContinuationOptions o;
+    o.param = *param;
+    o.direction = direction_ == "up" ? Direction::up : direction_ == "down" ? Direction::down : Direction::both;
+    if (sub_->count("--tol")) {
+      if (!(tol_ > 0.0 && tol_ < 1.0)) throw InputError("continue: --tol " + num(tol_) + " must be in (0, 1)");
+      o.tolerance = tol_;
+    }
+    if (sub_->count("--to")) {
+      if (!std::isfinite(to_) || to_ == from_) throw InputError("continue: --to " + num(to_) + " must be finite and differ from --from");
+      (to_ > from_ ? o.upper_bound : o.lower_bound) = to_;
+    }
+    o.corrector = solver_ == "ceres" ? SolverKind::ceres : SolverKind::newton;
+    const Structure s = Structure::parse(structure_, periods_);
+    SolveOptions seed;
+    seed.solver = o.corrector;
+    if (guess_.size() == 2) seed.guess = Eigen::Vector2d(guess_[0], guess_[1]);
+    const Branch b = continue_branch(s, scene.params, from_, o, seed);
+    if (!b.ok) {
+      if (scene_.json()) std::cout << nlohmann::json{{"structure", s.str()}, {"param", param_}, {"reason", b.reason}}.dump(2) << '\n';
+      std::cerr << "stickslip continue: " << b.reason << '\n';
+      return 1;
+    }
+    if (!csv_.empty()) write_branch_csv(csv_, b);
+    if (!plot_.empty()) {
+      const std::string why = plot_branches(plot_, {b}, std::string(param_name(b.param)), "P_{" + s.str() + "}");
+      if (!why.empty()) {
+        std::cerr << "stickslip continue: --plot " << plot_ << ": " << why << '\n';
+        return 1;
+      }
+    }
+    if (scene_.json()) std::cout << branch_json(b).dump(2) << '\n';
+    else print_branch(std::cout, b);
+    return 0;
+  }
+
+ private:
+  CLI::App* sub_ = nullptr;
+  SceneOptions scene_;
+  std::string structure_, param_ = "omega", direction_ = "both", solver_ = "newton", csv_, plot_;
+  double from_ = 0.0, to_ = 0.0, tol_ = 1e-10;
+  int periods_ = 1;
+  std::vector<double> guess_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> add_continue(CLI::App& app) { return std::make_unique<Continue>(app); }
+
+}  // namespace stickslip::cli

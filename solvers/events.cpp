@@ -1,0 +1,156 @@
+#include "stickslip/events.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "stickslip/flight_map.hpp"
+#include "stickslip/force_criteria.hpp"
+#include "stickslip/rewrite.hpp"
+#include "stickslip/stick_map.hpp"
+
+namespace stickslip {
+
+std::string_view event_kind_name(EventKind k) {
+  switch (k) {
+    case EventKind::stick_onset: return "stick-onset";
+    case EventKind::stick_vanishing: return "stick-vanishing";
+    case EventKind::flight_vanishing: return "flight-vanishing";
+    case EventKind::grazing: return "grazing";
+    case EventKind::inadmissible: return "inadmissible";
+    case EventKind::fold: return "fold";
+    case EventKind::period_doubling: return "period-doubling";
+    case EventKind::saddle_node: return "saddle-node";
+    case EventKind::neimark_sacker: return "neimark-sacker";
+    case EventKind::range_end: return "range-end";
+  }
+  return "?";
+}
+
+bool is_terminal(EventKind k) {
+  switch (k) {
+    case EventKind::fold:
+    case EventKind::period_doubling:
+    case EventKind::saddle_node:
+    case EventKind::neimark_sacker: return false;
+    default: return true;
+  }
+}
+
+namespace {
+std::string map_label(const Structure& s, std::size_t k) {
+  return "P" + std::to_string(s.map(k)) + " (map " + std::to_string(k + 1) + ")";
+}
+}  // namespace
+
+EventMonitor::EventMonitor(const Structure& s) : s_(s) {
+  const std::size_t n = s.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const int m = s.map(k), next = s.map(k + 1);
+    if (m == 0) {
+      functions_.push_back({EventKind::stick_vanishing, k, "the stick " + map_label(s, k)});
+      for (int beta = 1; beta <= 2; ++beta)
+        functions_.push_back({EventKind::inadmissible, k,
+                              "the stick " + map_label(s, k) + " is interrupted: F" + std::to_string(beta) +
+                                  " reaches 0 inside it",
+                              false, beta});
+    } else {
+      functions_.push_back({EventKind::flight_vanishing, k, "the flight " + map_label(s, k)});
+      functions_.push_back({EventKind::grazing, k, "the flight " + map_label(s, k) + " touches y = V inside"});
+      functions_.push_back({EventKind::grazing, k, "the flight " + map_label(s, k) + " arrives tangentially", true});
+      if (next != 0 && next != m)
+        functions_.push_back({EventKind::stick_onset, k, "the crossing after " + map_label(s, k)});
+      if (next == 0) {
+        const int beta = 3 - m;  // the other domain: its force decides whether the mass sticks
+        functions_.push_back({EventKind::inadmissible, k,
+                              "the stick start after " + map_label(s, k) + " fails: F" + std::to_string(beta) +
+                                  " reaches 0",
+                              false, beta});
+      }
+    }
+  }
+  functions_.push_back({EventKind::fold, 0, "the branch"});
+  functions_.push_back({EventKind::saddle_node, 0, "an eigenvalue +1"});
+  functions_.push_back({EventKind::period_doubling, 0, "an eigenvalue -1"});
+  if (!s.has_stick()) functions_.push_back({EventKind::neimark_sacker, 0, "a complex pair on the unit circle"});
+}
+
+void EventMonitor::evaluate(const EquationSystem& sys, const Eigen::VectorXd& u, double tangent_lambda,
+                            Eigen::VectorXd& g, Stability* st_out) const {
+  const Parameters& p = sys.parameters();
+  const double fs = sys.force_scale();
+  const double rate = std::max({p.omega, std::sqrt(std::max(p.domain[0].c, p.domain[1].c)),
+                                2.0 * std::max(std::abs(p.domain[0].d), std::abs(p.domain[1].d))});
+  const double vs = fs / rate;
+  const FlightMap flights[2] = {FlightMap(p, 1), FlightMap(p, 2)};
+  const StickMap stick(p);
+  const Stability st = stability(sys, u);
+  if (st_out) *st_out = st;
+  g.resize(static_cast<Eigen::Index>(functions_.size()));
+  for (std::size_t i = 0; i < functions_.size(); ++i) {
+    const EventFunction& f = functions_[i];
+    const std::size_t k = f.where;
+    const Eigen::Vector2d a = sys.point(u, k), b = sys.point(u, k + 1);
+    const double period_fraction = sys.phase_length(u, k) / (2.0 * std::numbers::pi);
+    double v = 0.0;
+    switch (f.kind) {
+      case EventKind::stick_vanishing:
+      case EventKind::flight_vanishing: v = period_fraction; break;
+      case EventKind::inadmissible: {
+        if (s_.map(k) == 0) {  // interrupted: the force of Ω_β touches zero inside the stick
+          const double margin =
+              period_fraction > 0.0 ? stick.interior_margin(a[0], a[1], sys.duration(u, k), f.beta) : INFINITY;
+          v = std::min(1.0, margin / fs);
+        } else {  // the stick start at point k+1: F1 < 0 < F2 needed
+          const BoundaryForces bf = boundary_forces(p, b[0], b[1]);
+          v = (f.beta == 1 ? -bf.F1 : bf.F2) / fs;
+        }
+        break;
+      }
+      case EventKind::grazing: {
+        const int m = s_.map(k);
+        if (f.at_end) {
+          const BoundaryForces bf = boundary_forces(p, b[0], b[1]);
+          v = std::min(1.0, (m == 1 ? -bf.F1 : bf.F2) / fs);
+        } else {
+          double clearance = INFINITY;
+          const double tau = sys.duration(u, k);
+          if (tau > 0.0)
+            for (const auto& mn : flights[m - 1].interior_minima(a[0], p.V, a[1], tau, sys.contact_order(k) == 2))
+              if (mn.t > 1e-9 * tau && mn.t < tau * (1.0 - 1e-9)) clearance = std::min(clearance, mn.g);
+          v = std::min(1.0, clearance / vs);
+        }
+        break;
+      }
+      case EventKind::stick_onset: {
+        const BoundaryForces bf = boundary_forces(p, b[0], b[1]);
+        v = (s_.map(k) == 1 ? -bf.F2 : bf.F1) / fs;  // the force whose sign lets the mass cross
+        break;
+      }
+      case EventKind::fold: v = tangent_lambda; break;
+      case EventKind::saddle_node: v = st.saddle_node; break;
+      case EventKind::period_doubling: v = st.period_doubling; break;
+      case EventKind::neimark_sacker: v = st.neimark_sacker; break;
+      case EventKind::range_end: v = 1.0; break;
+    }
+    g[static_cast<Eigen::Index>(i)] = v;
+  }
+}
+
+std::optional<Structure> EventMonitor::next_structure(std::size_t i) const {
+  const EventFunction& f = functions_[i];
+  switch (f.kind) {
+    case EventKind::stick_onset: return insert_stick(s_, f.where);
+    case EventKind::stick_vanishing:
+    case EventKind::flight_vanishing: return remove_map(s_, f.where);
+    case EventKind::grazing:
+      if (f.at_end) return std::nullopt;
+      return split_flight(s_, f.where);
+    case EventKind::period_doubling: return doubled(s_);
+    case EventKind::inadmissible:
+      return s_.map(f.where) == 0 ? interrupt_stick(s_, f.where, f.beta) : insert_flight(s_, f.where, f.beta);
+    default: return std::nullopt;
+  }
+}
+
+}  // namespace stickslip

@@ -1,0 +1,90 @@
+// Pseudo-arclength (Keller) continuation of a structure's orbit in one parameter, until events
+// end the branch. In scaled coordinates ζ = z / w (z = (u, λ); w: the displacement scale for x,
+// 1 for phases, the start value's size for λ) the predictor steps along the unit tangent t,
+// the corrector solves H(z) = 0 with t·(ζ - ζ_pred) = 0 (the bordered system) by Newton or
+// Ceres, and the next tangent solves [H_z diag(w); t^T] t' = e. The step adapts to the
+// corrector's effort and the angle between tangents. Folds are passed, not stopped at.
+// Every event function (events.hpp) is watched; a sign change is located by a bracketing root
+// solve in the arclength (Illinois), each trial point corrected onto the branch, until the
+// bracket in the parameter is within the tolerance.
+#pragma once
+
+#include <Eigen/Dense>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "stickslip/events.hpp"
+#include "stickslip/solve.hpp"
+
+namespace stickslip {
+
+enum class Direction { up, down, both };
+
+struct ContinuationOptions {
+  Param param = Param::omega;
+  Direction direction = Direction::both;
+  double tolerance = 1e-10;            // events located to |Δparameter| ≤ this
+  double corrector_tolerance = 1e-11;  // scaled residual of the branch points
+  double initial_step = 0.02;          // arclength in scaled units
+  double min_step = 1e-9;
+  double max_step = 0.5;
+  double max_angle = 0.2;              // radians between consecutive tangents
+  int max_corrector_iterations = 8;
+  int target_iterations = 3;           // fewer grow the step, more shrink it
+  int max_steps = 2000;                // per direction
+  std::optional<double> lower_bound;   // stop here with a range-end event
+  std::optional<double> upper_bound;
+  SolverKind corrector = SolverKind::newton;  // Ceres solves the same bordered system
+  CeresOptions ceres;
+
+  bool is_valid(std::string* why) const;
+};
+
+struct BranchPoint {
+  double value = 0.0;  // the parameter
+  Eigen::VectorXd unknowns;
+  Stability stability;
+};
+
+struct BranchEnd {
+  Direction direction = Direction::up;
+  Event event;
+  // "up: stick-onset at omega = 52.5997... (the crossing after P1 (map 1)) -> 201"
+  std::string brief(Param p) const;
+};
+
+struct ContinuationSummary {
+  int steps = 0;
+  int rejected = 0;
+  int corrector_iterations = 0;
+  int event_solves = 0;  // corrections made while locating events
+  double time_ms = 0.0;
+  std::string brief_report() const;
+};
+
+struct Branch {
+  Structure structure = Structure::parse("21");
+  Param param = Param::omega;
+  Parameters params;                // at the start
+  std::vector<BranchPoint> points;  // from the lower end to the upper end (in arclength)
+  std::vector<Event> events;        // all located, in branch order
+  std::vector<BranchEnd> ends;      // one per direction continued
+  std::vector<std::pair<double, double>> unstable;  // parameter intervals where the orbit is unstable
+  ContinuationSummary summary;
+  bool ok = false;                  // the start orbit was found
+  std::string reason;               // why not
+  double low() const;
+  double high() const;
+};
+
+// Seeds the orbit at `from` (solve(), with `seed` options) and continues it.
+Branch continue_branch(const Structure& s, const Parameters& p, double from, const ContinuationOptions& options,
+                       const SolveOptions& seed = {});
+
+// Continues from a known orbit u0 of sys (at sys's parameter value). With `direction_hint`, the
+// first step goes along the tangent that has a positive dot product with it (scaled space).
+Branch continue_from(const EquationSystem& sys, const Eigen::VectorXd& u0, const ContinuationOptions& options,
+                     const Eigen::VectorXd* direction_hint = nullptr);
+
+}  // namespace stickslip

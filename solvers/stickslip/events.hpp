@@ -1,0 +1,88 @@
+// Events along a branch, in the manner of Drake's witness functions: each is a smooth scalar
+// function of the branch point, positive while the orbit keeps its structure (or on one side of a
+// local bifurcation), located where it changes sign; the payload says what happened where and
+// which structure lies beyond (rewrite.hpp).
+//   stick-onset       at a crossing, the force that decides it reaches zero (Eq. 40)
+//   stick-vanishing   a stick's duration reaches zero
+//   flight-vanishing  a flight's duration reaches zero
+//   grazing           a flight's interior minimum of ±(y - V) reaches zero (Eqs. 44-45), or its
+//                     arrival becomes tangential
+//   inadmissible      a stick is interrupted (a force reaches zero inside it: 0 -> 0β0), or a
+//                     stick's start fails (the force towards Ω_β reaches zero where a flight
+//                     arrives: α0 -> αβ0); other admissibility failures are caught by bisecting
+//                     the admissibility check itself
+//   fold              the branch turns back in the parameter
+//   period-doubling   det DP + tr DP + 1 = 0 (Eq. 64)
+//   saddle-node       det DP - tr DP + 1 = 0 (Eq. 65) without a fold
+//   neimark-sacker    det DP = 1 with |tr DP| < 2 (a complex pair on the unit circle; a zero of
+//                     det DP - 1 with real eigenvalues is a neutral saddle and is not reported)
+//   range-end         the parameter reached a bound
+#pragma once
+
+#include <Eigen/Dense>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "stickslip/equation_system.hpp"
+#include "stickslip/stability.hpp"
+
+namespace stickslip {
+
+enum class EventKind {
+  stick_onset,
+  stick_vanishing,
+  flight_vanishing,
+  grazing,
+  inadmissible,
+  fold,
+  period_doubling,
+  saddle_node,
+  neimark_sacker,
+  range_end,
+};
+
+std::string_view event_kind_name(EventKind k);
+// Whether the event ends the orbit's structure (and so the branch in that direction).
+bool is_terminal(EventKind k);
+
+struct EventFunction {
+  EventKind kind;
+  std::size_t where = 0;  // the map (or the junction after it) the function watches
+  std::string what;       // "the stick P0 (map 2)" and so on
+  bool at_end = false;    // a grazing at the flight's end point (its arrival), not inside
+  int beta = 0;           // for the inadmissible kinds: the domain whose force reaches zero
+};
+
+class EventMonitor {
+ public:
+  explicit EventMonitor(const Structure& s);
+  const std::vector<EventFunction>& functions() const { return functions_; }
+
+  // Every function's value at a branch point: the system at its parameters, the unknowns, and the
+  // tangent's parameter component (for folds); `st` receives the stability computed on the way.
+  void evaluate(const EquationSystem& sys, const Eigen::VectorXd& u, double tangent_lambda, Eigen::VectorXd& g,
+                Stability* st = nullptr) const;
+
+  // The structure beyond function i's zero, when a rewrite names one.
+  std::optional<Structure> next_structure(std::size_t i) const;
+
+ private:
+  Structure s_;
+  std::vector<EventFunction> functions_;
+};
+
+// An event located on a branch.
+struct Event {
+  EventKind kind = EventKind::range_end;
+  double value = 0.0;          // the parameter there
+  double bracket = 0.0;        // |Δparameter| of the final bracket
+  Eigen::VectorXd unknowns;    // the orbit there
+  std::size_t where = 0;
+  std::string detail;
+  std::optional<Structure> next;  // the structure beyond, when known
+  int direction = 1;           // +1 found continuing up, -1 down
+};
+
+}  // namespace stickslip
