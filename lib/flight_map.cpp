@@ -94,11 +94,18 @@ std::vector<FlightMap::Minimum> FlightMap::interior_minima(double x0, double y0,
 
 Arrival FlightMap::operator()(double x0, double y0, double phase0, double horizon, bool tangent_start) const {
   Arrival out;
+  // From the boundary, the distance to it early in the flight is the velocity increment, which
+  // the divided Taylor series gives to full relative precision (y - V itself would be rounding
+  // noise for flights of 1e-10 s).
+  const bool from_boundary = y0 == V_;
+  const double short_time = 0.5 / std::max({osc_.omega, sqrt_c_, 2.0 * std::abs(osc_.d)});
   auto at = [&](double t) {
     const double phase = phase0 + osc_.omega * t;
     const double c = std::cos(phase), s = std::sin(phase);
     const PhaseState<double> z = advance_to(osc_, make_propagator(osc_, t), x0, y0, c, s);
-    return sample(t, z.x, z.y, c, s);
+    RootSample r = sample(t, z.x, z.y, c, s);
+    if (from_boundary && t <= short_time) r.g = sigma_ * t * divided_velocity_increment(osc_, x0, y0, phase0, t, 1);
+    return r;
   };
   RootSample a = sample(0.0, x0, y0, std::cos(phase0), std::sin(phase0));
   if (a.g == 0.0) {

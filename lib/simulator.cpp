@@ -180,6 +180,12 @@ SimulationResult simulate(const Parameters& p, const State& initial, const Simul
   }
   r.final_state = State{x, y, phase};
   r.final_map = mode;
+  const bool normal_end = r.stopped == "reached the end of the simulated time" || r.steady.kind == SteadyKind::stuck;
+  if (!normal_end) {
+    r.steady.kind = SteadyKind::unsettled;
+    r.steady.reason = "the simulation stopped early: " + r.stopped;
+    return r;
+  }
 
   if (r.steady.kind == SteadyKind::stuck) {
     r.steady.reason = "the mass sticks to the belt from phase " + fmt(r.points.back().phase) + " on";

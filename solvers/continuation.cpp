@@ -61,7 +61,8 @@ namespace {
 // The branch in scaled coordinates ζ = z / w, z = (u, λ).
 class Tracker {
  public:
-  Tracker(const EquationSystem& sys, const ContinuationOptions& o) : sys_(sys), o_(o), monitor_(sys.structure()) {
+  Tracker(const EquationSystem& sys, const ContinuationOptions& o)
+      : sys_(sys), o_(o), monitor_(sys.structure()), tolerance_(o.corrector_tolerance) {
     const std::size_t n = sys.maps();
     w_.resize(2 * n + 1);
     for (std::size_t k = 0; k < n; ++k) {
@@ -155,10 +156,10 @@ class Tracker {
     };
     SolverSummary s;
     if (o_.corrector == SolverKind::ceres) {
-      s = ceres_least_squares(F, zeta, o_.ceres, o_.corrector_tolerance, o_.max_corrector_iterations);
+      s = ceres_least_squares(F, zeta, o_.ceres, tolerance_, o_.max_corrector_iterations);
     } else {
       NewtonOptions no;
-      no.tolerance = o_.corrector_tolerance;
+      no.tolerance = tolerance_;
       no.max_iterations = o_.max_corrector_iterations;
       no.min_iterations = 0;
       s = newton_solve(F, zeta, no);
@@ -168,12 +169,17 @@ class Tracker {
     return s.converged();
   }
 
-  // The branch point at arclength s from (ζa, ta), corrected.
+  // The branch point at arclength s from (ζa, ta), corrected to rounding: events are located on
+  // points more accurate than the branch's, so that the parameter is good to its tolerance.
   bool point_at(const Eigen::VectorXd& za, const Eigen::VectorXd& ta, double s, Eigen::VectorXd& z) {
     const Eigen::VectorXd pred = za + s * ta;
     z = pred;
     ++summary.event_solves;
-    return correct(z, pred, ta, nullptr);
+    const double saved = tolerance_;
+    tolerance_ = std::min(tolerance_, 1e-14);
+    const bool ok = correct(z, pred, ta, nullptr);
+    tolerance_ = saved;
+    return ok;
   }
 
   // Event function values (and the λ bounds, appended) at ζ with tangent t.
@@ -194,6 +200,7 @@ class Tracker {
   ContinuationOptions o_;
   EventMonitor monitor_;
   Eigen::VectorXd w_;
+  double tolerance_;
 };
 
 struct Located {

@@ -50,8 +50,9 @@ void EquationSystem::set_parameters(const Parameters& p, bool rescale) {
 int EquationSystem::contact_order(std::size_t k) const {
   const int m = s_.map(k);
   if (m == 0) return 0;
-  const int prev = s_.map(k + s_.size() - 1);
-  return (prev == 0 || prev == m) ? 2 : 1;
+  // After a stick the flight leaves tangentially (F_α = 0, imposed by the stick's equation);
+  // after a crossing, or a grazing junction (where nothing imposes F_α = 0), it leaves with F_α ≠ 0.
+  return s_.map(k + s_.size() - 1) == 0 ? 2 : 1;
 }
 
 int EquationSystem::stick_exit(std::size_t k) const { return s_.map(k) == 0 ? s_.map(k + 1) : 0; }

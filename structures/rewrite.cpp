@@ -29,7 +29,8 @@ std::optional<Structure> remove_map(const Structure& s, std::size_t k) {
   const std::size_t n1 = m.size();
   const std::size_t a = (k + n1 - 1) % n1, b = k % n1;
   if (n1 >= 2 && m[a] == m[b]) m.erase(m.begin() + static_cast<long>(b));
-  if (m.empty()) return std::nullopt;
+  // A lone flight only touches y = V: beyond it the motion leaves the boundary (no structure).
+  if (m.size() < 2) return std::nullopt;
   return make(std::move(m), s.periods());
 }
 

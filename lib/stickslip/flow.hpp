@@ -298,12 +298,13 @@ extern template Propagator<double> make_propagator(const LinearOscillator<double
 
 namespace stickslip {
 
-// (y(τ) - y0) / τ^m, the velocity increment divided by the m-th power of the duration, exact and
-// accurate for small |τ| as well: by the Taylor series of the solution when |τ| is short against
-// the fastest time scale (x^(k+2) = -2d x^(k+1) - c x^(k) + A0 Ω^k cos(φ0 + kπ/2) - b[k = 0]),
-// by the flow otherwise. Dividing a flight's arrival equation y(τ) = V by τ^m, where m is the
-// order of its start's contact with y = V (1 after a crossing, 2 after a stick), removes the
-// trivial root τ = 0 and keeps the equation regular as a flight shrinks to nothing.
+// The remainder of the velocity's Taylor expansion, divided: for m = 1, (y(τ) - y0)/τ; for m = 2,
+// (y(τ) - y0 - y'(0) τ)/τ². Exact, and accurate for small |τ| as well: by the Taylor series of the
+// solution when |τ| is short against the fastest time scale
+// (x^(k+2) = -2d x^(k+1) - c x^(k) + A0 Ω^k cos(φ0 + kπ/2) - b[k = 0]), by the flow otherwise.
+// A flight's arrival equation y(τ) = V, divided this way with m the order of its start's
+// contact with y = V (1 after a crossing; 2 after a stick, whose own equation makes
+// y'(0) = F_α = 0), keeps the trivial root τ = 0 out and stays regular as the flight shrinks.
 // `end`, when given, is the flow's end state (x(τ), y(τ)), which the caller has computed anyway.
 template <class T>
 T divided_velocity_increment(const LinearOscillator<T>& o, const T& x0, const T& y0, const T& phase0, const T& tau,
@@ -313,17 +314,15 @@ T divided_velocity_increment(const LinearOscillator<T>& o, const T& x0, const T&
   const double rate = std::max({std::abs(scalar(o.omega)), std::sqrt(std::abs(scalar(o.c))), 2.0 * std::abs(scalar(o.d))});
   if (std::abs(scalar(tau)) * rate > 0.5) {
     const PhaseState<T> z = end ? *end : flow(o, x0, y0, phase0, tau);
-    T den = tau;
-    for (int i = 1; i < m; ++i) den = den * tau;
-    return (z.y - y0) / den;
+    if (m == 1) return (z.y - y0) / tau;
+    return (z.y - y0 - force(o, x0, y0, phase0) * tau) / (tau * tau);
   }
-  // u_k = x^(k)(0); the sum is Σ_{j≥1} u_{j+1} τ^{j-m} / j!.
+  // u_k = x^(k)(0); the sum is Σ_{j≥m} u_{j+1} τ^{j-m} / j!.
   const T c0 = cos(phase0), s0 = sin(phase0);
   const T harmonic[4] = {c0, -s0, -c0, s0};  // cos(φ0 + kπ/2)
   T u_prev = x0, u = y0;                    // u_0, u_1
   T Wk = T(1.0);                            // Ω^k
-  T tpow = T(1.0);                          // τ^{j-m}, starting at j = 1
-  for (int i = 1; i < m; ++i) tpow = tpow / tau;
+  T tpow = T(1.0);                          // τ^{j-m}
   T sum = T(0.0);
   double fact = 1.0;  // j!
   for (int j = 1; j < 40; ++j) {
@@ -334,6 +333,7 @@ T divided_velocity_increment(const LinearOscillator<T>& o, const T& x0, const T&
     u_prev = u;
     u = next;
     fact *= j;
+    if (j < m) continue;
     const T term = u * tpow / fact;
     sum = sum + term;
     tpow = tpow * tau;

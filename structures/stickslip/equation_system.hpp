@@ -6,10 +6,11 @@
 // contributes two equations:
 //   P0 (Eq. 52):  x_{k+1} - x_k - V τ_k = 0,   F_α(x_{k+1}, V, φ_{k+1}) = 0,
 //                 α the domain the next map flies in (the stick ends towards it, Eq. 39);
-//   P1, P2:       X(τ_k) - x_{k+1} = 0,       (Y(τ_k) - V)/τ_k^m = 0,
-//                 (X, Y) the exact flow from (x_k, V) at φ_k, m the order of the start's contact
-//                 with y = V (1 after a crossing, 2 after a stick or a grazing). The division
-//                 removes the trivial zero-length return τ = 0 from the roots.
+//   P1, P2:       X(τ_k) - x_{k+1} = 0,       (Y(τ_k) - V)/τ_k = 0 after a crossing,
+//                 (Y(τ_k) - V - F_α τ_k)/τ_k² = 0 after a stick (whose equation makes F_α = 0 at
+//                 the start; flow.hpp), (X, Y) the exact flow from (x_k, V) at φ_k. The division
+//                 removes the trivial zero-length return τ = 0 from the roots, and keeps the
+//                 equation regular as a flight shrinks to nothing.
 // Residuals are scaled to be dimensionless: displacements by X = F/min c, forces and the m = 1
 // velocity equation by F = |A0| + max(|b_α| + 2|d_α V|), the m = 2 one by F times the fastest rate.
 // The exact Jacobian, block bidiagonal with the periodic corner, and the column of derivatives

@@ -1,0 +1,268 @@
+// Continuation: the paper's branches end at the events it names, each located to 1e-10 and
+// confirmed by the independent simulator: it shows the two structures on either side, and a
+// bisection with the simulator alone agrees to 1e-7. Every event kind is exercised.
+#define BOOST_TEST_MODULE continuation
+#include <boost/test/unit_test.hpp>
+#include <cmath>
+#include <optional>
+
+#include "stickslip/continuation.hpp"
+#include "stickslip/rewrite.hpp"
+#include "stickslip/simulator.hpp"
+
+using namespace stickslip;
+
+namespace {
+
+// The simulator's steady structure at parameter value v, started on the orbit u (at a stick's
+// start, an open set, when there is one).
+std::optional<Structure> simulated(Parameters p, Param q, double v, const Structure& s, const Eigen::VectorXd& u,
+                                   double periods = 600) {
+  p.set(q, v);
+  std::size_t k = 0;
+  for (std::size_t j = 0; j < s.size(); ++j)
+    if (s.map(j) == 0) {
+      k = j;
+      break;
+    }
+  SimulateOptions o;
+  o.periods = periods;
+  const SimulationResult r = simulate(p, State{u[2 * k], p.V, u[2 * k + 1]}, o);
+  if (r.steady.kind != SteadyKind::periodic) return std::nullopt;
+  return Structure::from_maps(r.steady.maps, r.steady.periods);
+}
+
+// The simulator's structure at v from the default initial state (x, y, φ) = (0, V, 0): the
+// simulator alone, nothing from the equations.
+std::optional<Structure> simulated_from_rest(Parameters p, Param q, double v) {
+  p.set(q, v);
+  SimulateOptions o;
+  o.periods = 600;
+  const SimulationResult r = simulate(p, State{0.0, p.V, 0.0}, o);
+  if (r.steady.kind != SteadyKind::periodic) {
+    BOOST_TEST_MESSAGE("at " << v << ": " << r.steady.reason << "; " << r.stopped << "; " << r.points.size() << " points");
+    return std::nullopt;
+  }
+  return Structure::from_maps(r.steady.maps, r.steady.periods);
+}
+
+// Checks a terminal event of branch b: the simulator sees b's structure just inside, the next
+// structure just beyond, and a bisection on the simulator alone lands within 1e-7 of the event.
+// (Within about 1e-8 of a sliding bifurcation a stick of length ~1e-10 may come and go from one
+// period to the next so that the simulation does not settle; the bisection stops if it meets that.)
+void confirm_by_simulation(const Branch& b, const BranchEnd& end) {
+  const Event& e = end.event;
+  BOOST_REQUIRE(e.next);
+  const double inside = end.direction == Direction::up ? -1.0 : 1.0;  // towards the branch
+  const double delta = 2e-5 * std::max(1.0, std::abs(e.value));
+  auto side = [&](double v) {  // +1 the branch's structure, -1 the next one, 0 neither (or unsettled)
+    const auto seen = simulated_from_rest(b.params, b.param, v);
+    if (!seen) return 0;
+    return *seen == b.structure ? 1 : *seen == *e.next ? -1 : 0;
+  };
+  // An asymmetric bracket, so that no midpoint falls on the event itself by construction.
+  double a = e.value + inside * delta, c = e.value - inside * 0.618 * delta;  // a on the branch, c beyond
+  BOOST_TEST(side(a) == 1, b.structure.str() << " just inside " << e.value);
+  BOOST_TEST(side(c) == -1, e.next->str() << " just beyond " << e.value);
+  int steps = 0;
+  while (std::abs(a - c) > 5e-8) {
+    const double m = 0.5 * (a + c);
+    const int s = side(m);
+    ++steps;
+    if (s == 0) {
+      BOOST_TEST(std::abs(m - e.value) <= 1e-7, "a border orbit at " << m << ", " << m - e.value << " from the event");
+      a = c = m;
+      break;
+    }
+    (s > 0 ? a : c) = m;
+  }
+  BOOST_TEST(steps >= 8);
+  BOOST_TEST(std::abs(0.5 * (a + c) - e.value) <= 1e-7, "simulator bisection " << 0.5 * (a + c) << " vs " << e.value);
+  BOOST_TEST_MESSAGE(b.structure.str() << " -> " << e.next->str() << ": event at " << e.value << ", simulator bisection "
+                                       << 0.5 * (a + c) << " after " << steps << " steps");
+}
+
+Branch run(const char* s, double from, ContinuationOptions o = {}, Parameters p = Parameters::paper()) {
+  const Branch b = continue_branch(Structure::parse(s), p, from, o);
+  BOOST_REQUIRE_MESSAGE(b.ok, b.reason);
+  return b;
+}
+
+const BranchEnd& end_of(const Branch& b, Direction d) {
+  for (const BranchEnd& e : b.ends)
+    if (e.direction == d) return e;
+  BOOST_FAIL("no such end");
+  return b.ends.front();
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(p21_from_4_ends_at_its_two_stick_onsets) {
+  const Branch b = run("21", 4.0);
+  const BranchEnd& lo = end_of(b, Direction::down);
+  const BranchEnd& hi = end_of(b, Direction::up);
+  BOOST_TEST((lo.event.kind == EventKind::stick_onset));
+  BOOST_TEST((hi.event.kind == EventKind::stick_onset));
+  BOOST_TEST(lo.event.next->str() == "201");
+  BOOST_TEST(hi.event.next->str() == "201");
+  BOOST_TEST(lo.event.bracket <= 1e-10);
+  BOOST_TEST(hi.event.bracket <= 1e-10);
+  // The paper's bracket 3.539-3.540 holds the lower one. The upper one is 52.59775, below the
+  // paper's 52.599-52.600: at Ω = 52.599 the simulator already shows the stick (of phase length
+  // 2.3e-5, which a coarse scan cannot resolve); confirmed below by bisection with the simulator.
+  BOOST_TEST(lo.event.value > 3.539);
+  BOOST_TEST(lo.event.value < 3.540);
+  BOOST_TEST(std::abs(hi.event.value - 52.5977493595) < 1e-8);
+  confirm_by_simulation(b, lo);
+  confirm_by_simulation(b, hi);
+  BOOST_TEST(b.unstable.empty());
+}
+
+BOOST_AUTO_TEST_CASE(p201_from_52_6_ends_at_stick_and_flight_vanishing) {
+  const Branch b = run("201", 52.6);
+  const BranchEnd& lo = end_of(b, Direction::down);
+  const BranchEnd& hi = end_of(b, Direction::up);
+  BOOST_TEST((lo.event.kind == EventKind::stick_vanishing));
+  BOOST_TEST(lo.event.next->str() == "21");
+  BOOST_TEST((hi.event.kind == EventKind::flight_vanishing));
+  BOOST_TEST(hi.event.next->str() == "20");
+  // The same event as P21's upper stick onset, from the other side, to the tolerance.
+  const Branch b21 = run("21", 40.0, [] {
+    ContinuationOptions o;
+    o.direction = Direction::up;
+    return o;
+  }());
+  BOOST_TEST(std::abs(b21.ends[0].event.value - lo.event.value) <= 2e-10);
+  // The paper brackets the flight's vanishing in 80.214-80.215; it is at 80.21023 (at 80.2105
+  // the simulator already shows 20). Confirmed by the simulator's bisection:
+  BOOST_TEST(std::abs(hi.event.value - 80.2102325796) < 1e-8);
+  confirm_by_simulation(b, lo);
+  confirm_by_simulation(b, hi);
+}
+
+BOOST_AUTO_TEST_CASE(p0201_from_2_ends_on_both_sides) {
+  const Branch b = run("0201", 2.0);
+  const BranchEnd& lo = end_of(b, Direction::down);
+  const BranchEnd& hi = end_of(b, Direction::up);
+  // Below: a stick is interrupted by a flight into Ω2 (0 -> 020): (02)^2 01, at 1.668449 (the
+  // paper's 1.669-1.670 misses it by 5.5e-4). Above: at the stick's start after P2 the force F1
+  // reaches 0, so a flight into Ω1 is born there: 2(01)^2, at 2.371817 (paper 2.371-2.372).
+  BOOST_TEST((lo.event.kind == EventKind::inadmissible));
+  BOOST_TEST(lo.event.next->str() == "(02)^2 01");
+  BOOST_TEST((hi.event.kind == EventKind::inadmissible));
+  BOOST_TEST(hi.event.next->str() == "2(01)^2");
+  BOOST_TEST(hi.event.value > 2.371);
+  BOOST_TEST(hi.event.value < 2.372);
+  BOOST_TEST(std::abs(lo.event.value - 1.6684487854) < 1e-8);
+  confirm_by_simulation(b, lo);
+  confirm_by_simulation(b, hi);
+}
+
+BOOST_AUTO_TEST_CASE(p201_grazes_into_2_01_squared) {
+  ContinuationOptions o;
+  o.direction = Direction::down;
+  const Branch b = run("201", 3.0, o);
+  const BranchEnd& lo = end_of(b, Direction::down);
+  BOOST_TEST((lo.event.kind == EventKind::grazing));
+  BOOST_TEST(lo.event.next->str() == "2(01)^2");  // the P1 flight split into P1 P0 P1
+  BOOST_TEST(lo.event.value > 2.396);             // the paper's 2.396-2.397
+  BOOST_TEST(lo.event.value < 2.397);
+  confirm_by_simulation(b, lo);
+}
+
+BOOST_AUTO_TEST_CASE(a_range_end_at_the_users_bound) {
+  ContinuationOptions o;
+  o.upper_bound = 10.0;
+  o.direction = Direction::up;
+  const Branch b = run("21", 4.0, o);
+  BOOST_TEST((b.ends[0].event.kind == EventKind::range_end));
+  BOOST_TEST(std::abs(b.ends[0].event.value - 10.0) <= 1e-10);
+  BOOST_TEST(std::abs(b.high() - 10.0) <= 1e-10);
+}
+
+BOOST_AUTO_TEST_CASE(neimark_sacker_in_the_damping_above_the_belt) {
+  // Continuing 21 at Ω = 4 in d1 downwards: a complex pair leaves the unit circle near
+  // d1 = -0.730. The simulator, started on the orbit, stays on it above and leaves it below.
+  ContinuationOptions o;
+  o.param = Param::d1;
+  o.direction = Direction::down;
+  o.lower_bound = -1.5;
+  const Branch b = run("21", 0.0, o);
+  const Event* ns = nullptr;
+  for (const Event& e : b.events)
+    if (e.kind == EventKind::neimark_sacker) ns = &e;
+  BOOST_REQUIRE(ns);
+  BOOST_TEST(ns->value < -0.7);
+  BOOST_TEST(ns->value > -0.76);
+  BOOST_REQUIRE(!b.unstable.empty());
+  BOOST_TEST(std::abs(b.unstable.front().second - ns->value) < 0.05);
+  const auto above = simulated(b.params, Param::d1, ns->value + 0.05, b.structure, ns->unknowns, 800);
+  BOOST_TEST((above && *above == b.structure));
+  const auto below = simulated(b.params, Param::d1, ns->value - 0.05, b.structure, ns->unknowns, 800);
+  BOOST_TEST(!(below && *below == b.structure));
+}
+
+BOOST_AUTO_TEST_CASE(period_doubling_in_the_damping_below_the_belt) {
+  // 201 at Ω = 3 continued in d2 downwards: an eigenvalue passes -1 at d2 = -1.3878; beyond it
+  // the simulator settles on the doubled orbit (201)^2 with N = 2, the structure the event names.
+  ContinuationOptions o;
+  o.param = Param::d2;
+  o.direction = Direction::down;
+  o.lower_bound = -1.6;
+  Parameters p = Parameters::paper();
+  p.omega = 3.0;
+  const Branch b = continue_branch(Structure::parse("201"), p, 0.0, o);
+  BOOST_REQUIRE(b.ok);
+  const Event* pd = nullptr;
+  for (const Event& e : b.events)
+    if (e.kind == EventKind::period_doubling) pd = &e;
+  BOOST_REQUIRE(pd);
+  BOOST_TEST(std::abs(pd->value - (-1.38777689647)) < 1e-6);
+  BOOST_REQUIRE(pd->next);
+  BOOST_TEST(pd->next->describe() == "(201)^2, N = 2");
+  const auto above = simulated(b.params, Param::d2, pd->value + 0.03, b.structure, pd->unknowns, 1500);
+  BOOST_TEST((above && *above == b.structure));
+  const auto below = simulated(b.params, Param::d2, pd->value - 0.03, b.structure, pd->unknowns, 1500);
+  BOOST_TEST((below && *below == *pd->next));
+}
+
+BOOST_AUTO_TEST_CASE(a_fold_is_passed_and_the_unstable_side_marked) {
+  // With d2 = -0.3, A0 = 20, b = 3, the 201 branch from Ω = 2 turns back at Ω = 1.6535 (a fold,
+  // an eigenvalue through +1), continuing on an unstable stretch. Beyond the fold no 201 orbit
+  // exists nearby: the simulator started there leaves 201; before it, it stays.
+  Parameters p = Parameters::paper();
+  p.domain[1].d = -0.3;
+  p.A0 = 20.0;
+  p.set(Param::b, 3.0);
+  ContinuationOptions o;
+  o.direction = Direction::down;
+  o.lower_bound = 0.3;
+  const Branch b = continue_branch(Structure::parse("201"), p, 2.0, o);
+  BOOST_REQUIRE_MESSAGE(b.ok, b.reason);
+  const Event* fold = nullptr;
+  for (const Event& e : b.events)
+    if (e.kind == EventKind::fold) fold = &e;
+  BOOST_REQUIRE(fold);
+  BOOST_TEST(std::abs(fold->value - 1.653537401) < 1e-6);
+  BOOST_TEST(!b.unstable.empty());
+  // The branch reaches below the fold only on the stable side: its lowest point is the fold.
+  BOOST_TEST(b.low() >= fold->value - 1e-9);
+  const auto inside = simulated(b.params, Param::omega, fold->value + 0.01, b.structure, fold->unknowns, 800);
+  BOOST_TEST((inside && *inside == b.structure));
+  const auto beyond = simulated(b.params, Param::omega, fold->value - 0.01, b.structure, fold->unknowns, 800);
+  BOOST_TEST(!(beyond && *beyond == b.structure));
+}
+
+BOOST_AUTO_TEST_CASE(the_rewrites_name_the_structures_beyond) {
+  const Structure s = Structure::parse("201");  // applied 1, 0, 2
+  BOOST_TEST(insert_stick(Structure::parse("21"), 0)->str() == "201");
+  BOOST_TEST(remove_map(s, 1)->str() == "21");                          // the stick vanishes
+  BOOST_TEST(remove_map(s, 0)->str() == "20");                          // the flight P1 vanishes
+  BOOST_TEST(split_flight(s, 0)->str() == "2(01)^2");                   // P1 grazes
+  BOOST_TEST(remove_map(Structure::parse("0201"), 0)->str() == "20");   // (0,[1],0): the sticks merge
+  BOOST_TEST(interrupt_stick(Structure::parse("0201"), 3, 2)->str() == "(02)^2 01");
+  BOOST_TEST(insert_flight(Structure::parse("0201"), 2, 1)->str() == "2(01)^2");
+  BOOST_TEST(doubled(s).describe() == "(201)^2, N = 2");
+  BOOST_TEST(!remove_map(Structure::parse("20"), 1).has_value());       // only a stick is left
+  BOOST_TEST(!remove_map(Structure::parse("20"), 0).has_value());       // a lone flight: no contact
+}
