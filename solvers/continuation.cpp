@@ -156,7 +156,11 @@ class Tracker {
     };
     SolverSummary s;
     if (o_.corrector == SolverKind::ceres) {
-      s = ceres_least_squares(F, zeta, o_.ceres, tolerance_, o_.max_corrector_iterations);
+      // Levenberg-Marquardt needs more iterations than Newton to reach the same tolerance; a wide
+      // initial trust region makes its first steps Gauss-Newton steps.
+      CeresOptions co = o_.ceres;
+      co.initial_trust_region_radius = std::max(co.initial_trust_region_radius, 1e8);
+      s = ceres_least_squares(F, zeta, co, tolerance_, 6 * o_.max_corrector_iterations);
     } else {
       NewtonOptions no;
       no.tolerance = tolerance_;
@@ -405,8 +409,11 @@ BranchEnd trace(Tracker& tr, const Eigen::VectorXd& zeta0, Eigen::VectorXd t, Di
     t = tnew;
     g = gnew;
     st = stnew;
-    if (iters <= o.target_iterations - 1 && angle < 0.25 * o.max_angle) h = std::min(o.max_step, 1.6 * h);
-    else if (iters > o.target_iterations + 1 || angle > 0.5 * o.max_angle) h = std::max(o.min_step, 0.6 * h);
+    // Ceres's Levenberg-Marquardt takes several iterations where Newton takes one.
+    const int target = o.target_iterations * (o.corrector == SolverKind::ceres ? 4 : 1);
+    if (iters <= target - 1 && angle < 0.25 * o.max_angle) h = std::min(o.max_step, 1.6 * h);
+    else if (iters > target + (o.corrector == SolverKind::ceres ? 4 : 1) || angle > 0.5 * o.max_angle)
+      h = std::max(o.min_step, 0.6 * h);
   }
   return finish(EventKind::range_end, zeta, "the step limit was reached");
 }

@@ -39,6 +39,40 @@ BOOST_AUTO_TEST_CASE(bad_parameters_exit_2_naming_the_value) {
   expect_bad("solve --structure 21 --guess 1", {"--guess"});
   expect_bad("simulate --scene /nonexistent.toml", {"--scene", "/nonexistent.toml"});
   expect_bad("", {"subcommand"});
+  expect_bad("continue --structure 201", {"--from"});
+  expect_bad("continue --structure 201 --from 52.6 --param speed", {"--param speed", "allowed"});
+  expect_bad("continue --structure 201 --from 52.6 --tol 0", {"--tol 0", "(0, 1)"});
+  expect_bad("continue --structure 201 --from 52.6 --to 52.6", {"--to"});
+  expect_bad("continue --structure 201 --from -1", {"omega = -1"});
+  expect_bad("continue --structure 201 --from 52.6 --direction sideways", {"--direction", "sideways"});
+}
+
+BOOST_AUTO_TEST_CASE(continue_reports_both_ends) {
+  const Run r = run_cli("continue --structure 201 --from 52.6 --json");
+  BOOST_TEST(r.status == 0, r.err);
+  const auto j = nlohmann::json::parse(r.out);
+  BOOST_TEST(j["structure"] == "201");
+  BOOST_TEST(j["param"] == "omega");
+  BOOST_REQUIRE(j["ends"].size() == 2u);
+  for (const auto& e : j["ends"]) {
+    if (e["direction"] == "down") {
+      BOOST_TEST(e["event"] == "stick-vanishing");
+      BOOST_TEST(e["next_structure"] == "21");
+      BOOST_TEST(std::abs(e["value"].get<double>() - 52.59774936) < 1e-7);
+    } else {
+      BOOST_TEST(e["event"] == "flight-vanishing");
+      BOOST_TEST(e["next_structure"] == "20");
+      BOOST_TEST(std::abs(e["value"].get<double>() - 80.21023258) < 1e-7);
+    }
+  }
+  BOOST_TEST(j["points"].size() > 5u);
+  const Run t = run_cli("continue --structure 201 --from 52.6");
+  BOOST_TEST(t.out.find("stick-vanishing at omega = 52.5977493594") != std::string::npos, t.out);
+  BOOST_TEST(t.out.find("beyond: 20") != std::string::npos);
+  // No orbit of the structure at the start: exit 1 with the reason.
+  const Run u = run_cli("continue --structure 201 --from 20");
+  BOOST_TEST(u.status == 1);
+  BOOST_TEST(u.err.find("no admissible orbit of 201") != std::string::npos, u.err);
 }
 
 BOOST_AUTO_TEST_CASE(bad_scene_files_exit_2_naming_the_key) {
@@ -107,6 +141,17 @@ BOOST_AUTO_TEST_CASE(the_examples_reproduce_their_expected_orbits) {
     ++n;
   }
   BOOST_TEST(n == 12);
+}
+
+BOOST_AUTO_TEST_CASE(continue_writes_its_plot_and_csv) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto png = dir / "stickslip-test-cont.png", csv = dir / "stickslip-test-cont.csv";
+  const Run r = run_cli("continue --structure 21 --from 4 --plot " + png.string() + " --csv " + csv.string());
+  BOOST_TEST(r.status == 0, r.err);
+  BOOST_TEST(std::filesystem::file_size(png) > 10000u);
+  BOOST_TEST(slurp(csv).rfind("omega,stable,abs_l1,abs_l2,re_l1,re_l2,map0,x0,phase0,map1,x1,phase1\n", 0) == 0u);
+  std::filesystem::remove(png);
+  std::filesystem::remove(csv);
 }
 
 BOOST_AUTO_TEST_CASE(plots_and_csv_are_written) {
