@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <set>
 #include <sstream>
 
@@ -91,15 +92,21 @@ void write_branch_csv(const std::string& path, const Branch& b) {
 }
 
 std::string plot_branches(const std::string& path, const std::vector<Branch>& branches, const std::string& param,
-                          const std::string& title) {
+                          const std::string& title, Panels panels) {
   std::vector<PlotData> data;
   std::ostringstream phase_plot, x_plot, abs_plot, re_plot;
   double lo = INFINITY, hi = -INFINITY;
   std::set<double> event_lines;
-  const char* colors[] = {"#1f4e9c", "#c0392b", "#27ae60", "#8e44ad", "#d35400", "#16a085", "#2c3e50", "#b7950b"};
+  const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf", "#000000", "#bcbd22"};
+  std::vector<std::string> names;  // one colour and one legend entry per structure
   int curve = 0;
   for (std::size_t bi = 0; bi < branches.size(); ++bi) {
     const Branch& b = branches[bi];
+    const std::string sname = b.structure.describe();
+    auto found = std::find(names.begin(), names.end(), sname);
+    const bool first_of_kind = found == names.end();
+    const std::size_t ci = static_cast<std::size_t>(found - names.begin());
+    if (first_of_kind) names.push_back(sname);
     const std::string file = "branch" + std::to_string(bi) + ".dat";
     PlotData d{file, {}};
     for (const BranchPoint& p : b.points) {
@@ -128,8 +135,8 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
     }
     for (const BranchEnd& e : b.ends)
       if (e.event.kind != EventKind::range_end) event_lines.insert(e.event.value);
-    const std::string color = colors[bi % 8];
-    const std::string label = gnuplot_quote(b.structure.str());
+    const std::string color = colors[ci % 10];
+    const std::string label = first_of_kind ? gnuplot_quote(b.structure.str()) : "''";
     for (std::size_t k = 0; k < b.structure.size(); ++k, ++curve) {
       const std::string sep = curve ? ", " : "";
       const std::string t = k == 0 ? "t " + label : "t ''";
@@ -144,18 +151,26 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
   }
   std::ostringstream gp;
   const bool logx = lo > 0.0 && hi / lo > 8.0;
-  gp << "set terminal pngcairo size 1500,1000 font 'Sans,11'\n"
+  const bool two = panels != Panels::all;
+  gp << "set terminal pngcairo size " << (two ? "1500,1100" : "1500,1000") << " font 'Sans,11'\n"
      << "set output " << gnuplot_quote(std::filesystem::absolute(path).string()) << "\n"
-     << "set multiplot layout 2,2 title " << gnuplot_quote(title) << "\n"
+     << "set multiplot layout " << (two ? "2,1" : "2,2") << " title " << gnuplot_quote(title) << "\n"
+     << "set tmargin 4\n"
      << "set grid\nset key outside right top\n"
-     << (logx ? "set logscale x\n" : "") << "set xrange [" << lo << ":" << hi << "]\n";
-  for (double v : event_lines) gp << "set arrow from " << v << ", graph 0 to " << v << ", graph 1 nohead dt 2 lc rgb 'gray30'\n";
-  gp << "set xlabel '" << param << "'\nset ylabel 'switching phase {/Symbol W}t mod 2{/Symbol p}'\nset yrange [0:6.2832]\n"
-     << "plot " << phase_plot.str() << "\n"
-     << "set ylabel 'switching displacement x'\nset autoscale y\nplot " << x_plot.str() << "\n"
-     << "set ylabel '|{/Symbol l}| of DP'\nplot " << abs_plot.str() << ", 1 w l dt 3 lc rgb 'black' t ''\n"
-     << "set ylabel 'Re {/Symbol l}'\nplot " << re_plot.str() << ", 1 w l dt 3 lc rgb 'black' t '', -1 w l dt 3 lc rgb 'black' t ''\n"
-     << "unset multiplot\n";
+     << (logx ? "set logscale x\n" : "") << "set xrange [" << lo << ":" << hi << "]\n"
+     << "set xlabel '" << param << "'\n";
+  for (double v : event_lines)
+    gp << "set arrow from " << v << ", graph 0 to " << v << ", graph 1 nohead dt 2 lc rgb 'gray30'\n"
+       << "set label " << gnuplot_quote(num(v, 5)) << " at " << v << ", graph 1.01 rotate by 90 font ',8' tc rgb 'gray30'\n";
+  if (panels != Panels::eigenvalues)
+    gp << "set ylabel 'switching phase {/Symbol W}t mod 2{/Symbol p}'\nset yrange [0:6.2832]\n"
+       << "plot " << phase_plot.str() << "\n"
+       << "set ylabel 'switching displacement x'\nset autoscale y\nplot " << x_plot.str() << "\n";
+  if (panels != Panels::switching)
+    gp << "set ylabel '|{/Symbol l}| of DP'\nset autoscale y\nplot " << abs_plot.str() << ", 1 w l dt 3 lc rgb 'black' t ''\n"
+       << "set ylabel 'Re {/Symbol l}'\nplot " << re_plot.str()
+       << ", 1 w l dt 3 lc rgb 'black' t '', -1 w l dt 3 lc rgb 'black' t ''\n";
+  gp << "unset multiplot\n";
   return run_gnuplot(gp.str(), data);
 }
 

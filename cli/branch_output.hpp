@@ -14,9 +14,11 @@ nlohmann::json event_json(const Event& e, const Param& p);
 nlohmann::json branch_json(const Branch& b);
 void print_branch(std::ostream& os, const Branch& b);
 void write_branch_csv(const std::string& path, const Branch& b);
-// 2x2 panels: switching phases and displacements against the parameter (Fig. 13), eigenvalue
-// magnitudes and real parts (Fig. 14); terminal events as vertical lines. "" on success.
+// Panels against the parameter, terminal events as vertical lines: switching phases and
+// displacements (the paper's Fig. 13), eigenvalue magnitudes and real parts (Fig. 14), or all
+// four. Branches are coloured by structure. "" on success, else the reason.
+enum class Panels { all, switching, eigenvalues };
 std::string plot_branches(const std::string& path, const std::vector<Branch>& branches, const std::string& param,
-                          const std::string& title);
+                          const std::string& title, Panels panels = Panels::all);
 
 }  // namespace stickslip::cli

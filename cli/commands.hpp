@@ -19,5 +19,7 @@ class Command {
 std::unique_ptr<Command> add_simulate(CLI::App& app);
 std::unique_ptr<Command> add_solve(CLI::App& app);
 std::unique_ptr<Command> add_continue(CLI::App& app);
+std::unique_ptr<Command> add_atlas(CLI::App& app);
+std::unique_ptr<Command> add_sweep(CLI::App& app);
 
 }  // namespace stickslip::cli

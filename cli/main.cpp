@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   commands.push_back(add_simulate(app));
   commands.push_back(add_solve(app));
   commands.push_back(add_continue(app));
+  commands.push_back(add_atlas(app));
+  commands.push_back(add_sweep(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

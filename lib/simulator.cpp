@@ -124,7 +124,15 @@ SimulationResult simulate(const Parameters& p, const State& initial, const Simul
     if (!r.points.empty()) r.points.back().duration = phase1 - r.points.back().phase;
   };
 
+  double next_check = initial.phase + kTwoPi * 20.0;  // for stop_when_settled
   for (long n = 0; phase < phase_end; ++n) {
+    if (options.stop_when_settled && phase >= next_check && !r.points.empty()) {
+      next_check = phase + kTwoPi * 10.0;
+      if (detect_steady_state(r.points, options).kind == SteadyKind::periodic) {
+        r.stopped = "reached the end of the simulated time";
+        break;
+      }
+    }
     if (n >= options.max_switches) {
       r.stopped = "stopped after " + std::to_string(n) + " maps (chattering)";
       break;
@@ -191,14 +199,15 @@ SimulationResult simulate(const Parameters& p, const State& initial, const Simul
     r.steady.reason = "the mass sticks to the belt from phase " + fmt(r.points.back().phase) + " on";
     return r;
   }
-  const double span = phase_end - initial.phase;
+  const double end = std::min(phase_end, std::max(phase, initial.phase));
+  const double span = end - initial.phase;
   const double last_contact = r.points.empty() ? initial.phase : r.points.back().phase + r.points.back().duration;
-  if (r.points.empty() || phase_end - last_contact > 0.25 * span) {
+  if (r.points.empty() || end - last_contact > 0.25 * span) {
     r.steady.kind = SteadyKind::no_contact;
     r.steady.reason = r.points.empty()
                           ? "the motion never reaches y = V"
                           : "the motion has not reached y = V for the last " +
-                                fmt((phase_end - last_contact) / kTwoPi) + " excitation periods";
+                                fmt((end - last_contact) / kTwoPi) + " excitation periods";
     return r;
   }
   r.steady = detect_steady_state(r.points, options);

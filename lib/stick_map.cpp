@@ -17,28 +17,47 @@ double StickMap::boundary_force(int alpha, double x, double phase) const {
 // G1 = -F1 and G2 = F2 are positive while sticking; G_α = 0 ends the stick towards Ω_α.
 StickEnd StickMap::operator()(double x0, double phase0, double horizon) const { return search(0, x0, phase0, horizon); }
 
-double StickMap::interior_margin(double x0, double phase0, double tau, int only) const {
-  double margin = INFINITY;
-  const double phase1 = phase0 + p_.omega * tau, guard = 1e-9 * (1.0 + std::abs(phase1 - phase0));
-  if (p_.A0 == 0.0) return margin;
-  for (int alpha = 1; alpha <= 2; ++alpha) {
-    if (only != 0 && alpha != only) continue;
-    const double s = -p_.coefficients(alpha).c * p_.V / (p_.A0 * p_.omega);
-    if (std::abs(s) > 1.0) continue;
-    const double base[2] = {std::asin(s), std::numbers::pi - std::asin(s)};
-    for (double b : base) {
-      // Every stationary phase b + 2πj inside (φ0, φ1).
-      for (double phi = b + 2.0 * std::numbers::pi * std::ceil((phase0 - b) / (2.0 * std::numbers::pi)); phi < phase1;
-           phi += 2.0 * std::numbers::pi) {
-        if (phi <= phase0 + guard || phi >= phase1 - guard) continue;
-        const double curvature = -p_.A0 * std::cos(phi);  // d²F/dφ²
-        const double F = boundary_force(alpha, x0 + p_.V * (phi - phase0) / p_.omega, phi);
-        if (alpha == 2 && curvature > 0.0) margin = std::min(margin, F);   // a minimum of F2
-        if (alpha == 1 && curvature < 0.0) margin = std::min(margin, -F);  // a maximum of F1
-      }
+namespace {
+// The interior stationary phases of F_α along a stick, each with F_α's value there and whether it
+// is a minimum; f(phase, value, is_min) is called for each.
+template <class Visit>
+void stationary_phases(const Parameters& p, int alpha, double phase0, double phase1, const StickMap& m, double x0, Visit&& f) {
+  if (p.A0 == 0.0) return;
+  const double guard = 1e-9 * (1.0 + std::abs(phase1 - phase0));
+  const double s = -p.coefficients(alpha).c * p.V / (p.A0 * p.omega);  // dF/dφ = -A0 sin φ - c V/Ω = 0
+  if (std::abs(s) > 1.0) return;
+  const double base[2] = {std::asin(s), std::numbers::pi - std::asin(s)};
+  for (double b : base) {
+    for (double phi = b + 2.0 * std::numbers::pi * std::ceil((phase0 - b) / (2.0 * std::numbers::pi)); phi < phase1;
+         phi += 2.0 * std::numbers::pi) {
+      if (phi <= phase0 + guard || phi >= phase1 - guard) continue;
+      const double F = m.boundary_force(alpha, x0 + p.V * (phi - phase0) / p.omega, phi);
+      f(phi, F, -p.A0 * std::cos(phi) > 0.0);  // d²F/dφ² > 0: a minimum
     }
   }
+}
+}  // namespace
+
+double StickMap::interior_margin(double x0, double phase0, double tau, int only) const {
+  double margin = INFINITY;
+  const double phase1 = phase0 + p_.omega * tau;
+  for (int alpha = 1; alpha <= 2; ++alpha) {
+    if (only != 0 && alpha != only) continue;
+    stationary_phases(p_, alpha, phase0, phase1, *this, x0, [&](double, double F, bool is_min) {
+      if (alpha == 2 && is_min) margin = std::min(margin, F);    // a minimum of F2
+      if (alpha == 1 && !is_min) margin = std::min(margin, -F);  // a maximum of F1
+    });
+  }
   return margin;
+}
+
+double StickMap::interior_touch(double x0, double phase0, double tau, int beta) const {
+  double margin = INFINITY, at = NAN;
+  stationary_phases(p_, beta, phase0, phase0 + p_.omega * tau, *this, x0, [&](double phi, double F, bool is_min) {
+    const double m = beta == 2 ? (is_min ? F : INFINITY) : (!is_min ? -F : INFINITY);
+    if (m < margin) margin = m, at = phi;
+  });
+  return at;
 }
 
 StickEnd StickMap::towards(int alpha, double x0, double phase0, double horizon) const {

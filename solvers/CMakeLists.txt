@@ -6,12 +6,15 @@ add_library(stickslip_solvers
   seeding.cpp
   solve.cpp
   events.cpp
-  continuation.cpp)
+  continuation.cpp
+  atlas.cpp
+  sweep.cpp)
 add_library(stickslip::solvers ALIAS stickslip_solvers)
 target_include_directories(stickslip_solvers PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(stickslip_solvers PUBLIC stickslip_structures PRIVATE Ceres::ceres NLopt::nlopt)
+find_package(Threads REQUIRED)
+target_link_libraries(stickslip_solvers PUBLIC stickslip_structures Threads::Threads PRIVATE Ceres::ceres NLopt::nlopt)
 target_compile_options(stickslip_solvers PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>>)
 set_target_properties(stickslip_solvers PROPERTIES EXPORT_NAME solvers)
 

@@ -234,7 +234,11 @@ std::optional<Located> locate(Tracker& tr, const Eigen::VectorXd& za, const Eige
     }
     double s = sr - gr * (sr - sl) / (gr - gl);
     if (!(s > sl && s < sr)) s = 0.5 * (sl + sr);
-    if (!tr.point_at(za, ta, s, z)) s = 0.5 * (sl + sr), tr.point_at(za, ta, s, z);
+    // Only corrected points count: where the corrector fails, try the bracket's middle instead.
+    if (!tr.point_at(za, ta, s, z)) {
+      s = 0.5 * (sl + sr);
+      if (!tr.point_at(za, ta, s, z)) return std::nullopt;
+    }
     Eigen::VectorXd t, g;
     if (!tr.tangent(z, ta, t) || !tr.events(z, t, g, nullptr)) return std::nullopt;
     const double gs = g[static_cast<Eigen::Index>(i)];
@@ -314,6 +318,18 @@ BranchEnd trace(Tracker& tr, const Eigen::VectorXd& zeta0, Eigen::VectorXd t, Di
       if (!changed) continue;
       if (auto l = locate(tr, zeta, t, h, static_cast<std::size_t>(i), g[i], gnew[i], o.tolerance)) found.push_back(*l);
     }
+    // A step over a fold can cross a bound twice and so hide it; an event located beyond a bound
+    // reveals it: the bound lies between the step's start and that event.
+    for (std::size_t j = 0, m = found.size(); j < m; ++j) {
+      const double lam = tr.lambda(found[j].zeta);
+      const bool below = o.lower_bound && lam < *o.lower_bound, above = o.upper_bound && lam > *o.upper_bound;
+      if (!below && !above) continue;
+      const std::size_t fi = below ? nf : nf + 1;
+      Eigen::VectorXd tj, gj;
+      if (tr.tangent(found[j].zeta, t, tj) && tr.events(found[j].zeta, tj, gj, nullptr))
+        if (auto l = locate(tr, zeta, t, found[j].s, fi, g[static_cast<Eigen::Index>(fi)], gj[static_cast<Eigen::Index>(fi)], o.tolerance))
+          found.push_back(*l);
+    }
     std::sort(found.begin(), found.end(), [&](const Located& a, const Located& b) { return a.s < b.s; });
     // The structural event first along the arclength ends the branch; others within the
     // tolerance of it in the parameter compete by priority (a vanishing stick and the stick start
@@ -344,6 +360,10 @@ BranchEnd trace(Tracker& tr, const Eigen::VectorXd& zeta0, Eigen::VectorXd t, Di
     const Located* stop = stopc ? stopc->l : nullptr;
     EventKind stop_kind = stopc ? stopc->kind : EventKind::range_end;
     if (stopc) {
+      if (stopc->l->function < nf) {
+        end.event.beta = tr.monitor().functions()[stopc->l->function].beta;
+        end.event.at_end = tr.monitor().functions()[stopc->l->function].at_end;
+      }
       end.event.next = stopc->next;
       end.event.where = stopc->where;
       end.event.detail = stopc->detail;

@@ -7,6 +7,7 @@
 #include "stickslip/flight_map.hpp"
 #include "stickslip/force_criteria.hpp"
 #include "stickslip/rewrite.hpp"
+#include "stickslip/seeding.hpp"
 #include "stickslip/stick_map.hpp"
 
 namespace stickslip {
@@ -151,6 +152,83 @@ std::optional<Structure> EventMonitor::next_structure(std::size_t i) const {
       return s_.map(f.where) == 0 ? interrupt_stick(s_, f.where, f.beta) : insert_flight(s_, f.where, f.beta);
     default: return std::nullopt;
   }
+}
+
+namespace {
+
+// Unknowns with point j duplicated (a zero-length segment after it) or removed.
+Eigen::VectorXd with_point(const Eigen::VectorXd& u, std::size_t at, double x, double phase) {
+  Eigen::VectorXd v(u.size() + 2);
+  v.head(2 * at) = u.head(2 * at);
+  v[2 * at] = x;
+  v[2 * at + 1] = phase;
+  v.tail(u.size() - 2 * at) = u.tail(u.size() - 2 * at);
+  return v;
+}
+Eigen::VectorXd without_point(const Eigen::VectorXd& u, std::size_t at) {
+  Eigen::VectorXd v(u.size() - 2);
+  v.head(2 * at) = u.head(2 * at);
+  v.tail(u.size() - 2 * at - 2) = u.tail(u.size() - 2 * at - 2);
+  return v;
+}
+
+}  // namespace
+
+std::optional<std::pair<Structure, Eigen::VectorXd>> orbit_beyond(const EquationSystem& sys, const Event& e) {
+  if (!e.next || e.kind == EventKind::period_doubling) return std::nullopt;
+  const Structure& s = sys.structure();
+  const Parameters& p = sys.parameters();
+  const std::size_t n = s.size(), k = e.where % n;
+  const Eigen::VectorXd& u = e.unknowns;
+  Eigen::VectorXd v;
+  // A point in the cyclic sequence: point k+1 of map k; point n is point 0 (+2πN, which the
+  // insertion at the end of the list handles by placing the new point last).
+  auto insert_after = [&](std::size_t map, double x, double phase, int copies) {
+    Eigen::VectorXd w = u;
+    for (int c = 0; c < copies; ++c) w = with_point(w, map + 1, x, phase);
+    return w;
+  };
+  switch (e.kind) {
+    case EventKind::stick_onset: {  // a zero-length stick at the crossing after map k
+      const Eigen::Vector2d q = sys.point(u, k + 1);
+      v = insert_after(k, q[0], q[1], 1);
+      break;
+    }
+    case EventKind::inadmissible:
+      if (s.map(k) != 0) {  // a zero-length flight β born at the stick's start after map k
+        const Eigen::Vector2d q = sys.point(u, k + 1);
+        v = insert_after(k, q[0], q[1], 1);
+        break;
+      } else {  // the stick is interrupted where the force of Ω_β touches zero: a zero-length flight there
+        const StickMap stick(p);
+        const double phase = stick.interior_touch(u[2 * k], u[2 * k + 1], sys.duration(u, k), e.beta);
+        if (!std::isfinite(phase)) return std::nullopt;
+        const double x = u[2 * k] + p.V * (phase - u[2 * k + 1]) / p.omega;
+        v = insert_after(k, x, phase, 2);
+        break;
+      }
+    case EventKind::grazing: {  // the flight split at its closest approach: α 0 α
+      if (e.at_end) return std::nullopt;
+      const FlightMap flight(p, s.map(k));
+      const auto minima = flight.interior_minima(u[2 * k], p.V, u[2 * k + 1], sys.duration(u, k), sys.contact_order(k) == 2);
+      if (minima.empty()) return std::nullopt;
+      const auto m = *std::min_element(minima.begin(), minima.end(), [](const auto& a, const auto& b) { return a.g < b.g; });
+      const PhaseState<double> z = flow(flight.oscillator(), u[2 * k], p.V, u[2 * k + 1], m.t);
+      v = insert_after(k, z.x, u[2 * k + 1] + p.omega * m.t, 2);
+      break;
+    }
+    case EventKind::stick_vanishing:
+    case EventKind::flight_vanishing: {
+      // Map k has shrunk to a point: drop its start (map k-1 then ends where map k+1 starts). When
+      // the neighbours are the same map they merge (remove_map): drop the point between them.
+      const int before = s.map(k + n - 1), after = s.map(k + 1);
+      v = without_point(u, k);
+      if (before == after && n > 2) v = without_point(v, k % (n - 1));
+      break;
+    }
+    default: return std::nullopt;
+  }
+  return std::make_pair(*e.next, v);
 }
 
 }  // namespace stickslip

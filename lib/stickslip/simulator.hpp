@@ -25,6 +25,7 @@ struct SimulateOptions {
   double tolerance = 1e-9;     // steady state: relative closure of the switching points over a period
   int max_word = 64;           // the longest repeating word looked for
   long max_switches = 5'000'000;  // guard against chattering (zero-length segments in a loop)
+  bool stop_when_settled = false;  // end as soon as the steady state is found (checked every few periods)
 
   bool is_valid(std::string* why) const;
 };

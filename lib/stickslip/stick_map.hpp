@@ -36,6 +36,8 @@ class StickMap {
   // The stationary phases are explicit: dF_α/dφ = -A0 sin φ - c_α V/Ω = 0. +inf when none.
   // only = 1 or 2 restricts it to -F1 (the exit to Ω1) or F2 (the exit to Ω2).
   double interior_margin(double x0, double phase0, double tau, int only = 0) const;
+  // The phase of the interior extremum that gives that margin for F_beta (NaN when none).
+  double interior_touch(double x0, double phase0, double tau, int beta) const;
 
   // F_α on the boundary at (x, φ) (Eq. 47).
   double boundary_force(int alpha, double x, double phase) const;

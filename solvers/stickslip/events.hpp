@@ -83,6 +83,15 @@ struct Event {
   std::string detail;
   std::optional<Structure> next;  // the structure beyond, when known
   int direction = 1;           // +1 found continuing up, -1 down
+  int beta = 0;                // the event function's domain (the inadmissible kinds)
+  bool at_end = false;         // a grazing at a flight's end point
 };
+
+// The orbit of the structure beyond event e, at the event: e's orbit rewritten as its word is
+// (a zero-length segment inserted at the junction, the grazing point or the stick's touch; a
+// vanished segment removed), with sys the system of the event's structure at the event's
+// parameters. Nullopt when the event names no structure (or for period doubling, whose doubled
+// orbit branches off instead of continuing this one).
+std::optional<std::pair<Structure, Eigen::VectorXd>> orbit_beyond(const EquationSystem& sys, const Event& e);
 
 }  // namespace stickslip

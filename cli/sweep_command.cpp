@@ -1,0 +1,81 @@
+// stickslip sweep: brute-force simulation over a range (the paper's Fig. 12).
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "commands.hpp"
+#include "output.hpp"
+#include "plot.hpp"
+#include "scene.hpp"
+#include "stickslip/error.hpp"
+#include "stickslip/structure.hpp"
+#include "stickslip/sweep.hpp"
+#include "sweep_output.hpp"
+
+namespace stickslip::cli {
+
+namespace {
+
+class Sweep : public Command {
+ public:
+  explicit Sweep(CLI::App& app) {
+    sub_ = app.add_subcommand("sweep", "brute-force simulation at M log-spaced values (multithreaded)");
+    scene_.add_to(*sub_);
+    sub_->add_option("--from", from_, "lower end of the range")->required();
+    sub_->add_option("--to", to_, "upper end of the range")->required();
+    sub_->add_option("--points", points_, "number of values M (default 200)");
+    sub_->add_option("--param", param_, "the swept parameter: " + param_names() + " (default omega)");
+    sub_->add_option("--threads", threads_, "worker threads (default: all hardware threads)");
+    sub_->add_option("--periods", periods_, "simulated periods at most per value (default 600; stops once settled)");
+    sub_->add_option("--csv", csv_, "write value, structure, N and the switching points");
+    sub_->add_option("--plot", plot_, "draw switching phases and displacements against the parameter (Fig. 12)");
+  }
+
+  int run() override {
+    if (!sub_->parsed()) return -1;
+    const Scene scene = scene_.resolve();
+    const auto param = param_from_name(param_);
+    if (!param) throw InputError("sweep: --param " + param_ + " is not a parameter; allowed: " + param_names());
+    SweepOptions o;
+    o.param = *param;
+    o.points = points_;
+    o.threads = threads_;
+    o.periods = periods_;
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto samples = sweep(scene.params, {from_, to_}, o);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (!csv_.empty()) write_sweep_csv(csv_, samples, param_);
+    if (!plot_.empty()) {
+      const std::string why = plot_sweep(plot_, samples, param_, "brute-force simulation (" + std::to_string(points_) + " values)");
+      if (!why.empty()) {
+        std::cerr << "stickslip sweep: --plot " << plot_ << ": " << why << '\n';
+        return 1;
+      }
+    }
+    if (scene_.json()) {
+      std::cout << sweep_json(samples, param_).dump(2) << '\n';
+      return 0;
+    }
+    std::cout << "sweep of " << param_ << " over [" << num(from_) << ", " << num(to_) << "]: " << samples.size()
+              << " simulations in " << fixed(ms, 0) << " ms\n"
+              << "runs of one steady state (value range, samples, structure):\n";
+    for (const auto& r : sweep_runs(samples))
+      std::cout << "  [" << num(r.low, 8) << ", " << num(r.high, 8) << "]  " << r.count << "  " << r.label << '\n';
+    return 0;
+  }
+
+ private:
+  CLI::App* sub_ = nullptr;
+  SceneOptions scene_;
+  std::string param_ = "omega", csv_, plot_;
+  double from_ = 0.0, to_ = 0.0, periods_ = 600.0;
+  int points_ = 200, threads_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> add_sweep(CLI::App& app) { return std::make_unique<Sweep>(app); }
+
+}  // namespace stickslip::cli

@@ -1,0 +1,27 @@
+// Sweeps as JSON, CSV, runs of one steady state, and the paper's Fig. 12 plot.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "stickslip/sweep.hpp"
+
+namespace stickslip::cli {
+
+// "2(01)^2, N = 1", or "NM" (no contact), "stuck", "unsettled".
+std::string steady_label(const SteadyState& s);
+
+struct SweepRun {
+  double low = 0.0, high = 0.0;
+  int count = 0;
+  std::string label;
+};
+std::vector<SweepRun> sweep_runs(const std::vector<SweepSample>& samples);
+
+nlohmann::json sweep_json(const std::vector<SweepSample>& samples, const std::string& param);
+void write_sweep_csv(const std::string& path, const std::vector<SweepSample>& samples, const std::string& param);
+std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& samples, const std::string& param,
+                       const std::string& title);
+
+}  // namespace stickslip::cli
