@@ -60,15 +60,7 @@ std::string simulated_at(const Atlas& a, double v) {
 
 }  // namespace
 
-std::string paper_kind(const Structure& s, const Event& e) {
-  if (e.kind == EventKind::grazing) return "GB";
-  if (e.kind == EventKind::stick_vanishing) {
-    const std::size_t n = s.size(), k = e.where % n;
-    const int before = s.map(k + n - 1), after = s.map(k + 1);
-    if (before == after || n <= 2) return "GB";  // the flights merge (or one is left): it touches y = V
-  }
-  return "SB";
-}
+std::string paper_kind(const Structure& s, const Event& e) { return sliding_or_grazing(s, e); }
 
 nlohmann::json atlas_json(const Atlas& a) {
   nlohmann::json j;

@@ -94,6 +94,7 @@ class Mapper {
     if (!q.is_valid(nullptr)) return;
     SimulateOptions so;
     so.periods = o_.simulate_periods;
+    so.stop_when_settled = true;
     ++atlas_.simulations;
     const SimulationResult r = simulate(q, State{0.0, q.V, 0.0}, so);
     handle_simulation(r, v, "simulation at " + std::string(param_name(o_.param)) + " = " + num(v) + " (" + why + ")");
@@ -244,10 +245,23 @@ class Mapper {
     double v = e.value;
     if (away != 0.0) v += away * 1e-6 * std::max(1.0, std::abs(e.value));
     else {
-      // Beyond a period doubling: the side where the branch is unstable.
-      for (const auto& [lo, hi] : br.unstable)
-        if (std::abs(lo - e.value) < 1e-6 * (1 + std::abs(e.value))) v = e.value + 1e-3 * (hi - lo);
-        else if (std::abs(hi - e.value) < 1e-6 * (1 + std::abs(e.value))) v = e.value - 1e-3 * (hi - lo);
+      // Beyond a period doubling: on the side where the branch is unstable, halfway to the next
+      // branch point there, far enough that the slow approach to the doubled orbit settles.
+      const BranchPoint* below = nullptr;
+      const BranchPoint* above = nullptr;
+      for (const BranchPoint& q : br.points) {
+        if (q.value < e.value - 1e-9 && (!below || q.value > below->value)) below = &q;
+        if (q.value > e.value + 1e-9 && (!above || q.value < above->value)) above = &q;
+      }
+      const BranchPoint* side = below && !below->stability.stable ? below : above && !above->stability.stable ? above : nullptr;
+      if (!side) return;
+      // Near the doubling the doubled orbit attracts slowly: further out until it settles.
+      for (double f : {0.5, 1.0, 2.0}) {
+        const double w = e.value + f * (side->value - e.value);
+        if (w < from_ || w > to_) return;
+        if (simulate_from(br.structure, e.unknowns, w, origin, 8.0)) return;
+      }
+      return;
     }
     if (v < from_ || v > to_) return;
     simulate_from(br.structure, e.unknowns, v, origin);
@@ -255,9 +269,11 @@ class Mapper {
 
   // A simulation started on an orbit (its first switching point), so that it settles on what
   // lies next to it rather than on some other attractor.
-  void simulate_from(const Structure& s, const Eigen::VectorXd& u, double v, const std::string& origin) {
+  // Returns whether the simulation settled.
+  bool simulate_from(const Structure& s, const Eigen::VectorXd& u, double v, const std::string& origin,
+                     double longer = 1.0) {
     const Parameters q = at(v);
-    if (!q.is_valid(nullptr)) return;
+    if (!q.is_valid(nullptr)) return false;
     std::size_t k = 0;
     for (std::size_t j = 0; j < s.size(); ++j)
       if (s.map(j) == 0) {
@@ -265,10 +281,12 @@ class Mapper {
         break;
       }
     SimulateOptions so;
-    so.periods = o_.simulate_periods;
+    so.periods = longer * o_.simulate_periods;
+    so.stop_when_settled = true;
     ++atlas_.simulations;
     const SimulationResult r = simulate(q, State{u[2 * k], q.V, u[2 * k + 1]}, so);
     handle_simulation(r, v, origin);
+    return r.steady.kind == SteadyKind::periodic;
   }
 
   std::vector<std::pair<double, double>> merged() const {
@@ -372,6 +390,15 @@ class Mapper {
 };
 
 }  // namespace
+
+std::string sliding_or_grazing(const Structure& s, const Event& e) {
+  if (e.kind == EventKind::grazing) return "GB";
+  if (e.kind == EventKind::stick_vanishing) {
+    const std::size_t n = s.size(), k = e.where % n;
+    if (n <= 2 || s.map(k + n - 1) == s.map(k + 1)) return "GB";
+  }
+  return "SB";
+}
 
 Atlas map_range(const Parameters& p, std::pair<double, double> range, const AtlasOptions& o,
                 const std::optional<Structure>& start) {

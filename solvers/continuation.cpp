@@ -394,6 +394,7 @@ BranchEnd trace(Tracker& tr, const Eigen::VectorXd& zeta0, Eigen::VectorXd t, Di
       e.next = c.next;
       e.direction = sign;
       events.push_back(e);
+      points.push_back(BranchPoint{lam, e.unknowns, sl});  // the branch passes through it
     }
     if (stop) {
       const std::string detail = end.event.detail;

@@ -75,9 +75,11 @@ Admissibility check_admissibility(const EquationSystem& sys, const Eigen::Vector
     if (m != 0 && tau > 0.0) {
       // 2. The flight's first return is its end, and it does not graze on the way.
       const bool tangent = sys.contact_order(k) == 2;
-      const Arrival r = flights[m - 1](a[0], p.V, a[1], tau * (1.0 + 1e-7) + 1e-12, tangent);
+      // The same root as the orbit's end up to its conditioning (the residual moves a nearly
+      // tangential arrival by residual/F): a return counts as earlier beyond 1e-5 of the flight.
+      const Arrival r = flights[m - 1](a[0], p.V, a[1], tau * (1.0 + 1e-5) + 1e-12, tangent);
       const double early = r.returned() ? (tau - r.duration) / tau : 0.0;
-      if (!r.returned() || early > 1e-7) {
+      if (!r.returned() || early > 1e-5) {
         add("flight inside domain", k, -std::abs(early),
             r.returned() ? "P" + std::to_string(m) + " first returns to y = V at " + g(r.duration) + ", before its end " + g(tau)
                          : "P" + std::to_string(m) + " cannot start or does not return");
@@ -93,8 +95,8 @@ Admissibility check_admissibility(const EquationSystem& sys, const Eigen::Vector
     }
     if (m == 0 && tau > 0.0) {
       // 3. The stick's first exit is the prescribed one, at its end.
-      const StickEnd e = stick(a[0], a[1], tau * (1.0 + 1e-7) + 1e-12);
-      const bool right = e.ended && e.leaves_to == next && std::abs(e.duration - tau) <= 1e-7 * tau + 1e-12;
+      const StickEnd e = stick(a[0], a[1], tau * (1.0 + 1e-5) + 1e-12);
+      const bool right = e.ended && e.leaves_to == next && std::abs(e.duration - tau) <= 1e-5 * tau + 1e-12;
       const BoundaryForces f = boundary_forces(p, b[0], b[1]);
       if (!right) {
         add("stick end", k, -1.0,

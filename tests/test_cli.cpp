@@ -45,6 +45,35 @@ BOOST_AUTO_TEST_CASE(bad_parameters_exit_2_naming_the_value) {
   expect_bad("continue --structure 201 --from 52.6 --to 52.6", {"--to"});
   expect_bad("continue --structure 201 --from -1", {"omega = -1"});
   expect_bad("continue --structure 201 --from 52.6 --direction sideways", {"--direction", "sideways"});
+  expect_bad("atlas --from 2 --to 1", {"from", "to"});
+  expect_bad("atlas --from 0 --to 3", {"omega = 0"});
+  expect_bad("atlas --from 1 --to 3 --max-word 0", {"--max-word"});
+  expect_bad("sweep --from 1 --to 3 --points 0", {"--points 0"});
+  expect_bad("sweep --from 1 --to 3 --threads -2", {"--threads -2"});
+  expect_bad("sweep --from 1 --to nan", {"range"});
+}
+
+BOOST_AUTO_TEST_CASE(atlas_and_sweep_end_to_end) {
+  const auto dir = std::filesystem::temp_directory_path() / "stickslip-test-atlas";
+  std::filesystem::create_directories(dir);
+  const Run r = run_cli("atlas --from 0.536 --to 90.33 --json --markdown " + (dir / "t.md").string() + " --csv " +
+                        (dir / "t.csv").string() + " --plot " + dir.string() + " --compare " +
+                        std::string(STICKSLIP_REFERENCE_DIR) + "/table1.csv");
+  BOOST_TEST(r.status == 0, r.err);
+  const auto j = nlohmann::json::parse(r.out);
+  BOOST_TEST(j["branches"].size() == 15u);
+  BOOST_TEST(j["param"] == "omega");
+  for (const char* f : {"fig12.png", "fig13.png", "fig14.png", "t.md", "t.csv"})
+    BOOST_TEST(std::filesystem::exists(dir / f), f);
+  const std::string md = slurp(dir / "t.md");
+  BOOST_TEST(md.find("| P_{21} | 1 | (3.539992638, 52.59774936)") != std::string::npos, md.substr(0, 600));
+  BOOST_TEST(md.find("Against the paper's Table 1") != std::string::npos);
+  std::filesystem::remove_all(dir);
+  const Run s = run_cli("sweep --from 1 --to 5 --points 50 --json");
+  BOOST_TEST(s.status == 0, s.err);
+  const auto k = nlohmann::json::parse(s.out);
+  BOOST_TEST(k["samples"].size() == 50u);
+  BOOST_TEST(k["samples"][49]["structure"] == "21");
 }
 
 BOOST_AUTO_TEST_CASE(continue_reports_both_ends) {

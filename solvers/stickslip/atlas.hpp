@@ -57,6 +57,12 @@ struct Atlas {
   int simulations = 0;
 };
 
+// The paper's two kinds of event: "GB" (a grazing bifurcation: a flight touches y = V, which
+// includes a stick vanishing between two equal flights, or leaving a lone flight, since the flight
+// that remains touches y = V) or "SB" (a sliding bifurcation: stick onset or vanishing, a flight
+// vanishing, a stick interrupted or failing to start), for event e on a branch of s.
+std::string sliding_or_grazing(const Structure& s, const Event& e);
+
 // Throws InputError for invalid parameters, range or options.
 Atlas map_range(const Parameters& p, std::pair<double, double> range, const AtlasOptions& options = {},
                 const std::optional<Structure>& start = std::nullopt);

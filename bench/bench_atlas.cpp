@@ -1,0 +1,33 @@
+// Issue bars: the whole atlas of the default scene (Ω in (0.536, 90.33)) under 1 s on one core;
+// the 2000-value brute-force sweep under 10 s on the machine's 2 cores.
+#include <benchmark/benchmark.h>
+
+#include "stickslip/atlas.hpp"
+#include "stickslip/sweep.hpp"
+
+using namespace stickslip;
+
+static void BM_AtlasDefaultScene(benchmark::State& st) {
+  std::size_t branches = 0;
+  for (auto _ : st) {
+    const Atlas a = map_range(Parameters::paper(), {0.536, 90.33});
+    branches = a.branches.size();
+    benchmark::DoNotOptimize(a);
+  }
+  st.counters["branches"] = static_cast<double>(branches);
+}
+BENCHMARK(BM_AtlasDefaultScene)->Unit(benchmark::kMillisecond);
+
+static void BM_Sweep2000(benchmark::State& st) {
+  SweepOptions o;
+  o.points = 2000;
+  o.threads = static_cast<int>(st.range(0));
+  for (auto _ : st) {
+    auto s = sweep(Parameters::paper(), {0.536, 90.33}, o);
+    benchmark::DoNotOptimize(s);
+  }
+  st.SetLabel(std::to_string(o.threads) + " threads");
+}
+BENCHMARK(BM_Sweep2000)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+BENCHMARK_MAIN();

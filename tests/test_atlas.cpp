@@ -1,0 +1,187 @@
+// The atlas against the paper's Table 1 and against brute force: on the default scene over
+// (0.536, 90.33) it finds every structure of Table 1, on intervals that agree with the paper's
+// within its printed precision except where the paper is shown off by the simulator, with events
+// of the paper's kinds; a 2000-value sweep agrees with it at >= 99% of the values.
+#define BOOST_TEST_MODULE atlas
+#include <boost/test/unit_test.hpp>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "reference_tables.hpp"
+#include "stickslip/atlas.hpp"
+#include "stickslip/sweep.hpp"
+
+using namespace stickslip;
+
+namespace {
+
+const Atlas& default_atlas() {
+  static const Atlas a = map_range(Parameters::paper(), {0.536, 90.33});
+  return a;
+}
+
+std::optional<Structure> simulated_at(double omega) {
+  Parameters p = Parameters::paper();
+  p.omega = omega;
+  SimulateOptions o;
+  o.periods = 800;
+  o.stop_when_settled = true;
+  const SimulationResult r = simulate(p, State{0.0, p.V, 0.0}, o);
+  if (r.steady.kind != SteadyKind::periodic) return std::nullopt;
+  return Structure::from_maps(r.steady.maps, r.steady.periods);
+}
+
+// The atlas's stable branches at v.
+std::vector<Structure> stable_at(const Atlas& a, double v) {
+  std::vector<Structure> out;
+  for (const AtlasBranch& b : a.branches) {
+    const Branch& br = b.branch;
+    if (v < br.low() - 1e-9 || v > br.high() + 1e-9) continue;
+    bool stable = true;
+    for (const auto& [lo, hi] : br.unstable) stable = stable && (v < lo || v > hi);
+    if (stable) out.push_back(br.structure);
+  }
+  return out;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(every_structure_of_table1_on_the_papers_intervals) {
+  const Atlas& a = default_atlas();
+  BOOST_TEST_MESSAGE("atlas: " << a.branches.size() << " branches in " << a.time_ms << " ms");
+  // The endpoints that differ from the paper's by more than its printed 1e-3, each shown off by
+  // the simulator between the two values (below): the paper's scan missed sticks and flights of
+  // phase length below ~1e-4 near these events.
+  const std::set<std::string> known = {"20 low", "201 low", "201 high", "21 high", "0201 low", "0201 high", "(02)^2 01 low"};
+  std::set<std::string> differing;
+  for (const auto& row : reference::read_rows("table1.csv")) {
+    if (row[0].find('k') != std::string::npos) continue;  // (20)^k lies below the range
+    const Structure s = Structure::parse(row[0]);
+    const double lo = std::stod(row[1]), hi = std::stod(row[2]);
+    const Branch* found = nullptr;
+    for (const AtlasBranch& b : a.branches)
+      if (b.branch.structure == s && b.branch.high() > lo && b.branch.low() < hi) found = &b.branch;
+    BOOST_REQUIRE_MESSAGE(found, row[0] << " on (" << lo << ", " << hi << ") not found");
+    for (const auto& [paper, ours, end] : {std::tuple{lo, found->low(), "low"}, std::tuple{hi, found->high(), "high"}}) {
+      if (std::abs(paper - ours) <= 1e-3 + 1e-12) continue;
+      differing.insert(s.str() + " " + end);
+      // Between the paper's endpoint and ours the simulator shows what the atlas says is there.
+      const double mid = 0.5 * (paper + ours);
+      const auto seen = simulated_at(mid);
+      BOOST_REQUIRE(seen);
+      const auto there = stable_at(a, mid);
+      BOOST_TEST(std::any_of(there.begin(), there.end(), [&](const Structure& t) { return t == *seen; }),
+                 s.str() << " " << end << ": at " << mid << " the simulator shows " << seen->str());
+      BOOST_TEST_MESSAGE(s.str() << " " << end << ": paper " << paper << ", ours " << ours << "; at " << mid
+                                 << " the simulator shows " << seen->str());
+    }
+  }
+  BOOST_TEST((differing == known));
+}
+
+BOOST_AUTO_TEST_CASE(the_events_are_of_the_papers_kinds) {
+  const Atlas& a = default_atlas();
+  int matched = 0;
+  for (const auto& row : reference::read_rows("table1-events.csv")) {
+    const double lo = std::stod(row[1]), hi = std::stod(row[2]), mid = 0.5 * (lo + hi);
+    if (mid <= a.from || mid >= a.to) continue;  // the range's own ends: 0.535-0.536 and 90.330 (below)
+    const Event* best = nullptr;
+    for (const Event& e : a.events)
+      if (!best || std::abs(e.value - mid) < std::abs(best->value - mid)) best = &e;
+    BOOST_REQUIRE(best);
+    BOOST_TEST(std::abs(best->value - mid) < 5e-3, row[1] << "-" << row[2] << ": nearest event at " << best->value);
+    // The kind as either branch meeting there sees it: a grazing from one side is the vanishing
+    // of the new stick from the other.
+    std::string kind = "SB";
+    for (const AtlasBranch& b : a.branches)
+      for (const BranchEnd& e : b.branch.ends)
+        if (std::abs(e.event.value - best->value) < 1e-7 && sliding_or_grazing(b.branch.structure, e.event) == "GB") kind = "GB";
+    BOOST_TEST(kind == row[0], row[1] << "-" << row[2] << " (" << row[3] << "): ours " << kind);
+    ++matched;
+  }
+  BOOST_TEST(matched >= 14);
+  // The paper's GB at 90.330, at the end of the range: P20's stick vanishes there, leaving a lone
+  // flight that touches y = V (GB); it is at 90.33211, where the simulator still shows 20 at 90.331.
+  ContinuationOptions o;
+  o.direction = Direction::up;
+  Parameters p = Parameters::paper();
+  const Branch b = continue_branch(Structure::parse("20"), p, 90.0, o);
+  BOOST_REQUIRE(b.ok);
+  BOOST_TEST(sliding_or_grazing(b.structure, b.ends[0].event) == "GB");
+  BOOST_TEST(std::abs(b.ends[0].event.value - 90.3321078266) < 1e-8);
+  const auto seen = simulated_at(90.331);
+  BOOST_TEST((seen && seen->str() == "20"));
+}
+
+BOOST_AUTO_TEST_CASE(a_2000_value_sweep_agrees_with_the_atlas) {
+  const Atlas& a = default_atlas();
+  SweepOptions o;
+  o.points = 2000;
+  const auto samples = sweep(Parameters::paper(), {0.536, 90.33}, o);
+  int agree = 0, unsettled = 0, other = 0;
+  for (const SweepSample& s : samples) {
+    if (s.steady.kind != SteadyKind::periodic) {
+      ++unsettled;  // a transient that did not settle: explained, not a disagreement of structure
+      BOOST_TEST_MESSAGE("at " << s.value << " the simulation did not settle: " << s.steady.reason);
+      continue;
+    }
+    const Structure seen = Structure::from_maps(s.steady.maps, s.steady.periods);
+    const auto there = stable_at(a, s.value);
+    if (std::any_of(there.begin(), there.end(), [&](const Structure& t) { return t == seen; })) {
+      ++agree;
+    } else {
+      ++other;  // an atlas gap or a missed coexisting attractor: a bug
+      BOOST_ERROR("at " << s.value << " the sweep sees " << seen.str() << ", which the atlas has no stable branch of");
+    }
+  }
+  BOOST_TEST_MESSAGE("sweep: " << agree << " agree, " << unsettled << " unsettled, " << other << " disagree");
+  BOOST_TEST(agree >= 0.99 * samples.size());
+  BOOST_TEST(other == 0);
+}
+
+BOOST_AUTO_TEST_CASE(the_b3_scenes_run_end_to_end) {
+  // Table 2's b = 3 rows: A0 = 15 (Fig. 20, 2(01)^2 at 2.74) and A0 = 23.25 (Fig. 21, 2(01)^2 at 2.58).
+  for (const auto& [A0, omega] : {std::pair{15.0, 2.74}, std::pair{23.25, 2.58}}) {
+    Parameters p = Parameters::paper();
+    p.set(Param::b, 3.0);
+    p.A0 = A0;
+    const Atlas a = map_range(p, {1.0, 10.0});
+    BOOST_TEST(a.branches.size() >= 5u);
+    bool found = false;
+    for (const AtlasBranch& b : a.branches)
+      found = found || (b.branch.structure.str() == "2(01)^2" && b.branch.low() < omega && b.branch.high() > omega);
+    BOOST_TEST(found, "A0 = " << A0 << ": 2(01)^2 at " << omega);
+    // Every value of the range is covered by a branch, or is a stretch without contact.
+    double covered = 0.0;
+    for (const AtlasBranch& b : a.branches) covered = std::max(covered, b.branch.high());
+    BOOST_TEST(covered >= 10.0 - 1e-9);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(families_stop_at_the_maximum_word_length) {
+  AtlasOptions o;
+  o.max_word = 4;  // (20)^2 is the longest followed; (20)^3 is left unresolved
+  const Atlas a = map_range(Parameters::paper(), {0.49, 0.545}, o);
+  BOOST_REQUIRE(!a.unresolved.empty());
+  BOOST_TEST(a.unresolved.front().what == "(20)^k, k >= 3");
+  BOOST_TEST(a.unresolved.front().evidence.find("(20)^3") != std::string::npos);
+  for (const AtlasBranch& b : a.branches) BOOST_TEST(b.branch.structure.size() <= 4u);
+}
+
+BOOST_AUTO_TEST_CASE(the_doubled_orbit_is_followed_at_a_period_doubling) {
+  // 201 at Ω = 3 in d2: period doubling at d2 = -1.3878, beyond which (201)^2 (N = 2) is stable.
+  Parameters p = Parameters::paper();
+  p.omega = 3.0;
+  AtlasOptions o;
+  o.param = Param::d2;
+  const Atlas a = map_range(p, {-1.45, -1.0}, o);
+  bool single = false, doubled = false;
+  for (const AtlasBranch& b : a.branches) {
+    single = single || b.branch.structure.describe() == "201, N = 1";
+    doubled = doubled || (b.branch.structure.describe() == "(201)^2, N = 2" &&
+                          std::abs(b.branch.high() - (-1.38777689647)) < 1e-6);
+  }
+  BOOST_TEST(single);
+  BOOST_TEST(doubled);
+}
