@@ -21,5 +21,6 @@ std::unique_ptr<Command> add_solve(CLI::App& app);
 std::unique_ptr<Command> add_continue(CLI::App& app);
 std::unique_ptr<Command> add_atlas(CLI::App& app);
 std::unique_ptr<Command> add_sweep(CLI::App& app);
+std::unique_ptr<Command> add_regions(CLI::App& app);
 
 }  // namespace stickslip::cli

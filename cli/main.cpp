@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   commands.push_back(add_continue(app));
   commands.push_back(add_atlas(app));
   commands.push_back(add_sweep(app));
+  commands.push_back(add_regions(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,6 +1,7 @@
 # solvers/: Newton, Ceres and NLopt drivers; continuation; events; atlas.
 add_library(stickslip_solvers
   newton.cpp
+  arclength.cpp
   ceres_solver.cpp
   stability.cpp
   seeding.cpp
@@ -8,7 +9,9 @@ add_library(stickslip_solvers
   events.cpp
   continuation.cpp
   atlas.cpp
-  sweep.cpp)
+  sweep.cpp
+  event_curve.cpp
+  regions.cpp)
 add_library(stickslip::solvers ALIAS stickslip_solvers)
 target_include_directories(stickslip_solvers PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

@@ -65,7 +65,13 @@ class Mapper {
     for (int round = 0; round < o_.gap_rounds; ++round) {
       const auto gaps = uncovered();
       if (gaps.empty()) break;
-      for (const auto& [a, b] : gaps) simulate_at(0.5 * (a + b), "a gap");
+      // Several seeds across each gap (log-spaced for positive values): a gap may hold more than
+      // one structure, or simulations that do not settle.
+      for (const auto& [a, b] : gaps)
+        for (double f : {0.5, 0.2, 0.8}) {
+          const double v = (a > 0.0) ? a * std::pow(b / a, f) : a + f * (b - a);
+          if (!covered_any(v)) simulate_at(v, "a gap");
+        }
       if (queue_.empty()) break;
       drain();
     }
@@ -128,6 +134,12 @@ class Mapper {
   void mark_no_contact(double v) {
     // The no-contact interval grows from v to the nearest branches on either side (filled in finish()).
     no_contact_points_.push_back(v);
+  }
+
+  bool covered_any(double v) const {
+    for (const AtlasBranch& b : atlas_.branches)
+      if (v > b.branch.low() - 1e-9 && v < b.branch.high() + 1e-9) return true;
+    return false;
   }
 
   bool covered(const Structure& s, double v) const {

@@ -1,5 +1,7 @@
 #include "stickslip/continuation.hpp"
 
+#include "stickslip/arclength.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -115,58 +117,33 @@ class Tracker {
     return H.allFinite() && J->allFinite();
   }
 
+  CurveFunction curve() {
+    return [this](const Eigen::VectorXd& z, Eigen::VectorXd& H, Eigen::MatrixXd* J) { return evaluate(z, H, J); };
+  }
+
   // The unit tangent at ζ oriented along `previous`.
   bool tangent(const Eigen::VectorXd& zeta, const Eigen::VectorXd& previous, Eigen::VectorXd& t) {
     Eigen::VectorXd H;
     Eigen::MatrixXd J;
-    if (!evaluate(zeta, H, &J)) return false;
-    const Eigen::Index m = J.rows();
-    Eigen::MatrixXd A(m + 1, m + 1);
-    A.topRows(m) = J;
-    A.row(m) = previous.transpose();
-    Eigen::VectorXd e = Eigen::VectorXd::Zero(m + 1);
-    e[m] = 1.0;
-    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(A);
-    t = lu.solve(e);
-    if (!t.allFinite() || t.norm() == 0.0) return false;
-    t.normalize();
-    if (t.dot(previous) < 0.0) t = -t;
-    return true;
+    return evaluate(zeta, H, &J) && unit_tangent(J, previous, t);
   }
 
   // Corrects ζ onto the branch on the hyperplane t·(ζ - ζ_pred) = 0.
   bool correct(Eigen::VectorXd& zeta, const Eigen::VectorXd& pred, const Eigen::VectorXd& t, int* iterations) {
-    const ResidualFunction F = [&](const Eigen::VectorXd& z, Eigen::VectorXd& r, Eigen::MatrixXd* J) {
-      Eigen::VectorXd H;
-      Eigen::MatrixXd JH;
-      const Eigen::Index m = static_cast<Eigen::Index>(size()) - 1;
-      r.resize(m + 1);
-      if (!evaluate(z, H, J ? &JH : nullptr)) {
-        r.setConstant(NAN);
-        if (J) J->setConstant(m + 1, m + 1, NAN);
-        return;
-      }
-      r.head(m) = H;
-      r[m] = t.dot(z - pred);
-      if (J) {
-        J->resize(m + 1, m + 1);
-        J->topRows(m) = JH;
-        J->row(m) = t.transpose();
-      }
-    };
+    const CurveFunction F = curve();
     SolverSummary s;
     if (o_.corrector == SolverKind::ceres) {
       // Levenberg-Marquardt needs more iterations than Newton to reach the same tolerance; a wide
       // initial trust region makes its first steps Gauss-Newton steps.
       CeresOptions co = o_.ceres;
       co.initial_trust_region_radius = std::max(co.initial_trust_region_radius, 1e8);
-      s = ceres_least_squares(F, zeta, co, tolerance_, 6 * o_.max_corrector_iterations);
+      s = ceres_least_squares(bordered(F, pred, t), zeta, co, tolerance_, 6 * o_.max_corrector_iterations);
     } else {
       NewtonOptions no;
       no.tolerance = tolerance_;
       no.max_iterations = o_.max_corrector_iterations;
       no.min_iterations = 0;
-      s = newton_solve(F, zeta, no);
+      s = correct_on_hyperplane(F, zeta, pred, t, no);
     }
     summary.corrector_iterations += s.iterations;
     if (iterations) *iterations = s.iterations;

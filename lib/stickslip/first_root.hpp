@@ -112,7 +112,8 @@ inline double lipschitz_high(double fa, double fb, double L, double h) { return 
 //   bound3(a, b) -> M3 ≥ sup |G'''| on [a.t, b.t].
 template <class At, class Bound3>
 std::optional<RootBracket> first_root_in(const RootSample& a, const RootSample& b, At&& at, Bound3&& bound3,
-                                         RootSearchStats& stats, int depth = 0) {
+                                         RootSearchStats& stats, int depth = 0, int budget = -1) {
+  if (budget < 0) budget = stats.bisections + 512;  // per step: a long flight may graze many times
   using root_detail::lipschitz_high;
   using root_detail::lipschitz_low;
   const double h = b.t - a.t;
@@ -154,7 +155,7 @@ std::optional<RootBracket> first_root_in(const RootSample& a, const RootSample& 
     return RootBracket{extremum(), b};                       // past the maximum, G decreases
   }
   // 4. Bisect, within a depth and a total budget (loose bounds on a wild flow must not explode).
-  if (depth >= 48 || stats.bisections >= 4096) {             // degenerate: cannot decide
+  if (depth >= 48 || stats.bisections >= budget) {           // degenerate: cannot decide
     stats.degenerate = true;
     return std::nullopt;
   }
@@ -163,12 +164,12 @@ std::optional<RootBracket> first_root_in(const RootSample& a, const RootSample& 
   const RootSample m = at(a.t + 0.5 * h);
   if (m.g <= 0.0 && a.t + 0.5 * h > a.t) {
     // G dips to or below zero at the midpoint: the first root lies in (a, m].
-    if (auto r = first_root_in(a, m, at, bound3, stats, depth + 1)) return r;
+    if (auto r = first_root_in(a, m, at, bound3, stats, depth + 1, budget)) return r;
     stats.degenerate = true;  // only rounding at a tangency gets here; the root is in (a, m]
     return RootBracket{a, m};
   }
-  if (auto r = first_root_in(a, m, at, bound3, stats, depth + 1)) return r;
-  return first_root_in(m, b, at, bound3, stats, depth + 1);
+  if (auto r = first_root_in(a, m, at, bound3, stats, depth + 1, budget)) return r;
+  return first_root_in(m, b, at, bound3, stats, depth + 1, budget);
 }
 
 // The root inside a bracket from first_root_in, to full precision.

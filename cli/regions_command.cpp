@@ -1,0 +1,194 @@
+// stickslip regions: event curves in two parameters and the labelled region map (Figs. 15, 16).
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "commands.hpp"
+#include "output.hpp"
+#include "plot.hpp"
+#include "scene.hpp"
+#include "stickslip/error.hpp"
+#include "stickslip/regions.hpp"
+
+namespace stickslip::cli {
+
+namespace {
+
+std::vector<double> pair_of(const std::string& text, const std::string& option) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      std::size_t used = 0;
+      v.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw InputError(option + " " + text + ": expected two numbers A,B");
+    }
+  }
+  if (v.size() != 2) throw InputError(option + " " + text + ": expected two numbers A,B");
+  return v;
+}
+
+nlohmann::json regions_json(const RegionMap& m, const std::string& xn, const std::string& yn) {
+  nlohmann::json j;
+  j["x"] = xn;
+  j["y"] = yn;
+  j["window"] = {{"x", {m.window.x0, m.window.x1}}, {"y", {m.window.y0, m.window.y1}}};
+  j["curves"] = nlohmann::json::array();
+  for (const EventCurve& c : m.curves) {
+    nlohmann::json pts = nlohmann::json::array();
+    for (const auto& p : c.points) pts.push_back({p[0], p[1]});
+    j["curves"].push_back({{"event", std::string(event_kind_name(c.kind))},
+                           {"detail", c.detail},
+                           {"between", {c.structure.str(), c.beyond ? c.beyond->str() : "NM"}},
+                           {"points", pts},
+                           {"ends", {c.ends[0], c.ends[1]}}});
+  }
+  j["regions"] = nlohmann::json::array();
+  for (const RegionLabel& l : m.labels) j["regions"].push_back({{"structure", l.structure}, {"label_at", {l.x, l.y}}});
+  j["codim2"] = nlohmann::json::array();
+  for (const EventCurve& c : m.curves)
+    for (const Codim2Point& p : c.codim2)
+      j["codim2"].push_back({{"at", {p.x, p.y}},
+                             {"events", {std::string(event_kind_name(p.first)), std::string(event_kind_name(p.second))}},
+                             {"detail", p.detail}});
+  if (m.check) {
+    nlohmann::json d = nlohmann::json::array();
+    for (const auto& x : m.check->disagreements)
+      d.push_back({{"at", {x.x, x.y}}, {"predicted", x.predicted}, {"simulated", x.simulated}, {"explanation", x.explanation}});
+    j["check"] = {{"points", m.check->points}, {"agree", m.check->agree}, {"rate", m.check->rate()}, {"disagreements", d}};
+  }
+  j["time_ms"] = m.time_ms;
+  return j;
+}
+
+std::string draw(const std::string& path, const RegionMap& m, const std::string& xn, const std::string& yn) {
+  std::vector<PlotData> data;
+  std::ostringstream plots;
+  int i = 0;
+  for (const EventCurve& c : m.curves) {
+    PlotData d{"c" + std::to_string(i) + ".dat", {}};
+    for (const auto& p : c.points) d.rows.push_back({p[0], p[1]});
+    data.push_back(d);
+    const bool graze = c.kind == EventKind::grazing;
+    plots << (i ? ", " : "") << "'" << d.name << "' w l lw 1.6 " << (graze ? "dt 4 lc rgb '#c0392b'" : "lc rgb '#1f4e9c'") << " t ''";
+    ++i;
+  }
+  PlotData cd{"codim2.dat", {}};
+  for (const EventCurve& c : m.curves)
+    for (const Codim2Point& p : c.codim2) cd.rows.push_back({p.x, p.y});
+  if (cd.rows.empty()) cd.rows.push_back({NAN, NAN});
+  data.push_back(cd);
+  std::ostringstream gp;
+  const Window& w = m.window;
+  gp << "set terminal pngcairo size 1400,1000 font 'Sans,11'\n"
+     << "set output " << gnuplot_quote(std::filesystem::absolute(path).string()) << "\n"
+     << "set title " << gnuplot_quote("regions of periodic motions in (" + xn + ", " + yn + "): event curves by continuation") << "\n"
+     << (w.log_x() && w.x1 / w.x0 > 10 ? "set logscale x\n" : "") << (w.log_y() && w.y1 / w.y0 > 10 ? "set logscale y\n" : "")
+     << "set xrange [" << w.x0 << ":" << w.x1
+     << "]\nset yrange [" << w.y0 << ":" << w.y1 << "]\nset xlabel '" << xn << "'\nset ylabel '" << yn << "'\nset grid\n"
+     << "set key bottom right\n";
+  // One label per structure and line, thinned so that labels do not pile up.
+  std::vector<RegionLabel> shown;
+  for (const RegionLabel& l : m.labels) {
+    bool close = false;
+    for (const RegionLabel& s : shown) {
+      const double dx = w.log_x() ? std::log(l.x / s.x) / std::log(w.x1 / w.x0) : (l.x - s.x) / (w.x1 - w.x0);
+      const double dy = w.log_y() ? std::log(l.y / s.y) / std::log(w.y1 / w.y0) : (l.y - s.y) / (w.y1 - w.y0);
+      close = close || (s.structure == l.structure && std::hypot(dx, dy) < 0.12) || std::hypot(dx, dy) < 0.03;
+    }
+    if (close) continue;
+    shown.push_back(l);
+    gp << "set label " << gnuplot_quote(l.structure == "NM" ? "NM" : "P_{" + l.structure + "}") << " at " << l.x << "," << l.y
+       << " center font ',9' front\n";
+  }
+  gp << "plot " << plots.str() << (i ? ", " : "") << "'codim2.dat' w p pt 7 ps 1 lc rgb 'black' t 'codimension-two points', "
+     << "1/0 w l lw 1.6 lc rgb '#1f4e9c' t 'sliding bifurcations (stick onset, vanishing; flight vanishing)', "
+     << "1/0 w l lw 1.6 dt 4 lc rgb '#c0392b' t 'grazing bifurcations'\n";
+  return run_gnuplot(gp.str(), data);
+}
+
+class Regions : public Command {
+ public:
+  explicit Regions(CLI::App& app) {
+    sub_ = app.add_subcommand("regions", "event curves in two parameters and the labelled region map (Figs. 15, 16)");
+    scene_.add_to(*sub_);
+    sub_->add_option("--x", x_, "the horizontal parameter (default omega)");
+    sub_->add_option("--y", y_, "the vertical parameter, e.g. A0 or b")->required();
+    sub_->add_option("--xrange", xrange_, "A,B")->required();
+    sub_->add_option("--yrange", yrange_, "C,D")->required();
+    sub_->add_option("--lines", lines_, "atlases along y = const used to seed and label (default 12)");
+    sub_->add_option("--check", check_, "simulate at M random points and compare with the map");
+    sub_->add_option("--plot", plot_, "draw the region map (PNG)");
+    sub_->add_option("--csv", csv_, "write the curves: curve, event, x, y");
+  }
+
+  int run() override {
+    if (!sub_->parsed()) return -1;
+    const Scene scene = scene_.resolve();
+    const auto px = param_from_name(x_), py = param_from_name(y_);
+    if (!px) throw InputError("regions: --x " + x_ + " is not a parameter; allowed: " + param_names());
+    if (!py) throw InputError("regions: --y " + y_ + " is not a parameter; allowed: " + param_names());
+    const auto xr = pair_of(xrange_, "--xrange"), yr = pair_of(yrange_, "--yrange");
+    RegionsOptions o;
+    o.window = Window{*px, *py, xr[0], xr[1], yr[0], yr[1]};
+    o.lines = lines_;
+    o.check_points = check_;
+    const RegionMap m = map_regions(scene.params, o);
+    if (!csv_.empty()) {
+      std::ofstream out(csv_);
+      if (!out) throw InputError("--csv " + csv_ + ": cannot write the file");
+      out.precision(12);
+      out << "curve,event,between," << x_ << ',' << y_ << '\n';
+      for (std::size_t i = 0; i < m.curves.size(); ++i)
+        for (const auto& p : m.curves[i].points)
+          out << i << ',' << event_kind_name(m.curves[i].kind) << ",\"" << m.curves[i].structure.str() << " | "
+              << (m.curves[i].beyond ? m.curves[i].beyond->str() : "NM") << "\"," << p[0] << ',' << p[1] << '\n';
+    }
+    if (!plot_.empty()) {
+      const std::string why = draw(plot_, m, x_, y_);
+      if (!why.empty()) {
+        std::cerr << "stickslip regions: --plot " << plot_ << ": " << why << '\n';
+        return 1;
+      }
+    }
+    if (scene_.json()) {
+      std::cout << regions_json(m, x_, y_).dump(2) << '\n';
+      return 0;
+    }
+    std::size_t codim2 = 0;
+    for (const EventCurve& c : m.curves) codim2 += c.codim2.size();
+    std::cout << "regions in (" << x_ << ", " << y_ << ") over [" << num(xr[0]) << ", " << num(xr[1]) << "] x [" << num(yr[0])
+              << ", " << num(yr[1]) << "]: " << m.curves.size() << " event curves, " << codim2 << " codimension-two points, "
+              << m.lines.size() << " atlas lines, " << fixed(m.time_ms, 0) << " ms\n";
+    for (const EventCurve& c : m.curves)
+      std::cout << "  " << event_kind_name(c.kind) << " between " << c.structure.str() << " and "
+                << (c.beyond ? c.beyond->str() : "NM") << ": " << c.points.size() << " points from (" << num(c.points.front()[0], 6)
+                << ", " << num(c.points.front()[1], 6) << ") to (" << num(c.points.back()[0], 6) << ", "
+                << num(c.points.back()[1], 6) << ")\n";
+    if (m.check) {
+      std::cout << "check: " << m.check->agree << " of " << m.check->points << " random points agree ("
+                << fixed(100.0 * m.check->rate(), 1) << "%)\n";
+      for (const auto& d : m.check->disagreements)
+        std::cout << "  at (" << num(d.x, 6) << ", " << num(d.y, 6) << "): map " << d.predicted << ", simulator " << d.simulated
+                  << ": " << d.explanation << '\n';
+    }
+    return 0;
+  }
+
+ private:
+  CLI::App* sub_ = nullptr;
+  SceneOptions scene_;
+  std::string x_ = "omega", y_, xrange_, yrange_, plot_, csv_;
+  int lines_ = 12, check_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> add_regions(CLI::App& app) { return std::make_unique<Regions>(app); }
+
+}  // namespace stickslip::cli

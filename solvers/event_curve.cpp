@@ -1,0 +1,350 @@
+#include "stickslip/event_curve.hpp"
+
+#include <ceres/jet.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "stickslip/arclength.hpp"
+#include "stickslip/flight_map.hpp"
+#include "stickslip/stick_map.hpp"
+
+namespace stickslip {
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+enum Slot { kV = 0, kA0, kOmega, kD1, kD2, kB1, kB2, kC1, kC2, kSlots };
+
+int slot(Param q) {
+  const auto all = all_params();
+  for (int i = 0; i < kSlots; ++i)
+    if (all[i] == q) return i;
+  return -1;
+}
+
+// The event's defining equations and whether they need an extra unknown (a contact time or phase).
+enum class Extra { none, contact_time, touch_phase };
+
+struct Defining {
+  EventKind kind;
+  std::size_t where;
+  int beta;
+  bool at_end;
+  int rows() const { return extra() == Extra::none ? 1 : 2; }
+  Extra extra() const {
+    if (kind == EventKind::grazing && !at_end) return Extra::contact_time;
+    if (kind == EventKind::inadmissible && beta != 0 && where_is_stick) return Extra::touch_phase;
+    return Extra::none;
+  }
+  bool where_is_stick = false;
+};
+
+// E = 0, scaled; p0, p1 the points of map `where` (p1 of the next point, wrapped), P the nine
+// parameters, e the extra unknown.
+template <class T>
+void defining_equations(const Defining& d, const Structure& s, const T* p0, const T* p1, const T* P, const T& e,
+                        double fs, double vs, T* out) {
+  using std::cos;
+  using std::sin;
+  const T& V = P[kV];
+  auto F = [&](int a, const T& x, const T& y, const T& phase) {
+    return P[kA0] * cos(phase) - P[kB1 + a - 1] - 2.0 * P[kD1 + a - 1] * y - P[kC1 + a - 1] * x;
+  };
+  const int m = s.map(d.where);
+  switch (d.kind) {
+    case EventKind::stick_vanishing:
+    case EventKind::flight_vanishing: out[0] = (p1[1] - p0[1]) / kTwoPi; return;
+    case EventKind::stick_onset: out[0] = F(m == 1 ? 2 : 1, p1[0], V, p1[1]) / fs; return;
+    case EventKind::grazing:
+      if (d.at_end) {
+        out[0] = F(m, p1[0], V, p1[1]) / fs;
+        return;
+      } else {  // the flight's closest approach touches y = V: y = V and y' = F = 0 at time e
+        const LinearOscillator<T> osc{P[kD1 + m - 1], P[kB1 + m - 1], P[kC1 + m - 1], P[kA0], P[kOmega]};
+        const PhaseState<T> z = flow(osc, p0[0], V, p0[1], e);
+        out[0] = F(m, z.x, z.y, T(p0[1] + P[kOmega] * e)) / fs;
+        out[1] = (z.y - V) / vs;
+        return;
+      }
+    case EventKind::inadmissible:
+      if (d.where_is_stick) {  // F_β and dF_β/dφ vanish together at the touch phase e
+        const int b = d.beta;
+        out[0] = F(b, T(p0[0] + V * (e - p0[1]) / P[kOmega]), V, e) / fs;
+        out[1] = (-P[kA0] * sin(e) - P[kC1 + b - 1] * V / P[kOmega]) / fs;
+      } else {  // the stick's start fails: F_β = 0 at the junction
+        out[0] = F(d.beta, p1[0], V, p1[1]) / fs;
+      }
+      return;
+    default: out[0] = T(0.0); return;
+  }
+}
+
+class CurveTracker {
+ public:
+  CurveTracker(const EquationSystem& sys, const Defining& d, const Window& w, const EventCurveOptions& o)
+      : sys_(sys), d_(d), w_(w), o_(o) {
+    n_ = sys.maps();
+    rows_ = static_cast<Eigen::Index>(2 * n_) + d.rows();
+    size_ = rows_ + 1;
+    const Parameters& p = sys.parameters();
+    fs_ = sys.force_scale();
+    const double rate = std::max({p.omega, std::sqrt(std::max(p.domain[0].c, p.domain[1].c)),
+                                  2.0 * std::max(std::abs(p.domain[0].d), std::abs(p.domain[1].d))});
+    vs_ = fs_ / rate;
+    weights_.resize(size_);
+    for (std::size_t k = 0; k < n_; ++k) {
+      weights_[2 * k] = sys.displacement_scale();
+      weights_[2 * k + 1] = 1.0;
+    }
+    if (d.rows() == 2) weights_[2 * n_] = d.extra() == Extra::contact_time ? 1.0 / p.omega : 1.0;
+    weights_[size_ - 2] = w.log_x() ? 1.0 : std::max(1.0, std::abs(p.get(w.x)));
+    weights_[size_ - 1] = w.log_y() ? 1.0 : std::max(1.0, std::abs(p.get(w.y)));
+  }
+
+  Eigen::Index size() const { return size_; }
+  double lambda_x(const Eigen::VectorXd& z) const { return to_param(z[size_ - 2] * weights_[size_ - 2], w_.log_x()); }
+  double lambda_y(const Eigen::VectorXd& z) const { return to_param(z[size_ - 1] * weights_[size_ - 1], w_.log_y()); }
+  Eigen::VectorXd unknowns(const Eigen::VectorXd& z) const {
+    return z.head(static_cast<Eigen::Index>(2 * n_)).cwiseProduct(weights_.head(static_cast<Eigen::Index>(2 * n_)));
+  }
+
+  Eigen::VectorXd scaled(const Eigen::VectorXd& u, double extra, double lx, double ly) const {
+    Eigen::VectorXd z(size_);
+    z.head(static_cast<Eigen::Index>(2 * n_)) = u;
+    if (d_.rows() == 2) z[2 * n_] = extra;
+    z[size_ - 2] = from_param(lx, w_.log_x());
+    z[size_ - 1] = from_param(ly, w_.log_y());
+    return z.cwiseQuotient(weights_);
+  }
+
+  // The system at the point's parameters; false outside the valid parameters.
+  bool at(const Eigen::VectorXd& z) {
+    Parameters p = sys_.parameters();
+    p.set(w_.x, lambda_x(z));
+    p.set(w_.y, lambda_y(z));
+    if (!p.is_valid(nullptr)) return false;
+    sys_.set_parameters(p, false);
+    return true;
+  }
+  const EquationSystem& system() const { return sys_; }
+
+  bool evaluate(const Eigen::VectorXd& zs, Eigen::VectorXd& F, Eigen::MatrixXd* J) {
+    if (!at(zs)) return false;
+    const Eigen::VectorXd z = zs.cwiseProduct(weights_);
+    const Eigen::VectorXd u = z.head(static_cast<Eigen::Index>(2 * n_));
+    const Eigen::Index m2 = static_cast<Eigen::Index>(2 * n_);
+    F.resize(rows_);
+    Eigen::VectorXd H;
+    Eigen::MatrixXd Ju;
+    if (J) sys_.jacobian(u, H, Ju);
+    else sys_.residual(u, H);
+    F.head(m2) = H;
+    // The defining rows, with their derivatives by forward-mode differentiation.
+    using J7 = ceres::Jet<double, 7>;  // x_k, φ_k, x_k+1, φ_k+1, extra, μx, μy
+    const std::size_t k = d_.where % n_;
+    const Eigen::Vector2d a = sys_.point(u, k), b = sys_.point(u, k + 1);
+    double P[kSlots];
+    for (int i = 0; i < kSlots; ++i) P[i] = sys_.parameters().get(all_params()[i]);
+    J7 PJ[kSlots];
+    for (int i = 0; i < kSlots; ++i) PJ[i] = J7(P[i]);
+    seed(PJ, w_.x, 5, w_.log_x() ? lambda_x(zs) : 1.0);
+    seed(PJ, w_.y, 6, w_.log_y() ? lambda_y(zs) : 1.0);
+    const J7 p0[2] = {J7(a[0], 0), J7(a[1], 1)}, p1[2] = {J7(b[0], 2), J7(b[1], 3)};
+    const J7 e = J7(d_.rows() == 2 ? z[2 * n_] : 0.0, 4);
+    J7 out[2];
+    defining_equations(d_, sys_.structure(), p0, p1, PJ, e, fs_, vs_, out);
+    for (int r = 0; r < d_.rows(); ++r) F[m2 + r] = out[r].a;
+    if (!J) return F.allFinite();
+    J->setZero(rows_, size_);
+    J->topLeftCorner(m2, m2) = Ju;
+    Eigen::VectorXd col;
+    sys_.parameter_column(u, w_.x, col);
+    J->block(0, size_ - 2, m2, 1) = col * (w_.log_x() ? lambda_x(zs) : 1.0);
+    sys_.parameter_column(u, w_.y, col);
+    J->block(0, size_ - 1, m2, 1) = col * (w_.log_y() ? lambda_y(zs) : 1.0);
+    const std::size_t k1 = (k + 1) % n_;
+    for (int r = 0; r < d_.rows(); ++r) {
+      const Eigen::Index row = m2 + r;
+      (*J)(row, 2 * k) += out[r].v[0];
+      (*J)(row, 2 * k + 1) += out[r].v[1];
+      (*J)(row, 2 * k1) += out[r].v[2];
+      (*J)(row, 2 * k1 + 1) += out[r].v[3];
+      if (d_.rows() == 2) (*J)(row, m2) = out[r].v[4];
+      (*J)(row, size_ - 2) = out[r].v[5];
+      (*J)(row, size_ - 1) = out[r].v[6];
+    }
+    *J = *J * weights_.asDiagonal();
+    return F.allFinite() && J->allFinite();
+  }
+
+  CurveFunction curve() {
+    return [this](const Eigen::VectorXd& z, Eigen::VectorXd& F, Eigen::MatrixXd* J) { return evaluate(z, F, J); };
+  }
+
+  bool tangent(const Eigen::VectorXd& z, const Eigen::VectorXd& previous, Eigen::VectorXd& t) {
+    Eigen::VectorXd F;
+    Eigen::MatrixXd J;
+    return evaluate(z, F, &J) && unit_tangent(J, previous, t);
+  }
+
+  bool correct(Eigen::VectorXd& z, const Eigen::VectorXd& pred, const Eigen::VectorXd& t, double tol, int* iters = nullptr) {
+    NewtonOptions no;
+    no.tolerance = tol;
+    no.max_iterations = 10;
+    no.min_iterations = 0;
+    const SolverSummary s = correct_on_hyperplane(curve(), z, pred, t, no);
+    if (iters) *iters = s.iterations;
+    return s.converged();
+  }
+
+ private:
+  static double to_param(double v, bool log) { return log ? std::exp(v) : v; }
+  static double from_param(double v, bool log) { return log ? std::log(v) : v; }
+  template <class J>
+  static void seed(J* P, Param q, int index, double scale) {
+    if (q == Param::b) {
+      P[kB1].v[index] = scale;
+      P[kB2].v[index] = -scale;
+    } else {
+      P[slot(q)].v[index] = scale;
+    }
+  }
+
+  EquationSystem sys_;
+  Defining d_;
+  Window w_;
+  EventCurveOptions o_;
+  std::size_t n_;
+  Eigen::Index rows_, size_;
+  double fs_, vs_;
+  Eigen::VectorXd weights_;
+};
+
+}  // namespace
+
+std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event& e, const Window& w,
+                                         const EventCurveOptions& o) {
+  if (!is_terminal(e.kind) || e.kind == EventKind::range_end) return std::nullopt;
+  const Structure& s = sys0.structure();
+  const std::size_t n = s.size();
+  Defining d{e.kind, e.where % n, e.beta, e.at_end};
+  d.where_is_stick = s.map(d.where) == 0;
+  // The extra unknown at the start: the contact time of the grazing flight, the touch phase of
+  // the interrupted stick.
+  double extra = 0.0;
+  const Eigen::VectorXd& u0 = e.unknowns;
+  const Parameters& p = sys0.parameters();
+  if (d.extra() == Extra::contact_time) {
+    const FlightMap flight(p, s.map(d.where));
+    const auto minima = flight.interior_minima(u0[2 * d.where], p.V, u0[2 * d.where + 1], sys0.duration(u0, d.where),
+                                               sys0.contact_order(d.where) == 2);
+    if (minima.empty()) return std::nullopt;
+    extra = std::min_element(minima.begin(), minima.end(), [](const auto& a, const auto& b) { return a.g < b.g; })->t;
+  } else if (d.extra() == Extra::touch_phase) {
+    extra = StickMap(p).interior_touch(u0[2 * d.where], u0[2 * d.where + 1], sys0.duration(u0, d.where), d.beta);
+    if (!std::isfinite(extra)) return std::nullopt;
+  }
+  CurveTracker tr(sys0, d, w, o);
+  Eigen::VectorXd z = tr.scaled(u0, extra, p.get(w.x), p.get(w.y));
+  // Polish the start onto the curve at fixed y (the event was located to its own tolerance).
+  {
+    Eigen::VectorXd ey = Eigen::VectorXd::Zero(tr.size());
+    ey[tr.size() - 1] = 1.0;
+    if (!tr.correct(z, z, ey, o.tolerance)) return std::nullopt;
+  }
+  EventCurve curve;
+  curve.kind = e.kind;
+  curve.detail = e.detail;
+  curve.structure = s;
+  curve.beyond = e.next;
+  const EventMonitor monitor(s);
+  // The other terminal functions, watched for a codimension-two point. Those that vanish at the
+  // start with the curve's own are the same event seen twice (a stick that vanishes also fails to
+  // start; a flight that vanishes also arrives tangentially) and are left out.
+  std::vector<bool> ignored(monitor.functions().size(), false);
+  auto others = [&](const Eigen::VectorXd& zz, Eigen::VectorXd& g) {
+    tr.at(zz);
+    monitor.evaluate(tr.system(), tr.unknowns(zz), 1.0, g, nullptr);
+    for (std::size_t i = 0; i < monitor.functions().size(); ++i)
+      if (ignored[i] || !is_terminal(monitor.functions()[i].kind)) g[static_cast<Eigen::Index>(i)] = 1.0;
+  };
+  {
+    Eigen::VectorXd g0;
+    others(z, g0);
+    for (std::size_t i = 0; i < ignored.size(); ++i) ignored[i] = std::abs(g0[static_cast<Eigen::Index>(i)]) < 1e-6;
+  }
+  Eigen::VectorXd t0;
+  {
+    Eigen::VectorXd ex = Eigen::VectorXd::Zero(tr.size());
+    ex[tr.size() - 2] = 1.0;
+    if (!tr.tangent(z, ex, t0)) return std::nullopt;
+  }
+  std::vector<std::array<double, 2>> halves[2];
+  for (int dir = 0; dir < 2; ++dir) {
+    Eigen::VectorXd zc = z, t = dir == 0 ? t0 : Eigen::VectorXd(-t0), g;
+    others(zc, g);
+    double h = o.initial_step;
+    std::string& why = curve.ends[dir];
+    why = "the point limit was reached";
+    for (int step = 0; step < o.max_points; ++step) {
+      const Eigen::VectorXd pred = zc + h * t;
+      Eigen::VectorXd zn = pred, tn, gn;
+      int iters = 0;
+      const bool ok = tr.correct(zn, pred, t, o.tolerance, &iters) && tr.tangent(zn, t, tn);
+      const double angle = ok ? std::acos(std::clamp(t.dot(tn), -1.0, 1.0)) : INFINITY;
+      if (!ok || angle > o.max_angle) {
+        h *= 0.5;
+        if (h < o.min_step) {
+          why = "the curve cannot be followed further (the step fell below the minimum)";
+          break;
+        }
+        continue;
+      }
+      others(zn, gn);
+      // A codimension-two point: another event function vanishes here too. Bisect in arclength.
+      Eigen::Index hit = -1;
+      for (Eigen::Index i = 0; i < gn.size(); ++i)
+        if (g[i] > 0.0 && gn[i] <= 0.0) hit = i;
+      if (hit >= 0) {
+        double sl = 0.0, sr = h;
+        Eigen::VectorXd zl = zc, zr = zn, zm;
+        while (std::hypot(tr.lambda_x(zr) - tr.lambda_x(zl), tr.lambda_y(zr) - tr.lambda_y(zl)) > o.tolerance &&
+               sr - sl > 1e-14) {
+          const double sm = 0.5 * (sl + sr);
+          zm = zc + sm * t;
+          const Eigen::VectorXd pm = zm;
+          if (!tr.correct(zm, pm, t, o.tolerance)) break;
+          Eigen::VectorXd gm;
+          others(zm, gm);
+          if (gm[hit] > 0.0) sl = sm, zl = zm;
+          else sr = sm, zr = zm;
+        }
+        halves[dir].push_back({tr.lambda_x(zr), tr.lambda_y(zr)});
+        const EventFunction& f = monitor.functions()[static_cast<std::size_t>(hit)];
+        curve.codim2.push_back(Codim2Point{tr.lambda_x(zr), tr.lambda_y(zr), e.kind, f.kind, f.what});
+        why = "a codimension-two point: " + std::string(event_kind_name(f.kind)) + " (" + f.what + ") at once";
+        break;
+      }
+      const double x = tr.lambda_x(zn), y = tr.lambda_y(zn);
+      if (!w.contains(x, y)) {
+        halves[dir].push_back({x, y});
+        why = "the curve leaves the window";
+        break;
+      }
+      halves[dir].push_back({x, y});
+      zc = zn;
+      t = tn;
+      g = gn;
+      if (iters <= 2 && angle < 0.25 * o.max_angle) h = std::min(o.max_step, 1.6 * h);
+      else if (iters > 4 || angle > 0.5 * o.max_angle) h *= 0.6;
+    }
+  }
+  for (auto it = halves[1].rbegin(); it != halves[1].rend(); ++it) curve.points.push_back(*it);
+  curve.points.push_back({tr.lambda_x(z), tr.lambda_y(z)});
+  curve.points.insert(curve.points.end(), halves[0].begin(), halves[0].end());
+  return curve;
+}
+
+}  // namespace stickslip

@@ -1,0 +1,58 @@
+// Event curves in two parameters (the boundaries of the paper's Figs. 15 and 16). An event
+// located on a branch is a point of a codimension-one curve: the orbit's equations H(u; λx, λy) = 0
+// augmented with the event's defining equation E = 0 (a junction force = 0, a duration = 0, or an
+// interior tangency with the time of contact as an extra unknown: y = V and y' = 0 there; for an
+// interrupted stick, F_β = dF_β/dφ = 0 at the touch phase) are continued by pseudo-arclength in
+// (λx, λy), in logarithmic coordinates for positive windows. Along the curve the orbit's other
+// event functions are watched: where one vanishes too the curve has a codimension-two point (two
+// events at once), which is located and ends it; so does leaving the window.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "stickslip/events.hpp"
+
+namespace stickslip {
+
+struct Window {
+  Param x = Param::omega, y = Param::A0;
+  double x0 = 0.0, x1 = 0.0, y0 = 0.0, y1 = 0.0;
+  bool log_x() const { return x0 > 0.0; }
+  bool log_y() const { return y0 > 0.0; }
+  bool contains(double x, double y) const { return x >= x0 && x <= x1 && y >= y0 && y <= y1; }
+};
+
+struct EventCurveOptions {
+  double initial_step = 0.02;  // in (log-)scaled units
+  double min_step = 1e-7;
+  double max_step = 0.05;
+  double max_angle = 0.2;
+  double tolerance = 1e-10;    // residual of the curve points; codim-2 points to this in the parameters
+  int max_points = 4000;       // per direction
+};
+
+struct Codim2Point {
+  double x = 0.0, y = 0.0;
+  EventKind first, second;  // the curve's event and the one that meets it
+  std::string detail;
+};
+
+struct EventCurve {
+  EventKind kind = EventKind::stick_onset;
+  std::string detail;              // the event function's description
+  Structure structure = Structure::parse("21");  // the structure whose equations are continued
+  std::optional<Structure> beyond;               // the structure on the other side
+  std::vector<std::array<double, 2>> points;     // (x, y), in order along the curve
+  std::vector<Codim2Point> codim2;
+  std::string ends[2];             // why each direction stopped
+};
+
+// Continues event e of an orbit of sys (at its parameters) in the window's two parameters.
+// Nullopt when the event has no defining equation here (a fold, say) or the start does not converge.
+std::optional<EventCurve> continue_event(const EquationSystem& sys, const Event& e, const Window& w,
+                                         const EventCurveOptions& options = {});
+
+}  // namespace stickslip

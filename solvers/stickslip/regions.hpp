@@ -1,0 +1,63 @@
+// The region map in two parameters (the paper's Figs. 15 and 16): the event curves that bound
+// each structure's region, computed by continuation, and the regions labelled. Atlases along
+// lines of constant y (the scene's own y and a few more across the window) give the events to
+// start curves from and the structures to label regions with; a point's structure follows from a
+// line's atlas and the curves crossed on the way to the point (each crossing swaps the curve's two
+// structures). A check mode compares that with the simulator at random points.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "stickslip/atlas.hpp"
+#include "stickslip/event_curve.hpp"
+
+namespace stickslip {
+
+struct RegionsOptions {
+  Window window;
+  int lines = 12;                // atlases along y = const, besides the scene's own y
+  AtlasOptions atlas;
+  EventCurveOptions curves;
+  int check_points = 0;          // random points to simulate and compare, 0 for none
+  unsigned seed = 1;             // of the random check points
+
+  bool is_valid(std::string* why) const;
+};
+
+struct RegionLabel {
+  std::string structure;  // canonical text, or "NM"
+  double x = 0.0, y = 0.0;
+};
+
+struct CheckResult {
+  int points = 0;
+  int agree = 0;
+  struct Disagreement {
+    double x = 0.0, y = 0.0;
+    std::string predicted, simulated, explanation;
+  };
+  std::vector<Disagreement> disagreements;
+  double rate() const { return points ? double(agree) / points : 1.0; }
+};
+
+struct RegionMap {
+  Window window;
+  Parameters params;
+  std::vector<EventCurve> curves;
+  std::vector<RegionLabel> labels;
+  std::vector<double> line_values;  // the y of each atlas line
+  std::vector<Atlas> lines;
+  std::optional<CheckResult> check;
+  double time_ms = 0.0;
+
+  // The structures at (x, y): the stable ones (several where orbits coexist), "NM" when none,
+  // empty when the curves do not decide it.
+  std::vector<std::string> structures_at(double x, double y) const;
+};
+
+// Throws InputError for bad parameters, window or options.
+RegionMap map_regions(const Parameters& p, const RegionsOptions& options);
+
+}  // namespace stickslip
