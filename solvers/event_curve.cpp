@@ -260,20 +260,43 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
   curve.structure = s;
   curve.beyond = e.next;
   const EventMonitor monitor(s);
-  // The other terminal functions, watched for a codimension-two point. Those that vanish at the
-  // start with the curve's own are the same event seen twice (a stick that vanishes also fails to
-  // start; a flight that vanishes also arrives tangentially) and are left out.
-  std::vector<bool> ignored(monitor.functions().size(), false);
+  // The structure beyond, whose orbit at each curve point is this orbit rewritten (orbit_beyond):
+  // the curve separates the two only while both keep their other events away.
+  std::optional<EventMonitor> beyond_monitor;
+  if (e.next && e.kind != EventKind::period_doubling) beyond_monitor.emplace(*e.next);
+  const std::size_t nf = monitor.functions().size();
+  const std::size_t nb = beyond_monitor ? beyond_monitor->functions().size() : 0;
+  // The other terminal functions of both, watched for a codimension-two point. Those that vanish
+  // at the start with the curve's own are the same event seen twice (a stick that vanishes also
+  // fails to start; the new zero-length segment on the far side) and are left out.
+  std::vector<bool> ignored(nf + nb, false);
   auto others = [&](const Eigen::VectorXd& zz, Eigen::VectorXd& g) {
     tr.at(zz);
-    monitor.evaluate(tr.system(), tr.unknowns(zz), 1.0, g, nullptr);
-    for (std::size_t i = 0; i < monitor.functions().size(); ++i)
-      if (ignored[i] || !is_terminal(monitor.functions()[i].kind)) g[static_cast<Eigen::Index>(i)] = 1.0;
+    Eigen::VectorXd ga, gb;
+    monitor.evaluate(tr.system(), tr.unknowns(zz), 1.0, ga, nullptr);
+    g = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(nf + nb));
+    g.head(static_cast<Eigen::Index>(nf)) = ga;
+    if (beyond_monitor) {
+      Event here = e;
+      here.unknowns = tr.unknowns(zz);
+      if (const auto b = orbit_beyond(tr.system(), here)) {
+        const EquationSystem sb(b->first, tr.system().parameters());
+        beyond_monitor->evaluate(sb, b->second, 1.0, gb, nullptr);
+        g.tail(static_cast<Eigen::Index>(nb)) = gb;
+      }
+    }
+    // Besides the structural events, the orbit's own loss of stability (an eigenvalue through +1
+    // or -1: a fold or a period doubling) ends the curve as a boundary of stable structures.
+    for (std::size_t i = 0; i < nf + nb; ++i) {
+      const EventKind k = i < nf ? monitor.functions()[i].kind : beyond_monitor->functions()[i - nf].kind;
+      const bool local = i < nf && (k == EventKind::saddle_node || k == EventKind::period_doubling);
+      if (ignored[i] || (!is_terminal(k) && !local)) g[static_cast<Eigen::Index>(i)] = 1.0;
+    }
   };
   {
     Eigen::VectorXd g0;
     others(z, g0);
-    for (std::size_t i = 0; i < ignored.size(); ++i) ignored[i] = std::abs(g0[static_cast<Eigen::Index>(i)]) < 1e-6;
+    for (std::size_t i = 0; i < ignored.size(); ++i) ignored[i] = std::abs(g0[static_cast<Eigen::Index>(i)]) < 1e-6 || g0[static_cast<Eigen::Index>(i)] < 0.0;
   }
   Eigen::VectorXd t0;
   {
@@ -282,6 +305,7 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
     if (!tr.tangent(z, ex, t0)) return std::nullopt;
   }
   std::vector<std::array<double, 2>> halves[2];
+  std::vector<Eigen::VectorXd> orbit_halves[2];
   for (int dir = 0; dir < 2; ++dir) {
     Eigen::VectorXd zc = z, t = dir == 0 ? t0 : Eigen::VectorXd(-t0), g;
     others(zc, g);
@@ -322,18 +346,23 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
           else sr = sm, zr = zm;
         }
         halves[dir].push_back({tr.lambda_x(zr), tr.lambda_y(zr)});
-        const EventFunction& f = monitor.functions()[static_cast<std::size_t>(hit)];
-        curve.codim2.push_back(Codim2Point{tr.lambda_x(zr), tr.lambda_y(zr), e.kind, f.kind, f.what});
-        why = "a codimension-two point: " + std::string(event_kind_name(f.kind)) + " (" + f.what + ") at once";
+        orbit_halves[dir].push_back(tr.unknowns(zr));
+        const std::size_t hi = static_cast<std::size_t>(hit);
+        const EventFunction& f = hi < nf ? monitor.functions()[hi] : beyond_monitor->functions()[hi - nf];
+        const std::string side = hi < nf ? s.str() : e.next->str();
+        curve.codim2.push_back(Codim2Point{tr.lambda_x(zr), tr.lambda_y(zr), e.kind, f.kind, f.what + " of " + side});
+        why = "a codimension-two point: " + std::string(event_kind_name(f.kind)) + " (" + f.what + " of " + side + ") at once";
         break;
       }
       const double x = tr.lambda_x(zn), y = tr.lambda_y(zn);
       if (!w.contains(x, y)) {
         halves[dir].push_back({x, y});
+        orbit_halves[dir].push_back(tr.unknowns(zn));
         why = "the curve leaves the window";
         break;
       }
       halves[dir].push_back({x, y});
+      orbit_halves[dir].push_back(tr.unknowns(zn));
       zc = zn;
       t = tn;
       g = gn;
@@ -344,7 +373,55 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
   for (auto it = halves[1].rbegin(); it != halves[1].rend(); ++it) curve.points.push_back(*it);
   curve.points.push_back({tr.lambda_x(z), tr.lambda_y(z)});
   curve.points.insert(curve.points.end(), halves[0].begin(), halves[0].end());
+  for (auto it = orbit_halves[1].rbegin(); it != orbit_halves[1].rend(); ++it) curve.orbits.push_back(*it);
+  curve.orbits.push_back(tr.unknowns(z));
+  curve.orbits.insert(curve.orbits.end(), orbit_halves[0].begin(), orbit_halves[0].end());
+  curve.start = e;
+  curve.params = sys0.parameters();
+  curve.window = w;
+  curve.options = o;
   return curve;
+}
+
+std::optional<double> curve_crossing(const EventCurve& c, double y) {
+  // The curve point nearest y among those bracketing it.
+  std::optional<std::size_t> best;
+  for (std::size_t i = 0; i + 1 < c.points.size(); ++i) {
+    const double a = c.points[i][1], b = c.points[i + 1][1];
+    if ((a - y) * (b - y) > 0.0) continue;
+    const std::size_t j = std::abs(a - y) <= std::abs(b - y) ? i : i + 1;
+    if (!best || std::abs(c.points[j][1] - y) < std::abs(c.points[*best][1] - y)) best = j;
+  }
+  if (!best) return std::nullopt;
+  // Restart from the start event's definition with the stored orbit and parameters there.
+  Parameters p = c.params;
+  p.set(c.window.x, c.points[*best][0]);
+  p.set(c.window.y, c.points[*best][1]);
+  const EquationSystem sys(c.structure, p);
+  Event e = c.start;
+  e.unknowns = c.orbits[*best];
+  const std::size_t n = c.structure.size();
+  Defining d{e.kind, e.where % n, e.beta, e.at_end};
+  d.where_is_stick = c.structure.map(d.where) == 0;
+  double extra = 0.0;
+  if (d.extra() == Extra::contact_time) {
+    const FlightMap flight(p, c.structure.map(d.where));
+    const auto minima = flight.interior_minima(e.unknowns[2 * d.where], p.V, e.unknowns[2 * d.where + 1],
+                                               sys.duration(e.unknowns, d.where), sys.contact_order(d.where) == 2);
+    if (minima.empty()) return std::nullopt;
+    extra = std::min_element(minima.begin(), minima.end(), [](const auto& a, const auto& b) { return a.g < b.g; })->t;
+  } else if (d.extra() == Extra::touch_phase) {
+    extra = StickMap(p).interior_touch(e.unknowns[2 * d.where], e.unknowns[2 * d.where + 1], sys.duration(e.unknowns, d.where), d.beta);
+  }
+  CurveTracker tr(sys, d, c.window, c.options);
+  const Eigen::VectorXd z0 = tr.scaled(e.unknowns, extra, c.points[*best][0], c.points[*best][1]);
+  Eigen::VectorXd target = tr.scaled(e.unknowns, extra, c.points[*best][0], y);
+  Eigen::VectorXd ey = Eigen::VectorXd::Zero(tr.size());
+  ey[tr.size() - 1] = 1.0;
+  Eigen::VectorXd z = z0;
+  z[tr.size() - 1] = target[tr.size() - 1];
+  if (!tr.correct(z, target, ey, 1e-12)) return std::nullopt;
+  return tr.lambda_x(z);
 }
 
 }  // namespace stickslip

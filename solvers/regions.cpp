@@ -9,6 +9,7 @@
 #include "stickslip/error.hpp"
 #include "stickslip/rewrite.hpp"
 #include "stickslip/simulator.hpp"
+#include "stickslip/solve.hpp"
 
 namespace stickslip {
 
@@ -187,19 +188,38 @@ RegionMap map_regions(const Parameters& p0, const RegionsOptions& o) {
       std::string predicted;
       for (const std::string& o : options) predicted += (predicted.empty() ? "" : " or ") + o;
       CheckResult::Disagreement d{x, y, predicted.empty() ? "undecided" : predicted, seen, ""};
-      const auto doubled_of = [&](const std::vector<std::string>& set) {
-        if (!periodic) return false;
-        for (const std::string& a : set) {
+      // Explained by solving, at this point, the structures the map predicts: one that is an
+      // admissible stable orbit here coexists with what the simulator found from rest; one that is
+      // unstable through an eigenvalue below -1 has period-doubled into it.
+      if (seen == "not periodic") {
+        d.explanation = "the simulation does not settle (" + r.steady.reason + ")";
+      } else if (options.empty()) {
+        d.explanation = "the curves found do not decide this point (a curve ends at a codimension-two point nearby)";
+      } else {
+        d.explanation = "unexplained";
+        const Structure found = Structure::from_maps(r.steady.maps, r.steady.periods);
+        for (const std::string& a : options) {
           if (a == "NM") continue;
-          const Structure s = Structure::parse(a.substr(0, a.find(',')));
-          if (Structure::from_maps(r.steady.maps, r.steady.periods) == doubled(s)) return true;
+          const Structure sa = Structure::parse(a.substr(0, a.find(',')));
+          SolveOptions so2;
+          so2.use_simulation = false;
+          const Orbit orb = solve(sa, q, so2);
+          if (!orb.ok()) continue;
+          const auto& l = orb.stability.eigenvalues;
+          std::ostringstream os;
+          if (orb.stability.stable) {
+            os << "coexistence: " << a << " is an admissible stable orbit here too (|lambda| = " << orb.stability.spectral_radius
+               << "); from rest the simulator settles on " << seen;
+          } else if (found == doubled(sa) && l[0].imag() == 0.0 && std::min(l[0].real(), l[1].real()) < -1.0) {
+            os << "period doubling: " << a << " exists here but is unstable (eigenvalue "
+               << std::min(l[0].real(), l[1].real()) << "); the simulator settles on the doubled orbit " << seen;
+          } else {
+            continue;
+          }
+          d.explanation = os.str();
+          break;
         }
-        return false;
-      };
-      if (seen == "not periodic") d.explanation = "the simulation does not settle (" + r.steady.reason + ")";
-      else if (predicted.empty()) d.explanation = "the curves found do not decide this point (a curve ends at a codimension-two point nearby)";
-      else if (doubled_of(options)) d.explanation = "the region's orbit has period-doubled here (a local bifurcation the map does not draw)";
-      else d.explanation = "unexplained";
+      }
       ck.disagreements.push_back(d);
     }
     map.check = ck;

@@ -8,6 +8,7 @@
 // events at once), which is located and ends it; so does leaving the window.
 #pragma once
 
+#include <Eigen/Dense>
 #include <array>
 #include <optional>
 #include <string>
@@ -46,13 +47,23 @@ struct EventCurve {
   Structure structure = Structure::parse("21");  // the structure whose equations are continued
   std::optional<Structure> beyond;               // the structure on the other side
   std::vector<std::array<double, 2>> points;     // (x, y), in order along the curve
+  std::vector<Eigen::VectorXd> orbits;           // the orbit (unknowns of `structure`) at each point
   std::vector<Codim2Point> codim2;
   std::string ends[2];             // why each direction stopped
+  // What it was continued from, so that it can be refined later (curve_crossing).
+  Event start;
+  Parameters params;
+  Window window;
+  EventCurveOptions options;
 };
 
 // Continues event e of an orbit of sys (at its parameters) in the window's two parameters.
 // Nullopt when the event has no defining equation here (a fold, say) or the start does not converge.
 std::optional<EventCurve> continue_event(const EquationSystem& sys, const Event& e, const Window& w,
                                          const EventCurveOptions& options = {});
+
+// Where the curve crosses y = const, refined onto the curve from its nearest point (the augmented
+// equations solved with y fixed); nullopt when it does not cross there.
+std::optional<double> curve_crossing(const EventCurve& c, double y);
 
 }  // namespace stickslip
