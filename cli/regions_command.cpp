@@ -122,7 +122,9 @@ class Regions : public Command {
     sub_->add_option("--xrange", xrange_, "A,B")->required();
     sub_->add_option("--yrange", yrange_, "C,D")->required();
     sub_->add_option("--lines", lines_, "atlases along y = const used to seed and label (default 12)");
+    sub_->add_option("--columns", columns_, "atlases along x = const that seed curves crossing no line (default 12)");
     sub_->add_option("--check", check_, "simulate at M random points and compare with the map");
+    sub_->add_option("--seed", seed_, "of the random check points (default 1)");
     sub_->add_option("--plot", plot_, "draw the region map (PNG)");
     sub_->add_option("--csv", csv_, "write the curves: curve, event, x, y");
   }
@@ -137,7 +139,9 @@ class Regions : public Command {
     RegionsOptions o;
     o.window = Window{*px, *py, xr[0], xr[1], yr[0], yr[1]};
     o.lines = lines_;
+    o.columns = columns_;
     o.check_points = check_;
+    o.seed = seed_;
     const RegionMap m = map_regions(scene.params, o);
     if (!csv_.empty()) {
       std::ofstream out(csv_);
@@ -164,7 +168,7 @@ class Regions : public Command {
     for (const EventCurve& c : m.curves) codim2 += c.codim2.size();
     std::cout << "regions in (" << x_ << ", " << y_ << ") over [" << num(xr[0]) << ", " << num(xr[1]) << "] x [" << num(yr[0])
               << ", " << num(yr[1]) << "]: " << m.curves.size() << " event curves, " << codim2 << " codimension-two points, "
-              << m.lines.size() << " atlas lines, " << fixed(m.time_ms, 0) << " ms\n";
+              << m.lines.size() << " atlas lines, " << m.column_values.size() << " columns, " << fixed(m.time_ms, 0) << " ms\n";
     for (const EventCurve& c : m.curves)
       std::cout << "  " << event_kind_name(c.kind) << " between " << c.structure.str() << " and "
                 << (c.beyond ? c.beyond->str() : "NM") << ": " << c.points.size() << " points from (" << num(c.points.front()[0], 6)
@@ -184,7 +188,8 @@ class Regions : public Command {
   CLI::App* sub_ = nullptr;
   SceneOptions scene_;
   std::string x_ = "omega", y_, xrange_, yrange_, plot_, csv_;
-  int lines_ = 12, check_ = 0;
+  int lines_ = 12, columns_ = 12, check_ = 0;
+  unsigned seed_ = 1;
 };
 
 }  // namespace

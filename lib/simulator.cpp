@@ -1,6 +1,7 @@
 #include "stickslip/simulator.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -214,33 +215,58 @@ SimulationResult simulate(const Parameters& p, const State& initial, const Simul
   return r;
 }
 
+namespace {
+
+// The closure of the last 2n switching points ending before index `end` (a repeat of n maps):
+// the largest relative change in x and in phase over one repeat, with the repeat's periods N.
+// Nullopt when the maps do not repeat or the phases do not advance by whole periods.
+std::optional<std::pair<double, long>> repeat_closure(const std::vector<SwitchingPoint>& pts, long end, long n) {
+  if (end < 2 * n) return std::nullopt;
+  long N = -1;
+  double closure = 0.0;
+  for (long j = end - n; j < end; ++j) {
+    const SwitchingPoint& a = pts[j - n];
+    const SwitchingPoint& b = pts[j];
+    if (a.map != b.map) return std::nullopt;
+    const double dphi = b.phase - a.phase;
+    const long Nj = std::lround(dphi / kTwoPi);
+    if (Nj < 1 || (N >= 0 && Nj != N)) return std::nullopt;
+    N = Nj;
+    closure = std::max({closure, std::abs(b.x - a.x) / (1.0 + std::abs(b.x)), std::abs(dphi - kTwoPi * Nj) / (kTwoPi * Nj)});
+  }
+  return std::make_pair(closure, N);
+}
+
+// A repeat of n maps whose word is a shorter word repeated may be a transient still converging to
+// that shorter orbit (a multiplier near -1 alternates, so every second return closes first). The
+// shorter repeat's closure tells: a genuine orbit of n maps keeps it (it measures the orbit), a
+// transient shrinks it. Shrinking by a tenth over the last 20 repeats of n is not settled yet; a
+// genuine orbit still converging itself is only delayed by this.
+bool shorter_orbit_converging(const std::vector<SwitchingPoint>& pts, long n) {
+  const long J = static_cast<long>(pts.size());
+  for (long m = 1; m < n; ++m) {
+    if (n % m) continue;
+    const auto now = repeat_closure(pts, J, m);
+    if (!now) continue;  // the word is not a repetition of m maps
+    const long back = std::min<long>(20, (J - 2 * m) / n);
+    if (back < 1) return true;  // too short a history to tell
+    const auto past = repeat_closure(pts, J - back * n, m);
+    if (past && now->first < 0.9 * past->first) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 SteadyState detect_steady_state(const std::vector<SwitchingPoint>& pts, const SimulateOptions& options) {
   SteadyState best;
   best.kind = SteadyKind::unsettled;
   best.closure = INFINITY;
   const long J = static_cast<long>(pts.size());
   for (long n = 1; n <= options.max_word && 3 * n <= J; ++n) {
-    long N = -1;
-    double closure = 0.0;
-    bool ok = true;
-    for (long j = J - 2 * n; j < J && ok; ++j) {
-      const SwitchingPoint& a = pts[j - n];
-      const SwitchingPoint& b = pts[j];
-      if (a.map != b.map) {
-        ok = false;
-        break;
-      }
-      const double dphi = b.phase - a.phase;
-      const long Nj = std::lround(dphi / kTwoPi);
-      if (Nj < 1 || (N >= 0 && Nj != N)) {
-        ok = false;
-        break;
-      }
-      N = Nj;
-      closure = std::max({closure, std::abs(b.x - a.x) / (1.0 + std::abs(b.x)),
-                          std::abs(dphi - kTwoPi * Nj) / (kTwoPi * Nj)});
-    }
-    if (!ok) continue;
+    const auto c = repeat_closure(pts, J, n);
+    if (!c) continue;
+    const auto [closure, N] = *c;
     if (closure < best.closure) {
       best.closure = closure;
       best.periods = static_cast<int>(N);
@@ -248,7 +274,7 @@ SteadyState detect_steady_state(const std::vector<SwitchingPoint>& pts, const Si
       best.points.assign(pts.end() - n, pts.end());
       for (const SwitchingPoint& s : best.points) best.maps.push_back(s.map);
     }
-    if (closure <= options.tolerance) {
+    if (closure <= options.tolerance && !shorter_orbit_converging(pts, n)) {
       best.kind = SteadyKind::periodic;
       // The last point's map may not have ended: take durations from the previous repeat.
       for (long k = 0; k < n; ++k) best.points[k].duration = pts[J - 2 * n + k].duration;

@@ -15,6 +15,7 @@ namespace stickslip {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr double kPole = 1e4;  // |det DP ± tr DP + 1| beyond this is near a pole, not a zero
 enum Slot { kV = 0, kA0, kOmega, kD1, kD2, kB1, kB2, kC1, kC2, kSlots };
 
 int slot(Param q) {
@@ -106,6 +107,18 @@ class CurveTracker {
   Eigen::Index size() const { return size_; }
   double lambda_x(const Eigen::VectorXd& z) const { return to_param(z[size_ - 2] * weights_[size_ - 2], w_.log_x()); }
   double lambda_y(const Eigen::VectorXd& z) const { return to_param(z[size_ - 1] * weights_[size_ - 1], w_.log_y()); }
+  double extra(const Eigen::VectorXd& z) const { return d_.rows() == 2 ? z[static_cast<Eigen::Index>(2 * n_)] * weights_[static_cast<Eigen::Index>(2 * n_)] : 0.0; }
+  // For a grazing inside a flight or a touch inside a stick: the extra unknown's distance to
+  // either end of its segment, as fractions of it (both positive while the contact is inside).
+  std::array<double, 2> inside(const Eigen::VectorXd& z) const {
+    if (d_.rows() == 1) return {1.0, 1.0};
+    const Eigen::VectorXd u = unknowns(z);
+    const std::size_t k = d_.where % n_;
+    const double tau = sys_.duration(u, k);
+    if (d_.extra() == Extra::contact_time) return {extra(z) / tau, 1.0 - extra(z) / tau};
+    const double start = sys_.point(u, k)[1], span = tau * sys_.parameters().omega;
+    return {(extra(z) - start) / span, 1.0 - (extra(z) - start) / span};
+  }
   Eigen::VectorXd unknowns(const Eigen::VectorXd& z) const {
     return z.head(static_cast<Eigen::Index>(2 * n_)).cwiseProduct(weights_.head(static_cast<Eigen::Index>(2 * n_)));
   }
@@ -267,22 +280,31 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
   const std::size_t nf = monitor.functions().size();
   const std::size_t nb = beyond_monitor ? beyond_monitor->functions().size() : 0;
   // The other terminal functions of both, watched for a codimension-two point. Those that vanish
-  // at the start with the curve's own are the same event seen twice (a stick that vanishes also
-  // fails to start; the new zero-length segment on the far side) and are left out.
-  std::vector<bool> ignored(nf + nb, false);
-  auto others = [&](const Eigen::VectorXd& zz, Eigen::VectorXd& g) {
+  // at the start with the curve's own are either the same event seen twice (a stick that vanishes
+  // also fails to start; the new zero-length segment on the far side), which stay zero and are
+  // left out, or, for a curve started at a codimension-two point, the event met there, which
+  // decides each direction after its first step: negative, the structure is not admissible there
+  // and that half ends at once; positive, it is watched again.
+  // Last, two more: the contact (time or phase) of a grazing or touch stays inside its segment;
+  // where it reaches an end the event turns into another (a grazing at the flight's end, say).
+  const std::size_t ng = nf + nb + 2;
+  std::vector<bool> ignored(ng, false), zero_at_start(ng, false);
+  auto values = [&](const Eigen::VectorXd& zz, Eigen::VectorXd& g) {
     tr.at(zz);
     Eigen::VectorXd ga, gb;
     monitor.evaluate(tr.system(), tr.unknowns(zz), 1.0, ga, nullptr);
-    g = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(nf + nb));
+    g = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(ng));
     g.head(static_cast<Eigen::Index>(nf)) = ga;
+    const std::array<double, 2> in = tr.inside(zz);
+    g[static_cast<Eigen::Index>(nf + nb)] = in[0];
+    g[static_cast<Eigen::Index>(nf + nb + 1)] = in[1];
     if (beyond_monitor) {
       Event here = e;
       here.unknowns = tr.unknowns(zz);
       if (const auto b = orbit_beyond(tr.system(), here)) {
         const EquationSystem sb(b->first, tr.system().parameters());
         beyond_monitor->evaluate(sb, b->second, 1.0, gb, nullptr);
-        g.tail(static_cast<Eigen::Index>(nb)) = gb;
+        g.segment(static_cast<Eigen::Index>(nf), static_cast<Eigen::Index>(nb)) = gb;
       }
     }
     // Besides the structural events, the orbit's own loss of stability (an eigenvalue through +1
@@ -290,14 +312,26 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
     for (std::size_t i = 0; i < nf + nb; ++i) {
       const EventKind k = i < nf ? monitor.functions()[i].kind : beyond_monitor->functions()[i - nf].kind;
       const bool local = i < nf && (k == EventKind::saddle_node || k == EventKind::period_doubling);
-      if (ignored[i] || (!is_terminal(k) && !local)) g[static_cast<Eigen::Index>(i)] = 1.0;
+      if (!is_terminal(k) && !local) g[static_cast<Eigen::Index>(i)] = 1.0;
     }
+  };
+  auto stability_function = [&](std::size_t i) {
+    return i < nf && (monitor.functions()[i].kind == EventKind::saddle_node || monitor.functions()[i].kind == EventKind::period_doubling);
+  };
+  auto others = [&](const Eigen::VectorXd& zz, Eigen::VectorXd& g) {
+    values(zz, g);
+    for (std::size_t i = 0; i < ng; ++i)
+      if (ignored[i]) g[static_cast<Eigen::Index>(i)] = 1.0;
   };
   {
     Eigen::VectorXd g0;
-    others(z, g0);
-    for (std::size_t i = 0; i < ignored.size(); ++i) ignored[i] = std::abs(g0[static_cast<Eigen::Index>(i)]) < 1e-6 || g0[static_cast<Eigen::Index>(i)] < 0.0;
+    values(z, g0);
+    for (std::size_t i = 0; i < ignored.size(); ++i) {
+      zero_at_start[i] = std::abs(g0[static_cast<Eigen::Index>(i)]) < 1e-6;
+      ignored[i] = zero_at_start[i] || g0[static_cast<Eigen::Index>(i)] < 0.0;
+    }
   }
+  const std::vector<bool> ignored_at_start = ignored;
   Eigen::VectorXd t0;
   {
     Eigen::VectorXd ex = Eigen::VectorXd::Zero(tr.size());
@@ -307,6 +341,8 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
   std::vector<std::array<double, 2>> halves[2];
   std::vector<Eigen::VectorXd> orbit_halves[2];
   for (int dir = 0; dir < 2; ++dir) {
+    ignored = ignored_at_start;
+    bool first_step = true;
     Eigen::VectorXd zc = z, t = dir == 0 ? t0 : Eigen::VectorXd(-t0), g;
     others(zc, g);
     double h = o.initial_step;
@@ -326,11 +362,29 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
         }
         continue;
       }
+      if (first_step) {
+        first_step = false;
+        Eigen::VectorXd gr;
+        values(zn, gr);
+        bool virtual_side = false;
+        for (std::size_t i = 0; i < ng; ++i) {
+          const double v = gr[static_cast<Eigen::Index>(i)];
+          if (!zero_at_start[i] || std::abs(v) < 1e-8) continue;
+          if (v < 0.0) virtual_side = true;
+          else ignored[i] = false;
+        }
+        if (virtual_side) {
+          why = "the structure is not admissible on this side of the start (a codimension-two point)";
+          break;
+        }
+      }
       others(zn, gn);
       // A codimension-two point: another event function vanishes here too. Bisect in arclength.
       Eigen::Index hit = -1;
+      // The stability functions also change sign through a pole (DP unbounded where a segment's
+      // end is tangential); only a change between moderate values is a zero.
       for (Eigen::Index i = 0; i < gn.size(); ++i)
-        if (g[i] > 0.0 && gn[i] <= 0.0) hit = i;
+        if (g[i] > 0.0 && gn[i] <= 0.0 && (!stability_function(static_cast<std::size_t>(i)) || std::max(g[i], -gn[i]) < kPole)) hit = i;
       if (hit >= 0) {
         double sl = 0.0, sr = h;
         Eigen::VectorXd zl = zc, zr = zn, zm;
@@ -348,9 +402,41 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
         halves[dir].push_back({tr.lambda_x(zr), tr.lambda_y(zr)});
         orbit_halves[dir].push_back(tr.unknowns(zr));
         const std::size_t hi = static_cast<std::size_t>(hit);
+        if (hi >= nf + nb) {  // the contact reached an end of its segment
+          halves[dir].push_back({tr.lambda_x(zr), tr.lambda_y(zr)});
+          orbit_halves[dir].push_back(tr.unknowns(zr));
+          const std::string what = d.extra() == Extra::contact_time ? "the grazing contact reaches an end of its flight"
+                                                                    : "the touch reaches an end of its stick";
+          curve.codim2.push_back(Codim2Point{tr.lambda_x(zr), tr.lambda_y(zr), e.kind, e.kind, what, std::nullopt});
+          why = "a codimension-two point: " + what;
+          break;
+        }
         const EventFunction& f = hi < nf ? monitor.functions()[hi] : beyond_monitor->functions()[hi - nf];
         const std::string side = hi < nf ? s.str() : e.next->str();
-        curve.codim2.push_back(Codim2Point{tr.lambda_x(zr), tr.lambda_y(zr), e.kind, f.kind, f.what + " of " + side});
+        Codim2Point c2{tr.lambda_x(zr), tr.lambda_y(zr), e.kind, f.kind, f.what + " of " + side, std::nullopt};
+        if (is_terminal(f.kind)) {
+          Event m;
+          m.kind = f.kind;
+          m.value = c2.x;
+          m.where = f.where;
+          m.detail = f.what;
+          m.beta = f.beta;
+          m.at_end = f.at_end;
+          m.next = hi < nf ? monitor.next_structure(hi) : beyond_monitor->next_structure(hi - nf);
+          tr.at(zr);
+          if (hi < nf) {
+            m.unknowns = tr.unknowns(zr);
+            c2.meeting.emplace(s, m);
+          } else {
+            Event here = e;
+            here.unknowns = tr.unknowns(zr);
+            if (const auto b = orbit_beyond(tr.system(), here)) {
+              m.unknowns = b->second;
+              c2.meeting.emplace(b->first, m);
+            }
+          }
+        }
+        curve.codim2.push_back(c2);
         why = "a codimension-two point: " + std::string(event_kind_name(f.kind)) + " (" + f.what + " of " + side + ") at once";
         break;
       }

@@ -1,6 +1,7 @@
 #include "stickslip/regions.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <random>
@@ -17,6 +18,8 @@ namespace {
 
 double coord(double v, bool log) { return log ? std::log(v) : v; }
 
+constexpr std::size_t kMaxCurves = 400;  // a guard against curves spawning curves without end
+
 std::string label_of(const Structure& s) { return s.describe(); }
 
 // The stable branches of an atlas at x.
@@ -32,6 +35,25 @@ std::vector<const Branch*> stable_at(const Atlas& a, double x) {
   return out;
 }
 
+// Whether a simulated steady state of a doubled word is an orbit of its own, not the shorter
+// orbit traversed twice: its equations seeded by the simulated points converge to one whose two
+// halves differ.
+bool distinct_doubled(const Structure& found, const SteadyState& st, const Parameters& q) {
+  const std::size_t n = found.size();
+  Eigen::VectorXd u(2 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    u[2 * k] = st.points[k].x;
+    u[2 * k + 1] = st.points[k].phase;
+  }
+  u = rotate_unknowns(u, 0, found.periods());
+  EquationSystem sys(found, q);
+  SolveOptions so;
+  if (!converge(sys, u, so).converged()) return false;
+  double gap = 0.0;
+  for (std::size_t k = 0; k < n / 2; ++k) gap = std::max(gap, std::abs(u[2 * k] - u[2 * (k + n / 2)]) / (1.0 + std::abs(u[2 * k])));
+  return gap > 1e-7;
+}
+
 }  // namespace
 
 bool RegionsOptions::is_valid(std::string* why) const {
@@ -43,38 +65,80 @@ bool RegionsOptions::is_valid(std::string* why) const {
   if (w.x == w.y) return fail("--x and --y must be different parameters");
   if (!(std::isfinite(w.x0) && std::isfinite(w.x1) && w.x0 < w.x1)) return fail("--xrange must be two finite values A,B with A < B");
   if (!(std::isfinite(w.y0) && std::isfinite(w.y1) && w.y0 < w.y1)) return fail("--yrange must be two finite values C,D with C < D");
-  if (lines < 0 || lines > 200) return fail("lines must be in [0, 200]");
+  if (lines < 0 || lines > 200) return fail("--lines " + std::to_string(lines) + " must be in [0, 200]");
+  if (columns < 0 || columns > 200) return fail("--columns " + std::to_string(columns) + " must be in [0, 200]");
   if (check_points < 0 || check_points > 1000000) return fail("--check " + std::to_string(check_points) + " must be in [0, 1e6]");
   return atlas.is_valid(why);
 }
 
-std::vector<std::string> RegionMap::structures_at(double x, double y) const {
-  // The nearest atlas line, the structures there, then the curves crossed on the way to y.
-  if (lines.empty()) return {};
-  const bool lx = window.log_x(), ly = window.log_y();
-  std::size_t j = 0;
-  for (std::size_t i = 1; i < lines.size(); ++i)
-    if (std::abs(coord(line_values[i], ly) - coord(y, ly)) < std::abs(coord(line_values[j], ly) - coord(y, ly))) j = i;
-  std::vector<std::string> set;
-  for (const Branch* b : stable_at(lines[j], x)) set.push_back(label_of(b->structure));
-  if (set.empty()) set.push_back("NM");
-  const double yj = coord(line_values[j], ly), yp = coord(y, ly), cx = coord(x, lx);
-  struct Crossing {
-    double d;
-    const EventCurve* c;
-  };
-  std::vector<Crossing> crossings;
+namespace {
+
+// Where the curves cross the vertical line at cx (scaled coordinates), as (height, curve).
+std::vector<std::pair<double, const EventCurve*>> column_crossings(const std::vector<EventCurve>& curves, double cx,
+                                                                  bool lx, bool ly) {
+  std::vector<std::pair<double, const EventCurve*>> out;
   for (const EventCurve& c : curves)
     for (std::size_t i = 0; i + 1 < c.points.size(); ++i) {
       const double ax = coord(c.points[i][0], lx), bx = coord(c.points[i + 1][0], lx);
       if ((cx < std::min(ax, bx)) || (cx >= std::max(ax, bx)) || ax == bx) continue;
       const double ay = coord(c.points[i][1], ly), by = coord(c.points[i + 1][1], ly);
-      const double yc = ay + (by - ay) * (cx - ax) / (bx - ax);
-      if (yc > std::min(yj, yp) && yc < std::max(yj, yp)) crossings.push_back({std::abs(yc - yj), &c});
+      out.emplace_back(ay + (by - ay) * (cx - ax) / (bx - ax), &c);
     }
-  std::sort(crossings.begin(), crossings.end(), [](const Crossing& a, const Crossing& b) { return a.d < b.d; });
-  for (const Crossing& k : crossings) {
-    const std::string a = label_of(k.c->structure), b = k.c->beyond ? label_of(*k.c->beyond) : "NM";
+  return out;
+}
+
+std::vector<std::string> stable_set(const Atlas& a, double x) {
+  std::vector<std::string> set;
+  for (const Branch* b : stable_at(a, x)) set.push_back(label_of(b->structure));
+  if (set.empty()) set.push_back("NM");
+  std::sort(set.begin(), set.end());
+  return set;
+}
+
+}  // namespace
+
+std::vector<std::string> RegionMap::structures_at(double x, double y) const {
+  if (lines.empty()) return {};
+  const bool lx = window.log_x(), ly = window.log_y();
+  const double cx = coord(x, lx), cy = coord(y, ly);
+  const auto cuts = column_crossings(curves, cx, lx, ly);
+  // A line that reaches (x, y) without crossing a curve labels it directly: of those, the nearest.
+  {
+    std::optional<std::size_t> best;
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      const double yl = coord(line_values[i], ly);
+      const bool clear = std::none_of(cuts.begin(), cuts.end(), [&](const auto& k) {
+        return k.first > std::min(yl, cy) && k.first < std::max(yl, cy);
+      });
+      if (clear && (!best || std::abs(yl - cy) < std::abs(coord(line_values[*best], ly) - cy))) best = i;
+    }
+    if (best) return stable_set(lines[*best], x);
+  }
+  // Otherwise the nearest atlas line, the structures there, then the curves crossed on the way
+  // (each swaps its two structures).
+  std::size_t j = 0;
+  for (std::size_t i = 1; i < lines.size(); ++i)
+    if (std::abs(coord(line_values[i], ly) - cy) < std::abs(coord(line_values[j], ly) - cy)) j = i;
+  std::vector<std::string> set = stable_set(lines[j], x);
+  const double yj = coord(line_values[j], ly);
+  std::vector<std::pair<double, const EventCurve*>> crossings;
+  for (const auto& [h, c] : cuts)
+    if (h > std::min(yj, cy) && h < std::max(yj, cy)) crossings.emplace_back(std::abs(h - yj), c);
+  std::sort(crossings.begin(), crossings.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  // One boundary continued twice (from either side, or from two starts) is crossed once: drop a
+  // crossing of the same two structures right after another (within 1e-3 in scaled y).
+  auto pair_of = [](const EventCurve* c) {
+    std::array<std::string, 2> p{label_of(c->structure), c->beyond ? label_of(*c->beyond) : "NM"};
+    std::sort(p.begin(), p.end());
+    return p;
+  };
+  for (std::size_t i = 1; i < crossings.size();)
+    if (crossings[i].first - crossings[i - 1].first < 1e-3 && pair_of(crossings[i].second) == pair_of(crossings[i - 1].second))
+      crossings.erase(crossings.begin() + static_cast<std::ptrdiff_t>(i));
+    else
+      ++i;
+  for (const auto& [d, c] : crossings) {
+    const std::string a = label_of(c->structure), b = c->beyond ? label_of(*c->beyond) : "NM";
     bool swapped = false;
     for (std::string& s : set) {
       if (s == a) s = b, swapped = true;
@@ -107,9 +171,14 @@ RegionMap map_regions(const Parameters& p0, const RegionsOptions& o) {
   std::vector<double> ys;
   const double y_scene = p0.get(w.y);
   if (y_scene > w.y0 && y_scene < w.y1) ys.push_back(y_scene);
+  // The window's own edges too, so that points near them are labelled from a line next to them.
   for (int i = 0; i < o.lines; ++i) {
     const double f = (i + 0.5) / o.lines;
     ys.push_back(w.log_y() ? w.y0 * std::pow(w.y1 / w.y0, f) : w.y0 + f * (w.y1 - w.y0));
+  }
+  if (o.lines > 0) {
+    ys.push_back(w.y0);
+    ys.push_back(w.y1);
   }
   AtlasOptions ao = o.atlas;
   ao.param = w.x;
@@ -121,17 +190,19 @@ RegionMap map_regions(const Parameters& p0, const RegionsOptions& o) {
   }
   // Every event on every line starts a curve, unless a curve found already passes through it
   // (the same boundary seen from its other side, or from another line).
-  auto near_curve = [&](double x, double y) {
+  auto passes_near = [&](const EventCurve& c, double x, double y) {
     const double cx = coord(x, w.log_x()), cy = coord(y, w.log_y());
-    for (const EventCurve& c : map.curves)
-      for (std::size_t i = 0; i + 1 < c.points.size(); ++i) {
-        const double ax = coord(c.points[i][0], w.log_x()), ay = coord(c.points[i][1], w.log_y());
-        const double bx = coord(c.points[i + 1][0], w.log_x()), by = coord(c.points[i + 1][1], w.log_y());
-        const double dx = bx - ax, dy = by - ay, len2 = dx * dx + dy * dy;
-        const double f = len2 > 0.0 ? std::clamp(((cx - ax) * dx + (cy - ay) * dy) / len2, 0.0, 1.0) : 0.0;
-        if (std::hypot(ax + f * dx - cx, ay + f * dy - cy) < 1e-4) return true;
-      }
+    for (std::size_t i = 0; i + 1 < c.points.size(); ++i) {
+      const double ax = coord(c.points[i][0], w.log_x()), ay = coord(c.points[i][1], w.log_y());
+      const double bx = coord(c.points[i + 1][0], w.log_x()), by = coord(c.points[i + 1][1], w.log_y());
+      const double dx = bx - ax, dy = by - ay, len2 = dx * dx + dy * dy;
+      const double f = len2 > 0.0 ? std::clamp(((cx - ax) * dx + (cy - ay) * dy) / len2, 0.0, 1.0) : 0.0;
+      if (std::hypot(ax + f * dx - cx, ay + f * dy - cy) < 1e-4) return true;
+    }
     return false;
+  };
+  auto near_curve = [&](double x, double y) {
+    return std::any_of(map.curves.begin(), map.curves.end(), [&](const EventCurve& c) { return passes_near(c, x, y); });
   };
   for (std::size_t j = 0; j < map.lines.size(); ++j) {
     for (const AtlasBranch& b : map.lines[j].branches)
@@ -152,6 +223,47 @@ RegionMap map_regions(const Parameters& p0, const RegionsOptions& o) {
     for (const auto& [lo, hi] : map.lines[j].no_contact)
       map.labels.push_back(RegionLabel{"NM", w.log_x() ? std::sqrt(lo * hi) : 0.5 * (lo + hi), map.line_values[j]});
   }
+  // Atlases along x = const (columns) catch the curves that cross no line: they start curves
+  // from their events too, but do not label.
+  AtlasOptions ac = o.atlas;
+  ac.param = w.y;
+  for (int i = 0; i < o.columns; ++i) {
+    const double f = (i + 0.5) / o.columns;
+    const double x = w.log_x() ? w.x0 * std::pow(w.x1 / w.x0, f) : w.x0 + f * (w.x1 - w.x0);
+    Parameters q = p0;
+    q.set(w.x, x);
+    map.column_values.push_back(x);
+    const Atlas a = map_range(q, {w.y0, w.y1}, ac);
+    for (const AtlasBranch& b : a.branches)
+      for (const BranchEnd& e : b.branch.ends) {
+        if (e.event.kind == EventKind::range_end || near_curve(x, e.event.value)) continue;
+        q.set(w.y, e.event.value);
+        const EquationSystem sys(b.branch.structure, q);
+        if (auto c = continue_event(sys, e.event, w, o.curves)) map.curves.push_back(std::move(*c));
+      }
+  }
+  // At a codimension-two point a second boundary meets the curve: continue it from there, unless
+  // a curve of the same boundary (between the same two structures, seen from either side: a stick
+  // onset of one is a stick vanishing of the other) passes there.
+  for (std::size_t i = 0; i < map.curves.size() && map.curves.size() < kMaxCurves; ++i)
+    for (std::size_t j = 0; j < map.curves[i].codim2.size(); ++j) {
+      const Codim2Point c2 = map.curves[i].codim2[j];
+      if (!c2.meeting) continue;
+      const auto& [on, e] = *c2.meeting;
+      // Families of ever longer words (the atlas stops them at its maximum word) stop here too.
+      if (on.size() > o.atlas.max_word || (e.next && e.next->size() > o.atlas.max_word)) continue;
+      const bool known = std::any_of(map.curves.begin(), map.curves.end(), [&](const EventCurve& c) {
+        const bool same = (c.structure == on && c.beyond == e.next) || (e.next && c.structure == *e.next && c.beyond && *c.beyond == on);
+        return same && passes_near(c, c2.x, c2.y);
+      });
+      if (known) continue;
+      Parameters q = p0;
+      q.set(w.x, c2.x);
+      q.set(w.y, c2.y);
+      if (!q.is_valid(nullptr)) continue;
+      const EquationSystem sys(on, q);
+      if (auto c = continue_event(sys, e, w, o.curves)) map.curves.push_back(std::move(*c));
+    }
   if (o.check_points > 0) {
     CheckResult ck;
     std::mt19937 gen(o.seed);
@@ -207,9 +319,24 @@ RegionMap map_regions(const Parameters& p0, const RegionsOptions& o) {
           if (!orb.ok()) continue;
           const auto& l = orb.stability.eigenvalues;
           std::ostringstream os;
-          if (orb.stability.stable) {
-            os << "coexistence: " << a << " is an admissible stable orbit here too (|lambda| = " << orb.stability.spectral_radius
-               << "); from rest the simulator settles on " << seen;
+          if (orb.stability.stable && found == doubled(sa) && !distinct_doubled(found, r.steady, q)) {
+            os << "unsettled transient: the simulated " << seen << " is " << a << " traversed twice (its equations, seeded by the "
+               << "simulation, converge onto it); " << a << " is stable with |lambda| = " << orb.stability.spectral_radius
+               << ", so slowly attracting that the simulation's noise keeps the closure of one period above the tolerance";
+          } else if (orb.stability.stable) {
+            // Coexistence, or a slow transient that passed the closure test early: a long run
+            // from rest tells them apart.
+            SimulateOptions lo;
+            lo.periods = 16000;
+            const SimulationResult rl = simulate(q, State{0.0, q.V, 0.0}, lo);
+            const bool on_a = rl.steady.kind == SteadyKind::periodic && Structure::from_maps(rl.steady.maps, rl.steady.periods) == sa;
+            if (on_a || (rl.steady.kind == SteadyKind::unsettled && found == doubled(sa)))
+              os << "unsettled transient: " << a << " is an admissible stable orbit here (|lambda| = " << orb.stability.spectral_radius
+                 << ") approached so slowly that " << seen << " passed the closure test first; a 16000-period run "
+                 << (on_a ? "settles on " + a : "has not settled (" + rl.steady.reason + ")");
+            else
+              os << "coexistence: " << a << " is an admissible stable orbit here too (|lambda| = " << orb.stability.spectral_radius
+                 << "); from rest the simulator settles on " << seen;
           } else if (found == doubled(sa) && l[0].imag() == 0.0 && std::min(l[0].real(), l[1].real()) < -1.0) {
             os << "period doubling: " << a << " exists here but is unstable (eigenvalue "
                << std::min(l[0].real(), l[1].real()) << "); the simulator settles on the doubled orbit " << seen;

@@ -226,6 +226,41 @@ BOOST_AUTO_TEST_CASE(steady_states_that_are_not_periodic) {
   BOOST_TEST(!r.steady.reason.empty());
 }
 
+BOOST_AUTO_TEST_CASE(flip_transients_are_not_period_doubled_orbits) {
+  // (20)^2 at A0 = 42.9541, Ω = 0.778418 has a multiplier near -1: the transient alternates, so
+  // every second return closes to 1e-9 before every return does. Stopping at the first closure
+  // reported (20)^4, N = 2; the orbit is (20)^2, N = 1 (a 3000-period run without stopping agrees).
+  Parameters p = Parameters::paper();
+  p.A0 = 42.9541;
+  p.omega = 0.778418;
+  SimulateOptions early;
+  early.periods = 1000;
+  early.stop_when_settled = true;
+  SimulationResult r = simulate(p, State{0.0, p.V, 0.0}, early);
+  BOOST_TEST((r.steady.kind == SteadyKind::periodic), r.steady.reason);
+  BOOST_TEST(r.steady.maps.size() == 4u);
+  BOOST_TEST(r.steady.periods == 1);
+  SimulateOptions full;
+  full.periods = 3000;
+  const SimulationResult rf = simulate(p, State{0.0, p.V, 0.0}, full);
+  BOOST_TEST((Structure::from_maps(rf.steady.maps, rf.steady.periods) == Structure::from_maps(r.steady.maps, r.steady.periods)));
+  auto lowest_x = [](const SteadyState& s) {
+    double m = INFINITY;
+    for (const SwitchingPoint& q : s.points) m = std::min(m, q.x);
+    return m;
+  };
+  BOOST_TEST(std::abs(lowest_x(rf.steady) - lowest_x(r.steady)) < 1e-7);
+  // A genuine doubled orbit, past the period doubling of 201 at d2 = -1.3878, is still found
+  // when stopping early: its shorter repeat does not shrink.
+  p = Parameters::paper();
+  p.domain[1].d = -1.41;
+  p.omega = 3.0;
+  r = simulate(p, State{0.0, p.V, 0.0}, early);
+  BOOST_TEST((r.steady.kind == SteadyKind::periodic), r.steady.reason);
+  BOOST_TEST(r.steady.maps.size() == 6u);
+  BOOST_TEST(r.steady.periods == 2);
+}
+
 BOOST_AUTO_TEST_CASE(bad_input_is_refused) {
   Parameters p = Parameters::paper();
   p.omega = 0.0;

@@ -12,6 +12,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "stickslip/events.hpp"
@@ -39,6 +40,9 @@ struct Codim2Point {
   double x = 0.0, y = 0.0;
   EventKind first, second;  // the curve's event and the one that meets it
   std::string detail;
+  // The second event as an event of the structure it belongs to (the curve's own or the one
+  // beyond), with that structure's orbit here: the start of the second event's curve.
+  std::optional<std::pair<Structure, Event>> meeting;
 };
 
 struct EventCurve {

@@ -17,7 +17,8 @@ namespace stickslip {
 
 struct RegionsOptions {
   Window window;
-  int lines = 12;                // atlases along y = const, besides the scene's own y
+  int lines = 12;                // atlases along y = const, besides the scene's own y and the two edges
+  int columns = 12;              // atlases along x = const (seeding only)
   AtlasOptions atlas;
   EventCurveOptions curves;
   int check_points = 0;          // random points to simulate and compare, 0 for none
@@ -49,6 +50,7 @@ struct RegionMap {
   std::vector<RegionLabel> labels;
   std::vector<double> line_values;  // the y of each atlas line
   std::vector<Atlas> lines;
+  std::vector<double> column_values;  // the x of each atlas column
   std::optional<CheckResult> check;
   double time_ms = 0.0;
 
