@@ -16,22 +16,6 @@ namespace stickslip::cli {
 
 namespace {
 
-std::vector<double> pair_of(const std::string& text, const std::string& option) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    try {
-      std::size_t used = 0;
-      v.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw InputError(option + " " + text + ": expected two numbers A,B");
-    }
-  }
-  if (v.size() != 2) throw InputError(option + " " + text + ": expected two numbers A,B");
-  return v;
-}
 
 nlohmann::json regions_json(const RegionMap& m, const std::string& xn, const std::string& yn) {
   nlohmann::json j;
@@ -119,8 +103,8 @@ class Regions : public Command {
     scene_.add_to(*sub_);
     sub_->add_option("--x", x_, "the horizontal parameter (default omega)");
     sub_->add_option("--y", y_, "the vertical parameter, e.g. A0 or b")->required();
-    sub_->add_option("--xrange", xrange_, "A,B")->required();
-    sub_->add_option("--yrange", yrange_, "C,D")->required();
+    sub_->add_option("--xrange", xrange_, "A,B: the window in x")->required()->delimiter(',')->expected(2);
+    sub_->add_option("--yrange", yrange_, "C,D: the window in y")->required()->delimiter(',')->expected(2);
     sub_->add_option("--lines", lines_, "atlases along y = const used to seed and label (default 12)");
     sub_->add_option("--columns", columns_, "atlases along x = const that seed curves crossing no line (default 12)");
     sub_->add_option("--check", check_, "simulate at M random points and compare with the map");
@@ -135,7 +119,8 @@ class Regions : public Command {
     const auto px = param_from_name(x_), py = param_from_name(y_);
     if (!px) throw InputError("regions: --x " + x_ + " is not a parameter; allowed: " + param_names());
     if (!py) throw InputError("regions: --y " + y_ + " is not a parameter; allowed: " + param_names());
-    const auto xr = pair_of(xrange_, "--xrange"), yr = pair_of(yrange_, "--yrange");
+    const std::vector<double>& xr = xrange_;
+    const std::vector<double>& yr = yrange_;
     RegionsOptions o;
     o.window = Window{*px, *py, xr[0], xr[1], yr[0], yr[1]};
     o.lines = lines_;
@@ -187,7 +172,8 @@ class Regions : public Command {
  private:
   CLI::App* sub_ = nullptr;
   SceneOptions scene_;
-  std::string x_ = "omega", y_, xrange_, yrange_, plot_, csv_;
+  std::string x_ = "omega", y_, plot_, csv_;
+  std::vector<double> xrange_, yrange_;
   int lines_ = 12, columns_ = 12, check_ = 0;
   unsigned seed_ = 1;
 };

@@ -235,6 +235,24 @@ class CurveTracker {
   Eigen::VectorXd weights_;
 };
 
+// The extra unknown at an orbit u of sys: the contact time of the grazing flight (its lowest
+// interior minimum), the touch phase of the interrupted stick; 0 when the event has none.
+std::optional<double> initial_extra(const Defining& d, const EquationSystem& sys, const Eigen::VectorXd& u) {
+  const Parameters& p = sys.parameters();
+  const std::size_t k = d.where;
+  if (d.extra() == Extra::contact_time) {
+    const FlightMap flight(p, sys.structure().map(k));
+    const auto minima = flight.interior_minima(u[2 * k], p.V, u[2 * k + 1], sys.duration(u, k), sys.contact_order(k) == 2);
+    if (minima.empty()) return std::nullopt;
+    return std::min_element(minima.begin(), minima.end(), [](const auto& a, const auto& b) { return a.g < b.g; })->t;
+  }
+  if (d.extra() == Extra::touch_phase) {
+    const double t = StickMap(p).interior_touch(u[2 * k], u[2 * k + 1], sys.duration(u, k), d.beta);
+    return std::isfinite(t) ? std::optional<double>(t) : std::nullopt;
+  }
+  return 0.0;
+}
+
 }  // namespace
 
 std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event& e, const Window& w,
@@ -244,21 +262,11 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
   const std::size_t n = s.size();
   Defining d{e.kind, e.where % n, e.beta, e.at_end};
   d.where_is_stick = s.map(d.where) == 0;
-  // The extra unknown at the start: the contact time of the grazing flight, the touch phase of
-  // the interrupted stick.
-  double extra = 0.0;
   const Eigen::VectorXd& u0 = e.unknowns;
   const Parameters& p = sys0.parameters();
-  if (d.extra() == Extra::contact_time) {
-    const FlightMap flight(p, s.map(d.where));
-    const auto minima = flight.interior_minima(u0[2 * d.where], p.V, u0[2 * d.where + 1], sys0.duration(u0, d.where),
-                                               sys0.contact_order(d.where) == 2);
-    if (minima.empty()) return std::nullopt;
-    extra = std::min_element(minima.begin(), minima.end(), [](const auto& a, const auto& b) { return a.g < b.g; })->t;
-  } else if (d.extra() == Extra::touch_phase) {
-    extra = StickMap(p).interior_touch(u0[2 * d.where], u0[2 * d.where + 1], sys0.duration(u0, d.where), d.beta);
-    if (!std::isfinite(extra)) return std::nullopt;
-  }
+  const auto ex = initial_extra(d, sys0, u0);
+  if (!ex) return std::nullopt;
+  const double extra = *ex;
   CurveTracker tr(sys0, d, w, o);
   Eigen::VectorXd z = tr.scaled(u0, extra, p.get(w.x), p.get(w.y));
   // Polish the start onto the curve at fixed y (the event was located to its own tolerance).
@@ -469,39 +477,35 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
   return curve;
 }
 
-std::optional<double> curve_crossing(const EventCurve& c, double y) {
-  // The curve point nearest y among those bracketing it.
-  std::optional<std::size_t> best;
+std::vector<double> curve_crossings(const EventCurve& c, double y) {
+  // Each chord that brackets y, refined from its end nearer y.
+  std::vector<double> out;
   for (std::size_t i = 0; i + 1 < c.points.size(); ++i) {
     const double a = c.points[i][1], b = c.points[i + 1][1];
-    if ((a - y) * (b - y) > 0.0) continue;
+    if ((a - y) * (b - y) > 0.0 || (b == y && i + 2 < c.points.size())) continue;
     const std::size_t j = std::abs(a - y) <= std::abs(b - y) ? i : i + 1;
-    if (!best || std::abs(c.points[j][1] - y) < std::abs(c.points[*best][1] - y)) best = j;
+    if (const auto x = refine_crossing(c, j, y)) out.push_back(*x);
   }
-  if (!best) return std::nullopt;
+  return out;
+}
+
+std::optional<double> refine_crossing(const EventCurve& c, std::size_t best, double y) {
   // Restart from the start event's definition with the stored orbit and parameters there.
   Parameters p = c.params;
-  p.set(c.window.x, c.points[*best][0]);
-  p.set(c.window.y, c.points[*best][1]);
+  p.set(c.window.x, c.points[best][0]);
+  p.set(c.window.y, c.points[best][1]);
   const EquationSystem sys(c.structure, p);
   Event e = c.start;
-  e.unknowns = c.orbits[*best];
+  e.unknowns = c.orbits[best];
   const std::size_t n = c.structure.size();
   Defining d{e.kind, e.where % n, e.beta, e.at_end};
   d.where_is_stick = c.structure.map(d.where) == 0;
-  double extra = 0.0;
-  if (d.extra() == Extra::contact_time) {
-    const FlightMap flight(p, c.structure.map(d.where));
-    const auto minima = flight.interior_minima(e.unknowns[2 * d.where], p.V, e.unknowns[2 * d.where + 1],
-                                               sys.duration(e.unknowns, d.where), sys.contact_order(d.where) == 2);
-    if (minima.empty()) return std::nullopt;
-    extra = std::min_element(minima.begin(), minima.end(), [](const auto& a, const auto& b) { return a.g < b.g; })->t;
-  } else if (d.extra() == Extra::touch_phase) {
-    extra = StickMap(p).interior_touch(e.unknowns[2 * d.where], e.unknowns[2 * d.where + 1], sys.duration(e.unknowns, d.where), d.beta);
-  }
+  const auto ex = initial_extra(d, sys, e.unknowns);
+  if (!ex) return std::nullopt;
+  const double extra = *ex;
   CurveTracker tr(sys, d, c.window, c.options);
-  const Eigen::VectorXd z0 = tr.scaled(e.unknowns, extra, c.points[*best][0], c.points[*best][1]);
-  Eigen::VectorXd target = tr.scaled(e.unknowns, extra, c.points[*best][0], y);
+  const Eigen::VectorXd z0 = tr.scaled(e.unknowns, extra, c.points[best][0], c.points[best][1]);
+  Eigen::VectorXd target = tr.scaled(e.unknowns, extra, c.points[best][0], y);
   Eigen::VectorXd ey = Eigen::VectorXd::Zero(tr.size());
   ey[tr.size() - 1] = 1.0;
   Eigen::VectorXd z = z0;

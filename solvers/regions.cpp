@@ -62,9 +62,14 @@ bool RegionsOptions::is_valid(std::string* why) const {
     return false;
   };
   const Window& w = window;
-  if (w.x == w.y) return fail("--x and --y must be different parameters");
-  if (!(std::isfinite(w.x0) && std::isfinite(w.x1) && w.x0 < w.x1)) return fail("--xrange must be two finite values A,B with A < B");
-  if (!(std::isfinite(w.y0) && std::isfinite(w.y1) && w.y0 < w.y1)) return fail("--yrange must be two finite values C,D with C < D");
+  auto range = [](double a, double b) {
+    std::ostringstream os;
+    os << a << ',' << b;
+    return os.str();
+  };
+  if (w.x == w.y) return fail("--x and --y are both " + std::string(param_name(w.x)) + "; they must be different parameters");
+  if (!(std::isfinite(w.x0) && std::isfinite(w.x1) && w.x0 < w.x1)) return fail("--xrange " + range(w.x0, w.x1) + " must be two finite values A,B with A < B");
+  if (!(std::isfinite(w.y0) && std::isfinite(w.y1) && w.y0 < w.y1)) return fail("--yrange " + range(w.y0, w.y1) + " must be two finite values C,D with C < D");
   if (lines < 0 || lines > 200) return fail("--lines " + std::to_string(lines) + " must be in [0, 200]");
   if (columns < 0 || columns > 200) return fail("--columns " + std::to_string(columns) + " must be in [0, 200]");
   if (check_points < 0 || check_points > 1000000) return fail("--check " + std::to_string(check_points) + " must be in [0, 1e6]");
@@ -170,7 +175,7 @@ RegionMap map_regions(const Parameters& p0, const RegionsOptions& o) {
   // The lines: the scene's own y (when inside the window) and `lines` more spread over it.
   std::vector<double> ys;
   const double y_scene = p0.get(w.y);
-  if (y_scene > w.y0 && y_scene < w.y1) ys.push_back(y_scene);
+  if (o.scene_line && y_scene > w.y0 && y_scene < w.y1) ys.push_back(y_scene);
   // The window's own edges too, so that points near them are labelled from a line next to them.
   for (int i = 0; i < o.lines; ++i) {
     const double f = (i + 0.5) / o.lines;

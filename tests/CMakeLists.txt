@@ -47,3 +47,4 @@ target_compile_definitions(test_cli PRIVATE STICKSLIP_BINARY="$<TARGET_FILE:stic
 add_dependencies(test_cli stickslip_cli)
 stickslip_test(test_continuation)
 stickslip_test(test_atlas)
+stickslip_test(test_regions)

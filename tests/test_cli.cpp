@@ -51,6 +51,40 @@ BOOST_AUTO_TEST_CASE(bad_parameters_exit_2_naming_the_value) {
   expect_bad("sweep --from 1 --to 3 --points 0", {"--points 0"});
   expect_bad("sweep --from 1 --to 3 --threads -2", {"--threads -2"});
   expect_bad("sweep --from 1 --to nan", {"range"});
+  expect_bad("regions --y A0 --xrange 3,1 --yrange 40,200", {"--xrange 3,1", "A < B"});
+  expect_bad("regions --y A0 --xrange 0.5 --yrange 40,200", {"--xrange", "2 required"});
+  expect_bad("regions --y A0 --xrange 0.5,3,4 --yrange 40,200", {"--xrange", "2 required"});
+  expect_bad("regions --y A0 --xrange 0.5,x --yrange 40,200", {"--xrange", "0.5,x", "number"});
+  expect_bad("regions --y A0 --xrange 0.5,3 --yrange 40,nan", {"--yrange 40,nan", "finite"});
+  expect_bad("regions --y omega --xrange 0.5,3 --yrange 1,2", {"both omega", "different"});
+  expect_bad("regions --y speed --xrange 0.5,3 --yrange 1,2", {"--y speed", "allowed"});
+  expect_bad("regions --y A0 --xrange -1,3 --yrange 40,200", {"omega = -1", "> 0"});
+  expect_bad("regions --y b --xrange 0.5,3 --yrange -5,10", {"F2 - F1"});
+  expect_bad("regions --y A0 --xrange 0.5,3 --yrange 40,200 --check -3", {"--check -3"});
+  expect_bad("regions --y A0 --xrange 0.5,3 --yrange 40,200 --lines 1000", {"--lines 1000"});
+  expect_bad("regions --xrange 0.5,3 --yrange 40,200", {"--y is required"});
+}
+
+BOOST_AUTO_TEST_CASE(regions_end_to_end) {
+  // Fig. 16(b)'s detail window: curves as JSON and CSV, the map as PNG, a small check.
+  const auto dir = std::filesystem::temp_directory_path() / "stickslip_regions_test";
+  std::filesystem::create_directories(dir);
+  const auto png = dir / "map.png", csv = dir / "curves.csv";
+  const Run r = run_cli("regions --y b --xrange 0.5,3 --yrange 10,50 --check 40 --json --plot " + png.string() + " --csv " + csv.string());
+  BOOST_TEST(r.status == 0, r.err);
+  const auto j = nlohmann::json::parse(r.out);
+  BOOST_TEST(j["x"] == "omega");
+  BOOST_TEST(j["y"] == "b");
+  BOOST_TEST(j["curves"].size() > 20u);
+  for (const auto& c : j["curves"]) {
+    BOOST_TEST(c["between"].size() == 2u);
+    BOOST_TEST(c["points"].size() >= 1u);
+  }
+  BOOST_TEST(j["regions"].size() > 5u);
+  BOOST_TEST(j["check"]["points"] == 40);
+  BOOST_TEST(j["check"]["agree"].get<int>() >= 39);
+  BOOST_TEST(std::filesystem::file_size(png) > 10000u);
+  BOOST_TEST(std::filesystem::file_size(csv) > 1000u);
 }
 
 BOOST_AUTO_TEST_CASE(atlas_and_sweep_end_to_end) {

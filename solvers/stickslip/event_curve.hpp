@@ -54,7 +54,7 @@ struct EventCurve {
   std::vector<Eigen::VectorXd> orbits;           // the orbit (unknowns of `structure`) at each point
   std::vector<Codim2Point> codim2;
   std::string ends[2];             // why each direction stopped
-  // What it was continued from, so that it can be refined later (curve_crossing).
+  // What it was continued from, so that it can be refined later (curve_crossings).
   Event start;
   Parameters params;
   Window window;
@@ -66,8 +66,10 @@ struct EventCurve {
 std::optional<EventCurve> continue_event(const EquationSystem& sys, const Event& e, const Window& w,
                                          const EventCurveOptions& options = {});
 
-// Where the curve crosses y = const, refined onto the curve from its nearest point (the augmented
-// equations solved with y fixed); nullopt when it does not cross there.
-std::optional<double> curve_crossing(const EventCurve& c, double y);
+// Where the curve crosses y = const, each crossing refined onto the curve from its nearest point
+// (the augmented equations solved with y fixed); empty when it does not cross there.
+std::vector<double> curve_crossings(const EventCurve& c, double y);
+// One crossing, refined from curve point i; nullopt when the refinement does not converge.
+std::optional<double> refine_crossing(const EventCurve& c, std::size_t i, double y);
 
 }  // namespace stickslip

@@ -19,6 +19,7 @@ struct RegionsOptions {
   Window window;
   int lines = 12;                // atlases along y = const, besides the scene's own y and the two edges
   int columns = 12;              // atlases along x = const (seeding only)
+  bool scene_line = true;        // include the line through the scene's own y
   AtlasOptions atlas;
   EventCurveOptions curves;
   int check_points = 0;          // random points to simulate and compare, 0 for none

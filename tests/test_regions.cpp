@@ -1,0 +1,181 @@
+// The region maps of Figs. 15 and 16 against independent routes: the atlas along the scene's own
+// line (A0 = 90, b = 30) locates events that the event curves, continued from other lines, must
+// pass through; the simulator confirms the two structures on either side of each curve, and at
+// random points of each window it agrees with the map's label.
+//
+// The paper does not print its windows; we take Ω over [0.5, 100] (log axis) with A0 over
+// [40, 200] for Fig. 15(a) and b over [2, 60] for Fig. 16(a), and the detail views Ω over
+// [0.5, 3] with A0 over [40, 150] (Fig. 15(b)) and b over [10, 50] (Fig. 16(b)).
+#define BOOST_TEST_MODULE regions
+#include <algorithm>
+#include <boost/test/unit_test.hpp>
+#include <cmath>
+#include <map>
+
+#include "stickslip/regions.hpp"
+#include "stickslip/simulator.hpp"
+
+using namespace stickslip;
+
+namespace {
+
+Window window(Param y, double x0, double x1, double y0, double y1) { return Window{Param::omega, y, x0, x1, y0, y1}; }
+
+const Window kFig15 = window(Param::A0, 0.5, 100.0, 40.0, 200.0);
+const Window kFig16 = window(Param::b, 0.5, 100.0, 2.0, 60.0);
+const Window kFig15b = window(Param::A0, 0.5, 3.0, 40.0, 150.0);
+const Window kFig16b = window(Param::b, 0.5, 3.0, 10.0, 50.0);
+
+RegionMap map_of(const Window& w, bool scene_line, int check = 0) {
+  RegionsOptions o;
+  o.window = w;
+  o.scene_line = scene_line;
+  o.check_points = check;
+  return map_regions(Parameters::paper(), o);
+}
+
+// What the simulator settles on from rest: the structure, or "NM" for motions that do not repeat
+// or never reach y = V (with d2 = 0 the undamped domain keeps its free oscillation: the paper's NM).
+std::string simulated(const Parameters& q) {
+  SimulateOptions so;
+  so.periods = 4000;
+  so.stop_when_settled = true;
+  const SimulationResult r = simulate(q, State{0.0, q.V, 0.0}, so);
+  if (r.steady.kind != SteadyKind::periodic) return "NM";
+  return Structure::from_maps(r.steady.maps, r.steady.periods).describe();
+}
+
+void check_rate(const Window& w, const char* name) {
+  const RegionMap m = map_of(w, true, 500);
+  BOOST_REQUIRE(m.check);
+  BOOST_TEST_MESSAGE(name << ": " << m.curves.size() << " curves, " << m.check->agree << "/500 agree, " << m.time_ms << " ms");
+  BOOST_TEST(m.check->points == 500);
+  BOOST_TEST(m.check->rate() >= 0.99, name << ": agreement " << m.check->rate());
+  for (const auto& d : m.check->disagreements) {
+    BOOST_TEST_MESSAGE("  (" << d.x << ", " << d.y << "): " << d.predicted << " vs " << d.simulated << ": " << d.explanation);
+    // Every disagreement is explained: coexisting attractors, or a transient not yet settled.
+    const bool explained = d.explanation.rfind("coexistence", 0) == 0 || d.explanation.rfind("unsettled transient", 0) == 0 ||
+                           d.explanation.rfind("period doubling", 0) == 0 || d.explanation.rfind("the simulation does not settle", 0) == 0;
+    BOOST_TEST(explained, name << " at (" << d.x << ", " << d.y << "): " << d.explanation);
+  }
+}
+
+// The events of the atlas along y = y_scene, and the curves (continued from other lines) that
+// pass through each: refined onto y = y_scene, a curve between the event's two structures lands
+// on the event to 1e-8.
+void check_pass_through(const Window& w, double y_scene) {
+  const RegionMap m = map_of(w, false);
+  for (double v : m.line_values) BOOST_TEST(v != y_scene);  // the scene's line is not among them
+  Parameters p = Parameters::paper();
+  p.set(w.y, y_scene);
+  AtlasOptions ao;
+  ao.param = w.x;
+  const Atlas a = map_range(p, {w.x0, w.x1}, ao);
+  int matched = 0;
+  for (const Event& e : a.events) {
+    double best = INFINITY;
+    for (const EventCurve& c : m.curves) {
+      for (double x : curve_crossings(c, y_scene)) best = std::min(best, std::abs(x - e.value));
+    }
+    BOOST_TEST_MESSAGE("  " << event_kind_name(e.kind) << " at " << e.value << ": nearest curve crossing off by " << best);
+    BOOST_TEST(best < 1e-8, event_kind_name(e.kind) << " at " << param_name(w.x) << " = " << e.value << ": nearest curve off by " << best);
+    matched += best < 1e-8;
+  }
+  BOOST_TEST(matched >= 10);  // the scene's line has 16 events in Fig. 15's window
+}
+
+// The distance in log coordinates from (x, y) on curve `self` to the nearest other curve, except
+// those within 1e-4 (the same boundary continued from another start, as the map's own dedup has it).
+double distance_to_other_curves(const RegionMap& m, const EventCurve* self, double x, double y) {
+  double best = INFINITY;
+  const double cx = std::log(x), cy = std::log(y);
+  for (const EventCurve& c : m.curves) {
+    if (&c == self) continue;
+    double d = INFINITY;
+    for (std::size_t i = 0; i + 1 < c.points.size(); ++i) {
+      const double ax = std::log(c.points[i][0]), ay = std::log(c.points[i][1]);
+      const double dx = std::log(c.points[i + 1][0]) - ax, dy = std::log(c.points[i + 1][1]) - ay;
+      const double len2 = dx * dx + dy * dy;
+      const double f = len2 > 0.0 ? std::clamp(((cx - ax) * dx + (cy - ay) * dy) / len2, 0.0, 1.0) : 0.0;
+      d = std::min(d, std::hypot(ax + f * dx - cx, ay + f * dy - cy));
+    }
+    if (d > 1e-4) best = std::min(best, d);
+  }
+  return best;
+}
+
+// The distance in log coordinates to the nearest codimension-two point of the map.
+double distance_to_codim2(const RegionMap& m, double lx, double ly) {
+  double best = INFINITY;
+  for (const EventCurve& c : m.curves)
+    for (const Codim2Point& k : c.codim2) best = std::min(best, std::hypot(std::log(k.x) - lx, std::log(k.y) - ly));
+  return best;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(curves_pass_through_the_atlas_events_at_A0_90) { check_pass_through(kFig15, 90.0); }
+
+BOOST_AUTO_TEST_CASE(curves_pass_through_the_atlas_events_at_b_30) { check_pass_through(kFig16, 30.0); }
+
+BOOST_AUTO_TEST_CASE(the_simulator_confirms_both_sides_of_the_curves) {
+  // At the middle of each curve through an event of the scene's line (the boundaries of Table 1),
+  // a step across the curve either way: the simulator finds the curve's two structures.
+  for (const Window& w : {kFig15, kFig16}) {
+    const RegionMap m = map_of(w, true);
+    const double y_scene = Parameters::paper().get(w.y);
+    int confirmed = 0, sampled = 0;
+    for (const EventCurve& c : m.curves) {
+      if (c.params.get(w.y) != y_scene || c.points.size() < 5) continue;
+      const std::string a = c.structure.describe(), b = c.beyond ? c.beyond->describe() : "NM";
+      for (double f : {0.25, 0.5, 0.75}) {
+        // At a curve point, along the normal in log coordinates (from its neighbours), 1e-3 either
+        // way, or less where another curve is nearer; not within 0.02 of a codimension-two point,
+        // where the regions narrow to nothing.
+        const std::size_t i = 1 + static_cast<std::size_t>(f * static_cast<double>(c.points.size() - 3));
+        const double px = std::log(c.points[i][0]), py = std::log(c.points[i][1]);
+        const double tx = std::log(c.points[i + 1][0]) - std::log(c.points[i - 1][0]);
+        const double ty = std::log(c.points[i + 1][1]) - std::log(c.points[i - 1][1]);
+        const double len = std::hypot(tx, ty);
+        const double room = distance_to_other_curves(m, &c, c.points[i][0], c.points[i][1]);
+        if (len == 0.0 || room < 1e-5 || distance_to_codim2(m, px, py) < 0.02) continue;
+        const double step = std::min(1e-3, 0.3 * room);
+        std::string side[2];
+        for (int k = 0; k < 2; ++k) {
+          const double s = k == 0 ? step : -step;
+          Parameters q = Parameters::paper();
+          q.set(w.x, std::exp(px - s * ty / len));
+          q.set(w.y, std::exp(py + s * tx / len));
+          side[k] = simulated(q);
+        }
+        ++sampled;
+        const bool ok = (side[0] == a && side[1] == b) || (side[0] == b && side[1] == a);
+        confirmed += ok;
+        BOOST_TEST(ok, event_kind_name(c.kind) << " curve " << a << " | " << b << " near (" << c.points[i][0] << ", "
+                                                << c.points[i][1] << "): the simulator finds " << side[0] << " and " << side[1]);
+      }
+    }
+    BOOST_TEST_MESSAGE(param_name(w.y) << ": " << confirmed << " of " << sampled << " curve samples confirmed");
+    BOOST_TEST(sampled >= 20);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(check_mode_agrees_in_fig15a) { check_rate(kFig15, "Fig. 15(a)"); }
+BOOST_AUTO_TEST_CASE(check_mode_agrees_in_fig16a) { check_rate(kFig16, "Fig. 16(a)"); }
+BOOST_AUTO_TEST_CASE(check_mode_agrees_in_fig15b) { check_rate(kFig15b, "Fig. 15(b)"); }
+BOOST_AUTO_TEST_CASE(check_mode_agrees_in_fig16b) { check_rate(kFig16b, "Fig. 16(b)"); }
+
+BOOST_AUTO_TEST_CASE(bad_windows_are_refused) {
+  RegionsOptions o;
+  o.window = window(Param::A0, 3.0, 1.0, 40.0, 200.0);
+  BOOST_CHECK_THROW(map_regions(Parameters::paper(), o), InputError);
+  o.window = window(Param::omega, 0.5, 3.0, 1.0, 2.0);  // x and y the same parameter
+  BOOST_CHECK_THROW(map_regions(Parameters::paper(), o), InputError);
+  o.window = window(Param::A0, -1.0, 3.0, 40.0, 200.0);  // Ω must be positive
+  BOOST_CHECK_THROW(map_regions(Parameters::paper(), o), InputError);
+  o.window = window(Param::A0, 0.5, 3.0, 40.0, NAN);
+  BOOST_CHECK_THROW(map_regions(Parameters::paper(), o), InputError);
+  o.window = kFig15;
+  o.lines = -1;
+  BOOST_CHECK_THROW(map_regions(Parameters::paper(), o), InputError);
+}
