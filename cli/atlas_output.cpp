@@ -194,7 +194,9 @@ std::string compare_with_paper(const Atlas& a, const std::string& table1, const 
     } else if (0.5 * (lo + hi) < a.from || 0.5 * (lo + hi) > a.to) {
       agree = "outside the range mapped";
     }
-    md << "| " << row.at(1) << "-" << row.at(2) << " | " << row.at(0) << " | " << row.at(3) << " | " << ours << " | " << kind
+    std::string between = row.at(3);  // "201|21": a table cell cannot hold a bare '|'
+    for (std::size_t i = between.find('|'); i != std::string::npos; i = between.find('|', i + 4)) between.replace(i, 1, " \\| ");
+    md << "| " << row.at(1) << "-" << row.at(2) << " | " << row.at(0) << " | " << between << " | " << ours << " | " << kind
        << " | " << agree << " |\n";
   }
   return md.str();

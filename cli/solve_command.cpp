@@ -120,11 +120,19 @@ class Solve : public Command {
   void print_text(const Structure& s, const Parameters& p, const Orbit& o) const {
     std::cout << "structure " << s.str() << " (as given " << s.word() << "), N = " << s.periods() << ": "
               << status_name(o.status);
-    if (o.status != OrbitStatus::not_converged) std::cout << ", " << (o.stability.stable ? "stable" : "unstable");
-    std::cout << "\nparameters: " << p.str() << '\n'
-              << "seed: " << seed_kind_name(o.seed) << " (" << o.seed_detail << ")\n"
-              << "solver: " << solver_ << ", " << o.solver.brief_report() << "; " << fixed(o.time_ms, 2) << " ms\n";
-    if (o.status == OrbitStatus::not_converged) return;
+    if (o.status == OrbitStatus::admissible) std::cout << ", " << (o.stability.stable ? "stable" : "unstable");
+    else if (o.status != OrbitStatus::not_converged) std::cout << " root (its DP is " << (o.stability.stable ? "stable" : "unstable") << ")";
+    std::cout << "\nparameters: " << p.str() << '\n';
+    if (o.status == OrbitStatus::not_converged) {
+      // No seed led to a root: what each one did.
+      std::cout << "no seed converged (" << fixed(o.time_ms, 2) << " ms):\n";
+      for (const std::string& a : o.attempts) std::cout << "  " << a << '\n';
+      if (o.attempts.empty()) std::cout << "  " << seed_kind_name(o.seed) << " (" << o.seed_detail << "): " << o.solver.brief_report() << '\n';
+      return;
+    }
+    std::cout << "seed: " << seed_kind_name(o.seed) << " (" << o.seed_detail << ")\n";
+    for (const std::string& a : o.attempts) std::cout << "  tried: " << a << '\n';
+    std::cout << "solver: " << solver_ << ", " << o.solver.brief_report() << "; " << fixed(o.time_ms, 2) << " ms\n";
     std::cout << "switching points (application order; phase = Ωt mod 2π; duration in phase):\n"
               << "  map            x          phase       duration             F1             F2\n";
     for (const OrbitPoint& q : o.points)
@@ -140,8 +148,7 @@ class Solve : public Command {
     std::cout << "  (|λ|max = " << num(st.spectral_radius, 6) << ")\n"
               << "bifurcation tests: det-tr+1 = " << num(st.saddle_node, 6) << " (saddle-node), det+tr+1 = "
               << num(st.period_doubling, 6) << " (period doubling), det-1 = " << num(st.neimark_sacker, 6)
-              << " (Neimark-Sacker)\n"
-              << "residual (scaled): " << num(o.residual, 3) << '\n';
+              << " (Neimark-Sacker)\n";
     std::size_t met = 0;
     for (const auto& c : o.admissibility.checks) met += c.ok;
     std::cout << "admissibility: " << met << " of " << o.admissibility.checks.size() << " conditions met";

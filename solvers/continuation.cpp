@@ -456,6 +456,9 @@ Branch continue_from(const EquationSystem& sys0, const Eigen::VectorXd& u0, cons
     const double a = br.points[i].value;
     std::size_t j = i;
     while (j + 1 < br.points.size() && !br.points[j + 1].stability.stable) ++j;
+    // An end point alone is the orbit at its terminal event, where a segment of zero length makes
+    // DP degenerate: not a stretch of instability.
+    if (i == j && (i == 0 || i + 1 == br.points.size())) continue;
     br.unstable.emplace_back(std::min(a, br.points[j].value), std::max(a, br.points[j].value));
     i = j;
   }

@@ -66,7 +66,8 @@ SolverSummary newton_solve(const ResidualFunction& F, Eigen::VectorXd& z, const 
       s.stop = polishing ? SolverStop::converged : SolverStop::singular_jacobian;
       if (polishing) return s;
       std::ostringstream os;
-      os << "reciprocal condition number " << lu.rcond();
+      if (std::isfinite(lu.rcond())) os << "the Jacobian is singular (reciprocal condition number " << lu.rcond() << ")";
+      else os << "the Jacobian is singular (a zero pivot)";
       s.message = os.str();
       return s;
     }

@@ -117,7 +117,7 @@ std::string expand_structure_text(std::string_view text) {
       throw ParseError(t, column(at), "unbalanced parentheses: ')' expected at the end (column " +
                                           std::to_string(column(at)) + ")");
     if (which == "word" && at != t.end() && *at == ')')
-      throw ParseError(t, column(at), "empty group '()' at column " + std::to_string(column(at) - 1));
+      throw ParseError(t, column(at) - 1, "empty group '()' at column " + std::to_string(column(at) - 1));
     unexpected(at, "expected " + which);
   } catch (const TooLong&) {
     throw ParseError(t, 0, "expands to more than " + std::to_string(kMaxStructureMaps) + " maps");

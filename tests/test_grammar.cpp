@@ -122,6 +122,8 @@ BOOST_AUTO_TEST_CASE(errors_name_the_text_and_the_column) {
   BOOST_TEST(error_of("   ").find("empty") != std::string::npos);
   BOOST_TEST(error_of("P_{}").find("empty") != std::string::npos);
   BOOST_TEST(error_of("()").find("empty group") != std::string::npos);
+  BOOST_TEST(column_of("()") == 1u);  // the column the message names
+  BOOST_TEST(error_of("()").find("column 1") != std::string::npos);
   BOOST_TEST(error_of("3").find("unexpected '3' at column 1") != std::string::npos);
   BOOST_TEST(error_of("P_{201").find("'}'") != std::string::npos);
   BOOST_TEST(error_of("P_201}").find("unexpected '}' at column 6") != std::string::npos);
