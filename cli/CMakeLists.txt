@@ -3,6 +3,7 @@ add_executable(stickslip_cli
   main.cpp
   scene.cpp
   output.cpp
+  progress.cpp
   plot.cpp
   simulate_command.cpp
   solve_command.cpp

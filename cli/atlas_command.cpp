@@ -1,15 +1,14 @@
 // stickslip atlas: every branch over a range, switched automatically at every event.
 #include <CLI/CLI.hpp>
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <unistd.h>
 
 #include "atlas_output.hpp"
 #include "branch_output.hpp"
 #include "commands.hpp"
 #include "output.hpp"
+#include "progress.hpp"
 #include "scene.hpp"
 #include "stickslip/atlas.hpp"
 #include "stickslip/error.hpp"
@@ -49,26 +48,14 @@ class AtlasCommand : public Command {
       if (!(tol_ > 0.0 && tol_ < 1.0)) throw InputError("atlas: --tol " + num(tol_) + " must be in (0, 1)");
       o.continuation.tolerance = tol_;
     }
-    const auto t0 = std::chrono::steady_clock::now();
-    const bool tty = ::isatty(2);
-    double last = 0.0;
-    o.progress = [&](double fraction, const std::string& line) {
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (s < 1.0 || s - last < (tty ? 0.1 : 1.0)) return;
-      last = s;
-      if (tty) {
-        const int w = 30, f = static_cast<int>(fraction * w);
-        std::cerr << "\ratlas [" << std::string(f, '#') << std::string(w - f, ' ') << "] " << static_cast<int>(100 * fraction)
-                  << "% " << line.substr(0, 40) << "        " << std::flush;
-      } else {
-        std::cerr << "atlas: " << static_cast<int>(100 * fraction) << "% covered; " << line << '\n';
-      }
-    };
+    std::optional<Progress> progress;
+    progress.emplace("atlas");
+    o.progress = progress->callback();
     std::optional<Structure> start;
     if (!structure_.empty()) start = Structure::parse(structure_);
     last_ = map_range(scene.params, {from_, to_}, o, start);
     const Atlas& a = last_;
-    if (tty && last > 0.0) std::cerr << '\n';
+    progress.reset();  // ends the bar's line before the results
     if (!markdown_.empty()) {
       std::ofstream md(markdown_);
       if (!md) throw InputError("--markdown " + markdown_ + ": cannot write the file");

@@ -3,10 +3,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "commands.hpp"
 #include "output.hpp"
+#include "progress.hpp"
 #include "plot.hpp"
 #include "scene.hpp"
 #include "stickslip/error.hpp"
@@ -127,7 +129,11 @@ class Regions : public Command {
     o.columns = columns_;
     o.check_points = check_;
     o.seed = seed_;
+    std::optional<Progress> progress;
+    progress.emplace("regions");
+    o.progress = progress->callback();
     const RegionMap m = map_regions(scene.params, o);
+    progress.reset();
     if (!csv_.empty()) {
       std::ofstream out(csv_);
       if (!out) throw InputError("--csv " + csv_ + ": cannot write the file");

@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "output.hpp"
+#include "sweep_output.hpp"
 #include "plot.hpp"
 #include "scene.hpp"
 #include "stickslip/error.hpp"
@@ -20,16 +21,6 @@ namespace stickslip::cli {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-
-std::string steady_label(const SteadyState& s) {
-  switch (s.kind) {
-    case SteadyKind::periodic: return Structure::from_maps(s.maps, s.periods).describe();
-    case SteadyKind::no_contact: return "no motion reaches y = V (NM)";
-    case SteadyKind::stuck: return "the mass sticks to the belt";
-    case SteadyKind::unsettled: return "not settled";
-  }
-  return "?";
-}
 
 std::string steady_kind_name(SteadyKind k) {
   switch (k) {
@@ -111,7 +102,7 @@ class Simulate : public Command {
                 << "initial state: x0 = " << num(init.x) << ", y0 = " << num(init.y) << ", phase0 = " << num(init.phase)
                 << "; " << num(periods_) << " excitation periods simulated (" << r.points.size() << " maps, "
                 << fixed(ms, 1) << " ms)\n"
-                << "steady state: " << steady_label(r.steady);
+                << "steady state: " << steady_label(r.steady, true);
       if (r.steady.kind == SteadyKind::periodic) std::cout << " (closure " << num(r.steady.closure, 2) << ")";
       else std::cout << ": " << r.steady.reason;
       std::cout << '\n';

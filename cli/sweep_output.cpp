@@ -12,12 +12,12 @@
 
 namespace stickslip::cli {
 
-std::string steady_label(const SteadyState& s) {
+std::string steady_label(const SteadyState& s, bool long_form) {
   switch (s.kind) {
     case SteadyKind::periodic: return Structure::from_maps(s.maps, s.periods).describe();
-    case SteadyKind::no_contact: return "NM";
-    case SteadyKind::stuck: return "stuck";
-    case SteadyKind::unsettled: return "unsettled";
+    case SteadyKind::no_contact: return long_form ? "no motion reaches y = V (NM)" : "NM";
+    case SteadyKind::stuck: return long_form ? "the mass sticks to the belt" : "stuck";
+    case SteadyKind::unsettled: return long_form ? "not settled" : "unsettled";
   }
   return "?";
 }

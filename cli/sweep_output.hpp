@@ -9,8 +9,9 @@
 
 namespace stickslip::cli {
 
-// "2(01)^2, N = 1", or "NM" (no contact), "stuck", "unsettled".
-std::string steady_label(const SteadyState& s);
+// "2(01)^2, N = 1", or "NM" (no contact), "stuck", "unsettled"; in long form (for sentences)
+// "no motion reaches y = V (NM)", "the mass sticks to the belt", "not settled".
+std::string steady_label(const SteadyState& s, bool long_form = false);
 
 struct SweepRun {
   double low = 0.0, high = 0.0;

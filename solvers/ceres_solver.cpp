@@ -8,6 +8,15 @@ namespace stickslip {
 
 namespace {
 
+// Why Ceres stopped, in our terms: the residual decides convergence, Ceres's termination the rest.
+void finish(const ceres::Solver::Summary& summary, double tolerance, SolverSummary& out) {
+  out.message = summary.message;
+  if (!std::isfinite(out.residual)) out.stop = SolverStop::not_finite;
+  else if (out.residual <= tolerance) out.stop = SolverStop::converged;
+  else if (summary.termination_type == ceres::NO_CONVERGENCE) out.stop = SolverStop::iteration_limit;
+  else out.stop = SolverStop::no_descent;
+}
+
 // Map k's two residuals on point k and point k+1 (point n is point 0 advanced by 2πN).
 class MapCost : public ceres::CostFunction {
  public:
@@ -96,11 +105,7 @@ SolverSummary ceres_least_squares(const ResidualFunction& F, Eigen::VectorXd& z,
   F(z, r, nullptr);
   out.iterations = static_cast<int>(summary.iterations.size());
   out.residual = r.lpNorm<Eigen::Infinity>();
-  out.message = summary.message;
-  if (!std::isfinite(out.residual)) out.stop = SolverStop::not_finite;
-  else if (out.residual <= tolerance) out.stop = SolverStop::converged;
-  else if (summary.termination_type == ceres::NO_CONVERGENCE) out.stop = SolverStop::iteration_limit;
-  else out.stop = SolverStop::no_descent;
+  finish(summary, tolerance, out);
   return out;
 }
 
@@ -130,11 +135,7 @@ SolverSummary ceres_solve(const EquationSystem& sys, Eigen::VectorXd& u, const C
   ceres::Solve(solver_options(o, o.max_iterations, n > 64), &problem, &summary);
   out.iterations = static_cast<int>(summary.iterations.size());
   out.residual = sys.residual_norm(u);
-  out.message = summary.message;
-  if (!std::isfinite(out.residual)) out.stop = SolverStop::not_finite;
-  else if (out.residual <= tolerance) out.stop = SolverStop::converged;
-  else if (summary.termination_type == ceres::NO_CONVERGENCE) out.stop = SolverStop::iteration_limit;
-  else out.stop = SolverStop::no_descent;
+  finish(summary, tolerance, out);
   return out;
 }
 

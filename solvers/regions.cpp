@@ -187,11 +187,16 @@ RegionMap map_regions(const Parameters& p0, const RegionsOptions& o) {
   }
   AtlasOptions ao = o.atlas;
   ao.param = w.x;
+  auto news = [&](double fraction, const std::string& line) {
+    if (o.progress) o.progress(fraction, line);
+  };
   for (double y : ys) {
     Parameters q = p0;
     q.set(w.y, y);
     map.line_values.push_back(y);
     map.lines.push_back(map_range(q, {w.x0, w.x1}, ao));
+    news(0.4 * static_cast<double>(map.lines.size()) / static_cast<double>(ys.size()),
+         "atlas line " + std::string(param_name(w.y)) + " = " + std::to_string(y));
   }
   // Every event on every line starts a curve, unless a curve found already passes through it
   // (the same boundary seen from its other side, or from another line).
@@ -238,6 +243,8 @@ RegionMap map_regions(const Parameters& p0, const RegionsOptions& o) {
     Parameters q = p0;
     q.set(w.x, x);
     map.column_values.push_back(x);
+    news(0.4 + 0.3 * (i + 1.0) / o.columns, "atlas column " + std::string(param_name(w.x)) + " = " + std::to_string(x) + ", " +
+                                                std::to_string(map.curves.size()) + " curves");
     const Atlas a = map_range(q, {w.y0, w.y1}, ac);
     for (const AtlasBranch& b : a.branches)
       for (const BranchEnd& e : b.branch.ends) {
@@ -274,6 +281,7 @@ RegionMap map_regions(const Parameters& p0, const RegionsOptions& o) {
     std::mt19937 gen(o.seed);
     std::uniform_real_distribution<double> U(0.0, 1.0);
     for (int i = 0; i < o.check_points; ++i) {
+      if (i % 25 == 0) news(0.8 + 0.2 * i / o.check_points, "check: " + std::to_string(i) + " points simulated");
       const double fx = U(gen), fy = U(gen);
       const double x = w.log_x() ? w.x0 * std::pow(w.x1 / w.x0, fx) : w.x0 + fx * (w.x1 - w.x0);
       const double y = w.log_y() ? w.y0 * std::pow(w.y1 / w.y0, fy) : w.y0 + fy * (w.y1 - w.y0);

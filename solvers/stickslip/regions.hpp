@@ -6,6 +6,7 @@
 // structures). A check mode compares that with the simulator at random points.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,6 +25,8 @@ struct RegionsOptions {
   EventCurveOptions curves;
   int check_points = 0;          // random points to simulate and compare, 0 for none
   unsigned seed = 1;             // of the random check points
+  // Called now and then with the fraction done and a line of news.
+  std::function<void(double, const std::string&)> progress;
 
   bool is_valid(std::string* why) const;
 };

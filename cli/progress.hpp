@@ -1,0 +1,25 @@
+// Progress on stderr for runs longer than a second: a bar when stderr is a terminal, a line a
+// second otherwise (so logs stay readable).
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <string>
+
+namespace stickslip::cli {
+
+class Progress {
+ public:
+  explicit Progress(std::string name);
+  ~Progress();  // ends the bar's line
+  // The callback the library's options take: the fraction done and a line of news.
+  std::function<void(double, const std::string&)> callback();
+
+ private:
+  std::string name_;
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+  bool tty_;
+  double last_ = 0.0;
+};
+
+}  // namespace stickslip::cli
