@@ -1,8 +1,10 @@
 // stickslip regions: event curves in two parameters and the labelled region map (Figs. 15, 16).
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <sstream>
 
@@ -52,6 +54,34 @@ nlohmann::json regions_json(const RegionMap& m, const std::string& xn, const std
   return j;
 }
 
+// Cells of a 200 x 140 grid (even in log coordinates where the axis is), each filled with its
+// label's colour: rows x, y, x-, x+, y-, y+, rgb. Returns the plot clause.
+std::string fill_cells(const RegionMap& m, PlotData& fill) {
+  static const unsigned palette[] = {0xcfe3f7, 0xf9dcc4, 0xd5efd0, 0xf3d1e6, 0xfbf0b8, 0xdcd3f2, 0xc9eee9,
+                                     0xf6cfcf, 0xe3e9c0, 0xd9e4ec, 0xf0e0d0, 0xe6d8f0};
+  const Window& w = m.window;
+  const int nx = 200, ny = 140;
+  auto at = [](double a, double b, double f, bool log) { return log ? a * std::pow(b / a, f) : a + f * (b - a); };
+  std::map<std::string, unsigned> colour;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const double x = at(w.x0, w.x1, (i + 0.5) / nx, w.log_x()), y = at(w.y0, w.y1, (j + 0.5) / ny, w.log_y());
+      const auto set = m.structures_at(x, y);
+      if (set.empty()) continue;  // undecided: left white
+      std::string key;
+      for (const std::string& l : set) key += (key.empty() ? "" : " or ") + l;
+      auto it = colour.find(key);
+      if (it == colour.end()) {
+        const unsigned c = key == "NM" ? 0xe4e4e4u : palette[colour.size() % std::size(palette)];
+        it = colour.emplace(key, c).first;
+      }
+      fill.rows.push_back({x, y, at(w.x0, w.x1, double(i) / nx, w.log_x()), at(w.x0, w.x1, (i + 1.0) / nx, w.log_x()),
+                           at(w.y0, w.y1, double(j) / ny, w.log_y()), at(w.y0, w.y1, (j + 1.0) / ny, w.log_y()), double(it->second)});
+    }
+  if (fill.rows.empty()) return "";
+  return "'fill.dat' u 1:2:3:4:5:6:7 w boxxyerror fs solid 1.0 noborder lc rgb variable t '', ";
+}
+
 std::string draw(const std::string& path, const RegionMap& m, const std::string& xn, const std::string& yn) {
   std::vector<PlotData> data;
   std::ostringstream plots;
@@ -64,6 +94,10 @@ std::string draw(const std::string& path, const RegionMap& m, const std::string&
     plots << (i ? ", " : "") << "'" << d.name << "' w l lw 1.6 " << (graze ? "dt 4 lc rgb '#c0392b'" : "lc rgb '#1f4e9c'") << " t ''";
     ++i;
   }
+  // The regions filled: the map's label on a grid of cells, a colour per structure.
+  PlotData fill{"fill.dat", {}};
+  const std::string fill_plot = fill_cells(m, fill);
+  data.push_back(fill);
   PlotData cd{"codim2.dat", {}};
   for (const EventCurve& c : m.curves)
     for (const Codim2Point& p : c.codim2) cd.rows.push_back({p.x, p.y});
@@ -77,7 +111,7 @@ std::string draw(const std::string& path, const RegionMap& m, const std::string&
      << (w.log_x() && w.x1 / w.x0 > 10 ? "set logscale x\n" : "") << (w.log_y() && w.y1 / w.y0 > 10 ? "set logscale y\n" : "")
      << "set xrange [" << w.x0 << ":" << w.x1
      << "]\nset yrange [" << w.y0 << ":" << w.y1 << "]\nset xlabel '" << xn << "'\nset ylabel '" << yn << "'\nset grid\n"
-     << "set key bottom right\n";
+     << "set key above\n";
   // One label per structure and line, thinned so that labels do not pile up.
   std::vector<RegionLabel> shown;
   for (const RegionLabel& l : m.labels) {
@@ -92,7 +126,7 @@ std::string draw(const std::string& path, const RegionMap& m, const std::string&
     gp << "set label " << gnuplot_quote(l.structure == "NM" ? "NM" : "P_{" + l.structure + "}") << " at " << l.x << "," << l.y
        << " center font ',9' front\n";
   }
-  gp << "plot " << plots.str() << (i ? ", " : "") << "'codim2.dat' w p pt 7 ps 1 lc rgb 'black' t 'codimension-two points', "
+  gp << "plot " << fill_plot << plots.str() << (i ? ", " : "") << "'codim2.dat' w p pt 7 ps 1 lc rgb 'black' t 'codimension-two points', "
      << "1/0 w l lw 1.6 lc rgb '#1f4e9c' t 'sliding bifurcations (stick onset, vanishing; flight vanishing)', "
      << "1/0 w l lw 1.6 dt 4 lc rgb '#c0392b' t 'grazing bifurcations'\n";
   return run_gnuplot(gp.str(), data);

@@ -13,6 +13,7 @@ FlightMap::FlightMap(const Parameters& p, int alpha)
   // A quarter of the fastest time scale: most steps are certified by test 1 or 2 at once.
   const double rate = std::max({osc_.omega, sqrt_c_, std::abs(osc_.d)});
   step_ = make_propagator(osc_, 0.5 / rate);
+  short_time_ = 0.5 / std::max({osc_.omega, sqrt_c_, 2.0 * std::abs(osc_.d)});
 }
 
 RootSample FlightMap::sample(double t, double x, double y, double cos_phase, double sin_phase) const {
@@ -43,13 +44,17 @@ double FlightMap::bound3(const RootSample& a, const RootSample& b) const {
 std::vector<FlightMap::Minimum> FlightMap::interior_minima(double x0, double y0, double phase0, double tau,
                                                            bool tangent_start) const {
   std::vector<Minimum> out;
+  const bool tangent = tangent_start && y0 == V_;
   // H = s G' with its derivatives; s flips at each root so that H > 0 left of the next root.
   double s = 1.0;
   auto derivative_sample = [&](double t) {
     const double phase = phase0 + osc_.omega * t;
     const double c = std::cos(phase), sn = std::sin(phase);
     const PhaseState<double> z = advance_to(osc_, make_propagator(osc_, t), x0, y0, c, sn);
-    const RootSample g = sample(t, z.x, z.y, c, sn);
+    RootSample g = sample(t, z.x, z.y, c, sn);
+    // After a stick G' = F_α starts from 0: early on, its divided increment is exact where F_α
+    // itself would be rounding noise (and would show spurious minima at the start).
+    if (tangent && t <= short_time_) g.g1 = sigma_ * t * divided_force_increment(osc_, x0, y0, phase0, t);
     const double a = sigma_ * g.g1, a1 = sigma_ * g.g2;
     const double a2 = -osc_.A0 * osc_.omega * osc_.omega * c - 2.0 * osc_.d * a1 - osc_.c * a;
     return RootSample{t, s * g.g1, s * g.g2, s * sigma_ * a2, z.x, z.y};
@@ -61,11 +66,11 @@ std::vector<FlightMap::Minimum> FlightMap::interior_minima(double x0, double y0,
   };
   RootSearchStats stats;
   RootSample a = derivative_sample(0.0);
-  if (tangent_start && y0 == V_) a.g = 0.0;  // G'(0) = F_α = 0 at a stick's end
+  if (tangent) a.g = 0.0;  // G'(0) = F_α = 0 at a stick's end
   if (a.g < 0.0 || (a.g == 0.0 && a.g1 < 0.0)) {  // G' starts negative: H = -G'
     s = -1.0;
     a = derivative_sample(0.0);
-    if (tangent_start && y0 == V_) a.g = 0.0;
+    if (tangent) a.g = 0.0;
   }
   const double h = step_.tau;
   double t = 0.0;
@@ -94,19 +99,6 @@ std::vector<FlightMap::Minimum> FlightMap::interior_minima(double x0, double y0,
 
 Arrival FlightMap::operator()(double x0, double y0, double phase0, double horizon, bool tangent_start) const {
   Arrival out;
-  // From the boundary, the distance to it early in the flight is the velocity increment, which
-  // the divided Taylor series gives to full relative precision (y - V itself would be rounding
-  // noise for flights of 1e-10 s).
-  const bool from_boundary = y0 == V_;
-  const double short_time = 0.5 / std::max({osc_.omega, sqrt_c_, 2.0 * std::abs(osc_.d)});
-  auto at = [&](double t) {
-    const double phase = phase0 + osc_.omega * t;
-    const double c = std::cos(phase), s = std::sin(phase);
-    const PhaseState<double> z = advance_to(osc_, make_propagator(osc_, t), x0, y0, c, s);
-    RootSample r = sample(t, z.x, z.y, c, s);
-    if (from_boundary && t <= short_time) r.g = sigma_ * t * divided_velocity_increment(osc_, x0, y0, phase0, t, 1);
-    return r;
-  };
   RootSample a = sample(0.0, x0, y0, std::cos(phase0), std::sin(phase0));
   if (a.g == 0.0) {
     // F_α = 0 at a stick's end by construction: rounding is set to zero, a real force is not.
@@ -124,6 +116,28 @@ Arrival FlightMap::operator()(double x0, double y0, double phase0, double horizo
     out.end = FlightEnd::leaves_domain;
     return out;
   }
+  // From the boundary, the distance to it early in the flight is the velocity increment, which
+  // the divided Taylor series gives to full relative precision (y - V itself would be rounding
+  // noise for flights of 1e-10 s). From a tangent start (F_α(0) = 0) it is the increment beyond
+  // the zero slope, and G' = F_α is the force increment, likewise divided: computed directly, F_α
+  // has a rounding error of ~1e-14 which would swamp G'' t on a short flight and mislead the
+  // certification.
+  const bool from_boundary = a.g == 0.0, tangent = from_boundary && a.g1 == 0.0;
+  auto at = [&](double t) {
+    const double phase = phase0 + osc_.omega * t;
+    const double c = std::cos(phase), s = std::sin(phase);
+    const PhaseState<double> z = advance_to(osc_, make_propagator(osc_, t), x0, y0, c, s);
+    RootSample r = sample(t, z.x, z.y, c, s);
+    if (from_boundary && t <= short_time_) {
+      if (tangent) {
+        r.g = sigma_ * t * t * divided_velocity_increment(osc_, x0, y0, phase0, t, 2);
+        r.g1 = sigma_ * t * divided_force_increment(osc_, x0, y0, phase0, t);
+      } else {
+        r.g = sigma_ * t * divided_velocity_increment(osc_, x0, y0, phase0, t, 1);
+      }
+    }
+    return r;
+  };
   auto bound = [&](const RootSample& l, const RootSample& r) { return bound3(l, r); };
   const double h = step_.tau;
   for (long k = 0;; ++k) {
@@ -139,6 +153,10 @@ Arrival FlightMap::operator()(double x0, double y0, double phase0, double horizo
     }
     if (auto br = first_root_in(a, b, at, bound, out.stats)) {
       const RootSample r = locate_root(*br, at, out.stats);
+      if (out.stats.degenerate) {  // the departure could not be resolved from the return
+        out.end = FlightEnd::degenerate;
+        return out;
+      }
       out.end = FlightEnd::returned;
       out.duration = r.t;
       out.x = r.x;

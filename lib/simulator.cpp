@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <optional>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -70,6 +71,43 @@ class Sampler {
   double dphi_;
 };
 
+// How far from zero a computed boundary force F_α(x, φ) can be while the exact one is zero: the
+// rounding of its terms, and the unreduced phase's error of an ulp, magnified by ∂F_α/∂φ.
+double force_noise(const Parameters& p, int alpha, double x, double phase) {
+  const DomainCoefficients& k = p.coefficients(alpha);
+  const double eps = std::numeric_limits<double>::epsilon();
+  const double terms = std::abs(p.A0) + std::abs(k.b) + 2.0 * std::abs(k.d * p.V) + k.c * std::abs(x);
+  return 8.0 * eps * terms + 2.0 * eps * std::abs(phase) * std::abs(p.A0 * std::sin(phase));
+}
+
+// A stick may start with an exit force within noise of zero: after a micro-flight from a tangent
+// start with a tiny dF_α/dt = ε, whose exact return comes after 3ε/|d²F_α/dt²| with the arrival
+// force -3ε²/(2|d²F_α/dt²|) below rounding, of either computed sign. The StickMap would end the
+// stick on that noise at once, and the flight after it could not start. The force criteria decide
+// by the force's rate along the stick instead (Eqs. 39, 43; there -2ε): pointing back into the
+// stick region, the stick goes on. Its search then starts just past the noise, which loses nothing,
+// the stick motion being exact, as long as the exit force cannot turn back within the skipped
+// stretch (bounded by its second derivative and |d³F/dt³| ≤ |A0| Ω³); otherwise the StickMap decides.
+StickEnd stick_past_noise(const StickMap& stick, const Parameters& p, double x, double phase, double horizon) {
+  for (int alpha = 1; alpha <= 2; ++alpha) {
+    const double sigma = alpha == 1 ? -1.0 : 1.0;  // G = -F1, F2: positive while sticking
+    const double noise = force_noise(p, alpha, x, phase);
+    if (sigma * stick.boundary_force(alpha, x, phase) > noise) continue;
+    const double W = p.omega;
+    const double rate = sigma * (-p.A0 * W * std::sin(phase) - p.coefficients(alpha).c * p.V);  // G'
+    const double curvature = sigma * (-p.A0 * W * W * std::cos(phase));                       // G''
+    const double skip = 4.0 * noise / rate;  // G' skip = 4 noise: G clears the noise
+    // G ≥ G(0) + G' s/2 on [0, skip]: the rest of the Taylor expansion takes at most half of G' s.
+    const bool safe = rate > 0.0 && skip < horizon &&
+                      0.5 * std::max(-curvature, 0.0) * skip + std::abs(p.A0) * W * W * W * skip * skip / 6.0 <= 0.5 * rate;
+    if (!safe) break;
+    StickEnd e = stick(x + p.V * skip, phase + W * skip, horizon - skip);
+    e.duration += skip;
+    return e;
+  }
+  return stick(x, phase, horizon);
+}
+
 // Which map starts from a state on the boundary: by the forces there (Eq. 38).
 int map_from_boundary(const Parameters& p, double x, double phase) {
   const BoundaryForces f = boundary_forces(p, x, phase);
@@ -114,6 +152,7 @@ SimulationResult simulate(const Parameters& p, const State& initial, const Simul
   double x = initial.x, y = initial.y, phase = initial.phase;
   int mode = (y > p.V) ? 1 : (y < p.V) ? 2 : map_from_boundary(p, x, phase);
   bool tangent = false;
+  bool in_flight_at_end = false;  // the last flight had not returned when the time ran out
   long zero_steps = 0;
   r.stopped = "reached the end of the simulated time";
 
@@ -142,7 +181,7 @@ SimulationResult simulate(const Parameters& p, const State& initial, const Simul
     const double phase_before = phase;
     if (mode == 0) {
       push_point(0);
-      const StickEnd e = stick(x, phase, remaining);
+      const StickEnd e = stick_past_noise(stick, p, x, phase, remaining);
       sampler.stick(x, phase, e.phase);
       close_point(e.phase);
       x = e.x;
@@ -174,7 +213,10 @@ SimulationResult simulate(const Parameters& p, const State& initial, const Simul
       x = a.x;
       y = a.y;
       phase = a.phase;
-      if (!a.returned()) break;  // no return within the simulated time
+      if (!a.returned()) {  // no return within the simulated time
+        in_flight_at_end = true;
+        break;
+      }
       const BoundaryForces f = boundary_forces(p, x, phase);
       // Arriving from Ω1 (F1 ≤ 0): cross if F2 < 0, else stick. From Ω2 (F2 ≥ 0): cross if F1 > 0.
       if (mode == 1) mode = (f.F2 < 0.0) ? 2 : 0;
@@ -202,7 +244,13 @@ SimulationResult simulate(const Parameters& p, const State& initial, const Simul
   }
   const double end = std::min(phase_end, std::max(phase, initial.phase));
   const double span = end - initial.phase;
-  const double last_contact = r.points.empty() ? initial.phase : r.points.back().phase + r.points.back().duration;
+  // The last contact with y = V: the end of the last map, or, when the time ran out in a flight,
+  // its start: a flight that has not come back is time off the boundary, not contact.
+  double last_contact = initial.phase;
+  if (!r.points.empty()) {
+    const SwitchingPoint& q = r.points.back();
+    last_contact = in_flight_at_end && q.map != 0 ? q.phase : q.phase + q.duration;
+  }
   if (r.points.empty() || end - last_contact > 0.25 * span) {
     r.steady.kind = SteadyKind::no_contact;
     r.steady.reason = r.points.empty()

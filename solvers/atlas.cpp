@@ -25,6 +25,9 @@ bool AtlasOptions::is_valid(std::string* why) const {
 
 namespace {
 
+// A stretch next to a sample without contact, wider than this share of the range, is still explored.
+constexpr double kWideNoContact = 1.0 / 16.0;
+
 std::string num(double v, int digits = 10) {
   std::ostringstream os;
   os.precision(digits);
@@ -313,20 +316,37 @@ class Mapper {
     return out;
   }
 
+  // The share of the range that [a, b] spans, on the scale the gap seeds use (log for positive values).
+  double share(double a, double b) const {
+    if (from_ > 0.0) return std::log(b / a) / std::log(to_ / from_);
+    return (b - a) / (to_ - from_);
+  }
+
+  // The stretches between branches still to be explored. A sample without contact explains the
+  // stretch from it to its neighbours (branch ends or other such samples) only while that stretch is
+  // short: two samples at the ends of a wide gap say nothing about what lies between them.
   std::vector<std::pair<double, double>> uncovered() const {
     std::vector<std::pair<double, double>> gaps;
-    double at_ = from_;
     const double tiny = o_.min_gap * (to_ - from_);
-    auto nm = [&](double a, double b) {
+    auto add = [&](double a, double b) {
+      if (b - a <= tiny) return;
+      std::vector<double> cuts{a};
       for (double v : no_contact_points_)
-        if (v > a && v < b) return true;
-      return false;
+        if (v > a && v < b) cuts.push_back(v);
+      std::sort(cuts.begin() + 1, cuts.end());
+      cuts.push_back(b);
+      const bool split = cuts.size() > 2;
+      for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+        const double lo = cuts[k], hi = cuts[k + 1];
+        if (hi - lo > tiny && (!split || share(lo, hi) > kWideNoContact)) gaps.emplace_back(lo, hi);
+      }
     };
+    double at_ = from_;
     for (const auto& [a, b] : merged()) {
-      if (a - at_ > tiny && !nm(at_, a)) gaps.emplace_back(at_, a);
+      if (a > at_) add(at_, a);
       at_ = std::max(at_, b);
     }
-    if (to_ - at_ > tiny && !nm(at_, to_)) gaps.emplace_back(at_, to_);
+    if (to_ > at_) add(at_, to_);
     return gaps;
   }
 

@@ -185,3 +185,35 @@ BOOST_AUTO_TEST_CASE(the_doubled_orbit_is_followed_at_a_period_doubling) {
   BOOST_TEST(single);
   BOOST_TEST(doubled);
 }
+
+// At A0 = 46.052 the simulations from rest at both ends of (0.5, 100) never return to y = V (at
+// Ω = 0.5 the undamped flight's near-grazing returns drift apart until one does not come back
+// within the simulated time): two such samples must not stand for the whole range between them.
+// The simulator confirms contact inside it, and the atlas must find the branches there.
+BOOST_AUTO_TEST_CASE(no_contact_at_both_ends_does_not_hide_the_range_between) {
+  Parameters p = Parameters::paper();
+  p.A0 = 46.052;
+  for (double w : {0.5, 99.999}) {
+    p.omega = w;
+    SimulateOptions so;
+    so.periods = 400;
+    so.stop_when_settled = true;
+    BOOST_TEST((simulate(p, State{0.0, p.V, 0.0}, so).steady.kind == SteadyKind::no_contact), "at " << w);
+  }
+  const Atlas a = map_range(p, {0.5, 100.0});
+  BOOST_TEST(a.branches.size() >= 10u);
+  double low = INFINITY, high = -INFINITY;
+  for (const AtlasBranch& b : a.branches) low = std::min(low, b.branch.low()), high = std::max(high, b.branch.high());
+  BOOST_TEST(low < 0.7);
+  BOOST_TEST(high > 40.0);
+  p.omega = 10.0;
+  SimulateOptions so;
+  so.periods = 800;
+  so.stop_when_settled = true;
+  const SimulationResult r = simulate(p, State{0.0, p.V, 0.0}, so);
+  BOOST_REQUIRE(r.steady.kind == SteadyKind::periodic);
+  const Structure s = Structure::from_maps(r.steady.maps, r.steady.periods);
+  BOOST_TEST(std::any_of(a.branches.begin(), a.branches.end(), [&](const AtlasBranch& b) {
+    return b.branch.structure == s && b.branch.low() <= 10.0 && b.branch.high() >= 10.0;
+  }), "the simulated " << s.str() << " at 10 is on a branch");
+}

@@ -10,6 +10,7 @@
 #include <random>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "flow50.hpp"
 #include "stickslip/flow.hpp"
 
 using namespace stickslip;
@@ -206,4 +207,111 @@ BOOST_AUTO_TEST_CASE(transition_and_time_derivatives) {
   const double f0y = y0, f0a = force(o, x0, y0, ph0);
   BOOST_TEST(std::abs(-(a00 * f0y + a01 * f0a) - (zs.x - zs_.x) / (2 * h)) < 1e-6);
   BOOST_TEST(std::abs(-(a10 * f0y + a11 * f0a) - (zs.y - zs_.y) / (2 * h)) < 1e-6);
+}
+
+// ---- Regression cases from the physics review, against the 50-digit reference (flow50.hpp) ----
+
+using ref50::flow50;
+using ref50::R50;
+using ref50::rel50;
+using ref50::State50;
+
+BOOST_AUTO_TEST_CASE(modes_close_relative_to_their_size_keep_full_precision) {
+  // Overdamped and near-critical domains with the two modes close relative to their size but
+  // |q|τ² ≥ 1/4: partial fractions over them cancelled to 1e-10 (first) and 1.2e-7 (second)
+  // relative error in y; the direct formula is exact and well conditioned there.
+  struct Case {
+    Osc o;
+    double x0, y0, phase0, tau;
+  };
+  const Case cases[] = {
+      {{100.0, 0.0, 9999.9999, 1e4, 1.0}, 0.0, 0.0, 0.0, 100.0},
+      {{111.94101323960207, -2441.6023700186802, 12530.790445198338, 589.63548749808638, 0.012423373433970186},
+       -1.9229883482444676, -188.18521214678429, 7.6931564445839715, 4505.104881180403},
+  };
+  for (const Case& k : cases) {
+    const PhaseState<double> z = flow(k.o, k.x0, k.y0, k.phase0, k.tau);
+    const State50 r = flow50(k.o, k.x0, k.y0, k.phase0, k.tau);
+    BOOST_TEST(rel50(z.x, r.x) <= 1e-14, "x " << z.x << " vs " << static_cast<double>(r.x));
+    BOOST_TEST(rel50(z.y, r.y) <= 1e-14, "y " << z.y << " vs " << static_cast<double>(r.y));
+  }
+}
+
+BOOST_AUTO_TEST_CASE(forcing_far_below_the_modes_keeps_full_precision) {
+  // Ω far below stiff, damped modes: L by partial fractions is iΩ/D from terms ~1/|λ+ - λ-|
+  // (here 1.4e-9 relative error in y); by parts, L = iΩ I + e^{-iΩτ} E_S, it is not. Also the
+  // paper's damped domain at Ω = 0.001, where the loss was 7.7e-15 (4e-16 by parts).
+  struct Case {
+    Osc o;
+    double x0, y0, phase0, tau, tolerance;
+  };
+  const Case cases[] = {
+      {{286231.45742772031, 211286512781.38879, 305822113956.76636, 133589631477.49998, 0.012918792648772976},
+       -1.1483500353268332, -772097.22542838624, 4.4754231752067044, 21.696893462665823, 1e-14},
+      {{1.0, 30.0, 30.0, 90.0, 0.001}, 0.3, 1.0, 0.4, 5.0, 2e-15},
+  };
+  for (const Case& k : cases) {
+    const PhaseState<double> z = flow(k.o, k.x0, k.y0, k.phase0, k.tau);
+    const State50 r = flow50(k.o, k.x0, k.y0, k.phase0, k.tau);
+    BOOST_TEST(rel50(z.x, r.x) <= k.tolerance, "x " << z.x << " vs " << static_cast<double>(r.x));
+    BOOST_TEST(rel50(z.y, r.y) <= k.tolerance, "y " << z.y << " vs " << static_cast<double>(r.y));
+  }
+}
+
+BOOST_AUTO_TEST_CASE(decayed_homogeneous_parts_keep_relative_precision) {
+  // Free decay x0 = 1 of d = 1, c = 30: e^{-dτ} as 1 + expm1(-dτ) kept only 2e-8 of y at τ = 20
+  // and gave exactly 0 at τ = 40 (the true y is -1.03e-19). An overdamped E_C - d E_S as
+  // cosh - (d/k) sinh cancelled to 1.6e-10 (d = 2634, c = 19.3, from y0 = 1).
+  const Osc free_decay{1.0, 0.0, 30.0, 0.0, 1.0};
+  for (double tau : {20.0, 40.0}) {
+    const PhaseState<double> z = flow(free_decay, 1.0, 0.0, 0.0, tau);
+    const State50 r = flow50(free_decay, 1.0, 0.0, 0.0, tau);
+    // The phase √29 τ ~ 215 carries ε√29 τ of the argument: the tolerance allows for it.
+    BOOST_TEST(rel50(z.x, r.x) <= 1e-12, "tau " << tau << ": x " << z.x << " vs " << static_cast<double>(r.x));
+    BOOST_TEST(rel50(z.y, r.y) <= 1e-12, "tau " << tau << ": y " << z.y << " vs " << static_cast<double>(r.y));
+  }
+  const Osc overdamped{2633.9530941969674, 0.0, 19.298411314734732, 0.0, 1.0};
+  const double tau = 9.7277354044967499;
+  const PhaseState<double> z = flow(overdamped, 0.0, 1.0, 0.0, tau);
+  const State50 r = flow50(overdamped, 0.0, 1.0, 0.0, tau);
+  BOOST_TEST(rel50(z.x, r.x) <= 1e-14);
+  BOOST_TEST(rel50(z.y, r.y) <= 1e-14, "y " << z.y << " vs " << static_cast<double>(r.y));
+}
+
+BOOST_AUTO_TEST_CASE(divided_increments_survive_vanishing_taylor_terms) {
+  // The divided series must not stop at a Taylor term that happens to vanish. d = 0, A0 = 0 at
+  // the equilibrium x0 = -b/c has every even derivative zero (7.9e-7 relative error before);
+  // the paper's domain 2 at φ0 = 1.53694... has x^(8)(0) = 0 (1.3e-6 before).
+  struct Case {
+    Osc o;
+    double x0, y0, phase0;
+  };
+  const Case cases[] = {{{0.0, 30.0, 30.0, 0.0, 4.0}, -1.0, 1.0, 0.0},
+                        {{0.0, -30.0, 30.0, 90.0, 4.0}, 1.2, 1.0, 1.5369400021144393}};
+  for (const Case& k : cases) {
+    const R50 F0 = R50(k.o.A0) * cos(R50(k.phase0)) - R50(k.o.b) - 2 * R50(k.o.d) * R50(k.y0) - R50(k.o.c) * R50(k.x0);
+    for (double tau : {1e-3, 0.02, 0.05, 0.0912}) {
+      const State50 r = flow50(k.o, k.x0, k.y0, k.phase0, tau);
+      const R50 t = tau;
+      const R50 ref1 = (r.y - R50(k.y0)) / t, ref2 = (r.y - R50(k.y0) - F0 * t) / (t * t);
+      BOOST_TEST(rel50(divided_velocity_increment(k.o, k.x0, k.y0, k.phase0, tau, 1), ref1) <= 1e-14, "m = 1, tau " << tau);
+      BOOST_TEST(rel50(divided_velocity_increment(k.o, k.x0, k.y0, k.phase0, tau, 2), ref2) <= 1e-14, "m = 2, tau " << tau);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(divided_force_increment_is_exact_where_the_force_is_noise) {
+  // (F(τ) - F(0))/τ, F the acceleration: for τ = 1e-10 the difference of forces of size ~30
+  // computed directly is rounding noise; the divided series gives it to full precision.
+  const Osc o{1.0, 30.0, 30.0, 90.0, 3.0};
+  const double x0 = 0.4, y0 = 1.0, phase0 = 0.7;
+  auto force50 = [&](const State50& z, double tau) {
+    const R50 ph = R50(phase0) + R50(o.omega) * R50(tau);
+    return R50(o.A0) * cos(ph) - R50(o.b) - 2 * R50(o.d) * z.y - R50(o.c) * z.x;
+  };
+  const R50 F0 = force50(State50{R50(x0), R50(y0)}, 0.0);
+  for (double tau : {1e-10, 1e-6, 1e-3, 0.05, 0.3}) {
+    const R50 ref = (force50(flow50(o, x0, y0, phase0, tau), tau) - F0) / R50(tau);
+    BOOST_TEST(rel50(divided_force_increment(o, x0, y0, phase0, tau), ref) <= 1e-13, "tau " << tau);
+  }
 }

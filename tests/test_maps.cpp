@@ -6,7 +6,9 @@
 #include <cmath>
 #include <optional>
 #include <random>
+#include <vector>
 
+#include "flow50.hpp"
 #include "stickslip/flight_map.hpp"
 #include "stickslip/force_criteria.hpp"
 #include "stickslip/stick_map.hpp"
@@ -236,4 +238,82 @@ BOOST_AUTO_TEST_CASE(force_criteria_classify_every_kind) {
   BOOST_TEST(std::abs(src.forces.F1 - 8.0) < 1e-9);
   BOOST_TEST(std::abs(src.forces.F2 + 10.0) < 1e-9);
   BOOST_TEST((src.kind == BoundaryKind::repelling));
+}
+
+// ---- Regression cases from the physics review ----
+
+BOOST_AUTO_TEST_CASE(tangent_starts_with_small_curvature_return_after_their_true_duration) {
+  // A flight that leaves y = V where a stick ends (F_α = 0) with a small G'' = ε c V returns after
+  // ~3G''/|G'''|. Below ε ~ 1e-8 such flights came back with duration 0 (then the simulator saw
+  // chattering), and the noise of F_α computed directly (~1e-14) cost up to 7e-7 of the others.
+  // The phases are chosen for G'' = ε c V and G''' < 0; the tolerance is the conditioning of the
+  // return time on the rounding of G'' (~1e-15 c V / G''), as measured, with a margin.
+  struct Case {
+    int alpha;
+    double omega, phase0, eps;
+  };
+  std::vector<Case> cases;
+  for (int alpha = 1; alpha <= 2; ++alpha)
+    for (double omega : {0.8, 2.4, 3.012011176153742, 5.5})
+      for (double eps : {1e-2, 1e-5, 1e-7, 1e-8, 1e-9}) {
+        const Parameters p = [&] { Parameters q = Parameters::paper(); q.omega = omega; return q; }();
+        const LinearOscillator<double> o = p.oscillator(alpha);
+        const double sigma = alpha == 1 ? 1.0 : -1.0;
+        const double s = -o.c * p.V * (1.0 + sigma * eps) / (o.A0 * omega);  // G'' = σ(-A0 Ω sin φ - c V) = ε c V
+        const double phase0 = alpha == 1 ? std::asin(s) : M_PI - std::asin(s);  // σ cos φ > 0: G''' < 0
+        cases.push_back({alpha, omega, phase0, eps});
+      }
+  // The reviewer's reproducer: the paper's scene at Ω = 3.012011176153742 (G'' = 3.1e-7).
+  cases.push_back({1, 3.012011176153742, -0.11089518148622515, 0.0});
+  int checked = 0;
+  for (const Case& k : cases) {
+    Parameters p = Parameters::paper();
+    p.omega = k.omega;
+    const LinearOscillator<double> o = p.oscillator(k.alpha);
+    const double sigma = k.alpha == 1 ? 1.0 : -1.0;
+    const double x0 = (o.A0 * std::cos(k.phase0) - o.b - 2.0 * o.d * p.V) / o.c;
+    const double G2 = sigma * (-o.A0 * o.omega * std::sin(k.phase0) - o.c * p.V);
+    const double G3 = sigma * (-o.A0 * o.omega * o.omega * std::cos(k.phase0)) - 2.0 * o.d * G2;
+    BOOST_REQUIRE(G2 > 0.0);
+    BOOST_REQUIRE(G3 < 0.0);
+    const double t_est = -3.0 * G2 / G3;
+    const auto ref = ref50::tangent_return50(p, k.alpha, k.phase0, t_est);
+    BOOST_REQUIRE_MESSAGE(ref, "no reference return for alpha " << k.alpha << " omega " << k.omega << " eps " << k.eps);
+    const Arrival a = FlightMap(p, k.alpha)(x0, p.V, k.phase0, 20.0 * t_est + 1.0, true);
+    BOOST_REQUIRE_MESSAGE(a.returned(), "alpha " << k.alpha << " omega " << k.omega << " eps " << k.eps);
+    BOOST_TEST(a.duration > 0.0);
+    const double err = ref50::rel50(a.duration, *ref);
+    BOOST_TEST(err <= 1e-12 + 1e-15 * o.c * p.V / G2, "alpha " << k.alpha << " omega " << k.omega << " G''/(cV) "
+                                                              << G2 / (o.c * p.V) << ": " << a.duration << " vs "
+                                                              << static_cast<double>(*ref) << " (" << err << ")");
+    ++checked;
+  }
+  BOOST_TEST(checked == 41);
+}
+
+BOOST_AUTO_TEST_CASE(an_undecided_tangency_is_not_passed_over_for_a_later_root) {
+  // G = (t - 0.3)^4 (0.9 - t) on [0, 1]: a fourfold root at 0.3, where G = G' = G'' = 0 and no
+  // bound decides, then a simple root at 0.9. With a tight local bound on G''' the undecided
+  // intervals stay few, so the bisection reaches its depth limit at 0.3 with budget to spare: the
+  // search must then report the degenerate tangency, not certify the later root as the first
+  // (the right half used to be searched regardless, and returned 0.9).
+  auto at = [](double t) {
+    const double u = t - 0.3, w = 0.9 - t;
+    RootSample r;
+    r.t = t;
+    r.g = u * u * u * u * w;
+    r.g1 = 4.0 * u * u * u * w - u * u * u * u;
+    r.g2 = 12.0 * u * u * w - 8.0 * u * u * u;
+    return r;
+  };
+  // G''' = 24 u w - 36 u², so |G'''| ≤ 21.6 U + 36 U² with U = max |u| on the interval (at an end).
+  auto bound = [](const RootSample& l, const RootSample& r) {
+    const double U = std::max(std::abs(l.t - 0.3), std::abs(r.t - 0.3));
+    return (21.6 * U + 36.0 * U * U) * (1.0 + 1e-12);
+  };
+  RootSearchStats stats;
+  const auto br = first_root_in(at(0.0), at(1.0), at, bound, stats);
+  BOOST_TEST(!br.has_value(), "returned a bracket ending at " << (br ? br->hi.t : 0.0));
+  BOOST_TEST(stats.degenerate);
+  BOOST_TEST(stats.bisections < 512);  // the depth limit, not the budget, ended it
 }

@@ -10,9 +10,11 @@
 #include <numbers>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "flow50.hpp"
 #include "reference_tables.hpp"
 #include "stickslip/force_criteria.hpp"
 #include "stickslip/simulator.hpp"
+#include "stickslip/solve.hpp"
 #include "stickslip/structure.hpp"
 
 using namespace stickslip;
@@ -273,4 +275,99 @@ BOOST_AUTO_TEST_CASE(bad_input_is_refused) {
   SimulateOptions o;
   o.periods = -1;
   BOOST_CHECK_THROW(simulate(p, State{}, o), InputError);
+}
+
+// ---- Regression cases from the physics review ----
+
+BOOST_AUTO_TEST_CASE(a_micro_flight_after_a_stick_does_not_stop_the_simulation) {
+  // The stick from (1.7149, V) at φ = -0.7133 ends where F1 rises through 0 at a rate of only
+  // 7e-7: the flight into Ω1 returns after 2.7e-9 s, arriving with F1 ~ -1e-15, below rounding,
+  // and the stick resumes, F1 now falling at twice that rate. The flight used to come back with
+  // duration 0 (chattering), then the resumed stick ended at once on the noise of F1 and the next
+  // flight could not start. The micro-flight's duration is checked against the 50-digit flow from
+  // the exact stick end, and the settled orbit against the solver's orbit of its structure.
+  Parameters p = Parameters::paper();
+  p.omega = 3.012011176153742;
+  const SimulationResult r = simulate(p, State{1.714905617975463, p.V, -0.7132974167169736}, SimulateOptions{});
+  BOOST_REQUIRE_MESSAGE(r.steady.kind == SteadyKind::periodic, r.stopped << "; " << r.steady.reason);
+  BOOST_REQUIRE(r.points.size() > 3);
+  BOOST_TEST(r.points[0].map == 0);
+  BOOST_TEST(r.points[1].map == 1);
+  BOOST_TEST(r.points[2].map == 0);
+  const SwitchingPoint& fly = r.points[1];
+  const LinearOscillator<double> o = p.oscillator(1);
+  const double G2 = -o.A0 * o.omega * std::sin(fly.phase) - o.c * p.V;  // dF1/dt at the stick's end
+  const double G3 = -o.A0 * o.omega * o.omega * std::cos(fly.phase) - 2.0 * o.d * G2;
+  BOOST_REQUIRE(G2 > 0.0);
+  const auto ref = ref50::tangent_return50(p, 1, fly.phase, -3.0 * G2 / G3);
+  BOOST_REQUIRE(ref.has_value());
+  const double tau = fly.duration / p.omega;
+  BOOST_TEST(ref50::rel50(tau, *ref) <= 1e-12 + 1e-15 * o.c * p.V / G2,
+             "micro-flight " << tau << " s vs " << static_cast<double>(*ref));
+  // The resumed stick lasts: F1 falls away from 0 (Eq. 38 with the rate deciding, Eq. 39).
+  BOOST_TEST(r.points[2].duration > 0.1);
+  // The steady state is the solver's orbit of the same structure (an independent route).
+  const Structure s = Structure::from_maps(r.steady.maps, r.steady.periods);
+  const Orbit orb = solve(s, p);
+  BOOST_REQUIRE_MESSAGE(orb.ok(), s.str() << ": " << orb.reason);
+  for (const SwitchingPoint& q : r.steady.points) {
+    double best = INFINITY;
+    for (const OrbitPoint& b : orb.points)
+      if (b.map == q.map) best = std::min(best, std::abs(b.x - q.x) + phase_distance(b.phase, q.phase));
+    BOOST_TEST(best < 1e-9, "map " << q.map << " at x = " << q.x);
+  }
+}
+
+namespace {
+// max(y - V) over a flight in Ω2 (the undamped domain) from (x0, V) at φ0, sampled `per_period`
+// times a period for `periods` periods by a long-double step matrix exponential: an independent
+// check that the flight stays below the belt.
+long double highest_velocity_above_belt(const Parameters& p, double x0, double phase0, double periods, int per_period) {
+  using M5 = Eigen::Matrix<long double, 5, 5>;
+  using V5 = Eigen::Matrix<long double, 5, 1>;
+  const DomainCoefficients& k = p.coefficients(2);
+  const long double W = p.omega, h = 2.0L * std::numbers::pi_v<long double> / (W * per_period);
+  M5 M = M5::Zero();
+  M(0, 1) = 1;
+  M(1, 0) = -k.c;
+  M(1, 1) = -2.0L * k.d;
+  M(1, 2) = p.A0;
+  M(1, 4) = -k.b;
+  M(2, 3) = -W;
+  M(3, 2) = W;
+  const M5 E = (M * h).exp();
+  V5 z;
+  z << x0, p.V, std::cos(static_cast<long double>(phase0)), std::sin(static_cast<long double>(phase0)), 1;
+  long double highest = -INFINITY;
+  const long n = std::lround(periods * per_period);
+  for (long i = 1; i <= n; ++i) {
+    z = E * z;
+    highest = std::max(highest, z(1) - static_cast<long double>(p.V));
+  }
+  return highest;
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(a_last_flight_that_never_returns_is_no_contact) {
+  // Past Ω = 90.3321 (where P20's stick vanishes, test_atlas) the paper's NM: the last flight in
+  // Ω2 never comes back to y = V. Its time used to count as contact ("not settled"). The flight's
+  // staying below the belt is confirmed independently by a sampled long-double flow.
+  for (double omega : {90.333, 95.0}) {
+    Parameters p = Parameters::paper();
+    p.omega = omega;
+    const SimulationResult r = run(p, 0.0, 0.0);
+    BOOST_TEST((r.steady.kind == SteadyKind::no_contact), "omega " << omega << ": " << r.steady.reason);
+    BOOST_REQUIRE(!r.points.empty());
+    const SwitchingPoint& last = r.points.back();
+    BOOST_TEST(last.map == 2);
+    const double left = (r.final_state.phase - last.phase) / kTwoPi;
+    BOOST_TEST(left > 100.0, "omega " << omega << ": the last flight lasts " << left << " periods");
+    BOOST_TEST(highest_velocity_above_belt(p, last.x, last.phase, left, 400) < 0.0L);
+  }
+  // Just below, the orbit is still 20 with its short stick.
+  Parameters p = Parameters::paper();
+  p.omega = 90.3;
+  const SimulationResult r = run(p, 0.0, 0.0);
+  BOOST_TEST((r.steady.kind == SteadyKind::periodic), r.steady.reason);
+  BOOST_TEST(Structure::from_maps(r.steady.maps, r.steady.periods).str() == "20");
 }

@@ -106,16 +106,14 @@ inline double lipschitz_high(double fa, double fb, double L, double h) { return 
 
 }  // namespace root_detail
 
-// Looks for the first root of G in (a.t, b.t]. G(a) > 0, or a is the segment's start with
-// G(a) = 0 and G leaving into G > 0 (G'(a) > 0, or G'(a) = 0 and G''(a) > 0).
-//   at(τ)      -> RootSample, an accurate direct evaluation;
-//   bound3(a, b) -> M3 ≥ sup |G'''| on [a.t, b.t].
+namespace root_detail {
+
+enum class Verdict { root, none, undecided };
+
+// The certified search of first_root_in below; `out` receives the bracket when a root is found.
 template <class At, class Bound3>
-std::optional<RootBracket> first_root_in(const RootSample& a, const RootSample& b, At&& at, Bound3&& bound3,
-                                         RootSearchStats& stats, int depth = 0, int budget = -1) {
-  if (budget < 0) budget = stats.bisections + 512;  // per step: a long flight may graze many times
-  using root_detail::lipschitz_high;
-  using root_detail::lipschitz_low;
+Verdict search(const RootSample& a, const RootSample& b, At&& at, Bound3&& bound3, RootSearchStats& stats, int depth,
+               int budget, RootBracket& out) {
   const double h = b.t - a.t;
   const double M3 = bound3(a, b);
   const double lo2 = lipschitz_low(a.g2, b.g2, M3, h);
@@ -126,56 +124,90 @@ std::optional<RootBracket> first_root_in(const RootSample& a, const RootSample& 
   const double M1 = std::max(std::abs(lo1), std::abs(hi1));
   const double lo0 = lipschitz_low(a.g, b.g, M1, h);
 
-  auto decreasing_to_b = [&](const RootSample& from) -> std::optional<RootBracket> {
-    if (b.g <= 0.0) return RootBracket{from, b};
-    return std::nullopt;
+  auto bracket = [&](const RootSample& lo, const RootSample& hi) {
+    out = RootBracket{lo, hi};
+    return Verdict::root;
   };
+  // "No root" from the bounds, unless G(b) ≤ 0 says otherwise: the bounds take G' and G'' as
+  // computed, whose rounding can make a flat G look monotone. The root is then still in (a, b],
+  // and any root there is as good as another: rounding decides between them.
+  auto none = [&]() { return b.g <= 0.0 ? bracket(a, b) : Verdict::none; };
+  auto decreasing_to_b = [&](const RootSample& from) { return b.g <= 0.0 ? bracket(from, b) : Verdict::none; };
   auto extremum = [&]() {  // the unique root of G' in (a, b)
-    return root_detail::monotone_root(a, b, at, [](const RootSample& s, double& v, double& dv, double& d2v) {
+    return monotone_root(a, b, at, [](const RootSample& s, double& v, double& dv, double& d2v) {
       v = s.g1;
       dv = s.g2;
       d2v = 0.0;
     }, stats);
   };
 
-  if (lo0 > 0.0) return std::nullopt;                        // 1. G > 0 throughout
-  if (lo1 > 0.0) return std::nullopt;                        // 2. G increasing from G(a) ≥ 0
+  if (lo0 > 0.0) return none();                              // 1. G > 0 throughout
+  if (lo1 > 0.0) return none();                              // 2. G increasing from G(a) ≥ 0
   if (hi1 < 0.0) return decreasing_to_b(a);                  // 2. G decreasing
   if (lo2 > 0.0) {                                           // 3. G convex
-    if (a.g1 >= 0.0) return std::nullopt;
+    if (a.g1 >= 0.0) return none();
     if (b.g1 <= 0.0) return decreasing_to_b(a);
     const RootSample e = extremum();                         // the minimum
-    if (e.g <= 0.0) return RootBracket{a, e};
-    return std::nullopt;
+    if (e.g <= 0.0) return bracket(a, e);
+    return none();
   }
   if (hi2 < 0.0) {                                           // 3. G concave
     if (a.g1 <= 0.0) return decreasing_to_b(a);
-    if (b.g1 >= 0.0) return std::nullopt;
-    if (b.g > 0.0) return std::nullopt;
-    return RootBracket{extremum(), b};                       // past the maximum, G decreases
+    if (b.g1 >= 0.0 || b.g > 0.0) return none();
+    return bracket(extremum(), b);                           // past the maximum, G decreases
   }
   // 4. Bisect, within a depth and a total budget (loose bounds on a wild flow must not explode).
-  if (depth >= 48 || stats.bisections >= budget) {           // degenerate: cannot decide
-    stats.degenerate = true;
-    return std::nullopt;
-  }
+  const double tm = a.t + 0.5 * h;
+  if (!(tm > a.t && tm < b.t)) return none();                // at the resolution of t: only the ends exist
+  if (depth >= 48 || stats.bisections >= budget) return Verdict::undecided;
   ++stats.bisections;
   ++stats.evaluations;
-  const RootSample m = at(a.t + 0.5 * h);
-  if (m.g <= 0.0 && a.t + 0.5 * h > a.t) {
-    // G dips to or below zero at the midpoint: the first root lies in (a, m].
-    if (auto r = first_root_in(a, m, at, bound3, stats, depth + 1, budget)) return r;
-    stats.degenerate = true;  // only rounding at a tangency gets here; the root is in (a, m]
-    return RootBracket{a, m};
+  const RootSample m = at(tm);
+  const Verdict left = search(a, m, at, bound3, stats, depth + 1, budget, out);
+  // An undecided left half leaves open whether the first root is there, so a root further right
+  // would not be certified first. (With G(m) ≤ 0 the left half always holds a root.)
+  if (left != Verdict::none || m.g <= 0.0) return left;
+  return search(m, b, at, bound3, stats, depth + 1, budget, out);
+}
+
+}  // namespace root_detail
+
+// Looks for the first root of G in (a.t, b.t]. G(a) > 0, or a is the segment's start with
+// G(a) = 0 and G leaving into G > 0 (G'(a) > 0, or G'(a) = 0 and G''(a) > 0).
+//   at(τ)      -> RootSample, an accurate direct evaluation;
+//   bound3(a, b) -> M3 ≥ sup |G'''| on [a.t, b.t].
+// A bracket holds the first root (G is monotone on it, up to rounding). Nullopt with
+// stats.degenerate set: a degenerate tangency left undecided whether a root comes first.
+template <class At, class Bound3>
+std::optional<RootBracket> first_root_in(const RootSample& a, const RootSample& b, At&& at, Bound3&& bound3,
+                                         RootSearchStats& stats) {
+  RootBracket br;
+  // The budget is per step: a long flight may graze many times.
+  switch (root_detail::search(a, b, at, bound3, stats, 0, stats.bisections + 512, br)) {
+    case root_detail::Verdict::root: return br;
+    case root_detail::Verdict::undecided: stats.degenerate = true; return std::nullopt;
+    case root_detail::Verdict::none: break;
   }
-  if (auto r = first_root_in(a, m, at, bound3, stats, depth + 1, budget)) return r;
-  return first_root_in(m, b, at, bound3, stats, depth + 1, budget);
+  return std::nullopt;
 }
 
 // The root inside a bracket from first_root_in, to full precision.
 template <class At>
 RootSample locate_root(const RootBracket& br, At&& at, RootSearchStats& stats) {
-  return root_detail::monotone_root(br.lo, br.hi, at, [](const RootSample& s, double& v, double& dv, double& d2v) {
+  RootSample lo = br.lo, hi = br.hi;
+  // A bracket from the segment's start has G(lo) = 0 there, at the departure, not at the root:
+  // halve towards the start until G > 0 (Halley from a tiny G there would converge to the
+  // departure, where G underflows). G ≤ 0 all the way down: the departure is below rounding.
+  for (int i = 0; lo.g == 0.0; ++i) {
+    if (i == 200) {
+      stats.degenerate = true;
+      return hi;
+    }
+    const RootSample m = at(lo.t + 0.5 * (hi.t - lo.t));
+    ++stats.evaluations;
+    (m.g > 0.0 ? lo : hi) = m;
+  }
+  return root_detail::monotone_root(lo, hi, at, [](const RootSample& s, double& v, double& dv, double& d2v) {
     v = s.g;
     dv = s.g1;
     d2v = s.g2;

@@ -72,6 +72,7 @@ class FlightMap {
   double sigma_;  // +1 in Ω1 (y > V), -1 in Ω2
   double V_;
   double xeq_, sqrt_c_, mu_;
+  double short_time_;  // flights from the boundary are refined by divided series up to here
   Propagator<double> step_;
 };
 
