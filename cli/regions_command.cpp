@@ -54,6 +54,23 @@ nlohmann::json regions_json(const RegionMap& m, const std::string& xn, const std
   return j;
 }
 
+// A log axis with tics at 1, 2 and 5 times the powers of ten inside [lo, hi] (gnuplot's own
+// would show one or two over a range of a decade or so).
+std::string log_axis(const char* axis, bool log, double lo, double hi) {
+  if (!log) return "";
+  std::ostringstream os;
+  os << "set logscale " << axis << "\nset " << axis << "tics (";
+  const char* sep = "";
+  for (double decade = std::pow(10.0, std::floor(std::log10(lo))); decade <= hi; decade *= 10.0)
+    for (double m : {1.0, 2.0, 5.0})
+      if (m * decade >= lo * (1 - 1e-12) && m * decade <= hi * (1 + 1e-12)) {
+        os << sep << m * decade;
+        sep = ", ";
+      }
+  os << ")\n";
+  return os.str();
+}
+
 // Cells of a 200 x 140 grid (even in log coordinates where the axis is), each filled with its
 // label's colour: rows x, y, x-, x+, y-, y+, rgb. Returns the plot clause.
 std::string fill_cells(const RegionMap& m, PlotData& fill) {
@@ -108,7 +125,7 @@ std::string draw(const std::string& path, const RegionMap& m, const std::string&
   gp << "set terminal pngcairo size 1400,1000 font 'Sans,11'\n"
      << "set output " << gnuplot_quote(std::filesystem::absolute(path).string()) << "\n"
      << "set title " << gnuplot_quote("regions of periodic motions in (" + xn + ", " + yn + "): event curves by continuation") << "\n"
-     << (w.log_x() && w.x1 / w.x0 > 10 ? "set logscale x\n" : "") << (w.log_y() && w.y1 / w.y0 > 10 ? "set logscale y\n" : "")
+     << log_axis("x", w.log_x() && w.x1 / w.x0 > 10, w.x0, w.x1) << log_axis("y", w.log_y() && w.y1 / w.y0 > 10, w.y0, w.y1)
      << "set xrange [" << w.x0 << ":" << w.x1
      << "]\nset yrange [" << w.y0 << ":" << w.y1 << "]\nset xlabel '" << xn << "'\nset ylabel '" << yn << "'\nset grid\n"
      << "set key above\n";

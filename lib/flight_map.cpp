@@ -5,6 +5,10 @@
 
 namespace stickslip {
 
+namespace {
+constexpr long kExactPhaseEvery = 16;
+}  // namespace
+
 FlightMap::FlightMap(const Parameters& p, int alpha)
     : osc_(p.oscillator(alpha)), alpha_(alpha), sigma_(alpha == 1 ? 1.0 : -1.0), V_(p.V) {
   xeq_ = -osc_.b / osc_.c;
@@ -13,6 +17,8 @@ FlightMap::FlightMap(const Parameters& p, int alpha)
   // A quarter of the fastest time scale: most steps are certified by test 1 or 2 at once.
   const double rate = std::max({osc_.omega, sqrt_c_, std::abs(osc_.d)});
   step_ = make_propagator(osc_, 0.5 / rate);
+  step_cos_ = std::cos(osc_.omega * step_.tau);
+  step_sin_ = std::sin(osc_.omega * step_.tau);
   short_time_ = 0.5 / std::max({osc_.omega, sqrt_c_, 2.0 * std::abs(osc_.d)});
 }
 
@@ -99,7 +105,10 @@ std::vector<FlightMap::Minimum> FlightMap::interior_minima(double x0, double y0,
 
 Arrival FlightMap::operator()(double x0, double y0, double phase0, double horizon, bool tangent_start) const {
   Arrival out;
-  RootSample a = sample(0.0, x0, y0, std::cos(phase0), std::sin(phase0));
+  // cos, sin of the phase at the current step's start: advanced by the step's rotation, and
+  // recomputed directly every kExactPhaseEvery steps so that its rounding cannot accumulate.
+  double cph = std::cos(phase0), sph = std::sin(phase0);
+  RootSample a = sample(0.0, x0, y0, cph, sph);
   if (a.g == 0.0) {
     // F_α = 0 at a stick's end by construction: rounding is set to zero, a real force is not.
     if (tangent_start && std::abs(a.g1) <= 1e-9 * (std::abs(osc_.A0) + std::abs(osc_.b) + osc_.c * std::abs(x0) + 1.0))
@@ -146,10 +155,17 @@ Arrival FlightMap::operator()(double x0, double y0, double phase0, double horizo
     if (t_next >= horizon) {
       b = at(horizon);
     } else {
-      const double phase = phase0 + osc_.omega * t_next;
-      const double c = std::cos(phase), s = std::sin(phase);
-      const PhaseState<double> z = advance_to(osc_, step_, a.x, a.y, c, s);
-      b = sample(t_next, z.x, z.y, c, s);
+      if ((k + 1) % kExactPhaseEvery == 0) {
+        const double phase = phase0 + osc_.omega * t_next;
+        cph = std::cos(phase);
+        sph = std::sin(phase);
+      } else {
+        const double c1 = cph * step_cos_ - sph * step_sin_;
+        sph = sph * step_cos_ + cph * step_sin_;
+        cph = c1;
+      }
+      const PhaseState<double> z = advance_to(osc_, step_, a.x, a.y, cph, sph);
+      b = sample(t_next, z.x, z.y, cph, sph);
     }
     if (auto br = first_root_in(a, b, at, bound, out.stats)) {
       const RootSample r = locate_root(*br, at, out.stats);

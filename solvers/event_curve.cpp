@@ -296,6 +296,15 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
   // Last, two more: the contact (time or phase) of a grazing or touch stays inside its segment;
   // where it reaches an end the event turns into another (a grazing at the flight's end, say).
   const std::size_t ng = nf + nb + 2;
+  auto kind_of = [&](std::size_t i) { return i < nf ? monitor.functions()[i].kind : beyond_monitor->functions()[i - nf].kind; };
+  // Which side's stability is watched: the curve's own orbit, except on a vanishing curve, where
+  // the orbit holds a segment of zero length and its DP is a 0/0 limit that rounding sends
+  // anywhere; the orbit beyond, the same motion without that segment, is regular there.
+  const bool own_degenerate = (e.kind == EventKind::flight_vanishing || e.kind == EventKind::stick_vanishing) && nb > 0;
+  auto stability_function = [&](std::size_t i) {
+    const EventKind k = kind_of(i);
+    return (k == EventKind::saddle_node || k == EventKind::period_doubling) && ((i < nf) != own_degenerate);
+  };
   std::vector<bool> ignored(ng, false), zero_at_start(ng, false);
   auto values = [&](const Eigen::VectorXd& zz, Eigen::VectorXd& g) {
     tr.at(zz);
@@ -317,14 +326,8 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
     }
     // Besides the structural events, the orbit's own loss of stability (an eigenvalue through +1
     // or -1: a fold or a period doubling) ends the curve as a boundary of stable structures.
-    for (std::size_t i = 0; i < nf + nb; ++i) {
-      const EventKind k = i < nf ? monitor.functions()[i].kind : beyond_monitor->functions()[i - nf].kind;
-      const bool local = i < nf && (k == EventKind::saddle_node || k == EventKind::period_doubling);
-      if (!is_terminal(k) && !local) g[static_cast<Eigen::Index>(i)] = 1.0;
-    }
-  };
-  auto stability_function = [&](std::size_t i) {
-    return i < nf && (monitor.functions()[i].kind == EventKind::saddle_node || monitor.functions()[i].kind == EventKind::period_doubling);
+    for (std::size_t i = 0; i < nf + nb; ++i)
+      if (!is_terminal(kind_of(i)) && !stability_function(i)) g[static_cast<Eigen::Index>(i)] = 1.0;
   };
   auto others = [&](const Eigen::VectorXd& zz, Eigen::VectorXd& g) {
     values(zz, g);
@@ -445,7 +448,7 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
           }
         }
         curve.codim2.push_back(c2);
-        why = "a codimension-two point: " + std::string(event_kind_name(f.kind)) + " (" + f.what + " of " + side + ") at once";
+        why = "a codimension-two point: " + std::string(event_kind_name(f.kind)) + " (" + f.what + " of " + side + ") here too";
         break;
       }
       const double x = tr.lambda_x(zn), y = tr.lambda_y(zn);

@@ -274,7 +274,8 @@ RegionMap map_regions(const Parameters& p0, const RegionsOptions& o) {
       q.set(w.y, c2.y);
       if (!q.is_valid(nullptr)) continue;
       const EquationSystem sys(on, q);
-      if (auto c = continue_event(sys, e, w, o.curves)) map.curves.push_back(std::move(*c));
+      // A boundary that cannot be followed a step from the meeting point adds nothing to the map.
+      if (auto c = continue_event(sys, e, w, o.curves); c && c->points.size() >= 2) map.curves.push_back(std::move(*c));
     }
   if (o.check_points > 0) {
     CheckResult ck;

@@ -74,6 +74,7 @@ class FlightMap {
   double xeq_, sqrt_c_, mu_;
   double short_time_;  // flights from the boundary are refined by divided series up to here
   Propagator<double> step_;
+  double step_cos_, step_sin_;  // the rotation of the phase over one step
 };
 
 }  // namespace stickslip
