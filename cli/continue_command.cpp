@@ -48,6 +48,9 @@ class Continue : public Command {
     }
     if (sub_->count("--to")) {
       if (!std::isfinite(to_) || to_ == from_) throw InputError("continue: --to " + num(to_) + " must be finite and differ from --from");
+      if ((to_ < from_ && o.direction == Direction::up) || (to_ > from_ && o.direction == Direction::down))
+        throw InputError("continue: --to " + num(to_) + " lies " + (to_ < from_ ? "below" : "above") + " --from " + num(from_) +
+                         ", against --direction " + direction_ + " (use --direction " + (to_ < from_ ? "down" : "up") + " or both)");
       (to_ > from_ ? o.upper_bound : o.lower_bound) = to_;
     }
     o.corrector = solver_ == "ceres" ? SolverKind::ceres : SolverKind::newton;

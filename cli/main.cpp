@@ -18,6 +18,18 @@ int main(int argc, char** argv) {
   commands.push_back(add_atlas(app));
   commands.push_back(add_sweep(app));
   commands.push_back(add_regions(app));
+  // A first word that is no command: name it and the commands (CLI11 would only say one is required).
+  std::string names;
+  bool known = false;
+  for (const CLI::App* sub : app.get_subcommands({})) {
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+    known = known || (argc >= 2 && sub->check_name(argv[1]));
+  }
+  if (argc < 2 || (argv[1][0] != '-' && !known)) {
+    std::cerr << "stickslip: " << (argc < 2 ? std::string("a command is required") : "unknown command \"" + std::string(argv[1]) + "\"")
+              << "; the commands are " << names << " (stickslip --help)\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -44,11 +44,16 @@ std::string run_gnuplot(const std::string& script, const std::vector<PlotData>& 
   std::string reason;
   if (rc != 0) {
     std::ifstream log(dir / "gnuplot.log");
-    std::string first;
-    std::getline(log, first);
+    // gnuplot echoes the offending script line, then '"plot.gp" line N: what went wrong'.
+    std::string first, line;
+    while (first.empty() && std::getline(log, line)) {
+      const std::size_t at = line.find("plot.gp\" line ");
+      const std::size_t colon = at == std::string::npos ? at : line.find(": ", at);
+      if (colon != std::string::npos) first = line.substr(colon + 2);
+    }
     reason = std::system("command -v gnuplot > /dev/null 2>&1") != 0
                  ? "gnuplot is not installed (Debian package gnuplot-nox)"
-                 : "gnuplot failed: " + first;
+                 : "gnuplot failed: " + (first.empty() ? "exit status " + std::to_string(rc) : first);
   }
   fs::remove_all(dir, ec);
   return reason;

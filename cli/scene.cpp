@@ -60,18 +60,22 @@ Scene load_scene(const std::string& path) {
     check_keys(*o, {"structure", "periods", "guess"}, path, "[orbit]");
     if (o->contains("structure")) {
       auto st = (*o)["structure"].value<std::string>();
-      if (!st) throw InputError("scene " + path + ": [orbit] structure must be a string such as \"201\"");
+      if (!st) throw InputError("scene " + where(path, (*o)["structure"].node()->source()) + ": [orbit] structure must be a string such as \"201\"");
       s.structure = *st;
     }
     if (o->contains("periods")) {
       auto n = (*o)["periods"].value<int64_t>();
-      if (!n || *n < 1 || *n > 4096) throw InputError("scene " + path + ": [orbit] periods must be a whole number from 1 to 4096");
+      if (!n || *n < 1 || *n > 4096)
+        throw InputError("scene " + where(path, (*o)["periods"].node()->source()) + ": [orbit] periods" +
+                         (n ? " = " + std::to_string(*n) : std::string()) + " must be a whole number from 1 to 4096");
       s.periods = static_cast<int>(*n);
     }
     if (auto* g = (*o)["guess"].as_array()) {
       std::vector<double> v;
       for (const auto& e : *g) v.push_back(number(e, path, "[orbit] guess"));
-      if (v.size() != 2) throw InputError("scene " + path + ": [orbit] guess must be [x, phase]");
+      if (v.size() != 2)
+        throw InputError("scene " + where(path, g->source()) + ": [orbit] guess has " + std::to_string(v.size()) +
+                         " values; it must be [x, phase]");
       s.guess = v;
     }
   }

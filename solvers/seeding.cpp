@@ -68,11 +68,11 @@ std::optional<Seed> seed_from_simulation(const EquationSystem& sys, double perio
   const SimulationResult r = simulate(p, State{0.0, p.V, 0.0}, o);
   const SteadyState& st = r.steady;
   if (st.kind != SteadyKind::periodic) {
-    if (seen) *seen = st.kind == SteadyKind::no_contact ? "no motion reaches y = V" : st.reason;
+    if (seen) *seen = st.kind == SteadyKind::no_contact ? "never reaches y = V" : "settles on no periodic motion (" + st.reason + ")";
     return std::nullopt;
   }
   const Structure found = Structure::from_maps(st.maps, st.periods);
-  if (seen) *seen = found.describe();
+  if (seen) *seen = "settles on " + found.describe();
   const Structure& want = sys.structure();
   if (!(found == want)) return std::nullopt;
   const std::size_t n = want.size();

@@ -117,7 +117,7 @@ Orbit solve(const Structure& s, const Parameters& p, const SolveOptions& options
   if (!done && !options.unknowns && options.use_simulation) {
     std::string seen;
     if (auto seed = seed_from_simulation(sys, options.simulate_periods, &seen)) done = attempt(*seed);
-    else notes.push_back("the simulated steady state is " + seen);
+    else notes.push_back("the simulation from rest " + seen);
   }
   if (!done && !options.unknowns && options.use_search) {
     for (Seed& seed : seeds_from_search(sys, options.search_evaluations, options.search_candidates))

@@ -29,6 +29,9 @@ BOOST_AUTO_TEST_CASE(bad_parameters_exit_2_naming_the_value) {
   expect_bad("simulate --c1 0", {"c1 = 0", "> 0"});
   expect_bad("simulate --b -1", {"F2 - F1", "= 0", "> 0", "repel"});  // b1 - b2 + 2(d1 - d2)V = -2 + 2
   expect_bad("simulate --foo 3", {"--foo"});
+  expect_bad("bogus", {"unknown command \"bogus\"", "simulate, solve, continue, atlas, sweep, regions"});
+  expect_bad("", {"a command is required", "simulate"});
+  expect_bad("continue --structure 201 --param b --from 52.6 --to 31 --direction up", {"--to 31", "below", "--direction up"});
   expect_bad("simulate --periods 0", {"periods = 0"});
   expect_bad("solve --structure '(02)^2 0x1' --omega 1.35", {"(02)^2 0x1", "unexpected 'x' at column 9"});
   expect_bad("solve --structure '(02' --omega 1.35", {"unbalanced parentheses"});
@@ -38,7 +41,6 @@ BOOST_AUTO_TEST_CASE(bad_parameters_exit_2_naming_the_value) {
   expect_bad("solve --structure 21 --solver gauss", {"--solver", "gauss"});
   expect_bad("solve --structure 21 --guess 1", {"--guess"});
   expect_bad("simulate --scene /nonexistent.toml", {"--scene", "/nonexistent.toml"});
-  expect_bad("", {"subcommand"});
   expect_bad("continue --structure 201", {"--from"});
   expect_bad("continue --structure 201 --from 52.6 --param speed", {"--param speed", "allowed"});
   expect_bad("continue --structure 201 --from 52.6 --tol 0", {"--tol 0", "(0, 1)"});
@@ -155,6 +157,16 @@ BOOST_AUTO_TEST_CASE(bad_scene_files_exit_2_naming_the_key) {
     f << "[parameters\nomega = 2\n";
   }
   expect_bad("simulate --scene " + p.string(), {p.string().c_str()});
+  {
+    std::ofstream f(p);
+    f << "[orbit]\nstructure = \"201\"\nperiods = 5000\n";
+  }
+  expect_bad("solve --scene " + p.string(), {(p.string() + ":3").c_str(), "periods = 5000", "1 to 4096"});
+  {
+    std::ofstream f(p);
+    f << "[orbit]\nguess = [1, 2, 3]\n";
+  }
+  expect_bad("solve --structure 21 --scene " + p.string(), {(p.string() + ":2").c_str(), "3 values", "[x, phase]"});
   std::filesystem::remove(p);
 }
 

@@ -31,7 +31,7 @@ Eigen::VectorXd rotate_unknowns(const Eigen::VectorXd& u, std::size_t offset, in
 std::optional<Seed> seed_from_point(const EquationSystem& sys, double x0, double phase0, std::string* why = nullptr);
 
 // The simulator's steady state at sys's parameters, if it is sys's structure up to rotation.
-// `seen` receives what the simulator found ("2(01)^2, N = 1", "no motion reaches y = V", ...).
+// `seen` receives what the simulation from rest did ("settles on 2(01)^2, N = 1", "never reaches y = V", ...).
 std::optional<Seed> seed_from_simulation(const EquationSystem& sys, double periods, std::string* seen = nullptr);
 
 // Candidates from a global search (NLopt GN_DIRECT_L) over the first switching point,
