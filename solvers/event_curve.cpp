@@ -299,8 +299,9 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
   auto kind_of = [&](std::size_t i) { return i < nf ? monitor.functions()[i].kind : beyond_monitor->functions()[i - nf].kind; };
   // Which side's stability is watched: the curve's own orbit, except on a vanishing curve, where
   // the orbit holds a segment of zero length and its DP is a 0/0 limit that rounding sends
-  // anywhere; the orbit beyond, the same motion without that segment, is regular there.
-  const bool own_degenerate = (e.kind == EventKind::flight_vanishing || e.kind == EventKind::stick_vanishing) && nb > 0;
+  // anywhere; the orbit beyond, the same motion without that segment, is regular there (and with
+  // no structure beyond, as where a stick vanishes into a lone flight, neither is watched).
+  const bool own_degenerate = e.kind == EventKind::flight_vanishing || e.kind == EventKind::stick_vanishing;
   auto stability_function = [&](std::size_t i) {
     const EventKind k = kind_of(i);
     return (k == EventKind::saddle_node || k == EventKind::period_doubling) && ((i < nf) != own_degenerate);

@@ -118,6 +118,31 @@ BOOST_AUTO_TEST_CASE(curves_pass_through_the_atlas_events_at_A0_90) { check_pass
 
 BOOST_AUTO_TEST_CASE(curves_pass_through_the_atlas_events_at_b_30) { check_pass_through(kFig16, 30.0); }
 
+// With b1 = -b2 = b, shifting x by b/c leaves the flight P2 and the stick's exit force F2 as they
+// were: an orbit of P0 and P2 alone does not depend on b until F1 reaches 0 in a stick. So in
+// (Ω, b) every curve between two such words is a vertical line, and it can end only where the
+// symmetry breaks (a structural event of another kind), never at a loss of stability, which the
+// symmetry would carry along the whole line. (Before the vanishing curves watched the orbit
+// beyond, the zero-length segment's DP ended such curves at spurious eigenvalues ±1.)
+BOOST_AUTO_TEST_CASE(curves_between_words_of_p0_and_p2_are_vertical_in_omega_b) {
+  const RegionMap m = map_of(kFig16b, true);
+  auto p0_p2_only = [](const Structure& s) {
+    return std::all_of(s.maps().begin(), s.maps().end(), [](int k) { return k != 1; });
+  };
+  int vertical = 0;
+  for (const EventCurve& c : m.curves) {
+    if (!p0_p2_only(c.structure) || !c.beyond || !p0_p2_only(*c.beyond)) continue;
+    ++vertical;
+    double lo = INFINITY, hi = -INFINITY;
+    for (const auto& q : c.points) lo = std::min(lo, q[0]), hi = std::max(hi, q[0]);
+    BOOST_TEST(hi - lo <= 1e-9 * hi, c.structure.str() << " | " << c.beyond->str() << ": omega spans [" << lo << ", " << hi << "]");
+    for (const Codim2Point& q : c.codim2)
+      BOOST_TEST((q.second != EventKind::saddle_node && q.second != EventKind::period_doubling),
+                 c.structure.str() << " ends at a stability loss at (" << q.x << ", " << q.y << ")");
+  }
+  BOOST_TEST(vertical >= 4);
+}
+
 BOOST_AUTO_TEST_CASE(the_simulator_confirms_both_sides_of_the_curves) {
   // At the middle of each curve through an event of the scene's line (the boundaries of Table 1),
   // a step across the curve either way: the simulator finds the curve's two structures.
