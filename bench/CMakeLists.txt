@@ -9,3 +9,7 @@ stickslip_bench(bench_solve)
 stickslip_bench(bench_continuation)
 stickslip_bench(bench_atlas)
 stickslip_bench(bench_regions)
+# Not a benchmark: the flows' accuracy against the 50-digit reference of the tests (docs/numerics.md).
+add_executable(flow_accuracy flow_accuracy.cpp)
+target_include_directories(flow_accuracy PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(flow_accuracy PRIVATE stickslip)

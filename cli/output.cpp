@@ -22,6 +22,8 @@ std::string num(double v, int digits) {
 
 std::string fixed(double v, int decimals, int width) {
   char buf[64];
+  // A value that rounds to zero prints as 0, not -0 (a force zero up to rounding at a stick's end).
+  if (std::abs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0.0;
   std::snprintf(buf, sizeof buf, "%*.*f", width, decimals, v);
   return buf;
 }

@@ -236,6 +236,9 @@ BOOST_AUTO_TEST_CASE(plots_and_csv_are_written) {
   BOOST_TEST(r.status == 0, r.err);
   BOOST_TEST(std::filesystem::file_size(png) > 10000u);
   BOOST_TEST(slurp(csv).rfind("t,x,y,F1,F2,map\n", 0) == 0u);
+  // The exit forces at the ends of sticks are zero up to rounding: they print as 0, never as -0.
+  BOOST_TEST(r.out.find("      0.000000") != std::string::npos, r.out);
+  BOOST_TEST(r.out.find("-0.000000") == std::string::npos, r.out);
   std::filesystem::remove(png);
   std::filesystem::remove(csv);
 }
