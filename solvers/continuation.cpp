@@ -235,6 +235,10 @@ std::optional<Located> locate(Tracker& tr, const Eigen::VectorXd& za, const Eige
   return out;
 }
 
+// An admissibility failure of a flight that returns to y = V before its end (not one that cannot
+// start or does not return at all).
+bool margin_is_early_return(const AdmissibilityCheck& c) { return c.detail.find("first returns") != std::string::npos; }
+
 // Priority among terminal events found at the same place: the specific ones first.
 int priority(EventKind k) {
   switch (k) {
@@ -388,15 +392,35 @@ BranchEnd trace(Tracker& tr, const Eigen::VectorXd& zeta0, Eigen::VectorXd t, Di
       double sl = 0.0, sr = h;
       Eigen::VectorXd zl = zeta, zr = znew, z;
       std::string why = adm.reason();
+      std::optional<AdmissibilityCheck> failed;
+      if (const AdmissibilityCheck* c = adm.first_failure()) failed = *c;
       while (std::abs(tr.lambda(zr) - tr.lambda(zl)) > o.tolerance && sr - sl > 1e-15 * h) {
         const double s = 0.5 * (sl + sr);
         if (!tr.point_at(zeta, t, s, z)) break;
         tr.at(tr.lambda(z));
         const Admissibility a = check_admissibility(tr.system(), tr.unknowns(z));
-        if (a.ok) sl = s, zl = z;
-        else sr = s, zr = z, why = a.reason();
+        if (a.ok) {
+          sl = s, zl = z;
+        } else {
+          sr = s, zr = z, why = a.reason();
+          if (const AdmissibilityCheck* c = a.first_failure()) failed = *c;
+        }
       }
       finish(EventKind::inadmissible, zr, why);
+      // A flight of a continuous family can begin to return early only through a tangency of
+      // y = V inside it: a grazing, though its clearance function missed the sign change (the
+      // closest approach, ~1e-10 deep at the bracket, is at the resolution of the step that
+      // crossed it). Reported as the grazing it is, with the structure beyond.
+      if (failed && failed->condition == "flight inside domain" && margin_is_early_return(*failed))
+        for (std::size_t i = 0; i < nf; ++i) {
+          const EventFunction& f = tr.monitor().functions()[i];
+          if (f.kind != EventKind::grazing || f.at_end || f.where != failed->map) continue;
+          end.event.kind = EventKind::grazing;
+          end.event.where = f.where;
+          end.event.next = tr.monitor().next_structure(i);
+          end.event.detail = f.what + " (found as its early return: " + why + ")";
+          break;
+        }
       end.event.bracket = std::abs(tr.lambda(zr) - tr.lambda(zl));
       points.push_back(BranchPoint{end.event.value, end.event.unknowns, stability(tr.system(), end.event.unknowns)});
       events.push_back(end.event);

@@ -217,3 +217,29 @@ BOOST_AUTO_TEST_CASE(no_contact_at_both_ends_does_not_hide_the_range_between) {
     return b.branch.structure == s && b.branch.low() <= 10.0 && b.branch.high() >= 10.0;
   }), "the simulated " << s.str() << " at 10 is on a branch");
 }
+
+// Below the paper's range 20 and (20)^2 alternate, each 20 ending where its flight P2 touches
+// y = V inside (grazing) and the (20)^2 beyond starting there. A step that lands just past such a
+// tangency can see the flight's early return before the clearance function's sign change; that
+// is the same grazing, and the branches on either side must meet at it.
+BOOST_AUTO_TEST_CASE(early_returns_below_the_papers_range_are_the_grazings) {
+  const Atlas a = map_range(Parameters::paper(), {0.334, 0.536});
+  int grazings = 0;
+  for (const AtlasBranch& b : a.branches) {
+    if (b.branch.structure != Structure::parse("20")) continue;
+    for (const BranchEnd& e : b.branch.ends) {
+      if (e.event.kind == EventKind::range_end || e.event.value < b.branch.high() - 1e-12) continue;
+      BOOST_TEST((e.event.kind == EventKind::grazing), "20 ends at " << e.event.value << " by " << event_kind_name(e.event.kind));
+      if (e.event.kind != EventKind::grazing) continue;
+      ++grazings;
+      BOOST_REQUIRE(e.event.next);
+      BOOST_TEST(e.event.next->str() == "(20)^2");
+      // The (20)^2 branch beyond starts there.
+      const bool met = std::any_of(a.branches.begin(), a.branches.end(), [&](const AtlasBranch& c) {
+        return c.branch.structure == *e.event.next && std::abs(c.branch.low() - e.event.value) <= 1e-10;
+      });
+      BOOST_TEST(met, "no (20)^2 branch starts at " << e.event.value);
+    }
+  }
+  BOOST_TEST(grazings >= 5);
+}
