@@ -190,6 +190,36 @@ BOOST_AUTO_TEST_CASE(check_mode_agrees_in_fig16a) { check_rate(kFig16, "Fig. 16(
 BOOST_AUTO_TEST_CASE(check_mode_agrees_in_fig15b) { check_rate(kFig15b, "Fig. 15(b)"); }
 BOOST_AUTO_TEST_CASE(check_mode_agrees_in_fig16b) { check_rate(kFig16b, "Fig. 16(b)"); }
 
+// Neither parameter need be Ω: in (A0, b) at Ω = 4 the curves, continued from other lines, pass
+// through the events of an atlas in A0 along b = 30, and the simulator agrees with the map.
+BOOST_AUTO_TEST_CASE(any_pair_of_parameters_a0_against_b) {
+  Parameters p = Parameters::paper();
+  p.omega = 4.0;
+  RegionsOptions o;
+  o.window = Window{Param::A0, Param::b, 40.0, 200.0, 10.0, 50.0};
+  o.scene_line = false;
+  o.check_points = 100;
+  const RegionMap m = map_regions(p, o);
+  Parameters q = p;
+  q.set(Param::b, 30.0);
+  AtlasOptions ao;
+  ao.param = Param::A0;
+  const Atlas a = map_range(q, {40.0, 200.0}, ao);
+  int matched = 0;
+  for (const Event& e : a.events) {
+    double best = INFINITY;
+    for (const EventCurve& c : m.curves)
+      for (double x : curve_crossings(c, 30.0)) best = std::min(best, std::abs(x - e.value));
+    BOOST_TEST(best < 1e-8, event_kind_name(e.kind) << " at A0 = " << e.value << ": nearest curve off by " << best);
+    matched += best < 1e-8;
+  }
+  BOOST_TEST(matched >= 2);
+  BOOST_REQUIRE(m.check);
+  BOOST_TEST(m.check->rate() >= 0.95);
+  for (const auto& d : m.check->disagreements)
+    BOOST_TEST(d.explanation != "unexplained", "(" << d.x << ", " << d.y << "): " << d.predicted << " vs " << d.simulated);
+}
+
 BOOST_AUTO_TEST_CASE(bad_windows_are_refused) {
   RegionsOptions o;
   o.window = window(Param::A0, 3.0, 1.0, 40.0, 200.0);
