@@ -290,16 +290,23 @@ std::optional<std::pair<double, long>> repeat_closure(const std::vector<Switchin
 // shorter repeat's closure tells: a genuine orbit of n maps keeps it (it measures the orbit), a
 // transient shrinks it. Shrinking by a tenth over the last 20 repeats of n is not settled yet; a
 // genuine orbit still converging itself is only delayed by this.
+// Fewer repeats than this behind the last cannot tell a slow approach (a multiplier of modulus
+// 0.997 shrinks the shorter closure by 10 % only over some 40 of its own returns) from an orbit.
+constexpr long kConvergenceRepeats = 5;
+
 bool shorter_orbit_converging(const std::vector<SwitchingPoint>& pts, long n) {
   const long J = static_cast<long>(pts.size());
   for (long m = 1; m < n; ++m) {
     if (n % m) continue;
     const auto now = repeat_closure(pts, J, m);
     if (!now) continue;  // the word is not a repetition of m maps
-    const long back = std::min<long>(20, (J - 2 * m) / n);
-    if (back < 1) return true;  // too short a history to tell
-    const auto past = repeat_closure(pts, J - back * n, m);
-    if (past && now->first < 0.9 * past->first) return true;
+    // The furthest repeat back (up to 20) whose maps still repeat: the start of a run may not.
+    long back = std::min<long>(20, (J - 2 * m) / n);
+    std::optional<std::pair<double, long>> past;
+    for (; back >= kConvergenceRepeats; --back)
+      if ((past = repeat_closure(pts, J - back * n, m))) break;
+    if (!past) return true;  // too short a history to tell
+    if (now->first < 0.9 * past->first) return true;
   }
   return false;
 }
@@ -315,14 +322,17 @@ SteadyState detect_steady_state(const std::vector<SwitchingPoint>& pts, const Si
     const auto c = repeat_closure(pts, J, n);
     if (!c) continue;
     const auto [closure, N] = *c;
-    if (closure < best.closure) {
+    const bool settled = closure <= options.tolerance && !shorter_orbit_converging(pts, n);
+    // The closest repetition so far, or the one that settles (a shorter word may have closed
+    // more tightly while still converging, and must not stand for this one).
+    if (closure < best.closure || settled) {
       best.closure = closure;
       best.periods = static_cast<int>(N);
       best.maps.clear();
       best.points.assign(pts.end() - n, pts.end());
       for (const SwitchingPoint& s : best.points) best.maps.push_back(s.map);
     }
-    if (closure <= options.tolerance && !shorter_orbit_converging(pts, n)) {
+    if (settled) {
       best.kind = SteadyKind::periodic;
       // The last point's map may not have ended: take durations from the previous repeat.
       for (long k = 0; k < n; ++k) best.points[k].duration = pts[J - 2 * n + k].duration;

@@ -371,3 +371,36 @@ BOOST_AUTO_TEST_CASE(a_last_flight_that_never_returns_is_no_contact) {
   BOOST_TEST((r.steady.kind == SteadyKind::periodic), r.steady.reason);
   BOOST_TEST(Structure::from_maps(r.steady.maps, r.steady.periods).str() == "20");
 }
+
+// A longer repeat that settles after a shorter one that closed more tightly but was still
+// converging: the steady state is the settled word, described by its own switching points. (The
+// detector once kept the shorter word's points and wrote the longer word's durations past their
+// end: a heap overflow, found on a scene with falling friction, d2 = -0.3. And it accepted the
+// longer word because its look back for a converging shorter one fell on the run's first maps,
+// which do not repeat yet.)
+BOOST_AUTO_TEST_CASE(a_settled_repeat_is_reported_with_its_own_points) {
+  Parameters p = Parameters::paper();
+  p.A0 = 20.0;
+  p.omega = 3.7828555035154814;
+  p.set(Param::b, 20.0);
+  p.set(Param::d2, -0.3);
+  SimulateOptions o;
+  o.periods = 400;
+  o.stop_when_settled = true;
+  const SimulationResult r = simulate(p, State{-0.47993482686568673, p.V, 4.5188602642427496}, o);
+  BOOST_REQUIRE(r.steady.kind == SteadyKind::periodic);
+  const std::size_t n = r.steady.maps.size();
+  BOOST_REQUIRE(r.steady.points.size() == n);
+  BOOST_TEST_MESSAGE("settled on " << Structure::from_maps(r.steady.maps, r.steady.periods).describe() << ", closure " << r.steady.closure);
+  BOOST_TEST(r.steady.closure <= o.tolerance);
+  // Every fourth return of the slow focus closes first: (20)^4 passed the closure test while 20
+  // was still converging. The whole 400 periods settle on 20 (closure 1.9e-13).
+  BOOST_TEST(Structure::from_maps(r.steady.maps, r.steady.periods).describe() == "20, N = 1");
+  // The points are the last n switching points of the run, in order, with their maps.
+  const std::size_t J = r.points.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    BOOST_TEST(r.steady.points[k].map == r.steady.maps[k]);
+    BOOST_TEST(r.steady.points[k].x == r.points[J - n + k].x);
+    BOOST_TEST(r.steady.points[k].duration > 0.0);
+  }
+}
