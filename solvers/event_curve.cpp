@@ -303,6 +303,7 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
   // no structure beyond, as where a stick vanishes into a lone flight, neither is watched).
   const bool own_degenerate = e.kind == EventKind::flight_vanishing || e.kind == EventKind::stick_vanishing;
   auto stability_function = [&](std::size_t i) {
+    if (i >= nf + nb) return false;  // the two contact functions
     const EventKind k = kind_of(i);
     return (k == EventKind::saddle_node || k == EventKind::period_doubling) && ((i < nf) != own_degenerate);
   };
