@@ -74,7 +74,8 @@ class Solve : public Command {
     else if (scene.guess && structure_.empty()) so.guess = Eigen::Vector2d((*scene.guess)[0], (*scene.guess)[1]);
     const Orbit o = solve(s, p, so);
     std::string why = o.reason;
-    if (!o.ok() && why.find("simulated") == std::string::npos) why += "; " + simulated_instead(p);
+    // What the simulator sees, unless the solve already says (it seeds from a simulation).
+    if (!o.ok() && why.find("the simulation from rest") == std::string::npos) why += "; " + simulated_instead(p);
 
     if (scene_.json()) {
       nlohmann::json j;

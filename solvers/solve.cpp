@@ -79,6 +79,13 @@ Orbit solve(const Structure& s, const Parameters& p, const SolveOptions& options
   best.params = p;
   bool have_root = false;
   std::vector<std::string> notes;
+  // The notes that say why no seed could be had (the guess cannot be shot, the simulation shows
+  // something else): they join the reason when no root is found.
+  std::vector<std::string> explained;
+  auto note_why = [&](const std::string& n) {
+    notes.push_back(n);
+    explained.push_back(n);
+  };
 
   auto attempt = [&](Seed seed) {
     Eigen::VectorXd u = seed.unknowns;
@@ -112,12 +119,12 @@ Orbit solve(const Structure& s, const Parameters& p, const SolveOptions& options
     done = attempt(Seed{SeedKind::guess, *options.unknowns, "the full guess", 0.0});
   } else if (options.guess) {
     if (auto seed = seed_from_point(sys, (*options.guess)[0], (*options.guess)[1], &why)) done = attempt(*seed);
-    else notes.push_back("the guess cannot be shot along " + s.str() + ": " + why);
+    else note_why("the guess cannot be shot along " + s.str() + ": " + why);
   }
   if (!done && !options.unknowns && options.use_simulation) {
     std::string seen;
     if (auto seed = seed_from_simulation(sys, options.simulate_periods, &seen)) done = attempt(*seed);
-    else notes.push_back("the simulation from rest " + seen);
+    else note_why("the simulation from rest " + seen);
   }
   if (!done && !options.unknowns && options.use_search) {
     for (Seed& seed : seeds_from_search(sys, options.search_evaluations, options.search_candidates))
@@ -126,9 +133,7 @@ Orbit solve(const Structure& s, const Parameters& p, const SolveOptions& options
   if (!have_root) {
     best.status = OrbitStatus::not_converged;
     best.reason = "no root of " + s.str() + " found";
-    for (const std::string& n : notes)
-      if (n.find("simulated steady state") != std::string::npos || n.find("cannot be shot") != std::string::npos)
-        best.reason += "; " + n;
+    for (const std::string& n : explained) best.reason += "; " + n;
   }
   // The distinct outcomes of the seeds tried, for the record.
   for (const std::string& n : notes)

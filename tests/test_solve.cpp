@@ -193,5 +193,17 @@ BOOST_AUTO_TEST_CASE(no_orbit_is_reported_with_the_reason) {
   const Orbit orb = solve(Structure::parse("(02)^2 01"), p, o);  // at Ω = 4 only 21 exists
   BOOST_TEST(!orb.ok());
   BOOST_TEST(!orb.reason.empty());
+  // With no root anywhere, the reason says what the simulation from rest found instead; the
+  // simulator, run here on its own, settles on that structure.
+  Parameters q = Parameters::paper();
+  q.omega = 0.6;
+  const Orbit none = solve(Structure::parse("21"), q);  // default seeding, as the CLI runs it
+  BOOST_TEST(!none.ok());
+  SimulateOptions so;
+  so.stop_when_settled = true;
+  const SimulationResult r = simulate(q, State{0.0, q.V, 0.0}, so);
+  BOOST_REQUIRE(r.steady.kind == SteadyKind::periodic);
+  const std::string seen = Structure::from_maps(r.steady.maps, r.steady.periods).describe();
+  BOOST_TEST(none.reason.find("the simulation from rest settles on " + seen) != std::string::npos, none.reason);
   BOOST_CHECK_THROW(solve(Structure::parse("21"), [] { Parameters q = Parameters::paper(); q.omega = -1; return q; }()), InputError);
 }
