@@ -39,10 +39,9 @@ class AtlasCommand : public Command {
   int run() override {
     if (!sub_->parsed()) return -1;
     const Scene scene = scene_.resolve();
-    const auto param = param_from_name(param_);
-    if (!param) throw InputError("atlas: --param " + param_ + " is not a parameter; allowed: " + param_names());
+    const Param param = parameter_option("atlas", "--param", param_);
     AtlasOptions o;
-    o.param = *param;
+    o.param = param;
     o.max_word = static_cast<std::size_t>(max_word_);
     if (sub_->count("--tol")) {
       if (!(tol_ > 0.0 && tol_ < 1.0)) throw InputError("atlas: --tol " + num(tol_) + " must be in (0, 1)");

@@ -37,10 +37,9 @@ class Continue : public Command {
   int run() override {
     if (!sub_->parsed()) return -1;
     Scene scene = scene_.resolve();
-    const auto param = param_from_name(param_);
-    if (!param) throw InputError("continue: --param " + param_ + " is not a parameter; allowed: " + param_names());
+    const Param param = parameter_option("continue", "--param", param_);
     ContinuationOptions o;
-    o.param = *param;
+    o.param = param;
     o.direction = direction_ == "up" ? Direction::up : direction_ == "down" ? Direction::down : Direction::both;
     if (sub_->count("--tol")) {
       if (!(tol_ > 0.0 && tol_ < 1.0)) throw InputError("continue: --tol " + num(tol_) + " must be in (0, 1)");

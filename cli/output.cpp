@@ -1,5 +1,7 @@
 #include "output.hpp"
 
+#include "stickslip/error.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -41,5 +43,11 @@ nlohmann::json to_json(const SwitchingPoint& q, bool with_duration) {
 }
 
 std::string map_name(int map) { return "P" + std::to_string(map); }
+
+Param parameter_option(const std::string& command, const std::string& flag, const std::string& name) {
+  const auto p = param_from_name(name);
+  if (!p) throw InputError(command + ": " + flag + " " + name + " is not a parameter; allowed: " + param_names());
+  return *p;
+}
 
 }  // namespace stickslip::cli

@@ -25,4 +25,7 @@ nlohmann::json to_json(const SwitchingPoint& q, bool with_duration = false);
 // "P1" etc.
 std::string map_name(int map);
 
+// The parameter an option names; InputError "<command>: <flag> <name> is not a parameter; allowed: …".
+Param parameter_option(const std::string& command, const std::string& flag, const std::string& name);
+
 }  // namespace stickslip::cli

@@ -169,13 +169,11 @@ class Regions : public Command {
   int run() override {
     if (!sub_->parsed()) return -1;
     const Scene scene = scene_.resolve();
-    const auto px = param_from_name(x_), py = param_from_name(y_);
-    if (!px) throw InputError("regions: --x " + x_ + " is not a parameter; allowed: " + param_names());
-    if (!py) throw InputError("regions: --y " + y_ + " is not a parameter; allowed: " + param_names());
+    const Param px = parameter_option("regions", "--x", x_), py = parameter_option("regions", "--y", y_);
     const std::vector<double>& xr = xrange_;
     const std::vector<double>& yr = yrange_;
     RegionsOptions o;
-    o.window = Window{*px, *py, xr[0], xr[1], yr[0], yr[1]};
+    o.window = Window{px, py, xr[0], xr[1], yr[0], yr[1]};
     o.lines = lines_;
     o.columns = columns_;
     o.check_points = check_;

@@ -36,10 +36,9 @@ class Sweep : public Command {
   int run() override {
     if (!sub_->parsed()) return -1;
     const Scene scene = scene_.resolve();
-    const auto param = param_from_name(param_);
-    if (!param) throw InputError("sweep: --param " + param_ + " is not a parameter; allowed: " + param_names());
+    const Param param = parameter_option("sweep", "--param", param_);
     SweepOptions o;
-    o.param = *param;
+    o.param = param;
     o.points = points_;
     o.threads = threads_;
     o.periods = periods_;
