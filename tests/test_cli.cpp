@@ -29,6 +29,8 @@ BOOST_AUTO_TEST_CASE(bad_parameters_exit_2_naming_the_value) {
   expect_bad("simulate --c1 0", {"c1 = 0", "> 0"});
   expect_bad("simulate --b -1", {"F2 - F1", "= 0", "> 0", "repel"});  // b1 - b2 + 2(d1 - d2)V = -2 + 2
   expect_bad("simulate --foo 3", {"--foo"});
+  expect_bad("atlas --from 1 --to 2 --param zz", {"--param zz is not a parameter", "allowed: V, A0, omega"});
+  expect_bad("regions --y zz --xrange 1,2 --yrange 1,2", {"--y zz is not a parameter", "allowed: V, A0, omega"});
   expect_bad("bogus", {"unknown command \"bogus\"", "simulate, solve, continue, atlas, sweep, regions"});
   expect_bad("", {"a command is required", "simulate"});
   expect_bad("continue --structure 201 --param b --from 52.6 --to 31 --direction up", {"--to 31", "below", "--direction up"});

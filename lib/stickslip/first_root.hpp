@@ -131,8 +131,8 @@ Verdict search(const RootSample& a, const RootSample& b, At&& at, Bound3&& bound
   // "No root" from the bounds, unless G(b) ≤ 0 says otherwise: the bounds take G' and G'' as
   // computed, whose rounding can make a flat G look monotone. The root is then still in (a, b],
   // and any root there is as good as another: rounding decides between them.
+  // Where G decreases from a the answer is the same: the root is in (a, b] exactly when G(b) ≤ 0.
   auto none = [&]() { return b.g <= 0.0 ? bracket(a, b) : Verdict::none; };
-  auto decreasing_to_b = [&](const RootSample& from) { return b.g <= 0.0 ? bracket(from, b) : Verdict::none; };
   auto extremum = [&]() {  // the unique root of G' in (a, b)
     return monotone_root(a, b, at, [](const RootSample& s, double& v, double& dv, double& d2v) {
       v = s.g1;
@@ -143,16 +143,16 @@ Verdict search(const RootSample& a, const RootSample& b, At&& at, Bound3&& bound
 
   if (lo0 > 0.0) return none();                              // 1. G > 0 throughout
   if (lo1 > 0.0) return none();                              // 2. G increasing from G(a) ≥ 0
-  if (hi1 < 0.0) return decreasing_to_b(a);                  // 2. G decreasing
+  if (hi1 < 0.0) return none();                              // 2. G decreasing
   if (lo2 > 0.0) {                                           // 3. G convex
     if (a.g1 >= 0.0) return none();
-    if (b.g1 <= 0.0) return decreasing_to_b(a);
+    if (b.g1 <= 0.0) return none();                          // decreasing throughout
     const RootSample e = extremum();                         // the minimum
     if (e.g <= 0.0) return bracket(a, e);
     return none();
   }
   if (hi2 < 0.0) {                                           // 3. G concave
-    if (a.g1 <= 0.0) return decreasing_to_b(a);
+    if (a.g1 <= 0.0) return none();                          // decreasing throughout
     if (b.g1 >= 0.0 || b.g > 0.0) return none();
     return bracket(extremum(), b);                           // past the maximum, G decreases
   }
