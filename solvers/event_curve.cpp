@@ -331,10 +331,13 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
     for (std::size_t i = 0; i < nf + nb; ++i)
       if (!is_terminal(kind_of(i)) && !stability_function(i)) g[static_cast<Eigen::Index>(i)] = 1.0;
   };
-  auto others = [&](const Eigen::VectorXd& zz, Eigen::VectorXd& g) {
-    values(zz, g);
+  auto mask_ignored = [&](Eigen::VectorXd& g) {
     for (std::size_t i = 0; i < ng; ++i)
       if (ignored[i]) g[static_cast<Eigen::Index>(i)] = 1.0;
+  };
+  auto others = [&](const Eigen::VectorXd& zz, Eigen::VectorXd& g) {
+    values(zz, g);
+    mask_ignored(g);
   };
   {
     Eigen::VectorXd g0;
@@ -375,13 +378,12 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
         }
         continue;
       }
+      values(zn, gn);
       if (first_step) {
         first_step = false;
-        Eigen::VectorXd gr;
-        values(zn, gr);
         bool virtual_side = false;
         for (std::size_t i = 0; i < ng; ++i) {
-          const double v = gr[static_cast<Eigen::Index>(i)];
+          const double v = gn[static_cast<Eigen::Index>(i)];
           if (!zero_at_start[i] || std::abs(v) < 1e-8) continue;
           if (v < 0.0) virtual_side = true;
           else ignored[i] = false;
@@ -391,7 +393,7 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
           break;
         }
       }
-      others(zn, gn);
+      mask_ignored(gn);
       // A codimension-two point: another event function vanishes here too. Bisect in arclength.
       Eigen::Index hit = -1;
       // The stability functions also change sign through a pole (DP unbounded where a segment's
