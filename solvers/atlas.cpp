@@ -119,13 +119,7 @@ class Mapper {
       return;
     }
     const Structure s = Structure::from_maps(r.steady.maps, r.steady.periods);
-    Eigen::VectorXd u(2 * s.size());
-    for (std::size_t k = 0; k < s.size(); ++k) {
-      u[2 * k] = r.steady.points[k].x;
-      u[2 * k + 1] = r.steady.points[k].phase;
-    }
-    u = rotate_unknowns(u, 0, s.periods());
-    queue_.push_back(Task{s, u, v, std::nullopt, origin});
+    queue_.push_back(Task{s, unknowns_of(r.steady), v, std::nullopt, origin});
   }
 
   void seed_by_solving(const Structure& s, double v) {

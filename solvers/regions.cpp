@@ -40,12 +40,7 @@ std::vector<const Branch*> stable_at(const Atlas& a, double x) {
 // halves differ.
 bool distinct_doubled(const Structure& found, const SteadyState& st, const Parameters& q) {
   const std::size_t n = found.size();
-  Eigen::VectorXd u(2 * n);
-  for (std::size_t k = 0; k < n; ++k) {
-    u[2 * k] = st.points[k].x;
-    u[2 * k + 1] = st.points[k].phase;
-  }
-  u = rotate_unknowns(u, 0, found.periods());
+  Eigen::VectorXd u = unknowns_of(st);
   EquationSystem sys(found, q);
   SolveOptions so;
   if (!converge(sys, u, so).converged()) return false;

@@ -47,6 +47,16 @@ Eigen::VectorXd rotate_unknowns(const Eigen::VectorXd& u, std::size_t offset, in
   return v;
 }
 
+Eigen::VectorXd unknowns_of(const SteadyState& st, std::size_t offset) {
+  const std::size_t n = st.points.size();
+  Eigen::VectorXd u(2 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    u[2 * k] = st.points[k].x;
+    u[2 * k + 1] = st.points[k].phase;
+  }
+  return rotate_unknowns(u, offset, st.periods);
+}
+
 std::optional<Seed> seed_from_point(const EquationSystem& sys, double x0, double phase0, std::string* why) {
   const Shooter shoot(sys.structure(), sys.parameters());
   const Shot shot = shoot(x0, phase0);
@@ -80,14 +90,9 @@ std::optional<Seed> seed_from_simulation(const EquationSystem& sys, double perio
     bool match = true;
     for (std::size_t k = 0; k < n && match; ++k) match = st.maps[(k + r0) % n] == want.maps()[k];
     if (!match) continue;
-    Eigen::VectorXd u(2 * n);
-    for (std::size_t k = 0; k < n; ++k) {
-      u[2 * k] = st.points[k].x;
-      u[2 * k + 1] = st.points[k].phase;
-    }
     Seed s;
     s.kind = SeedKind::simulation;
-    s.unknowns = rotate_unknowns(u, r0, want.periods());
+    s.unknowns = unknowns_of(st, r0);
     std::ostringstream os;
     os << "the simulated steady state after " << periods << " periods (closure " << st.closure << ")";
     s.detail = os.str();

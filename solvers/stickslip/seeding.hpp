@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "stickslip/equation_system.hpp"
+#include "stickslip/simulator.hpp"
 
 namespace stickslip {
 
@@ -26,6 +27,10 @@ struct Seed {
 // The unknowns of sys's structure rotated by `offset` (its point k = our point k + offset), with
 // φ_0 reduced to [0, 2π).
 Eigen::VectorXd rotate_unknowns(const Eigen::VectorXd& u, std::size_t offset, int periods);
+
+// The unknowns (x_k, φ_k) of a simulated steady state's points, in the simulation's order,
+// rotated by `offset` as above.
+Eigen::VectorXd unknowns_of(const SteadyState& st, std::size_t offset = 0);
 
 // One point (x0, φ0), the start of the structure's first map, shot along the structure.
 std::optional<Seed> seed_from_point(const EquationSystem& sys, double x0, double phase0, std::string* why = nullptr);
