@@ -8,11 +8,17 @@
 
 namespace stickslip {
 
-Shooter::Shooter(const Structure& s, const Parameters& p) : s_(s), p_(p) { p_.validate(); }
+namespace {
+const Parameters& validated(const Parameters& p) {
+  p.validate();
+  return p;
+}
+}  // namespace
+
+Shooter::Shooter(const Structure& s, const Parameters& p)
+    : s_(s), p_(validated(p)), flights_{FlightMap(p_, 1), FlightMap(p_, 2)}, stick_(p_) {}
 
 Shot Shooter::operator()(double x0, double phase0, double horizon_periods) const {
-  const FlightMap flights[2] = {FlightMap(p_, 1), FlightMap(p_, 2)};
-  const StickMap stick(p_);
   const double horizon = horizon_periods * 2.0 * std::numbers::pi / p_.omega;
   Shot shot;
   // A flight that starts where a stick ends starts on the curve F_α = 0 (Eq. 39): a point given
@@ -34,13 +40,13 @@ Shot Shooter::operator()(double x0, double phase0, double horizon_periods) const
       return shot;
     };
     if (m == 0) {
-      const StickEnd e = stick.towards(s_.map(k + 1), x, phase, horizon);
+      const StickEnd e = stick_.towards(s_.map(k + 1), x, phase, horizon);
       if (!e.ended) return fail("the stick does not end within the horizon");
       x = e.x;
       phase = e.phase;
     } else {
       const int prev = s_.map(k + n - 1);
-      const Arrival a = flights[m - 1](x, p_.V, phase, horizon, prev == 0 || prev == m);
+      const Arrival a = flights_[m - 1](x, p_.V, phase, horizon, prev == 0 || prev == m);
       if (a.end == FlightEnd::leaves_domain) return fail("the flight cannot start: the force points out of its domain");
       if (!a.returned()) return fail("no return to y = V within the horizon");
       x = a.x;

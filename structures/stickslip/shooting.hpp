@@ -7,7 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "stickslip/flight_map.hpp"
 #include "stickslip/parameters.hpp"
+#include "stickslip/stick_map.hpp"
 #include "stickslip/structure.hpp"
 
 namespace stickslip {
@@ -29,6 +31,8 @@ class Shooter {
  private:
   Structure s_;
   Parameters p_;
+  FlightMap flights_[2];  // built once: a search shoots thousands of times
+  StickMap stick_;
 };
 
 }  // namespace stickslip
