@@ -165,10 +165,13 @@ SimulationResult simulate(const Parameters& p, const State& initial, const Simul
   };
 
   double next_check = initial.phase + kTwoPi * 20.0;  // for stop_when_settled
+  std::optional<SteadyState> settled;                  // found by stop_when_settled, kept for the end
   for (long n = 0; phase < phase_end; ++n) {
     if (options.stop_when_settled && phase >= next_check && !r.points.empty()) {
       next_check = phase + kTwoPi * 10.0;
-      if (detect_steady_state(r.points, options).kind == SteadyKind::periodic) {
+      SteadyState st = detect_steady_state(r.points, options);
+      if (st.kind == SteadyKind::periodic) {
+        settled = std::move(st);
         r.stopped = "reached the end of the simulated time";
         break;
       }
@@ -259,7 +262,7 @@ SimulationResult simulate(const Parameters& p, const State& initial, const Simul
                                 fmt((end - last_contact) / kTwoPi) + " excitation periods";
     return r;
   }
-  r.steady = detect_steady_state(r.points, options);
+  r.steady = settled ? std::move(*settled) : detect_steady_state(r.points, options);
   return r;
 }
 
