@@ -68,18 +68,22 @@ StickEnd StickMap::towards(int alpha, double x0, double phase0, double horizon) 
 StickEnd StickMap::search(int only, double x0, double phase0, double horizon) const {
   StickEnd out;
   const double W = p_.omega;
-  auto at = [&](int alpha, double t) {
+  // G_α and its derivatives at time t, from sin and cos of the phase there (shared by both exits).
+  auto sample = [&](int alpha, double t, double s, double c) {
     const double sigma = (alpha == 1) ? -1.0 : 1.0;
-    const double phase = phase0 + W * t;
+    const DomainCoefficients& k = p_.coefficients(alpha);
     const double x = x0 + p_.V * t;
-    const double s = std::sin(phase), c = std::cos(phase);
     RootSample r;
     r.t = t;
     r.x = x;
-    r.g = sigma * boundary_force(alpha, x, phase);
-    r.g1 = sigma * (-p_.A0 * W * s - p_.coefficients(alpha).c * p_.V);
+    r.g = sigma * (p_.A0 * c - k.b - 2.0 * k.d * p_.V - k.c * x);  // boundary_force
+    r.g1 = sigma * (-p_.A0 * W * s - k.c * p_.V);
     r.g2 = sigma * (-p_.A0 * W * W * c);
     return r;
+  };
+  auto at = [&](int alpha, double t) {
+    const double phase = phase0 + W * t;
+    return sample(alpha, t, std::sin(phase), std::cos(phase));
   };
   auto at1 = [&](double t) { return at(1, t); };
   auto at2 = [&](double t) { return at(2, t); };
@@ -102,7 +106,8 @@ StickEnd StickMap::search(int only, double x0, double phase0, double horizon) co
   const double h = 0.5 / W;
   for (long k = 0;; ++k) {
     const double t = std::min(horizon, (k + 1) * h);
-    const RootSample b1 = at1(t), b2 = at2(t);
+    const double phase = phase0 + W * t, s = std::sin(phase), c = std::cos(phase);
+    const RootSample b1 = sample(1, t, s, c), b2 = sample(2, t, s, c);
     const auto r1 = watch1 ? first_root_in(a1, b1, at1, bound, out.stats) : std::nullopt;
     const auto r2 = watch2 ? first_root_in(a2, b2, at2, bound, out.stats) : std::nullopt;
     if (r1 || r2) {
