@@ -93,10 +93,17 @@ BOOST_AUTO_TEST_CASE(the_events_are_of_the_papers_kinds) {
     BOOST_TEST(std::abs(best->value - mid) < 5e-3, row[1] << "-" << row[2] << ": nearest event at " << best->value);
     // The kind as either branch meeting there sees it: a grazing from one side is the vanishing
     // of the new stick from the other.
-    std::string kind = "SB";
+    const bool structural = best->kind == EventKind::stick_onset || best->kind == EventKind::stick_vanishing ||
+                            best->kind == EventKind::flight_vanishing || best->kind == EventKind::grazing ||
+                            best->kind == EventKind::inadmissible;
+    BOOST_TEST(structural, row[1] << "-" << row[2] << ": the nearest event is a " << event_kind_name(best->kind));
+    std::string kind;  // GB if either side sees a grazing, else what the ends say
     for (const AtlasBranch& b : a.branches)
-      for (const BranchEnd& e : b.branch.ends)
-        if (std::abs(e.event.value - best->value) < 1e-7 && sliding_or_grazing(b.branch.structure, e.event) == "GB") kind = "GB";
+      for (const BranchEnd& e : b.branch.ends) {
+        if (std::abs(e.event.value - best->value) >= 1e-7) continue;
+        const std::string k = sliding_or_grazing(b.branch.structure, e.event);
+        if (k == "GB" || kind.empty()) kind = k;
+      }
     BOOST_TEST(kind == row[0], row[1] << "-" << row[2] << " (" << row[3] << "): ours " << kind);
     ++matched;
   }

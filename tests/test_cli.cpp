@@ -3,6 +3,7 @@
 #define BOOST_TEST_MODULE cli
 #include <boost/test/unit_test.hpp>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -121,6 +122,7 @@ BOOST_AUTO_TEST_CASE(continue_reports_both_ends) {
   BOOST_TEST(j["structure"] == "201");
   BOOST_TEST(j["param"] == "omega");
   BOOST_REQUIRE(j["ends"].size() == 2u);
+  BOOST_TEST(j["ends"][0]["direction"] != j["ends"][1]["direction"]);  // one end each way
   for (const auto& e : j["ends"]) {
     if (e["direction"] == "down") {
       BOOST_TEST(e["event"] == "stick-vanishing");
@@ -214,6 +216,31 @@ BOOST_AUTO_TEST_CASE(the_examples_reproduce_their_expected_orbits) {
       BOOST_TEST(got["points"][k]["map"] == expected["points"][k]["map"]);
       BOOST_TEST(std::abs(got["points"][k]["x"].get<double>() - expected["points"][k]["x"].get<double>()) <= 1e-9, e.path());
       BOOST_TEST(std::abs(got["points"][k]["phase"].get<double>() - expected["points"][k]["phase"].get<double>()) <= 1e-9, e.path());
+    }
+    // The expected orbit is the simulator's too: started at its first stick point, the simulation
+    // settles on the same structure through the same switching points (up to rotation; the
+    // expected points are printed to 1e-10).
+    const auto& pts = expected["points"];
+    std::size_t k0 = 0;  // a stick start if there is one (a flight after a stick starts tangentially)
+    while (k0 < pts.size() && pts[k0]["map"] != 0) ++k0;
+    if (k0 == pts.size()) k0 = 0;
+    auto exact = [](double v) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.17g", v);
+      return std::string(buf);
+    };
+    const Run sim = run_cli("simulate --scene " + e.path().string() + " --x0 " + exact(pts[k0]["x"].get<double>()) +
+                            " --phase0 " + exact(pts[k0]["phase"].get<double>()) + " --periods 200 --json");
+    BOOST_REQUIRE(sim.status == 0);
+    const auto sj = nlohmann::json::parse(sim.out);
+    BOOST_TEST(sj["structure"] == expected["structure"], e.path() << ": the simulator settles on " << sj["structure"]);
+    for (const auto& q : pts) {
+      double best = INFINITY;
+      for (const auto& w : sj["points"]) {
+        const double dphi = std::remainder(w["phase"].get<double>() - q["phase"].get<double>(), 2.0 * M_PI);
+        best = std::min(best, std::max(std::abs(w["x"].get<double>() - q["x"].get<double>()), std::abs(dphi)));
+      }
+      BOOST_TEST(best <= 1e-8, e.path() << ": expected point (" << q["x"] << ", " << q["phase"] << ") is " << best << " from the simulation");
     }
     ++n;
   }

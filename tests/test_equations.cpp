@@ -116,6 +116,7 @@ BOOST_AUTO_TEST_CASE(newton_never_reports_a_zero_length_orbit) {
   const EquationSystem sys(s, p);
   std::mt19937_64 gen(5);
   std::uniform_real_distribution<double> U(0.0, 1.0);
+  int converged = 0;
   for (int i = 0; i < 30; ++i) {
     Eigen::VectorXd u(4);
     u << -6.0 + U(gen), 2.0 * M_PI * U(gen), 0.0, 0.0;
@@ -125,8 +126,11 @@ BOOST_AUTO_TEST_CASE(newton_never_reports_a_zero_length_orbit) {
     o.unknowns = u;
     const Orbit orb = solve(s, p, o);
     if (orb.status == OrbitStatus::not_converged) continue;
+    ++converged;
     for (const OrbitPoint& q : orb.points) BOOST_TEST(q.duration > 1e-6);
   }
+  BOOST_TEST_MESSAGE(converged << " of 30 collapsed guesses converged");
+  BOOST_TEST(converged >= 1);  // otherwise nothing above was checked
 }
 
 BOOST_AUTO_TEST_CASE(periodicity_closes_the_chain) {
