@@ -47,7 +47,7 @@ class AtlasCommand : public Command {
       if (!(tol_ > 0.0 && tol_ < 1.0)) throw InputError("atlas: --tol " + num(tol_) + " must be in (0, 1)");
       o.continuation.tolerance = tol_;
     }
-    std::optional<Progress> progress;
+    std::optional<ProgressReport> progress;
     progress.emplace("atlas");
     o.progress = progress->callback();
     std::optional<Structure> start;

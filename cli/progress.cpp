@@ -2,20 +2,23 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <iostream>
 
 namespace stickslip::cli {
 
-Progress::Progress(std::string name) : name_(std::move(name)), tty_(::isatty(2) != 0) {}
+ProgressReport::ProgressReport(std::string name) : name_(std::move(name)), tty_(::isatty(2) != 0) {}
 
-Progress::~Progress() {
+ProgressReport::~ProgressReport() {
   if (tty_ && last_ > 0.0) std::cerr << '\n';
 }
 
-std::function<void(double, const std::string&)> Progress::callback() {
-  return [this](double fraction, const std::string& line) {
+ProgressObserver ProgressReport::callback() {
+  return [this](const Progress& p) {
+    const double fraction = std::isfinite(p.fraction) ? p.fraction : 0.0;
+    const std::string line(p.news);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-    if (s < 1.0 || s - last_ < (tty_ ? 0.1 : 1.0)) return;
+    if (s < 1.0 || s - last_ < (tty_ ? 0.1 : 1.0)) return Control::go;
     last_ = s;
     const int pct = static_cast<int>(100 * fraction);
     if (tty_) {
@@ -25,6 +28,7 @@ std::function<void(double, const std::string&)> Progress::callback() {
     } else {
       std::cerr << name_ << ": " << pct << "%; " << line << '\n';
     }
+    return Control::go;
   };
 }
 

@@ -1,4 +1,4 @@
-// Progress on stderr for runs longer than a second: a bar when stderr is a terminal, a line a
+// ProgressReport on stderr for runs longer than a second: a bar when stderr is a terminal, a line a
 // second otherwise (so logs stay readable).
 #pragma once
 
@@ -6,14 +6,16 @@
 #include <functional>
 #include <string>
 
+#include "stickslip/observer.hpp"
+
 namespace stickslip::cli {
 
-class Progress {
+class ProgressReport {
  public:
-  explicit Progress(std::string name);
-  ~Progress();  // ends the bar's line
+  explicit ProgressReport(std::string name);
+  ~ProgressReport();  // ends the bar's line
   // The callback the library's options take: the fraction done and a line of news.
-  std::function<void(double, const std::string&)> callback();
+  ProgressObserver callback();
 
  private:
   std::string name_;

@@ -178,7 +178,7 @@ class Regions : public Command {
     o.columns = columns_;
     o.check_points = check_;
     o.seed = seed_;
-    std::optional<Progress> progress;
+    std::optional<ProgressReport> progress;
     progress.emplace("regions");
     o.progress = progress->callback();
     const RegionMap m = map_regions(scene.params, o);

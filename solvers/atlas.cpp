@@ -94,7 +94,7 @@ class Mapper {
     if (!o_.progress) return;
     double covered = 0.0;
     for (const auto& [a, b] : merged()) covered += b - a;
-    o_.progress(covered / (to_ - from_), line);
+    o_.progress(Progress{covered / (to_ - from_), line});
   }
 
   // A simulation from rest at v seeds the structure it settles on.

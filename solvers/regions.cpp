@@ -183,7 +183,7 @@ RegionMap map_regions(const Parameters& p0, const RegionsOptions& o) {
   AtlasOptions ao = o.atlas;
   ao.param = w.x;
   auto news = [&](double fraction, const std::string& line) {
-    if (o.progress) o.progress(fraction, line);
+    if (o.progress) o.progress(Progress{fraction, line});
   };
   for (double y : ys) {
     Parameters q = p0;

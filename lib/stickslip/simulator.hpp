@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "stickslip/observer.hpp"
 #include "stickslip/parameters.hpp"
 
 namespace stickslip {
@@ -26,6 +27,7 @@ struct SimulateOptions {
   int max_word = 64;           // the longest repeating word looked for
   long max_switches = 5'000'000;  // guard against chattering (zero-length segments in a loop)
   bool stop_when_settled = false;  // end as soon as the steady state is found (checked every few periods)
+  ProgressObserver progress;       // share of the simulated time done; may stop the run
 
   bool is_valid(std::string* why) const;
 };

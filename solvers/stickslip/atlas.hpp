@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "stickslip/continuation.hpp"
+#include "stickslip/observer.hpp"
 
 namespace stickslip {
 
@@ -27,8 +28,8 @@ struct AtlasOptions {
   int gap_rounds = 4;                // rounds of simulating in the gaps left
   double min_gap = 1e-7;             // relative gap width ignored
   bool follow_period_doubling = true;
-  // Called now and then with the fraction of the range covered and a line of news.
-  std::function<void(double, const std::string&)> progress;
+  // Called now and then with the share of the range covered and a line of news; may stop the run.
+  ProgressObserver progress;
 
   bool is_valid(std::string* why) const;
 };

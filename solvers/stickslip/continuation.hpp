@@ -14,12 +14,21 @@
 #include <string>
 #include <vector>
 
+#include <functional>
+
 #include "stickslip/events.hpp"
+#include "stickslip/observer.hpp"
 #include "stickslip/solve.hpp"
 
 namespace stickslip {
 
 enum class Direction { up, down, both };
+
+struct BranchPoint {
+  double value = 0.0;  // the parameter
+  Eigen::VectorXd unknowns;
+  Stability stability;
+};
 
 struct ContinuationOptions {
   Param param = Param::omega;
@@ -37,14 +46,10 @@ struct ContinuationOptions {
   std::optional<double> upper_bound;
   SolverKind corrector = SolverKind::newton;  // Ceres solves the same bordered system
   CeresOptions ceres;
+  ProgressObserver progress;                              // a line of news now and then; may stop the run
+  std::function<Control(const BranchPoint&)> on_point;  // each accepted branch point; may stop the run
 
   bool is_valid(std::string* why) const;
-};
-
-struct BranchPoint {
-  double value = 0.0;  // the parameter
-  Eigen::VectorXd unknowns;
-  Stability stability;
 };
 
 struct BranchEnd {

@@ -25,8 +25,8 @@ struct RegionsOptions {
   EventCurveOptions curves;
   int check_points = 0;          // random points to simulate and compare, 0 for none
   unsigned seed = 1;             // of the random check points
-  // Called now and then with the fraction done and a line of news.
-  std::function<void(double, const std::string&)> progress;
+  // Called now and then with the share done and a line of news; may stop the run.
+  ProgressObserver progress;
 
   bool is_valid(std::string* why) const;
 };

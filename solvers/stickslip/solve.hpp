@@ -31,6 +31,7 @@ struct SolveOptions {
   double simulate_periods = 400.0;
   int search_evaluations = 3000;
   int search_candidates = 12;
+  ProgressObserver progress;  // called while seeding (simulation, search); may stop the run
 
   bool is_valid(std::string* why) const;
 };

@@ -16,6 +16,7 @@ struct SweepOptions {
   int threads = 0;              // 0: the machine's hardware threads
   double periods = 600.0;       // at most; each simulation stops once settled
   bool log_spaced = true;       // when the range is positive
+  ProgressObserver progress;    // share of the values done; may stop the run
 
   bool is_valid(std::string* why) const;
 };
