@@ -33,6 +33,7 @@ std::string fixed(double v, int decimals, int width) {
 nlohmann::json to_json(const Parameters& p) {
   nlohmann::json j = nlohmann::json::object();
   for (Param q : all_params()) j[std::string(param_name(q))] = p.get(q);
+  j["friction"] = std::string(slip_law_name(p.friction));
   return j;
 }
 

@@ -20,6 +20,16 @@ double number(const toml::node& n, const std::string& path, const std::string& k
   throw InputError("scene " + where(path, n.source()) + ": " + key + " must be a number");
 }
 
+// The slip law named by a text key: coulomb, exponential or rational.
+SlipLaw slip_law(const toml::node& n, const std::string& path) {
+  const auto text = n.value<std::string>();
+  const auto law = text ? slip_law_from_name(*text) : std::nullopt;
+  if (!law)
+    throw InputError("scene " + where(path, n.source()) + ": friction" + (text ? " = \"" + *text + "\"" : std::string()) +
+                     " must be one of \"coulomb\", \"exponential\", \"rational\"");
+  return *law;
+}
+
 void check_keys(const toml::table& t, const std::set<std::string>& allowed, const std::string& path,
                 const std::string& section) {
   for (const auto& [k, v] : t) {
@@ -49,10 +59,16 @@ Scene load_scene(const std::string& path) {
   if (auto n = doc["name"].value<std::string>()) s.name = *n;
   if (auto* p = doc["parameters"].as_table()) {
     std::set<std::string> names;
-    for (Param q : all_params()) names.insert(std::string(param_name(q)));
-    names.insert("b");
+    for (Param q : all_param_names()) names.insert(std::string(param_name(q)));
+    names.insert("friction");
     check_keys(*p, names, path, "[parameters]");
-    for (const auto& [k, v] : *p) s.params.set(*param_from_name(k.str()), number(v, path, std::string(k.str())));
+    for (const auto& [k, v] : *p) {
+      if (k.str() == "friction") {
+        s.params.friction = slip_law(v, path);
+        continue;
+      }
+      s.params.set(*param_from_name(k.str()), number(v, path, std::string(k.str())));
+    }
   } else if (doc.contains("parameters")) {
     throw InputError("scene " + path + ": [parameters] must be a table");
   }
@@ -91,16 +107,22 @@ Scene load_scene(const std::string& path) {
 void SceneOptions::add_to(CLI::App& app, bool with_omega) {
   app.add_option("--scene", scene_path_, "scene file (TOML); default: the paper's scene")->check(CLI::ExistingFile);
   app.add_flag("--json", json_, "write one JSON document on stdout instead of text");
-  for (Param p : all_params()) {
+  for (Param p : all_param_names()) {
     if (p == Param::omega && !with_omega) continue;
     const std::string name(param_name(p));
-    options_[p] = app.add_option("--" + name, values_[p], "override " + name);
+    std::string help = "override " + name;
+    if (p == Param::b) help = "symmetric friction: b1 = b, b2 = -b";
+    if (p == Param::s) help = "symmetric static limit: s1 = s, s2 = -s";
+    if (p == Param::cubic) help = "cubic stiffness of both domains: cubic1 = cubic2 = cubic";
+    options_[p] = app.add_option("--" + name, values_[p], help);
   }
-  options_[Param::b] = app.add_option("--b", values_[Param::b], "symmetric friction: b1 = b, b2 = -b");
+  app.add_option("--friction", friction_, "slip law: coulomb, exponential or rational (MODELS.md)")
+      ->check(CLI::IsMember({"coulomb", "exponential", "rational"}));
 }
 
 Scene SceneOptions::resolve() const {
   Scene s = scene_path_.empty() ? Scene{} : load_scene(scene_path_);
+  if (!friction_.empty()) s.params.friction = *slip_law_from_name(friction_);
   for (const auto& [p, opt] : options_)
     if (static_cast<CLI::Option*>(opt)->count() > 0) s.params.set(p, values_.at(p));
   s.params.validate();

@@ -41,6 +41,7 @@ class SceneOptions {
   std::string scene_path_;
   bool json_ = false;
   std::map<Param, double> values_;
+  std::string friction_;
   std::map<Param, void*> options_;  // CLI::Option*, to ask whether each was given
 };
 

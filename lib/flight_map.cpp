@@ -15,11 +15,10 @@ FlightMap::FlightMap(const Parameters& p, int alpha)
   sqrt_c_ = std::sqrt(osc_.c);
   mu_ = std::max(0.0, -2.0 * osc_.d);
   // A quarter of the fastest time scale: most steps are certified by test 1 or 2 at once.
-  const double rate = std::max({osc_.omega, sqrt_c_, std::abs(osc_.d)});
-  step_ = make_propagator(osc_, 0.5 / rate);
+  short_time_ = 0.5 / fastest_rate(osc_);
+  step_ = make_propagator(osc_, short_time_);
   step_cos_ = std::cos(osc_.omega * step_.tau);
   step_sin_ = std::sin(osc_.omega * step_.tau);
-  short_time_ = 0.5 / std::max({osc_.omega, sqrt_c_, 2.0 * std::abs(osc_.d)});
 }
 
 RootSample FlightMap::sample(double t, double x, double y, double cos_phase, double sin_phase) const {

@@ -22,12 +22,13 @@ std::string_view boundary_kind_name(BoundaryKind k) {
 
 BoundaryForces boundary_forces(const Parameters& p, double x, double phase) {
   BoundaryForces f;
-  const double s = std::sin(phase), c = std::cos(phase);
   for (int a = 1; a <= 2; ++a) {
-    const DomainCoefficients& k = p.coefficients(a);
-    const double F = p.A0 * c - k.b - 2.0 * k.d * p.V - k.c * x;
-    const double DF = -k.c * p.V - 2.0 * k.d * F - p.A0 * p.omega * s;  // Eq. 43 with y = V
-    (a == 1 ? f.F1 : f.F2) = F;
+    const DomainModel<double> m = p.domain_model(a);
+    const double K = m.boundary_force(x, phase);
+    const double spring_rate = m.cubic == 0.0 ? m.c : m.c + 3.0 * m.cubic * x * x;
+    const double DF = -spring_rate * p.V - 2.0 * m.d * K - p.A0 * p.omega * std::sin(phase);  // Eq. 43 with y = V
+    (a == 1 ? f.F1 : f.F2) = m.static_force(x, phase);
+    (a == 1 ? f.K1 : f.K2) = K;
     (a == 1 ? f.DF1 : f.DF2) = DF;
   }
   return f;

@@ -8,7 +8,7 @@
 namespace stickslip {
 
 namespace {
-constexpr std::array<std::pair<Param, std::string_view>, 10> kNames{{{Param::V, "V"},
+constexpr std::array<std::pair<Param, std::string_view>, 18> kNames{{{Param::V, "V"},
                                                                       {Param::A0, "A0"},
                                                                       {Param::omega, "omega"},
                                                                       {Param::d1, "d1"},
@@ -17,7 +17,18 @@ constexpr std::array<std::pair<Param, std::string_view>, 10> kNames{{{Param::V, 
                                                                       {Param::b2, "b2"},
                                                                       {Param::c1, "c1"},
                                                                       {Param::c2, "c2"},
-                                                                      {Param::b, "b"}}};
+                                                                      {Param::s1, "s1"},
+                                                                      {Param::s2, "s2"},
+                                                                      {Param::vs, "vs"},
+                                                                      {Param::delta, "delta"},
+                                                                      {Param::cubic1, "cubic1"},
+                                                                      {Param::cubic2, "cubic2"},
+                                                                      {Param::b, "b"},
+                                                                      {Param::s, "s"},
+                                                                      {Param::cubic, "cubic"}}};
+
+constexpr std::array<std::pair<SlipLaw, std::string_view>, 3> kLaws{
+    {{SlipLaw::coulomb, "coulomb"}, {SlipLaw::exponential, "exponential"}, {SlipLaw::rational, "rational"}}};
 
 std::string number(double v) {
   std::ostringstream os;
@@ -26,6 +37,18 @@ std::string number(double v) {
   return os.str();
 }
 }  // namespace
+
+std::string_view slip_law_name(SlipLaw law) {
+  for (const auto& [l, n] : kLaws)
+    if (l == law) return n;
+  return "?";
+}
+
+std::optional<SlipLaw> slip_law_from_name(std::string_view name) {
+  for (const auto& [l, n] : kLaws)
+    if (n == name) return l;
+  return std::nullopt;
+}
 
 std::string_view param_name(Param p) {
   for (const auto& [q, n] : kNames)
@@ -51,7 +74,15 @@ std::string param_names() {
 }
 
 std::vector<Param> all_params() {
-  return {Param::V, Param::A0, Param::omega, Param::d1, Param::d2, Param::b1, Param::b2, Param::c1, Param::c2};
+  std::vector<Param> v;
+  for (std::size_t i = 0; i < kPrimaryParams; ++i) v.push_back(static_cast<Param>(i));
+  return v;
+}
+
+std::vector<Param> all_param_names() {
+  std::vector<Param> v;
+  for (const auto& [q, n] : kNames) v.push_back(q);
+  return v;
 }
 
 Parameters Parameters::paper() { return Parameters{}; }
@@ -67,7 +98,15 @@ double Parameters::get(Param p) const {
     case Param::b2: return domain[1].b;
     case Param::c1: return domain[0].c;
     case Param::c2: return domain[1].c;
+    case Param::s1: return domain[0].static_limit();
+    case Param::s2: return domain[1].static_limit();
+    case Param::vs: return vs;
+    case Param::delta: return delta;
+    case Param::cubic1: return domain[0].cubic;
+    case Param::cubic2: return domain[1].cubic;
     case Param::b: return domain[0].b;
+    case Param::s: return domain[0].static_limit();
+    case Param::cubic: return domain[0].cubic;
   }
   return 0.0;
 }
@@ -83,11 +122,73 @@ void Parameters::set(Param p, double value) {
     case Param::b2: domain[1].b = value; break;
     case Param::c1: domain[0].c = value; break;
     case Param::c2: domain[1].c = value; break;
+    case Param::s1: domain[0].s = value; break;
+    case Param::s2: domain[1].s = value; break;
+    case Param::vs: vs = value; break;
+    case Param::delta: delta = value; break;
+    case Param::cubic1: domain[0].cubic = value; break;
+    case Param::cubic2: domain[1].cubic = value; break;
     case Param::b:
       domain[0].b = value;
       domain[1].b = -value;
       break;
+    case Param::s:
+      domain[0].s = value;
+      domain[1].s = -value;
+      break;
+    case Param::cubic:
+      domain[0].cubic = value;
+      domain[1].cubic = value;
+      break;
   }
+}
+
+ParamDirection Parameters::direction(Param p) const {
+  ParamDirection dir;
+  auto add = [&](Param q, double w) {
+    dir.slots[dir.count] = slot(q);
+    dir.weights[dir.count] = w;
+    ++dir.count;
+  };
+  // A static limit that is not set follows its kinetic value.
+  auto kinetic = [&](int alpha, double w) {
+    add(alpha == 1 ? Param::b1 : Param::b2, w);
+    if (!domain[alpha - 1].s) add(alpha == 1 ? Param::s1 : Param::s2, w);
+  };
+  switch (p) {
+    case Param::b1: kinetic(1, 1.0); break;
+    case Param::b2: kinetic(2, 1.0); break;
+    case Param::b:
+      kinetic(1, 1.0);
+      kinetic(2, -1.0);
+      break;
+    case Param::s:
+      add(Param::s1, 1.0);
+      add(Param::s2, -1.0);
+      break;
+    case Param::cubic:
+      add(Param::cubic1, 1.0);
+      add(Param::cubic2, 1.0);
+      break;
+    default: add(p, 1.0);
+  }
+  return dir;
+}
+
+ParamArray<double> Parameters::values() const {
+  ParamArray<double> v;
+  for (std::size_t i = 0; i < kPrimaryParams; ++i) v[i] = get(static_cast<Param>(i));
+  return v;
+}
+
+DomainModel<double> Parameters::domain_model(int alpha) const { return stickslip::domain_model(values(), friction, alpha); }
+
+double Parameters::fastest_rate() const { return std::max(domain_model(1).rate(), domain_model(2).rate()); }
+
+bool Parameters::extended() const {
+  for (const DomainCoefficients& k : domain)
+    if (k.static_limit() != k.b || k.cubic != 0.0) return true;
+  return friction != SlipLaw::coulomb;
 }
 
 bool Parameters::is_valid(std::string* why) const {
@@ -95,20 +196,24 @@ bool Parameters::is_valid(std::string* why) const {
     if (why) *why = std::move(msg);
     return false;
   };
-  for (Param p : all_params()) {
-    const double v = get(p);
-    if (!std::isfinite(v))
-      return fail("parameter " + std::string(param_name(p)) + " = " + number(v) + " must be finite");
-  }
-  if (!(omega > 0.0)) return fail("parameter omega = " + number(omega) + " must be > 0");
+  auto named = [&](Param p) { return "parameter " + std::string(param_name(p)) + " = " + number(get(p)); };
+  for (Param p : all_params())
+    if (!std::isfinite(get(p))) return fail(named(p) + " must be finite");
+  if (!(omega > 0.0)) return fail(named(Param::omega) + " must be > 0");
   for (int a = 1; a <= 2; ++a)
-    if (!(coefficients(a).c > 0.0))
-      return fail("parameter c" + std::to_string(a) + " = " + number(coefficients(a).c) + " must be > 0");
-  const double gap = domain[0].b - domain[1].b + 2.0 * (domain[0].d - domain[1].d) * V;
+    if (!(coefficients(a).c > 0.0)) return fail(named(a == 1 ? Param::c1 : Param::c2) + " must be > 0");
+  if (!(domain[0].static_limit() >= domain[0].b))
+    return fail(named(Param::s1) + " must be >= b1 = " + number(domain[0].b) + " (static friction is at least kinetic)");
+  if (!(domain[1].static_limit() <= domain[1].b))
+    return fail(named(Param::s2) + " must be <= b2 = " + number(domain[1].b) + " (static friction is at least kinetic)");
+  if (!(vs > 0.0)) return fail(named(Param::vs) + " must be > 0");
+  if (!(delta > 0.0)) return fail(named(Param::delta) + " must be > 0");
+  const DomainModel<double> m1 = domain_model(1), m2 = domain_model(2);
+  const double gap = m1.friction_at_rest() - m2.friction_at_rest() + 2.0 * (m1.d - m2.d) * V;
   if (!(gap > 0.0))
     return fail("parameters give F2 - F1 = b1 - b2 + 2(d1 - d2)V = " + number(gap) +
-                " on the boundary y = V; it must be > 0, otherwise the boundary can repel, which the "
-                "force criteria do not cover");
+                " on the boundary y = V (b_alpha at zero slip); it must be > 0, otherwise the boundary can repel, "
+                "which the force criteria do not cover");
   return true;
 }
 
@@ -118,7 +223,7 @@ void Parameters::validate() const {
 }
 
 double Parameters::boundary_gap(double x) const {
-  return domain[0].b - domain[1].b + 2.0 * (domain[0].d - domain[1].d) * V + (domain[0].c - domain[1].c) * x;
+  return domain_model(2).boundary_force(x, 0.0) - domain_model(1).boundary_force(x, 0.0);
 }
 
 LinearOscillator<double> Parameters::oscillator(int alpha) const {
@@ -130,10 +235,18 @@ std::string Parameters::str() const {
   std::ostringstream os;
   os.precision(12);
   bool first = true;
-  for (Param p : all_params()) {
+  for (Param p : {Param::V, Param::A0, Param::omega, Param::d1, Param::d2, Param::b1, Param::b2, Param::c1, Param::c2}) {
     os << (first ? "" : " ") << param_name(p) << '=' << get(p);
     first = false;
   }
+  for (int a = 1; a <= 2; ++a)
+    if (domain[a - 1].static_limit() != domain[a - 1].b) os << " s" << a << '=' << domain[a - 1].static_limit();
+  if (friction != SlipLaw::coulomb) {
+    os << " friction=" << slip_law_name(friction) << " vs=" << vs;
+    if (friction == SlipLaw::exponential) os << " delta=" << delta;
+  }
+  for (int a = 1; a <= 2; ++a)
+    if (domain[a - 1].cubic != 0.0) os << " cubic" << a << '=' << domain[a - 1].cubic;
   return os.str();
 }
 

@@ -29,7 +29,10 @@ std::string fmt(double v) {
 class Sampler {
  public:
   Sampler(const Parameters& p, const SimulateOptions& o, std::vector<TrajectorySample>& out)
-      : p_(p), out_(out), dphi_(o.samples_per_period > 0 ? kTwoPi / o.samples_per_period : 0.0) {}
+      : p_(p),
+        model_{p.domain_model(1), p.domain_model(2)},
+        out_(out),
+        dphi_(o.samples_per_period > 0 ? kTwoPi / o.samples_per_period : 0.0) {}
 
   void flight(int alpha, double x0, double y0, double phase0, double phase1) {
     if (dphi_ == 0.0) return;
@@ -55,9 +58,8 @@ class Sampler {
       TrajectorySample s;
       s.t = phase / p_.omega;
       state_at(phase, s.x, s.y);
-      const double c = std::cos(phase);
-      s.F1 = p_.A0 * c - p_.domain[0].b - 2.0 * p_.domain[0].d * s.y - p_.domain[0].c * s.x;
-      s.F2 = p_.A0 * c - p_.domain[1].b - 2.0 * p_.domain[1].d * s.y - p_.domain[1].c * s.x;
+      s.F1 = model_[0].force(s.x, s.y, phase);
+      s.F2 = model_[1].force(s.x, s.y, phase);
       s.map = map;
       out_.push_back(s);
     };
@@ -67,6 +69,7 @@ class Sampler {
   }
 
   const Parameters& p_;
+  DomainModel<double> model_[2];
   std::vector<TrajectorySample>& out_;
   double dphi_;
 };
@@ -74,9 +77,9 @@ class Sampler {
 // How far from zero a computed boundary force F_α(x, φ) can be while the exact one is zero: the
 // rounding of its terms, and the unreduced phase's error of an ulp, magnified by ∂F_α/∂φ.
 double force_noise(const Parameters& p, int alpha, double x, double phase) {
-  const DomainCoefficients& k = p.coefficients(alpha);
+  const DomainModel<double> m = p.domain_model(alpha);
   const double eps = std::numeric_limits<double>::epsilon();
-  const double terms = std::abs(p.A0) + std::abs(k.b) + 2.0 * std::abs(k.d * p.V) + k.c * std::abs(x);
+  const double terms = std::abs(p.A0) + std::abs(m.s) + 2.0 * std::abs(m.d * p.V) + std::abs(m.spring(std::abs(x)));
   return 8.0 * eps * terms + 2.0 * eps * std::abs(phase) * std::abs(p.A0 * std::sin(phase));
 }
 
@@ -94,12 +97,14 @@ StickEnd stick_past_noise(const StickMap& stick, const Parameters& p, double x, 
     const double noise = force_noise(p, alpha, x, phase);
     if (sigma * stick.boundary_force(alpha, x, phase) > noise) continue;
     const double W = p.omega;
-    const double rate = sigma * (-p.A0 * W * std::sin(phase) - p.coefficients(alpha).c * p.V);  // G'
-    const double curvature = sigma * (-p.A0 * W * W * std::cos(phase));                       // G''
+    const DomainModel<double> m = p.domain_model(alpha);
+    const double rate = sigma * m.stick_force_rate(x, phase);                                      // G'
+    const double curvature = sigma * (-p.A0 * W * W * std::cos(phase) - 6.0 * m.cubic * x * p.V * p.V);  // G''
+    const double M3 = std::abs(p.A0) * W * W * W + 6.0 * std::abs(m.cubic * p.V * p.V * p.V);
     const double skip = 4.0 * noise / rate;  // G' skip = 4 noise: G clears the noise
     // G ≥ G(0) + G' s/2 on [0, skip]: the rest of the Taylor expansion takes at most half of G' s.
     const bool safe = rate > 0.0 && skip < horizon &&
-                      0.5 * std::max(-curvature, 0.0) * skip + std::abs(p.A0) * W * W * W * skip * skip / 6.0 <= 0.5 * rate;
+                      0.5 * std::max(-curvature, 0.0) * skip + M3 * skip * skip / 6.0 <= 0.5 * rate;
     if (!safe) break;
     StickEnd e = stick(x + p.V * skip, phase + W * skip, horizon - skip);
     e.duration += skip;
@@ -197,7 +202,7 @@ SimulationResult simulate(const Parameters& p, const State& initial, const Simul
         break;
       }
       mode = e.leaves_to;
-      tangent = true;
+      tangent = p.domain_model(mode).tangent_after_stick();
     } else {
       const bool on_boundary = (y == p.V);
       if (on_boundary) push_point(mode);

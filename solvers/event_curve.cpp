@@ -16,14 +16,6 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kPole = 1e4;  // |det DP ± tr DP + 1| beyond this is near a pole, not a zero
-enum Slot { kV = 0, kA0, kOmega, kD1, kD2, kB1, kB2, kC1, kC2, kSlots };
-
-int slot(Param q) {
-  const auto all = all_params();
-  for (int i = 0; i < kSlots; ++i)
-    if (all[i] == q) return i;
-  return -1;
-}
 
 // The event's defining equations and whether they need an extra unknown (a contact time or phase).
 enum class Extra { none, contact_time, touch_phase };
@@ -42,40 +34,38 @@ struct Defining {
   bool where_is_stick = false;
 };
 
-// E = 0, scaled; p0, p1 the points of map `where` (p1 of the next point, wrapped), P the nine
-// parameters, e the extra unknown.
+// E = 0, scaled; p0, p1 the points of map `where` (p1 of the next point, wrapped), P the
+// parameter vector, e the extra unknown.
 template <class T>
-void defining_equations(const Defining& d, const Structure& s, const T* p0, const T* p1, const T* P, const T& e,
-                        double fs, double vs, T* out) {
-  using std::cos;
-  using std::sin;
-  const T& V = P[kV];
-  auto F = [&](int a, const T& x, const T& y, const T& phase) {
-    return P[kA0] * cos(phase) - P[kB1 + a - 1] - 2.0 * P[kD1 + a - 1] * y - P[kC1 + a - 1] * x;
-  };
+void defining_equations(const Defining& d, const Structure& s, const T* p0, const T* p1, const ParamArray<T>& P,
+                        SlipLaw law, const T& e, double fs, double vs, T* out) {
+  const T& V = P[slot(Param::V)];
+  const T& W = P[slot(Param::omega)];
+  auto model = [&](int a) { return domain_model(P, law, a); };
   const int m = s.map(d.where);
   switch (d.kind) {
     case EventKind::stick_vanishing:
     case EventKind::flight_vanishing: out[0] = (p1[1] - p0[1]) / kTwoPi; return;
-    case EventKind::stick_onset: out[0] = F(m == 1 ? 2 : 1, p1[0], V, p1[1]) / fs; return;
+    case EventKind::stick_onset: out[0] = model(m == 1 ? 2 : 1).static_force(p1[0], p1[1]) / fs; return;
     case EventKind::grazing:
       if (d.at_end) {
-        out[0] = F(m, p1[0], V, p1[1]) / fs;
+        out[0] = model(m).boundary_force(p1[0], p1[1]) / fs;
         return;
       } else {  // the flight's closest approach touches y = V: y = V and y' = F = 0 at time e
-        const LinearOscillator<T> osc{P[kD1 + m - 1], P[kB1 + m - 1], P[kC1 + m - 1], P[kA0], P[kOmega]};
-        const PhaseState<T> z = flow(osc, p0[0], V, p0[1], e);
-        out[0] = F(m, z.x, z.y, T(p0[1] + P[kOmega] * e)) / fs;
+        const DomainModel<T> dm = model(m);
+        const PhaseState<T> z = flow(dm.linear_oscillator(), p0[0], V, p0[1], e);
+        out[0] = dm.force(z.x, z.y, T(p0[1] + W * e)) / fs;
         out[1] = (z.y - V) / vs;
         return;
       }
     case EventKind::inadmissible:
       if (d.where_is_stick) {  // F_β and dF_β/dφ vanish together at the touch phase e
-        const int b = d.beta;
-        out[0] = F(b, T(p0[0] + V * (e - p0[1]) / P[kOmega]), V, e) / fs;
-        out[1] = (-P[kA0] * sin(e) - P[kC1 + b - 1] * V / P[kOmega]) / fs;
+        const DomainModel<T> dm = model(d.beta);
+        const T x = p0[0] + V * (e - p0[1]) / W;
+        out[0] = dm.static_force(x, e) / fs;
+        out[1] = dm.stick_force_rate(x, e) / (W * fs);
       } else {  // the stick's start fails: F_β = 0 at the junction
-        out[0] = F(d.beta, p1[0], V, p1[1]) / fs;
+        out[0] = model(d.beta).static_force(p1[0], p1[1]) / fs;
       }
       return;
     default: out[0] = T(0.0); return;
@@ -91,9 +81,7 @@ class CurveTracker {
     size_ = rows_ + 1;
     const Parameters& p = sys.parameters();
     fs_ = sys.force_scale();
-    const double rate = std::max({p.omega, std::sqrt(std::max(p.domain[0].c, p.domain[1].c)),
-                                  2.0 * std::max(std::abs(p.domain[0].d), std::abs(p.domain[1].d))});
-    vs_ = fs_ / rate;
+    vs_ = fs_ / p.fastest_rate();
     weights_.resize(size_);
     for (std::size_t k = 0; k < n_; ++k) {
       weights_[2 * k] = sys.displacement_scale();
@@ -158,16 +146,14 @@ class CurveTracker {
     using J7 = ceres::Jet<double, 7>;  // x_k, φ_k, x_k+1, φ_k+1, extra, μx, μy
     const std::size_t k = d_.where % n_;
     const Eigen::Vector2d a = sys_.point(u, k), b = sys_.point(u, k + 1);
-    double P[kSlots];
-    for (int i = 0; i < kSlots; ++i) P[i] = sys_.parameters().get(all_params()[i]);
-    J7 PJ[kSlots];
-    for (int i = 0; i < kSlots; ++i) PJ[i] = J7(P[i]);
-    seed(PJ, w_.x, 5, w_.log_x() ? lambda_x(zs) : 1.0);
-    seed(PJ, w_.y, 6, w_.log_y() ? lambda_y(zs) : 1.0);
+    const Parameters& prm = sys_.parameters();
+    ParamArray<J7> PJ = parameter_values<J7>(prm);
+    seed(prm, PJ, w_.x, 5, w_.log_x() ? lambda_x(zs) : 1.0);
+    seed(prm, PJ, w_.y, 6, w_.log_y() ? lambda_y(zs) : 1.0);
     const J7 p0[2] = {J7(a[0], 0), J7(a[1], 1)}, p1[2] = {J7(b[0], 2), J7(b[1], 3)};
     const J7 e = J7(d_.rows() == 2 ? z[2 * n_] : 0.0, 4);
     J7 out[2];
-    defining_equations(d_, sys_.structure(), p0, p1, PJ, e, fs_, vs_, out);
+    defining_equations(d_, sys_.structure(), p0, p1, PJ, prm.friction, e, fs_, vs_, out);
     for (int r = 0; r < d_.rows(); ++r) F[m2 + r] = out[r].a;
     if (!J) return F.allFinite();
     J->setZero(rows_, size_);
@@ -216,13 +202,9 @@ class CurveTracker {
   static double to_param(double v, bool log) { return log ? std::exp(v) : v; }
   static double from_param(double v, bool log) { return log ? std::log(v) : v; }
   template <class J>
-  static void seed(J* P, Param q, int index, double scale) {
-    if (q == Param::b) {
-      P[kB1].v[index] = scale;
-      P[kB2].v[index] = -scale;
-    } else {
-      P[slot(q)].v[index] = scale;
-    }
+  static void seed(const Parameters& p, ParamArray<J>& P, Param q, int index, double scale) {
+    const ParamDirection dir = p.direction(q);
+    for (int i = 0; i < dir.count; ++i) P[dir.slots[i]].v[index] = scale * dir.weights[i];
   }
 
   EquationSystem sys_;

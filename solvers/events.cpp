@@ -80,9 +80,7 @@ void EventMonitor::evaluate(const EquationSystem& sys, const Eigen::VectorXd& u,
                             Eigen::VectorXd& g, Stability* st_out) const {
   const Parameters& p = sys.parameters();
   const double fs = sys.force_scale();
-  const double rate = std::max({p.omega, std::sqrt(std::max(p.domain[0].c, p.domain[1].c)),
-                                2.0 * std::max(std::abs(p.domain[0].d), std::abs(p.domain[1].d))});
-  const double vs = fs / rate;
+  const double vs = fs / p.fastest_rate();
   const FlightMap flights[2] = {FlightMap(p, 1), FlightMap(p, 2)};
   const StickMap stick(p);
   const Stability st = stability(sys, u);
@@ -112,7 +110,7 @@ void EventMonitor::evaluate(const EquationSystem& sys, const Eigen::VectorXd& u,
         const int m = s_.map(k);
         if (f.at_end) {
           const BoundaryForces bf = boundary_forces(p, b[0], b[1]);
-          v = std::min(1.0, (m == 1 ? -bf.F1 : bf.F2) / fs);
+          v = std::min(1.0, (m == 1 ? -bf.K1 : bf.K2) / fs);  // the flight's own acceleration at y = V
         } else {
           double clearance = INFINITY;
           const double tau = sys.duration(u, k);

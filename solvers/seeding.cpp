@@ -120,10 +120,8 @@ std::vector<Seed> seeds_from_search(const EquationSystem& sys, int evaluations, 
   const double xs = sys.displacement_scale();
   const double xr = 2.0 * xs + std::abs(p.V) * kTwoPi * s.periods() / p.omega;
   // x where F1 = 0 and where F2 = 0 at phase φ: a stick needs x between them.
-  auto edge = [&](int a, double phase) {
-    const DomainCoefficients& k = p.coefficients(a);
-    return (p.A0 * std::cos(phase) - k.b - 2.0 * k.d * p.V) / k.c;
-  };
+  const DomainModel<double> model[2] = {p.domain_model(1), p.domain_model(2)};
+  auto edge = [&](int a, double phase) { return model[a - 1].static_zero(phase); };
   auto start_x = [&](double t, double phase) {
     const double lo = edge(1, phase), hi = edge(2, phase);  // F1 < 0 for x > lo, F2 > 0 for x < hi
     if (first == 0) return lo + t * (hi - lo);

@@ -49,8 +49,7 @@ Admissibility check_admissibility(const EquationSystem& sys, const Eigen::Vector
   // Margins are made dimensionless: durations in excitation periods, forces by the force scale,
   // velocities by the force scale over the fastest rate, force rates by the force scale times it.
   const double fs = sys.force_scale();
-  const double rate = std::max({p.omega, std::sqrt(std::max(p.domain[0].c, p.domain[1].c)),
-                                2.0 * std::max(std::abs(p.domain[0].d), std::abs(p.domain[1].d))});
+  const double rate = p.fastest_rate();
   const double vs = fs / rate;
   auto add = [&](std::string cond, std::size_t k, double margin, std::string detail) {
     const bool ok = margin > 0.0;
@@ -112,14 +111,16 @@ Admissibility check_admissibility(const EquationSystem& sys, const Eigen::Vector
     // 3, 4. The junction after map k (point k+1): the forces there.
     const BoundaryForces f = boundary_forces(p, b[0], b[1]);
     if (m != 0 && next != 0 && next != m) {
-      const double margin = m == 1 ? std::min(-f.F1, -f.F2) : std::min(f.F1, f.F2);
+      // Arriving from Ω_m (its acceleration K_m pointing to the boundary), the belt cannot hold the
+      // mass (the static force of the other domain points away from the stick region).
+      const double margin = m == 1 ? std::min(-f.K1, -f.F2) : std::min(f.K2, f.F1);
       add("crossing", k, margin / fs,
-          std::string(m == 1 ? "1->2" : "2->1") + " needs both forces " + (m == 1 ? "< 0" : "> 0") + ": F1 = " + g(f.F1) +
-              ", F2 = " + g(f.F2));
+          std::string(m == 1 ? "1->2" : "2->1") + " needs both forces " + (m == 1 ? "< 0" : "> 0") + ": F1 = " +
+              g(m == 1 ? f.K1 : f.F1) + ", F2 = " + g(m == 1 ? f.F2 : f.K2));
     } else if (m != 0 && next == 0) {
       add("stick start", k, std::min(-f.F1, f.F2) / fs, "needs F1 < 0 < F2: F1 = " + g(f.F1) + ", F2 = " + g(f.F2));
     } else if (m != 0 && next == m) {
-      const double F = m == 1 ? f.F1 : f.F2;
+      const double F = f.K(m);
       add("grazing", k, 1e-9 - std::abs(F) / fs, "a grazing junction needs F" + std::to_string(m) + " = 0: it is " + g(F));
     }
   }

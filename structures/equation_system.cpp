@@ -11,20 +11,6 @@ namespace stickslip {
 
 namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-
-// Parameter slots in the order of Param (without the derived b).
-constexpr int kParams = 9;
-void load(const Parameters& p, double* v) {
-  const auto all = all_params();
-  for (int i = 0; i < kParams; ++i) v[i] = p.get(all[i]);
-}
-int slot(Param q) {
-  const auto all = all_params();
-  for (int i = 0; i < kParams; ++i)
-    if (all[i] == q) return i;
-  return -1;
-}
-enum Slot { kV = 0, kA0, kOmega, kD1, kD2, kB1, kB2, kC1, kC2 };
 }  // namespace
 
 EquationSystem::EquationSystem(Structure s, const Parameters& p) : s_(std::move(s)) { set_parameters(p); }
@@ -32,49 +18,48 @@ EquationSystem::EquationSystem(Structure s, const Parameters& p) : s_(std::move(
 void EquationSystem::set_parameters(const Parameters& p, bool rescale) {
   p.validate();
   p_ = p;
+  values_ = p.values();
   if (!rescale) return;
   double f = std::abs(p.A0);
-  double cmin = INFINITY, cmax = 0.0, dmax = 0.0;
+  double cmin = INFINITY;
   for (int a = 1; a <= 2; ++a) {
-    const DomainCoefficients& k = p.coefficients(a);
-    f = std::max(f, std::abs(p.A0) + std::abs(k.b) + 2.0 * std::abs(k.d * p.V));
-    cmin = std::min(cmin, k.c);
-    cmax = std::max(cmax, k.c);
-    dmax = std::max(dmax, std::abs(k.d));
+    const DomainModel<double> m = p.domain_model(a);
+    f = std::max(f, std::abs(p.A0) + std::max(std::abs(m.b), std::abs(m.s)) + 2.0 * std::abs(m.d * p.V));
+    cmin = std::min(cmin, m.c);
   }
   fs_ = std::max(f, 1e-300);
   xs_ = std::max(fs_ / cmin, 1e-300);
-  rate_ = std::max({p.omega, std::sqrt(cmax), 2.0 * dmax});
+  rate_ = p.fastest_rate();
 }
 
 int EquationSystem::contact_order(std::size_t k) const {
   const int m = s_.map(k);
   if (m == 0) return 0;
-  // After a stick the flight leaves tangentially (F_α = 0, imposed by the stick's equation);
-  // after a crossing, or a grazing junction (where nothing imposes F_α = 0), it leaves with F_α ≠ 0.
-  return s_.map(k + s_.size() - 1) == 0 ? 2 : 1;
+  // After a stick the flight leaves tangentially (F_α = 0, imposed by the stick's equation) unless
+  // static friction exceeds the slip law's value at zero slip (coulomb with s_α ≠ b_α: the flight
+  // then starts with the acceleration s_α - b_α); after a crossing, or a grazing junction (where
+  // nothing imposes F_α = 0), it leaves with F_α ≠ 0.
+  return s_.map(k + s_.size() - 1) == 0 && p_.domain_model(m).tangent_after_stick() ? 2 : 1;
 }
 
 int EquationSystem::stick_exit(std::size_t k) const { return s_.map(k) == 0 ? s_.map(k + 1) : 0; }
 
 template <class T>
-void EquationSystem::evaluate(std::size_t k, const T* p0, const T* p1, const T* P, T* r) const {
-  using std::cos;
+void EquationSystem::evaluate(std::size_t k, const T* p0, const T* p1, const ParamArray<T>& P, T* r) const {
   const T& x0 = p0[0];
   const T& ph0 = p0[1];
   const T& x1 = p1[0];
   const T& ph1 = p1[1];
-  const T& V = P[kV];
-  const T tau = (ph1 - ph0) / P[kOmega];
+  const T& V = P[slot(Param::V)];
+  const T tau = (ph1 - ph0) / P[slot(Param::omega)];
   const int m = s_.map(k);
   if (m == 0) {
-    const int a = stick_exit(k) - 1;
+    const DomainModel<T> exit = domain_model(P, p_.friction, stick_exit(k));
     r[0] = (x1 - x0 - V * tau) / xs_;
-    r[1] = (P[kA0] * cos(ph1) - P[kB1 + a] - 2.0 * P[kD1 + a] * V - P[kC1 + a] * x1) / fs_;  // Eq. 52
+    r[1] = exit.static_force(x1, ph1) / fs_;  // Eq. 52
     return;
   }
-  const int a = m - 1;
-  const LinearOscillator<T> osc{P[kD1 + a], P[kB1 + a], P[kC1 + a], P[kA0], P[kOmega]};
+  const LinearOscillator<T> osc = domain_model(P, p_.friction, m).linear_oscillator();
   const PhaseState<T> z = flow(osc, x0, V, ph0, tau);
   const int order = contact_order(k);
   r[0] = (z.x - x1) / xs_;
@@ -94,15 +79,14 @@ double EquationSystem::duration(const Eigen::VectorXd& u, std::size_t k) const {
 
 void EquationSystem::map_residual_at(std::size_t k, const double* p0, const double* p1, double* r, double* J0,
                                      double* J1) const {
-  double P[kParams];
-  load(p_, P);
   if (!J0 && !J1) {
-    evaluate(k, p0, p1, P, r);
+    evaluate(k, p0, p1, values_, r);
     return;
   }
   using J4 = ceres::Jet<double, 4>;
-  J4 a[2] = {J4(p0[0], 0), J4(p0[1], 1)}, b[2] = {J4(p1[0], 2), J4(p1[1], 3)}, PJ[kParams], rj[2];
-  for (int i = 0; i < kParams; ++i) PJ[i] = J4(P[i]);
+  J4 a[2] = {J4(p0[0], 0), J4(p0[1], 1)}, b[2] = {J4(p1[0], 2), J4(p1[1], 3)}, rj[2];
+  ParamArray<J4> PJ;
+  for (std::size_t i = 0; i < kPrimaryParams; ++i) PJ[i] = J4(values_[i]);
   evaluate(k, a, b, PJ, rj);
   for (int i = 0; i < 2; ++i) {
     r[i] = rj[i].a;
@@ -155,16 +139,7 @@ void EquationSystem::jacobian(const Eigen::VectorXd& u, Eigen::VectorXd& r, Eige
 
 void EquationSystem::parameter_column(const Eigen::VectorXd& u, Param which, Eigen::VectorXd& column) const {
   using J1 = ceres::Jet<double, 1>;
-  double P[kParams];
-  load(p_, P);
-  J1 PJ[kParams];
-  for (int i = 0; i < kParams; ++i) PJ[i] = J1(P[i]);
-  if (which == Param::b) {
-    PJ[kB1].v[0] = 1.0;  // b1 = b, b2 = -b
-    PJ[kB2].v[0] = -1.0;
-  } else {
-    PJ[slot(which)].v[0] = 1.0;
-  }
+  const ParamArray<J1> PJ = parameter_values<J1>(p_, which);
   column.resize(size());
   for (std::size_t k = 0; k < s_.size(); ++k) {
     const Eigen::Vector2d a = point(u, k), b = point(u, k + 1);

@@ -25,8 +25,7 @@ Shot Shooter::operator()(double x0, double phase0, double horizon_periods) const
   // near it (a rounded initial condition) is moved onto it at the same phase.
   const int first = s_.map(0), before = s_.map(s_.size() - 1);
   if (first != 0 && before == 0) {
-    const DomainCoefficients& k = p_.coefficients(first);
-    x0 = (p_.A0 * std::cos(phase0) - k.b - 2.0 * k.d * p_.V) / k.c;
+    x0 = p_.domain_model(first).static_zero(phase0);
   }
   shot.x.push_back(x0);
   shot.phase.push_back(phase0);
@@ -46,7 +45,8 @@ Shot Shooter::operator()(double x0, double phase0, double horizon_periods) const
       phase = e.phase;
     } else {
       const int prev = s_.map(k + n - 1);
-      const Arrival a = flights_[m - 1](x, p_.V, phase, horizon, prev == 0 || prev == m);
+      const bool tangent = (prev == 0 && p_.domain_model(m).tangent_after_stick()) || prev == m;
+      const Arrival a = flights_[m - 1](x, p_.V, phase, horizon, tangent);
       if (a.end == FlightEnd::leaves_domain) return fail("the flight cannot start: the force points out of its domain");
       if (!a.returned()) return fail("no return to y = V within the horizon");
       x = a.x;

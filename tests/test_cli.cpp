@@ -148,9 +148,19 @@ BOOST_AUTO_TEST_CASE(bad_scene_files_exit_2_naming_the_key) {
   const auto p = std::filesystem::temp_directory_path() / "stickslip-bad-scene.toml";
   {
     std::ofstream f(p);
+    f << "[parameters]\nomega = 2.0\nmu = 3.0\n";
+  }
+  expect_bad("simulate --scene " + p.string(), {"unknown key 'mu'", "allowed"});
+  {
+    std::ofstream f(p);
     f << "[parameters]\nomega = 2.0\nfriction = 3.0\n";
   }
-  expect_bad("simulate --scene " + p.string(), {"unknown key 'friction'", "allowed"});
+  expect_bad("simulate --scene " + p.string(), {":3:", "friction must be one of \"coulomb\", \"exponential\", \"rational\""});
+  {
+    std::ofstream f(p);
+    f << "[parameters]\nfriction = \"stribeck\"\n";
+  }
+  expect_bad("simulate --scene " + p.string(), {"friction = \"stribeck\" must be one of"});
   {
     std::ofstream f(p);
     f << "[parameters]\nomega = \"fast\"\n";

@@ -51,11 +51,19 @@ struct LinearOscillator {
   T omega{1.0};
 };
 
-// The force F_α(x, y, φ) = A0 cos φ - b - 2 d y - c x (Eq. 33): the acceleration in the domain.
+// The force F_α(x, y, φ) = A0 cos φ - b - 2 d y - c x (Eq. 33) of the linear oscillator whose
+// flow this file solves (model.hpp's DomainModel::force is the general one).
 template <class T>
 T force(const LinearOscillator<T>& o, const T& x, const T& y, const T& phase) {
   using std::cos;
   return o.A0 * cos(phase) - o.b - 2.0 * o.d * y - o.c * x;
+}
+
+// The fastest rate of the oscillator, max(Ω, √c, 2|d|): it sets step lengths, series ranges
+// and the scales of residuals and margins.
+template <class T>
+double fastest_rate(const LinearOscillator<T>& o) {
+  return std::max({std::abs(scalar(o.omega)), std::sqrt(std::abs(scalar(o.c))), 2.0 * std::abs(scalar(o.d))});
 }
 
 // Everything about a flow of duration τ that does not depend on where it starts, so a fixed
@@ -403,7 +411,7 @@ T divided_remainder(const LinearOscillator<T>& o, const T& x0, const T& y0, cons
                     int m, const PhaseState<T>* end = nullptr) {
   using std::cos;
   using std::sin;
-  const double rate = std::max({std::abs(scalar(o.omega)), std::sqrt(std::abs(scalar(o.c))), 2.0 * std::abs(scalar(o.d))});
+  const double rate = fastest_rate(o);
   const T c0 = cos(phase0), s0 = sin(phase0);
   if (std::abs(scalar(tau)) * rate > 0.5) {
     const PhaseState<T> z = end ? *end : flow(o, x0, y0, phase0, tau);

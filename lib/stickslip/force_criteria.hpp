@@ -1,6 +1,8 @@
 // The force criteria (Eqs. 38-45): what the motion does at a point (x, V) of the boundary at
-// phase φ, decided by the forces F1, F2 there (Eq. 33 with y = V) and, where a force vanishes,
-// by its rate along the domain's flow (Eq. 43).
+// phase φ, decided by the forces F1, F2 there (Eq. 33 with y = V and the static limits s_α of
+// model.hpp: whether the belt can hold the mass) and, where a force vanishes, by its rate along
+// the domain's flow (Eq. 43). A flight's own acceleration at the boundary is K_α (the slip law at
+// zero slip); it equals F_α except for coulomb friction with s_α ≠ b_α.
 #pragma once
 
 #include <string_view>
@@ -27,10 +29,15 @@ enum class Approach { from_domain_1, from_domain_2, from_stick };
 std::string_view boundary_kind_name(BoundaryKind k);
 
 struct BoundaryForces {
-  double F1 = 0.0;
-  double F2 = 0.0;
-  double DF1 = 0.0;  // dF1/dt along Ω1's flow at y = V (Eq. 43)
+  double F1 = 0.0;   // S_1: the static force of Ω1 (stick while F1 < 0 < F2)
+  double F2 = 0.0;   // S_2
+  double K1 = 0.0;   // a flight's acceleration in Ω1 at y = V (the kinetic force at zero slip)
+  double K2 = 0.0;
+  double DF1 = 0.0;  // dF1/dt along Ω1's flow at y = V where K1 = 0, and along a stick (Eq. 43)
   double DF2 = 0.0;  // dF2/dt along Ω2's flow at y = V
+  double F(int alpha) const { return alpha == 1 ? F1 : F2; }
+  double K(int alpha) const { return alpha == 1 ? K1 : K2; }
+  double DF(int alpha) const { return alpha == 1 ? DF1 : DF2; }
 };
 
 BoundaryForces boundary_forces(const Parameters& p, double x, double phase);

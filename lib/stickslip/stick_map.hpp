@@ -1,7 +1,8 @@
 // The stick map P0 (Eqs. 46-47, 51-52): the mass moves with the belt, x = x0 + V τ, while
-// F1 < 0 < F2 (Eq. 38); the stick ends at the first time F1 rises to 0 (the mass leaves into
-// Ω1) or F2 falls to 0 (into Ω2), Eq. 39. The first such time is certified as for flights
-// (first_root.hpp), with the exact bound |d³F_α/dτ³| ≤ |A0| Ω³.
+// F1 < 0 < F2 (Eq. 38, with the static limits: the forces are model.hpp's static_force); the
+// stick ends at the first time F1 rises to 0 (the mass leaves into Ω1) or F2 falls to 0 (into
+// Ω2), Eq. 39. The first such time is certified as for flights (first_root.hpp), with the exact
+// bound |d³F_α/dτ³| ≤ |A0| Ω³ + 6 |k_α| V³ (k_α the cubic stiffness).
 #pragma once
 
 #include "stickslip/first_root.hpp"
@@ -39,13 +40,15 @@ class StickMap {
   // The phase of the interior extremum that gives that margin for F_beta (NaN when none).
   double interior_touch(double x0, double phase0, double tau, int beta) const;
 
-  // F_α on the boundary at (x, φ) (Eq. 47).
+  // F_α on the boundary at (x, φ) (Eq. 47): the static force S_α.
   double boundary_force(int alpha, double x, double phase) const;
 
  private:
   StickEnd search(int only, double x0, double phase0, double horizon) const;
 
   Parameters p_;
+  DomainModel<double> model_[2];
+  double M3_;  // the bound on |d³F_α/dt³|
 };
 
 }  // namespace stickslip

@@ -69,10 +69,11 @@ class EquationSystem {
 
  private:
   template <class T>
-  void evaluate(std::size_t k, const T* p0, const T* p1, const T* params, T* r) const;
+  void evaluate(std::size_t k, const T* p0, const T* p1, const ParamArray<T>& params, T* r) const;
 
   Structure s_;
   Parameters p_;
+  ParamArray<double> values_{};
   double xs_ = 1.0, fs_ = 1.0, rate_ = 1.0;
 };
 

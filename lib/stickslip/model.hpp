@@ -1,0 +1,167 @@
+// The model a scene declares (../shared/design/MODELS.md), written once: in domain α
+// (1: y > V, 2: y < V; relative velocity w = y - V)
+//
+//     x'' + 2 d_α x' + c_α x + k_α x³ = A0 cos Ωt - b_α(w)                        (Eq. 5 extended)
+//
+// with the slip law b_α(w) = b_α + (s_α - b_α) φ(|w| / vs), φ = 0 (coulomb), exp(-u^δ)
+// (exponential) or 1/(1 + u) (rational), and on y = V a stick that holds while the static forces
+// S_α = A0 cos Ωt - s_α - 2 d_α V - c_α x - k_α x³ satisfy S1 < 0 < S2 (Eq. 38 with the static
+// limits s_α in place of b_α). With s_α = b_α and k_α = 0 this is the paper's oscillator.
+//
+// Everything here is templated on the scalar so that the same formulas serve double and
+// ceres::Jet (derivatives with respect to every parameter), and the parameter vector's slots are
+// the order of Param: the one place that ties a slot to a name.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <optional>
+#include <string_view>
+#include <type_traits>
+
+#include "stickslip/flow.hpp"
+#include "stickslip/scalar.hpp"
+
+namespace stickslip {
+
+// The slip law φ(u) of MODELS.md (a scene-wide text key, not continuable).
+enum class SlipLaw { coulomb, exponential, rational };
+std::string_view slip_law_name(SlipLaw law);
+std::optional<SlipLaw> slip_law_from_name(std::string_view name);
+
+// A parameter by name. The first kPrimaryParams are the slots of the parameter vector; b, s and
+// cubic are derived (b1 = b, b2 = -b; s1 = s, s2 = -s; cubic1 = cubic2 = cubic).
+enum class Param { V, A0, omega, d1, d2, b1, b2, c1, c2, s1, s2, vs, delta, cubic1, cubic2, b, s, cubic };
+inline constexpr std::size_t kPrimaryParams = 15;
+
+template <class T>
+using ParamArray = std::array<T, kPrimaryParams>;
+
+inline constexpr std::size_t slot(Param p) { return static_cast<std::size_t>(p); }
+
+// Domain α's slot of a per-domain parameter (d, b, c, s, cubic of domain 1 -> of domain α).
+inline constexpr std::size_t domain_slot(Param first_domain, int alpha) {
+  return slot(first_domain) + static_cast<std::size_t>(alpha - 1);
+}
+
+// One domain's oscillator, for a scalar T (double or ceres::Jet).
+template <class T>
+struct DomainModel {
+  int alpha = 1;
+  SlipLaw law = SlipLaw::coulomb;
+  T d{0.0}, b{0.0}, c{1.0}, s{0.0}, cubic{0.0};  // damping, kinetic and static friction, stiffnesses
+  T A0{0.0}, omega{1.0}, V{1.0}, vs{1.0}, delta{1.0};
+
+  // +1 in Ω1 (y > V), -1 in Ω2.
+  double sigma() const { return alpha == 1 ? 1.0 : -1.0; }
+
+  // Whether the exact (closed-form) flow applies: a constant slip law and no cubic spring.
+  bool linear() const {
+    return scalar(cubic) == 0.0 && (law == SlipLaw::coulomb || scalar(s) == scalar(b));
+  }
+  // The slip law's friction at w → 0 in this domain: the static limit for a Stribeck law, the
+  // kinetic value for coulomb (static friction then acts only while sticking).
+  T friction_at_rest() const { return law == SlipLaw::coulomb ? b : s; }
+  // Whether a flight that starts where a stick ends starts tangentially (K_α = S_α = 0 there).
+  bool tangent_after_stick() const { return scalar(friction_at_rest()) == scalar(s); }
+
+  // b_α(w) at velocity y (w = y - V): the slip law of MODELS.md.
+  T friction(const T& y) const {
+    using std::exp;
+    using std::pow;
+    if (law == SlipLaw::coulomb) return b;
+    const T w = y - V;
+    const T u = (scalar(w) >= 0.0 ? w : T(-w)) / vs;
+    if (law == SlipLaw::rational) return b + (s - b) / (1.0 + u);
+    if (scalar(u) == 0.0) return s;  // pow(0, δ) has no derivative to propagate at u = 0
+    return b + (s - b) * exp(-pow(u, delta));
+  }
+  // db_α/dy at velocity y (finite for δ ≥ 1; for δ < 1 it diverges as w → 0, where it is capped).
+  double friction_slope(double y) const {
+    if (law == SlipLaw::coulomb) return 0.0;
+    const double w = scalar(y) - scalar(V), sv = scalar(vs), sign = w >= 0.0 ? 1.0 : -1.0;
+    const double u = std::max(std::abs(w) / sv, 1e-300), ds = scalar(s) - scalar(b);
+    if (law == SlipLaw::rational) return -ds * sign / (sv * (1.0 + u) * (1.0 + u));
+    const double dl = scalar(delta), ud = std::pow(u, dl);
+    return -ds * sign * dl * (ud / u) * std::exp(-ud) / sv;
+  }
+
+  // The spring's force c x + k x³ (the cubic term only where it is there: 0·x³ overflows first).
+  T spring(const T& x) const {
+    if constexpr (std::is_arithmetic_v<T>) {
+      if (cubic == 0.0) return c * x;
+    }
+    return c * x + cubic * x * x * x;
+  }
+  // F_α(x, y, φ): the acceleration in the domain (Eq. 33 extended).
+  T force(const T& x, const T& y, const T& phase) const {
+    using std::cos;
+    return A0 * cos(phase) - friction(y) - 2.0 * d * y - spring(x);
+  }
+  // S_α on y = V with the static limit: the force of the stick criteria (Eqs. 38-39, 47, 52).
+  T static_force(const T& x, const T& phase) const {
+    using std::cos;
+    return A0 * cos(phase) - s - 2.0 * d * V - spring(x);
+  }
+  // K_α on y = V: a flight's acceleration as it leaves or reaches the boundary (w → 0±). It
+  // equals S_α unless the law is coulomb with s_α ≠ b_α (static friction acts only in a stick).
+  T boundary_force(const T& x, const T& phase) const {
+    using std::cos;
+    return A0 * cos(phase) - friction_at_rest() - 2.0 * d * V - spring(x);
+  }
+  // dS_α/dt along a stick (x' = V): -A0 Ω sin φ - (c + 3 k x²) V.
+  T stick_force_rate(const T& x, const T& phase) const {
+    using std::sin;
+    return -A0 * omega * sin(phase) - (c + 3.0 * cubic * x * x) * V;
+  }
+
+  // The displacement x where the spring balances a force r: c x + k x³ = r (the root nearest r/c;
+  // exact for a linear spring). Used for the points of y = V where S_α or K_α vanishes.
+  double spring_inverse(double r) const {
+    const double cv = scalar(c), k = scalar(cubic);
+    double x = r / cv;
+    if (k == 0.0) return x;
+    if (k > 0.0) x = std::abs(x) < std::cbrt(std::abs(r / k)) ? x : std::cbrt(r / k);  // the dominant term
+    for (int it = 0; it < 60; ++it) {
+      const double f = cv * x + k * x * x * x - r, df = cv + 3.0 * k * x * x;
+      if (df == 0.0) break;
+      const double step = f / df;
+      x -= step;
+      if (std::abs(step) <= 1e-16 * (1.0 + std::abs(x))) break;
+    }
+    return x;
+  }
+  // The x on y = V where S_α = 0 at phase φ (where a stick ends towards Ω_α).
+  double static_zero(double phase) const {
+    return spring_inverse(scalar(A0) * std::cos(phase) - scalar(s) - 2.0 * scalar(d) * scalar(V));
+  }
+
+  // The linear part, for the exact flow (valid when linear()).
+  LinearOscillator<T> linear_oscillator() const { return LinearOscillator<T>{d, b, c, A0, omega}; }
+
+  // The fastest rate of the linear part, max(Ω, √c, 2|d|): it sets step lengths and scales.
+  double rate() const { return fastest_rate(linear_oscillator()); }
+};
+
+// Domain α's model from a parameter vector.
+template <class T>
+DomainModel<T> domain_model(const ParamArray<T>& P, SlipLaw law, int alpha) {
+  DomainModel<T> m;
+  m.alpha = alpha;
+  m.law = law;
+  m.d = P[domain_slot(Param::d1, alpha)];
+  m.b = P[domain_slot(Param::b1, alpha)];
+  m.c = P[domain_slot(Param::c1, alpha)];
+  m.s = P[domain_slot(Param::s1, alpha)];
+  m.cubic = P[domain_slot(Param::cubic1, alpha)];
+  m.A0 = P[slot(Param::A0)];
+  m.omega = P[slot(Param::omega)];
+  m.V = P[slot(Param::V)];
+  m.vs = P[slot(Param::vs)];
+  m.delta = P[slot(Param::delta)];
+  return m;
+}
+
+}  // namespace stickslip
