@@ -78,14 +78,52 @@ struct DomainModel {
     if (scalar(u) == 0.0) return s;  // pow(0, δ) has no derivative to propagate at u = 0
     return b + (s - b) * exp(-pow(u, delta));
   }
-  // db_α/dy at velocity y (finite for δ ≥ 1; for δ < 1 it diverges as w → 0, where it is capped).
+  // b_α(y) and db_α/dy in one evaluation of the law (double only: the numeric flow's hot path).
+  // For δ < 1 the slope diverges as w → 0; it is evaluated at |w| ≥ 1e-300 vs there.
+  double friction_with_slope(double y, double& slope) const {
+    slope = 0.0;
+    if (law == SlipLaw::coulomb) return b;
+    const double w = y - V, sign = w >= 0.0 ? 1.0 : -1.0, ds = s - b;
+    const double u = std::abs(w) / vs;
+    if (law == SlipLaw::rational) {
+      const double q = 1.0 / (1.0 + u);
+      slope = -ds * sign * q * q / vs;
+      return b + ds * q;
+    }
+    const double ue = std::max(u, 1e-300);
+    const double ud = delta == 1.0 ? ue : delta == 2.0 ? ue * ue : std::pow(ue, delta);  // u^δ
+    const double e = std::exp(-ud);
+    slope = -ds * sign * delta * (ud / ue) * e / vs;
+    return b + ds * (u == 0.0 ? 1.0 : e);
+  }
   double friction_slope(double y) const {
-    if (law == SlipLaw::coulomb) return 0.0;
-    const double w = scalar(y) - scalar(V), sv = scalar(vs), sign = w >= 0.0 ? 1.0 : -1.0;
-    const double u = std::max(std::abs(w) / sv, 1e-300), ds = scalar(s) - scalar(b);
-    if (law == SlipLaw::rational) return -ds * sign / (sv * (1.0 + u) * (1.0 + u));
-    const double dl = scalar(delta), ud = std::pow(u, dl);
-    return -ds * sign * dl * (ud / u) * std::exp(-ud) / sv;
+    double slope;
+    friction_with_slope(y, slope);
+    return slope;
+  }
+  // ∂b_α/∂(b_α, s_α, vs, δ) at velocity y (double only: the numeric flow's parameter sensitivities).
+  void friction_partials(double y, double g[4]) const {
+    g[0] = 1.0;
+    g[1] = g[2] = g[3] = 0.0;
+    if (law == SlipLaw::coulomb) return;
+    const double u = std::abs(y - V) / vs, ds = s - b;
+    if (law == SlipLaw::rational) {
+      const double q = 1.0 / (1.0 + u);
+      g[0] = 1.0 - q;
+      g[1] = q;
+      g[2] = ds * q * q * u / vs;
+      return;
+    }
+    if (u == 0.0) {
+      g[0] = 0.0;
+      g[1] = 1.0;
+      return;
+    }
+    const double ud = std::pow(u, delta), e = std::exp(-ud);
+    g[0] = 1.0 - e;
+    g[1] = e;
+    g[2] = ds * e * delta * ud / vs;
+    g[3] = -ds * e * ud * std::log(u);
   }
 
   // The spring's force c x + k x³ (the cubic term only where it is there: 0·x³ overflows first).

@@ -1,0 +1,443 @@
+#include "stickslip/numeric_flow.hpp"
+
+#include <algorithm>
+#include <array>
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace stickslip {
+
+namespace odeint = boost::numeric::odeint;
+
+std::string_view flow_kind_name(FlowKind k) {
+  switch (k) {
+    case FlowKind::automatic: return "auto";
+    case FlowKind::exact: return "exact";
+    case FlowKind::numeric: return "numeric";
+  }
+  return "?";
+}
+
+std::optional<FlowKind> flow_kind_from_name(std::string_view name) {
+  for (FlowKind k : {FlowKind::automatic, FlowKind::exact, FlowKind::numeric})
+    if (flow_kind_name(k) == name) return k;
+  return std::nullopt;
+}
+
+bool FlowOptions::is_valid(std::string* why) const {
+  if (rtol > 1e-14 && rtol < 1e-2) return true;
+  if (why) {
+    std::ostringstream os;
+    os.precision(6);
+    os << "rtol = " << rtol << " must be in (1e-14, 1e-2): the numeric flow's relative tolerance";
+    *why = os.str();
+  }
+  return false;
+}
+
+namespace {
+
+template <std::size_t N>
+using StateN = std::array<double, N>;
+
+// The step is controlled by the error of the state (x, w, cos φ, sin φ) alone; the sensitivities
+// integrated with it follow at the same order. odeint's weighting (|x| + dt |dx/dt|) with separate absolute
+// tolerances for displacement and velocity; a NaN error is a failed step, never a small one.
+struct StateError {
+  double rtol, atol_x, atol_w;
+  template <class Algebra, class State, class Deriv, class Err, class Time>
+  double error(Algebra&, const State& x_old, const Deriv& dxdt_old, Err& x_err, Time dt) const {
+    const double adt = std::abs(dt);
+    const double ex = std::abs(x_err[0]) / (atol_x + rtol * (std::abs(x_old[0]) + adt * std::abs(dxdt_old[0])));
+    const double ew = std::abs(x_err[1]) / (atol_w + rtol * (std::abs(x_old[1]) + adt * std::abs(dxdt_old[1])));
+    const double ec = std::max(std::abs(x_err[2]), std::abs(x_err[3])) / (rtol + rtol);  // cos φ, sin φ
+    const double e = std::max({ex, ew, ec});
+    return std::isfinite(e) ? e : 1e300;
+  }
+};
+
+// Dormand-Prince 5(4) throughout: its error estimate is reliable here and it has a dense output.
+// (Fehlberg 7(8) takes a fifth of the steps at rtol 1e-10 but its estimate misses the explicit
+// forcing term: errors 20-50 times the tolerance; docs/numerics.md.)
+template <std::size_t N>
+using Dopri = odeint::runge_kutta_dopri5<StateN<N>>;
+template <std::size_t N>
+using Controlled = odeint::controlled_runge_kutta<Dopri<N>, StateError, odeint::default_step_adjuster<double, double>,
+                                                  odeint::initially_resizer, odeint::explicit_error_stepper_fsal_tag>;
+
+// Σ_i θ_i ∂F/∂P_i at a state, for a direction θ over the parameter slots (domain α's own slots
+// and the shared ones; t is the time since the flow's start, through φ = φ0 + Ω t).
+double force_derivative(const DomainModel<double>& m, const ParamArray<double>& th, double x, double y, double c,
+                        double s, double t) {
+  const int a = m.alpha;
+  double g[4];
+  m.friction_partials(y, g);
+  return th[slot(Param::A0)] * c - th[slot(Param::omega)] * m.A0 * s * t - th[slot(Param::V)] * 2.0 * m.d -
+         th[domain_slot(Param::d1, a)] * 2.0 * y - th[domain_slot(Param::c1, a)] * x -
+         th[domain_slot(Param::cubic1, a)] * x * x * x - th[domain_slot(Param::b1, a)] * g[0] -
+         th[domain_slot(Param::s1, a)] * g[1] - th[slot(Param::vs)] * g[2] - th[slot(Param::delta)] * g[3];
+}
+
+// The flow's right-hand side. The state is (x, w, cos φ, sin φ): the excitation's phase is carried
+// by its own harmonic equation, which costs less than a cosine per evaluation. With sensitivities
+// (N > 4) it is followed by ∂(x, w)/∂x0, ∂/∂w0, ∂/∂φ0 and ∂/∂θ_j for (N - 10)/2 parameter
+// directions; those of (cos φ, sin φ) are explicit.
+template <std::size_t N>
+struct Rhs {
+  const DomainModel<double>* m;
+  const ParamArray<double>* dirs = nullptr;
+
+  void operator()(const StateN<N>& z, StateN<N>& dz, double t) const {
+    const double x = z[0], w = z[1], cs = z[2], sn = z[3], y = m->V + w;
+    double slope;
+    const double friction = m->friction_with_slope(y, slope);
+    dz[0] = y;
+    dz[1] = m->A0 * cs - friction - 2.0 * m->d * y - m->spring(x);
+    dz[2] = -m->omega * sn;
+    dz[3] = m->omega * cs;
+    if constexpr (N > 4) {
+      const double Fx = -(m->c + 3.0 * m->cubic * x * x), Fw = -(slope + 2.0 * m->d);
+      for (std::size_t j = 0; j < 3; ++j) {  // the start: x0, w0, φ0
+        const double Sx = z[4 + 2 * j], Sw = z[5 + 2 * j];
+        dz[4 + 2 * j] = Sw;
+        dz[5 + 2 * j] = Fx * Sx + Fw * Sw - (j == 2 ? m->A0 * sn : 0.0);
+      }
+      constexpr int kDirections = static_cast<int>(N - 10) / 2;
+      for (int j = 0; j < kDirections; ++j) {  // parameter directions
+        const std::size_t i = 10 + 2 * static_cast<std::size_t>(j);
+        const double Sx = z[i], Sw = z[i + 1];
+        dz[i] = Sw + dirs[j][slot(Param::V)];
+        dz[i + 1] = Fx * Sx + Fw * Sw + force_derivative(*m, dirs[j], x, y, cs, sn, t);
+      }
+    }
+  }
+};
+
+template <std::size_t N>
+StateN<N> start_state(double x0, double w0, double phase0) {
+  StateN<N> z{};
+  z[0] = x0;
+  z[1] = w0;
+  z[2] = std::cos(phase0);
+  z[3] = std::sin(phase0);
+  if constexpr (N > 4) {
+    z[4] = 1.0;  // ∂x/∂x0
+    z[7] = 1.0;  // ∂w/∂w0
+  }
+  return z;
+}
+
+// One accepted step, with what dense output needs.
+template <std::size_t N>
+struct Step {
+  double t0, t1;
+  const StateN<N>*z0, *dz0, *z1, *dz1;
+  const Dopri<N>* dopri;
+  void state_at(double t, StateN<N>& z) const { dopri->calc_state(t, z, *z0, *dz0, t0, *z1, *dz1, t1); }
+};
+
+enum class WalkEnd { done, stopped, escaped, failed };
+
+constexpr long kMaxSteps = 2'000'000;  // per flight: a bound, never reached by a flight that settles
+constexpr int kMaxFailures = 200;      // rejected steps in a row: the integrator cannot go on
+
+// Tolerances and bounds of a walk.
+struct WalkLimits {
+  StateError error;
+  double max_step;  // 0: no cap
+  double scale;     // the fastest time scale, for the first step
+  double escape;    // |x| beyond this ends the walk
+};
+
+// Integrates from z at t = 0 towards t_end (either sign), calling on_step(step) after each
+// accepted step (it returns false to stop); with `land`, the last step ends exactly at t_end.
+template <std::size_t N, class OnStep>
+WalkEnd walk(const Rhs<N>& rhs, StateN<N> z, double t_end, bool land, const WalkLimits& lim, NumericFlowStats& stats,
+             OnStep&& on_step) {
+  Controlled<N> ctrl(lim.error, odeint::default_step_adjuster<double, double>(lim.max_step));
+  StateN<N> dz{}, z1{}, dz1{};
+  rhs(z, dz, 0.0);
+  const double dir = t_end >= 0.0 ? 1.0 : -1.0;
+  double t = 0.0, dt = dir * lim.scale * std::min(1.0, 2.0 * std::pow(lim.error.rtol, 0.2));
+  ++stats.flights;
+  int fails = 0;
+  for (long n = 0; n < kMaxSteps; ++n) {
+    if (dir * (t_end - t) <= 0.0) return WalkEnd::done;
+    const bool last = land && dir * (t + dt - t_end) >= 0.0;
+    double h = last ? t_end - t : dt;
+    double t1 = t;
+    if (ctrl.try_step(rhs, z, dz, t1, z1, dz1, h) == odeint::fail) {
+      ++stats.rejected;
+      if (++fails > kMaxFailures || !(std::abs(h) > 1e-300)) return WalkEnd::failed;
+      dt = h;
+      continue;
+    }
+    fails = 0;
+    ++stats.steps;
+    if (last) t1 = t_end;
+    if (!std::isfinite(z1[0]) || !std::isfinite(z1[1])) return WalkEnd::failed;
+    if (std::abs(z1[0]) > lim.escape) return WalkEnd::escaped;
+    const Step<N> step{t, t1, &z, &dz, &z1, &dz1, &ctrl.stepper()};
+    if (!on_step(step)) return WalkEnd::stopped;
+    t = t1;
+    z = z1;
+    dz = dz1;
+    dt = h;
+  }
+  return WalkEnd::failed;
+}
+
+// Integrates z from t = 0 to exactly t_end. Nothing is located on the way, so the steps are as
+// long as the tolerance allows.
+template <std::size_t N>
+WalkEnd land(const Rhs<N>& rhs, StateN<N>& z, double t_end, WalkLimits lim, NumericFlowStats& stats) {
+  lim.max_step = 0.0;
+  return walk<N>(rhs, z, t_end, true, lim, stats, [&](const Step<N>& s) {
+    z = *s.z1;
+    return true;
+  });
+}
+
+// The root of g on [a, b] with g(a) > 0 ≥ g(b), by the Illinois method, to the resolution of t.
+template <class G>
+double bracket_root(G&& g, double a, double ga, double b, double gb) {
+  int side = 0;
+  for (int it = 0; it < 100; ++it) {
+    if (gb == 0.0 || b - a <= 4e-16 * std::max(std::abs(a), std::abs(b))) return b;
+    double t = b - gb * (b - a) / (gb - ga);
+    if (!(t > a && t < b)) t = 0.5 * (a + b);
+    const double gt = g(t);
+    if (gt > 0.0) {
+      a = t, ga = gt;
+      if (side == -1) gb *= 0.5;
+      side = -1;
+    } else {
+      b = t, gb = gt;
+      if (side == 1) ga *= 0.5;
+      side = 1;
+    }
+  }
+  return b;
+}
+
+template <std::size_t N>
+SlipState advance_sensitive(const Rhs<N>& rhs, double x0, double w0, double phase0, double tau, const WalkLimits& lim,
+                            NumericFlowStats& stats, FlowSensitivities& out) {
+  StateN<N> z = start_state<N>(x0, w0, phase0);
+  if (land<N>(rhs, z, tau, lim, stats) != WalkEnd::done) z.fill(NAN);
+  for (int r = 0; r < 2; ++r) {
+    for (int j = 0; j < 3; ++j) out.start[r][j] = z[4 + 2 * j + r];
+    if constexpr (N > 10)
+      for (int j = 0; j < static_cast<int>(N - 10) / 2; ++j) out.param[r][j] = z[10 + 2 * j + r];
+  }
+  out.directions = static_cast<int>(N - 10) / 2;
+  return SlipState{z[0], z[1]};
+}
+
+// What the walks below see at a time of a step: G = σ w, G' = σ F and the state.
+struct Probe {
+  double t, g, g1;
+  SlipState z;
+};
+
+Probe make_probe(const DomainModel<double>& m, double sigma, double t, const StateN<4>& z, const StateN<4>* dz) {
+  const double F = dz ? (*dz)[1] : m.A0 * z[2] - m.friction(m.V + z[1]) - 2.0 * m.d * (m.V + z[1]) - m.spring(z[0]);
+  return Probe{t, sigma * z[1], sigma * F, SlipState{z[0], z[1]}};
+}
+
+// At the step's ends the stepper's own derivatives give F (first same as last): no evaluation.
+Probe probe(const DomainModel<double>& m, const Step<4>& s, double sigma, double t) {
+  if (t == s.t0) return make_probe(m, sigma, t, *s.z0, s.dz0);
+  if (t == s.t1) return make_probe(m, sigma, t, *s.z1, s.dz1);
+  StateN<4> z;
+  s.state_at(t, z);
+  return make_probe(m, sigma, t, z, nullptr);
+}
+
+// The state at t by a fresh step from the accepted step's start: more accurate than the dense
+// output, which is of fourth order.
+Probe polish(const DomainModel<double>& m, const Rhs<4>& rhs, const Step<4>& s, double sigma, double t) {
+  if (t == s.t0) return make_probe(m, sigma, t, *s.z0, s.dz0);
+  Dopri<4> d;
+  StateN<4> z, dz;
+  d.do_step(rhs, *s.z0, *s.dz0, s.t0, z, dz, t - s.t0);
+  return make_probe(m, sigma, t, z, &dz);
+}
+
+}  // namespace
+
+NumericFlow::NumericFlow(const DomainModel<double>& m, double rtol) : m_(m), rtol_(rtol) {
+  const double f = std::abs(m.A0) + std::max(std::abs(m.b), std::abs(m.s)) + 2.0 * std::abs(m.d * m.V) + 1e-300;
+  double rate = m.rate();
+  // The slip law's own time scale: its slope at zero slip acts as damping.
+  if (m.law != SlipLaw::coulomb) rate = std::max(rate, std::abs(m.s - m.b) * std::max(1.0, m.delta) / m.vs);
+  atol_x_ = rtol * f / m.c;
+  atol_w_ = rtol * f / rate;
+  max_step_ = 0.5 / rate;
+  // Softening (k < 0): past the barrier √(c/|k|) the spring pushes outwards and the motion escapes.
+  const double scale = f / m.c + std::abs(m.V) / rate;
+  escape_ = m.cubic < 0.0 ? 1e3 * (std::sqrt(m.c / -m.cubic) + scale) : 1e12 * scale;
+}
+
+double NumericFlow::force_rate(double x, double w, double phase) const {
+  double slope;
+  const double y = m_.V + w;
+  const double friction = m_.friction_with_slope(y, slope);
+  const double F = m_.A0 * std::cos(phase) - friction - 2.0 * m_.d * y - m_.spring(x);
+  return -m_.A0 * m_.omega * std::sin(phase) - (slope + 2.0 * m_.d) * F - (m_.c + 3.0 * m_.cubic * x * x) * y;
+}
+
+SlipState NumericFlow::advance(double x0, double w0, double phase0, double tau) const {
+  if (tau == 0.0) return SlipState{x0, w0};
+  StateN<4> z = start_state<4>(x0, w0, phase0);
+  const WalkLimits lim{StateError{rtol_, atol_x_, atol_w_}, 0.0, max_step_, escape_};
+  if (land<4>(Rhs<4>{&m_}, z, tau, lim, stats_) != WalkEnd::done) return SlipState{NAN, NAN};
+  return SlipState{z[0], z[1]};
+}
+
+SlipState NumericFlow::advance(double x0, double w0, double phase0, double tau, const ParamArray<double>* directions,
+                               int count, FlowSensitivities& out) const {
+  const WalkLimits lim{StateError{rtol_, atol_x_, atol_w_}, 0.0, max_step_, escape_};
+  if (count == 0) return advance_sensitive<10>(Rhs<10>{&m_, directions}, x0, w0, phase0, tau, lim, stats_, out);
+  if (count == 1) return advance_sensitive<12>(Rhs<12>{&m_, directions}, x0, w0, phase0, tau, lim, stats_, out);
+  return advance_sensitive<14>(Rhs<14>{&m_, directions}, x0, w0, phase0, tau, lim, stats_, out);
+}
+
+// On each accepted step, G = σ w and G' = σ F at its ends and middle: the first root lies in the
+// first half-step where G ends ≤ 0, or where G' rises through 0 to a minimum with G ≤ 0.
+NumericFlow::Return NumericFlow::first_return(double x0, double w0, double phase0, double horizon,
+                                              bool tangent_start) const {
+  Return out;
+  const double sigma = m_.sigma();
+  const Rhs<4> rhs{&m_};
+  const bool boundary = w0 == 0.0;
+  int order = 1;
+  if (boundary) {
+    double K0 = sigma * force(x0, 0.0, phase0);
+    const double noise = 1e-9 * (std::abs(m_.A0) + std::abs(m_.s) + std::abs(m_.spring(std::abs(x0))) + 1.0);
+    if (tangent_start && std::abs(K0) <= noise) K0 = 0.0;
+    if (K0 < 0.0 || (K0 == 0.0 && !(sigma * force_rate(x0, 0.0, phase0) > 0.0))) {
+      out.end = End::leaves_domain;
+      out.z = SlipState{x0, w0};
+      out.force = sigma * K0;
+      return out;
+    }
+    order = K0 == 0.0 ? 2 : 1;
+  } else if (sigma * w0 < 0.0) {
+    out.end = End::leaves_domain;
+    out.z = SlipState{x0, w0};
+    return out;
+  }
+  bool found = false;
+  auto on_step = [&](const Step<4>& s) {
+    // From the boundary, the first step's G divided by t^order: positive from t = 0 on.
+    const bool divided = boundary && s.t0 == 0.0;
+    auto g_at = [&](double t) {
+      if (divided && t == 0.0) return 1.0;
+      const double g = probe(m_, s, sigma, t).g;
+      return divided ? g / std::pow(t, order) : g;
+    };
+    auto g1_at = [&](double t) { return probe(m_, s, sigma, t).g1; };
+    const double ts[3] = {s.t0, 0.5 * (s.t0 + s.t1), s.t1};
+    double G[3], G1[3];
+    for (int i = 0; i < 3; ++i) {
+      G[i] = g_at(ts[i]);
+      G1[i] = g1_at(ts[i]);
+    }
+    if (divided) G1[0] = std::max(G1[0], 0.0);  // the departure: G' ≥ 0 by the checks above
+    for (int i = 0; i < 2; ++i) {
+      double hi = ts[i + 1], ghi = G[i + 1];
+      if (G1[i] < 0.0 && G1[i + 1] > 0.0) {  // a minimum inside: is it below y = V?
+        const double tmin = bracket_root([&](double t) { return -g1_at(t); }, ts[i], -G1[i], ts[i + 1], -G1[i + 1]);
+        const double gmin = g_at(tmin);
+        if (gmin <= 0.0) hi = tmin, ghi = gmin;
+      }
+      if (ghi > 0.0) continue;
+      double t = bracket_root(g_at, ts[i], G[i], hi, ghi);
+      Probe p = polish(m_, rhs, s, sigma, t);
+      for (int it = 0; it < 3 && p.g1 != 0.0; ++it) {  // Newton on G with polished states
+        const double dt = -p.g / p.g1;
+        if (!(std::abs(dt) <= 0.5 * (s.t1 - s.t0))) break;
+        t += dt;
+        p = polish(m_, rhs, s, sigma, t);
+        if (std::abs(dt) <= 1e-15 * std::max(1.0, std::abs(t))) break;
+      }
+      if (t > horizon) return false;
+      out.end = End::returned;
+      out.t = t;
+      out.z = SlipState{p.z.x, 0.0};
+      out.force = sigma * p.g1;
+      found = true;
+      return false;
+    }
+    if (s.t1 >= horizon) {
+      const Probe p = probe(m_, s, sigma, horizon);
+      out.t = horizon;
+      out.z = p.z;
+      out.force = sigma * p.g1;
+    }
+    return true;
+  };
+  const WalkLimits lim{StateError{rtol_, atol_x_, atol_w_}, max_step_, max_step_, escape_};
+  const WalkEnd e = walk<4>(rhs, start_state<4>(x0, w0, phase0), horizon, false, lim, stats_, on_step);
+  if (found) return out;
+  if (e == WalkEnd::escaped) out.end = End::escaped;
+  else if (e == WalkEnd::failed) out.end = End::failed;
+  else out.end = End::horizon;
+  return out;
+}
+
+std::vector<NumericFlow::Minimum> NumericFlow::interior_minima(double x0, double w0, double phase0, double tau,
+                                                               bool tangent_start) const {
+  std::vector<Minimum> out;
+  const double sigma = m_.sigma();
+  const Rhs<4> rhs{&m_};
+  const WalkLimits lim{StateError{rtol_, atol_x_, atol_w_}, max_step_, max_step_, escape_};
+  walk<4>(rhs, start_state<4>(x0, w0, phase0), tau, true, lim, stats_, [&](const Step<4>& s) {
+    auto g1_at = [&](double t) { return probe(m_, s, sigma, t).g1; };
+    const double ts[3] = {s.t0, 0.5 * (s.t0 + s.t1), s.t1};
+    double G1[3];
+    for (int i = 0; i < 3; ++i) G1[i] = g1_at(ts[i]);
+    // After a stick G' = F starts from 0, and its computed value is rounding noise: not a minimum.
+    if (tangent_start && s.t0 == 0.0) G1[0] = std::max(G1[0], 0.0);
+    for (int i = 0; i < 2; ++i) {
+      if (!(G1[i] < 0.0 && G1[i + 1] > 0.0)) continue;
+      double t = bracket_root([&](double q) { return -g1_at(q); }, ts[i], -G1[i], ts[i + 1], -G1[i + 1]);
+      Probe p = polish(m_, rhs, s, sigma, t);
+      for (int it = 0; it < 2; ++it) {  // Newton on G' = σF with G'' = σ dF/dt
+        const double g2 = sigma * force_rate(p.z.x, p.z.w, phase0 + m_.omega * t);
+        if (g2 == 0.0) break;
+        const double dt = -p.g1 / g2;
+        if (!(std::abs(dt) <= s.t1 - s.t0)) break;
+        t += dt;
+        p = polish(m_, rhs, s, sigma, t);
+      }
+      if (t > 0.0 && t < tau) out.push_back(Minimum{t, p.g});
+    }
+    return out.size() < 1000;
+  });
+  return out;
+}
+
+std::vector<SlipState> NumericFlow::states_at(double x0, double w0, double phase0, const std::vector<double>& times) const {
+  std::vector<SlipState> out;
+  out.reserve(times.size());
+  std::size_t i = 0;
+  for (; i < times.size() && times[i] <= 0.0; ++i) out.push_back(SlipState{x0, w0});
+  if (i == times.size()) return out;
+  const WalkLimits lim{StateError{rtol_, atol_x_, atol_w_}, max_step_, max_step_, escape_};
+  walk<4>(Rhs<4>{&m_}, start_state<4>(x0, w0, phase0), times.back(), true, lim, stats_, [&](const Step<4>& s) {
+    for (; i < times.size() && times[i] <= s.t1; ++i) {
+      StateN<4> z;
+      s.state_at(times[i], z);
+      out.push_back(SlipState{z[0], z[1]});
+    }
+    return true;
+  });
+  while (out.size() < times.size()) out.push_back(SlipState{NAN, NAN});
+  return out;
+}
+
+}  // namespace stickslip

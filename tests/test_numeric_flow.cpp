@@ -1,0 +1,174 @@
+// The numeric flow (numeric_flow.hpp) by independent routes: the exact flow on linear domains,
+// a 50-digit Bulirsch-Stoer reference on nonlinear ones, central differences for every
+// sensitivity, and the invariant that moving the start along the flow is a pure time shift.
+#define BOOST_TEST_MODULE numeric_flow
+#include <boost/test/unit_test.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "flow50_numeric.hpp"
+#include "stickslip/flow.hpp"
+#include "stickslip/numeric_flow.hpp"
+#include "stickslip/parameters.hpp"
+
+using namespace stickslip;
+
+namespace {
+
+Parameters stribeck(SlipLaw law, double delta = 1.0) {
+  Parameters p = Parameters::paper();
+  p.friction = law;
+  p.set(Param::s1, 45.0);
+  p.set(Param::s2, -45.0);
+  p.vs = 0.7;
+  p.delta = delta;
+  return p;
+}
+
+Parameters duffing(double k) {
+  Parameters p = Parameters::paper();
+  p.set(Param::cubic, k);
+  return p;
+}
+
+double rel(double a, double b, double scale) { return std::abs(a - b) / scale; }
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(linear_domains_agree_with_the_exact_flow) {
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  double worst = 0.0;
+  for (int trial = 0; trial < 200; ++trial) {
+    Parameters p = Parameters::paper();
+    p.omega = 0.5 + 20.0 * U(gen);
+    p.domain[0].d = 3.0 * U(gen);
+    p.domain[1].d = -0.2 + 0.4 * U(gen);
+    const int alpha = 1 + trial % 2;
+    const DomainModel<double> m = p.domain_model(alpha);
+    const NumericFlow nf(m, 1e-12);
+    const double x0 = -2.0 + 4.0 * U(gen), w0 = (alpha == 1 ? 1.0 : -1.0) * 3.0 * U(gen), phase0 = 6.0 * U(gen);
+    const double tau = (trial % 3 == 0 ? 1e-4 : 1.0) * (0.01 + 2.0 * U(gen));
+    const SlipState z = nf.advance(x0, w0, phase0, tau);
+    const PhaseState<double> e = flow(p.oscillator(alpha), x0, p.V + w0, phase0, tau);
+    const double X = 1.0 + std::abs(e.x), Y = 10.0 + std::abs(e.y);
+    worst = std::max({worst, rel(z.x, e.x, X), rel(p.V + z.w, e.y, Y)});
+  }
+  BOOST_TEST_MESSAGE("numeric vs exact, rtol 1e-12: worst scaled error " << worst);
+  BOOST_TEST(worst < 1e-9);
+}
+
+BOOST_AUTO_TEST_CASE(short_flights_keep_the_relative_precision_of_w) {
+  // From the boundary w(τ) ≈ K0 τ: its relative error must not grow as τ shrinks.
+  const Parameters p = stribeck(SlipLaw::exponential);
+  const DomainModel<double> m = p.domain_model(1);
+  const NumericFlow nf(m, 1e-10);
+  const double phase0 = 0.3, x0 = -1.0;
+  const double K0 = m.boundary_force(x0, phase0);
+  BOOST_REQUIRE(K0 > 0.0);
+  for (double tau : {1e-3, 1e-6, 1e-9, 1e-12}) {
+    const SlipState z = nf.advance(x0, 0.0, phase0, tau);
+    const auto r = ref50::flow50(m, x0, p.V, phase0, tau);
+    const double w50 = r[1] - p.V;  // rounding of y50 - V: only good to 1e-16/|w|
+    BOOST_TEST(std::abs(z.w / tau - K0) < 1e-3 * K0 + 1e3 * tau * std::abs(K0) * m.rate());
+    if (tau >= 1e-6) BOOST_TEST(std::abs(z.w - w50) <= 1e-9 * std::abs(w50) + 4e-16 * p.V);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(nonlinear_flows_agree_with_the_50_digit_reference) {
+  struct Case {
+    Parameters p;
+    int alpha;
+    double x0, w0, phase0, tau;
+  };
+  const Case cases[] = {
+      {stribeck(SlipLaw::exponential), 1, -0.5, 0.0, 0.2, 0.4},
+      {stribeck(SlipLaw::exponential), 2, 0.8, -0.5, 2.0, 1.0},
+      {stribeck(SlipLaw::exponential, 2.0), 2, 0.8, -0.3, 2.0, 1.0},
+      {stribeck(SlipLaw::rational), 2, 0.5, -2.0, 1.0, 1.5},
+      {duffing(50.0), 1, -2.0, 3.0, 0.5, 1.0},
+      {duffing(-2.0), 2, 1.0, -1.0, 4.0, 0.8},
+  };
+  for (double rtol : {1e-8, 1e-10, 1e-12}) {
+    double worst = 0.0;
+    for (const Case& c : cases) {
+      const DomainModel<double> m = c.p.domain_model(c.alpha);
+      const NumericFlow nf(m, rtol);
+      // Within the domain: past the return the slip law's |w| has a kink no smooth method sees.
+      const double tau = std::min(c.tau, 0.9 * NumericFlow(m, 1e-12).first_return(c.x0, c.w0, c.phase0, 10.0).t);
+      const SlipState z = nf.advance(c.x0, c.w0, c.phase0, tau);
+      const auto r = ref50::flow50(m, c.x0, c.p.V + c.w0, c.phase0, tau);
+      const double X = 1.0 + std::abs(r[0]), Y = 1.0 + std::abs(r[1]);
+      worst = std::max({worst, rel(z.x, r[0], X), rel(c.p.V + z.w, r[1], Y)});
+    }
+    BOOST_TEST_MESSAGE("rtol " << rtol << ": worst error against 50 digits " << worst);
+    BOOST_TEST(worst < 100.0 * rtol);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(sensitivities_match_central_differences) {
+  const Parameters p = stribeck(SlipLaw::exponential, 1.5);
+  const int alpha = 2;
+  const DomainModel<double> m = p.domain_model(alpha);
+  const NumericFlow nf(m, 1e-12);
+  const double x0 = 4.0, w0 = -0.4, phase0 = 1.1;
+  const double tau = 0.9 * nf.first_return(x0, w0, phase0, 10.0).t;  // inside the domain
+  BOOST_REQUIRE(tau > 0.05);
+  // Two parameter directions: vs alone, and a mix of s2, delta, A0 and omega.
+  ParamArray<double> dirs[2] = {};
+  dirs[0][slot(Param::vs)] = 1.0;
+  dirs[1][slot(Param::s2)] = 1.0;
+  dirs[1][slot(Param::delta)] = 0.5;
+  dirs[1][slot(Param::A0)] = 0.1;
+  dirs[1][slot(Param::omega)] = -0.2;
+  dirs[1][slot(Param::V)] = 0.3;
+  FlowSensitivities S;
+  nf.advance(x0, w0, phase0, tau, dirs, 2, S);
+  auto flow_at = [&](const ParamArray<double>& P, double x, double w, double ph) {
+    return NumericFlow(domain_model(P, p.friction, alpha), 1e-13).advance(x, w, ph, tau);
+  };
+  const ParamArray<double> P = p.values();
+  const double h = 1e-6;
+  // The start.
+  for (int j = 0; j < 3; ++j) {
+    const double dx = j == 0 ? h : 0.0, dw = j == 1 ? h : 0.0, dp = j == 2 ? h : 0.0;
+    const SlipState a = flow_at(P, x0 + dx, w0 + dw, phase0 + dp), b = flow_at(P, x0 - dx, w0 - dw, phase0 - dp);
+    BOOST_TEST(std::abs(S.start[0][j] - (a.x - b.x) / (2 * h)) < 1e-6 * (1 + std::abs(S.start[0][j])));
+    BOOST_TEST(std::abs(S.start[1][j] - (a.w - b.w) / (2 * h)) < 1e-6 * (1 + std::abs(S.start[1][j])));
+  }
+  // The parameter directions (the start w0 = y0 - V is held: V moves y0 with it).
+  for (int j = 0; j < 2; ++j) {
+    ParamArray<double> Pa = P, Pb = P;
+    for (std::size_t i = 0; i < kPrimaryParams; ++i) Pa[i] += h * dirs[j][i], Pb[i] -= h * dirs[j][i];
+    const SlipState a = flow_at(Pa, x0, w0, phase0), b = flow_at(Pb, x0, w0, phase0);
+    BOOST_TEST(std::abs(S.param[0][j] - (a.x - b.x) / (2 * h)) < 1e-6 * (1 + std::abs(S.param[0][j])));
+    BOOST_TEST(std::abs(S.param[1][j] - (a.w - b.w) / (2 * h)) < 1e-6 * (1 + std::abs(S.param[1][j])));
+  }
+}
+
+BOOST_AUTO_TEST_CASE(moving_the_start_along_the_flow_is_a_pure_time_shift) {
+  // z(τ; z(δ), φ0 + Ωδ) with duration τ - δ is z(τ) for every δ: the start sensitivities applied
+  // to the vector field at the start give the vector field at the end.
+  for (const Parameters& p : {stribeck(SlipLaw::rational), duffing(20.0)}) {
+    const int alpha = 2;
+    const DomainModel<double> m = p.domain_model(alpha);
+    const NumericFlow nf(m, 1e-12);
+    const double x0 = 4.0, w0 = -0.5, phase0 = 0.5;
+    const double tau = 0.9 * nf.first_return(x0, w0, phase0, 10.0).t;  // inside the domain
+    BOOST_REQUIRE(tau > 0.1);
+    FlowSensitivities S;
+    const SlipState e = nf.advance(x0, w0, phase0, tau, nullptr, 0, S);
+    const double f0[3] = {p.V + w0, nf.force(x0, w0, phase0), p.omega};  // d/dδ of (x, w, φ) at the start
+    const double f1[2] = {p.V + e.w, nf.force(e.x, e.w, phase0 + p.omega * tau)};
+    for (int r = 0; r < 2; ++r) {
+      const double moved = S.start[r][0] * f0[0] + S.start[r][1] * f0[1] + S.start[r][2] * f0[2];
+      BOOST_TEST(std::abs(moved - f1[r]) < 1e-8 * (1 + std::abs(f1[r])));
+    }
+    // And directly: a flow started later along the same motion ends at the same point.
+    const SlipState mid = nf.advance(x0, w0, phase0, 0.4 * tau);
+    const SlipState end = nf.advance(mid.x, mid.w, phase0 + p.omega * 0.4 * tau, 0.6 * tau);
+    BOOST_TEST(std::abs(end.x - e.x) < 1e-10 * (1 + std::abs(e.x)));
+    BOOST_TEST(std::abs(end.w - e.w) < 1e-10 * (1 + std::abs(e.w)));
+  }
+}
