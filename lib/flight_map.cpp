@@ -19,6 +19,43 @@ FlightMap::FlightMap(const Parameters& p, int alpha)
   step_ = make_propagator(osc_, short_time_);
   step_cos_ = std::cos(osc_.omega * step_.tau);
   step_sin_ = std::sin(osc_.omega * step_.tau);
+  if (p.numeric(alpha)) numeric_.emplace(p.domain_model(alpha), p.flow.rtol);
+}
+
+PhaseState<double> FlightMap::state_at(double x0, double y0, double phase0, double t) const {
+  if (!numeric_) return flow(osc_, x0, y0, phase0, t);
+  const SlipState z = numeric_->advance(x0, y0 - V_, phase0, t);
+  return PhaseState<double>{z.x, V_ + z.w};
+}
+
+std::vector<PhaseState<double>> FlightMap::states_at(double x0, double y0, double phase0,
+                                                     const std::vector<double>& times) const {
+  std::vector<PhaseState<double>> out;
+  out.reserve(times.size());
+  if (!numeric_) {
+    for (double t : times) out.push_back(flow(osc_, x0, y0, phase0, t));
+    return out;
+  }
+  for (const SlipState& z : numeric_->states_at(x0, y0 - V_, phase0, times)) out.push_back(PhaseState<double>{z.x, V_ + z.w});
+  return out;
+}
+
+Arrival FlightMap::numeric_arrival(double x0, double y0, double phase0, double horizon, bool tangent_start) const {
+  const NumericFlow::Return r = numeric_->first_return(x0, y0 - V_, phase0, horizon, tangent_start);
+  Arrival out;
+  switch (r.end) {
+    case NumericFlow::End::returned: out.end = FlightEnd::returned; break;
+    case NumericFlow::End::horizon: out.end = FlightEnd::horizon; break;
+    case NumericFlow::End::leaves_domain: out.end = FlightEnd::leaves_domain; break;
+    case NumericFlow::End::escaped: out.end = FlightEnd::escaped; break;
+    case NumericFlow::End::failed: out.end = FlightEnd::failed; break;
+  }
+  out.duration = r.t;
+  out.x = r.z.x;
+  out.y = out.end == FlightEnd::returned ? V_ : V_ + r.z.w;
+  out.phase = phase0 + osc_.omega * r.t;
+  out.force = r.force;
+  return out;
 }
 
 RootSample FlightMap::sample(double t, double x, double y, double cos_phase, double sin_phase) const {
@@ -49,6 +86,11 @@ double FlightMap::bound3(const RootSample& a, const RootSample& b) const {
 std::vector<FlightMap::Minimum> FlightMap::interior_minima(double x0, double y0, double phase0, double tau,
                                                            bool tangent_start) const {
   std::vector<Minimum> out;
+  if (numeric_) {
+    for (const NumericFlow::Minimum& m : numeric_->interior_minima(x0, y0 - V_, phase0, tau, tangent_start && y0 == V_))
+      out.push_back(Minimum{m.t, m.g});
+    return out;
+  }
   const bool tangent = tangent_start && y0 == V_;
   // H = s G' with its derivatives; s flips at each root so that H > 0 left of the next root.
   double s = 1.0;
@@ -103,6 +145,7 @@ std::vector<FlightMap::Minimum> FlightMap::interior_minima(double x0, double y0,
 }
 
 Arrival FlightMap::operator()(double x0, double y0, double phase0, double horizon, bool tangent_start) const {
+  if (numeric_) return numeric_arrival(x0, y0, phase0, horizon, tangent_start);
   Arrival out;
   // cos, sin of the phase at the current step's start: advanced by the step's rotation, and
   // recomputed directly every kExactPhaseEvery steps so that its rounding cannot accumulate.

@@ -185,6 +185,10 @@ DomainModel<double> Parameters::domain_model(int alpha) const { return stickslip
 
 double Parameters::fastest_rate() const { return std::max(domain_model(1).rate(), domain_model(2).rate()); }
 
+bool Parameters::numeric(int alpha) const {
+  return flow.kind == FlowKind::numeric || (flow.kind == FlowKind::automatic && !domain_model(alpha).linear());
+}
+
 bool Parameters::extended() const {
   for (const DomainCoefficients& k : domain)
     if (k.static_limit() != k.b || k.cubic != 0.0) return true;
@@ -210,6 +214,14 @@ bool Parameters::is_valid(std::string* why) const {
   if (!(delta > 0.0)) return fail(named(Param::delta) + " must be > 0");
   const DomainModel<double> m1 = domain_model(1), m2 = domain_model(2);
   const double gap = m1.friction_at_rest() - m2.friction_at_rest() + 2.0 * (m1.d - m2.d) * V;
+  std::string flow_why;
+  if (!flow.is_valid(&flow_why)) return fail("flow: " + flow_why);
+  if (flow.kind == FlowKind::exact)
+    for (int a = 1; a <= 2; ++a)
+      if (!domain_model(a).linear())
+        return fail("flow = exact: domain " + std::to_string(a) + " is not linear (" +
+                    (domain_model(a).cubic != 0.0 ? std::string("a cubic spring") : "the " + std::string(slip_law_name(friction)) + " slip law") +
+                    "); it has no closed-form flow, use flow auto or numeric");
   if (!(gap > 0.0))
     return fail("parameters give F2 - F1 = b1 - b2 + 2(d1 - d2)V = " + number(gap) +
                 " on the boundary y = V (b_alpha at zero slip); it must be > 0, otherwise the boundary can repel, "

@@ -34,38 +34,37 @@ class Sampler {
         out_(out),
         dphi_(o.samples_per_period > 0 ? kTwoPi / o.samples_per_period : 0.0) {}
 
-  void flight(int alpha, double x0, double y0, double phase0, double phase1) {
+  void flight(const FlightMap& map, double x0, double y0, double phase0, double phase1) {
     if (dphi_ == 0.0) return;
-    const LinearOscillator<double> osc = p_.oscillator(alpha);
-    emit(phase0, phase1, alpha, [&](double phase, double& x, double& y) {
-      const PhaseState<double> z = stickslip::flow(osc, x0, y0, phase0, (phase - phase0) / p_.omega);
-      x = z.x;
-      y = z.y;
-    });
+    const std::vector<double> phases = grid(phase0, phase1);
+    std::vector<double> times;
+    times.reserve(phases.size());
+    for (double phase : phases) times.push_back((phase - phase0) / p_.omega);
+    const std::vector<PhaseState<double>> states = map.states_at(x0, y0, phase0, times);
+    for (std::size_t i = 0; i < phases.size(); ++i) push(phases[i], map.alpha(), states[i].x, states[i].y);
   }
   void stick(double x0, double phase0, double phase1) {
     if (dphi_ == 0.0) return;
-    emit(phase0, phase1, 0, [&](double phase, double& x, double& y) {
-      x = x0 + p_.V * (phase - phase0) / p_.omega;
-      y = p_.V;
-    });
+    for (double phase : grid(phase0, phase1)) push(phase, 0, x0 + p_.V * (phase - phase0) / p_.omega, p_.V);
   }
 
  private:
-  template <class F>
-  void emit(double phase0, double phase1, int map, F&& state_at) {
-    auto push = [&](double phase) {
-      TrajectorySample s;
-      s.t = phase / p_.omega;
-      state_at(phase, s.x, s.y);
-      s.F1 = model_[0].force(s.x, s.y, phase);
-      s.F2 = model_[1].force(s.x, s.y, phase);
-      s.map = map;
-      out_.push_back(s);
-    };
-    push(phase0);
-    for (double k = std::floor(phase0 / dphi_) + 1.0; k * dphi_ < phase1; k += 1.0) push(k * dphi_);
-    push(phase1);
+  // The segment's ends and the global grid points between them.
+  std::vector<double> grid(double phase0, double phase1) const {
+    std::vector<double> phases{phase0};
+    for (double k = std::floor(phase0 / dphi_) + 1.0; k * dphi_ < phase1; k += 1.0) phases.push_back(k * dphi_);
+    phases.push_back(phase1);
+    return phases;
+  }
+  void push(double phase, int map, double x, double y) {
+    TrajectorySample s;
+    s.t = phase / p_.omega;
+    s.x = x;
+    s.y = y;
+    s.F1 = model_[0].force(s.x, s.y, phase);
+    s.F2 = model_[1].force(s.x, s.y, phase);
+    s.map = map;
+    out_.push_back(s);
   }
 
   const Parameters& p_;
@@ -216,7 +215,16 @@ SimulationResult simulate(const Parameters& p, const State& initial, const Simul
         r.stopped = "a degenerate tangency with y = V near phase " + fmt(phase) + " could not be decided";
         break;
       }
-      sampler.flight(mode, x, y, phase, a.phase);
+      if (a.end == FlightEnd::escaped) {
+        r.stopped = "the motion escapes to infinity in domain " + std::to_string(mode) + " after phase " + fmt(phase) +
+                    ": the softening spring (cubic" + std::to_string(mode) + " < 0) is past its barrier";
+        break;
+      }
+      if (a.end == FlightEnd::failed) {
+        r.stopped = "the numeric flow of domain " + std::to_string(mode) + " could not go on after phase " + fmt(phase);
+        break;
+      }
+      sampler.flight(flight[mode - 1], x, y, phase, a.phase);
       if (on_boundary) close_point(a.phase);
       x = a.x;
       y = a.y;

@@ -38,7 +38,7 @@ struct Defining {
 // parameter vector, e the extra unknown.
 template <class T>
 void defining_equations(const Defining& d, const Structure& s, const T* p0, const T* p1, const ParamArray<T>& P,
-                        SlipLaw law, const T& e, double fs, double vs, T* out) {
+                        SlipLaw law, const DomainFlows& flows, const T& e, double fs, double vs, T* out) {
   const T& V = P[slot(Param::V)];
   const T& W = P[slot(Param::omega)];
   auto model = [&](int a) { return domain_model(P, law, a); };
@@ -53,7 +53,7 @@ void defining_equations(const Defining& d, const Structure& s, const T* p0, cons
         return;
       } else {  // the flight's closest approach touches y = V: y = V and y' = F = 0 at time e
         const DomainModel<T> dm = model(m);
-        const PhaseState<T> z = flow(dm.linear_oscillator(), p0[0], V, p0[1], e);
+        const PhaseState<T> z = flows.flow(m, P, p0[0], V, p0[1], e);
         out[0] = dm.force(z.x, z.y, T(p0[1] + W * e)) / fs;
         out[1] = (z.y - V) / vs;
         return;
@@ -153,7 +153,7 @@ class CurveTracker {
     const J7 p0[2] = {J7(a[0], 0), J7(a[1], 1)}, p1[2] = {J7(b[0], 2), J7(b[1], 3)};
     const J7 e = J7(d_.rows() == 2 ? z[2 * n_] : 0.0, 4);
     J7 out[2];
-    defining_equations(d_, sys_.structure(), p0, p1, PJ, prm.friction, e, fs_, vs_, out);
+    defining_equations(d_, sys_.structure(), p0, p1, PJ, prm.friction, sys_.flows(), e, fs_, vs_, out);
     for (int r = 0; r < d_.rows(); ++r) F[m2 + r] = out[r].a;
     if (!J) return F.allFinite();
     J->setZero(rows_, size_);

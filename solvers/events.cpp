@@ -211,7 +211,7 @@ std::optional<std::pair<Structure, Eigen::VectorXd>> orbit_beyond(const Equation
       const auto minima = flight.interior_minima(u[2 * k], p.V, u[2 * k + 1], sys.duration(u, k), sys.contact_order(k) == 2);
       if (minima.empty()) return std::nullopt;
       const auto m = *std::min_element(minima.begin(), minima.end(), [](const auto& a, const auto& b) { return a.g < b.g; });
-      const PhaseState<double> z = flow(flight.oscillator(), u[2 * k], p.V, u[2 * k + 1], m.t);
+      const PhaseState<double> z = flight.state_at(u[2 * k], p.V, u[2 * k + 1], m.t);
       v = insert_after(k, z.x, u[2 * k + 1] + p.omega * m.t, 2);
       break;
     }

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "stickslip/flow.hpp"
+#include "stickslip/domain_flow.hpp"
 
 namespace stickslip {
 
@@ -19,6 +19,7 @@ void EquationSystem::set_parameters(const Parameters& p, bool rescale) {
   p.validate();
   p_ = p;
   values_ = p.values();
+  flows_ = DomainFlows(p);
   if (!rescale) return;
   double f = std::abs(p.A0);
   double cmin = INFINITY;
@@ -59,11 +60,10 @@ void EquationSystem::evaluate(std::size_t k, const T* p0, const T* p1, const Par
     r[1] = exit.static_force(x1, ph1) / fs_;  // Eq. 52
     return;
   }
-  const LinearOscillator<T> osc = domain_model(P, p_.friction, m).linear_oscillator();
-  const PhaseState<T> z = flow(osc, x0, V, ph0, tau);
   const int order = contact_order(k);
-  r[0] = (z.x - x1) / xs_;
-  r[1] = divided_velocity_increment(osc, x0, V, ph0, tau, order, &z) / (order == 1 ? fs_ : fs_ * rate_);
+  const BoundaryFlight<T> f = flows_.from_boundary(m, P, x0, ph0, tau, order);
+  r[0] = (f.end.x - x1) / xs_;
+  r[1] = f.divided / (order == 1 ? fs_ : fs_ * rate_);
 }
 
 Eigen::Vector2d EquationSystem::point(const Eigen::VectorXd& u, std::size_t k) const {

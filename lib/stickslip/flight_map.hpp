@@ -1,5 +1,7 @@
 // The flight maps P1 and P2 (Eq. 50): from a state in (or on the edge of) Ω_α to the first
-// return to the boundary y = V under domain α's exact flow.
+// return to the boundary y = V under domain α's flow: the exact one below, or, for a domain whose
+// model is not linear (or --flow numeric), the numeric flow of numeric_flow.hpp, whose returns and
+// closest approaches are located on its dense output instead.
 //
 // Why no earlier return is missed: the flight is walked in steps with G = ±(y - V) > 0 inside
 // the domain, and each step is certified by first_root_in (first_root.hpp), using the rigorous
@@ -12,10 +14,12 @@
 // |x''| = |F|, |x'''| and |x''''| are bounded (x'''' = -A0Ω² cos φ - 2d x''' - c x'').
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "stickslip/first_root.hpp"
 #include "stickslip/flow.hpp"
+#include "stickslip/numeric_flow.hpp"
 #include "stickslip/parameters.hpp"
 
 namespace stickslip {
@@ -25,6 +29,8 @@ enum class FlightEnd {
   horizon,        // no return within the given horizon
   degenerate,     // a degenerate tangency (G = G' = G'' = 0) could not be decided
   leaves_domain,  // the start does not enter Ω_α (the force points out of the domain)
+  escaped,        // the motion escapes to infinity (a softening spring past its barrier)
+  failed,         // the numeric flow could not go on (its step size collapsed)
 };
 
 struct Arrival {
@@ -57,11 +63,19 @@ class FlightMap {
   };
   std::vector<Minimum> interior_minima(double x0, double y0, double phase0, double tau, bool tangent_start = false) const;
 
+  // The state at time t of the flight from (x0, y0) at φ0 (t ≥ 0), and at ascending times.
+  PhaseState<double> state_at(double x0, double y0, double phase0, double t) const;
+  std::vector<PhaseState<double>> states_at(double x0, double y0, double phase0, const std::vector<double>& times) const;
+
   int alpha() const { return alpha_; }
+  bool numeric() const { return numeric_.has_value(); }
+  // The exact flow's oscillator (meaningful when !numeric()).
   const LinearOscillator<double>& oscillator() const { return osc_; }
   double step() const { return step_.tau; }
 
  private:
+  Arrival numeric_arrival(double x0, double y0, double phase0, double horizon, bool tangent_start) const;
+
   RootSample sample(double t, double x, double y, double cos_phase, double sin_phase) const;
   // Bounds on |x''|, |x'''|, |x''''|, |x'''''| over a step from state a of length s.
   void bounds(const RootSample& a, double s, double M[4]) const;
@@ -75,6 +89,7 @@ class FlightMap {
   double short_time_;  // flights from the boundary are refined by divided series up to here
   Propagator<double> step_;
   double step_cos_, step_sin_;  // the rotation of the phase over one step
+  std::optional<NumericFlow> numeric_;
 };
 
 }  // namespace stickslip

@@ -113,19 +113,24 @@ class NumericFlow {
   mutable NumericFlowStats stats_;
 };
 
-// The flow of a numeric domain from (x0, y0 = V + w0) at φ0 over τ, for a scalar T: double, or a
-// ceres::Jet whose derivatives (with respect to x0, φ0, τ and the parameter vector P) follow by
-// the chain rule from the flow's sensitivities. At most two distinct parameter directions may
+// The flow of a numeric domain from (x0, w0) at φ0 over τ, for a scalar T: double, or a
+// ceres::Jet whose derivatives (with respect to x0, w0, φ0, τ and the parameter vector P) follow
+// by the chain rule from the flow's sensitivities. At most two distinct parameter directions may
 // carry derivatives (the Jacobian of a map has none, a parameter column one, an event curve two).
+// Returns (x, w) at the end: w = y - V keeps its relative precision.
 template <class T>
-PhaseState<T> numeric_flow(const NumericFlow& f, const T& x0, const T& w0, const T& phase0, const T& tau,
+struct SlipStateT {
+  T x{0.0};
+  T w{0.0};
+};
+
+template <class T>
+SlipStateT<T> numeric_flow(const NumericFlow& f, const T& x0, const T& w0, const T& phase0, const T& tau,
                            const ParamArray<T>& P) {
-  PhaseState<T> z;
   if constexpr (std::is_arithmetic_v<T>) {
     (void)P;
     const SlipState s = f.advance(x0, w0, phase0, tau);
-    z.x = s.x;
-    z.y = f.model().V + s.w;
+    return SlipStateT<T>{s.x, s.w};
   } else {
     constexpr int N = static_cast<int>(decltype(x0.v)::RowsAtCompileTime);
     ParamArray<double> dirs[NumericFlow::kMaxDirections];
@@ -158,10 +163,8 @@ PhaseState<T> numeric_flow(const NumericFlow& f, const T& x0, const T& w0, const
         out[r].v[j] = v;
       }
     }
-    z.x = out[0];
-    z.y = P[slot(Param::V)] + out[1];
+    return SlipStateT<T>{out[0], out[1]};
   }
-  return z;
 }
 
 }  // namespace stickslip

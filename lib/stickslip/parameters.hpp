@@ -13,6 +13,7 @@
 
 #include "stickslip/flow.hpp"
 #include "stickslip/model.hpp"
+#include "stickslip/numeric_flow.hpp"
 
 namespace stickslip {
 
@@ -48,6 +49,7 @@ struct Parameters {
   SlipLaw friction = SlipLaw::coulomb;
   double vs = 1.0;     // Stribeck velocity of the slip law
   double delta = 1.0;  // exponent of the exponential law
+  FlowOptions flow;    // which flow each domain uses, and the numeric flow's tolerance
 
   // The paper's scene: V = 1, A0 = 90, d = (1, 0), b = (30, -30), c = (30, 30); Ω = 4.
   static Parameters paper();
@@ -73,6 +75,8 @@ struct Parameters {
   const DomainCoefficients& coefficients(int alpha) const { return domain[alpha - 1]; }
   // The fastest rate of either domain, max(Ω, √c_α, 2|d_α|): the scale of margins and steps.
   double fastest_rate() const;
+  // Whether domain α uses the numeric flow: asked for, or its model is not linear (auto).
+  bool numeric(int alpha) const;
   // Whether any domain needs more than the paper's model (static friction, slip law, cubic).
   bool extended() const;
 

@@ -21,6 +21,7 @@
 #include <Eigen/Dense>
 #include <cstddef>
 
+#include "stickslip/domain_flow.hpp"
 #include "stickslip/parameters.hpp"
 #include "stickslip/structure.hpp"
 
@@ -63,6 +64,9 @@ class EquationSystem {
   // The domain a stick k leaves to (1 or 2); 0 for a flight.
   int stick_exit(std::size_t k) const;
 
+  // The domains' flows (exact or numeric) at the current parameters.
+  const DomainFlows& flows() const { return flows_; }
+
   // The residual scales (see above).
   double displacement_scale() const { return xs_; }
   double force_scale() const { return fs_; }
@@ -74,6 +78,7 @@ class EquationSystem {
   Structure s_;
   Parameters p_;
   ParamArray<double> values_{};
+  DomainFlows flows_;
   double xs_ = 1.0, fs_ = 1.0, rate_ = 1.0;
 };
 
