@@ -48,3 +48,11 @@ add_dependencies(test_cli stickslip_cli)
 stickslip_test(test_continuation)
 stickslip_test(test_atlas)
 stickslip_test(test_regions)
+
+# The engine's outputs on the paper's scene, before and after a change (tests/reference/engine/).
+add_executable(make_engine_reference make_engine_reference.cpp)
+target_link_libraries(make_engine_reference PRIVATE stickslip)
+target_include_directories(make_engine_reference PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+stickslip_test(test_identical_outputs)
+target_compile_definitions(test_identical_outputs PRIVATE STICKSLIP_BINARY="$<TARGET_FILE:stickslip_cli>")
+add_dependencies(test_identical_outputs stickslip_cli)

@@ -1,0 +1,44 @@
+// The engine's outputs on the paper's scene against the files produced before the one-engine
+// refactor (tests/reference/engine/, README there): the atlas of the default scene, the Table 1
+// comparison, and the four region maps of the guide, numbers within 1e-12 relative.
+#define BOOST_TEST_MODULE identical_outputs
+#include <boost/test/unit_test.hpp>
+#include <filesystem>
+
+#include "cli_runner.hpp"
+#include "engine_outputs.hpp"
+
+using namespace stickslip;
+using stickslip::testing::first_difference;
+using stickslip::testing::slurp;
+
+namespace {
+const std::filesystem::path kDir = std::filesystem::path(STICKSLIP_REFERENCE_DIR) / "engine";
+}
+
+BOOST_AUTO_TEST_CASE(atlas_of_the_default_scene) {
+  const std::string now = testing::atlas_text(map_range(Parameters::paper(), {0.536, 90.33}));
+  const std::string diff = first_difference(slurp(kDir / "atlas-default.csv"), now);
+  BOOST_TEST(diff.empty(), "atlas-default.csv: " << diff);
+}
+
+BOOST_AUTO_TEST_CASE(table1_comparison) {
+  const auto out = std::filesystem::temp_directory_path() / ("stickslip-table1-" + std::to_string(::getpid()) + ".md");
+  const testing::Run r = testing::run_cli("atlas --from 0.536 --to 90.33 --compare " STICKSLIP_REFERENCE_DIR
+                                          "/table1.csv --markdown " + out.string());
+  BOOST_TEST(r.status == 0, r.err);
+  const std::string diff = first_difference(slurp(kDir / "table1-comparison.md"), slurp(out));
+  std::filesystem::remove(out);
+  BOOST_TEST(diff.empty(), "table1-comparison.md: " << diff);
+}
+
+BOOST_AUTO_TEST_CASE(region_maps_of_the_guide) {
+  for (const auto& [name, w] : testing::guide_windows()) {
+    const RegionMap m = testing::guide_map(w);
+    const std::string base = std::string("regions-") + name;
+    const std::string curves = first_difference(slurp(kDir / (base + "-curves.csv")), testing::curves_text(m));
+    BOOST_TEST(curves.empty(), base << "-curves.csv: " << curves);
+    const std::string labels = first_difference(slurp(kDir / (base + "-labels.csv")), testing::labels_text(m));
+    BOOST_TEST(labels.empty(), base << "-labels.csv: " << labels);
+  }
+}
