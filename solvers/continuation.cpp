@@ -1,12 +1,11 @@
 #include "stickslip/continuation.hpp"
 
-#include "stickslip/arclength.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
 
+#include "stickslip/arclength.hpp"
 #include "stickslip/error.hpp"
 
 namespace stickslip {
@@ -60,24 +59,28 @@ std::string ContinuationSummary::brief_report() const {
 
 namespace {
 
-// The branch in scaled coordinates ζ = z / w, z = (u, λ).
-class Tracker {
+// The branch as a weighted curve: ζ = z / w, z = (u, λ), w the displacement scale for x, 1 for
+// phases, the start value's size for λ. It also evaluates the watched event functions: the
+// monitor's, then the two bounds of the parameter.
+class BranchCurve final : public WeightedCurve {
  public:
-  Tracker(const EquationSystem& sys, const ContinuationOptions& o)
-      : sys_(sys), o_(o), monitor_(sys.structure()), tolerance_(o.corrector_tolerance) {
+  BranchCurve(const EquationSystem& sys, const ContinuationOptions& o)
+      : sys_(sys), param_(o.param), lower_(o.lower_bound), upper_(o.upper_bound), monitor_(sys.structure()) {
     const std::size_t n = sys.maps();
-    w_.resize(2 * n + 1);
+    w_.resize(static_cast<Eigen::Index>(2 * n + 1));
     for (std::size_t k = 0; k < n; ++k) {
       w_[2 * k] = sys.displacement_scale();
       w_[2 * k + 1] = 1.0;
     }
-    const double v = sys.parameters().get(o.param);
-    w_[2 * n] = std::max(std::abs(v), 1.0);
+    w_[2 * n] = std::max(std::abs(sys.parameters().get(o.param)), 1.0);
+    functions_ = monitor_.functions();
+    functions_.push_back(event_function(sys.structure(), EventKind::range_end, 0, "the lower bound"));
+    functions_.push_back(event_function(sys.structure(), EventKind::range_end, 0, "the upper bound"));
   }
 
-  std::size_t size() const { return static_cast<std::size_t>(w_.size()); }
-  const EventMonitor& monitor() const { return monitor_; }
-  ContinuationSummary summary;
+  Eigen::Index size() const override { return w_.size(); }
+  std::size_t structural() const { return monitor_.functions().size(); }  // the bounds come after these
+  const std::vector<EventFunction>& functions() const { return functions_; }
 
   Eigen::VectorXd scaled(const Eigen::VectorXd& u, double lambda) const {
     Eigen::VectorXd z(w_.size());
@@ -91,15 +94,19 @@ class Tracker {
   // The system at λ; false when λ leaves the valid parameters.
   bool at(double lambda) {
     Parameters p = sys_.parameters();
-    p.set(o_.param, lambda);
+    p.set(param_, lambda);
     if (!p.is_valid(nullptr)) return false;
     sys_.set_parameters(p, false);
     return true;
   }
   const EquationSystem& system() const { return sys_; }
+  Stability stability_at(const Eigen::VectorXd& zeta) {
+    at(lambda(zeta));
+    return stability(sys_, unknowns(zeta));
+  }
 
   // H and [H_u diag(w_u), H_λ w_λ] at ζ.
-  bool evaluate(const Eigen::VectorXd& zeta, Eigen::VectorXd& H, Eigen::MatrixXd* J) {
+  bool evaluate(const Eigen::VectorXd& zeta, Eigen::VectorXd& H, Eigen::MatrixXd* J) override {
     if (!at(lambda(zeta))) return false;
     const Eigen::VectorXd u = unknowns(zeta);
     const Eigen::Index m = static_cast<Eigen::Index>(sys_.size());
@@ -110,60 +117,14 @@ class Tracker {
     Eigen::MatrixXd Ju;
     sys_.jacobian(u, H, Ju);
     Eigen::VectorXd col;
-    sys_.parameter_column(u, o_.param, col);
+    sys_.parameter_column(u, param_, col);
     J->resize(m, m + 1);
     J->leftCols(m) = Ju * w_.head(m).asDiagonal();
     J->col(m) = col * w_[m];
     return H.allFinite() && J->allFinite();
   }
 
-  CurveFunction curve() {
-    return [this](const Eigen::VectorXd& z, Eigen::VectorXd& H, Eigen::MatrixXd* J) { return evaluate(z, H, J); };
-  }
-
-  // The unit tangent at ζ oriented along `previous`.
-  bool tangent(const Eigen::VectorXd& zeta, const Eigen::VectorXd& previous, Eigen::VectorXd& t) {
-    Eigen::VectorXd H;
-    Eigen::MatrixXd J;
-    return evaluate(zeta, H, &J) && unit_tangent(J, previous, t);
-  }
-
-  // Corrects ζ onto the branch on the hyperplane t·(ζ - ζ_pred) = 0.
-  bool correct(Eigen::VectorXd& zeta, const Eigen::VectorXd& pred, const Eigen::VectorXd& t, int* iterations) {
-    const CurveFunction F = curve();
-    SolverSummary s;
-    if (o_.corrector == SolverKind::ceres) {
-      // Levenberg-Marquardt needs more iterations than Newton to reach the same tolerance; a wide
-      // initial trust region makes its first steps Gauss-Newton steps.
-      CeresOptions co = o_.ceres;
-      co.initial_trust_region_radius = std::max(co.initial_trust_region_radius, 1e8);
-      s = ceres_least_squares(bordered(F, pred, t), zeta, co, tolerance_, 6 * o_.max_corrector_iterations);
-    } else {
-      NewtonOptions no;
-      no.tolerance = tolerance_;
-      no.max_iterations = o_.max_corrector_iterations;
-      no.min_iterations = 0;
-      s = correct_on_hyperplane(F, zeta, pred, t, no);
-    }
-    summary.corrector_iterations += s.iterations;
-    if (iterations) *iterations = s.iterations;
-    return s.converged();
-  }
-
-  // The branch point at arclength s from (ζa, ta), corrected to rounding: events are located on
-  // points more accurate than the branch's, so that the parameter is good to its tolerance.
-  bool point_at(const Eigen::VectorXd& za, const Eigen::VectorXd& ta, double s, Eigen::VectorXd& z) {
-    const Eigen::VectorXd pred = za + s * ta;
-    z = pred;
-    ++summary.event_solves;
-    const double saved = tolerance_;
-    tolerance_ = std::min(tolerance_, 1e-14);
-    const bool ok = correct(z, pred, ta, nullptr);
-    tolerance_ = saved;
-    return ok;
-  }
-
-  // Event function values (and the λ bounds, appended) at ζ with tangent t.
+  // The watched functions' values at ζ with tangent t; `st` receives the stability on the way.
   bool events(const Eigen::VectorXd& zeta, const Eigen::VectorXd& t, Eigen::VectorXd& g, Stability* st) {
     if (!at(lambda(zeta))) return false;
     Eigen::VectorXd e;
@@ -171,73 +132,27 @@ class Tracker {
     const double l = lambda(zeta);
     g.resize(e.size() + 2);
     g.head(e.size()) = e;
-    g[e.size()] = o_.lower_bound ? (l - *o_.lower_bound) / w_[w_.size() - 1] : 1.0;
-    g[e.size() + 1] = o_.upper_bound ? (*o_.upper_bound - l) / w_[w_.size() - 1] : 1.0;
+    g[e.size()] = lower_ ? (l - *lower_) / w_[w_.size() - 1] : 1.0;
+    g[e.size() + 1] = upper_ ? (*upper_ - l) / w_[w_.size() - 1] : 1.0;
     return g.allFinite();
   }
 
  private:
   EquationSystem sys_;
-  ContinuationOptions o_;
+  Param param_;
+  std::optional<double> lower_, upper_;
   EventMonitor monitor_;
   Eigen::VectorXd w_;
-  double tolerance_;
+  std::vector<EventFunction> functions_;
 };
 
+// A zero of watched function `function` at arclength s from the step's start.
 struct Located {
   double s = 0.0;
   Eigen::VectorXd zeta;
   std::size_t function = 0;
   double bracket = 0.0;
 };
-
-// The zero of event function i between s = 0 (value ga) and s = h (value gb), by the Illinois
-// variant of regula falsi on corrected branch points.
-std::optional<Located> locate(Tracker& tr, const Eigen::VectorXd& za, const Eigen::VectorXd& ta, double h, std::size_t i,
-                              double ga, double gb, double tol) {
-  double sl = 0.0, sr = h, gl = ga, gr = gb;
-  Eigen::VectorXd zl = za, zr, z;
-  if (!tr.point_at(za, ta, h, zr)) return std::nullopt;
-  int side = 0;
-  Located out;
-  out.function = i;
-  for (int it = 0; it < 200; ++it) {
-    const double bracket = std::abs(tr.lambda(zr) - tr.lambda(zl));
-    if (bracket <= tol || sr - sl <= 1e-15 * h) {
-      out.s = std::abs(gl) < std::abs(gr) ? sl : sr;
-      out.zeta = std::abs(gl) < std::abs(gr) ? zl : zr;
-      out.bracket = bracket;
-      return out;
-    }
-    double s = sr - gr * (sr - sl) / (gr - gl);
-    if (!(s > sl && s < sr)) s = 0.5 * (sl + sr);
-    // Only corrected points count: where the corrector fails, try the bracket's middle instead.
-    if (!tr.point_at(za, ta, s, z)) {
-      s = 0.5 * (sl + sr);
-      if (!tr.point_at(za, ta, s, z)) return std::nullopt;
-    }
-    Eigen::VectorXd t, g;
-    if (!tr.tangent(z, ta, t) || !tr.events(z, t, g, nullptr)) return std::nullopt;
-    const double gs = g[static_cast<Eigen::Index>(i)];
-    if ((gs > 0.0) == (gl > 0.0)) {
-      sl = s, gl = gs, zl = z;
-      if (side == -1) gr *= 0.5;
-      side = -1;
-    } else {
-      sr = s, gr = gs, zr = z;
-      if (side == 1) gl *= 0.5;
-      side = 1;
-    }
-  }
-  out.s = sr;
-  out.zeta = zr;
-  out.bracket = std::abs(tr.lambda(zr) - tr.lambda(zl));
-  return out;
-}
-
-// An admissibility failure of a flight that returns to y = V before its end (not one that cannot
-// start or does not return at all).
-bool margin_is_early_return(const AdmissibilityCheck& c) { return c.detail.find("first returns") != std::string::npos; }
 
 // Priority among terminal events found at the same place: the specific ones first.
 int priority(EventKind k) {
@@ -251,193 +166,319 @@ int priority(EventKind k) {
   }
 }
 
-// One direction of a branch from (ζ0, t0). Appends points (beyond the start) and events.
-BranchEnd trace(Tracker& tr, const Eigen::VectorXd& zeta0, Eigen::VectorXd t, Direction dir,
-                const ContinuationOptions& o, std::vector<BranchPoint>& points, std::vector<Event>& events) {
-  BranchEnd end;
-  end.direction = dir;
-  const int sign = dir == Direction::up ? 1 : -1;
-  const std::size_t nf = tr.monitor().functions().size();
-  Eigen::VectorXd zeta = zeta0, g;
-  Stability st;
-  if (!tr.events(zeta, t, g, &st)) {
-    end.event.kind = EventKind::range_end;
-    end.event.detail = "the event functions cannot be evaluated at the start";
-    return end;
+// An admissibility failure of a flight that returns to y = V before its end (not one that cannot
+// start or does not return at all).
+bool margin_is_early_return(const AdmissibilityCheck& c) { return c.detail.find("first returns") != std::string::npos; }
+
+// One direction of a branch: walks from the start, locates the events of each step, records the
+// local bifurcations passed, and ends at the first structural event.
+class Trace {
+ public:
+  Trace(BranchCurve& curve, ArclengthTracker& tracker, const ContinuationOptions& o, Direction dir,
+        std::vector<BranchPoint>& points, std::vector<Event>& events)
+      : c_(curve), tr_(tracker), o_(o), points_(points), events_(events), sign_(dir == Direction::up ? 1 : -1) {
+    end_.direction = dir;
+    // Events are located on points more accurate than the branch's, so that the parameter is
+    // good to its tolerance.
+    locate_tol_ = std::min(o.corrector_tolerance, 1e-14);
   }
-  double h = o.initial_step;
-  auto finish = [&](EventKind k, const Eigen::VectorXd& z, std::string detail) {
-    end.event.kind = k;
-    end.event.value = tr.lambda(z);
-    end.event.unknowns = tr.unknowns(z);
-    end.event.detail = std::move(detail);
-    end.event.direction = sign;
-    return end;
-  };
-  for (int step = 0; step < o.max_steps; ++step) {
-    const Eigen::VectorXd pred = zeta + h * t;
-    Eigen::VectorXd znew = pred, tnew, gnew;
-    int iters = 0;
-    const bool ok = tr.correct(znew, pred, t, &iters) && tr.tangent(znew, t, tnew);
-    const double angle = ok ? std::acos(std::clamp(t.dot(tnew), -1.0, 1.0)) : INFINITY;
-    Stability stnew;
-    if (!ok || angle > o.max_angle || !tr.events(znew, tnew, gnew, &stnew)) {
-      ++tr.summary.rejected;
-      h *= 0.5;
-      if (h < o.min_step)
-        return finish(EventKind::range_end, zeta,
-                      ok ? "the step fell below the minimum (the branch turns too sharply)"
-                         : "the corrector fails: the parameter leaves the valid set or the equations are singular");
+
+  BranchEnd run(const Eigen::VectorXd& zeta0, const Eigen::VectorXd& t0, ContinuationSummary& summary);
+
+ private:
+  bool admit(ArcStep& st) { return c_.events(st.zeta, st.tangent, g_new_, &st_new_); }
+  Control on_step(const ArcStep& st);
+  std::optional<Located> locate(const Eigen::VectorXd& ta, double h, std::size_t i, double ga, double gb);
+  std::vector<Located> sign_changes(const ArcStep& st);
+  void bounds_hidden_by_fold(std::vector<Located>& found);
+  const Located* terminal_event(const std::vector<Located>& found) const;
+  void record_passed_bifurcations(const std::vector<Located>& found, const Located* stop);
+  bool at_fold(const std::vector<Located>& found, double lambda) const;
+  void end_at(const Located& stop);
+  bool end_if_inadmissible(const ArcStep& st);
+  void finish(EventKind k, const Eigen::VectorXd& z, std::string detail);
+  void record_end();
+
+  BranchCurve& c_;
+  ArclengthTracker& tr_;
+  const ContinuationOptions& o_;
+  std::vector<BranchPoint>& points_;
+  std::vector<Event>& events_;
+  int sign_;
+  double locate_tol_;
+  BranchEnd end_;
+  Eigen::VectorXd zeta_, t_, g_, g_new_;  // the last accepted point, its tangent and event values
+  Stability st_new_;
+  std::chrono::steady_clock::time_point last_news_ = std::chrono::steady_clock::now();
+};
+
+void Trace::finish(EventKind k, const Eigen::VectorXd& z, std::string detail) {
+  end_.event.kind = k;
+  end_.event.value = c_.lambda(z);
+  end_.event.unknowns = c_.unknowns(z);
+  end_.event.detail = std::move(detail);
+  end_.event.direction = sign_;
+}
+
+// The end point joins the branch, and its event the branch's events.
+void Trace::record_end() {
+  c_.at(end_.event.value);
+  points_.push_back(BranchPoint{end_.event.value, end_.event.unknowns, stability(c_.system(), end_.event.unknowns)});
+  events_.push_back(end_.event);
+}
+
+BranchEnd Trace::run(const Eigen::VectorXd& zeta0, const Eigen::VectorXd& t0, ContinuationSummary& summary) {
+  zeta_ = zeta0;
+  t_ = t0;
+  Stability st;
+  if (!c_.events(zeta_, t_, g_, &st)) {
+    end_.event.kind = EventKind::range_end;
+    end_.event.detail = "the event functions cannot be evaluated at the start";
+    end_.cause = BranchEndCause::no_start;
+    return end_;
+  }
+  StepControl control;
+  control.initial = o_.initial_step;
+  control.min = o_.min_step;
+  control.max = o_.max_step;
+  control.max_angle = o_.max_angle;
+  // Ceres's Levenberg-Marquardt takes several iterations where Newton takes one.
+  const bool ceres = o_.corrector == SolverKind::ceres;
+  control.target_iterations = o_.target_iterations * (ceres ? 4 : 1);
+  control.slack = ceres ? 4 : 1;
+  WalkCounts counts;
+  const WalkEnd why = walk(
+      tr_, control, zeta_, t_, o_.max_steps, o_.corrector_tolerance, [this](ArcStep& s) { return admit(s); },
+      [this](const ArcStep& s) { return on_step(s); }, &counts);
+  summary.steps += counts.accepted;
+  summary.rejected += counts.rejected;
+  switch (why) {
+    case WalkEnd::stopped: break;
+    case WalkEnd::min_step:
+      end_.cause = BranchEndCause::min_step;
+      finish(EventKind::range_end, zeta_, "the step fell below the minimum (the branch turns too sharply)");
+      break;
+    case WalkEnd::corrector:
+      end_.cause = BranchEndCause::corrector;
+      finish(EventKind::range_end, zeta_, "the corrector fails: the parameter leaves the valid set or the equations are singular");
+      break;
+    case WalkEnd::step_limit:
+      end_.cause = BranchEndCause::step_limit;
+      finish(EventKind::range_end, zeta_, "the step limit was reached");
+      break;
+  }
+  return end_;
+}
+
+// An accepted step: its events, then the point itself.
+Control Trace::on_step(const ArcStep& st) {
+  std::vector<Located> found = sign_changes(st);
+  bounds_hidden_by_fold(found);
+  std::sort(found.begin(), found.end(), [](const Located& a, const Located& b) { return a.s < b.s; });
+  const Located* stop = terminal_event(found);
+  if (stop) static_cast<EventFunction&>(end_.event) = c_.functions()[stop->function];
+  record_passed_bifurcations(found, stop);
+  if (stop) {
+    end_at(*stop);
+    return Control::stop;
+  }
+  if (end_if_inadmissible(st)) return Control::stop;
+  points_.push_back(BranchPoint{c_.lambda(st.zeta), c_.unknowns(st.zeta), st_new_});
+  zeta_ = st.zeta;
+  t_ = st.tangent;
+  g_ = g_new_;
+  const bool watched = o_.on_point && o_.on_point(points_.back()) == Control::stop;
+  const auto now = std::chrono::steady_clock::now();
+  bool stopped = watched;
+  if (o_.progress && now - last_news_ > std::chrono::milliseconds(50)) {
+    last_news_ = now;
+    std::ostringstream news;
+    news.precision(10);
+    news << param_name(o_.param) << " = " << points_.back().value << ", " << points_.size() << " points";
+    stopped = stop_requested(o_.progress, NAN, news.str()) || stopped;
+  }
+  if (!stopped) return Control::go;
+  end_.cause = BranchEndCause::observer;
+  finish(EventKind::range_end, zeta_, "stopped by the caller's observer");
+  return Control::stop;
+}
+
+// The zero of watched function i between s = 0 (value ga) and s = h (value gb), by the Illinois
+// variant of regula falsi on corrected branch points.
+std::optional<Located> Trace::locate(const Eigen::VectorXd& ta, double h, std::size_t i, double ga, double gb) {
+  double sl = 0.0, sr = h, gl = ga, gr = gb;
+  Eigen::VectorXd zl = zeta_, zr, z;
+  if (!tr_.point_at(zeta_, ta, h, locate_tol_, zr)) return std::nullopt;
+  int side = 0;
+  Located out;
+  out.function = i;
+  for (int it = 0; it < 200; ++it) {
+    const double bracket = std::abs(c_.lambda(zr) - c_.lambda(zl));
+    if (bracket <= o_.tolerance || sr - sl <= 1e-15 * h) {
+      out.s = std::abs(gl) < std::abs(gr) ? sl : sr;
+      out.zeta = std::abs(gl) < std::abs(gr) ? zl : zr;
+      out.bracket = bracket;
+      return out;
+    }
+    double s = sr - gr * (sr - sl) / (gr - gl);
+    if (!(s > sl && s < sr)) s = 0.5 * (sl + sr);
+    // Only corrected points count: where the corrector fails, try the bracket's middle instead.
+    if (!tr_.point_at(zeta_, ta, s, locate_tol_, z)) {
+      s = 0.5 * (sl + sr);
+      if (!tr_.point_at(zeta_, ta, s, locate_tol_, z)) return std::nullopt;
+    }
+    Eigen::VectorXd t, g;
+    if (!tr_.tangent(z, ta, t) || !c_.events(z, t, g, nullptr)) return std::nullopt;
+    const double gs = g[static_cast<Eigen::Index>(i)];
+    if ((gs > 0.0) == (gl > 0.0)) {
+      sl = s, gl = gs, zl = z;
+      if (side == -1) gr *= 0.5;
+      side = -1;
+    } else {
+      sr = s, gr = gs, zr = z;
+      if (side == 1) gl *= 0.5;
+      side = 1;
+    }
+  }
+  out.s = sr;
+  out.zeta = zr;
+  out.bracket = std::abs(c_.lambda(zr) - c_.lambda(zl));
+  return out;
+}
+
+// Every watched function whose trigger fires over the step, located.
+std::vector<Located> Trace::sign_changes(const ArcStep& st) {
+  std::vector<Located> found;
+  for (Eigen::Index i = 0; i < g_new_.size(); ++i) {
+    if (!c_.functions()[static_cast<std::size_t>(i)].triggered(g_[i], g_new_[i])) continue;
+    if (auto l = locate(t_, st.h, static_cast<std::size_t>(i), g_[i], g_new_[i])) found.push_back(*l);
+  }
+  return found;
+}
+
+// A step over a fold can cross a bound twice and so hide it; an event located beyond a bound
+// reveals it: the bound lies between the step's start and that event.
+void Trace::bounds_hidden_by_fold(std::vector<Located>& found) {
+  const std::size_t nf = c_.structural();
+  for (std::size_t j = 0, m = found.size(); j < m; ++j) {
+    const double lam = c_.lambda(found[j].zeta);
+    const bool below = o_.lower_bound && lam < *o_.lower_bound, above = o_.upper_bound && lam > *o_.upper_bound;
+    if (!below && !above) continue;
+    const std::size_t fi = below ? nf : nf + 1;
+    Eigen::VectorXd tj, gj;
+    if (tr_.tangent(found[j].zeta, t_, tj) && c_.events(found[j].zeta, tj, gj, nullptr))
+      if (auto l = locate(t_, found[j].s, fi, g_[static_cast<Eigen::Index>(fi)], gj[static_cast<Eigen::Index>(fi)]))
+        found.push_back(*l);
+  }
+}
+
+// The structural event first along the arclength ends the branch; others within the tolerance
+// of it in the parameter compete by priority (a vanishing stick and the stick start losing its
+// margin are the same event, say).
+const Located* Trace::terminal_event(const std::vector<Located>& found) const {
+  const Located* stop = nullptr;
+  for (const Located& l : found) {
+    const EventKind k = c_.functions()[l.function].kind;
+    if (!is_terminal(k)) continue;
+    if (!stop) {
+      stop = &l;
       continue;
     }
-    ++tr.summary.steps;
-    // Sign changes: terminal functions leave positive values; test functions change either way.
-    std::vector<Located> found;
-    for (Eigen::Index i = 0; i < gnew.size(); ++i) {
-      const bool terminal = static_cast<std::size_t>(i) >= nf || is_terminal(tr.monitor().functions()[i].kind);
-      const bool changed = terminal ? (g[i] > 0.0 && gnew[i] <= 0.0) : ((g[i] > 0.0) != (gnew[i] > 0.0));
-      if (!changed) continue;
-      if (auto l = locate(tr, zeta, t, h, static_cast<std::size_t>(i), g[i], gnew[i], o.tolerance)) found.push_back(*l);
-    }
-    // A step over a fold can cross a bound twice and so hide it; an event located beyond a bound
-    // reveals it: the bound lies between the step's start and that event.
-    for (std::size_t j = 0, m = found.size(); j < m; ++j) {
-      const double lam = tr.lambda(found[j].zeta);
-      const bool below = o.lower_bound && lam < *o.lower_bound, above = o.upper_bound && lam > *o.upper_bound;
-      if (!below && !above) continue;
-      const std::size_t fi = below ? nf : nf + 1;
-      Eigen::VectorXd tj, gj;
-      if (tr.tangent(found[j].zeta, t, tj) && tr.events(found[j].zeta, tj, gj, nullptr))
-        if (auto l = locate(tr, zeta, t, found[j].s, fi, g[static_cast<Eigen::Index>(fi)], gj[static_cast<Eigen::Index>(fi)], o.tolerance))
-          found.push_back(*l);
-    }
-    std::sort(found.begin(), found.end(), [&](const Located& a, const Located& b) { return a.s < b.s; });
-    // The structural event first along the arclength ends the branch; others within the
-    // tolerance of it in the parameter compete by priority (a vanishing stick and the stick start
-    // losing its margin are the same event, say).
-    struct Candidate {
-      const Located* l;
-      EventKind kind;
-      std::string detail;
-      std::optional<Structure> next;
-      std::size_t where;
-    };
-    auto describe = [&](const Located& l) {
-      if (l.function >= nf) return Candidate{&l, EventKind::range_end, l.function == nf ? "the lower bound" : "the upper bound", std::nullopt, 0};
-      const EventFunction& f = tr.monitor().functions()[l.function];
-      return Candidate{&l, f.kind, f.what, tr.monitor().next_structure(l.function), f.where};
-    };
-    std::optional<Candidate> stopc;
-    for (const Located& l : found) {
-      const Candidate c = describe(l);
-      if (!is_terminal(c.kind)) continue;
-      if (!stopc) {
-        stopc = c;
-        continue;
-      }
-      const bool same = std::abs(tr.lambda(l.zeta) - tr.lambda(stopc->l->zeta)) <= 10.0 * o.tolerance;
-      if (same && priority(c.kind) < priority(stopc->kind)) stopc = c;
-    }
-    const Located* stop = stopc ? stopc->l : nullptr;
-    EventKind stop_kind = stopc ? stopc->kind : EventKind::range_end;
-    if (stopc) {
-      if (stopc->l->function < nf) {
-        end.event.beta = tr.monitor().functions()[stopc->l->function].beta;
-        end.event.at_end = tr.monitor().functions()[stopc->l->function].at_end;
-      }
-      end.event.next = stopc->next;
-      end.event.where = stopc->where;
-      end.event.detail = stopc->detail;
-      end.event.bracket = stop->bracket;
-    }
-    // The local bifurcations passed before it are recorded and continued through. One at the
-    // terminal event itself belongs to it (a grazing's new branch folds where its stick is born).
-    for (const Located& l : found) {
-      const Candidate c = describe(l);
-      if (is_terminal(c.kind) || (stop && l.s > stop->s)) continue;
-      const double lam = tr.lambda(l.zeta);
-      if (stop && std::abs(lam - tr.lambda(stop->zeta)) <= 1e-7 * (1.0 + std::abs(lam))) continue;
-      tr.at(lam);
-      const Stability sl = stability(tr.system(), tr.unknowns(l.zeta));
-      if (c.kind == EventKind::neimark_sacker && std::abs(sl.DP.trace()) >= 2.0) continue;  // a neutral saddle
-      const bool at_fold = std::any_of(found.begin(), found.end(), [&](const Located& q) {
-        return q.function < nf && tr.monitor().functions()[q.function].kind == EventKind::fold &&
-               std::abs(tr.lambda(q.zeta) - lam) <= 1e3 * o.tolerance + 1e-9 * std::abs(lam);
-      });
-      if (c.kind == EventKind::saddle_node && at_fold) continue;  // the fold's own eigenvalue +1
-      Event e;
-      e.kind = c.kind;
-      e.value = lam;
-      e.bracket = l.bracket;
-      e.unknowns = tr.unknowns(l.zeta);
-      e.where = c.where;
-      e.detail = c.detail;
-      e.next = c.next;
-      e.direction = sign;
-      events.push_back(e);
-      points.push_back(BranchPoint{lam, e.unknowns, sl});  // the branch passes through it
-    }
-    if (stop) {
-      const std::string detail = end.event.detail;
-      finish(stop_kind, stop->zeta, detail);
-      tr.at(end.event.value);
-      points.push_back(BranchPoint{end.event.value, end.event.unknowns, stability(tr.system(), end.event.unknowns)});
-      events.push_back(end.event);
-      return end;
-    }
-    // A structural change that no event function watches: bisect the admissibility itself.
-    tr.at(tr.lambda(znew));
-    const Admissibility adm = check_admissibility(tr.system(), tr.unknowns(znew));
-    if (!adm.ok) {
-      double sl = 0.0, sr = h;
-      Eigen::VectorXd zl = zeta, zr = znew, z;
-      std::string why = adm.reason();
-      std::optional<AdmissibilityCheck> failed;
-      if (const AdmissibilityCheck* c = adm.first_failure()) failed = *c;
-      while (std::abs(tr.lambda(zr) - tr.lambda(zl)) > o.tolerance && sr - sl > 1e-15 * h) {
-        const double s = 0.5 * (sl + sr);
-        if (!tr.point_at(zeta, t, s, z)) break;
-        tr.at(tr.lambda(z));
-        const Admissibility a = check_admissibility(tr.system(), tr.unknowns(z));
-        if (a.ok) {
-          sl = s, zl = z;
-        } else {
-          sr = s, zr = z, why = a.reason();
-          if (const AdmissibilityCheck* c = a.first_failure()) failed = *c;
-        }
-      }
-      finish(EventKind::inadmissible, zr, why);
-      // A flight of a continuous family can begin to return early only through a tangency of
-      // y = V inside it: a grazing, though its clearance function missed the sign change (the
-      // closest approach, ~1e-10 deep at the bracket, is at the resolution of the step that
-      // crossed it). Reported as the grazing it is, with the structure beyond.
-      if (failed && failed->condition == "flight inside domain" && margin_is_early_return(*failed))
-        for (std::size_t i = 0; i < nf; ++i) {
-          const EventFunction& f = tr.monitor().functions()[i];
-          if (f.kind != EventKind::grazing || f.at_end || f.where != failed->map) continue;
-          end.event.kind = EventKind::grazing;
-          end.event.where = f.where;
-          end.event.next = tr.monitor().next_structure(i);
-          end.event.detail = f.what + " (found as its early return: " + why + ")";
-          break;
-        }
-      end.event.bracket = std::abs(tr.lambda(zr) - tr.lambda(zl));
-      points.push_back(BranchPoint{end.event.value, end.event.unknowns, stability(tr.system(), end.event.unknowns)});
-      events.push_back(end.event);
-      return end;
-    }
-    points.push_back(BranchPoint{tr.lambda(znew), tr.unknowns(znew), stnew});
-    zeta = znew;
-    t = tnew;
-    g = gnew;
-    st = stnew;
-    // Ceres's Levenberg-Marquardt takes several iterations where Newton takes one.
-    const int target = o.target_iterations * (o.corrector == SolverKind::ceres ? 4 : 1);
-    if (iters <= target - 1 && angle < 0.25 * o.max_angle) h = std::min(o.max_step, 1.6 * h);
-    else if (iters > target + (o.corrector == SolverKind::ceres ? 4 : 1) || angle > 0.5 * o.max_angle)
-      h = std::max(o.min_step, 0.6 * h);
+    const bool same = std::abs(c_.lambda(l.zeta) - c_.lambda(stop->zeta)) <= 10.0 * o_.tolerance;
+    if (same && priority(k) < priority(c_.functions()[stop->function].kind)) stop = &l;
   }
-  return finish(EventKind::range_end, zeta, "the step limit was reached");
+  return stop;
+}
+
+bool Trace::at_fold(const std::vector<Located>& found, double lambda) const {
+  return std::any_of(found.begin(), found.end(), [&](const Located& q) {
+    return c_.functions()[q.function].kind == EventKind::fold &&
+           std::abs(c_.lambda(q.zeta) - lambda) <= 1e3 * o_.tolerance + 1e-9 * std::abs(lambda);
+  });
+}
+
+// The local bifurcations passed before the terminal event are recorded and continued through.
+// One at the terminal event itself belongs to it (a grazing's new branch folds where its stick
+// is born).
+void Trace::record_passed_bifurcations(const std::vector<Located>& found, const Located* stop) {
+  for (const Located& l : found) {
+    const EventFunction& f = c_.functions()[l.function];
+    if (is_terminal(f.kind) || (stop && l.s > stop->s)) continue;
+    const double lam = c_.lambda(l.zeta);
+    if (stop && std::abs(lam - c_.lambda(stop->zeta)) <= 1e-7 * (1.0 + std::abs(lam))) continue;
+    const Stability sl = c_.stability_at(l.zeta);
+    if (f.kind == EventKind::neimark_sacker && std::abs(sl.DP.trace()) >= 2.0) continue;  // a neutral saddle
+    if (f.kind == EventKind::saddle_node && at_fold(found, lam)) continue;  // the fold's own eigenvalue +1
+    Event e;
+    static_cast<EventFunction&>(e) = f;
+    e.value = lam;
+    e.bracket = l.bracket;
+    e.unknowns = c_.unknowns(l.zeta);
+    e.direction = sign_;
+    events_.push_back(e);
+    points_.push_back(BranchPoint{lam, e.unknowns, sl, true});  // the branch passes through it
+  }
+}
+
+void Trace::end_at(const Located& stop) {
+  end_.event.bracket = stop.bracket;
+  const std::string detail = end_.event.detail;
+  finish(end_.event.kind, stop.zeta, detail);
+  record_end();
+}
+
+// A structural change that no event function watches: bisect the admissibility itself.
+bool Trace::end_if_inadmissible(const ArcStep& st) {
+  c_.at(c_.lambda(st.zeta));
+  const Admissibility adm = check_admissibility(c_.system(), c_.unknowns(st.zeta));
+  if (adm.ok) return false;
+  std::string why = adm.reason();
+  std::optional<AdmissibilityCheck> failed;
+  if (const AdmissibilityCheck* c = adm.first_failure()) failed = *c;
+  auto admissible = [&](const Eigen::VectorXd& z) -> std::optional<bool> {
+    c_.at(c_.lambda(z));
+    const Admissibility a = check_admissibility(c_.system(), c_.unknowns(z));
+    if (a.ok) return true;
+    why = a.reason();
+    if (const AdmissibilityCheck* c = a.first_failure()) failed = *c;
+    return false;
+  };
+  auto spread = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return std::abs(c_.lambda(b) - c_.lambda(a)); };
+  const ArcBracket b = bisect(tr_, zeta_, t_, ArcBracket{0.0, st.h, zeta_, st.zeta}, locate_tol_, admissible, spread,
+                              o_.tolerance, 1e-15 * st.h);
+  finish(EventKind::inadmissible, b.zr, why);
+  // A flight of a continuous family can begin to return early only through a tangency of y = V
+  // inside it: a grazing, though its clearance function missed the sign change (the closest
+  // approach, ~1e-10 deep at the bracket, is at the resolution of the step that crossed it).
+  // Reported as the grazing it is, with the structure beyond.
+  if (failed && failed->condition == "flight inside domain" && margin_is_early_return(*failed))
+    for (const EventFunction& f : c_.functions()) {
+      if (f.kind != EventKind::grazing || f.at_end || f.where != failed->map) continue;
+      const std::string found = f.detail + " (found as its early return: " + why + ")";
+      static_cast<EventFunction&>(end_.event) = f;
+      end_.event.detail = found;
+      break;
+    }
+  end_.event.bracket = spread(b.zl, b.zr);
+  record_end();
+  return true;
+}
+
+// The unstable stretches, from the stability of consecutive points.
+std::vector<std::pair<double, double>> unstable_intervals(const std::vector<BranchPoint>& points) {
+  std::vector<std::pair<double, double>> out;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (points[i].stability.stable) continue;
+    const double a = points[i].value;
+    std::size_t j = i;
+    while (j + 1 < points.size() && !points[j + 1].stability.stable) ++j;
+    // An end point alone is the orbit at its terminal event, where a segment of zero length makes
+    // DP degenerate: not a stretch of instability.
+    if (i == j && (i == 0 || i + 1 == points.size())) continue;
+    out.emplace_back(std::min(a, points[j].value), std::max(a, points[j].value));
+    i = j;
+  }
+  return out;
 }
 
 }  // namespace
@@ -451,10 +492,15 @@ Branch continue_from(const EquationSystem& sys0, const Eigen::VectorXd& u0, cons
   br.structure = sys0.structure();
   br.param = o.param;
   br.params = sys0.parameters();
-  Tracker tr(sys0, o);
+  BranchCurve curve(sys0, o);
+  CorrectorOptions co;
+  co.kind = o.corrector;
+  co.ceres = o.ceres;
+  co.max_iterations = o.max_corrector_iterations;
+  ArclengthTracker tr(curve, co);
   const double lambda0 = sys0.parameters().get(o.param);
-  const Eigen::VectorXd zeta0 = tr.scaled(u0, lambda0);
-  Eigen::VectorXd e = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(tr.size()));
+  const Eigen::VectorXd zeta0 = curve.scaled(u0, lambda0);
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(curve.size());
   e[e.size() - 1] = 1.0;
   Eigen::VectorXd t;
   if (!tr.tangent(zeta0, hint ? *hint : e, t)) {
@@ -465,28 +511,19 @@ Branch continue_from(const EquationSystem& sys0, const Eigen::VectorXd& u0, cons
   br.ok = true;
   std::vector<BranchPoint> down, up;
   std::vector<Event> ev_down, ev_up;
-  tr.at(lambda0);
-  const BranchPoint start{lambda0, u0, stability(tr.system(), u0)};
-  if (o.direction != Direction::up) br.ends.push_back(trace(tr, zeta0, -t, Direction::down, o, down, ev_down));
-  if (o.direction != Direction::down) br.ends.push_back(trace(tr, zeta0, t, Direction::up, o, up, ev_up));
+  curve.at(lambda0);
+  const BranchPoint start{lambda0, u0, stability(curve.system(), u0)};
+  if (o.direction != Direction::up) br.ends.push_back(Trace(curve, tr, o, Direction::down, down, ev_down).run(zeta0, -t, br.summary));
+  const bool stopped = !br.ends.empty() && br.ends.back().cause == BranchEndCause::observer;
+  if (o.direction != Direction::down && !stopped) br.ends.push_back(Trace(curve, tr, o, Direction::up, up, ev_up).run(zeta0, t, br.summary));
   for (auto it = down.rbegin(); it != down.rend(); ++it) br.points.push_back(*it);
   br.points.push_back(start);
   br.points.insert(br.points.end(), up.begin(), up.end());
   for (auto it = ev_down.rbegin(); it != ev_down.rend(); ++it) br.events.push_back(*it);
   br.events.insert(br.events.end(), ev_up.begin(), ev_up.end());
-  // The unstable stretches, from the stability of consecutive points.
-  for (std::size_t i = 0; i < br.points.size(); ++i) {
-    if (br.points[i].stability.stable) continue;
-    const double a = br.points[i].value;
-    std::size_t j = i;
-    while (j + 1 < br.points.size() && !br.points[j + 1].stability.stable) ++j;
-    // An end point alone is the orbit at its terminal event, where a segment of zero length makes
-    // DP degenerate: not a stretch of instability.
-    if (i == j && (i == 0 || i + 1 == br.points.size())) continue;
-    br.unstable.emplace_back(std::min(a, br.points[j].value), std::max(a, br.points[j].value));
-    i = j;
-  }
-  br.summary = tr.summary;
+  br.unstable = unstable_intervals(br.points);
+  br.summary.corrector_iterations = tr.corrector_iterations;
+  br.summary.event_solves = tr.point_solves;
   br.summary.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return br;
 }
@@ -505,13 +542,10 @@ Branch continue_branch(const Structure& s, const Parameters& p, double from, con
     br.structure = s;
     br.param = o.param;
     br.params = q;
-    br.reason = "no admissible orbit of " + s.str() + " at " + std::string(param_name(o.param)) + " = " +
-                [&] {
-                  std::ostringstream os;
-                  os.precision(10);
-                  os << from;
-                  return os.str();
-                }() + ": " + orbit.reason;
+    std::ostringstream os;
+    os.precision(10);
+    os << "no admissible orbit of " << s.str() << " at " << param_name(o.param) << " = " << from << ": " << orbit.reason;
+    br.reason = os.str();
     return br;
   }
   const EquationSystem sys(s, q);

@@ -3,10 +3,12 @@
 #include <ceres/jet.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 
 #include "stickslip/arclength.hpp"
+#include "stickslip/error.hpp"
 #include "stickslip/flight_map.hpp"
 #include "stickslip/stick_map.hpp"
 
@@ -15,7 +17,6 @@ namespace stickslip {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-constexpr double kPole = 1e4;  // |det DP ± tr DP + 1| beyond this is near a pole, not a zero
 enum Slot { kV = 0, kA0, kOmega, kD1, kD2, kB1, kB2, kC1, kC2, kSlots };
 
 int slot(Param q) {
@@ -82,10 +83,11 @@ void defining_equations(const Defining& d, const Structure& s, const T* p0, cons
   }
 }
 
-class CurveTracker {
+// The orbit's equations augmented with the event's defining ones, in scaled (log-)coordinates
+// ζ = (u, extra, μx, μy) / w: the curve the engine follows.
+class AugmentedSystem final : public WeightedCurve {
  public:
-  CurveTracker(const EquationSystem& sys, const Defining& d, const Window& w, const EventCurveOptions& o)
-      : sys_(sys), d_(d), w_(w), o_(o) {
+  AugmentedSystem(const EquationSystem& sys, const Defining& d, const Window& w) : sys_(sys), d_(d), w_(w) {
     n_ = sys.maps();
     rows_ = static_cast<Eigen::Index>(2 * n_) + d.rows();
     size_ = rows_ + 1;
@@ -104,7 +106,7 @@ class CurveTracker {
     weights_[size_ - 1] = w.log_y() ? 1.0 : std::max(1.0, std::abs(p.get(w.y)));
   }
 
-  Eigen::Index size() const { return size_; }
+  Eigen::Index size() const override { return size_; }
   double lambda_x(const Eigen::VectorXd& z) const { return to_param(z[size_ - 2] * weights_[size_ - 2], w_.log_x()); }
   double lambda_y(const Eigen::VectorXd& z) const { return to_param(z[size_ - 1] * weights_[size_ - 1], w_.log_y()); }
   double extra(const Eigen::VectorXd& z) const { return d_.rows() == 2 ? z[static_cast<Eigen::Index>(2 * n_)] * weights_[static_cast<Eigen::Index>(2 * n_)] : 0.0; }
@@ -143,7 +145,7 @@ class CurveTracker {
   }
   const EquationSystem& system() const { return sys_; }
 
-  bool evaluate(const Eigen::VectorXd& zs, Eigen::VectorXd& F, Eigen::MatrixXd* J) {
+  bool evaluate(const Eigen::VectorXd& zs, Eigen::VectorXd& F, Eigen::MatrixXd* J) override {
     if (!at(zs)) return false;
     const Eigen::VectorXd z = zs.cwiseProduct(weights_);
     const Eigen::VectorXd u = z.head(static_cast<Eigen::Index>(2 * n_));
@@ -192,26 +194,6 @@ class CurveTracker {
     return F.allFinite() && J->allFinite();
   }
 
-  CurveFunction curve() {
-    return [this](const Eigen::VectorXd& z, Eigen::VectorXd& F, Eigen::MatrixXd* J) { return evaluate(z, F, J); };
-  }
-
-  bool tangent(const Eigen::VectorXd& z, const Eigen::VectorXd& previous, Eigen::VectorXd& t) {
-    Eigen::VectorXd F;
-    Eigen::MatrixXd J;
-    return evaluate(z, F, &J) && unit_tangent(J, previous, t);
-  }
-
-  bool correct(Eigen::VectorXd& z, const Eigen::VectorXd& pred, const Eigen::VectorXd& t, double tol, int* iters = nullptr) {
-    NewtonOptions no;
-    no.tolerance = tol;
-    no.max_iterations = 10;
-    no.min_iterations = 0;
-    const SolverSummary s = correct_on_hyperplane(curve(), z, pred, t, no);
-    if (iters) *iters = s.iterations;
-    return s.converged();
-  }
-
  private:
   static double to_param(double v, bool log) { return log ? std::exp(v) : v; }
   static double from_param(double v, bool log) { return log ? std::log(v) : v; }
@@ -228,7 +210,6 @@ class CurveTracker {
   EquationSystem sys_;
   Defining d_;
   Window w_;
-  EventCurveOptions o_;
   std::size_t n_;
   Eigen::Index rows_, size_;
   double fs_, vs_;
@@ -253,230 +234,333 @@ std::optional<double> initial_extra(const Defining& d, const EquationSystem& sys
   return 0.0;
 }
 
+// The event functions watched along a curve: the other terminal functions of the orbit and of the
+// orbit beyond (where one vanishes too the curve has a codimension-two point), the stability tests
+// where they mean something, and the contact's distance to the ends of its segment.
+class CurveWatch {
+ public:
+  CurveWatch(const Event& e, const Structure& s, AugmentedSystem& sys) : e_(e), sys_(sys), monitor_(s) {
+    // The structure beyond, whose orbit at each curve point is this orbit rewritten
+    // (orbit_beyond): the curve separates the two only while both keep their other events away.
+    if (e.next && e.kind != EventKind::period_doubling) beyond_.emplace(*e.next);
+    nf_ = monitor_.functions().size();
+    nb_ = beyond_ ? beyond_->functions().size() : 0;
+    functions_ = monitor_.functions();
+    if (beyond_) functions_.insert(functions_.end(), beyond_->functions().begin(), beyond_->functions().end());
+    // The contact (time or phase) of a grazing or touch stays inside its segment; where it reaches
+    // an end the event turns into another (a grazing at the flight's end, say).
+    for (const char* end : {"start", "end"}) {
+      EventFunction f;
+      f.kind = e.kind;
+      f.where = e.where;
+      f.detail = std::string("the contact's distance to its segment's ") + end;
+      f.trigger = Trigger::falling;
+      functions_.push_back(f);
+    }
+    // Which side's stability is watched: the curve's own orbit, except on a vanishing curve,
+    // where the orbit holds a segment of zero length and its DP is a 0/0 limit that rounding sends
+    // anywhere; the orbit beyond, the same motion without that segment, is regular there (and
+    // with no structure beyond, as where a stick vanishes into a lone flight, neither is watched).
+    own_degenerate_ = e.kind == EventKind::flight_vanishing || e.kind == EventKind::stick_vanishing;
+  }
+
+  std::size_t size() const { return functions_.size(); }
+  const EventFunction& function(std::size_t i) const { return functions_[i]; }
+  bool of_beyond(std::size_t i) const { return i >= nf_ && i < nf_ + nb_; }
+  bool contact(std::size_t i) const { return i >= nf_ + nb_; }
+
+  // Every function's value at curve point z (ignored ones included).
+  void values(const Eigen::VectorXd& z, Eigen::VectorXd& g) {
+    sys_.at(z);
+    Eigen::VectorXd ga, gb;
+    monitor_.evaluate(sys_.system(), sys_.unknowns(z), 1.0, ga, nullptr);
+    g = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(size()));
+    g.head(static_cast<Eigen::Index>(nf_)) = ga;
+    const std::array<double, 2> in = sys_.inside(z);
+    g[static_cast<Eigen::Index>(nf_ + nb_)] = in[0];
+    g[static_cast<Eigen::Index>(nf_ + nb_ + 1)] = in[1];
+    if (beyond_) {
+      Event here = e_;
+      here.unknowns = sys_.unknowns(z);
+      if (const auto b = orbit_beyond(sys_.system(), here)) {
+        const EquationSystem sb(b->first, sys_.system().parameters());
+        beyond_->evaluate(sb, b->second, 1.0, gb, nullptr);
+        g.segment(static_cast<Eigen::Index>(nf_), static_cast<Eigen::Index>(nb_)) = gb;
+      }
+    }
+    // Besides the structural events, the orbit's own loss of stability (an eigenvalue through +1
+    // or -1: a fold or a period doubling) ends the curve as a boundary of stable structures.
+    for (std::size_t i = 0; i < nf_ + nb_; ++i)
+      if (!is_terminal(functions_[i].kind) && !stability_watched(i)) g[static_cast<Eigen::Index>(i)] = 1.0;
+  }
+  // The values with the ignored functions set to 1.
+  void watched(const Eigen::VectorXd& z, Eigen::VectorXd& g) {
+    values(z, g);
+    mask(g);
+  }
+  void mask(Eigen::VectorXd& g) const {
+    for (std::size_t i = 0; i < size(); ++i)
+      if (ignored_[i]) g[static_cast<Eigen::Index>(i)] = 1.0;
+  }
+
+  // Those that vanish at the start with the curve's own are either the same event seen twice (a
+  // stick that vanishes also fails to start; the new zero-length segment on the far side), which
+  // stay zero and are left out, or, for a curve started at a codimension-two point, the event met
+  // there, which decides each direction after its first step (first_step).
+  void start(const Eigen::VectorXd& z) {
+    Eigen::VectorXd g0;
+    values(z, g0);
+    zero_at_start_.assign(size(), false);
+    ignored_at_start_.assign(size(), false);
+    for (std::size_t i = 0; i < size(); ++i) {
+      zero_at_start_[i] = std::abs(g0[static_cast<Eigen::Index>(i)]) < 1e-6;
+      ignored_at_start_[i] = zero_at_start_[i] || g0[static_cast<Eigen::Index>(i)] < 0.0;
+    }
+  }
+  void restart() { ignored_ = ignored_at_start_; }
+  // After a direction's first step, a function that vanished at the start: negative, the
+  // structure is not admissible on this side (true: that half ends at once); positive, it is
+  // watched again.
+  bool inadmissible_side(const Eigen::VectorXd& g) {
+    bool virtual_side = false;
+    for (std::size_t i = 0; i < size(); ++i) {
+      const double v = g[static_cast<Eigen::Index>(i)];
+      if (!zero_at_start_[i] || std::abs(v) < 1e-8) continue;
+      if (v < 0.0) virtual_side = true;
+      else ignored_[i] = false;
+    }
+    return virtual_side;
+  }
+  // The function whose trigger fires between the masked values g and gn (the last, when several).
+  std::optional<std::size_t> hit(const Eigen::VectorXd& g, const Eigen::VectorXd& gn) const {
+    std::optional<std::size_t> out;
+    for (std::size_t i = 0; i < size(); ++i)
+      if (functions_[i].triggered(g[static_cast<Eigen::Index>(i)], gn[static_cast<Eigen::Index>(i)])) out = i;
+    return out;
+  }
+
+ private:
+  bool stability_watched(std::size_t i) const {
+    const EventKind k = functions_[i].kind;
+    return (k == EventKind::saddle_node || k == EventKind::period_doubling) && ((i < nf_) != own_degenerate_);
+  }
+
+  const Event& e_;
+  AugmentedSystem& sys_;
+  EventMonitor monitor_;
+  std::optional<EventMonitor> beyond_;
+  std::size_t nf_ = 0, nb_ = 0;
+  std::vector<EventFunction> functions_;
+  bool own_degenerate_ = false;
+  std::vector<bool> ignored_, ignored_at_start_, zero_at_start_;
+};
+
+// Follows one event curve both ways from its start.
+class CurveFollower {
+ public:
+  CurveFollower(AugmentedSystem& sys, ArclengthTracker& tr, CurveWatch& watch, const Event& e, const Defining& d,
+                const Window& w, const EventCurveOptions& o, EventCurve& curve)
+      : sys_(sys), tr_(tr), watch_(watch), e_(e), d_(d), w_(w), o_(o), curve_(curve) {}
+
+  // One direction (0: along t0, 1: against it) from the start z: its points, in order.
+  void half(int dir, const Eigen::VectorXd& z, const Eigen::VectorXd& t0);
+  std::vector<std::array<double, 2>> points[2];
+  std::vector<Eigen::VectorXd> orbits[2];
+
+ private:
+  Control on_step(const ArcStep& st);
+  void end_at_codim2(const ArcStep& st, std::size_t hit);
+  void add(const Eigen::VectorXd& z) {
+    points[dir_].push_back({sys_.lambda_x(z), sys_.lambda_y(z)});
+    orbits[dir_].push_back(sys_.unknowns(z));
+  }
+  void end(CurveEndCause cause, std::string why) {
+    curve_.end_causes[dir_] = cause;
+    curve_.ends[dir_] = std::move(why);
+  }
+
+  AugmentedSystem& sys_;
+  ArclengthTracker& tr_;
+  CurveWatch& watch_;
+  const Event& e_;
+  const Defining& d_;
+  const Window& w_;
+  const EventCurveOptions& o_;
+  EventCurve& curve_;
+  int dir_ = 0;
+  bool first_step_ = true;
+  Eigen::VectorXd zc_, t_, g_;
+  std::chrono::steady_clock::time_point last_news_ = std::chrono::steady_clock::now();
+};
+
+void CurveFollower::half(int dir, const Eigen::VectorXd& z, const Eigen::VectorXd& t0) {
+  dir_ = dir;
+  watch_.restart();
+  first_step_ = true;
+  zc_ = z;
+  t_ = dir == 0 ? t0 : Eigen::VectorXd(-t0);
+  watch_.watched(zc_, g_);
+  end(CurveEndCause::point_limit, "the point limit was reached");
+  StepControl control;
+  control.initial = o_.initial_step;
+  control.min = o_.min_step;
+  control.max = o_.max_step;
+  control.max_angle = o_.max_angle;
+  control.target_iterations = o_.target_iterations;
+  const WalkEnd why = walk(tr_, control, zc_, t_, o_.max_points, o_.tolerance, {}, [this](const ArcStep& s) { return on_step(s); });
+  if (why == WalkEnd::min_step || why == WalkEnd::corrector)
+    end(CurveEndCause::min_step, "the curve cannot be followed further (the step fell below the minimum)");
+}
+
+Control CurveFollower::on_step(const ArcStep& st) {
+  Eigen::VectorXd gn;
+  watch_.values(st.zeta, gn);
+  if (first_step_) {
+    first_step_ = false;
+    if (watch_.inadmissible_side(gn)) {
+      end(CurveEndCause::inadmissible_side, "the structure is not admissible on this side of the start (a codimension-two point)");
+      return Control::stop;
+    }
+  }
+  watch_.mask(gn);
+  if (const auto hit = watch_.hit(g_, gn)) {
+    end_at_codim2(st, *hit);
+    return Control::stop;
+  }
+  add(st.zeta);
+  if (!w_.contains(sys_.lambda_x(st.zeta), sys_.lambda_y(st.zeta))) {
+    end(CurveEndCause::window, "the curve leaves the window");
+    return Control::stop;
+  }
+  zc_ = st.zeta;
+  t_ = st.tangent;
+  g_ = gn;
+  const auto now = std::chrono::steady_clock::now();
+  if (o_.progress && now - last_news_ > std::chrono::milliseconds(50)) {
+    last_news_ = now;
+    if (stop_requested(o_.progress, NAN, "event curve: " + std::to_string(points[0].size() + points[1].size()) + " points")) {
+      end(CurveEndCause::observer, "stopped by the caller's observer");
+      return Control::stop;
+    }
+  }
+  return Control::go;
+}
+
+// A codimension-two point: another event function vanishes here too. Bisected in arclength.
+void CurveFollower::end_at_codim2(const ArcStep& st, std::size_t hit) {
+  auto left = [&](const Eigen::VectorXd& zm) -> std::optional<bool> {
+    Eigen::VectorXd gm;
+    watch_.watched(zm, gm);
+    return gm[static_cast<Eigen::Index>(hit)] > 0.0;
+  };
+  auto spread = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return std::hypot(sys_.lambda_x(b) - sys_.lambda_x(a), sys_.lambda_y(b) - sys_.lambda_y(a));
+  };
+  const ArcBracket b = bisect(tr_, zc_, t_, ArcBracket{0.0, st.h, zc_, st.zeta}, o_.tolerance, left, spread, o_.tolerance, 1e-14);
+  const Eigen::VectorXd& zr = b.zr;
+  const double x = sys_.lambda_x(zr), y = sys_.lambda_y(zr);
+  add(zr);
+  if (watch_.contact(hit)) {  // the contact reached an end of its segment
+    add(zr);
+    const std::string what = d_.extra() == Extra::contact_time ? "the grazing contact reaches an end of its flight"
+                                                               : "the touch reaches an end of its stick";
+    curve_.codim2.push_back(Codim2Point{x, y, e_.kind, e_.kind, what, std::nullopt});
+    end(CurveEndCause::codim2, "a codimension-two point: " + what);
+    return;
+  }
+  const EventFunction& f = watch_.function(hit);
+  const std::string side = watch_.of_beyond(hit) ? e_.next->str() : curve_.structure.str();
+  Codim2Point c2{x, y, e_.kind, f.kind, f.detail + " of " + side, std::nullopt};
+  if (is_terminal(f.kind)) {
+    // The second event as an event of the structure it belongs to, with that structure's orbit.
+    Event m;
+    static_cast<EventFunction&>(m) = f;
+    m.value = x;
+    sys_.at(zr);
+    if (!watch_.of_beyond(hit)) {
+      m.unknowns = sys_.unknowns(zr);
+      c2.meeting.emplace(curve_.structure, m);
+    } else {
+      Event here = e_;
+      here.unknowns = sys_.unknowns(zr);
+      if (const auto ob = orbit_beyond(sys_.system(), here)) {
+        m.unknowns = ob->second;
+        c2.meeting.emplace(ob->first, m);
+      }
+    }
+  }
+  curve_.codim2.push_back(c2);
+  end(CurveEndCause::codim2,
+      "a codimension-two point: " + std::string(event_kind_name(f.kind)) + " (" + f.detail + " of " + side + ") here too");
+}
+
+// The start polished onto the curve at fixed y (the event was located to its own tolerance).
+bool polish_start(ArclengthTracker& tr, Eigen::VectorXd& z, double tol) {
+  Eigen::VectorXd ey = Eigen::VectorXd::Zero(tr.size());
+  ey[tr.size() - 1] = 1.0;
+  return tr.correct(z, z, ey, tol);
+}
+
+CorrectorOptions curve_corrector(const EventCurveOptions& o) {
+  CorrectorOptions co;
+  co.max_iterations = o.max_corrector_iterations;
+  return co;
+}
+
 }  // namespace
+
+bool EventCurveOptions::is_valid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = "event curves: " + m;
+    return false;
+  };
+  if (!(min_step > 0.0 && min_step <= initial_step && initial_step <= max_step && std::isfinite(max_step)))
+    return fail("steps must satisfy 0 < min step <= initial step <= max step");
+  if (!(max_angle > 0.0 && max_angle < 1.5)) return fail("the maximum angle must be in (0, 1.5) radians");
+  if (!(tolerance > 0.0 && tolerance < 1e-3)) return fail("the tolerance must be in (0, 1e-3)");
+  if (max_points < 1) return fail("the point limit must be positive");
+  if (max_corrector_iterations < 2 || max_corrector_iterations > 100) return fail("corrector iterations must be in [2, 100]");
+  if (target_iterations < 1 || target_iterations >= max_corrector_iterations) return fail("target iterations must be in [1, max corrector iterations)");
+  return true;
+}
 
 std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event& e, const Window& w,
                                          const EventCurveOptions& o) {
+  std::string why;
+  if (!o.is_valid(&why)) throw InputError(why);
   if (!is_terminal(e.kind) || e.kind == EventKind::range_end) return std::nullopt;
   const Structure& s = sys0.structure();
-  const std::size_t n = s.size();
-  Defining d{e.kind, e.where % n, e.beta, e.at_end};
+  Defining d{e.kind, e.where % s.size(), e.beta, e.at_end};
   d.where_is_stick = s.map(d.where) == 0;
-  const Eigen::VectorXd& u0 = e.unknowns;
   const Parameters& p = sys0.parameters();
-  const auto ex = initial_extra(d, sys0, u0);
-  if (!ex) return std::nullopt;
-  const double extra = *ex;
-  CurveTracker tr(sys0, d, w, o);
-  Eigen::VectorXd z = tr.scaled(u0, extra, p.get(w.x), p.get(w.y));
-  // Polish the start onto the curve at fixed y (the event was located to its own tolerance).
-  {
-    Eigen::VectorXd ey = Eigen::VectorXd::Zero(tr.size());
-    ey[tr.size() - 1] = 1.0;
-    if (!tr.correct(z, z, ey, o.tolerance)) return std::nullopt;
-  }
+  const auto extra = initial_extra(d, sys0, e.unknowns);
+  if (!extra) return std::nullopt;
+  AugmentedSystem sys(sys0, d, w);
+  ArclengthTracker tr(sys, curve_corrector(o));
+  Eigen::VectorXd z = sys.scaled(e.unknowns, *extra, p.get(w.x), p.get(w.y));
+  if (!polish_start(tr, z, o.tolerance)) return std::nullopt;
   EventCurve curve;
   curve.kind = e.kind;
   curve.detail = e.detail;
   curve.structure = s;
   curve.beyond = e.next;
-  const EventMonitor monitor(s);
-  // The structure beyond, whose orbit at each curve point is this orbit rewritten (orbit_beyond):
-  // the curve separates the two only while both keep their other events away.
-  std::optional<EventMonitor> beyond_monitor;
-  if (e.next && e.kind != EventKind::period_doubling) beyond_monitor.emplace(*e.next);
-  const std::size_t nf = monitor.functions().size();
-  const std::size_t nb = beyond_monitor ? beyond_monitor->functions().size() : 0;
-  // The other terminal functions of both, watched for a codimension-two point. Those that vanish
-  // at the start with the curve's own are either the same event seen twice (a stick that vanishes
-  // also fails to start; the new zero-length segment on the far side), which stay zero and are
-  // left out, or, for a curve started at a codimension-two point, the event met there, which
-  // decides each direction after its first step: negative, the structure is not admissible there
-  // and that half ends at once; positive, it is watched again.
-  // Last, two more: the contact (time or phase) of a grazing or touch stays inside its segment;
-  // where it reaches an end the event turns into another (a grazing at the flight's end, say).
-  const std::size_t ng = nf + nb + 2;
-  auto kind_of = [&](std::size_t i) { return i < nf ? monitor.functions()[i].kind : beyond_monitor->functions()[i - nf].kind; };
-  // Which side's stability is watched: the curve's own orbit, except on a vanishing curve, where
-  // the orbit holds a segment of zero length and its DP is a 0/0 limit that rounding sends
-  // anywhere; the orbit beyond, the same motion without that segment, is regular there (and with
-  // no structure beyond, as where a stick vanishes into a lone flight, neither is watched).
-  const bool own_degenerate = e.kind == EventKind::flight_vanishing || e.kind == EventKind::stick_vanishing;
-  auto stability_function = [&](std::size_t i) {
-    if (i >= nf + nb) return false;  // the two contact functions
-    const EventKind k = kind_of(i);
-    return (k == EventKind::saddle_node || k == EventKind::period_doubling) && ((i < nf) != own_degenerate);
-  };
-  std::vector<bool> ignored(ng, false), zero_at_start(ng, false);
-  auto values = [&](const Eigen::VectorXd& zz, Eigen::VectorXd& g) {
-    tr.at(zz);
-    Eigen::VectorXd ga, gb;
-    monitor.evaluate(tr.system(), tr.unknowns(zz), 1.0, ga, nullptr);
-    g = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(ng));
-    g.head(static_cast<Eigen::Index>(nf)) = ga;
-    const std::array<double, 2> in = tr.inside(zz);
-    g[static_cast<Eigen::Index>(nf + nb)] = in[0];
-    g[static_cast<Eigen::Index>(nf + nb + 1)] = in[1];
-    if (beyond_monitor) {
-      Event here = e;
-      here.unknowns = tr.unknowns(zz);
-      if (const auto b = orbit_beyond(tr.system(), here)) {
-        const EquationSystem sb(b->first, tr.system().parameters());
-        beyond_monitor->evaluate(sb, b->second, 1.0, gb, nullptr);
-        g.segment(static_cast<Eigen::Index>(nf), static_cast<Eigen::Index>(nb)) = gb;
-      }
-    }
-    // Besides the structural events, the orbit's own loss of stability (an eigenvalue through +1
-    // or -1: a fold or a period doubling) ends the curve as a boundary of stable structures.
-    for (std::size_t i = 0; i < nf + nb; ++i)
-      if (!is_terminal(kind_of(i)) && !stability_function(i)) g[static_cast<Eigen::Index>(i)] = 1.0;
-  };
-  auto mask_ignored = [&](Eigen::VectorXd& g) {
-    for (std::size_t i = 0; i < ng; ++i)
-      if (ignored[i]) g[static_cast<Eigen::Index>(i)] = 1.0;
-  };
-  auto others = [&](const Eigen::VectorXd& zz, Eigen::VectorXd& g) {
-    values(zz, g);
-    mask_ignored(g);
-  };
-  {
-    Eigen::VectorXd g0;
-    values(z, g0);
-    for (std::size_t i = 0; i < ignored.size(); ++i) {
-      zero_at_start[i] = std::abs(g0[static_cast<Eigen::Index>(i)]) < 1e-6;
-      ignored[i] = zero_at_start[i] || g0[static_cast<Eigen::Index>(i)] < 0.0;
-    }
-  }
-  const std::vector<bool> ignored_at_start = ignored;
+  CurveWatch watch(e, s, sys);
+  watch.start(z);
   Eigen::VectorXd t0;
-  {
-    Eigen::VectorXd ex = Eigen::VectorXd::Zero(tr.size());
-    ex[tr.size() - 2] = 1.0;
-    if (!tr.tangent(z, ex, t0)) return std::nullopt;
-  }
-  std::vector<std::array<double, 2>> halves[2];
-  std::vector<Eigen::VectorXd> orbit_halves[2];
+  Eigen::VectorXd ex = Eigen::VectorXd::Zero(tr.size());
+  ex[tr.size() - 2] = 1.0;
+  if (!tr.tangent(z, ex, t0)) return std::nullopt;
+  CurveFollower follow(sys, tr, watch, e, d, w, o, curve);
   for (int dir = 0; dir < 2; ++dir) {
-    ignored = ignored_at_start;
-    bool first_step = true;
-    Eigen::VectorXd zc = z, t = dir == 0 ? t0 : Eigen::VectorXd(-t0), g;
-    others(zc, g);
-    double h = o.initial_step;
-    std::string& why = curve.ends[dir];
-    why = "the point limit was reached";
-    for (int step = 0; step < o.max_points; ++step) {
-      const Eigen::VectorXd pred = zc + h * t;
-      Eigen::VectorXd zn = pred, tn, gn;
-      int iters = 0;
-      const bool ok = tr.correct(zn, pred, t, o.tolerance, &iters) && tr.tangent(zn, t, tn);
-      const double angle = ok ? std::acos(std::clamp(t.dot(tn), -1.0, 1.0)) : INFINITY;
-      if (!ok || angle > o.max_angle) {
-        h *= 0.5;
-        if (h < o.min_step) {
-          why = "the curve cannot be followed further (the step fell below the minimum)";
-          break;
-        }
-        continue;
-      }
-      values(zn, gn);
-      if (first_step) {
-        first_step = false;
-        bool virtual_side = false;
-        for (std::size_t i = 0; i < ng; ++i) {
-          const double v = gn[static_cast<Eigen::Index>(i)];
-          if (!zero_at_start[i] || std::abs(v) < 1e-8) continue;
-          if (v < 0.0) virtual_side = true;
-          else ignored[i] = false;
-        }
-        if (virtual_side) {
-          why = "the structure is not admissible on this side of the start (a codimension-two point)";
-          break;
-        }
-      }
-      mask_ignored(gn);
-      // A codimension-two point: another event function vanishes here too. Bisect in arclength.
-      Eigen::Index hit = -1;
-      // The stability functions also change sign through a pole (DP unbounded where a segment's
-      // end is tangential); only a change between moderate values is a zero.
-      for (Eigen::Index i = 0; i < gn.size(); ++i)
-        if (g[i] > 0.0 && gn[i] <= 0.0 && (!stability_function(static_cast<std::size_t>(i)) || std::max(g[i], -gn[i]) < kPole)) hit = i;
-      if (hit >= 0) {
-        double sl = 0.0, sr = h;
-        Eigen::VectorXd zl = zc, zr = zn, zm;
-        while (std::hypot(tr.lambda_x(zr) - tr.lambda_x(zl), tr.lambda_y(zr) - tr.lambda_y(zl)) > o.tolerance &&
-               sr - sl > 1e-14) {
-          const double sm = 0.5 * (sl + sr);
-          zm = zc + sm * t;
-          const Eigen::VectorXd pm = zm;
-          if (!tr.correct(zm, pm, t, o.tolerance)) break;
-          Eigen::VectorXd gm;
-          others(zm, gm);
-          if (gm[hit] > 0.0) sl = sm, zl = zm;
-          else sr = sm, zr = zm;
-        }
-        halves[dir].push_back({tr.lambda_x(zr), tr.lambda_y(zr)});
-        orbit_halves[dir].push_back(tr.unknowns(zr));
-        const std::size_t hi = static_cast<std::size_t>(hit);
-        if (hi >= nf + nb) {  // the contact reached an end of its segment
-          halves[dir].push_back({tr.lambda_x(zr), tr.lambda_y(zr)});
-          orbit_halves[dir].push_back(tr.unknowns(zr));
-          const std::string what = d.extra() == Extra::contact_time ? "the grazing contact reaches an end of its flight"
-                                                                    : "the touch reaches an end of its stick";
-          curve.codim2.push_back(Codim2Point{tr.lambda_x(zr), tr.lambda_y(zr), e.kind, e.kind, what, std::nullopt});
-          why = "a codimension-two point: " + what;
-          break;
-        }
-        const EventFunction& f = hi < nf ? monitor.functions()[hi] : beyond_monitor->functions()[hi - nf];
-        const std::string side = hi < nf ? s.str() : e.next->str();
-        Codim2Point c2{tr.lambda_x(zr), tr.lambda_y(zr), e.kind, f.kind, f.what + " of " + side, std::nullopt};
-        if (is_terminal(f.kind)) {
-          Event m;
-          m.kind = f.kind;
-          m.value = c2.x;
-          m.where = f.where;
-          m.detail = f.what;
-          m.beta = f.beta;
-          m.at_end = f.at_end;
-          m.next = hi < nf ? monitor.next_structure(hi) : beyond_monitor->next_structure(hi - nf);
-          tr.at(zr);
-          if (hi < nf) {
-            m.unknowns = tr.unknowns(zr);
-            c2.meeting.emplace(s, m);
-          } else {
-            Event here = e;
-            here.unknowns = tr.unknowns(zr);
-            if (const auto b = orbit_beyond(tr.system(), here)) {
-              m.unknowns = b->second;
-              c2.meeting.emplace(b->first, m);
-            }
-          }
-        }
-        curve.codim2.push_back(c2);
-        why = "a codimension-two point: " + std::string(event_kind_name(f.kind)) + " (" + f.what + " of " + side + ") here too";
-        break;
-      }
-      const double x = tr.lambda_x(zn), y = tr.lambda_y(zn);
-      if (!w.contains(x, y)) {
-        halves[dir].push_back({x, y});
-        orbit_halves[dir].push_back(tr.unknowns(zn));
-        why = "the curve leaves the window";
-        break;
-      }
-      halves[dir].push_back({x, y});
-      orbit_halves[dir].push_back(tr.unknowns(zn));
-      zc = zn;
-      t = tn;
-      g = gn;
-      if (iters <= 2 && angle < 0.25 * o.max_angle) h = std::min(o.max_step, 1.6 * h);
-      else if (iters > 4 || angle > 0.5 * o.max_angle) h *= 0.6;
-    }
+    follow.half(dir, z, t0);
+    if (curve.end_causes[dir] == CurveEndCause::observer) break;
   }
-  for (auto it = halves[1].rbegin(); it != halves[1].rend(); ++it) curve.points.push_back(*it);
-  curve.points.push_back({tr.lambda_x(z), tr.lambda_y(z)});
-  curve.points.insert(curve.points.end(), halves[0].begin(), halves[0].end());
-  for (auto it = orbit_halves[1].rbegin(); it != orbit_halves[1].rend(); ++it) curve.orbits.push_back(*it);
-  curve.orbits.push_back(tr.unknowns(z));
-  curve.orbits.insert(curve.orbits.end(), orbit_halves[0].begin(), orbit_halves[0].end());
+  for (auto it = follow.points[1].rbegin(); it != follow.points[1].rend(); ++it) curve.points.push_back(*it);
+  curve.points.push_back({sys.lambda_x(z), sys.lambda_y(z)});
+  curve.points.insert(curve.points.end(), follow.points[0].begin(), follow.points[0].end());
+  for (auto it = follow.orbits[1].rbegin(); it != follow.orbits[1].rend(); ++it) curve.orbits.push_back(*it);
+  curve.orbits.push_back(sys.unknowns(z));
+  curve.orbits.insert(curve.orbits.end(), follow.orbits[0].begin(), follow.orbits[0].end());
   curve.start = e;
   curve.params = sys0.parameters();
   curve.window = w;
@@ -510,15 +594,16 @@ std::optional<double> refine_crossing(const EventCurve& c, std::size_t best, dou
   const auto ex = initial_extra(d, sys, e.unknowns);
   if (!ex) return std::nullopt;
   const double extra = *ex;
-  CurveTracker tr(sys, d, c.window, c.options);
-  const Eigen::VectorXd z0 = tr.scaled(e.unknowns, extra, c.points[best][0], c.points[best][1]);
-  Eigen::VectorXd target = tr.scaled(e.unknowns, extra, c.points[best][0], y);
+  AugmentedSystem as(sys, d, c.window);
+  ArclengthTracker tr(as, curve_corrector(c.options));
+  const Eigen::VectorXd z0 = as.scaled(e.unknowns, extra, c.points[best][0], c.points[best][1]);
+  Eigen::VectorXd target = as.scaled(e.unknowns, extra, c.points[best][0], y);
   Eigen::VectorXd ey = Eigen::VectorXd::Zero(tr.size());
   ey[tr.size() - 1] = 1.0;
   Eigen::VectorXd z = z0;
   z[tr.size() - 1] = target[tr.size() - 1];
   if (!tr.correct(z, target, ey, 1e-12)) return std::nullopt;
-  return tr.lambda_x(z);
+  return as.lambda_x(z);
 }
 
 }  // namespace stickslip

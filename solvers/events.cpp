@@ -44,36 +44,74 @@ std::string map_label(const Structure& s, std::size_t k) {
 }
 }  // namespace
 
+bool EventFunction::triggered(double before, double after) const {
+  const bool changed = trigger == Trigger::falling ? (before > 0.0 && after <= 0.0) : ((before > 0.0) != (after > 0.0));
+  if (!changed) return false;
+  const bool stability_test =
+      kind == EventKind::saddle_node || kind == EventKind::period_doubling || kind == EventKind::neimark_sacker;
+  return !stability_test || std::max(std::abs(before), std::abs(after)) < kPole;
+}
+
+namespace {
+
+std::optional<Structure> structure_beyond(const Structure& s, EventKind kind, std::size_t where, bool at_end, int beta) {
+  switch (kind) {
+    case EventKind::stick_onset: return insert_stick(s, where);
+    case EventKind::stick_vanishing:
+    case EventKind::flight_vanishing: return remove_map(s, where);
+    case EventKind::grazing:
+      if (at_end) return std::nullopt;
+      return split_flight(s, where);
+    case EventKind::period_doubling: return doubled(s);
+    case EventKind::inadmissible: return s.map(where) == 0 ? interrupt_stick(s, where, beta) : insert_flight(s, where, beta);
+    default: return std::nullopt;
+  }
+}
+
+}  // namespace
+
+EventFunction event_function(const Structure& s, EventKind kind, std::size_t where, std::string detail, bool at_end, int beta) {
+  EventFunction f;
+  f.kind = kind;
+  f.where = where;
+  f.detail = std::move(detail);
+  f.at_end = at_end;
+  f.beta = beta;
+  f.trigger = is_terminal(kind) ? Trigger::falling : Trigger::crossing;
+  if (kind != EventKind::range_end && kind != EventKind::fold && kind != EventKind::saddle_node &&
+      kind != EventKind::neimark_sacker)
+    f.next = structure_beyond(s, kind, where, at_end, beta);
+  return f;
+}
+
 EventMonitor::EventMonitor(const Structure& s) : s_(s) {
   const std::size_t n = s.size();
+  auto add = [&](EventKind kind, std::size_t k, std::string detail, bool at_end = false, int beta = 0) {
+    functions_.push_back(event_function(s, kind, k, std::move(detail), at_end, beta));
+  };
   for (std::size_t k = 0; k < n; ++k) {
     const int m = s.map(k), next = s.map(k + 1);
     if (m == 0) {
-      functions_.push_back({EventKind::stick_vanishing, k, "the stick " + map_label(s, k)});
+      add(EventKind::stick_vanishing, k, "the stick " + map_label(s, k));
       for (int beta = 1; beta <= 2; ++beta)
-        functions_.push_back({EventKind::inadmissible, k,
-                              "the stick " + map_label(s, k) + " is interrupted: F" + std::to_string(beta) +
-                                  " reaches 0 inside it",
-                              false, beta});
+        add(EventKind::inadmissible, k,
+            "the stick " + map_label(s, k) + " is interrupted: F" + std::to_string(beta) + " reaches 0 inside it", false, beta);
     } else {
-      functions_.push_back({EventKind::flight_vanishing, k, "the flight " + map_label(s, k)});
-      functions_.push_back({EventKind::grazing, k, "the flight " + map_label(s, k) + " touches y = V inside"});
-      functions_.push_back({EventKind::grazing, k, "the flight " + map_label(s, k) + " arrives tangentially", true});
-      if (next != 0 && next != m)
-        functions_.push_back({EventKind::stick_onset, k, "the crossing after " + map_label(s, k)});
+      add(EventKind::flight_vanishing, k, "the flight " + map_label(s, k));
+      add(EventKind::grazing, k, "the flight " + map_label(s, k) + " touches y = V inside");
+      add(EventKind::grazing, k, "the flight " + map_label(s, k) + " arrives tangentially", true);
+      if (next != 0 && next != m) add(EventKind::stick_onset, k, "the crossing after " + map_label(s, k));
       if (next == 0) {
         const int beta = 3 - m;  // the other domain: its force decides whether the mass sticks
-        functions_.push_back({EventKind::inadmissible, k,
-                              "the stick start after " + map_label(s, k) + " fails: F" + std::to_string(beta) +
-                                  " reaches 0",
-                              false, beta});
+        add(EventKind::inadmissible, k,
+            "the stick start after " + map_label(s, k) + " fails: F" + std::to_string(beta) + " reaches 0", false, beta);
       }
     }
   }
-  functions_.push_back({EventKind::fold, 0, "the branch"});
-  functions_.push_back({EventKind::saddle_node, 0, "an eigenvalue +1"});
-  functions_.push_back({EventKind::period_doubling, 0, "an eigenvalue -1"});
-  if (!s.has_stick()) functions_.push_back({EventKind::neimark_sacker, 0, "a complex pair on the unit circle"});
+  add(EventKind::fold, 0, "the branch");
+  add(EventKind::saddle_node, 0, "an eigenvalue +1");
+  add(EventKind::period_doubling, 0, "an eigenvalue -1");
+  if (!s.has_stick()) add(EventKind::neimark_sacker, 0, "a complex pair on the unit circle");
 }
 
 void EventMonitor::evaluate(const EquationSystem& sys, const Eigen::VectorXd& u, double tangent_lambda,
@@ -135,22 +173,6 @@ void EventMonitor::evaluate(const EquationSystem& sys, const Eigen::VectorXd& u,
       case EventKind::range_end: v = 1.0; break;
     }
     g[static_cast<Eigen::Index>(i)] = v;
-  }
-}
-
-std::optional<Structure> EventMonitor::next_structure(std::size_t i) const {
-  const EventFunction& f = functions_[i];
-  switch (f.kind) {
-    case EventKind::stick_onset: return insert_stick(s_, f.where);
-    case EventKind::stick_vanishing:
-    case EventKind::flight_vanishing: return remove_map(s_, f.where);
-    case EventKind::grazing:
-      if (f.at_end) return std::nullopt;
-      return split_flight(s_, f.where);
-    case EventKind::period_doubling: return doubled(s_);
-    case EventKind::inadmissible:
-      return s_.map(f.where) == 0 ? interrupt_stick(s_, f.where, f.beta) : insert_flight(s_, f.where, f.beta);
-    default: return std::nullopt;
   }
 }
 

@@ -152,11 +152,10 @@ std::vector<std::string> RegionMap::structures_at(double x, double y) const {
   return set;
 }
 
-RegionMap map_regions(const Parameters& p0, const RegionsOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
-  std::string why;
-  if (!o.is_valid(&why)) throw InputError(why);
-  const Window& w = o.window;
+namespace {
+
+// The window's corners must be valid parameters (the whole window then is, for the ranges allowed).
+void validate_corners(const Parameters& p0, const Window& w) {
   for (double x : {w.x0, w.x1})
     for (double y : {w.y0, w.y1}) {
       Parameters q = p0;
@@ -164,14 +163,15 @@ RegionMap map_regions(const Parameters& p0, const RegionsOptions& o) {
       q.set(w.y, y);
       q.validate();
     }
-  RegionMap map;
-  map.window = w;
-  map.params = p0;
-  // The lines: the scene's own y (when inside the window) and `lines` more spread over it.
+}
+
+// The lines: the scene's own y (when inside the window), `lines` more spread over it, and the
+// window's own edges, so that points near them are labelled from a line next to them.
+std::vector<double> line_values(const Parameters& p0, const RegionsOptions& o) {
+  const Window& w = o.window;
   std::vector<double> ys;
   const double y_scene = p0.get(w.y);
   if (o.scene_line && y_scene > w.y0 && y_scene < w.y1) ys.push_back(y_scene);
-  // The window's own edges too, so that points near them are labelled from a line next to them.
   for (int i = 0; i < o.lines; ++i) {
     const double f = (i + 0.5) / o.lines;
     ys.push_back(w.log_y() ? w.y0 * std::pow(w.y1 / w.y0, f) : w.y0 + f * (w.y1 - w.y0));
@@ -180,186 +180,290 @@ RegionMap map_regions(const Parameters& p0, const RegionsOptions& o) {
     ys.push_back(w.y0);
     ys.push_back(w.y1);
   }
-  AtlasOptions ao = o.atlas;
-  ao.param = w.x;
-  auto news = [&](double fraction, const std::string& line) {
-    if (o.progress) o.progress(Progress{fraction, line});
-  };
+  return ys;
+}
+
+// Whether curve c passes within 1e-4 (scaled coordinates) of (x, y).
+bool passes_near(const EventCurve& c, const Window& w, double x, double y) {
+  const double cx = coord(x, w.log_x()), cy = coord(y, w.log_y());
+  for (std::size_t i = 0; i + 1 < c.points.size(); ++i) {
+    const double ax = coord(c.points[i][0], w.log_x()), ay = coord(c.points[i][1], w.log_y());
+    const double bx = coord(c.points[i + 1][0], w.log_x()), by = coord(c.points[i + 1][1], w.log_y());
+    const double dx = bx - ax, dy = by - ay, len2 = dx * dx + dy * dy;
+    const double f = len2 > 0.0 ? std::clamp(((cx - ax) * dx + (cy - ay) * dy) / len2, 0.0, 1.0) : 0.0;
+    if (std::hypot(ax + f * dx - cx, ay + f * dy - cy) < 1e-4) return true;
+  }
+  return false;
+}
+
+// The simulator from rest; when it does not settle, four times longer: a motion that still
+// repeats nothing is not periodic (quasi-periodic, where the undamped domain keeps its free
+// oscillation), which is what "NM" (no periodic motion reaching y = V) predicts.
+SimulationResult simulate_from_rest(const Parameters& q) {
+  SimulateOptions so;
+  so.periods = 1000;
+  so.stop_when_settled = true;
+  SimulationResult r = simulate(q, State{0.0, q.V, 0.0}, so);
+  if (r.steady.kind == SteadyKind::unsettled) {
+    so.periods = 4000;
+    r = simulate(q, State{0.0, q.V, 0.0}, so);
+  }
+  return r;
+}
+
+// Why the simulator's `seen` differs from the map's `options` at q: by solving, at this point,
+// the structures the map predicts. One that is an admissible stable orbit here coexists with
+// what the simulator found from rest (or is approached so slowly that the simulation passed the
+// closure test first); one that is unstable through an eigenvalue below -1 has period-doubled
+// into it. "unexplained" otherwise.
+std::string explain(const std::vector<std::string>& options, const SimulationResult& r, const std::string& seen,
+                    const Parameters& q) {
+  if (seen == "not periodic") return "the simulation does not settle (" + r.steady.reason + ")";
+  if (options.empty()) return "the curves found do not decide this point (a curve ends at a codimension-two point nearby)";
+  const Structure found = Structure::from_maps(r.steady.maps, r.steady.periods);
+  for (const std::string& a : options) {
+    if (a == "NM") continue;
+    const Structure sa = Structure::parse(a.substr(0, a.find(',')));
+    SolveOptions so2;
+    so2.use_simulation = false;
+    const Orbit orb = solve(sa, q, so2);
+    if (!orb.ok()) continue;
+    const auto& l = orb.stability.eigenvalues;
+    std::ostringstream os;
+    if (orb.stability.stable && found == doubled(sa) && !distinct_doubled(found, r.steady, q)) {
+      os << "unsettled transient: the simulated " << seen << " is " << a << " traversed twice (its equations, seeded by the "
+         << "simulation, converge onto it); " << a << " is stable with |lambda| = " << orb.stability.spectral_radius
+         << ", so slowly attracting that the simulation's noise keeps the closure of one period above the tolerance";
+    } else if (orb.stability.stable) {
+      // Coexistence, or a slow transient that passed the closure test early: a long run from
+      // rest tells them apart.
+      SimulateOptions lo;
+      lo.periods = 16000;
+      const SimulationResult rl = simulate(q, State{0.0, q.V, 0.0}, lo);
+      const bool on_a = rl.steady.kind == SteadyKind::periodic && Structure::from_maps(rl.steady.maps, rl.steady.periods) == sa;
+      if (on_a || (rl.steady.kind == SteadyKind::unsettled && found == doubled(sa)))
+        os << "unsettled transient: " << a << " is an admissible stable orbit here (|lambda| = " << orb.stability.spectral_radius
+           << ") approached so slowly that " << seen << " passed the closure test first; a 16000-period run "
+           << (on_a ? "settles on " + a : "has not settled (" + rl.steady.reason + ")");
+      else
+        os << "coexistence: " << a << " is an admissible stable orbit here too (|lambda| = " << orb.stability.spectral_radius
+           << "); from rest the simulator settles on " << seen;
+    } else if (found == doubled(sa) && l[0].imag() == 0.0 && std::min(l[0].real(), l[1].real()) < -1.0) {
+      os << "period doubling: " << a << " exists here but is unstable (eigenvalue " << std::min(l[0].real(), l[1].real())
+         << "); the simulator settles on the doubled orbit " << seen;
+    } else {
+      continue;
+    }
+    return os.str();
+  }
+  return "unexplained";
+}
+
+// What the simulator settles on from rest at q: a structure's label, "NM", or "not periodic".
+std::string simulated_label(const SimulationResult& r) {
+  if (r.steady.kind == SteadyKind::periodic) return label_of(Structure::from_maps(r.steady.maps, r.steady.periods));
+  return r.steady.kind == SteadyKind::no_contact ? "NM" : "not periodic";
+}
+
+// The steps of a region map, in order; each returns false when the observer asked to stop.
+class RegionMapper {
+ public:
+  RegionMapper(const Parameters& p0, const RegionsOptions& o, RegionMap& map) : p0_(p0), o_(o), w_(o.window), map_(map) {
+    curve_options_ = o.curves;
+    curve_options_.progress = [this](const Progress& pr) { return forward(pr); };
+  }
+  bool atlas_lines();
+  bool curves_from_lines();
+  bool atlas_columns();
+  bool curves_from_codim2();
+  bool check();
+
+ private:
+  // The observer is asked until it says stop, and not after.
+  bool news(double fraction, std::string_view line) {
+    fraction_ = fraction;
+    stopped_ = stopped_ || stop_requested(o_.progress, fraction, line);
+    return !stopped_;
+  }
+  Control forward(const Progress& pr) { return news(fraction_, pr.news) ? Control::go : Control::stop; }
+  bool near_curve(double x, double y) const {
+    return std::any_of(map_.curves.begin(), map_.curves.end(), [&](const EventCurve& c) { return passes_near(c, w_, x, y); });
+  }
+  void curves_from(const Atlas& a, const Parameters& q, bool along_x);
+  void label_line(std::size_t j);
+  bool known_boundary(const Codim2Point& c2) const;
+  void check_point(double x, double y, CheckResult& ck) const;
+
+  const Parameters& p0_;
+  const RegionsOptions& o_;
+  const Window& w_;
+  RegionMap& map_;
+  EventCurveOptions curve_options_;
+  double fraction_ = 0.0;
+  bool stopped_ = false;
+};
+
+bool RegionMapper::atlas_lines() {
+  AtlasOptions ao = o_.atlas;
+  ao.param = w_.x;
+  ao.progress = [this](const Progress& pr) { return forward(pr); };
+  const std::vector<double> ys = line_values(p0_, o_);
   for (double y : ys) {
-    Parameters q = p0;
-    q.set(w.y, y);
-    map.line_values.push_back(y);
-    map.lines.push_back(map_range(q, {w.x0, w.x1}, ao));
-    news(0.4 * static_cast<double>(map.lines.size()) / static_cast<double>(ys.size()),
-         "atlas line " + std::string(param_name(w.y)) + " = " + std::to_string(y));
+    Parameters q = p0_;
+    q.set(w_.y, y);
+    map_.line_values.push_back(y);
+    map_.lines.push_back(map_range(q, {w_.x0, w_.x1}, ao));
+    if (!news(0.4 * static_cast<double>(map_.lines.size()) / static_cast<double>(ys.size()),
+              "atlas line " + std::string(param_name(w_.y)) + " = " + std::to_string(y)))
+      return false;
   }
-  // Every event on every line starts a curve, unless a curve found already passes through it
-  // (the same boundary seen from its other side, or from another line).
-  auto passes_near = [&](const EventCurve& c, double x, double y) {
-    const double cx = coord(x, w.log_x()), cy = coord(y, w.log_y());
-    for (std::size_t i = 0; i + 1 < c.points.size(); ++i) {
-      const double ax = coord(c.points[i][0], w.log_x()), ay = coord(c.points[i][1], w.log_y());
-      const double bx = coord(c.points[i + 1][0], w.log_x()), by = coord(c.points[i + 1][1], w.log_y());
-      const double dx = bx - ax, dy = by - ay, len2 = dx * dx + dy * dy;
-      const double f = len2 > 0.0 ? std::clamp(((cx - ax) * dx + (cy - ay) * dy) / len2, 0.0, 1.0) : 0.0;
-      if (std::hypot(ax + f * dx - cx, ay + f * dy - cy) < 1e-4) return true;
+  return true;
+}
+
+// Every event of atlas a (along x, or along y for a column) starts a curve, unless a curve found
+// already passes through it (the same boundary seen from its other side, or from another line).
+void RegionMapper::curves_from(const Atlas& a, const Parameters& q0, bool along_x) {
+  for (const AtlasBranch& b : a.branches)
+    for (const BranchEnd& e : b.branch.ends) {
+      const double x = along_x ? e.event.value : q0.get(w_.x), y = along_x ? q0.get(w_.y) : e.event.value;
+      if (e.event.kind == EventKind::range_end || near_curve(x, y)) continue;
+      Parameters q = q0;
+      q.set(w_.x, x);
+      q.set(w_.y, y);
+      const EquationSystem sys(b.branch.structure, q);
+      if (auto c = continue_event(sys, e.event, w_, curve_options_)) map_.curves.push_back(std::move(*c));
     }
-    return false;
-  };
-  auto near_curve = [&](double x, double y) {
-    return std::any_of(map.curves.begin(), map.curves.end(), [&](const EventCurve& c) { return passes_near(c, x, y); });
-  };
-  for (std::size_t j = 0; j < map.lines.size(); ++j) {
-    for (const AtlasBranch& b : map.lines[j].branches)
-      for (const BranchEnd& e : b.branch.ends) {
-        if (e.event.kind == EventKind::range_end || near_curve(e.event.value, map.line_values[j])) continue;
-        Parameters q = p0;
-        q.set(w.y, map.line_values[j]);
-        q.set(w.x, e.event.value);
-        const EquationSystem sys(b.branch.structure, q);
-        if (auto c = continue_event(sys, e.event, w, o.curves)) map.curves.push_back(std::move(*c));
-      }
-    // Labels: each stable branch at its middle, each stretch without contact.
-    for (const AtlasBranch& b : map.lines[j].branches) {
-      if (!b.branch.unstable.empty()) continue;
-      const double mid = w.log_x() ? std::sqrt(b.branch.low() * b.branch.high()) : 0.5 * (b.branch.low() + b.branch.high());
-      map.labels.push_back(RegionLabel{b.branch.structure.str(), mid, map.line_values[j]});
-    }
-    for (const auto& [lo, hi] : map.lines[j].no_contact)
-      map.labels.push_back(RegionLabel{"NM", w.log_x() ? std::sqrt(lo * hi) : 0.5 * (lo + hi), map.line_values[j]});
+}
+
+// Labels: each stable branch of line j at its middle, each stretch without contact.
+void RegionMapper::label_line(std::size_t j) {
+  for (const AtlasBranch& b : map_.lines[j].branches) {
+    if (!b.branch.unstable.empty()) continue;
+    const double mid = w_.log_x() ? std::sqrt(b.branch.low() * b.branch.high()) : 0.5 * (b.branch.low() + b.branch.high());
+    map_.labels.push_back(RegionLabel{b.branch.structure.str(), mid, map_.line_values[j]});
   }
-  // Atlases along x = const (columns) catch the curves that cross no line: they start curves
-  // from their events too, but do not label.
-  AtlasOptions ac = o.atlas;
-  ac.param = w.y;
-  for (int i = 0; i < o.columns; ++i) {
-    const double f = (i + 0.5) / o.columns;
-    const double x = w.log_x() ? w.x0 * std::pow(w.x1 / w.x0, f) : w.x0 + f * (w.x1 - w.x0);
-    Parameters q = p0;
-    q.set(w.x, x);
-    map.column_values.push_back(x);
-    news(0.4 + 0.3 * (i + 1.0) / o.columns, "atlas column " + std::string(param_name(w.x)) + " = " + std::to_string(x) + ", " +
-                                                std::to_string(map.curves.size()) + " curves");
-    const Atlas a = map_range(q, {w.y0, w.y1}, ac);
-    for (const AtlasBranch& b : a.branches)
-      for (const BranchEnd& e : b.branch.ends) {
-        if (e.event.kind == EventKind::range_end || near_curve(x, e.event.value)) continue;
-        q.set(w.y, e.event.value);
-        const EquationSystem sys(b.branch.structure, q);
-        if (auto c = continue_event(sys, e.event, w, o.curves)) map.curves.push_back(std::move(*c));
-      }
+  for (const auto& [lo, hi] : map_.lines[j].no_contact)
+    map_.labels.push_back(RegionLabel{"NM", w_.log_x() ? std::sqrt(lo * hi) : 0.5 * (lo + hi), map_.line_values[j]});
+}
+
+bool RegionMapper::curves_from_lines() {
+  for (std::size_t j = 0; j < map_.lines.size(); ++j) {
+    Parameters q = p0_;
+    q.set(w_.y, map_.line_values[j]);
+    curves_from(map_.lines[j], q, true);
+    label_line(j);
+    if (!news(0.4, std::to_string(map_.curves.size()) + " curves")) return false;
   }
-  // At a codimension-two point a second boundary meets the curve: continue it from there, unless
-  // a curve of the same boundary (between the same two structures, seen from either side: a stick
-  // onset of one is a stick vanishing of the other) passes there.
-  for (std::size_t i = 0; i < map.curves.size() && map.curves.size() < kMaxCurves; ++i)
-    for (std::size_t j = 0; j < map.curves[i].codim2.size(); ++j) {
-      const Codim2Point c2 = map.curves[i].codim2[j];
+  return true;
+}
+
+// Atlases along x = const (columns) catch the curves that cross no line: they start curves from
+// their events too, but do not label.
+bool RegionMapper::atlas_columns() {
+  AtlasOptions ac = o_.atlas;
+  ac.param = w_.y;
+  ac.progress = [this](const Progress& pr) { return forward(pr); };
+  for (int i = 0; i < o_.columns; ++i) {
+    const double f = (i + 0.5) / o_.columns;
+    const double x = w_.log_x() ? w_.x0 * std::pow(w_.x1 / w_.x0, f) : w_.x0 + f * (w_.x1 - w_.x0);
+    Parameters q = p0_;
+    q.set(w_.x, x);
+    map_.column_values.push_back(x);
+    if (!news(0.4 + 0.3 * (i + 1.0) / o_.columns, "atlas column " + std::string(param_name(w_.x)) + " = " +
+                                                     std::to_string(x) + ", " + std::to_string(map_.curves.size()) + " curves"))
+      return false;
+    curves_from(map_range(q, {w_.y0, w_.y1}, ac), q, false);
+  }
+  return true;
+}
+
+// Whether a curve of the same boundary (between the same two structures, seen from either side:
+// a stick onset of one is a stick vanishing of the other) passes through the point.
+bool RegionMapper::known_boundary(const Codim2Point& c2) const {
+  const auto& [on, e] = *c2.meeting;
+  return std::any_of(map_.curves.begin(), map_.curves.end(), [&](const EventCurve& c) {
+    const bool same = (c.structure == on && c.beyond == e.next) || (e.next && c.structure == *e.next && c.beyond && *c.beyond == on);
+    return same && passes_near(c, w_, c2.x, c2.y);
+  });
+}
+
+// At a codimension-two point a second boundary meets the curve: continue it from there, unless
+// it is known.
+bool RegionMapper::curves_from_codim2() {
+  for (std::size_t i = 0; i < map_.curves.size() && map_.curves.size() < kMaxCurves; ++i) {
+    for (std::size_t j = 0; j < map_.curves[i].codim2.size(); ++j) {
+      const Codim2Point c2 = map_.curves[i].codim2[j];
       if (!c2.meeting) continue;
       const auto& [on, e] = *c2.meeting;
       // Families of ever longer words (the atlas stops them at its maximum word) stop here too.
-      if (on.size() > o.atlas.max_word || (e.next && e.next->size() > o.atlas.max_word)) continue;
-      const bool known = std::any_of(map.curves.begin(), map.curves.end(), [&](const EventCurve& c) {
-        const bool same = (c.structure == on && c.beyond == e.next) || (e.next && c.structure == *e.next && c.beyond && *c.beyond == on);
-        return same && passes_near(c, c2.x, c2.y);
-      });
-      if (known) continue;
-      Parameters q = p0;
-      q.set(w.x, c2.x);
-      q.set(w.y, c2.y);
+      if (on.size() > o_.atlas.max_word || (e.next && e.next->size() > o_.atlas.max_word)) continue;
+      if (known_boundary(c2)) continue;
+      Parameters q = p0_;
+      q.set(w_.x, c2.x);
+      q.set(w_.y, c2.y);
       if (!q.is_valid(nullptr)) continue;
       const EquationSystem sys(on, q);
       // A boundary that cannot be followed a step from the meeting point adds nothing to the map.
-      if (auto c = continue_event(sys, e, w, o.curves); c && c->points.size() >= 2) map.curves.push_back(std::move(*c));
+      if (auto c = continue_event(sys, e, w_, curve_options_); c && c->points.size() >= 2) map_.curves.push_back(std::move(*c));
     }
-  if (o.check_points > 0) {
-    CheckResult ck;
-    std::mt19937 gen(o.seed);
-    std::uniform_real_distribution<double> U(0.0, 1.0);
-    for (int i = 0; i < o.check_points; ++i) {
-      if (i % 25 == 0) news(0.8 + 0.2 * i / o.check_points, "check: " + std::to_string(i) + " points simulated");
-      const double fx = U(gen), fy = U(gen);
-      const double x = w.log_x() ? w.x0 * std::pow(w.x1 / w.x0, fx) : w.x0 + fx * (w.x1 - w.x0);
-      const double y = w.log_y() ? w.y0 * std::pow(w.y1 / w.y0, fy) : w.y0 + fy * (w.y1 - w.y0);
-      Parameters q = p0;
-      q.set(w.x, x);
-      q.set(w.y, y);
-      // The simulator from rest; when it does not settle, four times longer: a motion that still
-      // repeats nothing is not periodic (quasi-periodic, where the undamped domain keeps its free
-      // oscillation), which is what "NM" (no periodic motion reaching y = V) predicts.
-      SimulateOptions so;
-      so.periods = 1000;
-      so.stop_when_settled = true;
-      SimulationResult r = simulate(q, State{0.0, q.V, 0.0}, so);
-      if (r.steady.kind == SteadyKind::unsettled) {
-        so.periods = 4000;
-        r = simulate(q, State{0.0, q.V, 0.0}, so);
-      }
-      const bool periodic = r.steady.kind == SteadyKind::periodic;
-      const std::string seen = periodic ? label_of(Structure::from_maps(r.steady.maps, r.steady.periods))
-                               : r.steady.kind == SteadyKind::no_contact ? "NM"
-                                                                          : "not periodic";
-      const std::vector<std::string> options = map.structures_at(x, y);
-      ++ck.points;
-      const bool nm = std::find(options.begin(), options.end(), "NM") != options.end();
-      if (std::find(options.begin(), options.end(), seen) != options.end() || (nm && seen == "not periodic")) {
-        ++ck.agree;
-        continue;
-      }
-      std::string predicted;
-      for (const std::string& o : options) predicted += (predicted.empty() ? "" : " or ") + o;
-      CheckResult::Disagreement d{x, y, predicted.empty() ? "undecided" : predicted, seen, ""};
-      // Explained by solving, at this point, the structures the map predicts: one that is an
-      // admissible stable orbit here coexists with what the simulator found from rest; one that is
-      // unstable through an eigenvalue below -1 has period-doubled into it.
-      if (seen == "not periodic") {
-        d.explanation = "the simulation does not settle (" + r.steady.reason + ")";
-      } else if (options.empty()) {
-        d.explanation = "the curves found do not decide this point (a curve ends at a codimension-two point nearby)";
-      } else {
-        d.explanation = "unexplained";
-        const Structure found = Structure::from_maps(r.steady.maps, r.steady.periods);
-        for (const std::string& a : options) {
-          if (a == "NM") continue;
-          const Structure sa = Structure::parse(a.substr(0, a.find(',')));
-          SolveOptions so2;
-          so2.use_simulation = false;
-          const Orbit orb = solve(sa, q, so2);
-          if (!orb.ok()) continue;
-          const auto& l = orb.stability.eigenvalues;
-          std::ostringstream os;
-          if (orb.stability.stable && found == doubled(sa) && !distinct_doubled(found, r.steady, q)) {
-            os << "unsettled transient: the simulated " << seen << " is " << a << " traversed twice (its equations, seeded by the "
-               << "simulation, converge onto it); " << a << " is stable with |lambda| = " << orb.stability.spectral_radius
-               << ", so slowly attracting that the simulation's noise keeps the closure of one period above the tolerance";
-          } else if (orb.stability.stable) {
-            // Coexistence, or a slow transient that passed the closure test early: a long run
-            // from rest tells them apart.
-            SimulateOptions lo;
-            lo.periods = 16000;
-            const SimulationResult rl = simulate(q, State{0.0, q.V, 0.0}, lo);
-            const bool on_a = rl.steady.kind == SteadyKind::periodic && Structure::from_maps(rl.steady.maps, rl.steady.periods) == sa;
-            if (on_a || (rl.steady.kind == SteadyKind::unsettled && found == doubled(sa)))
-              os << "unsettled transient: " << a << " is an admissible stable orbit here (|lambda| = " << orb.stability.spectral_radius
-                 << ") approached so slowly that " << seen << " passed the closure test first; a 16000-period run "
-                 << (on_a ? "settles on " + a : "has not settled (" + rl.steady.reason + ")");
-            else
-              os << "coexistence: " << a << " is an admissible stable orbit here too (|lambda| = " << orb.stability.spectral_radius
-                 << "); from rest the simulator settles on " << seen;
-          } else if (found == doubled(sa) && l[0].imag() == 0.0 && std::min(l[0].real(), l[1].real()) < -1.0) {
-            os << "period doubling: " << a << " exists here but is unstable (eigenvalue "
-               << std::min(l[0].real(), l[1].real()) << "); the simulator settles on the doubled orbit " << seen;
-          } else {
-            continue;
-          }
-          d.explanation = os.str();
-          break;
-        }
-      }
-      ck.disagreements.push_back(d);
-    }
-    map.check = ck;
+    if (!news(0.7 + 0.1 * static_cast<double>(i + 1) / static_cast<double>(map_.curves.size()),
+              std::to_string(map_.curves.size()) + " curves"))
+      return false;
   }
+  return true;
+}
+
+void RegionMapper::check_point(double x, double y, CheckResult& ck) const {
+  Parameters q = p0_;
+  q.set(w_.x, x);
+  q.set(w_.y, y);
+  const SimulationResult r = simulate_from_rest(q);
+  const std::string seen = simulated_label(r);
+  const std::vector<std::string> options = map_.structures_at(x, y);
+  ++ck.points;
+  const bool nm = std::find(options.begin(), options.end(), "NM") != options.end();
+  if (std::find(options.begin(), options.end(), seen) != options.end() || (nm && seen == "not periodic")) {
+    ++ck.agree;
+    return;
+  }
+  std::string predicted;
+  for (const std::string& s : options) predicted += (predicted.empty() ? "" : " or ") + s;
+  ck.disagreements.push_back(CheckResult::Disagreement{x, y, predicted.empty() ? "undecided" : predicted, seen, explain(options, r, seen, q)});
+}
+
+bool RegionMapper::check() {
+  CheckResult ck;
+  std::mt19937 gen(o_.seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  bool complete = true;
+  for (int i = 0; i < o_.check_points; ++i) {
+    if (i % 25 == 0 && !news(0.8 + 0.2 * i / o_.check_points, "check: " + std::to_string(i) + " points simulated")) {
+      complete = false;
+      break;
+    }
+    const double fx = U(gen), fy = U(gen);
+    const double x = w_.log_x() ? w_.x0 * std::pow(w_.x1 / w_.x0, fx) : w_.x0 + fx * (w_.x1 - w_.x0);
+    const double y = w_.log_y() ? w_.y0 * std::pow(w_.y1 / w_.y0, fy) : w_.y0 + fy * (w_.y1 - w_.y0);
+    check_point(x, y, ck);
+  }
+  map_.check = ck;
+  return complete;
+}
+
+}  // namespace
+
+RegionMap map_regions(const Parameters& p0, const RegionsOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string why;
+  if (!o.is_valid(&why)) throw InputError(why);
+  validate_corners(p0, o.window);
+  RegionMap map;
+  map.window = o.window;
+  map.params = p0;
+  RegionMapper mapper(p0, o, map);
+  const bool complete = mapper.atlas_lines() && mapper.curves_from_lines() && mapper.atlas_columns() &&
+                        mapper.curves_from_codim2() && (o.check_points == 0 || mapper.check());
+  map.end = complete ? RegionMapEnd::complete : RegionMapEnd::stopped;
   map.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return map;
 }

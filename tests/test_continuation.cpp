@@ -266,3 +266,22 @@ BOOST_AUTO_TEST_CASE(the_rewrites_name_the_structures_beyond) {
   BOOST_TEST(!remove_map(Structure::parse("20"), 1).has_value());       // only a stick is left
   BOOST_TEST(!remove_map(Structure::parse("20"), 0).has_value());       // a lone flight: no contact
 }
+
+// The caller watches each accepted point and stops the run: it ends normally, keeps the points
+// found, and says by its cause that the observer stopped it (the up direction is not started).
+BOOST_AUTO_TEST_CASE(an_observer_watches_and_stops_a_branch) {
+  ContinuationOptions o;
+  int seen = 0;
+  o.on_point = [&](const BranchPoint& p) {
+    BOOST_TEST(p.unknowns.size() == 4);
+    return ++seen == 5 ? Control::stop : Control::go;
+  };
+  const Branch b = run("21", 4.0, o);
+  BOOST_REQUIRE_MESSAGE(b.ok, b.reason);
+  BOOST_TEST(seen == 5);
+  BOOST_REQUIRE(b.ends.size() == 1u);
+  BOOST_TEST((b.ends[0].cause == BranchEndCause::observer));
+  BOOST_TEST(b.points.size() == 6u);  // the five watched and the start
+  const Branch full = run("21", 4.0);
+  BOOST_TEST((full.ends[0].cause == BranchEndCause::event && full.ends[1].cause == BranchEndCause::event));
+}

@@ -234,3 +234,17 @@ BOOST_AUTO_TEST_CASE(bad_windows_are_refused) {
   o.lines = -1;
   BOOST_CHECK_THROW(map_regions(Parameters::paper(), o), InputError);
 }
+
+// A region map stopped by its observer ends normally with what it found, and says so.
+BOOST_AUTO_TEST_CASE(an_observer_stops_a_region_map) {
+  RegionsOptions o;
+  o.window = kFig16b;
+  int calls = 0;
+  o.progress = [&](const Progress&) { return ++calls >= 3 ? Control::stop : Control::go; };
+  const RegionMap m = map_regions(Parameters::paper(), o);
+  BOOST_TEST((m.end == RegionMapEnd::stopped));
+  BOOST_TEST(calls == 3);
+  BOOST_TEST(m.lines.size() < 15u);  // stopped among the atlas lines
+  const RegionMap full = map_of(kFig16b, true);
+  BOOST_TEST((full.end == RegionMapEnd::complete));
+}

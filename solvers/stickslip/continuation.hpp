@@ -28,6 +28,7 @@ struct BranchPoint {
   double value = 0.0;  // the parameter
   Eigen::VectorXd unknowns;
   Stability stability;
+  bool bifurcation = false;  // a local bifurcation located on the branch (fold, PD, SN, NS)
 };
 
 struct ContinuationOptions {
@@ -52,9 +53,20 @@ struct ContinuationOptions {
   bool is_valid(std::string* why) const;
 };
 
+// Why a direction of a branch ended.
+enum class BranchEndCause {
+  event,       // a structural event, or a bound (range-end)
+  observer,    // on_point or progress asked to stop
+  min_step,    // the step fell below the minimum (the branch turns too sharply)
+  corrector,   // the corrector failed: the parameter leaves the valid set, or the equations are singular
+  step_limit,  // max_steps were taken
+  no_start,    // the event functions cannot be evaluated at the start
+};
+
 struct BranchEnd {
   Direction direction = Direction::up;
-  Event event;
+  BranchEndCause cause = BranchEndCause::event;
+  Event event;  // a range-end event for every cause but `event`
   // "up: stick-onset at omega = 52.5997... (the crossing after P1 (map 1)) -> 201"
   std::string brief(Param p) const;
 };

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "stickslip/events.hpp"
+#include "stickslip/observer.hpp"
 
 namespace stickslip {
 
@@ -34,6 +35,21 @@ struct EventCurveOptions {
   double max_angle = 0.2;
   double tolerance = 1e-10;    // residual of the curve points; codim-2 points to this in the parameters
   int max_points = 4000;       // per direction
+  int max_corrector_iterations = 10;
+  int target_iterations = 3;   // fewer grow the step, more shrink it (arclength.hpp's StepControl)
+  ProgressObserver progress;   // now and then while a curve is followed; may stop it
+
+  bool is_valid(std::string* why) const;
+};
+
+// Why a direction of an event curve ended.
+enum class CurveEndCause {
+  window,             // the curve leaves the window
+  codim2,             // a codimension-two point
+  inadmissible_side,  // the structure is not admissible on this side of a codimension-two start
+  min_step,           // the curve cannot be followed further
+  point_limit,        // max_points were reached
+  observer,           // the progress observer asked to stop
 };
 
 struct Codim2Point {
@@ -54,6 +70,7 @@ struct EventCurve {
   std::vector<Eigen::VectorXd> orbits;           // the orbit (unknowns of `structure`) at each point
   std::vector<Codim2Point> codim2;
   std::string ends[2];             // why each direction stopped
+  CurveEndCause end_causes[2] = {CurveEndCause::point_limit, CurveEndCause::point_limit};
   // What it was continued from, so that it can be refined later (curve_crossings).
   Event start;
   Parameters params;

@@ -47,13 +47,32 @@ std::string_view event_kind_name(EventKind k);
 // Whether the event ends the orbit's structure (and so the branch in that direction).
 bool is_terminal(EventKind k);
 
+// How a function's zero shows between two consecutive values: a structural function leaves its
+// positive values (falling); a test function of a local bifurcation changes sign either way.
+enum class Trigger { falling, crossing };
+
+// An event function, as data (Drake's witness functions): the scalar's kind and where it looks,
+// a description, its trigger, and the payload, the structure beyond its zero.
 struct EventFunction {
-  EventKind kind;
+  EventKind kind = EventKind::range_end;
   std::size_t where = 0;  // the map (or the junction after it) the function watches
-  std::string what;       // "the stick P0 (map 2)" and so on
+  std::string detail;     // "the stick P0 (map 2)" and so on
   bool at_end = false;    // a grazing at the flight's end point (its arrival), not inside
   int beta = 0;           // for the inadmissible kinds: the domain whose force reaches zero
+  std::optional<Structure> next;  // the structure beyond the zero, when a rewrite names one
+  Trigger trigger = Trigger::falling;
+
+  // The one trigger rule: whether the function has a zero between consecutive values `before`
+  // and `after`. The stability test functions (det DP ± tr DP + 1, det DP - 1) also change sign
+  // through a pole, where DP is unbounded (a segment's end turning tangential): only a change
+  // between moderate values, below kPole, is a zero.
+  bool triggered(double before, double after) const;
+  static constexpr double kPole = 1e4;
 };
+
+// The event function of `kind` at `where`, its trigger and payload filled in for structure s.
+EventFunction event_function(const Structure& s, EventKind kind, std::size_t where, std::string detail, bool at_end = false,
+                             int beta = 0);
 
 class EventMonitor {
  public:
@@ -66,25 +85,19 @@ class EventMonitor {
                 Stability* st = nullptr) const;
 
   // The structure beyond function i's zero, when a rewrite names one.
-  std::optional<Structure> next_structure(std::size_t i) const;
+  const std::optional<Structure>& next_structure(std::size_t i) const { return functions_[i].next; }
 
  private:
   Structure s_;
   std::vector<EventFunction> functions_;
 };
 
-// An event located on a branch.
-struct Event {
-  EventKind kind = EventKind::range_end;
+// An event located on a branch: the function that vanished (its detail may say more), and where.
+struct Event : EventFunction {
   double value = 0.0;          // the parameter there
   double bracket = 0.0;        // |Δparameter| of the final bracket
   Eigen::VectorXd unknowns;    // the orbit there
-  std::size_t where = 0;
-  std::string detail;
-  std::optional<Structure> next;  // the structure beyond, when known
   int direction = 1;           // +1 found continuing up, -1 down
-  int beta = 0;                // the event function's domain (the inadmissible kinds)
-  bool at_end = false;         // a grazing at a flight's end point
 };
 
 // The orbit of the structure beyond event e, at the event: e's orbit rewritten as its word is

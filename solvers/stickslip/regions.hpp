@@ -47,8 +47,12 @@ struct CheckResult {
   double rate() const { return points ? double(agree) / points : 1.0; }
 };
 
+// Whether a region map ran to its end or was stopped by its observer (keeping what it found).
+enum class RegionMapEnd { complete, stopped };
+
 struct RegionMap {
   Window window;
+  RegionMapEnd end = RegionMapEnd::complete;
   Parameters params;
   std::vector<EventCurve> curves;
   std::vector<RegionLabel> labels;
