@@ -15,8 +15,19 @@ bool ContinuationOptions::is_valid(std::string* why) const {
     if (why) *why = "continue: " + m;
     return false;
   };
+  auto text = [](double v) {
+    std::ostringstream os;
+    os << v;
+    return os.str();
+  };
   if (!(tolerance > 0.0 && tolerance < 1.0)) return fail("the event tolerance must be in (0, 1)");
+  if (tolerance < kEventToleranceFloor)
+    return fail("the event tolerance " + text(tolerance) + " is below " + text(kEventToleranceFloor) +
+                ", the floor double precision can deliver (a parameter near 100 is resolved to 1.4e-14, and corrected points to rounding)");
   if (!(corrector_tolerance > 0.0 && corrector_tolerance < 1e-3)) return fail("the corrector tolerance must be in (0, 1e-3)");
+  if (corrector_tolerance < kResidualToleranceFloor)
+    return fail("the corrector tolerance " + text(corrector_tolerance) + " is below " + text(kResidualToleranceFloor) +
+                ", the floor of a scaled residual in double precision");
   if (!(min_step > 0.0 && min_step <= initial_step && initial_step <= max_step && std::isfinite(max_step)))
     return fail("steps must satisfy 0 < min step <= initial step <= max step");
   if (!(max_angle > 0.0 && max_angle < 1.5)) return fail("the maximum angle must be in (0, 1.5) radians");
@@ -187,6 +198,7 @@ class Trace {
 
  private:
   bool admit(ArcStep& st) { return c_.events(st.zeta, st.tangent, g_new_, &st_new_); }
+  bool point_at(const Eigen::VectorXd& ta, double s, Eigen::VectorXd& z);
   Control on_step(const ArcStep& st);
   std::optional<Located> locate(const Eigen::VectorXd& ta, double h, std::size_t i, double ga, double gb);
   std::vector<Located> sign_changes(const ArcStep& st);
@@ -197,7 +209,7 @@ class Trace {
   void end_at(const Located& stop);
   bool end_if_inadmissible(const ArcStep& st);
   void finish(EventKind k, const Eigen::VectorXd& z, std::string detail);
-  void record_end();
+  void record_end(double s);
 
   BranchCurve& c_;
   ArclengthTracker& tr_;
@@ -220,10 +232,21 @@ void Trace::finish(EventKind k, const Eigen::VectorXd& z, std::string detail) {
   end_.event.direction = sign_;
 }
 
-// The end point joins the branch, and its event the branch's events.
-void Trace::record_end() {
-  c_.at(end_.event.value);
-  points_.push_back(BranchPoint{end_.event.value, end_.event.unknowns, stability(c_.system(), end_.event.unknowns)});
+// The end point joins the branch, and its event the branch's events. At a structural event the
+// orbit holds a segment of zero length (or a tangency) where DP is a degenerate 0/0 limit that
+// rounding sends anywhere: the end takes the limit from inside the branch instead, DP
+// extrapolated linearly from two points just before it (at s - δ and s - 2δ, δ = 1e-4 s).
+void Trace::record_end(double s) {
+  Stability st = c_.stability_at(c_.scaled(end_.event.unknowns, end_.event.value));
+  if (end_.event.kind != EventKind::range_end && s > 0.0) {
+    Eigen::VectorXd z1, z2;
+    const double delta = 1e-4 * s;
+    if (point_at(t_, s - delta, z1) && point_at(t_, s - 2.0 * delta, z2)) {
+      const Eigen::Matrix2d DP = 2.0 * c_.stability_at(z1).DP - c_.stability_at(z2).DP;
+      if (DP.allFinite()) st = stability_of(DP);
+    }
+  }
+  points_.push_back(BranchPoint{end_.event.value, end_.event.unknowns, st});
   events_.push_back(end_.event);
 }
 
@@ -303,12 +326,19 @@ Control Trace::on_step(const ArcStep& st) {
   return Control::stop;
 }
 
+// The branch point at arclength s from the last accepted point along ta, corrected to rounding
+// (locate_tol_); where the equations are nearly singular (a fold that is also an end, a segment
+// of zero length) rounding stops Newton short of it, and the branch's own tolerance is taken.
+bool Trace::point_at(const Eigen::VectorXd& ta, double s, Eigen::VectorXd& z) {
+  return tr_.point_at(zeta_, ta, s, locate_tol_, z) || tr_.point_at(zeta_, ta, s, o_.corrector_tolerance, z);
+}
+
 // The zero of watched function i between s = 0 (value ga) and s = h (value gb), by the Illinois
 // variant of regula falsi on corrected branch points.
 std::optional<Located> Trace::locate(const Eigen::VectorXd& ta, double h, std::size_t i, double ga, double gb) {
   double sl = 0.0, sr = h, gl = ga, gr = gb;
   Eigen::VectorXd zl = zeta_, zr, z;
-  if (!tr_.point_at(zeta_, ta, h, locate_tol_, zr)) return std::nullopt;
+  if (!point_at(ta, h, zr)) return std::nullopt;
   int side = 0;
   Located out;
   out.function = i;
@@ -323,9 +353,9 @@ std::optional<Located> Trace::locate(const Eigen::VectorXd& ta, double h, std::s
     double s = sr - gr * (sr - sl) / (gr - gl);
     if (!(s > sl && s < sr)) s = 0.5 * (sl + sr);
     // Only corrected points count: where the corrector fails, try the bracket's middle instead.
-    if (!tr_.point_at(zeta_, ta, s, locate_tol_, z)) {
+    if (!point_at(ta, s, z)) {
       s = 0.5 * (sl + sr);
-      if (!tr_.point_at(zeta_, ta, s, locate_tol_, z)) return std::nullopt;
+      if (!point_at(ta, s, z)) return std::nullopt;
     }
     Eigen::VectorXd t, g;
     if (!tr_.tangent(z, ta, t) || !c_.events(z, t, g, nullptr)) return std::nullopt;
@@ -424,7 +454,7 @@ void Trace::end_at(const Located& stop) {
   end_.event.bracket = stop.bracket;
   const std::string detail = end_.event.detail;
   finish(end_.event.kind, stop.zeta, detail);
-  record_end();
+  record_end(stop.s);
 }
 
 // A structural change that no event function watches: bisect the admissibility itself.
@@ -460,7 +490,7 @@ bool Trace::end_if_inadmissible(const ArcStep& st) {
       break;
     }
   end_.event.bracket = spread(b.zl, b.zr);
-  record_end();
+  record_end(b.sr);
   return true;
 }
 
@@ -475,7 +505,12 @@ std::vector<std::pair<double, double>> unstable_intervals(const std::vector<Bran
     // An end point alone is the orbit at its terminal event, where a segment of zero length makes
     // DP degenerate: not a stretch of instability.
     if (i == j && (i == 0 || i + 1 == points.size())) continue;
-    out.emplace_back(std::min(a, points[j].value), std::max(a, points[j].value));
+    // A bifurcation point alone is where an eigenvalue touches the unit circle, not a stretch.
+    if (i == j && points[i].bifurcation) continue;
+    // A stretch starts and ends at the located bifurcations next to it.
+    const double b = j + 1 < points.size() && points[j + 1].bifurcation ? points[j + 1].value : points[j].value;
+    const double c = i > 0 && points[i - 1].bifurcation ? points[i - 1].value : a;
+    out.emplace_back(std::min(c, b), std::max(c, b));
     i = j;
   }
   return out;

@@ -6,8 +6,10 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 #include "stickslip/arclength.hpp"
+#include "stickslip/continuation.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/flight_map.hpp"
 #include "stickslip/stick_map.hpp"
@@ -518,6 +520,11 @@ bool EventCurveOptions::is_valid(std::string* why) const {
     return fail("steps must satisfy 0 < min step <= initial step <= max step");
   if (!(max_angle > 0.0 && max_angle < 1.5)) return fail("the maximum angle must be in (0, 1.5) radians");
   if (!(tolerance > 0.0 && tolerance < 1e-3)) return fail("the tolerance must be in (0, 1e-3)");
+  if (tolerance < kEventToleranceFloor) {
+    std::ostringstream os;
+    os << "the tolerance " << tolerance << " is below " << kEventToleranceFloor << ", the floor double precision can deliver";
+    return fail(os.str());
+  }
   if (max_points < 1) return fail("the point limit must be positive");
   if (max_corrector_iterations < 2 || max_corrector_iterations > 100) return fail("corrector iterations must be in [2, 100]");
   if (target_iterations < 1 || target_iterations >= max_corrector_iterations) return fail("target iterations must be in [1, max corrector iterations)");

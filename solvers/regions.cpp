@@ -68,6 +68,7 @@ bool RegionsOptions::is_valid(std::string* why) const {
   if (lines < 0 || lines > 200) return fail("--lines " + std::to_string(lines) + " must be in [0, 200]");
   if (columns < 0 || columns > 200) return fail("--columns " + std::to_string(columns) + " must be in [0, 200]");
   if (check_points < 0 || check_points > 1000000) return fail("--check " + std::to_string(check_points) + " must be in [0, 1e6]");
+  if (!curves.is_valid(why)) return false;
   return atlas.is_valid(why);
 }
 

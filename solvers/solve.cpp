@@ -1,5 +1,7 @@
 #include "stickslip/solve.hpp"
 
+#include <sstream>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,6 +17,11 @@ bool SolveOptions::is_valid(std::string* why) const {
     return false;
   };
   if (!(tolerance > 0.0 && tolerance < 1.0)) return fail("solve: tolerance must be in (0, 1)");
+  if (tolerance < 1e-14) {  // continuation.hpp's kResidualToleranceFloor
+    std::ostringstream os;
+    os << "solve: the tolerance " << tolerance << " is below 1e-14, the floor of a scaled residual in double precision";
+    return fail(os.str());
+  }
   std::string w;
   if (!newton.is_valid(&w)) return fail("solve: " + w);
   if (!ceres.is_valid(&w)) return fail("solve: " + w);

@@ -56,3 +56,6 @@ target_include_directories(make_engine_reference PRIVATE ${CMAKE_CURRENT_SOURCE_
 stickslip_test(test_identical_outputs)
 target_compile_definitions(test_identical_outputs PRIVATE STICKSLIP_BINARY="$<TARGET_FILE:stickslip_cli>")
 add_dependencies(test_identical_outputs stickslip_cli)
+stickslip_test(test_engine_cli)
+target_compile_definitions(test_engine_cli PRIVATE STICKSLIP_BINARY="$<TARGET_FILE:stickslip_cli>")
+add_dependencies(test_engine_cli stickslip_cli)

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "stickslip/continuation.hpp"
+#include "stickslip/event_curve.hpp"
 #include "stickslip/rewrite.hpp"
 #include "stickslip/simulator.hpp"
 
@@ -284,4 +285,106 @@ BOOST_AUTO_TEST_CASE(an_observer_watches_and_stops_a_branch) {
   BOOST_TEST(b.points.size() == 6u);  // the five watched and the start
   const Branch full = run("21", 4.0);
   BOOST_TEST((full.ends[0].cause == BranchEndCause::event && full.ends[1].cause == BranchEndCause::event));
+}
+
+// Issue 12, item 4: on the 20 branch at A0 = 16.2433 the stick vanishes where the branch folds;
+// the points located on, corrected to rounding, could not be reached there and the end was
+// reported as "inadmissible", located to 1.1e-7 only. It is the stick's vanishing, to --tol.
+BOOST_AUTO_TEST_CASE(an_end_at_a_fold_is_located_to_the_tolerance) {
+  Parameters p = Parameters::paper();
+  p.A0 = 16.2433;
+  const Branch b = run("20", 1.69753, {}, p);
+  const BranchEnd& up = end_of(b, Direction::up);
+  BOOST_TEST(event_kind_name(up.event.kind) == "stick-vanishing");
+  BOOST_TEST(up.event.bracket <= 1e-10);
+  BOOST_TEST(std::abs(up.event.value - 1.8257416748) < 1e-6);
+  // The stick's duration is zero there: at a fold the parameter is quadratic in the arclength,
+  // so |Δomega| <= 1e-10 places the orbit to about its square root.
+  Parameters q = p;
+  q.omega = up.event.value;
+  const EquationSystem sys(b.structure, q);
+  BOOST_TEST(std::abs(sys.phase_length(up.event.unknowns, 0)) < 1e-4);
+  // And the branch's points approach the end from below: a fold there, not a crossing.
+  BOOST_TEST(b.high() == up.event.value);
+}
+
+// Issue 12, item 5: the same answer at every accepted tolerance, and tolerances below what double
+// precision delivers refused with the floor named.
+BOOST_AUTO_TEST_CASE(the_same_ends_at_every_accepted_tolerance) {
+  for (double tol : {1e-10, 1e-11, 1e-12, 1e-13}) {
+    ContinuationOptions o;
+    o.tolerance = tol;
+    const Branch b = run("201", 52.6, o);
+    const BranchEnd& down = end_of(b, Direction::down);
+    BOOST_TEST(event_kind_name(down.event.kind) == "stick-vanishing", "tol " << tol);
+    BOOST_TEST((down.event.next && down.event.next->str() == "21"), "tol " << tol);
+    BOOST_TEST(std::abs(down.event.value - 52.5977493595) < 1e-9);
+    BOOST_TEST(down.event.bracket <= tol);
+    BOOST_TEST(event_kind_name(end_of(b, Direction::up).event.kind) == "flight-vanishing");
+  }
+  ContinuationOptions o;
+  o.tolerance = 1e-15;
+  std::string why;
+  BOOST_TEST(!o.is_valid(&why));
+  BOOST_TEST(why.find("1e-13") != std::string::npos, why);
+  o.tolerance = 1e-10;
+  o.corrector_tolerance = 1e-16;
+  BOOST_TEST(!o.is_valid(&why));
+  BOOST_TEST(why.find("1e-14") != std::string::npos, why);
+  EventCurveOptions eo;
+  eo.tolerance = 1e-14;
+  BOOST_TEST(!eo.is_valid(&why));
+  BOOST_TEST(why.find("1e-13") != std::string::npos, why);
+  SolveOptions so;
+  so.tolerance = 1e-16;
+  BOOST_TEST(!so.is_valid(&why));
+  BOOST_TEST(why.find("1e-14") != std::string::npos, why);
+}
+
+// Issue 12, item 7: the unstable interval of 21 in d2 starts at the located Neimark-Sacker point,
+// not at the next branch point.
+BOOST_AUTO_TEST_CASE(unstable_intervals_start_at_the_located_bifurcation) {
+  ContinuationOptions o;
+  o.param = Param::d2;
+  o.direction = Direction::down;
+  o.lower_bound = -50.0;
+  const Branch b = run("21", 0.0, o);
+  const Event* ns = nullptr;
+  for (const Event& e : b.events)
+    if (e.kind == EventKind::neimark_sacker) ns = &e;
+  BOOST_REQUIRE(ns);
+  BOOST_TEST(std::abs(ns->value - (-1.6158919644141)) < 1e-9);
+  BOOST_REQUIRE(b.unstable.size() == 1u);
+  BOOST_TEST(b.unstable[0].second == ns->value);
+  // Either side of it, the orbit's stability says so.
+  for (const BranchPoint& q : b.points)
+    if (std::abs(q.value - ns->value) > 1e-6) BOOST_TEST(q.stability.stable == (q.value > ns->value), "d2 = " << q.value);
+}
+
+// Issue 12, item 9: at an end where a segment vanishes DP is a degenerate 0/0 limit; the end
+// point takes the limit from inside. On the issue's scene the lower end of (02)^2 (01)^2 read
+// |lambda| = 1.802 (unstable) where the orbit 1e-7 inside, solved on its own, has 0.138.
+BOOST_AUTO_TEST_CASE(branch_ends_take_the_limit_of_dp) {
+  Parameters p = Parameters::paper();
+  p.V = 0.5;
+  p.A0 = 40.0;
+  p.set(Param::c1, 10.0);
+  p.set(Param::c2, 10.0);
+  p.set(Param::d1, 0.1);
+  p.set(Param::d2, 0.1);
+  p.set(Param::b, 5.0);
+  const Branch b = run("(02)^2 (01)^2", 0.356, {}, p);
+  const BranchEnd& down = end_of(b, Direction::down);
+  BOOST_TEST(event_kind_name(down.event.kind) == "stick-vanishing");
+  const BranchPoint& end = b.points.front();
+  BOOST_TEST(end.value == down.event.value);
+  Parameters q = p;
+  q.omega = down.event.value + 1e-7;
+  SolveOptions so;
+  so.unknowns = down.event.unknowns;
+  const Orbit inside = solve(b.structure, q, so);
+  BOOST_REQUIRE_MESSAGE(inside.ok(), inside.reason);
+  BOOST_TEST(std::abs(end.stability.spectral_radius - inside.stability.spectral_radius) < 1e-3,
+             end.stability.spectral_radius << " vs " << inside.stability.spectral_radius);
+  BOOST_TEST(end.stability.stable == inside.stability.stable);
 }

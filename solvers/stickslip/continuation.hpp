@@ -24,6 +24,12 @@ namespace stickslip {
 
 enum class Direction { up, down, both };
 
+// What double precision can deliver: events located to |Δparameter| >= 1e-13 (a parameter near
+// 100 is itself resolved to 1.4e-14, the points located on are corrected to rounding), and
+// scaled residuals of 1e-14 (a few ulps of the terms they sum). Options below are refused.
+inline constexpr double kEventToleranceFloor = 1e-13;
+inline constexpr double kResidualToleranceFloor = 1e-14;
+
 struct BranchPoint {
   double value = 0.0;  // the parameter
   Eigen::VectorXd unknowns;
