@@ -588,6 +588,11 @@ std::vector<double> curve_crossings(const EventCurve& c, double y) {
 }
 
 std::optional<double> refine_crossing(const EventCurve& c, std::size_t best, double y) {
+  const auto q = refine_at(c, best, 1, y);
+  return q ? std::optional<double>((*q)[0]) : std::nullopt;
+}
+
+std::optional<std::array<double, 2>> refine_at(const EventCurve& c, std::size_t best, int axis, double value) {
   // Restart from the start event's definition with the stored orbit and parameters there.
   Parameters p = c.params;
   p.set(c.window.x, c.points[best][0]);
@@ -600,17 +605,18 @@ std::optional<double> refine_crossing(const EventCurve& c, std::size_t best, dou
   d.where_is_stick = c.structure.map(d.where) == 0;
   const auto ex = initial_extra(d, sys, e.unknowns);
   if (!ex) return std::nullopt;
-  const double extra = *ex;
   AugmentedSystem as(sys, d, c.window);
   ArclengthTracker tr(as, curve_corrector(c.options));
-  const Eigen::VectorXd z0 = as.scaled(e.unknowns, extra, c.points[best][0], c.points[best][1]);
-  Eigen::VectorXd target = as.scaled(e.unknowns, extra, c.points[best][0], y);
-  Eigen::VectorXd ey = Eigen::VectorXd::Zero(tr.size());
-  ey[tr.size() - 1] = 1.0;
-  Eigen::VectorXd z = z0;
-  z[tr.size() - 1] = target[tr.size() - 1];
-  if (!tr.correct(z, target, ey, 1e-12)) return std::nullopt;
-  return as.lambda_x(z);
+  std::array<double, 2> at = c.points[best];
+  at[static_cast<std::size_t>(axis)] = value;
+  const Eigen::VectorXd target = as.scaled(e.unknowns, *ex, at[0], at[1]);
+  const Eigen::Index k = tr.size() - 2 + axis;  // the coordinate held fixed
+  Eigen::VectorXd ek = Eigen::VectorXd::Zero(tr.size());
+  ek[k] = 1.0;
+  Eigen::VectorXd z = as.scaled(e.unknowns, *ex, c.points[best][0], c.points[best][1]);
+  z[k] = target[k];
+  if (!tr.correct(z, target, ek, 1e-12)) return std::nullopt;
+  return std::array<double, 2>{as.lambda_x(z), as.lambda_y(z)};
 }
 
 }  // namespace stickslip
