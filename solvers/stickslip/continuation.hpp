@@ -3,7 +3,10 @@
 // 1 for phases, the start value's size for λ) the predictor steps along the unit tangent t,
 // the corrector solves H(z) = 0 with t·(ζ - ζ_pred) = 0 (the bordered system) by Newton or
 // Ceres, and the next tangent solves [H_z diag(w); t^T] t' = e. The step adapts to the
-// corrector's effort and the angle between tangents. Folds are passed, not stopped at.
+// corrector's effort and the angle between tangents (one engine with the event curves:
+// arclength.hpp). Folds are passed, not stopped at. ContinuationOptions::on_point sees each
+// accepted point and ::progress hears now and then; either may stop the run, which keeps its
+// points and says so (BranchEnd::cause).
 // Every event function (events.hpp) is watched; a sign change is located by a bracketing root
 // solve in the arclength (Illinois), each trial point corrected onto the branch, until the
 // bracket in the parameter is within the tolerance.
