@@ -149,6 +149,11 @@ struct DomainModel {
     using std::cos;
     return A0 * cos(phase) - friction_at_rest() - 2.0 * d * V - spring(x);
   }
+  // dS_α/dφ along a stick (x' = V): -A0 sin φ - (c + 3 k x²) V / Ω.
+  T stick_force_phase_rate(const T& x, const T& phase) const {
+    using std::sin;
+    return -A0 * sin(phase) - (c + 3.0 * cubic * x * x) * V / omega;
+  }
   // dS_α/dt along a stick (x' = V): -A0 Ω sin φ - (c + 3 k x²) V.
   T stick_force_rate(const T& x, const T& phase) const {
     using std::sin;

@@ -3,7 +3,10 @@
 // 1 for phases, the start value's size for λ) the predictor steps along the unit tangent t,
 // the corrector solves H(z) = 0 with t·(ζ - ζ_pred) = 0 (the bordered system) by Newton or
 // Ceres, and the next tangent solves [H_z diag(w); t^T] t' = e. The step adapts to the
-// corrector's effort and the angle between tangents. Folds are passed, not stopped at.
+// corrector's effort and the angle between tangents (one engine with the event curves:
+// arclength.hpp). Folds are passed, not stopped at. ContinuationOptions::on_point sees each
+// accepted point and ::progress hears now and then; either may stop the run, which keeps its
+// points and says so (BranchEnd::cause).
 // Every event function (events.hpp) is watched; a sign change is located by a bracketing root
 // solve in the arclength (Illinois), each trial point corrected onto the branch, until the
 // bracket in the parameter is within the tolerance.
@@ -24,10 +27,17 @@ namespace stickslip {
 
 enum class Direction { up, down, both };
 
+// What double precision can deliver: events located to |Δparameter| >= 1e-13 (a parameter near
+// 100 is itself resolved to 1.4e-14, the points located on are corrected to rounding), and
+// scaled residuals of 1e-14 (a few ulps of the terms they sum). Options below are refused.
+inline constexpr double kEventToleranceFloor = 1e-13;
+inline constexpr double kResidualToleranceFloor = 1e-14;
+
 struct BranchPoint {
   double value = 0.0;  // the parameter
   Eigen::VectorXd unknowns;
   Stability stability;
+  bool bifurcation = false;  // a local bifurcation located on the branch (fold, PD, SN, NS)
 };
 
 struct ContinuationOptions {
@@ -52,9 +62,20 @@ struct ContinuationOptions {
   bool is_valid(std::string* why) const;
 };
 
+// Why a direction of a branch ended.
+enum class BranchEndCause {
+  event,       // a structural event, or a bound (range-end)
+  observer,    // on_point or progress asked to stop
+  min_step,    // the step fell below the minimum (the branch turns too sharply)
+  corrector,   // the corrector failed: the parameter leaves the valid set, or the equations are singular
+  step_limit,  // max_steps were taken
+  no_start,    // the event functions cannot be evaluated at the start
+};
+
 struct BranchEnd {
   Direction direction = Direction::up;
-  Event event;
+  BranchEndCause cause = BranchEndCause::event;
+  Event event;  // a range-end event for every cause but `event`
   // "up: stick-onset at omega = 52.5997... (the crossing after P1 (map 1)) -> 201"
   std::string brief(Param p) const;
 };
