@@ -67,6 +67,7 @@ nlohmann::json atlas_json(const Atlas& a) {
   j["param"] = std::string(param_name(a.param));
   j["range"] = {a.from, a.to};
   j["parameters"] = to_json(a.params);
+  j["flows"] = flows_json(a.params);
   j["branches"] = nlohmann::json::array();
   for (const AtlasBranch& b : a.branches) {
     const Branch& br = b.branch;

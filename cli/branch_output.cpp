@@ -28,6 +28,7 @@ nlohmann::json branch_json(const Branch& b) {
   j["periods"] = b.structure.periods();
   j["param"] = std::string(param_name(b.param));
   j["parameters"] = to_json(b.params);
+  j["flows"] = flows_json(b.params);
   j["range"] = {b.low(), b.high()};
   j["ends"] = nlohmann::json::array();
   for (const BranchEnd& e : b.ends) j["ends"].push_back(event_json(e.event, b.param));

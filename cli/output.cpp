@@ -37,6 +37,17 @@ nlohmann::json to_json(const Parameters& p) {
   return j;
 }
 
+nlohmann::json flows_json(const Parameters& p) {
+  nlohmann::json j = nlohmann::json::object();
+  bool numeric = false;
+  for (int a = 1; a <= 2; ++a) {
+    j[std::to_string(a)] = p.numeric(a) ? "numeric" : "exact";
+    numeric = numeric || p.numeric(a);
+  }
+  if (numeric) j["rtol"] = p.flow.rtol;
+  return j;
+}
+
 nlohmann::json to_json(const SwitchingPoint& q, bool with_duration) {
   nlohmann::json j = {{"map", q.map}, {"x", q.x}, {"phase", reduced_phase(q.phase)}, {"F1", q.F1}, {"F2", q.F2}};
   if (with_duration) j["duration"] = q.duration;

@@ -19,6 +19,8 @@ std::string num(double v, int digits = 11);
 std::string fixed(double v, int decimals = 10, int width = 0);
 
 nlohmann::json to_json(const Parameters& p);
+// Which flow each domain uses, {"1": "exact", "2": "numeric"}, and "rtol" where one is numeric.
+nlohmann::json flows_json(const Parameters& p);
 // A switching point as the CLI contract writes it: map, x, phase (reduced), F1, F2.
 nlohmann::json to_json(const SwitchingPoint& q, bool with_duration = false);
 

@@ -55,7 +55,7 @@ Scene load_scene(const std::string& path) {
     throw InputError(os.str());
   }
   Scene s;
-  check_keys(doc, {"name", "parameters", "orbit", "initial"}, path, "the scene");
+  check_keys(doc, {"name", "parameters", "flow", "orbit", "initial"}, path, "the scene");
   if (auto n = doc["name"].value<std::string>()) s.name = *n;
   if (auto* p = doc["parameters"].as_table()) {
     std::set<std::string> names;
@@ -71,6 +71,20 @@ Scene load_scene(const std::string& path) {
     }
   } else if (doc.contains("parameters")) {
     throw InputError("scene " + path + ": [parameters] must be a table");
+  }
+  if (auto* f = doc["flow"].as_table()) {
+    check_keys(*f, {"kind", "rtol"}, path, "[flow]");
+    if (const toml::node* k = f->get("kind")) {
+      const auto text = k->value<std::string>();
+      const auto kind = text ? flow_kind_from_name(*text) : std::nullopt;
+      if (!kind)
+        throw InputError("scene " + where(path, k->source()) + ": [flow] kind" + (text ? " = \"" + *text + "\"" : std::string()) +
+                         " must be one of \"auto\", \"exact\", \"numeric\"");
+      s.params.flow.kind = *kind;
+    }
+    if (const toml::node* r = f->get("rtol")) s.params.flow.rtol = number(*r, path, "[flow] rtol");
+  } else if (doc.contains("flow")) {
+    throw InputError("scene " + path + ": [flow] must be a table");
   }
   if (auto* o = doc["orbit"].as_table()) {
     check_keys(*o, {"structure", "periods", "guess"}, path, "[orbit]");
@@ -118,11 +132,16 @@ void SceneOptions::add_to(CLI::App& app, bool with_omega) {
   }
   app.add_option("--friction", friction_, "slip law: coulomb, exponential or rational (MODELS.md)")
       ->check(CLI::IsMember({"coulomb", "exponential", "rational"}));
+  app.add_option("--flow", flow_, "flows: auto (exact wherever a domain is linear), exact or numeric")
+      ->check(CLI::IsMember({"auto", "exact", "numeric"}));
+  rtol_option_ = app.add_option("--rtol", rtol_, "relative tolerance of numeric flows, in (1e-14, 1e-2) (default 1e-10)");
 }
 
 Scene SceneOptions::resolve() const {
   Scene s = scene_path_.empty() ? Scene{} : load_scene(scene_path_);
   if (!friction_.empty()) s.params.friction = *slip_law_from_name(friction_);
+  if (!flow_.empty()) s.params.flow.kind = *flow_kind_from_name(flow_);
+  if (static_cast<CLI::Option*>(rtol_option_)->count() > 0) s.params.flow.rtol = rtol_;
   for (const auto& [p, opt] : options_)
     if (static_cast<CLI::Option*>(opt)->count() > 0) s.params.set(p, values_.at(p));
   s.params.validate();

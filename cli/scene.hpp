@@ -41,7 +41,9 @@ class SceneOptions {
   std::string scene_path_;
   bool json_ = false;
   std::map<Param, double> values_;
-  std::string friction_;
+  std::string friction_, flow_;
+  double rtol_ = 1e-10;
+  void* rtol_option_ = nullptr;  // CLI::Option*
   std::map<Param, void*> options_;  // CLI::Option*, to ask whether each was given
 };
 

@@ -87,6 +87,7 @@ class Simulate : public Command {
                            : nlohmann::json(nullptr);
       j["periods"] = r.steady.periods;
       j["parameters"] = to_json(p);
+      j["flows"] = flows_json(p);
       j["points"] = nlohmann::json::array();
       for (const SwitchingPoint& q : points) j["points"].push_back(to_json(q, true));
       j["steady"] = steady_kind_name(r.steady.kind);

@@ -83,6 +83,7 @@ class Solve : public Command {
       j["structure_as_given"] = s.word();
       j["periods"] = s.periods();
       j["parameters"] = to_json(p);
+      j["flows"] = flows_json(p);
       j["admissible"] = o.ok();
       j["status"] = status_name(o.status);
       j["points"] = nlohmann::json::array();

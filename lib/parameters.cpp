@@ -259,6 +259,11 @@ std::string Parameters::str() const {
   }
   for (int a = 1; a <= 2; ++a)
     if (domain[a - 1].cubic != 0.0) os << " cubic" << a << '=' << domain[a - 1].cubic;
+  if (numeric(1) || numeric(2)) {
+    os << " (flows:";
+    for (int a = 1; a <= 2; ++a) os << ' ' << a << '=' << (numeric(a) ? "numeric" : "exact");
+    os << ", rtol " << flow.rtol << ')';
+  }
   return os.str();
 }
 

@@ -172,3 +172,43 @@ BOOST_AUTO_TEST_CASE(moving_the_start_along_the_flow_is_a_pure_time_shift) {
     BOOST_TEST(std::abs(end.w - e.w) < 1e-10 * (1 + std::abs(e.w)));
   }
 }
+
+#include "stickslip/equation_system.hpp"
+#include "stickslip/structure.hpp"
+
+BOOST_AUTO_TEST_CASE(numeric_equations_match_the_exact_ones_on_the_paper_scene) {
+  // The same structure compiled with --flow numeric on the linear scene: residual, Jacobian and the
+  // column of every parameter must agree with the exact (closed-form, Jet-differentiated) ones.
+  struct Orbit {
+    const char* structure;
+    double omega;
+    std::vector<double> u;
+  };
+  // Near the paper's P21 at Ω = 4 and its 201 at Ω = 70 (not solved: any point will do).
+  const Orbit orbits[] = {{"21", 4.0, {-6.11, 3.777, 4.545, 0.53}}, {"201", 70.0, {0.715, 0.555, 0.9, 2.0, 1.1, 4.5}}};
+  for (const Orbit& o : orbits) {
+    Parameters p = Parameters::paper();
+    p.omega = o.omega;
+    Parameters q = p;
+    q.flow.kind = FlowKind::numeric;
+    q.flow.rtol = 1e-12;
+    const Structure s = Structure::parse(o.structure);
+    const EquationSystem exact(s, p), numeric(s, q);
+    BOOST_REQUIRE(!exact.flows().numeric(1) && numeric.flows().numeric(1) && numeric.flows().numeric(2));
+    const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(o.u.data(), static_cast<Eigen::Index>(o.u.size()));
+    Eigen::VectorXd re, rn;
+    Eigen::MatrixXd Je, Jn;
+    exact.jacobian(u, re, Je);
+    numeric.jacobian(u, rn, Jn);
+    BOOST_TEST((re - rn).lpNorm<Eigen::Infinity>() < 1e-9);
+    BOOST_TEST((Je - Jn).lpNorm<Eigen::Infinity>() < 1e-7 * (1.0 + Je.lpNorm<Eigen::Infinity>()));
+    for (Param w : all_param_names()) {
+      if (w == Param::vs || w == Param::delta) continue;  // no effect on a coulomb scene: both zero
+      Eigen::VectorXd ce, cn;
+      exact.parameter_column(u, w, ce);
+      numeric.parameter_column(u, w, cn);
+      BOOST_TEST((ce - cn).lpNorm<Eigen::Infinity>() < 1e-7 * (1.0 + ce.lpNorm<Eigen::Infinity>()),
+                 o.structure << " column of " << param_name(w) << ": exact " << ce.transpose() << ", numeric " << cn.transpose());
+    }
+  }
+}

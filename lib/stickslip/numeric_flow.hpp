@@ -139,7 +139,10 @@ SlipStateT<T> numeric_flow(const NumericFlow& f, const T& x0, const T& w0, const
     for (int j = 0; j < N; ++j) {
       ParamArray<double> d;
       bool any = false;
-      for (std::size_t i = 0; i < kPrimaryParams; ++i) any = any || (d[i] = P[i].v[j]) != 0.0;
+      for (std::size_t i = 0; i < kPrimaryParams; ++i) {
+        d[i] = P[i].v[j];
+        any = any || d[i] != 0.0;
+      }
       which[j] = -1;
       if (!any) continue;
       for (int k = 0; k < count && which[j] < 0; ++k)
