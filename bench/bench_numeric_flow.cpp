@@ -37,7 +37,7 @@ static void BM_NumericAdvanceWithJacobian(benchmark::State& st) {
   const NumericFlow f(stribeck().domain_model(2), rtol);
   const double tau = flight_time(f);
   FlowSensitivities S;
-  for (auto _ : st) benchmark::DoNotOptimize(f.advance(kX0, 0.0, kPhase0, tau, nullptr, 0, S));
+  for (auto _ : st) benchmark::DoNotOptimize(f.advance(kX0, 0.0, kPhase0, tau, nullptr, 0, S, false));  // x0, φ0 (and τ)
 }
 BENCHMARK(BM_NumericAdvanceWithJacobian)->Arg(6)->Arg(8)->Arg(10)->Arg(12);
 

@@ -67,65 +67,78 @@ template <std::size_t N>
 using Controlled = odeint::controlled_runge_kutta<Dopri<N>, StateError, odeint::default_step_adjuster<double, double>,
                                                   odeint::initially_resizer, odeint::explicit_error_stepper_fsal_tag>;
 
-// Σ_i θ_i ∂F/∂P_i at a state, for a direction θ over the parameter slots (domain α's own slots
-// and the shared ones; t is the time since the flow's start, through φ = φ0 + Ω t).
-double force_derivative(const DomainModel<double>& m, const ParamArray<double>& th, double x, double y, double c,
-                        double s, double t) {
-  const int a = m.alpha;
-  double g[4];
-  m.friction_partials(y, g);
-  return th[slot(Param::A0)] * c - th[slot(Param::omega)] * m.A0 * s * t - th[slot(Param::V)] * 2.0 * m.d -
-         th[domain_slot(Param::d1, a)] * 2.0 * y - th[domain_slot(Param::c1, a)] * x -
-         th[domain_slot(Param::cubic1, a)] * x * x * x - th[domain_slot(Param::b1, a)] * g[0] -
-         th[domain_slot(Param::s1, a)] * g[1] - th[slot(Param::vs)] * g[2] - th[slot(Param::delta)] * g[3];
-}
+// A parameter direction θ (weights over the slots) as the coefficients of ∂F/∂P that domain α's
+// force has: its own slots and the shared ones.
+struct ForceDirection {
+  double A0 = 0, omega = 0, V = 0, d = 0, c = 0, cubic = 0, friction[4] = {0, 0, 0, 0};  // b, s, vs, δ
+  ForceDirection() = default;
+  ForceDirection(const DomainModel<double>& m, const ParamArray<double>& th)
+      : A0(th[slot(Param::A0)]),
+        omega(th[slot(Param::omega)]),
+        V(th[slot(Param::V)]),
+        d(th[domain_slot(Param::d1, m.alpha)]),
+        c(th[domain_slot(Param::c1, m.alpha)]),
+        cubic(th[domain_slot(Param::cubic1, m.alpha)]),
+        friction{th[domain_slot(Param::b1, m.alpha)], th[domain_slot(Param::s1, m.alpha)], th[slot(Param::vs)],
+                 th[slot(Param::delta)]} {}
+  // Σ θ_i ∂F/∂P_i at a state (t the time since the flow's start: φ = φ0 + Ω t), given the slip
+  // law's partials g = ∂b/∂(b, s, vs, δ).
+  double operator()(const DomainModel<double>& m, double x, double y, double cs, double sn, double t,
+                    const double g[4]) const {
+    return A0 * cs - omega * m.A0 * sn * t - V * 2.0 * m.d - d * 2.0 * y - c * x - cubic * x * x * x -
+           (friction[0] * g[0] + friction[1] * g[1] + friction[2] * g[2] + friction[3] * g[3]);
+  }
+};
 
 // The flow's right-hand side. The state is (x, w, cos φ, sin φ): the excitation's phase is carried
 // by its own harmonic equation, which costs less than a cosine per evaluation. With sensitivities
-// (N > 4) it is followed by ∂(x, w)/∂x0, ∂/∂w0, ∂/∂φ0 and ∂/∂θ_j for (N - 10)/2 parameter
-// directions; those of (cos φ, sin φ) are explicit.
-template <std::size_t N>
+// it is followed by ∂(x, w) along S start directions (x0, φ0 and, for S = 3, w0) and D parameter
+// directions θ_j; those of (cos φ, sin φ) are explicit.
+template <int S, int D>
 struct Rhs {
+  static constexpr std::size_t N = 4 + 2 * static_cast<std::size_t>(S + D);
   const DomainModel<double>* m;
-  const ParamArray<double>* dirs = nullptr;
+  ForceDirection dirs[D > 0 ? D : 1] = {};
+
+  Rhs(const DomainModel<double>* model, const ParamArray<double>* directions = nullptr) : m(model) {
+    for (int j = 0; j < D; ++j) dirs[j] = ForceDirection(*model, directions[j]);
+  }
 
   void operator()(const StateN<N>& z, StateN<N>& dz, double t) const {
     const double x = z[0], w = z[1], cs = z[2], sn = z[3], y = m->V + w;
-    double slope;
-    const double friction = m->friction_with_slope(y, slope);
+    double slope, g[4];
+    const double friction = D > 0 ? m->friction_terms(y, slope, g) : m->friction_with_slope(y, slope);
     dz[0] = y;
     dz[1] = m->A0 * cs - friction - 2.0 * m->d * y - m->spring(x);
     dz[2] = -m->omega * sn;
     dz[3] = m->omega * cs;
-    if constexpr (N > 4) {
+    if constexpr (S + D > 0) {
       const double Fx = -(m->c + 3.0 * m->cubic * x * x), Fw = -(slope + 2.0 * m->d);
-      for (std::size_t j = 0; j < 3; ++j) {  // the start: x0, w0, φ0
-        const double Sx = z[4 + 2 * j], Sw = z[5 + 2 * j];
-        dz[4 + 2 * j] = Sw;
-        dz[5 + 2 * j] = Fx * Sx + Fw * Sw - (j == 2 ? m->A0 * sn : 0.0);
-      }
-      constexpr int kDirections = static_cast<int>(N - 10) / 2;
-      for (int j = 0; j < kDirections; ++j) {  // parameter directions
-        const std::size_t i = 10 + 2 * static_cast<std::size_t>(j);
+      for (std::size_t j = 0; j < static_cast<std::size_t>(S + D); ++j) {
+        const std::size_t i = 4 + 2 * j;
         const double Sx = z[i], Sw = z[i + 1];
-        dz[i] = Sw + dirs[j][slot(Param::V)];
-        dz[i + 1] = Fx * Sx + Fw * Sw + force_derivative(*m, dirs[j], x, y, cs, sn, t);
+        dz[i] = Sw;
+        dz[i + 1] = Fx * Sx + Fw * Sw;
+        if (j == 1) dz[i + 1] -= m->A0 * sn;  // φ0
+        if (j >= static_cast<std::size_t>(S)) {
+          const ForceDirection& th = dirs[j - S];
+          dz[i] += th.V;
+          dz[i + 1] += th(*m, x, y, cs, sn, t, g);
+        }
       }
     }
   }
 };
 
-template <std::size_t N>
-StateN<N> start_state(double x0, double w0, double phase0) {
-  StateN<N> z{};
+template <int S, int D>
+StateN<Rhs<S, D>::N> start_state(double x0, double w0, double phase0) {
+  StateN<Rhs<S, D>::N> z{};
   z[0] = x0;
   z[1] = w0;
   z[2] = std::cos(phase0);
   z[3] = std::sin(phase0);
-  if constexpr (N > 4) {
-    z[4] = 1.0;  // ∂x/∂x0
-    z[7] = 1.0;  // ∂w/∂w0
-  }
+  if constexpr (S > 0) z[4] = 1.0;  // ∂x/∂x0
+  if constexpr (S > 2) z[9] = 1.0;  // ∂w/∂w0
   return z;
 }
 
@@ -153,8 +166,8 @@ struct WalkLimits {
 
 // Integrates from z at t = 0 towards t_end (either sign), calling on_step(step) after each
 // accepted step (it returns false to stop); with `land`, the last step ends exactly at t_end.
-template <std::size_t N, class OnStep>
-WalkEnd walk(const Rhs<N>& rhs, StateN<N> z, double t_end, bool land, const WalkLimits& lim, NumericFlowStats& stats,
+template <std::size_t N, class System, class OnStep>
+WalkEnd walk(const System& rhs, StateN<N> z, double t_end, bool land, const WalkLimits& lim, NumericFlowStats& stats,
              OnStep&& on_step) {
   Controlled<N> ctrl(lim.error, odeint::default_step_adjuster<double, double>(lim.max_step));
   StateN<N> dz{}, z1{}, dz1{};
@@ -191,8 +204,8 @@ WalkEnd walk(const Rhs<N>& rhs, StateN<N> z, double t_end, bool land, const Walk
 
 // Integrates z from t = 0 to exactly t_end. Nothing is located on the way, so the steps are as
 // long as the tolerance allows.
-template <std::size_t N>
-WalkEnd land(const Rhs<N>& rhs, StateN<N>& z, double t_end, WalkLimits lim, NumericFlowStats& stats) {
+template <std::size_t N, class System>
+WalkEnd land(const System& rhs, StateN<N>& z, double t_end, WalkLimits lim, NumericFlowStats& stats) {
   lim.max_step = 0.0;
   return walk<N>(rhs, z, t_end, true, lim, stats, [&](const Step<N>& s) {
     z = *s.z1;
@@ -222,17 +235,19 @@ double bracket_root(G&& g, double a, double ga, double b, double gb) {
   return b;
 }
 
-template <std::size_t N>
-SlipState advance_sensitive(const Rhs<N>& rhs, double x0, double w0, double phase0, double tau, const WalkLimits& lim,
-                            NumericFlowStats& stats, FlowSensitivities& out) {
-  StateN<N> z = start_state<N>(x0, w0, phase0);
-  if (land<N>(rhs, z, tau, lim, stats) != WalkEnd::done) z.fill(NAN);
+template <int S, int D>
+SlipState advance_sensitive(const DomainModel<double>& m, const ParamArray<double>* dirs, double x0, double w0,
+                            double phase0, double tau, const WalkLimits& lim, NumericFlowStats& stats,
+                            FlowSensitivities& out) {
+  constexpr std::size_t N = Rhs<S, D>::N;
+  StateN<N> z = start_state<S, D>(x0, w0, phase0);
+  if (land<N>(Rhs<S, D>{&m, dirs}, z, tau, lim, stats) != WalkEnd::done) z.fill(NAN);
+  constexpr int column[3] = {0, 2, 1};  // x0, φ0, w0 -> FlowSensitivities' x0, w0, φ0
   for (int r = 0; r < 2; ++r) {
-    for (int j = 0; j < 3; ++j) out.start[r][j] = z[4 + 2 * j + r];
-    if constexpr (N > 10)
-      for (int j = 0; j < static_cast<int>(N - 10) / 2; ++j) out.param[r][j] = z[10 + 2 * j + r];
+    for (int j = 0; j < 3; ++j) out.start[r][column[j]] = j < S ? z[4 + 2 * j + r] : 0.0;
+    for (int j = 0; j < D; ++j) out.param[r][j] = z[4 + 2 * (S + j) + r];
   }
-  out.directions = static_cast<int>(N - 10) / 2;
+  out.directions = D;
   return SlipState{z[0], z[1]};
 }
 
@@ -258,7 +273,7 @@ Probe probe(const DomainModel<double>& m, const Step<4>& s, double sigma, double
 
 // The state at t by a fresh step from the accepted step's start: more accurate than the dense
 // output, which is of fourth order.
-Probe polish(const DomainModel<double>& m, const Rhs<4>& rhs, const Step<4>& s, double sigma, double t) {
+Probe polish(const DomainModel<double>& m, const Rhs<0, 0>& rhs, const Step<4>& s, double sigma, double t) {
   if (t == s.t0) return make_probe(m, sigma, t, *s.z0, s.dz0);
   Dopri<4> d;
   StateN<4> z, dz;
@@ -291,18 +306,23 @@ double NumericFlow::force_rate(double x, double w, double phase) const {
 
 SlipState NumericFlow::advance(double x0, double w0, double phase0, double tau) const {
   if (tau == 0.0) return SlipState{x0, w0};
-  StateN<4> z = start_state<4>(x0, w0, phase0);
+  StateN<4> z = start_state<0, 0>(x0, w0, phase0);
   const WalkLimits lim{StateError{rtol_, atol_x_, atol_w_}, 0.0, max_step_, escape_};
-  if (land<4>(Rhs<4>{&m_}, z, tau, lim, stats_) != WalkEnd::done) return SlipState{NAN, NAN};
+  if (land<4>(Rhs<0, 0>{&m_}, z, tau, lim, stats_) != WalkEnd::done) return SlipState{NAN, NAN};
   return SlipState{z[0], z[1]};
 }
 
 SlipState NumericFlow::advance(double x0, double w0, double phase0, double tau, const ParamArray<double>* directions,
-                               int count, FlowSensitivities& out) const {
+                               int count, FlowSensitivities& out, bool with_w0) const {
   const WalkLimits lim{StateError{rtol_, atol_x_, atol_w_}, 0.0, max_step_, escape_};
-  if (count == 0) return advance_sensitive<10>(Rhs<10>{&m_, directions}, x0, w0, phase0, tau, lim, stats_, out);
-  if (count == 1) return advance_sensitive<12>(Rhs<12>{&m_, directions}, x0, w0, phase0, tau, lim, stats_, out);
-  return advance_sensitive<14>(Rhs<14>{&m_, directions}, x0, w0, phase0, tau, lim, stats_, out);
+  if (with_w0) {
+    if (count == 0) return advance_sensitive<3, 0>(m_, directions, x0, w0, phase0, tau, lim, stats_, out);
+    if (count == 1) return advance_sensitive<3, 1>(m_, directions, x0, w0, phase0, tau, lim, stats_, out);
+    return advance_sensitive<3, 2>(m_, directions, x0, w0, phase0, tau, lim, stats_, out);
+  }
+  if (count == 0) return advance_sensitive<2, 0>(m_, directions, x0, w0, phase0, tau, lim, stats_, out);
+  if (count == 1) return advance_sensitive<2, 1>(m_, directions, x0, w0, phase0, tau, lim, stats_, out);
+  return advance_sensitive<2, 2>(m_, directions, x0, w0, phase0, tau, lim, stats_, out);
 }
 
 // On each accepted step, G = σ w and G' = σ F at its ends and middle: the first root lies in the
@@ -311,7 +331,7 @@ NumericFlow::Return NumericFlow::first_return(double x0, double w0, double phase
                                               bool tangent_start) const {
   Return out;
   const double sigma = m_.sigma();
-  const Rhs<4> rhs{&m_};
+  const Rhs<0, 0> rhs{&m_};
   const bool boundary = w0 == 0.0;
   int order = 1;
   if (boundary) {
@@ -381,7 +401,7 @@ NumericFlow::Return NumericFlow::first_return(double x0, double w0, double phase
     return true;
   };
   const WalkLimits lim{StateError{rtol_, atol_x_, atol_w_}, max_step_, max_step_, escape_};
-  const WalkEnd e = walk<4>(rhs, start_state<4>(x0, w0, phase0), horizon, false, lim, stats_, on_step);
+  const WalkEnd e = walk<4>(rhs, start_state<0, 0>(x0, w0, phase0), horizon, false, lim, stats_, on_step);
   if (found) return out;
   if (e == WalkEnd::escaped) out.end = End::escaped;
   else if (e == WalkEnd::failed) out.end = End::failed;
@@ -393,9 +413,9 @@ std::vector<NumericFlow::Minimum> NumericFlow::interior_minima(double x0, double
                                                                bool tangent_start) const {
   std::vector<Minimum> out;
   const double sigma = m_.sigma();
-  const Rhs<4> rhs{&m_};
+  const Rhs<0, 0> rhs{&m_};
   const WalkLimits lim{StateError{rtol_, atol_x_, atol_w_}, max_step_, max_step_, escape_};
-  walk<4>(rhs, start_state<4>(x0, w0, phase0), tau, true, lim, stats_, [&](const Step<4>& s) {
+  walk<4>(rhs, start_state<0, 0>(x0, w0, phase0), tau, true, lim, stats_, [&](const Step<4>& s) {
     auto g1_at = [&](double t) { return probe(m_, s, sigma, t).g1; };
     const double ts[3] = {s.t0, 0.5 * (s.t0 + s.t1), s.t1};
     double G1[3];
@@ -428,7 +448,7 @@ std::vector<SlipState> NumericFlow::states_at(double x0, double w0, double phase
   for (; i < times.size() && times[i] <= 0.0; ++i) out.push_back(SlipState{x0, w0});
   if (i == times.size()) return out;
   const WalkLimits lim{StateError{rtol_, atol_x_, atol_w_}, max_step_, max_step_, escape_};
-  walk<4>(Rhs<4>{&m_}, start_state<4>(x0, w0, phase0), times.back(), true, lim, stats_, [&](const Step<4>& s) {
+  walk<4>(Rhs<0, 0>{&m_}, start_state<0, 0>(x0, w0, phase0), times.back(), true, lim, stats_, [&](const Step<4>& s) {
     for (; i < times.size() && times[i] <= s.t1; ++i) {
       StateN<4> z;
       s.state_at(times[i], z);

@@ -126,9 +126,8 @@ class BranchCurve final : public WeightedCurve {
       return H.allFinite();
     }
     Eigen::MatrixXd Ju;
-    sys_.jacobian(u, H, Ju);
     Eigen::VectorXd col;
-    sys_.parameter_column(u, param_, col);
+    sys_.jacobian(u, H, Ju, param_, col);
     J->resize(m, m + 1);
     J->leftCols(m) = Ju * w_.head(m).asDiagonal();
     J->col(m) = col * w_[m];

@@ -151,6 +151,38 @@ void EquationSystem::parameter_column(const Eigen::VectorXd& u, Param which, Eig
   }
 }
 
+void EquationSystem::jacobian(const Eigen::VectorXd& u, Eigen::VectorXd& r, Eigen::MatrixXd& J, Param which,
+                              Eigen::VectorXd& column) const {
+  if (!flows_.numeric(1) && !flows_.numeric(2)) {  // exact flows: two cheap passes, as they always were
+    jacobian(u, r, J);
+    parameter_column(u, which, column);
+    return;
+  }
+  // One pass, so that each numeric flight is integrated once with both kinds of derivative.
+  using J5 = ceres::Jet<double, 5>;
+  const ParamArray<J5> PJ = parameter_values<J5>(p_, which, 4);
+  const std::size_t n = s_.size();
+  r.resize(2 * n);
+  column.resize(2 * n);
+  J.setZero(2 * n, 2 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Eigen::Vector2d a = point(u, k), b = point(u, k + 1);
+    const J5 pa[2] = {J5(a[0], 0), J5(a[1], 1)}, pb[2] = {J5(b[0], 2), J5(b[1], 3)};
+    J5 rk[2];
+    evaluate(k, pa, pb, PJ, rk);
+    const std::size_t k1 = (k + 1) % n;
+    for (std::size_t i = 0; i < 2; ++i) {
+      const Eigen::Index row = static_cast<Eigen::Index>(2 * k + i);
+      r[row] = rk[i].a;
+      J(row, 2 * k) += rk[i].v[0];
+      J(row, 2 * k + 1) += rk[i].v[1];
+      J(row, 2 * k1) += rk[i].v[2];
+      J(row, 2 * k1 + 1) += rk[i].v[3];
+      column[row] = rk[i].v[4];
+    }
+  }
+}
+
 double EquationSystem::residual_norm(const Eigen::VectorXd& u) const {
   Eigen::VectorXd r;
   residual(u, r);

@@ -76,6 +76,10 @@ struct DomainModel {
     const T u = (scalar(w) >= 0.0 ? w : T(-w)) / vs;
     if (law == SlipLaw::rational) return b + (s - b) / (1.0 + u);
     if (scalar(u) == 0.0) return s;  // pow(0, δ) has no derivative to propagate at u = 0
+    if constexpr (std::is_arithmetic_v<T>) {
+      if (delta == 1.0) return b + (s - b) * exp(-u);  // the common laws without a pow
+      if (delta == 2.0) return b + (s - b) * exp(-u * u);
+    }
     return b + (s - b) * exp(-pow(u, delta));
   }
   // b_α(y) and db_α/dy in one evaluation of the law (double only: the numeric flow's hot path).
@@ -101,29 +105,35 @@ struct DomainModel {
     friction_with_slope(y, slope);
     return slope;
   }
-  // ∂b_α/∂(b_α, s_α, vs, δ) at velocity y (double only: the numeric flow's parameter sensitivities).
-  void friction_partials(double y, double g[4]) const {
+  // b_α(y), db_α/dy and ∂b_α/∂(b_α, s_α, vs, δ) from one evaluation of the law (double only: the
+  // numeric flow's parameter sensitivities).
+  double friction_terms(double y, double& slope, double g[4]) const {
     g[0] = 1.0;
     g[1] = g[2] = g[3] = 0.0;
-    if (law == SlipLaw::coulomb) return;
-    const double u = std::abs(y - V) / vs, ds = s - b;
+    slope = 0.0;
+    if (law == SlipLaw::coulomb) return b;
+    const double w = y - V, sign = w >= 0.0 ? 1.0 : -1.0, ds = s - b, u = std::abs(w) / vs;
     if (law == SlipLaw::rational) {
       const double q = 1.0 / (1.0 + u);
+      slope = -ds * sign * q * q / vs;
       g[0] = 1.0 - q;
       g[1] = q;
       g[2] = ds * q * q * u / vs;
-      return;
+      return b + ds * q;
     }
     if (u == 0.0) {
       g[0] = 0.0;
       g[1] = 1.0;
-      return;
+      slope = friction_slope(y);
+      return s;
     }
-    const double ud = std::pow(u, delta), e = std::exp(-ud);
+    const double ud = delta == 1.0 ? u : delta == 2.0 ? u * u : std::pow(u, delta), e = std::exp(-ud);
+    slope = -ds * sign * delta * (ud / u) * e / vs;
     g[0] = 1.0 - e;
     g[1] = e;
     g[2] = ds * e * delta * ud / vs;
     g[3] = -ds * e * ud * std::log(u);
+    return b + ds * e;
   }
 
   // The spring's force c x + k x³ (the cubic term only where it is there: 0·x³ overflows first).

@@ -73,9 +73,10 @@ class NumericFlow {
   // The state after τ (of either sign) from (x0, w0) at phase φ0. NaN when the motion escapes
   // (a softening spring) or the integrator fails.
   SlipState advance(double x0, double w0, double phase0, double tau) const;
-  // The same with its sensitivities along `count` (≤ 2) parameter directions.
+  // The same with its sensitivities along `count` (≤ 2) parameter directions; those to w0 only
+  // when asked for (a flight from the boundary starts at w0 = 0 whatever the unknowns).
   SlipState advance(double x0, double w0, double phase0, double tau, const ParamArray<double>* directions, int count,
-                    FlowSensitivities& out) const;
+                    FlowSensitivities& out, bool with_w0 = true) const;
 
   enum class End { returned, horizon, leaves_domain, escaped, failed };
   struct Return {
@@ -154,7 +155,7 @@ SlipStateT<T> numeric_flow(const NumericFlow& f, const T& x0, const T& w0, const
       which[j] = count++;
     }
     FlowSensitivities S;
-    const SlipState s = f.advance(x0.a, w0.a, phase0.a, tau.a, dirs, count, S);
+    const SlipState s = f.advance(x0.a, w0.a, phase0.a, tau.a, dirs, count, S, !w0.v.isZero());
     const double F = f.force(s.x, s.w, phase0.a + f.model().omega * tau.a);
     const double dz_dtau[2] = {f.model().V + s.w, F};
     T out[2];

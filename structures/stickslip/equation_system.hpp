@@ -50,6 +50,9 @@ class EquationSystem {
   void residual(const Eigen::VectorXd& u, Eigen::VectorXd& r) const;
   // Residual and dense Jacobian.
   void jacobian(const Eigen::VectorXd& u, Eigen::VectorXd& r, Eigen::MatrixXd& J) const;
+  // Both at once (one integration of each numeric flight instead of two).
+  void jacobian(const Eigen::VectorXd& u, Eigen::VectorXd& r, Eigen::MatrixXd& J, Param which,
+                Eigen::VectorXd& column) const;
   // ∂r/∂λ for the parameter `which`, at fixed phases and displacements.
   void parameter_column(const Eigen::VectorXd& u, Param which, Eigen::VectorXd& column) const;
   // max |r_i|: the scaled residual.
