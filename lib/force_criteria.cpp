@@ -25,8 +25,9 @@ BoundaryForces boundary_forces(const Parameters& p, double x, double phase) {
   for (int a = 1; a <= 2; ++a) {
     const DomainModel<double> m = p.domain_model(a);
     const double K = m.boundary_force(x, phase);
-    const double spring_rate = m.cubic == 0.0 ? m.c : m.c + 3.0 * m.cubic * x * x;
-    const double DF = -spring_rate * p.V - 2.0 * m.d * K - p.A0 * p.omega * std::sin(phase);  // Eq. 43 with y = V
+    // Eq. 43 with y = V: the rate of F_α along a stick, which is its rate along the domain's flow
+    // where the flight's acceleration K_α vanishes (the cases where the rate decides).
+    const double DF = m.stick_force_rate(x, phase);
     (a == 1 ? f.F1 : f.F2) = m.static_force(x, phase);
     (a == 1 ? f.K1 : f.K2) = K;
     (a == 1 ? f.DF1 : f.DF2) = DF;

@@ -271,13 +271,16 @@ Probe probe(const DomainModel<double>& m, const Step<4>& s, double sigma, double
   return make_probe(m, sigma, t, z, nullptr);
 }
 
-// The state at t by a fresh step from the accepted step's start: more accurate than the dense
-// output, which is of fourth order.
-Probe polish(const DomainModel<double>& m, const Rhs<0, 0>& rhs, const Step<4>& s, double sigma, double t) {
+// The state at t by a fresh integration, error-controlled, from the accepted step's start: more
+// accurate than the dense output, which is of fourth order, and than the accepted step itself when
+// it reached past the boundary, where the slip law's |w| has a kink that its error estimate
+// does not see (the state form is autonomous, so the integration may start at t0 = 0).
+Probe polish(const DomainModel<double>& m, const Rhs<0, 0>& rhs, const Step<4>& s, double sigma, double t,
+             const WalkLimits& lim, NumericFlowStats& stats) {
   if (t == s.t0) return make_probe(m, sigma, t, *s.z0, s.dz0);
-  Dopri<4> d;
-  StateN<4> z, dz;
-  d.do_step(rhs, *s.z0, *s.dz0, s.t0, z, dz, t - s.t0);
+  StateN<4> z = *s.z0, dz;
+  if (land<4>(rhs, z, t - s.t0, lim, stats) != WalkEnd::done) z = *s.z1;
+  rhs(z, dz, t);
   return make_probe(m, sigma, t, z, &dz);
 }
 
@@ -285,9 +288,10 @@ Probe polish(const DomainModel<double>& m, const Rhs<0, 0>& rhs, const Step<4>& 
 
 NumericFlow::NumericFlow(const DomainModel<double>& m, double rtol) : m_(m), rtol_(rtol) {
   const double f = std::abs(m.A0) + std::max(std::abs(m.b), std::abs(m.s)) + 2.0 * std::abs(m.d * m.V) + 1e-300;
-  double rate = m.rate();
-  // The slip law's own time scale: its slope at zero slip acts as damping.
-  if (m.law != SlipLaw::coulomb) rate = std::max(rate, std::abs(m.s - m.b) * std::max(1.0, m.delta) / m.vs);
+  // The linear part's time scale caps the steps of walks (so that a step holds at most one closest
+  // approach). The slip law's own scale, vs over its slope, acts only in a boundary layer next to
+  // w = 0, which the step control resolves by itself: a cap from it would cost a small vs dearly.
+  const double rate = m.rate();
   atol_x_ = rtol * f / m.c;
   atol_w_ = rtol * f / rate;
   max_step_ = 0.5 / rate;
@@ -351,6 +355,7 @@ NumericFlow::Return NumericFlow::first_return(double x0, double w0, double phase
     return out;
   }
   bool found = false;
+  const WalkLimits lim{StateError{rtol_, atol_x_, atol_w_}, max_step_, max_step_, escape_};
   auto on_step = [&](const Step<4>& s) {
     // From the boundary, the first step's G divided by t^order: positive from t = 0 on.
     const bool divided = boundary && s.t0 == 0.0;
@@ -376,12 +381,12 @@ NumericFlow::Return NumericFlow::first_return(double x0, double w0, double phase
       }
       if (ghi > 0.0) continue;
       double t = bracket_root(g_at, ts[i], G[i], hi, ghi);
-      Probe p = polish(m_, rhs, s, sigma, t);
+      Probe p = polish(m_, rhs, s, sigma, t, lim, stats_);
       for (int it = 0; it < 3 && p.g1 != 0.0; ++it) {  // Newton on G with polished states
         const double dt = -p.g / p.g1;
         if (!(std::abs(dt) <= 0.5 * (s.t1 - s.t0))) break;
         t += dt;
-        p = polish(m_, rhs, s, sigma, t);
+        p = polish(m_, rhs, s, sigma, t, lim, stats_);
         if (std::abs(dt) <= 1e-15 * std::max(1.0, std::abs(t))) break;
       }
       if (t > horizon) return false;
@@ -400,7 +405,6 @@ NumericFlow::Return NumericFlow::first_return(double x0, double w0, double phase
     }
     return true;
   };
-  const WalkLimits lim{StateError{rtol_, atol_x_, atol_w_}, max_step_, max_step_, escape_};
   const WalkEnd e = walk<4>(rhs, start_state<0, 0>(x0, w0, phase0), horizon, false, lim, stats_, on_step);
   if (found) return out;
   if (e == WalkEnd::escaped) out.end = End::escaped;
@@ -425,14 +429,14 @@ std::vector<NumericFlow::Minimum> NumericFlow::interior_minima(double x0, double
     for (int i = 0; i < 2; ++i) {
       if (!(G1[i] < 0.0 && G1[i + 1] > 0.0)) continue;
       double t = bracket_root([&](double q) { return -g1_at(q); }, ts[i], -G1[i], ts[i + 1], -G1[i + 1]);
-      Probe p = polish(m_, rhs, s, sigma, t);
+      Probe p = polish(m_, rhs, s, sigma, t, lim, stats_);
       for (int it = 0; it < 2; ++it) {  // Newton on G' = σF with G'' = σ dF/dt
         const double g2 = sigma * force_rate(p.z.x, p.z.w, phase0 + m_.omega * t);
         if (g2 == 0.0) break;
         const double dt = -p.g1 / g2;
         if (!(std::abs(dt) <= s.t1 - s.t0)) break;
         t += dt;
-        p = polish(m_, rhs, s, sigma, t);
+        p = polish(m_, rhs, s, sigma, t, lim, stats_);
       }
       if (t > 0.0 && t < tau) out.push_back(Minimum{t, p.g});
     }

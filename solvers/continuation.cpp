@@ -453,6 +453,11 @@ void Trace::end_at(const Located& stop) {
   end_.event.bracket = stop.bracket;
   const std::string detail = end_.event.detail;
   finish(end_.event.kind, stop.zeta, detail);
+  c_.at(end_.event.value);
+  if (!continuous_stick_onset(c_.system(), end_.event)) {
+    end_.event.next.reset();
+    end_.event.detail += " (the stick that begins lasts a finite time: a discontinuous transition, the structure beyond is not named)";
+  }
   record_end(stop.s);
 }
 

@@ -194,8 +194,22 @@ Eigen::VectorXd without_point(const Eigen::VectorXd& u, std::size_t at) {
 
 }  // namespace
 
+bool continuous_stick_onset(const EquationSystem& sys, const Event& e) {
+  if (e.kind != EventKind::stick_onset) return true;
+  const Structure& s = sys.structure();
+  const std::size_t k = e.where % s.size();
+  const int beta = 3 - s.map(k);  // the domain the crossing goes into
+  const Eigen::Vector2d q = sys.point(e.unknowns, k + 1);
+  const BoundaryForces f = boundary_forces(sys.parameters(), q[0], q[1]);
+  // With S_β = K_β (static equal to the slip law at rest) the crossing before the event needs the
+  // flight into Ω_β to start tangentially, so S_β moves out of the stick region there: continuous.
+  if (sys.parameters().domain_model(beta).tangent_after_stick()) return true;
+  return beta == 1 ? f.DF1 > 0.0 : f.DF2 < 0.0;
+}
+
 std::optional<std::pair<Structure, Eigen::VectorXd>> orbit_beyond(const EquationSystem& sys, const Event& e) {
   if (!e.next || e.kind == EventKind::period_doubling) return std::nullopt;
+  if (!continuous_stick_onset(sys, e)) return std::nullopt;
   const Structure& s = sys.structure();
   const Parameters& p = sys.parameters();
   const std::size_t n = s.size(), k = e.where % n;

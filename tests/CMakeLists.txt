@@ -61,3 +61,8 @@ target_compile_definitions(test_engine_cli PRIVATE STICKSLIP_BINARY="$<TARGET_FI
 add_dependencies(test_engine_cli stickslip_cli)
 stickslip_test(test_numeric_flow)
 target_link_libraries(test_numeric_flow PRIVATE Boost::headers)
+stickslip_test(test_models)
+stickslip_test(test_models_cli)
+target_link_libraries(test_models_cli PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(test_models_cli PRIVATE STICKSLIP_BINARY="$<TARGET_FILE:stickslip_cli>")
+add_dependencies(test_models_cli stickslip_cli)

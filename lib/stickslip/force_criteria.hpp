@@ -33,7 +33,7 @@ struct BoundaryForces {
   double F2 = 0.0;   // S_2
   double K1 = 0.0;   // a flight's acceleration in Ω1 at y = V (the kinetic force at zero slip)
   double K2 = 0.0;
-  double DF1 = 0.0;  // dF1/dt along Ω1's flow at y = V where K1 = 0, and along a stick (Eq. 43)
+  double DF1 = 0.0;  // dF1/dt along a stick, and along Ω1's flow at y = V where K1 = 0 (Eq. 43)
   double DF2 = 0.0;  // dF2/dt along Ω2's flow at y = V
   double F(int alpha) const { return alpha == 1 ? F1 : F2; }
   double K(int alpha) const { return alpha == 1 ? K1 : K2; }

@@ -107,4 +107,12 @@ struct Event : EventFunction {
 // orbit branches off instead of continuing this one).
 std::optional<std::pair<Structure, Eigen::VectorXd>> orbit_beyond(const EquationSystem& sys, const Event& e);
 
+// Whether the stick that a stick onset e begins starts with zero length, so that the structure
+// beyond continues the branch. The crossing into Ω_β fails where the static force S_β reaches 0;
+// the stick beyond ends at once only if S_β then moves out of the stick region (rises for β = 1,
+// falls for β = 2). With static friction equal to kinetic the crossing itself needs that; above
+// kinetic it need not hold, and the stick that begins lasts a finite time: the transition is
+// discontinuous and what lies beyond is found by simulation, not named.
+bool continuous_stick_onset(const EquationSystem& sys, const Event& e);
+
 }  // namespace stickslip
