@@ -1,8 +1,9 @@
 #include "stickslip/simulator.hpp"
 
 #include <algorithm>
-#include <optional>
+#include <chrono>
 #include <cmath>
+#include <optional>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -31,10 +32,11 @@ class Sampler {
   Sampler(const Parameters& p, const SimulateOptions& o, std::vector<TrajectorySample>& out)
       : p_(p), out_(out), dphi_(o.samples_per_period > 0 ? kTwoPi / o.samples_per_period : 0.0) {}
 
-  void flight(int alpha, double x0, double y0, double phase0, double phase1) {
+  // `first`: the flight starts here (a later piece of a long flight does not repeat its start).
+  void flight(int alpha, double x0, double y0, double phase0, double phase1, bool first = true) {
     if (dphi_ == 0.0) return;
     const LinearOscillator<double> osc = p_.oscillator(alpha);
-    emit(phase0, phase1, alpha, [&](double phase, double& x, double& y) {
+    emit(phase0, phase1, alpha, first, [&](double phase, double& x, double& y) {
       const PhaseState<double> z = stickslip::flow(osc, x0, y0, phase0, (phase - phase0) / p_.omega);
       x = z.x;
       y = z.y;
@@ -42,7 +44,7 @@ class Sampler {
   }
   void stick(double x0, double phase0, double phase1) {
     if (dphi_ == 0.0) return;
-    emit(phase0, phase1, 0, [&](double phase, double& x, double& y) {
+    emit(phase0, phase1, 0, true, [&](double phase, double& x, double& y) {
       x = x0 + p_.V * (phase - phase0) / p_.omega;
       y = p_.V;
     });
@@ -50,7 +52,7 @@ class Sampler {
 
  private:
   template <class F>
-  void emit(double phase0, double phase1, int map, F&& state_at) {
+  void emit(double phase0, double phase1, int map, bool first, F&& state_at) {
     auto push = [&](double phase) {
       TrajectorySample s;
       s.t = phase / p_.omega;
@@ -61,7 +63,7 @@ class Sampler {
       s.map = map;
       out_.push_back(s);
     };
-    push(phase0);
+    if (first) push(phase0);
     for (double k = std::floor(phase0 / dphi_) + 1.0; k * dphi_ < phase1; k += 1.0) push(k * dphi_);
     push(phase1);
   }
@@ -116,7 +118,38 @@ int map_from_boundary(const Parameters& p, double x, double phase) {
   return 0;
 }
 
+// Flags a periodic steady state one of whose maps has zero length.
+void mark_degenerate(SteadyState& s) {
+  s.degenerate = false;
+  s.degeneracy.clear();
+  if (s.kind != SteadyKind::periodic) return;
+  const double period = kTwoPi * s.periods;
+  for (std::size_t k = 0; k < s.points.size(); ++k) {
+    if (s.points[k].duration > kDegenerateLength * period) continue;
+    s.degenerate = true;
+    s.degeneracy = "map " + std::to_string(k + 1) + " (P" + std::to_string(s.points[k].map) + ") has zero length (" +
+                   fmt(s.points[k].duration) + " in phase): the orbit lies on a bifurcation boundary, where " +
+                   (s.points[k].map == 0 ? "a stick vanishes or a flight grazes y = V" : "a flight vanishes");
+    return;
+  }
+}
+
 }  // namespace
+
+std::string simulation_stop_name(SimulationStop s) {
+  switch (s) {
+    case SimulationStop::end_of_time: return "end of time";
+    case SimulationStop::settled: return "settled";
+    case SimulationStop::stuck: return "stuck";
+    case SimulationStop::map_limit: return "map limit";
+    case SimulationStop::chattering: return "chattering";
+    case SimulationStop::flight_cannot_start: return "flight cannot start";
+    case SimulationStop::undecided_tangency: return "undecided tangency";
+    case SimulationStop::overflow: return "overflow";
+    case SimulationStop::observer: return "stopped by the observer";
+  }
+  return "?";
+}
 
 bool SimulateOptions::is_valid(std::string* why) const {
   auto fail = [&](std::string m) {
@@ -132,7 +165,266 @@ bool SimulateOptions::is_valid(std::string* why) const {
   if (!(tolerance > 0.0 && tolerance < 1.0)) return fail("tolerance = " + fmt(tolerance) + " must be in (0, 1)");
   if (max_word < 1 || max_word > 4096) return fail("max word = " + std::to_string(max_word) + " must be in [1, 4096]");
   if (max_switches < 1) return fail("max switches must be positive");
+  if (!(min_quiet_periods >= 1.0 && min_quiet_periods <= 1e6))
+    return fail("the minimum quiet horizon = " + fmt(min_quiet_periods) + " periods must be in [1, 1e6]");
   return true;
+}
+
+bool magnitudes_in_range(const Parameters& p, const State* s, std::string* why) {
+  auto fail = [&](const std::string& what, double v) {
+    if (why)
+      *why = what + " = " + fmt(v) + " is beyond " + fmt(kMaxMagnitude) +
+             " in magnitude, where the flows' squares and products overflow double precision";
+    return false;
+  };
+  for (Param q : all_params())
+    if (std::abs(p.get(q)) > kMaxMagnitude) return fail("parameter " + std::string(param_name(q)), p.get(q));
+  const double x0 = s ? std::abs(s->x) : 0.0, y0 = s ? std::abs(s->y) : 0.0;
+  if (s) {
+    if (x0 > kMaxMagnitude) return fail("the initial displacement x0", s->x);
+    if (y0 > kMaxMagnitude) return fail("the initial velocity y0", s->y);
+    if (std::abs(s->phase) > 1e9)
+      return fail("the initial phase phase0 (larger than 1e9, Ωt loses its precision)", s->phase);
+  }
+  // The scales the motion can reach: forces, displacements (force over stiffness) and velocities
+  // (displacement times the fastest rate).
+  double force = 0.0, c_min = INFINITY, rate = p.omega;
+  for (int a = 1; a <= 2; ++a) {
+    const DomainCoefficients& k = p.coefficients(a);
+    force = std::max(force, std::abs(p.A0) + std::abs(k.b) + 2.0 * std::abs(k.d) * (std::abs(p.V) + y0) + k.c * x0);
+    c_min = std::min(c_min, k.c);
+    rate = std::max({rate, std::sqrt(k.c), 2.0 * std::abs(k.d)});
+  }
+  const double x = force / c_min + x0, y = std::abs(p.V) + y0 + rate * x;
+  if (!(force <= kMaxMagnitude)) return fail("the force scale |A0| + |b| + 2|d|(|V| + |y0|) + c|x0|", force);
+  if (!(x <= kMaxMagnitude)) return fail("the displacement scale (force over the least stiffness)", x);
+  if (!(y <= kMaxMagnitude)) return fail("the velocity scale (displacement times the fastest rate)", y);
+  return true;
+}
+
+namespace {
+
+// A flight that does not return is followed in pieces of this many steps of its walk, so that the
+// observer is called between pieces (a flight at Ω = 1e-5 can span 1e9 steps).
+constexpr double kFlightPieceSteps = 16384.0;
+// The observer is called at most this often.
+constexpr double kObserverSeconds = 0.05;
+
+// One simulation from an initial state: the event loop, then the steady state.
+class Run {
+ public:
+  Run(const Parameters& p, const State& initial, const SimulateOptions& o)
+      : p_(p), o_(o), initial_(initial), flight_{FlightMap(p, 1), FlightMap(p, 2)}, stick_(p),
+        sampler_(p, o, r_.samples), phase_end_(initial.phase + kTwoPi * o.periods) {}
+
+  SimulationResult go() {
+    x_ = initial_.x;
+    y_ = initial_.y;
+    phase_ = initial_.phase;
+    mode_ = (y_ > p_.V) ? 1 : (y_ < p_.V) ? 2 : map_from_boundary(p_, x_, phase_);
+    double next_check = initial_.phase + kTwoPi * 20.0;  // for stop_when_settled
+    std::optional<SteadyState> settled;                  // found by stop_when_settled, kept for the end
+    for (long n = 0; phase_ < phase_end_; ++n) {
+      if (o_.stop_when_settled && phase_ >= next_check && !r_.points.empty()) {
+        next_check = phase_ + kTwoPi * 10.0;
+        SteadyState st = detect_steady_state(r_.points, o_);
+        if (st.kind == SteadyKind::periodic) {
+          settled = std::move(st);
+          stop(SimulationStop::settled, "the steady state was found");
+          break;
+        }
+      }
+      if (n >= o_.max_switches) {
+        stop(SimulationStop::map_limit, "stopped at the limit of " + std::to_string(n) + " maps");
+        break;
+      }
+      if (watched_stop()) break;
+      const double phase_before = phase_;
+      if (!(mode_ == 0 ? stick() : flight())) break;
+      zero_steps_ = (phase_ == phase_before) ? zero_steps_ + 1 : 0;
+      if (zero_steps_ > 16) {
+        stop(SimulationStop::chattering, "zero-length segments repeat at phase " + fmt(phase_) + " (chattering)");
+        break;
+      }
+    }
+    r_.final_state = State{x_, y_, phase_};
+    r_.final_map = mode_;
+    r_.simulated_periods = (std::min(phase_end_, std::max(phase_, initial_.phase)) - initial_.phase) / kTwoPi;
+    if (r_.message.empty()) r_.message = "reached the end of the simulated time";
+    classify(std::move(settled));
+    return std::move(r_);
+  }
+
+ private:
+  void stop(SimulationStop s, std::string message) {
+    r_.stop = s;
+    r_.message = std::move(message);
+  }
+
+  // The observer, at most every kObserverSeconds.
+  bool watched_stop() {
+    if (!o_.progress) return false;
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_call_).count() < kObserverSeconds) return false;
+    last_call_ = now;
+    const double done = (phase_ - initial_.phase) / (phase_end_ - initial_.phase);
+    if (!stop_requested(o_.progress, std::clamp(done, 0.0, 1.0))) return false;
+    stop(SimulationStop::observer, "stopped on request after " + fmt((phase_ - initial_.phase) / kTwoPi) + " periods");
+    return true;
+  }
+
+  void push_point(int map) {
+    const BoundaryForces f = boundary_forces(p_, x_, phase_);
+    r_.points.push_back(SwitchingPoint{map, x_, phase_, f.F1, f.F2, 0.0});
+  }
+  void close_point(double phase1) {
+    if (!r_.points.empty()) r_.points.back().duration = phase1 - r_.points.back().phase;
+  }
+
+  // One stick; false when the run ends with it.
+  bool stick() {
+    const double remaining = (phase_end_ - phase_) / p_.omega;
+    push_point(0);
+    const StickEnd e = stick_past_noise(stick_, p_, x_, phase_, remaining);
+    sampler_.stick(x_, phase_, e.phase);
+    close_point(e.phase);
+    x_ = e.x;
+    phase_ = e.phase;
+    if (!e.ended) {
+      if (e.duration * p_.omega > 0.25 * kTwoPi * o_.periods) stop(SimulationStop::stuck, "the mass sticks to the belt until the end");
+      return false;
+    }
+    mode_ = e.leaves_to;
+    tangent_ = true;
+    return true;
+  }
+
+  // One flight, to its return (in pieces); false when the run ends in it.
+  bool flight() {
+    const bool on_boundary = (y_ == p_.V);
+    if (on_boundary) push_point(mode_);
+    const FlightMap& f = flight_[mode_ - 1];
+    const double piece = kFlightPieceSteps * f.step();
+    bool first = true;
+    for (;;) {
+      const double remaining = (phase_end_ - phase_) / p_.omega;
+      const Arrival a = f(x_, y_, phase_, std::min(remaining, piece), first && tangent_ && on_boundary);
+      if (a.end == FlightEnd::leaves_domain) {
+        stop(SimulationStop::flight_cannot_start, "a flight in domain " + std::to_string(mode_) + " could not start at x = " +
+                                                      fmt(x_) + ", phase = " + fmt(phase_) + " (the force points out of the domain)");
+        return false;
+      }
+      if (a.end == FlightEnd::degenerate) {
+        stop(SimulationStop::undecided_tangency, "a degenerate tangency with y = V near phase " + fmt(phase_) + " could not be decided");
+        return false;
+      }
+      if (!std::isfinite(a.x) || !std::isfinite(a.y) || !std::isfinite(a.phase)) {
+        stop(SimulationStop::overflow, "the state overflowed double precision near phase " + fmt(phase_));
+        return false;
+      }
+      sampler_.flight(mode_, x_, y_, phase_, a.phase, first);
+      first = false;
+      x_ = a.x;
+      y_ = a.y;
+      phase_ = a.phase;
+      if (a.returned()) break;
+      if (remaining <= piece) {  // no return within the simulated time
+        in_flight_at_end_ = true;
+        return false;
+      }
+      if (watched_stop()) {
+        in_flight_at_end_ = true;
+        return false;
+      }
+    }
+    if (on_boundary) close_point(phase_);
+    const BoundaryForces fr = boundary_forces(p_, x_, phase_);
+    // Arriving from Ω1 (F1 ≤ 0): cross if F2 < 0, else stick. From Ω2 (F2 ≥ 0): cross if F1 > 0.
+    if (mode_ == 1) mode_ = (fr.F2 < 0.0) ? 2 : 0;
+    else mode_ = (fr.F1 > 0.0) ? 1 : 0;
+    tangent_ = false;
+    return true;
+  }
+
+  // The steady state, from how the run ended and what it recorded.
+  void classify(std::optional<SteadyState> settled) {
+    switch (r_.stop) {
+      case SimulationStop::stuck:
+        r_.steady.kind = SteadyKind::stuck;
+        r_.steady.reason = "the mass sticks to the belt from phase " + fmt(r_.points.back().phase) + " on";
+        return;
+      case SimulationStop::chattering:
+      case SimulationStop::flight_cannot_start:
+      case SimulationStop::undecided_tangency:
+      case SimulationStop::overflow:
+        r_.steady.kind = SteadyKind::unsettled;
+        r_.steady.reason = "the simulation stopped early: " + r_.message;
+        return;
+      default: break;  // what was simulated is judged: the requested length, or less (map limit, observer)
+    }
+    if (settled) {
+      r_.steady = std::move(*settled);
+    } else if (!quiet_at_end()) {
+      r_.steady = detect_steady_state(r_.points, o_);
+      if (r_.stop != SimulationStop::end_of_time && r_.steady.kind != SteadyKind::periodic)
+        r_.steady.reason += " (" + r_.message + ")";
+    }
+  }
+
+  // Whether the motion was off y = V at the end: NM when for long enough, else unsettled. False
+  // when it was still touching y = V (the steady state is then looked for in the points).
+  bool quiet_at_end() {
+    const double end = initial_.phase + kTwoPi * r_.simulated_periods;
+    const double span = end - initial_.phase;
+    // The last contact with y = V: the end of the last map, or, when the time ran out in a flight,
+    // its start: a flight that has not come back is time off the boundary, not contact.
+    double last_contact = initial_.phase;
+    if (!r_.points.empty()) {
+      const SwitchingPoint& q = r_.points.back();
+      last_contact = in_flight_at_end_ && q.map != 0 ? q.phase : q.phase + q.duration;
+    }
+    const double quiet = end - last_contact;
+    if (!r_.points.empty() && quiet <= 0.25 * span) return false;
+    double natural = 0.0;  // the slowest free oscillation's period, as a phase length
+    for (int a = 1; a <= 2; ++a) natural = std::max(natural, kTwoPi * p_.omega / std::sqrt(p_.coefficients(a).c));
+    const double needed = std::max({0.25 * span, kTwoPi * o_.min_quiet_periods, kQuietNaturalPeriods * natural});
+    const std::string off = r_.points.empty() ? "the motion has not reached y = V in " + fmt(quiet / kTwoPi) + " periods"
+                                              : "the motion has not reached y = V for the last " + fmt(quiet / kTwoPi) + " excitation periods";
+    if (quiet >= needed) {
+      r_.steady.kind = SteadyKind::no_contact;
+      r_.steady.reason = off;
+      return true;
+    }
+    r_.steady.kind = SteadyKind::unsettled;
+    r_.steady.reason = off + ", short of the " + fmt(needed / kTwoPi) + " periods off y = V that NM needs (" +
+                       fmt(o_.min_quiet_periods) + " excitation periods, " + fmt(kQuietNaturalPeriods) +
+                       " free oscillations, a quarter of the run): simulate at least " + fmt(4.0 * needed / kTwoPi) + " periods";
+    if (r_.stop != SimulationStop::end_of_time) r_.steady.reason += " (" + r_.message + ")";
+    return true;
+  }
+
+  const Parameters& p_;
+  const SimulateOptions& o_;
+  const State initial_;
+  const FlightMap flight_[2];
+  const StickMap stick_;
+  SimulationResult r_;
+  Sampler sampler_;
+  const double phase_end_;
+  double x_ = 0.0, y_ = 0.0, phase_ = 0.0;
+  int mode_ = 0;
+  bool tangent_ = false;
+  bool in_flight_at_end_ = false;  // the last flight had not returned when the run ended
+  long zero_steps_ = 0;
+  std::chrono::steady_clock::time_point last_call_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+double steps_per_period(const Parameters& p) {
+  double rate = p.omega;
+  for (int a = 1; a <= 2; ++a) rate = std::max({rate, std::sqrt(p.coefficients(a).c), std::abs(p.coefficients(a).d)});
+  return kTwoPi / p.omega * 2.0 * rate;  // the flights' step is half the fastest time scale
 }
 
 SimulationResult simulate(const Parameters& p, const State& initial, const SimulateOptions& options) {
@@ -142,128 +434,13 @@ SimulationResult simulate(const Parameters& p, const State& initial, const Simul
   if (!std::isfinite(initial.x) || !std::isfinite(initial.y) || !std::isfinite(initial.phase))
     throw InputError("simulate: the initial state (x0, y0, phase0) = (" + fmt(initial.x) + ", " + fmt(initial.y) +
                      ", " + fmt(initial.phase) + ") must be finite");
-
-  const FlightMap flight[2] = {FlightMap(p, 1), FlightMap(p, 2)};
-  const StickMap stick(p);
-  SimulationResult r;
-  Sampler sampler(p, options, r.samples);
-  const double phase_end = initial.phase + kTwoPi * options.periods;
-
-  double x = initial.x, y = initial.y, phase = initial.phase;
-  int mode = (y > p.V) ? 1 : (y < p.V) ? 2 : map_from_boundary(p, x, phase);
-  bool tangent = false;
-  bool in_flight_at_end = false;  // the last flight had not returned when the time ran out
-  long zero_steps = 0;
-  r.stopped = "reached the end of the simulated time";
-
-  auto push_point = [&](int map) {
-    const BoundaryForces f = boundary_forces(p, x, phase);
-    r.points.push_back(SwitchingPoint{map, x, phase, f.F1, f.F2, 0.0});
-  };
-  auto close_point = [&](double phase1) {
-    if (!r.points.empty()) r.points.back().duration = phase1 - r.points.back().phase;
-  };
-
-  double next_check = initial.phase + kTwoPi * 20.0;  // for stop_when_settled
-  std::optional<SteadyState> settled;                  // found by stop_when_settled, kept for the end
-  for (long n = 0; phase < phase_end; ++n) {
-    if (options.stop_when_settled && phase >= next_check && !r.points.empty()) {
-      next_check = phase + kTwoPi * 10.0;
-      SteadyState st = detect_steady_state(r.points, options);
-      if (st.kind == SteadyKind::periodic) {
-        settled = std::move(st);
-        r.stopped = "reached the end of the simulated time";
-        break;
-      }
-    }
-    if (n >= options.max_switches) {
-      r.stopped = "stopped after " + std::to_string(n) + " maps (chattering)";
-      break;
-    }
-    const double remaining = (phase_end - phase) / p.omega;
-    const double phase_before = phase;
-    if (mode == 0) {
-      push_point(0);
-      const StickEnd e = stick_past_noise(stick, p, x, phase, remaining);
-      sampler.stick(x, phase, e.phase);
-      close_point(e.phase);
-      x = e.x;
-      phase = e.phase;
-      if (!e.ended) {
-        if (e.duration * p.omega > 0.25 * kTwoPi * options.periods) {
-          r.stopped = "the mass sticks to the belt until the end";
-          r.steady.kind = SteadyKind::stuck;
-        }
-        break;
-      }
-      mode = e.leaves_to;
-      tangent = true;
-    } else {
-      const bool on_boundary = (y == p.V);
-      if (on_boundary) push_point(mode);
-      const Arrival a = flight[mode - 1](x, y, phase, remaining, tangent && on_boundary);
-      if (a.end == FlightEnd::leaves_domain) {
-        r.stopped = "a flight in domain " + std::to_string(mode) + " could not start at x = " + fmt(x) +
-                    ", phase = " + fmt(phase) + " (the force points out of the domain)";
-        break;
-      }
-      if (a.end == FlightEnd::degenerate) {
-        r.stopped = "a degenerate tangency with y = V near phase " + fmt(phase) + " could not be decided";
-        break;
-      }
-      sampler.flight(mode, x, y, phase, a.phase);
-      if (on_boundary) close_point(a.phase);
-      x = a.x;
-      y = a.y;
-      phase = a.phase;
-      if (!a.returned()) {  // no return within the simulated time
-        in_flight_at_end = true;
-        break;
-      }
-      const BoundaryForces f = boundary_forces(p, x, phase);
-      // Arriving from Ω1 (F1 ≤ 0): cross if F2 < 0, else stick. From Ω2 (F2 ≥ 0): cross if F1 > 0.
-      if (mode == 1) mode = (f.F2 < 0.0) ? 2 : 0;
-      else mode = (f.F1 > 0.0) ? 1 : 0;
-      tangent = false;
-    }
-    zero_steps = (phase == phase_before) ? zero_steps + 1 : 0;
-    if (zero_steps > 16) {
-      r.stopped = "zero-length segments repeat at phase " + fmt(phase) + " (chattering)";
-      break;
-    }
-  }
-  r.final_state = State{x, y, phase};
-  r.final_map = mode;
-  const bool normal_end = r.stopped == "reached the end of the simulated time" || r.steady.kind == SteadyKind::stuck;
-  if (!normal_end) {
-    r.steady.kind = SteadyKind::unsettled;
-    r.steady.reason = "the simulation stopped early: " + r.stopped;
-    return r;
-  }
-
-  if (r.steady.kind == SteadyKind::stuck) {
-    r.steady.reason = "the mass sticks to the belt from phase " + fmt(r.points.back().phase) + " on";
-    return r;
-  }
-  const double end = std::min(phase_end, std::max(phase, initial.phase));
-  const double span = end - initial.phase;
-  // The last contact with y = V: the end of the last map, or, when the time ran out in a flight,
-  // its start: a flight that has not come back is time off the boundary, not contact.
-  double last_contact = initial.phase;
-  if (!r.points.empty()) {
-    const SwitchingPoint& q = r.points.back();
-    last_contact = in_flight_at_end && q.map != 0 ? q.phase : q.phase + q.duration;
-  }
-  if (r.points.empty() || end - last_contact > 0.25 * span) {
-    r.steady.kind = SteadyKind::no_contact;
-    r.steady.reason = r.points.empty()
-                          ? "the motion never reaches y = V"
-                          : "the motion has not reached y = V for the last " +
-                                fmt((end - last_contact) / kTwoPi) + " excitation periods";
-    return r;
-  }
-  r.steady = settled ? std::move(*settled) : detect_steady_state(r.points, options);
-  return r;
+  if (!magnitudes_in_range(p, &initial, &why)) throw InputError("simulate: " + why);
+  const double steps = options.periods * steps_per_period(p);
+  if (steps > kMaxSimulationSteps)
+    throw InputError("simulate: " + fmt(options.periods) + " periods at omega = " + fmt(p.omega) + " span " +
+                     fmt(kTwoPi * options.periods / p.omega) + " time units, " + fmt(steps) + " steps of the fastest time scale; at most " +
+                     fmt(kMaxSimulationSteps) + " are allowed (fewer periods or a larger omega)");
+  return Run(p, initial, options).go();
 }
 
 namespace {
@@ -340,6 +517,7 @@ SteadyState detect_steady_state(const std::vector<SwitchingPoint>& pts, const Si
       // The last point's map may not have ended: take durations from the previous repeat.
       for (long k = 0; k < n; ++k) best.points[k].duration = pts[J - 2 * n + k].duration;
       best.reason.clear();
+      mark_degenerate(best);
       return best;
     }
   }

@@ -40,7 +40,7 @@ std::optional<Structure> simulated_from_rest(Parameters p, Param q, double v) {
   o.periods = 600;
   const SimulationResult r = simulate(p, State{0.0, p.V, 0.0}, o);
   if (r.steady.kind != SteadyKind::periodic) {
-    BOOST_TEST_MESSAGE("at " << v << ": " << r.steady.reason << "; " << r.stopped << "; " << r.points.size() << " points");
+    BOOST_TEST_MESSAGE("at " << v << ": " << r.steady.reason << "; " << r.message << "; " << r.points.size() << " points");
     return std::nullopt;
   }
   return Structure::from_maps(r.steady.maps, r.steady.periods);

@@ -5,6 +5,7 @@
 #define BOOST_TEST_MODULE simulator
 #include <Eigen/Dense>
 #include <boost/test/unit_test.hpp>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -289,7 +290,7 @@ BOOST_AUTO_TEST_CASE(a_micro_flight_after_a_stick_does_not_stop_the_simulation) 
   Parameters p = Parameters::paper();
   p.omega = 3.012011176153742;
   const SimulationResult r = simulate(p, State{1.714905617975463, p.V, -0.7132974167169736}, SimulateOptions{});
-  BOOST_REQUIRE_MESSAGE(r.steady.kind == SteadyKind::periodic, r.stopped << "; " << r.steady.reason);
+  BOOST_REQUIRE_MESSAGE(r.steady.kind == SteadyKind::periodic, r.message << "; " << r.steady.reason);
   BOOST_REQUIRE(r.points.size() > 3);
   BOOST_TEST(r.points[0].map == 0);
   BOOST_TEST(r.points[1].map == 1);
@@ -403,4 +404,156 @@ BOOST_AUTO_TEST_CASE(a_settled_repeat_is_reported_with_its_own_points) {
     BOOST_TEST(r.steady.points[k].x == r.points[J - n + k].x);
     BOOST_TEST(r.steady.points[k].duration > 0.0);
   }
+}
+
+// ---- How a run ends, and what it may claim (issue 12, items 3, 6, 8, 15, 16; issue 13) ----
+
+BOOST_AUTO_TEST_CASE(a_map_limit_is_not_chattering) {
+  // 21 at Ω = 4 applies two maps a period: a limit of 1001 maps stops a 1000-period run at about
+  // 500 periods. It used to end "not settled ... (chattering)" and say nothing of where it stopped.
+  const Parameters p = Parameters::paper();
+  SimulateOptions o;
+  o.periods = 1000;
+  o.max_switches = 1001;
+  const SimulationResult r = simulate(p, State{0.0, p.V, 0.0}, o);
+  BOOST_TEST((r.stop == SimulationStop::map_limit));
+  BOOST_TEST(r.message.find("limit of 1001 maps") != std::string::npos, r.message);
+  BOOST_TEST(r.points.size() == 1001u);
+  BOOST_TEST(r.simulated_periods > 450.0);
+  BOOST_TEST(r.simulated_periods < 550.0);
+  // What it found is what a full run of the length it reached finds.
+  BOOST_REQUIRE_MESSAGE(r.steady.kind == SteadyKind::periodic, r.steady.reason);
+  SimulateOptions full;
+  full.periods = r.simulated_periods;
+  const SimulationResult f = simulate(p, State{0.0, p.V, 0.0}, full);
+  BOOST_TEST((f.stop == SimulationStop::end_of_time));
+  BOOST_TEST(f.simulated_periods == r.simulated_periods);
+  BOOST_REQUIRE(f.steady.kind == SteadyKind::periodic);
+  BOOST_TEST(Structure::from_maps(r.steady.maps, r.steady.periods).str() == "21");
+  for (std::size_t k = 0; k < r.steady.points.size(); ++k)
+    BOOST_TEST(std::abs(r.steady.points[k].x - f.steady.points[k].x) < 1e-9);
+}
+
+BOOST_AUTO_TEST_CASE(no_motion_is_claimed_only_after_a_quiet_horizon) {
+  // On the default scene (21 at Ω = 4, a contact every period) runs shorter than the horizon NM
+  // needs end unsettled; they used to report NM, the motion being off y = V for the last quarter.
+  const Parameters p = Parameters::paper();
+  for (double periods : {1e-9, 0.3}) {
+    SimulateOptions o;
+    o.periods = periods;
+    const SimulationResult r = simulate(p, State{0.0, p.V, 0.0}, o);
+    BOOST_TEST((r.steady.kind == SteadyKind::unsettled), periods << " periods: " << r.steady.reason);
+    BOOST_TEST(r.steady.reason.find("that NM needs") != std::string::npos, r.steady.reason);
+    BOOST_TEST(std::abs(r.simulated_periods - periods) <= 1e-12 * periods);
+  }
+  // 400 periods at Ω = 4 are periodic; at Ω = 91, past the paper's grazing, NM as before.
+  BOOST_TEST((simulate(p, State{0.0, p.V, 0.0}, SimulateOptions{}).steady.kind == SteadyKind::periodic));
+  Parameters q = p;
+  q.omega = 91.0;
+  const SimulationResult nm = simulate(q, State{0.0, q.V, 0.0}, SimulateOptions{});
+  BOOST_TEST((nm.steady.kind == SteadyKind::no_contact), nm.steady.reason);
+}
+
+BOOST_AUTO_TEST_CASE(every_run_says_why_it_ended_and_how_far_it_got) {
+  const Parameters p = Parameters::paper();
+  const SimulationResult whole = simulate(p, State{0.0, p.V, 0.0}, SimulateOptions{});
+  BOOST_TEST((whole.stop == SimulationStop::end_of_time));
+  BOOST_TEST(whole.simulated_periods == 400.0);
+  SimulateOptions early;
+  early.stop_when_settled = true;
+  const SimulationResult settled = simulate(p, State{0.0, p.V, 0.0}, early);
+  BOOST_TEST((settled.stop == SimulationStop::settled));
+  BOOST_TEST(settled.simulated_periods < 400.0);
+  BOOST_TEST((settled.steady.kind == SteadyKind::periodic));
+  // Stopped by the observer on its third call (calls come at most every 50 ms): a million periods
+  // would take seconds; what was simulated is kept and judged.
+  SimulateOptions watched;
+  watched.periods = 1e6;
+  int calls = 0;
+  watched.progress = [&](const Progress& pr) {
+    BOOST_TEST((pr.fraction >= 0.0 && pr.fraction <= 1.0));
+    return ++calls >= 3 ? Control::stop : Control::go;
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  const SimulationResult stopped = simulate(p, State{0.0, p.V, 0.0}, watched);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  BOOST_TEST((stopped.stop == SimulationStop::observer));
+  BOOST_TEST(calls == 3);
+  BOOST_TEST(s < 1.0);
+  BOOST_TEST(stopped.simulated_periods > 0.0);
+  BOOST_TEST(stopped.simulated_periods < 1e6);
+  BOOST_TEST(std::abs(stopped.final_state.phase - kTwoPi * stopped.simulated_periods) < 1e-6 * stopped.final_state.phase);
+  BOOST_TEST((stopped.steady.kind == SteadyKind::periodic), stopped.steady.reason);
+  // Sticking for good: V = 0, weak forcing.
+  Parameters q = p;
+  q.V = 0.0;
+  q.A0 = 1.0;
+  BOOST_TEST((simulate(q, State{0.0, 0.0, 0.0}, SimulateOptions{}).stop == SimulationStop::stuck));
+}
+
+BOOST_AUTO_TEST_CASE(a_flight_that_does_not_return_is_followed_in_pieces) {
+  // A0 = 30, Ω = 0.5: Ω2's forced response x = 1 + A0 cos φ/(c2 - Ω²) has velocity amplitude
+  // Ω A0/(c2 - Ω²) = 0.504 < V, so started on it the undamped mass never reaches y = V. The flight
+  // of 400 periods is walked in pieces of 16384 steps (about 120 periods here), between which the
+  // observer is called; it ends on the forced response, as the closed form says, and its dense
+  // output has no repeated rows at the pieces' joints.
+  Parameters p = Parameters::paper();
+  p.A0 = 30.0;
+  p.omega = 0.5;
+  const double X = p.A0 / (30.0 - 0.25);
+  SimulateOptions o;
+  o.samples_per_period = 8;
+  const SimulationResult r = simulate(p, State{1.0 + X, 0.0, 0.0}, o);
+  BOOST_TEST((r.steady.kind == SteadyKind::no_contact), r.steady.reason);
+  BOOST_TEST(r.points.empty());
+  const double phase = r.final_state.phase;
+  BOOST_TEST(std::abs(phase - kTwoPi * 400.0) < 1e-9);
+  BOOST_TEST(std::abs(r.final_state.x - (1.0 + X * std::cos(phase))) < 1e-8);
+  BOOST_TEST(std::abs(r.final_state.y + p.omega * X * std::sin(phase)) < 1e-8);
+  BOOST_REQUIRE(r.samples.size() > 3000u);
+  for (std::size_t k = 1; k < r.samples.size(); ++k) BOOST_TEST(r.samples[k].t > r.samples[k - 1].t);
+}
+
+BOOST_AUTO_TEST_CASE(a_degenerate_orbit_is_flagged) {
+  // c1 = c2 = 1e6 at Ω = 4: √c2/Ω = 250 free oscillations in a forcing period, so a flight in the
+  // undamped Ω2 that grazes y = V comes back to the same state after exactly one period. The
+  // steady state is 20 with a stick of zero length (the grazing contact) and P2 of length 2π: an
+  // orbit on a bifurcation boundary, which the simulator now says it is.
+  Parameters p = Parameters::paper();
+  p.domain[0].c = p.domain[1].c = 1e6;
+  const SimulationResult r = simulate(p, State{0.0, p.V, 0.0}, SimulateOptions{});
+  BOOST_REQUIRE((r.steady.kind == SteadyKind::periodic));
+  BOOST_TEST(Structure::from_maps(r.steady.maps, r.steady.periods).str() == "20");
+  BOOST_TEST(r.steady.degenerate);
+  BOOST_TEST(r.steady.degeneracy.find("zero length") != std::string::npos, r.steady.degeneracy);
+  for (const SwitchingPoint& q : r.steady.points) {
+    if (q.map == 0) BOOST_TEST(q.duration <= 1e-12);
+    else BOOST_TEST(std::abs(q.duration - kTwoPi) < 1e-8);
+  }
+  // The paper's 21 at Ω = 4 is not degenerate.
+  BOOST_TEST(!simulate(Parameters::paper(), State{0.0, 1.0, 0.0}, SimulateOptions{}).steady.degenerate);
+}
+
+BOOST_AUTO_TEST_CASE(magnitudes_that_overflow_are_refused) {
+  // A0 = 1e200 used to end "a degenerate tangency ... could not be decided" after one map (the
+  // flows' squares overflow); now it is refused, naming the value. 1e100 still works.
+  Parameters p = Parameters::paper();
+  p.A0 = 1e200;
+  BOOST_CHECK_THROW(simulate(p, State{0.0, p.V, 0.0}, {}), InputError);
+  try {
+    simulate(p, State{0.0, p.V, 0.0}, {});
+  } catch (const InputError& e) {
+    BOOST_TEST(std::string(e.what()).find("A0 = 1e+200") != std::string::npos, e.what());
+  }
+  BOOST_CHECK_THROW(simulate(Parameters::paper(), State{1e308, 1.0, 0.0}, {}), InputError);
+  Parameters soft = Parameters::paper();
+  soft.domain[0].c = soft.domain[1].c = 1e-150;  // displacements of order A0/c = 1e152
+  BOOST_CHECK_THROW(simulate(soft, State{0.0, 1.0, 0.0}, {}), InputError);
+  p.A0 = 1e100;
+  const SimulationResult r = simulate(p, State{0.0, p.V, 0.0}, SimulateOptions{});
+  BOOST_TEST((r.steady.kind == SteadyKind::periodic), r.steady.reason);
+  // Runs that would take days are refused too.
+  Parameters slow = Parameters::paper();
+  slow.omega = 1e-12;
+  BOOST_CHECK_THROW(simulate(slow, State{0.0, 1.0, 0.0}, {}), InputError);
 }

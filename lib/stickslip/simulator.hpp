@@ -25,8 +25,12 @@ struct SimulateOptions {
   int samples_per_period = 0;  // dense output for plots/CSV; 0 records none
   double tolerance = 1e-9;     // steady state: relative closure of the switching points over a period
   int max_word = 64;           // the longest repeating word looked for
-  long max_switches = 5'000'000;  // guard against chattering (zero-length segments in a loop)
+  long max_switches = 5'000'000;  // the most maps applied (bounds memory: every switching point is kept)
   bool stop_when_settled = false;  // end as soon as the steady state is found (checked every few periods)
+  // NM ("no motion reaches y = V") is claimed only after the motion has stayed off y = V for at
+  // least a quarter of the simulated time, this many excitation periods and kQuietNaturalPeriods
+  // periods of the slowest free oscillation (2π/√c).
+  double min_quiet_periods = 20.0;
   ProgressObserver progress;       // share of the simulated time done; may stop the run
 
   bool is_valid(std::string* why) const;
@@ -61,11 +65,35 @@ enum class SteadyKind {
 struct SteadyState {
   SteadyKind kind = SteadyKind::unsettled;
   std::vector<int> maps;               // one period's maps, in application order
-  int periods = 0;                     // N: the phases close after 2πN
+  int periods = 0;                     // N: the phases close after 2πN (0 unless periodic)
   std::vector<SwitchingPoint> points;  // one period's switching points, in application order
   double closure = 0.0;                // largest relative mismatch over the last repeats
   std::string reason;                  // why it is not periodic, when it is not
+  // A periodic steady state one of whose maps has zero length (phase length at most
+  // kDegenerateLength × 2πN): the orbit sits on a bifurcation boundary (a grazing contact, a
+  // vanishing stick or flight), where the structure's equations are singular.
+  bool degenerate = false;
+  std::string degeneracy;  // which map, and its length
 };
+
+// A segment this short, relative to the period 2πN, makes a periodic orbit degenerate.
+inline constexpr double kDegenerateLength = 1e-9;
+// NM needs at least this many periods of the slowest free oscillation off y = V.
+inline constexpr double kQuietNaturalPeriods = 10.0;
+
+// Why a simulation ended.
+enum class SimulationStop {
+  end_of_time,          // the requested length was simulated
+  settled,              // stop_when_settled: the steady state was found before the end
+  stuck,                // the mass sticks to the belt until the end
+  map_limit,            // max_switches maps were applied before the end
+  chattering,           // zero-length segments repeat without time advancing
+  flight_cannot_start,  // the force at a departure points out of the flight's domain
+  undecided_tangency,   // a degenerate tangency with y = V could not be decided
+  overflow,             // the state left the range of double precision
+  observer,             // the progress observer asked to stop
+};
+std::string simulation_stop_name(SimulationStop s);
 
 struct SimulationResult {
   std::vector<SwitchingPoint> points;  // every switching point in order
@@ -73,10 +101,26 @@ struct SimulationResult {
   SteadyState steady;
   State final_state;
   int final_map = 0;
-  std::string stopped;  // why the simulation stopped
+  SimulationStop stop = SimulationStop::end_of_time;
+  std::string message;             // why it stopped, in a sentence
+  double simulated_periods = 0.0;  // the length actually simulated, in excitation periods
 };
 
-// Throws InputError on invalid parameters, options or initial state.
+// The largest magnitude of the oscillator's scales (forces, displacements, velocities) that the
+// flows handle: their squares and products stay within double precision.
+inline constexpr double kMaxMagnitude = 1e150;
+// Whether the parameters (and the initial state, if given) keep the motion's scales within
+// kMaxMagnitude; `why` names the offending value.
+bool magnitudes_in_range(const Parameters& p, const State* initial, std::string* why);
+
+// The work of one excitation period: the steps of the fastest time scale (1/max(Ω, √c, |d|)) in
+// it, which a flight walks. At Ω = 1e-3 on the paper's scene, 7e4, about 30 ms.
+double steps_per_period(const Parameters& p);
+// A run longer than this many steps is refused (it would take days).
+inline constexpr double kMaxSimulationSteps = 1e12;
+
+// Throws InputError on invalid parameters, options or initial state (including magnitudes
+// beyond kMaxMagnitude, and runs longer than kMaxSimulationSteps).
 SimulationResult simulate(const Parameters& p, const State& initial, const SimulateOptions& options = {});
 
 // The steady state seen in a sequence of switching points (the tail repeats with period n maps).
