@@ -1,5 +1,6 @@
 #include "stickslip/newton.hpp"
 
+#include <Eigen/SparseLU>
 #include <cmath>
 #include <sstream>
 
@@ -39,13 +40,66 @@ bool NewtonOptions::is_valid(std::string* why) const {
   return true;
 }
 
-SolverSummary newton_solve(const ResidualFunction& F, Eigen::VectorXd& z, const NewtonOptions& o,
-                           const StepLimit& limit) {
+namespace {
+
+// The linear algebra of a Newton step, dense: the Jacobian's LU and its condition estimate.
+struct DenseAlgebra {
+  using Matrix = Eigen::MatrixXd;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  static bool finite(const Matrix& J) { return J.allFinite(); }
+  // The reciprocal condition number of J (NaN when it cannot be factorized).
+  double factor(const Matrix& J) {
+    lu.compute(J);
+    return lu.rcond();
+  }
+  Eigen::VectorXd solve(const Eigen::VectorXd& r) const { return lu.solve(r); }
+};
+
+using SparseLU = Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>>;
+
+// The SparseLU as Eigen's condition estimator reads a decomposition (its adjoint() is not const).
+struct SparseLUView {
+  using MatrixType = Eigen::MatrixXd;
+  using Scalar = double;
+  using RealScalar = double;
+  SparseLU* lu;
+  struct Adjoint {
+    SparseLU* lu;
+    Eigen::VectorXd solve(const Eigen::VectorXd& b) const { return lu->transpose().solve(b); }
+  };
+  Eigen::Index rows() const { return lu->rows(); }
+  Eigen::Index cols() const { return lu->cols(); }
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const { return lu->solve(b); }
+  Adjoint adjoint() const { return Adjoint{lu}; }
+};
+
+// The same, sparse.
+struct SparseAlgebra {
+  using Matrix = Eigen::SparseMatrix<double>;
+  SparseLU lu;
+  static bool finite(const Matrix& J) {
+    for (Eigen::Index k = 0; k < J.nonZeros(); ++k)
+      if (!std::isfinite(J.valuePtr()[k])) return false;
+    return true;
+  }
+  double factor(const Matrix& J) {
+    lu.compute(J);
+    if (lu.info() != Eigen::Success) return NAN;  // a zero pivot
+    const Eigen::RowVectorXd columns = Eigen::RowVectorXd::Ones(J.rows()) * J.cwiseAbs();
+    // Eigen's own estimator of ||J^-1||_1 (the one PartialPivLU::rcond uses), from the factors.
+    return Eigen::internal::rcond_estimate_helper(columns.maxCoeff(), SparseLUView{&lu});
+  }
+  Eigen::VectorXd solve(const Eigen::VectorXd& r) { return lu.solve(r); }
+};
+
+template <class Algebra, class Function>
+SolverSummary newton(const Function& F, Eigen::VectorXd& z, const NewtonOptions& o, const StepLimit& limit) {
   SolverSummary s;
   Eigen::VectorXd r, r_trial, z_trial;
-  Eigen::MatrixXd J;
+  typename Algebra::Matrix J;
+  Algebra algebra;
   F(z, r, &J);
-  s.initial_residual = s.residual = r.lpNorm<Eigen::Infinity>();
+  s.initial_residual = s.residual = r.template lpNorm<Eigen::Infinity>();
   if (!std::isfinite(s.residual)) {
     s.stop = SolverStop::not_finite;
     return s;
@@ -56,22 +110,22 @@ SolverSummary newton_solve(const ResidualFunction& F, Eigen::VectorXd& z, const 
       s.stop = SolverStop::converged;
       return s;
     }
-    if (!J.allFinite()) {
+    if (!Algebra::finite(J)) {
       s.stop = SolverStop::not_finite;
       s.message = "the Jacobian is not finite";
       return s;
     }
-    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(J);
-    if (!(lu.rcond() > o.singular_rcond)) {
+    const double rcond = algebra.factor(J);
+    if (!(rcond > o.singular_rcond)) {
       s.stop = polishing ? SolverStop::converged : SolverStop::singular_jacobian;
       if (polishing) return s;
       std::ostringstream os;
-      if (std::isfinite(lu.rcond())) os << "the Jacobian is singular (reciprocal condition number " << lu.rcond() << ")";
+      if (std::isfinite(rcond)) os << "the Jacobian is singular (reciprocal condition number " << rcond << ")";
       else os << "the Jacobian is singular (a zero pivot)";
       s.message = os.str();
       return s;
     }
-    const Eigen::VectorXd dz = -lu.solve(r);
+    const Eigen::VectorXd dz = -algebra.solve(r);
     double alpha = limit ? std::min(1.0, limit(z, dz)) : 1.0;
     if (!(alpha > 0.0)) {
       s.stop = SolverStop::left_admissible_set;
@@ -84,7 +138,7 @@ SolverSummary newton_solve(const ResidualFunction& F, Eigen::VectorXd& z, const 
       z_trial = z + alpha * dz;
       F(z_trial, r_trial, nullptr);
       const double trial = r_trial.norm();
-      if (std::isfinite(trial) && (trial < (1.0 - 1e-4 * alpha) * merit || r_trial.lpNorm<Eigen::Infinity>() <= o.tolerance)) {
+      if (std::isfinite(trial) && (trial < (1.0 - 1e-4 * alpha) * merit || r_trial.template lpNorm<Eigen::Infinity>() <= o.tolerance)) {
         accepted = true;
         break;
       }
@@ -101,9 +155,9 @@ SolverSummary newton_solve(const ResidualFunction& F, Eigen::VectorXd& z, const 
     }
     z = z_trial;
     F(z, r, &J);
-    s.residual = r.lpNorm<Eigen::Infinity>();
-    const double step = (alpha * dz).lpNorm<Eigen::Infinity>();
-    if (step <= o.step_tolerance * (1.0 + z.lpNorm<Eigen::Infinity>()) && s.residual <= 1e3 * o.tolerance) {
+    s.residual = r.template lpNorm<Eigen::Infinity>();
+    const double step = (alpha * dz).template lpNorm<Eigen::Infinity>();
+    if (step <= o.step_tolerance * (1.0 + z.template lpNorm<Eigen::Infinity>()) && s.residual <= 1e3 * o.tolerance) {
       s.stop = s.residual <= o.tolerance ? SolverStop::converged : SolverStop::no_descent;
       if (!s.converged()) s.message = "the step vanished above the tolerance (the residual's own rounding floor)";
       ++s.iterations;
@@ -112,6 +166,17 @@ SolverSummary newton_solve(const ResidualFunction& F, Eigen::VectorXd& z, const 
   }
   s.stop = s.residual <= o.tolerance ? SolverStop::converged : SolverStop::iteration_limit;
   return s;
+}
+
+}  // namespace
+
+SolverSummary newton_solve(const ResidualFunction& F, Eigen::VectorXd& z, const NewtonOptions& o, const StepLimit& limit) {
+  return newton<DenseAlgebra>(F, z, o, limit);
+}
+
+SolverSummary newton_solve_sparse(const SparseResidualFunction& F, Eigen::VectorXd& z, const NewtonOptions& o,
+                                  const StepLimit& limit) {
+  return newton<SparseAlgebra>(F, z, o, limit);
 }
 
 }  // namespace stickslip

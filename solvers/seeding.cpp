@@ -1,6 +1,7 @@
 #include "stickslip/seeding.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <nlopt.hpp>
 #include <numbers>
@@ -14,6 +15,8 @@ namespace stickslip {
 
 namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
+// Words up to this long get all the search's evaluations.
+constexpr std::size_t kSearchMaps = 512;
 
 Eigen::VectorXd unknowns_from_shot(const Shot& shot, std::size_t n) {
   Eigen::VectorXd u(2 * n);
@@ -71,10 +74,33 @@ std::optional<Seed> seed_from_point(const EquationSystem& sys, double x0, double
   return s;
 }
 
-std::optional<Seed> seed_from_simulation(const EquationSystem& sys, double periods, std::string* seen) {
+namespace {
+
+// The steady state repeated k times (its maps, and its points with phases advanced by 2πN each
+// time): the k-th power of an orbit is an orbit of the power of its structure.
+SteadyState power(const SteadyState& st, std::size_t k) {
+  SteadyState out = st;
+  out.periods = st.periods * static_cast<int>(k);
+  out.maps.clear();
+  out.points.clear();
+  for (std::size_t j = 0; j < k; ++j)
+    for (std::size_t i = 0; i < st.points.size(); ++i) {
+      out.maps.push_back(st.maps[i]);
+      SwitchingPoint q = st.points[i];
+      q.phase += kTwoPi * st.periods * static_cast<double>(j);
+      out.points.push_back(q);
+    }
+  return out;
+}
+
+}  // namespace
+
+std::optional<Seed> seed_from_simulation(const EquationSystem& sys, double periods, std::string* seen,
+                                         const ProgressObserver& progress) {
   const Parameters& p = sys.parameters();
   SimulateOptions o;
   o.periods = periods;
+  o.progress = progress;
   const SimulationResult r = simulate(p, State{0.0, p.V, 0.0}, o);
   const SteadyState& st = r.steady;
   if (st.kind != SteadyKind::periodic) {
@@ -84,27 +110,38 @@ std::optional<Seed> seed_from_simulation(const EquationSystem& sys, double perio
   const Structure found = Structure::from_maps(st.maps, st.periods);
   if (seen) *seen = "settles on " + found.describe();
   const Structure& want = sys.structure();
-  if (!(found == want)) return std::nullopt;
+  // The structure itself, or a power of it: (21)^400 with N = 400 is 21 with N = 1 taken 400 times.
+  const std::size_t k = want.size() % found.size() == 0 ? want.size() / found.size() : 0;
+  if (k == 0 || want.periods() != static_cast<int>(k) * found.periods()) return std::nullopt;
+  const SteadyState rep = k == 1 ? st : power(st, k);
+  if (!(Structure::from_maps(rep.maps, rep.periods) == want)) return std::nullopt;
   const std::size_t n = want.size();
   for (std::size_t r0 = 0; r0 < n; ++r0) {
     bool match = true;
-    for (std::size_t k = 0; k < n && match; ++k) match = st.maps[(k + r0) % n] == want.maps()[k];
+    for (std::size_t j = 0; j < n && match; ++j) match = rep.maps[(j + r0) % n] == want.maps()[j];
     if (!match) continue;
     Seed s;
     s.kind = SeedKind::simulation;
-    s.unknowns = unknowns_of(st, r0);
+    s.unknowns = unknowns_of(rep, r0);
     std::ostringstream os;
     os << "the simulated steady state after " << periods << " periods (closure " << st.closure << ")";
+    if (k > 1) os << ", " << found.describe() << " taken " << k << " times";
     s.detail = os.str();
     return s;
   }
   return std::nullopt;
 }
 
-std::vector<Seed> seeds_from_search(const EquationSystem& sys, int evaluations, int candidates) {
+std::vector<Seed> seeds_from_search(const EquationSystem& sys, int evaluations, int candidates,
+                                    const ProgressObserver& progress) {
   const Structure& s = sys.structure();
   const Parameters& p = sys.parameters();
   const std::size_t n = s.size();
+  // The shots' work is bounded: a word longer than kSearchMaps maps gets proportionally fewer
+  // evaluations (a shot along thousands of maps amplifies its start so much that the search's
+  // landscape is noise anyway; (21)^2048 took 40 s with all of them).
+  const int asked = evaluations;
+  if (n > kSearchMaps) evaluations = std::max(100, static_cast<int>(evaluations * double(kSearchMaps) / double(n)));
   // Start where the switching set is two-dimensional: at a stick's start if there is one, else at
   // a crossing. (A stick's end is a curve, F_α = 0.)
   std::size_t offset = 0;
@@ -146,7 +183,14 @@ std::vector<Seed> seeds_from_search(const EquationSystem& sys, int evaluations, 
     std::sort(pool.begin(), pool.end(), [](const Candidate& a, const Candidate& b) { return a.mismatch < b.mismatch; });
     if (pool.size() > static_cast<std::size_t>(candidates)) pool.pop_back();
   };
+  int done = 0;
+  auto last_call = std::chrono::steady_clock::now();
   auto objective = [&](const std::vector<double>& v) {
+    // The observer, at most every 50 ms: a shot along a long word takes a while.
+    if (progress && ++done % 8 == 0 && std::chrono::steady_clock::now() - last_call > std::chrono::milliseconds(50)) {
+      last_call = std::chrono::steady_clock::now();
+      if (stop_requested(progress, double(done) / evaluations, "searching for a first switching point")) throw nlopt::forced_stop();
+    }
     const double x0 = start_x(v[0], v[1]);
     Shot shot = shoot(x0, v[1]);
     if (!shot.complete) return 10.0 + double(n - shot.failed_map);
@@ -170,7 +214,8 @@ std::vector<Seed> seeds_from_search(const EquationSystem& sys, int evaluations, 
   try {
     opt.optimize(v, best);
   } catch (const std::exception&) {
-    // NLopt reports "roundoff limited" and the like as exceptions; the pool holds what was found.
+    // NLopt reports "roundoff limited", a forced stop and the like as exceptions; the pool holds
+    // what was found.
   }
   std::vector<Seed> out;
   for (const Candidate& c : pool) {
@@ -180,7 +225,9 @@ std::vector<Seed> seeds_from_search(const EquationSystem& sys, int evaluations, 
     seed.unknowns = rotate_unknowns(unknowns_from_shot(c.shot, n), (n - offset) % n, s.periods());
     std::ostringstream os;
     os.precision(3);
-    os << "NLopt DIRECT-L over the first switching point (" << evaluations << " evaluations), mismatch " << c.mismatch;
+    os << "NLopt DIRECT-L over the first switching point (" << evaluations << " evaluations";
+    if (evaluations < asked) os << " of " << asked << ", fewer for a word of " << n << " maps";
+    os << "), mismatch " << c.mismatch;
     seed.detail = os.str();
     out.push_back(std::move(seed));
   }

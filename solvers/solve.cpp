@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <sstream>
 
 #include "stickslip/error.hpp"
 #include "stickslip/force_criteria.hpp"
@@ -27,14 +28,41 @@ bool SolveOptions::is_valid(std::string* why) const {
   return true;
 }
 
+namespace {
+
+// Structures longer than this many maps are solved with the sparse Jacobian: the dense one of
+// (21)^2048 takes 0.5 GB and its LU some 1e11 operations.
+constexpr std::size_t kDenseMaps = 64;
+
+// The residual and the Jacobian as a sparse matrix: each map's 2x4 block, on its own point and
+// the next (the last map's next point is the first, shifted by 2πN).
+void sparse_jacobian(const EquationSystem& sys, const Eigen::VectorXd& u, Eigen::VectorXd& r, Eigen::SparseMatrix<double>& J) {
+  const std::size_t n = sys.maps();
+  r.resize(2 * n);
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(16 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    Eigen::Vector2d rk;
+    Eigen::Matrix<double, 2, 4> Jk;
+    sys.map_jacobian(u, k, rk, Jk);
+    r.segment<2>(2 * k) = rk;
+    const Eigen::Index row = 2 * k, here = 2 * k, next = 2 * ((k + 1) % n);
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) {
+        entries.emplace_back(row + i, here + j, Jk(i, j));
+        entries.emplace_back(row + i, next + j, Jk(i, 2 + j));  // summed with the first when n = 1
+      }
+  }
+  J.resize(2 * n, 2 * n);
+  J.setFromTriplets(entries.begin(), entries.end());
+}
+
+}  // namespace
+
 SolverSummary converge(const EquationSystem& sys, Eigen::VectorXd& u, const SolveOptions& o) {
   if (o.solver == SolverKind::ceres) return ceres_solve(sys, u, o.ceres, o.tolerance);
   NewtonOptions no = o.newton;
   no.tolerance = o.tolerance;
-  const ResidualFunction F = [&](const Eigen::VectorXd& z, Eigen::VectorXd& r, Eigen::MatrixXd* J) {
-    if (J) sys.jacobian(z, r, *J);
-    else sys.residual(z, r);
-  };
   // Keep every duration positive (fraction to the boundary): the zero-length return is excluded.
   const std::size_t n = sys.maps();
   const double two_pi_n = 2.0 * M_PI * sys.structure().periods();
@@ -48,8 +76,40 @@ SolverSummary converge(const EquationSystem& sys, Eigen::VectorXd& u, const Solv
     }
     return alpha;
   };
+  if (n > kDenseMaps) {
+    const SparseResidualFunction F = [&](const Eigen::VectorXd& z, Eigen::VectorXd& r, Eigen::SparseMatrix<double>* J) {
+      if (J) sparse_jacobian(sys, z, r, *J);
+      else sys.residual(z, r);
+    };
+    return newton_solve_sparse(F, u, no, limit);
+  }
+  const ResidualFunction F = [&](const Eigen::VectorXd& z, Eigen::VectorXd& r, Eigen::MatrixXd* J) {
+    if (J) sys.jacobian(z, r, *J);
+    else sys.residual(z, r);
+  };
   return newton_solve(F, u, no, limit);
 }
+
+namespace {
+
+// The first map of zero length at u, described; "" when every map has a length.
+std::string zero_length_map(const EquationSystem& sys, const Eigen::VectorXd& u) {
+  const double period = 2.0 * M_PI * sys.structure().periods();
+  for (std::size_t k = 0; k < sys.maps(); ++k) {
+    const double len = sys.phase_length(u, k);
+    if (std::abs(len) > kDegenerateLength * period) continue;
+    std::ostringstream os;
+    os.precision(3);
+    const int m = sys.structure().map(k);
+    os << "map " << k + 1 << " (P" << m << ") has zero length (" << len << " in phase): the orbit lies on a bifurcation boundary, where "
+       << (m == 0 ? "a stick vanishes or a flight grazes y = V" : "a flight vanishes") << ", and the equations of "
+       << sys.structure().str() << " are singular";
+    return os.str();
+  }
+  return "";
+}
+
+}  // namespace
 
 Orbit describe_orbit(const EquationSystem& sys, const Eigen::VectorXd& u) {
   Orbit o;
@@ -66,6 +126,8 @@ Orbit describe_orbit(const EquationSystem& sys, const Eigen::VectorXd& u) {
   o.stability = stability(sys, u);
   o.status = o.admissibility.ok ? OrbitStatus::admissible : OrbitStatus::inadmissible;
   o.reason = o.admissibility.reason();
+  o.degeneracy = zero_length_map(sys, u);
+  o.degenerate = !o.degeneracy.empty();
   return o;
 }
 
@@ -95,6 +157,12 @@ Orbit solve(const Structure& s, const Parameters& p, const SolveOptions& options
         best.solver = sum;
         best.seed = seed.kind;
         best.seed_detail = seed.detail;
+        // Stuck on a singular Jacobian where a map has no length: a degenerate orbit, not a failure to find one.
+        if (sum.stop == SolverStop::singular_jacobian && !best.degenerate) {
+          best.degeneracy = zero_length_map(sys, u);
+          best.degenerate = !best.degeneracy.empty();
+          if (best.degenerate) best.degeneracy = "the " + seed_kind_name(seed.kind) + " seed's " + best.degeneracy;
+        }
       }
       notes.push_back(seed_kind_name(seed.kind) + " seed: " + sum.brief_report());
       return false;
@@ -121,19 +189,26 @@ Orbit solve(const Structure& s, const Parameters& p, const SolveOptions& options
     if (auto seed = seed_from_point(sys, (*options.guess)[0], (*options.guess)[1], &why)) done = attempt(*seed);
     else note_why("the guess cannot be shot along " + s.str() + ": " + why);
   }
-  if (!done && !options.unknowns && options.use_simulation) {
+  bool stopped = false;
+  auto stop_now = [&](const char* news) { return stopped || (stopped = stop_requested(options.progress, NAN, news)); };
+  if (!done && !options.unknowns && options.use_simulation && !stop_now("simulating from rest")) {
     std::string seen;
-    if (auto seed = seed_from_simulation(sys, options.simulate_periods, &seen)) done = attempt(*seed);
+    if (auto seed = seed_from_simulation(sys, options.simulate_periods, &seen, options.progress)) done = attempt(*seed);
     else note_why("the simulation from rest " + seen);
   }
-  if (!done && !options.unknowns && options.use_search) {
-    for (Seed& seed : seeds_from_search(sys, options.search_evaluations, options.search_candidates))
+  if (!done && !options.unknowns && options.use_search && !stop_now("searching")) {
+    for (Seed& seed : seeds_from_search(sys, options.search_evaluations, options.search_candidates, options.progress)) {
+      if (stop_now("converging the search's candidates")) break;
       if ((done = attempt(std::move(seed)))) break;
+    }
   }
+  if (stopped) best.end = SolveEnd::stopped;
   if (!have_root) {
     best.status = OrbitStatus::not_converged;
     best.reason = "no root of " + s.str() + " found";
+    if (stopped) best.reason += " before the solve was stopped";
     for (const std::string& n : explained) best.reason += "; " + n;
+    if (best.degenerate) best.reason += "; " + best.degeneracy;
   }
   // The distinct outcomes of the seeds tried, for the record.
   for (const std::string& n : notes)

@@ -3,6 +3,7 @@
 // each other, and against the paper at its printed precision.
 #define BOOST_TEST_MODULE solve
 #include <boost/test/unit_test.hpp>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -206,4 +207,135 @@ BOOST_AUTO_TEST_CASE(no_orbit_is_reported_with_the_reason) {
   const std::string seen = Structure::from_maps(r.steady.maps, r.steady.periods).describe();
   BOOST_TEST(none.reason.find("the simulation from rest settles on " + seen) != std::string::npos, none.reason);
   BOOST_CHECK_THROW(solve(Structure::parse("21"), [] { Parameters q = Parameters::paper(); q.omega = -1; return q; }()), InputError);
+}
+
+// ---- Long words, powers, degenerate orbits, stopping (issue 12, items 8 and 16) ----
+
+BOOST_AUTO_TEST_CASE(a_power_of_the_simulated_orbit_seeds_its_structure) {
+  // (21)^400 with N = 400 is the simulated 21 (N = 1) taken 400 times: seeded from it, it
+  // converges at once. It used to search for 49-68 s and find no root.
+  const Parameters p = Parameters::paper();
+  const auto t0 = std::chrono::steady_clock::now();
+  const Orbit o = solve(Structure::parse("(21)^400", 400), p);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  BOOST_REQUIRE_MESSAGE(o.ok(), o.reason);
+  BOOST_TEST((o.seed == SeedKind::simulation));
+  BOOST_TEST(o.seed_detail.find("taken 400 times") != std::string::npos, o.seed_detail);
+  BOOST_TEST(s < 5.0);
+  // Its points are 21's, repeated, one excitation period apart (21 solved on its own).
+  const Orbit one = solve(Structure::parse("21"), p);
+  BOOST_REQUIRE(one.ok());
+  BOOST_REQUIRE(o.points.size() == 800u);
+  for (std::size_t k = 0; k < o.points.size(); ++k) {
+    const OrbitPoint& q = o.points[k];
+    const OrbitPoint& r = one.points[q.map == one.points[0].map ? 0 : 1];  // 21 has one P1 and one P2
+    BOOST_TEST(q.map == r.map);
+    BOOST_TEST(q.map == o.points[k % 2].map);
+    BOOST_TEST(std::abs(q.x - r.x) < 1e-9);
+    BOOST_TEST(phase_distance(q.phase, r.phase) < 1e-9);
+  }
+  // The 400th power of a stable orbit is stable.
+  BOOST_TEST(o.stability.stable);
+  // A power whose N does not match is not seeded by the simulation.
+  const Orbit other = solve(Structure::parse("(21)^2", 1), p, [] {
+    SolveOptions so;
+    so.use_search = false;
+    return so;
+  }());
+  BOOST_TEST(!other.ok());
+}
+
+BOOST_AUTO_TEST_CASE(long_words_are_solved_with_a_sparse_jacobian) {
+  // (21)^100 (200 maps, N = 100), from the simulated 21 taken 100 times, perturbed: the sparse
+  // Newton (used above 64 maps) converges to the same orbit as from the exact seed, and its
+  // condition estimate flags a singular system as the dense one does.
+  const Parameters p = Parameters::paper();
+  const Structure s = Structure::parse("(21)^100", 100);
+  const Orbit exact = solve(s, p);
+  BOOST_REQUIRE_MESSAGE(exact.ok(), exact.reason);
+  EquationSystem sys(s, p);
+  Eigen::VectorXd u = exact.unknowns;
+  for (Eigen::Index i = 0; i < u.size(); ++i) u[i] += 1e-4 * std::sin(1.0 + i);
+  const SolverSummary sum = converge(sys, u, SolveOptions{});
+  BOOST_TEST(sum.converged(), sum.brief_report());
+  BOOST_TEST((u - exact.unknowns).lpNorm<Eigen::Infinity>() < 1e-9);
+  // Sparse and dense Newton on the same small system agree step for step.
+  const ResidualFunction dense = [](const Eigen::VectorXd& z, Eigen::VectorXd& r, Eigen::MatrixXd* J) {
+    r.resize(2);
+    r << z[0] * z[0] + z[1] - 3.0, z[0] - z[1] * z[1] + 1.0;
+    if (J) {
+      J->resize(2, 2);
+      *J << 2.0 * z[0], 1.0, 1.0, -2.0 * z[1];
+    }
+  };
+  const SparseResidualFunction sparse = [&](const Eigen::VectorXd& z, Eigen::VectorXd& r, Eigen::SparseMatrix<double>* J) {
+    Eigen::MatrixXd D;
+    dense(z, r, J ? &D : nullptr);
+    if (J) *J = D.sparseView();
+  };
+  Eigen::VectorXd a(2), b(2);
+  a << 2.0, 2.0;
+  b = a;
+  NewtonOptions no;
+  const SolverSummary sd = newton_solve(dense, a, no), ss = newton_solve_sparse(sparse, b, no);
+  BOOST_TEST(sd.converged());
+  BOOST_TEST(ss.converged());
+  BOOST_TEST(sd.iterations == ss.iterations);
+  BOOST_TEST((a - b).norm() < 1e-14);
+  // A singular Jacobian: x + y = 1, 2x + 2y = 3 (no root, J of rank 1).
+  const SparseResidualFunction singular = [](const Eigen::VectorXd& z, Eigen::VectorXd& r, Eigen::SparseMatrix<double>* J) {
+    r.resize(2);
+    r << z[0] + z[1] - 1.0, 2.0 * z[0] + 2.0 * z[1] - 3.0;
+    if (J) {
+      Eigen::MatrixXd D(2, 2);
+      D << 1.0, 1.0, 2.0, 2.0;
+      *J = D.sparseView();
+    }
+  };
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(2);
+  BOOST_TEST((newton_solve_sparse(singular, c, no).stop == SolverStop::singular_jacobian));
+}
+
+BOOST_AUTO_TEST_CASE(the_work_of_a_long_word_is_bounded) {
+  // (21)^2048 with N = 1 has no orbit; it used to run over 600 s and take 1.6 GB (a dense
+  // Jacobian of 8192 unknowns, searched with all 3000 evaluations). The search now takes fewer
+  // evaluations for words over 512 maps, and Newton the sparse Jacobian. Measured (Release, 2
+  // shared cores): 6 s. The bound asserted is loose for slow machines.
+  const auto t0 = std::chrono::steady_clock::now();
+  const Orbit o = solve(Structure::parse("(21)^2048"), Parameters::paper());
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  BOOST_TEST(!o.ok());
+  BOOST_TEST(s < 60.0);
+  BOOST_TEST(o.seed_detail.find("fewer for a word of 4096 maps") != std::string::npos, o.seed_detail);
+}
+
+BOOST_AUTO_TEST_CASE(a_degenerate_orbit_is_flagged_not_missed) {
+  // c1 = c2 = 1e6: the simulated steady state 20 has a stick of zero length (a grazing contact;
+  // test_simulator), where the equations of 20 are singular. The solve used to say only "no root
+  // (singular Jacobian)"; it now says the orbit is degenerate.
+  Parameters p = Parameters::paper();
+  p.domain[0].c = p.domain[1].c = 1e6;
+  SolveOptions so;
+  so.use_search = false;
+  const Orbit o = solve(Structure::parse("20"), p, so);
+  BOOST_TEST(!o.ok());
+  BOOST_TEST(o.degenerate);
+  BOOST_TEST(o.degeneracy.find("map 1 (P0) has zero length") != std::string::npos, o.degeneracy);
+  BOOST_TEST(o.reason.find("zero length") != std::string::npos, o.reason);
+  // A regular orbit is not.
+  BOOST_TEST(!solve(Structure::parse("21"), Parameters::paper()).degenerate);
+}
+
+BOOST_AUTO_TEST_CASE(a_solve_stops_when_its_observer_asks) {
+  // The search of a long word is long; an observer that stops at its first call ends the solve
+  // at once, saying so.
+  SolveOptions so;
+  so.progress = [](const Progress&) { return Control::stop; };
+  const auto t0 = std::chrono::steady_clock::now();
+  const Orbit o = solve(Structure::parse("(21)^512"), Parameters::paper(), so);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  BOOST_TEST((o.end == SolveEnd::stopped));
+  BOOST_TEST(!o.ok());
+  BOOST_TEST(s < 1.0);
+  BOOST_TEST(o.reason.find("stopped") != std::string::npos, o.reason);
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCore>
 #include <functional>
 #include <string>
 
@@ -30,5 +31,13 @@ using StepLimit = std::function<double(const Eigen::VectorXd& z, const Eigen::Ve
 
 SolverSummary newton_solve(const ResidualFunction& F, Eigen::VectorXd& z, const NewtonOptions& options,
                            const StepLimit& limit = {});
+
+// The same with a sparse Jacobian, factorized by Eigen's SparseLU (COLAMD ordering): for long
+// structures, whose Jacobian is block bidiagonal with a periodic corner, the work and memory grow
+// linearly with the length instead of as its cube and square. The condition is estimated as for
+// the dense LU (Hager and Higham's 1-norm estimate).
+using SparseResidualFunction = std::function<void(const Eigen::VectorXd& z, Eigen::VectorXd& r, Eigen::SparseMatrix<double>* J)>;
+SolverSummary newton_solve_sparse(const SparseResidualFunction& F, Eigen::VectorXd& z, const NewtonOptions& options,
+                                  const StepLimit& limit = {});
 
 }  // namespace stickslip

@@ -35,12 +35,17 @@ Eigen::VectorXd unknowns_of(const SteadyState& st, std::size_t offset = 0);
 // One point (x0, φ0), the start of the structure's first map, shot along the structure.
 std::optional<Seed> seed_from_point(const EquationSystem& sys, double x0, double phase0, std::string* why = nullptr);
 
-// The simulator's steady state at sys's parameters, if it is sys's structure up to rotation.
+// The simulator's steady state at sys's parameters, if it is sys's structure up to rotation, or
+// if sys's structure is its k-th power with k times its N (the orbit taken k times).
 // `seen` receives what the simulation from rest did ("settles on 2(01)^2, N = 1", "never reaches y = V", ...).
-std::optional<Seed> seed_from_simulation(const EquationSystem& sys, double periods, std::string* seen = nullptr);
+// The simulation reports to `progress`, which may stop it (no seed then).
+std::optional<Seed> seed_from_simulation(const EquationSystem& sys, double periods, std::string* seen = nullptr,
+                                         const ProgressObserver& progress = {});
 
 // Candidates from a global search (NLopt GN_DIRECT_L) over the first switching point,
-// minimizing the periodicity mismatch of the shot; best first, at most `candidates`.
-std::vector<Seed> seeds_from_search(const EquationSystem& sys, int evaluations, int candidates);
+// minimizing the periodicity mismatch of the shot; best first, at most `candidates`. The search
+// calls `progress` (share of the evaluations done) and ends early when it asks to stop.
+std::vector<Seed> seeds_from_search(const EquationSystem& sys, int evaluations, int candidates,
+                                    const ProgressObserver& progress = {});
 
 }  // namespace stickslip

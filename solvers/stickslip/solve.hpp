@@ -29,7 +29,7 @@ struct SolveOptions {
   bool use_simulation = true;                // seed from the simulated steady state
   bool use_search = true;                    // then from a global search
   double simulate_periods = 400.0;
-  int search_evaluations = 3000;
+  int search_evaluations = 3000;             // proportionally fewer for words longer than 512 maps
   int search_candidates = 12;
   ProgressObserver progress;  // called while seeding (simulation, search); may stop the run
 
@@ -41,6 +41,10 @@ enum class OrbitStatus {
   inadmissible,   // a root that breaks an admissibility condition (see admissibility)
   not_converged,  // no root found from any seed
 };
+
+// How a solve ended: every seed it meant to try was tried, or its observer stopped it (what was
+// found by then is kept).
+enum class SolveEnd { finished, stopped };
 
 struct OrbitPoint {
   int map = 0;          // the map starting here
@@ -65,6 +69,12 @@ struct Orbit {
   SeedKind seed = SeedKind::guess;
   std::string seed_detail;
   double time_ms = 0.0;
+  SolveEnd end = SolveEnd::finished;
+  // The root (or, when none was found, the point a seed stopped at with a singular Jacobian) has a
+  // map of zero length (at most kDegenerateLength × 2πN in phase): a degenerate orbit on a
+  // bifurcation boundary, where the structure's equations are singular.
+  bool degenerate = false;
+  std::string degeneracy;  // which map, and its length
   bool ok() const { return status == OrbitStatus::admissible; }
 };
 
