@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include "stickslip/error.hpp"
@@ -20,7 +22,22 @@ bool AtlasOptions::is_valid(std::string* why) const {
   if (!(simulate_periods > 0 && simulate_periods <= 1e5)) return fail("simulate periods must be in (0, 1e5]");
   if (max_branches < 1 || max_branches > 100000) return fail("max branches must be in [1, 100000]");
   if (gap_rounds < 0 || gap_rounds > 100) return fail("gap rounds must be in [0, 100]");
+  if (!(resolution >= 1e-6 && resolution <= 1.0)) return fail("the resolution must be in [1e-6, 1]");
+  if (longer_tries < 0 || longer_tries > 4) return fail("longer tries must be in [0, 4]");
+  if (!(max_simulation_steps >= 1e3 && max_simulation_steps <= 1e13))
+    return fail("the budget of simulation steps must be in [1e3, 1e13]");
   return continuation.is_valid(why);
+}
+
+std::string unresolved_kind_name(UnresolvedKind k) {
+  switch (k) {
+    case UnresolvedKind::long_words: return "long words";
+    case UnresolvedKind::unsettled: return "unsettled";
+    case UnresolvedKind::stuck: return "stuck";
+    case UnresolvedKind::unfollowed: return "unfollowed";
+    case UnresolvedKind::unsampled: return "unsampled";
+  }
+  return "?";
 }
 
 namespace {
@@ -45,6 +62,13 @@ struct Task {
   std::string origin;
 };
 
+// What a simulation at v settled on: the structure, or why it did not.
+struct Sample {
+  double v;
+  SteadyKind kind;
+  std::string what;
+};
+
 class Mapper {
  public:
   Mapper(const Parameters& p, double from, double to, const AtlasOptions& o) : p_(p), from_(from), to_(to), o_(o) {
@@ -52,6 +76,7 @@ class Mapper {
     co_.param = o.param;
     co_.lower_bound = from;
     co_.upper_bound = to;
+    if (o.progress) co_.progress = relay();
   }
 
   Atlas run(const std::optional<Structure>& start) {
@@ -60,12 +85,13 @@ class Mapper {
     atlas_.from = from_;
     atlas_.to = to_;
     atlas_.params = p_;
+    atlas_.resolution = o_.resolution;
     if (start) seed_by_solving(*start, from_ + 1e-3 * (to_ - from_));
     const double eps = 1e-6 * (to_ - from_);
     simulate_at(from_ + eps, "the lower end");
     simulate_at(to_ - eps, "the upper end");
     drain();
-    for (int round = 0; round < o_.gap_rounds; ++round) {
+    for (int round = 0; round < o_.gap_rounds && !stopped_; ++round) {
       const auto gaps = uncovered();
       if (gaps.empty()) break;
       // Several seeds across each gap (log-spaced for positive values): a gap may hold more than
@@ -73,12 +99,14 @@ class Mapper {
       for (const auto& [a, b] : gaps)
         for (double f : {0.5, 0.2, 0.8}) {
           const double v = (a > 0.0) ? a * std::pow(b / a, f) : a + f * (b - a);
-          if (!covered_any(v)) simulate_at(v, "a gap");
+          if (!covered_any(v) && !stopped_) simulate_at(v, "a gap");
         }
       if (queue_.empty()) break;
       drain();
     }
+    refine();
     finish();
+    if (stopped_) atlas_.end = AtlasEnd::stopped;
     atlas_.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return atlas_;
   }
@@ -90,26 +118,72 @@ class Mapper {
     return q;
   }
 
+  // The share of the run done: of the range covered by branches or sampled to the resolution, or
+  // of the simulation budget spent, whichever is more.
+  double done() const {
+    double d = atlas_.simulation_steps / o_.max_simulation_steps;
+    double range = 0.0;
+    for (const auto& [a, b] : merged()) range += share(std::max(a, from_), std::min(b, to_));
+    for (const auto& [a, b] : open_pieces())
+      if (share(a.v, b.v) <= needed_resolution(a, b)) range += share(a.v, b.v);
+    return std::clamp(std::max(d, range), 0.0, 1.0);
+  }
+
   void news(const std::string& line) {
-    if (!o_.progress) return;
-    double covered = 0.0;
-    for (const auto& [a, b] : merged()) covered += b - a;
-    o_.progress(Progress{covered / (to_ - from_), line});
+    if (!stopped_ && stop_requested(o_.progress, done(), line)) stopped_ = true;
+  }
+
+  // The observer handed to the simulations and continuations: the atlas's own, with its share
+  // done and what it is doing.
+  ProgressObserver relay() {
+    return [this](const Progress& p) {
+      if (!stopped_ && stop_requested(o_.progress, done(), p.news.empty() ? std::string_view(activity_) : p.news)) stopped_ = true;
+      return stopped_ ? Control::stop : Control::go;
+    };
+  }
+
+  // Whether a simulation of `periods` at v fits the budget (the first two, at the range's ends, always do).
+  bool budget_left(double periods, double v) const {
+    return atlas_.simulations < 2 || atlas_.simulation_steps + periods * steps_per_period(at(v)) <= o_.max_simulation_steps;
+  }
+
+  // A simulation from `start` at q, repeated longer while it keeps touching y = V unsettled.
+  SimulationResult run_simulation(const Parameters& q, const State& start, double periods) {
+    SimulateOptions so;
+    so.stop_when_settled = true;
+    if (o_.progress) so.progress = relay();
+    SimulationResult r;
+    for (int attempt = 0; attempt <= o_.longer_tries; ++attempt, periods *= 4.0) {
+      if (attempt > 0 && !budget_left(periods, q.get(o_.param))) break;
+      so.periods = periods;
+      ++atlas_.simulations;
+      r = simulate(q, start, so);
+      atlas_.simulated_periods += r.simulated_periods;
+      atlas_.simulation_steps += r.simulated_periods * steps_per_period(q);
+      const bool longer_may_settle = r.steady.kind == SteadyKind::unsettled && r.stop == SimulationStop::end_of_time;
+      if (!longer_may_settle || stopped_) break;
+    }
+    return r;
   }
 
   // A simulation from rest at v seeds the structure it settles on.
   void simulate_at(double v, const std::string& why) {
     const Parameters q = at(v);
-    if (!q.is_valid(nullptr)) return;
-    SimulateOptions so;
-    so.periods = o_.simulate_periods;
-    so.stop_when_settled = true;
-    ++atlas_.simulations;
-    const SimulationResult r = simulate(q, State{0.0, q.V, 0.0}, so);
+    if (!q.is_valid(nullptr) || stopped_) return;
+    if (!budget_left(o_.simulate_periods, v)) {
+      budget_spent_ = true;
+      return;
+    }
+    activity_ = "simulating at " + std::string(param_name(o_.param)) + " = " + num(v, 6) + " (" + why + ")";
+    const SimulationResult r = run_simulation(q, State{0.0, q.V, 0.0}, o_.simulate_periods);
     handle_simulation(r, v, "simulation at " + std::string(param_name(o_.param)) + " = " + num(v) + " (" + why + ")");
   }
 
   void handle_simulation(const SimulationResult& r, double v, const std::string& origin) {
+    if (r.stop == SimulationStop::observer && r.steady.kind != SteadyKind::periodic) return;  // not seen to the end
+    samples_.push_back(Sample{v, r.steady.kind, r.steady.kind == SteadyKind::periodic
+                                                   ? Structure::from_maps(r.steady.maps, r.steady.periods).str()
+                                                   : r.steady.reason});
     if (r.steady.kind == SteadyKind::no_contact) {
       mark_no_contact(v);
       return;
@@ -123,7 +197,9 @@ class Mapper {
   }
 
   void seed_by_solving(const Structure& s, double v) {
-    const Orbit o = solve(s, at(v));
+    SolveOptions so;
+    if (o_.progress) so.progress = relay();
+    const Orbit o = solve(s, at(v), so);
     if (o.ok()) queue_.push_back(Task{s, o.unknowns, v, std::nullopt, "the given structure solved at " + num(v)});
     else atlas_.notes.push_back("the given structure " + s.str() + " at " + num(v) + ": " + o.reason);
   }
@@ -146,7 +222,14 @@ class Mapper {
   }
 
   void drain() {
-    while (!queue_.empty() && static_cast<int>(atlas_.branches.size()) < o_.max_branches) {
+    while (!queue_.empty() && !stopped_) {
+      if (static_cast<int>(atlas_.branches.size()) >= o_.max_branches) {
+        atlas_.end = AtlasEnd::branch_limit;
+        atlas_.notes.push_back("stopped at the limit of " + std::to_string(o_.max_branches) + " branches; " +
+                               std::to_string(queue_.size()) + " structures were left to follow");
+        queue_.clear();
+        return;
+      }
       Task t = std::move(queue_.front());
       queue_.pop_front();
       process(t);
@@ -159,6 +242,7 @@ class Mapper {
       return;
     }
     if (!t.hint && covered(t.s, t.value)) return;
+    activity_ = "following " + t.s.str() + " from " + num(t.value, 6);
     EquationSystem sys(t.s, at(t.value));
     Eigen::VectorXd u = t.u;
     SolveOptions so;
@@ -289,11 +373,13 @@ class Mapper {
         k = j;
         break;
       }
-    SimulateOptions so;
-    so.periods = longer * o_.simulate_periods;
-    so.stop_when_settled = true;
-    ++atlas_.simulations;
-    const SimulationResult r = simulate(q, State{u[2 * k], q.V, u[2 * k + 1]}, so);
+    if (stopped_) return false;
+    if (!budget_left(longer * o_.simulate_periods, v)) {
+      budget_spent_ = true;
+      return false;
+    }
+    activity_ = "simulating at " + std::string(param_name(o_.param)) + " = " + num(v, 6) + " (" + origin.substr(0, 40) + ")";
+    const SimulationResult r = run_simulation(q, State{u[2 * k], q.V, u[2 * k + 1]}, longer * o_.simulate_periods);
     handle_simulation(r, v, origin);
     return r.steady.kind == SteadyKind::periodic;
   }
@@ -357,17 +443,11 @@ class Mapper {
         if (!seen) atlas_.events.push_back(e.event);
       }
     std::sort(atlas_.events.begin(), atlas_.events.end(), [](const Event& a, const Event& b) { return a.value < b.value; });
-    // No-contact intervals: from each such sample to the nearest branch ends.
     const auto cov = merged();
-    for (double v : no_contact_points_) {
-      double lo = from_, hi = to_;
-      for (const auto& [a, b] : cov) {
-        if (b <= v) lo = std::max(lo, b);
-        if (a >= v) hi = std::min(hi, a);
-      }
-      if (std::none_of(atlas_.no_contact.begin(), atlas_.no_contact.end(), [&](const auto& x) { return x.first == lo; }))
-        atlas_.no_contact.emplace_back(lo, hi);
-    }
+    classify_gaps();
+    if (budget_spent_)
+      atlas_.notes.push_back("the budget of " + num(o_.max_simulation_steps, 3) + " simulation steps was spent after " +
+                             std::to_string(atlas_.simulations) + " simulations: stretches left unsampled are unresolved");
     // Families cut at the maximum word length.
     if (!too_long_.empty()) {
       double lo = INFINITY, hi = -INFINITY;
@@ -382,9 +462,149 @@ class Mapper {
       for (const auto& [a, b] : cov)
         if (a <= lo + 1e-9 && b >= lo) u.low = std::max(u.low, a);
       u.what = family_name(too_long_.front().s);
+      u.kind = UnresolvedKind::long_words;
       u.evidence = ev.str();
       atlas_.unresolved.push_back(u);
     }
+    std::sort(atlas_.unresolved.begin(), atlas_.unresolved.end(), [](const Unresolved& a, const Unresolved& b) { return a.low < b.low; });
+  }
+
+  // ---- What lies between the branches ----
+
+  // A point bounding a stretch no branch covers: a sample, a branch end or an end of the range.
+  struct Mark {
+    double v;
+    const Sample* sample;  // null for a branch end or an end of the range
+  };
+
+  // The stretches no branch covers, cut at every sample: pieces between consecutive marks.
+  std::vector<std::pair<Mark, Mark>> open_pieces() const {
+    std::vector<Mark> marks{{from_, nullptr}, {to_, nullptr}};
+    for (const Sample& s : samples_) marks.push_back({s.v, &s});
+    for (const auto& [a, b] : merged()) marks.push_back({a, nullptr}), marks.push_back({b, nullptr});
+    std::sort(marks.begin(), marks.end(), [](const Mark& a, const Mark& b) { return a.v < b.v; });
+    std::vector<std::pair<Mark, Mark>> out;
+    for (std::size_t k = 0; k + 1 < marks.size(); ++k) {
+      const Mark &a = marks[k], &b = marks[k + 1];
+      if (b.v <= a.v || a.v < from_ || b.v > to_ || covered_any(0.5 * (a.v + b.v))) continue;
+      if (!a.sample && !b.sample && b.v - a.v <= o_.min_gap * (to_ - from_)) continue;  // branches meeting
+      out.emplace_back(a, b);
+    }
+    return out;
+  }
+
+  // Samples every uncovered piece wider than its resolution at its middle (log-middle for a
+  // positive range), following what the samples find, until the pieces are narrow enough, the
+  // budget is spent or the run is stopped.
+  void refine() {
+    while (!stopped_) {
+      std::vector<double> at_;
+      for (const auto& [a, b] : open_pieces())
+        if (share(a.v, b.v) > needed_resolution(a, b) || (!a.sample && !b.sample))  // a gap between branches: at least one look
+          at_.push_back(from_ > 0.0 ? std::sqrt(a.v * b.v) : 0.5 * (a.v + b.v));
+      const int before = atlas_.simulations;
+      for (double v : at_) {
+        if (!budget_left(o_.simulate_periods, v)) {
+          budget_spent_ = true;
+          return;
+        }
+        if (stopped_) return;
+        if (!covered_any(v)) simulate_at(v, "sampling between the branches");
+      }
+      if (atlas_.simulations == before) return;  // nothing left to look at
+      drain();
+    }
+  }
+
+  // A piece between two samples is sampled to the resolution; one that reaches a branch end (or
+  // an end of the range) to a sixteenth of it: next to an event the motion changes fastest (near
+  // a grazing, from contact to none).
+  double needed_resolution(const Mark& a, const Mark& b) const {
+    return a.sample && b.sample ? o_.resolution : o_.resolution / 16.0;
+  }
+
+  // Each uncovered piece is NM where it was seen to be (both ends NM samples, or one an NM sample
+  // and the other a branch end or an end of the range, no further apart than the resolution), and
+  // unresolved otherwise, with what was seen at its ends; neighbouring pieces of one kind merge.
+  void classify_gaps() {
+    std::vector<std::pair<Mark, Mark>> doubtful;  // the pieces of the unresolved stretch being built
+    auto flush = [&] {
+      if (!doubtful.empty()) atlas_.unresolved.push_back(unresolved_of(doubtful));
+      doubtful.clear();
+    };
+    for (const auto& [a, b] : open_pieces()) {
+      const bool nm_a = a.sample && a.sample->kind == SteadyKind::no_contact;
+      const bool nm_b = b.sample && b.sample->kind == SteadyKind::no_contact;
+      const bool narrow = share(a.v, b.v) <= needed_resolution(a, b);
+      if (narrow && (nm_a || nm_b) && (nm_a || !a.sample) && (nm_b || !b.sample)) {
+        flush();
+        add_no_contact(a.v, b.v);
+        continue;
+      }
+      if (!doubtful.empty() && doubtful.back().second.v != a.v) flush();
+      doubtful.emplace_back(a, b);
+    }
+    flush();
+  }
+
+  void add_no_contact(double a, double b) {
+    if (!atlas_.no_contact.empty() && atlas_.no_contact.back().second == a) atlas_.no_contact.back().second = b;
+    else atlas_.no_contact.emplace_back(a, b);
+  }
+
+  // A stretch of neighbouring pieces that are not NM, with what its samples saw: how many of each
+  // kind (the commonest names the stretch), an example of each, and the pieces left unsampled.
+  Unresolved unresolved_of(const std::vector<std::pair<Mark, Mark>>& pieces) const {
+    Unresolved u;
+    u.low = pieces.front().first.v;
+    u.high = pieces.back().second.v;
+    std::map<UnresolvedKind, std::vector<const Sample*>> seen;
+    std::set<const Sample*> counted;
+    int wide = 0;
+    for (const auto& [a, b] : pieces) {
+      for (const Mark* m : {&a, &b})
+        if (m->sample && m->sample->kind != SteadyKind::no_contact && counted.insert(m->sample).second)
+          seen[kind_of(m->sample->kind)].push_back(m->sample);
+      wide += share(a.v, b.v) > needed_resolution(a, b);
+    }
+    std::size_t most = 0;
+    for (const auto& [k, list] : seen)
+      if (list.size() > most) most = list.size(), u.kind = k;
+    const std::string p(param_name(o_.param));
+    std::vector<std::string> parts;
+    for (const auto& [k, list] : seen) {
+      const Sample& e = *list.front();
+      const bool one = list.size() == 1;
+      std::string part = std::to_string(list.size()) + (one ? " simulation " : " simulations ");
+      switch (k) {
+        case UnresolvedKind::unsettled: part += one ? "keeps touching y = V without settling" : "keep touching y = V without settling"; break;
+        case UnresolvedKind::stuck: part += one ? "ends with the mass stuck to the belt for good" : "end with the mass stuck to the belt for good"; break;
+        case UnresolvedKind::unfollowed:
+          part += one ? "settles on a structure whose branch could not be followed" : "settle on structures whose branches could not be followed";
+          break;
+        default: break;
+      }
+      parts.push_back(part + " (at " + p + " = " + num(e.v) + ": " + e.what + ")");
+    }
+    if (wide > 0 || seen.empty())
+      parts.push_back(std::string(seen.empty() ? "no motion was seen between " + num(u.low) + " and " + num(u.high)
+                                               : std::to_string(wide) + " stretches were not sampled to the resolution") +
+                      (budget_spent_ ? " (the budget of " + num(o_.max_simulation_steps, 3) + " simulation steps was spent)"
+                                     : stopped_ ? " (the atlas was stopped)" : ""));
+    for (const std::string& part : parts) u.evidence += (u.evidence.empty() ? "" : "; ") + part;
+    u.what = u.kind == UnresolvedKind::unsettled ? "not settled" : u.kind == UnresolvedKind::stuck ? "stuck"
+             : u.kind == UnresolvedKind::unfollowed ? "not followed" : "not sampled";
+    return u;
+  }
+
+  static UnresolvedKind kind_of(SteadyKind k) {
+    switch (k) {
+      case SteadyKind::unsettled: return UnresolvedKind::unsettled;
+      case SteadyKind::stuck: return UnresolvedKind::stuck;
+      case SteadyKind::periodic: return UnresolvedKind::unfollowed;
+      case SteadyKind::no_contact: break;
+    }
+    return UnresolvedKind::unsampled;
   }
 
   // "(20)^k, k >= K" for a power of a block; the word itself otherwise.
@@ -405,6 +625,7 @@ class Mapper {
     std::string origin;
   };
 
+
   Parameters p_;
   double from_, to_;
   AtlasOptions o_;
@@ -413,6 +634,10 @@ class Mapper {
   std::deque<Task> queue_;
   std::vector<double> no_contact_points_;
   std::vector<TooLong> too_long_;
+  std::deque<Sample> samples_;  // a deque: the marks of open_pieces() point into it
+  bool stopped_ = false;        // the observer asked to stop
+  std::string activity_;        // what the atlas is doing, for the observer's news
+  bool budget_spent_ = false;   // the simulated periods ran out while sampling
 };
 
 }  // namespace
@@ -437,7 +662,12 @@ Atlas map_range(const Parameters& p, std::pair<double, double> range, const Atla
     Parameters q = p;
     q.set(o.param, v);
     q.validate();
+    if (!magnitudes_in_range(q, nullptr, &why))
+      throw InputError("atlas: at " + std::string(param_name(o.param)) + " = " + num(v) + ": " + why);
   }
+  if (start && start->size() > o.max_word)
+    throw InputError("atlas: the given structure " + start->str() + " has " + std::to_string(start->size()) +
+                     " maps, more than the longest followed (max word = " + std::to_string(o.max_word) + ")");
   return Mapper(p, from, to, o).run(start);
 }
 

@@ -1,7 +1,12 @@
 #include "stickslip/sweep.hpp"
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <string>
 #include <thread>
 
 #include "stickslip/error.hpp"
@@ -19,7 +24,7 @@ bool SweepOptions::is_valid(std::string* why) const {
   return true;
 }
 
-std::vector<SweepSample> sweep(const Parameters& p, std::pair<double, double> range, const SweepOptions& o) {
+SweepResult sweep(const Parameters& p, std::pair<double, double> range, const SweepOptions& o) {
   std::string why;
   if (!o.is_valid(&why)) throw InputError(why);
   const auto [a, b] = range;
@@ -28,30 +33,66 @@ std::vector<SweepSample> sweep(const Parameters& p, std::pair<double, double> ra
     Parameters q = p;
     q.set(o.param, v);
     q.validate();
+    if (!magnitudes_in_range(q, nullptr, &why)) throw InputError("sweep: at " + std::string(param_name(o.param)) + " = " + std::to_string(v) + ": " + why);
   }
   const bool log = o.log_spaced && a > 0.0;
-  std::vector<SweepSample> out(static_cast<std::size_t>(o.points));
+  SweepResult result;
+  std::vector<SweepSample>& out = result.samples;
+  out.resize(static_cast<std::size_t>(o.points));
   for (int i = 0; i < o.points; ++i) {
     const double f = o.points == 1 ? 0.5 : double(i) / (o.points - 1);
     out[i].value = log ? a * std::pow(b / a, f) : a + (b - a) * f;
   }
-  std::atomic<int> next{0};
+  std::atomic<int> next{0}, done{0};
+  std::atomic<bool> stop{false};
+  std::exception_ptr failure;
+  std::mutex mutex;  // guards failure and finished
+  std::condition_variable changed;
+  int finished = 0;  // workers done
   auto work = [&] {
-    SimulateOptions so;
+    SimulateOptions so = o.simulation;
     so.periods = o.periods;
     so.stop_when_settled = true;
-    for (int i; (i = next++) < o.points;) {
-      Parameters q = p;
-      q.set(o.param, out[i].value);
-      out[i].steady = simulate(q, State{0.0, q.V, 0.0}, so).steady;
+    so.progress = [&](const Progress&) { return stop ? Control::stop : Control::go; };
+    try {
+      for (int i; !stop && (i = next++) < o.points;) {
+        Parameters q = p;
+        q.set(o.param, out[i].value);
+        const SimulationResult r = simulate(q, State{0.0, q.V, 0.0}, so);
+        if (r.stop == SimulationStop::observer) break;  // not simulated to the end: left out
+        out[i].steady = r.steady;
+        out[i].simulated_periods = r.simulated_periods;
+        out[i].simulated = true;
+        ++done;
+      }
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (!failure) failure = std::current_exception();
+      stop = true;
     }
+    const std::lock_guard<std::mutex> lock(mutex);
+    ++finished;
+    changed.notify_one();
   };
   const int n = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
   std::vector<std::thread> pool;
-  for (int t = 1; t < n; ++t) pool.emplace_back(work);
-  work();
+  for (int t = 0; t < n; ++t) pool.emplace_back(work);
+  // The calling thread watches: the observer is called from here only, every 50 ms.
+  {
+    std::unique_lock<std::mutex> lock(mutex);
+    while (finished < n) {
+      if (changed.wait_for(lock, std::chrono::milliseconds(50), [&] { return finished == n; })) break;
+      lock.unlock();
+      if (!stop && stop_requested(o.progress, double(done) / o.points, std::to_string(done) + " of " + std::to_string(o.points) + " values"))
+        stop = true;
+      lock.lock();
+    }
+  }
   for (auto& t : pool) t.join();
-  return out;
+  if (failure) std::rethrow_exception(failure);
+  result.simulated = done;
+  if (done < o.points) result.end = SweepEnd::stopped;
+  return result;
 }
 
 }  // namespace stickslip

@@ -4,6 +4,7 @@
 // of the paper's kinds; a 2000-value sweep agrees with it at >= 99% of the values.
 #define BOOST_TEST_MODULE atlas
 #include <boost/test/unit_test.hpp>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <set>
@@ -125,7 +126,7 @@ BOOST_AUTO_TEST_CASE(a_2000_value_sweep_agrees_with_the_atlas) {
   const Atlas& a = default_atlas();
   SweepOptions o;
   o.points = 2000;
-  const auto samples = sweep(Parameters::paper(), {0.536, 90.33}, o);
+  const auto samples = sweep(Parameters::paper(), {0.536, 90.33}, o).samples;
   int agree = 0, unsettled = 0, other = 0;
   for (const SweepSample& s : samples) {
     if (s.steady.kind != SteadyKind::periodic) {
@@ -249,4 +250,111 @@ BOOST_AUTO_TEST_CASE(early_returns_below_the_papers_range_are_the_grazings) {
     }
   }
   BOOST_TEST(grazings >= 5);
+}
+
+// ---- What lies between the branches is claimed only where it was seen (issue 12, items 1, 14, 16) ----
+
+// Below the paper's range the atlas used to call (0.3, 0.34117) "no motion reaches y = V", while
+// its own simulation at the low end kept touching y = V, and (20)^2 is the stable motion at 0.338
+// and 0.34. Now the stretches between branches are sampled; NM is claimed only between samples
+// that stay off y = V, the rest is unresolved with the reason.
+BOOST_AUTO_TEST_CASE(no_motion_is_claimed_only_where_it_was_seen) {
+  const Atlas a = map_range(Parameters::paper(), {0.3, 0.536});
+  for (double w : {0.338, 0.34}) {
+    const auto seen = simulated_at(w);
+    BOOST_REQUIRE(seen);
+    BOOST_TEST(seen->str() == "(20)^2");
+    for (const auto& [lo, hi] : a.no_contact) BOOST_TEST(!(w > lo && w < hi), w << " is claimed NM in (" << lo << ", " << hi << ")");
+    const auto there = stable_at(a, w);
+    BOOST_TEST(std::any_of(there.begin(), there.end(), [&](const Structure& t) { return t == *seen; }), "no (20)^2 branch at " << w);
+  }
+  // Every NM stretch lies below where Ω2's forced response first reaches the belt speed:
+  // Ω A0/(c2 - Ω²) = V, the root of Ω² + 90 Ω - 30 = 0 (V = 1, A0 = 90, c2 = 30). The branch of 20
+  // starts exactly there (its stick vanishing as the forced response grazes y = V).
+  // Between the atlas's samples the simulator, by the atlas's own rule (a run that does not settle
+  // is repeated 4 times longer), sees no structure anywhere, and no contact at most points: in the
+  // undamped Ω2 the motion from rest can still touch y = V after hundreds of periods, so a few
+  // probes end "not settled" (2 of 31 on a grid of this stretch); none may be periodic, which
+  // would be a missed branch.
+  const double graze = 0.5 * (-90.0 + std::sqrt(8100.0 + 120.0));
+  BOOST_REQUIRE(!a.no_contact.empty());
+  int probes = 0, quiet = 0;
+  for (const auto& [lo, hi] : a.no_contact) {
+    BOOST_TEST(hi <= graze + 1e-9);
+    for (int i = 0; i <= 10 && hi / lo > 1.001; ++i) {
+      Parameters p = Parameters::paper();
+      p.omega = lo * std::pow(hi / lo, 0.02 + 0.96 * i / 10.0);
+      SimulateOptions so;
+      so.stop_when_settled = true;
+      SimulationResult r;
+      for (so.periods = 400; so.periods <= 1600; so.periods *= 4) {
+        r = simulate(p, State{0.0, p.V, 0.0}, so);
+        if (r.steady.kind != SteadyKind::unsettled) break;
+      }
+      BOOST_TEST((r.steady.kind != SteadyKind::periodic), "at " << p.omega << " the simulator settles on a periodic motion");
+      BOOST_TEST_MESSAGE("probe at " << p.omega << ": " << r.steady.reason);
+      ++probes;
+      quiet += r.steady.kind == SteadyKind::no_contact;
+    }
+  }
+  BOOST_TEST(probes >= 11);
+  BOOST_TEST(quiet >= 0.8 * probes, quiet << " of " << probes << " probes without contact");
+  const bool starts_there = std::any_of(a.branches.begin(), a.branches.end(), [&](const AtlasBranch& b) {
+    return b.branch.structure.str() == "20" && std::abs(b.branch.low() - graze) < 1e-9;
+  });
+  BOOST_TEST(starts_there, "no branch of 20 starts at " << graze);
+  // The low end, where the simulation does not settle even 4 times longer, is unresolved.
+  BOOST_REQUIRE(!a.unresolved.empty());
+  const Unresolved& u = a.unresolved.front();
+  BOOST_TEST(u.low == 0.3);
+  BOOST_TEST((u.kind == UnresolvedKind::unsettled));
+  BOOST_TEST(u.evidence.find("without settling") != std::string::npos, u.evidence);
+  // The range is accounted for: branches, NM and unresolved stretches leave nothing out.
+  std::vector<std::pair<double, double>> parts = a.no_contact;
+  for (const AtlasBranch& b : a.branches) parts.emplace_back(b.branch.low(), b.branch.high());
+  for (const Unresolved& r : a.unresolved) parts.emplace_back(r.low, r.high);
+  std::sort(parts.begin(), parts.end());
+  double reached = a.from;
+  for (const auto& [lo, hi] : parts) {
+    BOOST_TEST(lo <= reached + 1e-9, "nothing said of (" << reached << ", " << lo << ")");
+    reached = std::max(reached, hi);
+  }
+  BOOST_TEST(reached >= a.to - 1e-12);
+}
+
+BOOST_AUTO_TEST_CASE(an_atlas_that_maps_nothing_says_why) {
+  // A0 = 0: no forcing; the motion from rest sticks and leaves tangentially, touching y = V without
+  // ever settling. It used to print "0 branches, 0 events" and nothing else.
+  Parameters p = Parameters::paper();
+  p.A0 = 0.0;
+  AtlasOptions o;
+  o.resolution = 0.25;  // a coarse look suffices
+  const Atlas a = map_range(p, {1.0, 2.0}, o);
+  BOOST_TEST(a.empty());
+  BOOST_REQUIRE(!a.unresolved.empty());
+  BOOST_TEST(a.unresolved.front().low == 1.0);
+  BOOST_TEST(a.unresolved.back().high == 2.0);
+  BOOST_TEST(!a.unresolved.front().evidence.empty());
+  // Inputs it cannot map are refused: a start longer than the longest word followed, and
+  // magnitudes that overflow.
+  BOOST_CHECK_THROW(map_range(Parameters::paper(), {1.0, 2.0}, AtlasOptions{}, Structure::parse("(21)^300")), InputError);
+  p.A0 = 1e200;
+  BOOST_CHECK_THROW(map_range(p, {1.0, 2.0}), InputError);
+}
+
+BOOST_AUTO_TEST_CASE(an_atlas_stops_when_its_observer_asks) {
+  // The observer is passed on to the simulations and continuations; stopping on its fifth call
+  // ends the atlas early, saying so, with what it found.
+  AtlasOptions o;
+  int calls = 0;
+  o.progress = [&](const Progress& pr) {
+    BOOST_TEST((pr.fraction >= 0.0 && pr.fraction <= 1.0));
+    return ++calls >= 5 ? Control::stop : Control::go;
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  const Atlas a = map_range(Parameters::paper(), {0.001, 0.01}, o);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  BOOST_TEST((a.end == AtlasEnd::stopped));
+  BOOST_TEST(s < 2.0);
+  BOOST_TEST(calls == 5);
 }
