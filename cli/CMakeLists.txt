@@ -2,7 +2,9 @@
 add_executable(stickslip_cli
   main.cpp
   scene.cpp
+  numbers.cpp
   output.cpp
+  output_file.cpp
   progress.cpp
   plot.cpp
   simulate_command.cpp

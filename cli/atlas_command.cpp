@@ -7,7 +7,9 @@
 #include "atlas_output.hpp"
 #include "branch_output.hpp"
 #include "commands.hpp"
+#include "numbers.hpp"
 #include "output.hpp"
+#include "output_file.hpp"
 #include "progress.hpp"
 #include "scene.hpp"
 #include "stickslip/atlas.hpp"
@@ -24,12 +26,12 @@ class AtlasCommand : public Command {
   explicit AtlasCommand(CLI::App& app) {
     sub_ = app.add_subcommand("atlas", "map a whole range: every branch, switched automatically at each event");
     scene_.add_to(*sub_);
-    sub_->add_option("--from", from_, "lower end of the range")->required();
-    sub_->add_option("--to", to_, "upper end of the range")->required();
+    add_number(*sub_, "--from", from_, "lower end of the range")->required();
+    add_number(*sub_, "--to", to_, "upper end of the range")->required();
     sub_->add_option("--param", param_, "the parameter: " + param_names() + " (default omega)");
     sub_->add_option("--structure", structure_, "also start from this structure");
-    sub_->add_option("--max-word", max_word_, "the longest structure followed, in maps (default 24)")->check(CLI::Range(1, 512));
-    sub_->add_option("--tol", tol_, "event location tolerance (default 1e-10)");
+    add_integer(*sub_, "--max-word", max_word_, "the longest structure followed, in maps (default 24)")->check(CLI::Range(1, 512));
+    add_number(*sub_, "--tol", tol_, "event location tolerance (default 1e-10)");
     sub_->add_option("--plot", plot_dir_, "write fig12.png (sweep), fig13.png (branches), fig14.png (eigenvalues) here");
     sub_->add_option("--markdown", markdown_, "write the table in the paper's form (Markdown)");
     sub_->add_option("--csv", csv_, "write the branches as CSV");
@@ -38,8 +40,8 @@ class AtlasCommand : public Command {
 
   int run() override {
     if (!sub_->parsed()) return -1;
-    const Scene scene = scene_.resolve();
     const Param param = parameter_option("atlas", "--param", param_);
+    const Scene scene = scene_.resolve("atlas", {{param, "--param " + param_ + " --from " + num(from_, 17) + " --to " + num(to_, 17)}});
     AtlasOptions o;
     o.param = param;
     o.max_word = static_cast<std::size_t>(max_word_);
@@ -47,23 +49,25 @@ class AtlasCommand : public Command {
       if (!(tol_ > 0.0 && tol_ < 1.0)) throw InputError("atlas: --tol " + num(tol_) + " must be in (0, 1)");
       o.continuation.tolerance = tol_;
     }
-    std::optional<ProgressReport> progress;
-    progress.emplace("atlas");
-    o.progress = progress->callback();
+    // The comparison's input is read (and checked) before anything is computed.
+    std::optional<PaperTable> paper;
+    if (!compare_.empty())
+      paper = read_paper_table(compare_, (std::filesystem::path(compare_).parent_path() / "table1-events.csv").string());
     std::optional<Structure> start;
     if (!structure_.empty()) start = Structure::parse(structure_);
-    last_ = map_range(scene.params, {from_, to_}, o, start);
-    const Atlas& a = last_;
-    progress.reset();  // ends the bar's line before the results
-    if (!markdown_.empty()) {
-      std::ofstream md(markdown_);
-      if (!md) throw InputError("--markdown " + markdown_ + ": cannot write the file");
-      md << atlas_markdown(a);
-      if (!compare_.empty()) md << "\n## Against the paper's Table 1\n\n" << comparison();
-    }
+    ProgressReport progress("atlas");
+    o.progress = progress.callback();
+    const Atlas a = map_range(scene.params, {from_, to_}, o, start);
+    progress.finish();
+    if (a.end == AtlasEnd::stopped || interrupted())
+      return report_interrupted("atlas", "after " + std::to_string(a.branches.size()) + " branches");
+    const std::string comparison = paper ? compare_with_paper(a, *paper) : "";
+    if (!markdown_.empty())
+      write_file(markdown_, atlas_markdown(a) + (paper ? "\n## Against the paper's Table 1\n\n" + comparison : ""));
     if (!csv_.empty()) write_atlas_csv(csv_, a);
     if (!plot_dir_.empty()) {
       const std::string why = draw(scene.params, a);
+      if (interrupted()) return report_interrupted("atlas", "while drawing");
       if (!why.empty()) {
         std::cerr << "stickslip atlas: --plot " << plot_dir_ << ": " << why << '\n';
         return 1;
@@ -71,30 +75,44 @@ class AtlasCommand : public Command {
     }
     if (scene_.json()) {
       nlohmann::json j = atlas_json(a);
-      if (!compare_.empty()) j["comparison_markdown"] = comparison_cache_;
+      if (paper) j["comparison_markdown"] = comparison;
       std::cout << j.dump(2) << '\n';
     } else {
       print_atlas(std::cout, a);
-      if (!compare_.empty()) std::cout << "\nagainst the paper's Table 1:\n" << comparison();
+      if (paper) std::cout << "\nagainst the paper's Table 1:\n" << comparison;
+    }
+    if (a.empty()) {
+      std::cerr << "stickslip atlas: nothing mapped over [" << num(from_) << ", " << num(to_) << "]: " << nothing_mapped(a) << '\n';
+      return 1;
     }
     return 0;
   }
 
  private:
-  std::string comparison() {
-    if (comparison_cache_.empty()) {
-      const auto dir = std::filesystem::path(compare_).parent_path();
-      comparison_cache_ = compare_with_paper(last_, compare_, (dir / "table1-events.csv").string());
+  // Why an atlas found no branch and no stretch without contact, in one line.
+  static std::string nothing_mapped(const Atlas& a) {
+    if (!a.unresolved.empty()) {
+      const Unresolved& u = a.unresolved.front();
+      std::string e = u.evidence.substr(0, 300);
+      return "no branch was found; " + u.what + " on (" + num(u.low, 8) + ", " + num(u.high, 8) + "): " + e +
+             (a.unresolved.size() > 1 ? " (and " + std::to_string(a.unresolved.size() - 1) + " more unresolved stretches)" : "");
     }
-    return comparison_cache_;
+    return a.notes.empty() ? "no simulation settled and no branch was found" : "no branch was found; " + a.notes.front().substr(0, 300);
   }
 
   std::string draw(const Parameters& p, const Atlas& a) {
-    std::filesystem::create_directories(plot_dir_);
+    std::error_code ec;
+    std::filesystem::create_directories(plot_dir_, ec);
+    if (ec) throw OutputError("cannot write " + plot_dir_ + ": " + ec.message());
     SweepOptions so;
     so.param = a.param;
     so.points = 2000;
-    const auto samples = sweep(p, {a.from, a.to}, so);
+    ProgressReport progress("atlas: the 2000-value sweep for fig12");
+    so.progress = progress.callback();
+    const SweepResult sw = sweep(p, {a.from, a.to}, so);
+    progress.finish();
+    if (sw.end == SweepEnd::stopped) return "interrupted";
+    const std::vector<SweepSample>& samples = sw.samples;
     const std::string pn(param_name(a.param));
     std::string why = plot_sweep((std::filesystem::path(plot_dir_) / "fig12.png").string(), samples, pn,
                                  "Fig. 12: brute-force simulation, 2000 values");
@@ -110,10 +128,9 @@ class AtlasCommand : public Command {
 
   CLI::App* sub_ = nullptr;
   SceneOptions scene_;
-  std::string param_ = "omega", structure_, plot_dir_, markdown_, csv_, compare_, comparison_cache_;
+  std::string param_ = "omega", structure_, plot_dir_, markdown_, csv_, compare_;
   double from_ = 0.0, to_ = 0.0, tol_ = 1e-10;
   int max_word_ = 24;
-  Atlas last_;  // the atlas run() found, which the comparison reads
 };
 
 }  // namespace

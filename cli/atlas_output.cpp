@@ -1,10 +1,16 @@
 #include "atlas_output.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "output.hpp"
+#include "output_file.hpp"
+#include "numbers.hpp"
+#include "progress.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/rewrite.hpp"
 #include "stickslip/simulator.hpp"
@@ -13,26 +19,85 @@ namespace stickslip::cli {
 
 namespace {
 
-std::vector<std::vector<std::string>> csv_rows(const std::string& path) {
+struct CsvRow {
+  int line = 0;
+  std::vector<std::string> fields;
+};
+
+// The data rows of a reference CSV: '#' comments and blank lines skipped, the header dropped.
+std::vector<CsvRow> csv_rows(const std::string& path) {
+  if (std::filesystem::is_directory(path)) throw InputError("--compare " + path + ": is a directory, not a CSV file");
+  errno = 0;
   std::ifstream in(path);
-  if (!in) throw InputError("--compare: cannot read " + path);
-  std::vector<std::vector<std::string>> rows;
+  if (!in) throw InputError("--compare " + path + ": cannot be read: " + (errno ? std::strerror(errno) : "open failed"));
+  std::vector<CsvRow> rows;
   std::string line;
   bool header = true;
-  while (std::getline(in, line)) {
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
     if (header) {
       header = false;
       continue;
     }
-    std::vector<std::string> f;
+    CsvRow r{n, {}};
     std::stringstream ss(line);
     std::string x;
-    while (std::getline(ss, x, ',')) f.push_back(x);
-    rows.push_back(f);
+    while (std::getline(ss, x, ',')) r.fields.push_back(x);
+    rows.push_back(r);
   }
+  if (in.bad()) throw InputError("--compare " + path + ": cannot be read: " + std::strerror(errno));
+  if (header) throw InputError("--compare " + path + ": no header line (an empty file?)");
   return rows;
 }
+
+// Field k of a row as a number; InputError naming the file, the line and the field.
+double field_number(const std::string& path, const CsvRow& r, std::size_t k, const char* column) {
+  const std::string& t = r.fields.at(k);
+  const std::string why = not_a_number(t);
+  if (!why.empty()) throw InputError("--compare " + path + ":" + std::to_string(r.line) + ": " + column + ": " + why);
+  const double v = std::strtod(t.c_str(), nullptr);
+  if (!std::isfinite(v)) throw InputError("--compare " + path + ":" + std::to_string(r.line) + ": " + column + " " + t + " must be finite");
+  return v;
+}
+
+void need_columns(const std::string& path, const CsvRow& r, std::size_t n, const char* columns) {
+  if (r.fields.size() < n)
+    throw InputError("--compare " + path + ":" + std::to_string(r.line) + ": " + std::to_string(r.fields.size()) +
+                     " columns; " + std::to_string(n) + " are needed (" + columns + ")");
+}
+
+}  // namespace
+
+PaperTable read_paper_table(const std::string& table1, const std::string& events) {
+  PaperTable t;
+  for (const CsvRow& r : csv_rows(table1)) {
+    need_columns(table1, r, 3, "structure, omega_low, omega_high");
+    PaperInterval i{r.fields[0], r.fields[1], r.fields[2], 0.0, 0.0};
+    i.low = field_number(table1, r, 1, "omega_low");
+    i.high = field_number(table1, r, 2, "omega_high");
+    if (i.structure.find('k') == std::string::npos) {
+      try {
+        (void)Structure::parse(i.structure);
+      } catch (const std::exception& e) {
+        throw InputError("--compare " + table1 + ":" + std::to_string(r.line) + ": " + e.what());
+      }
+    }
+    t.intervals.push_back(i);
+  }
+  for (const CsvRow& r : csv_rows(events)) {
+    need_columns(events, r, 4, "kind, omega_low, omega_high, between");
+    PaperEvent e{r.fields[0], r.fields[1], r.fields[2], r.fields[3], 0.0, 0.0};
+    if (e.kind != "SB" && e.kind != "GB")
+      throw InputError("--compare " + events + ":" + std::to_string(r.line) + ": kind \"" + e.kind + "\" must be SB or GB");
+    e.low = field_number(events, r, 1, "omega_low");
+    e.high = field_number(events, r, 2, "omega_high");
+    t.events.push_back(e);
+  }
+  return t;
+}
+
+namespace {
 
 const BranchEnd* end_at(const Branch& b, double v) {
   for (const BranchEnd& e : b.ends)
@@ -53,7 +118,9 @@ std::string simulated_at(const Atlas& a, double v) {
   SimulateOptions o;
   o.periods = 800;
   o.stop_when_settled = true;
+  o.progress = interrupt_observer();
   const SimulationResult r = simulate(p, State{0.0, p.V, 0.0}, o);
+  if (r.stop == SimulationStop::observer) throw Interrupted();
   if (r.steady.kind == SteadyKind::periodic) return Structure::from_maps(r.steady.maps, r.steady.periods).str();
   return r.steady.kind == SteadyKind::no_contact ? "no contact" : "not settled";
 }
@@ -88,23 +155,36 @@ nlohmann::json atlas_json(const Atlas& a) {
                            {"detail", e.detail}});
   j["unresolved"] = nlohmann::json::array();
   for (const Unresolved& u : a.unresolved)
-    j["unresolved"].push_back({{"low", u.low}, {"high", u.high}, {"what", u.what}, {"evidence", u.evidence}});
+    j["unresolved"].push_back({{"low", u.low}, {"high", u.high}, {"kind", unresolved_kind_name(u.kind)}, {"what", u.what},
+                               {"evidence", u.evidence}});
   j["no_contact"] = a.no_contact;
   j["notes"] = a.notes;
+  j["end"] = atlas_end_name(a.end);
   j["time_ms"] = a.time_ms;
   j["simulations"] = a.simulations;
+  j["simulated_periods"] = a.simulated_periods;
   return j;
 }
 
+std::string atlas_end_name(AtlasEnd e) {
+  switch (e) {
+    case AtlasEnd::complete: return "complete";
+    case AtlasEnd::stopped: return "stopped";
+    case AtlasEnd::branch_limit: return "branch limit";
+  }
+  return "?";
+}
+
 void write_atlas_csv(const std::string& path, const Atlas& a) {
-  std::ofstream out(path);
-  if (!out) throw InputError("--csv " + path + ": cannot write the file");
+  OutputFile f(path);
+  std::ostream& out = f.stream();
   out.precision(15);
   out << "structure,N,low,high,low_event,high_event,stable\n";
   for (const AtlasBranch& b : a.branches)
     out << '"' << b.branch.structure.str() << "\"," << b.branch.structure.periods() << ',' << b.branch.low() << ','
         << b.branch.high() << ',' << end_kind(b.branch, true) << ',' << end_kind(b.branch, false) << ','
         << (b.branch.unstable.empty() ? "yes" : "no") << '\n';
+  f.commit();
 }
 
 std::string atlas_markdown(const Atlas& a) {
@@ -118,7 +198,7 @@ std::string atlas_markdown(const Atlas& a) {
        << (br.unstable.empty() ? "yes" : "no") << " |\n";
   }
   for (const Unresolved& u : a.unresolved)
-    md << "| " << u.what << " | | (" << num(u.low, 10) << ", " << num(u.high, 10) << ") | unresolved | | |\n";
+    md << "| unresolved: " << u.what << " | | (" << num(u.low, 10) << ", " << num(u.high, 10) << ") | " << u.evidence << " | | |\n";
   for (const auto& [lo, hi] : a.no_contact) md << "| no motion reaches y = V (NM) | | (" << num(lo, 10) << ", " << num(hi, 10) << ") | | | |\n";
   md << "\n| " << p << " | event | SB/GB | beyond |\n|---|---|---|---|\n";
   for (const Event& e : a.events) {
@@ -142,15 +222,18 @@ void print_atlas(std::ostream& os, const Atlas& a) {
   }
   for (const Unresolved& u : a.unresolved)
     os << "  unresolved: " << u.what << " on (" << num(u.low, 10) << ", " << num(u.high, 10) << "): " << u.evidence << '\n';
-  for (const auto& [lo, hi] : a.no_contact) os << "  no motion reaches y = V on (" << num(lo, 10) << ", " << num(hi, 10) << ")\n";
+  for (const auto& [lo, hi] : a.no_contact)
+    os << "  no motion reaches y = V on (" << num(lo, 10) << ", " << num(hi, 10) << ") (samples at most "
+       << num(100.0 * a.resolution, 3) << "% of the " << (a.from > 0.0 ? "log-" : "") << "range apart)\n";
+  if (a.end == AtlasEnd::branch_limit) os << "  stopped at the limit of branches: the map is incomplete\n";
 }
 
-std::string compare_with_paper(const Atlas& a, const std::string& table1, const std::string& events) {
+std::string compare_with_paper(const Atlas& a, const PaperTable& paper) {
   std::ostringstream md;
   md << "| structure | paper interval | ours | agrees (±0.001) | evidence where not |\n|---|---|---|---|---|\n";
-  for (const auto& row : csv_rows(table1)) {
-    const std::string name = row.at(0);
-    const double lo = std::stod(row.at(1)), hi = std::stod(row.at(2));
+  for (const PaperInterval& row : paper.intervals) {
+    const std::string& name = row.structure;
+    const double lo = row.low, hi = row.high;
     std::string ours = "not found", agree = "no", evidence;
     if (name.find('k') != std::string::npos) {
       ours = "outside the range mapped";
@@ -175,11 +258,11 @@ std::string compare_with_paper(const Atlas& a, const std::string& table1, const 
         break;
       }
     }
-    md << "| P_{" << name << "} | (" << row.at(1) << ", " << row.at(2) << ") | " << ours << " | " << agree << " | " << evidence << " |\n";
+    md << "| P_{" << name << "} | (" << row.low_text << ", " << row.high_text << ") | " << ours << " | " << agree << " | " << evidence << " |\n";
   }
   md << "\n| paper event | kind | between | ours | kind | agrees |\n|---|---|---|---|---|---|\n";
-  for (const auto& row : csv_rows(events)) {
-    const double lo = std::stod(row.at(1)), hi = std::stod(row.at(2));
+  for (const PaperEvent& row : paper.events) {
+    const double lo = row.low, hi = row.high;
     const Event* best = nullptr;
     for (const Event& e : a.events)
       if (!best || std::abs(e.value - 0.5 * (lo + hi)) < std::abs(best->value - 0.5 * (lo + hi))) best = &e;
@@ -190,13 +273,13 @@ std::string compare_with_paper(const Atlas& a, const std::string& table1, const 
       for (const AtlasBranch& b : a.branches)
         if (const BranchEnd* e = end_at(b.branch, best->value); e && paper_kind(b.branch.structure, e->event) == "GB") kind = "GB";
       const bool in = best->value >= lo - 1e-3 && best->value <= hi + 1e-3;
-      agree = std::string(kind == row.at(0) ? "kind yes" : "kind no") + (in ? ", value yes" : ", value no");
+      agree = std::string(kind == row.kind ? "kind yes" : "kind no") + (in ? ", value yes" : ", value no");
     } else if (0.5 * (lo + hi) < a.from || 0.5 * (lo + hi) > a.to) {
       agree = "outside the range mapped";
     }
-    std::string between = row.at(3);  // "201|21": a table cell cannot hold a bare '|'
+    std::string between = row.between;  // "201|21": a table cell cannot hold a bare '|'
     for (std::size_t i = between.find('|'); i != std::string::npos; i = between.find('|', i + 4)) between.replace(i, 1, " \\| ");
-    md << "| " << row.at(1) << "-" << row.at(2) << " | " << row.at(0) << " | " << between << " | " << ours << " | " << kind
+    md << "| " << row.low_text << "-" << row.high_text << " | " << row.kind << " | " << between << " | " << ours << " | " << kind
        << " | " << agree << " |\n";
   }
   return md.str();

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "output.hpp"
+#include "output_file.hpp"
 #include "plot.hpp"
 #include "stickslip/error.hpp"
 
@@ -75,8 +76,8 @@ void print_branch(std::ostream& os, const Branch& b) {
 }
 
 void write_branch_csv(const std::string& path, const Branch& b) {
-  std::ofstream out(path);
-  if (!out) throw InputError("--csv " + path + ": cannot write the file");
+  OutputFile f(path);
+  std::ostream& out = f.stream();
   out.precision(15);
   out << param_name(b.param) << ",stable,abs_l1,abs_l2,re_l1,re_l2";
   for (std::size_t k = 0; k < b.structure.size(); ++k) out << ",map" << k << ",x" << k << ",phase" << k;
@@ -89,6 +90,7 @@ void write_branch_csv(const std::string& path, const Branch& b) {
       out << ',' << b.structure.map(k) << ',' << p.unknowns[2 * k] << ',' << reduced_phase(p.unknowns[2 * k + 1]);
     out << '\n';
   }
+  f.commit();
 }
 
 std::string plot_branches(const std::string& path, const std::vector<Branch>& branches, const std::string& param,
@@ -153,7 +155,7 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
   const bool logx = lo > 0.0 && hi / lo > 8.0;
   const bool two = panels != Panels::all;
   gp << "set terminal pngcairo size " << (two ? "1500,1100" : "1500,1000") << " font 'Sans,11'\n"
-     << "set output " << gnuplot_quote(std::filesystem::absolute(path).string()) << "\n"
+     << gnuplot_output()
      << "set multiplot layout " << (two ? "2,1" : "2,2") << " title " << gnuplot_quote(title) << "\n"
      << "set tmargin 4\n"
      << "set grid\nset key outside right top\n"
@@ -171,7 +173,7 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
        << "set ylabel 'Re {/Symbol l}'\nplot " << re_plot.str()
        << ", 1 w l dt 3 lc rgb 'black' t '', -1 w l dt 3 lc rgb 'black' t ''\n";
   gp << "unset multiplot\n";
-  return run_gnuplot(gp.str(), data);
+  return run_gnuplot(gp.str(), data, path);
 }
 
 }  // namespace stickslip::cli

@@ -7,7 +7,10 @@
 
 #include "branch_output.hpp"
 #include "commands.hpp"
+#include "numbers.hpp"
 #include "output.hpp"
+#include "output_file.hpp"
+#include "progress.hpp"
 #include "scene.hpp"
 #include "stickslip/continuation.hpp"
 #include "stickslip/error.hpp"
@@ -22,22 +25,22 @@ class Continue : public Command {
     sub_ = app.add_subcommand("continue", "pseudo-arclength continuation of a structure until events end it");
     scene_.add_to(*sub_);
     sub_->add_option("--structure", structure_, "mapping structure, e.g. 201")->required();
-    sub_->add_option("--from", from_, "start value of the parameter")->required();
+    add_number(*sub_, "--from", from_, "start value of the parameter")->required();
     sub_->add_option("--param", param_, "the continued parameter: " + param_names() + " (default omega)");
-    sub_->add_option("--to", to_, "stop at this value (a range-end)");
+    add_number(*sub_, "--to", to_, "stop at this value (a range-end)");
     sub_->add_option("--direction", direction_, "up, down or both (default both)")->check(CLI::IsMember({"up", "down", "both"}));
-    sub_->add_option("--tol", tol_, "event location tolerance in the parameter (default 1e-10)");
+    add_number(*sub_, "--tol", tol_, "event location tolerance in the parameter (default 1e-10)");
     sub_->add_option("--solver", solver_, "corrector: newton (default) or ceres")->check(CLI::IsMember({"newton", "ceres"}));
-    sub_->add_option("--periods", periods_, "excitation periods N of the orbit (default 1)")->check(CLI::Range(1, 4096));
-    sub_->add_option("--guess", guess_, "first switching point X,PHASE at the start")->delimiter(',')->expected(2);
+    add_integer(*sub_, "--periods", periods_, "excitation periods N of the orbit (default 1)")->check(CLI::Range(1, 4096));
+    add_numbers(*sub_, "--guess", guess_, 2, "first switching point X,PHASE at the start");
     sub_->add_option("--csv", csv_, "write the branch: value, stability, eigenvalues, switching points");
     sub_->add_option("--plot", plot_, "draw Fig. 13 (switching phases, displacements) and Fig. 14 (eigenvalues) panels");
   }
 
   int run() override {
     if (!sub_->parsed()) return -1;
-    Scene scene = scene_.resolve();
     const Param param = parameter_option("continue", "--param", param_);
+    Scene scene = scene_.resolve("continue", {{param, "--param " + param_ + " --from " + num(from_, 17)}});
     ContinuationOptions o;
     o.param = param;
     o.direction = direction_ == "up" ? Direction::up : direction_ == "down" ? Direction::down : Direction::both;
@@ -57,7 +60,13 @@ class Continue : public Command {
     SolveOptions seed;
     seed.solver = o.corrector;
     if (guess_.size() == 2) seed.guess = Eigen::Vector2d(guess_[0], guess_[1]);
+    ProgressReport progress("continue");
+    o.progress = progress.callback();
+    seed.progress = progress.callback();
     const Branch b = continue_branch(s, scene.params, from_, o, seed);
+    progress.finish();
+    if (interrupted())
+      return report_interrupted("continue", b.ok ? "after " + std::to_string(b.points.size()) + " branch points" : "while seeding");
     if (!b.ok) {
       if (scene_.json()) std::cout << nlohmann::json{{"structure", s.str()}, {"param", param_}, {"reason", b.reason}}.dump(2) << '\n';
       std::cerr << "stickslip continue: " << b.reason << '\n';

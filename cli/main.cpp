@@ -1,10 +1,13 @@
 // The stickslip program: wires the library's layers to the command line (../shared/design/CLI.md).
-// Exit status: 0 success; 1 no answer (reason on stderr); 2 bad usage or input (one line).
+// Exit status: 0 success; 1 no answer, or an output that could not be written (reason on stderr);
+// 2 bad usage or input (one line); 130 interrupted by Ctrl-C (nothing written).
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <vector>
 
 #include "commands.hpp"
+#include "output_file.hpp"
+#include "progress.hpp"
 #include "stickslip/error.hpp"
 
 int main(int argc, char** argv) {
@@ -42,14 +45,23 @@ int main(int argc, char** argv) {
     std::cerr << "stickslip: " << msg << '\n';
     return 2;
   }
+  install_interrupt_handler();
   try {
     for (auto& c : commands) {
       const int rc = c->run();
-      if (rc >= 0) return rc;
+      if (rc < 0) continue;
+      check_stdout();
+      return rc;
     }
   } catch (const stickslip::InputError& e) {
     std::cerr << "stickslip: " << e.what() << '\n';
     return 2;
+  } catch (const OutputError& e) {
+    std::cerr << "stickslip: " << e.what() << '\n';
+    return 1;
+  } catch (const Interrupted&) {
+    std::cerr << "stickslip: interrupted; no output written\n";
+    return kInterruptedStatus;
   } catch (const std::exception& e) {
     std::cerr << "stickslip: internal error: " << e.what() << '\n';
     return 1;

@@ -1,10 +1,16 @@
 #include "plot.hpp"
 
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sys/wait.h>
+
+#include "output_file.hpp"
+#include "progress.hpp"
 
 namespace stickslip::cli {
 
@@ -17,7 +23,13 @@ std::string gnuplot_quote(const std::string& text) {
   return out + "\"";
 }
 
-std::string run_gnuplot(const std::string& script, const std::vector<PlotData>& data) {
+namespace {
+constexpr const char* kFigure = "figure.out";
+}
+
+std::string gnuplot_output() { return std::string("set output '") + kFigure + "'\n"; }
+
+std::string run_gnuplot(const std::string& script, const std::vector<PlotData>& data, const std::string& target) {
   namespace fs = std::filesystem;
   std::error_code ec;
   std::random_device rd;
@@ -34,15 +46,31 @@ std::string run_gnuplot(const std::string& script, const std::vector<PlotData>& 
       for (std::size_t k = 0; k < row.size(); ++k) out << (k ? " " : "") << row[k];
       out << '\n';
     }
+    out.close();
+    if (!out) {
+      const std::string why = cannot_write((dir / d.name).string(), errno);
+      fs::remove_all(dir, ec);
+      return why + " (the plot's data)";
+    }
   }
   {
     std::ofstream s(dir / "plot.gp");
     s << script;
+    s.close();
+    if (!s) {
+      const std::string why = cannot_write((dir / "plot.gp").string(), errno);
+      fs::remove_all(dir, ec);
+      return why + " (the plot's script)";
+    }
   }
   const std::string cmd = "cd '" + dir.string() + "' && gnuplot plot.gp > gnuplot.log 2>&1";
   const int rc = std::system(cmd.c_str());
+  // std::system ignores SIGINT while gnuplot runs: a Ctrl-C shows in how gnuplot (or its shell) ended.
+  if ((WIFSIGNALED(rc) && WTERMSIG(rc) == SIGINT) || (WIFEXITED(rc) && WEXITSTATUS(rc) == 128 + SIGINT)) mark_interrupted();
   std::string reason;
-  if (rc != 0) {
+  if (interrupted()) {
+    reason = "interrupted";
+  } else if (rc != 0) {
     std::ifstream log(dir / "gnuplot.log");
     // gnuplot echoes the offending script line, then '"plot.gp" line N: what went wrong'.
     std::string first, line;
@@ -54,6 +82,14 @@ std::string run_gnuplot(const std::string& script, const std::vector<PlotData>& 
     reason = std::system("command -v gnuplot > /dev/null 2>&1") != 0
                  ? "gnuplot is not installed (Debian package gnuplot-nox)"
                  : "gnuplot failed: " + (first.empty() ? "exit status " + std::to_string(rc) : first);
+  }
+  if (reason.empty()) {
+    try {
+      install_file((dir / kFigure).string(), target);
+    } catch (...) {
+      fs::remove_all(dir, ec);
+      throw;
+    }
   }
   fs::remove_all(dir, ec);
   return reason;

@@ -9,7 +9,9 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "numbers.hpp"
 #include "output.hpp"
+#include "output_file.hpp"
 #include "progress.hpp"
 #include "plot.hpp"
 #include "scene.hpp"
@@ -123,7 +125,7 @@ std::string draw(const std::string& path, const RegionMap& m, const std::string&
   std::ostringstream gp;
   const Window& w = m.window;
   gp << "set terminal pngcairo size 1400,1000 font 'Sans,11'\n"
-     << "set output " << gnuplot_quote(std::filesystem::absolute(path).string()) << "\n"
+     << gnuplot_output()
      << "set title " << gnuplot_quote("regions of periodic motions in (" + xn + ", " + yn + "): event curves by continuation") << "\n"
      << log_axis("x", w.log_x() && w.x1 / w.x0 > 10, w.x0, w.x1) << log_axis("y", w.log_y() && w.y1 / w.y0 > 10, w.y0, w.y1)
      << "set xrange [" << w.x0 << ":" << w.x1
@@ -146,7 +148,7 @@ std::string draw(const std::string& path, const RegionMap& m, const std::string&
   gp << "plot " << fill_plot << plots.str() << (i ? ", " : "") << "'codim2.dat' w p pt 7 ps 1 lc rgb 'black' t 'codimension-two points', "
      << "1/0 w l lw 1.6 lc rgb '#1f4e9c' t 'sliding bifurcations (stick onset, vanishing; flight vanishing)', "
      << "1/0 w l lw 1.6 dt 4 lc rgb '#c0392b' t 'grazing bifurcations'\n";
-  return run_gnuplot(gp.str(), data);
+  return run_gnuplot(gp.str(), data, path);
 }
 
 class Regions : public Command {
@@ -156,53 +158,63 @@ class Regions : public Command {
     scene_.add_to(*sub_);
     sub_->add_option("--x", x_, "the horizontal parameter (default omega)");
     sub_->add_option("--y", y_, "the vertical parameter, e.g. A0 or b")->required();
-    sub_->add_option("--xrange", xrange_, "A,B: the window in x")->required()->delimiter(',')->expected(2);
-    sub_->add_option("--yrange", yrange_, "C,D: the window in y")->required()->delimiter(',')->expected(2);
-    sub_->add_option("--lines", lines_, "atlases along y = const used to seed and label (default 12)");
-    sub_->add_option("--columns", columns_, "atlases along x = const that seed curves crossing no line (default 12)");
-    sub_->add_option("--check", check_, "simulate at M random points and compare with the map");
-    sub_->add_option("--seed", seed_, "of the random check points (default 1)");
+    add_numbers(*sub_, "--xrange", xrange_, 2, "A,B: the window in x")->required();
+    add_numbers(*sub_, "--yrange", yrange_, 2, "C,D: the window in y")->required();
+    add_integer(*sub_, "--lines", lines_, "atlases along y = const used to seed and label (default 12)");
+    add_integer(*sub_, "--columns", columns_, "atlases along x = const that seed curves crossing no line (default 12)");
+    add_integer(*sub_, "--check", check_, "simulate at M random points and compare with the map");
+    add_integer(*sub_, "--seed", seed_, "of the random check points (default 1)");
     sub_->add_option("--plot", plot_, "draw the region map (PNG)");
     sub_->add_option("--csv", csv_, "write the curves: curve, event, x, y");
   }
 
   int run() override {
     if (!sub_->parsed()) return -1;
-    const Scene scene = scene_.resolve();
     const Param px = parameter_option("regions", "--x", x_), py = parameter_option("regions", "--y", y_);
+    if (px != py && overlaps(px, py))
+      throw InputError("regions: --x " + x_ + " and --y " + y_ + " set the same parameter (b sets b1 = b and b2 = -b); choose two independent ones");
     const std::vector<double>& xr = xrange_;
     const std::vector<double>& yr = yrange_;
+    if (lines_ == 0 && columns_ == 0)
+      throw InputError("regions: --lines 0 and --columns 0 leave nothing to map: the curves are seeded from atlases along lines and columns; give at least one");
+    const Scene scene = scene_.resolve("regions", {{px, "--x " + x_ + " --xrange " + num(xr[0]) + "," + num(xr[1])},
+                                                   {py, "--y " + y_ + " --yrange " + num(yr[0]) + "," + num(yr[1])}});
     RegionsOptions o;
     o.window = Window{px, py, xr[0], xr[1], yr[0], yr[1]};
     o.lines = lines_;
     o.columns = columns_;
     o.check_points = check_;
     o.seed = seed_;
-    std::optional<ProgressReport> progress;
-    progress.emplace("regions");
-    o.progress = progress->callback();
+    ProgressReport progress("regions");
+    o.progress = progress.callback();
+    o.atlas.progress = interrupt_observer();  // each line's and column's atlas stops on Ctrl-C too
     const RegionMap m = map_regions(scene.params, o);
-    progress.reset();
+    progress.finish();
+    if (interrupted()) return report_interrupted("regions", "after " + std::to_string(m.curves.size()) + " event curves");
     if (!csv_.empty()) {
-      std::ofstream out(csv_);
-      if (!out) throw InputError("--csv " + csv_ + ": cannot write the file");
+      OutputFile f(csv_);
+      std::ostream& out = f.stream();
       out.precision(12);
       out << "curve,event,between," << x_ << ',' << y_ << '\n';
       for (std::size_t i = 0; i < m.curves.size(); ++i)
         for (const auto& p : m.curves[i].points)
           out << i << ',' << event_kind_name(m.curves[i].kind) << ",\"" << m.curves[i].structure.str() << " | "
               << (m.curves[i].beyond ? m.curves[i].beyond->str() : "NM") << "\"," << p[0] << ',' << p[1] << '\n';
+      f.commit();
     }
     if (!plot_.empty()) {
       const std::string why = draw(plot_, m, x_, y_);
+      if (interrupted()) return report_interrupted("regions", "while drawing");
       if (!why.empty()) {
         std::cerr << "stickslip regions: --plot " << plot_ << ": " << why << '\n';
         return 1;
       }
     }
+    // Nothing found: neither a curve nor a label (a window where every atlas came back empty).
+    const bool empty = m.curves.empty() && m.labels.empty();
     if (scene_.json()) {
       std::cout << regions_json(m, x_, y_).dump(2) << '\n';
-      return 0;
+      return empty ? nothing_mapped() : 0;
     }
     std::size_t codim2 = 0;
     for (const EventCurve& c : m.curves) codim2 += c.codim2.size();
@@ -221,7 +233,12 @@ class Regions : public Command {
         std::cout << "  at (" << num(d.x, 6) << ", " << num(d.y, 6) << "): map " << d.predicted << ", simulator " << d.simulated
                   << ": " << d.explanation << '\n';
     }
-    return 0;
+    return empty ? nothing_mapped() : 0;
+  }
+
+  int nothing_mapped() const {
+    std::cerr << "stickslip regions: nothing mapped: no atlas line or column found a branch or a stretch without contact in the window\n";
+    return 1;
   }
 
  private:

@@ -8,7 +8,10 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "numbers.hpp"
 #include "output.hpp"
+#include "output_file.hpp"
+#include "progress.hpp"
 #include "sweep_output.hpp"
 #include "plot.hpp"
 #include "scene.hpp"
@@ -21,16 +24,6 @@ namespace stickslip::cli {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-
-std::string steady_kind_name(SteadyKind k) {
-  switch (k) {
-    case SteadyKind::periodic: return "periodic";
-    case SteadyKind::no_contact: return "no-contact";
-    case SteadyKind::stuck: return "stuck";
-    case SteadyKind::unsettled: return "unsettled";
-  }
-  return "?";
-}
 
 // One period's points, rotated so the canonical rotation's first map comes first.
 std::vector<SwitchingPoint> canonical_points(const SteadyState& s) {
@@ -47,18 +40,18 @@ class Simulate : public Command {
   explicit Simulate(CLI::App& app) {
     sub_ = app.add_subcommand("simulate", "event-driven exact simulation; reports the steady-state structure");
     scene_.add_to(*sub_);
-    sub_->add_option("--x0", x0_, "initial displacement (default 0)");
-    sub_->add_option("--y0", y0_, "initial velocity (default V)");
-    sub_->add_option("--phase0", phase0_, "initial phase Ωt (default 0)");
-    sub_->add_option("--periods", periods_, "simulated excitation periods (default 400)");
-    sub_->add_option("--samples", samples_, "dense samples per excitation period for --csv/--plot (default 200)");
+    add_number(*sub_, "--x0", x0_, "initial displacement (default 0)");
+    add_number(*sub_, "--y0", y0_, "initial velocity (default V)");
+    add_number(*sub_, "--phase0", phase0_, "initial phase Ωt (default 0)");
+    add_number(*sub_, "--periods", periods_, "simulated excitation periods (default 400)");
+    add_integer(*sub_, "--samples", samples_, "dense samples per excitation period for --csv/--plot (default 200)");
     sub_->add_option("--csv", csv_, "write the dense trajectory: t,x,y,F1,F2,map");
     sub_->add_option("--plot", plot_, "draw x, y, forces against time and the phase plane (PNG)");
   }
 
   int run() override {
     if (!sub_->parsed()) return -1;
-    const Scene scene = scene_.resolve();
+    const Scene scene = scene_.resolve("simulate");
     const Parameters& p = scene.params;
     State init{scene.x0.value_or(0.0), scene.y0.value_or(p.V), scene.phase0.value_or(0.0)};
     if (sub_->count("--x0")) init.x = x0_;
@@ -68,9 +61,15 @@ class Simulate : public Command {
     so.periods = periods_;
     if (!csv_.empty() || !plot_.empty()) so.samples_per_period = samples_;
     const auto t0 = std::chrono::steady_clock::now();
+    ProgressReport progress("simulate");
+    so.progress = progress.callback();
     const SimulationResult r = simulate(p, init, so);
+    progress.finish();
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (r.stop == SimulationStop::observer)
+      return report_interrupted("simulate", "after " + num(r.simulated_periods, 6) + " of " + num(periods_) + " periods");
     const std::vector<SwitchingPoint> points = canonical_points(r.steady);
+    const bool periodic = r.steady.kind == SteadyKind::periodic;
 
     if (!csv_.empty()) write_csv(r);
     if (!plot_.empty()) {
@@ -85,27 +84,32 @@ class Simulate : public Command {
       j["structure"] = r.steady.kind == SteadyKind::periodic
                            ? nlohmann::json(Structure::from_maps(r.steady.maps, r.steady.periods).str())
                            : nlohmann::json(nullptr);
-      j["periods"] = r.steady.periods;
+      j["periods"] = periodic ? nlohmann::json(r.steady.periods) : nlohmann::json(nullptr);
       j["parameters"] = to_json(p);
       j["points"] = nlohmann::json::array();
       for (const SwitchingPoint& q : points) j["points"].push_back(to_json(q, true));
       j["steady"] = steady_kind_name(r.steady.kind);
       if (r.steady.kind != SteadyKind::periodic) j["reason"] = r.steady.reason;
-      j["closure"] = r.steady.kind == SteadyKind::periodic ? nlohmann::json(r.steady.closure) : nlohmann::json(nullptr);
+      j["closure"] = periodic ? nlohmann::json(r.steady.closure) : nlohmann::json(nullptr);
+      j["degenerate"] = r.steady.degenerate;
+      if (r.steady.degenerate) j["degeneracy"] = r.steady.degeneracy;
       j["initial"] = {{"x0", init.x}, {"y0", init.y}, {"phase0", init.phase}};
-      j["simulated_periods"] = periods_;
+      j["simulated_periods"] = r.simulated_periods;
+      j["requested_periods"] = periods_;
+      j["stop"] = simulation_stop_name(r.stop);
+      j["stop_detail"] = r.message;
       j["maps_applied"] = r.points.size();
       j["time_ms"] = ms;
       std::cout << j.dump(2) << '\n';
     } else {
       std::cout << "parameters: " << p.str() << '\n'
                 << "initial state: x0 = " << num(init.x) << ", y0 = " << num(init.y) << ", phase0 = " << num(init.phase)
-                << "; " << num(periods_) << " excitation periods simulated (" << r.points.size() << " maps, "
-                << fixed(ms, 1) << " ms)\n"
+                << "; " << simulated_length(r) << " (" << r.points.size() << " maps, " << fixed(ms, 1) << " ms)\n"
                 << "steady state: " << steady_label(r.steady, true);
-      if (r.steady.kind == SteadyKind::periodic) std::cout << " (closure " << num(r.steady.closure, 2) << ")";
+      if (periodic) std::cout << " (closure " << num(r.steady.closure, 2) << ")";
       else std::cout << ": " << r.steady.reason;
       std::cout << '\n';
+      if (r.steady.degenerate) std::cout << "degenerate orbit: " << r.steady.degeneracy << '\n';
       if (!points.empty()) {
         std::cout << "switching points of one period (each the start of its map; phase = Ωt mod 2π):\n"
                   << "  map            x          phase             F1             F2   duration\n";
@@ -122,13 +126,25 @@ class Simulate : public Command {
   }
 
  private:
+  // "400 excitation periods simulated", or how far it got and why it stopped there.
+  std::string simulated_length(const SimulationResult& r) const {
+    const bool whole = r.stop == SimulationStop::end_of_time || r.stop == SimulationStop::stuck;
+    if (whole) return num(r.simulated_periods) + " excitation periods simulated";
+    return num(r.simulated_periods, 10) + " of " + num(periods_) + " excitation periods simulated (" +
+           (r.stop == SimulationStop::settled ? "stopped once settled" : r.message) + ")";
+  }
+
   void write_csv(const SimulationResult& r) const {
-    std::ofstream out(csv_);
-    if (!out) throw InputError("--csv " + csv_ + ": cannot write the file");
+    OutputFile f(csv_);
+    std::ostream& out = f.stream();
     out.precision(12);
     out << "t,x,y,F1,F2,map\n";
-    for (const TrajectorySample& s : r.samples)
+    std::size_t i = 0;
+    for (const TrajectorySample& s : r.samples) {
+      if ((++i & 0xffff) == 0 && interrupted()) throw Interrupted();
       out << s.t << ',' << s.x << ',' << s.y << ',' << s.F1 << ',' << s.F2 << ',' << s.map << '\n';
+    }
+    f.commit();
   }
 
   // The paper's Figs. 17-22: x, y and forces against time over the last periods, and the phase
@@ -147,7 +163,7 @@ class Simulate : public Command {
                                   : "not periodic";
     std::ostringstream gp;
     gp << "set terminal pngcairo size 1400,1000 font 'Sans,11'\n"
-       << "set output " << gnuplot_quote(std::filesystem::absolute(plot_).string()) << "\n"
+       << gnuplot_output()
        << "set multiplot layout 2,2 title " << gnuplot_quote(title + "   Ω = " + num(p.omega) + ",  " + p.str()) << "\n"
        << "set grid\nset key top right\n"
        << "set xlabel 't'\nset ylabel 'x'\n"
@@ -164,7 +180,7 @@ class Simulate : public Command {
        << "plot 'trajectory.dat' u 2:3 w l lw 1.5 lc rgb '#1f4e9c' t 'phase trajectory', " << p.V
        << " w l dt 2 lc rgb 'gray40' t 'y = V', 'switching.dat' u 2:3 w p pt 7 ps 1.4 lc rgb 'black' t 'switching points'\n"
        << "unset multiplot\n";
-    return run_gnuplot(gp.str(), {traj, sw});
+    return run_gnuplot(gp.str(), {traj, sw}, plot_);
   }
 
   CLI::App* sub_ = nullptr;

@@ -4,7 +4,9 @@
 #include <numbers>
 
 #include "commands.hpp"
+#include "numbers.hpp"
 #include "output.hpp"
+#include "progress.hpp"
 #include "scene.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/simulator.hpp"
@@ -30,10 +32,14 @@ nlohmann::json stability_json(const Stability& st) {
 }
 
 // What the simulator sees instead, for the one-line reason of a failed solve.
-std::string simulated_instead(const Parameters& p) {
-  const SimulationResult r = simulate(p, State{0.0, p.V, 0.0}, SimulateOptions{});
+std::string simulated_instead(const Parameters& p, const ProgressObserver& progress) {
+  SimulateOptions so;
+  so.progress = progress;
+  const SimulationResult r = simulate(p, State{0.0, p.V, 0.0}, so);
   switch (r.steady.kind) {
-    case SteadyKind::periodic: return "the simulated steady state is " + Structure::from_maps(r.steady.maps, r.steady.periods).describe();
+    case SteadyKind::periodic:
+      return "the simulated steady state is " + Structure::from_maps(r.steady.maps, r.steady.periods).describe() +
+             (r.steady.degenerate ? ", a degenerate orbit: its " + r.steady.degeneracy : "");
     case SteadyKind::no_contact: return "the simulated motion does not reach y = V";
     case SteadyKind::stuck: return "the simulated mass sticks to the belt";
     case SteadyKind::unsettled: return "the simulation does not settle";
@@ -47,17 +53,15 @@ class Solve : public Command {
     sub_ = app.add_subcommand("solve", "solve a structure's periodic orbit; admissibility and stability");
     scene_.add_to(*sub_);
     sub_->add_option("--structure", structure_, "mapping structure in the paper's notation, e.g. \"(02)^2 01\"");
-    sub_->add_option("--periods", periods_, "excitation periods N of the orbit (default 1)")->check(CLI::Range(1, 4096));
-    sub_->add_option("--guess", guess_, "first switching point X,PHASE (the start of the first applied map)")
-        ->delimiter(',')
-        ->expected(2);
+    add_integer(*sub_, "--periods", periods_, "excitation periods N of the orbit (default 1)")->check(CLI::Range(1, 4096));
+    add_numbers(*sub_, "--guess", guess_, 2, "first switching point X,PHASE (the start of the first applied map)");
     sub_->add_option("--solver", solver_, "newton (default) or ceres")->check(CLI::IsMember({"newton", "ceres"}));
-    sub_->add_option("--tol", tol_, "scaled residual tolerance (default 1e-12)");
+    add_number(*sub_, "--tol", tol_, "scaled residual tolerance (default 1e-12)");
   }
 
   int run() override {
     if (!sub_->parsed()) return -1;
-    const Scene scene = scene_.resolve();
+    const Scene scene = scene_.resolve("solve");
     const Parameters& p = scene.params;
     std::string text = structure_;
     if (text.empty() && scene.structure) text = *scene.structure;
@@ -72,10 +76,16 @@ class Solve : public Command {
     }
     if (guess_.size() == 2) so.guess = Eigen::Vector2d(guess_[0], guess_[1]);
     else if (scene.guess && structure_.empty()) so.guess = Eigen::Vector2d((*scene.guess)[0], (*scene.guess)[1]);
+    ProgressReport progress("solve");
+    so.progress = progress.callback();
     const Orbit o = solve(s, p, so);
     std::string why = o.reason;
     // What the simulator sees, unless the solve already says (it seeds from a simulation).
-    if (!o.ok() && why.find("the simulation from rest") == std::string::npos) why += "; " + simulated_instead(p);
+    if (!o.ok() && o.end == SolveEnd::finished && why.find("the simulation from rest") == std::string::npos)
+      why += "; " + simulated_instead(p, progress.callback());
+    progress.finish();
+    if (o.end == SolveEnd::stopped || interrupted())
+      return report_interrupted("solve", o.ok() ? "after finding an orbit" : "before an orbit was found");
 
     if (scene_.json()) {
       nlohmann::json j;
@@ -95,6 +105,8 @@ class Solve : public Command {
                                 {"period_doubling", o.stability.period_doubling},
                                 {"neimark_sacker", o.stability.neimark_sacker}};
       j["residual"] = o.residual;
+      j["degenerate"] = o.degenerate;
+      if (o.degenerate) j["degeneracy"] = o.degeneracy;
       j["admissibility"] = nlohmann::json::array();
       for (const auto& c : o.admissibility.checks)
         j["admissibility"].push_back({{"condition", c.condition}, {"map", c.map}, {"margin", c.margin}, {"ok", c.ok}, {"detail", c.detail}});
@@ -124,6 +136,7 @@ class Solve : public Command {
     if (o.status == OrbitStatus::admissible) std::cout << ", " << (o.stability.stable ? "stable" : "unstable");
     else if (o.status != OrbitStatus::not_converged) std::cout << " root (its DP is " << (o.stability.stable ? "stable" : "unstable") << ")";
     std::cout << "\nparameters: " << p.str() << '\n';
+    if (o.degenerate) std::cout << "degenerate orbit: " << o.degeneracy << '\n';
     if (o.status == OrbitStatus::not_converged) {
       // No seed led to a root: what each one did.
       std::cout << "no seed converged (" << fixed(o.time_ms, 2) << " ms):\n";

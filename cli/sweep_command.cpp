@@ -6,7 +6,9 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "numbers.hpp"
 #include "output.hpp"
+#include "progress.hpp"
 #include "plot.hpp"
 #include "scene.hpp"
 #include "stickslip/error.hpp"
@@ -23,27 +25,33 @@ class Sweep : public Command {
   explicit Sweep(CLI::App& app) {
     sub_ = app.add_subcommand("sweep", "brute-force simulation at M log-spaced values (multithreaded)");
     scene_.add_to(*sub_);
-    sub_->add_option("--from", from_, "lower end of the range")->required();
-    sub_->add_option("--to", to_, "upper end of the range")->required();
-    sub_->add_option("--points", points_, "number of values M (default 200)");
+    add_number(*sub_, "--from", from_, "lower end of the range")->required();
+    add_number(*sub_, "--to", to_, "upper end of the range")->required();
+    add_integer(*sub_, "--points", points_, "number of values M (default 200)");
     sub_->add_option("--param", param_, "the swept parameter: " + param_names() + " (default omega)");
-    sub_->add_option("--threads", threads_, "worker threads (default: all hardware threads)");
-    sub_->add_option("--periods", periods_, "simulated periods at most per value (default 600; stops once settled)");
+    add_integer(*sub_, "--threads", threads_, "worker threads (default: all hardware threads)");
+    add_number(*sub_, "--periods", periods_, "simulated periods at most per value (default 600; stops once settled)");
     sub_->add_option("--csv", csv_, "write value, structure, N and the switching points");
     sub_->add_option("--plot", plot_, "draw switching phases and displacements against the parameter (Fig. 12)");
   }
 
   int run() override {
     if (!sub_->parsed()) return -1;
-    const Scene scene = scene_.resolve();
     const Param param = parameter_option("sweep", "--param", param_);
+    const Scene scene = scene_.resolve("sweep", {{param, "--param " + param_ + " --from " + num(from_, 17) + " --to " + num(to_, 17)}});
     SweepOptions o;
     o.param = param;
     o.points = points_;
     o.threads = threads_;
     o.periods = periods_;
     const auto t0 = std::chrono::steady_clock::now();
-    const auto samples = sweep(scene.params, {from_, to_}, o);
+    ProgressReport progress("sweep");
+    o.progress = progress.callback();
+    const SweepResult result = sweep(scene.params, {from_, to_}, o);
+    progress.finish();
+    if (result.end == SweepEnd::stopped)
+      return report_interrupted("sweep", "after " + std::to_string(result.simulated) + " of " + std::to_string(points_) + " values");
+    const std::vector<SweepSample>& samples = result.samples;
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (!csv_.empty()) write_sweep_csv(csv_, samples, param_);
     if (!plot_.empty()) {

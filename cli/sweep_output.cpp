@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "output.hpp"
+#include "output_file.hpp"
 #include "plot.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/structure.hpp"
@@ -18,6 +19,16 @@ std::string steady_label(const SteadyState& s, bool long_form) {
     case SteadyKind::no_contact: return long_form ? "no motion reaches y = V (NM)" : "NM";
     case SteadyKind::stuck: return long_form ? "the mass sticks to the belt" : "stuck";
     case SteadyKind::unsettled: return long_form ? "not settled" : "unsettled";
+  }
+  return "?";
+}
+
+std::string steady_kind_name(SteadyKind k) {
+  switch (k) {
+    case SteadyKind::periodic: return "periodic";
+    case SteadyKind::no_contact: return "no-contact";
+    case SteadyKind::stuck: return "stuck";
+    case SteadyKind::unsettled: return "unsettled";
   }
   return "?";
 }
@@ -47,26 +58,32 @@ nlohmann::json sweep_json(const std::vector<SweepSample>& samples, const std::st
     nlohmann::json e = {{"value", s.value},
                         {"structure", periodic ? nlohmann::json(Structure::from_maps(s.steady.maps, s.steady.periods).str())
                                                : nlohmann::json(nullptr)},
-                        {"periods", s.steady.periods},
+                        {"periods", periodic ? nlohmann::json(s.steady.periods) : nlohmann::json(nullptr)},
+                        {"steady", steady_kind_name(s.steady.kind)},
+                        {"simulated_periods", s.simulated_periods},
                         {"points", pts}};
     if (!periodic) e["reason"] = s.steady.reason;
+    if (s.steady.degenerate) e["degeneracy"] = s.steady.degeneracy;
     j["samples"].push_back(e);
   }
   return j;
 }
 
 void write_sweep_csv(const std::string& path, const std::vector<SweepSample>& samples, const std::string& param) {
-  std::ofstream out(path);
-  if (!out) throw InputError("--csv " + path + ": cannot write the file");
+  OutputFile f(path);
+  std::ostream& out = f.stream();
   out.precision(12);
   out << param << ",structure,N,map,x,phase\n";
   for (const SweepSample& s : samples) {
     const std::string l = s.steady.kind == SteadyKind::periodic ? Structure::from_maps(s.steady.maps, s.steady.periods).str()
                                                                 : steady_label(s.steady);
-    if (s.steady.points.empty()) out << s.value << ",\"" << l << "\"," << s.steady.periods << ",,,\n";
+    // N is left empty unless the steady state is periodic.
+    const std::string N = s.steady.kind == SteadyKind::periodic ? std::to_string(s.steady.periods) : "";
+    if (s.steady.points.empty()) out << s.value << ",\"" << l << "\"," << N << ",,,\n";
     for (const SwitchingPoint& q : s.steady.points)
-      out << s.value << ",\"" << l << "\"," << s.steady.periods << ',' << q.map << ',' << q.x << ',' << reduced_phase(q.phase) << '\n';
+      out << s.value << ",\"" << l << "\"," << N << ',' << q.map << ',' << q.x << ',' << reduced_phase(q.phase) << '\n';
   }
+  f.commit();
 }
 
 std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& samples, const std::string& param,
@@ -94,14 +111,14 @@ std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& 
   double lo = samples.front().value, hi = samples.back().value;
   std::ostringstream gp;
   gp << "set terminal pngcairo size 1500,1100 font 'Sans,11'\n"
-     << "set output " << gnuplot_quote(std::filesystem::absolute(path).string()) << "\n"
+     << gnuplot_output()
      << "set multiplot layout 2,1 title " << gnuplot_quote(title) << "\n"
      << "set grid\nset key outside right top\n"
      << (lo > 0 && hi / lo > 8 ? "set logscale x\n" : "") << "set xrange [" << lo << ":" << hi << "]\n"
      << "set xlabel '" << param << "'\nset ylabel 'switching phase {/Symbol W}t mod 2{/Symbol p}'\nset yrange [0:6.2832]\n"
      << "plot " << ph.str() << "\nset ylabel 'switching displacement x'\nset autoscale y\nplot " << xs.str()
      << "\nunset multiplot\n";
-  return run_gnuplot(gp.str(), data);
+  return run_gnuplot(gp.str(), data, path);
 }
 
 }  // namespace stickslip::cli

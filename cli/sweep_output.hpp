@@ -12,6 +12,8 @@ namespace stickslip::cli {
 // "2(01)^2, N = 1", or "NM" (no contact), "stuck", "unsettled"; in long form (for sentences)
 // "no motion reaches y = V (NM)", "the mass sticks to the belt", "not settled".
 std::string steady_label(const SteadyState& s, bool long_form = false);
+// "periodic", "no-contact", "stuck", "unsettled" (the JSON's "steady").
+std::string steady_kind_name(SteadyKind k);
 
 struct SweepRun {
   double low = 0.0, high = 0.0;

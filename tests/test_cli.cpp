@@ -59,7 +59,7 @@ BOOST_AUTO_TEST_CASE(bad_parameters_exit_2_naming_the_value) {
   expect_bad("regions --y A0 --xrange 3,1 --yrange 40,200", {"--xrange 3,1", "A < B"});
   expect_bad("regions --y A0 --xrange 0.5 --yrange 40,200", {"--xrange", "2 required"});
   expect_bad("regions --y A0 --xrange 0.5,3,4 --yrange 40,200", {"--xrange", "2 required"});
-  expect_bad("regions --y A0 --xrange 0.5,x --yrange 40,200", {"--xrange", "0.5,x", "number"});
+  expect_bad("regions --y A0 --xrange 0.5,x --yrange 40,200", {"--xrange", "\"x\" is not a number"});
   expect_bad("regions --y A0 --xrange 0.5,3 --yrange 40,nan", {"--yrange 40,nan", "finite"});
   expect_bad("regions --y omega --xrange 0.5,3 --yrange 1,2", {"both omega", "different"});
   expect_bad("regions --y speed --xrange 0.5,3 --yrange 1,2", {"--y speed", "allowed"});
@@ -155,7 +155,7 @@ BOOST_AUTO_TEST_CASE(bad_scene_files_exit_2_naming_the_key) {
     std::ofstream f(p);
     f << "[parameters]\nomega = \"fast\"\n";
   }
-  expect_bad("simulate --scene " + p.string(), {"omega must be a number"});
+  expect_bad("simulate --scene " + p.string(), {"omega = 'fast' must be a number"});
   {
     std::ofstream f(p);
     f << "[parameters\nomega = 2\n";
@@ -170,7 +170,7 @@ BOOST_AUTO_TEST_CASE(bad_scene_files_exit_2_naming_the_key) {
     std::ofstream f(p);
     f << "[orbit]\nguess = [1, 2, 3]\n";
   }
-  expect_bad("solve --structure 21 --scene " + p.string(), {(p.string() + ":2").c_str(), "3 values", "[x, phase]"});
+  expect_bad("solve --structure 21 --scene " + p.string(), {(p.string() + ":2").c_str(), "guess = [ 1, 2, 3 ]", "[x, phase] of two numbers"});
   std::filesystem::remove(p);
 }
 
@@ -270,4 +270,205 @@ BOOST_AUTO_TEST_CASE(plots_and_csv_are_written) {
   BOOST_TEST(r.out.find("-0.000000") == std::string::npos, r.out);
   std::filesystem::remove(png);
   std::filesystem::remove(csv);
+}
+
+// ---- Hostile input, output and long runs (issue 12, items 10-16) ----
+
+BOOST_AUTO_TEST_CASE(hostile_numbers_and_flags_exit_2_naming_what_was_typed) {
+  // Empty numbers used to be read as 0; spaces were accepted before a number but not after it;
+  // 1e400 became inf; a huge whole number was "a number is required".
+  for (const char* flag : {"--A0", "--V", "--x0", "--b", "--periods"})
+    expect_bad(std::string("simulate ") + flag + " ''", {flag, "\"\" (empty) is not a number"});
+  expect_bad("simulate --omega ' 4'", {"--omega", "\" 4\"", "spaces"});
+  expect_bad("simulate --omega '4 '", {"--omega", "\"4 \"", "spaces"});
+  expect_bad("simulate --omega 4x", {"--omega", "\"4x\" is not a number"});
+  expect_bad("simulate --omega 1e400", {"--omega", "\"1e400\"", "outside the range of double precision"});
+  expect_bad("sweep --from 1 --to 2 --points 99999999999", {"--points", "\"99999999999\" is out of range", "whole number"});
+  expect_bad("sweep --from 1 --to 2 --points 2.5", {"--points", "\"2.5\" is not a whole number"});
+  expect_bad("regions --y A0 --xrange 1,3 --yrange 10, --check 5", {"--yrange"});
+  // Conflicting flags used to be resolved silently (--b dropped --b1).
+  expect_bad("simulate --b 10 --b1 20", {"--b 10", "--b1 20", "cannot be combined"});
+  expect_bad("simulate --b2 -20 --b 10", {"--b 10", "--b2 -20", "cannot be combined"});
+  expect_bad("regions --x b1 --y b --xrange 1,2 --yrange 1,2", {"--x b1", "--y b", "same parameter"});
+  expect_bad("regions --y A0 --A0 50 --xrange 1,3 --yrange 10,30", {"--A0 50", "--y A0"});
+  expect_bad("continue --structure 21 --from 4 --omega 7", {"--omega 7", "--param omega --from 4"});
+  expect_bad("atlas --from 1 --to 2 --omega 3", {"--omega 3", "--param omega"});
+  expect_bad("sweep --from 1 --to 2 --param b --b1 3", {"--b1 3", "--param b"});
+  // Nothing to map, or nothing that can be mapped, is said at once.
+  expect_bad("regions --y A0 --xrange 1,3 --yrange 10,30 --lines 0 --columns 0", {"--lines 0", "--columns 0", "nothing to map"});
+  expect_bad("atlas --from 1 --to 2 --structure '(21)^300'", {"(21)^300", "600 maps", "max word = 24"});
+  // Magnitudes that overflow are refused (they used to end in "a degenerate tangency").
+  expect_bad("atlas --from 1 --to 10 --A0 1e200", {"A0 = 1e+200", "overflow double precision"});
+  expect_bad("simulate --A0 1e200", {"A0 = 1e+200", "overflow double precision"});
+  expect_bad("simulate --x0 1e308", {"x0 = 1e+308", "overflow double precision"});
+  expect_bad("simulate --omega 1e-12", {"omega = 1e-12", "steps", "fewer periods"});
+  // A scene that exists but is not TOML: the parse error with its line, not "could not be opened".
+  expect_bad("simulate --scene /proc/self/status", {"scene /proc/self/status:1:", "expected"});
+}
+
+BOOST_AUTO_TEST_CASE(wrong_typed_scene_keys_exit_2) {
+  // `guess = 5` and `name = 5` used to be ignored silently.
+  const auto p = std::filesystem::temp_directory_path() / "stickslip-typed-scene.toml";
+  auto scene_with = [&](const std::string& text) {
+    std::ofstream f(p);
+    f << text;
+  };
+  scene_with("[orbit]\nstructure = \"21\"\nguess = 5\n");
+  expect_bad("solve --scene " + p.string(), {(p.string() + ":3").c_str(), "[orbit] guess = 5", "[x, phase] of two numbers"});
+  scene_with("name = 5\n");
+  expect_bad("simulate --scene " + p.string(), {(p.string() + ":1").c_str(), "name = 5", "a string"});
+  scene_with("[orbit]\nstructure = 201\n");
+  expect_bad("solve --scene " + p.string(), {"[orbit] structure = 201", "a string"});
+  scene_with("parameters = 5\n");
+  expect_bad("simulate --scene " + p.string(), {"[parameters] must be a table"});
+  scene_with("[initial]\nx0 = \"left\"\n");
+  expect_bad("simulate --scene " + p.string(), {"[initial] x0 = 'left'", "a number"});
+  scene_with("[orbit]\nperiods = 1.5\n");
+  expect_bad("solve --structure 21 --scene " + p.string(), {"[orbit] periods = 1.5", "a whole number"});
+  scene_with("[parameters]\nb = 10\nb1 = 20\n");
+  expect_bad("simulate --scene " + p.string(), {"b sets b1 = b and b2 = -b", "b1"});
+  std::filesystem::remove(p);
+  expect_bad("simulate --scene " + std::filesystem::temp_directory_path().string(), {"--scene"});
+}
+
+BOOST_AUTO_TEST_CASE(write_failures_exit_1_naming_the_file) {
+  // Every output used to be written unchecked: --csv /dev/full exited 0 in every command.
+  for (const char* args : {"simulate --periods 20 --csv /dev/full", "simulate --periods 20 --plot /dev/full",
+                           "sweep --from 1 --to 2 --points 5 --csv /dev/full", "continue --structure 21 --from 4 --csv /dev/full",
+                           "atlas --from 3 --to 5 --csv /dev/full", "atlas --from 3 --to 5 --markdown /dev/full",
+                           "regions --y A0 --xrange 3,5 --yrange 80,90 --lines 1 --columns 0 --csv /dev/full"}) {
+    const Run r = run_cli(args);
+    BOOST_TEST(r.status == 1, args << ": status " << r.status);
+    BOOST_TEST(r.err.find("cannot write /dev/full: No space left on device") != std::string::npos, args << ": " << r.err);
+  }
+  for (const char* args : {"simulate --periods 20 --json", "simulate --periods 20", "solve --structure 21 --json",
+                           "sweep --from 1 --to 2 --points 5 --json", "atlas --from 3 --to 5 --json"}) {
+    const Run r = run_cli_to(args, "/dev/full");
+    BOOST_TEST(r.status == 1, args << " > /dev/full: status " << r.status);
+    BOOST_TEST(r.err.find("cannot write stdout: No space left on device") != std::string::npos, args << ": " << r.err);
+  }
+  const Run d = run_cli("simulate --periods 20 --csv " + std::filesystem::temp_directory_path().string());
+  BOOST_TEST(d.status == 1);
+  BOOST_TEST(d.err.find("is a directory") != std::string::npos, d.err);
+  // A complete write replaces the file and leaves no temporary behind.
+  const auto dir = std::filesystem::temp_directory_path() / "stickslip-atomic";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const Run ok = run_cli("sweep --from 1 --to 2 --points 5 --csv " + (dir / "s.csv").string());
+  BOOST_TEST(ok.status == 0, ok.err);
+  BOOST_TEST(slurp(dir / "s.csv").rfind("omega,structure,N,map,x,phase\n", 0) == 0u);
+  BOOST_TEST(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()) == 1);
+  std::filesystem::remove_all(dir);
+}
+
+BOOST_AUTO_TEST_CASE(compare_input_is_checked_before_computing) {
+  // A malformed table used to end in "internal error: stod" after the report was printed, leaving
+  // the Markdown behind; a missing one was an empty comparison with exit 0.
+  const auto dir = std::filesystem::temp_directory_path() / "stickslip-compare";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(std::string(STICKSLIP_REFERENCE_DIR) + "/table1-events.csv", dir / "table1-events.csv");
+  const std::string table = (dir / "table1.csv").string(), md = (dir / "out.md").string();
+  auto table_with = [&](const std::string& text) {
+    std::ofstream f(table);
+    f << text;
+  };
+  table_with("# a comment\nstructure,omega_low,omega_high\n20,80.215,90.330\n201,52.600,abc\n");
+  expect_bad("atlas --from 3 --to 5 --markdown " + md + " --compare " + table, {(table + ":4").c_str(), "omega_high", "\"abc\" is not a number"});
+  BOOST_TEST(!std::filesystem::exists(md));
+  table_with("structure,omega_low,omega_high\n20,80.215\n");
+  expect_bad("atlas --from 3 --to 5 --compare " + table, {(table + ":2").c_str(), "2 columns; 3 are needed"});
+  table_with("structure,omega_low,omega_high\n2x1,1,2\n");
+  expect_bad("atlas --from 3 --to 5 --compare " + table, {(table + ":2").c_str(), "2x1"});
+  expect_bad("atlas --from 3 --to 5 --json --compare " + (dir / "none.csv").string(), {"none.csv", "cannot be read"});
+  std::filesystem::remove(dir / "table1-events.csv");
+  table_with("structure,omega_low,omega_high\n20,80.215,90.330\n");
+  expect_bad("atlas --from 3 --to 5 --compare " + table, {"table1-events.csv", "cannot be read"});
+  std::filesystem::remove_all(dir);
+}
+
+BOOST_AUTO_TEST_CASE(runs_say_what_they_found_and_how_far_they_got) {
+  // NM needs a minimum quiet horizon: --periods 0.3 used to report NM with exit 0.
+  const Run shortrun = run_cli("simulate --periods 0.3 --json");
+  BOOST_TEST(shortrun.status == 1);
+  const auto j = nlohmann::json::parse(shortrun.out);
+  BOOST_TEST(j["steady"] == "unsettled");
+  BOOST_TEST(j["structure"].is_null());
+  BOOST_TEST(j["periods"].is_null());  // used to be 0 beside "structure": null
+  BOOST_TEST(j["simulated_periods"] == 0.3);
+  BOOST_TEST(j["stop"] == "end of time");
+  // A sweep with too short a horizon labels no value NM where the state is 21.
+  const auto k = nlohmann::json::parse(run_cli("sweep --from 4 --to 5 --points 3 --periods 0.3 --json").out);
+  BOOST_REQUIRE(k["samples"].size() == 3u);
+  for (const auto& s : k["samples"]) {
+    BOOST_TEST(s["steady"] == "unsettled");
+    BOOST_TEST(s["periods"].is_null());
+    BOOST_TEST(s["simulated_periods"] == 0.3);
+  }
+  // An atlas that finds nothing says why, and exits 1 (it used to print "0 branches, 0 events").
+  const Run none = run_cli("atlas --from 1 --to 2 --V 0 --A0 1");
+  BOOST_TEST(none.status == 1);
+  BOOST_TEST(lines(none.err) == 1, none.err);
+  BOOST_TEST(none.err.find("nothing mapped over [1, 2]") != std::string::npos, none.err);
+  BOOST_TEST(none.err.find("stuck to the belt") != std::string::npos, none.err);
+  BOOST_TEST(none.out.find("unresolved: stuck on (1, 2)") != std::string::npos, none.out);
+  // Below the paper's range the atlas no longer calls (0.3, 0.3412) NM: (20)^2 is found at 0.34,
+  // and the low end, where the simulation does not settle, is unresolved.
+  const auto a = nlohmann::json::parse(run_cli("atlas --from 0.3 --to 0.536 --json").out);
+  for (const auto& nm : a["no_contact"]) BOOST_TEST(nm[1].get<double>() < 0.3322);
+  BOOST_REQUIRE(!a["unresolved"].empty());
+  BOOST_TEST(a["unresolved"][0]["kind"] == "unsettled");
+  BOOST_TEST(a["unresolved"][0]["low"] == 0.3);
+  // A degenerate orbit is flagged in simulate and in solve.
+  const Run sim = run_cli("simulate --c1 1e6 --c2 1e6");
+  BOOST_TEST(sim.status == 0);
+  BOOST_TEST(sim.out.find("degenerate orbit: map 1 (P0) has zero length") != std::string::npos, sim.out);
+  const Run sol = run_cli("solve --structure 20 --c1 1e6 --c2 1e6 --json");
+  BOOST_TEST(sol.status == 1);
+  BOOST_TEST(nlohmann::json::parse(sol.out)["degenerate"] == true);
+  BOOST_TEST(sol.err.find("zero length") != std::string::npos, sol.err);
+}
+
+BOOST_AUTO_TEST_CASE(long_runs_show_progress) {
+  // simulate --omega 1e-5 used to print nothing for minutes: a run longer than a second shows
+  // its progress on stderr (a line a second when stderr is not a terminal). One period there
+  // takes about 2 s.
+  const Run r = run_cli("simulate --omega 1e-5 --periods 1");
+  BOOST_TEST(r.err.find("simulate: ") != std::string::npos, r.err);
+  BOOST_TEST(r.err.find("%") != std::string::npos, r.err);
+  // A sweep of 12000 values on one thread (about 2.5 s) likewise; it used to be silent.
+  const Run w = run_cli("sweep --from 1 --to 90 --points 12000 --threads 1");
+  BOOST_TEST(w.status == 0, w.err);
+  BOOST_TEST(w.err.find("sweep: ") != std::string::npos, w.err);
+  BOOST_TEST(w.err.find(" of 12000 values") != std::string::npos, w.err);
+  // The 400th power of the simulated 21 is solved from it at once (it used to take a minute).
+  const Run s = run_cli("solve --structure '(21)^400' --periods 400 --json");
+  BOOST_TEST(s.status == 0, s.err);
+  BOOST_TEST(nlohmann::json::parse(s.out)["seed"] == "simulation");
+}
+
+BOOST_AUTO_TEST_CASE(ctrl_c_stops_every_command_within_a_second) {
+  // Each is interrupted 1.5 s in (each would run far longer): it stops within a second, says so,
+  // exits 130, and leaves no output file, nor a partial one under the file's name.
+  const auto dir = std::filesystem::temp_directory_path() / "stickslip-interrupt";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string f = (dir / "out").string();
+  {
+    std::ofstream old(f);
+    old << "old content\n";
+  }
+  for (const std::string args : std::vector<std::string>{"simulate --omega 1e-5 --samples 200 --csv " + f, "solve --structure (21)^2048",
+                                 "continue --structure (21)^2048 --from 4 --csv " + f,
+                                 "sweep --from 0.001 --to 0.01 --points 1000 --csv " + f,
+                                 "atlas --from 0.001 --to 0.01 --markdown " + f}) {
+    const Interrupted r = run_and_interrupt(args, 1.5);
+    BOOST_TEST(!r.signalled, args);
+    BOOST_TEST(r.status == 130, args << ": status " << r.status << ", " << r.err);
+    BOOST_TEST(r.seconds < 1.0, args << ": stopped after " << r.seconds << " s");
+    BOOST_TEST(r.err.find("interrupted") != std::string::npos, args << ": " << r.err);
+    BOOST_TEST(slurp(f) == "old content\n", args);
+    BOOST_TEST(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()) == 1, args);
+  }
+  std::filesystem::remove_all(dir);
 }
