@@ -396,9 +396,9 @@ class Run {
       return true;
     }
     r_.steady.kind = SteadyKind::unsettled;
-    r_.steady.reason = off + ", short of the " + fmt(needed / kTwoPi) + " periods off y = V that NM needs (" +
+    r_.steady.reason = off + ", short of the " + fmt(needed / kTwoPi) + " periods off y = V that NM needs (the most of " +
                        fmt(o_.min_quiet_periods) + " excitation periods, " + fmt(kQuietNaturalPeriods) +
-                       " free oscillations, a quarter of the run): simulate at least " + fmt(4.0 * needed / kTwoPi) + " periods";
+                       " free oscillations and a quarter of the run): simulate at least " + fmt(4.0 * needed / kTwoPi) + " periods";
     if (r_.stop != SimulationStop::end_of_time) r_.steady.reason += " (" + r_.message + ")";
     return true;
   }
