@@ -183,8 +183,10 @@ bool magnitudes_in_range(const Parameters& p, const State* s, std::string* why) 
   if (s) {
     if (x0 > kMaxMagnitude) return fail("the initial displacement x0", s->x);
     if (y0 > kMaxMagnitude) return fail("the initial velocity y0", s->y);
-    if (std::abs(s->phase) > 1e9)
-      return fail("the initial phase phase0 (larger than 1e9, Ωt loses its precision)", s->phase);
+    if (std::abs(s->phase) > 1e9) {
+      if (why) *why = "the initial phase phase0 = " + fmt(s->phase) + " must be within ±1e9 (beyond, Ωt loses its precision)";
+      return false;
+    }
   }
   // The scales the motion can reach: forces, displacements (force over stiffness) and velocities
   // (displacement times the fastest rate).

@@ -142,7 +142,8 @@ class Mapper {
     };
   }
 
-  // Whether a simulation of `periods` at v fits the budget (the first two, at the range's ends, always do).
+  // Whether a simulation of `periods` at v fits the budget (the first two, at the range's ends,
+  // always do: map_range refuses a range where they would not).
   bool budget_left(double periods, double v) const {
     return atlas_.simulations < 2 || atlas_.simulation_steps + periods * steps_per_period(at(v)) <= o_.max_simulation_steps;
   }
@@ -664,6 +665,18 @@ Atlas map_range(const Parameters& p, std::pair<double, double> range, const Atla
     q.validate();
     if (!magnitudes_in_range(q, nullptr, &why))
       throw InputError("atlas: at " + std::string(param_name(o.param)) + " = " + num(v) + ": " + why);
+  }
+  // The simulations at the range's ends always run: each must fit the budget on its own.
+  const double eps = 1e-6 * (to - from);
+  for (double v : {from + eps, to - eps}) {
+    Parameters q = p;
+    q.set(o.param, v);
+    if (!q.is_valid(nullptr)) continue;
+    const double steps = o.simulate_periods * steps_per_period(q);
+    if (steps > 0.5 * o.max_simulation_steps)
+      throw InputError("atlas: a simulation of " + num(o.simulate_periods) + " periods at " + std::string(param_name(o.param)) +
+                       " = " + num(v) + " takes " + num(steps, 3) + " steps, more than half the budget of " +
+                       num(o.max_simulation_steps, 3) + " (choose a range whose ends are cheaper to simulate)");
   }
   if (start && start->size() > o.max_word)
     throw InputError("atlas: the given structure " + start->str() + " has " + std::to_string(start->size()) +

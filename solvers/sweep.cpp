@@ -6,6 +6,7 @@
 #include <condition_variable>
 #include <exception>
 #include <mutex>
+#include <sstream>
 #include <string>
 #include <thread>
 
@@ -33,7 +34,12 @@ SweepResult sweep(const Parameters& p, std::pair<double, double> range, const Sw
     Parameters q = p;
     q.set(o.param, v);
     q.validate();
-    if (!magnitudes_in_range(q, nullptr, &why)) throw InputError("sweep: at " + std::string(param_name(o.param)) + " = " + std::to_string(v) + ": " + why);
+    if (!magnitudes_in_range(q, nullptr, &why)) {
+      std::ostringstream os;
+      os.precision(10);
+      os << "sweep: at " << param_name(o.param) << " = " << v << ": " << why;
+      throw InputError(os.str());
+    }
   }
   const bool log = o.log_spaced && a > 0.0;
   SweepResult result;
@@ -42,6 +48,21 @@ SweepResult sweep(const Parameters& p, std::pair<double, double> range, const Sw
   for (int i = 0; i < o.points; ++i) {
     const double f = o.points == 1 ? 0.5 : double(i) / (o.points - 1);
     out[i].value = log ? a * std::pow(b / a, f) : a + (b - a) * f;
+  }
+  // The work is bounded: every simulation running its full length would take at most this many steps.
+  double steps = 0.0;
+  for (const SweepSample& x : out) {
+    Parameters q = p;
+    q.set(o.param, x.value);
+    steps += o.periods * steps_per_period(q);
+  }
+  if (steps > kMaxSweepSteps) {
+    std::ostringstream os;
+    os.precision(3);
+    os << "sweep: " << o.points << " simulations of up to " << o.periods << " periods would take up to " << steps
+       << " steps of the fastest time scale; at most " << kMaxSweepSteps << " are allowed (fewer values, fewer periods, or larger "
+       << param_name(o.param) << ")";
+    throw InputError(os.str());
   }
   std::atomic<int> next{0}, done{0};
   std::atomic<bool> stop{false};

@@ -302,6 +302,11 @@ BOOST_AUTO_TEST_CASE(hostile_numbers_and_flags_exit_2_naming_what_was_typed) {
   expect_bad("simulate --A0 1e200", {"A0 = 1e+200", "overflow double precision"});
   expect_bad("simulate --x0 1e308", {"x0 = 1e+308", "overflow double precision"});
   expect_bad("simulate --omega 1e-12", {"omega = 1e-12", "steps", "fewer periods"});
+  expect_bad("simulate --phase0 1e12", {"phase0 = 1e+12", "within ±1e9"});
+  // Work that cannot be bounded is refused: an atlas whose end simulations alone exceed its
+  // budget (one at Ω = 1e-6 takes 2.75e10 steps, some 4 hours), a sweep of day-long simulations.
+  expect_bad("atlas --from 1e-300 --to 1", {"omega = 1e-06", "2.75e+10 steps", "budget"});
+  expect_bad("sweep --from 1e-5 --to 1e-4 --points 200", {"200 simulations", "steps", "at most 1e+11"});
   // A scene that exists but is not TOML: the parse error with its line, not "could not be opened".
   expect_bad("simulate --scene /proc/self/status", {"scene /proc/self/status:1:", "expected"});
 }

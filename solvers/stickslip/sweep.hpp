@@ -38,7 +38,11 @@ struct SweepResult {
   int simulated = 0;                 // how many values were simulated
 };
 
-// Throws InputError for bad parameters, range or options.
+// A sweep whose simulations, each run to its full length, would take more steps than this is
+// refused (at about 0.5 µs a step, some 14 hours).
+inline constexpr double kMaxSweepSteps = 1e11;
+
+// Throws InputError for bad parameters, range or options, or a sweep beyond kMaxSweepSteps.
 SweepResult sweep(const Parameters& p, std::pair<double, double> range, const SweepOptions& options = {});
 
 }  // namespace stickslip
