@@ -134,10 +134,13 @@ class Mapper {
   }
 
   // The observer handed to the simulations and continuations: the atlas's own, with its share
-  // done and what it is doing.
+  // done and what it is doing, at most every 50 ms (the share takes a look at every sample).
   ProgressObserver relay() {
     return [this](const Progress& p) {
-      if (!stopped_ && stop_requested(o_.progress, done(), p.news.empty() ? std::string_view(activity_) : p.news)) stopped_ = true;
+      const auto now = std::chrono::steady_clock::now();
+      if (stopped_ || now - last_relay_ < std::chrono::milliseconds(50)) return stopped_ ? Control::stop : Control::go;
+      last_relay_ = now;
+      if (stop_requested(o_.progress, done(), p.news.empty() ? std::string_view(activity_) : p.news)) stopped_ = true;
       return stopped_ ? Control::stop : Control::go;
     };
   }
@@ -638,6 +641,7 @@ class Mapper {
   std::deque<Sample> samples_;  // a deque: the marks of open_pieces() point into it
   bool stopped_ = false;        // the observer asked to stop
   std::string activity_;        // what the atlas is doing, for the observer's news
+  std::chrono::steady_clock::time_point last_relay_{};  // the last call passed on to the observer
   bool budget_spent_ = false;   // the simulated periods ran out while sampling
 };
 
