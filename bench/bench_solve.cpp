@@ -67,4 +67,29 @@ static void BM_SeedFromNothing(benchmark::State& st) {
 }
 BENCHMARK(BM_SeedFromNothing)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// Long words (issue 12, item 16): (21)^k with N = k, seeded from the simulated 21 taken k times
+// and solved with the sparse Jacobian (above 64 maps); it used to search for a minute and fail.
+static void BM_SolvePowerOfTheSimulatedOrbit(benchmark::State& st) {
+  const int k = static_cast<int>(st.range(0));
+  const Structure s = Structure::parse("(21)^" + std::to_string(k), k);
+  for (auto _ : st) {
+    Orbit orb = solve(s, Parameters::paper());
+    if (!orb.ok()) st.SkipWithError("no orbit");
+    benchmark::DoNotOptimize(orb);
+  }
+  st.SetLabel(std::to_string(2 * k) + " maps");
+}
+BENCHMARK(BM_SolvePowerOfTheSimulatedOrbit)->Arg(16)->Arg(400)->Unit(benchmark::kMillisecond);
+
+// (21)^2048 with N = 1 has no orbit: the whole search and the candidates' Newton runs (over 600 s
+// and 1.6 GB with the dense Jacobian and all 3000 evaluations).
+static void BM_SolveLongWordWithoutOrbit(benchmark::State& st) {
+  const Structure s = Structure::parse("(21)^2048");
+  for (auto _ : st) {
+    Orbit orb = solve(s, Parameters::paper());
+    benchmark::DoNotOptimize(orb);
+  }
+}
+BENCHMARK(BM_SolveLongWordWithoutOrbit)->Iterations(1)->Unit(benchmark::kSecond);
+
 BENCHMARK_MAIN();

@@ -351,10 +351,14 @@ BOOST_AUTO_TEST_CASE(an_atlas_stops_when_its_observer_asks) {
     BOOST_TEST((pr.fraction >= 0.0 && pr.fraction <= 1.0));
     return ++calls >= 5 ? Control::stop : Control::go;
   };
-  const auto t0 = std::chrono::steady_clock::now();
   const Atlas a = map_range(Parameters::paper(), {0.001, 0.01}, o);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   BOOST_TEST((a.end == AtlasEnd::stopped));
-  BOOST_TEST(s < 2.0);
   BOOST_TEST(calls == 5);
+  // Stopped inside its first simulation (12 s of work at 0.001), which is not taken as seen: the
+  // range is left unresolved, not sampled, and nothing is claimed NM.
+  BOOST_TEST(a.simulations == 1);
+  BOOST_TEST(a.simulated_periods < 400.0);
+  BOOST_TEST(a.no_contact.empty());
+  BOOST_REQUIRE(!a.unresolved.empty());
+  BOOST_TEST((a.unresolved.front().kind == UnresolvedKind::unsampled));
 }

@@ -474,12 +474,9 @@ BOOST_AUTO_TEST_CASE(every_run_says_why_it_ended_and_how_far_it_got) {
     BOOST_TEST((pr.fraction >= 0.0 && pr.fraction <= 1.0));
     return ++calls >= 3 ? Control::stop : Control::go;
   };
-  const auto t0 = std::chrono::steady_clock::now();
   const SimulationResult stopped = simulate(p, State{0.0, p.V, 0.0}, watched);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   BOOST_TEST((stopped.stop == SimulationStop::observer));
   BOOST_TEST(calls == 3);
-  BOOST_TEST(s < 1.0);
   BOOST_TEST(stopped.simulated_periods > 0.0);
   BOOST_TEST(stopped.simulated_periods < 1e6);
   BOOST_TEST(std::abs(stopped.final_state.phase - kTwoPi * stopped.simulated_periods) < 1e-6 * stopped.final_state.phase);

@@ -214,14 +214,14 @@ BOOST_AUTO_TEST_CASE(no_orbit_is_reported_with_the_reason) {
 BOOST_AUTO_TEST_CASE(a_power_of_the_simulated_orbit_seeds_its_structure) {
   // (21)^400 with N = 400 is the simulated 21 (N = 1) taken 400 times: seeded from it, it
   // converges at once. It used to search for 49-68 s and find no root.
+  // (bench_solve's BM_SolvePowerOfTheSimulatedOrbit times it.)
   const Parameters p = Parameters::paper();
-  const auto t0 = std::chrono::steady_clock::now();
   const Orbit o = solve(Structure::parse("(21)^400", 400), p);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   BOOST_REQUIRE_MESSAGE(o.ok(), o.reason);
   BOOST_TEST((o.seed == SeedKind::simulation));
   BOOST_TEST(o.seed_detail.find("taken 400 times") != std::string::npos, o.seed_detail);
-  BOOST_TEST(s < 5.0);
+  BOOST_TEST(o.solver.iterations <= 2);  // the seed is the orbit already
+  BOOST_TEST(o.attempts.empty());        // no search was needed
   // Its points are 21's, repeated, one excitation period apart (21 solved on its own).
   const Orbit one = solve(Structure::parse("21"), p);
   BOOST_REQUIRE(one.ok());
@@ -298,15 +298,13 @@ BOOST_AUTO_TEST_CASE(long_words_are_solved_with_a_sparse_jacobian) {
 
 BOOST_AUTO_TEST_CASE(the_work_of_a_long_word_is_bounded) {
   // (21)^2048 with N = 1 has no orbit; it used to run over 600 s and take 1.6 GB (a dense
-  // Jacobian of 8192 unknowns, searched with all 3000 evaluations). The search now takes fewer
-  // evaluations for words over 512 maps, and Newton the sparse Jacobian. Measured (Release, 2
-  // shared cores): 6 s. The bound asserted is loose for slow machines.
-  const auto t0 = std::chrono::steady_clock::now();
+  // Jacobian of 8192 unknowns, searched with all 3000 evaluations). The search now takes
+  // 3000 × 512/4096 = 375 evaluations, and Newton the sparse Jacobian (5.5 s and 18 MB with
+  // /usr/bin/time; bench_solve's BM_SolveLongWordWithoutOrbit).
   const Orbit o = solve(Structure::parse("(21)^2048"), Parameters::paper());
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   BOOST_TEST(!o.ok());
-  BOOST_TEST(s < 60.0);
-  BOOST_TEST(o.seed_detail.find("fewer for a word of 4096 maps") != std::string::npos, o.seed_detail);
+  BOOST_TEST(o.seed_detail.find("(375 evaluations of 3000, fewer for a word of 4096 maps)") != std::string::npos, o.seed_detail);
+  BOOST_TEST(o.attempts.size() >= 2u);  // the candidates were converged (and failed), not skipped
 }
 
 BOOST_AUTO_TEST_CASE(a_degenerate_orbit_is_flagged_not_missed) {
@@ -330,12 +328,15 @@ BOOST_AUTO_TEST_CASE(a_solve_stops_when_its_observer_asks) {
   // The search of a long word is long; an observer that stops at its first call ends the solve
   // at once, saying so.
   SolveOptions so;
-  so.progress = [](const Progress&) { return Control::stop; };
-  const auto t0 = std::chrono::steady_clock::now();
+  int calls = 0;
+  so.progress = [&](const Progress&) {
+    ++calls;
+    return Control::stop;
+  };
   const Orbit o = solve(Structure::parse("(21)^512"), Parameters::paper(), so);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   BOOST_TEST((o.end == SolveEnd::stopped));
   BOOST_TEST(!o.ok());
-  BOOST_TEST(s < 1.0);
+  BOOST_TEST(calls == 1);             // asked once, before the simulation: nothing else ran
+  BOOST_TEST(o.attempts.empty());
   BOOST_TEST(o.reason.find("stopped") != std::string::npos, o.reason);
 }
