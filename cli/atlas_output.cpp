@@ -27,6 +27,8 @@ struct CsvRow {
 // The data rows of a reference CSV: '#' comments and blank lines skipped, the header dropped.
 std::vector<CsvRow> csv_rows(const std::string& path) {
   if (std::filesystem::is_directory(path)) throw InputError("--compare " + path + ": is a directory, not a CSV file");
+  if (std::filesystem::exists(path) && !std::filesystem::is_regular_file(path))
+    throw InputError("--compare " + path + ": is not a regular file");
   errno = 0;
   std::ifstream in(path);
   if (!in) throw InputError("--compare " + path + ": cannot be read: " + (errno ? std::strerror(errno) : "open failed"));

@@ -134,6 +134,8 @@ void read_section(const toml::table& t, const Section& sec, Scene& scene, const 
 
 std::string read_text(const std::string& path) {
   if (std::filesystem::is_directory(path)) throw InputError("scene " + path + ": is a directory, not a TOML file");
+  // A FIFO or a device would block the read, or never end it.
+  if (!std::filesystem::is_regular_file(path)) throw InputError("scene " + path + ": is not a regular file");
   errno = 0;
   std::ifstream in(path, std::ios::binary);
   std::stringstream ss;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sys/stat.h>
 
 #include "cli_runner.hpp"
 
@@ -334,6 +335,12 @@ BOOST_AUTO_TEST_CASE(wrong_typed_scene_keys_exit_2) {
   expect_bad("simulate --scene " + p.string(), {"b sets b1 = b and b2 = -b", "b1"});
   std::filesystem::remove(p);
   expect_bad("simulate --scene " + std::filesystem::temp_directory_path().string(), {"--scene"});
+  // A FIFO would block the read for ever.
+  const auto fifo = std::filesystem::temp_directory_path() / "stickslip-scene-fifo";
+  std::filesystem::remove(fifo);
+  BOOST_REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  expect_bad("simulate --scene " + fifo.string(), {fifo.string().c_str(), "not a regular file"});
+  std::filesystem::remove(fifo);
 }
 
 BOOST_AUTO_TEST_CASE(write_failures_exit_1_naming_the_file) {
