@@ -160,12 +160,12 @@ BOOST_AUTO_TEST_CASE(bad_model_input_exits_2_with_one_line) {
     std::ofstream(p) << text;
     return "simulate --scene " + p.string();
   };
-  expect_bad(scene("[parameters]\nvs = \"slow\"\n"), {":2:", "vs must be a number"});
+  expect_bad(scene("[parameters]\nvs = \"slow\"\n"), {":2:", "vs = 'slow' must be a number"});
   expect_bad(scene("[parameters]\ns1 = 10\n"), {"s1 = 10", "must be >= b1"});
   expect_bad(scene("[flow]\nkind = \"fast\"\n"), {":2:", "[flow] kind = \"fast\"", "\"auto\""});
-  expect_bad(scene("[flow]\nrtol = \"tight\"\n"), {":2:", "rtol must be a number"});
+  expect_bad(scene("[flow]\nrtol = \"tight\"\n"), {":2:", "[flow] rtol = 'tight' must be a number"});
   expect_bad(scene("[flow]\nsteps = 3\n"), {"unknown key 'steps' in [flow]", "kind, rtol"});
-  expect_bad(scene("flow = 3\n"), {"[flow] must be a table"});
+  expect_bad(scene("flow = 3\n"), {"[flow] must be a table, not flow = 3"});
   std::filesystem::remove(p);
 }
 
