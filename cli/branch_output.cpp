@@ -47,7 +47,8 @@ nlohmann::json branch_json(const Branch& b) {
       pts.push_back({{"map", b.structure.map(k)}, {"x", p.unknowns[2 * k]}, {"phase", reduced_phase(ph)}, {"duration", ph1 - ph}});
     }
     nlohmann::json eig = nlohmann::json::array();
-    for (const auto& l : p.stability.eigenvalues) eig.push_back({{"re", l.real()}, {"im", l.imag()}});
+    for (int i = 0; i < p.stability.count; ++i)
+      eig.push_back({{"re", p.stability.eigenvalues[i].real()}, {"im", p.stability.eigenvalues[i].imag()}});
     j["points"].push_back({{"value", p.value}, {"points", pts}, {"eigenvalues", eig}, {"stable", p.stability.stable}});
   }
   j["summary"] = {{"steps", b.summary.steps}, {"rejected", b.summary.rejected}, {"time_ms", b.summary.time_ms},

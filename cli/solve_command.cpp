@@ -27,7 +27,7 @@ std::string status_name(OrbitStatus s) {
 
 nlohmann::json stability_json(const Stability& st) {
   nlohmann::json e = nlohmann::json::array();
-  for (const auto& l : st.eigenvalues) e.push_back({{"re", l.real()}, {"im", l.imag()}});
+  for (int i = 0; i < st.count; ++i) e.push_back({{"re", st.eigenvalues[i].real()}, {"im", st.eigenvalues[i].imag()}});
   return e;
 }
 

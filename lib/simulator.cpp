@@ -237,7 +237,7 @@ class Run {
     for (long n = 0; phase_ < phase_end_; ++n) {
       if (o_.stop_when_settled && phase_ >= next_check && !r_.points.empty()) {
         next_check = phase_ + kTwoPi * 10.0;
-        SteadyState st = detect_steady_state(r_.points, o_);
+        SteadyState st = detect_steady_state(r_.points, o_, p_.A0 == 0.0);
         if (st.kind == SteadyKind::periodic) {
           settled = std::move(st);
           stop(SimulationStop::settled, "the steady state was found");
@@ -387,7 +387,7 @@ class Run {
     if (settled) {
       r_.steady = std::move(*settled);
     } else if (!quiet_at_end()) {
-      r_.steady = detect_steady_state(r_.points, o_);
+      r_.steady = detect_steady_state(r_.points, o_, p_.A0 == 0.0);
       if (r_.stop != SimulationStop::end_of_time && r_.steady.kind != SteadyKind::periodic)
         r_.steady.reason += " (" + r_.message + ")";
     }
@@ -467,16 +467,25 @@ namespace {
 
 // The closure of the last 2n switching points ending before index `end` (a repeat of n maps):
 // the largest relative change in x and in phase over one repeat, with the repeat's periods N.
-// Nullopt when the maps do not repeat or the phases do not advance by whole periods.
-std::optional<std::pair<double, long>> repeat_closure(const std::vector<SwitchingPoint>& pts, long end, long n) {
+// Nullopt when the maps do not repeat or the phases do not advance by whole periods. Without
+// forcing (`autonomous`) the period is free: every point must advance by the same phase, N = 1.
+std::optional<std::pair<double, long>> repeat_closure(const std::vector<SwitchingPoint>& pts, long end, long n,
+                                                      bool autonomous) {
   if (end < 2 * n) return std::nullopt;
   long N = -1;
   double closure = 0.0;
+  const double advance = pts[end - 1].phase - pts[end - 1 - n].phase;
   for (long j = end - n; j < end; ++j) {
     const SwitchingPoint& a = pts[j - n];
     const SwitchingPoint& b = pts[j];
     if (a.map != b.map) return std::nullopt;
     const double dphi = b.phase - a.phase;
+    if (autonomous) {
+      if (!(advance > 0.0)) return std::nullopt;
+      N = 1;
+      closure = std::max({closure, std::abs(b.x - a.x) / (1.0 + std::abs(b.x)), std::abs(dphi - advance) / advance});
+      continue;
+    }
     const long Nj = std::lround(dphi / kTwoPi);
     if (Nj < 1 || (N >= 0 && Nj != N)) return std::nullopt;
     N = Nj;
@@ -494,17 +503,17 @@ std::optional<std::pair<double, long>> repeat_closure(const std::vector<Switchin
 // 0.997 shrinks the shorter closure by 10 % only over some 40 of its own returns) from an orbit.
 constexpr long kConvergenceRepeats = 5;
 
-bool shorter_orbit_converging(const std::vector<SwitchingPoint>& pts, long n) {
+bool shorter_orbit_converging(const std::vector<SwitchingPoint>& pts, long n, bool autonomous) {
   const long J = static_cast<long>(pts.size());
   for (long m = 1; m < n; ++m) {
     if (n % m) continue;
-    const auto now = repeat_closure(pts, J, m);
+    const auto now = repeat_closure(pts, J, m, autonomous);
     if (!now) continue;  // the word is not a repetition of m maps
     // The furthest repeat back (up to 20) whose maps still repeat: the start of a run may not.
     long back = std::min<long>(20, (J - 2 * m) / n);
     std::optional<std::pair<double, long>> past;
     for (; back >= kConvergenceRepeats; --back)
-      if ((past = repeat_closure(pts, J - back * n, m))) break;
+      if ((past = repeat_closure(pts, J - back * n, m, autonomous))) break;
     if (!past) return true;  // too short a history to tell
     if (now->first < 0.9 * past->first) return true;
   }
@@ -513,16 +522,16 @@ bool shorter_orbit_converging(const std::vector<SwitchingPoint>& pts, long n) {
 
 }  // namespace
 
-SteadyState detect_steady_state(const std::vector<SwitchingPoint>& pts, const SimulateOptions& options) {
+SteadyState detect_steady_state(const std::vector<SwitchingPoint>& pts, const SimulateOptions& options, bool autonomous) {
   SteadyState best;
   best.kind = SteadyKind::unsettled;
   best.closure = INFINITY;
   const long J = static_cast<long>(pts.size());
   for (long n = 1; n <= options.max_word && 3 * n <= J; ++n) {
-    const auto c = repeat_closure(pts, J, n);
+    const auto c = repeat_closure(pts, J, n, autonomous);
     if (!c) continue;
     const auto [closure, N] = *c;
-    const bool settled = closure <= options.tolerance && !shorter_orbit_converging(pts, n);
+    const bool settled = closure <= options.tolerance && !shorter_orbit_converging(pts, n, autonomous);
     // The closest repetition so far, or the one that settles (a shorter word may have closed
     // more tightly while still converging, and must not stand for this one).
     if (closure < best.closure || settled) {

@@ -197,7 +197,7 @@ class Mapper {
       return;
     }
     const Structure s = Structure::from_maps(r.steady.maps, r.steady.periods);
-    queue_.push_back(Task{s, unknowns_of(r.steady), v, std::nullopt, origin});
+    queue_.push_back(Task{s, unknowns_of(r.steady, 0, p_.A0 == 0.0), v, std::nullopt, origin});
   }
 
   void seed_by_solving(const Structure& s, double v) {

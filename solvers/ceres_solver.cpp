@@ -122,6 +122,14 @@ bool CeresOptions::is_valid(std::string* why) const {
 }
 
 SolverSummary ceres_solve(const EquationSystem& sys, Eigen::VectorXd& u, const CeresOptions& o, double tolerance) {
+  if (sys.autonomous()) {
+    // The period Θ couples the last map to every other: one dense residual block.
+    const ResidualFunction F = [&](const Eigen::VectorXd& z, Eigen::VectorXd& r, Eigen::MatrixXd* J) {
+      if (J) sys.jacobian(z, r, *J);
+      else sys.residual(z, r);
+    };
+    return ceres_least_squares(F, u, o, tolerance, o.max_iterations);
+  }
   SolverSummary out;
   out.initial_residual = sys.residual_norm(u);
   const std::size_t n = sys.maps();

@@ -242,7 +242,7 @@ void Trace::record_end(double s) {
     const double delta = 1e-4 * s;
     if (point_at(t_, s - delta, z1) && point_at(t_, s - 2.0 * delta, z2)) {
       const Eigen::Matrix2d DP = 2.0 * c_.stability_at(z1).DP - c_.stability_at(z2).DP;
-      if (DP.allFinite()) st = stability_of(DP);
+      if (DP.allFinite()) st = stability_of(DP, c_.system().autonomous());
     }
   }
   points_.push_back(BranchPoint{end_.event.value, end_.event.unknowns, st});

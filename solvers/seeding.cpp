@@ -18,12 +18,15 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 // Words up to this long get all the search's evaluations.
 constexpr std::size_t kSearchMaps = 512;
 
-Eigen::VectorXd unknowns_from_shot(const Shot& shot, std::size_t n) {
-  Eigen::VectorXd u(2 * n);
+// The unknowns of a shot's n points; for an autonomous system followed by Θ, the phase length of
+// the shot (its points are rebased by rotate_unknowns).
+Eigen::VectorXd unknowns_from_shot(const Shot& shot, std::size_t n, bool autonomous) {
+  Eigen::VectorXd u(static_cast<Eigen::Index>(2 * n + (autonomous ? 1 : 0)));
   for (std::size_t k = 0; k < n; ++k) {
     u[2 * k] = shot.x[k];
     u[2 * k + 1] = shot.phase[k];
   }
+  if (autonomous) u[static_cast<Eigen::Index>(2 * n)] = shot.phase[n] - shot.phase[0];
   return u;
 }
 }  // namespace
@@ -37,27 +40,34 @@ std::string seed_kind_name(SeedKind k) {
   return "?";
 }
 
-Eigen::VectorXd rotate_unknowns(const Eigen::VectorXd& u, std::size_t offset, int periods) {
+Eigen::VectorXd rotate_unknowns(const Eigen::VectorXd& u, std::size_t offset, int periods, bool autonomous) {
   const std::size_t n = u.size() / 2;
+  // A point past the last one is an earlier one advanced by the period: 2πN, or Θ.
+  const double closing = autonomous ? u[static_cast<Eigen::Index>(2 * n)] : kTwoPi * periods;
   Eigen::VectorXd v(u.size());
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t j = (k + offset) % n;
     v[2 * k] = u[2 * j];
-    v[2 * k + 1] = u[2 * j + 1] + (k + offset >= n ? kTwoPi * periods : 0.0);
+    v[2 * k + 1] = u[2 * j + 1] + (k + offset >= n ? closing : 0.0);
   }
-  const double shift = kTwoPi * std::floor(v[1] / kTwoPi);
+  // Forced: φ_0 reduced to [0, 2π); autonomous: the time origin at point 0 (its pinned φ_0 = 0).
+  const double shift = autonomous ? v[1] : kTwoPi * std::floor(v[1] / kTwoPi);
   for (std::size_t k = 0; k < n; ++k) v[2 * k + 1] -= shift;
+  if (autonomous) v[static_cast<Eigen::Index>(2 * n)] = closing;
   return v;
 }
 
-Eigen::VectorXd unknowns_of(const SteadyState& st, std::size_t offset) {
+Eigen::VectorXd unknowns_of(const SteadyState& st, std::size_t offset, bool autonomous) {
   const std::size_t n = st.points.size();
-  Eigen::VectorXd u(2 * n);
+  Eigen::VectorXd u(static_cast<Eigen::Index>(2 * n + (autonomous ? 1 : 0)));
+  double closing = 0.0;  // the phase length of one period
   for (std::size_t k = 0; k < n; ++k) {
     u[2 * k] = st.points[k].x;
     u[2 * k + 1] = st.points[k].phase;
+    closing += st.points[k].duration;
   }
-  return rotate_unknowns(u, offset, st.periods);
+  if (autonomous) u[static_cast<Eigen::Index>(2 * n)] = closing;
+  return rotate_unknowns(u, offset, st.periods, autonomous);
 }
 
 std::optional<Seed> seed_from_point(const EquationSystem& sys, double x0, double phase0, std::string* why) {
@@ -69,7 +79,8 @@ std::optional<Seed> seed_from_point(const EquationSystem& sys, double x0, double
   }
   Seed s;
   s.kind = SeedKind::guess;
-  s.unknowns = unknowns_from_shot(shot, sys.maps());
+  s.unknowns = unknowns_from_shot(shot, sys.maps(), sys.autonomous());
+  if (sys.autonomous()) s.unknowns = rotate_unknowns(s.unknowns, 0, 1, true);
   s.detail = "the guess shot along the structure";
   return s;
 }
@@ -78,7 +89,10 @@ namespace {
 
 // The steady state repeated k times (its maps, and its points with phases advanced by 2πN each
 // time): the k-th power of an orbit is an orbit of the power of its structure.
-SteadyState power(const SteadyState& st, std::size_t k) {
+SteadyState power(const SteadyState& st, std::size_t k, bool autonomous) {
+  double period = 0.0;  // the phase length of one repeat: 2πN, or its durations' sum (autonomous)
+  for (const SwitchingPoint& q : st.points) period += q.duration;
+  if (!autonomous) period = kTwoPi * st.periods;
   SteadyState out = st;
   out.periods = st.periods * static_cast<int>(k);
   out.maps.clear();
@@ -87,7 +101,7 @@ SteadyState power(const SteadyState& st, std::size_t k) {
     for (std::size_t i = 0; i < st.points.size(); ++i) {
       out.maps.push_back(st.maps[i]);
       SwitchingPoint q = st.points[i];
-      q.phase += kTwoPi * st.periods * static_cast<double>(j);
+      q.phase += period * static_cast<double>(j);
       out.points.push_back(q);
     }
   return out;
@@ -113,7 +127,7 @@ std::optional<Seed> seed_from_simulation(const EquationSystem& sys, double perio
   // The structure itself, or a power of it: (21)^400 with N = 400 is 21 with N = 1 taken 400 times.
   const std::size_t k = want.size() % found.size() == 0 ? want.size() / found.size() : 0;
   if (k == 0 || want.periods() != static_cast<int>(k) * found.periods()) return std::nullopt;
-  const SteadyState rep = k == 1 ? st : power(st, k);
+  const SteadyState rep = k == 1 ? st : power(st, k, sys.autonomous());
   if (!(Structure::from_maps(rep.maps, rep.periods) == want)) return std::nullopt;
   const std::size_t n = want.size();
   for (std::size_t r0 = 0; r0 < n; ++r0) {
@@ -122,7 +136,7 @@ std::optional<Seed> seed_from_simulation(const EquationSystem& sys, double perio
     if (!match) continue;
     Seed s;
     s.kind = SeedKind::simulation;
-    s.unknowns = unknowns_of(rep, r0);
+    s.unknowns = unknowns_of(rep, r0, sys.autonomous());
     std::ostringstream os;
     os << "the simulated steady state after " << periods << " periods (closure " << st.closure << ")";
     if (k > 1) os << ", " << found.describe() << " taken " << k << " times";
@@ -193,7 +207,8 @@ std::vector<Seed> seeds_from_search(const EquationSystem& sys, int evaluations, 
     Shot shot = shoot(x0, v[1]);
     if (!shot.complete) return 10.0 + double(n - shot.failed_map);
     const double dx = (shot.x[n] - x0) / xs;
-    const double dphi = (shot.phase[n] - v[1] - kTwoPi * s.periods()) / kTwoPi;
+    // Without forcing the period is free: only the displacement must close.
+    const double dphi = sys.autonomous() ? 0.0 : (shot.phase[n] - v[1] - kTwoPi * s.periods()) / kTwoPi;
     const double mismatch = std::hypot(dx, dphi);
     consider(Candidate{mismatch, v[0], v[1], std::move(shot)});
     return mismatch;
@@ -220,7 +235,8 @@ std::vector<Seed> seeds_from_search(const EquationSystem& sys, int evaluations, 
     Seed seed;
     seed.kind = SeedKind::search;
     seed.mismatch = c.mismatch;
-    seed.unknowns = rotate_unknowns(unknowns_from_shot(c.shot, n), (n - offset) % n, s.periods());
+    seed.unknowns = rotate_unknowns(unknowns_from_shot(c.shot, n, sys.autonomous()), (n - offset) % n, s.periods(),
+                                    sys.autonomous());
     std::ostringstream os;
     os.precision(3);
     os << "NLopt DIRECT-L over the first switching point (" << evaluations << " evaluations";

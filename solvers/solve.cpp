@@ -43,26 +43,6 @@ constexpr std::size_t kDenseMaps = 64;
 
 // The residual and the Jacobian as a sparse matrix: each map's 2x4 block, on its own point and
 // the next (the last map's next point is the first, shifted by 2πN).
-void sparse_jacobian(const EquationSystem& sys, const Eigen::VectorXd& u, Eigen::VectorXd& r, Eigen::SparseMatrix<double>& J) {
-  const std::size_t n = sys.maps();
-  r.resize(2 * n);
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(16 * n);
-  for (std::size_t k = 0; k < n; ++k) {
-    Eigen::Vector2d rk;
-    Eigen::Matrix<double, 2, 4> Jk;
-    sys.map_jacobian(u, k, rk, Jk);
-    r.segment<2>(2 * k) = rk;
-    const Eigen::Index row = 2 * k, here = 2 * k, next = 2 * ((k + 1) % n);
-    for (int i = 0; i < 2; ++i)
-      for (int j = 0; j < 2; ++j) {
-        entries.emplace_back(row + i, here + j, Jk(i, j));
-        entries.emplace_back(row + i, next + j, Jk(i, 2 + j));  // summed with the first when n = 1
-      }
-  }
-  J.resize(2 * n, 2 * n);
-  J.setFromTriplets(entries.begin(), entries.end());
-}
 
 }  // namespace
 
@@ -72,12 +52,13 @@ SolverSummary converge(const EquationSystem& sys, Eigen::VectorXd& u, const Solv
   no.tolerance = o.tolerance;
   // Keep every duration positive (fraction to the boundary): the zero-length return is excluded.
   const std::size_t n = sys.maps();
-  const double two_pi_n = 2.0 * M_PI * sys.structure().periods();
-  const StepLimit limit = [n, two_pi_n](const Eigen::VectorXd& z, const Eigen::VectorXd& dz) {
+  const StepLimit limit = [n, &sys](const Eigen::VectorXd& z, const Eigen::VectorXd& dz) {
     double alpha = 1.0;
     for (std::size_t k = 0; k < n; ++k) {
-      const double ph0 = z[2 * k + 1], ph1 = k + 1 < n ? z[2 * k + 3] : z[1] + two_pi_n;
-      const double d0 = dz[2 * k + 1], d1 = k + 1 < n ? dz[2 * k + 3] : dz[1];
+      // The last map ends at point 0 advanced by 2πN, or by the unknown Θ (autonomous).
+      const double ph0 = z[2 * k + 1], ph1 = k + 1 < n ? z[2 * k + 3] : sys.closing_phase(z);
+      const double d0 = dz[2 * k + 1];
+      const double d1 = k + 1 < n ? dz[2 * k + 3] : dz[1] + (sys.autonomous() ? dz[static_cast<Eigen::Index>(2 * n)] : 0.0);
       const double len = ph1 - ph0, dlen = d1 - d0;
       if (len > 0.0 && dlen < 0.0) alpha = std::min(alpha, 0.9 * len / -dlen);
     }
@@ -85,7 +66,7 @@ SolverSummary converge(const EquationSystem& sys, Eigen::VectorXd& u, const Solv
   };
   if (n > kDenseMaps) {
     const SparseResidualFunction F = [&](const Eigen::VectorXd& z, Eigen::VectorXd& r, Eigen::SparseMatrix<double>* J) {
-      if (J) sparse_jacobian(sys, z, r, *J);
+      if (J) sys.sparse_jacobian(z, r, *J);
       else sys.residual(z, r);
     };
     return newton_solve_sparse(F, u, no, limit);

@@ -4,9 +4,23 @@
 
 namespace stickslip {
 
-Stability stability_of(const Eigen::Matrix2d& DP) {
+Stability stability_of(const Eigen::Matrix2d& DP, bool autonomous) {
   Stability s;
   s.DP = DP;
+  if (autonomous) {
+    // One deciding multiplier μ (a 1D return map): its test functions are 1 - μ and 1 + μ; there
+    // is no complex pair.
+    const double mu = DP(0, 0);
+    s.eigenvalues = {std::complex<double>(mu), std::complex<double>(DP(1, 1))};
+    s.count = 1;
+    s.trivial = DP(1, 1);
+    s.spectral_radius = std::abs(mu);
+    s.stable = s.spectral_radius < 1.0;
+    s.saddle_node = 1.0 - mu;
+    s.period_doubling = 1.0 + mu;
+    s.neimark_sacker = 1.0;
+    return s;
+  }
   const double tr = DP.trace(), det = DP.determinant();
   const double disc = 0.25 * tr * tr - det;
   if (disc >= 0.0) {
@@ -36,7 +50,7 @@ Stability stability(const EquationSystem& sys, const Eigen::VectorXd& u) {
     const Eigen::Matrix2d A = J.leftCols<2>(), B = J.rightCols<2>();
     DP = (-B.partialPivLu().solve(A)) * DP;
   }
-  return stability_of(DP);
+  return stability_of(DP, sys.autonomous());
 }
 
 }  // namespace stickslip

@@ -64,8 +64,10 @@ Admissibility check_admissibility(const EquationSystem& sys, const Eigen::Vector
     total += sys.phase_length(u, k);
     add("duration", k, sys.phase_length(u, k) / (2.0 * std::numbers::pi), "P" + std::to_string(s.map(k)) + " lasts " + g(tau));
   }
-  const double closure = std::abs(total - 2.0 * std::numbers::pi * s.periods());
-  add("phases close", n - 1, 1.0 - closure * 1e9, "the phases advance by 2πN to within " + g(closure));
+  if (!sys.autonomous()) {  // an autonomous orbit's phases close by construction (the period is an unknown)
+    const double closure = std::abs(total - 2.0 * std::numbers::pi * s.periods());
+    add("phases close", n - 1, 1.0 - closure * 1e9, "the phases advance by 2πN to within " + g(closure));
+  }
 
   for (std::size_t k = 0; k < n; ++k) {
     const int m = s.map(k), next = s.map(k + 1);

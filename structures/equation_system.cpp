@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "stickslip/domain_flow.hpp"
+#include "stickslip/error.hpp"
 
 namespace stickslip {
 
@@ -13,10 +14,16 @@ namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 }  // namespace
 
-EquationSystem::EquationSystem(Structure s, const Parameters& p) : s_(std::move(s)) { set_parameters(p); }
+EquationSystem::EquationSystem(Structure s, const Parameters& p) : s_(std::move(s)), autonomous_(p.A0 == 0.0) {
+  set_parameters(p);
+}
 
 void EquationSystem::set_parameters(const Parameters& p, bool rescale) {
   p.validate();
+  if ((p.A0 == 0.0) != autonomous_)
+    throw InputError(autonomous_ ? "an unforced orbit (A0 = 0) cannot be continued into a forced scene: A0 = " +
+                                       std::to_string(p.A0) + " would need a time origin its unknowns do not have"
+                                 : "a forced orbit cannot be continued to A0 = 0, where nothing fixes its phase");
   p_ = p;
   values_ = p.values();
   flows_ = DomainFlows(p);
@@ -68,8 +75,32 @@ void EquationSystem::evaluate(std::size_t k, const T* p0, const T* p1, const Par
 
 Eigen::Vector2d EquationSystem::point(const Eigen::VectorXd& u, std::size_t k) const {
   const std::size_t n = s_.size();
-  if (k == n) return {u[0], u[1] + kTwoPi * s_.periods()};
+  if (k == n) return {u[0], closing_phase(u)};
   return {u[2 * k], u[2 * k + 1]};
+}
+
+double EquationSystem::closing_phase(const Eigen::VectorXd& u) const {
+  return u[1] + (autonomous_ ? u[static_cast<Eigen::Index>(2 * s_.size())] : kTwoPi * s_.periods());
+}
+
+double EquationSystem::period(const Eigen::VectorXd& u) const { return (closing_phase(u) - u[1]) / p_.omega; }
+
+Eigen::VectorXd EquationSystem::unknowns_from(const std::vector<Eigen::Vector2d>& pts, double closing) const {
+  const std::size_t n = pts.size();
+  Eigen::VectorXd u(static_cast<Eigen::Index>(2 * n + (autonomous_ ? 1 : 0)));
+  const double origin = autonomous_ ? pts[0][1] : 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    u[2 * k] = pts[k][0];
+    u[2 * k + 1] = pts[k][1] - origin;
+  }
+  if (autonomous_) u[static_cast<Eigen::Index>(2 * n)] = closing - pts[0][1];
+  return u;
+}
+
+std::vector<Eigen::Vector2d> EquationSystem::points(const Eigen::VectorXd& u) const {
+  std::vector<Eigen::Vector2d> pts;
+  for (std::size_t k = 0; k < s_.size(); ++k) pts.push_back(point(u, k));
+  return pts;
 }
 
 double EquationSystem::phase_length(const Eigen::VectorXd& u, std::size_t k) const {
@@ -115,32 +146,74 @@ void EquationSystem::map_jacobian(const Eigen::VectorXd& u, std::size_t k, Eigen
 }
 
 void EquationSystem::residual(const Eigen::VectorXd& u, Eigen::VectorXd& r) const {
-  r.resize(size());
+  r.resize(static_cast<Eigen::Index>(size()));
   for (std::size_t k = 0; k < s_.size(); ++k) {
     Eigen::Vector2d rk;
     map_residual(u, k, rk);
     r.segment<2>(2 * k) = rk;
   }
+  if (autonomous_) r[static_cast<Eigen::Index>(2 * s_.size())] = u[1];  // the pin φ_0 = 0
 }
 
-void EquationSystem::jacobian(const Eigen::VectorXd& u, Eigen::VectorXd& r, Eigen::MatrixXd& J) const {
+// Map k's 2x4 Jacobian block (points k and k+1) added into J; for the last map point k+1 is point
+// 0 advanced by the closing phase, so its phase column also feeds Θ (autonomous).
+void EquationSystem::add_block(std::size_t k, const Eigen::Matrix<double, 2, 4>& Jk, Eigen::MatrixXd& J) const {
+  const std::size_t n = s_.size(), k1 = (k + 1) % n;
+  J.block<2, 2>(2 * k, 2 * k) += Jk.leftCols<2>();
+  J.block<2, 2>(2 * k, 2 * k1) += Jk.rightCols<2>();
+  if (autonomous_ && k + 1 == n) J.block<2, 1>(2 * k, 2 * n) += Jk.col(3);
+}
+
+void EquationSystem::sparse_jacobian(const Eigen::VectorXd& u, Eigen::VectorXd& r, Eigen::SparseMatrix<double>& J) const {
   const std::size_t n = s_.size();
-  r.resize(2 * n);
-  J.setZero(2 * n, 2 * n);
+  const auto m = static_cast<Eigen::Index>(size());
+  r.resize(m);
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(18 * n + 1);
   for (std::size_t k = 0; k < n; ++k) {
     Eigen::Vector2d rk;
     Eigen::Matrix<double, 2, 4> Jk;
     map_jacobian(u, k, rk, Jk);
     r.segment<2>(2 * k) = rk;
-    J.block<2, 2>(2 * k, 2 * k) += Jk.leftCols<2>();
-    J.block<2, 2>(2 * k, 2 * ((k + 1) % n)) += Jk.rightCols<2>();
+    const Eigen::Index row = 2 * k, here = 2 * k, next = 2 * ((k + 1) % n);
+    for (int i = 0; i < 2; ++i) {
+      for (int j = 0; j < 2; ++j) {
+        entries.emplace_back(row + i, here + j, Jk(i, j));
+        entries.emplace_back(row + i, next + j, Jk(i, 2 + j));  // summed with the first when n = 1
+      }
+      if (autonomous_ && k + 1 == n) entries.emplace_back(row + i, m - 1, Jk(i, 3));
+    }
+  }
+  if (autonomous_) {
+    r[m - 1] = u[1];
+    entries.emplace_back(m - 1, 1, 1.0);
+  }
+  J.resize(m, m);
+  J.setFromTriplets(entries.begin(), entries.end());
+}
+
+void EquationSystem::jacobian(const Eigen::VectorXd& u, Eigen::VectorXd& r, Eigen::MatrixXd& J) const {
+  const std::size_t n = s_.size();
+  const auto m = static_cast<Eigen::Index>(size());
+  r.resize(m);
+  J.setZero(m, m);
+  for (std::size_t k = 0; k < n; ++k) {
+    Eigen::Vector2d rk;
+    Eigen::Matrix<double, 2, 4> Jk;
+    map_jacobian(u, k, rk, Jk);
+    r.segment<2>(2 * k) = rk;
+    add_block(k, Jk, J);
+  }
+  if (autonomous_) {
+    r[m - 1] = u[1];
+    J(m - 1, 1) = 1.0;
   }
 }
 
 void EquationSystem::parameter_column(const Eigen::VectorXd& u, Param which, Eigen::VectorXd& column) const {
   using J1 = ceres::Jet<double, 1>;
   const ParamArray<J1> PJ = parameter_values<J1>(p_, which);
-  column.resize(size());
+  column.setZero(static_cast<Eigen::Index>(size()));
   for (std::size_t k = 0; k < s_.size(); ++k) {
     const Eigen::Vector2d a = point(u, k), b = point(u, k + 1);
     const J1 pa[2] = {J1(a[0]), J1(a[1])}, pb[2] = {J1(b[0]), J1(b[1])};
@@ -162,24 +235,26 @@ void EquationSystem::jacobian(const Eigen::VectorXd& u, Eigen::VectorXd& r, Eige
   using J5 = ceres::Jet<double, 5>;
   const ParamArray<J5> PJ = parameter_values<J5>(p_, which, 4);
   const std::size_t n = s_.size();
-  r.resize(2 * n);
-  column.resize(2 * n);
-  J.setZero(2 * n, 2 * n);
+  const auto m = static_cast<Eigen::Index>(size());
+  r.resize(m);
+  column.setZero(m);
+  J.setZero(m, m);
   for (std::size_t k = 0; k < n; ++k) {
     const Eigen::Vector2d a = point(u, k), b = point(u, k + 1);
     const J5 pa[2] = {J5(a[0], 0), J5(a[1], 1)}, pb[2] = {J5(b[0], 2), J5(b[1], 3)};
     J5 rk[2];
     evaluate(k, pa, pb, PJ, rk);
-    const std::size_t k1 = (k + 1) % n;
-    for (std::size_t i = 0; i < 2; ++i) {
-      const Eigen::Index row = static_cast<Eigen::Index>(2 * k + i);
-      r[row] = rk[i].a;
-      J(row, 2 * k) += rk[i].v[0];
-      J(row, 2 * k + 1) += rk[i].v[1];
-      J(row, 2 * k1) += rk[i].v[2];
-      J(row, 2 * k1 + 1) += rk[i].v[3];
-      column[row] = rk[i].v[4];
+    Eigen::Matrix<double, 2, 4> Jk;
+    for (int i = 0; i < 2; ++i) {
+      r[static_cast<Eigen::Index>(2 * k) + i] = rk[i].a;
+      column[static_cast<Eigen::Index>(2 * k) + i] = rk[i].v[4];
+      for (int j = 0; j < 4; ++j) Jk(i, j) = rk[i].v[j];
     }
+    add_block(k, Jk, J);
+  }
+  if (autonomous_) {
+    r[m - 1] = u[1];
+    J(m - 1, 1) = 1.0;
   }
 }
 

@@ -60,10 +60,11 @@ T force(const LinearOscillator<T>& o, const T& x, const T& y, const T& phase) {
 }
 
 // The fastest rate of the oscillator, max(Ω, √c, 2|d|): it sets step lengths, series ranges
-// and the scales of residuals and margins.
+// and the scales of residuals and margins. Without forcing (A0 = 0) Ω plays no part.
 template <class T>
 double fastest_rate(const LinearOscillator<T>& o) {
-  return std::max({std::abs(scalar(o.omega)), std::sqrt(std::abs(scalar(o.c))), 2.0 * std::abs(scalar(o.d))});
+  const double W = scalar(o.A0) == 0.0 ? 0.0 : std::abs(scalar(o.omega));
+  return std::max({W, std::sqrt(std::abs(scalar(o.c))), 2.0 * std::abs(scalar(o.d))});
 }
 
 // Everything about a flow of duration τ that does not depend on where it starts, so a fixed

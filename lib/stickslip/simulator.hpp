@@ -126,6 +126,8 @@ inline constexpr double kMaxSimulationSteps = 1e12;
 SimulationResult simulate(const Parameters& p, const State& initial, const SimulateOptions& options = {});
 
 // The steady state seen in a sequence of switching points (the tail repeats with period n maps).
-SteadyState detect_steady_state(const std::vector<SwitchingPoint>& points, const SimulateOptions& options);
+// Without forcing (`autonomous`, A0 = 0) the period is free: a repeat needs equal phase advances.
+SteadyState detect_steady_state(const std::vector<SwitchingPoint>& points, const SimulateOptions& options,
+                                bool autonomous = false);
 
 }  // namespace stickslip

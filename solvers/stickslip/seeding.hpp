@@ -26,11 +26,13 @@ struct Seed {
 
 // The unknowns of sys's structure rotated by `offset` (its point k = our point k + offset), with
 // φ_0 reduced to [0, 2π).
-Eigen::VectorXd rotate_unknowns(const Eigen::VectorXd& u, std::size_t offset, int periods);
+// An autonomous system's unknowns end with Θ (EquationSystem): they are rotated with it, and rebased
+// so that the new point 0 is at phase 0.
+Eigen::VectorXd rotate_unknowns(const Eigen::VectorXd& u, std::size_t offset, int periods, bool autonomous = false);
 
 // The unknowns (x_k, φ_k) of a simulated steady state's points, in the simulation's order,
 // rotated by `offset` as above.
-Eigen::VectorXd unknowns_of(const SteadyState& st, std::size_t offset = 0);
+Eigen::VectorXd unknowns_of(const SteadyState& st, std::size_t offset = 0, bool autonomous = false);
 
 // One point (x0, φ0), the start of the structure's first map, shot along the structure.
 std::optional<Seed> seed_from_point(const EquationSystem& sys, double x0, double phase0, std::string* why = nullptr);

@@ -19,7 +19,9 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <Eigen/Sparse>
 #include <cstddef>
+#include <vector>
 
 #include "stickslip/domain_flow.hpp"
 #include "stickslip/parameters.hpp"
@@ -38,7 +40,22 @@ class EquationSystem {
   // is a smooth function of the parameters (continuation, finite differences).
   void set_parameters(const Parameters& p, bool rescale = true);
   std::size_t maps() const { return s_.size(); }
-  std::size_t size() const { return 2 * s_.size(); }
+  std::size_t size() const { return 2 * s_.size() + (autonomous_ ? 1 : 0); }
+
+  // An unforced scene (A0 = 0) is autonomous: nothing fixes the time origin and the period is an
+  // unknown. Its unknowns are the n points followed by Θ = Ω T (the phase length of one period,
+  // 2n + 1 entries), and one more equation pins φ_0 = 0. Point n is point 0 advanced by Θ
+  // instead of 2πN. The scene's Ω then only sets the unit of the phases (t = φ / Ω).
+  bool autonomous() const { return autonomous_; }
+  // The phase at which the last map ends: φ_0 + 2πN, or φ_0 + Θ.
+  double closing_phase(const Eigen::VectorXd& u) const;
+  // The orbit's period in time: 2πN/Ω, or Θ/Ω.
+  double period(const Eigen::VectorXd& u) const;
+  // The unknowns of n points (x_k, φ_k) in application order whose last map ends at phase
+  // `closing` (for an autonomous system rebased so that φ_0 = 0).
+  Eigen::VectorXd unknowns_from(const std::vector<Eigen::Vector2d>& points, double closing) const;
+  // The points (x_k, φ_k), k = 0..n-1, of unknowns u (their closing phase is closing_phase(u)).
+  std::vector<Eigen::Vector2d> points(const Eigen::VectorXd& u) const;
 
   // The residual of map k alone, and its 2x4 Jacobian with respect to (x_k, φ_k, x_{k+1}, φ_{k+1}).
   void map_residual(const Eigen::VectorXd& u, std::size_t k, Eigen::Vector2d& r) const;
@@ -50,6 +67,8 @@ class EquationSystem {
   void residual(const Eigen::VectorXd& u, Eigen::VectorXd& r) const;
   // Residual and dense Jacobian.
   void jacobian(const Eigen::VectorXd& u, Eigen::VectorXd& r, Eigen::MatrixXd& J) const;
+  // The same Jacobian, sparse (block bidiagonal with the periodic corner), for long words.
+  void sparse_jacobian(const Eigen::VectorXd& u, Eigen::VectorXd& r, Eigen::SparseMatrix<double>& J) const;
   // Both at once (one integration of each numeric flight instead of two).
   void jacobian(const Eigen::VectorXd& u, Eigen::VectorXd& r, Eigen::MatrixXd& J, Param which,
                 Eigen::VectorXd& column) const;
@@ -77,11 +96,13 @@ class EquationSystem {
  private:
   template <class T>
   void evaluate(std::size_t k, const T* p0, const T* p1, const ParamArray<T>& params, T* r) const;
+  void add_block(std::size_t k, const Eigen::Matrix<double, 2, 4>& Jk, Eigen::MatrixXd& J) const;
 
   Structure s_;
   Parameters p_;
   ParamArray<double> values_{};
   DomainFlows flows_;
+  bool autonomous_ = false;
   double xs_ = 1.0, fs_ = 1.0, rate_ = 1.0;
 };
 
