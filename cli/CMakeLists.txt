@@ -15,7 +15,10 @@ add_executable(stickslip_cli
   atlas_output.cpp
   sweep_command.cpp
   sweep_output.cpp
-  regions_command.cpp)
+  regions_command.cpp
+  sliding_command.cpp
+  no_contact_output.cpp
+  self_excited_output.cpp)
 set_target_properties(stickslip_cli PROPERTIES OUTPUT_NAME stickslip RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(stickslip_cli PRIVATE stickslip CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 target_compile_options(stickslip_cli PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>>)

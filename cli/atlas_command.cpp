@@ -12,6 +12,7 @@
 #include "output_file.hpp"
 #include "progress.hpp"
 #include "scene.hpp"
+#include "self_excited_output.hpp"
 #include "stickslip/atlas.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/sweep.hpp"
@@ -42,6 +43,14 @@ class AtlasCommand : public Command {
     if (!sub_->parsed()) return -1;
     const Param param = parameter_option("atlas", "--param", param_);
     const Scene scene = scene_.resolve("atlas", {{param, "--param " + param_ + " --from " + num(from_, 17) + " --to " + num(to_, 17)}});
+    if (scene.params.A0 == 0.0) {
+      SelfExcitedOptions so;
+      so.param = param;
+      so.from = from_;
+      so.to = to_;
+      if (sub_->count("--tol")) so.tolerance = tol_;
+      return self_excited_atlas_command(scene, scene_.json(), so, plot_dir_);
+    }
     AtlasOptions o;
     o.param = param;
     o.max_word = static_cast<std::size_t>(max_word_);

@@ -19,9 +19,13 @@ nlohmann::json event_json(const Event& e, const Param&) {
           {"event", std::string(event_kind_name(e.kind))},
           {"value", e.value},
           {"bracket", e.bracket},
-          {"next_structure", e.next ? nlohmann::json(e.next->str()) : nlohmann::json(nullptr)},
+          {"next_structure", e.next ? nlohmann::json(e.next->str()) : e.beyond_no_contact ? nlohmann::json("NM") : nlohmann::json(nullptr)},
           {"detail", e.detail}};
 }
+
+namespace {
+double omega_at(const Branch& b, const BranchPoint& p) { return b.param == Param::omega ? p.value : b.params.omega; }
+}  // namespace
 
 nlohmann::json branch_json(const Branch& b) {
   nlohmann::json j;
@@ -43,13 +47,13 @@ nlohmann::json branch_json(const Branch& b) {
     nlohmann::json pts = nlohmann::json::array();
     for (std::size_t k = 0; k < b.structure.size(); ++k) {
       const double ph = p.unknowns[2 * k + 1];
-      const double ph1 = k + 1 < b.structure.size() ? p.unknowns[2 * k + 3] : p.unknowns[1] + 2.0 * M_PI * b.structure.periods();
+      const double ph1 = k + 1 < b.structure.size() ? p.unknowns[2 * k + 3] : p.unknowns[1] + p.period * omega_at(b, p);
       pts.push_back({{"map", b.structure.map(k)}, {"x", p.unknowns[2 * k]}, {"phase", reduced_phase(ph)}, {"duration", ph1 - ph}});
     }
     nlohmann::json eig = nlohmann::json::array();
     for (int i = 0; i < p.stability.count; ++i)
       eig.push_back({{"re", p.stability.eigenvalues[i].real()}, {"im", p.stability.eigenvalues[i].imag()}});
-    j["points"].push_back({{"value", p.value}, {"points", pts}, {"eigenvalues", eig}, {"stable", p.stability.stable}});
+    j["points"].push_back({{"value", p.value}, {"period", p.period}, {"points", pts}, {"eigenvalues", eig}, {"stable", p.stability.stable}});
   }
   j["summary"] = {{"steps", b.summary.steps}, {"rejected", b.summary.rejected}, {"time_ms", b.summary.time_ms},
                   {"report", b.summary.brief_report()}};
@@ -66,7 +70,7 @@ void print_branch(std::ostream& os, const Branch& b) {
     os << "  " << (e.direction == Direction::up ? "up end:   " : "down end: ") << event_kind_name(e.event.kind) << " at "
        << p << " = " << num(e.event.value, 15) << " (located to " << num(e.event.bracket, 2) << ")";
     if (!e.event.detail.empty()) os << "; " << e.event.detail;
-    os << "; beyond: " << (e.event.next ? e.event.next->str() : std::string("not named")) << '\n';
+    os << "; beyond: " << (e.event.next ? e.event.next->str() : e.event.beyond_no_contact ? std::string("NM") : std::string("not named")) << '\n';
   }
   for (const Event& e : b.events)
     if (!is_terminal(e.kind))

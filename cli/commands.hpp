@@ -22,5 +22,6 @@ std::unique_ptr<Command> add_continue(CLI::App& app);
 std::unique_ptr<Command> add_atlas(CLI::App& app);
 std::unique_ptr<Command> add_sweep(CLI::App& app);
 std::unique_ptr<Command> add_regions(CLI::App& app);
+std::unique_ptr<Command> add_sliding(CLI::App& app);
 
 }  // namespace stickslip::cli

@@ -7,6 +7,7 @@
 
 #include "branch_output.hpp"
 #include "commands.hpp"
+#include "no_contact_output.hpp"
 #include "numbers.hpp"
 #include "output.hpp"
 #include "output_file.hpp"
@@ -56,6 +57,8 @@ class Continue : public Command {
       (to_ > from_ ? o.upper_bound : o.lower_bound) = to_;
     }
     o.corrector = solver_ == "ceres" ? SolverKind::ceres : SolverKind::newton;
+    if (structure_ == "NM")
+      return continue_no_contact_command(scene, scene_.json(), param, from_, o.lower_bound, o.upper_bound, o.tolerance, guess_, periods_);
     const Structure s = Structure::parse(structure_, periods_);
     SolveOptions seed;
     seed.solver = o.corrector;

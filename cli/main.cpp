@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   commands.push_back(add_atlas(app));
   commands.push_back(add_sweep(app));
   commands.push_back(add_regions(app));
+  commands.push_back(add_sliding(app));
   // A first word that is no command: name it and the commands (CLI11 would only say one is required).
   std::string names;
   bool known = false;

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "commands.hpp"
+#include "no_contact_output.hpp"
 #include "numbers.hpp"
 #include "output.hpp"
 #include "progress.hpp"
@@ -67,6 +68,8 @@ class Solve : public Command {
     if (text.empty() && scene.structure) text = *scene.structure;
     if (text.empty()) throw InputError("solve: --structure is required (e.g. --structure 201), or [orbit] structure in the scene");
     const int N = sub_->count("--periods") ? periods_ : scene.periods;
+    if (text == "NM") return solve_no_contact_command(scene, scene_.json(), guess_, N);
+    if (text == "sliding") return solve_sliding_command(scene, scene_.json());
     const Structure s = Structure::parse(text, N);
     SolveOptions so;
     so.solver = solver_ == "ceres" ? SolverKind::ceres : SolverKind::newton;
@@ -92,6 +95,8 @@ class Solve : public Command {
       j["structure"] = s.str();
       j["structure_as_given"] = s.word();
       j["periods"] = s.periods();
+      j["autonomous"] = p.A0 == 0.0;
+      if (o.status != OrbitStatus::not_converged) j["period"] = o.period;
       j["parameters"] = to_json(p);
       j["flows"] = flows_json(p);
       j["admissible"] = o.ok();
@@ -99,8 +104,9 @@ class Solve : public Command {
       j["points"] = nlohmann::json::array();
       for (const OrbitPoint& q : o.points)
         j["points"].push_back({{"map", q.map}, {"x", q.x}, {"phase", reduced_phase(q.phase)}, {"duration", q.duration},
-                               {"F1", q.F1}, {"F2", q.F2}});
+                               {"t", q.phase / p.omega}, {"F1", q.F1}, {"F2", q.F2}});
       j["eigenvalues"] = o.status == OrbitStatus::not_converged ? nlohmann::json::array() : stability_json(o.stability);
+      if (o.stability.trivial) j["trivial_multiplier"] = *o.stability.trivial;
       j["stable"] = o.status != OrbitStatus::not_converged && o.stability.stable;
       j["bifurcation_tests"] = {{"saddle_node", o.stability.saddle_node},
                                 {"period_doubling", o.stability.period_doubling},
@@ -123,7 +129,7 @@ class Solve : public Command {
       print_text(s, p, o);
     }
     if (!o.ok()) {
-      std::cerr << "stickslip solve: no admissible orbit of " << s.str() << " at omega = " << num(p.omega) << ": " << why
+      std::cerr << "stickslip solve: no admissible orbit of " << s.str() << (p.A0 == 0.0 ? " at V = " + num(p.V) : " at omega = " + num(p.omega)) << ": " << why
                 << '\n';
       return 1;
     }
@@ -131,6 +137,45 @@ class Solve : public Command {
   }
 
  private:
+  // Forced orbits by phase Ωt (the paper's); unforced ones by time, since Ω means nothing there.
+  static void print_points(const Parameters& p, const Orbit& o) {
+    const bool unforced = p.A0 == 0.0;
+    std::cout << (unforced ? "switching points (application order; t from the first point; duration in time):\n"
+                           : "switching points (application order; phase = Ωt mod 2π; duration in phase):\n")
+              << (unforced ? "  map            x              t       duration             F1             F2\n"
+                           : "  map            x          phase       duration             F1             F2\n");
+    for (const OrbitPoint& q : o.points) {
+      const double at = unforced ? q.phase / p.omega : reduced_phase(q.phase);
+      const double length = unforced ? q.duration / p.omega : q.duration;
+      std::cout << "  " << map_name(q.map) << "  " << fixed(q.x, 10, 15) << fixed(at, 10, 15) << fixed(length, 8, 15)
+                << fixed(q.F1, 6, 15) << fixed(q.F2, 6, 15) << '\n';
+    }
+    std::cout << "period T = " << num(o.period, 12) << (unforced ? " (unforced: an unknown of the equations)" : " (2πN/Ω)")
+              << '\n';
+  }
+
+  static void print_stability(const Stability& st) {
+    if (st.trivial) {
+      // Autonomous: one deciding multiplier; the time shift's 1 is reported apart.
+      const double mu = st.eigenvalues[0].real();
+      std::cout << "Floquet multiplier: " << num(mu, 8) << (mu == 0.0 ? " (a stick forces 0)" : "")
+                << "; trivial multiplier of the time shift: " << num(*st.trivial, 12) << '\n'
+                << "bifurcation tests: 1-μ = " << num(st.saddle_node, 6) << " (saddle-node), 1+μ = "
+                << num(st.period_doubling, 6) << " (period doubling)\n";
+      return;
+    }
+    std::cout << "eigenvalues of DP: ";
+    for (int i = 0; i < 2; ++i) {
+      const auto l = st.eigenvalues[i];
+      std::cout << (i ? ", " : "") << num(l.real(), 8);
+      if (l.imag() != 0.0) std::cout << (l.imag() > 0 ? " + " : " - ") << num(std::abs(l.imag()), 8) << "i";
+    }
+    std::cout << "  (|λ|max = " << num(st.spectral_radius, 6) << ")\n"
+              << "bifurcation tests: det-tr+1 = " << num(st.saddle_node, 6) << " (saddle-node), det+tr+1 = "
+              << num(st.period_doubling, 6) << " (period doubling), det-1 = " << num(st.neimark_sacker, 6)
+              << " (Neimark-Sacker)\n";
+  }
+
   void print_text(const Structure& s, const Parameters& p, const Orbit& o) const {
     std::cout << "structure " << s.str() << " (as given " << s.word() << "), N = " << s.periods() << ": "
               << status_name(o.status);
@@ -148,22 +193,8 @@ class Solve : public Command {
     std::cout << "seed: " << seed_kind_name(o.seed) << " (" << o.seed_detail << ")\n";
     for (const std::string& a : o.attempts) std::cout << "  tried: " << a << '\n';
     std::cout << "solver: " << solver_ << ", " << o.solver.brief_report() << "; " << fixed(o.time_ms, 2) << " ms\n";
-    std::cout << "switching points (application order; phase = Ωt mod 2π; duration in phase):\n"
-              << "  map            x          phase       duration             F1             F2\n";
-    for (const OrbitPoint& q : o.points)
-      std::cout << "  " << map_name(q.map) << "  " << fixed(q.x, 10, 15) << fixed(reduced_phase(q.phase), 10, 15)
-                << fixed(q.duration, 8, 15) << fixed(q.F1, 6, 15) << fixed(q.F2, 6, 15) << '\n';
-    const Stability& st = o.stability;
-    std::cout << "eigenvalues of DP: ";
-    for (int i = 0; i < 2; ++i) {
-      const auto l = st.eigenvalues[i];
-      std::cout << (i ? ", " : "") << num(l.real(), 8);
-      if (l.imag() != 0.0) std::cout << (l.imag() > 0 ? " + " : " - ") << num(std::abs(l.imag()), 8) << "i";
-    }
-    std::cout << "  (|λ|max = " << num(st.spectral_radius, 6) << ")\n"
-              << "bifurcation tests: det-tr+1 = " << num(st.saddle_node, 6) << " (saddle-node), det+tr+1 = "
-              << num(st.period_doubling, 6) << " (period doubling), det-1 = " << num(st.neimark_sacker, 6)
-              << " (Neimark-Sacker)\n";
+    print_points(p, o);
+    print_stability(o.stability);
     std::size_t met = 0;
     for (const auto& c : o.admissibility.checks) met += c.ok;
     std::cout << "admissibility: " << met << " of " << o.admissibility.checks.size() << " conditions met";

@@ -6,7 +6,8 @@ add_library(stickslip_physics
   force_criteria.cpp
   flight_map.cpp
   stick_map.cpp
-  simulator.cpp)
+  simulator.cpp
+  sliding.cpp)
 add_library(stickslip::physics ALIAS stickslip_physics)
 target_include_directories(stickslip_physics PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

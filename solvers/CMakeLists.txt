@@ -11,7 +11,11 @@ add_library(stickslip_solvers
   atlas.cpp
   sweep.cpp
   event_curve.cpp
-  regions.cpp)
+  regions.cpp
+  sliding_branch.cpp
+  no_contact.cpp
+  no_contact_branch.cpp
+  self_excited_atlas.cpp)
 add_library(stickslip::solvers ALIAS stickslip_solvers)
 target_include_directories(stickslip_solvers PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

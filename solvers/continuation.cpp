@@ -78,12 +78,10 @@ class BranchCurve final : public WeightedCurve {
   BranchCurve(const EquationSystem& sys, const ContinuationOptions& o)
       : sys_(sys), param_(o.param), lower_(o.lower_bound), upper_(o.upper_bound), monitor_(sys.structure()) {
     const std::size_t n = sys.maps();
-    w_.resize(static_cast<Eigen::Index>(2 * n + 1));
-    for (std::size_t k = 0; k < n; ++k) {
-      w_[2 * k] = sys.displacement_scale();
-      w_[2 * k + 1] = 1.0;
-    }
-    w_[2 * n] = std::max(std::abs(sys.parameters().get(o.param)), 1.0);
+    const auto m = static_cast<Eigen::Index>(sys.size());
+    w_.setOnes(m + 1);  // phases, and an autonomous orbit's phase length Θ, in their own units
+    for (std::size_t k = 0; k < n; ++k) w_[2 * k] = sys.displacement_scale();
+    w_[m] = std::max(std::abs(sys.parameters().get(o.param)), 1.0);
     functions_ = monitor_.functions();
     functions_.push_back(event_function(sys.structure(), EventKind::range_end, 0, "the lower bound"));
     functions_.push_back(event_function(sys.structure(), EventKind::range_end, 0, "the upper bound"));
@@ -111,6 +109,12 @@ class BranchCurve final : public WeightedCurve {
     return true;
   }
   const EquationSystem& system() const { return sys_; }
+  // The period in time of unknowns u at parameter value λ.
+  double period(double lambda, const Eigen::VectorXd& u) const {
+    const double omega = param_ == Param::omega ? lambda : sys_.parameters().omega;
+    const double theta = sys_.autonomous() ? u[u.size() - 1] : 2.0 * M_PI * sys_.structure().periods();
+    return theta / omega;
+  }
   Stability stability_at(const Eigen::VectorXd& zeta) {
     at(lambda(zeta));
     return stability(sys_, unknowns(zeta));
@@ -246,6 +250,7 @@ void Trace::record_end(double s) {
     }
   }
   points_.push_back(BranchPoint{end_.event.value, end_.event.unknowns, st});
+  points_.back().period = c_.period(points_.back().value, points_.back().unknowns);
   events_.push_back(end_.event);
 }
 
@@ -306,6 +311,7 @@ Control Trace::on_step(const ArcStep& st) {
   }
   if (end_if_inadmissible(st)) return Control::stop;
   points_.push_back(BranchPoint{c_.lambda(st.zeta), c_.unknowns(st.zeta), st_new_});
+  points_.back().period = c_.period(points_.back().value, points_.back().unknowns);
   zeta_ = st.zeta;
   t_ = st.tangent;
   g_ = g_new_;
@@ -446,6 +452,7 @@ void Trace::record_passed_bifurcations(const std::vector<Located>& found, const 
     e.direction = sign_;
     events_.push_back(e);
     points_.push_back(BranchPoint{lam, e.unknowns, sl, true});  // the branch passes through it
+    points_.back().period = c_.period(lam, e.unknowns);
   }
 }
 
@@ -551,7 +558,8 @@ Branch continue_from(const EquationSystem& sys0, const Eigen::VectorXd& u0, cons
   std::vector<BranchPoint> down, up;
   std::vector<Event> ev_down, ev_up;
   curve.at(lambda0);
-  const BranchPoint start{lambda0, u0, stability(curve.system(), u0)};
+  BranchPoint start{lambda0, u0, stability(curve.system(), u0)};
+  start.period = curve.period(lambda0, u0);
   if (o.direction != Direction::up) br.ends.push_back(Trace(curve, tr, o, Direction::down, down, ev_down).run(zeta0, -t, br.summary));
   const bool stopped = !br.ends.empty() && br.ends.back().cause == BranchEndCause::observer;
   if (o.direction != Direction::down && !stopped) br.ends.push_back(Trace(curve, tr, o, Direction::up, up, ev_up).run(zeta0, t, br.summary));
@@ -572,6 +580,10 @@ Branch continue_branch(const Structure& s, const Parameters& p, double from, con
   std::string why;
   if (!o.is_valid(&why)) throw InputError(why);
   if (!std::isfinite(from)) throw InputError("continue: the start value --from must be finite");
+  if (p.A0 == 0.0 && (o.param == Param::omega || o.param == Param::A0))
+    throw InputError("continue: --param " + std::string(param_name(o.param)) +
+                     " on an unforced scene (A0 = 0): " + (o.param == Param::omega ? "Omega plays no role there" : "a forced orbit needs a time origin the unforced one does not have") +
+                     "; continue in V, s, vs, d, c, ...");
   Parameters q = p;
   q.set(o.param, from);
   q.validate();

@@ -81,6 +81,9 @@ EventFunction event_function(const Structure& s, EventKind kind, std::size_t whe
   if (kind != EventKind::range_end && kind != EventKind::fold && kind != EventKind::saddle_node &&
       kind != EventKind::neimark_sacker)
     f.next = structure_beyond(s, kind, where, at_end, beta);
+  if ((kind == EventKind::stick_vanishing || kind == EventKind::flight_vanishing) && !f.next && s.size() == 2 && s.map(where) == 0 &&
+      s.map(where + 1) != 0)
+    f.beyond_no_contact = true;
   return f;
 }
 
@@ -261,6 +264,13 @@ std::optional<std::pair<Structure, Eigen::VectorXd>> orbit_beyond(const Equation
       break;
     }
     default: return std::nullopt;
+  }
+  if (sys.autonomous() && v[1] != 0.0) {
+    // Point 0 was dropped: the next point becomes the time origin (φ_0 = 0 again) and the period's
+    // phase length Θ keeps the last map's length.
+    const double shift = v[1];
+    for (Eigen::Index j = 1; j < v.size(); j += 2) v[j] -= shift;
+    v[v.size() - 1] -= shift;
   }
   return std::make_pair(*e.next, v);
 }

@@ -1,4 +1,5 @@
 #include "stickslip/solve.hpp"
+#include "stickslip/sliding.hpp"
 
 #include <sstream>
 
@@ -105,6 +106,7 @@ Orbit describe_orbit(const EquationSystem& sys, const Eigen::VectorXd& u) {
   o.params = sys.parameters();
   o.unknowns = u;
   o.residual = sys.residual_norm(u);
+  o.period = sys.period(u);
   for (std::size_t k = 0; k < sys.maps(); ++k) {
     const Eigen::Vector2d pt = sys.point(u, k);
     const BoundaryForces f = boundary_forces(o.params, pt[0], pt[1]);
@@ -123,6 +125,7 @@ Orbit solve(const Structure& s, const Parameters& p, const SolveOptions& options
   const auto t0 = std::chrono::steady_clock::now();
   std::string why;
   if (!options.is_valid(&why)) throw InputError(why);
+  if (auto nothing = nothing_self_excites(p)) throw InputError(*nothing);
   const EquationSystem sys(s, p);
   Orbit best;
   best.structure = s;

@@ -5,7 +5,8 @@ add_library(stickslip_structures
   equation_system.cpp
   shooting.cpp
   admissibility.cpp
-  rewrite.cpp)
+  rewrite.cpp
+  no_contact_system.cpp)
 add_library(stickslip::structures ALIAS stickslip_structures)
 target_include_directories(stickslip_structures PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

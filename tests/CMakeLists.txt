@@ -18,6 +18,7 @@ target_link_libraries(test_flow PRIVATE Ceres::ceres)
 stickslip_test(test_maps)
 stickslip_test(test_grammar)
 stickslip_test(test_simulator)
+stickslip_test(test_self_excited)
 
 # The parser's libFuzzer target, built with Debian's clang and run for a fixed time by ctest.
 find_program(STICKSLIP_CLANGXX NAMES clang++-14 clang++)

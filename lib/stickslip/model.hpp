@@ -105,6 +105,31 @@ struct DomainModel {
     friction_with_slope(y, slope);
     return slope;
   }
+  // b_α and its first three derivatives in y at velocity y (w ≠ 0): what steady sliding's
+  // linearisation (the slope) and its first Lyapunov coefficient (the third derivative) need.
+  // With g(u) the law's shape, u = |w|/vs and σ = sign w: dⁿb/dyⁿ = (s − b) σⁿ g⁽ⁿ⁾(u) / vsⁿ.
+  void friction_derivatives(double y, double out[4]) const {
+    out[0] = scalar(b);
+    out[1] = out[2] = out[3] = 0.0;
+    if (law == SlipLaw::coulomb) return;
+    const double w = y - V, sigma = w >= 0.0 ? 1.0 : -1.0, ds = s - b, u = std::abs(w) / vs;
+    double g[4];
+    if (law == SlipLaw::rational) {
+      const double q = 1.0 / (1.0 + u);
+      g[0] = q, g[1] = -q * q, g[2] = 2.0 * q * q * q, g[3] = -6.0 * q * q * q * q;
+    } else {  // g = exp(-h), h = u^δ: g' = -h' g, g'' = (h'² - h'') g, g''' = (-h'³ + 3h'h'' - h''') g
+      const double h = std::pow(u, delta), h1 = delta * std::pow(u, delta - 1.0),
+                   h2 = delta * (delta - 1.0) * std::pow(u, delta - 2.0),
+                   h3 = delta * (delta - 1.0) * (delta - 2.0) * std::pow(u, delta - 3.0);
+      const double e = std::exp(-h);
+      g[0] = e, g[1] = -h1 * e, g[2] = (h1 * h1 - h2) * e, g[3] = (-h1 * h1 * h1 + 3.0 * h1 * h2 - h3) * e;
+    }
+    double scale = 1.0;
+    for (int n = 0; n < 4; ++n) {
+      out[n] = (n == 0 ? scalar(b) : 0.0) + ds * scale * g[n];
+      scale *= sigma / vs;
+    }
+  }
   // b_α(y), db_α/dy and ∂b_α/∂(b_α, s_α, vs, δ) from one evaluation of the law (double only: the
   // numeric flow's parameter sensitivities).
   double friction_terms(double y, double& slope, double g[4]) const {

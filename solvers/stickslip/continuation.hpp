@@ -38,6 +38,7 @@ struct BranchPoint {
   Eigen::VectorXd unknowns;
   Stability stability;
   bool bifurcation = false;  // a local bifurcation located on the branch (fold, PD, SN, NS)
+  double period = 0.0;       // in time: 2πN/Ω, or an unforced orbit's Θ/Ω
 };
 
 struct ContinuationOptions {

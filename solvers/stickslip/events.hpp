@@ -60,6 +60,9 @@ struct EventFunction {
   bool at_end = false;    // a grazing at the flight's end point (its arrival), not inside
   int beta = 0;           // for the inadmissible kinds: the domain whose force reaches zero
   std::optional<Structure> next;  // the structure beyond the zero, when a rewrite names one
+  // A vanishing map that leaves one lone flight: beyond, the flight no longer reaches y = V and
+  // the orbit is NM (no_contact.hpp), which is no word of the grammar.
+  bool beyond_no_contact = false;
   Trigger trigger = Trigger::falling;
 
   // The one trigger rule: whether the function has a zero between consecutive values `before`

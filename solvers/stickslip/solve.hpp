@@ -63,6 +63,7 @@ struct Orbit {
   Eigen::VectorXd unknowns;
   std::vector<OrbitPoint> points;
   double residual = 0.0;
+  double period = 0.0;  // in time: 2πN/Ω, or (unforced) the unknown sum of the durations / Ω
   SolverSummary solver;
   Admissibility admissibility;
   Stability stability;

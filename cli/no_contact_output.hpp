@@ -1,0 +1,27 @@
+// The NM and sliding structures on the solve and continue commands (MODELS.md: both are
+// structures like any other): their text and JSON reports.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "scene.hpp"
+#include "stickslip/no_contact.hpp"
+#include "stickslip/sliding_branch.hpp"
+
+namespace stickslip::cli {
+
+nlohmann::json no_contact_json(const NoContactOrbit& o, const Parameters& p);
+nlohmann::json sliding_json(const SteadySliding& e);
+
+// solve --structure NM; exit 0 found, 1 not found (with the reason on stderr).
+int solve_no_contact_command(const Scene& scene, bool json, const std::vector<double>& guess, int periods);
+// solve --structure sliding (and `stickslip sliding` without --param).
+int solve_sliding_command(const Scene& scene, bool json);
+// continue --structure NM.
+int continue_no_contact_command(const Scene& scene, bool json, Param param, double from, std::optional<double> lower,
+                                std::optional<double> upper, double tol, const std::vector<double>& guess, int periods);
+
+}  // namespace stickslip::cli

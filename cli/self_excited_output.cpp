@@ -1,0 +1,173 @@
+#include "self_excited_output.hpp"
+
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "branch_output.hpp"
+#include "no_contact_output.hpp"
+#include "numbers.hpp"
+#include "output.hpp"
+#include "output_file.hpp"
+#include "plot.hpp"
+#include "progress.hpp"
+
+namespace stickslip::cli {
+
+namespace {
+
+// One curve of the figure: (value, amplitude, period) rows split where the stability changes.
+struct Curve {
+  std::string label;
+  std::vector<std::vector<double>> rows;  // value, amplitude, period, stable
+};
+
+Curve sliding_curve(const SlidingBranch& b) {
+  Curve c{"steady sliding", {}};
+  for (const SlidingPoint& q : b.points)
+    if (q.sliding) c.rows.push_back({q.value, 0.0, NAN, q.sliding->stable ? 1.0 : 0.0});
+  return c;
+}
+
+Curve cycle_curve(const NoContactBranch& b) {
+  Curve c{"NM (pure slip)", {}};
+  for (const NoContactPoint& q : b.points)
+    c.rows.push_back({q.value, q.orbit.displacement_amplitude, q.orbit.period, q.orbit.stability.stable ? 1.0 : 0.0});
+  return c;
+}
+
+Curve stick_slip_curve(const Branch& b) {
+  Curve c{"stick-slip " + b.structure.str(), {}};
+  for (const BranchPoint& q : b.points) {
+    Parameters p = b.params;
+    p.set(b.param, q.value);
+    c.rows.push_back({q.value, displacement_amplitude(b.structure, p, q.unknowns), q.period, q.stability.stable ? 1.0 : 0.0});
+  }
+  return c;
+}
+
+std::vector<Curve> curves(const SelfExcitedAtlas& a) {
+  std::vector<Curve> cs{sliding_curve(a.sliding)};
+  for (const NoContactBranch& b : a.cycles) cs.push_back(cycle_curve(b));
+  for (const Branch& b : a.stick_slip) cs.push_back(stick_slip_curve(b));
+  return cs;
+}
+
+// Stable and unstable stretches as separate data blocks (gnuplot breaks lines at blank rows:
+// a row of NaNs does the same here).
+std::string draw(const std::string& path, const std::vector<Curve>& cs, const std::string& param) {
+  std::vector<PlotData> data;
+  std::ostringstream amp, per;
+  const char* colors[] = {"#000000", "#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e"};
+  for (std::size_t i = 0; i < cs.size(); ++i) {
+    bool titled = false;  // one legend entry per curve, on its first drawn block
+    for (int stable = 1; stable >= 0; --stable) {
+      PlotData d{"curve" + std::to_string(i) + (stable ? "s" : "u") + ".dat", {}};
+      for (std::size_t r = 0; r < cs[i].rows.size(); ++r) {
+        const bool here = (cs[i].rows[r][3] == 1.0) == (stable == 1);
+        const bool next = r + 1 < cs[i].rows.size() && (cs[i].rows[r + 1][3] == 1.0) == (stable == 1);
+        if (here || next) d.rows.push_back(cs[i].rows[r]);
+        else if (!d.rows.empty() && std::isfinite(d.rows.back()[0])) d.rows.push_back({NAN, NAN, NAN, NAN});
+      }
+      if (d.rows.empty()) continue;
+      const std::string style = std::string(" with lines lw 2 lc rgb '") + colors[i % 6] + "' dt " + (stable ? "1" : "2");
+      const std::string title = titled ? "''" : gnuplot_quote(cs[i].label);
+      titled = true;
+      amp << (amp.tellp() ? ", " : "plot ") << "'" << d.name << "' using 1:2" << style << " title " << title;
+      if (i > 0) per << (per.tellp() ? ", " : "plot ") << "'" << d.name << "' using 1:3" << style << " notitle";
+      data.push_back(std::move(d));
+    }
+  }
+  std::ostringstream script;
+  script << "set terminal pngcairo size 900,900 font ',11'\n"
+         << gnuplot_output() << "set datafile missing 'nan'\nset multiplot layout 2,1\n"
+         << "set title 'Self-excited stick-slip: amplitude and period against " << param << " (solid stable, dashed unstable)'\n"
+         << "set xlabel '" << param << "'\nset ylabel 'displacement amplitude'\nset key top right\n"
+         << amp.str() << "\nunset title\nset ylabel 'period T'\n" << per.str() << "\nunset multiplot\n";
+  return run_gnuplot(script.str(), data, path);
+}
+
+void print(const SelfExcitedAtlas& a, const std::string& param) {
+  std::cout << "steady sliding over " << param << " in [" << num(a.sliding.points.front().value, 10) << ", "
+            << num(a.sliding.points.back().value, 10) << "] (" << a.sliding.points.size() << " values)\n";
+  for (const SlidingEvent& e : a.sliding.events)
+    std::cout << "  " << sliding_event_name(e.kind) << " at " << param << " = " << num(e.value, 15) << "; " << e.detail
+              << (e.beyond.empty() ? "" : "; beyond: " + e.beyond) << '\n';
+  for (const NoContactBranch& b : a.cycles) {
+    std::cout << "NM (pure-slip cycle, domain " << b.domain << ") on [" << num(b.points.front().value, 12) << ", "
+              << num(b.points.back().value, 12) << "], " << (b.points[b.points.size() / 2].orbit.stability.stable ? "stable" : "unstable")
+              << ", period " << num(b.points.front().orbit.period, 8) << " .. " << num(b.points.back().orbit.period, 8) << '\n';
+    for (const NoContactEnd& e : b.ends)
+      std::cout << "  " << no_contact_end_name(e.kind) << " at " << param << " = " << num(e.value, 15) << " (located to "
+                << num(e.bracket, 2) << "); " << e.detail << (e.beyond.empty() ? "" : "; beyond: " + e.beyond) << '\n';
+  }
+  for (std::size_t i = 0; i < a.stick_slip.size(); ++i) {
+    const Branch& b = a.stick_slip[i];
+    std::cout << "stick-slip " << b.structure.str() << " (" << a.origins[i] << "), period " << num(b.points.front().period, 8) << " .. "
+              << num(b.points.back().period, 8) << ":\n";
+    std::ostringstream os;
+    print_branch(os, b);
+    std::cout << os.str();
+  }
+  for (const std::string& n : a.notes) std::cout << "note: " << n << '\n';
+}
+
+nlohmann::json atlas_json(const SelfExcitedAtlas& a, const Parameters& p, const std::string& param) {
+  nlohmann::json j;
+  j["param"] = param;
+  j["parameters"] = to_json(p);
+  j["flows"] = flows_json(p);
+  j["sliding"] = {{"events", nlohmann::json::array()}, {"points", nlohmann::json::array()}};
+  for (const SlidingEvent& e : a.sliding.events)
+    j["sliding"]["events"].push_back({{"kind", sliding_event_name(e.kind)}, {"value", e.value}, {"bracket", e.bracket},
+                                      {"subcritical", e.subcritical}, {"beyond", e.beyond}, {"at", sliding_json(e.at)}});
+  for (const SlidingPoint& q : a.sliding.points)
+    if (q.sliding) j["sliding"]["points"].push_back({{"value", q.value}, {"x", q.sliding->x}, {"stable", q.sliding->stable}});
+  j["NM"] = nlohmann::json::array();
+  for (const NoContactBranch& b : a.cycles) {
+    nlohmann::json bj{{"domain", b.domain}, {"ends", nlohmann::json::array()}, {"points", nlohmann::json::array()}};
+    for (const NoContactEnd& e : b.ends)
+      bj["ends"].push_back({{"kind", no_contact_end_name(e.kind)}, {"value", e.value}, {"bracket", e.bracket}, {"beyond", e.beyond}, {"detail", e.detail}});
+    for (const NoContactPoint& q : b.points) {
+      nlohmann::json pj = no_contact_json(q.orbit, p);
+      pj["value"] = q.value;
+      bj["points"].push_back(pj);
+    }
+    j["NM"].push_back(bj);
+  }
+  j["stick_slip"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < a.stick_slip.size(); ++i) {
+    nlohmann::json bj = branch_json(a.stick_slip[i]);
+    bj["origin"] = a.origins[i];
+    j["stick_slip"].push_back(bj);
+  }
+  j["notes"] = a.notes;
+  return j;
+}
+
+}  // namespace
+
+int self_excited_atlas_command(const Scene& scene, bool json, const SelfExcitedOptions& options, const std::string& plot_dir) {
+  SelfExcitedOptions o = options;
+  ProgressReport progress("atlas");
+  o.progress = progress.callback();
+  const SelfExcitedAtlas a = map_self_excited(scene.params, o);
+  progress.finish();
+  if (a.stopped || interrupted()) return report_interrupted("atlas", "while mapping the self-excited diagram");
+  const std::string param(param_name(o.param));
+  if (!plot_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(plot_dir, ec);
+    if (ec) throw OutputError("cannot write " + plot_dir + ": " + ec.message());
+    const std::string why = draw((std::filesystem::path(plot_dir) / "diagram.png").string(), curves(a), param);
+    if (!why.empty()) {
+      std::cerr << "stickslip atlas: --plot " << plot_dir << ": " << why << '\n';
+      return 1;
+    }
+  }
+  if (json) std::cout << atlas_json(a, scene.params, param).dump(2) << '\n';
+  else print(a, param);
+  return 0;
+}
+
+}  // namespace stickslip::cli

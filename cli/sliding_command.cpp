@@ -1,0 +1,102 @@
+// stickslip sliding: steady sliding of an unforced scene, its eigenvalues and stability, and with
+// --param its branch with the Hopf points located (the NM cycle born there) and their criticality.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "no_contact_output.hpp"
+#include "numbers.hpp"
+#include "output.hpp"
+#include "progress.hpp"
+#include "scene.hpp"
+#include "stickslip/error.hpp"
+#include "stickslip/sliding_branch.hpp"
+
+namespace stickslip::cli {
+
+namespace {
+
+class Sliding : public Command {
+ public:
+  explicit Sliding(CLI::App& app) {
+    sub_ = app.add_subcommand("sliding", "steady sliding of an unforced scene (A0 = 0): equilibrium, eigenvalues, Hopf points");
+    scene_.add_to(*sub_);
+    sub_->add_option("--param", param_, "continue it in this parameter: " + param_names());
+    add_number(*sub_, "--from", from_, "start value of --param");
+    add_number(*sub_, "--to", to_, "end value of --param");
+    add_integer(*sub_, "--points", points_, "evaluated values of --param, ends included (default 401)");
+    add_number(*sub_, "--tol", tol_, "event location tolerance in the parameter (default 1e-10)");
+  }
+
+  int run() override {
+    if (!sub_->parsed()) return -1;
+    if (param_.empty()) return one_point();
+    if (!sub_->count("--from") || !sub_->count("--to")) throw InputError("sliding: --param needs --from and --to");
+    SlidingOptions o;
+    o.param = parameter_option("sliding", "--param", param_);
+    o.from = from_;
+    o.to = to_;
+    o.points = points_;
+    o.tolerance = tol_;
+    const Scene scene = scene_.resolve("sliding", {{o.param, "--param " + param_}});
+    ProgressReport progress("sliding");
+    o.progress = progress.callback();
+    const SlidingBranch br = continue_sliding(scene.params, o);
+    progress.finish();
+    if (br.end == SlidingEnd::observer) return report_interrupted("sliding", "after " + std::to_string(br.points.size()) + " values");
+    print(scene.params, br);
+    return 0;
+  }
+
+ private:
+  int one_point() const { return solve_sliding_command(scene_.resolve("sliding"), scene_.json()); }
+
+  void print(const Parameters& p, const SlidingBranch& br) const {
+    const std::string name(param_name(br.param));
+    if (scene_.json()) {
+      nlohmann::json j;
+      j["structure"] = "sliding";
+      j["param"] = name;
+      j["parameters"] = to_json(p);
+      j["spacing"] = br.spacing;
+      j["events"] = nlohmann::json::array();
+      for (const SlidingEvent& e : br.events)
+        j["events"].push_back({{"kind", sliding_event_name(e.kind)}, {"value", e.value}, {"bracket", e.bracket},
+                               {"subcritical", e.subcritical}, {"beyond", e.beyond}, {"detail", e.detail}, {"at", sliding_json(e.at)}});
+      j["points"] = nlohmann::json::array();
+      for (const SlidingPoint& q : br.points)
+        j["points"].push_back(q.sliding ? nlohmann::json{{"value", q.value}, {"sliding", sliding_json(*q.sliding)}}
+                                        : nlohmann::json{{"value", q.value}, {"sliding", nullptr}});
+      std::cout << j.dump(2) << '\n';
+      return;
+    }
+    std::cout << "steady sliding in " << name << " from " << num(from_, 12) << " to " << num(to_, 12) << " (" << br.points.size()
+              << " values, spacing " << num(br.spacing, 4) << "; crossings closer than that can pair up unseen)\n"
+              << "parameters at the start: " << p.str() << '\n';
+    for (const SlidingEvent& e : br.events)
+      std::cout << "  " << sliding_event_name(e.kind) << " at " << name << " = " << num(e.value, 15) << " (located to "
+                << num(e.bracket, 2) << "); " << e.detail << (e.beyond.empty() ? "" : "; beyond: " + e.beyond) << '\n';
+    if (br.events.empty()) std::cout << "  no event in the range\n";
+    std::cout << "  " << name << "                x      damping    stability\n";
+    const std::size_t every = std::max<std::size_t>(1, br.points.size() / 10);
+    for (std::size_t i = 0; i < br.points.size(); i += every) {
+      const SlidingPoint& q = br.points[i];
+      std::cout << "  " << fixed(q.value, 8, 12);
+      if (q.sliding) std::cout << fixed(q.sliding->x, 8, 15) << fixed(q.sliding->damping, 6, 13) << "    " << (q.sliding->stable ? "stable" : "unstable") << '\n';
+      else std::cout << "    none\n";
+    }
+  }
+
+  CLI::App* sub_ = nullptr;
+  SceneOptions scene_;
+  std::string param_;
+  double from_ = 0.0, to_ = 0.0, tol_ = 1e-10;
+  int points_ = 401;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> add_sliding(CLI::App& app) { return std::make_unique<Sliding>(app); }
+
+}  // namespace stickslip::cli

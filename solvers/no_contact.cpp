@@ -1,0 +1,195 @@
+#include "stickslip/no_contact.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "stickslip/arclength.hpp"
+#include "stickslip/error.hpp"
+#include "stickslip/newton.hpp"
+#include "stickslip/sliding.hpp"
+
+namespace stickslip {
+
+namespace {
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+}  // namespace
+
+const char* no_contact_status_name(NoContactStatus s) {
+  switch (s) {
+    case NoContactStatus::found: return "found";
+    case NoContactStatus::touches: return "touches y = V";
+    case NoContactStatus::not_converged: return "not converged";
+  }
+  return "?";
+}
+
+const char* no_contact_end_name(NoContactEndKind k) {
+  switch (k) {
+    case NoContactEndKind::grazing: return "grazing";
+    case NoContactEndKind::hopf: return "Hopf";
+    case NoContactEndKind::fold: return "fold";
+    case NoContactEndKind::bound: return "range-end";
+    case NoContactEndKind::min_step: return "min-step";
+    case NoContactEndKind::corrector: return "corrector failure";
+    case NoContactEndKind::step_limit: return "step limit";
+    case NoContactEndKind::observer: return "stopped";
+  }
+  return "?";
+}
+
+bool NoContactOptions::is_valid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (domain != 0 && domain != 1 && domain != 2) return fail("NM: --domain = " + std::to_string(domain) + " must be 1 or 2");
+  if (periods < 1 || periods > 64) return fail("NM: --periods = " + std::to_string(periods) + " must be in [1, 64]");
+  if (guess && !guess->allFinite()) return fail("NM: the guess must be finite");
+  if (!(tolerance > 0.0)) return fail("NM: the tolerance must be > 0");
+  return true;
+}
+
+bool NoContactBranchOptions::is_valid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(tolerance > 0.0)) return fail("NM: the event tolerance must be > 0");
+  if (!(min_step > 0.0 && min_step <= initial_step && initial_step <= max_step)) return fail("NM: steps need 0 < min <= initial <= max");
+  if (max_steps < 1) return fail("NM: max_steps must be >= 1");
+  if (param == Param::A0 || param == Param::omega) {
+    // Ω is a fine parameter of a forced NM orbit; only an unforced one has none.
+  }
+  return true;
+}
+
+int no_contact_domain(const Parameters& p, const NoContactOptions& o) {
+  return o.domain != 0 ? o.domain : (p.V > 0.0 ? 2 : 1);
+}
+
+NoContactOrbit describe_no_contact(const NoContactSystem& sys, const Eigen::Vector2d& z) {
+  NoContactOrbit o;
+  o.domain = sys.domain();
+  o.z = z;
+  o.start = sys.start(z);
+  o.period = sys.period(z);
+  Eigen::Vector2d r;
+  sys.residual(z, r);
+  o.residual = r.cwiseAbs().maxCoeff();
+  const Eigen::Matrix2d M = sys.monodromy(z);
+  o.stability = stability_of(M);
+  if (sys.autonomous()) {
+    // The flow direction's multiplier is 1; the other is det M / 1 (Liouville), decided alone.
+    const auto& l = o.stability.eigenvalues;
+    const int trivial = std::abs(l[0] - 1.0) < std::abs(l[1] - 1.0) ? 0 : 1;
+    const double tr = l[trivial].real(), mu = M.determinant() / tr;
+    o.stability.eigenvalues = {std::complex<double>(mu), std::complex<double>(tr)};
+    o.stability.count = 1;
+    o.stability.trivial = tr;
+    o.stability.spectral_radius = std::abs(mu);
+    o.stability.stable = std::abs(mu) < 1.0;
+    o.stability.saddle_node = 1.0 - mu;
+    o.stability.period_doubling = 1.0 + mu;
+    o.stability.neimark_sacker = 1.0;
+  }
+  bool on_circle = true;
+  for (int i = 0; i < o.stability.count; ++i) on_circle = on_circle && std::abs(std::abs(o.stability.eigenvalues[i]) - 1.0) < 1e-9;
+  o.neutral = on_circle;
+  if (o.neutral) o.stability.stable = false;
+  o.closest = sys.closest_approach(z);
+  // Half the velocity range: sampled (it is only reported, never decided on).
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
+  for (int i = 0; i < 64; ++i) {
+    const Eigen::Vector2d q = sys.state_at(z, o.period * i / 64.0);
+    lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+  }
+  o.amplitude = 0.5 * (hi[1] - lo[1]);
+  o.displacement_amplitude = 0.5 * (hi[0] - lo[0]);
+  o.status = o.closest.g > 0.0 ? NoContactStatus::found : NoContactStatus::touches;
+  if (!o.ok())
+    o.reason = "the orbit of domain " + std::to_string(o.domain) + "'s flow reaches y = V (closest approach " + num(o.closest.g) +
+               " at t = " + num(o.closest.t) + "): it is no NM orbit";
+  return o;
+}
+
+namespace {
+
+// Seeds of an NM orbit when none is given.
+std::optional<Eigen::Vector2d> default_seed(const NoContactSystem& sys, std::string& why) {
+  const Parameters& p = sys.parameters();
+  if (sys.autonomous()) {
+    if (auto no = no_steady_sliding(p)) {
+      why = *no;
+      return std::nullopt;
+    }
+    const SteadySliding e = steady_sliding(p);
+    const double mu = -0.5 * e.damping;
+    if (!(e.stiffness > 0.0) || !(mu * e.lyapunov < 0.0)) {
+      why = "no seed: the Hopf normal form of steady sliding gives no cycle here (mu = " + num(mu) + ", l1 = " + num(e.lyapunov) +
+            "); give a guess (x0, T)";
+      return std::nullopt;
+    }
+    const double r = std::sqrt(-mu / e.lyapunov);  // velocity amplitude; displacement r/ω
+    return Eigen::Vector2d(e.x + r / e.frequency, kTwoPi / e.frequency);
+  }
+  // Forced: the strobe map of the domain's flow from rest at x = 0 iterated towards its attractor.
+  Eigen::Vector2d z(0.0, 0.0);
+  for (int i = 0; i < 200 && z.allFinite(); ++i) {
+    Eigen::Vector2d r;
+    sys.residual(z, r);
+    z += r;
+  }
+  if (!z.allFinite()) {
+    why = "no seed: the domain's flow escapes from rest";
+    return std::nullopt;
+  }
+  return z;
+}
+
+}  // namespace
+
+NoContactOrbit solve_no_contact(const Parameters& p, const NoContactOptions& o) {
+  std::string why;
+  if (!o.is_valid(&why)) throw InputError(why);
+  const NoContactSystem sys(p, no_contact_domain(p, o), o.periods);
+  NoContactOrbit out;
+  out.domain = sys.domain();
+  std::optional<Eigen::Vector2d> seed = o.guess ? o.guess : default_seed(sys, why);
+  if (!seed) {
+    out.reason = why;
+    return out;
+  }
+  Eigen::VectorXd z = *seed;
+  NewtonOptions no;
+  no.tolerance = o.tolerance;
+  const ResidualFunction F = [&](const Eigen::VectorXd& v, Eigen::VectorXd& r, Eigen::MatrixXd* J) {
+    Eigen::Vector2d rr;
+    Eigen::Matrix2d JJ;
+    sys.jacobian(Eigen::Vector2d(v[0], v[1]), rr, JJ);
+    r = rr;
+    if (J) *J = JJ;
+  };
+  const StepLimit positive_period = [&](const Eigen::VectorXd& v, const Eigen::VectorXd& dv) {
+    if (!sys.autonomous() || v[1] + dv[1] > 0.0) return 1.0;
+    return 0.5 * v[1] / std::abs(dv[1]);
+  };
+  const SolverSummary sum = newton_solve(F, z, no, positive_period);
+  if (!sum.converged()) {
+    out.solver = sum;
+    out.reason = "no NM orbit found from the seed: " + sum.brief_report();
+    return out;
+  }
+  out = describe_no_contact(sys, Eigen::Vector2d(z[0], z[1]));
+  out.solver = sum;
+  return out;
+}
+
+}  // namespace stickslip

@@ -1,0 +1,330 @@
+// Self-excited stick-slip (issue 11): unforced scenes (A0 = 0) whose period is an unknown, and
+// steady sliding with its Hopf point, each by an independent route: closed forms derived by hand,
+// and the simulator, which never uses the equation system.
+#define BOOST_TEST_MODULE self_excited
+#include <boost/test/unit_test.hpp>
+
+#include <cmath>
+#include <numbers>
+
+#include "stickslip/continuation.hpp"
+#include "stickslip/error.hpp"
+#include "stickslip/simulator.hpp"
+#include "stickslip/self_excited_atlas.hpp"
+#include "stickslip/sliding_branch.hpp"
+#include "stickslip/solve.hpp"
+
+using namespace stickslip;
+
+namespace {
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+// examples/self-excited/exponential-belt.toml: unit mass and spring, d = 0.05, b = 1, s = 1.5.
+Parameters belt(SlipLaw law = SlipLaw::exponential) {
+  Parameters p = Parameters::paper();
+  p.A0 = 0.0;
+  p.V = 1.0;
+  p.domain[0].d = p.domain[1].d = 0.05;
+  p.domain[0].c = p.domain[1].c = 1.0;
+  p.set(Param::b, 1.0);
+  p.set(Param::s, 1.5);
+  p.friction = law;
+  p.vs = 1.0;
+  return p;
+}
+
+// The undamped block of test_models (x'' + c x = -b_α, static S above kinetic B), unforced.
+Parameters undamped(double omega) {
+  Parameters p = Parameters::paper();
+  p.A0 = 0.0;
+  p.V = 1.0;
+  p.omega = omega;
+  p.domain[0].d = p.domain[1].d = 0.0;
+  p.domain[0].c = p.domain[1].c = 30.0;
+  p.set(Param::b, 10.0);
+  p.set(Param::s, 20.0);
+  return p;
+}
+}  // namespace
+
+// The cycle derived in test_models.cpp: stick from x = (2B - S)/c to S/c for 2(S - B)/(cV), then a
+// slip about B/c for (2π - 2ψ)/ω, ψ = atan2((S - B)/ω, V). Here Ω is not tuned to the period:
+// the period is an unknown, and the same orbit comes out for any Ω (which only sets the unit of
+// the phases).
+BOOST_AUTO_TEST_CASE(undamped_static_above_kinetic_cycle_is_an_unforced_orbit_with_its_closed_form_period) {
+  const double c = 30.0, V = 1.0, B = 10.0, S = 20.0, w = std::sqrt(c);
+  const double psi = std::atan2((S - B) / w, V);
+  const double t_stick = 2.0 * (S - B) / (c * V), t_slip = (kTwoPi - 2.0 * psi) / w;
+  for (double omega : {4.0, 1.0, 37.0}) {
+    const Orbit o = solve(Structure::parse("02"), undamped(omega));
+    BOOST_REQUIRE_MESSAGE(o.ok(), o.reason);
+    BOOST_TEST(std::abs(o.period - (t_stick + t_slip)) < 1e-10, "period " << o.period << " at Omega " << omega);
+    BOOST_REQUIRE(o.points.size() == 2u);
+    const OrbitPoint& stick = o.points[o.points[0].map == 0 ? 0 : 1];
+    const OrbitPoint& slip = o.points[o.points[0].map == 0 ? 1 : 0];
+    BOOST_TEST(stick.map == 0);
+    BOOST_TEST(slip.map == 2);
+    BOOST_TEST(std::abs(stick.x - (2.0 * B - S) / c) < 1e-10);
+    BOOST_TEST(std::abs(slip.x - S / c) < 1e-10);
+    BOOST_TEST(std::abs(stick.duration / omega - t_stick) < 1e-10);
+    BOOST_TEST(std::abs(slip.duration / omega - t_slip) < 1e-10);
+    // One deciding multiplier, which the stick makes 0; the time shift's 1 reported apart.
+    BOOST_TEST(o.stability.count == 1);
+    BOOST_TEST(std::abs(o.stability.eigenvalues[0]) < 1e-12);
+    BOOST_REQUIRE(o.stability.trivial.has_value());
+    BOOST_TEST(std::abs(*o.stability.trivial - 1.0) < 1e-9);
+    BOOST_TEST(o.stability.stable);
+  }
+}
+
+// The Stribeck block's stick-slip cycle (numeric flows in both domains) against the simulator.
+BOOST_AUTO_TEST_CASE(stribeck_stick_slip_cycle_is_the_simulated_one) {
+  const Parameters p = belt();
+  SolveOptions so;
+  so.use_simulation = false;  // the solver must not start from the simulator's answer
+  so.guess = Eigen::Vector2d(0.5, 0.0);
+  const Orbit o = solve(Structure::parse("20"), p, so);
+  BOOST_REQUIRE_MESSAGE(o.ok(), o.reason);
+  SimulateOptions sim;
+  sim.periods = 200.0;
+  const SimulationResult r = simulate(p, State{0.0, p.V, 0.0}, sim);
+  BOOST_REQUIRE(r.steady.kind == SteadyKind::periodic);
+  BOOST_REQUIRE(r.steady.points.size() == 2u);
+  double simulated_period = 0.0;
+  for (const SwitchingPoint& q : r.steady.points) {
+    simulated_period += q.duration / p.omega;
+    const auto& mine = o.points[q.map == 0 ? 0 : 1];
+    BOOST_TEST(mine.map == q.map);
+    BOOST_TEST(std::abs(mine.x - q.x) < 1e-8);
+  }
+  BOOST_TEST(std::abs(o.period - simulated_period) < 1e-8, o.period << " vs " << simulated_period);
+  BOOST_TEST(std::abs(o.points[1].x - 1.4) < 1e-12);  // the stick ends where -0.1 - x = s2 = -1.5
+}
+
+// Continued in the belt speed, the period stays the simulator's along the branch.
+BOOST_AUTO_TEST_CASE(unforced_branch_in_the_belt_speed_matches_the_simulator) {
+  const Parameters p = belt();
+  ContinuationOptions co;
+  co.param = Param::V;
+  co.lower_bound = 0.3;
+  co.upper_bound = 1.5;
+  const Branch b = continue_branch(Structure::parse("20"), p, 1.0, co);
+  BOOST_REQUIRE_MESSAGE(b.ok, b.reason);
+  BOOST_TEST(b.points.size() > 5u);
+  for (std::size_t i = 0; i < b.points.size(); i += std::max<std::size_t>(1, b.points.size() / 4)) {
+    const BranchPoint& q = b.points[i];
+    Parameters pv = p;
+    pv.V = q.value;
+    SimulateOptions sim;
+    sim.periods = 300.0;
+    const SimulationResult r = simulate(pv, State{0.0, pv.V, 0.0}, sim);
+    BOOST_REQUIRE(r.steady.kind == SteadyKind::periodic);
+    double T = 0.0;
+    for (const SwitchingPoint& s : r.steady.points) T += s.duration / pv.omega;
+    BOOST_TEST(std::abs(q.period - T) < 1e-7 * T, "V = " << q.value << ": " << q.period << " vs " << T);
+  }
+}
+
+// A scene that cannot self-excite says so instead of searching; omega is no parameter of it.
+BOOST_AUTO_TEST_CASE(unforced_scene_that_cannot_self_excite_is_refused_in_one_line) {
+  Parameters p = belt(SlipLaw::coulomb);
+  p.set(Param::s, 1.0);  // static = kinetic, d > 0
+  try {
+    solve(Structure::parse("20"), p);
+    BOOST_FAIL("no InputError");
+  } catch (const InputError& e) {
+    BOOST_TEST(std::string(e.what()).find("cannot self-excite") != std::string::npos, e.what());
+  }
+  ContinuationOptions co;
+  co.param = Param::omega;
+  BOOST_CHECK_THROW(continue_branch(Structure::parse("20"), belt(), 4.0, co), InputError);
+}
+
+// Hopf point of linear damping with the exponential law, by hand: in Ω2 (w = -V < 0)
+// b2(w) = b2 + (s2 - b2) e^{w/vs}, so b2'(-V) = (s2 - b2) e^{-V/vs}/vs and 2d + b2' = 0 at
+// V_H = vs ln((b2 - s2)/(2 d vs)). There b2''' = b2'/vs² = -2d/vs², so ℓ1 = -b2'''/16 = d/(8 vs²) > 0:
+// subcritical.
+BOOST_AUTO_TEST_CASE(hopf_point_of_the_exponential_law_has_its_closed_form) {
+  for (auto [d, vs] : {std::pair{0.05, 1.0}, std::pair{0.02, 0.5}, std::pair{0.2, 0.1}}) {
+    Parameters p = belt();
+    p.domain[0].d = p.domain[1].d = d;
+    p.vs = vs;
+    const double VH = vs * std::log(0.5 / (2.0 * d * vs));
+    SlidingOptions o;
+    o.param = Param::V;
+    o.from = 0.05 * VH;
+    o.to = 3.0 * VH;
+    o.tolerance = 1e-12;
+    const SlidingBranch br = continue_sliding(p, o);
+    BOOST_REQUIRE(br.events.size() == 1u);
+    const SlidingEvent& e = br.events[0];
+    BOOST_TEST((e.kind == SlidingEventKind::hopf));
+    BOOST_TEST(std::abs(e.value - VH) < 1e-10, e.value << " vs " << VH);
+    BOOST_TEST(std::abs(e.at.lyapunov - d / (8.0 * vs * vs)) < 1e-9 * d / (vs * vs));
+    BOOST_TEST(e.subcritical);
+    BOOST_TEST(e.beyond == "NM");
+    BOOST_TEST(std::abs(e.at.frequency - 1.0) < 1e-12);  // ω² = c = 1
+    // Unstable below V_H (the law falls fast there), stable above.
+    BOOST_TEST(!br.points.front().sliding->stable);
+    BOOST_TEST(br.points.back().sliding->stable);
+    BOOST_TEST(std::abs(br.points.back().sliding->x - (-br.points.back().sliding->friction)) < 1e-14);  // c = 1
+  }
+}
+
+// A Gaussian law (δ = 2) with its Hopf point at u = V/vs = 1/2 < √(3/2) has b''' > 0 there:
+// supercritical, a stable pure-slip cycle just above V_H whose velocity amplitude is
+// √(-μ/ℓ1), μ = -(2d + b')/2. The simulator, started off it, settles on that amplitude.
+BOOST_AUTO_TEST_CASE(supercritical_hopf_cycle_amplitude_is_the_simulated_one) {
+  Parameters p = belt();
+  p.delta = 2.0;
+  const double VH = 0.5;
+  p.domain[0].d = p.domain[1].d = 0.25 * std::exp(-0.25);  // 2d = 0.5·2u e^{-u²} at u = 1/2
+  SlidingOptions o;
+  o.param = Param::V;
+  o.from = 0.2;
+  o.to = 0.6;
+  const SlidingBranch br = continue_sliding(p, o);
+  BOOST_REQUIRE(!br.events.empty());
+  BOOST_TEST(std::abs(br.events[0].value - VH) < 1e-10);
+  BOOST_TEST(!br.events[0].subcritical);
+  double previous_error = INFINITY;
+  for (double eps : {0.02, 0.005}) {
+    Parameters q = p;
+    q.V = VH + eps;
+    const SteadySliding e = steady_sliding(q);
+    BOOST_REQUIRE(!e.stable);
+    const double mu = -0.5 * e.damping, r = std::sqrt(-mu / e.lyapunov);
+    SimulateOptions sim;
+    const double T = 12.0 / mu;  // the cycle attracts at the rate 2μ
+    sim.periods = T * q.omega / kTwoPi;
+    sim.samples_per_period = 40;
+    sim.min_quiet_periods = 1.0;
+    const SimulationResult run = simulate(q, State{e.x, 0.5 * r, 0.0}, sim);
+    double ymax = -INFINITY;
+    for (const TrajectorySample& s : run.samples)
+      if (s.t > 0.9 * T) ymax = std::max(ymax, s.y);
+    BOOST_TEST(ymax < q.V);  // the cycle never reaches the belt speed: NM
+    const double error = std::abs(ymax - r) / r;
+    BOOST_TEST(error < 0.1, "eps " << eps << ": simulated " << ymax << ", predicted " << r);
+    BOOST_TEST(error < previous_error);  // first order: the prediction improves towards V_H
+    previous_error = error;
+  }
+}
+
+BOOST_AUTO_TEST_CASE(no_steady_sliding_says_why) {
+  Parameters forced = belt();
+  forced.A0 = 1.0;
+  BOOST_TEST(no_steady_sliding(forced).value_or("").find("forced") != std::string::npos);
+  Parameters rest = belt();
+  rest.V = 0.0;
+  BOOST_TEST(no_steady_sliding(rest).value_or("").find("at rest") != std::string::npos);
+  // A softening spring too weak to hold the friction force near x = 0 balances it only beyond
+  // its barrier, where the stiffness c + 3 cubic x² is negative: a saddle, never stable.
+  Parameters soft = belt();
+  soft.set(Param::cubic, -1.0);
+  soft.domain[0].c = soft.domain[1].c = 0.1;  // c x - x^3 holds at most 2(c/3)^{3/2} ≈ 0.0122 near 0
+  const SteadySliding e = steady_sliding(soft);
+  BOOST_TEST(e.stiffness < 0.0);
+  BOOST_TEST(!e.stable);
+  BOOST_TEST(std::abs(0.1 * e.x - e.x * e.x * e.x + e.friction) < 1e-12);
+  BOOST_TEST(e.eigenvalues[0].real() > 0.0);
+  BOOST_TEST(e.eigenvalues[0].imag() == 0.0);
+}
+
+// Forced NM on a linear domain is the exact forced response, derived by hand: in Ω2
+// x_p = -b2/c + X cos(Ωt - θ), X = A0/√((c - Ω²)² + (2dΩ)²), θ = atan2(2dΩ, c - Ω²); its
+// multipliers are exp((-d ± i√(c - d²)) 2π/Ω). Above Ω = 90.33 the paper's scene (d2 = 0) has
+// only this motion: undamped, so neutral, never called stable.
+BOOST_AUTO_TEST_CASE(forced_nm_on_a_linear_domain_is_the_exact_forced_response) {
+  for (double d : {0.0, 0.5}) {
+    Parameters p = Parameters::paper();
+    p.omega = 100.0;
+    p.domain[1].d = d;
+    const double c = p.domain[1].c, W = p.omega, A0 = p.A0, b2 = p.domain[1].b;
+    const double X = A0 / std::hypot(c - W * W, 2.0 * d * W), theta = std::atan2(2.0 * d * W, c - W * W);
+    const NoContactOrbit o = solve_no_contact(p);
+    BOOST_REQUIRE_MESSAGE(o.ok(), o.reason);
+    BOOST_TEST(o.domain == 2);
+    BOOST_TEST(std::abs(o.start[0] - (-b2 / c + X * std::cos(theta))) < 1e-12);
+    BOOST_TEST(std::abs(o.start[1] - X * W * std::sin(theta)) < 1e-12);
+    BOOST_TEST(std::abs(o.period - kTwoPi / W) < 1e-15);
+    const double modulus = std::exp(-d * kTwoPi / W);
+    BOOST_TEST(std::abs(std::abs(o.stability.eigenvalues[0]) - modulus) < 1e-12);
+    BOOST_TEST(std::abs(std::abs(o.stability.eigenvalues[1]) - modulus) < 1e-12);
+    BOOST_TEST(o.neutral == (d == 0.0));
+    BOOST_TEST(o.stability.stable == (d > 0.0));
+    BOOST_TEST(o.closest.g > 0.0);  // y stays below V = 1: X Ω ≈ 0.9
+  }
+  // At Ω = 4 the domain's forced response crosses y = V: no NM orbit, and it says so.
+  const NoContactOrbit o = solve_no_contact(Parameters::paper());
+  BOOST_TEST(!o.ok());
+  BOOST_TEST((o.status == NoContactStatus::touches));
+  BOOST_TEST(o.reason.find("reaches y = V") != std::string::npos, o.reason);
+}
+
+// Unforced NM cycles, stable (supercritical Gaussian law) and unstable (subcritical exponential),
+// each simulated for one period from its section point: the simulator returns to it.
+BOOST_AUTO_TEST_CASE(unforced_nm_cycles_close_under_the_simulator) {
+  Parameters gauss = belt();
+  gauss.delta = 2.0;
+  gauss.domain[0].d = gauss.domain[1].d = 0.25 * std::exp(-0.25);
+  gauss.V = 0.52;
+  Parameters expo = belt();
+  expo.V = 1.65;
+  for (const auto& [p, stable] : {std::pair{gauss, true}, std::pair{expo, false}}) {
+    const NoContactOrbit o = solve_no_contact(p);
+    BOOST_REQUIRE_MESSAGE(o.ok(), o.reason);
+    BOOST_TEST(o.stability.stable == stable);
+    BOOST_TEST(o.stability.count == 1);
+    BOOST_TEST(std::abs(*o.stability.trivial - 1.0) < 1e-7);
+    SimulateOptions sim;
+    sim.periods = o.period * p.omega / kTwoPi;
+    sim.min_quiet_periods = 1.0;
+    const SimulationResult r = simulate(p, State{o.start[0], o.start[1], 0.0}, sim);
+    BOOST_TEST(r.points.empty());  // it never reaches y = V
+    BOOST_TEST(std::abs(r.final_state.x - o.start[0]) < 1e-7, r.final_state.x << " vs " << o.start[0]);
+    BOOST_TEST(std::abs(r.final_state.y - o.start[1]) < 1e-7, r.final_state.y << " vs " << o.start[1]);
+  }
+}
+
+// The whole diagram in V: sliding → Hopf (at ln 5) → NM → grazing → stick-slip 20, whose stick
+// vanishes at the same grazing; the simulator from rest settles on 20 just below it and on
+// steady sliding just above.
+BOOST_AUTO_TEST_CASE(self_excited_atlas_links_sliding_hopf_nm_grazing_and_stick_slip) {
+  const Parameters p = belt();
+  SelfExcitedOptions o;
+  o.from = 0.2;
+  o.to = 3.0;
+  const SelfExcitedAtlas a = map_self_excited(p, o);
+  BOOST_REQUIRE(a.sliding.events.size() == 1u);
+  BOOST_TEST(std::abs(a.sliding.events[0].value - std::log(5.0)) < 1e-10);
+  BOOST_REQUIRE(a.cycles.size() == 1u);
+  const NoContactBranch& nm = a.cycles[0];
+  BOOST_REQUIRE(nm.ends.size() == 2u);
+  BOOST_TEST((nm.ends[0].kind == NoContactEndKind::hopf));
+  BOOST_TEST(std::abs(nm.ends[0].value - std::log(5.0)) < 1e-10);
+  BOOST_TEST((nm.ends[1].kind == NoContactEndKind::grazing));
+  BOOST_TEST(nm.ends[1].beyond == "20");
+  const double Vg = nm.ends[1].value;
+  BOOST_TEST(nm.ends[1].bracket < 1e-9);
+  BOOST_REQUIRE(a.stick_slip.size() == 1u);
+  const Branch& ss = a.stick_slip[0];
+  BOOST_TEST(ss.structure.str() == "20");
+  BOOST_TEST(std::abs(ss.high() - Vg) < 1e-8, ss.high() << " vs " << Vg);
+  BOOST_TEST(std::abs(ss.low() - 0.2) < 1e-12);
+  BOOST_TEST(ss.unstable.empty());  // a stick makes the multiplier 0
+  // The period falls as the belt speeds up (the stick shortens).
+  BOOST_TEST(ss.points.front().period > ss.points.back().period);
+  for (double side : {-1.0, 1.0}) {
+    Parameters q = p;
+    q.V = Vg + side * 1e-2;
+    const SimulationResult r = simulate(q, State{0.0, q.V, 0.0}, SimulateOptions{});
+    if (side < 0) {
+      BOOST_REQUIRE(r.steady.kind == SteadyKind::periodic);
+      BOOST_TEST(Structure::from_maps(r.steady.maps, r.steady.periods).str() == "20");
+    } else {
+      BOOST_TEST((r.steady.kind == SteadyKind::no_contact));  // settles on steady sliding
+      BOOST_TEST(std::abs(r.final_state.y) < 1e-3);
+    }
+  }
+}
