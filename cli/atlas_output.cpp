@@ -161,6 +161,15 @@ nlohmann::json atlas_json(const Atlas& a) {
     j["unresolved"].push_back({{"low", u.low}, {"high", u.high}, {"kind", unresolved_kind_name(u.kind)}, {"what", u.what},
                                {"evidence", u.evidence}});
   j["no_contact"] = a.no_contact;
+  j["NM"] = nlohmann::json::array();
+  for (const NoContactBranch& b : a.no_contact_branches) {
+    nlohmann::json bj{{"domain", b.domain}, {"range", {b.points.front().value, b.points.back().value}}, {"ends", nlohmann::json::array()}};
+    for (const NoContactEnd& e : b.ends)
+      bj["ends"].push_back({{"kind", no_contact_end_name(e.kind)}, {"value", e.value}, {"bracket", e.bracket}, {"beyond", e.beyond}, {"detail", e.detail}});
+    bj["stable"] = b.points[b.points.size() / 2].orbit.stability.stable;
+    bj["neutral"] = b.points[b.points.size() / 2].orbit.neutral;
+    j["NM"].push_back(bj);
+  }
   j["notes"] = a.notes;
   j["end"] = atlas_end_name(a.end);
   j["time_ms"] = a.time_ms;
@@ -228,6 +237,14 @@ void print_atlas(std::ostream& os, const Atlas& a) {
   for (const auto& [lo, hi] : a.no_contact)
     os << "  no motion reaches y = V on (" << num(lo, 10) << ", " << num(hi, 10) << ") (samples at most "
        << num(100.0 * a.resolution, 3) << "% of the " << (a.from > 0.0 ? "log-" : "") << "range apart)\n";
+  for (const NoContactBranch& b : a.no_contact_branches) {
+    const NoContactOrbit& mid = b.points[b.points.size() / 2].orbit;
+    os << "  NM (domain " << b.domain << ") on (" << num(b.points.front().value, 12) << ", " << num(b.points.back().value, 12) << ")  "
+       << (mid.neutral ? "neutral" : mid.stability.stable ? "stable" : "unstable");
+    for (const NoContactEnd& e : b.ends)
+      os << "; " << no_contact_end_name(e.kind) << " at " << num(e.value, 12) << (e.beyond.empty() ? "" : " (beyond: " + e.beyond + ")");
+    os << '\n';
+  }
   if (a.end == AtlasEnd::branch_limit) os << "  stopped at the limit of branches: the map is incomplete\n";
 }
 

@@ -656,6 +656,37 @@ std::string sliding_or_grazing(const Structure& s, const Event& e) {
   return "SB";
 }
 
+namespace {
+
+// Where the simulations saw no contact, the NM orbit itself: solved at the stretch's middle (the
+// strobe map of its domain's flow seeds it) and continued until it touches y = V.
+void add_no_contact_branches(const Parameters& p, const AtlasOptions& o, Atlas& a) {
+  for (const auto& [lo, hi] : a.no_contact) {
+    bool covered = false;
+    for (const NoContactBranch& b : a.no_contact_branches)
+      covered = covered || (b.points.front().value <= lo + 1e-8 * std::max(1.0, std::abs(lo)) &&
+                            hi <= b.points.back().value + 1e-8 * std::max(1.0, std::abs(hi)));
+    if (covered) continue;
+    Parameters q = p;
+    q.set(o.param, 0.5 * (lo + hi));
+    const NoContactOrbit orbit = solve_no_contact(q);
+    if (!orbit.ok()) {
+      a.notes.push_back("no NM orbit solved at " + std::string(param_name(o.param)) + " = " + num(0.5 * (lo + hi)) + ": " + orbit.reason);
+      continue;
+    }
+    NoContactBranchOptions bo;
+    bo.param = o.param;
+    bo.lower_bound = a.from;
+    bo.upper_bound = a.to;
+    bo.tolerance = o.continuation.tolerance;
+    bo.progress = o.progress;
+    NoContactBranch b = continue_no_contact(NoContactSystem(q, orbit.domain), orbit.z, bo);
+    if (b.ok) a.no_contact_branches.push_back(std::move(b));
+  }
+}
+
+}  // namespace
+
 Atlas map_range(const Parameters& p, std::pair<double, double> range, const AtlasOptions& o,
                 const std::optional<Structure>& start) {
   std::string why;
@@ -685,7 +716,9 @@ Atlas map_range(const Parameters& p, std::pair<double, double> range, const Atla
   if (start && start->size() > o.max_word)
     throw InputError("atlas: the given structure " + start->str() + " has " + std::to_string(start->size()) +
                      " maps, more than the longest followed (max word = " + std::to_string(o.max_word) + ")");
-  return Mapper(p, from, to, o).run(start);
+  Atlas a = Mapper(p, from, to, o).run(start);
+  if (a.end != AtlasEnd::stopped) add_no_contact_branches(p, o, a);
+  return a;
 }
 
 }  // namespace stickslip

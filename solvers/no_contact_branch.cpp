@@ -101,10 +101,7 @@ class NoContactTrace {
 
   Control on_step(const ArcStep& st) {
     const double lam = c_.lambda(st.zeta);
-    if ((o_.lower_bound && lam < *o_.lower_bound) || (o_.upper_bound && lam > *o_.upper_bound)) {
-      finish_at_bound(st, lam < o_.lower_bound.value_or(-INFINITY) ? *o_.lower_bound : *o_.upper_bound);
-      return Control::stop;
-    }
+    const bool below = o_.lower_bound && lam < *o_.lower_bound, above = o_.upper_bound && lam > *o_.upper_bound;
     if (c_.system().autonomous() && hopf_side(st.zeta) != hopf_side(prev_)) {
       locate_hopf(st);
       return Control::stop;
@@ -112,6 +109,12 @@ class NoContactTrace {
     const NoContactOrbit orbit = c_.describe(st.zeta);
     if (!orbit.ok()) {
       locate_grazing(st);
+      const bool inside = !(o_.lower_bound && end_.value < *o_.lower_bound) && !(o_.upper_bound && end_.value > *o_.upper_bound);
+      if (inside) return Control::stop;
+      pts_.pop_back();  // the grazing lies beyond the bound: the branch ends at the bound
+    }
+    if (below || above) {
+      finish_at_bound(st, below ? *o_.lower_bound : *o_.upper_bound);
       return Control::stop;
     }
     pts_.push_back(NoContactPoint{lam, orbit});
@@ -186,15 +189,42 @@ class NoContactTrace {
     b = bisect(tr_, prev_, prev_t_, b, tol_,
                [&](const Eigen::VectorXd& z) -> std::optional<bool> { return c_.describe(z).closest.g > 0.0; },
                [&](const Eigen::VectorXd& l, const Eigen::VectorXd& r) { return std::abs(c_.lambda(l) - c_.lambda(r)); }, o_.tolerance, 1e-15);
-    const NoContactOrbit orbit = c_.describe(b.zl);
-    pts_.push_back(NoContactPoint{c_.lambda(b.zl), orbit});
+    double lam_l = c_.lambda(b.zl), lam_r = c_.lambda(b.zr);
+    Eigen::Vector2d zl = c_.z(b.zl);
+    // Where the arclength corrector gave up (its bordered system is tighter than the orbit's),
+    // bisect in the parameter itself, solving the orbit at each value from its neighbour.
+    while (std::abs(lam_r - lam_l) > o_.tolerance) {
+      const double mid = 0.5 * (lam_l + lam_r);
+      const std::optional<NoContactOrbit> m = solve_at(mid, zl);
+      if (!m) break;
+      if (m->ok()) lam_l = mid, zl = m->z;
+      else lam_r = mid;
+    }
+    c_.at(lam_l);
+    const NoContactOrbit orbit = describe_no_contact(c_.system(), zl);
+    pts_.push_back(NoContactPoint{lam_l, orbit});
     ended_ = true;
     end_.kind = NoContactEndKind::grazing;
-    end_.value = c_.lambda(b.zl);
-    end_.bracket = std::abs(c_.lambda(b.zl) - c_.lambda(b.zr));
+    end_.value = lam_l;
+    end_.bracket = std::abs(lam_r - lam_l);
     end_.z = orbit.z;
     end_.beyond = orbit.domain == 2 ? "20" : "10";
     end_.detail = "the orbit touches y = V at x = " + text(orbit.closest.x) + " (closest approach " + text(orbit.closest.g) + ")";
+  }
+
+  // The orbit at parameter value λ by Newton from z (nullopt when it does not converge).
+  std::optional<NoContactOrbit> solve_at(double lambda, const Eigen::Vector2d& z) {
+    Parameters p = c_.system().parameters();
+    p.set(o_.param, lambda);
+    if (!p.is_valid(nullptr)) return std::nullopt;
+    NoContactOptions no;
+    no.domain = c_.system().domain();
+    no.periods = c_.system().periods();
+    no.guess = z;
+    no.tolerance = tol_;
+    NoContactOrbit o = solve_no_contact(p, no);
+    if (o.status == NoContactStatus::not_converged) return std::nullopt;
+    return o;
   }
 
   NoContactCurve& c_;

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "stickslip/continuation.hpp"
+#include "stickslip/no_contact.hpp"
 #include "stickslip/observer.hpp"
 
 namespace stickslip {
@@ -88,6 +89,9 @@ struct Atlas {
   std::vector<Unresolved> unresolved;  // ordered
   // Where the motion was seen to stay off y = V: NM samples at most `resolution` apart (see above).
   std::vector<std::pair<double, double>> no_contact;
+  // The NM orbits there (no_contact.hpp): each stretch's orbit solved at its middle and
+  // continued to its first touch of y = V (a grazing) or the range's ends.
+  std::vector<NoContactBranch> no_contact_branches;
   std::vector<std::string> notes;     // what was tried and did not lead anywhere
   double time_ms = 0.0;
   int simulations = 0;

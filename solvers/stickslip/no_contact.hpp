@@ -83,7 +83,7 @@ struct NoContactBranchOptions {
   Param param = Param::V;
   std::optional<double> lower_bound, upper_bound;
   double tolerance = 1e-10;  // events located to |Δparameter| ≤ this
-  double initial_step = 0.02, min_step = 1e-9, max_step = 0.2;
+  double initial_step = 0.02, min_step = 1e-9, max_step = 0.05;  // arclength in (z, λ / max(|λ0|, 1))
   int max_steps = 2000;
   ProgressObserver progress;
 

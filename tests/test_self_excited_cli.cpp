@@ -1,0 +1,106 @@
+// Self-excited stick-slip end to end (issue 11): the two belt examples' diagrams in V, checked
+// against their closed-form Hopf points, with the NM branch's grazing meeting the stick-slip
+// branch's end; the NM branch of the paper's scene past Ω = 90.33 against its closed form; and
+// the bad input of unforced scenes, sliding and NM.
+#define BOOST_TEST_MODULE self_excited_cli
+#include <boost/test/unit_test.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+
+using namespace stickslip::testing;
+using nlohmann::json;
+
+namespace {
+
+const std::string kBelts = std::string(STICKSLIP_EXAMPLES_DIR) + "/self-excited/";
+
+json run_json(const std::string& args) {
+  const Run r = run_cli(args + " --json");
+  BOOST_REQUIRE_MESSAGE(r.status == 0, args << ": " << r.err);
+  return json::parse(r.out);
+}
+
+void expect_exit(int status, const std::string& args, const std::vector<std::string>& fragments) {
+  const Run r = run_cli(args);
+  BOOST_TEST(r.status == status, args << " -> exit " << r.status << ": " << r.err);
+  BOOST_TEST(std::count(r.err.begin(), r.err.end(), '\n') == 1, args << ": " << r.err);
+  for (const auto& f : fragments) BOOST_TEST(r.err.find(f) != std::string::npos, args << ": '" << f << "' not in " << r.err);
+}
+
+}  // namespace
+
+// Hopf points by hand (d = 0.05, s - b = 0.5, vs = 1): exponential V_H = ln 5; rational
+// 2d = (s - b)/(vs (1 + V/vs)²), V_H = √5 - 1.
+BOOST_AUTO_TEST_CASE(belt_diagrams_link_hopf_nm_grazing_and_stick_slip) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "stickslip_self_excited_cli";
+  std::filesystem::remove_all(dir);
+  for (const auto& [name, VH] : {std::pair{"exponential-belt", std::log(5.0)}, std::pair{"rational-belt", std::sqrt(5.0) - 1.0}}) {
+    const json a = run_json("atlas --scene " + kBelts + name + ".toml --param V --from 0.2 --to 3 --plot " + (dir / name).string());
+    BOOST_REQUIRE(a["sliding"]["events"].size() == 1u);
+    BOOST_TEST(std::abs(a["sliding"]["events"][0]["value"].get<double>() - VH) < 1e-10, name);
+    BOOST_TEST(a["sliding"]["events"][0]["subcritical"].get<bool>());
+    BOOST_REQUIRE(a["NM"].size() == 1u);
+    const json& ends = a["NM"][0]["ends"];
+    BOOST_REQUIRE(ends.size() == 2u);
+    BOOST_TEST(ends[0]["kind"] == "Hopf");
+    BOOST_TEST(ends[1]["kind"] == "grazing");
+    BOOST_TEST(ends[1]["beyond"] == "20");
+    const double Vg = ends[1]["value"].get<double>();
+    BOOST_REQUIRE(a["stick_slip"].size() == 1u);
+    const json& ss = a["stick_slip"][0];
+    BOOST_TEST(ss["structure"] == "20");
+    const double top = ss["range"][1].get<double>();
+    BOOST_TEST(std::abs(top - Vg) < 1e-8, name << ": stick vanishes at " << top << ", NM grazes at " << Vg);
+    for (const json& p : ss["points"]) BOOST_TEST(p["period"].get<double>() > 2.0 * M_PI);  // the stick adds to the slip's 2π
+    BOOST_TEST(std::filesystem::file_size(dir / name / "diagram.png") > 10000u);
+  }
+}
+
+// The paper's scene above Ω = 90.33: domain 2's forced response (d2 = 0, so neutral) grazes
+// y = V where A0 Ω/(Ω² - c) = V, i.e. Ω = (A0 + √(A0² + 4c))/2 for V = 1.
+BOOST_AUTO_TEST_CASE(paper_atlas_goes_past_90_33_with_an_nm_branch) {
+  const json a = run_json("atlas --from 89 --to 100");
+  BOOST_REQUIRE(!a["NM"].empty());
+  const json& nm = a["NM"][0];
+  const double graze = (90.0 + std::sqrt(8100.0 + 120.0)) / 2.0;
+  BOOST_TEST(nm["ends"][0]["kind"] == "grazing");
+  BOOST_TEST(std::abs(nm["ends"][0]["value"].get<double>() - graze) < 1e-9);
+  BOOST_TEST(nm["ends"][0]["beyond"] == "20");
+  BOOST_TEST(nm["neutral"].get<bool>());
+  BOOST_TEST(!nm["stable"].get<bool>());
+  const json o = run_json("solve --structure NM --omega 95");
+  BOOST_TEST(o["status"] == "found");
+  BOOST_TEST(std::abs(o["period"].get<double>() - 2.0 * M_PI / 95.0) < 1e-15);
+}
+
+BOOST_AUTO_TEST_CASE(sliding_reports_the_equilibrium_and_its_hopf_point) {
+  const json s = run_json("sliding --scene " + kBelts + "exponential-belt.toml --V 2");
+  BOOST_TEST(s["stable"].get<bool>());  // above V_H = ln 5
+  BOOST_TEST(std::abs(s["x"].get<double>() - (1.0 + 0.5 * std::exp(-2.0))) < 1e-14);  // c x = -b2(-V)
+  const json b = run_json("sliding --scene " + kBelts + "exponential-belt.toml --param vs --from 0.2 --to 2");
+  // V = 1, d = 0.05: 2d = 0.5 e^{-1/vs}/vs has two roots in vs; both located.
+  BOOST_TEST(b["events"].size() >= 1u);
+  for (const json& e : b["events"]) {
+    const double vs = e["value"].get<double>();
+    BOOST_TEST(std::abs(0.5 * std::exp(-1.0 / vs) / vs - 0.1) < 1e-9, vs);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(bad_input_of_unforced_scenes_sliding_and_nm) {
+  const std::string belt = "--scene " + kBelts + "exponential-belt.toml";
+  expect_exit(2, "sliding", {"no steady sliding", "forced", "A0"});
+  expect_exit(2, "sliding " + belt + " --V 0", {"at rest", "V = 0"});
+  expect_exit(2, "sliding " + belt + " --param V --from 1", {"--param needs --from and --to"});
+  expect_exit(2, "sliding " + belt + " --param V --from 1 --to 2 --points 1", {"--points = 1"});
+  expect_exit(2, "solve " + belt + " --friction coulomb --s 1 --structure 20", {"cannot self-excite", "steady sliding"});
+  expect_exit(2, "continue " + belt + " --structure 20 --param omega --from 4", {"--param omega", "unforced"});
+  expect_exit(2, "atlas " + belt + " --param omega --from 1 --to 2", {"--param omega", "unforced"});
+  expect_exit(2, "solve " + belt + " --structure 20 --A0 0 --V 1 --omega 0", {"omega"});
+  // NM where every motion touches y = V: exit 1 with the reason.
+  expect_exit(1, "solve --structure NM", {"no NM orbit", "reaches y = V"});
+  expect_exit(1, "solve " + belt + " --structure NM", {"no NM orbit", "normal form"});
+}
