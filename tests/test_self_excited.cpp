@@ -205,7 +205,8 @@ BOOST_AUTO_TEST_CASE(supercritical_hopf_cycle_amplitude_is_the_simulated_one) {
       if (s.t > 0.9 * T) ymax = std::max(ymax, s.y);
     BOOST_TEST(ymax < q.V);  // the cycle never reaches the belt speed: NM
     const double error = std::abs(ymax - r) / r;
-    BOOST_TEST(error < 0.1, "eps " << eps << ": simulated " << ymax << ", predicted " << r);
+    BOOST_TEST_MESSAGE("Gaussian Hopf + " << eps << ": simulated amplitude " << ymax << ", normal form " << r << ", relative error " << error);
+    BOOST_TEST(error < 0.5 * eps, "eps " << eps << ": simulated " << ymax << ", predicted " << r);
     BOOST_TEST(error < previous_error);  // first order: the prediction improves towards V_H
     previous_error = error;
   }
