@@ -61,3 +61,6 @@ target_compile_definitions(test_engine_cli PRIVATE STICKSLIP_BINARY="$<TARGET_FI
 add_dependencies(test_engine_cli stickslip_cli)
 stickslip_test(test_numeric_flow)
 target_link_libraries(test_numeric_flow PRIVATE Boost::headers)
+# The 50-digit references of the numeric-flow measurements (bench/integrators, bench/numeric_trade).
+stickslip_test(test_ref50_orbit)
+target_link_libraries(test_ref50_orbit PRIVATE Boost::headers)
