@@ -3,6 +3,9 @@
 // a range of event tolerances and step limits, for both correctors; each run reports its time,
 // its number of branch points and the error of its two located events against the tightest run
 // (counters low_error, high_error, points). scripts/trade-study turns the JSON into docs/.
+// Issue 10's bar: the P21 branch of the exponential-Stribeck scene (s = ±40, vs = 1 on the
+// paper's parameters; numeric flows at the default rtol 1e-10) from Ω = 4 both ways to its stick
+// onsets (3.711, 35.47), located to 1e-8, in at most 100 ms.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -58,6 +61,31 @@ static void BM_P21Branch(benchmark::State& st) {
   st.SetLabel(k == SolverKind::newton ? "newton" : "ceres");
 }
 BENCHMARK(BM_P21Branch)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+static void BM_StribeckP21Branch(benchmark::State& st) {
+  static const Parameters p = [] {
+    Parameters q = Parameters::paper();
+    q.friction = SlipLaw::exponential;
+    q.set(Param::s, 40.0);
+    q.vs = 1.0;
+    return q;
+  }();
+  static const EquationSystem sys(Structure::parse("21"), p);
+  static const Eigen::VectorXd u = solve(Structure::parse("21"), p).unknowns;
+  ContinuationOptions o;
+  o.tolerance = 1e-8;
+  Branch b;
+  for (auto _ : st) {
+    b = continue_from(sys, u, o);
+    benchmark::DoNotOptimize(b);
+  }
+  const Ends e = ends_of(b);
+  st.counters["low"] = e.low;
+  st.counters["high"] = e.high;
+  st.counters["points"] = static_cast<double>(b.points.size());
+  st.counters["corrector_iterations"] = b.summary.corrector_iterations;
+}
+BENCHMARK(BM_StribeckP21Branch)->Unit(benchmark::kMillisecond);
 
 static void BM_Trade(benchmark::State& st) {
   const double tol = std::pow(10.0, -static_cast<double>(st.range(0)));
