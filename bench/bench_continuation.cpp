@@ -9,6 +9,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <string>
 
 #include "stickslip/continuation.hpp"
 
@@ -82,8 +83,8 @@ static void BM_StribeckP21Branch(benchmark::State& st) {
   const Ends e = ends_of(b);
   st.counters["low"] = e.low;
   st.counters["high"] = e.high;
-  st.counters["points"] = static_cast<double>(b.points.size());
-  st.counters["corrector_iterations"] = b.summary.corrector_iterations;
+  st.counters["points"] = static_cast<double>(b.points.size());  // the counters of BM_P21Branch (one CSV header)
+  st.SetLabel(std::to_string(b.summary.corrector_iterations) + " corrector iterations");
 }
 BENCHMARK(BM_StribeckP21Branch)->Unit(benchmark::kMillisecond);
 
