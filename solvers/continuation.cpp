@@ -242,7 +242,7 @@ void Trace::record_end(double s) {
     const double delta = 1e-4 * s;
     if (point_at(t_, s - delta, z1) && point_at(t_, s - 2.0 * delta, z2)) {
       const Eigen::Matrix2d DP = 2.0 * c_.stability_at(z1).DP - c_.stability_at(z2).DP;
-      if (DP.allFinite()) st = stability_of(DP);
+      if (DP.allFinite()) st = stability_of(DP, c_.system().autonomous());
     }
   }
   points_.push_back(BranchPoint{end_.event.value, end_.event.unknowns, st});
@@ -453,6 +453,11 @@ void Trace::end_at(const Located& stop) {
   end_.event.bracket = stop.bracket;
   const std::string detail = end_.event.detail;
   finish(end_.event.kind, stop.zeta, detail);
+  c_.at(end_.event.value);
+  if (!continuous_stick_onset(c_.system(), end_.event)) {
+    end_.event.next.reset();
+    end_.event.detail += " (the stick that begins lasts a finite time: a discontinuous transition, the structure beyond is not named)";
+  }
   record_end(stop.s);
 }
 

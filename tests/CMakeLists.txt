@@ -64,3 +64,8 @@ target_link_libraries(test_numeric_flow PRIVATE Boost::headers)
 # The 50-digit references of the numeric-flow measurements (bench/integrators, bench/numeric_trade).
 stickslip_test(test_ref50_orbit)
 target_link_libraries(test_ref50_orbit PRIVATE Boost::headers)
+stickslip_test(test_models)
+stickslip_test(test_models_cli)
+target_link_libraries(test_models_cli PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(test_models_cli PRIVATE STICKSLIP_BINARY="$<TARGET_FILE:stickslip_cli>")
+add_dependencies(test_models_cli stickslip_cli)
