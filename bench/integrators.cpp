@@ -17,7 +17,7 @@
 // the same variational system with the stepper exchanged, in one of two formulations: H, the
 // harmonic state of the library, or E, the excitation explicit in time, A0 cos(φ0 + Ωt) (a
 // cosine and sine per evaluation); a suffix c marks the slip law continued from the flight's own
-// domain past w = 0 (slip_law below) instead of the library's |w|. Odeint's controlled
+// domain past w = 0 (slip_law below, the library's) instead of |w| (the library's before). Odeint's controlled
 // Runge-Kutta steppers use the library's error weighting on the state; odeint's Bulirsch-Stoer
 // controls every component (it takes no error checker). CVODES (when SUNDIALS is found) integrates (x, w) with two forward sensitivities
 // (x0, and φ0 as a parameter of the forcing), analytic sensitivity right-hand sides and Jacobian,
@@ -133,25 +133,25 @@ struct Tolerance {
 template <std::size_t N>
 using StateN = std::array<double, N>;
 
-// The slip law b_α(y) and its slope. The library's (model.hpp) takes |w|; `continued` takes
-// u = σ w / vs instead, the law of the flight's own domain continued analytically past w = 0,
-// where every flight starts and ends (a stage that lands on the far side of w = 0 sees the kink).
+// The slip law b_α(y) and its slope. `continued` is the library's (model.hpp): u = σ w / vs, the
+// law of the flight's own domain continued analytically past w = 0, where every flight starts and
+// ends. Without it, u = |w| / vs (the library's law before this measurement): a stage that lands
+// on the far side of w = 0 sees the kink and the slope's sign flips. The scenes here have δ = 1.
 template <bool Continued>
 double slip_law(const DomainModel<double>& m, double y, double& slope) {
-  if constexpr (!Continued) {
+  if constexpr (Continued) {
     return m.friction_with_slope(y, slope);
   } else {
     slope = 0.0;
     if (m.law == SlipLaw::coulomb) return m.b;
-    const double sigma = m.sigma(), ds = m.s - m.b, u = sigma * (y - m.V) / m.vs;
+    const double w = y - m.V, sign = w >= 0.0 ? 1.0 : -1.0, ds = m.s - m.b, u = std::abs(w) / m.vs;
     if (m.law == SlipLaw::rational) {
       const double q = 1.0 / (1.0 + u);
-      slope = -ds * sigma * q * q / m.vs;
+      slope = -ds * sign * q * q / m.vs;
       return m.b + ds * q;
     }
-    if (m.delta != 1.0) return m.friction_with_slope(y, slope);  // the scenes here have δ = 1
     const double e = std::exp(-u);
-    slope = -ds * sigma * e / m.vs;
+    slope = -ds * sign * e / m.vs;
     return m.b + ds * e;
   }
 }

@@ -90,6 +90,21 @@ struct ForceDirection {
   }
 };
 
+// The slip law as the integrator's stages see it: a stage lands just across w = 0 at every
+// flight's start and end. There the law is extended from the domain's own side, C¹ at w = 0 (the
+// value and slope the domain has there) and back to the kinetic value far across: with a = |u| and
+// f the law's profile, f(a) - 2a f'(a), computed from the law at the mirrored velocity, with the
+// mirrored slope. Taken at |w| alone, the slope changes sign across w = 0 (Jacobian errors of
+// 1e-3 on a Stribeck flight at rtol 1e-10); continued analytically, the exponential grows and the
+// rational law has a pole at u = -1 (stages far across w = 0 meet them where vs is tiny).
+double stage_friction(const DomainModel<double>& m, double y, double& slope, double* g) {
+  if (m.law == SlipLaw::coulomb || m.sigma() * (y - m.V) >= 0.0)
+    return g ? m.friction_terms(y, slope, g) : m.friction_with_slope(y, slope);
+  const double mirrored = 2.0 * m.V - y;  // on the domain's side
+  const double f = g ? m.friction_terms(mirrored, slope, g) : m.friction_with_slope(mirrored, slope);
+  return f + 2.0 * (y - m.V) * slope;
+}
+
 // The flow's right-hand side. The state is (x, w, cos φ, sin φ): the excitation's phase is carried
 // by its own harmonic equation, which costs less than a cosine per evaluation. With sensitivities
 // it is followed by ∂(x, w) along S start directions (x0, φ0 and, for S = 3, w0) and D parameter
@@ -107,7 +122,7 @@ struct Rhs {
   void operator()(const StateN<N>& z, StateN<N>& dz, double t) const {
     const double x = z[0], w = z[1], cs = z[2], sn = z[3], y = m->V + w;
     double slope, g[4];
-    const double friction = D > 0 ? m->friction_terms(y, slope, g) : m->friction_with_slope(y, slope);
+    const double friction = stage_friction(*m, y, slope, D > 0 ? g : nullptr);
     dz[0] = y;
     dz[1] = m->A0 * cs - friction - 2.0 * m->d * y - m->spring(x);
     dz[2] = -m->omega * sn;
@@ -273,8 +288,8 @@ Probe probe(const DomainModel<double>& m, const Step<4>& s, double sigma, double
 
 // The state at t by a fresh integration, error-controlled, from the accepted step's start: more
 // accurate than the dense output, which is of fourth order, and than the accepted step itself when
-// it reached past the boundary, where the slip law's |w| has a kink that its error estimate
-// does not see (the state form is autonomous, so the integration may start at t0 = 0).
+// it reached past the boundary, a step sized for the far side of the event (the state form is
+// autonomous, so the integration may start at t0 = 0).
 Probe polish(const DomainModel<double>& m, const Rhs<0, 0>& rhs, const Step<4>& s, double sigma, double t,
              const WalkLimits& lim, NumericFlowStats& stats) {
   if (t == s.t0) return make_probe(m, sigma, t, *s.z0, s.dz0);
@@ -303,7 +318,7 @@ NumericFlow::NumericFlow(const DomainModel<double>& m, double rtol) : m_(m), rto
 double NumericFlow::force_rate(double x, double w, double phase) const {
   double slope;
   const double y = m_.V + w;
-  const double friction = m_.friction_with_slope(y, slope);
+  const double friction = stage_friction(m_, y, slope, nullptr);
   const double F = m_.A0 * std::cos(phase) - friction - 2.0 * m_.d * y - m_.spring(x);
   return -m_.A0 * m_.omega * std::sin(phase) - (slope + 2.0 * m_.d) * F - (m_.c + 3.0 * m_.cubic * x * x) * y;
 }

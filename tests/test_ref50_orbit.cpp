@@ -9,6 +9,7 @@
 
 #include "ref50_orbit.hpp"
 #include "stickslip/continuation.hpp"
+#include "stickslip/numeric_flow.hpp"
 #include "stickslip/solve.hpp"
 
 using namespace stickslip;
@@ -70,6 +71,33 @@ BOOST_AUTO_TEST_CASE(flights_agree_with_the_other_50_digit_flow_and_its_differen
         BOOST_TEST(std::abs(J - cd) < 1e-8 * (1 + std::abs(J)), "alpha " << c.alpha << " row " << r << " column " << j);
       }
     }
+  }
+}
+
+// A Stribeck flight from the boundary (w0 = 0) to its return, where a Runge-Kutta stage lands
+// across w = 0 at both ends: the numeric flow's Jacobian ∂(x, w)/∂(x0, φ0) at rtol 1e-10 against
+// the 50-digit variational integration. With the slip law taken at |w| (its kink and its slope's
+// sign flip seen by those stages) the error was 1e-3 to 5e-3; continued from the domain's side it
+// is about 1e-9 (docs/numerics.md, bench/integrators).
+BOOST_AUTO_TEST_CASE(a_stribeck_flight_from_the_boundary_has_the_50_digit_jacobian) {
+  const Parameters p = stribeck();
+  const struct { int alpha; double x0, phase0; } starts[] = {{1, 0.0, 0.5}, {1, -3.0, 5.0}, {2, 4.5, 0.53}, {2, 2.0, 2.5}};
+  for (const auto& c : starts) {
+    const DomainModel<double> m = p.domain_model(c.alpha);
+    BOOST_REQUIRE(m.sigma() * m.boundary_force(c.x0, c.phase0) > 1.0);  // the flight enters its domain
+    const NumericFlow::Return ret = NumericFlow(m, 1e-13).first_return(c.x0, 0.0, c.phase0, 4.0 * M_PI / m.omega);
+    BOOST_REQUIRE(ret.end == NumericFlow::End::returned);
+    const ref50::Flight50 e = ref50::flight50(ref50::Domain50(m), R(c.x0), R(0), R(c.phase0), R(m.omega), R(ret.t));
+    FlowSensitivities S;
+    NumericFlow(m, 1e-10).advance(c.x0, 0.0, c.phase0, ret.t, nullptr, 0, S, false);
+    double jmax = 0.0, err = 0.0;
+    for (int r = 0; r < 2; ++r)
+      for (int j = 0; j < 2; ++j) {
+        const double J = static_cast<double>(e.J[r][j]);
+        jmax = std::max(jmax, std::abs(J));
+        err = std::max(err, std::abs((j == 0 ? S.start[r][0] : S.start[r][2]) - J));
+      }
+    BOOST_TEST(err / (1.0 + jmax) < 1e-7, "alpha " << c.alpha << " x0 " << c.x0 << " phase0 " << c.phase0 << ": error " << err);
   }
 }
 

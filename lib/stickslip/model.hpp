@@ -82,58 +82,43 @@ struct DomainModel {
     }
     return b + (s - b) * exp(-pow(u, delta));
   }
-  // b_α(y) and db_α/dy in one evaluation of the law (double only: the numeric flow's hot path).
-  // For δ < 1 the slope diverges as w → 0; it is evaluated at |w| ≥ 1e-300 vs there.
-  double friction_with_slope(double y, double& slope) const {
+  // The numeric flow's slip law: b_α(y), db_α/dy (and, with g, ∂b_α/∂(b_α, s_α, vs, δ)) from one
+  // evaluation, double only (the hot path), with u = σ_α w / vs: at w = 0 the slope is the one of
+  // this domain's side (sign(w) gave domain 2 the wrong one there). The flow evaluates it on its
+  // own side only (stage_friction in numeric_flow.cpp extends it across w = 0); at u < 0 it is
+  // the analytic continuation (docs/numerics.md, "The slip law on the far side of w = 0"), and a
+  // law with δ other than 1 or 2 keeps its value at u = 0 (u^δ has no continuation there).
+  double friction_with_slope(double y, double& slope) const { return continued_law(y, slope, nullptr); }
+  double friction_terms(double y, double& slope, double g[4]) const { return continued_law(y, slope, g); }
+  double continued_law(double y, double& slope, double* g) const {
+    if (g) g[0] = 1.0, g[1] = g[2] = g[3] = 0.0;
     slope = 0.0;
     if (law == SlipLaw::coulomb) return b;
-    const double w = y - V, sign = w >= 0.0 ? 1.0 : -1.0, ds = s - b;
-    const double u = std::abs(w) / vs;
+    const double sg = sigma(), ds = s - b, u = sg * (y - V) / vs;
     if (law == SlipLaw::rational) {
       const double q = 1.0 / (1.0 + u);
-      slope = -ds * sign * q * q / vs;
+      slope = -ds * sg * q * q / vs;
+      if (g) g[0] = 1.0 - q, g[1] = q, g[2] = ds * q * q * u / vs;
       return b + ds * q;
     }
-    const double ue = std::max(u, 1e-300);
-    const double ud = delta == 1.0 ? ue : delta == 2.0 ? ue * ue : std::pow(ue, delta);  // u^δ
+    double ud, dud;  // u^δ and d(u^δ)/du
+    if (delta == 1.0) {
+      ud = u, dud = 1.0;
+    } else if (delta == 2.0) {
+      ud = u * u, dud = 2.0 * u;
+    } else {
+      const double ue = std::max(u, 1e-300), pe = std::pow(ue, delta);  // for δ < 1 the slope diverges at w = 0
+      ud = u > 0.0 ? pe : 0.0, dud = delta * pe / ue;
+    }
     const double e = std::exp(-ud);
-    slope = -ds * sign * delta * (ud / ue) * e / vs;
-    return b + ds * (u == 0.0 ? 1.0 : e);
+    slope = -ds * sg * dud * e / vs;
+    if (g) g[0] = 1.0 - e, g[1] = e, g[2] = ds * e * dud * u / vs, g[3] = u > 0.0 ? -ds * e * ud * std::log(u) : 0.0;
+    return b + ds * e;
   }
   double friction_slope(double y) const {
     double slope;
     friction_with_slope(y, slope);
     return slope;
-  }
-  // b_α(y), db_α/dy and ∂b_α/∂(b_α, s_α, vs, δ) from one evaluation of the law (double only: the
-  // numeric flow's parameter sensitivities).
-  double friction_terms(double y, double& slope, double g[4]) const {
-    g[0] = 1.0;
-    g[1] = g[2] = g[3] = 0.0;
-    slope = 0.0;
-    if (law == SlipLaw::coulomb) return b;
-    const double w = y - V, sign = w >= 0.0 ? 1.0 : -1.0, ds = s - b, u = std::abs(w) / vs;
-    if (law == SlipLaw::rational) {
-      const double q = 1.0 / (1.0 + u);
-      slope = -ds * sign * q * q / vs;
-      g[0] = 1.0 - q;
-      g[1] = q;
-      g[2] = ds * q * q * u / vs;
-      return b + ds * q;
-    }
-    if (u == 0.0) {
-      g[0] = 0.0;
-      g[1] = 1.0;
-      slope = friction_slope(y);
-      return s;
-    }
-    const double ud = delta == 1.0 ? u : delta == 2.0 ? u * u : std::pow(u, delta), e = std::exp(-ud);
-    slope = -ds * sign * delta * (ud / u) * e / vs;
-    g[0] = 1.0 - e;
-    g[1] = e;
-    g[2] = ds * e * delta * ud / vs;
-    g[3] = -ds * e * ud * std::log(u);
-    return b + ds * e;
   }
 
   // The spring's force c x + k x³ (the cubic term only where it is there: 0·x³ overflows first).
