@@ -9,6 +9,7 @@ add_executable(stickslip_cli
   plot.cpp
   simulate_command.cpp
   solve_command.cpp
+  orbit_output.cpp
   continue_command.cpp
   branch_output.cpp
   atlas_command.cpp

@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "numbers.hpp"
+#include "orbit_output.hpp"
 #include "output.hpp"
 #include "progress.hpp"
 #include "scene.hpp"
@@ -15,21 +16,6 @@
 namespace stickslip::cli {
 
 namespace {
-
-std::string status_name(OrbitStatus s) {
-  switch (s) {
-    case OrbitStatus::admissible: return "admissible";
-    case OrbitStatus::inadmissible: return "inadmissible";
-    case OrbitStatus::not_converged: return "not converged";
-  }
-  return "?";
-}
-
-nlohmann::json stability_json(const Stability& st) {
-  nlohmann::json e = nlohmann::json::array();
-  for (int i = 0; i < st.count; ++i) e.push_back({{"re", st.eigenvalues[i].real()}, {"im", st.eigenvalues[i].imag()}});
-  return e;
-}
 
 // What the simulator sees instead, for the one-line reason of a failed solve.
 std::string simulated_instead(const Parameters& p, const ProgressObserver& progress) {
@@ -88,36 +74,7 @@ class Solve : public Command {
       return report_interrupted("solve", o.ok() ? "after finding an orbit" : "before an orbit was found");
 
     if (scene_.json()) {
-      nlohmann::json j;
-      j["structure"] = s.str();
-      j["structure_as_given"] = s.word();
-      j["periods"] = s.periods();
-      j["parameters"] = to_json(p);
-      j["flows"] = flows_json(p);
-      j["admissible"] = o.ok();
-      j["status"] = status_name(o.status);
-      j["points"] = nlohmann::json::array();
-      for (const OrbitPoint& q : o.points)
-        j["points"].push_back({{"map", q.map}, {"x", q.x}, {"phase", reduced_phase(q.phase)}, {"duration", q.duration},
-                               {"F1", q.F1}, {"F2", q.F2}});
-      j["eigenvalues"] = o.status == OrbitStatus::not_converged ? nlohmann::json::array() : stability_json(o.stability);
-      j["stable"] = o.status != OrbitStatus::not_converged && o.stability.stable;
-      j["bifurcation_tests"] = {{"saddle_node", o.stability.saddle_node},
-                                {"period_doubling", o.stability.period_doubling},
-                                {"neimark_sacker", o.stability.neimark_sacker}};
-      j["residual"] = o.residual;
-      j["degenerate"] = o.degenerate;
-      if (o.degenerate) j["degeneracy"] = o.degeneracy;
-      j["admissibility"] = nlohmann::json::array();
-      for (const auto& c : o.admissibility.checks)
-        j["admissibility"].push_back({{"condition", c.condition}, {"map", c.map}, {"margin", c.margin}, {"ok", c.ok}, {"detail", c.detail}});
-      j["seed"] = seed_kind_name(o.seed);
-      j["seed_detail"] = o.seed_detail;
-      j["solver"] = {{"name", solver_}, {"stop", solver_stop_name(o.solver.stop)}, {"iterations", o.solver.iterations},
-                     {"report", o.solver.brief_report()}};
-      j["time_ms"] = o.time_ms;
-      if (!o.ok()) j["reason"] = why;
-      j["attempts"] = o.attempts;
+      const nlohmann::json j = orbit_json(s, p, o, solver_, why);
       std::cout << j.dump(2) << '\n';
     } else {
       print_text(s, p, o);
@@ -133,7 +90,7 @@ class Solve : public Command {
  private:
   void print_text(const Structure& s, const Parameters& p, const Orbit& o) const {
     std::cout << "structure " << s.str() << " (as given " << s.word() << "), N = " << s.periods() << ": "
-              << status_name(o.status);
+              << orbit_status_name(o.status);
     if (o.status == OrbitStatus::admissible) std::cout << ", " << (o.stability.stable ? "stable" : "unstable");
     else if (o.status != OrbitStatus::not_converged) std::cout << " root (its DP is " << (o.stability.stable ? "stable" : "unstable") << ")";
     std::cout << "\nparameters: " << p.str() << '\n';
