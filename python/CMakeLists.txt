@@ -1,0 +1,36 @@
+# python/: the `stickslip` Python module (pybind11), built against Debian's /usr/bin/python3 (the
+# interpreter first on PATH may be another one, without numpy). The package is laid out in
+# ${PROJECT_BINARY_DIR}/python/stickslip: `PYTHONPATH=build/python /usr/bin/python3 -c "import stickslip"`.
+set(pkg_dir ${PROJECT_BINARY_DIR}/python/stickslip)
+
+# Scene files and the CLI's JSON come from cli/'s formatting sources, compiled in here so that
+# to_dict() is the CLI's JSON by construction (until scene I/O moves into the library).
+set(cli_dir ${PROJECT_SOURCE_DIR}/cli)
+pybind11_add_module(stickslip_python MODULE NO_EXTRAS  # no LTO: it costs minutes of link on 2 cores
+  module.cpp observer.cpp parameters.cpp structure.cpp simulate.cpp solve.cpp continuation.cpp atlas.cpp
+  ${cli_dir}/scene.cpp ${cli_dir}/numbers.cpp ${cli_dir}/output.cpp ${cli_dir}/output_file.cpp
+  ${cli_dir}/progress.cpp ${cli_dir}/plot.cpp ${cli_dir}/branch_output.cpp ${cli_dir}/atlas_output.cpp
+  ${cli_dir}/sweep_output.cpp ${cli_dir}/orbit_output.cpp)
+target_include_directories(stickslip_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${cli_dir})
+target_link_libraries(stickslip_python PRIVATE stickslip CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+target_compile_options(stickslip_python PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>>)
+set_target_properties(stickslip_python PROPERTIES OUTPUT_NAME _stickslip LIBRARY_OUTPUT_DIRECTORY ${pkg_dir})
+configure_file(stickslip/__init__.py ${pkg_dir}/__init__.py COPYONLY)
+
+set(STICKSLIP_PYTHON_INSTALL_DIR lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages/stickslip
+    CACHE STRING "Where `cmake --install` puts the Python package (relative to the prefix)")
+install(TARGETS stickslip_python LIBRARY DESTINATION ${STICKSLIP_PYTHON_INSTALL_DIR})
+install(FILES stickslip/__init__.py DESTINATION ${STICKSLIP_PYTHON_INSTALL_DIR})
+
+# pytest (python3-pytest) with the same interpreter, one ctest test per file.
+if(STICKSLIP_BUILD_TESTS)
+  file(GLOB py_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
+  foreach(t ${py_tests})
+    get_filename_component(name ${t} NAME_WE)
+    add_test(NAME python_${name}
+      COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+    set_tests_properties(python_${name} PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;STICKSLIP_BINARY=$<TARGET_FILE:stickslip_cli>;STICKSLIP_EXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples;STICKSLIP_REFERENCE_DIR=${PROJECT_SOURCE_DIR}/tests/reference")
+  endforeach()
+endif()

@@ -1,0 +1,128 @@
+// map_range (atlas): every branch over a parameter range, found unattended.
+#include <pybind11/stl.h>
+
+#include "atlas_output.hpp"
+#include "bindings.hpp"
+#include "observer.hpp"
+#include "output.hpp"
+#include "stickslip/atlas.hpp"
+
+namespace stickslip::python {
+
+namespace {
+
+void bind_atlas_options(py::module_& m) {
+  py::class_<AtlasOptions> c(m, "AtlasOptions", "Options of atlas() (atlas.hpp); keyword arguments set fields.");
+  keyword_init(c);
+  c.def_property("param", [](const AtlasOptions& o) { return std::string(param_name(o.param)); },
+                 [](AtlasOptions& o, const py::handle& v) { o.param = to_param(v, "param"); }, "the mapped parameter (omega)")
+      .def_readwrite("continuation", &AtlasOptions::continuation, "ContinuationOptions (param and bounds are set by the atlas)")
+      .def_readwrite("max_word", &AtlasOptions::max_word, "the longest structure followed, in maps (24)")
+      .def_readwrite("simulate_periods", &AtlasOptions::simulate_periods, "(400)")
+      .def_readwrite("max_branches", &AtlasOptions::max_branches, "(200)")
+      .def_readwrite("gap_rounds", &AtlasOptions::gap_rounds, "rounds of simulating in the gaps left (4)")
+      .def_readwrite("min_gap", &AtlasOptions::min_gap, "relative gap width ignored (1e-7)")
+      .def_readwrite("follow_period_doubling", &AtlasOptions::follow_period_doubling, "(True)")
+      .def_readwrite("resolution", &AtlasOptions::resolution, "sampling of stretches without a branch, a share of the range (1/64)")
+      .def_readwrite("longer_tries", &AtlasOptions::longer_tries, "(1)")
+      .def_readwrite("max_simulation_steps", &AtlasOptions::max_simulation_steps, "all simulations together (2e8)")
+      .def("is_valid", [](const AtlasOptions& o) { std::string why; return o.is_valid(&why) ? std::string() : why; },
+           "'' when valid, else why not.");
+}
+
+py::array_t<double> intervals(const std::vector<std::pair<double, double>>& v) {
+  py::array_t<double> a({static_cast<py::ssize_t>(v.size()), py::ssize_t{2}});
+  auto w = a.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    w(i, 0) = v[i].first;
+    w(i, 1) = v[i].second;
+  }
+  return a;
+}
+
+void bind_atlas_result(py::module_& m) {
+  py::class_<AtlasBranch>(m, "AtlasBranch")
+      .def_readonly("branch", &AtlasBranch::branch)
+      .def_readonly("origin", &AtlasBranch::origin, "how it was found")
+      .def("__repr__", [](const AtlasBranch& b) { return "AtlasBranch(" + b.branch.structure.str() + ", " + b.origin + ")"; });
+  py::enum_<UnresolvedKind>(m, "UnresolvedKind")
+      .value("long_words", UnresolvedKind::long_words)
+      .value("unsettled", UnresolvedKind::unsettled)
+      .value("stuck", UnresolvedKind::stuck)
+      .value("unfollowed", UnresolvedKind::unfollowed)
+      .value("unsampled", UnresolvedKind::unsampled);
+  py::class_<Unresolved>(m, "Unresolved", "A stretch the atlas could not decide, with why.")
+      .def_readonly("low", &Unresolved::low)
+      .def_readonly("high", &Unresolved::high)
+      .def_readonly("kind", &Unresolved::kind)
+      .def_readonly("what", &Unresolved::what)
+      .def_readonly("evidence", &Unresolved::evidence)
+      .def("__repr__", [](const Unresolved& u) {
+        return "Unresolved([" + cli::num(u.low, 12) + ", " + cli::num(u.high, 12) + "], " + unresolved_kind_name(u.kind) + ")";
+      });
+  py::enum_<AtlasEnd>(m, "AtlasEnd")
+      .value("complete", AtlasEnd::complete)
+      .value("stopped", AtlasEnd::stopped)
+      .value("branch_limit", AtlasEnd::branch_limit);
+  py::class_<Atlas>(m, "Atlas",
+      "Every branch over a range (ordered by lower end), the terminal events, the NM stretches and what stayed unresolved.")
+      .def_property_readonly("param", [](const Atlas& a) { return std::string(param_name(a.param)); })
+      .def_readonly("low", &Atlas::from, "the range's lower end")
+      .def_readonly("high", &Atlas::to, "the range's upper end")
+      .def_readonly("params", &Atlas::params)
+      .def_readonly("branches", &Atlas::branches)
+      .def_readonly("events", &Atlas::events)
+      .def_readonly("unresolved", &Atlas::unresolved)
+      .def_property_readonly("no_contact", [](const Atlas& a) { return intervals(a.no_contact); },
+                             "where the motion was seen to stay off y = V (NM), shape (k, 2)")
+      .def_property_readonly("ranges", [](const Atlas& a) {
+        std::vector<std::pair<double, double>> r;
+        for (const AtlasBranch& b : a.branches) r.emplace_back(b.branch.low(), b.branch.high());
+        return intervals(r);
+      }, "each branch's [low, high], shape (len(branches), 2)")
+      .def_property_readonly("structures", [](const Atlas& a) {
+        std::vector<std::string> s;
+        for (const AtlasBranch& b : a.branches) s.push_back(b.branch.structure.str());
+        return s;
+      }, "each branch's structure, canonical text")
+      .def_readonly("notes", &Atlas::notes)
+      .def_readonly("time_ms", &Atlas::time_ms)
+      .def_readonly("simulations", &Atlas::simulations)
+      .def_readonly("simulated_periods", &Atlas::simulated_periods)
+      .def_readonly("simulation_steps", &Atlas::simulation_steps)
+      .def_readonly("resolution", &Atlas::resolution)
+      .def_readonly("end", &Atlas::end)
+      .def("empty", &Atlas::empty)
+      .def("to_dict", [](const Atlas& a) { return json_to_python(cli::atlas_json(a).dump()); },
+           "The JSON of `stickslip atlas --json`.")
+      .def("markdown", &cli::atlas_markdown, "The table in the paper's form (Table 1), as the CLI's --markdown writes it.")
+      .def("__repr__", [](const Atlas& a) {
+        return "Atlas(" + std::string(param_name(a.param)) + " in [" + cli::num(a.from, 12) + ", " + cli::num(a.to, 12) +
+               "], " + std::to_string(a.branches.size()) + " branches, " + cli::atlas_end_name(a.end) + ")";
+      });
+}
+
+}  // namespace
+
+void bind_atlas(py::module_& m) {
+  bind_atlas_options(m);
+  bind_atlas_result(m);
+  auto run = [](const Parameters& p, std::pair<double, double> range, const AtlasOptions& o,
+                const std::optional<Structure>& start, const py::object& progress) {
+    Watch watch(progress);
+    AtlasOptions options = o;
+    options.progress = watch.progress();
+    return run_released(watch, [&] { return map_range(p, range, options, start); });
+  };
+  const char* doc =
+      "Every branch over range = (low, high) of options.param, found unattended from the simulator's steady states "
+      "and the events' rewrites (atlas.hpp). The GIL is released; progress(ProgressReport) may return 'stop' (the "
+      "atlas keeps what it found, end == AtlasEnd.stopped); Ctrl-C raises KeyboardInterrupt. ValueError for bad "
+      "parameters, range or options.";
+  m.def("atlas", run, py::arg("params"), py::arg("range"), py::arg("options") = AtlasOptions{},
+        py::arg("start") = py::none(), py::arg("progress") = py::none(), doc);
+  m.def("map_range", run, py::arg("params"), py::arg("range"), py::arg("options") = AtlasOptions{},
+        py::arg("start") = py::none(), py::arg("progress") = py::none(), "The C++ name of atlas().");
+}
+
+}  // namespace stickslip::python

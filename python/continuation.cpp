@@ -1,0 +1,216 @@
+// continue_branch: pseudo-arclength continuation of a structure's orbit in one parameter until
+// events end the branch; the branch's points as numpy arrays.
+#include <pybind11/complex.h>
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+
+#include "bindings.hpp"
+#include "branch_output.hpp"
+#include "observer.hpp"
+#include "output.hpp"
+#include "stickslip/continuation.hpp"
+
+namespace stickslip::python {
+
+namespace {
+
+void bind_continuation_options(py::module_& m) {
+  py::enum_<Direction>(m, "Direction").value("up", Direction::up).value("down", Direction::down).value("both", Direction::both);
+  py::class_<ContinuationOptions> c(m, "ContinuationOptions",
+      "Options of continue_branch() (continuation.hpp); keyword arguments set fields.");
+  keyword_init(c);
+  c.def_property("param", [](const ContinuationOptions& o) { return std::string(param_name(o.param)); },
+                 [](ContinuationOptions& o, const py::handle& v) { o.param = to_param(v, "param"); },
+                 "the continued parameter, by name or Param (omega)")
+      .def_property("direction", [](const ContinuationOptions& o) { return o.direction; },
+                    [](ContinuationOptions& o, const py::handle& v) { o.direction = enum_arg<Direction>(v, "direction"); },
+                    "Direction or 'up', 'down', 'both' (default)")
+      .def_readwrite("tolerance", &ContinuationOptions::tolerance, "events located to |dparameter| <= this (1e-10)")
+      .def_readwrite("corrector_tolerance", &ContinuationOptions::corrector_tolerance, "scaled residual of the branch points (1e-11)")
+      .def_readwrite("initial_step", &ContinuationOptions::initial_step, "arclength in scaled units (0.02)")
+      .def_readwrite("min_step", &ContinuationOptions::min_step, "(1e-9)")
+      .def_readwrite("max_step", &ContinuationOptions::max_step, "(0.5)")
+      .def_readwrite("max_angle", &ContinuationOptions::max_angle, "radians between consecutive tangents (0.2)")
+      .def_readwrite("max_corrector_iterations", &ContinuationOptions::max_corrector_iterations, "(8)")
+      .def_readwrite("target_iterations", &ContinuationOptions::target_iterations, "fewer grow the step, more shrink it (3)")
+      .def_readwrite("max_steps", &ContinuationOptions::max_steps, "per direction (2000)")
+      .def_readwrite("lower_bound", &ContinuationOptions::lower_bound, "stop here with a range-end event; or None")
+      .def_readwrite("upper_bound", &ContinuationOptions::upper_bound, "or None")
+      .def_property("corrector", [](const ContinuationOptions& o) { return o.corrector; },
+                    [](ContinuationOptions& o, const py::handle& v) { o.corrector = enum_arg<SolverKind>(v, "corrector"); },
+                    "SolverKind or 'newton' (default) / 'ceres'")
+      .def("is_valid", [](const ContinuationOptions& o) { std::string why; return o.is_valid(&why) ? std::string() : why; },
+           "'' when valid, else why not.");
+}
+
+void bind_events(py::module_& m) {
+  py::enum_<EventKind> kind(m, "EventKind", "What ended (or happened on) a branch; str(kind) is the CLI's name.");
+  for (EventKind k : {EventKind::stick_onset, EventKind::stick_vanishing, EventKind::flight_vanishing, EventKind::grazing,
+                      EventKind::inadmissible, EventKind::fold, EventKind::period_doubling, EventKind::saddle_node,
+                      EventKind::neimark_sacker, EventKind::range_end}) {
+    std::string name(event_kind_name(k));
+    std::replace(name.begin(), name.end(), '-', '_');
+    kind.value(name.c_str(), k);
+  }
+  kind.def("__str__", [](EventKind k) { return std::string(event_kind_name(k)); });
+  m.def("is_terminal", &is_terminal, py::arg("kind"), "Whether an event of this kind ends the branch.");
+  py::class_<Event>(m, "Event", "An event located on a branch: what vanished, where, and the structure beyond.")
+      .def_readonly("kind", &Event::kind)
+      .def_readonly("where", &Event::where, "the map (or the junction after it) watched, 0-based")
+      .def_readonly("detail", &Event::detail)
+      .def_readonly("at_end", &Event::at_end)
+      .def_readonly("beta", &Event::beta)
+      .def_readonly("next", &Event::next, "the Structure beyond, when a rewrite names one; else None")
+      .def_readonly("value", &Event::value, "the parameter there")
+      .def_readonly("bracket", &Event::bracket, "|dparameter| of the final bracket")
+      .def_readonly("unknowns", &Event::unknowns, "the orbit there")
+      .def_readonly("direction", &Event::direction, "+1 found continuing up, -1 down")
+      .def("__repr__", [](const Event& e) {
+        return "Event(" + std::string(event_kind_name(e.kind)) + " at " + cli::num(e.value, 15) +
+               (e.next ? " -> " + e.next->str() : "") + ")";
+      });
+  py::enum_<BranchEndCause>(m, "BranchEndCause", "Why a direction of a branch ended.")
+      .value("event", BranchEndCause::event)
+      .value("observer", BranchEndCause::observer)
+      .value("min_step", BranchEndCause::min_step)
+      .value("corrector", BranchEndCause::corrector)
+      .value("step_limit", BranchEndCause::step_limit)
+      .value("no_start", BranchEndCause::no_start);
+  py::class_<BranchEnd>(m, "BranchEnd")
+      .def_readonly("direction", &BranchEnd::direction)
+      .def_readonly("cause", &BranchEnd::cause)
+      .def_readonly("event", &BranchEnd::event, "a range-end event for every cause but BranchEndCause.event")
+      .def("brief", [](const BranchEnd& e, const py::handle& p) { return e.brief(to_param(p, "param")); }, py::arg("param") = "omega")
+      .def("__repr__", [](const BranchEnd& e) { return "BranchEnd(" + e.brief(Param::omega) + ")"; });
+  py::class_<BranchPoint>(m, "BranchPoint", "A point of a branch: the parameter, the switching points, their stability.")
+      .def_readonly("value", &BranchPoint::value)
+      .def_readonly("unknowns", &BranchPoint::unknowns, "x0, phase0, x1, ... (float array)")
+      .def_readonly("stability", &BranchPoint::stability)
+      .def_readonly("bifurcation", &BranchPoint::bifurcation, "a local bifurcation located here")
+      .def("__repr__", [](const BranchPoint& p) { return "BranchPoint(value=" + cli::num(p.value, 17) + ")"; });
+  py::class_<ContinuationSummary>(m, "ContinuationSummary")
+      .def_readonly("steps", &ContinuationSummary::steps)
+      .def_readonly("rejected", &ContinuationSummary::rejected)
+      .def_readonly("corrector_iterations", &ContinuationSummary::corrector_iterations)
+      .def_readonly("event_solves", &ContinuationSummary::event_solves)
+      .def_readonly("time_ms", &ContinuationSummary::time_ms)
+      .def("brief_report", &ContinuationSummary::brief_report);
+}
+
+// One column per switching point k of every branch point: its x, phase or duration.
+py::array_t<double> per_point(const Branch& b, int what) {
+  const auto m = static_cast<py::ssize_t>(b.points.size()), n = static_cast<py::ssize_t>(b.structure.size());
+  py::array_t<double> a({m, n});
+  auto v = a.mutable_unchecked<2>();
+  const double closing = 2.0 * M_PI * b.structure.periods();
+  for (py::ssize_t i = 0; i < m; ++i) {
+    const Eigen::VectorXd& u = b.points[i].unknowns;
+    for (py::ssize_t k = 0; k < n; ++k) {
+      const double next = k + 1 < n ? u[2 * k + 3] : u[1] + closing;
+      v(i, k) = what == 0 ? u[2 * k] : what == 1 ? u[2 * k + 1] : next - u[2 * k + 1];
+    }
+  }
+  return a;
+}
+
+void bind_branch_arrays(py::class_<Branch>& c) {
+  c.def_property_readonly("values", [](const Branch& b) {
+     py::array_t<double> v(static_cast<py::ssize_t>(b.points.size()));
+     for (std::size_t i = 0; i < b.points.size(); ++i) v.mutable_at(i) = b.points[i].value;
+     return v;
+   }, "the parameter at each point, shape (m,)")
+      .def_property_readonly("x", [](const Branch& b) { return per_point(b, 0); }, "switching displacements, shape (m, n)")
+      .def_property_readonly("phase", [](const Branch& b) { return per_point(b, 1); },
+                             "switching phases omega t (not reduced), shape (m, n)")
+      .def_property_readonly("duration", [](const Branch& b) { return per_point(b, 2); }, "map lengths in phase, shape (m, n)")
+      .def_property_readonly("unknowns", [](const Branch& b) {
+        const auto m = static_cast<py::ssize_t>(b.points.size()), n2 = static_cast<py::ssize_t>(2 * b.structure.size());
+        py::array_t<double> a({m, n2});
+        auto v = a.mutable_unchecked<2>();
+        for (py::ssize_t i = 0; i < m; ++i)
+          for (py::ssize_t k = 0; k < n2; ++k) v(i, k) = b.points[i].unknowns[k];
+        return a;
+      }, "x0, phase0, x1, ... at each point, shape (m, 2n)")
+      .def_property_readonly("eigenvalues", [](const Branch& b) {
+        const auto m = static_cast<py::ssize_t>(b.points.size());
+        py::array_t<std::complex<double>> a({m, py::ssize_t{2}});
+        auto v = a.mutable_unchecked<2>();
+        for (py::ssize_t i = 0; i < m; ++i)
+          for (int k = 0; k < 2; ++k)
+            v(i, k) = k < b.points[i].stability.count ? b.points[i].stability.eigenvalues[k] : std::complex<double>(NAN, NAN);
+        return a;
+      }, "eigenvalues of DP at each point, larger modulus first, shape (m, 2) complex (NaN where only one decides)")
+      .def_property_readonly("stable", [](const Branch& b) {
+        py::array_t<bool> v(static_cast<py::ssize_t>(b.points.size()));
+        for (std::size_t i = 0; i < b.points.size(); ++i) v.mutable_at(i) = b.points[i].stability.stable;
+        return v;
+      }, "shape (m,) bool")
+      .def_property_readonly("bifurcation", [](const Branch& b) {
+        py::array_t<bool> v(static_cast<py::ssize_t>(b.points.size()));
+        for (std::size_t i = 0; i < b.points.size(); ++i) v.mutable_at(i) = b.points[i].bifurcation;
+        return v;
+      }, "shape (m,) bool: a local bifurcation located at the point")
+      .def_property_readonly("unstable", [](const Branch& b) {
+        py::array_t<double> a({static_cast<py::ssize_t>(b.unstable.size()), py::ssize_t{2}});
+        auto v = a.mutable_unchecked<2>();
+        for (std::size_t i = 0; i < b.unstable.size(); ++i) {
+          v(i, 0) = b.unstable[i].first;
+          v(i, 1) = b.unstable[i].second;
+        }
+        return a;
+      }, "parameter intervals where the orbit is unstable, shape (k, 2)");
+}
+
+void bind_branch(py::module_& m) {
+  py::class_<Branch> c(m, "Branch",
+      "A continued branch: its points (list, and as arrays: values, x, phase, duration, unknowns, eigenvalues, stable), "
+      "the events located, one end per direction continued, the unstable intervals. ok is False (with reason) when "
+      "the start orbit was not found.");
+  c.def_readonly("structure", &Branch::structure)
+      .def_property_readonly("param", [](const Branch& b) { return std::string(param_name(b.param)); })
+      .def_readonly("params", &Branch::params, "the parameters at the start")
+      .def_readonly("points", &Branch::points, "from the lower end to the upper end (in arclength)")
+      .def_readonly("events", &Branch::events, "all located, in branch order")
+      .def_readonly("ends", &Branch::ends, "one per direction continued")
+      .def_readonly("summary", &Branch::summary)
+      .def_readonly("ok", &Branch::ok)
+      .def_readonly("reason", &Branch::reason)
+      .def("low", &Branch::low)
+      .def("high", &Branch::high)
+      .def("to_dict", [](const Branch& b) { return json_to_python(cli::branch_json(b).dump()); },
+           "The JSON of `stickslip continue --json`.")
+      .def("__len__", [](const Branch& b) { return b.points.size(); })
+      .def("__repr__", [](const Branch& b) {
+        if (!b.ok) return "Branch(" + b.structure.str() + ": " + b.reason + ")";
+        return "Branch(" + b.structure.str() + ", " + std::string(param_name(b.param)) + " in [" + cli::num(b.low(), 12) +
+               ", " + cli::num(b.high(), 12) + "], " + std::to_string(b.points.size()) + " points)";
+      });
+  bind_branch_arrays(c);
+  m.def("continue_branch", [](const Structure& s, const Parameters& p, double from, const ContinuationOptions& o,
+                              const SolveOptions& seed, const py::object& progress, const py::object& on_point) {
+    Watch watch(progress);
+    ContinuationOptions options = o;
+    options.progress = watch.progress();
+    options.on_point = watch.typed<BranchPoint>(on_point);
+    SolveOptions seeding = seed;
+    seeding.progress = options.progress;
+    return run_released(watch, [&] { return continue_branch(s, p, from, options, seeding); });
+  }, py::arg("structure"), py::arg("params"), py::arg("start"), py::arg("options") = ContinuationOptions{},
+        py::arg("seed") = SolveOptions{}, py::arg("progress") = py::none(), py::arg("on_point") = py::none(),
+        "Seeds the orbit of `structure` at options.param = start (solve() with `seed` options) and continues it until "
+        "events end it. on_point(BranchPoint) sees each accepted point and progress(ProgressReport) hears now and "
+        "then; either may return 'stop' (the branch keeps its points; its end says BranchEndCause.observer). The GIL "
+        "is released; Ctrl-C raises KeyboardInterrupt. ValueError for bad parameters or options.");
+}
+
+}  // namespace
+
+void bind_continuation(py::module_& m) {
+  bind_continuation_options(m);
+  bind_events(m);
+  bind_branch(m);
+}
+
+}  // namespace stickslip::python

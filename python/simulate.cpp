@@ -1,0 +1,156 @@
+// simulate and sweep: the event-driven simulator (which never uses the equation system) and the
+// brute-force sweep of steady states over a parameter range.
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "observer.hpp"
+#include "output.hpp"
+#include "stickslip/simulator.hpp"
+#include "stickslip/structure.hpp"
+#include "stickslip/sweep.hpp"
+#include "sweep_output.hpp"
+
+namespace stickslip::python {
+
+namespace {
+
+void bind_simulate_options(py::module_& m) {
+  py::class_<SimulateOptions> c(m, "SimulateOptions", "Options of simulate() (simulator.hpp); keyword arguments set fields.");
+  keyword_init(c);
+  c.def_readwrite("periods", &SimulateOptions::periods, "simulated length, in excitation periods (400)")
+      .def_readwrite("samples_per_period", &SimulateOptions::samples_per_period, "dense output per period; 0 records none")
+      .def_readwrite("tolerance", &SimulateOptions::tolerance, "steady state: relative closure over a period (1e-9)")
+      .def_readwrite("max_word", &SimulateOptions::max_word, "the longest repeating word looked for (64)")
+      .def_readwrite("max_switches", &SimulateOptions::max_switches, "the most maps applied (5e6)")
+      .def_readwrite("stop_when_settled", &SimulateOptions::stop_when_settled, "end once the steady state is found")
+      .def_readwrite("min_quiet_periods", &SimulateOptions::min_quiet_periods, "periods off y = V before NM is claimed (20)")
+      .def("is_valid", [](const SimulateOptions& o) { std::string why; return o.is_valid(&why) ? std::string() : why; },
+           "'' when valid, else why not.");
+}
+
+void bind_steady(py::module_& m) {
+  py::enum_<SteadyKind>(m, "SteadyKind")
+      .value("periodic", SteadyKind::periodic)
+      .value("no_contact", SteadyKind::no_contact)
+      .value("stuck", SteadyKind::stuck)
+      .value("unsettled", SteadyKind::unsettled);
+  py::class_<SteadyState>(m, "SteadyState", "The steady state a simulation settled on, or why none was seen.")
+      .def_readonly("kind", &SteadyState::kind)
+      .def_property_readonly("maps", [](const SteadyState& s) {
+        return py::array_t<int>(static_cast<py::ssize_t>(s.maps.size()), s.maps.data());
+      }, "one period's maps, in application order")
+      .def_readonly("periods", &SteadyState::periods, "N (0 unless periodic)")
+      .def_property_readonly("points", [](const SteadyState& s) { return records(s.points); },
+                             "one period's switching points (structured array: map, x, phase, F1, F2, duration)")
+      .def_readonly("closure", &SteadyState::closure)
+      .def_readonly("reason", &SteadyState::reason)
+      .def_readonly("degenerate", &SteadyState::degenerate)
+      .def_readonly("degeneracy", &SteadyState::degeneracy)
+      .def_property_readonly("structure", [](const SteadyState& s) -> std::optional<Structure> {
+        if (s.kind != SteadyKind::periodic) return std::nullopt;
+        return Structure::from_maps(s.maps, s.periods);
+      }, "the periodic steady state's Structure, or None")
+      .def("label", [](const SteadyState& s) { return cli::steady_label(s); }, "'2(01)^2, N = 1', 'NM', 'stuck' or 'unsettled'")
+      .def("__repr__", [](const SteadyState& s) { return "SteadyState(" + cli::steady_label(s) + ")"; });
+}
+
+void bind_simulation_result(py::module_& m) {
+  py::enum_<SimulationStop> stop(m, "SimulationStop", "Why a simulation ended.");
+  stop.value("end_of_time", SimulationStop::end_of_time)
+      .value("settled", SimulationStop::settled)
+      .value("stuck", SimulationStop::stuck)
+      .value("map_limit", SimulationStop::map_limit)
+      .value("chattering", SimulationStop::chattering)
+      .value("flight_cannot_start", SimulationStop::flight_cannot_start)
+      .value("undecided_tangency", SimulationStop::undecided_tangency)
+      .value("overflow", SimulationStop::overflow)
+      .value("escaped", SimulationStop::escaped)
+      .value("flow_failed", SimulationStop::flow_failed)
+      .value("observer", SimulationStop::observer);
+  py::class_<SimulationResult>(m, "SimulationResult", "What simulate() saw.")
+      .def_property_readonly("points", [](const SimulationResult& r) { return records(r.points); },
+                             "every switching point in order (structured array: map, x, phase, F1, F2, duration; "
+                             "phase is omega t, not reduced)")
+      .def_property_readonly("samples", [](const SimulationResult& r) { return records(r.samples); },
+                             "dense output (structured array: t, x, y, F1, F2, map); empty unless samples_per_period > 0")
+      .def_readonly("steady", &SimulationResult::steady)
+      .def_readonly("final_state", &SimulationResult::final_state)
+      .def_readonly("final_map", &SimulationResult::final_map)
+      .def_readonly("stop", &SimulationResult::stop)
+      .def_readonly("message", &SimulationResult::message)
+      .def_readonly("simulated_periods", &SimulationResult::simulated_periods)
+      .def("__repr__", [](const SimulationResult& r) {
+        return "SimulationResult(" + cli::steady_label(r.steady) + ", " + std::to_string(r.points.size()) +
+               " switching points, stop=" + simulation_stop_name(r.stop) + ")";
+      });
+}
+
+void bind_sweep(py::module_& m) {
+  py::class_<SweepOptions> c(m, "SweepOptions", "Options of sweep() (sweep.hpp); keyword arguments set fields.");
+  keyword_init(c);
+  c.def_property("param", [](const SweepOptions& o) { return std::string(param_name(o.param)); },
+                 [](SweepOptions& o, const py::handle& v) { o.param = to_param(v, "param"); }, "the swept parameter (omega)")
+      .def_readwrite("points", &SweepOptions::points, "how many values (200)")
+      .def_readwrite("threads", &SweepOptions::threads, "0: the machine's hardware threads")
+      .def_readwrite("periods", &SweepOptions::periods, "at most, per simulation (600)")
+      .def_readwrite("log_spaced", &SweepOptions::log_spaced, "when the range is positive")
+      .def_readwrite("simulation", &SweepOptions::simulation, "the simulations' other options");
+  py::enum_<SweepEnd>(m, "SweepEnd").value("complete", SweepEnd::complete).value("stopped", SweepEnd::stopped);
+  py::class_<SweepSample>(m, "SweepSample")
+      .def_readonly("value", &SweepSample::value)
+      .def_readonly("simulated", &SweepSample::simulated)
+      .def_readonly("simulated_periods", &SweepSample::simulated_periods)
+      .def_readonly("steady", &SweepSample::steady);
+  py::class_<SweepResult>(m, "SweepResult", "The steady state at each value of a sweep.")
+      .def_readonly("samples", &SweepResult::samples)
+      .def_readonly("end", &SweepResult::end)
+      .def_readonly("simulated", &SweepResult::simulated)
+      .def_property_readonly("values", [](const SweepResult& r) {
+        py::array_t<double> v(static_cast<py::ssize_t>(r.samples.size()));
+        for (std::size_t i = 0; i < r.samples.size(); ++i) v.mutable_at(i) = r.samples[i].value;
+        return v;
+      }, "the parameter values (float array)")
+      .def_property_readonly("labels", [](const SweepResult& r) {
+        std::vector<std::string> l;
+        for (const SweepSample& s : r.samples) l.push_back(s.simulated ? cli::steady_label(s.steady) : "");
+        return l;
+      }, "each value's steady state as text ('' where a stopped sweep did not reach)")
+      .def("to_dict", [](const SweepResult& r, const py::handle& param) {
+        return json_to_python(cli::sweep_json(r.samples, std::string(param_name(to_param(param, "param")))).dump());
+      }, py::arg("param") = "omega", "The CLI's JSON (stickslip sweep --json).");
+  m.def("sweep", [](const Parameters& p, std::pair<double, double> range, const SweepOptions& o, const py::object& progress) {
+    Watch watch(progress);
+    SweepOptions options = o;
+    options.progress = watch.progress();
+    return run_released(watch, [&] { return sweep(p, range, options); });
+  }, py::arg("params"), py::arg("range"), py::arg("options") = SweepOptions{}, py::arg("progress") = py::none(),
+        "Simulates from rest at options.points values over range = (low, high) (log-spaced when positive) and records "
+        "each steady state. The GIL is released; progress(ProgressReport) may return 'stop'; Ctrl-C stops it "
+        "(KeyboardInterrupt).");
+}
+
+}  // namespace
+
+void bind_simulate(py::module_& m) {
+  PYBIND11_NUMPY_DTYPE(SwitchingPoint, map, x, phase, F1, F2, duration);
+  PYBIND11_NUMPY_DTYPE(TrajectorySample, t, x, y, F1, F2, map);
+  bind_simulate_options(m);
+  bind_steady(m);
+  bind_simulation_result(m);
+  m.def("simulate", [](const Parameters& p, const std::optional<State>& initial, const SimulateOptions& o,
+                       const py::object& progress) {
+    Watch watch(progress);
+    SimulateOptions options = o;
+    options.progress = watch.progress();
+    const State start = initial.value_or(State{0.0, p.V, 0.0});
+    return run_released(watch, [&] { return simulate(p, start, options); });
+  }, py::arg("params"), py::arg("initial") = py::none(), py::arg("options") = SimulateOptions{},
+        py::arg("progress") = py::none(),
+        "The event-driven exact simulation from `initial` (default x = 0, y = V, phase = 0): every switching point "
+        "and the steady state. ValueError for bad parameters, options or state. The GIL is released; "
+        "progress(ProgressReport) may return 'stop' (the result then says stop == SimulationStop.observer); Ctrl-C "
+        "raises KeyboardInterrupt.");
+  bind_sweep(m);
+}
+
+}  // namespace stickslip::python
