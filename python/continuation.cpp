@@ -54,7 +54,7 @@ void bind_events(py::module_& m) {
     std::replace(name.begin(), name.end(), '-', '_');
     kind.value(name.c_str(), k);
   }
-  kind.def("__str__", [](EventKind k) { return std::string(event_kind_name(k)); });
+  kind.attr("__str__") = py::cpp_function([](EventKind k) { return std::string(event_kind_name(k)); }, py::is_method(kind));
   m.def("is_terminal", &is_terminal, py::arg("kind"), "Whether an event of this kind ends the branch.");
   py::class_<Event>(m, "Event", "An event located on a branch: what vanished, where, and the structure beyond.")
       .def_readonly("kind", &Event::kind)
@@ -83,7 +83,11 @@ void bind_events(py::module_& m) {
       .def_readonly("cause", &BranchEnd::cause)
       .def_readonly("event", &BranchEnd::event, "a range-end event for every cause but BranchEndCause.event")
       .def("brief", [](const BranchEnd& e, const py::handle& p) { return e.brief(to_param(p, "param")); }, py::arg("param") = "omega")
-      .def("__repr__", [](const BranchEnd& e) { return "BranchEnd(" + e.brief(Param::omega) + ")"; });
+      .def("__repr__", [](const BranchEnd& e) {
+        return std::string("BranchEnd(") + (e.direction == Direction::up ? "up" : "down") + ", " +
+               std::string(event_kind_name(e.event.kind)) + " at " + cli::num(e.event.value, 15) +
+               (e.event.next ? " -> " + e.event.next->str() : "") + ")";
+      });
   py::class_<BranchPoint>(m, "BranchPoint", "A point of a branch: the parameter, the switching points, their stability.")
       .def_readonly("value", &BranchPoint::value)
       .def_readonly("unknowns", &BranchPoint::unknowns, "x0, phase0, x1, ... (float array)")
