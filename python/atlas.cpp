@@ -108,7 +108,9 @@ void bind_atlas(py::module_& m) {
   bind_atlas_options(m);
   bind_atlas_result(m);
   auto run = [](const Parameters& p, std::pair<double, double> range, const AtlasOptions& o,
-                const std::optional<Structure>& start, const py::object& progress) {
+                const py::object& start_structure, const py::object& progress) {
+    const std::optional<Structure> start =
+        start_structure.is_none() ? std::nullopt : std::optional<Structure>(to_structure(start_structure));
     Watch watch(progress);
     AtlasOptions options = o;
     options.progress = watch.progress();

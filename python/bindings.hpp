@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "stickslip/parameters.hpp"
+#include "stickslip/structure.hpp"
 
 namespace stickslip::python {
 
@@ -23,6 +24,12 @@ void bind_simulate(py::module_& m);
 void bind_solve(py::module_& m);
 void bind_continuation(py::module_& m);
 void bind_atlas(py::module_& m);
+
+// A structure given as a Structure or as text (parsed: stickslip.ParseError for bad text).
+Structure to_structure(const py::handle& value);
+
+// "Name(field=value, ...)" over a bound options class's fields.
+std::string fields_repr(const py::handle& self);
 
 // A parameter given by name ("omega", "A0", ...) or as stickslip.Param; ValueError naming the
 // name and the allowed ones otherwise.
@@ -68,6 +75,7 @@ void keyword_init(py::class_<T>& c) {
           return self.cast<T>();
         }),
         "Options with their documented defaults; keyword arguments set the fields they name.");
+  c.def("__repr__", [](const py::object& self) { return fields_repr(self); });
 }
 
 }  // namespace stickslip::python

@@ -192,8 +192,9 @@ void bind_branch(py::module_& m) {
                ", " + cli::num(b.high(), 12) + "], " + std::to_string(b.points.size()) + " points)";
       });
   bind_branch_arrays(c);
-  m.def("continue_branch", [](const Structure& s, const Parameters& p, double from, const ContinuationOptions& o,
+  m.def("continue_branch", [](const py::object& structure, const Parameters& p, double from, const ContinuationOptions& o,
                               const SolveOptions& seed, const py::object& progress, const py::object& on_point) {
+    const Structure s = to_structure(structure);
     Watch watch(progress);
     ContinuationOptions options = o;
     options.progress = watch.progress();

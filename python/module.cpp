@@ -29,6 +29,17 @@ std::vector<std::string> field_names(const py::handle& cls) {
   return names;
 }
 
+std::string fields_repr(const py::handle& self) {
+  const py::handle cls = py::type::of(self);
+  std::string out = std::string(py::str(cls.attr("__name__"))) + "(";
+  bool first = true;
+  for (const std::string& n : field_names(cls)) {
+    out += (first ? "" : ", ") + n + "=" + std::string(py::repr(self.attr(n.c_str())));
+    first = false;
+  }
+  return out + ")";
+}
+
 void check_field(const py::handle& cls, const std::string& name) {
   const std::vector<std::string> names = field_names(cls);
   if (std::find(names.begin(), names.end(), name) != names.end()) return;

@@ -97,7 +97,8 @@ void bind_stability(py::module_& m) {
         return std::string("Stability(") + (s.stable ? "stable" : "unstable") + ", spectral radius " +
                std::string(py::repr(py::float_(s.spectral_radius))) + ")";
       });
-  m.def("stability", [](const Structure& s, const Parameters& p, const Eigen::VectorXd& u) {
+  m.def("stability", [](const py::object& structure, const Parameters& p, const Eigen::VectorXd& u) {
+    const Structure s = to_structure(structure);
     const EquationSystem sys(s, p);
     if (u.size() != 2 * static_cast<Eigen::Index>(s.size()))
       throw py::value_error("stability: unknowns has " + std::to_string(u.size()) + " values; " + s.str() + " needs " +
@@ -148,7 +149,8 @@ void bind_orbit(py::module_& m) {
       .def("__repr__", [](const Orbit& o) {
         return "Orbit(" + o.structure.str() + ", " + cli::orbit_status_name(o.status) + (o.ok() ? "" : ": " + o.reason) + ")";
       });
-  m.def("solve", [](const Structure& s, const Parameters& p, const SolveOptions& o, const py::object& progress) {
+  m.def("solve", [](const py::object& structure, const Parameters& p, const SolveOptions& o, const py::object& progress) {
+    const Structure s = to_structure(structure);
     Watch watch(progress);
     SolveOptions options = o;
     options.progress = watch.progress();

@@ -9,6 +9,13 @@
 
 namespace stickslip::python {
 
+Structure to_structure(const py::handle& value) {
+  if (py::isinstance<Structure>(value)) return value.cast<Structure>();
+  if (py::isinstance<py::str>(value)) return Structure::parse(value.cast<std::string>());
+  throw py::type_error("a structure must be a stickslip.Structure or its text (e.g. '(02)^2 01'), not " +
+                       std::string(py::str(py::type::of(value).attr("__name__"))));
+}
+
 void bind_structure(py::module_& m) {
   py::class_<Structure>(m, "Structure",
       "A mapping structure (Eq. 54): the maps of one period in application order (0 stick, 1 flight above the belt "
@@ -43,7 +50,6 @@ void bind_structure(py::module_& m) {
       .def("__repr__", [](const Structure& s) {
         return "Structure('" + s.str() + "'" + (s.periods() != 1 ? ", periods=" + std::to_string(s.periods()) : "") + ")";
       });
-  py::implicitly_convertible<py::str, Structure>();  // solve("201", ...) parses
 }
 
 }  // namespace stickslip::python

@@ -74,3 +74,12 @@ def test_bad_range_of_an_atlas():
 def test_no_orbit_is_not_an_exception():
     orbit = ss.solve("21", ss.Parameters(omega=1.35), ss.SolveOptions(use_search=False))
     assert not orbit.ok() and orbit.reason
+
+
+def test_bad_structure_text_given_to_a_run():
+    for run in (lambda: ss.solve("2x1", ss.Parameters()), lambda: ss.continue_branch("2x1", ss.Parameters(), 60.0),
+                lambda: ss.atlas(ss.Parameters(), (1, 2), start="2x1")):
+        with pytest.raises(ss.ParseError, match="unexpected 'x' at column 2"):
+            run()
+    with pytest.raises(TypeError, match="a structure must be a stickslip.Structure or its text"):
+        ss.solve(201, ss.Parameters())
