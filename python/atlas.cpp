@@ -25,9 +25,7 @@ void bind_atlas_options(py::module_& m) {
       .def_readwrite("follow_period_doubling", &AtlasOptions::follow_period_doubling, "(True)")
       .def_readwrite("resolution", &AtlasOptions::resolution, "sampling of stretches without a branch, a share of the range (1/64)")
       .def_readwrite("longer_tries", &AtlasOptions::longer_tries, "(1)")
-      .def_readwrite("max_simulation_steps", &AtlasOptions::max_simulation_steps, "all simulations together (2e8)")
-      .def("is_valid", [](const AtlasOptions& o) { std::string why; return o.is_valid(&why) ? std::string() : why; },
-           "'' when valid, else why not.");
+      .def_readwrite("max_simulation_steps", &AtlasOptions::max_simulation_steps, "all simulations together (2e8)");
 }
 
 py::array_t<double> intervals(const std::vector<std::pair<double, double>>& v) {
@@ -111,10 +109,7 @@ void bind_atlas(py::module_& m) {
                 const py::object& start_structure, const py::object& progress) {
     const std::optional<Structure> start =
         start_structure.is_none() ? std::nullopt : std::optional<Structure>(to_structure(start_structure));
-    Watch watch(progress);
-    AtlasOptions options = o;
-    options.progress = watch.progress();
-    return run_released(watch, [&] { return map_range(p, range, options, start); });
+    return run_watched(o, progress, [&](const AtlasOptions& options) { return map_range(p, range, options, start); });
   };
   const char* doc =
       "Every branch over range = (low, high) of options.param, found unattended from the simulator's steady states "

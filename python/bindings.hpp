@@ -61,7 +61,7 @@ std::vector<std::string> field_names(const py::handle& cls);
 // "field 'x' of T: ..." checks for keyword_init: TypeError naming the key and the allowed fields.
 void check_field(const py::handle& cls, const std::string& name);
 
-// Adds a keyword constructor to an options class: Options(tolerance=1e-10, ...) sets the fields
+// Adds a keyword constructor, a repr and is_valid() to an options class: Options(tolerance=1e-10, ...) sets the fields
 // named (TypeError, with the allowed names, for a field it does not have). Values are checked
 // when the options are used (their is_valid), as in C++.
 template <class T>
@@ -76,6 +76,10 @@ void keyword_init(py::class_<T>& c) {
         }),
         "Options with their documented defaults; keyword arguments set the fields they name.");
   c.def("__repr__", [](const py::object& self) { return fields_repr(self); });
+  c.def("is_valid", [](const T& o) {
+    std::string why;
+    return o.is_valid(&why) ? std::string() : why;
+  }, "'' when the options are valid, else why not (one line).");
 }
 
 }  // namespace stickslip::python

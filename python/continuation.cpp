@@ -40,9 +40,7 @@ void bind_continuation_options(py::module_& m) {
       .def_readwrite("upper_bound", &ContinuationOptions::upper_bound, "or None")
       .def_property("corrector", [](const ContinuationOptions& o) { return o.corrector; },
                     [](ContinuationOptions& o, const py::handle& v) { o.corrector = enum_arg<SolverKind>(v, "corrector"); },
-                    "SolverKind or 'newton' (default) / 'ceres'")
-      .def("is_valid", [](const ContinuationOptions& o) { std::string why; return o.is_valid(&why) ? std::string() : why; },
-           "'' when valid, else why not.");
+                    "SolverKind or 'newton' (default) / 'ceres'");
 }
 
 void bind_events(py::module_& m) {

@@ -66,4 +66,14 @@ auto run_released(Watch& watch, F&& f) {
   return result;
 }
 
+// Runs f(options) without the GIL on a copy of `o` whose progress observer is a Watch of
+// `progress`, then raises what the callback raised.
+template <class Options, class F>
+auto run_watched(const Options& o, const py::object& progress, F&& f) {
+  Watch watch(progress);
+  Options options = o;
+  options.progress = watch.progress();
+  return run_released(watch, [&] { return f(options); });
+}
+
 }  // namespace stickslip::python

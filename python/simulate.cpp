@@ -23,9 +23,7 @@ void bind_simulate_options(py::module_& m) {
       .def_readwrite("max_word", &SimulateOptions::max_word, "the longest repeating word looked for (64)")
       .def_readwrite("max_switches", &SimulateOptions::max_switches, "the most maps applied (5e6)")
       .def_readwrite("stop_when_settled", &SimulateOptions::stop_when_settled, "end once the steady state is found")
-      .def_readwrite("min_quiet_periods", &SimulateOptions::min_quiet_periods, "periods off y = V before NM is claimed (20)")
-      .def("is_valid", [](const SimulateOptions& o) { std::string why; return o.is_valid(&why) ? std::string() : why; },
-           "'' when valid, else why not.");
+      .def_readwrite("min_quiet_periods", &SimulateOptions::min_quiet_periods, "periods off y = V before NM is claimed (20)");
 }
 
 void bind_steady(py::module_& m) {
@@ -119,10 +117,7 @@ void bind_sweep(py::module_& m) {
         return json_to_python(cli::sweep_json(r.samples, std::string(param_name(to_param(param, "param")))).dump());
       }, py::arg("param") = "omega", "The CLI's JSON (stickslip sweep --json).");
   m.def("sweep", [](const Parameters& p, std::pair<double, double> range, const SweepOptions& o, const py::object& progress) {
-    Watch watch(progress);
-    SweepOptions options = o;
-    options.progress = watch.progress();
-    return run_released(watch, [&] { return sweep(p, range, options); });
+    return run_watched(o, progress, [&](const SweepOptions& options) { return sweep(p, range, options); });
   }, py::arg("params"), py::arg("range"), py::arg("options") = SweepOptions{}, py::arg("progress") = py::none(),
         "Simulates from rest at options.points values over range = (low, high) (log-spaced when positive) and records "
         "each steady state. The GIL is released; progress(ProgressReport) may return 'stop'; Ctrl-C stops it "
@@ -139,11 +134,8 @@ void bind_simulate(py::module_& m) {
   bind_simulation_result(m);
   m.def("simulate", [](const Parameters& p, const std::optional<State>& initial, const SimulateOptions& o,
                        const py::object& progress) {
-    Watch watch(progress);
-    SimulateOptions options = o;
-    options.progress = watch.progress();
     const State start = initial.value_or(State{0.0, p.V, 0.0});
-    return run_released(watch, [&] { return simulate(p, start, options); });
+    return run_watched(o, progress, [&](const SimulateOptions& options) { return simulate(p, start, options); });
   }, py::arg("params"), py::arg("initial") = py::none(), py::arg("options") = SimulateOptions{},
         py::arg("progress") = py::none(),
         "The event-driven exact simulation from `initial` (default x = 0, y = V, phase = 0): every switching point "

@@ -27,9 +27,7 @@ void bind_solve_options(py::module_& m) {
       .def_readwrite("use_search", &SolveOptions::use_search, "then from a global search (True)")
       .def_readwrite("simulate_periods", &SolveOptions::simulate_periods, "(400)")
       .def_readwrite("search_evaluations", &SolveOptions::search_evaluations, "(3000)")
-      .def_readwrite("search_candidates", &SolveOptions::search_candidates, "(12)")
-      .def("is_valid", [](const SolveOptions& o) { std::string why; return o.is_valid(&why) ? std::string() : why; },
-           "'' when valid, else why not.");
+      .def_readwrite("search_candidates", &SolveOptions::search_candidates, "(12)");
 }
 
 void bind_reports(py::module_& m) {
@@ -151,10 +149,7 @@ void bind_orbit(py::module_& m) {
       });
   m.def("solve", [](const py::object& structure, const Parameters& p, const SolveOptions& o, const py::object& progress) {
     const Structure s = to_structure(structure);
-    Watch watch(progress);
-    SolveOptions options = o;
-    options.progress = watch.progress();
-    return run_released(watch, [&] { return solve(s, p, options); });
+    return run_watched(o, progress, [&](const SolveOptions& options) { return solve(s, p, options); });
   }, py::arg("structure"), py::arg("params"), py::arg("options") = SolveOptions{}, py::arg("progress") = py::none(),
         "The periodic orbit of `structure` at `params`: seeded (options.guess, the simulated steady state, a global "
         "search), converged (Newton or Ceres), checked for admissibility, its stability assessed. ValueError for bad "
