@@ -15,7 +15,7 @@
 namespace stickslip::cli {
 
 nlohmann::json event_json(const Event& e, const Param&) {
-  return {{"direction", e.direction > 0 ? "up" : "down"},
+  return {{"direction", e.direction == Direction::up ? "up" : "down"},
           {"event", std::string(event_kind_name(e.kind))},
           {"value", e.value},
           {"bracket", e.bracket},

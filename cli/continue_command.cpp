@@ -63,11 +63,12 @@ class Continue : public Command {
     ProgressReport progress("continue");
     o.progress = progress.callback();
     seed.progress = progress.callback();
-    const Branch b = continue_branch(s, scene.params, from_, o, seed);
+    scene.params.set(param, from_);
+    const Branch b = continue_branch(s, scene.params, o, seed);
     progress.finish();
     if (interrupted())
-      return report_interrupted("continue", b.ok ? "after " + std::to_string(b.points.size()) + " branch points" : "while seeding");
-    if (!b.ok) {
+      return report_interrupted("continue", b.ok() ? "after " + std::to_string(b.points.size()) + " branch points" : "while seeding");
+    if (!b.ok()) {
       if (scene_.json()) std::cout << nlohmann::json{{"structure", s.str()}, {"param", param_}, {"reason", b.reason}}.dump(2) << '\n';
       std::cerr << "stickslip continue: " << b.reason << '\n';
       return 1;

@@ -262,7 +262,7 @@ class Mapper {
       first.direction = Direction::up;
       first.max_steps = 3;
       const Branch probe = continue_from(sys, u, first, &*t.hint);
-      if (!probe.ok || probe.points.size() < 2 || std::abs(probe.high() - probe.low()) <= 10.0 * co_.tolerance) {
+      if (!probe.ok() || probe.points.size() < 2 || std::abs(probe.high() - probe.low()) <= 10.0 * co_.tolerance) {
         fallback_beyond(t);
         return;
       }
@@ -277,7 +277,7 @@ class Mapper {
       }
       br = continue_from(sys, u, co_);
     }
-    if (!br.ok || br.points.size() < 2) {
+    if (!br.ok() || br.points.size() < 2) {
       atlas_.notes.push_back(t.origin + ": " + t.s.str() + " gives no branch (" + br.reason + ")");
       return;
     }

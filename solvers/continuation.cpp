@@ -49,10 +49,16 @@ double Branch::high() const {
   return v;
 }
 
-std::string BranchEnd::brief(Param p) const {
+const BranchEnd* Branch::end(Direction d) const {
+  for (const BranchEnd& e : ends)
+    if (e.direction == d) return &e;
+  return nullptr;
+}
+
+std::string BranchEnd::brief() const {
   std::ostringstream os;
   os.precision(15);
-  os << (direction == Direction::up ? "up" : "down") << ": " << event_kind_name(event.kind) << " at " << param_name(p)
+  os << (direction == Direction::up ? "up" : "down") << ": " << event_kind_name(event.kind) << " at " << param_name(param)
      << " = " << event.value;
   if (!event.detail.empty()) os << " (" << event.detail << ")";
   if (event.next) os << " -> " << event.next->str();
@@ -186,8 +192,9 @@ class Trace {
  public:
   Trace(BranchCurve& curve, ArclengthTracker& tracker, const ContinuationOptions& o, Direction dir,
         std::vector<BranchPoint>& points, std::vector<Event>& events)
-      : c_(curve), tr_(tracker), o_(o), points_(points), events_(events), sign_(dir == Direction::up ? 1 : -1) {
+      : c_(curve), tr_(tracker), o_(o), points_(points), events_(events) {
     end_.direction = dir;
+    end_.param = o.param;
     // Events are located on points more accurate than the branch's, so that the parameter is
     // good to its tolerance.
     locate_tol_ = std::min(o.corrector_tolerance, 1e-14);
@@ -215,7 +222,6 @@ class Trace {
   const ContinuationOptions& o_;
   std::vector<BranchPoint>& points_;
   std::vector<Event>& events_;
-  int sign_;
   double locate_tol_;
   BranchEnd end_;
   Eigen::VectorXd zeta_, t_, g_, g_new_;  // the last accepted point, its tangent and event values
@@ -228,7 +234,7 @@ void Trace::finish(EventKind k, const Eigen::VectorXd& z, std::string detail) {
   end_.event.value = c_.lambda(z);
   end_.event.unknowns = c_.unknowns(z);
   end_.event.detail = std::move(detail);
-  end_.event.direction = sign_;
+  end_.event.direction = end_.direction;
 }
 
 // The end point joins the branch, and its event the branch's events. At a structural event the
@@ -443,7 +449,7 @@ void Trace::record_passed_bifurcations(const std::vector<Located>& found, const 
     e.value = lam;
     e.bracket = l.bracket;
     e.unknowns = c_.unknowns(l.zeta);
-    e.direction = sign_;
+    e.direction = end_.direction;
     events_.push_back(e);
     points_.push_back(BranchPoint{lam, e.unknowns, sl, true});  // the branch passes through it
   }
@@ -543,11 +549,12 @@ Branch continue_from(const EquationSystem& sys0, const Eigen::VectorXd& u0, cons
   e[e.size() - 1] = 1.0;
   Eigen::VectorXd t;
   if (!tr.tangent(zeta0, hint ? *hint : e, t)) {
+    br.status = BranchStatus::singular_start;
     br.reason = "no tangent at the start: the equations are singular there";
     return br;
   }
   if (!hint && t[t.size() - 1] < 0.0) t = -t;  // "up" increases the parameter
-  br.ok = true;
+  br.status = BranchStatus::continued;
   std::vector<BranchPoint> down, up;
   std::vector<Event> ev_down, ev_up;
   curve.at(lambda0);
@@ -556,6 +563,7 @@ Branch continue_from(const EquationSystem& sys0, const Eigen::VectorXd& u0, cons
   const bool stopped = !br.ends.empty() && br.ends.back().cause == BranchEndCause::observer;
   if (o.direction != Direction::down && !stopped) br.ends.push_back(Trace(curve, tr, o, Direction::up, up, ev_up).run(zeta0, t, br.summary));
   for (auto it = down.rbegin(); it != down.rend(); ++it) br.points.push_back(*it);
+  br.start = br.points.size();
   br.points.push_back(start);
   br.points.insert(br.points.end(), up.begin(), up.end());
   for (auto it = ev_down.rbegin(); it != ev_down.rend(); ++it) br.events.push_back(*it);
@@ -567,27 +575,36 @@ Branch continue_from(const EquationSystem& sys0, const Eigen::VectorXd& u0, cons
   return br;
 }
 
-Branch continue_branch(const Structure& s, const Parameters& p, double from, const ContinuationOptions& o,
-                       const SolveOptions& seed) {
+Branch continue_branch(const Structure& s, const Parameters& p, const ContinuationOptions& o, const SolveOptions& seed) {
   std::string why;
   if (!o.is_valid(&why)) throw InputError(why);
-  if (!std::isfinite(from)) throw InputError("continue: the start value --from must be finite");
-  Parameters q = p;
-  q.set(o.param, from);
-  q.validate();
-  const Orbit orbit = solve(s, q, seed);
+  p.validate();
+  const double from = p.get(o.param);
+  auto text = [](double v) {
+    std::ostringstream os;
+    os.precision(17);
+    os << v;
+    return os.str();
+  };
+  const std::string start = "the start " + std::string(param_name(o.param)) + " = " + text(from);
+  if (o.lower_bound && !(*o.lower_bound < from))
+    throw InputError("continue: the lower bound " + text(*o.lower_bound) + " must lie below " + start);
+  if (o.upper_bound && !(*o.upper_bound > from))
+    throw InputError("continue: the upper bound " + text(*o.upper_bound) + " must lie above " + start);
+  const Orbit orbit = solve(s, p, seed);
   if (!orbit.ok()) {
     Branch br;
     br.structure = s;
     br.param = o.param;
-    br.params = q;
+    br.params = p;
+    br.status = BranchStatus::no_orbit;
     std::ostringstream os;
     os.precision(10);
     os << "no admissible orbit of " << s.str() << " at " << param_name(o.param) << " = " << from << ": " << orbit.reason;
     br.reason = os.str();
     return br;
   }
-  const EquationSystem sys(s, q);
+  const EquationSystem sys(s, p);
   return continue_from(sys, orbit.unknowns, o);
 }
 

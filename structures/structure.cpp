@@ -60,7 +60,7 @@ Structure Structure::with_periods(int periods) const { return from_maps(maps_, p
 
 std::string Structure::word() const { return paper_word(maps_); }
 
-std::string Structure::str() const { return compress_word(canonical().word()); }
+std::string Structure::str() const { return maps_.empty() ? std::string() : compress_word(canonical().word()); }
 
 std::string Structure::describe() const { return str() + ", N = " + std::to_string(periods_); }
 

@@ -25,7 +25,7 @@ inline std::string full(double v) {
 
 inline void write_event(std::ostream& os, const Event& e) {
   os << event_kind_name(e.kind) << ',' << full(e.value) << ',' << e.where << ',' << (e.next ? e.next->str() : "-") << ','
-     << e.direction << ',' << e.beta << ',' << e.at_end << ",\"" << e.detail << "\"\n";
+     << (e.direction == Direction::up ? 1 : -1) << ',' << e.beta << ',' << e.at_end << ",\"" << e.detail << "\"\n";
 }
 
 inline std::string atlas_text(const Atlas& a) {

@@ -114,8 +114,9 @@ BOOST_AUTO_TEST_CASE(the_events_are_of_the_papers_kinds) {
   ContinuationOptions o;
   o.direction = Direction::up;
   Parameters p = Parameters::paper();
-  const Branch b = continue_branch(Structure::parse("20"), p, 90.0, o);
-  BOOST_REQUIRE(b.ok);
+  p.omega = 90.0;
+  const Branch b = continue_branch(Structure::parse("20"), p, o);
+  BOOST_REQUIRE(b.ok());
   BOOST_TEST(sliding_or_grazing(b.structure, b.ends[0].event) == "GB");
   BOOST_TEST(std::abs(b.ends[0].event.value - 90.3321078266) < 1e-8);
   const auto seen = simulated_at(90.331);

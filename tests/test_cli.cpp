@@ -51,6 +51,7 @@ BOOST_AUTO_TEST_CASE(bad_parameters_exit_2_naming_the_value) {
   expect_bad("continue --structure 201 --from 52.6 --to 52.6", {"--to"});
   expect_bad("continue --structure 201 --from -1", {"omega = -1"});
   expect_bad("continue --structure 201 --from 52.6 --direction sideways", {"--direction", "sideways"});
+  expect_bad("continue --structure 201 --from 4 --omega 7", {"--omega 7 conflicts with --param omega --from 4", "leave out --omega"});
   expect_bad("atlas --from 2 --to 1", {"from", "to"});
   expect_bad("atlas --from 0 --to 3", {"omega = 0"});
   expect_bad("atlas --from 1 --to 3 --max-word 0", {"--max-word"});

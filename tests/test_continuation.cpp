@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "stickslip/continuation.hpp"
+#include "stickslip/error.hpp"
 #include "stickslip/event_curve.hpp"
 #include "stickslip/rewrite.hpp"
 #include "stickslip/simulator.hpp"
@@ -84,8 +85,9 @@ void confirm_by_simulation(const Branch& b, const BranchEnd& end) {
 }
 
 Branch run(const char* s, double from, ContinuationOptions o = {}, Parameters p = Parameters::paper()) {
-  const Branch b = continue_branch(Structure::parse(s), p, from, o);
-  BOOST_REQUIRE_MESSAGE(b.ok, b.reason);
+  p.set(o.param, from);
+  const Branch b = continue_branch(Structure::parse(s), p, o);
+  BOOST_REQUIRE_MESSAGE(b.ok(), b.reason);
   return b;
 }
 
@@ -117,6 +119,64 @@ BOOST_AUTO_TEST_CASE(p21_from_4_ends_at_its_two_stick_onsets) {
   confirm_by_simulation(b, lo);
   confirm_by_simulation(b, hi);
   BOOST_TEST(b.unstable.empty());
+}
+
+// The start is taken from one place (the parameters), each end knows its direction and parameter,
+// and a branch that could not start says why by its status.
+BOOST_AUTO_TEST_CASE(the_start_comes_from_the_parameters_and_the_ends_know_their_parameter) {
+  Parameters p = Parameters::paper();
+  p.omega = 4.0;
+  ContinuationOptions o;
+  o.direction = Direction::up;
+  const Branch b = continue_branch(Structure::parse("21"), p, o);
+  BOOST_REQUIRE_MESSAGE(b.ok(), b.reason);
+  BOOST_TEST((b.status == BranchStatus::continued));
+  BOOST_TEST(b.points.at(b.start).value == 4.0);
+  BOOST_TEST(b.points.at(b.start).value == b.low());  // continued up only: the start is the low end
+  BOOST_REQUIRE(b.end(Direction::up) != nullptr);
+  BOOST_TEST(b.end(Direction::down) == nullptr);
+  const BranchEnd& up = *b.end(Direction::up);
+  BOOST_TEST((up.param == Param::omega));
+  BOOST_TEST(up.brief().find("up: stick-onset at omega = 52.59774935") == 0u, up.brief());
+  for (const Event& e : b.events) BOOST_TEST((e.direction == Direction::up));
+  // The same branch in A0: the end names A0.
+  ContinuationOptions oa;
+  oa.param = Param::A0;
+  oa.direction = Direction::up;
+  oa.upper_bound = 95.0;
+  const Branch a = continue_branch(Structure::parse("21"), p, oa);
+  BOOST_REQUIRE_MESSAGE(a.ok(), a.reason);
+  BOOST_TEST(a.points.at(a.start).value == 90.0);
+  BOOST_TEST(a.end(Direction::up)->brief().find(" at A0 = ") != std::string::npos, a.end(Direction::up)->brief());
+}
+
+BOOST_AUTO_TEST_CASE(bounds_on_the_wrong_side_of_the_start_are_refused_and_no_orbit_is_a_status) {
+  Parameters p = Parameters::paper();
+  p.omega = 4.0;
+  ContinuationOptions o;
+  o.lower_bound = 5.0;
+  auto refused = [&](const ContinuationOptions& opt, const char* fragment) {
+    try {
+      continue_branch(Structure::parse("21"), p, opt);
+      BOOST_FAIL("not refused");
+    } catch (const InputError& e) {
+      BOOST_TEST(std::string(e.what()).find(fragment) != std::string::npos, e.what());
+    }
+  };
+  refused(o, "the lower bound 5 must lie below the start omega = 4");
+  o.lower_bound.reset();
+  o.upper_bound = 3.0;
+  refused(o, "the upper bound 3 must lie above the start omega = 4");
+  Parameters bad = p;
+  bad.omega = -1.0;
+  BOOST_CHECK_THROW(continue_branch(Structure::parse("21"), bad, ContinuationOptions{}), InputError);
+  SolveOptions seed;
+  seed.search_evaluations = 500;
+  const Branch none = continue_branch(Structure::parse("(02)^2 01"), p, ContinuationOptions{}, seed);  // only 21 at Ω = 4
+  BOOST_TEST(!none.ok());
+  BOOST_TEST((none.status == BranchStatus::no_orbit));
+  BOOST_TEST(none.reason.find("no admissible orbit of (02)^2 01 at omega = 4") == 0u, none.reason);
+  BOOST_TEST(none.points.empty());
 }
 
 BOOST_AUTO_TEST_CASE(p201_from_52_6_ends_at_stick_and_flight_vanishing) {
@@ -212,8 +272,9 @@ BOOST_AUTO_TEST_CASE(period_doubling_in_the_damping_below_the_belt) {
   o.lower_bound = -1.6;
   Parameters p = Parameters::paper();
   p.omega = 3.0;
-  const Branch b = continue_branch(Structure::parse("201"), p, 0.0, o);
-  BOOST_REQUIRE(b.ok);
+  p.domain[1].d = 0.0;
+  const Branch b = continue_branch(Structure::parse("201"), p, o);
+  BOOST_REQUIRE(b.ok());
   const Event* pd = nullptr;
   for (const Event& e : b.events)
     if (e.kind == EventKind::period_doubling) pd = &e;
@@ -238,8 +299,9 @@ BOOST_AUTO_TEST_CASE(a_fold_is_passed_and_the_unstable_side_marked) {
   ContinuationOptions o;
   o.direction = Direction::down;
   o.lower_bound = 0.3;
-  const Branch b = continue_branch(Structure::parse("201"), p, 2.0, o);
-  BOOST_REQUIRE_MESSAGE(b.ok, b.reason);
+  p.omega = 2.0;
+  const Branch b = continue_branch(Structure::parse("201"), p, o);
+  BOOST_REQUIRE_MESSAGE(b.ok(), b.reason);
   const Event* fold = nullptr;
   for (const Event& e : b.events)
     if (e.kind == EventKind::fold) fold = &e;
@@ -278,7 +340,7 @@ BOOST_AUTO_TEST_CASE(an_observer_watches_and_stops_a_branch) {
     return ++seen == 5 ? Control::stop : Control::go;
   };
   const Branch b = run("21", 4.0, o);
-  BOOST_REQUIRE_MESSAGE(b.ok, b.reason);
+  BOOST_REQUIRE_MESSAGE(b.ok(), b.reason);
   BOOST_TEST(seen == 5);
   BOOST_REQUIRE(b.ends.size() == 1u);
   BOOST_TEST((b.ends[0].cause == BranchEndCause::observer));

@@ -75,10 +75,14 @@ BOOST_AUTO_TEST_CASE(static_equal_to_kinetic_is_the_paper_to_the_last_bit) {
   BOOST_TEST(!constant_law.numeric(2));
   const Structure s = Structure::parse("201");
   ContinuationOptions o;
-  const Branch a = continue_branch(s, paper, 70.0, o);
+  auto at70 = [](Parameters q) {
+    q.omega = 70.0;
+    return q;
+  };
+  const Branch a = continue_branch(s, at70(paper), o);
   for (const Parameters& q : {explicit_s, constant_law}) {
-    const Branch b = continue_branch(s, q, 70.0, o);
-    BOOST_REQUIRE(a.ok && b.ok);
+    const Branch b = continue_branch(s, at70(q), o);
+    BOOST_REQUIRE(a.ok() && b.ok());
     BOOST_REQUIRE(a.points.size() == b.points.size());
     for (std::size_t i = 0; i < a.points.size(); ++i) {
       BOOST_TEST(a.points[i].value == b.points[i].value);

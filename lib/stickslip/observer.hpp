@@ -17,7 +17,7 @@ enum class Control { go, stop };
 
 struct Progress {
   double fraction = NAN;   // share of the run done, in [0, 1]; NaN when unknown
-  std::string_view news;   // one line of what just happened; may be empty
+  std::string_view news{};   // one line of what just happened; may be empty
 };
 
 using ProgressObserver = std::function<Control(const Progress&)>;

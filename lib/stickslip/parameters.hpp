@@ -27,7 +27,7 @@ struct DomainCoefficients {
   double d = 0.0;  // damping: x'' + 2 d x' ...
   double b = 0.0;  // kinetic friction (plus offset): ... = A0 cos Ωt - b
   double c = 1.0;  // stiffness
-  std::optional<double> s;  // static limit; unset: equal to b (the paper's Coulomb friction)
+  std::optional<double> s{};  // static limit; unset: equal to b (the paper's Coulomb friction)
   double cubic = 0.0;       // cubic stiffness: ... + cubic x³ on the left
   double static_limit() const { return s.value_or(b); }
 };
@@ -49,7 +49,7 @@ struct Parameters {
   SlipLaw friction = SlipLaw::coulomb;
   double vs = 1.0;     // Stribeck velocity of the slip law
   double delta = 1.0;  // exponent of the exponential law
-  FlowOptions flow;    // which flow each domain uses, and the numeric flow's tolerance
+  FlowOptions flow{};    // which flow each domain uses, and the numeric flow's tolerance
 
   // The paper's scene: V = 1, A0 = 90, d = (1, 0), b = (30, -30), c = (30, 30); Ω = 4.
   static Parameters paper();

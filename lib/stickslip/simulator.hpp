@@ -31,7 +31,7 @@ struct SimulateOptions {
   // least a quarter of the simulated time, this many excitation periods and kQuietNaturalPeriods
   // periods of the slowest free oscillation (2π/√c).
   double min_quiet_periods = 20.0;
-  ProgressObserver progress;       // share of the simulated time done; may stop the run
+  ProgressObserver progress{};       // share of the simulated time done; may stop the run
 
   bool is_valid(std::string* why) const;
 };
@@ -64,16 +64,16 @@ enum class SteadyKind {
 
 struct SteadyState {
   SteadyKind kind = SteadyKind::unsettled;
-  std::vector<int> maps;               // one period's maps, in application order
+  std::vector<int> maps{};               // one period's maps, in application order
   int periods = 0;                     // N: the phases close after 2πN (0 unless periodic)
-  std::vector<SwitchingPoint> points;  // one period's switching points, in application order
+  std::vector<SwitchingPoint> points{};  // one period's switching points, in application order
   double closure = 0.0;                // largest relative mismatch over the last repeats
-  std::string reason;                  // why it is not periodic, when it is not
+  std::string reason{};                  // why it is not periodic, when it is not
   // A periodic steady state one of whose maps has zero length (phase length at most
   // kDegenerateLength × 2πN): the orbit sits on a bifurcation boundary (a grazing contact, a
   // vanishing stick or flight), where the structure's equations are singular.
   bool degenerate = false;
-  std::string degeneracy;  // which map, and its length
+  std::string degeneracy{};  // which map, and its length
 };
 
 // A segment this short, relative to the period 2πN, makes a periodic orbit degenerate.
@@ -98,13 +98,13 @@ enum class SimulationStop {
 std::string simulation_stop_name(SimulationStop s);
 
 struct SimulationResult {
-  std::vector<SwitchingPoint> points;  // every switching point in order
-  std::vector<TrajectorySample> samples;
-  SteadyState steady;
-  State final_state;
+  std::vector<SwitchingPoint> points{};  // every switching point in order
+  std::vector<TrajectorySample> samples{};
+  SteadyState steady{};
+  State final_state{};
   int final_map = 0;
   SimulationStop stop = SimulationStop::end_of_time;
-  std::string message;             // why it stopped, in a sentence
+  std::string message{};             // why it stopped, in a sentence
   double simulated_periods = 0.0;  // the length actually simulated, in excitation periods
 };
 

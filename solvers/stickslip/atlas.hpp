@@ -29,7 +29,7 @@ namespace stickslip {
 
 struct AtlasOptions {
   Param param = Param::omega;
-  ContinuationOptions continuation;  // param and bounds are set by the atlas
+  ContinuationOptions continuation{};  // param and bounds are set by the atlas
   std::size_t max_word = 24;         // the longest structure followed (maps)
   double simulate_periods = 400.0;   // simulations that seed branches
   int max_branches = 200;
@@ -45,14 +45,14 @@ struct AtlasOptions {
   double max_simulation_steps = 2e8;
   // Called now and then with the share of the range covered and a line of news; may stop the run.
   // It is passed on to the simulations and continuations the atlas runs.
-  ProgressObserver progress;
+  ProgressObserver progress{};
 
   bool is_valid(std::string* why) const;
 };
 
 struct AtlasBranch {
-  Branch branch;
-  std::string origin;  // how it was found: "simulation at omega = 4", "beyond grazing at ..."
+  Branch branch{};
+  std::string origin{};  // how it was found: "simulation at omega = 4", "beyond grazing at ..."
 };
 
 // Why a stretch is unresolved.
@@ -68,8 +68,8 @@ std::string unresolved_kind_name(UnresolvedKind k);
 struct Unresolved {
   double low = 0.0, high = 0.0;
   UnresolvedKind kind = UnresolvedKind::unsampled;
-  std::string what;      // e.g. "(20)^k, k >= 12", "not settled"
-  std::string evidence;  // the members found and where, or the simulations seen there
+  std::string what{};     // e.g. "(20)^k, k >= 12", "not settled"
+  std::string evidence{};  // the members found and where, or the simulations seen there
 };
 
 // How an atlas ended.
@@ -82,13 +82,13 @@ enum class AtlasEnd {
 struct Atlas {
   Param param = Param::omega;
   double from = 0.0, to = 0.0;
-  Parameters params;
-  std::vector<AtlasBranch> branches;  // ordered by their lower end
-  std::vector<Event> events;          // terminal events of all branches, ordered, one per location
-  std::vector<Unresolved> unresolved;  // ordered
+  Parameters params{};
+  std::vector<AtlasBranch> branches{};  // ordered by their lower end
+  std::vector<Event> events{};          // terminal events of all branches, ordered, one per location
+  std::vector<Unresolved> unresolved{};  // ordered
   // Where the motion was seen to stay off y = V: NM samples at most `resolution` apart (see above).
-  std::vector<std::pair<double, double>> no_contact;
-  std::vector<std::string> notes;     // what was tried and did not lead anywhere
+  std::vector<std::pair<double, double>> no_contact{};
+  std::vector<std::string> notes{};     // what was tried and did not lead anywhere
   double time_ms = 0.0;
   int simulations = 0;
   double simulated_periods = 0.0;     // of all its simulations together

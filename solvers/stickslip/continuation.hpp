@@ -25,8 +25,6 @@
 
 namespace stickslip {
 
-enum class Direction { up, down, both };
-
 // What double precision can deliver: events located to |Δparameter| >= 1e-13 (a parameter near
 // 100 is itself resolved to 1.4e-14, the points located on are corrected to rounding), and
 // scaled residuals of 1e-14 (a few ulps of the terms they sum). Options below are refused.
@@ -35,8 +33,8 @@ inline constexpr double kResidualToleranceFloor = 1e-14;
 
 struct BranchPoint {
   double value = 0.0;  // the parameter
-  Eigen::VectorXd unknowns;
-  Stability stability;
+  Eigen::VectorXd unknowns{};
+  Stability stability{};
   bool bifurcation = false;  // a local bifurcation located on the branch (fold, PD, SN, NS)
 };
 
@@ -52,11 +50,11 @@ struct ContinuationOptions {
   int max_corrector_iterations = 8;
   int target_iterations = 3;           // fewer grow the step, more shrink it
   int max_steps = 2000;                // per direction
-  std::optional<double> lower_bound;   // stop here with a range-end event
-  std::optional<double> upper_bound;
+  std::optional<double> lower_bound{};   // stop here with a range-end event
+  std::optional<double> upper_bound{};
   SolverKind corrector = SolverKind::newton;  // Ceres solves the same bordered system
-  CeresOptions ceres;
-  ProgressObserver progress;                              // a line of news now and then; may stop the run
+  CeresOptions ceres{};
+  ProgressObserver progress{};                              // a line of news now and then; may stop the run
   std::function<Control(const BranchPoint&)> on_point;  // each accepted branch point; may stop the run
 
   bool is_valid(std::string* why) const;
@@ -74,10 +72,11 @@ enum class BranchEndCause {
 
 struct BranchEnd {
   Direction direction = Direction::up;
+  Param param = Param::omega;  // the continued parameter, which event.value is a value of
   BranchEndCause cause = BranchEndCause::event;
-  Event event;  // a range-end event for every cause but `event`
+  Event event{};  // a range-end event for every cause but `event`
   // "up: stick-onset at omega = 52.5997... (the crossing after P1 (map 1)) -> 201"
-  std::string brief(Param p) const;
+  std::string brief() const;
 };
 
 struct ContinuationSummary {
@@ -89,23 +88,36 @@ struct ContinuationSummary {
   std::string brief_report() const;
 };
 
+// Whether a branch was continued, and if not, why (Branch::reason says more).
+enum class BranchStatus {
+  continued,       // the start orbit was found and followed; `ends` says how each direction ended
+  no_orbit,        // no admissible orbit of the structure at the start
+  singular_start,  // the equations are singular at the start: no tangent there
+};
+
 struct Branch {
-  Structure structure = Structure::parse("21");
+  Structure structure{};
   Param param = Param::omega;
-  Parameters params;                // at the start
-  std::vector<BranchPoint> points;  // from the lower end to the upper end (in arclength)
-  std::vector<Event> events;        // all located, in branch order
-  std::vector<BranchEnd> ends;      // one per direction continued
-  std::vector<std::pair<double, double>> unstable;  // parameter intervals where the orbit is unstable
-  ContinuationSummary summary;
-  bool ok = false;                  // the start orbit was found
-  std::string reason;               // why not
+  Parameters params{};                // at the start
+  std::vector<BranchPoint> points{};  // from the lower end to the upper end (in arclength)
+  std::size_t start = 0;              // the index in `points` of the start
+  std::vector<Event> events{};        // all located, in branch order
+  std::vector<BranchEnd> ends{};      // one per direction continued
+  std::vector<std::pair<double, double>> unstable{};  // parameter intervals where the orbit is unstable
+  ContinuationSummary summary{};
+  BranchStatus status = BranchStatus::no_orbit;
+  std::string reason{};  // why it was not continued
+  bool ok() const { return status == BranchStatus::continued; }
+  // The end of the direction d (up or down), or nullptr when that direction was not continued.
+  const BranchEnd* end(Direction d) const;
   double low() const;
   double high() const;
 };
 
-// Seeds the orbit at `from` (solve(), with `seed` options) and continues it.
-Branch continue_branch(const Structure& s, const Parameters& p, double from, const ContinuationOptions& options,
+// Solves the structure at p (solve(), with `seed` options) and continues the orbit in
+// options.param from its value in p: the start is p.get(options.param), in one place. Bounds
+// must lie on their side of the start. Throws InputError for invalid parameters or options.
+Branch continue_branch(const Structure& s, const Parameters& p, const ContinuationOptions& options,
                        const SolveOptions& seed = {});
 
 // Continues from a known orbit u0 of sys (at sys's parameter value). With `direction_hint`, the

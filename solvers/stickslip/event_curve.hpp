@@ -37,7 +37,7 @@ struct EventCurveOptions {
   int max_points = 4000;       // per direction
   int max_corrector_iterations = 10;
   int target_iterations = 3;   // fewer grow the step, more shrink it (arclength.hpp's StepControl)
-  ProgressObserver progress;   // now and then while a curve is followed; may stop it
+  ProgressObserver progress{};   // now and then while a curve is followed; may stop it
 
   bool is_valid(std::string* why) const;
 };
@@ -54,28 +54,28 @@ enum class CurveEndCause {
 
 struct Codim2Point {
   double x = 0.0, y = 0.0;
-  EventKind first, second;  // the curve's event and the one that meets it
-  std::string detail;
+  EventKind first{}, second{};  // the curve's event and the one that meets it
+  std::string detail{};
   // The second event as an event of the structure it belongs to (the curve's own or the one
   // beyond), with that structure's orbit here: the start of the second event's curve.
-  std::optional<std::pair<Structure, Event>> meeting;
+  std::optional<std::pair<Structure, Event>> meeting{};
 };
 
 struct EventCurve {
   EventKind kind = EventKind::stick_onset;
-  std::string detail;              // the event function's description
-  Structure structure = Structure::parse("21");  // the structure whose equations are continued
-  std::optional<Structure> beyond;               // the structure on the other side
-  std::vector<std::array<double, 2>> points;     // (x, y), in order along the curve
-  std::vector<Eigen::VectorXd> orbits;           // the orbit (unknowns of `structure`) at each point
-  std::vector<Codim2Point> codim2;
-  std::string ends[2];             // why each direction stopped
+  std::string detail{};              // the event function's description
+  Structure structure{};  // the structure whose equations are continued
+  std::optional<Structure> beyond{};               // the structure on the other side
+  std::vector<std::array<double, 2>> points{};     // (x, y), in order along the curve
+  std::vector<Eigen::VectorXd> orbits{};           // the orbit (unknowns of `structure`) at each point
+  std::vector<Codim2Point> codim2{};
+  std::string ends[2]{};             // why each direction stopped
   CurveEndCause end_causes[2] = {CurveEndCause::point_limit, CurveEndCause::point_limit};
   // What it was continued from, so that it can be refined later (curve_crossings).
-  Event start;
-  Parameters params;
-  Window window;
-  EventCurveOptions options;
+  Event start{};
+  Parameters params{};
+  Window window{};
+  EventCurveOptions options{};
 };
 
 // Continues event e of an orbit of sys (at its parameters) in the window's two parameters.

@@ -30,6 +30,9 @@
 
 namespace stickslip {
 
+// Which way along a branch: the parameter increasing (up) or decreasing (down), or both ways.
+enum class Direction { up, down, both };
+
 enum class EventKind {
   stick_onset,
   stick_vanishing,
@@ -56,10 +59,10 @@ enum class Trigger { falling, crossing };
 struct EventFunction {
   EventKind kind = EventKind::range_end;
   std::size_t where = 0;  // the map (or the junction after it) the function watches
-  std::string detail;     // "the stick P0 (map 2)" and so on
+  std::string detail{};   // "the stick P0 (map 2)" and so on
   bool at_end = false;    // a grazing at the flight's end point (its arrival), not inside
   int beta = 0;           // for the inadmissible kinds: the domain whose force reaches zero
-  std::optional<Structure> next;  // the structure beyond the zero, when a rewrite names one
+  std::optional<Structure> next{};  // the structure beyond the zero, when a rewrite names one
   Trigger trigger = Trigger::falling;
 
   // The one trigger rule: whether the function has a zero between consecutive values `before`
@@ -96,8 +99,8 @@ class EventMonitor {
 struct Event : EventFunction {
   double value = 0.0;          // the parameter there
   double bracket = 0.0;        // |Δparameter| of the final bracket
-  Eigen::VectorXd unknowns;    // the orbit there
-  int direction = 1;           // +1 found continuing up, -1 down
+  Eigen::VectorXd unknowns{};    // the orbit there
+  Direction direction = Direction::up;  // found continuing up or down
 };
 
 // The orbit of the structure beyond event e, at the event: e's orbit rewritten as its word is

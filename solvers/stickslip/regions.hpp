@@ -17,22 +17,22 @@
 namespace stickslip {
 
 struct RegionsOptions {
-  Window window;
+  Window window{};
   int lines = 12;                // atlases along y = const, besides the scene's own y and the two edges
   int columns = 12;              // atlases along x = const (seeding only)
   bool scene_line = true;        // include the line through the scene's own y
-  AtlasOptions atlas;
-  EventCurveOptions curves;
+  AtlasOptions atlas{};
+  EventCurveOptions curves{};
   int check_points = 0;          // random points to simulate and compare, 0 for none
   unsigned seed = 1;             // of the random check points
   // Called now and then with the share done and a line of news; may stop the run.
-  ProgressObserver progress;
+  ProgressObserver progress{};
 
   bool is_valid(std::string* why) const;
 };
 
 struct RegionLabel {
-  std::string structure;  // canonical text, or "NM"
+  std::string structure{};  // canonical text, or "NM"
   double x = 0.0, y = 0.0;
 };
 
@@ -43,7 +43,7 @@ struct CheckResult {
     double x = 0.0, y = 0.0;
     std::string predicted, simulated, explanation;
   };
-  std::vector<Disagreement> disagreements;
+  std::vector<Disagreement> disagreements{};
   double rate() const { return points ? double(agree) / points : 1.0; }
 };
 
@@ -51,15 +51,15 @@ struct CheckResult {
 enum class RegionMapEnd { complete, stopped };
 
 struct RegionMap {
-  Window window;
+  Window window{};
   RegionMapEnd end = RegionMapEnd::complete;
-  Parameters params;
-  std::vector<EventCurve> curves;
-  std::vector<RegionLabel> labels;
-  std::vector<double> line_values;  // the y of each atlas line
-  std::vector<Atlas> lines;
-  std::vector<double> column_values;  // the x of each atlas column
-  std::optional<CheckResult> check;
+  Parameters params{};
+  std::vector<EventCurve> curves{};
+  std::vector<RegionLabel> labels{};
+  std::vector<double> line_values{};  // the y of each atlas line
+  std::vector<Atlas> lines{};
+  std::vector<double> column_values{};  // the x of each atlas column
+  std::optional<CheckResult> check{};
   double time_ms = 0.0;
 
   // The structures at (x, y): the stable ones (several where orbits coexist), "NM" when none,

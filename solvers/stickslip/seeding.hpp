@@ -19,8 +19,8 @@ std::string seed_kind_name(SeedKind k);
 
 struct Seed {
   SeedKind kind = SeedKind::guess;
-  Eigen::VectorXd unknowns;
-  std::string detail;     // e.g. "steady state after 400 periods" or "NLopt DIRECT-L, mismatch 3e-4"
+  Eigen::VectorXd unknowns{};
+  std::string detail{};     // e.g. "steady state after 400 periods" or "NLopt DIRECT-L, mismatch 3e-4"
   double mismatch = 0.0;  // the shot's periodicity mismatch (search), 0 otherwise
 };
 

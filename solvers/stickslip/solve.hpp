@@ -22,16 +22,16 @@ enum class SolverKind { newton, ceres };
 struct SolveOptions {
   SolverKind solver = SolverKind::newton;
   double tolerance = 1e-12;  // on the scaled residual
-  NewtonOptions newton;      // its tolerance is replaced by `tolerance`
-  CeresOptions ceres;
-  std::optional<Eigen::Vector2d> guess;      // (x, φ) of the first switching point, shot along the structure
-  std::optional<Eigen::VectorXd> unknowns;   // a full guess of all switching points
+  NewtonOptions newton{};      // its tolerance is replaced by `tolerance`
+  CeresOptions ceres{};
+  std::optional<Eigen::Vector2d> guess{};      // (x, φ) of the first switching point, shot along the structure
+  std::optional<Eigen::VectorXd> unknowns{};   // a full guess of all switching points
   bool use_simulation = true;                // seed from the simulated steady state
   bool use_search = true;                    // then from a global search
   double simulate_periods = 400.0;
   int search_evaluations = 3000;             // proportionally fewer for words longer than 512 maps
   int search_candidates = 12;
-  ProgressObserver progress;  // called while seeding (simulation, search); may stop the run
+  ProgressObserver progress{};  // called while seeding (simulation, search); may stop the run
 
   bool is_valid(std::string* why) const;
 };
@@ -55,26 +55,26 @@ struct OrbitPoint {
 };
 
 struct Orbit {
-  Structure structure = Structure::parse("21");
-  Parameters params;
+  Structure structure{};
+  Parameters params{};
   OrbitStatus status = OrbitStatus::not_converged;
-  std::string reason;  // why it is not admissible / not found (one line)
-  std::vector<std::string> attempts;  // what each seed led to, when more than one was tried
-  Eigen::VectorXd unknowns;
-  std::vector<OrbitPoint> points;
+  std::string reason{};  // why it is not admissible / not found (one line)
+  std::vector<std::string> attempts{};  // what each seed led to, when more than one was tried
+  Eigen::VectorXd unknowns{};
+  std::vector<OrbitPoint> points{};
   double residual = 0.0;
-  SolverSummary solver;
-  Admissibility admissibility;
-  Stability stability;
+  SolverSummary solver{};
+  Admissibility admissibility{};
+  Stability stability{};
   SeedKind seed = SeedKind::guess;
-  std::string seed_detail;
+  std::string seed_detail{};
   double time_ms = 0.0;
   SolveEnd end = SolveEnd::finished;
   // The root (or, when none was found, the point a seed stopped at with a singular Jacobian) has a
   // map of zero length (at most kDegenerateLength × 2πN in phase): a degenerate orbit on a
   // bifurcation boundary, where the structure's equations are singular.
   bool degenerate = false;
-  std::string degeneracy;  // which map, and its length
+  std::string degeneracy{};  // which map, and its length
   bool ok() const { return status == OrbitStatus::admissible; }
 };
 

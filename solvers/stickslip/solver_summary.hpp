@@ -22,7 +22,7 @@ struct SolverSummary {
   int iterations = 0;
   double initial_residual = 0.0;
   double residual = 0.0;  // final scaled residual, max |r_i|
-  std::string message;    // details (Ceres's own message for the Ceres solver)
+  std::string message{};    // details (Ceres's own message for the Ceres solver)
   bool converged() const { return stop == SolverStop::converged; }
   // One line: "converged in 4 iterations, residual 3.1e-15 (from 2.0e-03)".
   std::string brief_report() const;

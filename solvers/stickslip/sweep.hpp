@@ -16,8 +16,8 @@ struct SweepOptions {
   int threads = 0;              // 0: the machine's hardware threads
   double periods = 600.0;       // at most; each simulation stops once settled
   bool log_spaced = true;       // when the range is positive
-  ProgressObserver progress;    // share of the values done, from the calling thread; may stop the run
-  SimulateOptions simulation;   // the simulations' other options (periods and stop_when_settled are set by the sweep)
+  ProgressObserver progress{};    // share of the values done, from the calling thread; may stop the run
+  SimulateOptions simulation{};   // the simulations' other options (periods and stop_when_settled are set by the sweep)
 
   bool is_valid(std::string* why) const;
 };
@@ -26,14 +26,14 @@ struct SweepSample {
   double value = 0.0;
   bool simulated = false;  // false for the values a stopped sweep did not reach
   double simulated_periods = 0.0;  // how long its simulation ran (it stops once settled)
-  SteadyState steady;
+  SteadyState steady{};
 };
 
 // How a sweep ended: every value simulated, or stopped by its observer (the values done are kept).
 enum class SweepEnd { complete, stopped };
 
 struct SweepResult {
-  std::vector<SweepSample> samples;  // in the order of the values
+  std::vector<SweepSample> samples{};  // in the order of the values
   SweepEnd end = SweepEnd::complete;
   int simulated = 0;                 // how many values were simulated
 };

@@ -14,6 +14,9 @@ namespace stickslip {
 
 class Structure {
  public:
+  // The empty structure (no maps): what a default-constructed result holds until it is assigned.
+  // It is no orbit's structure; only size(), empty(), word() and str() ("") may be asked of it.
+  Structure() = default;
   // Parses the paper's notation (grammar.hpp) and checks the junctions. Throws ParseError.
   static Structure parse(std::string_view text, int periods = 1);
   // From maps in application order (each 0, 1 or 2). Throws InputError for an impossible word.
@@ -22,6 +25,7 @@ class Structure {
   const std::vector<int>& maps() const { return maps_; }
   int map(std::size_t k) const { return maps_[k % maps_.size()]; }
   std::size_t size() const { return maps_.size(); }
+  bool empty() const { return maps_.empty(); }
   int periods() const { return periods_; }
   Structure with_periods(int periods) const;
 
