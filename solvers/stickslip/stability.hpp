@@ -22,7 +22,7 @@ struct Stability {
   Eigen::Matrix2d DP = Eigen::Matrix2d::Identity();
   std::array<std::complex<double>, 2> eigenvalues{};  // larger modulus first; see `count`
   int count = 2;                                      // how many of them decide: 1 for an autonomous orbit
-  std::optional<double> trivial;                      // an autonomous orbit's multiplier 1, as computed
+  std::optional<double> trivial{};                    // an autonomous orbit's multiplier 1, as computed
   bool stable = false;                                // every deciding |λ| < 1
   double spectral_radius = 0.0;                       // of the deciding ones
   // Distances to the local bifurcations (zero at the bifurcation, Eqs. 64-65):

@@ -19,16 +19,16 @@
 namespace stickslip {
 
 struct AdmissibilityCheck {
-  std::string condition;  // "duration", "flight inside domain", "crossing", "stick start", "stick end", ...
+  std::string condition{};  // "duration", "flight inside domain", "crossing", "stick start", "stick end", ...
   std::size_t map = 0;    // the map (0-based, application order) or the junction after it
   double margin = 0.0;    // > 0 when met
   bool ok = true;
-  std::string detail;     // what was measured, in words and numbers
+  std::string detail{};   // what was measured, in words and numbers
 };
 
 struct Admissibility {
   bool ok = true;
-  std::vector<AdmissibilityCheck> checks;
+  std::vector<AdmissibilityCheck> checks{};
   // The first check that fails, or nullptr.
   const AdmissibilityCheck* first_failure() const;
   // The smallest margin over all checks (the closest condition to failing) and which one.

@@ -17,8 +17,8 @@ namespace stickslip {
 struct Shot {
   bool complete = false;        // all maps applied
   std::size_t failed_map = 0;   // the first map that could not be applied, when not complete
-  std::string failure;          // why
-  std::vector<double> x, phase;  // the n+1 switching points reached (point n ≈ point 0 + 2πN)
+  std::string failure{};        // why
+  std::vector<double> x{}, phase{};  // the n+1 switching points reached (point n ≈ point 0 + 2πN)
 };
 
 class Shooter {
