@@ -20,6 +20,13 @@ include(cmake/Dependencies.cmake)
 add_subdirectory(lib)
 add_subdirectory(structures)
 add_subdirectory(solvers)
+add_subdirectory(io)
+
+# The umbrella target users link: stickslip::stickslip (every layer).
+add_library(stickslip INTERFACE)
+add_library(stickslip::stickslip ALIAS stickslip)
+target_link_libraries(stickslip INTERFACE stickslip_io)
+set_target_properties(stickslip PROPERTIES EXPORT_NAME stickslip)
 if(STICKSLIP_BUILD_CLI)
   add_subdirectory(cli)
 endif()

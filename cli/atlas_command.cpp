@@ -76,7 +76,7 @@ class AtlasCommand : public Command {
     if (scene_.json()) {
       nlohmann::json j = atlas_json(a);
       if (paper) j["comparison_markdown"] = comparison;
-      std::cout << j.dump(2) << '\n';
+      std::cout << with_provenance(j, scene.params, options_json(o)).dump(2) << '\n';
     } else {
       print_atlas(std::cout, a);
       if (paper) std::cout << "\nagainst the paper's Table 1:\n" << comparison;

@@ -6,13 +6,13 @@
 #include <string>
 #include <vector>
 
+#include "stickslip/branch_io.hpp"  // branch_json, event_json, write_branch_csv(ostream)
 #include "stickslip/continuation.hpp"
 
 namespace stickslip::cli {
 
-nlohmann::json event_json(const Event& e, const Param& p);
-nlohmann::json branch_json(const Branch& b);
 void print_branch(std::ostream& os, const Branch& b);
+// The library's CSV into a file written atomically (OutputFile).
 void write_branch_csv(const std::string& path, const Branch& b);
 // Panels against the parameter, terminal events as vertical lines: switching phases and
 // displacements (the paper's Fig. 13), eigenvalue magnitudes and real parts (Fig. 14), or all

@@ -19,6 +19,10 @@ namespace stickslip::cli {
 
 namespace {
 
+nlohmann::json run_options(const ContinuationOptions& o, const SolveOptions& seed) {
+  return {{"continuation", options_json(o)}, {"seed", options_json(seed)}};
+}
+
 class Continue : public Command {
  public:
   explicit Continue(CLI::App& app) {
@@ -69,7 +73,7 @@ class Continue : public Command {
     if (interrupted())
       return report_interrupted("continue", b.ok() ? "after " + std::to_string(b.points.size()) + " branch points" : "while seeding");
     if (!b.ok()) {
-      if (scene_.json()) std::cout << nlohmann::json{{"structure", s.str()}, {"param", param_}, {"reason", b.reason}}.dump(2) << '\n';
+      if (scene_.json()) std::cout << with_provenance({{"structure", s.str()}, {"param", param_}, {"reason", b.reason}}, scene.params, run_options(o, seed)).dump(2) << '\n';
       std::cerr << "stickslip continue: " << b.reason << '\n';
       return 1;
     }
@@ -81,7 +85,7 @@ class Continue : public Command {
         return 1;
       }
     }
-    if (scene_.json()) std::cout << branch_json(b).dump(2) << '\n';
+    if (scene_.json()) std::cout << with_provenance(branch_json(b), scene.params, run_options(o, seed)).dump(2) << '\n';
     else print_branch(std::cout, b);
     return 0;
   }

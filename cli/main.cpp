@@ -7,13 +7,18 @@
 
 #include "commands.hpp"
 #include "output_file.hpp"
+#include "output.hpp"
 #include "progress.hpp"
+#include "stickslip/provenance.hpp"
 #include "stickslip/error.hpp"
 
 int main(int argc, char** argv) {
   using namespace stickslip::cli;
   CLI::App app{"stickslip: periodic stick-slip motions of a forced oscillator with dry friction (Luo & Gegg 2006)"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "stickslip " + std::string(stickslip::version()) + " (commit " +
+                                        std::string(stickslip::git_commit()) + ")");
+  set_command_line(argc, argv);
   std::vector<std::unique_ptr<Command>> commands;
   commands.push_back(add_simulate(app));
   commands.push_back(add_solve(app));
@@ -38,6 +43,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::string msg = e.what();

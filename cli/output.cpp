@@ -8,14 +8,6 @@
 
 namespace stickslip::cli {
 
-double reduced_phase(double phase) {
-  constexpr double two_pi = 2.0 * std::numbers::pi;
-  double r = std::fmod(phase, two_pi);
-  if (r < 0.0) r += two_pi;
-  if (r >= two_pi) r -= two_pi;
-  return r;
-}
-
 std::string num(double v, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*g", digits, v);
@@ -30,27 +22,35 @@ std::string fixed(double v, int decimals, int width) {
   return buf;
 }
 
-nlohmann::json to_json(const Parameters& p) {
-  nlohmann::json j = nlohmann::json::object();
-  for (Param q : all_params()) j[std::string(param_name(q))] = p.get(q);
-  j["friction"] = std::string(slip_law_name(p.friction));
-  return j;
-}
-
-nlohmann::json flows_json(const Parameters& p) {
-  nlohmann::json j = nlohmann::json::object();
-  bool numeric = false;
-  for (int a = 1; a <= 2; ++a) {
-    j[std::to_string(a)] = p.numeric(a) ? "numeric" : "exact";
-    numeric = numeric || p.numeric(a);
-  }
-  if (numeric) j["rtol"] = p.flow.rtol;
-  return j;
-}
-
 nlohmann::json to_json(const SwitchingPoint& q, bool with_duration) {
   nlohmann::json j = {{"map", q.map}, {"x", q.x}, {"phase", reduced_phase(q.phase)}, {"F1", q.F1}, {"F2", q.F2}};
   if (with_duration) j["duration"] = q.duration;
+  return j;
+}
+
+namespace {
+std::string& command_line_text() {
+  static std::string text;
+  return text;
+}
+}  // namespace
+
+void set_command_line(int argc, char** argv) {
+  std::string& t = command_line_text();
+  t = "stickslip";
+  for (int i = 1; i < argc; ++i) {
+    const std::string w = argv[i];
+    const bool plain = !w.empty() && w.find_first_of(" \t\n'\"\\$`*?()[]{};&|<>#~!") == std::string::npos;
+    std::string quoted = "'";
+    for (char c : w) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    t += " " + (plain ? w : quoted + "'");
+  }
+}
+
+const std::string& command_line() { return command_line_text(); }
+
+nlohmann::json with_provenance(nlohmann::json j, const Parameters& p, const nlohmann::json& options) {
+  j["provenance"] = provenance_json(p, options, command_line());
   return j;
 }
 

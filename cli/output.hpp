@@ -6,23 +6,28 @@
 #include <string>
 #include <vector>
 
+#include "stickslip/branch_io.hpp"   // reduced_phase
 #include "stickslip/parameters.hpp"
+#include "stickslip/provenance.hpp"  // parameters_json, flows_json
 #include "stickslip/simulator.hpp"
 
 namespace stickslip::cli {
 
-// Ωt reduced to [0, 2π).
-double reduced_phase(double phase);
 // A number with `digits` significant digits, no trailing noise ("1.35", "-6.1126841353").
 std::string num(double v, int digits = 11);
 // Fixed decimals for aligned tables.
 std::string fixed(double v, int decimals = 10, int width = 0);
 
-nlohmann::json to_json(const Parameters& p);
-// Which flow each domain uses, {"1": "exact", "2": "numeric"}, and "rtol" where one is numeric.
-nlohmann::json flows_json(const Parameters& p);
+inline nlohmann::json to_json(const Parameters& p) { return parameters_json(p); }
 // A switching point as the CLI contract writes it: map, x, phase (reduced), F1, F2.
 nlohmann::json to_json(const SwitchingPoint& q, bool with_duration = false);
+
+// The command line as run (main records it), words with spaces or quotes shell-quoted.
+void set_command_line(int argc, char** argv);
+const std::string& command_line();
+// j with "provenance": the program, version, commit, command line, parameters and the run's
+// options (provenance_json). Every JSON document the program writes goes through this.
+nlohmann::json with_provenance(nlohmann::json j, const Parameters& p, const nlohmann::json& options);
 
 // "P1" etc.
 std::string map_name(int map);

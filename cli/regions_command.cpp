@@ -213,7 +213,7 @@ class Regions : public Command {
     // Nothing found: neither a curve nor a label (a window where every atlas came back empty).
     const bool empty = m.curves.empty() && m.labels.empty();
     if (scene_.json()) {
-      std::cout << regions_json(m, x_, y_).dump(2) << '\n';
+      std::cout << with_provenance(regions_json(m, x_, y_), scene.params, options_json(o)).dump(2) << '\n';
       return empty ? nothing_mapped() : 0;
     }
     std::size_t codim2 = 0;

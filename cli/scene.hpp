@@ -1,6 +1,5 @@
-// The scene: the oscillator's parameters from a TOML file (or the built-in default, the paper's
-// scene), overridden by command-line options, plus the optional orbit and initial state a file
-// may carry. Errors are InputError with the file, line, key, what was written and what is allowed.
+// The scene options every subcommand shares: a scene file (read by the library's read_scene, or
+// the built-in default, the paper's scene) overridden by command-line options.
 #pragma once
 
 #include <map>
@@ -10,6 +9,7 @@
 #include <vector>
 
 #include "stickslip/parameters.hpp"
+#include "stickslip/scene.hpp"  // Scene, read_scene, derived_params, overlaps
 
 namespace CLI {
 class App;
@@ -17,28 +17,6 @@ class Option;
 }  // namespace CLI
 
 namespace stickslip::cli {
-
-struct Scene {
-  std::string name;
-  Parameters params = Parameters::paper();
-  std::optional<std::string> structure;    // [orbit] structure
-  int periods = 1;                         // [orbit] periods (N)
-  std::optional<std::vector<double>> guess;  // [orbit] guess = [x, phase]
-  std::optional<double> x0, y0, phase0;    // [initial]
-};
-
-// Loads a scene file; throws InputError naming the file and the offending key or value.
-Scene load_scene(const std::string& path);
-
-// A parameter that sets two others (b sets b1 = b and b2 = -b; s, cubic likewise).
-struct DerivedParam {
-  Param both, first, second;
-  std::string rule;  // "b1 = b and b2 = -b"
-};
-const std::vector<DerivedParam>& derived_params();
-
-// Whether setting one parameter changes the other (b sets b1 and b2).
-bool overlaps(Param a, Param b);
 
 // A parameter a command sets itself (the continued or mapped one), with the option that sets it.
 struct OwnedParam {

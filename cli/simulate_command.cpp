@@ -101,7 +101,7 @@ class Simulate : public Command {
       j["stop_detail"] = r.message;
       j["maps_applied"] = r.points.size();
       j["time_ms"] = ms;
-      std::cout << j.dump(2) << '\n';
+      std::cout << with_provenance(j, p, options_json(so)).dump(2) << '\n';
     } else {
       std::cout << "parameters: " << p.str() << '\n'
                 << "initial state: x0 = " << num(init.x) << ", y0 = " << num(init.y) << ", phase0 = " << num(init.phase)

@@ -118,7 +118,7 @@ class Solve : public Command {
       j["time_ms"] = o.time_ms;
       if (!o.ok()) j["reason"] = why;
       j["attempts"] = o.attempts;
-      std::cout << j.dump(2) << '\n';
+      std::cout << with_provenance(j, p, options_json(so)).dump(2) << '\n';
     } else {
       print_text(s, p, o);
     }

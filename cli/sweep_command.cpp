@@ -62,7 +62,7 @@ class Sweep : public Command {
       }
     }
     if (scene_.json()) {
-      std::cout << sweep_json(samples, param_).dump(2) << '\n';
+      std::cout << with_provenance(sweep_json(samples, param_), scene.params, options_json(o)).dump(2) << '\n';
       return 0;
     }
     std::cout << "sweep of " << param_ << " over [" << num(from_) << ", " << num(to_) << "]: " << samples.size()

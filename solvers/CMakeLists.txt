@@ -21,8 +21,3 @@ target_link_libraries(stickslip_solvers PUBLIC stickslip_structures Threads::Thr
 target_compile_options(stickslip_solvers PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>>)
 set_target_properties(stickslip_solvers PROPERTIES EXPORT_NAME solvers)
 
-# The umbrella target users link: stickslip::stickslip.
-add_library(stickslip INTERFACE)
-add_library(stickslip::stickslip ALIAS stickslip)
-target_link_libraries(stickslip INTERFACE stickslip_solvers)
-set_target_properties(stickslip PROPERTIES EXPORT_NAME stickslip)

@@ -43,7 +43,7 @@ stickslip_test(test_equations)
 stickslip_test(test_solve)
 stickslip_test(test_cli)
 target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
-target_compile_definitions(test_cli PRIVATE STICKSLIP_BINARY="$<TARGET_FILE:stickslip_cli>")
+target_compile_definitions(test_cli PRIVATE STICKSLIP_BINARY="$<TARGET_FILE:stickslip_cli>" STICKSLIP_VERSION_TEXT="${PROJECT_VERSION}")
 add_dependencies(test_cli stickslip_cli)
 stickslip_test(test_continuation)
 stickslip_test(test_atlas)
@@ -66,3 +66,14 @@ stickslip_test(test_models_cli)
 target_link_libraries(test_models_cli PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(test_models_cli PRIVATE STICKSLIP_BINARY="$<TARGET_FILE:stickslip_cli>")
 add_dependencies(test_models_cli stickslip_cli)
+stickslip_test(test_io)
+target_compile_options(test_io PRIVATE -Wall -Wextra -Werror)
+target_compile_definitions(test_io PRIVATE STICKSLIP_VERSION="${PROJECT_VERSION}")
+
+# A separate CMake project finds the build tree (export(EXPORT) in cmake/Install.cmake), builds
+# the guide's example against it and runs it.
+add_test(NAME test_consumer
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DBIN=${CMAKE_CURRENT_BINARY_DIR}/consumer
+          -DPREFIX=${PROJECT_BINARY_DIR} -DCXX=${CMAKE_CXX_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(test_consumer PROPERTIES PASS_REGULAR_EXPRESSION "up: flight-vanishing at omega = 80.21023257")

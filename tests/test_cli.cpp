@@ -2,6 +2,7 @@
 // the examples' expected results.
 #define BOOST_TEST_MODULE cli
 #include <boost/test/unit_test.hpp>
+#include <regex>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -199,7 +200,7 @@ BOOST_AUTO_TEST_CASE(json_is_one_document_without_nan) {
                            "solve --structure 2101 --omega 2.58 --A0 23.25 --b 3 --json"}) {
     const Run r = run_cli(args);
     BOOST_TEST(r.out.find("NaN") == std::string::npos);
-    BOOST_TEST(r.out.find("nan") == std::string::npos);
+    BOOST_TEST(!std::regex_search(r.out, std::regex("[^a-z]nan[^a-z]")));  // a word: "provenance" holds the letters
     const auto j = nlohmann::json::parse(r.out);  // throws if not exactly one document
     BOOST_TEST(j.is_object(), args);
   }
@@ -494,4 +495,41 @@ BOOST_AUTO_TEST_CASE(ctrl_c_stops_every_command_within_a_second) {
     BOOST_TEST(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()) == 1, args);
   }
   std::filesystem::remove_all(dir);
+}
+
+// Every JSON document carries its provenance: the program, version and commit, the command line
+// as run, the full parameter set (flags applied) and the run's options.
+BOOST_AUTO_TEST_CASE(every_json_output_carries_its_provenance) {
+  const std::vector<std::pair<std::string, std::string>> runs{
+      {"simulate --omega 4.5 --A0 80 --json", "periods"},
+      {"solve --structure 20 --omega 70 --A0 80 --json", "tolerance"},
+      {"continue --structure 21 --from 4 --A0 80 --direction up --to 5 --json", "continuation"},
+      {"atlas --from 3 --to 5 --A0 80 --json", "max_word"},
+      {"sweep --from 3 --to 5 --points 3 --A0 80 --json", "points"}};
+  for (const auto& [args, option] : runs) {
+    const Run r = run_cli(args);
+    BOOST_TEST_REQUIRE(r.status == 0, args << ": " << r.err);
+    const auto p = nlohmann::json::parse(r.out).at("provenance");
+    BOOST_TEST(p.at("program") == "stickslip");
+    BOOST_TEST(p.at("version") == STICKSLIP_VERSION_TEXT);
+    BOOST_TEST(!p.at("commit").get<std::string>().empty());
+    BOOST_TEST(p.at("command") == "stickslip " + args, args);
+    BOOST_TEST(p.at("parameters").at("A0").get<double>() == 80.0, args);
+    BOOST_TEST(p.at("parameters").at("c2").get<double>() == 30.0, args);
+    BOOST_TEST(p.at("options").contains(option), args << ": " << p.at("options").dump());
+  }
+  const Run c = run_cli("continue --structure 21 --from 4 --direction up --to 5 --json");
+  const auto o = nlohmann::json::parse(c.out).at("provenance").at("options");
+  BOOST_TEST(o.at("continuation").at("upper_bound").get<double>() == 5.0);
+  BOOST_TEST(o.at("continuation").at("direction") == "up");
+  BOOST_TEST(o.at("seed").at("solver") == "newton");
+  // A word with a space is quoted so that the command can be pasted back.
+  const Run q = run_cli("solve --structure '(02)^2 01' --omega 1.35 --json");
+  BOOST_TEST(nlohmann::json::parse(q.out).at("provenance").at("command") == "stickslip solve --structure '(02)^2 01' --omega 1.35 --json");
+}
+
+BOOST_AUTO_TEST_CASE(version_names_the_release_and_commit) {
+  const Run r = run_cli("--version");
+  BOOST_TEST(r.status == 0);
+  BOOST_TEST(r.out.find(std::string("stickslip ") + STICKSLIP_VERSION_TEXT + " (commit ") == 0u, r.out);
 }

@@ -55,7 +55,7 @@ struct ContinuationOptions {
   SolverKind corrector = SolverKind::newton;  // Ceres solves the same bordered system
   CeresOptions ceres{};
   ProgressObserver progress{};                              // a line of news now and then; may stop the run
-  std::function<Control(const BranchPoint&)> on_point;  // each accepted branch point; may stop the run
+  std::function<Control(const BranchPoint&)> on_point{};  // each accepted branch point; may stop the run
 
   bool is_valid(std::string* why) const;
 };

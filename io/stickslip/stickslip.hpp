@@ -28,3 +28,7 @@
 #include "stickslip/solve.hpp"
 #include "stickslip/stability.hpp"
 #include "stickslip/sweep.hpp"
+
+#include "stickslip/branch_io.hpp"
+#include "stickslip/provenance.hpp"
+#include "stickslip/scene.hpp"

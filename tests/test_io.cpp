@@ -1,0 +1,189 @@
+// The I/O layer: scene files round-trip through write and read to the same doubles; provenance
+// names the version, commit, parameters and options; a branch's JSON and CSV agree with the
+// branch and with identities they must satisfy. This file compiles with -Wextra -Werror and uses
+// designated initialisers of every options struct, so a member without a default initialiser
+// fails the build.
+#define BOOST_TEST_MODULE io
+#include <boost/test/unit_test.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <cstring>
+#include <unistd.h>
+
+#include <stickslip/stickslip.hpp>  // the umbrella header: the whole library
+
+using namespace stickslip;
+
+namespace {
+
+bool same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }  // bit for bit
+
+void require_same_scene(const Scene& a, const Scene& b) {
+  BOOST_TEST(a.name == b.name);
+  for (Param q : all_params()) BOOST_TEST(same(a.params.get(q), b.params.get(q)), param_name(q) << ": " << a.params.get(q) << " vs " << b.params.get(q));
+  for (int k = 0; k < 2; ++k) BOOST_TEST(a.params.domain[k].s.has_value() == b.params.domain[k].s.has_value());
+  BOOST_TEST((a.params.friction == b.params.friction));
+  BOOST_TEST((a.params.flow.kind == b.params.flow.kind));
+  BOOST_TEST(same(a.params.flow.rtol, b.params.flow.rtol));
+  BOOST_TEST((a.structure == b.structure));
+  BOOST_TEST(a.periods == b.periods);
+  BOOST_TEST((a.guess == b.guess));
+  BOOST_TEST((a.x0 == b.x0));
+  BOOST_TEST((a.y0 == b.y0));
+  BOOST_TEST((a.phase0 == b.phase0));
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(a_scene_round_trips_to_the_same_doubles) {
+  Scene s;
+  s.name = "round trip \"quoted\"";
+  s.params.omega = 0.1 + 0.2;  // 0.30000000000000004: needs 17 digits
+  s.params.A0 = 1.0 / 3.0;
+  s.params.domain[0].d = 5e-324;  // the smallest subnormal
+  s.params.domain[0].s = 40.0;    // s1 set, s2 left to follow b2
+  s.params.friction = SlipLaw::exponential;
+  s.params.vs = 0.7;
+  s.params.flow.kind = FlowKind::numeric;
+  s.params.flow.rtol = 1e-8;
+  s.structure = "(02)^2 01";
+  s.periods = 2;
+  s.guess = std::vector<double>{-1.891740000000001, 2.5};
+  s.x0 = -0.0;
+  s.phase0 = 6.283185307179586;
+  const std::string text = scene_toml(s);
+  const Scene back = parse_scene(text, "round-trip");
+  require_same_scene(s, back);
+  BOOST_TEST(!back.params.domain[1].s.has_value());  // still follows b2
+  BOOST_TEST(std::signbit(*back.x0));
+  BOOST_TEST(scene_toml(back) == text);  // and writing it again gives the same text
+  // Through a file.
+  const auto path = std::filesystem::temp_directory_path() / ("stickslip-io-" + std::to_string(::getpid()) + ".toml");
+  write_scene(path.string(), s);
+  require_same_scene(s, read_scene(path.string()));
+  std::filesystem::remove(path);
+}
+
+BOOST_AUTO_TEST_CASE(every_example_scene_round_trips) {
+  int seen = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(STICKSLIP_EXAMPLES_DIR)) {
+    if (e.path().extension() != ".toml") continue;
+    const Scene a = read_scene(e.path().string());
+    require_same_scene(a, parse_scene(scene_toml(a), e.path().string()));
+    ++seen;
+  }
+  BOOST_TEST(seen >= 3);
+}
+
+BOOST_AUTO_TEST_CASE(bad_scenes_and_unwritable_paths_are_input_errors) {
+  auto fails = [](const std::string& text, const char* fragment) {
+    try {
+      parse_scene(text, "t.toml");
+      BOOST_FAIL("accepted: " << text);
+    } catch (const InputError& e) {
+      BOOST_TEST(std::string(e.what()).find(fragment) != std::string::npos, e.what());
+    }
+  };
+  fails("[parameters]\nomgea = 3\n", "unknown key 'omgea' in [parameters]");
+  fails("[parameters]\nomega = \"fast\"\n", "omega = 'fast' must be a number");
+  fails("[parameters]\nb = 3\nb1 = 4\n", "b sets b1 = b and b2 = -b");
+  fails("[orbit]\nperiods = 0\n", "periods = 0 must be a whole number from 1 to 4096");
+  fails("[parameters\n", "t.toml:");
+  try {
+    write_scene(std::filesystem::temp_directory_path().string(), Scene{});
+    BOOST_FAIL("wrote over a directory");
+  } catch (const InputError& e) {
+    BOOST_TEST(std::string(e.what()).find("cannot write") == 0u, e.what());
+  }
+}
+
+BOOST_AUTO_TEST_CASE(provenance_names_the_version_commit_parameters_and_options) {
+  BOOST_TEST(version() == STICKSLIP_VERSION);
+  const std::string commit(git_commit());
+  BOOST_TEST(!commit.empty());
+  const bool hex = commit.find_first_not_of("0123456789abcdef") == std::string::npos || commit.find("-dirty") != std::string::npos ||
+                   commit.find('-') != std::string::npos;
+  BOOST_TEST((commit == "unknown" || hex), commit);
+  Parameters p = Parameters::paper();
+  p.omega = 1.35;
+  const ContinuationOptions co{.param = Param::A0, .direction = Direction::up, .max_steps = 7, .upper_bound = 95.0};
+  const nlohmann::json j = provenance_json(p, options_json(co), "a test");
+  BOOST_TEST(j.at("program") == "stickslip");
+  BOOST_TEST(j.at("command") == "a test");
+  BOOST_TEST(j.at("parameters").at("omega").get<double>() == 1.35);
+  BOOST_TEST(j.at("parameters").at("b2").get<double>() == -30.0);
+  BOOST_TEST(j.at("parameters").size() == all_params().size() + 1);  // every primary parameter and the slip law
+  BOOST_TEST(j.at("options").at("param") == "A0");
+  BOOST_TEST(j.at("options").at("direction") == "up");
+  BOOST_TEST(j.at("options").at("max_steps") == 7);
+  BOOST_TEST(j.at("options").at("upper_bound").get<double>() == 95.0);
+  BOOST_TEST(j.at("options").at("lower_bound").is_null());
+  // Every options struct, from designated initialisers (-Wextra -Werror on this file).
+  const SolveOptions so{.solver = SolverKind::ceres, .tolerance = 1e-11};
+  BOOST_TEST(options_json(so).at("solver") == "ceres");
+  const SimulateOptions sim{.periods = 12.0, .stop_when_settled = true};
+  BOOST_TEST(options_json(sim).at("periods").get<double>() == 12.0);
+  const AtlasOptions ao{.param = Param::A0, .max_word = 12};
+  BOOST_TEST(options_json(ao).at("max_word") == 12);
+  BOOST_TEST(options_json(ao).at("continuation").at("tolerance").get<double>() == ContinuationOptions{}.tolerance);
+  const SweepOptions sw{.points = 9};
+  BOOST_TEST(options_json(sw).at("points") == 9);
+  const RegionsOptions ro{.lines = 3, .check_points = 5};
+  BOOST_TEST(options_json(ro).at("lines") == 3);
+  BOOST_TEST(options_json(ro).at("window").at("y") == "A0");
+}
+
+// A branch's JSON and CSV against the branch, and against what must hold whatever the numbers:
+// the durations of one period's maps add up to 2πN, |λ| < 1 exactly where a point is stable.
+BOOST_AUTO_TEST_CASE(a_branch_exports_to_json_and_csv_with_its_stability) {
+  Parameters p = Parameters::paper();  // test_continuation's fold: d2 = -0.3, A0 = 20, b = 3
+  p.domain[1].d = -0.3;
+  p.A0 = 20.0;
+  p.set(Param::b, 3.0);
+  p.omega = 2.0;
+  const ContinuationOptions co{.direction = Direction::down, .lower_bound = 0.3};
+  const Branch b = continue_branch(Structure::parse("201"), p, co);  // passes a fold: stable and unstable points
+  BOOST_REQUIRE_MESSAGE(b.ok(), b.reason);
+  const nlohmann::json j = branch_json(b);
+  BOOST_TEST(j.at("structure") == "201");
+  BOOST_TEST(j.at("start").get<std::size_t>() == b.start);
+  BOOST_REQUIRE(j.at("points").size() == b.points.size());
+  int stable = 0, unstable = 0;
+  for (std::size_t i = 0; i < b.points.size(); ++i) {
+    const nlohmann::json& q = j.at("points")[i];
+    BOOST_TEST(q.at("value").get<double>() == b.points[i].value);
+    double total = 0.0, radius = 0.0;
+    for (const auto& sp : q.at("points")) {
+      total += sp.at("duration").get<double>();
+      const double ph = sp.at("phase").get<double>();
+      BOOST_TEST((ph >= 0.0 && ph < 2.0 * std::numbers::pi));
+    }
+    BOOST_TEST(std::abs(total - 2.0 * std::numbers::pi) < 1e-9);
+    for (const auto& l : q.at("eigenvalues")) radius = std::max(radius, std::hypot(l.at("re").get<double>(), l.at("im").get<double>()));
+    BOOST_TEST(q.at("stable").get<bool>() == (radius < 1.0), "at " << b.points[i].value << ": |lambda| = " << radius);
+    (q.at("stable").get<bool>() ? stable : unstable)++;
+  }
+  BOOST_TEST(stable > 0);
+  BOOST_TEST(unstable > 0);
+  BOOST_TEST(j.at("ends").size() == b.ends.size());
+  std::ostringstream csv;
+  write_branch_csv(csv, b);
+  std::istringstream in(csv.str());
+  std::string line;
+  std::getline(in, line);
+  BOOST_TEST(line == "omega,stable,abs_l1,abs_l2,re_l1,re_l2,map0,x0,phase0,map1,x1,phase1,map2,x2,phase2");
+  std::size_t rows = 0;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    std::string cell;
+    std::getline(row, cell, ',');
+    BOOST_TEST(std::abs(std::stod(cell) - b.points[rows].value) <= 1e-14 * std::abs(b.points[rows].value));
+    std::getline(row, cell, ',');
+    BOOST_TEST((cell == "1") == b.points[rows].stability.stable);
+    ++rows;
+  }
+  BOOST_TEST(rows == b.points.size());
+}
