@@ -47,7 +47,7 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
   std::ostringstream phase_plot, x_plot, abs_plot, re_plot;
   double lo = INFINITY, hi = -INFINITY;
   std::set<double> event_lines;
-  const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf", "#000000", "#bcbd22"};
+  StructureColours colours;
   std::vector<std::string> names;  // one colour and one legend entry per structure
   int curve = 0;
   for (std::size_t bi = 0; bi < branches.size(); ++bi) {
@@ -55,7 +55,6 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
     const std::string sname = b.structure.describe();
     auto found = std::find(names.begin(), names.end(), sname);
     const bool first_of_kind = found == names.end();
-    const std::size_t ci = static_cast<std::size_t>(found - names.begin());
     if (first_of_kind) names.push_back(sname);
     const std::string file = "branch" + std::to_string(bi) + ".dat";
     PlotData d{file, {}};
@@ -85,7 +84,7 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
     }
     for (const BranchEnd& e : b.ends)
       if (e.event.kind != EventKind::range_end) event_lines.insert(e.event.value);
-    const std::string color = colors[ci % 10];
+    const std::string color = colours.line(b.structure.str());
     const std::string label = first_of_kind ? gnuplot_quote(b.structure.str()) : "''";
     for (std::size_t k = 0; k < b.structure.size(); ++k, ++curve) {
       const std::string sep = curve ? ", " : "";
@@ -102,7 +101,7 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
   std::ostringstream gp;
   const bool logx = lo > 0.0 && hi / lo > 8.0;
   const bool two = panels != Panels::all;
-  gp << "set terminal pngcairo size " << (two ? "1500,1100" : "1500,1000") << " font 'Sans,11'\n"
+  gp << gnuplot_terminal(path, 1500, two ? 1100 : 1000)
      << gnuplot_output()
      << "set multiplot layout " << (two ? "2,1" : "2,2") << " title " << gnuplot_quote(title) << "\n"
      << "set tmargin 4\n"

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace stickslip::cli {
@@ -22,6 +23,25 @@ std::string gnuplot_output();
 // figure at `target`. Returns an empty string on success, else the reason. An interrupted gnuplot
 // marks the run interrupted (progress.hpp); a figure that cannot be installed is an OutputError.
 std::string run_gnuplot(const std::string& script, const std::vector<PlotData>& data, const std::string& target);
+
+// The "set terminal" line for the figure's file name: a real PDF (pdfcairo) for .pdf, SVG for
+// .svg, PNG (pngcairo) otherwise; the size in pixels at 100 per inch.
+std::string gnuplot_terminal(const std::string& target, int width, int height);
+
+// One colour per structure, the same in every figure and every command: the structure's canonical
+// text picks a slot of a 24-colour palette by its hash, so `21` is the same colour in an atlas's
+// figures and in a continue plot. Two structures of one figure whose slots collide are told apart:
+// the later one takes the next free slot (the figure's own structures only).
+class StructureColours {
+ public:
+  // "#rrggbb" for lines; fill() a light version of the same hue for region maps.
+  std::string line(const std::string& structure);
+  unsigned fill(const std::string& structure);
+
+ private:
+  std::size_t slot(const std::string& structure);
+  std::vector<std::pair<std::string, std::size_t>> taken_;
+};
 
 // The gnuplot string literal for a text (quotes and backslashes escaped).
 std::string gnuplot_quote(const std::string& text);

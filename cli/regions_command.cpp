@@ -76,8 +76,7 @@ std::string log_axis(const char* axis, bool log, double lo, double hi) {
 // Cells of a 200 x 140 grid (even in log coordinates where the axis is), each filled with its
 // label's colour: rows x, y, x-, x+, y-, y+, rgb. Returns the plot clause.
 std::string fill_cells(const RegionMap& m, PlotData& fill) {
-  static const unsigned palette[] = {0xcfe3f7, 0xf9dcc4, 0xd5efd0, 0xf3d1e6, 0xfbf0b8, 0xdcd3f2, 0xc9eee9,
-                                     0xf6cfcf, 0xe3e9c0, 0xd9e4ec, 0xf0e0d0, 0xe6d8f0};
+  StructureColours colours;  // the same colour for a structure in every map (plot.hpp)
   const Window& w = m.window;
   const int nx = 200, ny = 140;
   auto at = [](double a, double b, double f, bool log) { return log ? a * std::pow(b / a, f) : a + f * (b - a); };
@@ -91,7 +90,7 @@ std::string fill_cells(const RegionMap& m, PlotData& fill) {
       for (const std::string& l : set) key += (key.empty() ? "" : " or ") + l;
       auto it = colour.find(key);
       if (it == colour.end()) {
-        const unsigned c = key == "NM" ? 0xe4e4e4u : palette[colour.size() % std::size(palette)];
+        const unsigned c = key == "NM" ? 0xe4e4e4u : colours.fill(key);
         it = colour.emplace(key, c).first;
       }
       fill.rows.push_back({x, y, at(w.x0, w.x1, double(i) / nx, w.log_x()), at(w.x0, w.x1, (i + 1.0) / nx, w.log_x()),
@@ -124,7 +123,7 @@ std::string draw(const std::string& path, const RegionMap& m, const std::string&
   data.push_back(cd);
   std::ostringstream gp;
   const Window& w = m.window;
-  gp << "set terminal pngcairo size 1400,1000 font 'Sans,11'\n"
+  gp << gnuplot_terminal(path, 1400, 1000)
      << gnuplot_output()
      << "set title " << gnuplot_quote("regions of periodic motions in (" + xn + ", " + yn + "): event curves by continuation") << "\n"
      << log_axis("x", w.log_x() && w.x1 / w.x0 > 10, w.x0, w.x1) << log_axis("y", w.log_y() && w.y1 / w.y0 > 10, w.y0, w.y1)

@@ -163,7 +163,7 @@ class Simulate : public Command {
                                   ? "P_{" + Structure::from_maps(r.steady.maps, r.steady.periods).str() + "}"
                                   : "not periodic";
     std::ostringstream gp;
-    gp << "set terminal pngcairo size 1400,1000 font 'Sans,11'\n"
+    gp << gnuplot_terminal(plot_, 1400, 1000)
        << gnuplot_output()
        << "set multiplot layout 2,2 title " << gnuplot_quote(title + "   Ω = " + num(p.omega) + ",  " + p.str()) << "\n"
        << "set grid\nset key top right\n"

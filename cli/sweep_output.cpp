@@ -110,7 +110,7 @@ std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& 
   if (data.empty()) return "no periodic steady state to plot";
   double lo = samples.front().value, hi = samples.back().value;
   std::ostringstream gp;
-  gp << "set terminal pngcairo size 1500,1100 font 'Sans,11'\n"
+  gp << gnuplot_terminal(path, 1500, 1100)
      << gnuplot_output()
      << "set multiplot layout 2,1 title " << gnuplot_quote(title) << "\n"
      << "set grid\nset key outside right top\n"

@@ -3,6 +3,7 @@
 #define BOOST_TEST_MODULE cli
 #include <boost/test/unit_test.hpp>
 #include <regex>
+#include <set>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -532,4 +533,38 @@ BOOST_AUTO_TEST_CASE(version_names_the_release_and_commit) {
   const Run r = run_cli("--version");
   BOOST_TEST(r.status == 0);
   BOOST_TEST(r.out.find(std::string("stickslip ") + STICKSLIP_VERSION_TEXT + " (commit ") == 0u, r.out);
+}
+
+namespace {
+// The structure colours of a gnuplot SVG: every stroke='rgb(...)' other than the greys (r = g = b).
+std::set<std::string> svg_colours(const std::filesystem::path& svg) {
+  const std::string text = slurp(svg);
+  std::set<std::string> out;
+  const std::regex rgb("stroke='rgb\\( *([0-9]+), *([0-9]+), *([0-9]+)\\)'");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), rgb); it != std::sregex_iterator(); ++it)
+    if (!((*it)[1] == (*it)[2] && (*it)[2] == (*it)[3])) out.insert((*it)[1].str() + "," + (*it)[2].str() + "," + (*it)[3].str());
+  return out;
+}
+}  // namespace
+
+// A figure is the format its name says (a real PDF or SVG, not a PNG under another name), and a
+// structure has one colour whatever the run: 21 from two different scenes alike, 201 another.
+BOOST_AUTO_TEST_CASE(plots_are_the_format_their_name_says_and_structures_keep_their_colour) {
+  const auto dir = std::filesystem::temp_directory_path() / ("stickslip-fmt-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::vector<std::pair<std::string, std::string>> formats{{"f.png", "\x89PNG"}, {"f.pdf", "%PDF-"}, {"f.svg", "<?xml"}};
+  for (const auto& [name, magic] : formats) {
+    const Run r = run_cli("continue --structure 21 --from 4 --direction up --to 8 --plot " + (dir / name).string());
+    BOOST_TEST_REQUIRE(r.status == 0, r.err);
+    BOOST_TEST(slurp(dir / name).substr(0, magic.size()) == magic, name);
+  }
+  BOOST_TEST(slurp(dir / "f.svg").find("<svg") != std::string::npos);
+  BOOST_TEST(run_cli("continue --structure 21 --from 5 --A0 80 --direction up --to 8 --plot " + (dir / "g.svg").string()).status == 0);
+  BOOST_TEST(run_cli("continue --structure 201 --from 52.6 --plot " + (dir / "h.svg").string()).status == 0);
+  const auto a = svg_colours(dir / "f.svg"), b = svg_colours(dir / "g.svg"), c = svg_colours(dir / "h.svg");
+  BOOST_TEST(a.size() == 1u);
+  BOOST_TEST((a == b));
+  BOOST_TEST(c.size() == 1u);
+  BOOST_TEST((a != c));
+  std::filesystem::remove_all(dir);
 }
