@@ -14,52 +14,6 @@
 
 namespace stickslip::cli {
 
-nlohmann::json event_json(const Event& e, const Param&) {
-  return {{"direction", e.direction > 0 ? "up" : "down"},
-          {"event", std::string(event_kind_name(e.kind))},
-          {"value", e.value},
-          {"bracket", e.bracket},
-          {"next_structure", e.next ? nlohmann::json(e.next->str()) : e.beyond_no_contact ? nlohmann::json("NM") : nlohmann::json(nullptr)},
-          {"detail", e.detail}};
-}
-
-namespace {
-double omega_at(const Branch& b, const BranchPoint& p) { return b.param == Param::omega ? p.value : b.params.omega; }
-}  // namespace
-
-nlohmann::json branch_json(const Branch& b) {
-  nlohmann::json j;
-  j["structure"] = b.structure.str();
-  j["periods"] = b.structure.periods();
-  j["param"] = std::string(param_name(b.param));
-  j["parameters"] = to_json(b.params);
-  j["flows"] = flows_json(b.params);
-  j["range"] = {b.low(), b.high()};
-  j["ends"] = nlohmann::json::array();
-  for (const BranchEnd& e : b.ends) j["ends"].push_back(event_json(e.event, b.param));
-  j["events"] = nlohmann::json::array();
-  for (const Event& e : b.events)
-    if (!is_terminal(e.kind)) j["events"].push_back(event_json(e, b.param));
-  j["unstable"] = nlohmann::json::array();
-  for (const auto& [lo, hi] : b.unstable) j["unstable"].push_back({lo, hi});
-  j["points"] = nlohmann::json::array();
-  for (const BranchPoint& p : b.points) {
-    nlohmann::json pts = nlohmann::json::array();
-    for (std::size_t k = 0; k < b.structure.size(); ++k) {
-      const double ph = p.unknowns[2 * k + 1];
-      const double ph1 = k + 1 < b.structure.size() ? p.unknowns[2 * k + 3] : p.unknowns[1] + p.period * omega_at(b, p);
-      pts.push_back({{"map", b.structure.map(k)}, {"x", p.unknowns[2 * k]}, {"phase", reduced_phase(ph)}, {"duration", ph1 - ph}});
-    }
-    nlohmann::json eig = nlohmann::json::array();
-    for (int i = 0; i < p.stability.count; ++i)
-      eig.push_back({{"re", p.stability.eigenvalues[i].real()}, {"im", p.stability.eigenvalues[i].imag()}});
-    j["points"].push_back({{"value", p.value}, {"period", p.period}, {"points", pts}, {"eigenvalues", eig}, {"stable", p.stability.stable}});
-  }
-  j["summary"] = {{"steps", b.summary.steps}, {"rejected", b.summary.rejected}, {"time_ms", b.summary.time_ms},
-                  {"report", b.summary.brief_report()}};
-  return j;
-}
-
 void print_branch(std::ostream& os, const Branch& b) {
   const std::string p(param_name(b.param));
   os.precision(15);
@@ -83,19 +37,7 @@ void print_branch(std::ostream& os, const Branch& b) {
 
 void write_branch_csv(const std::string& path, const Branch& b) {
   OutputFile f(path);
-  std::ostream& out = f.stream();
-  out.precision(15);
-  out << param_name(b.param) << ",stable,abs_l1,abs_l2,re_l1,re_l2";
-  for (std::size_t k = 0; k < b.structure.size(); ++k) out << ",map" << k << ",x" << k << ",phase" << k;
-  out << '\n';
-  for (const BranchPoint& p : b.points) {
-    const auto& l = p.stability.eigenvalues;
-    out << p.value << ',' << p.stability.stable << ',' << std::abs(l[0]) << ',' << std::abs(l[1]) << ',' << l[0].real()
-        << ',' << l[1].real();
-    for (std::size_t k = 0; k < b.structure.size(); ++k)
-      out << ',' << b.structure.map(k) << ',' << p.unknowns[2 * k] << ',' << reduced_phase(p.unknowns[2 * k + 1]);
-    out << '\n';
-  }
+  write_branch_csv(f.stream(), b);
   f.commit();
 }
 
@@ -105,7 +47,7 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
   std::ostringstream phase_plot, x_plot, abs_plot, re_plot;
   double lo = INFINITY, hi = -INFINITY;
   std::set<double> event_lines;
-  const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf", "#000000", "#bcbd22"};
+  StructureColours colours;
   std::vector<std::string> names;  // one colour and one legend entry per structure
   int curve = 0;
   for (std::size_t bi = 0; bi < branches.size(); ++bi) {
@@ -113,7 +55,6 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
     const std::string sname = b.structure.describe();
     auto found = std::find(names.begin(), names.end(), sname);
     const bool first_of_kind = found == names.end();
-    const std::size_t ci = static_cast<std::size_t>(found - names.begin());
     if (first_of_kind) names.push_back(sname);
     const std::string file = "branch" + std::to_string(bi) + ".dat";
     PlotData d{file, {}};
@@ -143,7 +84,7 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
     }
     for (const BranchEnd& e : b.ends)
       if (e.event.kind != EventKind::range_end) event_lines.insert(e.event.value);
-    const std::string color = colors[ci % 10];
+    const std::string color = colours.line(b.structure.str());
     const std::string label = first_of_kind ? gnuplot_quote(b.structure.str()) : "''";
     for (std::size_t k = 0; k < b.structure.size(); ++k, ++curve) {
       const std::string sep = curve ? ", " : "";
@@ -160,7 +101,7 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
   std::ostringstream gp;
   const bool logx = lo > 0.0 && hi / lo > 8.0;
   const bool two = panels != Panels::all;
-  gp << "set terminal pngcairo size " << (two ? "1500,1100" : "1500,1000") << " font 'Sans,11'\n"
+  gp << gnuplot_terminal(path, 1500, two ? 1100 : 1000)
      << gnuplot_output()
      << "set multiplot layout " << (two ? "2,1" : "2,2") << " title " << gnuplot_quote(title) << "\n"
      << "set tmargin 4\n"

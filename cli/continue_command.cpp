@@ -20,6 +20,10 @@ namespace stickslip::cli {
 
 namespace {
 
+nlohmann::json run_options(const ContinuationOptions& o, const SolveOptions& seed) {
+  return {{"continuation", options_json(o)}, {"seed", options_json(seed)}};
+}
+
 class Continue : public Command {
  public:
   explicit Continue(CLI::App& app) {
@@ -66,12 +70,13 @@ class Continue : public Command {
     ProgressReport progress("continue");
     o.progress = progress.callback();
     seed.progress = progress.callback();
-    const Branch b = continue_branch(s, scene.params, from_, o, seed);
+    scene.params.set(param, from_);
+    const Branch b = continue_branch(s, scene.params, o, seed);
     progress.finish();
     if (interrupted())
-      return report_interrupted("continue", b.ok ? "after " + std::to_string(b.points.size()) + " branch points" : "while seeding");
-    if (!b.ok) {
-      if (scene_.json()) std::cout << nlohmann::json{{"structure", s.str()}, {"param", param_}, {"reason", b.reason}}.dump(2) << '\n';
+      return report_interrupted("continue", b.ok() ? "after " + std::to_string(b.points.size()) + " branch points" : "while seeding");
+    if (!b.ok()) {
+      if (scene_.json()) std::cout << with_provenance({{"structure", s.str()}, {"param", param_}, {"reason", b.reason}}, scene.params, run_options(o, seed)).dump(2) << '\n';
       std::cerr << "stickslip continue: " << b.reason << '\n';
       return 1;
     }
@@ -83,7 +88,7 @@ class Continue : public Command {
         return 1;
       }
     }
-    if (scene_.json()) std::cout << branch_json(b).dump(2) << '\n';
+    if (scene_.json()) std::cout << with_provenance(branch_json(b), scene.params, run_options(o, seed)).dump(2) << '\n';
     else print_branch(std::cout, b);
     return 0;
   }

@@ -101,7 +101,7 @@ class Simulate : public Command {
       j["stop_detail"] = r.message;
       j["maps_applied"] = r.points.size();
       j["time_ms"] = ms;
-      std::cout << j.dump(2) << '\n';
+      std::cout << with_provenance(j, p, options_json(so)).dump(2) << '\n';
     } else {
       std::cout << "parameters: " << p.str() << '\n'
                 << "initial state: x0 = " << num(init.x) << ", y0 = " << num(init.y) << ", phase0 = " << num(init.phase)
@@ -163,7 +163,7 @@ class Simulate : public Command {
                                   ? "P_{" + Structure::from_maps(r.steady.maps, r.steady.periods).str() + "}"
                                   : "not periodic";
     std::ostringstream gp;
-    gp << "set terminal pngcairo size 1400,1000 font 'Sans,11'\n"
+    gp << gnuplot_terminal(plot_, 1400, 1000)
        << gnuplot_output()
        << "set multiplot layout 2,2 title " << gnuplot_quote(title + "   Ω = " + num(p.omega) + ",  " + p.str()) << "\n"
        << "set grid\nset key top right\n"

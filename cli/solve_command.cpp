@@ -78,7 +78,7 @@ class Solve : public Command {
 
     if (scene_.json()) {
       const nlohmann::json j = orbit_json(s, p, o, solver_, why);
-      std::cout << j.dump(2) << '\n';
+      std::cout << with_provenance(j, p, options_json(so)).dump(2) << '\n';
     } else {
       print_text(s, p, o);
     }

@@ -64,7 +64,7 @@ void bind_events(py::module_& m) {
       .def_readonly("value", &Event::value, "the parameter there")
       .def_readonly("bracket", &Event::bracket, "|dparameter| of the final bracket")
       .def_readonly("unknowns", &Event::unknowns, "the orbit there")
-      .def_readonly("direction", &Event::direction, "+1 found continuing up, -1 down")
+      .def_readonly("direction", &Event::direction, "Direction.up or Direction.down: the way it was found")
       .def("__repr__", [](const Event& e) {
         return "Event(" + std::string(event_kind_name(e.kind)) + " at " + cli::num(e.value, 15) +
                (e.next ? " -> " + e.next->str() : "") + ")";
@@ -80,7 +80,7 @@ void bind_events(py::module_& m) {
       .def_readonly("direction", &BranchEnd::direction)
       .def_readonly("cause", &BranchEnd::cause)
       .def_readonly("event", &BranchEnd::event, "a range-end event for every cause but BranchEndCause.event")
-      .def("brief", [](const BranchEnd& e, const py::handle& p) { return e.brief(to_param(p, "param")); }, py::arg("param") = "omega")
+      .def("brief", [](const BranchEnd& e) { return e.brief(); })
       .def("__repr__", [](const BranchEnd& e) {
         return std::string("BranchEnd(") + (e.direction == Direction::up ? "up" : "down") + ", " +
                std::string(event_kind_name(e.event.kind)) + " at " + cli::num(e.event.value, 15) +
@@ -177,15 +177,15 @@ void bind_branch(py::module_& m) {
       .def_readonly("events", &Branch::events, "all located, in branch order")
       .def_readonly("ends", &Branch::ends, "one per direction continued")
       .def_readonly("summary", &Branch::summary)
-      .def_readonly("ok", &Branch::ok)
+      .def_property_readonly("ok", &Branch::ok)
       .def_readonly("reason", &Branch::reason)
       .def("low", &Branch::low)
       .def("high", &Branch::high)
-      .def("to_dict", [](const Branch& b) { return json_to_python(cli::branch_json(b).dump()); },
+      .def("to_dict", [](const Branch& b) { return json_to_python(stickslip::branch_json(b).dump()); },
            "The JSON of `stickslip continue --json`.")
       .def("__len__", [](const Branch& b) { return b.points.size(); })
       .def("__repr__", [](const Branch& b) {
-        if (!b.ok) return "Branch(" + b.structure.str() + ": " + b.reason + ")";
+        if (!b.ok()) return "Branch(" + b.structure.str() + ": " + b.reason + ")";
         return "Branch(" + b.structure.str() + ", " + std::string(param_name(b.param)) + " in [" + cli::num(b.low(), 12) +
                ", " + cli::num(b.high(), 12) + "], " + std::to_string(b.points.size()) + " points)";
       });
@@ -199,7 +199,9 @@ void bind_branch(py::module_& m) {
     options.on_point = watch.typed<BranchPoint>(on_point);
     SolveOptions seeding = seed;
     seeding.progress = options.progress;
-    return run_released(watch, [&] { return continue_branch(s, p, from, options, seeding); });
+    Parameters q = p;
+    q.set(options.param, from);
+    return run_released(watch, [&] { return continue_branch(s, q, options, seeding); });
   }, py::arg("structure"), py::arg("params"), py::arg("start"), py::arg("options") = ContinuationOptions{},
         py::arg("seed") = SolveOptions{}, py::arg("progress") = py::none(), py::arg("on_point") = py::none(),
         "Seeds the orbit of `structure` at options.param = start (solve() with `seed` options) and continues it until "

@@ -105,12 +105,12 @@ void bind_parameters(py::module_& m) {
         return "State(x=" + cli::num(s.x, 17) + ", y=" + cli::num(s.y, 17) + ", phase=" + cli::num(s.phase, 17) + ")";
       });
 
-  py::class_<cli::Scene>(m, "Scene",
+  py::class_<stickslip::Scene>(m, "Scene",
       "A scene: the oscillator's parameters and, optionally, an orbit to solve ([orbit] structure, periods, guess) "
       "and an initial state ([initial] x0, y0, phase0), as the CLI reads it from a TOML file (docs/guide.md).")
       .def(py::init([](const Parameters& p, std::optional<std::string> structure, int periods,
                        std::optional<std::vector<double>> guess) {
-             cli::Scene s;
+             stickslip::Scene s;
              s.params = p;
              s.structure = std::move(structure);
              s.periods = periods;
@@ -120,23 +120,23 @@ void bind_parameters(py::module_& m) {
            }),
            py::arg("params") = Parameters::paper(), py::arg("structure") = py::none(), py::arg("periods") = 1,
            py::arg("guess") = py::none())
-      .def_static("load", &cli::load_scene, py::arg("path"),
+      .def_static("load", &stickslip::read_scene, py::arg("path"),
                   "Reads a scene file (TOML); ValueError naming the file, line, key and what is allowed.")
-      .def_static("paper", [] { return cli::Scene{}; }, "The built-in default scene: the paper's parameters.")
-      .def_readonly("name", &cli::Scene::name)
-      .def_readwrite("params", &cli::Scene::params)
-      .def_readwrite("structure", &cli::Scene::structure, "[orbit] structure, or None")
-      .def_readwrite("periods", &cli::Scene::periods, "[orbit] periods N")
-      .def_readwrite("guess", &cli::Scene::guess, "[orbit] guess [x, phase], or None")
-      .def_property_readonly("initial", [](const cli::Scene& s) -> std::optional<State> {
+      .def_static("paper", [] { return stickslip::Scene{}; }, "The built-in default scene: the paper's parameters.")
+      .def_readonly("name", &stickslip::Scene::name)
+      .def_readwrite("params", &stickslip::Scene::params)
+      .def_readwrite("structure", &stickslip::Scene::structure, "[orbit] structure, or None")
+      .def_readwrite("periods", &stickslip::Scene::periods, "[orbit] periods N")
+      .def_readwrite("guess", &stickslip::Scene::guess, "[orbit] guess [x, phase], or None")
+      .def_property_readonly("initial", [](const stickslip::Scene& s) -> std::optional<State> {
         if (!s.x0 && !s.y0 && !s.phase0) return std::nullopt;
         return State{s.x0.value_or(0.0), s.y0.value_or(s.params.V), s.phase0.value_or(0.0)};
       }, "[initial] as a State (unset keys at x0 = 0, y0 = V, phase0 = 0), or None when the scene has none")
-      .def("__repr__", [](const cli::Scene& s) {
+      .def("__repr__", [](const stickslip::Scene& s) {
         return "Scene(" + (s.name.empty() ? std::string() : "'" + s.name + "', ") + s.params.str() +
                (s.structure ? ", structure='" + *s.structure + "'" : "") + ")";
       });
-  m.def("load_scene", &cli::load_scene, py::arg("path"), "Scene.load(path).");
+  m.def("load_scene", &stickslip::read_scene, py::arg("path"), "Scene.load(path).");
 }
 
 }  // namespace stickslip::python

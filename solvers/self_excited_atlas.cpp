@@ -124,7 +124,7 @@ class SelfExcitedMapper {
     co.tolerance = o_.tolerance;
     co.progress = o_.progress;
     Branch b = continue_from(EquationSystem(s, at(p_, o_.param, v)), o.unknowns, co);
-    if (!b.ok) return false;
+    if (!b.ok()) return false;
     a_.stick_slip.push_back(std::move(b));
     a_.origins.push_back(origin);
     return true;

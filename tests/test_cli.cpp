@@ -2,6 +2,8 @@
 // the examples' expected results.
 #define BOOST_TEST_MODULE cli
 #include <boost/test/unit_test.hpp>
+#include <regex>
+#include <set>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -51,6 +53,7 @@ BOOST_AUTO_TEST_CASE(bad_parameters_exit_2_naming_the_value) {
   expect_bad("continue --structure 201 --from 52.6 --to 52.6", {"--to"});
   expect_bad("continue --structure 201 --from -1", {"omega = -1"});
   expect_bad("continue --structure 201 --from 52.6 --direction sideways", {"--direction", "sideways"});
+  expect_bad("continue --structure 201 --from 4 --omega 7", {"--omega 7 conflicts with --param omega --from 4", "leave out --omega"});
   expect_bad("atlas --from 2 --to 1", {"from", "to"});
   expect_bad("atlas --from 0 --to 3", {"omega = 0"});
   expect_bad("atlas --from 1 --to 3 --max-word 0", {"--max-word"});
@@ -198,7 +201,7 @@ BOOST_AUTO_TEST_CASE(json_is_one_document_without_nan) {
                            "solve --structure 2101 --omega 2.58 --A0 23.25 --b 3 --json"}) {
     const Run r = run_cli(args);
     BOOST_TEST(r.out.find("NaN") == std::string::npos);
-    BOOST_TEST(r.out.find("nan") == std::string::npos);
+    BOOST_TEST(!std::regex_search(r.out, std::regex("[^a-z]nan[^a-z]")));  // a word: "provenance" holds the letters
     const auto j = nlohmann::json::parse(r.out);  // throws if not exactly one document
     BOOST_TEST(j.is_object(), args);
   }
@@ -492,5 +495,76 @@ BOOST_AUTO_TEST_CASE(ctrl_c_stops_every_command_within_a_second) {
     BOOST_TEST(slurp(f) == "old content\n", args);
     BOOST_TEST(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()) == 1, args);
   }
+  std::filesystem::remove_all(dir);
+}
+
+// Every JSON document carries its provenance: the program, version and commit, the command line
+// as run, the full parameter set (flags applied) and the run's options.
+BOOST_AUTO_TEST_CASE(every_json_output_carries_its_provenance) {
+  const std::vector<std::pair<std::string, std::string>> runs{
+      {"simulate --omega 4.5 --A0 80 --json", "periods"},
+      {"solve --structure 20 --omega 70 --A0 80 --json", "tolerance"},
+      {"continue --structure 21 --from 4 --A0 80 --direction up --to 5 --json", "continuation"},
+      {"atlas --from 3 --to 5 --A0 80 --json", "max_word"},
+      {"sweep --from 3 --to 5 --points 3 --A0 80 --json", "points"}};
+  for (const auto& [args, option] : runs) {
+    const Run r = run_cli(args);
+    BOOST_TEST_REQUIRE(r.status == 0, args << ": " << r.err);
+    const auto p = nlohmann::json::parse(r.out).at("provenance");
+    BOOST_TEST(p.at("program") == "stickslip");
+    BOOST_TEST(p.at("version") == STICKSLIP_VERSION_TEXT);
+    BOOST_TEST(!p.at("commit").get<std::string>().empty());
+    BOOST_TEST(p.at("command") == "stickslip " + args, args);
+    BOOST_TEST(p.at("parameters").at("A0").get<double>() == 80.0, args);
+    BOOST_TEST(p.at("parameters").at("c2").get<double>() == 30.0, args);
+    BOOST_TEST(p.at("options").contains(option), args << ": " << p.at("options").dump());
+  }
+  const Run c = run_cli("continue --structure 21 --from 4 --direction up --to 5 --json");
+  const auto o = nlohmann::json::parse(c.out).at("provenance").at("options");
+  BOOST_TEST(o.at("continuation").at("upper_bound").get<double>() == 5.0);
+  BOOST_TEST(o.at("continuation").at("direction") == "up");
+  BOOST_TEST(o.at("seed").at("solver") == "newton");
+  // A word with a space is quoted so that the command can be pasted back.
+  const Run q = run_cli("solve --structure '(02)^2 01' --omega 1.35 --json");
+  BOOST_TEST(nlohmann::json::parse(q.out).at("provenance").at("command") == "stickslip solve --structure '(02)^2 01' --omega 1.35 --json");
+}
+
+BOOST_AUTO_TEST_CASE(version_names_the_release_and_commit) {
+  const Run r = run_cli("--version");
+  BOOST_TEST(r.status == 0);
+  BOOST_TEST(r.out.find(std::string("stickslip ") + STICKSLIP_VERSION_TEXT + " (commit ") == 0u, r.out);
+}
+
+namespace {
+// The structure colours of a gnuplot SVG: every stroke='rgb(...)' other than the greys (r = g = b).
+std::set<std::string> svg_colours(const std::filesystem::path& svg) {
+  const std::string text = slurp(svg);
+  std::set<std::string> out;
+  const std::regex rgb("stroke='rgb\\( *([0-9]+), *([0-9]+), *([0-9]+)\\)'");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), rgb); it != std::sregex_iterator(); ++it)
+    if (!((*it)[1] == (*it)[2] && (*it)[2] == (*it)[3])) out.insert((*it)[1].str() + "," + (*it)[2].str() + "," + (*it)[3].str());
+  return out;
+}
+}  // namespace
+
+// A figure is the format its name says (a real PDF or SVG, not a PNG under another name), and a
+// structure has one colour whatever the run: 21 from two different scenes alike, 201 another.
+BOOST_AUTO_TEST_CASE(plots_are_the_format_their_name_says_and_structures_keep_their_colour) {
+  const auto dir = std::filesystem::temp_directory_path() / ("stickslip-fmt-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::vector<std::pair<std::string, std::string>> formats{{"f.png", "\x89PNG"}, {"f.pdf", "%PDF-"}, {"f.svg", "<?xml"}};
+  for (const auto& [name, magic] : formats) {
+    const Run r = run_cli("continue --structure 21 --from 4 --direction up --to 8 --plot " + (dir / name).string());
+    BOOST_TEST_REQUIRE(r.status == 0, r.err);
+    BOOST_TEST(slurp(dir / name).substr(0, magic.size()) == magic, name);
+  }
+  BOOST_TEST(slurp(dir / "f.svg").find("<svg") != std::string::npos);
+  BOOST_TEST(run_cli("continue --structure 21 --from 5 --A0 80 --direction up --to 8 --plot " + (dir / "g.svg").string()).status == 0);
+  BOOST_TEST(run_cli("continue --structure 201 --from 52.6 --plot " + (dir / "h.svg").string()).status == 0);
+  const auto a = svg_colours(dir / "f.svg"), b = svg_colours(dir / "g.svg"), c = svg_colours(dir / "h.svg");
+  BOOST_TEST(a.size() == 1u);
+  BOOST_TEST((a == b));
+  BOOST_TEST(c.size() == 1u);
+  BOOST_TEST((a != c));
   std::filesystem::remove_all(dir);
 }

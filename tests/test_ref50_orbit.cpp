@@ -137,8 +137,8 @@ BOOST_AUTO_TEST_CASE(an_event_condition_locates_the_stick_onset_of_the_exact_bra
   ContinuationOptions opt;
   opt.tolerance = 1e-13;
   opt.direction = Direction::down;
-  const Branch b = continue_branch(Structure::parse("21"), Parameters::paper(), 4.0, opt);
-  BOOST_REQUIRE(b.ok && b.ends.size() == 1 && b.ends[0].event.kind == EventKind::stick_onset);
+  const Branch b = continue_branch(Structure::parse("21"), Parameters::paper(), opt);
+  BOOST_REQUIRE(b.ok() && b.ends.size() == 1 && b.ends[0].event.kind == EventKind::stick_onset);
   const Event& e = b.ends[0].event;
   const std::size_t n = b.structure.size(), k = (e.where + 1) % n;
   Parameters p = Parameters::paper();

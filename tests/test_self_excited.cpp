@@ -108,8 +108,8 @@ BOOST_AUTO_TEST_CASE(unforced_branch_in_the_belt_speed_matches_the_simulator) {
   co.param = Param::V;
   co.lower_bound = 0.3;
   co.upper_bound = 1.5;
-  const Branch b = continue_branch(Structure::parse("20"), p, 1.0, co);
-  BOOST_REQUIRE_MESSAGE(b.ok, b.reason);
+  const Branch b = continue_branch(Structure::parse("20"), p, co);
+  BOOST_REQUIRE_MESSAGE(b.ok(), b.reason);
   BOOST_TEST(b.points.size() > 5u);
   for (std::size_t i = 0; i < b.points.size(); i += std::max<std::size_t>(1, b.points.size() / 4)) {
     const BranchPoint& q = b.points[i];
@@ -137,7 +137,7 @@ BOOST_AUTO_TEST_CASE(unforced_scene_that_cannot_self_excite_is_refused_in_one_li
   }
   ContinuationOptions co;
   co.param = Param::omega;
-  BOOST_CHECK_THROW(continue_branch(Structure::parse("20"), belt(), 4.0, co), InputError);
+  BOOST_CHECK_THROW(continue_branch(Structure::parse("20"), belt(), co), InputError);
 }
 
 // Hopf point of linear damping with the exponential law, by hand: in Ω2 (w = -V < 0)

@@ -30,9 +30,10 @@ def run_cli(*args):
 
 
 def without_times(d):
-    """A JSON document without its wall-clock fields (time_ms, and the reports that quote them)."""
+    """A JSON document without its wall-clock fields (time_ms, and the reports that quote them) and
+    the CLI's provenance (its command line and build: a library result has no command line)."""
     if isinstance(d, dict):
-        return {k: without_times(v) for k, v in d.items() if k not in ("time_ms", "report")}
+        return {k: without_times(v) for k, v in d.items() if k not in ("time_ms", "report", "provenance")}
     if isinstance(d, list):
         return [without_times(v) for v in d]
     return d

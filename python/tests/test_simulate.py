@@ -93,5 +93,5 @@ def test_sweep_samples_and_its_json():
     assert r.values.shape == (5,) and r.values[0] == 1.0 and abs(r.values[-1] - 3.0) < 1e-12
     cli = run_cli("sweep", "--from", "1", "--to", "3", "--points", "5", "--threads", "2", "--json")
     assert cli.status == 0, cli.err
-    assert r.to_dict() == cli.json()
+    assert r.to_dict() == {k: v for k, v in cli.json().items() if k != "provenance"}  # the CLI adds its command line
     assert r.labels[0] == "0201, N = 1"  # Table 1: 0201 on (0.974, 1.159)
