@@ -86,11 +86,7 @@ double FlightMap::bound3(const RootSample& a, const RootSample& b) const {
 std::vector<FlightMap::Minimum> FlightMap::interior_minima(double x0, double y0, double phase0, double tau,
                                                            bool tangent_start) const {
   std::vector<Minimum> out;
-  if (numeric_) {
-    for (const NumericFlow::Minimum& m : numeric_->interior_minima(x0, y0 - V_, phase0, tau, tangent_start && y0 == V_))
-      out.push_back(Minimum{m.t, m.g});
-    return out;
-  }
+  if (numeric_) return numeric_minima(x0, y0, phase0, tau, tangent_start && y0 == V_);
   const bool tangent = tangent_start && y0 == V_;
   // H = s G' with its derivatives; s flips at each root so that H > 0 left of the next root.
   double s = 1.0;
@@ -114,13 +110,17 @@ std::vector<FlightMap::Minimum> FlightMap::interior_minima(double x0, double y0,
   RootSearchStats stats;
   RootSample a = derivative_sample(0.0);
   if (tangent) a.g = 0.0;  // G'(0) = F_α = 0 at a stick's end
+  // G falls from the start, convex: the first minimum came in through the start.
+  bool dip = false;
   if (a.g < 0.0 || (a.g == 0.0 && a.g1 < 0.0)) {  // G' starts negative: H = -G'
     s = -1.0;
     a = derivative_sample(0.0);
     if (tangent) a.g = 0.0;
+    dip = tangent ? a.g2 < 0.0 : a.g1 < 0.0;  // G'''(0) > 0 (G''(0) > 0), with H = -G'
   }
   const double h = step_.tau;
   double t = 0.0;
+  bool first = true, reached = false;
   while (t < tau && out.size() < 1000) {
     const double t_next = std::min(tau, t + h);
     const RootSample b = derivative_sample(t_next);
@@ -130,7 +130,9 @@ std::vector<FlightMap::Minimum> FlightMap::interior_minima(double x0, double y0,
       if (s < 0.0) {  // G' rose through zero: a local minimum of G
         const double phase = phase0 + osc_.omega * r.t;
         out.push_back(Minimum{r.t, sample(r.t, r.x, r.y, std::cos(phase), std::sin(phase)).g});
+        out.back().through_start = first && dip;
       }
+      first = false;
       s = -s;
       a = derivative_sample(r.t);
       a.g = 0.0;
@@ -140,7 +142,50 @@ std::vector<FlightMap::Minimum> FlightMap::interior_minima(double x0, double y0,
     if (stats.degenerate) break;
     a = b;
     t = t_next;
+    reached = t >= tau;
   }
+  // G rises from the last minimum into the end (H = G' > 0 there), convex at the end.
+  if (reached && s > 0.0 && !out.empty() && a.g1 > 0.0) out.back().through_end = true;
+  return out;
+}
+
+bool FlightMap::convex_start(double x0, double phase0, bool tangent_start) const {
+  if (numeric_) {  // G'' = σ dF/dt, and G''' by its difference over a short time
+    const NumericFlow& f = *numeric_;
+    const double g2 = sigma_ * f.force_rate(x0, 0.0, phase0);
+    if (!tangent_start) return g2 > 0.0;
+    const double dt = 1e-6 * short_time_;
+    const SlipState z = f.advance(x0, 0.0, phase0, dt);
+    return sigma_ * f.force_rate(z.x, z.w, phase0 + osc_.omega * dt) > g2;
+  }
+  const RootSample a = sample(0.0, x0, V_, std::cos(phase0), std::sin(phase0));
+  if (!tangent_start) return a.g2 > 0.0;
+  // G''' = σ d²F/dt² = σ(-A0 Ω² cos φ - 2d dF/dt - c F), at the start.
+  const double F = sigma_ * a.g1, dF = sigma_ * a.g2;
+  return sigma_ * (-osc_.A0 * osc_.omega * osc_.omega * std::cos(phase0) - 2.0 * osc_.d * dF - osc_.c * F) > 0.0;
+}
+
+std::vector<FlightMap::Minimum> FlightMap::numeric_minima(double x0, double y0, double phase0, double tau,
+                                                           bool tangent) const {
+  std::vector<Minimum> out;
+  const NumericFlow& f = *numeric_;
+  for (const NumericFlow::Minimum& m : f.interior_minima(x0, y0 - V_, phase0, tau, tangent)) out.push_back(Minimum{m.t, m.g});
+  if (out.empty()) return out;
+  // The ends' derivatives, G' = σF, G'' = σ dF/dt (G''' from a tangent start by a difference).
+  const double w0 = y0 - V_;
+  const double g1 = sigma_ * f.force(x0, w0, phase0), g2 = sigma_ * f.force_rate(x0, w0, phase0);
+  if (tangent ? g2 < 0.0 : g1 < 0.0) {
+    bool convex = g2 > 0.0;
+    if (tangent) {
+      const double dt = 1e-3 * out.front().t;
+      const SlipState z = f.advance(x0, w0, phase0, dt);
+      convex = sigma_ * f.force_rate(z.x, z.w, phase0 + osc_.omega * dt) > g2;
+    }
+    out.front().through_start = convex;
+  }
+  const SlipState e = f.advance(x0, w0, phase0, tau);
+  const double phase1 = phase0 + osc_.omega * tau;
+  if (sigma_ * f.force(e.x, e.w, phase1) > 0.0 && sigma_ * f.force_rate(e.x, e.w, phase1) > 0.0) out.back().through_end = true;
   return out;
 }
 

@@ -165,18 +165,6 @@ struct Located {
   double bracket = 0.0;
 };
 
-// Priority among terminal events found at the same place: the specific ones first.
-int priority(EventKind k) {
-  switch (k) {
-    case EventKind::flight_vanishing: return 0;
-    case EventKind::stick_vanishing: return 1;
-    case EventKind::stick_onset: return 2;
-    case EventKind::grazing: return 3;
-    case EventKind::range_end: return 4;
-    default: return 5;
-  }
-}
-
 // An admissibility failure of a flight that returns to y = V before its end (not one that cannot
 // start or does not return at all).
 bool margin_is_early_return(const AdmissibilityCheck& c) { return c.detail.find("first returns") != std::string::npos; }
@@ -415,7 +403,7 @@ const Located* Trace::terminal_event(const std::vector<Located>& found) const {
       continue;
     }
     const bool same = std::abs(c_.lambda(l.zeta) - c_.lambda(stop->zeta)) <= 10.0 * o_.tolerance;
-    if (same && priority(k) < priority(c_.functions()[stop->function].kind)) stop = &l;
+    if (same && event_priority(k) < event_priority(c_.functions()[stop->function].kind)) stop = &l;
   }
   return stop;
 }
@@ -483,7 +471,7 @@ bool Trace::end_if_inadmissible(const ArcStep& st) {
   // Reported as the grazing it is, with the structure beyond.
   if (failed && failed->condition == "flight inside domain" && margin_is_early_return(*failed))
     for (const EventFunction& f : c_.functions()) {
-      if (f.kind != EventKind::grazing || f.at_end || f.where != failed->map) continue;
+      if (f.kind != EventKind::grazing || f.at_end || f.at_start || f.where != failed->map) continue;
       const std::string found = f.detail + " (found as its early return: " + why + ")";
       static_cast<EventFunction&>(end_.event) = f;
       end_.event.detail = found;

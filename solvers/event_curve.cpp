@@ -315,13 +315,16 @@ class CurveWatch {
     }
     return virtual_side;
   }
-  // The function whose trigger fires between the masked values g and gn (the last, when several).
-  std::optional<std::size_t> hit(const Eigen::VectorXd& g, const Eigen::VectorXd& gn) const {
-    std::optional<std::size_t> out;
+  // The functions whose triggers fire between the masked values g and gn.
+  std::vector<std::size_t> hits(const Eigen::VectorXd& g, const Eigen::VectorXd& gn) const {
+    std::vector<std::size_t> out;
     for (std::size_t i = 0; i < size(); ++i)
-      if (functions_[i].triggered(g[static_cast<Eigen::Index>(i)], gn[static_cast<Eigen::Index>(i)])) out = i;
+      if (functions_[i].triggered(g[static_cast<Eigen::Index>(i)], gn[static_cast<Eigen::Index>(i)])) out.push_back(i);
     return out;
   }
+  // Of several functions that fire at one point, the one the curve meets: the last (the orbit
+  // beyond's before the orbit's own), as when one step crossed them all.
+  std::size_t met(const std::vector<std::size_t>& at) const { return at.back(); }
 
  private:
   bool stability_watched(std::size_t i) const {
@@ -350,13 +353,15 @@ class CurveFollower {
   void half(int dir, const Eigen::VectorXd& z, const Eigen::VectorXd& t0);
   std::vector<std::array<double, 2>> points[2];
   std::vector<Eigen::VectorXd> orbits[2];
+  std::vector<double> extras[2];
 
  private:
   Control on_step(const ArcStep& st);
-  void end_at_codim2(const ArcStep& st, std::size_t hit);
+  void end_at_codim2(const ArcStep& st, const std::vector<std::size_t>& hits);
   void add(const Eigen::VectorXd& z) {
     points[dir_].push_back({sys_.lambda_x(z), sys_.lambda_y(z)});
     orbits[dir_].push_back(sys_.unknowns(z));
+    extras[dir_].push_back(sys_.extra(z));
   }
   void end(CurveEndCause cause, std::string why) {
     curve_.end_causes[dir_] = cause;
@@ -407,8 +412,8 @@ Control CurveFollower::on_step(const ArcStep& st) {
     }
   }
   watch_.mask(gn);
-  if (const auto hit = watch_.hit(g_, gn)) {
-    end_at_codim2(st, *hit);
+  if (const std::vector<std::size_t> hits = watch_.hits(g_, gn); !hits.empty()) {
+    end_at_codim2(st, hits);
     return Control::stop;
   }
   add(st.zeta);
@@ -430,17 +435,27 @@ Control CurveFollower::on_step(const ArcStep& st) {
   return Control::go;
 }
 
-// A codimension-two point: another event function vanishes here too. Bisected in arclength.
-void CurveFollower::end_at_codim2(const ArcStep& st, std::size_t hit) {
+// A codimension-two point: another event function vanishes here too. Of the functions that fired
+// over the step, the first along the curve is bisected in arclength (left of it, none has fired:
+// bisecting one of them alone could end the curve beyond another); the last of those that fire
+// there together is the one met.
+void CurveFollower::end_at_codim2(const ArcStep& st, const std::vector<std::size_t>& hits) {
+  std::vector<std::size_t> fired = hits;
   auto left = [&](const Eigen::VectorXd& zm) -> std::optional<bool> {
     Eigen::VectorXd gm;
     watch_.watched(zm, gm);
-    return gm[static_cast<Eigen::Index>(hit)] > 0.0;
+    std::vector<std::size_t> now;
+    for (std::size_t i : hits)
+      if (watch_.function(i).triggered(g_[static_cast<Eigen::Index>(i)], gm[static_cast<Eigen::Index>(i)])) now.push_back(i);
+    if (now.empty()) return true;
+    fired = now;
+    return false;
   };
   auto spread = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
     return std::hypot(sys_.lambda_x(b) - sys_.lambda_x(a), sys_.lambda_y(b) - sys_.lambda_y(a));
   };
   const ArcBracket b = bisect(tr_, zc_, t_, ArcBracket{0.0, st.h, zc_, st.zeta}, o_.tolerance, left, spread, o_.tolerance, 1e-14);
+  const std::size_t hit = watch_.met(fired);
   const Eigen::VectorXd& zr = b.zr;
   const double x = sys_.lambda_x(zr), y = sys_.lambda_y(zr);
   add(zr);
@@ -518,6 +533,7 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
   std::string why;
   if (!o.is_valid(&why)) throw InputError(why);
   if (!is_terminal(e.kind) || e.kind == EventKind::range_end) return std::nullopt;
+  if (e.kind == EventKind::grazing && e.at_start) return std::nullopt;  // no defining equations here
   const Structure& s = sys0.structure();
   Defining d{e.kind, e.where % s.size(), e.beta, e.at_end};
   d.where_is_stick = s.map(d.where) == 0;
@@ -550,6 +566,9 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
   for (auto it = follow.orbits[1].rbegin(); it != follow.orbits[1].rend(); ++it) curve.orbits.push_back(*it);
   curve.orbits.push_back(sys.unknowns(z));
   curve.orbits.insert(curve.orbits.end(), follow.orbits[0].begin(), follow.orbits[0].end());
+  curve.extras.assign(follow.extras[1].rbegin(), follow.extras[1].rend());
+  curve.extras.push_back(sys.extra(z));
+  curve.extras.insert(curve.extras.end(), follow.extras[0].begin(), follow.extras[0].end());
   curve.start = e;
   curve.params = sys0.parameters();
   curve.window = w;
@@ -585,7 +604,8 @@ std::optional<std::array<double, 2>> refine_at(const EventCurve& c, std::size_t 
   const std::size_t n = c.structure.size();
   Defining d{e.kind, e.where % n, e.beta, e.at_end};
   d.where_is_stick = c.structure.map(d.where) == 0;
-  const auto ex = initial_extra(d, sys, e.unknowns);
+  // The contact time or touch phase the curve followed there, not another extremum of the orbit.
+  const std::optional<double> ex = best < c.extras.size() ? std::optional<double>(c.extras[best]) : initial_extra(d, sys, e.unknowns);
   if (!ex) return std::nullopt;
   AugmentedSystem as(sys, d, c.window);
   ArclengthTracker tr(as, curve_corrector(c.options));

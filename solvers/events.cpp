@@ -38,6 +38,17 @@ bool is_terminal(EventKind k) {
   }
 }
 
+int event_priority(EventKind k) {
+  switch (k) {
+    case EventKind::flight_vanishing: return 0;
+    case EventKind::stick_vanishing: return 1;
+    case EventKind::stick_onset: return 2;
+    case EventKind::grazing: return 3;
+    case EventKind::range_end: return 4;
+    default: return 5;
+  }
+}
+
 namespace {
 std::string map_label(const Structure& s, std::size_t k) {
   return "P" + std::to_string(s.map(k)) + " (map " + std::to_string(k + 1) + ")";
@@ -54,13 +65,14 @@ bool EventFunction::triggered(double before, double after) const {
 
 namespace {
 
-std::optional<Structure> structure_beyond(const Structure& s, EventKind kind, std::size_t where, bool at_end, int beta) {
+std::optional<Structure> structure_beyond(const Structure& s, EventKind kind, std::size_t where, bool at_end, int beta,
+                                         bool at_start) {
   switch (kind) {
     case EventKind::stick_onset: return insert_stick(s, where);
     case EventKind::stick_vanishing:
     case EventKind::flight_vanishing: return remove_map(s, where);
     case EventKind::grazing:
-      if (at_end) return std::nullopt;
+      if (at_end || at_start) return std::nullopt;
       return split_flight(s, where);
     case EventKind::period_doubling: return doubled(s);
     case EventKind::inadmissible: return s.map(where) == 0 ? interrupt_stick(s, where, beta) : insert_flight(s, where, beta);
@@ -70,24 +82,26 @@ std::optional<Structure> structure_beyond(const Structure& s, EventKind kind, st
 
 }  // namespace
 
-EventFunction event_function(const Structure& s, EventKind kind, std::size_t where, std::string detail, bool at_end, int beta) {
+EventFunction event_function(const Structure& s, EventKind kind, std::size_t where, std::string detail, bool at_end, int beta,
+                             bool at_start) {
   EventFunction f;
   f.kind = kind;
   f.where = where;
   f.detail = std::move(detail);
   f.at_end = at_end;
+  f.at_start = at_start;
   f.beta = beta;
   f.trigger = is_terminal(kind) ? Trigger::falling : Trigger::crossing;
   if (kind != EventKind::range_end && kind != EventKind::fold && kind != EventKind::saddle_node &&
       kind != EventKind::neimark_sacker)
-    f.next = structure_beyond(s, kind, where, at_end, beta);
+    f.next = structure_beyond(s, kind, where, at_end, beta, at_start);
   return f;
 }
 
 EventMonitor::EventMonitor(const Structure& s) : s_(s) {
   const std::size_t n = s.size();
-  auto add = [&](EventKind kind, std::size_t k, std::string detail, bool at_end = false, int beta = 0) {
-    functions_.push_back(event_function(s, kind, k, std::move(detail), at_end, beta));
+  auto add = [&](EventKind kind, std::size_t k, std::string detail, bool at_end = false, int beta = 0, bool at_start = false) {
+    functions_.push_back(event_function(s, kind, k, std::move(detail), at_end, beta, at_start));
   };
   for (std::size_t k = 0; k < n; ++k) {
     const int m = s.map(k), next = s.map(k + 1);
@@ -100,6 +114,9 @@ EventMonitor::EventMonitor(const Structure& s) : s_(s) {
       add(EventKind::flight_vanishing, k, "the flight " + map_label(s, k));
       add(EventKind::grazing, k, "the flight " + map_label(s, k) + " touches y = V inside");
       add(EventKind::grazing, k, "the flight " + map_label(s, k) + " arrives tangentially", true);
+      if (s.map(k + n - 1) == 0)
+        add(EventKind::grazing, k, "the flight " + map_label(s, k) + " leaves its stick tangentially: the exit force's rate reaches 0",
+            false, 0, true);
       if (next != 0 && next != m) add(EventKind::stick_onset, k, "the crossing after " + map_label(s, k));
       if (next == 0) {
         const int beta = 3 - m;  // the other domain: its force decides whether the mass sticks
@@ -114,11 +131,35 @@ EventMonitor::EventMonitor(const Structure& s) : s_(s) {
   if (!s.has_stick()) add(EventKind::neimark_sacker, 0, "a complex pair on the unit circle");
 }
 
+double inside_clearance(const EquationSystem& sys, const FlightMap& flight, const Eigen::VectorXd& u, std::size_t k) {
+  const double tau = sys.duration(u, k);
+  if (!(tau > 0.0)) return 1.0;
+  const Parameters& p = sys.parameters();
+  const double fs = sys.force_scale(), rate = p.fastest_rate();
+  const Eigen::Vector2d a = sys.point(u, k);
+  const bool tangent = sys.contact_order(k) == 2;
+  double clearance = INFINITY;
+  for (const FlightMap::Minimum& mn : flight.interior_minima(a[0], p.V, a[1], tau, tangent))
+    if (!mn.through_start && !mn.through_end && mn.t > 1e-9 * tau && mn.t < tau * (1.0 - 1e-9))
+      clearance = std::min(clearance, mn.g);
+  return std::min(1.0, clearance / (fs / rate));
+}
+
+double tangential_exit(const EquationSystem& sys, const FlightMap& flight, const Eigen::VectorXd& u, std::size_t k) {
+  if (sys.contact_order(k) != 2 || !(sys.duration(u, k) > 0.0)) return 1.0;
+  const Parameters& p = sys.parameters();
+  const Eigen::Vector2d a = sys.point(u, k);
+  // Concave at the start, the flight is a short arch whose rate vanishes only as it does.
+  if (!flight.convex_start(a[0], a[1], true)) return 1.0;
+  const int m = sys.structure().map(k);
+  const double rate = (m == 1 ? 1.0 : -1.0) * boundary_forces(p, a[0], a[1]).DF(m);  // σ dF_α/dt: G''(0)
+  return std::min(1.0, rate / (sys.force_scale() * p.fastest_rate()));
+}
+
 void EventMonitor::evaluate(const EquationSystem& sys, const Eigen::VectorXd& u, double tangent_lambda,
                             Eigen::VectorXd& g, Stability* st_out) const {
   const Parameters& p = sys.parameters();
   const double fs = sys.force_scale();
-  const double vs = fs / p.fastest_rate();
   const FlightMap flights[2] = {FlightMap(p, 1), FlightMap(p, 2)};
   const StickMap stick(p);
   const Stability st = stability(sys, u);
@@ -149,13 +190,10 @@ void EventMonitor::evaluate(const EquationSystem& sys, const Eigen::VectorXd& u,
         if (f.at_end) {
           const BoundaryForces bf = boundary_forces(p, b[0], b[1]);
           v = std::min(1.0, (m == 1 ? -bf.K1 : bf.K2) / fs);  // the flight's own acceleration at y = V
+        } else if (f.at_start) {
+          v = tangential_exit(sys, flights[m - 1], u, k);
         } else {
-          double clearance = INFINITY;
-          const double tau = sys.duration(u, k);
-          if (tau > 0.0)
-            for (const auto& mn : flights[m - 1].interior_minima(a[0], p.V, a[1], tau, sys.contact_order(k) == 2))
-              if (mn.t > 1e-9 * tau && mn.t < tau * (1.0 - 1e-9)) clearance = std::min(clearance, mn.g);
-          v = std::min(1.0, clearance / vs);
+          v = inside_clearance(sys, flights[m - 1], u, k);
         }
         break;
       }

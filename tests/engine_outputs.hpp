@@ -5,9 +5,11 @@
 // 1e-12 relative, text exactly.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -104,6 +106,137 @@ inline RegionMap guide_map(const Window& w) {
   RegionsOptions o;
   o.window = w;
   return map_regions(Parameters::paper(), o);
+}
+
+// A curve of a curves file (curves_text): its header, points and codimension-two points.
+struct ReferenceCurve {
+  std::string header;  // kind and "structure | beyond"
+  std::vector<std::array<double, 2>> points;
+  struct Meeting {
+    double x = 0.0, y = 0.0;
+    std::string kinds;  // "first,second"
+  };
+  std::vector<Meeting> codim2;
+};
+
+std::vector<std::string> fields(const std::string& line);
+
+inline std::vector<ReferenceCurve> parse_curves(const std::string& text) {
+  std::vector<ReferenceCurve> out;
+  std::istringstream is(text);
+  std::string line;
+  while (std::getline(is, line)) {
+    const std::vector<std::string> f = fields(line);
+    if (f[0] == "curve") out.push_back(ReferenceCurve{f[2] + "," + f[3], {}, {}});
+    else if (f[0] == "p") out.back().points.push_back({std::stod(f[1]), std::stod(f[2])});
+    else if (f[0] == "codim2") out.back().codim2.push_back({std::stod(f[1]), std::stod(f[2]), f[3] + "," + f[4]});
+  }
+  return out;
+}
+
+inline std::string header_of(const EventCurve& c) {
+  return std::string(event_kind_name(c.kind)) + ",\"" + c.structure.str() + " | " + (c.beyond ? c.beyond->str() : "NM") + "\"";
+}
+
+// How far point p is from the converged curve c, relative: p is refined onto c (refine_at) from
+// the nearest point of c, holding the coordinate along which c runs faster there, and the other
+// coordinate compared. Infinity when the refinement does not converge.
+inline double off_curve(const EventCurve& c, const Window& w, const std::array<double, 2>& p) {
+  auto scaled = [&](const std::array<double, 2>& q) {
+    return std::array<double, 2>{w.log_x() ? std::log(q[0]) : q[0] / (w.x1 - w.x0), w.log_y() ? std::log(q[1]) : q[1] / (w.y1 - w.y0)};
+  };
+  const std::array<double, 2> sp = scaled(p);
+  std::size_t best = 0;
+  double bd = INFINITY;
+  for (std::size_t i = 0; i < c.points.size(); ++i) {
+    const std::array<double, 2> q = scaled(c.points[i]);
+    const double d = std::hypot(q[0] - sp[0], q[1] - sp[1]);
+    if (d < bd) bd = d, best = i;
+  }
+  const std::size_t a = best > 0 ? best - 1 : best, b = best + 1 < c.points.size() ? best + 1 : best;
+  const std::array<double, 2> qa = scaled(c.points[a]), qb = scaled(c.points[b]);
+  const int axis = std::abs(qb[0] - qa[0]) >= std::abs(qb[1] - qa[1]) ? 0 : 1;
+  const auto q = refine_at(c, best, axis, p[static_cast<std::size_t>(axis)]);
+  if (!q) return INFINITY;
+  const std::size_t other = axis == 0 ? 1 : 0;
+  return std::abs((*q)[other] - p[other]) / std::max(1.0, std::abs(p[other]));
+}
+
+// The region map's curves against reference curves, as sets: every reference curve has a curve of
+// the same event and structures through all its points (within `tol`, off_curve; a curve's two
+// ends, where it leaves the window or meets another event, are compared as its codimension-two
+// points, or directly for a curve of two points) with the same codimension-two points (kinds
+// exactly, places within `tol_codim2` unless listed in `loose`, a place and its tolerance), and
+// no curve is left over. The first difference, or "".
+struct LooseCodim2 {
+  double x, y, tol;
+};
+// Whether the points lie on curve c (the two ends excluded, unless there are only two: those are
+// compared with c's own ends); a sample of them when `sample`. The first point off, or "".
+inline std::string on_curve(const EventCurve& c, const Window& w, const std::vector<std::array<double, 2>>& points, double tol,
+                            bool sample) {
+  const std::size_t n = points.size();
+  auto rel = [](double a, double b) { return std::abs(a - b) / std::max(1.0, std::abs(b)); };
+  std::ostringstream os;
+  os << std::setprecision(17);
+  if (n <= 2) {
+    if (c.points.size() != n) return "another number of points";
+    for (std::size_t i = 0; i < n; ++i)
+      if (rel(c.points[i][0], points[i][0]) > tol || rel(c.points[i][1], points[i][1]) > tol) {
+        os << "point (" << points[i][0] << ", " << points[i][1] << ") is not an end";
+        return os.str();
+      }
+    return "";
+  }
+  const std::size_t step = sample ? std::max<std::size_t>(1, (n - 2) / 3) : 1;
+  for (std::size_t i = 1; i + 1 < n; i += step) {
+    if (points[i] == points.front() || points[i] == points.back()) continue;  // an end, stored twice
+    if (const double d = off_curve(c, w, points[i]); !(d <= tol)) {
+      os << "point (" << points[i][0] << ", " << points[i][1] << ") is " << d << " off";
+      return os.str();
+    }
+  }
+  return "";
+}
+
+inline std::string curves_differ(const RegionMap& m, const std::vector<ReferenceCurve>& ref, double tol, double tol_codim2,
+                                 const std::vector<LooseCodim2>& loose = {}) {
+  std::vector<bool> used(m.curves.size(), false);
+  auto rel = [](double a, double b) { return std::abs(a - b) / std::max(1.0, std::abs(b)); };
+  for (std::size_t r = 0; r < ref.size(); ++r) {
+    const ReferenceCurve& rc = ref[r];
+    // Of the curves through a sample of its points (one boundary may be continued twice, from
+    // either side), the one that starts nearest.
+    std::optional<std::size_t> match;
+    double nearest = INFINITY;
+    for (std::size_t j = 0; j < m.curves.size(); ++j) {
+      if (used[j] || header_of(m.curves[j]) != rc.header) continue;
+      const double d = std::hypot(rel(m.curves[j].points[0][0], rc.points[0][0]), rel(m.curves[j].points[0][1], rc.points[0][1]));
+      if (d < nearest && on_curve(m.curves[j], m.window, rc.points, tol, true).empty()) match = j, nearest = d;
+    }
+    std::ostringstream os;
+    os << std::setprecision(17) << "reference curve " << r << " (" << rc.header << ", from " << rc.points[0][0] << ", " << rc.points[0][1] << "): ";
+    if (!match) return os.str() + "no curve of this map passes through it";
+    used[*match] = true;
+    const EventCurve& c = m.curves[*match];
+    if (const std::string off = on_curve(c, m.window, rc.points, tol, false); !off.empty()) return os.str() + off + " of curve " + std::to_string(*match);
+    if (c.codim2.size() != rc.codim2.size()) return os.str() + "curve " + std::to_string(*match) + " has another number of codimension-two points";
+    for (std::size_t i = 0; i < rc.codim2.size(); ++i) {
+      const auto& a = rc.codim2[i];
+      const Codim2Point& b = c.codim2[i];
+      const std::string kinds = std::string(event_kind_name(b.first)) + "," + std::string(event_kind_name(b.second));
+      double t = tol_codim2;
+      for (const LooseCodim2& l : loose)
+        if (rel(a.x, l.x) < 1e-6 && rel(a.y, l.y) < 1e-6) t = l.tol;
+      if (kinds != a.kinds || rel(b.x, a.x) > t || rel(b.y, a.y) > t) {
+        os << "codimension-two point " << a.kinds << " at (" << a.x << ", " << a.y << ") is " << kinds << " at (" << b.x << ", " << b.y << ")";
+        return os.str();
+      }
+    }
+  }
+  for (std::size_t j = 0; j < m.curves.size(); ++j)
+    if (!used[j]) return "curve " + std::to_string(j) + " (" + header_of(m.curves[j]) + ") is not in the reference";
+  return "";
 }
 
 // Splits a line into fields at commas outside quotes.

@@ -388,3 +388,36 @@ BOOST_AUTO_TEST_CASE(branch_ends_take_the_limit_of_dp) {
              end.stability.spectral_radius << " vs " << inside.stability.spectral_radius);
   BOOST_TEST(end.stability.stable == inside.stability.stable);
 }
+
+// Issue 15: the grazing clearance of a flight is continuous along a branch. Where a crossing's
+// force passes through 0 (a stick onset) a minimum of ±(y - V) comes in through the next
+// flight's start with the value ~0; it is that start's own tangency, which the stick onset's
+// function watches, not a grazing inside. The clearance used to jump from 1 to ~0 there, and
+// locating that jump by regula falsi took 132 of the P21 branch's 146 corrections.
+BOOST_AUTO_TEST_CASE(the_grazing_clearance_is_continuous_through_a_stick_onset) {
+  const Branch b = run("21", 4.0);
+  const BranchEnd& hi = end_of(b, Direction::up);  // the crossing after P1: the flight P2 starts tangentially there
+  BOOST_REQUIRE((hi.event.kind == EventKind::stick_onset));
+  const EventMonitor monitor(b.structure);
+  std::optional<std::size_t> inside;
+  for (std::size_t i = 0; i < monitor.functions().size(); ++i) {
+    const EventFunction& f = monitor.functions()[i];
+    if (f.kind == EventKind::grazing && !f.at_end && !f.at_start && b.structure.map(f.where) == 2) inside = i;
+  }
+  BOOST_REQUIRE(inside);
+  double g[2];
+  for (int side = 0; side < 2; ++side) {  // the orbit 1e-6 before and beyond the event, solved on its own
+    Parameters q = b.params;
+    q.omega = hi.event.value * (side == 0 ? 1.0 - 1e-6 : 1.0 + 1e-6);
+    const EquationSystem sys(b.structure, q);
+    Eigen::VectorXd u = hi.event.unknowns, values;
+    BOOST_REQUIRE(converge(sys, u, SolveOptions{}).converged());
+    monitor.evaluate(sys, u, 1.0, values);
+    g[side] = values[static_cast<Eigen::Index>(*inside)];
+  }
+  BOOST_TEST_MESSAGE("P2's clearance 1e-6 before the stick onset " << g[0] << ", beyond it " << g[1]);
+  BOOST_TEST(g[0] > 0.1);
+  BOOST_TEST(std::abs(g[1] - g[0]) < 1e-3);
+  // With no jump to locate, the branch's events cost a few corrections each.
+  BOOST_TEST(b.summary.event_solves <= 40, b.summary.brief_report());
+}

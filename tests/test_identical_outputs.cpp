@@ -1,6 +1,8 @@
-// The engine's outputs on the paper's scene against the files produced before the one-engine
-// refactor (tests/reference/engine/, README there): the atlas of the default scene, the Table 1
-// comparison, and the four region maps of the guide, numbers within 1e-12 relative.
+// The engine's outputs on the paper's scene against the files of tests/reference/engine/ (README
+// there: produced before the one-engine refactor, and since changed only where an output was
+// wrong, each change shown right by an independent route): the atlas of the default scene and
+// the Table 1 comparison (numbers within 1e-12 relative), and the four region maps of the guide
+// (curves as point sets, below).
 #define BOOST_TEST_MODULE identical_outputs
 #include <boost/test/unit_test.hpp>
 #include <filesystem>
@@ -32,11 +34,16 @@ BOOST_AUTO_TEST_CASE(table1_comparison) {
   BOOST_TEST(diff.empty(), "table1-comparison.md: " << diff);
 }
 
+// The curves as sets of points on the converged curves, so that a tolerance-level shift of a
+// located event (which moves the points that follow it along the curve) is not a difference, but
+// a curve that goes elsewhere, ends elsewhere or meets another event is: each reference point
+// lies on a curve of the map within 1e-8 (the curves are corrected to a scaled residual of 1e-10,
+// which places their points to about 1e-9), codimension-two points within 1e-8, labels exactly.
 BOOST_AUTO_TEST_CASE(region_maps_of_the_guide) {
   for (const auto& [name, w] : testing::guide_windows()) {
     const RegionMap m = testing::guide_map(w);
     const std::string base = std::string("regions-") + name;
-    const std::string curves = first_difference(slurp(kDir / (base + "-curves.csv")), testing::curves_text(m));
+    const std::string curves = testing::curves_differ(m, testing::parse_curves(slurp(kDir / (base + "-curves.csv"))), 1e-8, 1e-8);
     BOOST_TEST(curves.empty(), base << "-curves.csv: " << curves);
     const std::string labels = first_difference(slurp(kDir / (base + "-labels.csv")), testing::labels_text(m));
     BOOST_TEST(labels.empty(), base << "-labels.csv: " << labels);

@@ -248,3 +248,116 @@ BOOST_AUTO_TEST_CASE(an_observer_stops_a_region_map) {
   const RegionMap full = map_of(kFig16b, true);
   BOOST_TEST((full.end == RegionMapEnd::complete));
 }
+
+namespace {
+
+// The event of `kind` ending a branch of structure s in the atlas along y = y_line over the
+// window's x, nearest x_near; with the system at its parameters.
+std::pair<EquationSystem, Event> atlas_event(const Window& w, double y_line, const char* s, EventKind kind, double x_near) {
+  Parameters p = Parameters::paper();
+  p.set(w.y, y_line);
+  AtlasOptions ao;
+  ao.param = w.x;
+  const Atlas a = map_range(p, {w.x0, w.x1}, ao);
+  const Event* best = nullptr;
+  const Structure* on = nullptr;
+  for (const AtlasBranch& b : a.branches) {
+    if (b.branch.structure.str() != s) continue;
+    for (const BranchEnd& e : b.branch.ends)
+      if (e.event.kind == kind && (!best || std::abs(e.event.value - x_near) < std::abs(best->value - x_near)))
+        best = &e.event, on = &b.branch.structure;
+  }
+  BOOST_REQUIRE_MESSAGE(best, "no " << event_kind_name(kind) << " of " << s << " near " << x_near);
+  p.set(w.x, best->value);
+  return {EquationSystem(*on, p), *best};  // the branch's own rotation, which the event's unknowns follow
+}
+
+}  // namespace
+
+// Issue 15: on the curve where the stick of 20 vanishes, P2 arrives at the boundary tangentially
+// all along (the stick's exit force is 0 where P2 lands); the minimum of ±(y - V) that rounding
+// moves in and out through that end is the arrival's own tangency, not a grazing inside. It used
+// to end this curve of Fig. 15(b) at (0.68914, 42.843), a "grazing" 1.3e-9 of the flight from
+// its end; the curve goes on to the window's edge, and the simulator confirms the two sides.
+BOOST_AUTO_TEST_CASE(a_tangential_arrival_does_not_end_a_curve) {
+  const auto [sys, e] = atlas_event(kFig15b, 40.0 * std::pow(150.0 / 40.0, 0.5 / 12.0), "20", EventKind::stick_vanishing, 0.698);
+  const auto c = continue_event(sys, e, kFig15b);
+  BOOST_REQUIRE(c);
+  BOOST_TEST(((c->end_causes[0] == CurveEndCause::window) && (c->end_causes[1] == CurveEndCause::window)), c->ends[0] << "; " << c->ends[1]);
+  BOOST_TEST(c->codim2.empty());
+  int beyond = 0;
+  for (const auto& q : c->points) {
+    if (q[0] >= 0.68 || !kFig15b.contains(q[0], q[1])) continue;
+    ++beyond;
+    Parameters lo = Parameters::paper(), hi = lo;
+    lo.omega = hi.omega = q[0];
+    lo.A0 = q[1] * (1.0 - 1e-3);
+    hi.A0 = q[1] * (1.0 + 1e-3);
+    BOOST_TEST(simulated(lo) == "NM", "below (" << q[0] << ", " << q[1] << ")");
+    BOOST_TEST(simulated(hi) == Structure::parse("20").describe(), "above (" << q[0] << ", " << q[1] << ")");
+  }
+  BOOST_TEST(beyond >= 5);
+}
+
+// Issue 15: after a stick the flight's start is tangential to second order where the stick's exit
+// rate dF/dt reaches 0; a minimum comes in through the start there, and the grazing clearance used
+// to jump at the resolution of that minimum (its first detection ~1e-6 of the flight from the
+// start). Its own function now watches the rate. On the curve where the stick of 0201 after P2
+// vanishes (Fig. 15(b)) the meeting is where F1 has a double zero there: 021 with F1 = 0 and
+// dF1/dt = 0 at its crossing after P2, eight equations in (u, Ω, A0) solved here by Newton, apart
+// from the event functions and the curve's bisection. The located point agrees to 1e-10 (it was
+// off by 1.9e-8 before).
+BOOST_AUTO_TEST_CASE(a_tangential_exit_is_located_where_the_exit_rate_vanishes) {
+  const auto [sys, e] = atlas_event(kFig15b, 40.0 * std::pow(150.0 / 40.0, 3.5 / 12.0), "0201", EventKind::stick_vanishing, 2.84);
+  const auto c = continue_event(sys, e, kFig15b);
+  BOOST_REQUIRE(c);
+  BOOST_REQUIRE(c->codim2.size() == 1u);
+  const Codim2Point& q = c->codim2.front();
+  BOOST_TEST((q.second == EventKind::grazing));
+  // Newton on 021 + (F1, dF1/dt) = 0 at point 2, from the curve's point nearest the meeting.
+  std::size_t best = 0;
+  for (std::size_t i = 0; i < c->points.size(); ++i)
+    if (std::hypot(std::log(c->points[i][0] / q.x), std::log(c->points[i][1] / q.y)) <
+        std::hypot(std::log(c->points[best][0] / q.x), std::log(c->points[best][1] / q.y)))
+      best = i;
+  // 0201 is stick, P2, stick (vanishing), P1: 021 keeps points 0, 1 and 3.
+  BOOST_REQUIRE((c->structure.maps() == std::vector<int>{0, 2, 0, 1}));
+  const Eigen::VectorXd& u4 = c->orbits[best];
+  Eigen::VectorXd u(6);
+  u << u4[0], u4[1], u4[2], u4[3], u4[6], u4[7];
+  double W = c->points[best][0], A = c->points[best][1];
+  const Structure s021 = Structure::from_maps({0, 2, 1}, 1);
+  double size = INFINITY;
+  for (int it = 0; it < 30 && size > 1e-15; ++it) {
+    Parameters p = Parameters::paper();
+    p.omega = W;
+    p.A0 = A;
+    const EquationSystem s(s021, p);
+    Eigen::VectorXd r, cw, ca;
+    Eigen::MatrixXd J;
+    s.jacobian(u, r, J);
+    s.parameter_column(u, Param::omega, cw);
+    s.parameter_column(u, Param::A0, ca);
+    const double x = u[4], ph = u[5], c1 = p.get(Param::c1), d1 = p.get(Param::d1), b1 = p.get(Param::b1);
+    const double F1 = A * std::cos(ph) - b1 - 2.0 * d1 * p.V - c1 * x;
+    const double dF1 = -c1 * p.V - 2.0 * d1 * F1 - A * W * std::sin(ph);  // along the flow at y = V
+    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(8, 8);
+    Eigen::VectorXd R(8);
+    M.topLeftCorner(6, 6) = J;
+    M.col(6).head(6) = cw;
+    M.col(7).head(6) = ca;
+    R << r, F1, dF1;
+    M(6, 4) = -c1, M(6, 5) = -A * std::sin(ph), M(6, 7) = std::cos(ph);
+    M(7, 4) = -2.0 * d1 * M(6, 4), M(7, 5) = -2.0 * d1 * M(6, 5) - A * W * std::cos(ph);
+    M(7, 6) = -A * std::sin(ph), M(7, 7) = -2.0 * d1 * M(6, 7) - W * std::sin(ph);
+    const Eigen::VectorXd dz = M.fullPivLu().solve(-R);
+    u += dz.head(6);
+    W += dz[6];
+    A += dz[7];
+    size = dz.lpNorm<Eigen::Infinity>();
+  }
+  BOOST_REQUIRE(size <= 1e-12);
+  BOOST_TEST_MESSAGE("double zero of F1 at (" << W << ", " << A << "); the curve's meeting at (" << q.x << ", " << q.y << ")");
+  BOOST_TEST(std::abs(q.x - W) <= 1e-10 * W);
+  BOOST_TEST(std::abs(q.y - A) <= 1e-10 * A);
+}

@@ -57,11 +57,21 @@ class FlightMap {
   // The interior local minima of G = ±(y - V) (the flight's closest approaches to the boundary
   // between its ends) on (0, τ), certified like the first return: the roots of G' are found by
   // first_root_in one level of derivatives up. A minimum with G → 0 is a grazing (Eqs. 44-45).
+  // A minimum also enters through an end of the flight where the flight's slope there passes
+  // through 0 with G convex: G'(0) < 0 < G''(0) at the start (G''(0) < 0 < G'''(0) from a
+  // tangent start), G'(τ) > 0 and G''(τ) > 0 at the end. It is that end's own tangency (G ≈ 0
+  // next to it), which the end's own condition decides, not a grazing inside: it is flagged.
   struct Minimum {
     double t = 0.0;
     double g = 0.0;  // distance to the boundary, ±(y - V) > 0 inside the domain
+    bool through_start = false;  // entered through the start
+    bool through_end = false;    // entered through the end
   };
   std::vector<Minimum> interior_minima(double x0, double y0, double phase0, double tau, bool tangent_start = false) const;
+  // Whether G is convex at a start on the boundary in the first derivative that can vanish there
+  // (G'' after a crossing, G''' after a stick): then a minimum comes in through the start when the
+  // start's slope (G', or G'' after a stick) passes through 0.
+  bool convex_start(double x0, double phase0, bool tangent_start) const;
 
   // The state at time t of the flight from (x0, y0) at φ0 (t ≥ 0), and at ascending times.
   PhaseState<double> state_at(double x0, double y0, double phase0, double t) const;
@@ -75,6 +85,7 @@ class FlightMap {
 
  private:
   Arrival numeric_arrival(double x0, double y0, double phase0, double horizon, bool tangent_start) const;
+  std::vector<Minimum> numeric_minima(double x0, double y0, double phase0, double tau, bool tangent) const;
 
   RootSample sample(double t, double x, double y, double cos_phase, double sin_phase) const;
   // Bounds on |x''|, |x'''|, |x''''|, |x'''''| over a step from state a of length s.

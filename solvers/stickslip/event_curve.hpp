@@ -68,6 +68,7 @@ struct EventCurve {
   std::optional<Structure> beyond;               // the structure on the other side
   std::vector<std::array<double, 2>> points;     // (x, y), in order along the curve
   std::vector<Eigen::VectorXd> orbits;           // the orbit (unknowns of `structure`) at each point
+  std::vector<double> extras;                    // the contact time or touch phase there (0 when none)
   std::vector<Codim2Point> codim2;
   std::string ends[2];             // why each direction stopped
   CurveEndCause end_causes[2] = {CurveEndCause::point_limit, CurveEndCause::point_limit};

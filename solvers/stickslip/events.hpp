@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "stickslip/equation_system.hpp"
+#include "stickslip/flight_map.hpp"
 #include "stickslip/stability.hpp"
 
 namespace stickslip {
@@ -46,6 +47,10 @@ enum class EventKind {
 std::string_view event_kind_name(EventKind k);
 // Whether the event ends the orbit's structure (and so the branch in that direction).
 bool is_terminal(EventKind k);
+// Among structural events found at one place, the specific ones first (lower first): a vanishing
+// stick and its start's lost margin are the same event seen twice, and a segment that vanishes
+// makes its neighbours' junctions tangential.
+int event_priority(EventKind k);
 
 // How a function's zero shows between two consecutive values: a structural function leaves its
 // positive values (falling); a test function of a local bifurcation changes sign either way.
@@ -58,6 +63,7 @@ struct EventFunction {
   std::size_t where = 0;  // the map (or the junction after it) the function watches
   std::string detail;     // "the stick P0 (map 2)" and so on
   bool at_end = false;    // a grazing at the flight's end point (its arrival), not inside
+  bool at_start = false;  // a grazing at the start of a flight after a stick: its exit's rate reaches 0
   int beta = 0;           // for the inadmissible kinds: the domain whose force reaches zero
   std::optional<Structure> next;  // the structure beyond the zero, when a rewrite names one
   Trigger trigger = Trigger::falling;
@@ -72,7 +78,7 @@ struct EventFunction {
 
 // The event function of `kind` at `where`, its trigger and payload filled in for structure s.
 EventFunction event_function(const Structure& s, EventKind kind, std::size_t where, std::string detail, bool at_end = false,
-                             int beta = 0);
+                             int beta = 0, bool at_start = false);
 
 class EventMonitor {
  public:
@@ -91,6 +97,18 @@ class EventMonitor {
   Structure s_;
   std::vector<EventFunction> functions_;
 };
+
+// The grazing function of flight k inside (Eqs. 44-45), continuous along branches and curves:
+// its smallest interior minimum of ±(y - V), by F/rate, capped at 1. A minimum that comes in
+// through an end of the flight (FlightMap::Minimum) is that end's own tangency, decided by the
+// end's own function (the stick onset of the junction before, the grazing at arrival, the
+// tangential exit below): it is left out, so that the clearance does not jump to 0 where it appears.
+double inside_clearance(const EquationSystem& sys, const FlightMap& flight, const Eigen::VectorXd& u, std::size_t k);
+// The grazing function of flight k at its start after a stick: the exit force's rate there,
+// σ dF_α/dt = G''(0), by F times the fastest rate, capped at 1. Where it passes through 0 with G
+// convex at the start (G''' > 0) a minimum comes in through the start; where G is concave the
+// flight is a short arch whose rate vanishes only with it (a flight vanishing): 1 there.
+double tangential_exit(const EquationSystem& sys, const FlightMap& flight, const Eigen::VectorXd& u, std::size_t k);
 
 // An event located on a branch: the function that vanished (its detail may say more), and where.
 struct Event : EventFunction {
