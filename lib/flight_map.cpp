@@ -90,10 +90,8 @@ std::vector<FlightMap::Minimum> FlightMap::interior_minima(double x0, double y0,
   const bool tangent = tangent_start && y0 == V_;
   // H = s G' with its derivatives; s flips at each root so that H > 0 left of the next root.
   double s = 1.0;
-  auto derivative_sample = [&](double t) {
-    const double phase = phase0 + osc_.omega * t;
-    const double c = std::cos(phase), sn = std::sin(phase);
-    const PhaseState<double> z = advance_to(osc_, make_propagator(osc_, t), x0, y0, c, sn);
+  // H and its derivatives at time t from the state z there and cos, sin of the phase.
+  auto derivative_of = [&](double t, const PhaseState<double>& z, double c, double sn) {
     RootSample g = sample(t, z.x, z.y, c, sn);
     // After a stick G' = F_α starts from 0: early on, its divided increment is exact where F_α
     // itself would be rounding noise (and would show spurious minima at the start).
@@ -101,6 +99,29 @@ std::vector<FlightMap::Minimum> FlightMap::interior_minima(double x0, double y0,
     const double a = sigma_ * g.g1, a1 = sigma_ * g.g2;
     const double a2 = -osc_.A0 * osc_.omega * osc_.omega * c - 2.0 * osc_.d * a1 - osc_.c * a;
     return RootSample{t, s * g.g1, s * g.g2, s * sigma_ * a2, z.x, z.y};
+  };
+  // Inside a step (roots, bisections): the flow from the flight's start.
+  auto derivative_sample = [&](double t) {
+    const double phase = phase0 + osc_.omega * t;
+    const double c = std::cos(phase), sn = std::sin(phase);
+    return derivative_of(t, advance_to(osc_, make_propagator(osc_, t), x0, y0, c, sn), c, sn);
+  };
+  // At a step's end: the state advanced from the step's start with the shared step propagator,
+  // and cos, sin of the phase rotated by the step (recomputed every kExactPhaseEvery steps and
+  // after each root), as the first-return walk does.
+  double cph = std::cos(phase0), sph = std::sin(phase0);
+  long rotations = 0;
+  auto step_end = [&](const RootSample& from) {
+    const double t = from.t + step_.tau;
+    if (++rotations % kExactPhaseEvery == 0) {
+      cph = std::cos(phase0 + osc_.omega * t);
+      sph = std::sin(phase0 + osc_.omega * t);
+    } else {
+      const double c1 = cph * step_cos_ - sph * step_sin_;
+      sph = sph * step_cos_ + cph * step_sin_;
+      cph = c1;
+    }
+    return derivative_of(t, advance_to(osc_, step_, from.x, from.y, cph, sph), cph, sph);
   };
   auto bound = [&](const RootSample& l, const RootSample& r) {
     double M[4];
@@ -123,7 +144,15 @@ std::vector<FlightMap::Minimum> FlightMap::interior_minima(double x0, double y0,
   bool first = true, reached = false;
   while (t < tau && out.size() < 1000) {
     const double t_next = std::min(tau, t + h);
-    const RootSample b = derivative_sample(t_next);
+    // A full step past the start's divided range from the step's start; the last, short one, and
+    // those near a tangent start, directly.
+    const bool full = t + h < tau && (!tangent || t + h > short_time_);
+    const RootSample b = full ? step_end(a) : derivative_sample(t_next);
+    if (!full) {
+      cph = std::cos(phase0 + osc_.omega * t_next);
+      sph = std::sin(phase0 + osc_.omega * t_next);
+      rotations = 0;
+    }
     if (auto br = first_root_in(a, b, derivative_sample, bound, stats)) {
       const RootSample r = locate_root(*br, derivative_sample, stats);
       if (r.t >= tau) break;
@@ -137,6 +166,9 @@ std::vector<FlightMap::Minimum> FlightMap::interior_minima(double x0, double y0,
       a = derivative_sample(r.t);
       a.g = 0.0;
       t = r.t;
+      cph = std::cos(phase0 + osc_.omega * t);
+      sph = std::sin(phase0 + osc_.omega * t);
+      rotations = 0;
       continue;
     }
     if (stats.degenerate) break;

@@ -19,6 +19,8 @@ namespace stickslip {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
+// A contact within this fraction of its segment from an end sits at that end.
+constexpr double kContactAtEnd = 1e-5;
 
 // The event's defining equations and whether they need an extra unknown (a contact time or phase).
 enum class Extra { none, contact_time, touch_phase };
@@ -463,13 +465,13 @@ void CurveFollower::end_at_codim2(const ArcStep& st, const std::vector<std::size
     add(zr);
     const std::string what = d_.extra() == Extra::contact_time ? "the grazing contact reaches an end of its flight"
                                                                : "the touch reaches an end of its stick";
-    curve_.codim2.push_back(Codim2Point{x, y, e_.kind, e_.kind, what, std::nullopt});
+    curve_.codim2.push_back(Codim2Point{x, y, e_.kind, e_.kind, what, std::nullopt, spread(b.zl, b.zr)});
     end(CurveEndCause::codim2, "a codimension-two point: " + what);
     return;
   }
   const EventFunction& f = watch_.function(hit);
   const std::string side = watch_.of_beyond(hit) ? e_.next->str() : curve_.structure.str();
-  Codim2Point c2{x, y, e_.kind, f.kind, f.detail + " of " + side, std::nullopt};
+  Codim2Point c2{x, y, e_.kind, f.kind, f.detail + " of " + side, std::nullopt, spread(b.zl, b.zr)};
   if (is_terminal(f.kind)) {
     // The second event as an event of the structure it belongs to, with that structure's orbit.
     Event m;
@@ -544,6 +546,10 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
   ArclengthTracker tr(sys, curve_corrector(o));
   Eigen::VectorXd z = sys.scaled(e.unknowns, *extra, p.get(w.x), p.get(w.y));
   if (!polish_start(tr, z, o.tolerance)) return std::nullopt;
+  // A contact at an end of its segment is that end's own event (a tangential start or arrival, a
+  // stick's start or exit losing its margin), whose curve this is not: the interior conditions
+  // would follow it along a degenerate family, where the contact's place is rounding noise.
+  if (const std::array<double, 2> in = sys.inside(z); std::min(in[0], in[1]) < kContactAtEnd) return std::nullopt;
   EventCurve curve;
   curve.kind = e.kind;
   curve.detail = e.detail;

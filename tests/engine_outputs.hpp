@@ -5,6 +5,7 @@
 // 1e-12 relative, text exactly.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -97,7 +98,8 @@ inline std::string curves_text(const RegionMap& m) {
        << (c.beyond ? c.beyond->str() : "NM") << "\"\n";
     for (const auto& p : c.points) os << "p," << full(p[0]) << ',' << full(p[1]) << '\n';
     for (const Codim2Point& q : c.codim2)
-      os << "codim2," << full(q.x) << ',' << full(q.y) << ',' << event_kind_name(q.first) << ',' << event_kind_name(q.second) << '\n';
+      os << "codim2," << full(q.x) << ',' << full(q.y) << ',' << event_kind_name(q.first) << ',' << event_kind_name(q.second) << ','
+         << full(q.bracket) << '\n';
   }
   return os.str();
 }
@@ -115,6 +117,7 @@ struct ReferenceCurve {
   struct Meeting {
     double x = 0.0, y = 0.0;
     std::string kinds;  // "first,second"
+    double bracket = 0.0;  // how well it was located
   };
   std::vector<Meeting> codim2;
 };
@@ -129,7 +132,7 @@ inline std::vector<ReferenceCurve> parse_curves(const std::string& text) {
     const std::vector<std::string> f = fields(line);
     if (f[0] == "curve") out.push_back(ReferenceCurve{f[2] + "," + f[3], {}, {}});
     else if (f[0] == "p") out.back().points.push_back({std::stod(f[1]), std::stod(f[2])});
-    else if (f[0] == "codim2") out.back().codim2.push_back({std::stod(f[1]), std::stod(f[2]), f[3] + "," + f[4]});
+    else if (f[0] == "codim2") out.back().codim2.push_back({std::stod(f[1]), std::stod(f[2]), f[3] + "," + f[4], f.size() > 5 ? std::stod(f[5]) : 0.0});
   }
   return out;
 }
@@ -162,15 +165,6 @@ inline double off_curve(const EventCurve& c, const Window& w, const std::array<d
   return std::abs((*q)[other] - p[other]) / std::max(1.0, std::abs(p[other]));
 }
 
-// The region map's curves against reference curves, as sets: every reference curve has a curve of
-// the same event and structures through all its points (within `tol`, off_curve; a curve's two
-// ends, where it leaves the window or meets another event, are compared as its codimension-two
-// points, or directly for a curve of two points) with the same codimension-two points (kinds
-// exactly, places within `tol_codim2` unless listed in `loose`, a place and its tolerance), and
-// no curve is left over. The first difference, or "".
-struct LooseCodim2 {
-  double x, y, tol;
-};
 // Whether the points lie on curve c (the two ends excluded, unless there are only two: those are
 // compared with c's own ends); a sample of them when `sample`. The first point off, or "".
 inline std::string on_curve(const EventCurve& c, const Window& w, const std::vector<std::array<double, 2>>& points, double tol,
@@ -199,12 +193,22 @@ inline std::string on_curve(const EventCurve& c, const Window& w, const std::vec
   return "";
 }
 
-inline std::string curves_differ(const RegionMap& m, const std::vector<ReferenceCurve>& ref, double tol, double tol_codim2,
-                                 const std::vector<LooseCodim2>& loose = {}) {
+// A region map's curves against reference curves, as sets: every reference curve should have a
+// curve of the same event and structures through all its points (within `tol`, off_curve; its
+// two ends, where it leaves the window or meets another event, are compared as its
+// codimension-two points, or directly for a curve of two points) with the same codimension-two
+// points (kinds exactly, places within `tol` or, where the curve's equations are singular, within
+// the points' brackets), and every curve of the map a reference curve.
+struct CurveComparison {
+  std::vector<std::string> reference;  // per reference curve: what differs, "" when reproduced
+  std::vector<std::size_t> extra;      // the map's curves no reference curve matched
+};
+
+inline CurveComparison compare_curves(const RegionMap& m, const std::vector<ReferenceCurve>& ref, double tol) {
+  CurveComparison out;
   std::vector<bool> used(m.curves.size(), false);
   auto rel = [](double a, double b) { return std::abs(a - b) / std::max(1.0, std::abs(b)); };
-  for (std::size_t r = 0; r < ref.size(); ++r) {
-    const ReferenceCurve& rc = ref[r];
+  for (const ReferenceCurve& rc : ref) {
     // Of the curves through a sample of its points (one boundary may be continued twice, from
     // either side), the one that starts nearest.
     std::optional<std::size_t> match;
@@ -215,31 +219,86 @@ inline std::string curves_differ(const RegionMap& m, const std::vector<Reference
       if (d < nearest && on_curve(m.curves[j], m.window, rc.points, tol, true).empty()) match = j, nearest = d;
     }
     std::ostringstream os;
-    os << std::setprecision(17) << "reference curve " << r << " (" << rc.header << ", from " << rc.points[0][0] << ", " << rc.points[0][1] << "): ";
-    if (!match) return os.str() + "no curve of this map passes through it";
+    os << std::setprecision(17);
+    if (!match) {
+      out.reference.push_back("no curve of the map passes through it");
+      continue;
+    }
     used[*match] = true;
     const EventCurve& c = m.curves[*match];
-    if (const std::string off = on_curve(c, m.window, rc.points, tol, false); !off.empty()) return os.str() + off + " of curve " + std::to_string(*match);
-    if (c.codim2.size() != rc.codim2.size()) return os.str() + "curve " + std::to_string(*match) + " has another number of codimension-two points";
-    for (std::size_t i = 0; i < rc.codim2.size(); ++i) {
-      const auto& a = rc.codim2[i];
-      const Codim2Point& b = c.codim2[i];
-      const std::string kinds = std::string(event_kind_name(b.first)) + "," + std::string(event_kind_name(b.second));
-      double t = tol_codim2;
-      for (const LooseCodim2& l : loose)
-        if (rel(a.x, l.x) < 1e-6 && rel(a.y, l.y) < 1e-6) t = l.tol;
-      if (kinds != a.kinds || rel(b.x, a.x) > t || rel(b.y, a.y) > t) {
-        os << "codimension-two point " << a.kinds << " at (" << a.x << ", " << a.y << ") is " << kinds << " at (" << b.x << ", " << b.y << ")";
-        return os.str();
+    if (const std::string off = on_curve(c, m.window, rc.points, tol, false); !off.empty()) {
+      out.reference.push_back(off + " of the map's curve " + std::to_string(*match));
+      continue;
+    }
+    if (c.codim2.size() != rc.codim2.size()) {
+      os << "the map's curve " << *match << " has " << c.codim2.size() << " codimension-two points, not " << rc.codim2.size();
+    } else {
+      for (std::size_t i = 0; i < rc.codim2.size(); ++i) {
+        const auto& a = rc.codim2[i];
+        const Codim2Point& b = c.codim2[i];
+        const std::string kinds = std::string(event_kind_name(b.first)) + "," + std::string(event_kind_name(b.second));
+        // Within the tolerance, or within both brackets where the point could be located only so well.
+        const double t = std::max(tol, 2.0 * (a.bracket + b.bracket));
+        if (kinds != a.kinds || rel(b.x, a.x) > t || rel(b.y, a.y) > t)
+          os << "its codimension-two point " << a.kinds << " at (" << a.x << ", " << a.y << ") is " << kinds << " at (" << b.x << ", " << b.y << ")";
       }
     }
+    out.reference.push_back(os.str());
   }
   for (std::size_t j = 0; j < m.curves.size(); ++j)
-    if (!used[j]) return "curve " + std::to_string(j) + " (" + header_of(m.curves[j]) + ") is not in the reference";
-  return "";
+    if (!used[j]) out.extra.push_back(j);
+  return out;
 }
 
-// Splits a line into fields at commas outside quotes.
+// Whether curve j of map a has a counterpart among the curves `in` of map b (same event and
+// structures, a sample of its points on it).
+inline bool has_counterpart(const RegionMap& a, std::size_t j, const RegionMap& b, const std::vector<std::size_t>& in, double tol) {
+  return std::any_of(in.begin(), in.end(), [&](std::size_t k) {
+    return header_of(b.curves[k]) == header_of(a.curves[j]) && on_curve(b.curves[k], b.window, a.curves[j].points, tol, true).empty();
+  });
+}
+
+// The differences of `fresh` from the reference (its curves and labels_text) that rounding does
+// not explain: those that `perturbed` (the same map of a scene moved by rounding's size) shows as
+// well. A difference that one of the two shows and the other does not depends on rounding (the
+// curves spawned where several events meet at once, and their ends, can); those are counted in
+// `noise`. One difference a line, or "".
+inline std::string region_map_differs(const RegionMap& fresh, const RegionMap& perturbed, const std::vector<ReferenceCurve>& ref,
+                                      const std::string& ref_labels, double tol, int& noise) {
+  const CurveComparison a = compare_curves(fresh, ref, tol), b = compare_curves(perturbed, ref, tol);
+  std::ostringstream os;
+  os << std::setprecision(17);
+  noise = 0;
+  for (std::size_t r = 0; r < ref.size(); ++r) {
+    if (a.reference[r].empty()) continue;
+    if (b.reference[r].empty()) {
+      ++noise;
+      continue;
+    }
+    os << "\n  reference curve " << r << " (" << ref[r].header << ", from " << ref[r].points[0][0] << ", " << ref[r].points[0][1]
+       << "): " << a.reference[r];
+  }
+  for (std::size_t j : a.extra) {
+    if (!has_counterpart(fresh, j, perturbed, b.extra, tol)) {
+      ++noise;
+      continue;
+    }
+    os << "\n  the map's curve " << j << " (" << header_of(fresh.curves[j]) << ", from " << fresh.curves[j].points[0][0] << ", "
+       << fresh.curves[j].points[0][1] << ") is not in the reference";
+  }
+  std::istringstream sr(ref_labels), sa(labels_text(fresh)), sb(labels_text(perturbed));
+  std::string lr, la, lb;
+  while (std::getline(sr, lr) && std::getline(sa, la) && std::getline(sb, lb)) {
+    if (la == lr) continue;
+    if (lb == lr) {
+      ++noise;
+      continue;
+    }
+    os << "\n  labels: '" << lr << "' is '" << la << "'";
+  }
+  return os.str();
+}
+
 inline std::vector<std::string> fields(const std::string& line) {
   std::vector<std::string> out(1);
   bool quoted = false;

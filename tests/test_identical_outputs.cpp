@@ -36,16 +36,25 @@ BOOST_AUTO_TEST_CASE(table1_comparison) {
 
 // The curves as sets of points on the converged curves, so that a tolerance-level shift of a
 // located event (which moves the points that follow it along the curve) is not a difference, but
-// a curve that goes elsewhere, ends elsewhere or meets another event is: each reference point
-// lies on a curve of the map within 1e-8 (the curves are corrected to a scaled residual of 1e-10,
-// which places their points to about 1e-9), codimension-two points within 1e-8, labels exactly.
+// a curve that goes elsewhere, ends elsewhere or meets another event is: each reference point lies
+// on a curve of the map within 1e-8 (the curves are corrected to a scaled residual of 1e-10, which
+// places their points to about 1e-9), codimension-two points within 1e-8; and the labels.
+// What a map spawns where several events meet at once depends on rounding there: with c1 moved
+// by 1e-13 the same maps differ in 25 of those curves (and in one of 6724 labels). So each map
+// is computed for that scene too, and a difference counts when both show it.
 BOOST_AUTO_TEST_CASE(region_maps_of_the_guide) {
   for (const auto& [name, w] : testing::guide_windows()) {
-    const RegionMap m = testing::guide_map(w);
+    const RegionMap fresh = testing::guide_map(w);
+    RegionsOptions o;
+    o.window = w;
+    Parameters p = Parameters::paper();
+    p.set(Param::c1, p.get(Param::c1) * (1.0 + 1e-13));
+    const RegionMap perturbed = map_regions(p, o);
     const std::string base = std::string("regions-") + name;
-    const std::string curves = testing::curves_differ(m, testing::parse_curves(slurp(kDir / (base + "-curves.csv"))), 1e-8, 1e-8);
-    BOOST_TEST(curves.empty(), base << "-curves.csv: " << curves);
-    const std::string labels = first_difference(slurp(kDir / (base + "-labels.csv")), testing::labels_text(m));
-    BOOST_TEST(labels.empty(), base << "-labels.csv: " << labels);
+    int noise = 0;
+    const std::string diff = testing::region_map_differs(fresh, perturbed, testing::parse_curves(slurp(kDir / (base + "-curves.csv"))),
+                                                         slurp(kDir / (base + "-labels.csv")), 1e-8, noise);
+    BOOST_TEST(diff.empty(), base << ":" << diff);
+    BOOST_TEST_MESSAGE(base << ": " << noise << " differences that the scene moved by rounding's size does not show, not counted");
   }
 }

@@ -361,3 +361,34 @@ BOOST_AUTO_TEST_CASE(a_tangential_exit_is_located_where_the_exit_rate_vanishes) 
   BOOST_TEST(std::abs(q.x - W) <= 1e-10 * W);
   BOOST_TEST(std::abs(q.y - A) <= 1e-10 * A);
 }
+
+// Issue 15: a meeting whose event has its contact at an end of its segment (an interrupted stick
+// touching at the stick's start or end, a grazing at a flight's end) is that end's own event; its
+// interior conditions would follow a degenerate family on which the contact's place is rounding
+// noise (and where codimension-two points came and went with it). Such curves are not started:
+// in the four maps of the guide none begins with its contact within 1e-5 of an end (16 did).
+BOOST_AUTO_TEST_CASE(no_curve_starts_with_its_contact_at_an_end) {
+  int interior = 0;
+  for (const Window& w : {kFig15, kFig16, kFig15b, kFig16b}) {
+    const RegionMap m = map_of(w, true);
+    for (const EventCurve& c : m.curves) {
+      const std::size_t k = c.start.where % c.structure.size();
+      const bool touch = c.kind == EventKind::inadmissible && c.structure.map(k) == 0 && c.start.beta != 0;
+      const bool grazing = c.kind == EventKind::grazing && !c.start.at_end;
+      if (!touch && !grazing) continue;
+      // The start: the curve point at the start's parameters.
+      std::size_t i0 = 0;
+      for (std::size_t i = 0; i < c.points.size(); ++i)
+        if (std::abs(c.points[i][0] - c.params.get(w.x)) + std::abs(c.points[i][1] - c.params.get(w.y)) <
+            std::abs(c.points[i0][0] - c.params.get(w.x)) + std::abs(c.points[i0][1] - c.params.get(w.y)))
+          i0 = i;
+      Parameters p = c.params;
+      const EquationSystem sys(c.structure, p);
+      const double tau = sys.duration(c.orbits[i0], k);
+      const double f = touch ? (c.extras[i0] - sys.point(c.orbits[i0], k)[1]) / (tau * p.omega) : c.extras[i0] / tau;
+      BOOST_TEST(std::min(f, 1.0 - f) >= 1e-5, event_kind_name(c.kind) << " " << c.structure.str() << " from (" << c.points[i0][0] << ", " << c.points[i0][1] << "): contact at " << f);
+      ++interior;
+    }
+  }
+  BOOST_TEST(interior >= 20);
+}

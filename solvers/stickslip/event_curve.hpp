@@ -59,6 +59,10 @@ struct Codim2Point {
   // The second event as an event of the structure it belongs to (the curve's own or the one
   // beyond), with that structure's orbit here: the start of the second event's curve.
   std::optional<std::pair<Structure, Event>> meeting;
+  // The distance in the parameters between the two sides of the final bracket: how well the point
+  // is located (the tolerance, unless the curve's equations are singular there and its corrected
+  // points scatter, as where a stick vanishes on the curve of its start's margin).
+  double bracket = 0.0;
 };
 
 struct EventCurve {
