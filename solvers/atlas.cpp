@@ -183,7 +183,7 @@ class Mapper {
       EquationSystem sys2(t.s, at(inside.value));
       br = continue_from(sys2, inside.unknowns, co_);
     } else {
-      if (!check_admissibility(sys, u).ok) {
+      if (!check_admissibility(sys, u, AdmissibilityText::none).ok) {
         atlas_.notes.push_back(t.origin + ": the orbit of " + t.s.str() + " is not admissible");
         return;
       }

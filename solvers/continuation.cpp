@@ -102,13 +102,20 @@ class BranchCurve final : public WeightedCurve {
   Eigen::VectorXd unknowns(const Eigen::VectorXd& zeta) const { return zeta.head(w_.size() - 1).cwiseProduct(w_.head(w_.size() - 1)); }
   double lambda(const Eigen::VectorXd& zeta) const { return zeta[w_.size() - 1] * w_[w_.size() - 1]; }
 
-  // The system at λ; false when λ leaves the valid parameters.
+  // The system at λ; false when λ leaves the valid parameters (set_parameters validates them).
+  // The corrector's last evaluation, the tangent and the events share one point: set once.
   bool at(double lambda) {
+    if (lambda == at_) return valid_;
+    at_ = lambda;
     Parameters p = sys_.parameters();
     p.set(param_, lambda);
-    if (!p.is_valid(nullptr)) return false;
-    sys_.set_parameters(p, false);
-    return true;
+    try {
+      sys_.set_parameters(p, false);
+      valid_ = true;
+    } catch (const InputError&) {
+      valid_ = false;
+    }
+    return valid_;
   }
   const EquationSystem& system() const { return sys_; }
   Stability stability_at(const Eigen::VectorXd& zeta) {
@@ -151,6 +158,8 @@ class BranchCurve final : public WeightedCurve {
  private:
   EquationSystem sys_;
   Param param_;
+  double at_ = NAN;  // the parameter sys_ was last set to, and whether that was valid
+  bool valid_ = false;
   std::optional<double> lower_, upper_;
   EventMonitor monitor_;
   Eigen::VectorXd w_;
@@ -164,10 +173,6 @@ struct Located {
   std::size_t function = 0;
   double bracket = 0.0;
 };
-
-// An admissibility failure of a flight that returns to y = V before its end (not one that cannot
-// start or does not return at all).
-bool margin_is_early_return(const AdmissibilityCheck& c) { return c.detail.find("first returns") != std::string::npos; }
 
 // One direction of a branch: walks from the start, locates the events of each step, records the
 // local bifurcations passed, and ends at the first structural event.
@@ -447,29 +452,25 @@ void Trace::end_at(const Located& stop) {
 
 // A structural change that no event function watches: bisect the admissibility itself.
 bool Trace::end_if_inadmissible(const ArcStep& st) {
-  c_.at(c_.lambda(st.zeta));
-  const Admissibility adm = check_admissibility(c_.system(), c_.unknowns(st.zeta));
-  if (adm.ok) return false;
-  std::string why = adm.reason();
-  std::optional<AdmissibilityCheck> failed;
-  if (const AdmissibilityCheck* c = adm.first_failure()) failed = *c;
+  // The check in margins alone at each point; its words only for the end it finds.
   auto admissible = [&](const Eigen::VectorXd& z) -> std::optional<bool> {
     c_.at(c_.lambda(z));
-    const Admissibility a = check_admissibility(c_.system(), c_.unknowns(z));
-    if (a.ok) return true;
-    why = a.reason();
-    if (const AdmissibilityCheck* c = a.first_failure()) failed = *c;
-    return false;
+    return check_admissibility(c_.system(), c_.unknowns(z), AdmissibilityText::none).ok;
   };
+  if (*admissible(st.zeta)) return false;
   auto spread = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return std::abs(c_.lambda(b) - c_.lambda(a)); };
   const ArcBracket b = bisect(tr_, zeta_, t_, ArcBracket{0.0, st.h, zeta_, st.zeta}, locate_tol_, admissible, spread,
                               o_.tolerance, 1e-15 * st.h);
+  c_.at(c_.lambda(b.zr));
+  const Admissibility adm = check_admissibility(c_.system(), c_.unknowns(b.zr));
+  const std::string why = adm.reason();
   finish(EventKind::inadmissible, b.zr, why);
   // A flight of a continuous family can begin to return early only through a tangency of y = V
   // inside it: a grazing, though its clearance function missed the sign change (the closest
   // approach, ~1e-10 deep at the bracket, is at the resolution of the step that crossed it).
   // Reported as the grazing it is, with the structure beyond.
-  if (failed && failed->condition == "flight inside domain" && margin_is_early_return(*failed))
+  const AdmissibilityCheck* failed = adm.first_failure();
+  if (failed && failed->kind == Condition::flight_inside_domain && failed->flight == FlightFailure::early_return)
     for (const EventFunction& f : c_.functions()) {
       if (f.kind != EventKind::grazing || f.at_end || f.at_start || f.where != failed->map) continue;
       const std::string found = f.detail + " (found as its early return: " + why + ")";

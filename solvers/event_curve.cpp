@@ -127,13 +127,21 @@ class AugmentedSystem final : public WeightedCurve {
   }
 
   // The system at the point's parameters; false outside the valid parameters.
+  // (set_parameters validates them; a point's evaluations and its watched functions share it.)
   bool at(const Eigen::VectorXd& z) {
+    const double lx = lambda_x(z), ly = lambda_y(z);
+    if (lx == at_[0] && ly == at_[1]) return valid_;
+    at_ = {lx, ly};
     Parameters p = sys_.parameters();
-    p.set(w_.x, lambda_x(z));
-    p.set(w_.y, lambda_y(z));
-    if (!p.is_valid(nullptr)) return false;
-    sys_.set_parameters(p, false);
-    return true;
+    p.set(w_.x, lx);
+    p.set(w_.y, ly);
+    try {
+      sys_.set_parameters(p, false);
+      valid_ = true;
+    } catch (const InputError&) {
+      valid_ = false;
+    }
+    return valid_;
   }
   const EquationSystem& system() const { return sys_; }
 
@@ -194,6 +202,8 @@ class AugmentedSystem final : public WeightedCurve {
   }
 
   EquationSystem sys_;
+  std::array<double, 2> at_{NAN, NAN};  // the parameters sys_ was last set to, and whether valid
+  bool valid_ = false;
   Defining d_;
   Window w_;
   std::size_t n_;
