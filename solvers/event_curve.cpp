@@ -475,13 +475,13 @@ void CurveFollower::end_at_codim2(const ArcStep& st, const std::vector<std::size
     add(zr);
     const std::string what = d_.extra() == Extra::contact_time ? "the grazing contact reaches an end of its flight"
                                                                : "the touch reaches an end of its stick";
-    curve_.codim2.push_back(Codim2Point{x, y, e_.kind, e_.kind, what, std::nullopt, spread(b.zl, b.zr)});
+    curve_.codim2.push_back(Codim2Point{x, y, e_.kind, e_.kind, what, std::nullopt, spread(b.zl, b.zr), static_cast<int>(fired.size())});
     end(CurveEndCause::codim2, "a codimension-two point: " + what);
     return;
   }
   const EventFunction& f = watch_.function(hit);
   const std::string side = watch_.of_beyond(hit) ? e_.next->str() : curve_.structure.str();
-  Codim2Point c2{x, y, e_.kind, f.kind, f.detail + " of " + side, std::nullopt, spread(b.zl, b.zr)};
+  Codim2Point c2{x, y, e_.kind, f.kind, f.detail + " of " + side, std::nullopt, spread(b.zl, b.zr), static_cast<int>(fired.size())};
   if (is_terminal(f.kind)) {
     // The second event as an event of the structure it belongs to, with that structure's orbit.
     Event m;

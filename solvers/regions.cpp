@@ -405,7 +405,11 @@ bool RegionMapper::curves_from_codim2() {
       if (!q.is_valid(nullptr)) continue;
       const EquationSystem sys(on, q);
       // A boundary that cannot be followed a step from the meeting point adds nothing to the map.
-      if (auto c = continue_event(sys, e, w_, curve_options_); c && c->points.size() >= 2) map_.curves.push_back(std::move(*c));
+      if (auto c = continue_event(sys, e, w_, curve_options_); c && c->points.size() >= 2) {
+        c->parent = static_cast<int>(i);
+        c->meeting = j;
+        map_.curves.push_back(std::move(*c));
+      }
     }
     if (!news(0.7 + 0.1 * static_cast<double>(i + 1) / static_cast<double>(map_.curves.size()),
               std::to_string(map_.curves.size()) + " curves"))

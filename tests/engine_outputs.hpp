@@ -95,11 +95,11 @@ inline std::string curves_text(const RegionMap& m) {
   for (std::size_t i = 0; i < m.curves.size(); ++i) {
     const EventCurve& c = m.curves[i];
     os << "curve," << i << ',' << event_kind_name(c.kind) << ",\"" << c.structure.str() << " | "
-       << (c.beyond ? c.beyond->str() : "NM") << "\"\n";
+       << (c.beyond ? c.beyond->str() : "NM") << "\"," << c.parent << ',' << c.meeting << '\n';
     for (const auto& p : c.points) os << "p," << full(p[0]) << ',' << full(p[1]) << '\n';
     for (const Codim2Point& q : c.codim2)
       os << "codim2," << full(q.x) << ',' << full(q.y) << ',' << event_kind_name(q.first) << ',' << event_kind_name(q.second) << ','
-         << full(q.bracket) << '\n';
+         << full(q.bracket) << ',' << q.fired << '\n';
   }
   return os.str();
 }
@@ -113,11 +113,15 @@ inline RegionMap guide_map(const Window& w) {
 // A curve of a curves file (curves_text): its header, points and codimension-two points.
 struct ReferenceCurve {
   std::string header;  // kind and "structure | beyond"
+  int parent = -1;     // the curve whose codimension-two point `meeting` it started from
+  std::size_t meeting = 0;
   std::vector<std::array<double, 2>> points;
   struct Meeting {
     double x = 0.0, y = 0.0;
     std::string kinds;  // "first,second"
     double bracket = 0.0;  // how well it was located
+    int fired = 1;         // how many events met there at once
+    bool clean() const { return fired == 1 && bracket <= 1e-9; }
   };
   std::vector<Meeting> codim2;
 };
@@ -130,9 +134,9 @@ inline std::vector<ReferenceCurve> parse_curves(const std::string& text) {
   std::string line;
   while (std::getline(is, line)) {
     const std::vector<std::string> f = fields(line);
-    if (f[0] == "curve") out.push_back(ReferenceCurve{f[2] + "," + f[3], {}, {}});
+    if (f[0] == "curve") out.push_back(ReferenceCurve{f[2] + "," + f[3], std::stoi(f[4]), std::stoul(f[5]), {}, {}});
     else if (f[0] == "p") out.back().points.push_back({std::stod(f[1]), std::stod(f[2])});
-    else if (f[0] == "codim2") out.back().codim2.push_back({std::stod(f[1]), std::stod(f[2]), f[3] + "," + f[4], f.size() > 5 ? std::stod(f[5]) : 0.0});
+    else if (f[0] == "codim2") out.back().codim2.push_back({std::stod(f[1]), std::stod(f[2]), f[3] + "," + f[4], std::stod(f[5]), std::stoi(f[6])});
   }
   return out;
 }
@@ -193,22 +197,39 @@ inline std::string on_curve(const EventCurve& c, const Window& w, const std::vec
   return "";
 }
 
-// A region map's curves against reference curves, as sets: every reference curve should have a
-// curve of the same event and structures through all its points (within `tol`, off_curve; its
-// two ends, where it leaves the window or meets another event, are compared as its
-// codimension-two points, or directly for a curve of two points) with the same codimension-two
-// points (kinds exactly, places within `tol` or, where the curve's equations are singular, within
-// the points' brackets), and every curve of the map a reference curve.
-struct CurveComparison {
-  std::vector<std::string> reference;  // per reference curve: what differs, "" when reproduced
-  std::vector<std::size_t> extra;      // the map's curves no reference curve matched
-};
+// Whether a curve was continued from a meeting that rounding decides (not located to the
+// tolerance, or where several events met at once), or from a curve that was: what a map builds
+// there depends on rounding (with c1 moved by 1e-13, 25 curves of the guide's maps change).
+template <class Curve, class Clean>
+std::vector<bool> rounding_decides(const std::vector<Curve>& curves, Clean&& clean) {
+  std::vector<bool> out(curves.size(), false);
+  for (std::size_t j = 0; j < curves.size(); ++j)  // parents come first
+    if (curves[j].parent >= 0) {
+      const std::size_t p = static_cast<std::size_t>(curves[j].parent);
+      out[j] = out[p] || !clean(curves[p].codim2[curves[j].meeting]);
+    }
+  return out;
+}
 
-inline CurveComparison compare_curves(const RegionMap& m, const std::vector<ReferenceCurve>& ref, double tol) {
-  CurveComparison out;
+// A region map's curves against reference curves, as sets: every reference curve has a curve of
+// the same event and structures through all its points (within `tol`, off_curve; its two ends,
+// where it leaves the window or meets another event, are compared as its codimension-two points,
+// or directly for a curve of two points) with the same codimension-two points (kinds exactly,
+// places within `tol`; where rounding decides the meeting, places within the brackets and kinds
+// free), and every curve of the map has a reference curve; except that curves continued from
+// meetings rounding decides (rounding_decides) need not be in both. Also the labels.
+// `skipped` counts what was not compared. Every difference, one a line, or "".
+inline std::string region_map_differs(const RegionMap& m, const std::vector<ReferenceCurve>& ref, const std::string& ref_labels,
+                                      double tol, int& skipped) {
+  const std::vector<bool> loose_ref = rounding_decides(ref, [](const ReferenceCurve::Meeting& q) { return q.clean(); });
+  const std::vector<bool> loose_map = rounding_decides(m.curves, [](const Codim2Point& q) { return q.clean(1e-10); });
   std::vector<bool> used(m.curves.size(), false);
   auto rel = [](double a, double b) { return std::abs(a - b) / std::max(1.0, std::abs(b)); };
-  for (const ReferenceCurve& rc : ref) {
+  std::ostringstream all;
+  all << std::setprecision(17);
+  skipped = 0;
+  for (std::size_t r = 0; r < ref.size(); ++r) {
+    const ReferenceCurve& rc = ref[r];
     // Of the curves through a sample of its points (one boundary may be continued twice, from
     // either side), the one that starts nearest.
     std::optional<std::size_t> match;
@@ -219,84 +240,45 @@ inline CurveComparison compare_curves(const RegionMap& m, const std::vector<Refe
       if (d < nearest && on_curve(m.curves[j], m.window, rc.points, tol, true).empty()) match = j, nearest = d;
     }
     std::ostringstream os;
-    os << std::setprecision(17);
+    os << std::setprecision(17) << "\n  reference curve " << r << " (" << rc.header << ", from " << rc.points[0][0] << ", "
+       << rc.points[0][1] << "): ";
     if (!match) {
-      out.reference.push_back("no curve of the map passes through it");
+      if (loose_ref[r]) ++skipped;
+      else all << os.str() << "no curve of the map passes through it";
       continue;
     }
     used[*match] = true;
     const EventCurve& c = m.curves[*match];
     if (const std::string off = on_curve(c, m.window, rc.points, tol, false); !off.empty()) {
-      out.reference.push_back(off + " of the map's curve " + std::to_string(*match));
+      all << os.str() << off << " of the map's curve " << *match;
       continue;
     }
     if (c.codim2.size() != rc.codim2.size()) {
-      os << "the map's curve " << *match << " has " << c.codim2.size() << " codimension-two points, not " << rc.codim2.size();
-    } else {
-      for (std::size_t i = 0; i < rc.codim2.size(); ++i) {
-        const auto& a = rc.codim2[i];
-        const Codim2Point& b = c.codim2[i];
-        const std::string kinds = std::string(event_kind_name(b.first)) + "," + std::string(event_kind_name(b.second));
-        // Within the tolerance, or within both brackets where the point could be located only so well.
-        const double t = std::max(tol, 2.0 * (a.bracket + b.bracket));
-        if (kinds != a.kinds || rel(b.x, a.x) > t || rel(b.y, a.y) > t)
-          os << "its codimension-two point " << a.kinds << " at (" << a.x << ", " << a.y << ") is " << kinds << " at (" << b.x << ", " << b.y << ")";
-      }
-    }
-    out.reference.push_back(os.str());
-  }
-  for (std::size_t j = 0; j < m.curves.size(); ++j)
-    if (!used[j]) out.extra.push_back(j);
-  return out;
-}
-
-// Whether curve j of map a has a counterpart among the curves `in` of map b (same event and
-// structures, a sample of its points on it).
-inline bool has_counterpart(const RegionMap& a, std::size_t j, const RegionMap& b, const std::vector<std::size_t>& in, double tol) {
-  return std::any_of(in.begin(), in.end(), [&](std::size_t k) {
-    return header_of(b.curves[k]) == header_of(a.curves[j]) && on_curve(b.curves[k], b.window, a.curves[j].points, tol, true).empty();
-  });
-}
-
-// The differences of `fresh` from the reference (its curves and labels_text) that rounding does
-// not explain: those that `perturbed` (the same map of a scene moved by rounding's size) shows as
-// well. A difference that one of the two shows and the other does not depends on rounding (the
-// curves spawned where several events meet at once, and their ends, can); those are counted in
-// `noise`. One difference a line, or "".
-inline std::string region_map_differs(const RegionMap& fresh, const RegionMap& perturbed, const std::vector<ReferenceCurve>& ref,
-                                      const std::string& ref_labels, double tol, int& noise) {
-  const CurveComparison a = compare_curves(fresh, ref, tol), b = compare_curves(perturbed, ref, tol);
-  std::ostringstream os;
-  os << std::setprecision(17);
-  noise = 0;
-  for (std::size_t r = 0; r < ref.size(); ++r) {
-    if (a.reference[r].empty()) continue;
-    if (b.reference[r].empty()) {
-      ++noise;
+      all << os.str() << "the map's curve " << *match << " has " << c.codim2.size() << " codimension-two points, not " << rc.codim2.size();
       continue;
     }
-    os << "\n  reference curve " << r << " (" << ref[r].header << ", from " << ref[r].points[0][0] << ", " << ref[r].points[0][1]
-       << "): " << a.reference[r];
-  }
-  for (std::size_t j : a.extra) {
-    if (!has_counterpart(fresh, j, perturbed, b.extra, tol)) {
-      ++noise;
-      continue;
+    for (std::size_t i = 0; i < rc.codim2.size(); ++i) {
+      const auto& a = rc.codim2[i];
+      const Codim2Point& b = c.codim2[i];
+      const bool clean = a.clean() && b.clean(1e-10);
+      const std::string kinds = std::string(event_kind_name(b.first)) + "," + std::string(event_kind_name(b.second));
+      const double t = clean ? tol : std::max(tol, 2.0 * (a.bracket + b.bracket));
+      if ((clean && kinds != a.kinds) || rel(b.x, a.x) > t || rel(b.y, a.y) > t)
+        all << os.str() << "its codimension-two point " << a.kinds << " at (" << a.x << ", " << a.y << ") is " << kinds << " at ("
+            << b.x << ", " << b.y << ")";
     }
-    os << "\n  the map's curve " << j << " (" << header_of(fresh.curves[j]) << ", from " << fresh.curves[j].points[0][0] << ", "
-       << fresh.curves[j].points[0][1] << ") is not in the reference";
   }
-  std::istringstream sr(ref_labels), sa(labels_text(fresh)), sb(labels_text(perturbed));
-  std::string lr, la, lb;
-  while (std::getline(sr, lr) && std::getline(sa, la) && std::getline(sb, lb)) {
-    if (la == lr) continue;
-    if (lb == lr) {
-      ++noise;
-      continue;
-    }
-    os << "\n  labels: '" << lr << "' is '" << la << "'";
+  for (std::size_t j = 0; j < m.curves.size(); ++j) {
+    if (used[j]) continue;
+    if (loose_map[j]) ++skipped;
+    else all << "\n  the map's curve " << j << " (" << header_of(m.curves[j]) << ", from " << m.curves[j].points[0][0] << ", "
+             << m.curves[j].points[0][1] << ") is not in the reference";
   }
-  return os.str();
+  std::istringstream sr(ref_labels), sa(labels_text(m));
+  std::string lr, la;
+  while (std::getline(sr, lr) && std::getline(sa, la))
+    if (la != lr) all << "\n  labels: '" << lr << "' is '" << la << "'";
+  return all.str();
 }
 
 inline std::vector<std::string> fields(const std::string& line) {

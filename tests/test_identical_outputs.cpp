@@ -20,7 +20,9 @@ const std::filesystem::path kDir = std::filesystem::path(STICKSLIP_REFERENCE_DIR
 
 BOOST_AUTO_TEST_CASE(atlas_of_the_default_scene) {
   const std::string now = testing::atlas_text(map_range(Parameters::paper(), {0.536, 90.33}));
-  const std::string diff = first_difference(slurp(kDir / "atlas-default.csv"), now);
+  // Numbers within 1e-9: the located events (to 1e-10) and the end orbits there move within their
+  // tolerance when rounding does; the branches' other points agree to ~1e-14.
+  const std::string diff = first_difference(slurp(kDir / "atlas-default.csv"), now, 1e-9);
   BOOST_TEST(diff.empty(), "atlas-default.csv: " << diff);
 }
 
@@ -38,23 +40,17 @@ BOOST_AUTO_TEST_CASE(table1_comparison) {
 // located event (which moves the points that follow it along the curve) is not a difference, but
 // a curve that goes elsewhere, ends elsewhere or meets another event is: each reference point lies
 // on a curve of the map within 1e-8 (the curves are corrected to a scaled residual of 1e-10, which
-// places their points to about 1e-9), codimension-two points within 1e-8; and the labels.
-// What a map spawns where several events meet at once depends on rounding there: with c1 moved
-// by 1e-13 the same maps differ in 25 of those curves (and in one of 6724 labels). So each map
-// is computed for that scene too, and a difference counts when both show it.
+// places their points to about 1e-9), codimension-two points within 1e-8; and the labels. What a
+// map continues from a meeting that rounding decides (several events at once, or a point its
+// curve's singular equations locate only so well) need not be in both (region_map_differs).
 BOOST_AUTO_TEST_CASE(region_maps_of_the_guide) {
   for (const auto& [name, w] : testing::guide_windows()) {
-    const RegionMap fresh = testing::guide_map(w);
-    RegionsOptions o;
-    o.window = w;
-    Parameters p = Parameters::paper();
-    p.set(Param::c1, p.get(Param::c1) * (1.0 + 1e-13));
-    const RegionMap perturbed = map_regions(p, o);
+    const RegionMap m = testing::guide_map(w);
     const std::string base = std::string("regions-") + name;
-    int noise = 0;
-    const std::string diff = testing::region_map_differs(fresh, perturbed, testing::parse_curves(slurp(kDir / (base + "-curves.csv"))),
-                                                         slurp(kDir / (base + "-labels.csv")), 1e-8, noise);
+    int skipped = 0;
+    const std::string diff = testing::region_map_differs(m, testing::parse_curves(slurp(kDir / (base + "-curves.csv"))),
+                                                         slurp(kDir / (base + "-labels.csv")), 1e-8, skipped);
     BOOST_TEST(diff.empty(), base << ":" << diff);
-    BOOST_TEST_MESSAGE(base << ": " << noise << " differences that the scene moved by rounding's size does not show, not counted");
+    BOOST_TEST_MESSAGE(base << ": " << skipped << " curves continued from meetings that rounding decides, in one map only");
   }
 }

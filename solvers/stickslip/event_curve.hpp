@@ -63,6 +63,10 @@ struct Codim2Point {
   // is located (the tolerance, unless the curve's equations are singular there and its corrected
   // points scatter, as where a stick vanishes on the curve of its start's margin).
   double bracket = 0.0;
+  int fired = 1;  // how many watched functions vanished here together (which one is met is then rounding's choice)
+  // Whether the point is located to the tolerance with one event met: what is continued from it
+  // does not depend on rounding.
+  bool clean(double tolerance) const { return fired == 1 && bracket <= 10.0 * tolerance; }
 };
 
 struct EventCurve {
@@ -78,6 +82,10 @@ struct EventCurve {
   CurveEndCause end_causes[2] = {CurveEndCause::point_limit, CurveEndCause::point_limit};
   // What it was continued from, so that it can be refined later (curve_crossings).
   Event start;
+  // In a region map: the curve whose codimension-two point it started from (curves[parent].codim2[meeting]), or -1 when it
+  // started from an atlas's event.
+  int parent = -1;
+  std::size_t meeting = 0;
   Parameters params;
   Window window;
   EventCurveOptions options;
