@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <sstream>
 
 #include "stickslip/error.hpp"
 #include "stickslip/force_criteria.hpp"
@@ -34,29 +35,69 @@ bool SolveOptions::is_valid(std::string* why) const {
   return true;
 }
 
+namespace {
+
+// Structures longer than this many maps are solved with the sparse Jacobian: the dense one of
+// (21)^2048 takes 0.5 GB and its LU some 1e11 operations.
+constexpr std::size_t kDenseMaps = 64;
+
+// The residual and the Jacobian as a sparse matrix: each map's 2x4 block, on its own point and
+// the next (the last map's next point is the first, shifted by 2πN).
+
+}  // namespace
+
 SolverSummary converge(const EquationSystem& sys, Eigen::VectorXd& u, const SolveOptions& o) {
   if (o.solver == SolverKind::ceres) return ceres_solve(sys, u, o.ceres, o.tolerance);
   NewtonOptions no = o.newton;
   no.tolerance = o.tolerance;
-  const ResidualFunction F = [&](const Eigen::VectorXd& z, Eigen::VectorXd& r, Eigen::MatrixXd* J) {
-    if (J) sys.jacobian(z, r, *J);
-    else sys.residual(z, r);
-  };
   // Keep every duration positive (fraction to the boundary): the zero-length return is excluded.
   const std::size_t n = sys.maps();
-  const double two_pi_n = 2.0 * M_PI * sys.structure().periods();
-  const StepLimit limit = [n, two_pi_n](const Eigen::VectorXd& z, const Eigen::VectorXd& dz) {
+  const StepLimit limit = [n, &sys](const Eigen::VectorXd& z, const Eigen::VectorXd& dz) {
     double alpha = 1.0;
     for (std::size_t k = 0; k < n; ++k) {
-      const double ph0 = z[2 * k + 1], ph1 = k + 1 < n ? z[2 * k + 3] : z[1] + two_pi_n;
-      const double d0 = dz[2 * k + 1], d1 = k + 1 < n ? dz[2 * k + 3] : dz[1];
+      // The last map ends at point 0 advanced by 2πN, or by the unknown Θ (autonomous).
+      const double ph0 = z[2 * k + 1], ph1 = k + 1 < n ? z[2 * k + 3] : sys.closing_phase(z);
+      const double d0 = dz[2 * k + 1];
+      const double d1 = k + 1 < n ? dz[2 * k + 3] : dz[1] + (sys.autonomous() ? dz[static_cast<Eigen::Index>(2 * n)] : 0.0);
       const double len = ph1 - ph0, dlen = d1 - d0;
       if (len > 0.0 && dlen < 0.0) alpha = std::min(alpha, 0.9 * len / -dlen);
     }
     return alpha;
   };
+  if (n > kDenseMaps) {
+    const SparseResidualFunction F = [&](const Eigen::VectorXd& z, Eigen::VectorXd& r, Eigen::SparseMatrix<double>* J) {
+      if (J) sys.sparse_jacobian(z, r, *J);
+      else sys.residual(z, r);
+    };
+    return newton_solve_sparse(F, u, no, limit);
+  }
+  const ResidualFunction F = [&](const Eigen::VectorXd& z, Eigen::VectorXd& r, Eigen::MatrixXd* J) {
+    if (J) sys.jacobian(z, r, *J);
+    else sys.residual(z, r);
+  };
   return newton_solve(F, u, no, limit);
 }
+
+namespace {
+
+// The first map of zero length at u, described; "" when every map has a length.
+std::string zero_length_map(const EquationSystem& sys, const Eigen::VectorXd& u) {
+  const double period = 2.0 * M_PI * sys.structure().periods();
+  for (std::size_t k = 0; k < sys.maps(); ++k) {
+    const double len = sys.phase_length(u, k);
+    if (std::abs(len) > kDegenerateLength * period) continue;
+    std::ostringstream os;
+    os.precision(3);
+    const int m = sys.structure().map(k);
+    os << "map " << k + 1 << " (P" << m << ") has zero length (" << len << " in phase): the orbit lies on a bifurcation boundary, where "
+       << (m == 0 ? "a stick vanishes or a flight grazes y = V" : "a flight vanishes") << ", and the equations of "
+       << sys.structure().str() << " are singular";
+    return os.str();
+  }
+  return "";
+}
+
+}  // namespace
 
 Orbit describe_orbit(const EquationSystem& sys, const Eigen::VectorXd& u) {
   Orbit o;
@@ -73,6 +114,8 @@ Orbit describe_orbit(const EquationSystem& sys, const Eigen::VectorXd& u) {
   o.stability = stability(sys, u);
   o.status = o.admissibility.ok ? OrbitStatus::admissible : OrbitStatus::inadmissible;
   o.reason = o.admissibility.reason();
+  o.degeneracy = zero_length_map(sys, u);
+  o.degenerate = !o.degeneracy.empty();
   return o;
 }
 
@@ -102,6 +145,12 @@ Orbit solve(const Structure& s, const Parameters& p, const SolveOptions& options
         best.solver = sum;
         best.seed = seed.kind;
         best.seed_detail = seed.detail;
+        // Stuck on a singular Jacobian where a map has no length: a degenerate orbit, not a failure to find one.
+        if (sum.stop == SolverStop::singular_jacobian && !best.degenerate) {
+          best.degeneracy = zero_length_map(sys, u);
+          best.degenerate = !best.degeneracy.empty();
+          if (best.degenerate) best.degeneracy = "the " + seed_kind_name(seed.kind) + " seed's " + best.degeneracy;
+        }
       }
       notes.push_back(seed_kind_name(seed.kind) + " seed: " + sum.brief_report());
       return false;
@@ -128,19 +177,26 @@ Orbit solve(const Structure& s, const Parameters& p, const SolveOptions& options
     if (auto seed = seed_from_point(sys, (*options.guess)[0], (*options.guess)[1], &why)) done = attempt(*seed);
     else note_why("the guess cannot be shot along " + s.str() + ": " + why);
   }
-  if (!done && !options.unknowns && options.use_simulation) {
+  bool stopped = false;
+  auto stop_now = [&](const char* news) { return stopped || (stopped = stop_requested(options.progress, NAN, news)); };
+  if (!done && !options.unknowns && options.use_simulation && !stop_now("simulating from rest")) {
     std::string seen;
-    if (auto seed = seed_from_simulation(sys, options.simulate_periods, &seen)) done = attempt(*seed);
+    if (auto seed = seed_from_simulation(sys, options.simulate_periods, &seen, options.progress)) done = attempt(*seed);
     else note_why("the simulation from rest " + seen);
   }
-  if (!done && !options.unknowns && options.use_search) {
-    for (Seed& seed : seeds_from_search(sys, options.search_evaluations, options.search_candidates))
+  if (!done && !options.unknowns && options.use_search && !stop_now("searching")) {
+    for (Seed& seed : seeds_from_search(sys, options.search_evaluations, options.search_candidates, options.progress)) {
+      if (stop_now("converging the search's candidates")) break;
       if ((done = attempt(std::move(seed)))) break;
+    }
   }
+  if (stopped) best.end = SolveEnd::stopped;
   if (!have_root) {
     best.status = OrbitStatus::not_converged;
     best.reason = "no root of " + s.str() + " found";
+    if (stopped) best.reason += " before the solve was stopped";
     for (const std::string& n : explained) best.reason += "; " + n;
+    if (best.degenerate) best.reason += "; " + best.degeneracy;
   }
   // The distinct outcomes of the seeds tried, for the record.
   for (const std::string& n : notes)

@@ -112,8 +112,10 @@ void Checker::durations() {
     add(Condition::duration, k, sys_.phase_length(u_, k) / (2.0 * std::numbers::pi),
         [&] { return "P" + std::to_string(s.map(k)) + " lasts " + g(tau); });
   }
-  const double closure = std::abs(total - 2.0 * std::numbers::pi * s.periods());
-  add(Condition::phases_close, s.size() - 1, 1.0 - closure * 1e9, [&] { return "the phases advance by 2πN to within " + g(closure); });
+  if (!sys_.autonomous()) {  // an autonomous orbit's phases close by construction (the period is an unknown)
+    const double closure = std::abs(total - 2.0 * std::numbers::pi * s.periods());
+    add(Condition::phases_close, s.size() - 1, 1.0 - closure * 1e9, [&] { return "the phases advance by 2πN to within " + g(closure); });
+  }
 }
 
 // 2. The flight's first return is its end, and it does not graze on the way.

@@ -187,8 +187,14 @@ inline std::string on_curve(const EventCurve& c, const Window& w, const std::vec
     return "";
   }
   const std::size_t step = sample ? std::max<std::size_t>(1, (n - 2) / 3) : 1;
+  // Next to an end where several functions vanish at once the curve's equations are near
+  // singular, and refining onto it at a fixed coordinate places a point only to ~3e-8 (fig15a's
+  // grazing curve of 20 | (20)^2, 1e-6 from its meeting of four functions): those neighbours
+  // are not compared; the ends themselves are, as codimension-two points.
+  const bool singular_end = std::any_of(c.codim2.begin(), c.codim2.end(), [](const Codim2Point& q) { return q.fired > 1; });
   for (std::size_t i = 1; i + 1 < n; i += step) {
     if (points[i] == points.front() || points[i] == points.back()) continue;  // an end, stored twice
+    if (singular_end && (i == 1 || i + 2 == n)) continue;
     if (const double d = off_curve(c, w, points[i]); !(d <= tol)) {
       os << "point (" << points[i][0] << ", " << points[i][1] << ") is " << d << " off";
       return os.str();
