@@ -20,9 +20,7 @@ const std::filesystem::path kDir = std::filesystem::path(STICKSLIP_REFERENCE_DIR
 
 BOOST_AUTO_TEST_CASE(atlas_of_the_default_scene) {
   const std::string now = testing::atlas_text(map_range(Parameters::paper(), {0.536, 90.33}));
-  // Numbers within 1e-9: the located events (to 1e-10) and the end orbits there move within their
-  // tolerance when rounding does; the branches' other points agree to ~1e-14.
-  const std::string diff = first_difference(slurp(kDir / "atlas-default.csv"), now, 1e-9);
+  const std::string diff = first_difference(slurp(kDir / "atlas-default.csv"), now);
   BOOST_TEST(diff.empty(), "atlas-default.csv: " << diff);
 }
 
