@@ -5,9 +5,12 @@
 // 1e-12 relative, text exactly.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -92,10 +95,11 @@ inline std::string curves_text(const RegionMap& m) {
   for (std::size_t i = 0; i < m.curves.size(); ++i) {
     const EventCurve& c = m.curves[i];
     os << "curve," << i << ',' << event_kind_name(c.kind) << ",\"" << c.structure.str() << " | "
-       << (c.beyond ? c.beyond->str() : "NM") << "\"\n";
+       << (c.beyond ? c.beyond->str() : "NM") << "\"," << c.parent << ',' << c.meeting << '\n';
     for (const auto& p : c.points) os << "p," << full(p[0]) << ',' << full(p[1]) << '\n';
     for (const Codim2Point& q : c.codim2)
-      os << "codim2," << full(q.x) << ',' << full(q.y) << ',' << event_kind_name(q.first) << ',' << event_kind_name(q.second) << '\n';
+      os << "codim2," << full(q.x) << ',' << full(q.y) << ',' << event_kind_name(q.first) << ',' << event_kind_name(q.second) << ','
+         << full(q.bracket) << ',' << q.fired << '\n';
   }
   return os.str();
 }
@@ -106,7 +110,183 @@ inline RegionMap guide_map(const Window& w) {
   return map_regions(Parameters::paper(), o);
 }
 
-// Splits a line into fields at commas outside quotes.
+// A curve of a curves file (curves_text): its header, points and codimension-two points.
+struct ReferenceCurve {
+  std::string header;  // kind and "structure | beyond"
+  int parent = -1;     // the curve whose codimension-two point `meeting` it started from
+  std::size_t meeting = 0;
+  std::vector<std::array<double, 2>> points;
+  struct Meeting {
+    double x = 0.0, y = 0.0;
+    std::string kinds;  // "first,second"
+    double bracket = 0.0;  // how well it was located
+    int fired = 1;         // how many events met there at once
+    bool clean() const { return fired == 1 && bracket <= 1e-9; }
+  };
+  std::vector<Meeting> codim2;
+};
+
+std::vector<std::string> fields(const std::string& line);
+
+inline std::vector<ReferenceCurve> parse_curves(const std::string& text) {
+  std::vector<ReferenceCurve> out;
+  std::istringstream is(text);
+  std::string line;
+  while (std::getline(is, line)) {
+    const std::vector<std::string> f = fields(line);
+    if (f[0] == "curve") out.push_back(ReferenceCurve{f[2] + "," + f[3], std::stoi(f[4]), std::stoul(f[5]), {}, {}});
+    else if (f[0] == "p") out.back().points.push_back({std::stod(f[1]), std::stod(f[2])});
+    else if (f[0] == "codim2") out.back().codim2.push_back({std::stod(f[1]), std::stod(f[2]), f[3] + "," + f[4], std::stod(f[5]), std::stoi(f[6])});
+  }
+  return out;
+}
+
+inline std::string header_of(const EventCurve& c) {
+  return std::string(event_kind_name(c.kind)) + ",\"" + c.structure.str() + " | " + (c.beyond ? c.beyond->str() : "NM") + "\"";
+}
+
+// How far point p is from the converged curve c, relative: p is refined onto c (refine_at) from
+// the nearest point of c, holding the coordinate along which c runs faster there, and the other
+// coordinate compared. Infinity when the refinement does not converge.
+inline double off_curve(const EventCurve& c, const Window& w, const std::array<double, 2>& p) {
+  auto scaled = [&](const std::array<double, 2>& q) {
+    return std::array<double, 2>{w.log_x() ? std::log(q[0]) : q[0] / (w.x1 - w.x0), w.log_y() ? std::log(q[1]) : q[1] / (w.y1 - w.y0)};
+  };
+  const std::array<double, 2> sp = scaled(p);
+  std::size_t best = 0;
+  double bd = INFINITY;
+  for (std::size_t i = 0; i < c.points.size(); ++i) {
+    const std::array<double, 2> q = scaled(c.points[i]);
+    const double d = std::hypot(q[0] - sp[0], q[1] - sp[1]);
+    if (d < bd) bd = d, best = i;
+  }
+  const std::size_t a = best > 0 ? best - 1 : best, b = best + 1 < c.points.size() ? best + 1 : best;
+  const std::array<double, 2> qa = scaled(c.points[a]), qb = scaled(c.points[b]);
+  const int axis = std::abs(qb[0] - qa[0]) >= std::abs(qb[1] - qa[1]) ? 0 : 1;
+  const auto q = refine_at(c, best, axis, p[static_cast<std::size_t>(axis)]);
+  if (!q) return INFINITY;
+  const std::size_t other = axis == 0 ? 1 : 0;
+  return std::abs((*q)[other] - p[other]) / std::max(1.0, std::abs(p[other]));
+}
+
+// Whether the points lie on curve c (the two ends excluded, unless there are only two: those are
+// compared with c's own ends); a sample of them when `sample`. The first point off, or "".
+inline std::string on_curve(const EventCurve& c, const Window& w, const std::vector<std::array<double, 2>>& points, double tol,
+                            bool sample) {
+  const std::size_t n = points.size();
+  auto rel = [](double a, double b) { return std::abs(a - b) / std::max(1.0, std::abs(b)); };
+  std::ostringstream os;
+  os << std::setprecision(17);
+  if (n <= 2) {
+    if (c.points.size() != n) return "another number of points";
+    for (std::size_t i = 0; i < n; ++i)
+      if (rel(c.points[i][0], points[i][0]) > tol || rel(c.points[i][1], points[i][1]) > tol) {
+        os << "point (" << points[i][0] << ", " << points[i][1] << ") is not an end";
+        return os.str();
+      }
+    return "";
+  }
+  const std::size_t step = sample ? std::max<std::size_t>(1, (n - 2) / 3) : 1;
+  // Next to an end where several functions vanish at once the curve's equations are near
+  // singular, and refining onto it at a fixed coordinate places a point only to ~3e-8 (fig15a's
+  // grazing curve of 20 | (20)^2, 1e-6 from its meeting of four functions): those neighbours
+  // are not compared; the ends themselves are, as codimension-two points.
+  const bool singular_end = std::any_of(c.codim2.begin(), c.codim2.end(), [](const Codim2Point& q) { return q.fired > 1; });
+  for (std::size_t i = 1; i + 1 < n; i += step) {
+    if (points[i] == points.front() || points[i] == points.back()) continue;  // an end, stored twice
+    if (singular_end && (i == 1 || i + 2 == n)) continue;
+    if (const double d = off_curve(c, w, points[i]); !(d <= tol)) {
+      os << "point (" << points[i][0] << ", " << points[i][1] << ") is " << d << " off";
+      return os.str();
+    }
+  }
+  return "";
+}
+
+// Whether a curve was continued from a meeting that rounding decides (not located to the
+// tolerance, or where several events met at once), or from a curve that was: what a map builds
+// there depends on rounding (with c1 moved by 1e-13, 25 curves of the guide's maps change).
+template <class Curve, class Clean>
+std::vector<bool> rounding_decides(const std::vector<Curve>& curves, Clean&& clean) {
+  std::vector<bool> out(curves.size(), false);
+  for (std::size_t j = 0; j < curves.size(); ++j)  // parents come first
+    if (curves[j].parent >= 0) {
+      const std::size_t p = static_cast<std::size_t>(curves[j].parent);
+      out[j] = out[p] || !clean(curves[p].codim2[curves[j].meeting]);
+    }
+  return out;
+}
+
+// A region map's curves against reference curves, as sets: every reference curve has a curve of
+// the same event and structures through all its points (within `tol`, off_curve; its two ends,
+// where it leaves the window or meets another event, are compared as its codimension-two points,
+// or directly for a curve of two points) with the same codimension-two points (kinds exactly,
+// places within `tol`; where rounding decides the meeting, places within the brackets and kinds
+// free), and every curve of the map has a reference curve; except that curves continued from
+// meetings rounding decides (rounding_decides) need not be in both. Also the labels.
+// `skipped` counts what was not compared. Every difference, one a line, or "".
+inline std::string region_map_differs(const RegionMap& m, const std::vector<ReferenceCurve>& ref, const std::string& ref_labels,
+                                      double tol, int& skipped) {
+  const std::vector<bool> loose_ref = rounding_decides(ref, [](const ReferenceCurve::Meeting& q) { return q.clean(); });
+  const std::vector<bool> loose_map = rounding_decides(m.curves, [](const Codim2Point& q) { return q.clean(1e-10); });
+  std::vector<bool> used(m.curves.size(), false);
+  auto rel = [](double a, double b) { return std::abs(a - b) / std::max(1.0, std::abs(b)); };
+  std::ostringstream all;
+  all << std::setprecision(17);
+  skipped = 0;
+  for (std::size_t r = 0; r < ref.size(); ++r) {
+    const ReferenceCurve& rc = ref[r];
+    // Of the curves through a sample of its points (one boundary may be continued twice, from
+    // either side), the one that starts nearest.
+    std::optional<std::size_t> match;
+    double nearest = INFINITY;
+    for (std::size_t j = 0; j < m.curves.size(); ++j) {
+      if (used[j] || header_of(m.curves[j]) != rc.header) continue;
+      const double d = std::hypot(rel(m.curves[j].points[0][0], rc.points[0][0]), rel(m.curves[j].points[0][1], rc.points[0][1]));
+      if (d < nearest && on_curve(m.curves[j], m.window, rc.points, tol, true).empty()) match = j, nearest = d;
+    }
+    std::ostringstream os;
+    os << std::setprecision(17) << "\n  reference curve " << r << " (" << rc.header << ", from " << rc.points[0][0] << ", "
+       << rc.points[0][1] << "): ";
+    if (!match) {
+      if (loose_ref[r]) ++skipped;
+      else all << os.str() << "no curve of the map passes through it";
+      continue;
+    }
+    used[*match] = true;
+    const EventCurve& c = m.curves[*match];
+    if (const std::string off = on_curve(c, m.window, rc.points, tol, false); !off.empty()) {
+      all << os.str() << off << " of the map's curve " << *match;
+      continue;
+    }
+    if (c.codim2.size() != rc.codim2.size()) {
+      all << os.str() << "the map's curve " << *match << " has " << c.codim2.size() << " codimension-two points, not " << rc.codim2.size();
+      continue;
+    }
+    for (std::size_t i = 0; i < rc.codim2.size(); ++i) {
+      const auto& a = rc.codim2[i];
+      const Codim2Point& b = c.codim2[i];
+      const bool clean = a.clean() && b.clean(1e-10);
+      const std::string kinds = std::string(event_kind_name(b.first)) + "," + std::string(event_kind_name(b.second));
+      const double t = clean ? tol : std::max(tol, 2.0 * (a.bracket + b.bracket));
+      if ((clean && kinds != a.kinds) || rel(b.x, a.x) > t || rel(b.y, a.y) > t)
+        all << os.str() << "its codimension-two point " << a.kinds << " at (" << a.x << ", " << a.y << ") is " << kinds << " at ("
+            << b.x << ", " << b.y << ")";
+    }
+  }
+  for (std::size_t j = 0; j < m.curves.size(); ++j) {
+    if (used[j]) continue;
+    if (loose_map[j]) ++skipped;
+    else all << "\n  the map's curve " << j << " (" << header_of(m.curves[j]) << ", from " << m.curves[j].points[0][0] << ", "
+             << m.curves[j].points[0][1] << ") is not in the reference";
+  }
+  std::istringstream sr(ref_labels), sa(labels_text(m));
+  std::string lr, la;
+  while (std::getline(sr, lr) && std::getline(sa, la))
+    if (la != lr) all << "\n  labels: '" << lr << "' is '" << la << "'";
+  return all.str();
+}
+
 inline std::vector<std::string> fields(const std::string& line) {
   std::vector<std::string> out(1);
   bool quoted = false;

@@ -59,6 +59,14 @@ struct Codim2Point {
   // The second event as an event of the structure it belongs to (the curve's own or the one
   // beyond), with that structure's orbit here: the start of the second event's curve.
   std::optional<std::pair<Structure, Event>> meeting{};
+  // The distance in the parameters between the two sides of the final bracket: how well the point
+  // is located (the tolerance, unless the curve's equations are singular there and its corrected
+  // points scatter, as where a stick vanishes on the curve of its start's margin).
+  double bracket = 0.0;
+  int fired = 1;  // how many watched functions vanished here together (which one is met is then rounding's choice)
+  // Whether the point is located to the tolerance with one event met: what is continued from it
+  // does not depend on rounding.
+  bool clean(double tolerance) const { return fired == 1 && bracket <= 10.0 * tolerance; }
 };
 
 struct EventCurve {
@@ -68,11 +76,16 @@ struct EventCurve {
   std::optional<Structure> beyond{};               // the structure on the other side
   std::vector<std::array<double, 2>> points{};     // (x, y), in order along the curve
   std::vector<Eigen::VectorXd> orbits{};           // the orbit (unknowns of `structure`) at each point
+  std::vector<double> extras{};                    // the contact time or touch phase there (0 when none)
   std::vector<Codim2Point> codim2{};
   std::string ends[2]{};             // why each direction stopped
   CurveEndCause end_causes[2] = {CurveEndCause::point_limit, CurveEndCause::point_limit};
   // What it was continued from, so that it can be refined later (curve_crossings).
   Event start{};
+  // In a region map: the curve whose codimension-two point it started from (curves[parent].codim2[meeting]), or -1 when it
+  // started from an atlas's event.
+  int parent = -1;
+  std::size_t meeting = 0;
   Parameters params{};
   Window window{};
   EventCurveOptions options{};
