@@ -107,7 +107,7 @@ BOOST_AUTO_TEST_CASE(a_tiny_stribeck_velocity_drops_to_kinetic_friction_at_once)
     BOOST_TEST_MESSAGE("vs " << vs << ": |x - x_paper| = " << gap << ", " << o.time_ms << " ms");
     BOOST_TEST(gap < previous);  // converging to the paper's orbit
     BOOST_TEST(gap < 30.0 * vs);
-    BOOST_TEST(o.time_ms < 2000.0);
+    BOOST_TEST(o.solver.iterations < 30);  // work, not time (speed lives in bench/): Newton does not wander
     previous = gap;
   }
 }
