@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "stickslip/error.hpp"
+#include "stickslip/number_text.hpp"
 #include "stickslip/flight_map.hpp"
 #include "stickslip/force_criteria.hpp"
 #include "stickslip/stick_map.hpp"
@@ -18,13 +19,6 @@ namespace stickslip {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-
-std::string fmt(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
 
 // Dense output of one segment on the global grid φ = k Δφ.
 class Sampler {
@@ -133,7 +127,7 @@ void mark_degenerate(SteadyState& s) {
     if (s.points[k].duration > kDegenerateLength * period) continue;
     s.degenerate = true;
     s.degeneracy = "map " + std::to_string(k + 1) + " (P" + std::to_string(s.points[k].map) + ") has zero length (" +
-                   fmt(s.points[k].duration) + " in phase): the orbit lies on a bifurcation boundary, where " +
+                   number_text(s.points[k].duration) + " in phase): the orbit lies on a bifurcation boundary, where " +
                    (s.points[k].map == 0 ? "a stick vanishes or a flight grazes y = V" : "a flight vanishes");
     return;
   }
@@ -164,23 +158,23 @@ bool SimulateOptions::is_valid(std::string* why) const {
     return false;
   };
   if (!(std::isfinite(periods) && periods > 0.0 && periods <= 1e7))
-    return fail("periods = " + fmt(periods) + " must be in (0, 1e7]");
+    return fail("periods = " + number_text(periods) + " must be in (0, 1e7]");
   if (samples_per_period < 0 || samples_per_period > 100000)
     return fail("samples per period = " + std::to_string(samples_per_period) + " must be in [0, 100000]");
   if (samples_per_period > 0 && periods * samples_per_period > 5e7)
-    return fail("periods x samples per period = " + fmt(periods * samples_per_period) + " must be at most 5e7");
-  if (!(tolerance > 0.0 && tolerance < 1.0)) return fail("tolerance = " + fmt(tolerance) + " must be in (0, 1)");
+    return fail("periods x samples per period = " + number_text(periods * samples_per_period) + " must be at most 5e7");
+  if (!(tolerance > 0.0 && tolerance < 1.0)) return fail("tolerance = " + number_text(tolerance) + " must be in (0, 1)");
   if (max_word < 1 || max_word > 4096) return fail("max word = " + std::to_string(max_word) + " must be in [1, 4096]");
   if (max_switches < 1) return fail("max switches must be positive");
   if (!(min_quiet_periods >= 1.0 && min_quiet_periods <= 1e6))
-    return fail("the minimum quiet horizon = " + fmt(min_quiet_periods) + " periods must be in [1, 1e6]");
+    return fail("the minimum quiet horizon = " + number_text(min_quiet_periods) + " periods must be in [1, 1e6]");
   return true;
 }
 
 bool magnitudes_in_range(const Parameters& p, const State* s, std::string* why) {
   auto fail = [&](const std::string& what, double v) {
     if (why)
-      *why = what + " = " + fmt(v) + " is beyond " + fmt(kMaxMagnitude) +
+      *why = what + " = " + number_text(v) + " is beyond " + number_text(kMaxMagnitude) +
              " in magnitude, where the flows' squares and products overflow double precision";
     return false;
   };
@@ -191,7 +185,7 @@ bool magnitudes_in_range(const Parameters& p, const State* s, std::string* why) 
     if (x0 > kMaxMagnitude) return fail("the initial displacement x0", s->x);
     if (y0 > kMaxMagnitude) return fail("the initial velocity y0", s->y);
     if (std::abs(s->phase) > 1e9) {
-      if (why) *why = "the initial phase phase0 = " + fmt(s->phase) + " must be within ±1e9 (beyond, Ωt loses its precision)";
+      if (why) *why = "the initial phase phase0 = " + number_text(s->phase) + " must be within ±1e9 (beyond, Ωt loses its precision)";
       return false;
     }
   }
@@ -253,7 +247,7 @@ class Run {
       if (!(mode_ == 0 ? stick() : flight())) break;
       zero_steps_ = (phase_ == phase_before) ? zero_steps_ + 1 : 0;
       if (zero_steps_ > 16) {
-        stop(SimulationStop::chattering, "zero-length segments repeat at phase " + fmt(phase_) + " (chattering)");
+        stop(SimulationStop::chattering, "zero-length segments repeat at phase " + number_text(phase_) + " (chattering)");
         break;
       }
     }
@@ -279,7 +273,7 @@ class Run {
     last_call_ = now;
     const double done = (phase_ - initial_.phase) / (phase_end_ - initial_.phase);
     if (!stop_requested(o_.progress, std::clamp(done, 0.0, 1.0))) return false;
-    stop(SimulationStop::observer, "stopped on request after " + fmt((phase_ - initial_.phase) / kTwoPi) + " periods");
+    stop(SimulationStop::observer, "stopped on request after " + number_text((phase_ - initial_.phase) / kTwoPi) + " periods");
     return true;
   }
 
@@ -321,25 +315,25 @@ class Run {
       const Arrival a = f(x_, y_, phase_, std::min(remaining, piece), first && tangent_ && on_boundary);
       if (a.end == FlightEnd::leaves_domain) {
         stop(SimulationStop::flight_cannot_start, "a flight in domain " + std::to_string(mode_) + " could not start at x = " +
-                                                      fmt(x_) + ", phase = " + fmt(phase_) + " (the force points out of the domain)");
+                                                      number_text(x_) + ", phase = " + number_text(phase_) + " (the force points out of the domain)");
         return false;
       }
       if (a.end == FlightEnd::degenerate) {
-        stop(SimulationStop::undecided_tangency, "a degenerate tangency with y = V near phase " + fmt(phase_) + " could not be decided");
+        stop(SimulationStop::undecided_tangency, "a degenerate tangency with y = V near phase " + number_text(phase_) + " could not be decided");
         return false;
       }
       if (a.end == FlightEnd::escaped) {
         stop(SimulationStop::escaped, "the motion escapes to infinity in domain " + std::to_string(mode_) + " after phase " +
-                                          fmt(phase_) + ": the softening spring (cubic" + std::to_string(mode_) +
+                                          number_text(phase_) + ": the softening spring (cubic" + std::to_string(mode_) +
                                           " < 0) is past its barrier");
         return false;
       }
       if (a.end == FlightEnd::failed) {
-        stop(SimulationStop::flow_failed, "the numeric flow of domain " + std::to_string(mode_) + " could not go on after phase " + fmt(phase_));
+        stop(SimulationStop::flow_failed, "the numeric flow of domain " + std::to_string(mode_) + " could not go on after phase " + number_text(phase_));
         return false;
       }
       if (!std::isfinite(a.x) || !std::isfinite(a.y) || !std::isfinite(a.phase)) {
-        stop(SimulationStop::overflow, "the state overflowed double precision near phase " + fmt(phase_));
+        stop(SimulationStop::overflow, "the state overflowed double precision near phase " + number_text(phase_));
         return false;
       }
       sampler_.flight(f, x_, y_, phase_, a.phase, first);
@@ -371,7 +365,7 @@ class Run {
     switch (r_.stop) {
       case SimulationStop::stuck:
         r_.steady.kind = SteadyKind::stuck;
-        r_.steady.reason = "the mass sticks to the belt from phase " + fmt(r_.points.back().phase) + " on";
+        r_.steady.reason = "the mass sticks to the belt from phase " + number_text(r_.points.back().phase) + " on";
         return;
       case SimulationStop::chattering:
       case SimulationStop::flight_cannot_start:
@@ -410,17 +404,17 @@ class Run {
     double natural = 0.0;  // the slowest free oscillation's period, as a phase length
     for (int a = 1; a <= 2; ++a) natural = std::max(natural, kTwoPi * p_.omega / std::sqrt(p_.coefficients(a).c));
     const double needed = std::max({0.25 * span, kTwoPi * o_.min_quiet_periods, kQuietNaturalPeriods * natural});
-    const std::string off = r_.points.empty() ? "the motion has not reached y = V in " + fmt(quiet / kTwoPi) + " periods"
-                                              : "the motion has not reached y = V for the last " + fmt(quiet / kTwoPi) + " excitation periods";
+    const std::string off = r_.points.empty() ? "the motion has not reached y = V in " + number_text(quiet / kTwoPi) + " periods"
+                                              : "the motion has not reached y = V for the last " + number_text(quiet / kTwoPi) + " excitation periods";
     if (quiet >= needed) {
       r_.steady.kind = SteadyKind::no_contact;
       r_.steady.reason = off;
       return true;
     }
     r_.steady.kind = SteadyKind::unsettled;
-    r_.steady.reason = off + ", short of the " + fmt(needed / kTwoPi) + " periods off y = V that NM needs (the most of " +
-                       fmt(o_.min_quiet_periods) + " excitation periods, " + fmt(kQuietNaturalPeriods) +
-                       " free oscillations and a quarter of the run): simulate at least " + fmt(4.0 * needed / kTwoPi) + " periods";
+    r_.steady.reason = off + ", short of the " + number_text(needed / kTwoPi) + " periods off y = V that NM needs (the most of " +
+                       number_text(o_.min_quiet_periods) + " excitation periods, " + number_text(kQuietNaturalPeriods) +
+                       " free oscillations and a quarter of the run): simulate at least " + number_text(4.0 * needed / kTwoPi) + " periods";
     if (r_.stop != SimulationStop::end_of_time) r_.steady.reason += " (" + r_.message + ")";
     return true;
   }
@@ -452,14 +446,14 @@ SimulationResult simulate(const Parameters& p, const State& initial, const Simul
   std::string why;
   if (!options.is_valid(&why)) throw InputError("simulate: " + why);
   if (!std::isfinite(initial.x) || !std::isfinite(initial.y) || !std::isfinite(initial.phase))
-    throw InputError("simulate: the initial state (x0, y0, phase0) = (" + fmt(initial.x) + ", " + fmt(initial.y) +
-                     ", " + fmt(initial.phase) + ") must be finite");
+    throw InputError("simulate: the initial state (x0, y0, phase0) = (" + number_text(initial.x) + ", " + number_text(initial.y) +
+                     ", " + number_text(initial.phase) + ") must be finite");
   if (!magnitudes_in_range(p, &initial, &why)) throw InputError("simulate: " + why);
   const double steps = options.periods * steps_per_period(p);
   if (steps > kMaxSimulationSteps)
-    throw InputError("simulate: " + fmt(options.periods) + " periods at omega = " + fmt(p.omega) + " span " +
-                     fmt(kTwoPi * options.periods / p.omega) + " time units, " + fmt(steps) + " steps of the fastest time scale; at most " +
-                     fmt(kMaxSimulationSteps) + " are allowed (fewer periods or a larger omega)");
+    throw InputError("simulate: " + number_text(options.periods) + " periods at omega = " + number_text(p.omega) + " span " +
+                     number_text(kTwoPi * options.periods / p.omega) + " time units, " + number_text(steps) + " steps of the fastest time scale; at most " +
+                     number_text(kMaxSimulationSteps) + " are allowed (fewer periods or a larger omega)");
   return Run(p, initial, options).go();
 }
 
@@ -554,7 +548,7 @@ SteadyState detect_steady_state(const std::vector<SwitchingPoint>& pts, const Si
     best.reason = "no repeating sequence of switching points within the simulated time";
   } else {
     best.reason = "the switching points have not settled within the simulated time (closest repetition: " +
-                  std::to_string(best.maps.size()) + " maps, closure " + fmt(best.closure) + ")";
+                  std::to_string(best.maps.size()) + " maps, closure " + number_text(best.closure) + ")";
     best.maps.clear();
     best.points.clear();
   }

@@ -6,6 +6,7 @@
 
 #include "stickslip/arclength.hpp"
 #include "stickslip/error.hpp"
+#include "stickslip/number_text.hpp"
 #include "stickslip/newton.hpp"
 #include "stickslip/sliding.hpp"
 
@@ -14,12 +15,6 @@ namespace stickslip {
 namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
 }  // namespace
 
 const char* no_contact_status_name(NoContactStatus s) {
@@ -115,8 +110,8 @@ NoContactOrbit describe_no_contact(const NoContactSystem& sys, const Eigen::Vect
   o.displacement_amplitude = 0.5 * (hi[0] - lo[0]);
   o.status = o.closest.g > 0.0 ? NoContactStatus::found : NoContactStatus::touches;
   if (!o.ok())
-    o.reason = "the orbit of domain " + std::to_string(o.domain) + "'s flow reaches y = V (closest approach " + num(o.closest.g) +
-               " at t = " + num(o.closest.t) + "): it is no NM orbit";
+    o.reason = "the orbit of domain " + std::to_string(o.domain) + "'s flow reaches y = V (closest approach " + number_text(o.closest.g) +
+               " at t = " + number_text(o.closest.t) + "): it is no NM orbit";
   return o;
 }
 
@@ -133,7 +128,7 @@ std::optional<Eigen::Vector2d> default_seed(const NoContactSystem& sys, std::str
     const SteadySliding e = steady_sliding(p);
     const double mu = -0.5 * e.damping;
     if (!(e.stiffness > 0.0) || !(mu * e.lyapunov < 0.0)) {
-      why = "no seed: the Hopf normal form of steady sliding gives no cycle here (mu = " + num(mu) + ", l1 = " + num(e.lyapunov) +
+      why = "no seed: the Hopf normal form of steady sliding gives no cycle here (mu = " + number_text(mu) + ", l1 = " + number_text(e.lyapunov) +
             "); give a guess (x0, T)";
       return std::nullopt;
     }

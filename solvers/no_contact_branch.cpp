@@ -6,6 +6,7 @@
 
 #include "stickslip/arclength.hpp"
 #include "stickslip/error.hpp"
+#include "stickslip/number_text.hpp"
 #include "stickslip/no_contact.hpp"
 #include "stickslip/sliding_branch.hpp"
 
@@ -85,21 +86,14 @@ class NoContactTrace {
       // Newton's system turns singular as the cycle shrinks onto the equilibrium.
       e.kind = NoContactEndKind::hopf;
       e.beyond = "sliding";
-      e.detail = "the cycle shrinks onto steady sliding (amplitude " + text(pts_.back().orbit.amplitude) +
+      e.detail = "the cycle shrinks onto steady sliding (amplitude " + number_text(pts_.back().orbit.amplitude) +
                  "); the Hopf point itself is located on the sliding branch";
     }
     return e;
   }
 
  private:
-  static std::string text(double v) {
-    std::ostringstream os;
-    os.precision(10);
-    os << v;
-    return os.str();
-  }
-
-  Control on_step(const ArcStep& st) {
+    Control on_step(const ArcStep& st) {
     const double lam = c_.lambda(st.zeta);
     const bool below = o_.lower_bound && lam < *o_.lower_bound, above = o_.upper_bound && lam > *o_.upper_bound;
     if (c_.system().autonomous() && hopf_side(st.zeta) != hopf_side(prev_)) {
@@ -209,7 +203,7 @@ class NoContactTrace {
     end_.bracket = std::abs(lam_r - lam_l);
     end_.z = orbit.z;
     end_.beyond = orbit.domain == 2 ? "20" : "10";
-    end_.detail = "the orbit touches y = V at x = " + text(orbit.closest.x) + " (closest approach " + text(orbit.closest.g) + ")";
+    end_.detail = "the orbit touches y = V at x = " + number_text(orbit.closest.x) + " (closest approach " + number_text(orbit.closest.g) + ")";
   }
 
   // The orbit at parameter value λ by Newton from z (nullopt when it does not converge).

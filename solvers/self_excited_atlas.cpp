@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "stickslip/error.hpp"
+#include "stickslip/number_text.hpp"
 #include "stickslip/flight_map.hpp"
 #include "stickslip/simulator.hpp"
 #include "stickslip/solve.hpp"
@@ -11,13 +12,6 @@
 namespace stickslip {
 
 namespace {
-
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(12);
-  os << v;
-  return os.str();
-}
 
 Parameters at(const Parameters& p, Param which, double v) {
   Parameters q = p;
@@ -76,7 +70,7 @@ class SelfExcitedMapper {
         if (end.kind == NoContactEndKind::grazing) stick_slip_beyond_grazing(br, end);
       return;
     }
-    a_.notes.push_back("no NM cycle found next to the Hopf point at " + std::string(param_name(o_.param)) + " = " + num(e.value) +
+    a_.notes.push_back("no NM cycle found next to the Hopf point at " + std::string(param_name(o_.param)) + " = " + number_text(e.value, 12) +
                        " (the normal form's seed did not converge on either side)");
   }
 
@@ -92,10 +86,10 @@ class SelfExcitedMapper {
       so.guess = Eigen::Vector2d(last.closest.x, 0.0);
       so.use_search = false;
       const Orbit o = solve(s, at(p_, o_.param, v), so);
-      if (o.ok() && add_branch(s, o, v, "beyond the grazing of NM at " + std::string(param_name(o_.param)) + " = " + num(end.value)))
+      if (o.ok() && add_branch(s, o, v, "beyond the grazing of NM at " + std::string(param_name(o_.param)) + " = " + number_text(end.value, 12)))
         return;
     }
-    a_.notes.push_back("no stick-slip orbit " + s.str() + " found next to the grazing of NM at " + num(end.value));
+    a_.notes.push_back("no stick-slip orbit " + s.str() + " found next to the grazing of NM at " + number_text(end.value, 12));
   }
 
   // A stable stick-slip orbit the simulation settles on at v.
@@ -107,13 +101,13 @@ class SelfExcitedMapper {
     SimulateOptions so;
     const SimulationResult r = simulate(q, State{0.0, q.V, 0.0}, so);
     if (r.steady.kind != SteadyKind::periodic) {
-      a_.notes.push_back("at " + std::string(param_name(o_.param)) + " = " + num(v) + " the simulation from rest settles on no stick-slip orbit (" +
+      a_.notes.push_back("at " + std::string(param_name(o_.param)) + " = " + number_text(v, 12) + " the simulation from rest settles on no stick-slip orbit (" +
                          (r.steady.kind == SteadyKind::no_contact ? "it stays off y = V" : r.steady.reason) + ")");
       return;
     }
     const Structure s = Structure::from_maps(r.steady.maps, r.steady.periods);
     const Orbit o = solve(s, q);
-    if (o.ok()) add_branch(s, o, v, "simulation at " + std::string(param_name(o_.param)) + " = " + num(v));
+    if (o.ok()) add_branch(s, o, v, "simulation at " + std::string(param_name(o_.param)) + " = " + number_text(v, 12));
   }
 
   bool add_branch(const Structure& s, const Orbit& o, double v, const std::string& origin) {
@@ -173,7 +167,7 @@ bool SelfExcitedOptions::is_valid(std::string* why) const {
 SelfExcitedAtlas map_self_excited(const Parameters& p, const SelfExcitedOptions& o) {
   std::string why;
   if (!o.is_valid(&why)) throw InputError(why);
-  if (p.A0 != 0.0) throw InputError("atlas: the self-excited diagram needs an unforced scene (A0 = 0), not A0 = " + num(p.A0));
+  if (p.A0 != 0.0) throw InputError("atlas: the self-excited diagram needs an unforced scene (A0 = 0), not A0 = " + number_text(p.A0, 12));
   if (auto nothing = nothing_self_excites(p)) throw InputError(*nothing);
   return SelfExcitedMapper(p, o).run();
 }
