@@ -102,10 +102,7 @@ NoContactOrbit describe_no_contact(const NoContactSystem& sys, const Eigen::Vect
   o.closest = sys.closest_approach(z);
   // Half the velocity range: sampled (it is only reported, never decided on).
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
-  for (int i = 0; i < 64; ++i) {
-    const Eigen::Vector2d q = sys.state_at(z, o.period * i / 64.0);
-    lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
-  }
+  for (const Eigen::Vector2d& q : sys.samples(z, 64)) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
   o.amplitude = 0.5 * (hi[1] - lo[1]);
   o.displacement_amplitude = 0.5 * (hi[0] - lo[0]);
   o.status = o.closest.g > 0.0 ? NoContactStatus::found : NoContactStatus::touches;

@@ -93,17 +93,33 @@ Eigen::Vector2d NoContactSystem::state_at(const Eigen::Vector2d& z, double t) co
   return {e.x, e.y};
 }
 
-ClosestApproach NoContactSystem::closest_approach(const Eigen::Vector2d& z, int samples) const {
+std::vector<Eigen::Vector2d> NoContactSystem::samples(const Eigen::Vector2d& z, int count) const {
+  const double T = period(z);
+  const Eigen::Vector2d s = start(z);
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(static_cast<std::size_t>(count));
+  if (flows_.numeric(alpha_)) {
+    std::vector<double> times;
+    for (int i = 0; i < count; ++i) times.push_back(T * i / count);
+    for (const SlipState& q : flows_.numeric_flow(alpha_).states_at(s[0], s[1] - p_.V, 0.0, times)) out.emplace_back(q.x, p_.V + q.w);
+    return out;
+  }
+  for (int i = 0; i < count; ++i) out.push_back(state_at(z, T * i / count));
+  return out;
+}
+
+ClosestApproach NoContactSystem::closest_approach(const Eigen::Vector2d& z, int count) const {
   const double T = period(z), sigma = alpha_ == 1 ? 1.0 : -1.0;
   auto G = [&](double t) { return sigma * (state_at(z, t)[1] - p_.V); };
   int best = 0;
   double gbest = INFINITY;
-  for (int i = 0; i < samples; ++i) {
-    const double g = G(T * i / samples);
+  const std::vector<Eigen::Vector2d> q = samples(z, count);
+  for (int i = 0; i < count; ++i) {
+    const double g = sigma * (q[static_cast<std::size_t>(i)][1] - p_.V);
     if (g < gbest) gbest = g, best = i;
   }
   // The sampled minimum's neighbours bracket the true one (the orbit is periodic: wrap around).
-  const double lo = T * (best - 1) / samples, hi = T * (best + 1) / samples;
+  const double lo = T * (best - 1) / count, hi = T * (best + 1) / count;
   auto wrapped = [&](double t) { return G(t < 0.0 ? t + T : t); };
   const auto m = boost::math::tools::brent_find_minima(wrapped, lo, hi, 52);
   ClosestApproach c;

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <vector>
 
 #include "stickslip/domain_flow.hpp"
 #include "stickslip/parameters.hpp"
@@ -45,8 +46,11 @@ class NoContactSystem {
   Eigen::Matrix2d monodromy(const Eigen::Vector2d& z) const;
   // The state at time t from the section (t in [0, period]).
   Eigen::Vector2d state_at(const Eigen::Vector2d& z, double t) const;
+  // The states at `count` evenly spaced times over one period, from t = 0 (one integration of a
+  // numeric flow, on its dense output).
+  std::vector<Eigen::Vector2d> samples(const Eigen::Vector2d& z, int count) const;
   // Over one period, sampled at `samples` points and refined by Brent's method near the smallest.
-  ClosestApproach closest_approach(const Eigen::Vector2d& z, int samples = 64) const;
+  ClosestApproach closest_approach(const Eigen::Vector2d& z, int count = 64) const;
 
  private:
   template <class T>
