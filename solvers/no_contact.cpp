@@ -84,16 +84,8 @@ NoContactOrbit describe_no_contact(const NoContactSystem& sys, const Eigen::Vect
   if (sys.autonomous()) {
     // The flow direction's multiplier is 1; the other is det M / 1 (Liouville), decided alone.
     const auto& l = o.stability.eigenvalues;
-    const int trivial = std::abs(l[0] - 1.0) < std::abs(l[1] - 1.0) ? 0 : 1;
-    const double tr = l[trivial].real(), mu = M.determinant() / tr;
-    o.stability.eigenvalues = {std::complex<double>(mu), std::complex<double>(tr)};
-    o.stability.count = 1;
-    o.stability.trivial = tr;
-    o.stability.spectral_radius = std::abs(mu);
-    o.stability.stable = std::abs(mu) < 1.0;
-    o.stability.saddle_node = 1.0 - mu;
-    o.stability.period_doubling = 1.0 + mu;
-    o.stability.neimark_sacker = 1.0;
+    const double trivial = (std::abs(l[0] - 1.0) < std::abs(l[1] - 1.0) ? l[0] : l[1]).real();
+    o.stability = one_multiplier_stability(M, M.determinant() / trivial, trivial);
   }
   bool on_circle = true;
   for (int i = 0; i < o.stability.count; ++i) on_circle = on_circle && std::abs(std::abs(o.stability.eigenvalues[i]) - 1.0) < 1e-9;

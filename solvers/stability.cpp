@@ -4,23 +4,24 @@
 
 namespace stickslip {
 
+Stability one_multiplier_stability(const Eigen::Matrix2d& M, double mu, double trivial) {
+  Stability s;
+  s.DP = M;
+  s.eigenvalues = {std::complex<double>(mu), std::complex<double>(trivial)};
+  s.count = 1;
+  s.trivial = trivial;
+  s.spectral_radius = std::abs(mu);
+  s.stable = s.spectral_radius < 1.0;
+  s.saddle_node = 1.0 - mu;
+  s.period_doubling = 1.0 + mu;
+  s.neimark_sacker = 1.0;
+  return s;
+}
+
 Stability stability_of(const Eigen::Matrix2d& DP, bool autonomous) {
+  if (autonomous) return one_multiplier_stability(DP, DP(0, 0), DP(1, 1));  // a 1D return map of x
   Stability s;
   s.DP = DP;
-  if (autonomous) {
-    // One deciding multiplier μ (a 1D return map): its test functions are 1 - μ and 1 + μ; there
-    // is no complex pair.
-    const double mu = DP(0, 0);
-    s.eigenvalues = {std::complex<double>(mu), std::complex<double>(DP(1, 1))};
-    s.count = 1;
-    s.trivial = DP(1, 1);
-    s.spectral_radius = std::abs(mu);
-    s.stable = s.spectral_radius < 1.0;
-    s.saddle_node = 1.0 - mu;
-    s.period_doubling = 1.0 + mu;
-    s.neimark_sacker = 1.0;
-    return s;
-  }
   const double tr = DP.trace(), det = DP.determinant();
   const double disc = 0.25 * tr * tr - det;
   if (disc >= 0.0) {

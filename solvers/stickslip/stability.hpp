@@ -37,4 +37,8 @@ Stability stability(const EquationSystem& sys, const Eigen::VectorXd& u);
 // `autonomous`, DP's second eigenvalue is the trivial one.
 Stability stability_of(const Eigen::Matrix2d& DP, bool autonomous = false);
 
+// An autonomous orbit's stability from its one deciding multiplier μ and its computed trivial
+// one (its test functions 1 - μ and 1 + μ; no complex pair). M is the matrix they came from.
+Stability one_multiplier_stability(const Eigen::Matrix2d& M, double mu, double trivial);
+
 }  // namespace stickslip
