@@ -13,6 +13,18 @@ std::string paper_word(const std::vector<int>& maps) {
   for (auto it = maps.rbegin(); it != maps.rend(); ++it) w += static_cast<char>('0' + *it);
   return w;
 }
+// The shortest p with maps[i] == maps[i + p] cyclically and p | n (Knuth-Morris-Pratt border).
+std::size_t primitive_period(const std::vector<int>& maps) {
+  const std::size_t n = maps.size();
+  std::vector<std::size_t> border(n + 1, 0);
+  for (std::size_t i = 1, b = 0; i < n; ++i) {
+    while (b > 0 && maps[i] != maps[b]) b = border[b];
+    if (maps[i] == maps[b]) ++b;
+    border[i + 1] = b;
+  }
+  const std::size_t p = n - border[n];
+  return n % p == 0 ? p : n;
+}
 }  // namespace
 
 void Structure::check_junctions(const std::vector<int>& maps, const std::string& text) {
@@ -64,19 +76,30 @@ std::string Structure::str() const { return maps_.empty() ? std::string() : comp
 
 std::string Structure::describe() const { return str() + ", N = " + std::to_string(periods_); }
 
+// Booth's least-rotation algorithm (linear; the brute-force comparison of all rotations is
+// quadratic, 2 s for a 4040-map word), reduced modulo the word's primitive period so that the
+// offset is the smallest of the equal least rotations.
 std::size_t Structure::canonical_offset() const {
   const std::size_t n = maps_.size();
-  std::size_t best = 0;
-  for (std::size_t r = 1; r < n; ++r) {
-    for (std::size_t k = 0; k < n; ++k) {
-      const int a = rank(maps_[(r + k) % n]), b = rank(maps_[(best + k) % n]);
-      if (a != b) {
-        if (a < b) best = r;
-        break;
-      }
+  if (n < 2) return 0;
+  const auto at = [&](std::size_t i) { return rank(maps_[i % n]); };
+  std::vector<long> fail(2 * n, -1);
+  std::size_t k = 0;
+  for (std::size_t j = 1; j < 2 * n; ++j) {
+    const int sj = at(j);
+    long i = fail[j - k - 1];
+    while (i != -1 && sj != at(k + i + 1)) {
+      if (sj < at(k + i + 1)) k = j - i - 1;
+      i = fail[i];
+    }
+    if (sj != at(k + i + 1)) {  // here i == -1
+      if (sj < at(k)) k = j;
+      fail[j - k] = -1;
+    } else {
+      fail[j - k] = i + 1;
     }
   }
-  return best;
+  return k % primitive_period(maps_);
 }
 
 Structure Structure::rotated(std::size_t offset) const {

@@ -3,6 +3,8 @@
 #define BOOST_TEST_MODULE grammar
 #include <boost/test/unit_test.hpp>
 
+#include <random>
+
 #include "stickslip/structure.hpp"
 
 using namespace stickslip;
@@ -91,6 +93,46 @@ BOOST_AUTO_TEST_CASE(rotations_and_equality) {
   const Structure k = s.canonical();
   for (std::size_t j = 0; j < s.size(); ++j) BOOST_TEST(k.maps()[j] == s.maps()[(j + s.canonical_offset()) % s.size()]);
   BOOST_TEST(Structure::parse("2(01)^2", 1).describe() == "2(01)^2, N = 1");
+}
+
+// The linear-time canonical offset against the definition: the smallest offset whose rotation is
+// least in the order P1 < P0 < P2, found by comparing every rotation.
+BOOST_AUTO_TEST_CASE(canonical_offset_is_the_smallest_least_rotation) {
+  const auto rank = [](int m) { return m == 1 ? 0 : (m == 0 ? 1 : 2); };
+  const auto brute = [&](const std::vector<int>& w) {
+    const std::size_t n = w.size();
+    std::size_t best = 0;
+    for (std::size_t r = 1; r < n; ++r)
+      for (std::size_t k = 0; k < n; ++k) {
+        const int a = rank(w[(r + k) % n]), b = rank(w[(best + k) % n]);
+        if (a != b) {
+          if (a < b) best = r;
+          break;
+        }
+      }
+    return best;
+  };
+  std::mt19937 rng(7);
+  int checked = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const std::size_t n = 1 + rng() % 12;
+    std::vector<int> w(n);
+    for (int& m : w) m = static_cast<int>(rng() % 3);
+    if (trial % 3 == 0) {  // powers of short words, where many rotations are equal
+      const std::size_t p = 1 + rng() % 3;
+      for (std::size_t k = p; k < n; ++k) w[k] = w[k % p];
+    }
+    try {
+      const Structure s = Structure::from_maps(w);
+      BOOST_TEST(s.canonical_offset() == brute(w), "word of " << n << " maps, trial " << trial);
+      ++checked;
+    } catch (const InputError&) {  // sticks in a row: not a structure
+    }
+  }
+  BOOST_TEST(checked > 1000);
+  // The 4040-map power that took the quadratic search 2 s under the fuzzer's sanitizers.
+  BOOST_TEST(Structure::parse("2^4040").canonical_offset() == 0u);
+  BOOST_TEST(Structure::parse("(02)^2020").canonical_offset() == 1u);  // maps 2,0,2,0,...: the least rotation starts at a P0
 }
 
 BOOST_AUTO_TEST_CASE(junctions_no_orbit_can_have_are_rejected) {
