@@ -76,4 +76,5 @@ PYBIND11_MODULE(_stickslip, m) {
   sp::bind_solve(m);
   sp::bind_continuation(m);
   sp::bind_atlas(m);
+  sp::bind_regions(m);
 }

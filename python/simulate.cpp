@@ -2,6 +2,8 @@
 // brute-force sweep of steady states over a parameter range.
 #include <pybind11/stl.h>
 
+#include <chrono>
+
 #include "bindings.hpp"
 #include "observer.hpp"
 #include "output.hpp"
@@ -52,6 +54,44 @@ void bind_steady(py::module_& m) {
       .def("__repr__", [](const SteadyState& s) { return "SteadyState(" + cli::steady_label(s) + ")"; });
 }
 
+// A simulation with what it was run from, so that to_dict() can write the program's document.
+struct Simulation : SimulationResult {
+  Parameters params;
+  State initial;
+  double requested_periods = 0.0;
+  double time_ms = 0.0;
+};
+
+// The document of `stickslip simulate --json` without its provenance: the same fields as
+// cli/simulate_command.cpp writes (python/tests/test_simulate.py compares the two), the steady
+// state's points from the canonical rotation's first map on.
+nlohmann::json simulation_json(const Simulation& r) {
+  const bool periodic = r.steady.kind == SteadyKind::periodic;
+  nlohmann::json j;
+  j["structure"] = periodic ? nlohmann::json(Structure::from_maps(r.steady.maps, r.steady.periods).str()) : nlohmann::json(nullptr);
+  j["periods"] = periodic ? nlohmann::json(r.steady.periods) : nlohmann::json(nullptr);
+  j["parameters"] = cli::to_json(r.params);
+  j["flows"] = flows_json(r.params);
+  j["points"] = nlohmann::json::array();
+  if (periodic) {
+    const std::size_t k = Structure::from_maps(r.steady.maps, r.steady.periods).canonical_offset(), n = r.steady.points.size();
+    for (std::size_t i = 0; i < n; ++i) j["points"].push_back(cli::to_json(r.steady.points[(i + k) % n], true));
+  }
+  j["steady"] = cli::steady_kind_name(r.steady.kind);
+  if (!periodic) j["reason"] = r.steady.reason;
+  j["closure"] = periodic ? nlohmann::json(r.steady.closure) : nlohmann::json(nullptr);
+  j["degenerate"] = r.steady.degenerate;
+  if (r.steady.degenerate) j["degeneracy"] = r.steady.degeneracy;
+  j["initial"] = {{"x0", r.initial.x}, {"y0", r.initial.y}, {"phase0", r.initial.phase}};
+  j["simulated_periods"] = r.simulated_periods;
+  j["requested_periods"] = r.requested_periods;
+  j["stop"] = simulation_stop_name(r.stop);
+  j["stop_detail"] = r.message;
+  j["maps_applied"] = r.points.size();
+  j["time_ms"] = r.time_ms;
+  return j;
+}
+
 void bind_simulation_result(py::module_& m) {
   py::enum_<SimulationStop> stop(m, "SimulationStop", "Why a simulation ended.");
   stop.value("end_of_time", SimulationStop::end_of_time)
@@ -65,11 +105,11 @@ void bind_simulation_result(py::module_& m) {
       .value("escaped", SimulationStop::escaped)
       .value("flow_failed", SimulationStop::flow_failed)
       .value("observer", SimulationStop::observer);
-  py::class_<SimulationResult>(m, "SimulationResult", "What simulate() saw.")
-      .def_property_readonly("points", [](const SimulationResult& r) { return records(r.points); },
+  py::class_<Simulation>(m, "SimulationResult", "What simulate() saw, and what it was run from (params, initial).")
+      .def_property_readonly("points", [](const Simulation& r) { return records(r.points); },
                              "every switching point in order (structured array: map, x, phase, F1, F2, duration; "
                              "phase is omega t, not reduced)")
-      .def_property_readonly("samples", [](const SimulationResult& r) { return records(r.samples); },
+      .def_property_readonly("samples", [](const Simulation& r) { return records(r.samples); },
                              "dense output (structured array: t, x, y, F1, F2, map); empty unless samples_per_period > 0")
       .def_readonly("steady", &SimulationResult::steady)
       .def_readonly("final_state", &SimulationResult::final_state)
@@ -77,7 +117,12 @@ void bind_simulation_result(py::module_& m) {
       .def_readonly("stop", &SimulationResult::stop)
       .def_readonly("message", &SimulationResult::message)
       .def_readonly("simulated_periods", &SimulationResult::simulated_periods)
-      .def("__repr__", [](const SimulationResult& r) {
+      .def_readonly("params", &Simulation::params)
+      .def_readonly("initial", &Simulation::initial, "the State it started from")
+      .def_readonly("time_ms", &Simulation::time_ms, "wall-clock time of the run")
+      .def("to_dict", [](const Simulation& r) { return json_to_python(simulation_json(r).dump()); },
+           "The JSON of `stickslip simulate --json` (without its provenance).")
+      .def("__repr__", [](const Simulation& r) {
         return "SimulationResult(" + cli::steady_label(r.steady) + ", " + std::to_string(r.points.size()) +
                " switching points, stop=" + simulation_stop_name(r.stop) + ")";
       });
@@ -134,8 +179,15 @@ void bind_simulate(py::module_& m) {
   bind_simulation_result(m);
   m.def("simulate", [](const Parameters& p, const std::optional<State>& initial, const SimulateOptions& o,
                        const py::object& progress) {
-    const State start = initial.value_or(State{0.0, p.V, 0.0});
-    return run_watched(o, progress, [&](const SimulateOptions& options) { return simulate(p, start, options); });
+    Simulation r;
+    r.params = p;
+    r.initial = initial.value_or(State{0.0, p.V, 0.0});
+    r.requested_periods = o.periods;
+    const auto t0 = std::chrono::steady_clock::now();
+    static_cast<SimulationResult&>(r) =
+        run_watched(o, progress, [&](const SimulateOptions& options) { return simulate(p, r.initial, options); });
+    r.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return r;
   }, py::arg("params"), py::arg("initial") = py::none(), py::arg("options") = SimulateOptions{},
         py::arg("progress") = py::none(),
         "The event-driven exact simulation from `initial` (default x = 0, y = V, phase = 0): every switching point "

@@ -4,7 +4,10 @@ PYTHONPATH (python/CMakeLists.txt)."""
 
 import json
 import os
+import signal
 import subprocess
+import threading
+import time
 
 import pytest
 
@@ -29,6 +32,14 @@ def run_cli(*args):
     return Run(p.returncode, p.stdout, p.stderr)
 
 
+def same_as_program(error, *args):
+    """The program, run with args, refuses them (exit status 2) with the error's message as its one line."""
+    cli = run_cli(*args)
+    assert cli.status == 2, cli.err
+    assert cli.err.count("\n") == 1
+    assert cli.err.strip() == "stickslip: " + str(error)
+
+
 def without_times(d):
     """A JSON document without its wall-clock fields (time_ms, and the reports that quote them) and
     the CLI's provenance (its command line and build: a library result has no command line)."""
@@ -41,3 +52,41 @@ def without_times(d):
 
 def example(*parts):
     return os.path.join(EXAMPLES, *parts)
+
+
+def _schedstat(tid):
+    """(seconds on a CPU, seconds runnable but waiting for one) of thread tid, or None (no schedstats)."""
+    try:
+        with open(f"/proc/self/task/{tid}/schedstat") as f:
+            run, wait = f.read().split()[:2]
+        return int(run) / 1e9, int(wait) / 1e9
+    except (OSError, ValueError):
+        return None
+
+
+def ctrl_c_answer_time(run, after=0.3):
+    """Sends SIGINT to the process `after` seconds into run() and checks that run() raises
+    KeyboardInterrupt. Returns (wall, waiting): the seconds from the signal to the exception, and
+    how many of them the calling thread spent runnable but without a CPU (the kernel's run delay,
+    /proc/self/task/<tid>/schedstat; 0 where the kernel keeps none). wall - waiting is the time the
+    run had to notice Ctrl-C: descheduling on a loaded machine is not the run's delay, but a run
+    that computes on, or blocks, is."""
+    main = threading.main_thread().native_id
+    sent = {}
+
+    def send():
+        sent["stat"], sent["wall"] = _schedstat(main), time.monotonic()
+        os.kill(os.getpid(), signal.SIGINT)
+
+    timer = threading.Timer(after, send)
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            run()
+        wall = time.monotonic() - sent["wall"]
+        stat = _schedstat(main)
+    finally:
+        timer.cancel()
+        timer.join()
+    waiting = stat[1] - sent["stat"][1] if stat and sent["stat"] else 0.0
+    return wall, waiting

@@ -6,14 +6,7 @@ import os
 import pytest
 
 import stickslip as ss
-from conftest import run_cli
-
-
-def same_as_program(error, *args):
-    cli = run_cli(*args)
-    assert cli.status == 2, cli.err
-    assert cli.err.count("\n") == 1
-    assert cli.err.strip() == "stickslip: " + str(error)
+from conftest import same_as_program
 
 
 def test_invalid_parameter():

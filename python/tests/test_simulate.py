@@ -1,8 +1,6 @@
 """simulate and sweep: the Python run equals the program's, the arrays have their documented
 shapes, the GIL is released during a run, and Ctrl-C stops one within a second."""
 
-import os
-import signal
 import threading
 import time
 
@@ -10,7 +8,7 @@ import numpy as np
 import pytest
 
 import stickslip as ss
-from conftest import run_cli
+from conftest import ctrl_c_answer_time, run_cli, without_times
 
 
 def test_steady_state_equals_the_programs_json_to_the_last_bit():
@@ -26,6 +24,19 @@ def test_steady_state_equals_the_programs_json_to_the_last_bit():
     assert [q["map"] for q in j["points"]] == list(ours["map"])
     assert [q["x"] for q in j["points"]] == list(ours["x"])  # exact: the same doubles
     assert [q["F1"] for q in j["points"]] == list(ours["F1"])
+
+
+@pytest.mark.parametrize("args", [("--omega", "1.35"), ("--omega", "3", "--x0", "0.5", "--phase0", "1", "--periods", "50"),
+                                  ("--V", "0", "--A0", "1", "--periods", "20")])
+def test_to_dict_is_the_programs_json(args):
+    cli = run_cli("simulate", *args, "--json")
+    assert cli.status == 0, cli.err
+    keys = dict(zip(args[::2], map(float, args[1::2])))
+    p = ss.Parameters(**{k[2:]: v for k, v in keys.items() if k[2:] in ("omega", "V", "A0")})
+    initial = ss.State(keys.get("--x0", 0.0), p.V, keys.get("--phase0", 0.0))
+    sim = ss.simulate(p, initial, ss.SimulateOptions(periods=keys.get("--periods", 400)))
+    assert without_times(sim.to_dict()) == without_times(cli.json())  # to the last bit
+    assert sim.to_dict()["steady"] == ("stuck" if "--V" in keys else "periodic")
 
 
 def test_arrays_have_the_documented_shapes_and_dtypes():
@@ -78,13 +89,10 @@ def test_the_gil_is_released_during_a_run():
 
 def test_ctrl_c_stops_a_long_run_within_a_second():
     p = ss.Parameters(omega=0.001)  # about 30 ms a period: 2000 periods is a minute
-    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
-    start = time.monotonic()
-    timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        ss.simulate(p, options=ss.SimulateOptions(periods=2000))
-    assert time.monotonic() - start < 1.3
-    timer.join()
+    wall, waiting = ctrl_c_answer_time(lambda: ss.simulate(p, options=ss.SimulateOptions(periods=2000)))
+    # The bar is on the time the run could have used to notice: the wall time from the signal to
+    # the exception less the time the kernel kept the thread waiting for a CPU (conftest.py).
+    assert wall - waiting < 1.0, f"{wall:.3f} s from SIGINT to KeyboardInterrupt, {waiting:.3f} s of it waiting for a CPU"
 
 
 def test_sweep_samples_and_its_json():

@@ -1,0 +1,297 @@
+// map_regions (regions): the event curves in two parameters and the labelled region map (the
+// paper's Figs. 15 and 16); the curves' points, the codimension-two points and a grid of labels
+// as numpy arrays.
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <map>
+
+#include "bindings.hpp"
+#include "observer.hpp"
+#include "output.hpp"
+#include "stickslip/provenance.hpp"
+#include "stickslip/regions.hpp"
+#include "stickslip/scene.hpp"
+
+namespace stickslip::python {
+
+namespace {
+
+// The document of `stickslip regions --json` without its provenance: the same fields, built from
+// the same RegionMap, as cli/regions_command.cpp's regions_json (python/tests/test_regions.py
+// compares the two; the function is private to the command, outside this module's reach).
+nlohmann::json regions_json(const RegionMap& m) {
+  nlohmann::json j;
+  j["x"] = std::string(param_name(m.window.x));
+  j["y"] = std::string(param_name(m.window.y));
+  j["window"] = {{"x", {m.window.x0, m.window.x1}}, {"y", {m.window.y0, m.window.y1}}};
+  j["curves"] = nlohmann::json::array();
+  for (const EventCurve& c : m.curves) {
+    nlohmann::json pts = nlohmann::json::array();
+    for (const auto& p : c.points) pts.push_back({p[0], p[1]});
+    j["curves"].push_back({{"event", std::string(event_kind_name(c.kind))},
+                           {"detail", c.detail},
+                           {"between", {c.structure.str(), c.beyond ? c.beyond->str() : "NM"}},
+                           {"points", pts},
+                           {"ends", {c.ends[0], c.ends[1]}}});
+  }
+  j["regions"] = nlohmann::json::array();
+  for (const RegionLabel& l : m.labels) j["regions"].push_back({{"structure", l.structure}, {"label_at", {l.x, l.y}}});
+  j["codim2"] = nlohmann::json::array();
+  for (const EventCurve& c : m.curves)
+    for (const Codim2Point& p : c.codim2)
+      j["codim2"].push_back({{"at", {p.x, p.y}},
+                             {"events", {std::string(event_kind_name(p.first)), std::string(event_kind_name(p.second))}},
+                             {"detail", p.detail}});
+  if (m.check) {
+    nlohmann::json d = nlohmann::json::array();
+    for (const auto& x : m.check->disagreements)
+      d.push_back({{"at", {x.x, x.y}}, {"predicted", x.predicted}, {"simulated", x.simulated}, {"explanation", x.explanation}});
+    j["check"] = {{"points", m.check->points}, {"agree", m.check->agree}, {"rate", m.check->rate()}, {"disagreements", d}};
+  }
+  j["time_ms"] = m.time_ms;
+  return j;
+}
+
+// (k, 2) float array of (x, y) pairs.
+template <class Range, class XY>
+py::array_t<double> xy_array(const Range& r, XY xy) {
+  py::array_t<double> a({static_cast<py::ssize_t>(std::size(r)), py::ssize_t{2}});
+  auto w = a.mutable_unchecked<2>();
+  py::ssize_t i = 0;
+  for (const auto& e : r) {
+    const std::array<double, 2> p = xy(e);
+    w(i, 0) = p[0];
+    w(i++, 1) = p[1];
+  }
+  return a;
+}
+
+py::array_t<double> doubles(const std::vector<double>& v) {
+  return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data());
+}
+
+// The map's labels at the centres of an nx x ny grid over the window (even in log coordinates
+// where the axis is; the cells of `stickslip regions --plot`).
+struct LabelGrid {
+  std::vector<double> x, y;
+  std::vector<std::int32_t> index;  // ny x nx, row-major: names[index], -1 where undecided
+  std::vector<std::string> names;   // "S", "S1 or S2" where stable orbits coexist, "NM"
+};
+
+LabelGrid label_grid(const RegionMap& m, int nx, int ny) {
+  if (nx < 1 || ny < 1 || nx > 10000 || ny > 10000)
+    throw py::value_error("RegionMap.grid: nx = " + std::to_string(nx) + ", ny = " + std::to_string(ny) +
+                          " must be in [1, 10000]");
+  const Window& w = m.window;
+  auto at = [](double a, double b, double f, bool log) { return log ? a * std::pow(b / a, f) : a + f * (b - a); };
+  LabelGrid g;
+  for (int i = 0; i < nx; ++i) g.x.push_back(at(w.x0, w.x1, (i + 0.5) / nx, w.log_x()));
+  for (int j = 0; j < ny; ++j) g.y.push_back(at(w.y0, w.y1, (j + 0.5) / ny, w.log_y()));
+  std::map<std::string, std::int32_t> code;
+  py::gil_scoped_release release;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const std::vector<std::string> set = m.structures_at(g.x[i], g.y[j]);
+      if (set.empty()) {
+        g.index.push_back(-1);
+        continue;
+      }
+      std::string key;
+      for (const std::string& l : set) key += (key.empty() ? "" : " or ") + l;
+      const auto [it, added] = code.emplace(key, static_cast<std::int32_t>(g.names.size()));
+      if (added) g.names.push_back(key);
+      g.index.push_back(it->second);
+    }
+  return g;
+}
+
+void bind_curve_options(py::module_& m) {
+  py::class_<EventCurveOptions> c(m, "EventCurveOptions",
+      "Options of the event curves' continuation (event_curve.hpp); keyword arguments set fields.");
+  keyword_init(c);
+  c.def_readwrite("initial_step", &EventCurveOptions::initial_step, "in (log-)scaled units (0.02)")
+      .def_readwrite("min_step", &EventCurveOptions::min_step, "(1e-7)")
+      .def_readwrite("max_step", &EventCurveOptions::max_step, "(0.05)")
+      .def_readwrite("max_angle", &EventCurveOptions::max_angle, "radians between consecutive tangents (0.2)")
+      .def_readwrite("tolerance", &EventCurveOptions::tolerance, "residual of the curve points; codimension-two points to this (1e-10)")
+      .def_readwrite("max_points", &EventCurveOptions::max_points, "per direction (4000)")
+      .def_readwrite("max_corrector_iterations", &EventCurveOptions::max_corrector_iterations, "(10)")
+      .def_readwrite("target_iterations", &EventCurveOptions::target_iterations, "fewer grow the step, more shrink it (3)");
+  py::class_<RegionsOptions> r(m, "RegionsOptions",
+      "Options of regions() (regions.hpp) besides the window, which regions() sets; keyword arguments set fields.");
+  keyword_init(r);
+  r.def_readwrite("lines", &RegionsOptions::lines, "atlases along y = const, besides the scene's own y and the two edges (12)")
+      .def_readwrite("columns", &RegionsOptions::columns, "atlases along x = const, which seed curves crossing no line (12)")
+      .def_readwrite("scene_line", &RegionsOptions::scene_line, "include the line through the scene's own y (True)")
+      .def_readwrite("atlas", &RegionsOptions::atlas, "AtlasOptions of every line and column (param and range set by the map)")
+      .def_readwrite("curves", &RegionsOptions::curves, "EventCurveOptions")
+      .def_readwrite("check_points", &RegionsOptions::check_points, "random points simulated and compared with the map (0: none)")
+      .def_readwrite("seed", &RegionsOptions::seed, "of the random check points (1)");
+}
+
+void bind_curves(py::module_& m) {
+  py::enum_<CurveEndCause>(m, "CurveEndCause", "Why a direction of an event curve ended.")
+      .value("window", CurveEndCause::window)
+      .value("codim2", CurveEndCause::codim2)
+      .value("inadmissible_side", CurveEndCause::inadmissible_side)
+      .value("min_step", CurveEndCause::min_step)
+      .value("point_limit", CurveEndCause::point_limit)
+      .value("observer", CurveEndCause::observer);
+  py::class_<Codim2Point>(m, "Codim2Point", "A codimension-two point: where a second event meets a curve's own.")
+      .def_readonly("x", &Codim2Point::x)
+      .def_readonly("y", &Codim2Point::y)
+      .def_readonly("first", &Codim2Point::first, "the curve's event (EventKind)")
+      .def_readonly("second", &Codim2Point::second, "the event that meets it (EventKind)")
+      .def_readonly("detail", &Codim2Point::detail)
+      .def_readonly("bracket", &Codim2Point::bracket, "distance in the parameters between the final bracket's sides")
+      .def_readonly("fired", &Codim2Point::fired, "how many watched functions vanished here together")
+      .def("clean", &Codim2Point::clean, py::arg("tolerance"), "located to the tolerance with one event met")
+      .def("__repr__", [](const Codim2Point& p) {
+        return "Codim2Point(" + std::string(event_kind_name(p.first)) + " meets " + std::string(event_kind_name(p.second)) +
+               " at (" + cli::num(p.x, 12) + ", " + cli::num(p.y, 12) + "))";
+      });
+  py::class_<EventCurve>(m, "EventCurve",
+      "The curve in the window's two parameters along which one event of `structure` happens: the boundary "
+      "between `structure` and `beyond` (None: no motion reaching y = V, NM).")
+      .def_readonly("kind", &EventCurve::kind, "the event (EventKind)")
+      .def_readonly("detail", &EventCurve::detail, "the event function's description")
+      .def_readonly("structure", &EventCurve::structure, "the structure whose equations are continued")
+      .def_readonly("beyond", &EventCurve::beyond, "the Structure on the other side, or None (NM)")
+      .def_property_readonly("points", [](const EventCurve& c) { return xy_array(c.points, [](const auto& p) { return p; }); },
+                             "(x, y) in order along the curve, shape (k, 2) float64")
+      .def_readonly("orbits", &EventCurve::orbits, "the orbit (unknowns of structure) at each point, a list of k float arrays")
+      .def_readonly("codim2", &EventCurve::codim2, "its codimension-two points (list of Codim2Point)")
+      .def_property_readonly("ends", [](const EventCurve& c) { return std::vector<std::string>{c.ends[0], c.ends[1]}; },
+                             "why each direction stopped (two lines)")
+      .def_property_readonly("end_causes", [](const EventCurve& c) {
+        return std::vector<CurveEndCause>{c.end_causes[0], c.end_causes[1]};
+      }, "why each direction stopped (two CurveEndCause)")
+      .def_readonly("parent", &EventCurve::parent, "the curve whose codimension-two point it started from, or -1 (an atlas's event)")
+      .def_readonly("meeting", &EventCurve::meeting, "that point's index in curves[parent].codim2")
+      .def("__len__", [](const EventCurve& c) { return c.points.size(); })
+      .def("__repr__", [](const EventCurve& c) {
+        return "EventCurve(" + std::string(event_kind_name(c.kind)) + " between " + c.structure.str() + " and " +
+               (c.beyond ? c.beyond->str() : "NM") + ", " + std::to_string(c.points.size()) + " points)";
+      });
+}
+
+void bind_map_parts(py::module_& m) {
+  py::class_<Window>(m, "Window", "The map's window: parameters x and y over [x0, x1] x [y0, y1] (log axes where positive).")
+      .def_property_readonly("x", [](const Window& w) { return std::string(param_name(w.x)); })
+      .def_property_readonly("y", [](const Window& w) { return std::string(param_name(w.y)); })
+      .def_readonly("x0", &Window::x0)
+      .def_readonly("x1", &Window::x1)
+      .def_readonly("y0", &Window::y0)
+      .def_readonly("y1", &Window::y1)
+      .def("log_x", &Window::log_x)
+      .def("log_y", &Window::log_y)
+      .def("__repr__", [](const Window& w) {
+        return "Window(" + std::string(param_name(w.x)) + " in [" + cli::num(w.x0) + ", " + cli::num(w.x1) + "], " +
+               std::string(param_name(w.y)) + " in [" + cli::num(w.y0) + ", " + cli::num(w.y1) + "])";
+      });
+  py::class_<RegionLabel>(m, "RegionLabel", "A region's structure (canonical text, or 'NM') at a point of an atlas line.")
+      .def_readonly("structure", &RegionLabel::structure)
+      .def_readonly("x", &RegionLabel::x)
+      .def_readonly("y", &RegionLabel::y)
+      .def("__repr__", [](const RegionLabel& l) {
+        return "RegionLabel(" + l.structure + " at (" + cli::num(l.x, 8) + ", " + cli::num(l.y, 8) + "))";
+      });
+  py::class_<CheckResult::Disagreement>(m, "CheckDisagreement", "A check point where the simulator saw another motion.")
+      .def_readonly("x", &CheckResult::Disagreement::x)
+      .def_readonly("y", &CheckResult::Disagreement::y)
+      .def_readonly("predicted", &CheckResult::Disagreement::predicted)
+      .def_readonly("simulated", &CheckResult::Disagreement::simulated)
+      .def_readonly("explanation", &CheckResult::Disagreement::explanation);
+  py::class_<CheckResult>(m, "CheckResult", "The check against the simulator at random points (options.check_points).")
+      .def_readonly("points", &CheckResult::points)
+      .def_readonly("agree", &CheckResult::agree)
+      .def_readonly("disagreements", &CheckResult::disagreements)
+      .def("rate", &CheckResult::rate, "agree / points");
+  py::class_<LabelGrid>(m, "LabelGrid",
+      "The map's labels on a grid: x (nx,) and y (ny,) the cell centres, index (ny, nx) int32 into names "
+      "(-1 where the curves do not decide), names the labels ('S', 'S1 or S2' where stable orbits coexist, 'NM').")
+      .def_property_readonly("x", [](const LabelGrid& g) { return doubles(g.x); })
+      .def_property_readonly("y", [](const LabelGrid& g) { return doubles(g.y); })
+      .def_property_readonly("index", [](const LabelGrid& g) {
+        return py::array_t<std::int32_t>({static_cast<py::ssize_t>(g.y.size()), static_cast<py::ssize_t>(g.x.size())},
+                                         g.index.data());
+      })
+      .def_readonly("names", &LabelGrid::names);
+}
+
+void bind_region_map(py::module_& m) {
+  py::enum_<RegionMapEnd>(m, "RegionMapEnd", "Whether a region map ran to its end or was stopped by its observer.")
+      .value("complete", RegionMapEnd::complete)
+      .value("stopped", RegionMapEnd::stopped);
+  py::class_<RegionMap>(m, "RegionMap",
+      "The region map: the event curves (each with its points as a (k, 2) array), the labels found on the atlas "
+      "lines, the lines' atlases, the check. structures_at(x, y) and grid(nx, ny) label any point.")
+      .def_readonly("window", &RegionMap::window)
+      .def_readonly("end", &RegionMap::end, "RegionMapEnd.stopped when progress returned 'stop' (what was found is kept)")
+      .def_readonly("params", &RegionMap::params, "the scene's parameters (x and y vary)")
+      .def_readonly("curves", &RegionMap::curves, "list of EventCurve")
+      .def_readonly("labels", &RegionMap::labels, "list of RegionLabel")
+      .def_property_readonly("line_values", [](const RegionMap& r) { return doubles(r.line_values); }, "the y of each atlas line, shape (lines,)")
+      .def_readonly("lines", &RegionMap::lines, "each line's Atlas (in x)")
+      .def_property_readonly("column_values", [](const RegionMap& r) { return doubles(r.column_values); }, "the x of each atlas column")
+      .def_property_readonly("codim2", [](const RegionMap& r) {
+        std::vector<std::array<double, 2>> p;
+        for (const EventCurve& c : r.curves)
+          for (const Codim2Point& q : c.codim2) p.push_back({q.x, q.y});
+        return xy_array(p, [](const auto& q) { return q; });
+      }, "every curve's codimension-two points in curve order, shape (k, 2) float64")
+      .def_readonly("check", &RegionMap::check, "CheckResult, or None without check_points")
+      .def_readonly("time_ms", &RegionMap::time_ms)
+      .def("structures_at", &RegionMap::structures_at, py::arg("x"), py::arg("y"),
+           "The stable structures at (x, y) (several where orbits coexist), ['NM'] when none, [] when undecided.")
+      .def("grid", &label_grid, py::arg("nx") = 200, py::arg("ny") = 140,
+           "The labels at the centres of an nx x ny grid of cells over the window (a LabelGrid; the cells of the CLI's --plot).")
+      .def("to_dict", [](const RegionMap& r) { return json_to_python(regions_json(r).dump()); },
+           "The JSON of `stickslip regions --json` (without its provenance).")
+      .def("__repr__", [](const RegionMap& r) {
+        return "RegionMap(" + std::string(param_name(r.window.x)) + " x " + std::string(param_name(r.window.y)) + ", " +
+               std::to_string(r.curves.size()) + " curves, " + std::to_string(r.labels.size()) + " labels, " +
+               (r.end == RegionMapEnd::complete ? "complete" : "stopped") + ")";
+      });
+}
+
+// The window's checks the program makes before map_regions (its own is_valid has the rest).
+void check_window(Param x, Param y, const RegionsOptions& o) {
+  if (x != y && overlaps(x, y))
+    throw py::value_error("regions: --x " + std::string(param_name(x)) + " and --y " + std::string(param_name(y)) +
+                          " set the same parameter (b sets b1 = b and b2 = -b); choose two independent ones");
+  if (o.lines == 0 && o.columns == 0)
+    throw py::value_error("regions: --lines 0 and --columns 0 leave nothing to map: the curves are seeded from atlases "
+                          "along lines and columns; give at least one");
+}
+
+}  // namespace
+
+void bind_regions(py::module_& m) {
+  bind_curve_options(m);
+  bind_curves(m);
+  bind_map_parts(m);
+  bind_region_map(m);
+  auto run = [](const Parameters& p, std::pair<double, double> xrange, std::pair<double, double> yrange,
+                const py::handle& x, const py::handle& y, const RegionsOptions& o, const py::object& progress) {
+    RegionsOptions options = o;
+    options.window = Window{to_param(x, "x"), to_param(y, "y"), xrange.first, xrange.second, yrange.first, yrange.second};
+    check_window(options.window.x, options.window.y, options);
+    return run_watched(options, progress, [&](const RegionsOptions& watched) { return map_regions(p, watched); });
+  };
+  const char* doc =
+      "The regions of (x, y) over xrange = (x0, x1) and yrange = (y0, y1) (log axes where a range is positive) in which each structure is "
+      "the stable periodic motion, and the event curves between them, continued in the two parameters (regions.hpp; "
+      "`stickslip regions`). x and y are parameter names ('omega', 'A0', 'b', ...). The GIL is released; "
+      "progress(ProgressReport) may return 'stop' (the map keeps what it found, end == RegionMapEnd.stopped); Ctrl-C "
+      "raises KeyboardInterrupt. ValueError for bad parameters, window or options.";
+  m.def("regions", run, py::arg("params"), py::arg("xrange"), py::arg("yrange"), py::arg("x") = "omega", py::arg("y") = "A0",
+        py::arg("options") = RegionsOptions{}, py::arg("progress") = py::none(), doc);
+  m.def("map_regions", run, py::arg("params"), py::arg("xrange"), py::arg("yrange"), py::arg("x") = "omega", py::arg("y") = "A0",
+        py::arg("options") = RegionsOptions{}, py::arg("progress") = py::none(),
+        "The C++ name of regions().");
+}
+
+}  // namespace stickslip::python
