@@ -33,4 +33,15 @@ if(STICKSLIP_BUILD_TESTS)
     set_tests_properties(python_${name} PROPERTIES ENVIRONMENT
       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;STICKSLIP_BINARY=$<TARGET_FILE:stickslip_cli>;STICKSLIP_EXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples;STICKSLIP_REFERENCE_DIR=${PROJECT_SOURCE_DIR}/tests/reference")
   endforeach()
+  # The example scripts (examples/python/), so that they cannot rot: Table 1 in full, the region
+  # map in a small window; their pictures go into the build tree.
+  set(example_dir ${PROJECT_SOURCE_DIR}/examples/python)
+  set(example_out ${PROJECT_BINARY_DIR}/python/examples)
+  add_test(NAME python_example_table1
+    COMMAND ${Python_EXECUTABLE} ${example_dir}/table1.py --out ${example_out})
+  add_test(NAME python_example_region_map
+    COMMAND ${Python_EXECUTABLE} ${example_dir}/region_map.py --out ${example_out}/regions.png
+            --xrange 0.6,1.2 --yrange 60,120 --lines 2 --columns 2 --check 10)
+  set_tests_properties(python_example_table1 python_example_region_map PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLCONFIGDIR=${example_out}/matplotlib")
 endif()
