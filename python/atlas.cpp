@@ -39,38 +39,38 @@ py::array_t<double> intervals(const std::vector<std::pair<double, double>>& v) {
 }
 
 void bind_atlas_result(py::module_& m) {
-  py::class_<AtlasBranch>(m, "AtlasBranch")
-      .def_readonly("branch", &AtlasBranch::branch)
+  py::class_<AtlasBranch>(m, "AtlasBranch", "A branch of an atlas and how it was found (a simulation, an event's rewrite, ...).")
+      .def_readonly("branch", &AtlasBranch::branch, "the continued Branch")
       .def_readonly("origin", &AtlasBranch::origin, "how it was found")
       .def("__repr__", [](const AtlasBranch& b) { return "AtlasBranch(" + b.branch.structure.str() + ", " + b.origin + ")"; });
-  py::enum_<UnresolvedKind>(m, "UnresolvedKind")
+  py::enum_<UnresolvedKind>(m, "UnresolvedKind", "Why an atlas left a stretch undecided.")
       .value("long_words", UnresolvedKind::long_words)
       .value("unsettled", UnresolvedKind::unsettled)
       .value("stuck", UnresolvedKind::stuck)
       .value("unfollowed", UnresolvedKind::unfollowed)
       .value("unsampled", UnresolvedKind::unsampled);
   py::class_<Unresolved>(m, "Unresolved", "A stretch the atlas could not decide, with why.")
-      .def_readonly("low", &Unresolved::low)
-      .def_readonly("high", &Unresolved::high)
-      .def_readonly("kind", &Unresolved::kind)
-      .def_readonly("what", &Unresolved::what)
-      .def_readonly("evidence", &Unresolved::evidence)
+      .def_readonly("low", &Unresolved::low, "the stretch's lower end")
+      .def_readonly("high", &Unresolved::high, "the stretch's upper end")
+      .def_readonly("kind", &Unresolved::kind, "UnresolvedKind: why it stayed undecided")
+      .def_readonly("what", &Unresolved::what, "one line: what was seen there")
+      .def_readonly("evidence", &Unresolved::evidence, "the simulations' findings behind it")
       .def("__repr__", [](const Unresolved& u) {
         return "Unresolved([" + cli::num(u.low, 12) + ", " + cli::num(u.high, 12) + "], " + unresolved_kind_name(u.kind) + ")";
       });
-  py::enum_<AtlasEnd>(m, "AtlasEnd")
+  py::enum_<AtlasEnd>(m, "AtlasEnd", "Whether an atlas ran to its end, was stopped by its observer, or reached max_branches.")
       .value("complete", AtlasEnd::complete)
       .value("stopped", AtlasEnd::stopped)
       .value("branch_limit", AtlasEnd::branch_limit);
   py::class_<Atlas>(m, "Atlas",
       "Every branch over a range (ordered by lower end), the terminal events, the NM stretches and what stayed unresolved.")
-      .def_property_readonly("param", [](const Atlas& a) { return std::string(param_name(a.param)); })
+      .def_property_readonly("param", [](const Atlas& a) { return std::string(param_name(a.param)); }, "the mapped parameter's name")
       .def_readonly("low", &Atlas::from, "the range's lower end")
       .def_readonly("high", &Atlas::to, "the range's upper end")
-      .def_readonly("params", &Atlas::params)
-      .def_readonly("branches", &Atlas::branches)
-      .def_readonly("events", &Atlas::events)
-      .def_readonly("unresolved", &Atlas::unresolved)
+      .def_readonly("params", &Atlas::params, "the Parameters it was run at (the mapped one varies)")
+      .def_readonly("branches", &Atlas::branches, "list of AtlasBranch, ordered by lower end")
+      .def_readonly("events", &Atlas::events, "the terminal events located, in parameter order (list of Event)")
+      .def_readonly("unresolved", &Atlas::unresolved, "list of Unresolved stretches")
       .def_property_readonly("no_contact", [](const Atlas& a) { return intervals(a.no_contact); },
                              "where the motion was seen to stay off y = V (NM), shape (k, 2)")
       .def_property_readonly("ranges", [](const Atlas& a) {
@@ -83,14 +83,14 @@ void bind_atlas_result(py::module_& m) {
         for (const AtlasBranch& b : a.branches) s.push_back(b.branch.structure.str());
         return s;
       }, "each branch's structure, canonical text")
-      .def_readonly("notes", &Atlas::notes)
-      .def_readonly("time_ms", &Atlas::time_ms)
-      .def_readonly("simulations", &Atlas::simulations)
-      .def_readonly("simulated_periods", &Atlas::simulated_periods)
-      .def_readonly("simulation_steps", &Atlas::simulation_steps)
-      .def_readonly("resolution", &Atlas::resolution)
-      .def_readonly("end", &Atlas::end)
-      .def("empty", &Atlas::empty)
+      .def_readonly("notes", &Atlas::notes, "remarks on the run (list of str)")
+      .def_readonly("time_ms", &Atlas::time_ms, "wall-clock time of the run")
+      .def_readonly("simulations", &Atlas::simulations, "how many simulations it ran")
+      .def_readonly("simulated_periods", &Atlas::simulated_periods, "excitation periods simulated in all")
+      .def_readonly("simulation_steps", &Atlas::simulation_steps, "integration steps of all simulations")
+      .def_readonly("resolution", &Atlas::resolution, "the sampling of stretches without a branch it reached, a share of the range")
+      .def_readonly("end", &Atlas::end, "AtlasEnd: complete, stopped or branch_limit")
+      .def("empty", &Atlas::empty, "No branch and no no-contact stretch was found.")
       .def("to_dict", [](const Atlas& a) { return json_to_python(cli::atlas_json(a).dump()); },
            "The JSON of `stickslip atlas --json`.")
       .def("markdown", &cli::atlas_markdown, "The table in the paper's form (Table 1), as the CLI's --markdown writes it.")
@@ -116,9 +116,9 @@ void bind_atlas(py::module_& m) {
       "and the events' rewrites (atlas.hpp). The GIL is released; progress(ProgressReport) may return 'stop' (the "
       "atlas keeps what it found, end == AtlasEnd.stopped); Ctrl-C raises KeyboardInterrupt. ValueError for bad "
       "parameters, range or options.";
-  m.def("atlas", run, py::arg("params"), py::arg("range"), py::arg("options") = AtlasOptions{},
+  m.def("atlas", run, py::arg("params"), py::arg("range"), py::arg_v("options", AtlasOptions{}, "AtlasOptions()"),
         py::arg("start") = py::none(), py::arg("progress") = py::none(), doc);
-  m.def("map_range", run, py::arg("params"), py::arg("range"), py::arg("options") = AtlasOptions{},
+  m.def("map_range", run, py::arg("params"), py::arg("range"), py::arg_v("options", AtlasOptions{}, "AtlasOptions()"),
         py::arg("start") = py::none(), py::arg("progress") = py::none(), "The C++ name of atlas().");
 }
 

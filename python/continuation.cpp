@@ -17,7 +17,7 @@ namespace stickslip::python {
 namespace {
 
 void bind_continuation_options(py::module_& m) {
-  py::enum_<Direction>(m, "Direction").value("up", Direction::up).value("down", Direction::down).value("both", Direction::both);
+  py::enum_<Direction>(m, "Direction", "Which way a branch is continued in its parameter.").value("up", Direction::up).value("down", Direction::down).value("both", Direction::both);
   py::class_<ContinuationOptions> c(m, "ContinuationOptions",
       "Options of continue_branch() (continuation.hpp); keyword arguments set fields.");
   keyword_init(c);
@@ -55,11 +55,11 @@ void bind_events(py::module_& m) {
   kind.attr("__str__") = py::cpp_function([](EventKind k) { return std::string(event_kind_name(k)); }, py::is_method(kind));
   m.def("is_terminal", &is_terminal, py::arg("kind"), "Whether an event of this kind ends the branch.");
   py::class_<Event>(m, "Event", "An event located on a branch: what vanished, where, and the structure beyond.")
-      .def_readonly("kind", &Event::kind)
+      .def_readonly("kind", &Event::kind, "EventKind")
       .def_readonly("where", &Event::where, "the map (or the junction after it) watched, 0-based")
-      .def_readonly("detail", &Event::detail)
-      .def_readonly("at_end", &Event::at_end)
-      .def_readonly("beta", &Event::beta)
+      .def_readonly("detail", &Event::detail, "the event function's description (one line)")
+      .def_readonly("at_end", &Event::at_end, "a grazing at the flight's end point (its arrival), not inside")
+      .def_readonly("beta", &Event::beta, "for the inadmissible kinds: the domain whose force reaches zero (1 or 2), else 0")
       .def_readonly("next", &Event::next, "the Structure beyond, when a rewrite names one; else None")
       .def_readonly("value", &Event::value, "the parameter there")
       .def_readonly("bracket", &Event::bracket, "|dparameter| of the final bracket")
@@ -76,29 +76,29 @@ void bind_events(py::module_& m) {
       .value("corrector", BranchEndCause::corrector)
       .value("step_limit", BranchEndCause::step_limit)
       .value("no_start", BranchEndCause::no_start);
-  py::class_<BranchEnd>(m, "BranchEnd")
-      .def_readonly("direction", &BranchEnd::direction)
-      .def_readonly("cause", &BranchEnd::cause)
+  py::class_<BranchEnd>(m, "BranchEnd", "How one direction of a branch ended: the cause and the event there.")
+      .def_readonly("direction", &BranchEnd::direction, "Direction.up or Direction.down")
+      .def_readonly("cause", &BranchEnd::cause, "BranchEndCause: why this direction ended")
       .def_readonly("event", &BranchEnd::event, "a range-end event for every cause but BranchEndCause.event")
-      .def("brief", [](const BranchEnd& e) { return e.brief(); })
+      .def("brief", [](const BranchEnd& e) { return e.brief(); }, "The end in one line (cause, event, value, structure beyond).")
       .def("__repr__", [](const BranchEnd& e) {
         return std::string("BranchEnd(") + (e.direction == Direction::up ? "up" : "down") + ", " +
                std::string(event_kind_name(e.event.kind)) + " at " + cli::num(e.event.value, 15) +
                (e.event.next ? " -> " + e.event.next->str() : "") + ")";
       });
   py::class_<BranchPoint>(m, "BranchPoint", "A point of a branch: the parameter, the switching points, their stability.")
-      .def_readonly("value", &BranchPoint::value)
+      .def_readonly("value", &BranchPoint::value, "the continued parameter here")
       .def_readonly("unknowns", &BranchPoint::unknowns, "x0, phase0, x1, ... (float array)")
-      .def_readonly("stability", &BranchPoint::stability)
+      .def_readonly("stability", &BranchPoint::stability, "Stability of the orbit here")
       .def_readonly("bifurcation", &BranchPoint::bifurcation, "a local bifurcation located here")
       .def("__repr__", [](const BranchPoint& p) { return "BranchPoint(value=" + cli::num(p.value, 17) + ")"; });
-  py::class_<ContinuationSummary>(m, "ContinuationSummary")
-      .def_readonly("steps", &ContinuationSummary::steps)
-      .def_readonly("rejected", &ContinuationSummary::rejected)
-      .def_readonly("corrector_iterations", &ContinuationSummary::corrector_iterations)
-      .def_readonly("event_solves", &ContinuationSummary::event_solves)
-      .def_readonly("time_ms", &ContinuationSummary::time_ms)
-      .def("brief_report", &ContinuationSummary::brief_report);
+  py::class_<ContinuationSummary>(m, "ContinuationSummary", "What a continuation did: steps, rejections, iterations, time.")
+      .def_readonly("steps", &ContinuationSummary::steps, "accepted steps")
+      .def_readonly("rejected", &ContinuationSummary::rejected, "rejected steps")
+      .def_readonly("corrector_iterations", &ContinuationSummary::corrector_iterations, "Newton/Ceres iterations of the corrector in all")
+      .def_readonly("event_solves", &ContinuationSummary::event_solves, "solves spent locating events")
+      .def_readonly("time_ms", &ContinuationSummary::time_ms, "wall-clock time inside the library")
+      .def("brief_report", &ContinuationSummary::brief_report, "Steps, iterations and time in one line.");
 }
 
 // One column per switching point k of every branch point: its x, phase or duration.
@@ -170,17 +170,17 @@ void bind_branch(py::module_& m) {
       "A continued branch: its points (list, and as arrays: values, x, phase, duration, unknowns, eigenvalues, stable), "
       "the events located, one end per direction continued, the unstable intervals. ok is False (with reason) when "
       "the start orbit was not found.");
-  c.def_readonly("structure", &Branch::structure)
-      .def_property_readonly("param", [](const Branch& b) { return std::string(param_name(b.param)); })
+  c.def_readonly("structure", &Branch::structure, "the continued Structure")
+      .def_property_readonly("param", [](const Branch& b) { return std::string(param_name(b.param)); }, "the continued parameter's name")
       .def_readonly("params", &Branch::params, "the parameters at the start")
       .def_readonly("points", &Branch::points, "from the lower end to the upper end (in arclength)")
       .def_readonly("events", &Branch::events, "all located, in branch order")
       .def_readonly("ends", &Branch::ends, "one per direction continued")
-      .def_readonly("summary", &Branch::summary)
-      .def_property_readonly("ok", &Branch::ok)
-      .def_readonly("reason", &Branch::reason)
-      .def("low", &Branch::low)
-      .def("high", &Branch::high)
+      .def_readonly("summary", &Branch::summary, "ContinuationSummary: steps, iterations, time")
+      .def_property_readonly("ok", &Branch::ok, "Whether the start orbit was found (else reason says why).")
+      .def_readonly("reason", &Branch::reason, "why the start orbit was not found ('' when ok)")
+      .def("low", &Branch::low, "The parameter at the branch's lower end.")
+      .def("high", &Branch::high, "The parameter at the branch's upper end.")
       .def("to_dict", [](const Branch& b) { return json_to_python(stickslip::branch_json(b).dump()); },
            "The JSON of `stickslip continue --json`.")
       .def("__len__", [](const Branch& b) { return b.points.size(); })
@@ -202,8 +202,8 @@ void bind_branch(py::module_& m) {
     Parameters q = p;
     q.set(options.param, from);
     return run_released(watch, [&] { return continue_branch(s, q, options, seeding); });
-  }, py::arg("structure"), py::arg("params"), py::arg("start"), py::arg("options") = ContinuationOptions{},
-        py::arg("seed") = SolveOptions{}, py::arg("progress") = py::none(), py::arg("on_point") = py::none(),
+  }, py::arg("structure"), py::arg("params"), py::arg("start"), py::arg_v("options", ContinuationOptions{}, "ContinuationOptions()"),
+        py::arg_v("seed", SolveOptions{}, "SolveOptions()"), py::arg("progress") = py::none(), py::arg("on_point") = py::none(),
         "Seeds the orbit of `structure` at options.param = start (solve() with `seed` options) and continues it until "
         "events end it. on_point(BranchPoint) sees each accepted point and progress(ProgressReport) hears now and "
         "then; either may return 'stop' (the branch keeps its points; its end says BranchEndCause.observer). The GIL "

@@ -59,6 +59,7 @@ PYBIND11_MODULE(_stickslip, m) {
             "nothing returns a result that says why.";
   // A structure's bad text: a ValueError that also carries the text and the 1-based column.
   static py::exception<stickslip::ParseError> parse_error(m, "ParseError", PyExc_ValueError);
+  parse_error.attr("__doc__") = "A structure's bad text (a ValueError): the message names the column; .text and .column (1-based) carry them.";
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

@@ -58,8 +58,8 @@ void bind_observer(py::module_& m) {
       .value("stop", Control::stop);
   py::class_<ProgressReport>(m, "ProgressReport", "What a progress callback receives: the share of the run done "
                                                   "(NaN when unknown) and a line of news (may be empty).")
-      .def_readonly("fraction", &ProgressReport::fraction)
-      .def_readonly("news", &ProgressReport::news)
+      .def_readonly("fraction", &ProgressReport::fraction, "share of the run done in [0, 1], NaN when unknown")
+      .def_readonly("news", &ProgressReport::news, "one line of what just happened (may be empty)")
       .def("__repr__", [](const ProgressReport& p) {
         return "ProgressReport(fraction=" + std::string(py::repr(py::float_(p.fraction))) + ", news=" +
                std::string(py::repr(py::str(p.news))) + ")";

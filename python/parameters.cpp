@@ -2,6 +2,8 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <map>
+
 #include "bindings.hpp"
 #include "output.hpp"
 #include "scene.hpp"
@@ -74,10 +76,20 @@ void bind_params_class(py::module_& m) {
       })
       .def("__copy__", [](const Parameters& p) { return p; })
       .def("__deepcopy__", [](const Parameters& p, const py::dict&) { return p; });
+  const std::map<std::string, std::string> meaning = {
+      {"V", "belt speed"}, {"A0", "forcing amplitude"}, {"omega", "forcing frequency"},
+      {"d", "damping"}, {"b", "kinetic friction"}, {"c", "stiffness"}, {"s", "static friction limit"},
+      {"cubic", "cubic stiffness"}, {"vs", "the slip law's velocity scale"}, {"delta", "the slip law's exponent"}};
   for (Param p : all_param_names()) {
     const std::string name(param_name(p));
+    const std::string stem = name.back() == '1' || name.back() == '2' ? name.substr(0, name.size() - 1) : name;
+    const auto it = meaning.find(stem);
+    std::string doc = it == meaning.end() ? name : it->second;
+    if (stem != name) doc += std::string(" in domain ") + name.back() + (name.back() == '1' ? " (y > V)" : " (y < V)");
+    else if (stem == "b" || stem == "s") doc += ": sets both domains (" + stem + "1 = " + stem + ", " + stem + "2 = -" + stem + ")";
+    else if (stem == "cubic") doc += ": sets both domains (cubic1 = cubic2 = cubic)";
     c.def_property(name.c_str(), [p](const Parameters& q) { return q.get(p); },
-                   [p](Parameters& q, double v) { q.set(p, v); });
+                   [p](Parameters& q, double v) { q.set(p, v); }, doc.c_str());
   }
   c.def_property("friction", [](const Parameters& p) { return std::string(slip_law_name(p.friction)); },
                  [](Parameters& p, const py::handle& v) { set_key(p, "friction", v); }, "The slip law: coulomb, exponential or rational.");
@@ -98,9 +110,9 @@ void bind_parameters(py::module_& m) {
   py::class_<State>(m, "State", "A state of the oscillator: displacement x, velocity y, excitation phase omega t.")
       .def(py::init([](double x, double y, double phase) { return State{x, y, phase}; }), py::arg("x") = 0.0,
            py::arg("y") = 1.0, py::arg("phase") = 0.0)
-      .def_readwrite("x", &State::x)
-      .def_readwrite("y", &State::y)
-      .def_readwrite("phase", &State::phase)
+      .def_readwrite("x", &State::x, "displacement")
+      .def_readwrite("y", &State::y, "velocity")
+      .def_readwrite("phase", &State::phase, "excitation phase omega t")
       .def("__repr__", [](const State& s) {
         return "State(x=" + cli::num(s.x, 17) + ", y=" + cli::num(s.y, 17) + ", phase=" + cli::num(s.phase, 17) + ")";
       });
@@ -123,8 +135,8 @@ void bind_parameters(py::module_& m) {
       .def_static("load", &stickslip::read_scene, py::arg("path"),
                   "Reads a scene file (TOML); ValueError naming the file, line, key and what is allowed.")
       .def_static("paper", [] { return stickslip::Scene{}; }, "The built-in default scene: the paper's parameters.")
-      .def_readonly("name", &stickslip::Scene::name)
-      .def_readwrite("params", &stickslip::Scene::params)
+      .def_readonly("name", &stickslip::Scene::name, "the scene's name")
+      .def_readwrite("params", &stickslip::Scene::params, "the scene's Parameters")
       .def_readwrite("structure", &stickslip::Scene::structure, "[orbit] structure, or None")
       .def_readwrite("periods", &stickslip::Scene::periods, "[orbit] periods N")
       .def_readwrite("guess", &stickslip::Scene::guess, "[orbit] guess [x, phase], or None")

@@ -140,11 +140,11 @@ void bind_curves(py::module_& m) {
       .value("point_limit", CurveEndCause::point_limit)
       .value("observer", CurveEndCause::observer);
   py::class_<Codim2Point>(m, "Codim2Point", "A codimension-two point: where a second event meets a curve's own.")
-      .def_readonly("x", &Codim2Point::x)
-      .def_readonly("y", &Codim2Point::y)
+      .def_readonly("x", &Codim2Point::x, "where (x)")
+      .def_readonly("y", &Codim2Point::y, "where (y)")
       .def_readonly("first", &Codim2Point::first, "the curve's event (EventKind)")
       .def_readonly("second", &Codim2Point::second, "the event that meets it (EventKind)")
-      .def_readonly("detail", &Codim2Point::detail)
+      .def_readonly("detail", &Codim2Point::detail, "what meets what (one line)")
       .def_readonly("bracket", &Codim2Point::bracket, "distance in the parameters between the final bracket's sides")
       .def_readonly("fired", &Codim2Point::fired, "how many watched functions vanished here together")
       .def("clean", &Codim2Point::clean, py::arg("tolerance"), "located to the tolerance with one event met")
@@ -179,46 +179,46 @@ void bind_curves(py::module_& m) {
 
 void bind_map_parts(py::module_& m) {
   py::class_<Window>(m, "Window", "The map's window: parameters x and y over [x0, x1] x [y0, y1] (log axes where positive).")
-      .def_property_readonly("x", [](const Window& w) { return std::string(param_name(w.x)); })
-      .def_property_readonly("y", [](const Window& w) { return std::string(param_name(w.y)); })
-      .def_readonly("x0", &Window::x0)
-      .def_readonly("x1", &Window::x1)
-      .def_readonly("y0", &Window::y0)
-      .def_readonly("y1", &Window::y1)
-      .def("log_x", &Window::log_x)
-      .def("log_y", &Window::log_y)
+      .def_property_readonly("x", [](const Window& w) { return std::string(param_name(w.x)); }, "the horizontal parameter's name")
+      .def_property_readonly("y", [](const Window& w) { return std::string(param_name(w.y)); }, "the vertical parameter's name")
+      .def_readonly("x0", &Window::x0, "x's lower end")
+      .def_readonly("x1", &Window::x1, "x's upper end")
+      .def_readonly("y0", &Window::y0, "y's lower end")
+      .def_readonly("y1", &Window::y1, "y's upper end")
+      .def("log_x", &Window::log_x, "Whether x is mapped on a log axis (x0 > 0).")
+      .def("log_y", &Window::log_y, "Whether y is mapped on a log axis (y0 > 0).")
       .def("__repr__", [](const Window& w) {
         return "Window(" + std::string(param_name(w.x)) + " in [" + cli::num(w.x0) + ", " + cli::num(w.x1) + "], " +
                std::string(param_name(w.y)) + " in [" + cli::num(w.y0) + ", " + cli::num(w.y1) + "])";
       });
   py::class_<RegionLabel>(m, "RegionLabel", "A region's structure (canonical text, or 'NM') at a point of an atlas line.")
-      .def_readonly("structure", &RegionLabel::structure)
-      .def_readonly("x", &RegionLabel::x)
-      .def_readonly("y", &RegionLabel::y)
+      .def_readonly("structure", &RegionLabel::structure, "canonical text with N ('201, N = 1'), or 'NM'")
+      .def_readonly("x", &RegionLabel::x, "where on the line")
+      .def_readonly("y", &RegionLabel::y, "the line's y")
       .def("__repr__", [](const RegionLabel& l) {
         return "RegionLabel(" + l.structure + " at (" + cli::num(l.x, 8) + ", " + cli::num(l.y, 8) + "))";
       });
   py::class_<CheckResult::Disagreement>(m, "CheckDisagreement", "A check point where the simulator saw another motion.")
-      .def_readonly("x", &CheckResult::Disagreement::x)
-      .def_readonly("y", &CheckResult::Disagreement::y)
-      .def_readonly("predicted", &CheckResult::Disagreement::predicted)
-      .def_readonly("simulated", &CheckResult::Disagreement::simulated)
-      .def_readonly("explanation", &CheckResult::Disagreement::explanation);
+      .def_readonly("x", &CheckResult::Disagreement::x, "where (x)")
+      .def_readonly("y", &CheckResult::Disagreement::y, "where (y)")
+      .def_readonly("predicted", &CheckResult::Disagreement::predicted, "the map's label")
+      .def_readonly("simulated", &CheckResult::Disagreement::simulated, "the simulated steady state")
+      .def_readonly("explanation", &CheckResult::Disagreement::explanation, "coexistence, unsettled transient, period doubling, not settled, or unexplained, with detail");
   py::class_<CheckResult>(m, "CheckResult", "The check against the simulator at random points (options.check_points).")
-      .def_readonly("points", &CheckResult::points)
-      .def_readonly("agree", &CheckResult::agree)
-      .def_readonly("disagreements", &CheckResult::disagreements)
+      .def_readonly("points", &CheckResult::points, "random points simulated")
+      .def_readonly("agree", &CheckResult::agree, "of them, where the simulator saw the map's label")
+      .def_readonly("disagreements", &CheckResult::disagreements, "list of CheckDisagreement")
       .def("rate", &CheckResult::rate, "agree / points");
   py::class_<LabelGrid>(m, "LabelGrid",
       "The map's labels on a grid: x (nx,) and y (ny,) the cell centres, index (ny, nx) int32 into names "
       "(-1 where the curves do not decide), names the labels ('S', 'S1 or S2' where stable orbits coexist, 'NM').")
-      .def_property_readonly("x", [](const LabelGrid& g) { return doubles(g.x); })
-      .def_property_readonly("y", [](const LabelGrid& g) { return doubles(g.y); })
+      .def_property_readonly("x", [](const LabelGrid& g) { return doubles(g.x); }, "cell centres in x, shape (nx,) float64")
+      .def_property_readonly("y", [](const LabelGrid& g) { return doubles(g.y); }, "cell centres in y, shape (ny,) float64")
       .def_property_readonly("index", [](const LabelGrid& g) {
         return py::array_t<std::int32_t>({static_cast<py::ssize_t>(g.y.size()), static_cast<py::ssize_t>(g.x.size())},
                                          g.index.data());
-      })
-      .def_readonly("names", &LabelGrid::names);
+      }, "index[j, i]: the label of cell (x[i], y[j]) in names, -1 where undecided; shape (ny, nx) int32")
+      .def_readonly("names", &LabelGrid::names, "the labels index refers to");
 }
 
 void bind_region_map(py::module_& m) {
@@ -228,7 +228,7 @@ void bind_region_map(py::module_& m) {
   py::class_<RegionMap>(m, "RegionMap",
       "The region map: the event curves (each with its points as a (k, 2) array), the labels found on the atlas "
       "lines, the lines' atlases, the check. structures_at(x, y) and grid(nx, ny) label any point.")
-      .def_readonly("window", &RegionMap::window)
+      .def_readonly("window", &RegionMap::window, "the Window mapped")
       .def_readonly("end", &RegionMap::end, "RegionMapEnd.stopped when progress returned 'stop' (what was found is kept)")
       .def_readonly("params", &RegionMap::params, "the scene's parameters (x and y vary)")
       .def_readonly("curves", &RegionMap::curves, "list of EventCurve")
@@ -243,7 +243,7 @@ void bind_region_map(py::module_& m) {
         return xy_array(p, [](const auto& q) { return q; });
       }, "every curve's codimension-two points in curve order, shape (k, 2) float64")
       .def_readonly("check", &RegionMap::check, "CheckResult, or None without check_points")
-      .def_readonly("time_ms", &RegionMap::time_ms)
+      .def_readonly("time_ms", &RegionMap::time_ms, "wall-clock time of the run")
       .def("structures_at", &RegionMap::structures_at, py::arg("x"), py::arg("y"),
            "The stable structures at (x, y) (several where orbits coexist), ['NM'] when none, [] when undecided.")
       .def("grid", &label_grid, py::arg("nx") = 200, py::arg("ny") = 140,
@@ -275,7 +275,7 @@ void bind_regions(py::module_& m) {
   bind_map_parts(m);
   bind_region_map(m);
   auto run = [](const Parameters& p, std::pair<double, double> xrange, std::pair<double, double> yrange,
-                const py::handle& x, const py::handle& y, const RegionsOptions& o, const py::object& progress) {
+                const py::object& x, const py::object& y, const RegionsOptions& o, const py::object& progress) {
     RegionsOptions options = o;
     options.window = Window{to_param(x, "x"), to_param(y, "y"), xrange.first, xrange.second, yrange.first, yrange.second};
     check_window(options.window.x, options.window.y, options);
@@ -288,9 +288,9 @@ void bind_regions(py::module_& m) {
       "progress(ProgressReport) may return 'stop' (the map keeps what it found, end == RegionMapEnd.stopped); Ctrl-C "
       "raises KeyboardInterrupt. ValueError for bad parameters, window or options.";
   m.def("regions", run, py::arg("params"), py::arg("xrange"), py::arg("yrange"), py::arg("x") = "omega", py::arg("y") = "A0",
-        py::arg("options") = RegionsOptions{}, py::arg("progress") = py::none(), doc);
+        py::arg_v("options", RegionsOptions{}, "RegionsOptions()"), py::arg("progress") = py::none(), doc);
   m.def("map_regions", run, py::arg("params"), py::arg("xrange"), py::arg("yrange"), py::arg("x") = "omega", py::arg("y") = "A0",
-        py::arg("options") = RegionsOptions{}, py::arg("progress") = py::none(),
+        py::arg_v("options", RegionsOptions{}, "RegionsOptions()"), py::arg("progress") = py::none(),
         "The C++ name of regions().");
 }
 

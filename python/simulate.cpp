@@ -29,23 +29,23 @@ void bind_simulate_options(py::module_& m) {
 }
 
 void bind_steady(py::module_& m) {
-  py::enum_<SteadyKind>(m, "SteadyKind")
+  py::enum_<SteadyKind>(m, "SteadyKind", "What a simulation settled on: a periodic motion, no contact with y = V (NM), stuck, or nothing yet.")
       .value("periodic", SteadyKind::periodic)
       .value("no_contact", SteadyKind::no_contact)
       .value("stuck", SteadyKind::stuck)
       .value("unsettled", SteadyKind::unsettled);
   py::class_<SteadyState>(m, "SteadyState", "The steady state a simulation settled on, or why none was seen.")
-      .def_readonly("kind", &SteadyState::kind)
+      .def_readonly("kind", &SteadyState::kind, "SteadyKind: periodic, no_contact (NM), stuck or unsettled")
       .def_property_readonly("maps", [](const SteadyState& s) {
         return py::array_t<int>(static_cast<py::ssize_t>(s.maps.size()), s.maps.data());
       }, "one period's maps, in application order")
       .def_readonly("periods", &SteadyState::periods, "N (0 unless periodic)")
       .def_property_readonly("points", [](const SteadyState& s) { return records(s.points); },
                              "one period's switching points (structured array: map, x, phase, F1, F2, duration)")
-      .def_readonly("closure", &SteadyState::closure)
-      .def_readonly("reason", &SteadyState::reason)
-      .def_readonly("degenerate", &SteadyState::degenerate)
-      .def_readonly("degeneracy", &SteadyState::degeneracy)
+      .def_readonly("closure", &SteadyState::closure, "relative closure of the repeating word")
+      .def_readonly("reason", &SteadyState::reason, "why no periodic steady state was seen ('' when periodic)")
+      .def_readonly("degenerate", &SteadyState::degenerate, "a map of zero length: the orbit sits on a bifurcation boundary")
+      .def_readonly("degeneracy", &SteadyState::degeneracy, "what is degenerate (one line)")
       .def_property_readonly("structure", [](const SteadyState& s) -> std::optional<Structure> {
         if (s.kind != SteadyKind::periodic) return std::nullopt;
         return Structure::from_maps(s.maps, s.periods);
@@ -111,13 +111,13 @@ void bind_simulation_result(py::module_& m) {
                              "phase is omega t, not reduced)")
       .def_property_readonly("samples", [](const Simulation& r) { return records(r.samples); },
                              "dense output (structured array: t, x, y, F1, F2, map); empty unless samples_per_period > 0")
-      .def_readonly("steady", &SimulationResult::steady)
-      .def_readonly("final_state", &SimulationResult::final_state)
-      .def_readonly("final_map", &SimulationResult::final_map)
-      .def_readonly("stop", &SimulationResult::stop)
-      .def_readonly("message", &SimulationResult::message)
-      .def_readonly("simulated_periods", &SimulationResult::simulated_periods)
-      .def_readonly("params", &Simulation::params)
+      .def_readonly("steady", &SimulationResult::steady, "the SteadyState it settled on, or why none")
+      .def_readonly("final_state", &SimulationResult::final_state, "the State at the end")
+      .def_readonly("final_map", &SimulationResult::final_map, "the map (0, 1, 2) in progress at the end")
+      .def_readonly("stop", &SimulationResult::stop, "SimulationStop: why it ended")
+      .def_readonly("message", &SimulationResult::message, "the stop's detail (one line)")
+      .def_readonly("simulated_periods", &SimulationResult::simulated_periods, "excitation periods simulated")
+      .def_readonly("params", &Simulation::params, "the Parameters simulated")
       .def_readonly("initial", &Simulation::initial, "the State it started from")
       .def_readonly("time_ms", &Simulation::time_ms, "wall-clock time of the run")
       .def("to_dict", [](const Simulation& r) { return json_to_python(simulation_json(r).dump()); },
@@ -138,16 +138,16 @@ void bind_sweep(py::module_& m) {
       .def_readwrite("periods", &SweepOptions::periods, "at most, per simulation (600)")
       .def_readwrite("log_spaced", &SweepOptions::log_spaced, "when the range is positive")
       .def_readwrite("simulation", &SweepOptions::simulation, "the simulations' other options");
-  py::enum_<SweepEnd>(m, "SweepEnd").value("complete", SweepEnd::complete).value("stopped", SweepEnd::stopped);
-  py::class_<SweepSample>(m, "SweepSample")
-      .def_readonly("value", &SweepSample::value)
-      .def_readonly("simulated", &SweepSample::simulated)
-      .def_readonly("simulated_periods", &SweepSample::simulated_periods)
-      .def_readonly("steady", &SweepSample::steady);
+  py::enum_<SweepEnd>(m, "SweepEnd", "Whether a sweep ran to its end or was stopped by its observer.").value("complete", SweepEnd::complete).value("stopped", SweepEnd::stopped);
+  py::class_<SweepSample>(m, "SweepSample", "One value of a sweep and the steady state simulated there.")
+      .def_readonly("value", &SweepSample::value, "the parameter value")
+      .def_readonly("simulated", &SweepSample::simulated, "False where a stopped sweep did not get to it")
+      .def_readonly("simulated_periods", &SweepSample::simulated_periods, "excitation periods simulated")
+      .def_readonly("steady", &SweepSample::steady, "the SteadyState seen");
   py::class_<SweepResult>(m, "SweepResult", "The steady state at each value of a sweep.")
-      .def_readonly("samples", &SweepResult::samples)
-      .def_readonly("end", &SweepResult::end)
-      .def_readonly("simulated", &SweepResult::simulated)
+      .def_readonly("samples", &SweepResult::samples, "list of SweepSample, in value order")
+      .def_readonly("end", &SweepResult::end, "SweepEnd: complete or stopped")
+      .def_readonly("simulated", &SweepResult::simulated, "values simulated")
       .def_property_readonly("values", [](const SweepResult& r) {
         py::array_t<double> v(static_cast<py::ssize_t>(r.samples.size()));
         for (std::size_t i = 0; i < r.samples.size(); ++i) v.mutable_at(i) = r.samples[i].value;
@@ -163,10 +163,10 @@ void bind_sweep(py::module_& m) {
       }, py::arg("param") = "omega", "The CLI's JSON (stickslip sweep --json).");
   m.def("sweep", [](const Parameters& p, std::pair<double, double> range, const SweepOptions& o, const py::object& progress) {
     return run_watched(o, progress, [&](const SweepOptions& options) { return sweep(p, range, options); });
-  }, py::arg("params"), py::arg("range"), py::arg("options") = SweepOptions{}, py::arg("progress") = py::none(),
+  }, py::arg("params"), py::arg("range"), py::arg_v("options", SweepOptions{}, "SweepOptions()"), py::arg("progress") = py::none(),
         "Simulates from rest at options.points values over range = (low, high) (log-spaced when positive) and records "
         "each steady state. The GIL is released; progress(ProgressReport) may return 'stop'; Ctrl-C stops it "
-        "(KeyboardInterrupt).");
+        "(KeyboardInterrupt). ValueError for bad parameters, range or options.");
 }
 
 }  // namespace
@@ -188,7 +188,7 @@ void bind_simulate(py::module_& m) {
         run_watched(o, progress, [&](const SimulateOptions& options) { return simulate(p, r.initial, options); });
     r.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return r;
-  }, py::arg("params"), py::arg("initial") = py::none(), py::arg("options") = SimulateOptions{},
+  }, py::arg("params"), py::arg("initial") = py::none(), py::arg_v("options", SimulateOptions{}, "SimulateOptions()"),
         py::arg("progress") = py::none(),
         "The event-driven exact simulation from `initial` (default x = 0, y = V, phase = 0): every switching point "
         "and the steady state. ValueError for bad parameters, options or state. The GIL is released; "

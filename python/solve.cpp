@@ -14,7 +14,7 @@ namespace stickslip::python {
 namespace {
 
 void bind_solve_options(py::module_& m) {
-  py::enum_<SolverKind>(m, "SolverKind").value("newton", SolverKind::newton).value("ceres", SolverKind::ceres);
+  py::enum_<SolverKind>(m, "SolverKind", "The nonlinear solver: the library's Newton or Ceres.").value("newton", SolverKind::newton).value("ceres", SolverKind::ceres);
   py::class_<SolveOptions> c(m, "SolveOptions", "Options of solve() (solve.hpp); keyword arguments set fields.");
   keyword_init(c);
   c.def_property("solver", [](const SolveOptions& o) { return o.solver; },
@@ -31,7 +31,7 @@ void bind_solve_options(py::module_& m) {
 }
 
 void bind_reports(py::module_& m) {
-  py::enum_<SolverStop>(m, "SolverStop")
+  py::enum_<SolverStop>(m, "SolverStop", "Why a nonlinear solve ended.")
       .value("converged", SolverStop::converged)
       .value("singular_jacobian", SolverStop::singular_jacobian)
       .value("no_descent", SolverStop::no_descent)
@@ -39,25 +39,25 @@ void bind_reports(py::module_& m) {
       .value("not_finite", SolverStop::not_finite)
       .value("left_admissible_set", SolverStop::left_admissible_set);
   py::class_<SolverSummary>(m, "SolverSummary", "What a nonlinear solve reports (as Ceres's Solver::Summary).")
-      .def_readonly("stop", &SolverSummary::stop)
-      .def_readonly("iterations", &SolverSummary::iterations)
-      .def_readonly("initial_residual", &SolverSummary::initial_residual)
-      .def_readonly("residual", &SolverSummary::residual)
-      .def_readonly("message", &SolverSummary::message)
-      .def("converged", &SolverSummary::converged)
-      .def("brief_report", &SolverSummary::brief_report);
+      .def_readonly("stop", &SolverSummary::stop, "SolverStop: why the solver ended")
+      .def_readonly("iterations", &SolverSummary::iterations, "iterations taken")
+      .def_readonly("initial_residual", &SolverSummary::initial_residual, "max-norm of the scaled residual at the start")
+      .def_readonly("residual", &SolverSummary::residual, "max-norm of the scaled residual at the end")
+      .def_readonly("message", &SolverSummary::message, "the solver's own line")
+      .def("converged", &SolverSummary::converged, "Whether the residual met the tolerance.")
+      .def("brief_report", &SolverSummary::brief_report, "Stop, iterations and residuals in one line.");
   py::class_<AdmissibilityCheck>(m, "AdmissibilityCheck", "One condition of admissibility with its margin (> 0 when met).")
-      .def_readonly("condition", &AdmissibilityCheck::condition)
-      .def_readonly("map", &AdmissibilityCheck::map)
-      .def_readonly("margin", &AdmissibilityCheck::margin)
-      .def_readonly("ok", &AdmissibilityCheck::ok)
-      .def_readonly("detail", &AdmissibilityCheck::detail)
+      .def_readonly("condition", &AdmissibilityCheck::condition, "what is required (one line)")
+      .def_readonly("map", &AdmissibilityCheck::map, "the map (0-based) it is about")
+      .def_readonly("margin", &AdmissibilityCheck::margin, "> 0 when met")
+      .def_readonly("ok", &AdmissibilityCheck::ok, "margin > 0")
+      .def_readonly("detail", &AdmissibilityCheck::detail, "the values behind the margin")
       .def("__repr__", [](const AdmissibilityCheck& c) {
         return "AdmissibilityCheck('" + c.condition + "', map=" + std::to_string(c.map) + ", ok=" + (c.ok ? "True" : "False") + ")";
       });
   py::class_<Admissibility>(m, "Admissibility", "Whether a root is an orbit: every condition with its margin.")
-      .def_readonly("ok", &Admissibility::ok)
-      .def_readonly("checks", &Admissibility::checks)
+      .def_readonly("ok", &Admissibility::ok, "every condition met")
+      .def_readonly("checks", &Admissibility::checks, "list of AdmissibilityCheck")
       .def_property_readonly("margins", [](const Admissibility& a) {
         py::array_t<double> v(static_cast<py::ssize_t>(a.checks.size()));
         for (std::size_t i = 0; i < a.checks.size(); ++i) v.mutable_at(i) = a.checks[i].margin;
@@ -86,8 +86,8 @@ void bind_stability(py::module_& m) {
       }, "the deciding eigenvalues (complex array of length count)")
       .def_readonly("count", &Stability::count, "2, or 1 for an autonomous orbit (its trivial multiplier apart)")
       .def_readonly("trivial", &Stability::trivial, "an autonomous orbit's multiplier 1 as computed, else None")
-      .def_readonly("stable", &Stability::stable)
-      .def_readonly("spectral_radius", &Stability::spectral_radius)
+      .def_readonly("stable", &Stability::stable, "every deciding eigenvalue inside the unit circle")
+      .def_readonly("spectral_radius", &Stability::spectral_radius, "the largest deciding |eigenvalue|")
       .def_readonly("saddle_node", &Stability::saddle_node, "det DP - tr DP + 1")
       .def_readonly("period_doubling", &Stability::period_doubling, "det DP + tr DP + 1")
       .def_readonly("neimark_sacker", &Stability::neimark_sacker, "det DP - 1")
@@ -109,35 +109,35 @@ void bind_stability(py::module_& m) {
 }
 
 void bind_orbit(py::module_& m) {
-  py::enum_<OrbitStatus>(m, "OrbitStatus")
+  py::enum_<OrbitStatus>(m, "OrbitStatus", "A solve's outcome: an admissible orbit, a root that is no orbit, or no root.")
       .value("admissible", OrbitStatus::admissible)
       .value("inadmissible", OrbitStatus::inadmissible)
       .value("not_converged", OrbitStatus::not_converged);
-  py::enum_<SolveEnd>(m, "SolveEnd").value("finished", SolveEnd::finished).value("stopped", SolveEnd::stopped);
-  py::enum_<SeedKind>(m, "SeedKind").value("guess", SeedKind::guess).value("simulation", SeedKind::simulation).value("search", SeedKind::search);
+  py::enum_<SolveEnd>(m, "SolveEnd", "Whether a solve finished or was stopped by its observer.").value("finished", SolveEnd::finished).value("stopped", SolveEnd::stopped);
+  py::enum_<SeedKind>(m, "SeedKind", "Where a solve's converged start came from: the guess, a simulation or the global search.").value("guess", SeedKind::guess).value("simulation", SeedKind::simulation).value("search", SeedKind::search);
   py::class_<Orbit>(m, "Orbit",
       "A solve's result: status and reason (a root that is no orbit, or no root, is a result, not an exception), "
       "the switching points, residual, admissibility, stability, how it was seeded.")
-      .def_readonly("structure", &Orbit::structure)
-      .def_readonly("params", &Orbit::params)
-      .def_readonly("status", &Orbit::status)
+      .def_readonly("structure", &Orbit::structure, "the solved Structure")
+      .def_readonly("params", &Orbit::params, "the Parameters solved at")
+      .def_readonly("status", &Orbit::status, "OrbitStatus: admissible, inadmissible or not_converged")
       .def("ok", &Orbit::ok, "status == OrbitStatus.admissible")
       .def_readonly("reason", &Orbit::reason, "why it is not admissible / not found (one line)")
-      .def_readonly("attempts", &Orbit::attempts)
+      .def_readonly("attempts", &Orbit::attempts, "the seeds tried, one line each")
       .def_readonly("unknowns", &Orbit::unknowns, "x0, phase0, x1, phase1, ... (float array of 2n)")
       .def_property_readonly("points", [](const Orbit& o) { return records(o.points); },
                              "switching points (structured array: map, x, phase, duration, F1, F2; phase is omega t, "
                              "not reduced; duration in phase)")
-      .def_readonly("residual", &Orbit::residual)
-      .def_readonly("solver", &Orbit::solver)
-      .def_readonly("admissibility", &Orbit::admissibility)
-      .def_readonly("stability", &Orbit::stability)
-      .def_readonly("seed", &Orbit::seed)
-      .def_readonly("seed_detail", &Orbit::seed_detail)
-      .def_readonly("time_ms", &Orbit::time_ms)
-      .def_readonly("end", &Orbit::end)
-      .def_readonly("degenerate", &Orbit::degenerate)
-      .def_readonly("degeneracy", &Orbit::degeneracy)
+      .def_readonly("residual", &Orbit::residual, "max-norm of the scaled residual")
+      .def_readonly("solver", &Orbit::solver, "SolverSummary of the final solve")
+      .def_readonly("admissibility", &Orbit::admissibility, "Admissibility: every condition with its margin")
+      .def_readonly("stability", &Orbit::stability, "Stability: DP and its eigenvalues")
+      .def_readonly("seed", &Orbit::seed, "SeedKind: where the converged start came from")
+      .def_readonly("seed_detail", &Orbit::seed_detail, "which guess, simulation or search point (one line)")
+      .def_readonly("time_ms", &Orbit::time_ms, "wall-clock time of the solve")
+      .def_readonly("end", &Orbit::end, "SolveEnd: finished, or stopped by the progress callback")
+      .def_readonly("degenerate", &Orbit::degenerate, "a map of zero length: the orbit sits on a bifurcation boundary")
+      .def_readonly("degeneracy", &Orbit::degeneracy, "what is degenerate (one line)")
       .def("to_dict", [](const Orbit& o, const py::handle& solver) {
         const SolverKind kind = enum_arg<SolverKind>(solver, "solver");
         return json_to_python(cli::orbit_json(o.structure, o.params, o, kind == SolverKind::ceres ? "ceres" : "newton", o.reason).dump());
@@ -150,7 +150,7 @@ void bind_orbit(py::module_& m) {
   m.def("solve", [](const py::object& structure, const Parameters& p, const SolveOptions& o, const py::object& progress) {
     const Structure s = to_structure(structure);
     return run_watched(o, progress, [&](const SolveOptions& options) { return solve(s, p, options); });
-  }, py::arg("structure"), py::arg("params"), py::arg("options") = SolveOptions{}, py::arg("progress") = py::none(),
+  }, py::arg("structure"), py::arg("params"), py::arg_v("options", SolveOptions{}, "SolveOptions()"), py::arg("progress") = py::none(),
         "The periodic orbit of `structure` at `params`: seeded (options.guess, the simulated steady state, a global "
         "search), converged (Newton or Ceres), checked for admissibility, its stability assessed. ValueError for bad "
         "parameters or options; no orbit is a result with status and reason. The GIL is released; "
