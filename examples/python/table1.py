@@ -87,40 +87,36 @@ def draw(ax, atlas, colour, column, ylabel):
     ax.grid(True, which="both", lw=0.3, alpha=0.5)
 
 
-def legend(fig, ax):
-    ax.plot([], [], "k-", lw=1.1, label="stable")
-    ax.plot([], [], "k--", lw=1.1, label="unstable")
-    ax.plot([], [], color="0.6", lw=0.5, ls=":", label="events")
-    fig.legend(*ax.get_legend_handles_labels(), loc="center right", fontsize=8, frameon=False)
+def two_panels(atlas, colour, title, path, top_panel, bottom_panel):
+    """Two panels over omega sharing one legend; each panel is (column, ylabel, horizontal lines, ylim or None)."""
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6.4), sharex=True)
+    for ax, (column, ylabel, hlines, ylim) in ((top, top_panel), (bottom, bottom_panel)):
+        draw(ax, atlas, colour, column, ylabel)
+        for h in hlines:
+            ax.axhline(h, color="k", lw=0.6)
+        if ylim:
+            ax.set_ylim(*ylim)
+    top.set_xlabel("")
+    fig.suptitle(title)
+    bottom.plot([], [], "k-", lw=1.1, label="stable")
+    bottom.plot([], [], "k--", lw=1.1, label="unstable")
+    bottom.plot([], [], color="0.6", lw=0.5, ls=":", label="events")
+    fig.legend(*bottom.get_legend_handles_labels(), loc="center right", fontsize=8, frameon=False)
+    fig.subplots_adjust(right=0.8, hspace=0.08)
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
 
 
 def fig13(atlas, colour, path):
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6.4), sharex=True, constrained_layout=False)
-    draw(top, atlas, colour, lambda b: np.mod(b.phase, 2 * math.pi), r"switching phase $\Omega t$ mod $2\pi$")
-    top.set_ylim(0, 2 * math.pi)
-    draw(bottom, atlas, colour, lambda b: b.x, "switching displacement $x$")
-    top.set_xlabel("")
-    fig.suptitle("Fig. 13: the periodic motions of Table 1 (atlas)")
-    legend(fig, bottom)
-    fig.subplots_adjust(right=0.8, hspace=0.08)
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    two_panels(atlas, colour, "Fig. 13: the periodic motions of Table 1 (atlas)", path,
+               (lambda b: np.mod(b.phase, 2 * math.pi), r"switching phase $\Omega t$ mod $2\pi$", (), (0, 2 * math.pi)),
+               (lambda b: b.x, "switching displacement $x$", (), None))
 
 
 def fig14(atlas, colour, path):
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6.4), sharex=True)
-    draw(top, atlas, colour, lambda b: np.abs(b.eigenvalues[:, :1]), r"largest $|\lambda|$ of $DP$")
-    top.axhline(1.0, color="k", lw=0.6)
-    top.set_ylim(0, 1.1)
-    draw(bottom, atlas, colour, lambda b: b.eigenvalues.real, r"Re $\lambda$ of $DP$")
-    bottom.axhline(-1.0, color="k", lw=0.6)
-    bottom.axhline(1.0, color="k", lw=0.6)
-    top.set_xlabel("")
-    fig.suptitle("Fig. 14: eigenvalues of DP along every branch (stable: |λ| < 1)")
-    legend(fig, bottom)
-    fig.subplots_adjust(right=0.8, hspace=0.08)
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    two_panels(atlas, colour, "Fig. 14: eigenvalues of DP along every branch (stable: |λ| < 1)", path,
+               (lambda b: np.abs(b.eigenvalues[:, :1]), r"largest $|\lambda|$ of $DP$", (1.0,), (0, 1.1)),
+               (lambda b: b.eigenvalues.real, r"Re $\lambda$ of $DP$", (-1.0, 1.0), None))
 
 
 def main():
