@@ -65,28 +65,34 @@ def _schedstat(tid):
 
 
 def ctrl_c_answer_time(run, after=0.3):
-    """Sends SIGINT to the process `after` seconds into run() and checks that run() raises
-    KeyboardInterrupt. Returns (wall, waiting): the seconds from the signal to the exception, and
-    how many of them the calling thread spent runnable but without a CPU (the kernel's run delay,
-    /proc/self/task/<tid>/schedstat; 0 where the kernel keeps none). wall - waiting is the time the
-    run had to notice Ctrl-C: descheduling on a loaded machine is not the run's delay, but a run
-    that computes on, or blocks, is."""
-    main = threading.main_thread().native_id
-    sent = {}
+    """Calls run(progress) and sends SIGINT to the process `after` seconds into it; checks that it
+    raises KeyboardInterrupt. Returns (wall, waiting): the seconds from the run's last progress
+    call before the signal to the exception, and how many of them the calling thread spent
+    runnable but without a CPU (the kernel's run delay, /proc/self/task/<tid>/schedstat; 0 where
+    the kernel keeps none). wall - waiting is the time the run had to notice Ctrl-C: descheduling
+    on a loaded machine is not the run's delay, but a run that computes on, or blocks, is. The
+    start is read by the calling thread itself (so its run delay is up to date: a thread's delay
+    is only accounted when it gets a CPU) and lies before the signal, so the bar errs long."""
+    me = threading.get_native_id()
+    calls, sent = [], {}
+
+    def progress(report):
+        calls.append((time.monotonic(), _schedstat(me)))
 
     def send():
-        sent["stat"], sent["wall"] = _schedstat(main), time.monotonic()
+        sent["wall"] = time.monotonic()
         os.kill(os.getpid(), signal.SIGINT)
 
     timer = threading.Timer(after, send)
     timer.start()
     try:
         with pytest.raises(KeyboardInterrupt):
-            run()
-        wall = time.monotonic() - sent["wall"]
-        stat = _schedstat(main)
+            run(progress)
+        end, stat = time.monotonic(), _schedstat(me)
     finally:
         timer.cancel()
         timer.join()
-    waiting = stat[1] - sent["stat"][1] if stat and sent["stat"] else 0.0
-    return wall, waiting
+    before = [c for c in calls if c[0] <= sent["wall"]]
+    start, start_stat = before[-1] if before else (sent["wall"], None)
+    waiting = stat[1] - start_stat[1] if stat and start_stat else 0.0
+    return end - start, waiting

@@ -104,8 +104,8 @@ def test_progress_that_returns_stop_stops_the_map_and_keeps_what_it_found(small)
 
 def test_ctrl_c_interrupts_a_map_within_a_second():
     # Fig. 15(a)'s window with 40 lines: many seconds of work.
-    def run():
-        ss.regions(ss.Parameters.paper(), (0.5, 100), (40, 200), options=ss.RegionsOptions(lines=40))
+    def run(progress):
+        ss.regions(ss.Parameters.paper(), (0.5, 100), (40, 200), options=ss.RegionsOptions(lines=40), progress=progress)
 
     wall, waiting = ctrl_c_answer_time(run)
     assert wall - waiting < 1.0, f"{wall:.3f} s from SIGINT to KeyboardInterrupt, {waiting:.3f} s of it waiting for a CPU"

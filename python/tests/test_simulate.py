@@ -89,9 +89,10 @@ def test_the_gil_is_released_during_a_run():
 
 def test_ctrl_c_stops_a_long_run_within_a_second():
     p = ss.Parameters(omega=0.001)  # about 30 ms a period: 2000 periods is a minute
-    wall, waiting = ctrl_c_answer_time(lambda: ss.simulate(p, options=ss.SimulateOptions(periods=2000)))
-    # The bar is on the time the run could have used to notice: the wall time from the signal to
-    # the exception less the time the kernel kept the thread waiting for a CPU (conftest.py).
+    wall, waiting = ctrl_c_answer_time(lambda progress: ss.simulate(p, options=ss.SimulateOptions(periods=2000), progress=progress))
+    # The bar is on the time the run could have used to notice: the wall time from its last
+    # progress call before the signal to the exception, less the time the kernel kept the thread
+    # waiting for a CPU (conftest.py).
     assert wall - waiting < 1.0, f"{wall:.3f} s from SIGINT to KeyboardInterrupt, {waiting:.3f} s of it waiting for a CPU"
 
 
