@@ -7,7 +7,7 @@ set(pkg_dir ${PROJECT_BINARY_DIR}/python/stickslip)
 # to_dict() is the CLI's JSON by construction (until scene I/O moves into the library).
 set(cli_dir ${PROJECT_SOURCE_DIR}/cli)
 pybind11_add_module(stickslip_python MODULE NO_EXTRAS  # no LTO: it costs minutes of link on 2 cores
-  module.cpp observer.cpp parameters.cpp structure.cpp simulate.cpp solve.cpp continuation.cpp atlas.cpp
+  module.cpp observer.cpp parameters.cpp structure.cpp simulate.cpp solve.cpp continuation.cpp atlas.cpp regions.cpp
   ${cli_dir}/scene.cpp ${cli_dir}/numbers.cpp ${cli_dir}/output.cpp ${cli_dir}/output_file.cpp
   ${cli_dir}/progress.cpp ${cli_dir}/plot.cpp ${cli_dir}/branch_output.cpp ${cli_dir}/atlas_output.cpp
   ${cli_dir}/sweep_output.cpp ${cli_dir}/orbit_output.cpp)
@@ -33,4 +33,15 @@ if(STICKSLIP_BUILD_TESTS)
     set_tests_properties(python_${name} PROPERTIES ENVIRONMENT
       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;STICKSLIP_BINARY=$<TARGET_FILE:stickslip_cli>;STICKSLIP_EXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples;STICKSLIP_REFERENCE_DIR=${PROJECT_SOURCE_DIR}/tests/reference")
   endforeach()
+  # The example scripts (examples/python/), so that they cannot rot: Table 1 in full, the region
+  # map in a small window; their pictures go into the build tree.
+  set(example_dir ${PROJECT_SOURCE_DIR}/examples/python)
+  set(example_out ${PROJECT_BINARY_DIR}/python/examples)
+  add_test(NAME python_example_table1
+    COMMAND ${Python_EXECUTABLE} ${example_dir}/table1.py --out ${example_out})
+  add_test(NAME python_example_region_map
+    COMMAND ${Python_EXECUTABLE} ${example_dir}/region_map.py --out ${example_out}/regions.png
+            --xrange 0.6,1.2 --yrange 60,120 --lines 2 --columns 2 --check 10)
+  set_tests_properties(python_example_table1 python_example_region_map PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLCONFIGDIR=${example_out}/matplotlib")
 endif()
