@@ -175,13 +175,43 @@ ParamDirection Parameters::direction(Param p) const {
   return dir;
 }
 
+// Read from the fields directly rather than slot by slot through get(): these two are asked for
+// at every evaluation of a flight or a boundary force (6.7 M instructions of the P21 branch).
 ParamArray<double> Parameters::values() const {
   ParamArray<double> v;
-  for (std::size_t i = 0; i < kPrimaryParams; ++i) v[i] = get(static_cast<Param>(i));
+  v[slot(Param::V)] = V;
+  v[slot(Param::A0)] = A0;
+  v[slot(Param::omega)] = omega;
+  for (int alpha = 1; alpha <= 2; ++alpha) {
+    const DomainCoefficients& k = domain[alpha - 1];
+    v[domain_slot(Param::d1, alpha)] = k.d;
+    v[domain_slot(Param::b1, alpha)] = k.b;
+    v[domain_slot(Param::c1, alpha)] = k.c;
+    v[domain_slot(Param::s1, alpha)] = k.static_limit();
+    v[domain_slot(Param::cubic1, alpha)] = k.cubic;
+  }
+  v[slot(Param::vs)] = vs;
+  v[slot(Param::delta)] = delta;
   return v;
 }
 
-DomainModel<double> Parameters::domain_model(int alpha) const { return stickslip::domain_model(values(), friction, alpha); }
+DomainModel<double> Parameters::domain_model(int alpha) const {
+  const DomainCoefficients& k = domain[alpha - 1];
+  DomainModel<double> m;
+  m.alpha = alpha;
+  m.law = friction;
+  m.d = k.d;
+  m.b = k.b;
+  m.c = k.c;
+  m.s = k.static_limit();
+  m.cubic = k.cubic;
+  m.A0 = A0;
+  m.omega = omega;
+  m.V = V;
+  m.vs = vs;
+  m.delta = delta;
+  return m;
+}
 
 double Parameters::fastest_rate() const { return std::max(domain_model(1).rate(), domain_model(2).rate()); }
 

@@ -51,14 +51,30 @@ double StepControl::next(double h, int iterations, double angle) const {
   return h;
 }
 
-CurveFunction ArclengthTracker::function() {
-  return [this](const Eigen::VectorXd& z, Eigen::VectorXd& F, Eigen::MatrixXd* J) { return curve_.evaluate(z, F, J); };
+bool ArclengthTracker::evaluate(const Eigen::VectorXd& z, Eigen::VectorXd& F, Eigen::MatrixXd* J) {
+  const bool ok = curve_.evaluate(z, F, J);
+  if (J) {
+    has_last_ = ok;
+    if (ok) {
+      last_z_ = z;
+      last_J_ = *J;
+    }
+  }
+  return ok;
 }
 
+CurveFunction ArclengthTracker::function() {
+  return [this](const Eigen::VectorXd& z, Eigen::VectorXd& F, Eigen::MatrixXd* J) { return evaluate(z, F, J); };
+}
+
+// The corrector's last evaluation was at the corrected point itself: its Jacobian is reused (the
+// curve is a function of ζ alone, so the same ζ gives the same matrix).
 bool ArclengthTracker::tangent(const Eigen::VectorXd& zeta, const Eigen::VectorXd& previous, Eigen::VectorXd& t) {
+  if (has_last_ && last_z_.size() == zeta.size() && (last_z_.array() == zeta.array()).all())
+    return unit_tangent(last_J_, previous, t);
   Eigen::VectorXd F;
   Eigen::MatrixXd J;
-  return curve_.evaluate(zeta, F, &J) && unit_tangent(J, previous, t);
+  return evaluate(zeta, F, &J) && unit_tangent(J, previous, t);
 }
 
 bool ArclengthTracker::correct(Eigen::VectorXd& zeta, const Eigen::VectorXd& pred, const Eigen::VectorXd& t, double tol,

@@ -163,6 +163,19 @@ class BranchCurve final : public WeightedCurve {
     g[e.size() + 1] = upper_ ? (*upper_ - l) / w_[w_.size() - 1] : 1.0;
     return g.allFinite();
   }
+  // Watched function i alone at ζ (g[i] of events()), with the tangent's parameter component.
+  bool event(const Eigen::VectorXd& zeta, double tangent_lambda, std::size_t i, double& g) {
+    if (!at(lambda(zeta))) return false;
+    const std::size_t n = structural();
+    const double l = lambda(zeta);
+    if (i < n)
+      g = monitor_.evaluate_one(sys_, unknowns(zeta), tangent_lambda, i);
+    else if (i == n)
+      g = lower_ ? (l - *lower_) / w_[w_.size() - 1] : 1.0;
+    else
+      g = upper_ ? (*upper_ - l) / w_[w_.size() - 1] : 1.0;
+    return std::isfinite(g);
+  }
 
  private:
   EquationSystem sys_;
@@ -361,9 +374,12 @@ std::optional<Located> Trace::locate(const Eigen::VectorXd& ta, double h, std::s
       s = 0.5 * (sl + sr);
       if (!point_at(ta, s, z)) return std::nullopt;
     }
-    Eigen::VectorXd t, g;
-    if (!tr_.tangent(z, ta, t) || !c_.events(z, t, g, nullptr)) return std::nullopt;
-    const double gs = g[static_cast<Eigen::Index>(i)];
+    // Only function i is evaluated; the tangent only where it is the function (a fold).
+    Eigen::VectorXd t;
+    const bool fold = c_.functions()[i].kind == EventKind::fold;
+    if (fold && !tr_.tangent(z, ta, t)) return std::nullopt;
+    double gs = 0.0;
+    if (!c_.event(z, fold ? t[t.size() - 1] : 0.0, i, gs)) return std::nullopt;
     if ((gs > 0.0) == (gl > 0.0)) {
       sl = s, gl = gs, zl = z;
       if (side == -1) gr *= 0.5;

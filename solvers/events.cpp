@@ -159,60 +159,90 @@ double tangential_exit(const EquationSystem& sys, const FlightMap& flight, const
   return std::min(1.0, rate / (sys.force_scale() * p.fastest_rate()));
 }
 
-void EventMonitor::evaluate(const EquationSystem& sys, const Eigen::VectorXd& u, double tangent_lambda,
-                            Eigen::VectorXd& g, Stability* st_out) const {
+namespace {
+
+bool needs_stability(EventKind k) {
+  return k == EventKind::saddle_node || k == EventKind::period_doubling || k == EventKind::neimark_sacker;
+}
+
+}  // namespace
+
+// The maps of one point's parameters, each built on first use.
+struct EventMonitor::Maps {
+  const Parameters& p;
+  std::optional<FlightMap> flights[2];
+  std::optional<StickMap> stick_map;
+  const FlightMap& flight(int alpha) {
+    auto& m = flights[alpha - 1];
+    if (!m) m.emplace(p, alpha);
+    return *m;
+  }
+  const StickMap& stick() {
+    if (!stick_map) stick_map.emplace(p);
+    return *stick_map;
+  }
+};
+
+// Function f's value; `st` is the point's stability (read only by the bifurcation functions).
+double EventMonitor::value(const EventFunction& f, const EquationSystem& sys, const Eigen::VectorXd& u,
+                           double tangent_lambda, Maps& maps, const Stability& st) const {
   const Parameters& p = sys.parameters();
   const double fs = sys.force_scale();
-  const FlightMap flights[2] = {FlightMap(p, 1), FlightMap(p, 2)};
-  const StickMap stick(p);
+  const std::size_t k = f.where;
+  const Eigen::Vector2d a = sys.point(u, k), b = sys.point(u, k + 1);
+  const double period_fraction = sys.phase_length(u, k) / (2.0 * std::numbers::pi);
+  switch (f.kind) {
+    case EventKind::stick_vanishing:
+    case EventKind::flight_vanishing: return period_fraction;
+    case EventKind::inadmissible: {
+      if (s_.map(k) == 0) {  // interrupted: the force of Ω_β touches zero inside the stick
+        const double margin =
+            period_fraction > 0.0 ? maps.stick().interior_margin(a[0], a[1], sys.duration(u, k), f.beta) : INFINITY;
+        return std::min(1.0, margin / fs);
+      }
+      const BoundaryForces bf = boundary_forces(p, b[0], b[1]);  // the stick start at point k+1: F1 < 0 < F2 needed
+      return (f.beta == 1 ? -bf.F1 : bf.F2) / fs;
+    }
+    case EventKind::grazing: {
+      const int m = s_.map(k);
+      if (f.at_end) {
+        const BoundaryForces bf = boundary_forces(p, b[0], b[1]);
+        return std::min(1.0, (m == 1 ? -bf.K1 : bf.K2) / fs);  // the flight's own acceleration at y = V
+      }
+      if (f.at_start) return tangential_exit(sys, maps.flight(m), u, k);
+      return inside_clearance(sys, maps.flight(m), u, k);
+    }
+    case EventKind::stick_onset: {
+      const BoundaryForces bf = boundary_forces(p, b[0], b[1]);
+      return (s_.map(k) == 1 ? -bf.F2 : bf.F1) / fs;  // the force whose sign lets the mass cross
+    }
+    case EventKind::fold: return tangent_lambda;
+    case EventKind::saddle_node: return st.saddle_node;
+    case EventKind::period_doubling: return st.period_doubling;
+    case EventKind::neimark_sacker: return st.neimark_sacker;
+    case EventKind::range_end: return 1.0;
+  }
+  return 1.0;
+}
+
+void EventMonitor::evaluate(const EquationSystem& sys, const Eigen::VectorXd& u, double tangent_lambda,
+                            Eigen::VectorXd& g, Stability* st_out) const {
+  Maps maps{sys.parameters(), {}, {}};
   const Stability st = stability(sys, u);
   if (st_out) *st_out = st;
   g.resize(static_cast<Eigen::Index>(functions_.size()));
-  for (std::size_t i = 0; i < functions_.size(); ++i) {
-    const EventFunction& f = functions_[i];
-    const std::size_t k = f.where;
-    const Eigen::Vector2d a = sys.point(u, k), b = sys.point(u, k + 1);
-    const double period_fraction = sys.phase_length(u, k) / (2.0 * std::numbers::pi);
-    double v = 0.0;
-    switch (f.kind) {
-      case EventKind::stick_vanishing:
-      case EventKind::flight_vanishing: v = period_fraction; break;
-      case EventKind::inadmissible: {
-        if (s_.map(k) == 0) {  // interrupted: the force of Ω_β touches zero inside the stick
-          const double margin =
-              period_fraction > 0.0 ? stick.interior_margin(a[0], a[1], sys.duration(u, k), f.beta) : INFINITY;
-          v = std::min(1.0, margin / fs);
-        } else {  // the stick start at point k+1: F1 < 0 < F2 needed
-          const BoundaryForces bf = boundary_forces(p, b[0], b[1]);
-          v = (f.beta == 1 ? -bf.F1 : bf.F2) / fs;
-        }
-        break;
-      }
-      case EventKind::grazing: {
-        const int m = s_.map(k);
-        if (f.at_end) {
-          const BoundaryForces bf = boundary_forces(p, b[0], b[1]);
-          v = std::min(1.0, (m == 1 ? -bf.K1 : bf.K2) / fs);  // the flight's own acceleration at y = V
-        } else if (f.at_start) {
-          v = tangential_exit(sys, flights[m - 1], u, k);
-        } else {
-          v = inside_clearance(sys, flights[m - 1], u, k);
-        }
-        break;
-      }
-      case EventKind::stick_onset: {
-        const BoundaryForces bf = boundary_forces(p, b[0], b[1]);
-        v = (s_.map(k) == 1 ? -bf.F2 : bf.F1) / fs;  // the force whose sign lets the mass cross
-        break;
-      }
-      case EventKind::fold: v = tangent_lambda; break;
-      case EventKind::saddle_node: v = st.saddle_node; break;
-      case EventKind::period_doubling: v = st.period_doubling; break;
-      case EventKind::neimark_sacker: v = st.neimark_sacker; break;
-      case EventKind::range_end: v = 1.0; break;
-    }
-    g[static_cast<Eigen::Index>(i)] = v;
-  }
+  for (std::size_t i = 0; i < functions_.size(); ++i)
+    g[static_cast<Eigen::Index>(i)] = value(functions_[i], sys, u, tangent_lambda, maps, st);
+}
+
+// The same arithmetic as evaluate() for one function, without the others (locating an event asks
+// for one function at each trial point): the flight map and the stability only where it needs them.
+double EventMonitor::evaluate_one(const EquationSystem& sys, const Eigen::VectorXd& u, double tangent_lambda,
+                                  std::size_t i) const {
+  const EventFunction& f = functions_[i];
+  Maps maps{sys.parameters(), {}, {}};
+  const Stability st = needs_stability(f.kind) ? stability(sys, u) : Stability{};
+  return value(f, sys, u, tangent_lambda, maps, st);
 }
 
 namespace {

@@ -30,7 +30,8 @@ SolverSummary correct_on_hyperplane(const CurveFunction& F, Eigen::VectorXd& z, 
 // The bordered residual itself, for correctors other than Newton (Ceres).
 ResidualFunction bordered(const CurveFunction& F, const Eigen::VectorXd& pred, const Eigen::VectorXd& t);
 
-// A curve in scaled coordinates: m equations, m + 1 unknowns.
+// A curve in scaled coordinates: m equations, m + 1 unknowns. evaluate() is a function of ζ
+// alone (the tracker reuses the Jacobian of a point it has just evaluated).
 class WeightedCurve {
  public:
   virtual ~WeightedCurve() = default;
@@ -91,9 +92,14 @@ class ArclengthTracker {
   int point_solves = 0;  // points computed by point_at (locating events)
 
  private:
+  bool evaluate(const Eigen::VectorXd& z, Eigen::VectorXd& F, Eigen::MatrixXd* J);
   CurveFunction function();
   WeightedCurve& curve_;
   CorrectorOptions corrector_;
+  // The last point evaluated with its Jacobian (the corrector's last iterate), for tangent().
+  bool has_last_ = false;
+  Eigen::VectorXd last_z_;
+  Eigen::MatrixXd last_J_;
 };
 
 // Why a walk along a curve ended.

@@ -95,11 +95,16 @@ class EventMonitor {
   // tangent's parameter component (for folds); `st` receives the stability computed on the way.
   void evaluate(const EquationSystem& sys, const Eigen::VectorXd& u, double tangent_lambda, Eigen::VectorXd& g,
                 Stability* st = nullptr) const;
+  // Function i's value alone, equal to evaluate()'s g[i].
+  double evaluate_one(const EquationSystem& sys, const Eigen::VectorXd& u, double tangent_lambda, std::size_t i) const;
 
   // The structure beyond function i's zero, when a rewrite names one.
   const std::optional<Structure>& next_structure(std::size_t i) const { return functions_[i].next; }
 
  private:
+  struct Maps;
+  double value(const EventFunction& f, const EquationSystem& sys, const Eigen::VectorXd& u, double tangent_lambda,
+               Maps& maps, const Stability& st) const;
   Structure s_;
   std::vector<EventFunction> functions_;
 };
