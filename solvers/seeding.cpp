@@ -146,45 +146,43 @@ std::optional<Seed> seed_from_simulation(const EquationSystem& sys, double perio
   return std::nullopt;
 }
 
-std::vector<Seed> seeds_from_search(const EquationSystem& sys, int evaluations, int candidates,
-                                    const ProgressObserver& progress) {
-  const Structure& s = sys.structure();
-  const Parameters& p = sys.parameters();
-  const std::size_t n = s.size();
-  // The shots' work is bounded: a word longer than kSearchMaps maps gets proportionally fewer
-  // evaluations (a shot along thousands of maps amplifies its start so much that the search's
-  // landscape is noise anyway; (21)^2048 took 40 s with all of them).
-  const int asked = evaluations;
-  if (n > kSearchMaps) evaluations = std::max(100, static_cast<int>(evaluations * double(kSearchMaps) / double(n)));
-  // Start where the switching set is two-dimensional: at a stick's start if there is one, else at
-  // a crossing. (A stick's end is a curve, F_α = 0.)
-  std::size_t offset = 0;
-  for (std::size_t k = 0; k < n; ++k)
-    if (s.map(k) == 0) {
-      offset = k;
-      break;
-    }
-  const Structure rs = s.rotated(offset);
-  const int first = rs.map(0), before = rs.map(n - 1);
-  if (first != 0 && before == first) return {};  // a grazing start: no open set to search
-  const Shooter shoot(rs, p);
-  const double xs = sys.displacement_scale();
-  const double xr = 2.0 * xs + std::abs(p.V) * kTwoPi * s.periods() / p.omega;
-  // x where F1 = 0 and where F2 = 0 at phase φ: a stick needs x between them.
-  const DomainModel<double> model[2] = {p.domain_model(1), p.domain_model(2)};
-  auto edge = [&](int a, double phase) { return model[a - 1].static_zero(phase); };
-  auto start_x = [&](double t, double phase) {
+namespace {
+
+// The start of the search's word: where the switching set is two-dimensional, at a stick's start
+// if there is one, else at a crossing. (A stick's end is a curve, F_α = 0.)
+std::size_t search_offset(const Structure& s) {
+  for (std::size_t k = 0; k < s.size(); ++k)
+    if (s.map(k) == 0) return k;
+  return 0;
+}
+
+// The search's two coordinates (t, φ) in [0, 1] x [0, 2π) as a first switching point's x on
+// y = V: between the zeros of F1 and F2 for a stick, beyond them for a crossing.
+struct StartLine {
+  DomainModel<double> model[2];
+  int first;   // the first map of the rotated word
+  double xr;   // the reach of a crossing's start beyond its force's zero
+
+  double edge(int a, double phase) const { return model[a - 1].static_zero(phase); }
+  double operator()(double t, double phase) const {
     const double lo = edge(1, phase), hi = edge(2, phase);  // F1 < 0 for x > lo, F2 > 0 for x < hi
     if (first == 0) return lo + t * (hi - lo);
     if (first == 1) return lo - t * xr;                     // a 2 -> 1 crossing needs F1 > 0
     return hi + t * xr;                                     // a 1 -> 2 crossing needs F2 < 0
-  };
-  struct Candidate {
-    double mismatch, t, phase;
-    Shot shot;
-  };
+  }
+};
+
+struct Candidate {
+  double mismatch, t, phase;
+  Shot shot;
+};
+
+// The best `size` shots in distinct basins, best first.
+struct CandidatePool {
+  std::size_t size;
   std::vector<Candidate> pool;
-  auto consider = [&](Candidate c) {
+
+  void consider(Candidate c) {
     for (Candidate& q : pool) {
       if (std::abs(q.t - c.t) < 0.02 && std::abs(q.phase - c.phase) < 0.02 * kTwoPi) {  // the same basin
         if (c.mismatch < q.mismatch) q = std::move(c);
@@ -193,34 +191,19 @@ std::vector<Seed> seeds_from_search(const EquationSystem& sys, int evaluations, 
     }
     pool.push_back(std::move(c));
     std::sort(pool.begin(), pool.end(), [](const Candidate& a, const Candidate& b) { return a.mismatch < b.mismatch; });
-    if (pool.size() > static_cast<std::size_t>(candidates)) pool.pop_back();
-  };
-  int done = 0;
-  auto last_call = std::chrono::steady_clock::now();
-  auto objective = [&](const std::vector<double>& v) {
-    // The observer, at most every 50 ms: a shot along a long word takes a while.
-    if (progress && ++done % 8 == 0 && std::chrono::steady_clock::now() - last_call > std::chrono::milliseconds(50)) {
-      last_call = std::chrono::steady_clock::now();
-      if (stop_requested(progress, double(done) / evaluations, "searching for a first switching point")) throw nlopt::forced_stop();
-    }
-    const double x0 = start_x(v[0], v[1]);
-    Shot shot = shoot(x0, v[1]);
-    if (!shot.complete) return 10.0 + double(n - shot.failed_map);
-    const double dx = (shot.x[n] - x0) / xs;
-    // Without forcing the period is free: only the displacement must close.
-    const double dphi = sys.autonomous() ? 0.0 : (shot.phase[n] - v[1] - kTwoPi * s.periods()) / kTwoPi;
-    const double mismatch = std::hypot(dx, dphi);
-    consider(Candidate{mismatch, v[0], v[1], std::move(shot)});
-    return mismatch;
-  };
+    if (pool.size() > size) pool.pop_back();
+  }
+};
+
+// NLopt's DIRECT-L over (t, φ) with `evaluations` calls of `objective`.
+template <class Objective>
+void run_direct_l(Objective& objective, int evaluations) {
   nlopt::opt opt(nlopt::GN_DIRECT_L, 2);
   opt.set_lower_bounds({1e-6, 0.0});
   opt.set_upper_bounds({1.0 - 1e-6, kTwoPi});
   opt.set_maxeval(evaluations);
   opt.set_min_objective(
-      [](const std::vector<double>& v, std::vector<double>&, void* data) {
-        return (*static_cast<decltype(objective)*>(data))(v);
-      },
+      [](const std::vector<double>& v, std::vector<double>&, void* data) { return (*static_cast<Objective*>(data))(v); },
       &objective);
   std::vector<double> v = {0.5, std::numbers::pi};
   double best = 0.0;
@@ -230,6 +213,13 @@ std::vector<Seed> seeds_from_search(const EquationSystem& sys, int evaluations, 
     // NLopt reports "roundoff limited", a forced stop and the like as exceptions; the pool holds
     // what was found.
   }
+}
+
+// The pool's shots as seeds of the unrotated word.
+std::vector<Seed> seeds_of(const std::vector<Candidate>& pool, const EquationSystem& sys, std::size_t offset,
+                           int evaluations, int asked) {
+  const Structure& s = sys.structure();
+  const std::size_t n = s.size();
   std::vector<Seed> out;
   for (const Candidate& c : pool) {
     Seed seed;
@@ -246,6 +236,49 @@ std::vector<Seed> seeds_from_search(const EquationSystem& sys, int evaluations, 
     out.push_back(std::move(seed));
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<Seed> seeds_from_search(const EquationSystem& sys, int evaluations, int candidates,
+                                    const ProgressObserver& progress) {
+  const Structure& s = sys.structure();
+  const Parameters& p = sys.parameters();
+  const std::size_t n = s.size();
+  // The shots' work is bounded: a word longer than kSearchMaps maps gets proportionally fewer
+  // evaluations (a shot along thousands of maps amplifies its start so much that the search's
+  // landscape is noise anyway; (21)^2048 took 40 s with all of them).
+  const int asked = evaluations;
+  if (n > kSearchMaps) evaluations = std::max(100, static_cast<int>(evaluations * double(kSearchMaps) / double(n)));
+  const std::size_t offset = search_offset(s);
+  const Structure rs = s.rotated(offset);
+  const int first = rs.map(0), before = rs.map(n - 1);
+  if (first != 0 && before == first) return {};  // a grazing start: no open set to search
+  const Shooter shoot(rs, p);
+  const double xs = sys.displacement_scale();
+  const StartLine start_x{{p.domain_model(1), p.domain_model(2)}, first,
+                          2.0 * xs + std::abs(p.V) * kTwoPi * s.periods() / p.omega};
+  CandidatePool pool{static_cast<std::size_t>(candidates), {}};
+  int done = 0;
+  auto last_call = std::chrono::steady_clock::now();
+  auto objective = [&](const std::vector<double>& v) {
+    // The observer, at most every 50 ms: a shot along a long word takes a while.
+    if (progress && ++done % 8 == 0 && std::chrono::steady_clock::now() - last_call > std::chrono::milliseconds(50)) {
+      last_call = std::chrono::steady_clock::now();
+      if (stop_requested(progress, double(done) / evaluations, "searching for a first switching point")) throw nlopt::forced_stop();
+    }
+    const double x0 = start_x(v[0], v[1]);
+    Shot shot = shoot(x0, v[1]);
+    if (!shot.complete) return 10.0 + double(n - shot.failed_map);
+    const double dx = (shot.x[n] - x0) / xs;
+    // Without forcing the period is free: only the displacement must close.
+    const double dphi = sys.autonomous() ? 0.0 : (shot.phase[n] - v[1] - kTwoPi * s.periods()) / kTwoPi;
+    const double mismatch = std::hypot(dx, dphi);
+    pool.consider(Candidate{mismatch, v[0], v[1], std::move(shot)});
+    return mismatch;
+  };
+  run_direct_l(objective, evaluations);
+  return seeds_of(pool.pool, sys, offset, evaluations, asked);
 }
 
 }  // namespace stickslip

@@ -121,89 +121,123 @@ Orbit describe_orbit(const EquationSystem& sys, const Eigen::VectorXd& u) {
   return o;
 }
 
+namespace {
+
+// One solve: the seeds tried in turn (the guess, the simulation, the search), the best root kept,
+// and the notes of what each seed gave.
+class SeedTrials {
+ public:
+  SeedTrials(const EquationSystem& sys, const SolveOptions& options) : sys_(sys), options_(options) {
+    best_.structure = sys.structure();
+    best_.params = sys.parameters();
+  }
+
+  // The full guess or the guessed first point; true when it gave an admissible root.
+  bool from_guess() {
+    const Structure& s = sys_.structure();
+    if (options_.unknowns) {
+      if (options_.unknowns->size() != static_cast<Eigen::Index>(sys_.size()))
+        throw InputError("solve: the full guess has " + std::to_string(options_.unknowns->size()) + " values; " +
+                         s.str() + " needs " + std::to_string(sys_.size()));
+      return attempt(Seed{SeedKind::guess, *options_.unknowns, "the full guess", 0.0});
+    }
+    if (!options_.guess) return false;
+    std::string why;
+    if (auto seed = seed_from_point(sys_, (*options_.guess)[0], (*options_.guess)[1], &why)) return attempt(*seed);
+    note_why("the guess cannot be shot along " + s.str() + ": " + why);
+    return false;
+  }
+  bool from_simulation() {
+    if (!options_.use_simulation || stop_now("simulating from rest")) return false;
+    std::string seen;
+    if (auto seed = seed_from_simulation(sys_, options_.simulate_periods, &seen, options_.progress)) return attempt(*seed);
+    note_why("the simulation from rest " + seen);
+    return false;
+  }
+  bool from_search() {
+    if (!options_.use_search || stop_now("searching")) return false;
+    for (Seed& seed : seeds_from_search(sys_, options_.search_evaluations, options_.search_candidates, options_.progress)) {
+      if (stop_now("converging the search's candidates")) break;
+      if (attempt(std::move(seed))) return true;
+    }
+    return false;
+  }
+
+  // The best orbit found, with the reason when there is none and the distinct notes.
+  Orbit result() {
+    if (stopped_) best_.end = SolveEnd::stopped;
+    if (!have_root_) {
+      best_.status = OrbitStatus::not_converged;
+      best_.reason = "no root of " + sys_.structure().str() + " found";
+      if (stopped_) best_.reason += " before the solve was stopped";
+      for (const std::string& n : explained_) best_.reason += "; " + n;
+      if (best_.degenerate) best_.reason += "; " + best_.degeneracy;
+    }
+    // The distinct outcomes of the seeds tried, for the record.
+    for (const std::string& n : notes_)
+      if (std::find(best_.attempts.begin(), best_.attempts.end(), n) == best_.attempts.end()) best_.attempts.push_back(n);
+    return best_;
+  }
+
+ private:
+  // Newton (or Ceres) from the seed; true when it converged to an admissible root.
+  bool attempt(Seed seed) {
+    Eigen::VectorXd u = seed.unknowns;
+    const SolverSummary sum = converge(sys_, u, options_);
+    if (!sum.converged()) {
+      if (!have_root_) keep_failure(seed, sum, u);
+      notes_.push_back(seed_kind_name(seed.kind) + " seed: " + sum.brief_report());
+      return false;
+    }
+    Orbit o = describe_orbit(sys_, u);
+    o.solver = sum;
+    o.seed = seed.kind;
+    o.seed_detail = seed.detail;
+    if (o.ok() || !have_root_) {
+      best_ = o;
+      have_root_ = true;
+    }
+    if (!o.ok()) notes_.push_back(seed_kind_name(seed.kind) + " seed: converged to an inadmissible root: " + o.reason);
+    return o.ok();
+  }
+  void keep_failure(const Seed& seed, const SolverSummary& sum, const Eigen::VectorXd& u) {
+    best_.solver = sum;
+    best_.seed = seed.kind;
+    best_.seed_detail = seed.detail;
+    // Stuck on a singular Jacobian where a map has no length: a degenerate orbit, not a failure to find one.
+    if (sum.stop == SolverStop::singular_jacobian && !best_.degenerate) {
+      best_.degeneracy = zero_length_map(sys_, u);
+      best_.degenerate = !best_.degeneracy.empty();
+      if (best_.degenerate) best_.degeneracy = "the " + seed_kind_name(seed.kind) + " seed's " + best_.degeneracy;
+    }
+  }
+  // A note that says why no seed could be had (the guess cannot be shot, the simulation shows
+  // something else): it joins the reason when no root is found.
+  void note_why(const std::string& n) {
+    notes_.push_back(n);
+    explained_.push_back(n);
+  }
+  bool stop_now(const char* news) { return stopped_ || (stopped_ = stop_requested(options_.progress, NAN, news)); }
+
+  const EquationSystem& sys_;
+  const SolveOptions& options_;
+  Orbit best_;
+  bool have_root_ = false, stopped_ = false;
+  std::vector<std::string> notes_, explained_;
+};
+
+}  // namespace
+
 Orbit solve(const Structure& s, const Parameters& p, const SolveOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   std::string why;
   if (!options.is_valid(&why)) throw InputError(why);
   if (auto nothing = nothing_self_excites(p)) throw InputError(*nothing);
   const EquationSystem sys(s, p);
-  Orbit best;
-  best.structure = s;
-  best.params = p;
-  bool have_root = false;
-  std::vector<std::string> notes;
-  // The notes that say why no seed could be had (the guess cannot be shot, the simulation shows
-  // something else): they join the reason when no root is found.
-  std::vector<std::string> explained;
-  auto note_why = [&](const std::string& n) {
-    notes.push_back(n);
-    explained.push_back(n);
-  };
-
-  auto attempt = [&](Seed seed) {
-    Eigen::VectorXd u = seed.unknowns;
-    const SolverSummary sum = converge(sys, u, options);
-    if (!sum.converged()) {
-      if (!have_root) {
-        best.solver = sum;
-        best.seed = seed.kind;
-        best.seed_detail = seed.detail;
-        // Stuck on a singular Jacobian where a map has no length: a degenerate orbit, not a failure to find one.
-        if (sum.stop == SolverStop::singular_jacobian && !best.degenerate) {
-          best.degeneracy = zero_length_map(sys, u);
-          best.degenerate = !best.degeneracy.empty();
-          if (best.degenerate) best.degeneracy = "the " + seed_kind_name(seed.kind) + " seed's " + best.degeneracy;
-        }
-      }
-      notes.push_back(seed_kind_name(seed.kind) + " seed: " + sum.brief_report());
-      return false;
-    }
-    Orbit o = describe_orbit(sys, u);
-    o.solver = sum;
-    o.seed = seed.kind;
-    o.seed_detail = seed.detail;
-    if (o.ok() || !have_root) {
-      best = o;
-      have_root = true;
-    }
-    if (!o.ok()) notes.push_back(seed_kind_name(seed.kind) + " seed: converged to an inadmissible root: " + o.reason);
-    return o.ok();
-  };
-
-  bool done = false;
-  if (options.unknowns) {
-    if (options.unknowns->size() != static_cast<Eigen::Index>(sys.size()))
-      throw InputError("solve: the full guess has " + std::to_string(options.unknowns->size()) + " values; " +
-                       s.str() + " needs " + std::to_string(sys.size()));
-    done = attempt(Seed{SeedKind::guess, *options.unknowns, "the full guess", 0.0});
-  } else if (options.guess) {
-    if (auto seed = seed_from_point(sys, (*options.guess)[0], (*options.guess)[1], &why)) done = attempt(*seed);
-    else note_why("the guess cannot be shot along " + s.str() + ": " + why);
-  }
-  bool stopped = false;
-  auto stop_now = [&](const char* news) { return stopped || (stopped = stop_requested(options.progress, NAN, news)); };
-  if (!done && !options.unknowns && options.use_simulation && !stop_now("simulating from rest")) {
-    std::string seen;
-    if (auto seed = seed_from_simulation(sys, options.simulate_periods, &seen, options.progress)) done = attempt(*seed);
-    else note_why("the simulation from rest " + seen);
-  }
-  if (!done && !options.unknowns && options.use_search && !stop_now("searching")) {
-    for (Seed& seed : seeds_from_search(sys, options.search_evaluations, options.search_candidates, options.progress)) {
-      if (stop_now("converging the search's candidates")) break;
-      if ((done = attempt(std::move(seed)))) break;
-    }
-  }
-  if (stopped) best.end = SolveEnd::stopped;
-  if (!have_root) {
-    best.status = OrbitStatus::not_converged;
-    best.reason = "no root of " + s.str() + " found";
-    if (stopped) best.reason += " before the solve was stopped";
-    for (const std::string& n : explained) best.reason += "; " + n;
-    if (best.degenerate) best.reason += "; " + best.degeneracy;
-  }
-  // The distinct outcomes of the seeds tried, for the record.
-  for (const std::string& n : notes)
-    if (std::find(best.attempts.begin(), best.attempts.end(), n) == best.attempts.end()) best.attempts.push_back(n);
+  SeedTrials trials(sys, options);
+  // A full guess is the only seed tried; otherwise each next seed only if the last gave nothing.
+  if (!trials.from_guess() && !options.unknowns && !trials.from_simulation()) trials.from_search();
+  Orbit best = trials.result();
   best.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return best;
 }

@@ -25,11 +25,12 @@ bool SweepOptions::is_valid(std::string* why) const {
   return true;
 }
 
-SweepResult sweep(const Parameters& p, std::pair<double, double> range, const SweepOptions& o) {
-  std::string why;
-  if (!o.is_valid(&why)) throw InputError(why);
-  const auto [a, b] = range;
+namespace {
+
+// Both ends of the range valid parameters with magnitudes the simulator handles.
+void check_range(const Parameters& p, double a, double b, const SweepOptions& o) {
   if (!(std::isfinite(a) && std::isfinite(b) && a < b)) throw InputError("sweep: the range must be finite with from < to");
+  std::string why;
   for (double v : {a, b}) {
     Parameters q = p;
     q.set(o.param, v);
@@ -41,15 +42,21 @@ SweepResult sweep(const Parameters& p, std::pair<double, double> range, const Sw
       throw InputError(os.str());
     }
   }
+}
+
+// The samples' values over [a, b], evenly or log-spaced.
+std::vector<SweepSample> samples_over(double a, double b, const SweepOptions& o) {
   const bool log = o.log_spaced && a > 0.0;
-  SweepResult result;
-  std::vector<SweepSample>& out = result.samples;
-  out.resize(static_cast<std::size_t>(o.points));
+  std::vector<SweepSample> out(static_cast<std::size_t>(o.points));
   for (int i = 0; i < o.points; ++i) {
     const double f = o.points == 1 ? 0.5 : double(i) / (o.points - 1);
     out[i].value = log ? a * std::pow(b / a, f) : a + (b - a) * f;
   }
-  // The work is bounded: every simulation running its full length would take at most this many steps.
+  return out;
+}
+
+// The work is bounded: every simulation running its full length would take at most this many steps.
+void check_work(const Parameters& p, const std::vector<SweepSample>& out, const SweepOptions& o) {
   double steps = 0.0;
   for (const SweepSample& x : out) {
     Parameters q = p;
@@ -64,6 +71,11 @@ SweepResult sweep(const Parameters& p, std::pair<double, double> range, const Sw
        << param_name(o.param) << ")";
     throw InputError(os.str());
   }
+}
+
+// Simulates every sample on o.threads workers (all cores for 0); the calling thread watches and
+// calls the observer every 50 ms. Returns how many were simulated to the end.
+int simulate_all(const Parameters& p, const SweepOptions& o, std::vector<SweepSample>& out) {
   std::atomic<int> next{0}, done{0};
   std::atomic<bool> stop{false};
   std::exception_ptr failure;
@@ -98,7 +110,6 @@ SweepResult sweep(const Parameters& p, std::pair<double, double> range, const Sw
   const int n = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
   std::vector<std::thread> pool;
   for (int t = 0; t < n; ++t) pool.emplace_back(work);
-  // The calling thread watches: the observer is called from here only, every 50 ms.
   {
     std::unique_lock<std::mutex> lock(mutex);
     while (finished < n) {
@@ -111,8 +122,21 @@ SweepResult sweep(const Parameters& p, std::pair<double, double> range, const Sw
   }
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
-  result.simulated = done;
-  if (done < o.points) result.end = SweepEnd::stopped;
+  return done;
+}
+
+}  // namespace
+
+SweepResult sweep(const Parameters& p, std::pair<double, double> range, const SweepOptions& o) {
+  std::string why;
+  if (!o.is_valid(&why)) throw InputError(why);
+  const auto [a, b] = range;
+  check_range(p, a, b, o);
+  SweepResult result;
+  result.samples = samples_over(a, b, o);
+  check_work(p, result.samples, o);
+  result.simulated = simulate_all(p, o, result.samples);
+  if (result.simulated < o.points) result.end = SweepEnd::stopped;
   return result;
 }
 
