@@ -64,19 +64,25 @@ std::string Structure::str() const { return maps_.empty() ? std::string() : comp
 
 std::string Structure::describe() const { return str() + ", N = " + std::to_string(periods_); }
 
+// The first offset of the least rotation in the rank order, by the two-candidate scan (linear in
+// the length; comparing every rotation with the best so far took n² steps on a periodic word such
+// as (02)^2001). When candidates i and j agree for k maps and then differ, no start in the larger
+// one's span i..i+k (or j..j+k) can be least, so it jumps past it.
 std::size_t Structure::canonical_offset() const {
   const std::size_t n = maps_.size();
-  std::size_t best = 0;
-  for (std::size_t r = 1; r < n; ++r) {
-    for (std::size_t k = 0; k < n; ++k) {
-      const int a = rank(maps_[(r + k) % n]), b = rank(maps_[(best + k) % n]);
-      if (a != b) {
-        if (a < b) best = r;
-        break;
-      }
+  std::size_t i = 0, j = 1, k = 0;
+  while (i < n && j < n && k < n) {
+    const int a = rank(maps_[(i + k) % n]), b = rank(maps_[(j + k) % n]);
+    if (a == b) {
+      ++k;
+      continue;
     }
+    if (a > b) i += k + 1;
+    else j += k + 1;
+    if (i == j) ++j;
+    k = 0;
   }
-  return best;
+  return std::min(i, j);
 }
 
 Structure Structure::rotated(std::size_t offset) const {

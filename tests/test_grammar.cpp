@@ -2,6 +2,8 @@
 // junction checks, and every error case with its column.
 #define BOOST_TEST_MODULE grammar
 #include <boost/test/unit_test.hpp>
+#include <algorithm>
+#include <optional>
 
 #include "stickslip/structure.hpp"
 
@@ -91,6 +93,46 @@ BOOST_AUTO_TEST_CASE(rotations_and_equality) {
   const Structure k = s.canonical();
   for (std::size_t j = 0; j < s.size(); ++j) BOOST_TEST(k.maps()[j] == s.maps()[(j + s.canonical_offset()) % s.size()]);
   BOOST_TEST(Structure::parse("2(01)^2", 1).describe() == "2(01)^2, N = 1");
+}
+
+// The canonical rotation is the first least one in the order P1 < P0 < P2: against every
+// rotation written out and compared, for every valid word of up to 9 maps, and on long periodic
+// words (whose n² comparison once made the parser's fuzzer time out).
+BOOST_AUTO_TEST_CASE(canonical_offset_is_the_first_least_rotation) {
+  auto ranks = [](const std::vector<int>& m, std::size_t r) {
+    std::vector<int> v;
+    for (std::size_t k = 0; k < m.size(); ++k) {
+      const int x = m[(r + k) % m.size()];
+      v.push_back(x == 1 ? 0 : (x == 0 ? 1 : 2));
+    }
+    return v;
+  };
+  int words = 0;
+  for (std::size_t n = 1; n <= 9; ++n) {
+    std::size_t total = 1;
+    for (std::size_t k = 0; k < n; ++k) total *= 3;
+    for (std::size_t code = 0; code < total; ++code) {
+      std::vector<int> m(n);
+      for (std::size_t k = 0, c = code; k < n; ++k, c /= 3) m[k] = static_cast<int>(c % 3);
+      std::optional<Structure> s;
+      try {
+        s = Structure::from_maps(m);
+      } catch (const InputError&) {
+        continue;  // no orbit's word
+      }
+      std::size_t best = 0;
+      for (std::size_t r = 1; r < n; ++r)
+        if (ranks(m, r) < ranks(m, best)) best = r;
+      BOOST_TEST(s->canonical_offset() == best);
+      ++words;
+    }
+  }
+  BOOST_TEST(words > 1000);
+  // (02)^2001: every rotation starting on P0 is least (P0 < P2); the first is the first P0.
+  const Structure p = Structure::parse("(02)^2001");
+  const auto& m = p.maps();
+  const std::size_t first_stick = static_cast<std::size_t>(std::find(m.begin(), m.end(), 0) - m.begin());
+  BOOST_TEST(p.canonical_offset() == first_stick);
 }
 
 BOOST_AUTO_TEST_CASE(junctions_no_orbit_can_have_are_rejected) {
