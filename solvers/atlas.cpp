@@ -693,7 +693,7 @@ Atlas map_range(const Parameters& p, std::pair<double, double> range, const Atla
   if (!o.is_valid(&why)) throw InputError(why);
   const auto [from, to] = range;
   if (!(std::isfinite(from) && std::isfinite(to) && from < to))
-    throw InputError("atlas: the range --from " + num(from) + " --to " + num(to) + " must be finite with from < to");
+    throw InputError("atlas: the range from " + num(from) + " to " + num(to) + " must be finite with from < to");
   for (double v : {from, to}) {
     Parameters q = p;
     q.set(o.param, v);

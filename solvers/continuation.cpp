@@ -589,7 +589,7 @@ Branch continue_branch(const Structure& s, const Parameters& p, const Continuati
   if (o.upper_bound && !(*o.upper_bound > from))
     throw InputError("continue: the upper bound " + text(*o.upper_bound) + " must lie above " + start);
   if (p.A0 == 0.0 && (o.param == Param::omega || o.param == Param::A0))
-    throw InputError("continue: --param " + std::string(param_name(o.param)) +
+    throw InputError("continue: the continued parameter " + std::string(param_name(o.param)) +
                      " on an unforced scene (A0 = 0): " + (o.param == Param::omega ? "Omega plays no role there" : "a forced orbit needs a time origin the unforced one does not have") +
                      "; continue in V, s, vs, d, c, ...");
   const Orbit orbit = solve(s, p, seed);

@@ -45,8 +45,8 @@ bool NoContactOptions::is_valid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  if (domain != 0 && domain != 1 && domain != 2) return fail("NM: --domain = " + std::to_string(domain) + " must be 1 or 2");
-  if (periods < 1 || periods > 64) return fail("NM: --periods = " + std::to_string(periods) + " must be in [1, 64]");
+  if (domain != 0 && domain != 1 && domain != 2) return fail("NM: domain = " + std::to_string(domain) + " must be 1 or 2");
+  if (periods < 1 || periods > 64) return fail("NM: periods = " + std::to_string(periods) + " must be in [1, 64]");
   if (guess && !guess->allFinite()) return fail("NM: the guess must be finite");
   if (!(tolerance > 0.0)) return fail("NM: the tolerance must be > 0");
   return true;

@@ -238,7 +238,7 @@ NoContactBranch continue_no_contact(const NoContactSystem& sys, const Eigen::Vec
   std::string why;
   if (!o.is_valid(&why)) throw InputError(why);
   if (sys.autonomous() && (o.param == Param::omega || o.param == Param::A0))
-    throw InputError("NM: --param " + std::string(param_name(o.param)) + " on an unforced scene (A0 = 0): continue in V, s, vs, d, c, ...");
+    throw InputError("NM: the continued parameter " + std::string(param_name(o.param)) + " on an unforced scene (A0 = 0): continue in V, s, vs, d, c, ...");
   NoContactBranch br;
   br.param = o.param;
   br.domain = sys.domain();

@@ -20,7 +20,11 @@ double coord(double v, bool log) { return log ? std::log(v) : v; }
 
 constexpr std::size_t kMaxCurves = 400;  // a guard against curves spawning curves without end
 
-std::string label_of(const Structure& s) { return s.describe(); }
+// Ordered by text (the order the labels are drawn and reported in), then made unique.
+void sort_unique(std::vector<RegionStructure>& set) {
+  std::stable_sort(set.begin(), set.end(), [](const RegionStructure& a, const RegionStructure& b) { return region_text(a) < region_text(b); });
+  set.erase(std::unique(set.begin(), set.end()), set.end());
+}
 
 // The stable branches of an atlas at x.
 std::vector<const Branch*> stable_at(const Atlas& a, double x) {
@@ -62,12 +66,12 @@ bool RegionsOptions::is_valid(std::string* why) const {
     os << a << ',' << b;
     return os.str();
   };
-  if (w.x == w.y) return fail("--x and --y are both " + std::string(param_name(w.x)) + "; they must be different parameters");
-  if (!(std::isfinite(w.x0) && std::isfinite(w.x1) && w.x0 < w.x1)) return fail("--xrange " + range(w.x0, w.x1) + " must be two finite values A,B with A < B");
-  if (!(std::isfinite(w.y0) && std::isfinite(w.y1) && w.y0 < w.y1)) return fail("--yrange " + range(w.y0, w.y1) + " must be two finite values C,D with C < D");
-  if (lines < 0 || lines > 200) return fail("--lines " + std::to_string(lines) + " must be in [0, 200]");
-  if (columns < 0 || columns > 200) return fail("--columns " + std::to_string(columns) + " must be in [0, 200]");
-  if (check_points < 0 || check_points > 1000000) return fail("--check " + std::to_string(check_points) + " must be in [0, 1e6]");
+  if (w.x == w.y) return fail("the window's x and y are both " + std::string(param_name(w.x)) + "; they must be different parameters");
+  if (!(std::isfinite(w.x0) && std::isfinite(w.x1) && w.x0 < w.x1)) return fail("the x range " + range(w.x0, w.x1) + " must be two finite values low, high with low < high");
+  if (!(std::isfinite(w.y0) && std::isfinite(w.y1) && w.y0 < w.y1)) return fail("the y range " + range(w.y0, w.y1) + " must be two finite values low, high with low < high");
+  if (lines < 0 || lines > 200) return fail("lines = " + std::to_string(lines) + " must be in [0, 200]");
+  if (columns < 0 || columns > 200) return fail("columns = " + std::to_string(columns) + " must be in [0, 200]");
+  if (check_points < 0 || check_points > 1000000) return fail("check points = " + std::to_string(check_points) + " must be in [0, 1e6]");
   if (!curves.is_valid(why)) return false;
   return atlas.is_valid(why);
 }
@@ -88,17 +92,25 @@ std::vector<std::pair<double, const EventCurve*>> column_crossings(const std::ve
   return out;
 }
 
-std::vector<std::string> stable_set(const Atlas& a, double x) {
-  std::vector<std::string> set;
-  for (const Branch* b : stable_at(a, x)) set.push_back(label_of(b->structure));
-  if (set.empty()) set.push_back("NM");
-  std::sort(set.begin(), set.end());
+std::vector<RegionStructure> stable_set(const Atlas& a, double x) {
+  std::vector<RegionStructure> set;
+  for (const Branch* b : stable_at(a, x)) set.push_back(b->structure);
+  if (set.empty()) set.push_back(std::nullopt);
+  sort_unique(set);
   return set;
 }
 
 }  // namespace
 
+std::string region_text(const RegionStructure& s) { return s ? s->describe() : "NM"; }
+
 std::vector<std::string> RegionMap::structures_at(double x, double y) const {
+  std::vector<std::string> out;
+  for (const RegionStructure& s : orbits_at(x, y)) out.push_back(region_text(s));
+  return out;
+}
+
+std::vector<RegionStructure> RegionMap::orbits_at(double x, double y) const {
   if (lines.empty()) return {};
   const bool lx = window.log_x(), ly = window.log_y();
   const double cx = coord(x, lx), cy = coord(y, ly);
@@ -120,7 +132,7 @@ std::vector<std::string> RegionMap::structures_at(double x, double y) const {
   std::size_t j = 0;
   for (std::size_t i = 1; i < lines.size(); ++i)
     if (std::abs(coord(line_values[i], ly) - cy) < std::abs(coord(line_values[j], ly) - cy)) j = i;
-  std::vector<std::string> set = stable_set(lines[j], x);
+  std::vector<RegionStructure> set = stable_set(lines[j], x);
   const double yj = coord(line_values[j], ly);
   std::vector<std::pair<double, const EventCurve*>> crossings;
   for (const auto& [h, c] : cuts)
@@ -129,8 +141,8 @@ std::vector<std::string> RegionMap::structures_at(double x, double y) const {
   // One boundary continued twice (from either side, or from two starts) is crossed once: drop a
   // crossing of the same two structures right after another (within 1e-3 in scaled y).
   auto pair_of = [](const EventCurve* c) {
-    std::array<std::string, 2> p{label_of(c->structure), c->beyond ? label_of(*c->beyond) : "NM"};
-    std::sort(p.begin(), p.end());
+    std::vector<RegionStructure> p{c->structure, c->beyond};
+    sort_unique(p);
     return p;
   };
   for (std::size_t i = 1; i < crossings.size();)
@@ -139,17 +151,16 @@ std::vector<std::string> RegionMap::structures_at(double x, double y) const {
     else
       ++i;
   for (const auto& [d, c] : crossings) {
-    const std::string a = label_of(c->structure), b = c->beyond ? label_of(*c->beyond) : "NM";
+    const RegionStructure a = c->structure, b = c->beyond;
     bool swapped = false;
-    for (std::string& s : set) {
+    for (RegionStructure& s : set) {
       if (s == a) s = b, swapped = true;
       else if (s == b) s = a, swapped = true;
     }
     if (!swapped) return {};  // the curves do not decide it
   }
-  std::sort(set.begin(), set.end());
-  set.erase(std::unique(set.begin(), set.end()), set.end());
-  if (set.size() > 1) set.erase(std::remove(set.begin(), set.end(), "NM"), set.end());
+  sort_unique(set);
+  if (set.size() > 1) set.erase(std::remove(set.begin(), set.end(), RegionStructure{}), set.end());
   return set;
 }
 
@@ -217,14 +228,16 @@ SimulationResult simulate_from_rest(const Parameters& q) {
 // what the simulator found from rest (or is approached so slowly that the simulation passed the
 // closure test first); one that is unstable through an eigenvalue below -1 has period-doubled
 // into it. "unexplained" otherwise.
-std::string explain(const std::vector<std::string>& options, const SimulationResult& r, const std::string& seen,
+std::string explain(const std::vector<RegionStructure>& options, const SimulationResult& r, const std::string& seen,
                     const Parameters& q) {
-  if (seen == "not periodic") return "the simulation does not settle (" + r.steady.reason + ")";
+  if (r.steady.kind != SteadyKind::periodic && r.steady.kind != SteadyKind::no_contact)
+    return "the simulation does not settle (" + r.steady.reason + ")";
   if (options.empty()) return "the curves found do not decide this point (a curve ends at a codimension-two point nearby)";
   const Structure found = Structure::from_maps(r.steady.maps, r.steady.periods);
-  for (const std::string& a : options) {
-    if (a == "NM") continue;
-    const Structure sa = Structure::parse(a.substr(0, a.find(',')));
+  for (const RegionStructure& o : options) {
+    if (!o) continue;
+    const Structure& sa = *o;
+    const std::string a = region_text(o);
     SolveOptions so2;
     so2.use_simulation = false;
     const Orbit orb = solve(sa, q, so2);
@@ -262,7 +275,7 @@ std::string explain(const std::vector<std::string>& options, const SimulationRes
 
 // What the simulator settles on from rest at q: a structure's label, "NM", or "not periodic".
 std::string simulated_label(const SimulationResult& r) {
-  if (r.steady.kind == SteadyKind::periodic) return label_of(Structure::from_maps(r.steady.maps, r.steady.periods));
+  if (r.steady.kind == SteadyKind::periodic) return region_text(Structure::from_maps(r.steady.maps, r.steady.periods));
   return r.steady.kind == SteadyKind::no_contact ? "NM" : "not periodic";
 }
 
@@ -341,7 +354,7 @@ void RegionMapper::label_line(std::size_t j) {
   for (const AtlasBranch& b : map_.lines[j].branches) {
     if (!b.branch.unstable.empty()) continue;
     const double mid = w_.log_x() ? std::sqrt(b.branch.low() * b.branch.high()) : 0.5 * (b.branch.low() + b.branch.high());
-    map_.labels.push_back(RegionLabel{b.branch.structure.str(), mid, map_.line_values[j]});
+    map_.labels.push_back(RegionLabel{b.branch.structure.str(), mid, map_.line_values[j], b.branch.structure});
   }
   for (const auto& [lo, hi] : map_.lines[j].no_contact)
     map_.labels.push_back(RegionLabel{"NM", w_.log_x() ? std::sqrt(lo * hi) : 0.5 * (lo + hi), map_.line_values[j]});
@@ -424,15 +437,18 @@ void RegionMapper::check_point(double x, double y, CheckResult& ck) const {
   q.set(w_.y, y);
   const SimulationResult r = simulate_from_rest(q);
   const std::string seen = simulated_label(r);
-  const std::vector<std::string> options = map_.structures_at(x, y);
+  const std::vector<RegionStructure> options = map_.orbits_at(x, y);
   ++ck.points;
-  const bool nm = std::find(options.begin(), options.end(), "NM") != options.end();
-  if (std::find(options.begin(), options.end(), seen) != options.end() || (nm && seen == "not periodic")) {
+  auto predicts = [&](const RegionStructure& s) { return std::find(options.begin(), options.end(), s) != options.end(); };
+  // Agreement: the orbit settled on is predicted; or NM is, and the simulation finds no contact
+  // or settles on no periodic orbit.
+  const bool periodic = r.steady.kind == SteadyKind::periodic;
+  if (periodic ? predicts(Structure::from_maps(r.steady.maps, r.steady.periods)) : predicts(std::nullopt)) {
     ++ck.agree;
     return;
   }
   std::string predicted;
-  for (const std::string& s : options) predicted += (predicted.empty() ? "" : " or ") + s;
+  for (const RegionStructure& s : options) predicted += (predicted.empty() ? "" : " or ") + region_text(s);
   ck.disagreements.push_back(CheckResult::Disagreement{x, y, predicted.empty() ? "undecided" : predicted, seen, explain(options, r, seen, q)});
 }
 

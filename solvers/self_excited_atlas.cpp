@@ -156,10 +156,10 @@ bool SelfExcitedOptions::is_valid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  if (!std::isfinite(from) || !std::isfinite(to) || from == to) return fail("atlas: --from and --to must be finite and differ");
+  if (!std::isfinite(from) || !std::isfinite(to) || from == to) return fail("atlas: the range's from and to must be finite and differ");
   if (param == Param::A0 || param == Param::omega)
-    return fail("atlas: --param " + std::string(param_name(param)) + " on an unforced scene (A0 = 0): map it in V, s, vs, d, c, ...");
-  if (!(tolerance > 0.0)) return fail("atlas: --tol must be > 0");
+    return fail("atlas: the parameter " + std::string(param_name(param)) + " on an unforced scene (A0 = 0): map it in V, s, vs, d, c, ...");
+  if (!(tolerance > 0.0)) return fail("atlas: the tolerance must be > 0");
   if (sliding_points < 2) return fail("atlas: the sliding branch needs at least 2 points");
   return true;
 }

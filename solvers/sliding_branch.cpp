@@ -22,10 +22,10 @@ bool SlidingOptions::is_valid(std::string* why) const {
     return false;
   };
   if (!std::isfinite(from) || !std::isfinite(to) || from == to)
-    return fail("sliding: --from and --to must be finite and differ (got " + std::to_string(from) + ", " + std::to_string(to) + ")");
-  if (points < 2 || points > 1000000) return fail("sliding: --points = " + std::to_string(points) + " must be in [2, 1000000]");
-  if (!(tolerance > 0.0) || !std::isfinite(tolerance)) return fail("sliding: --tol must be > 0");
-  if (param == Param::A0) return fail("sliding: --param A0 leaves the unforced scenes, where steady sliding lives");
+    return fail("sliding: from and to must be finite and differ (got " + std::to_string(from) + ", " + std::to_string(to) + ")");
+  if (points < 2 || points > 1000000) return fail("sliding: points = " + std::to_string(points) + " must be in [2, 1000000]");
+  if (!(tolerance > 0.0) || !std::isfinite(tolerance)) return fail("sliding: the tolerance must be > 0");
+  if (param == Param::A0) return fail("sliding: the parameter A0 leaves the unforced scenes, where steady sliding lives");
   return true;
 }
 

@@ -170,7 +170,7 @@ Orbit solve(const Structure& s, const Parameters& p, const SolveOptions& options
     return o.ok();
   };
 
-  bool done = false;
+  bool done = false, simulated_elsewhere = false;
   if (options.unknowns) {
     if (options.unknowns->size() != static_cast<Eigen::Index>(sys.size()))
       throw InputError("solve: the full guess has " + std::to_string(options.unknowns->size()) + " values; " +
@@ -185,7 +185,10 @@ Orbit solve(const Structure& s, const Parameters& p, const SolveOptions& options
   if (!done && !options.unknowns && options.use_simulation && !stop_now("simulating from rest")) {
     std::string seen;
     if (auto seed = seed_from_simulation(sys, options.simulate_periods, &seen, options.progress)) done = attempt(*seed);
-    else note_why("the simulation from rest " + seen);
+    else {
+      note_why("the simulation from rest " + seen);
+      simulated_elsewhere = true;
+    }
   }
   if (!done && !options.unknowns && options.use_search && !stop_now("searching")) {
     for (Seed& seed : seeds_from_search(sys, options.search_evaluations, options.search_candidates, options.progress)) {
@@ -199,6 +202,7 @@ Orbit solve(const Structure& s, const Parameters& p, const SolveOptions& options
     best.reason = "no root of " + s.str() + " found";
     if (stopped) best.reason += " before the solve was stopped";
     for (const std::string& n : explained) best.reason += "; " + n;
+    best.simulated_elsewhere = simulated_elsewhere;
     if (best.degenerate) best.reason += "; " + best.degeneracy;
   }
   // The distinct outcomes of the seeds tried, for the record.

@@ -19,8 +19,8 @@ bool SweepOptions::is_valid(std::string* why) const {
     if (why) *why = "sweep: " + m;
     return false;
   };
-  if (points < 1 || points > 10000000) return fail("--points " + std::to_string(points) + " must be in [1, 1e7]");
-  if (threads < 0 || threads > 1024) return fail("--threads " + std::to_string(threads) + " must be in [0, 1024]");
+  if (points < 1 || points > 10000000) return fail("points = " + std::to_string(points) + " must be in [1, 1e7]");
+  if (threads < 0 || threads > 1024) return fail("threads = " + std::to_string(threads) + " must be in [0, 1024]");
   if (!(periods > 0.0 && periods <= 1e6)) return fail("the simulated periods must be in (0, 1e6]");
   return true;
 }

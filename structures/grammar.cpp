@@ -74,10 +74,12 @@ std::string expand_structure_text(std::string_view text) {
     throw ParseError(t.substr(0, 40) + "...", 0,
                      "longer than " + std::to_string(kMaxStructureText) + " characters");
   auto column = [&](std::string::const_iterator it) { return static_cast<std::size_t>(it - t.begin()) + 1; };
-  auto unexpected = [&](std::string::const_iterator it, const std::string& reason) {
+  // `close_expected`: the parser expected the ')' found there (x3 names what it expected by the
+  // parser's name, so the flag, not the words of the reason, says so).
+  auto unexpected = [&](std::string::const_iterator it, const std::string& reason, bool close_expected = false) {
     if (it == t.end()) throw ParseError(t, column(it), reason + " at the end (column " + std::to_string(column(it)) + ")");
     const char c = *it;
-    if (c == ')' && reason.find("')'") == std::string::npos)
+    if (c == ')' && !close_expected)
       throw ParseError(t, column(it), "unbalanced parentheses: ')' at column " + std::to_string(column(it)) + " has no '('");
     throw ParseError(t, column(it), std::string("unexpected '") + c + "' at column " + std::to_string(column(it)));
   };
@@ -118,7 +120,7 @@ std::string expand_structure_text(std::string_view text) {
                                           std::to_string(column(at)) + ")");
     if (which == "word" && at != t.end() && *at == ')')
       throw ParseError(t, column(at) - 1, "empty group '()' at column " + std::to_string(column(at) - 1));
-    unexpected(at, "expected " + which);
+    unexpected(at, "expected " + which, which == "')'");
   } catch (const TooLong&) {
     throw ParseError(t, 0, "expands to more than " + std::to_string(kMaxStructureMaps) + " maps");
   }

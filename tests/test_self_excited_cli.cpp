@@ -95,10 +95,10 @@ BOOST_AUTO_TEST_CASE(bad_input_of_unforced_scenes_sliding_and_nm) {
   expect_exit(2, "sliding", {"no steady sliding", "forced", "A0"});
   expect_exit(2, "sliding " + belt + " --V 0", {"at rest", "V = 0"});
   expect_exit(2, "sliding " + belt + " --param V --from 1", {"--param needs --from and --to"});
-  expect_exit(2, "sliding " + belt + " --param V --from 1 --to 2 --points 1", {"--points = 1"});
+  expect_exit(2, "sliding " + belt + " --param V --from 1 --to 2 --points 1", {"points = 1", "[2, 1000000]"});
   expect_exit(2, "solve " + belt + " --friction coulomb --s 1 --structure 20", {"cannot self-excite", "steady sliding"});
-  expect_exit(2, "continue " + belt + " --structure 20 --param omega --from 4", {"--param omega", "unforced"});
-  expect_exit(2, "atlas " + belt + " --param omega --from 1 --to 2", {"--param omega", "unforced"});
+  expect_exit(2, "continue " + belt + " --structure 20 --param omega --from 4", {"parameter omega", "unforced"});
+  expect_exit(2, "atlas " + belt + " --param omega --from 1 --to 2", {"parameter omega", "unforced"});
   expect_exit(2, "solve " + belt + " --structure 20 --A0 0 --V 1 --omega 0", {"omega"});
   // NM where every motion touches y = V: exit 1 with the reason.
   expect_exit(1, "solve --structure NM", {"no NM orbit", "reaches y = V"});

@@ -31,9 +31,15 @@ struct RegionsOptions {
   bool is_valid(std::string* why) const;
 };
 
+// A region's structure: an orbit's (with its N), or none for NM (no motion reaches y = V).
+using RegionStructure = std::optional<Structure>;
+// Its text, for drawing and reports: the structure's describe(), or "NM".
+std::string region_text(const RegionStructure& s);
+
 struct RegionLabel {
-  std::string structure{};  // canonical text, or "NM"
+  std::string structure{};  // canonical text, or "NM" (for drawing)
   double x = 0.0, y = 0.0;
+  RegionStructure orbit{};  // the same, as a structure
 };
 
 struct CheckResult {
@@ -62,8 +68,10 @@ struct RegionMap {
   std::optional<CheckResult> check{};
   double time_ms = 0.0;
 
-  // The structures at (x, y): the stable ones (several where orbits coexist), "NM" when none,
-  // empty when the curves do not decide it.
+  // The structures at (x, y): the stable ones (several where orbits coexist), NM when none,
+  // empty when the curves do not decide it; ordered by their text.
+  std::vector<RegionStructure> orbits_at(double x, double y) const;
+  // The same as text (region_text).
   std::vector<std::string> structures_at(double x, double y) const;
 };
 

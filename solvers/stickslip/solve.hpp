@@ -69,6 +69,9 @@ struct Orbit {
   Stability stability{};
   SeedKind seed = SeedKind::guess;
   std::string seed_detail{};
+  // No root was found, and the simulation from rest, tried as a seed, settled on no orbit of this
+  // structure (the reason says what it saw instead).
+  bool simulated_elsewhere = false;
   double time_ms = 0.0;
   SolveEnd end = SolveEnd::finished;
   // The root (or, when none was found, the point a seed stopped at with a singular Jacobian) has a
