@@ -15,6 +15,7 @@
 #include "self_excited_output.hpp"
 #include "stickslip/atlas.hpp"
 #include "stickslip/error.hpp"
+#include "stickslip/run.hpp"
 #include "stickslip/sweep.hpp"
 #include "sweep_output.hpp"
 
@@ -27,12 +28,12 @@ class AtlasCommand : public Command {
   explicit AtlasCommand(CLI::App& app) {
     sub_ = app.add_subcommand("atlas", "map a whole range: every branch, switched automatically at each event");
     scene_.add_to(*sub_);
-    add_number(*sub_, "--from", from_, "lower end of the range")->required();
-    add_number(*sub_, "--to", to_, "upper end of the range")->required();
+    add_number(*sub_, "--from", from_, "lower end of the range (or [atlas] from in the scene)");
+    add_number(*sub_, "--to", to_, "upper end of the range (or [atlas] to in the scene)");
     sub_->add_option("--param", param_, "the parameter: " + param_names() + " (default omega)");
     sub_->add_option("--structure", structure_, "also start from this structure");
-    add_integer(*sub_, "--max-word", max_word_, "the longest structure followed, in maps (default 24)")->check(CLI::Range(1, 512));
-    add_number(*sub_, "--tol", tol_, "event location tolerance (default 1e-10)");
+    add_integer(*sub_, "--max-word", max_word_, "the longest structure followed, in maps (default " + std::to_string(AtlasOptions{}.max_word) + ")");
+    add_number(*sub_, "--tol", tol_, "event location tolerance (default " + num(AtlasOptions{}.continuation.tolerance) + ")");
     sub_->add_option("--plot", plot_dir_, "write fig12.png (sweep), fig13.png (branches), fig14.png (eigenvalues) here");
     sub_->add_option("--markdown", markdown_, "write the table in the paper's form (Markdown)");
     sub_->add_option("--csv", csv_, "write the branches as CSV");
@@ -41,39 +42,33 @@ class AtlasCommand : public Command {
 
   int run() override {
     if (!sub_->parsed()) return -1;
-    const Param param = parameter_option("atlas", "--param", param_);
-    const Scene scene = scene_.resolve("atlas", {{param, "--param " + param_ + " --from " + num(from_, 17) + " --to " + num(to_, 17)}});
+    const Scene scene = resolve();
+    const AtlasSettings& settings = *scene.atlas;
     if (scene.params.A0 == 0.0) {
+      if (!settings.from || !settings.to) throw InputError("atlas: the range needs --from and --to (or [atlas] from, to in the scene)");
       SelfExcitedOptions so;
-      so.param = param;
-      so.from = from_;
-      so.to = to_;
-      if (sub_->count("--tol")) so.tolerance = tol_;
+      so.param = settings.param.value_or(so.param);
+      so.from = *settings.from;
+      so.to = *settings.to;
+      if (settings.tol) so.tolerance = *settings.tol;
       return self_excited_atlas_command(scene, scene_.json(), so, plot_dir_);
     }
-    AtlasOptions o;
-    o.param = param;
-    o.max_word = static_cast<std::size_t>(max_word_);
-    if (sub_->count("--tol")) {
-      if (!(tol_ > 0.0 && tol_ < 1.0)) throw InputError("atlas: --tol " + num(tol_) + " must be in (0, 1)");
-      o.continuation.tolerance = tol_;
-    }
+    AtlasRun r = atlas_run(scene);
+    AtlasOptions& o = r.options;
     // The comparison's input is read (and checked) before anything is computed.
     std::optional<PaperTable> paper;
     if (!compare_.empty())
       paper = read_paper_table(compare_, (std::filesystem::path(compare_).parent_path() / "table1-events.csv").string());
-    std::optional<Structure> start;
-    if (!structure_.empty()) start = Structure::parse(structure_);
     ProgressReport progress("atlas");
     o.progress = progress.callback();
-    const Atlas a = map_range(scene.params, {from_, to_}, o, start);
+    const Atlas a = map_range(r.params, r.range, o, r.start);
     progress.finish();
     if (a.end == AtlasEnd::stopped || interrupted())
       return report_interrupted("atlas", "after " + std::to_string(a.branches.size()) + " branches");
     const std::string comparison = paper ? compare_with_paper(a, *paper) : "";
     if (!markdown_.empty())
       write_file(markdown_, atlas_markdown(a) + (paper ? "\n## Against the paper's Table 1\n\n" + comparison : ""));
-    if (!csv_.empty()) write_atlas_csv(csv_, a);
+    if (!csv_.empty()) write_atlas_csv(csv_, a, provenance(r.params, options_json(o)));
     if (!plot_dir_.empty()) {
       const std::string why = draw(scene.params, a);
       if (interrupted()) return report_interrupted("atlas", "while drawing");
@@ -91,13 +86,37 @@ class AtlasCommand : public Command {
       if (paper) std::cout << "\nagainst the paper's Table 1:\n" << comparison;
     }
     if (a.empty()) {
-      std::cerr << "stickslip atlas: nothing mapped over [" << num(from_) << ", " << num(to_) << "]: " << nothing_mapped(a) << '\n';
+      std::cerr << "stickslip atlas: nothing mapped over [" << num(r.range.first) << ", " << num(r.range.second) << "]: " << nothing_mapped(a) << '\n';
       return 1;
     }
     return 0;
   }
 
  private:
+  // The scene with the command's options over the run file's [atlas] table.
+  Scene resolve() const {
+    Scene file = scene_.read();
+    AtlasSettings& a = file.atlas ? *file.atlas : file.atlas.emplace();
+    if (sub_->count("--param")) a.param = parameter_option("atlas", "--param", param_);
+    if (sub_->count("--from")) a.from = from_;
+    if (sub_->count("--to")) a.to = to_;
+    if (!structure_.empty()) a.structure = structure_;
+    if (sub_->count("--max-word")) {
+      check_option("atlas", "--max-word", max_word_, AtlasOptions{.max_word = static_cast<std::size_t>(std::max(max_word_, 0))});
+      a.max_word = max_word_;
+    }
+    if (sub_->count("--tol")) {
+      AtlasOptions o;
+      o.continuation.tolerance = tol_;
+      check_option("atlas", "--tol", tol_, o);
+      a.tol = tol_;
+    }
+    const Param param = a.param.value_or(AtlasOptions{}.param);
+    const std::string name(param_name(param));
+    auto value = [](const std::optional<double>& v) { return v ? num(*v, 17) : std::string("?"); };
+    return scene_.resolve("atlas", {{param, "--param " + name + " --from " + value(a.from) + " --to " + value(a.to)}}, &file);
+  }
+
   // Why an atlas found no branch and no stretch without contact, in one line.
   static std::string nothing_mapped(const Atlas& a) {
     if (!a.unresolved.empty()) {
@@ -137,9 +156,9 @@ class AtlasCommand : public Command {
 
   CLI::App* sub_ = nullptr;
   SceneOptions scene_;
-  std::string param_ = "omega", structure_, plot_dir_, markdown_, csv_, compare_;
-  double from_ = 0.0, to_ = 0.0, tol_ = 1e-10;
-  int max_word_ = 24;
+  std::string param_, structure_, plot_dir_, markdown_, csv_, compare_;
+  double from_ = 0.0, to_ = 0.0, tol_ = 0.0;
+  int max_word_ = 0;
 };
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "output.hpp"
@@ -138,8 +139,11 @@ nlohmann::json atlas_json(const Atlas& a) {
   j["parameters"] = to_json(a.params);
   j["flows"] = flows_json(a.params);
   j["branches"] = nlohmann::json::array();
+  std::map<std::string, int> numbers;  // labels numbered across the atlas, so each names one point
   for (const AtlasBranch& b : a.branches) {
     const Branch& br = b.branch;
+    nlohmann::json labels = nlohmann::json::array();
+    for (const BranchLabel& l : branch_labels(br, &numbers)) labels.push_back(label_json(br, l));
     j["branches"].push_back({{"structure", br.structure.str()},
                              {"periods", br.structure.periods()},
                              {"low", br.low()},
@@ -148,7 +152,8 @@ nlohmann::json atlas_json(const Atlas& a) {
                              {"high_event", end_kind(br, false)},
                              {"stable", br.unstable.empty()},
                              {"unstable", br.unstable},
-                             {"origin", b.origin}});
+                             {"origin", b.origin},
+                             {"labels", labels}});
   }
   j["events"] = nlohmann::json::array();
   for (const Event& e : a.events)
@@ -187,9 +192,10 @@ std::string atlas_end_name(AtlasEnd e) {
   return "?";
 }
 
-void write_atlas_csv(const std::string& path, const Atlas& a) {
+void write_atlas_csv(const std::string& path, const Atlas& a, const nlohmann::json& provenance) {
   OutputFile f(path);
   std::ostream& out = f.stream();
+  write_provenance_comment(out, provenance);
   out.precision(15);
   out << "structure,N,low,high,low_event,high_event,stable\n";
   for (const AtlasBranch& b : a.branches)

@@ -17,7 +17,7 @@ std::string paper_kind(const Structure& s, const Event& e);
 
 std::string atlas_end_name(AtlasEnd e);
 nlohmann::json atlas_json(const Atlas& a);
-void write_atlas_csv(const std::string& path, const Atlas& a);
+void write_atlas_csv(const std::string& path, const Atlas& a, const nlohmann::json& provenance);
 // The table in the paper's form: structure, intervals, grazing and sliding bifurcations.
 std::string atlas_markdown(const Atlas& a);
 void print_atlas(std::ostream& os, const Atlas& a);

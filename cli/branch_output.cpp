@@ -35,9 +35,9 @@ void print_branch(std::ostream& os, const Branch& b) {
   os << b.points.size() << " branch points; " << b.summary.brief_report() << '\n';
 }
 
-void write_branch_csv(const std::string& path, const Branch& b) {
+void write_branch_csv(const std::string& path, const Branch& b, const nlohmann::json& provenance) {
   OutputFile f(path);
-  write_branch_csv(f.stream(), b);
+  write_branch_csv(f.stream(), b, provenance);
   f.commit();
 }
 

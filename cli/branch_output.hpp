@@ -13,7 +13,7 @@ namespace stickslip::cli {
 
 void print_branch(std::ostream& os, const Branch& b);
 // The library's CSV into a file written atomically (OutputFile).
-void write_branch_csv(const std::string& path, const Branch& b);
+void write_branch_csv(const std::string& path, const Branch& b, const nlohmann::json& provenance);
 // Panels against the parameter, terminal events as vertical lines: switching phases and
 // displacements (the paper's Fig. 13), eigenvalue magnitudes and real parts (Fig. 14), or all
 // four. Branches are coloured by structure. "" on success, else the reason.

@@ -15,6 +15,7 @@
 #include "scene.hpp"
 #include "stickslip/continuation.hpp"
 #include "stickslip/error.hpp"
+#include "stickslip/run.hpp"
 
 namespace stickslip::cli {
 
@@ -29,75 +30,138 @@ class Continue : public Command {
   explicit Continue(CLI::App& app) {
     sub_ = app.add_subcommand("continue", "pseudo-arclength continuation of a structure until events end it");
     scene_.add_to(*sub_);
-    sub_->add_option("--structure", structure_, "mapping structure, e.g. 201")->required();
-    add_number(*sub_, "--from", from_, "start value of the parameter")->required();
+    sub_->add_option("--structure", structure_, "mapping structure, e.g. 201 (default: the scene's [orbit] structure)");
+    add_number(*sub_, "--from", from_, "start value of the parameter (default: its value in the scene)");
     sub_->add_option("--param", param_, "the continued parameter: " + param_names() + " (default omega)");
     add_number(*sub_, "--to", to_, "stop at this value (a range-end)");
     sub_->add_option("--direction", direction_, "up, down or both (default both)")->check(CLI::IsMember({"up", "down", "both"}));
-    add_number(*sub_, "--tol", tol_, "event location tolerance in the parameter (default 1e-10)");
+    add_number(*sub_, "--tol", tol_, "event location tolerance in the parameter (default " + num(ContinuationOptions{}.tolerance) + ")");
     sub_->add_option("--solver", solver_, "corrector: newton (default) or ceres")->check(CLI::IsMember({"newton", "ceres"}));
-    add_integer(*sub_, "--periods", periods_, "excitation periods N of the orbit (default 1)")->check(CLI::Range(1, 4096));
+    add_integer(*sub_, "--periods", periods_, "excitation periods N of the orbit (default: the scene's, " + std::to_string(Scene{}.periods) + ")")->check(CLI::Range(1, 4096));
     add_numbers(*sub_, "--guess", guess_, 2, "first switching point X,PHASE at the start");
+    sub_->add_option("--restart", restart_, "FILE:LABEL: start at a labelled point (EP1, LP1, ...) of a branch written by continue --json or atlas --json");
     sub_->add_option("--csv", csv_, "write the branch: value, stability, eigenvalues, switching points");
     sub_->add_option("--plot", plot_, "draw Fig. 13 (switching phases, displacements) and Fig. 14 (eigenvalues) panels");
   }
 
   int run() override {
     if (!sub_->parsed()) return -1;
-    const Param param = parameter_option("continue", "--param", param_);
-    Scene scene = scene_.resolve("continue", {{param, "--param " + param_ + " --from " + num(from_, 17)}});
-    ContinuationOptions o;
-    o.param = param;
-    o.direction = direction_ == "up" ? Direction::up : direction_ == "down" ? Direction::down : Direction::both;
-    if (sub_->count("--tol")) {
-      if (!(tol_ > 0.0 && tol_ < 1.0)) throw InputError("continue: --tol " + num(tol_) + " must be in (0, 1)");
-      o.tolerance = tol_;
+    if (!restart_.empty()) return restart();
+    Scene scene = resolve();
+    const ContinuationOptions file_options = continuation_options(scene);
+    const Param param = file_options.param;
+    const std::string text = scene.structure ? *scene.structure : "";
+    if (text.empty()) throw InputError("continue: --structure is required (e.g. --structure 201), or [orbit] structure in the scene");
+    if (text == "NM") {
+      const std::vector<double> guess = scene.guess ? *scene.guess : std::vector<double>{};
+      return continue_no_contact_command(scene, scene_.json(), param, scene.params.get(param), file_options.lower_bound,
+                                         file_options.upper_bound, file_options.tolerance, guess, scene.periods);
     }
-    if (sub_->count("--to")) {
-      if (!std::isfinite(to_) || to_ == from_) throw InputError("continue: --to " + num(to_) + " must be finite and differ from --from");
-      if ((to_ < from_ && o.direction == Direction::up) || (to_ > from_ && o.direction == Direction::down))
-        throw InputError("continue: --to " + num(to_) + " lies " + (to_ < from_ ? "below" : "above") + " --from " + num(from_) +
-                         ", against --direction " + direction_ + " (use --direction " + (to_ < from_ ? "down" : "up") + " or both)");
-      (to_ > from_ ? o.upper_bound : o.lower_bound) = to_;
-    }
-    o.corrector = solver_ == "ceres" ? SolverKind::ceres : SolverKind::newton;
-    if (structure_ == "NM")
-      return continue_no_contact_command(scene, scene_.json(), param, from_, o.lower_bound, o.upper_bound, o.tolerance, guess_, periods_);
-    const Structure s = Structure::parse(structure_, periods_);
-    SolveOptions seed;
-    seed.solver = o.corrector;
-    if (guess_.size() == 2) seed.guess = Eigen::Vector2d(guess_[0], guess_[1]);
+    ContinueRun r = continue_run(scene);
     ProgressReport progress("continue");
-    o.progress = progress.callback();
-    seed.progress = progress.callback();
-    scene.params.set(param, from_);
-    const Branch b = continue_branch(s, scene.params, o, seed);
+    r.options.progress = progress.callback();
+    r.seed.progress = progress.callback();
+    const Branch b = continue_branch(r.structure, r.params, r.options, r.seed);
     progress.finish();
+    return report(b, r);
+  }
+
+ private:
+  // From a labelled point of a branch output: its structure, parameters and orbit, continued with
+  // the options given here ([continue]'s defaults otherwise).
+  int restart() const {
+    const auto colon = restart_.rfind(':');
+    if (colon == std::string::npos || colon == 0 || colon + 1 == restart_.size())
+      throw InputError("continue: --restart " + restart_ + " must be FILE:LABEL, e.g. branch.json:EP2");
+    for (const char* flag : {"--structure", "--from", "--periods", "--guess"})
+      if (sub_->count(flag)) throw InputError(std::string("continue: --restart takes the structure, parameters and start from its file; leave out ") + flag);
+    if (const std::string given = scene_.first_given(); !given.empty())
+      throw InputError("continue: --restart takes the structure, parameters and start from its file; leave out " + given);
+    const RestartPoint rp = read_restart(restart_.substr(0, colon), restart_.substr(colon + 1));
+    if (sub_->count("--param") && parameter_option("continue", "--param", param_) != rp.param)
+      throw InputError("continue: --param " + param_ + " differs from the branch's parameter " + std::string(param_name(rp.param)) + " in " +
+                       restart_.substr(0, colon));
+    Scene scene;
+    scene.params = rp.params;
+    scene.continuation = settings(ContinueSettings{.param = rp.param});
+    ContinueRun r{rp.structure, rp.params, continuation_options(scene), SolveOptions{}};
+    ProgressReport progress("continue");
+    r.options.progress = progress.callback();
+    const EquationSystem sys(rp.structure, rp.params);
+    const Branch b = continue_from(sys, rp.unknowns, r.options);
+    progress.finish();
+    return report(b, r);
+  }
+
+  // The options given here over the run file's settings `s`.
+  ContinueSettings settings(ContinueSettings s) const {
+    if (sub_->count("--to")) s.to = to_;
+    if (sub_->count("--direction")) s.direction = direction_ == "up" ? Direction::up : direction_ == "down" ? Direction::down : Direction::both;
+    if (sub_->count("--tol")) {
+      check_option("continue", "--tol", tol_, ContinuationOptions{.tolerance = tol_});
+      s.tol = tol_;
+    }
+    if (sub_->count("--solver")) s.solver = solver_ == "ceres" ? SolverKind::ceres : SolverKind::newton;
+    return s;
+  }
+
+  // The scene with the command's options over the run file's: the structure, its N and guess
+  // over [orbit] (a structure given here drops the scene's guess, which was for its own),
+  // --from over the parameter's value, the rest over [continue].
+  Scene resolve() const {
+    // Without a scene the start would be the built-in scene's value, which nobody chose.
+    if (!scene_.has_file() && !sub_->count("--from"))
+      throw InputError("continue: --from is required (the start value of the parameter), or --scene with the start in [parameters]");
+    Scene file = scene_.read();
+    ContinueSettings& c = file.continuation ? *file.continuation : file.continuation.emplace();
+    if (sub_->count("--param")) c.param = parameter_option("continue", "--param", param_);
+    const Param param = c.param.value_or(ContinuationOptions{}.param);
+    std::vector<OwnedParam> owned;
+    if (sub_->count("--from")) owned.push_back({param, "--param " + std::string(param_name(param)) + " --from " + num(from_, 17)});
+    Scene scene = scene_.resolve("continue", owned, &file);
+    if (sub_->count("--from")) {
+      scene.params.set(param, from_);
+      scene.params.validate();
+    }
+    if (!structure_.empty()) {
+      scene.structure = structure_;
+      scene.guess.reset();
+    }
+    if (sub_->count("--periods")) scene.periods = periods_;
+    if (guess_.size() == 2) scene.guess = guess_;
+    scene.continuation = settings(*scene.continuation);
+    return scene;
+  }
+
+  int report(const Branch& b, const ContinueRun& r) const {
     if (interrupted())
       return report_interrupted("continue", b.ok() ? "after " + std::to_string(b.points.size()) + " branch points" : "while seeding");
     if (!b.ok()) {
-      if (scene_.json()) std::cout << with_provenance({{"structure", s.str()}, {"param", param_}, {"reason", b.reason}}, scene.params, run_options(o, seed)).dump(2) << '\n';
+      if (scene_.json())
+        std::cout << with_provenance({{"structure", r.structure.str()}, {"param", std::string(param_name(b.param))}, {"reason", b.reason}},
+                                     r.params, run_options(r.options, r.seed))
+                         .dump(2)
+                  << '\n';
       std::cerr << "stickslip continue: " << b.reason << '\n';
       return 1;
     }
-    if (!csv_.empty()) write_branch_csv(csv_, b);
+    if (!csv_.empty()) write_branch_csv(csv_, b, provenance(r.params, run_options(r.options, r.seed)));
     if (!plot_.empty()) {
-      const std::string why = plot_branches(plot_, {b}, std::string(param_name(b.param)), "P_{" + s.str() + "}");
+      const std::string why = plot_branches(plot_, {b}, std::string(param_name(b.param)), "P_{" + r.structure.str() + "}");
       if (!why.empty()) {
         std::cerr << "stickslip continue: --plot " << plot_ << ": " << why << '\n';
         return 1;
       }
     }
-    if (scene_.json()) std::cout << with_provenance(branch_json(b), scene.params, run_options(o, seed)).dump(2) << '\n';
+    if (scene_.json()) std::cout << with_provenance(branch_json(b), r.params, run_options(r.options, r.seed)).dump(2) << '\n';
     else print_branch(std::cout, b);
     return 0;
   }
 
- private:
   CLI::App* sub_ = nullptr;
   SceneOptions scene_;
-  std::string structure_, param_ = "omega", direction_ = "both", solver_ = "newton", csv_, plot_;
-  double from_ = 0.0, to_ = 0.0, tol_ = 1e-10;
+  std::string structure_, param_, direction_, solver_, csv_, plot_, restart_;
+  double from_ = 0.0, to_ = 0.0, tol_ = 0.0;
   int periods_ = 1;
   std::vector<double> guess_;
 };

@@ -49,8 +49,10 @@ void set_command_line(int argc, char** argv) {
 
 const std::string& command_line() { return command_line_text(); }
 
+nlohmann::json provenance(const Parameters& p, const nlohmann::json& options) { return provenance_json(p, options, command_line()); }
+
 nlohmann::json with_provenance(nlohmann::json j, const Parameters& p, const nlohmann::json& options) {
-  j["provenance"] = provenance_json(p, options, command_line());
+  j["provenance"] = provenance(p, options);
   return j;
 }
 

@@ -6,7 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "stickslip/branch_io.hpp"   // reduced_phase
+#include "stickslip/branch_io.hpp"
+#include "stickslip/error.hpp"   // reduced_phase
 #include "stickslip/parameters.hpp"
 #include "stickslip/provenance.hpp"  // parameters_json, flows_json
 #include "stickslip/simulator.hpp"
@@ -28,11 +29,29 @@ const std::string& command_line();
 // j with "provenance": the program, version, commit, command line, parameters and the run's
 // options (provenance_json). Every JSON document the program writes goes through this.
 nlohmann::json with_provenance(nlohmann::json j, const Parameters& p, const nlohmann::json& options);
+// The provenance alone (the '#' header of every CSV, write_provenance_comment).
+nlohmann::json provenance(const Parameters& p, const nlohmann::json& options);
 
 // "P1" etc.
 std::string map_name(int map);
 
 // The parameter an option names; InputError "<command>: <flag> <name> is not a parameter; allowed: …".
 Param parameter_option(const std::string& command, const std::string& flag, const std::string& name);
+
+// A value given on the command line that the options refuse: InputError "<command>: <flag>
+// <value>: <the options' reason>" (the options word their reasons in the library's terms, the
+// command names its flag). `o` holds the value and defaults elsewhere.
+template <class Options>
+void check_option(const std::string& command, const std::string& flag, const std::string& value, const Options& o) {
+  std::string why;
+  if (o.is_valid(&why)) return;
+  const std::string own = command + ": ";  // is_valid's own prefix, said once
+  if (why.rfind(own, 0) == 0) why.erase(0, own.size());
+  throw InputError(command + ": " + flag + " " + value + ": " + why);
+}
+template <class Options>
+void check_option(const std::string& command, const std::string& flag, double value, const Options& o) {
+  check_option(command, flag, num(value), o);
+}
 
 }  // namespace stickslip::cli

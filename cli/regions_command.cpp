@@ -17,6 +17,7 @@
 #include "scene.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/regions.hpp"
+#include "stickslip/run.hpp"
 
 namespace stickslip::cli {
 
@@ -156,45 +157,37 @@ class Regions : public Command {
     sub_ = app.add_subcommand("regions", "event curves in two parameters and the labelled region map (Figs. 15, 16)");
     scene_.add_to(*sub_);
     sub_->add_option("--x", x_, "the horizontal parameter (default omega)");
-    sub_->add_option("--y", y_, "the vertical parameter, e.g. A0 or b")->required();
-    add_numbers(*sub_, "--xrange", xrange_, 2, "A,B: the window in x")->required();
-    add_numbers(*sub_, "--yrange", yrange_, 2, "C,D: the window in y")->required();
-    add_integer(*sub_, "--lines", lines_, "atlases along y = const used to seed and label (default 12)");
-    add_integer(*sub_, "--columns", columns_, "atlases along x = const that seed curves crossing no line (default 12)");
+    sub_->add_option("--y", y_, "the vertical parameter, e.g. A0 or b (or [regions] y in the scene)");
+    add_numbers(*sub_, "--xrange", xrange_, 2, "A,B: the window in x (or [regions] xrange)");
+    add_numbers(*sub_, "--yrange", yrange_, 2, "C,D: the window in y (or [regions] yrange)");
+    const RegionsOptions d;
+    add_integer(*sub_, "--lines", lines_, "atlases along y = const used to seed and label (default " + std::to_string(d.lines) + ")");
+    add_integer(*sub_, "--columns", columns_, "atlases along x = const that seed curves crossing no line (default " + std::to_string(d.columns) + ")");
     add_integer(*sub_, "--check", check_, "simulate at M random points and compare with the map");
-    add_integer(*sub_, "--seed", seed_, "of the random check points (default 1)");
+    add_integer(*sub_, "--seed", seed_, "of the random check points (default " + std::to_string(d.seed) + ")");
     sub_->add_option("--plot", plot_, "draw the region map (PNG)");
     sub_->add_option("--csv", csv_, "write the curves: curve, event, x, y");
   }
 
   int run() override {
     if (!sub_->parsed()) return -1;
-    const Param px = parameter_option("regions", "--x", x_), py = parameter_option("regions", "--y", y_);
-    if (px != py && overlaps(px, py))
-      throw InputError("regions: --x " + x_ + " and --y " + y_ + " set the same parameter (b sets b1 = b and b2 = -b); choose two independent ones");
-    const std::vector<double>& xr = xrange_;
-    const std::vector<double>& yr = yrange_;
-    if (lines_ == 0 && columns_ == 0)
-      throw InputError("regions: --lines 0 and --columns 0 leave nothing to map: the curves are seeded from atlases along lines and columns; give at least one");
-    const Scene scene = scene_.resolve("regions", {{px, "--x " + x_ + " --xrange " + num(xr[0]) + "," + num(xr[1])},
-                                                   {py, "--y " + y_ + " --yrange " + num(yr[0]) + "," + num(yr[1])}});
-    RegionsOptions o;
-    o.window = Window{px, py, xr[0], xr[1], yr[0], yr[1]};
-    o.lines = lines_;
-    o.columns = columns_;
-    o.check_points = check_;
-    o.seed = seed_;
+    const Scene scene = resolve();
+    RegionsRun run = regions_run(scene);
+    RegionsOptions& o = run.options;
+    const std::string xn(param_name(o.window.x)), yn(param_name(o.window.y));
+    const std::array<double, 2> xr{o.window.x0, o.window.x1}, yr{o.window.y0, o.window.y1};
     ProgressReport progress("regions");
     o.progress = progress.callback();
     o.atlas.progress = interrupt_observer();  // each line's and column's atlas stops on Ctrl-C too
-    const RegionMap m = map_regions(scene.params, o);
+    const RegionMap m = map_regions(run.params, o);
     progress.finish();
     if (interrupted()) return report_interrupted("regions", "after " + std::to_string(m.curves.size()) + " event curves");
     if (!csv_.empty()) {
       OutputFile f(csv_);
       std::ostream& out = f.stream();
+      write_provenance_comment(out, provenance(run.params, options_json(o)));
       out.precision(12);
-      out << "curve,event,between," << x_ << ',' << y_ << '\n';
+      out << "curve,event,between," << xn << ',' << yn << '\n';
       for (std::size_t i = 0; i < m.curves.size(); ++i)
         for (const auto& p : m.curves[i].points)
           out << i << ',' << event_kind_name(m.curves[i].kind) << ",\"" << m.curves[i].structure.str() << " | "
@@ -202,7 +195,7 @@ class Regions : public Command {
       f.commit();
     }
     if (!plot_.empty()) {
-      const std::string why = draw(plot_, m, x_, y_);
+      const std::string why = draw(plot_, m, xn, yn);
       if (interrupted()) return report_interrupted("regions", "while drawing");
       if (!why.empty()) {
         std::cerr << "stickslip regions: --plot " << plot_ << ": " << why << '\n';
@@ -212,12 +205,12 @@ class Regions : public Command {
     // Nothing found: neither a curve nor a label (a window where every atlas came back empty).
     const bool empty = m.curves.empty() && m.labels.empty();
     if (scene_.json()) {
-      std::cout << with_provenance(regions_json(m, x_, y_), scene.params, options_json(o)).dump(2) << '\n';
+      std::cout << with_provenance(regions_json(m, xn, yn), scene.params, options_json(o)).dump(2) << '\n';
       return empty ? nothing_mapped() : 0;
     }
     std::size_t codim2 = 0;
     for (const EventCurve& c : m.curves) codim2 += c.codim2.size();
-    std::cout << "regions in (" << x_ << ", " << y_ << ") over [" << num(xr[0]) << ", " << num(xr[1]) << "] x [" << num(yr[0])
+    std::cout << "regions in (" << xn << ", " << yn << ") over [" << num(xr[0]) << ", " << num(xr[1]) << "] x [" << num(yr[0])
               << ", " << num(yr[1]) << "]: " << m.curves.size() << " event curves, " << codim2 << " codimension-two points, "
               << m.lines.size() << " atlas lines, " << m.column_values.size() << " columns, " << fixed(m.time_ms, 0) << " ms\n";
     for (const EventCurve& c : m.curves)
@@ -235,6 +228,57 @@ class Regions : public Command {
     return empty ? nothing_mapped() : 0;
   }
 
+  // The scene with the command's options over the run file's [regions] table.
+  Scene resolve() const {
+    Scene file = scene_.read();
+    RegionsSettings& g = file.regions ? *file.regions : file.regions.emplace();
+    if (sub_->count("--x")) g.x = parameter_option("regions", "--x", x_);
+    if (sub_->count("--y")) g.y = parameter_option("regions", "--y", y_);
+    // Each option given checked alone by the options (in a window that is valid), so that the
+    // message names the option.
+    auto check = [&](const char* flag, const std::string& value, auto set) {
+      RegionsOptions o;
+      o.window = Window{Param::omega, Param::A0, 0.0, 1.0, 0.0, 1.0};
+      set(o);
+      check_option("regions", flag, value, o);
+    };
+    auto pair = [](const std::vector<double>& v) { return num(v[0]) + "," + num(v[1]); };
+    if (xrange_.size() == 2) {
+      check("--xrange", pair(xrange_), [&](RegionsOptions& o) { o.window.x0 = xrange_[0], o.window.x1 = xrange_[1]; });
+      g.xrange = std::array<double, 2>{xrange_[0], xrange_[1]};
+    }
+    if (yrange_.size() == 2) {
+      check("--yrange", pair(yrange_), [&](RegionsOptions& o) { o.window.y0 = yrange_[0], o.window.y1 = yrange_[1]; });
+      g.yrange = std::array<double, 2>{yrange_[0], yrange_[1]};
+    }
+    if (sub_->count("--lines")) {
+      check("--lines", std::to_string(lines_), [&](RegionsOptions& o) { o.lines = lines_; });
+      g.lines = lines_;
+    }
+    if (sub_->count("--columns")) {
+      check("--columns", std::to_string(columns_), [&](RegionsOptions& o) { o.columns = columns_; });
+      g.columns = columns_;
+    }
+    if (sub_->count("--check")) {
+      check("--check", std::to_string(check_), [&](RegionsOptions& o) { o.check_points = check_; });
+      g.check = check_;
+    }
+    if (sub_->count("--seed")) g.seed = seed_;
+    using Required = std::pair<bool, const char*>;
+    for (const auto& [given, name] : {Required{g.y.has_value(), "y"}, Required{g.xrange.has_value(), "xrange"}, Required{g.yrange.has_value(), "yrange"}})
+      if (!given) throw InputError(std::string("regions: --") + name + " is required (or [regions] " + name + " in the scene)");
+    const Param px = g.x.value_or(Param::omega), py = *g.y;
+    const std::string xn(param_name(px)), yn(param_name(py));
+    if (px != py && overlaps(px, py))
+      throw InputError("regions: --x " + xn + " and --y " + yn + " set the same parameter (b sets b1 = b and b2 = -b); choose two independent ones");
+    if (g.lines.value_or(RegionsOptions{}.lines) == 0 && g.columns.value_or(RegionsOptions{}.columns) == 0)
+      throw InputError("regions: --lines 0 and --columns 0 leave nothing to map: the curves are seeded from atlases along lines and columns; give at least one");
+    const auto& xr = *g.xrange;
+    const auto& yr = *g.yrange;
+    return scene_.resolve("regions", {{px, "--x " + xn + " --xrange " + num(xr[0]) + "," + num(xr[1])},
+                                      {py, "--y " + yn + " --yrange " + num(yr[0]) + "," + num(yr[1])}}, &file);
+  }
+
   int nothing_mapped() const {
     std::cerr << "stickslip regions: nothing mapped: no atlas line or column found a branch or a stretch without contact in the window\n";
     return 1;
@@ -243,10 +287,10 @@ class Regions : public Command {
  private:
   CLI::App* sub_ = nullptr;
   SceneOptions scene_;
-  std::string x_ = "omega", y_, plot_, csv_;
+  std::string x_, y_, plot_, csv_;
   std::vector<double> xrange_, yrange_;
-  int lines_ = 12, columns_ = 12, check_ = 0;
-  unsigned seed_ = 1;
+  int lines_ = 0, columns_ = 0, check_ = 0;
+  unsigned seed_ = 0;
 };
 
 }  // namespace

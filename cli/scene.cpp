@@ -22,10 +22,22 @@ void SceneOptions::add_to(CLI::App& app, bool with_omega) {
       ->check(CLI::IsMember({"coulomb", "exponential", "rational"}));
   app.add_option("--flow", flow_, "flows: auto (exact wherever a domain is linear), exact or numeric")
       ->check(CLI::IsMember({"auto", "exact", "numeric"}));
-  rtol_option_ = add_number(app, "--rtol", rtol_, "relative tolerance of numeric flows, in (1e-14, 1e-2) (default 1e-10)");
+  rtol_option_ = add_number(app, "--rtol", rtol_, "relative tolerance of numeric flows, in (1e-14, 1e-2) (default " + num(FlowOptions{}.rtol) + ")");
 }
 
-Scene SceneOptions::resolve(const std::string& command, const std::vector<OwnedParam>& owned) const {
+std::string SceneOptions::first_given() const {
+  if (!scene_path_.empty()) return "--scene";
+  for (const auto& [p, opt] : options_)
+    if (opt->count() > 0) return "--" + std::string(param_name(p));
+  if (!friction_.empty()) return "--friction";
+  if (!flow_.empty()) return "--flow";
+  if (rtol_option_->count() > 0) return "--rtol";
+  return "";
+}
+
+Scene SceneOptions::read() const { return scene_path_.empty() ? Scene{} : read_scene(scene_path_); }
+
+Scene SceneOptions::resolve(const std::string& command, const std::vector<OwnedParam>& owned, const Scene* base) const {
   auto given = [&](Param p) { return options_.count(p) && options_.at(p)->count() > 0; };
   auto flag = [&](Param p) { return "--" + std::string(param_name(p)) + " " + num(values_.at(p), 17); };
   for (const DerivedParam& d : derived_params())
@@ -39,7 +51,7 @@ Scene SceneOptions::resolve(const std::string& command, const std::vector<OwnedP
       if (given(p) && overlaps(p, o.param))
         throw InputError(command + ": " + flag(p) + " conflicts with " + o.by + ", which sets " + std::string(param_name(o.param)) +
                          " itself (leave out " + "--" + std::string(param_name(p)) + ")");
-  Scene s = scene_path_.empty() ? Scene{} : read_scene(scene_path_);
+  Scene s = base ? *base : read();
   // The derived ones first, so that they cannot undo a part (they are refused together anyway).
   for (const DerivedParam& d : derived_params())
     if (given(d.both)) s.params.set(d.both, values_.at(d.both));

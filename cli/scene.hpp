@@ -31,8 +31,14 @@ class SceneOptions {
   void add_to(CLI::App& app, bool with_omega = true);
   // The scene with overrides applied; parameters validated. An override of an owned parameter,
   // or --b with --b1 or --b2, is refused. Throws InputError.
-  Scene resolve(const std::string& command, const std::vector<OwnedParam>& owned = {}) const;
+  // `base` is the scene to override (read() when null).
+  Scene resolve(const std::string& command, const std::vector<OwnedParam>& owned = {}, const Scene* base = nullptr) const;
+  // The scene file as read (a run file's settings included), or the default scene; no overrides.
+  Scene read() const;
   bool json() const { return json_; }
+  bool has_file() const { return !scene_path_.empty(); }
+  // The first scene option given (--scene or a parameter override), or "" for none.
+  std::string first_given() const;
 
  private:
   std::string scene_path_;
@@ -40,7 +46,7 @@ class SceneOptions {
   std::map<Param, double> values_;
   std::map<Param, CLI::Option*> options_;
   std::string friction_, flow_;
-  double rtol_ = 1e-10;
+  double rtol_ = FlowOptions{}.rtol;
   CLI::Option* rtol_option_ = nullptr;
 };
 

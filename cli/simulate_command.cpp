@@ -43,7 +43,7 @@ class Simulate : public Command {
     add_number(*sub_, "--x0", x0_, "initial displacement (default 0)");
     add_number(*sub_, "--y0", y0_, "initial velocity (default V)");
     add_number(*sub_, "--phase0", phase0_, "initial phase Ωt (default 0)");
-    add_number(*sub_, "--periods", periods_, "simulated excitation periods (default 400)");
+    add_number(*sub_, "--periods", periods_, "simulated excitation periods (default " + num(SimulateOptions{}.periods) + ")");
     add_integer(*sub_, "--samples", samples_, "dense samples per excitation period for --csv/--plot (default 200)");
     sub_->add_option("--csv", csv_, "write the dense trajectory: t,x,y,F1,F2,map");
     sub_->add_option("--plot", plot_, "draw x, y, forces against time and the phase plane (PNG)");
@@ -71,7 +71,7 @@ class Simulate : public Command {
     const std::vector<SwitchingPoint> points = canonical_points(r.steady);
     const bool periodic = r.steady.kind == SteadyKind::periodic;
 
-    if (!csv_.empty()) write_csv(r);
+    if (!csv_.empty()) write_csv(r, provenance(p, options_json(so)));
     if (!plot_.empty()) {
       const std::string why = draw(p, r);
       if (!why.empty()) {
@@ -135,9 +135,10 @@ class Simulate : public Command {
            (r.stop == SimulationStop::settled ? "stopped once settled" : r.message) + ")";
   }
 
-  void write_csv(const SimulationResult& r) const {
+  void write_csv(const SimulationResult& r, const nlohmann::json& provenance) const {
     OutputFile f(csv_);
     std::ostream& out = f.stream();
+    write_provenance_comment(out, provenance);
     out.precision(12);
     out << "t,x,y,F1,F2,map\n";
     std::size_t i = 0;
@@ -186,7 +187,7 @@ class Simulate : public Command {
 
   CLI::App* sub_ = nullptr;
   SceneOptions scene_;
-  double x0_ = 0.0, y0_ = 0.0, phase0_ = 0.0, periods_ = 400.0;
+  double x0_ = 0.0, y0_ = 0.0, phase0_ = 0.0, periods_ = SimulateOptions{}.periods;
   int samples_ = 200;
   std::string csv_, plot_;
 };

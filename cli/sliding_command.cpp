@@ -25,8 +25,8 @@ class Sliding : public Command {
     sub_->add_option("--param", param_, "continue it in this parameter: " + param_names());
     add_number(*sub_, "--from", from_, "start value of --param");
     add_number(*sub_, "--to", to_, "end value of --param");
-    add_integer(*sub_, "--points", points_, "evaluated values of --param, ends included (default 401)");
-    add_number(*sub_, "--tol", tol_, "event location tolerance in the parameter (default 1e-10)");
+    add_integer(*sub_, "--points", points_, "evaluated values of --param, ends included (default " + std::to_string(SlidingOptions{}.points) + ")");
+    add_number(*sub_, "--tol", tol_, "event location tolerance in the parameter (default " + num(SlidingOptions{}.tolerance) + ")");
   }
 
   int run() override {
@@ -91,8 +91,8 @@ class Sliding : public Command {
   CLI::App* sub_ = nullptr;
   SceneOptions scene_;
   std::string param_;
-  double from_ = 0.0, to_ = 0.0, tol_ = 1e-10;
-  int points_ = 401;
+  double from_ = 0.0, to_ = 0.0, tol_ = SlidingOptions{}.tolerance;
+  int points_ = SlidingOptions{}.points;
 };
 
 }  // namespace

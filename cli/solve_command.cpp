@@ -40,10 +40,10 @@ class Solve : public Command {
     sub_ = app.add_subcommand("solve", "solve a structure's periodic orbit; admissibility and stability");
     scene_.add_to(*sub_);
     sub_->add_option("--structure", structure_, "mapping structure in the paper's notation, e.g. \"(02)^2 01\"");
-    add_integer(*sub_, "--periods", periods_, "excitation periods N of the orbit (default 1)")->check(CLI::Range(1, 4096));
+    add_integer(*sub_, "--periods", periods_, "excitation periods N of the orbit (default: the scene's, " + std::to_string(Scene{}.periods) + ")")->check(CLI::Range(1, 4096));
     add_numbers(*sub_, "--guess", guess_, 2, "first switching point X,PHASE (the start of the first applied map)");
     sub_->add_option("--solver", solver_, "newton (default) or ceres")->check(CLI::IsMember({"newton", "ceres"}));
-    add_number(*sub_, "--tol", tol_, "scaled residual tolerance (default 1e-12)");
+    add_number(*sub_, "--tol", tol_, "scaled residual tolerance (default " + num(SolveOptions{}.tolerance) + ")");
   }
 
   int run() override {
@@ -70,7 +70,7 @@ class Solve : public Command {
     const Orbit o = solve(s, p, so);
     std::string why = o.reason;
     // What the simulator sees, unless the solve already says (it seeds from a simulation).
-    if (!o.ok() && o.end == SolveEnd::finished && why.find("the simulation from rest") == std::string::npos)
+    if (!o.ok() && o.end == SolveEnd::finished && !o.simulated_elsewhere)
       why += "; " + simulated_instead(p, progress.callback());
     progress.finish();
     if (o.end == SolveEnd::stopped || interrupted())
@@ -164,9 +164,9 @@ class Solve : public Command {
   CLI::App* sub_ = nullptr;
   SceneOptions scene_;
   std::string structure_, solver_ = "newton";
-  int periods_ = 1;
+  int periods_ = Scene{}.periods;
   std::vector<double> guess_;
-  double tol_ = 1e-12;
+  double tol_ = SolveOptions{}.tolerance;
 };
 
 }  // namespace

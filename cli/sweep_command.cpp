@@ -27,10 +27,10 @@ class Sweep : public Command {
     scene_.add_to(*sub_);
     add_number(*sub_, "--from", from_, "lower end of the range")->required();
     add_number(*sub_, "--to", to_, "upper end of the range")->required();
-    add_integer(*sub_, "--points", points_, "number of values M (default 200)");
+    add_integer(*sub_, "--points", points_, "number of values M (default " + std::to_string(SweepOptions{}.points) + ")");
     sub_->add_option("--param", param_, "the swept parameter: " + param_names() + " (default omega)");
     add_integer(*sub_, "--threads", threads_, "worker threads (default: all hardware threads)");
-    add_number(*sub_, "--periods", periods_, "simulated periods at most per value (default 600; stops once settled)");
+    add_number(*sub_, "--periods", periods_, "simulated periods at most per value (default " + num(SweepOptions{}.periods) + "; stops once settled)");
     sub_->add_option("--csv", csv_, "write value, structure, N and the switching points");
     sub_->add_option("--plot", plot_, "draw switching phases and displacements against the parameter (Fig. 12)");
   }
@@ -41,6 +41,8 @@ class Sweep : public Command {
     const Scene scene = scene_.resolve("sweep", {{param, "--param " + param_ + " --from " + num(from_, 17) + " --to " + num(to_, 17)}});
     SweepOptions o;
     o.param = param;
+    check_option("sweep", "--points", std::to_string(points_), SweepOptions{.points = points_});
+    check_option("sweep", "--threads", std::to_string(threads_), SweepOptions{.threads = threads_});
     o.points = points_;
     o.threads = threads_;
     o.periods = periods_;
@@ -53,7 +55,7 @@ class Sweep : public Command {
       return report_interrupted("sweep", "after " + std::to_string(result.simulated) + " of " + std::to_string(points_) + " values");
     const std::vector<SweepSample>& samples = result.samples;
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    if (!csv_.empty()) write_sweep_csv(csv_, samples, param_);
+    if (!csv_.empty()) write_sweep_csv(csv_, samples, param_, provenance(scene.params, options_json(o)));
     if (!plot_.empty()) {
       const std::string why = plot_sweep(plot_, samples, param_, "brute-force simulation (" + std::to_string(points_) + " values)");
       if (!why.empty()) {
@@ -77,8 +79,8 @@ class Sweep : public Command {
   CLI::App* sub_ = nullptr;
   SceneOptions scene_;
   std::string param_ = "omega", csv_, plot_;
-  double from_ = 0.0, to_ = 0.0, periods_ = 600.0;
-  int points_ = 200, threads_ = 0;
+  double from_ = 0.0, to_ = 0.0, periods_ = SweepOptions{}.periods;
+  int points_ = SweepOptions{}.points, threads_ = SweepOptions{}.threads;
 };
 
 }  // namespace

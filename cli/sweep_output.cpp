@@ -69,9 +69,11 @@ nlohmann::json sweep_json(const std::vector<SweepSample>& samples, const std::st
   return j;
 }
 
-void write_sweep_csv(const std::string& path, const std::vector<SweepSample>& samples, const std::string& param) {
+void write_sweep_csv(const std::string& path, const std::vector<SweepSample>& samples, const std::string& param,
+                     const nlohmann::json& provenance) {
   OutputFile f(path);
   std::ostream& out = f.stream();
+  write_provenance_comment(out, provenance);
   out.precision(12);
   out << param << ",structure,N,map,x,phase\n";
   for (const SweepSample& s : samples) {

@@ -23,7 +23,8 @@ struct SweepRun {
 std::vector<SweepRun> sweep_runs(const std::vector<SweepSample>& samples);
 
 nlohmann::json sweep_json(const std::vector<SweepSample>& samples, const std::string& param);
-void write_sweep_csv(const std::string& path, const std::vector<SweepSample>& samples, const std::string& param);
+void write_sweep_csv(const std::string& path, const std::vector<SweepSample>& samples, const std::string& param,
+                     const nlohmann::json& provenance);
 std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& samples, const std::string& param,
                        const std::string& title);
 

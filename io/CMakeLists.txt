@@ -3,6 +3,7 @@
 add_library(stickslip_io
   scene.cpp
   provenance.cpp
+  run.cpp
   branch_io.cpp)
 add_library(stickslip::io ALIAS stickslip_io)
 target_include_directories(stickslip_io PUBLIC

@@ -1,8 +1,13 @@
 #include "stickslip/branch_io.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 
+#include "stickslip/error.hpp"
 #include "stickslip/provenance.hpp"
 
 namespace stickslip {
@@ -22,6 +27,52 @@ nlohmann::json event_json(const Event& e) {
           {"bracket", e.bracket},
           {"next_structure", e.next ? nlohmann::json(e.next->str()) : e.beyond_no_contact ? nlohmann::json("NM") : nlohmann::json(nullptr)},
           {"detail", e.detail}};
+}
+
+std::string_view label_type(EventKind k) {
+  switch (k) {
+    case EventKind::fold: return "LP";
+    case EventKind::period_doubling: return "PD";
+    case EventKind::saddle_node: return "SN";
+    case EventKind::neimark_sacker: return "NS";
+    default: return "EP";
+  }
+}
+
+std::vector<BranchLabel> branch_labels(const Branch& b, std::map<std::string, int>* numbers) {
+  std::map<std::string, int> own;
+  std::map<std::string, int>& n = numbers ? *numbers : own;
+  std::vector<BranchLabel> out;
+  if (b.points.empty()) return out;
+  auto add = [&](std::size_t i, std::optional<EventKind> kind) {
+    const std::string type(kind ? label_type(*kind) : "EP");
+    out.push_back({type + std::to_string(++n[type]), i, kind});
+  };
+  auto end_kind = [&](Direction d) -> std::optional<EventKind> {
+    const BranchEnd* e = b.end(d);
+    return e ? std::optional<EventKind>(e->event.kind) : std::nullopt;
+  };
+  add(0, end_kind(Direction::down));
+  // A local bifurcation passed is a point of the branch at the event's own value (continuation.cpp).
+  for (std::size_t i = 1; i + 1 < b.points.size(); ++i) {
+    if (!b.points[i].bifurcation) continue;
+    for (const Event& e : b.events)
+      if (!is_terminal(e.kind) && e.value == b.points[i].value) {
+        add(i, e.kind);
+        break;
+      }
+  }
+  if (b.points.size() > 1) add(b.points.size() - 1, end_kind(Direction::up));
+  return out;
+}
+
+nlohmann::json label_json(const Branch& b, const BranchLabel& l) {
+  const BranchPoint& p = b.points[l.point];
+  return {{"label", l.label},
+          {"event", l.kind ? nlohmann::json(std::string(event_kind_name(*l.kind))) : nlohmann::json(nullptr)},
+          {"value", p.value},
+          {"point", l.point},
+          {"unknowns", std::vector<double>(p.unknowns.begin(), p.unknowns.end())}};
 }
 
 namespace {
@@ -60,26 +111,113 @@ nlohmann::json branch_json(const Branch& b) {
     if (!is_terminal(e.kind)) j["events"].push_back(event_json(e));
   j["unstable"] = nlohmann::json::array();
   for (const auto& [lo, hi] : b.unstable) j["unstable"].push_back({lo, hi});
+  const std::vector<BranchLabel> labels = branch_labels(b);
+  j["labels"] = nlohmann::json::array();
+  for (const BranchLabel& l : labels) j["labels"].push_back(label_json(b, l));
   j["points"] = nlohmann::json::array();
   for (const BranchPoint& p : b.points) j["points"].push_back(point_json(b, p));
+  for (const BranchLabel& l : labels) j["points"][l.point]["label"] = l.label;
   j["summary"] = {{"steps", b.summary.steps}, {"rejected", b.summary.rejected}, {"time_ms", b.summary.time_ms},
                   {"report", b.summary.brief_report()}};
   return j;
 }
 
-void write_branch_csv(std::ostream& out, const Branch& b) {
+void write_branch_csv(std::ostream& out, const Branch& b) { write_branch_csv(out, b, provenance_json(b.params, nullptr, "")); }
+
+void write_branch_csv(std::ostream& out, const Branch& b, const nlohmann::json& provenance) {
+  write_provenance_comment(out, provenance);
   out.precision(15);
   out << param_name(b.param) << ",stable,abs_l1,abs_l2,re_l1,re_l2";
   for (std::size_t k = 0; k < b.structure.size(); ++k) out << ",map" << k << ",x" << k << ",phase" << k;
-  out << '\n';
-  for (const BranchPoint& p : b.points) {
+  out << ",label\n";
+  const std::vector<BranchLabel> labels = branch_labels(b);
+  std::vector<std::string> label(b.points.size());
+  for (const BranchLabel& l : labels) label[l.point] = l.label;
+  for (std::size_t i = 0; i < b.points.size(); ++i) {
+    const BranchPoint& p = b.points[i];
     const auto& l = p.stability.eigenvalues;
     out << p.value << ',' << p.stability.stable << ',' << std::abs(l[0]) << ',' << std::abs(l[1]) << ',' << l[0].real()
         << ',' << l[1].real();
     for (std::size_t k = 0; k < b.structure.size(); ++k)
       out << ',' << b.structure.map(k) << ',' << p.unknowns[2 * k] << ',' << reduced_phase(p.unknowns[2 * k + 1]);
-    out << '\n';
+    out << ',' << label[i] << '\n';
   }
+}
+
+namespace {
+
+std::optional<EventKind> event_kind_from_name(const std::string& name) {
+  for (int k = 0; k <= static_cast<int>(EventKind::range_end); ++k)
+    if (event_kind_name(static_cast<EventKind>(k)) == name) return static_cast<EventKind>(k);
+  return std::nullopt;
+}
+
+// The parameters as parameters_json and flows_json wrote them.
+Parameters parameters_from_json(const nlohmann::json& pj, const nlohmann::json& flows) {
+  Parameters p;
+  for (Param q : all_params()) p.set(q, pj.at(std::string(param_name(q))).get<double>());
+  p.friction = slip_law_from_name(pj.at("friction").get<std::string>()).value();
+  // Numeric where a domain was numeric: "numeric" when both were, else "auto" (numeric exactly
+  // where a domain is nonlinear), which gives the flows written.
+  const bool n1 = flows.at("1") == "numeric", n2 = flows.at("2") == "numeric";
+  p.flow.kind = n1 && n2 ? FlowKind::numeric : FlowKind::automatic;
+  if (flows.contains("rtol")) p.flow.rtol = flows.at("rtol").get<double>();
+  return p;
+}
+
+// Each branch in a document with its labels: continue's JSON is one, atlas's has "branches".
+std::vector<const nlohmann::json*> labelled_branches(const nlohmann::json& doc) {
+  std::vector<const nlohmann::json*> out;
+  if (doc.is_object() && doc.contains("labels")) out.push_back(&doc);
+  if (doc.is_object() && doc.contains("branches") && doc["branches"].is_array())
+    for (const nlohmann::json& b : doc["branches"])
+      if (b.contains("labels")) out.push_back(&b);
+  return out;
+}
+
+}  // namespace
+
+RestartPoint read_restart(const std::string& path, const std::string& label) {
+  const std::string file = "restart " + path;
+  if (!std::filesystem::is_regular_file(path))
+    throw InputError(file + ": " + (std::filesystem::exists(path) ? "is not a regular file" : "no such file"));
+  std::ifstream in(path);
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file + ": not a JSON document (continue --json or atlas --json writes one): " + e.what());
+  }
+  std::string known;
+  try {
+    const auto branches = labelled_branches(doc);
+    for (const nlohmann::json* b : branches)
+      for (const nlohmann::json& l : b->at("labels")) {
+        const std::string name = l.at("label").get<std::string>();
+        known += (known.empty() ? "" : ", ") + name;
+        if (name != label) continue;
+        RestartPoint r;
+        r.label = name;
+        r.structure = Structure::parse(b->at("structure").get<std::string>(), b->at("periods").get<int>());
+        r.param = param_from_name(doc.at("param").get<std::string>()).value();
+        const nlohmann::json& pj = b->contains("parameters") ? b->at("parameters") : doc.at("parameters");
+        r.params = parameters_from_json(pj, b->contains("flows") ? b->at("flows") : doc.at("flows"));
+        r.params.set(r.param, l.at("value").get<double>());
+        const std::vector<double> u = l.at("unknowns").get<std::vector<double>>();
+        if (u.size() != 2 * r.structure.size())
+          throw InputError(file + ": label " + name + " holds " + std::to_string(u.size()) + " unknowns, not the " +
+                           std::to_string(2 * r.structure.size()) + " of " + r.structure.str());
+        r.unknowns = Eigen::Map<const Eigen::VectorXd>(u.data(), static_cast<Eigen::Index>(u.size()));
+        if (!l.at("event").is_null()) r.kind = event_kind_from_name(l.at("event").get<std::string>());
+        return r;
+      }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file + ": not a branch output of this program (" + e.what() + ")");
+  } catch (const std::bad_optional_access&) {
+    throw InputError(file + ": names a parameter or slip law this program does not know");
+  }
+  if (known.empty()) throw InputError(file + ": holds no labelled points (continue --json or atlas --json writes them)");
+  throw InputError(file + ": no label '" + label + "'; the labels are " + known);
 }
 
 }  // namespace stickslip

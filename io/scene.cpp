@@ -1,7 +1,9 @@
 #include "stickslip/scene.hpp"
 
 #include <cerrno>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -16,7 +18,7 @@ namespace stickslip {
 namespace {
 
 // What a key holds, and how that is said in a message.
-enum class Kind { number, whole, text, pair, table };
+enum class Kind { number, whole, text, pair, range, table };
 
 std::string expected(Kind k) {
   switch (k) {
@@ -24,6 +26,7 @@ std::string expected(Kind k) {
     case Kind::whole: return "a whole number";
     case Kind::text: return "a string in quotes";
     case Kind::pair: return "an array [x, phase] of two numbers";
+    case Kind::range: return "an array [low, high] of two numbers";
     case Kind::table: return "a table";
   }
   return "?";
@@ -35,6 +38,7 @@ bool holds(const toml::node& n, Kind k) {
     case Kind::whole: return n.is_integer();
     case Kind::text: return n.is_string();
     case Kind::table: return n.is_table();
+    case Kind::range:
     case Kind::pair: {
       const toml::array* a = n.as_array();
       return a && a->size() == 2 && (*a)[0].is_number() && (*a)[1].is_number();
@@ -66,6 +70,86 @@ std::string shown(const toml::node& n) {
   n.visit([&](const auto& v) { os << v; });
   std::string s = os.str();
   return s.size() > 60 ? s.substr(0, 57) + "..." : s;
+}
+
+// The value of a text key that must be one of `allowed`.
+std::string one_of(const toml::node& n, const std::string& at, const std::string& key, const std::vector<std::string>& allowed) {
+  const std::string text = *n.value<std::string>();
+  std::string list;
+  for (const std::string& a : allowed) {
+    if (a == text) return text;
+    list += (list.empty() ? "\"" : ", \"") + a + "\"";
+  }
+  throw InputError("scene " + at + ": " + key + " = \"" + text + "\" must be one of " + list);
+}
+
+Param param_value(const toml::node& n, const std::string& at, const std::string& key) {
+  const std::string text = *n.value<std::string>();
+  const auto p = param_from_name(text);
+  if (!p) throw InputError("scene " + at + ": " + key + " = \"" + text + "\" is not a parameter; allowed: " + param_names());
+  return *p;
+}
+
+// A whole number in [lo, hi] (the options' is_valid checks the range that makes sense).
+int whole_in(const toml::node& n, const std::string& at, const std::string& key, int64_t lo, int64_t hi) {
+  const int64_t v = *n.value<int64_t>();
+  if (v < lo || v > hi)
+    throw InputError("scene " + at + ": " + key + " = " + std::to_string(v) + " must be a whole number " +
+                     (hi == INT32_MAX ? ">= " + std::to_string(lo) : "from " + std::to_string(lo) + " to " + std::to_string(hi)));
+  return static_cast<int>(v);
+}
+
+double finite(const toml::node& n, const std::string& at, const std::string& key) {
+  const double v = number(n);
+  if (!std::isfinite(v)) throw InputError("scene " + at + ": " + key + " = " + shown(n) + " must be finite");
+  return v;
+}
+
+std::array<double, 2> range_value(const toml::node& n, const std::string& at, const std::string& key) {
+  const toml::array& a = *n.as_array();
+  return {finite(a[0], at, key), finite(a[1], at, key)};
+}
+
+Section continue_section() {
+  auto c = [](Scene& s) -> ContinueSettings& { return s.continuation ? *s.continuation : s.continuation.emplace(); };
+  return {"continue",
+          {{"param", Kind::text, [c](Scene& s, const toml::node& n, const std::string& at) { c(s).param = param_value(n, at, "[continue] param"); }},
+           {"to", Kind::number, [c](Scene& s, const toml::node& n, const std::string& at) { c(s).to = finite(n, at, "[continue] to"); }},
+           {"direction", Kind::text,
+            [c](Scene& s, const toml::node& n, const std::string& at) {
+              const std::string d = one_of(n, at, "[continue] direction", {"up", "down", "both"});
+              c(s).direction = d == "up" ? Direction::up : d == "down" ? Direction::down : Direction::both;
+            }},
+           {"tol", Kind::number, [c](Scene& s, const toml::node& n, const std::string& at) { c(s).tol = number(n); }},
+           {"solver", Kind::text, [c](Scene& s, const toml::node& n, const std::string& at) {
+              c(s).solver = one_of(n, at, "[continue] solver", {"newton", "ceres"}) == "ceres" ? SolverKind::ceres : SolverKind::newton;
+            }}}};
+}
+
+Section atlas_section() {
+  auto a = [](Scene& s) -> AtlasSettings& { return s.atlas ? *s.atlas : s.atlas.emplace(); };
+  return {"atlas",
+          {{"param", Kind::text, [a](Scene& s, const toml::node& n, const std::string& at) { a(s).param = param_value(n, at, "[atlas] param"); }},
+           {"from", Kind::number, [a](Scene& s, const toml::node& n, const std::string& at) { a(s).from = finite(n, at, "[atlas] from"); }},
+           {"to", Kind::number, [a](Scene& s, const toml::node& n, const std::string& at) { a(s).to = finite(n, at, "[atlas] to"); }},
+           {"structure", Kind::text, [a](Scene& s, const toml::node& n, const std::string&) { a(s).structure = *n.value<std::string>(); }},
+           {"max_word", Kind::whole, [a](Scene& s, const toml::node& n, const std::string& at) { a(s).max_word = whole_in(n, at, "[atlas] max_word", 0, INT32_MAX); }},
+           {"tol", Kind::number, [a](Scene& s, const toml::node& n, const std::string& at) { a(s).tol = number(n); }}}};
+}
+
+Section regions_section() {
+  auto r = [](Scene& s) -> RegionsSettings& { return s.regions ? *s.regions : s.regions.emplace(); };
+  return {"regions",
+          {{"x", Kind::text, [r](Scene& s, const toml::node& n, const std::string& at) { r(s).x = param_value(n, at, "[regions] x"); }},
+           {"y", Kind::text, [r](Scene& s, const toml::node& n, const std::string& at) { r(s).y = param_value(n, at, "[regions] y"); }},
+           {"xrange", Kind::range, [r](Scene& s, const toml::node& n, const std::string& at) { r(s).xrange = range_value(n, at, "[regions] xrange"); }},
+           {"yrange", Kind::range, [r](Scene& s, const toml::node& n, const std::string& at) { r(s).yrange = range_value(n, at, "[regions] yrange"); }},
+           {"lines", Kind::whole, [r](Scene& s, const toml::node& n, const std::string& at) { r(s).lines = whole_in(n, at, "[regions] lines", 0, INT32_MAX); }},
+           {"columns", Kind::whole, [r](Scene& s, const toml::node& n, const std::string& at) { r(s).columns = whole_in(n, at, "[regions] columns", 0, INT32_MAX); }},
+           {"check", Kind::whole, [r](Scene& s, const toml::node& n, const std::string& at) { r(s).check = whole_in(n, at, "[regions] check", 0, INT32_MAX); }},
+           {"seed", Kind::whole, [r](Scene& s, const toml::node& n, const std::string& at) {
+              r(s).seed = static_cast<unsigned>(whole_in(n, at, "[regions] seed", 0, INT32_MAX));
+            }}}};
 }
 
 const std::vector<Section>& sections() {
@@ -110,8 +194,10 @@ const std::vector<Section>& sections() {
                      {"y0", Kind::number, [](Scene& s, const toml::node& n, const std::string&) { s.y0 = number(n); }},
                      {"phase0", Kind::number, [](Scene& s, const toml::node& n, const std::string&) { s.phase0 = number(n); }}}};
     Section top{"", {{"name", Kind::text, [](Scene& s, const toml::node& n, const std::string&) { s.name = *n.value<std::string>(); }}}};
-    for (const Section* sub : {&params, &flow, &orbit, &initial}) top.keys.push_back({sub->name, Kind::table, nullptr});
-    return std::vector<Section>{top, params, flow, orbit, initial};
+    const Section cont = continue_section(), atlas = atlas_section(), regions = regions_section();
+    for (const Section* sub : std::initializer_list<const Section*>{&params, &flow, &orbit, &initial, &cont, &atlas, &regions})
+      top.keys.push_back({sub->name, Kind::table, nullptr});
+    return std::vector<Section>{top, params, flow, orbit, initial, cont, atlas, regions};
   }();
   return table;
 }
@@ -132,7 +218,9 @@ void read_section(const toml::table& t, const Section& sec, Scene& scene, const 
     if (!spec) {
       std::string list;
       for (const Key& c : sec.keys) list += (list.empty() ? "" : ", ") + c.name;
-      throw InputError("scene " + where(path, v) + ": unknown key '" + key + "' in " + label + "; allowed: " + list);
+      // The start of a branch is the scene's own value of the parameter (one place for it).
+      const std::string hint = sec.name == "continue" && key == "from" ? " (the start is the continued parameter's value in [parameters])" : "";
+      throw InputError("scene " + where(path, v) + ": unknown key '" + key + "' in " + label + "; allowed: " + list + hint);
     }
     const std::string name = sec.name.empty() ? key : label + " " + key;
     if (!holds(v, spec->kind)) {
@@ -162,6 +250,52 @@ std::string read_text(const std::string& path) {
   if (in) ss << in.rdbuf();
   if (!in || in.bad()) throw InputError("scene " + path + ": cannot be read: " + (errno ? std::strerror(errno) : "read error"));
   return ss.str();
+}
+
+const char* direction_word(Direction d) { return d == Direction::up ? "up" : d == Direction::down ? "down" : "both"; }
+
+// The [continue], [atlas] and [regions] tables, each key only where it is set.
+void insert_settings(toml::table& doc, const Scene& scene) {
+  auto put = [](toml::table& t, const char* key, const auto& v) {
+    if (v) t.insert(key, *v);
+  };
+  auto param = [](toml::table& t, const char* key, const std::optional<Param>& p) {
+    if (p) t.insert(key, std::string(param_name(*p)));
+  };
+  auto range = [](toml::table& t, const char* key, const std::optional<std::array<double, 2>>& r) {
+    if (r) t.insert(key, toml::array{(*r)[0], (*r)[1]});
+  };
+  if (const auto& c = scene.continuation) {
+    toml::table t;
+    param(t, "param", c->param);
+    put(t, "to", c->to);
+    if (c->direction) t.insert("direction", std::string(direction_word(*c->direction)));
+    put(t, "tol", c->tol);
+    if (c->solver) t.insert("solver", std::string(*c->solver == SolverKind::ceres ? "ceres" : "newton"));
+    doc.insert("continue", std::move(t));
+  }
+  if (const auto& a = scene.atlas) {
+    toml::table t;
+    param(t, "param", a->param);
+    put(t, "from", a->from);
+    put(t, "to", a->to);
+    put(t, "structure", a->structure);
+    put(t, "max_word", a->max_word);
+    put(t, "tol", a->tol);
+    doc.insert("atlas", std::move(t));
+  }
+  if (const auto& r = scene.regions) {
+    toml::table t;
+    param(t, "x", r->x);
+    param(t, "y", r->y);
+    range(t, "xrange", r->xrange);
+    range(t, "yrange", r->yrange);
+    put(t, "lines", r->lines);
+    put(t, "columns", r->columns);
+    put(t, "check", r->check);
+    if (r->seed) t.insert("seed", static_cast<int64_t>(*r->seed));
+    doc.insert("regions", std::move(t));
+  }
 }
 
 }  // namespace
@@ -209,6 +343,7 @@ std::string scene_toml(const Scene& scene) {
   if (scene.y0) initial.insert("y0", *scene.y0);
   if (scene.phase0) initial.insert("phase0", *scene.phase0);
   if (!initial.empty()) doc.insert("initial", std::move(initial));
+  insert_settings(doc, scene);
   std::ostringstream os;
   os << doc << '\n';
   return os.str();

@@ -2,6 +2,7 @@
 // the examples' expected results.
 #define BOOST_TEST_MODULE cli
 #include <boost/test/unit_test.hpp>
+#include <map>
 #include <regex>
 #include <set>
 #include <cmath>
@@ -15,6 +16,12 @@
 using namespace stickslip::testing;
 
 namespace {
+// A CSV the program wrote without its '#' provenance lines (which every one opens with).
+std::string csv_body(const std::string& text) {
+  std::size_t at = 0;
+  while (at < text.size() && text[at] == '#') at = text.find('\n', at) + 1;
+  return text.substr(at);
+}
 // Bad input: exit 2, exactly one line on stderr that contains every expected fragment.
 void expect_bad(const std::string& args, std::initializer_list<const char*> fragments) {
   const Run r = run_cli(args);
@@ -37,7 +44,7 @@ BOOST_AUTO_TEST_CASE(bad_parameters_exit_2_naming_the_value) {
   expect_bad("regions --y zz --xrange 1,2 --yrange 1,2", {"--y zz is not a parameter", "allowed: V, A0, omega"});
   expect_bad("bogus", {"unknown command \"bogus\"", "simulate, solve, continue, atlas, sweep, regions"});
   expect_bad("", {"a command is required", "simulate"});
-  expect_bad("continue --structure 201 --param b --from 52.6 --to 31 --direction up", {"--to 31", "below", "--direction up"});
+  expect_bad("continue --structure 201 --param b --from 52.6 --to 31 --direction up", {"to = 31", "below the start b = 52.6", "direction up"});
   expect_bad("simulate --periods 0", {"periods = 0"});
   expect_bad("solve --structure '(02)^2 0x1' --omega 1.35", {"(02)^2 0x1", "unexpected 'x' at column 9"});
   expect_bad("solve --structure '(02' --omega 1.35", {"unbalanced parentheses"});
@@ -50,7 +57,7 @@ BOOST_AUTO_TEST_CASE(bad_parameters_exit_2_naming_the_value) {
   expect_bad("continue --structure 201", {"--from"});
   expect_bad("continue --structure 201 --from 52.6 --param speed", {"--param speed", "allowed"});
   expect_bad("continue --structure 201 --from 52.6 --tol 0", {"--tol 0", "(0, 1)"});
-  expect_bad("continue --structure 201 --from 52.6 --to 52.6", {"--to"});
+  expect_bad("continue --structure 201 --from 52.6 --to 52.6", {"to = 52.6 must differ from the start omega = 52.6"});
   expect_bad("continue --structure 201 --from -1", {"omega = -1"});
   expect_bad("continue --structure 201 --from 52.6 --direction sideways", {"--direction", "sideways"});
   expect_bad("continue --structure 201 --from 4 --omega 7", {"--omega 7 conflicts with --param omega --from 4", "leave out --omega"});
@@ -60,7 +67,7 @@ BOOST_AUTO_TEST_CASE(bad_parameters_exit_2_naming_the_value) {
   expect_bad("sweep --from 1 --to 3 --points 0", {"--points 0"});
   expect_bad("sweep --from 1 --to 3 --threads -2", {"--threads -2"});
   expect_bad("sweep --from 1 --to nan", {"range"});
-  expect_bad("regions --y A0 --xrange 3,1 --yrange 40,200", {"--xrange 3,1", "A < B"});
+  expect_bad("regions --y A0 --xrange 3,1 --yrange 40,200", {"--xrange 3,1", "low < high"});
   expect_bad("regions --y A0 --xrange 0.5 --yrange 40,200", {"--xrange", "2 required"});
   expect_bad("regions --y A0 --xrange 0.5,3,4 --yrange 40,200", {"--xrange", "2 required"});
   expect_bad("regions --y A0 --xrange 0.5,x --yrange 40,200", {"--xrange", "\"x\" is not a number"});
@@ -267,7 +274,7 @@ BOOST_AUTO_TEST_CASE(continue_writes_its_plot_and_csv) {
   const Run r = run_cli("continue --structure 21 --from 4 --plot " + png.string() + " --csv " + csv.string());
   BOOST_TEST(r.status == 0, r.err);
   BOOST_TEST(std::filesystem::file_size(png) > 10000u);
-  BOOST_TEST(slurp(csv).rfind("omega,stable,abs_l1,abs_l2,re_l1,re_l2,map0,x0,phase0,map1,x1,phase1\n", 0) == 0u);
+  BOOST_TEST(csv_body(slurp(csv)).rfind("omega,stable,abs_l1,abs_l2,re_l1,re_l2,map0,x0,phase0,map1,x1,phase1,label\n", 0) == 0u);
   std::filesystem::remove(png);
   std::filesystem::remove(csv);
 }
@@ -278,7 +285,7 @@ BOOST_AUTO_TEST_CASE(plots_and_csv_are_written) {
   const Run r = run_cli("simulate --omega 1.35 --periods 50 --plot " + png.string() + " --csv " + csv.string());
   BOOST_TEST(r.status == 0, r.err);
   BOOST_TEST(std::filesystem::file_size(png) > 10000u);
-  BOOST_TEST(slurp(csv).rfind("t,x,y,F1,F2,map\n", 0) == 0u);
+  BOOST_TEST(csv_body(slurp(csv)).rfind("t,x,y,F1,F2,map\n", 0) == 0u);
   // The exit forces at the ends of sticks are zero up to rounding: they print as 0, never as -0.
   BOOST_TEST(r.out.find("      0.000000") != std::string::npos, r.out);
   BOOST_TEST(r.out.find("-0.000000") == std::string::npos, r.out);
@@ -381,7 +388,7 @@ BOOST_AUTO_TEST_CASE(write_failures_exit_1_naming_the_file) {
   std::filesystem::create_directories(dir);
   const Run ok = run_cli("sweep --from 1 --to 2 --points 5 --csv " + (dir / "s.csv").string());
   BOOST_TEST(ok.status == 0, ok.err);
-  BOOST_TEST(slurp(dir / "s.csv").rfind("omega,structure,N,map,x,phase\n", 0) == 0u);
+  BOOST_TEST(csv_body(slurp(dir / "s.csv")).rfind("omega,structure,N,map,x,phase\n", 0) == 0u);
   BOOST_TEST(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()) == 1);
   std::filesystem::remove_all(dir);
 }
@@ -567,4 +574,185 @@ BOOST_AUTO_TEST_CASE(plots_are_the_format_their_name_says_and_structures_keep_th
   BOOST_TEST(c.size() == 1u);
   BOOST_TEST((a != c));
   std::filesystem::remove_all(dir);
+}
+
+// A run file needs no other option; options on the command line override it.
+BOOST_AUTO_TEST_CASE(a_run_file_runs_continue_alone_and_options_override_it) {
+  const std::string run = std::string(STICKSLIP_EXAMPLES_DIR) + "/run/p201.toml";
+  const Run f = run_cli("continue --scene " + run + " --json");
+  BOOST_TEST(f.status == 0, f.err);
+  const Run g = run_cli("continue --structure 201 --from 52.6 --json");
+  BOOST_REQUIRE(g.status == 0);
+  auto j = nlohmann::json::parse(f.out), k = nlohmann::json::parse(g.out);
+  BOOST_TEST(j["structure"] == "201");
+  BOOST_TEST(j["ends"] == k["ends"]);  // the same branch, to the last bit
+  BOOST_TEST(j["points"] == k["points"]);
+  BOOST_TEST(j["provenance"]["options"] == k["provenance"]["options"]);
+  // Options override the file: --to bounds the branch, --from moves the start.
+  const Run h = run_cli("continue --scene " + run + " --to 70 --direction up --json");
+  BOOST_REQUIRE(h.status == 0);
+  const auto l = nlohmann::json::parse(h.out);
+  BOOST_REQUIRE(l["ends"].size() == 1u);
+  BOOST_TEST(l["ends"][0]["event"] == "range-end");
+  BOOST_TEST(std::abs(l["ends"][0]["value"].get<double>() - 70.0) <= 1e-10);  // the bound, located
+  const Run m = run_cli("continue --scene " + run + " --from 60 --json");
+  BOOST_REQUIRE(m.status == 0);
+  BOOST_TEST(nlohmann::json::parse(m.out)["points"][nlohmann::json::parse(m.out)["start"].get<std::size_t>()]["value"].get<double>() == 60.0);
+  // A structure on the command line replaces the file's.
+  const Run n = run_cli("continue --scene " + run + " --structure 21 --from 4 --json");
+  BOOST_REQUIRE(n.status == 0);
+  BOOST_TEST(nlohmann::json::parse(n.out)["structure"] == "21");
+  // Without a scene the start must be given.
+  expect_bad("continue --structure 201", {"--from is required", "--scene"});
+}
+
+BOOST_AUTO_TEST_CASE(bad_run_files_exit_2_naming_file_line_and_key) {
+  const auto p = temp_name("toml");
+  auto scene_with = [&](const std::string& text) {
+    std::ofstream f(p);
+    f << text;
+  };
+  scene_with("[orbit]\nstructure = \"201\"\n[continue]\nfrom = 52.6\n");
+  expect_bad("continue --scene " + p.string(), {(p.string() + ":4").c_str(), "unknown key 'from' in [continue]", "allowed: param, to"});
+  scene_with("[orbit]\nstructure = \"201\"\n[continue]\ndirection = 1\n");
+  expect_bad("continue --scene " + p.string(), {(p.string() + ":4").c_str(), "[continue] direction = 1 must be a string"});
+  scene_with("[atlas]\nfrom = \"one\"\n");
+  expect_bad("atlas --scene " + p.string(), {(p.string() + ":2").c_str(), "[atlas] from = 'one' must be a number"});
+  scene_with("[regions]\nlines = 2.5\n");
+  expect_bad("regions --scene " + p.string(), {(p.string() + ":2").c_str(), "[regions] lines = 2.5 must be a whole number"});
+  scene_with("[atlas]\nfrom = 1\n");
+  expect_bad("atlas --scene " + p.string(), {"from and to"});
+  expect_bad("regions --scene " + p.string(), {"--y is required", "[regions] y"});
+  std::filesystem::remove(p);
+}
+
+namespace {
+nlohmann::json json_of(const std::string& args) {
+  const Run r = run_cli(args);
+  BOOST_REQUIRE_MESSAGE(r.status == 0, args << ": " << r.err);
+  return nlohmann::json::parse(r.out);
+}
+const nlohmann::json& end_of(const nlohmann::json& j, const char* direction) {
+  for (const auto& e : j["ends"])
+    if (e["direction"] == direction) return e;
+  BOOST_FAIL("no " << direction << " end");
+  return j;
+}
+}  // namespace
+
+// A restart at a labelled point continues the branch from there: what lies beyond the point is
+// what a fresh computation finds there.
+BOOST_AUTO_TEST_CASE(a_restart_at_a_label_reproduces_the_branch_beyond_it) {
+  const auto file = temp_name("json");
+  const Run w = run_cli("continue --structure 201 --from 52.6 --to 70 --direction up --json");
+  BOOST_REQUIRE(w.status == 0);
+  std::ofstream(file) << w.out;
+  const nlohmann::json first = nlohmann::json::parse(slurp(file));
+  BOOST_REQUIRE(first["labels"].size() == 2u);
+  BOOST_TEST(first["labels"][0]["label"] == "EP1");
+  BOOST_TEST(first["labels"][0]["event"].is_null());  // the start of a branch continued one way
+  BOOST_TEST(first["labels"][1]["label"] == "EP2");
+  BOOST_TEST(first["labels"][1]["event"] == "range-end");
+  BOOST_TEST(first["points"].back()["label"] == "EP2");
+  // Restarted at the bound Ω = 70 and continued up: the flight vanishes where it does for a
+  // branch continued from 52.6 without the bound.
+  const auto restarted = json_of("continue --restart " + file.string() + ":EP2 --direction up --json");
+  const auto fresh = json_of("continue --structure 201 --from 52.6 --direction up --json");
+  const auto& a = end_of(restarted, "up");
+  const auto& b = end_of(fresh, "up");
+  BOOST_TEST(a["event"] == "flight-vanishing");
+  BOOST_TEST(a["event"] == b["event"]);
+  BOOST_TEST(a["next_structure"] == b["next_structure"]);
+  BOOST_TEST(std::abs(a["value"].get<double>() - b["value"].get<double>()) <= 2e-10);  // both located to 1e-10
+  // It starts at the labelled point itself (the bound, located to 1e-10).
+  const double at = first["labels"][1]["value"].get<double>();
+  BOOST_TEST(std::abs(at - 70.0) <= 1e-10);
+  BOOST_TEST(restarted["points"][restarted["start"].get<std::size_t>()]["value"].get<double>() == at);
+  BOOST_TEST(restarted["provenance"]["parameters"]["omega"].get<double>() == at);
+  std::filesystem::remove(file);
+}
+
+BOOST_AUTO_TEST_CASE(a_restart_through_a_labelled_bifurcation_reproduces_the_branch_through_it) {
+  // P21 in d2 from 0 down to -5 passes a Neimark-Sacker point (docs/guide.md); restarted there,
+  // the branch through it reaches the bound on the same orbit, unstable from the point on.
+  const auto file = temp_name("json");
+  const Run w = run_cli("continue --structure 21 --param d2 --from 0 --to -5 --direction down --json");
+  BOOST_REQUIRE(w.status == 0);
+  std::ofstream(file) << w.out;
+  const nlohmann::json fresh = nlohmann::json::parse(slurp(file));
+  BOOST_REQUIRE(fresh["labels"].size() == 3u);
+  BOOST_TEST(fresh["labels"][1]["label"] == "NS1");
+  BOOST_TEST(fresh["labels"][1]["event"] == "neimark-sacker");
+  const double ns = fresh["labels"][1]["value"].get<double>();
+  BOOST_TEST(std::abs(ns + 1.6158919644141) < 1e-9);
+  const auto restarted = json_of("continue --restart " + file.string() + ":NS1 --to -5 --direction down --json");
+  // EP1 the bound, NS1 the Neimark-Sacker point found again as the branch leaves it (within
+  // 1e-9 of the start, where its test function is zero), EP2 the start.
+  BOOST_REQUIRE(restarted["labels"].size() == 3u);
+  BOOST_TEST(restarted["labels"][1]["event"] == "neimark-sacker");
+  BOOST_TEST(std::abs(restarted["labels"][1]["value"].get<double>() - ns) <= 1e-9);
+  BOOST_TEST(restarted["labels"][2]["value"].get<double>() == ns);
+  const auto& a = restarted["labels"][0];  // EP1: the bound, from the restart
+  const auto& b = fresh["labels"][0];      // EP1: the bound, from 0
+  BOOST_TEST(a["event"] == "range-end");
+  BOOST_TEST(std::abs(a["value"].get<double>() + 5.0) <= 1e-10);
+  const auto ua = a["unknowns"].get<std::vector<double>>(), ub = b["unknowns"].get<std::vector<double>>();
+  BOOST_REQUIRE(ua.size() == ub.size());
+  for (std::size_t i = 0; i < ua.size(); ++i) BOOST_TEST(std::abs(ua[i] - ub[i]) <= 1e-8 * (1.0 + std::abs(ub[i])), "unknown " << i);
+  // Unstable from the bound to the Neimark-Sacker point, on both.
+  BOOST_REQUIRE(restarted["unstable"].size() == 1u);
+  BOOST_TEST(std::abs(restarted["unstable"][0][1].get<double>() - ns) <= 1e-9);
+  BOOST_TEST(std::abs(fresh["unstable"][0][1].get<double>() - ns) <= 1e-12);
+  std::filesystem::remove(file);
+}
+
+BOOST_AUTO_TEST_CASE(bad_restarts_exit_2_naming_the_file_and_the_labels) {
+  const auto file = temp_name("json");
+  const Run w = run_cli("continue --structure 201 --from 52.6 --to 60 --direction up --json");
+  BOOST_REQUIRE(w.status == 0);
+  std::ofstream(file) << w.out;
+  expect_bad("continue --restart " + file.string() + ":LP7", {file.string().c_str(), "no label 'LP7'", "the labels are EP1, EP2"});
+  expect_bad("continue --restart " + file.string(), {"must be FILE:LABEL"});
+  expect_bad("continue --restart /nonexistent.json:EP1", {"/nonexistent.json", "no such file"});
+  expect_bad("continue --restart " + file.string() + ":EP1 --structure 21", {"leave out --structure"});
+  expect_bad("continue --restart " + file.string() + ":EP1 --omega 3", {"leave out --omega"});
+  expect_bad("continue --restart " + file.string() + ":EP1 --param A0", {"--param A0 differs from the branch's parameter omega"});
+  const auto text = temp_name("json");
+  { std::ofstream(text) << "not json\n"; }
+  expect_bad("continue --restart " + text.string() + ":EP1", {text.string().c_str(), "not a JSON document"});
+  { std::ofstream(text) << "{\"structure\": \"21\"}\n"; }
+  expect_bad("continue --restart " + text.string() + ":EP1", {"holds no labelled points"});
+  std::filesystem::remove(file);
+  std::filesystem::remove(text);
+}
+
+// Every CSV opens with its provenance as '#' lines: the program, version and commit, the command
+// line, the parameters, flows and options (as JSON the same as in the JSON output's provenance).
+BOOST_AUTO_TEST_CASE(every_csv_output_carries_its_provenance) {
+  const auto csv = temp_name("csv");
+  const std::string c = csv.string();
+  for (const std::string& args : {"simulate --omega 1.35 --periods 50 --csv " + c, "sweep --from 1 --to 2 --points 3 --csv " + c,
+                                  "continue --structure 21 --from 4 --to 5 --direction up --csv " + c, "atlas --from 3 --to 5 --csv " + c,
+                                  "regions --y A0 --xrange 3,5 --yrange 80,90 --lines 1 --columns 0 --csv " + c}) {
+    const Run r = run_cli(args + " --json");
+    BOOST_REQUIRE_MESSAGE(r.status == 0, args << ": " << r.err);
+    const std::string text = slurp(csv);
+    BOOST_TEST(text.rfind("# stickslip ", 0) == 0u, args << ": " << text.substr(0, 200));
+    std::map<std::string, std::string> lines_of;
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line) && line.rfind("# ", 0) == 0) {
+      const auto colon = line.find(": ");
+      if (colon != std::string::npos) lines_of[line.substr(2, colon - 2)] = line.substr(colon + 2);
+    }
+    BOOST_TEST(line.find(',') != std::string::npos, args << ": the header follows the comment: " << line);
+    const auto j = nlohmann::json::parse(r.out)["provenance"];
+    BOOST_REQUIRE(lines_of.count("command"));
+    BOOST_TEST(nlohmann::json::parse(lines_of["command"]) == j["command"]);
+    BOOST_TEST(j["command"].get<std::string>().find(args.substr(0, 8)) != std::string::npos);
+    BOOST_TEST(nlohmann::json::parse(lines_of["parameters"]) == j["parameters"], args);
+    BOOST_TEST(nlohmann::json::parse(lines_of["options"]) == j["options"], args);
+    BOOST_TEST(text.find("commit " + j["commit"].get<std::string>()) != std::string::npos);
+  }
+  std::filesystem::remove(csv);
 }

@@ -169,12 +169,35 @@ BOOST_AUTO_TEST_CASE(a_branch_exports_to_json_and_csv_with_its_stability) {
   BOOST_TEST(stable > 0);
   BOOST_TEST(unstable > 0);
   BOOST_TEST(j.at("ends").size() == b.ends.size());
+  // Labels as AUTO's: the ends EP1 and EP2 at the first and last points, the fold LP1 between,
+  // where the parameter turns back (both neighbours on one side of it).
+  BOOST_REQUIRE(j.at("labels").size() == 3u);
+  BOOST_TEST(j.at("labels")[0].at("label") == "EP1");
+  BOOST_TEST(j.at("labels")[0].at("point") == 0);
+  BOOST_TEST(j.at("labels")[0].at("event") == std::string(event_kind_name(b.end(Direction::down)->event.kind)));
+  BOOST_TEST(j.at("labels")[1].at("label") == "LP1");
+  BOOST_TEST(j.at("labels")[1].at("event") == "fold");
+  BOOST_TEST(j.at("labels")[2].at("label") == "EP2");
+  BOOST_TEST(j.at("labels")[2].at("event").is_null());  // the start: continued down only
+  BOOST_TEST(j.at("labels")[2].at("point").get<std::size_t>() == b.points.size() - 1);
+  const std::size_t lp = j.at("labels")[1].at("point").get<std::size_t>();
+  BOOST_REQUIRE((lp > 0 && lp + 1 < b.points.size()));
+  const double v = b.points[lp].value;
+  BOOST_TEST(((b.points[lp - 1].value - v) * (b.points[lp + 1].value - v) > 0.0), "not a turning point: " << b.points[lp - 1].value << ", " << v << ", " << b.points[lp + 1].value);
+  for (const auto& l : j.at("labels")) {
+    const BranchPoint& q = b.points[l.at("point").get<std::size_t>()];
+    BOOST_TEST(l.at("value").get<double>() == q.value);
+    BOOST_TEST(l.at("unknowns").get<std::vector<double>>() == std::vector<double>(q.unknowns.begin(), q.unknowns.end()));
+    BOOST_TEST(j.at("points")[l.at("point").get<std::size_t>()].at("label") == l.at("label"));
+  }
   std::ostringstream csv;
   write_branch_csv(csv, b);
   std::istringstream in(csv.str());
   std::string line;
   std::getline(in, line);
-  BOOST_TEST(line == "omega,stable,abs_l1,abs_l2,re_l1,re_l2,map0,x0,phase0,map1,x1,phase1,map2,x2,phase2");
+  BOOST_TEST(line.rfind("# stickslip " + std::string(version()) + ", commit ", 0) == 0u, line);  // the provenance first
+  while (line.rfind("# ", 0) == 0) std::getline(in, line);
+  BOOST_TEST(line == "omega,stable,abs_l1,abs_l2,re_l1,re_l2,map0,x0,phase0,map1,x1,phase1,map2,x2,phase2,label");
   std::size_t rows = 0;
   while (std::getline(in, line)) {
     std::istringstream row(line);
@@ -183,7 +206,94 @@ BOOST_AUTO_TEST_CASE(a_branch_exports_to_json_and_csv_with_its_stability) {
     BOOST_TEST(std::abs(std::stod(cell) - b.points[rows].value) <= 1e-14 * std::abs(b.points[rows].value));
     std::getline(row, cell, ',');
     BOOST_TEST((cell == "1") == b.points[rows].stability.stable);
+    const std::string label = line.substr(line.rfind(',') + 1);
+    const nlohmann::json& q = j.at("points")[rows];
+    BOOST_TEST(label == (q.contains("label") ? q.at("label").get<std::string>() : ""), "row " << rows);
     ++rows;
   }
   BOOST_TEST(rows == b.points.size());
+}
+
+// A run file: a scene with the settings of continue, atlas and regions (examples/run/p201.toml).
+BOOST_AUTO_TEST_CASE(a_run_file_holds_each_commands_settings_and_round_trips) {
+  const Scene s = read_scene(std::string(STICKSLIP_EXAMPLES_DIR) + "/run/p201.toml");
+  BOOST_REQUIRE(s.continuation.has_value());
+  BOOST_TEST((s.continuation->param == Param::omega));
+  BOOST_TEST((s.continuation->direction == Direction::both));
+  BOOST_TEST(!s.continuation->to.has_value());
+  const ContinueRun c = continue_run(s);
+  BOOST_TEST(c.structure.str() == "201");
+  BOOST_TEST(c.params.omega == 52.6);  // the start is the scene's own omega
+  BOOST_TEST(c.options.tolerance == 1e-10);
+  BOOST_TEST(!c.options.lower_bound.has_value());
+  const AtlasRun a = atlas_run(s);
+  BOOST_TEST(a.range.first == 50.0);
+  BOOST_TEST(a.range.second == 85.0);
+  BOOST_TEST(a.options.max_word == 24u);
+  BOOST_TEST(!a.start.has_value());
+  const RegionsRun r = regions_run(s);
+  BOOST_TEST((r.options.window.y == Param::A0));
+  BOOST_TEST(r.options.window.x1 == 90.0);
+  BOOST_TEST(r.options.lines == 4);
+  BOOST_TEST(r.options.check_points == RegionsOptions{}.check_points);  // not in the file: the default
+  // Written and read back: the same settings, the same text.
+  const Scene back = parse_scene(scene_toml(s), "back");
+  BOOST_TEST(scene_toml(back) == scene_toml(s));
+  BOOST_TEST(scene_toml(s).find("[continue]") != std::string::npos);
+  BOOST_TEST(scene_toml(s).find("xrange = [ 40.0, 90.0 ]") != std::string::npos, scene_toml(s));
+}
+
+BOOST_AUTO_TEST_CASE(a_run_files_branch_is_the_branch_of_its_settings) {
+  // The run file's branch against continue_branch given the same settings by hand.
+  Scene s = read_scene(std::string(STICKSLIP_EXAMPLES_DIR) + "/run/p201.toml");
+  s.continuation->to = 70.0;
+  const ContinueRun c = continue_run(s);
+  BOOST_TEST(*c.options.upper_bound == 70.0);
+  const Branch from_file = continue_branch(c.structure, c.params, c.options, c.seed);
+  Parameters p = Parameters::paper();
+  p.omega = 52.6;
+  const Branch by_hand = continue_branch(Structure::parse("201"), p, ContinuationOptions{.upper_bound = 70.0});
+  BOOST_REQUIRE(from_file.ok());
+  BOOST_REQUIRE(by_hand.ok());
+  BOOST_TEST(from_file.points.size() == by_hand.points.size());
+  const BranchEnd* up = from_file.end(Direction::up);
+  BOOST_REQUIRE(up);
+  BOOST_TEST((up->event.kind == EventKind::range_end));
+  BOOST_TEST(std::abs(up->event.value - 70.0) <= 1e-10);  // the bound, located
+  BOOST_TEST(up->event.value == by_hand.end(Direction::up)->event.value);
+  BOOST_TEST(from_file.end(Direction::down)->event.value == by_hand.end(Direction::down)->event.value);
+}
+
+BOOST_AUTO_TEST_CASE(bad_run_files_name_the_line_the_key_and_what_is_allowed) {
+  auto fails = [](const std::string& text, std::initializer_list<const char*> fragments) {
+    try {
+      const Scene s = parse_scene(text, "run.toml");
+      if (s.continuation) continue_run(s);
+      if (s.atlas) atlas_run(s);
+      if (s.regions) regions_run(s);
+      BOOST_FAIL("accepted: " << text);
+    } catch (const InputError& e) {
+      for (const char* f : fragments) BOOST_TEST(std::string(e.what()).find(f) != std::string::npos, "'" << f << "' not in " << e.what());
+    }
+  };
+  const std::string orbit = "[orbit]\nstructure = \"201\"\n";
+  fails(orbit + "[continue]\nfrom = 4\n", {"run.toml:4", "unknown key 'from' in [continue]", "allowed: param, to, direction, tol, solver",
+                                           "the start is the continued parameter's value in [parameters]"});
+  fails(orbit + "[continue]\ntol = \"small\"\n", {"run.toml:4", "[continue] tol = 'small' must be a number"});
+  fails(orbit + "[continue]\ndirection = \"sideways\"\n", {"run.toml:4", "direction = \"sideways\" must be one of \"up\", \"down\", \"both\""});
+  fails(orbit + "[continue]\nparam = \"zeta\"\n", {"run.toml:4", "param = \"zeta\" is not a parameter; allowed: V, A0, omega"});
+  fails(orbit + "[continue]\nsolver = \"gauss\"\n", {"solver = \"gauss\" must be one of \"newton\", \"ceres\""});
+  fails("continue = 3\n" + orbit, {"run.toml:1", "[continue] must be a table"});
+  fails(orbit + "[continue]\nto = 4\n", {"to = 4 must differ from the start omega = 4"});
+  fails(orbit + "[continue]\nto = 3\ndirection = \"up\"\n", {"to = 3 lies below the start omega = 4", "against direction up"});
+  fails(orbit + "[continue]\ntol = 0.0\n", {"continue:", "event tolerance must be in (0, 1)"});
+  fails("[continue]\ntol = 1e-8\n", {"names no structure", "[orbit] structure"});
+  fails("[atlas]\nfrom = 1\n", {"atlas:", "from and to"});
+  fails("[atlas]\nfrom = 1\nto = 2\nmax_word = 1.5\n", {"run.toml:4", "[atlas] max_word = 1.5 must be a whole number"});
+  fails("[atlas]\nfrom = 1\nto = 2\nmax_word = 0\n", {"atlas:", "maximum word length must be in [1, 512]"});
+  fails("[atlas]\nfrom = 3\nto = 2\n", {"from < to"});
+  fails("[regions]\ny = \"A0\"\nxrange = [1]\nyrange = [1, 2]\n", {"run.toml:3", "xrange = [ 1 ] must be an array [low, high] of two numbers"});
+  fails("[regions]\ny = \"A0\"\nxrange = [1, 2]\n", {"regions:", "y, xrange and yrange"});
+  fails("[regions]\ny = \"A0\"\nxrange = [1, 2]\nyrange = [1, 2]\nlines = -1\n", {"run.toml:5", "lines = -1 must be a whole number >= 0"});
+  fails("[regions]\nwindow = 3\n", {"run.toml:2", "unknown key 'window' in [regions]", "allowed: x, y, xrange, yrange, lines, columns, check, seed"});
 }

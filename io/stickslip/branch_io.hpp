@@ -2,8 +2,12 @@
 // point's switching points, durations, eigenvalues and stability, and the events that end it.
 #pragma once
 
+#include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
+#include <string>
+#include <vector>
 
 #include "stickslip/continuation.hpp"
 
@@ -12,14 +16,48 @@ namespace stickslip {
 // Ωt reduced to [0, 2π).
 double reduced_phase(double phase);
 
+// A branch's special points, labelled as AUTO labels them: EP an end of the branch (its first and
+// last points: a structural event, a bound, or the start of a branch continued one way), LP a
+// fold, PD a period doubling, SN a saddle-node, NS a Neimark-Sacker point; numbered per type in
+// branch order (EP1 the lower end, EP2 the upper). There is no BP: branch points are not detected.
+struct BranchLabel {
+  std::string label{};             // "EP1"
+  std::size_t point = 0;           // its index in Branch::points
+  std::optional<EventKind> kind{};  // the event there (none at an end that is the start)
+};
+// The type of an event's label: "LP", "PD", "SN", "NS", "EP" for the terminal ones.
+std::string_view label_type(EventKind k);
+// The labels in branch order. `numbers` continues the numbering of earlier branches (an atlas
+// labels its branches as one run: EP1 ... EP2n); it is updated.
+std::vector<BranchLabel> branch_labels(const Branch& b, std::map<std::string, int>* numbers = nullptr);
+// {"label", "event", "value", "point", "unknowns"} (unknowns as solved, phases not reduced).
+nlohmann::json label_json(const Branch& b, const BranchLabel& l);
+
+// A labelled point read back from a branch output (continue's JSON, or atlas's, whose branches
+// carry their labels): what `continue --restart FILE:LABEL` starts from.
+struct RestartPoint {
+  Structure structure{};
+  Param param = Param::omega;
+  Parameters params{};  // with param at the point's value
+  Eigen::VectorXd unknowns{};
+  std::string label{};
+  std::optional<EventKind> kind{};
+};
+// Throws InputError naming the file and what is wrong in one line: no such file, not JSON, no
+// labelled points, or no such label (with the labels there are).
+RestartPoint read_restart(const std::string& path, const std::string& label);
+
 // One event: direction, kind, value, bracket, the structure beyond, detail.
 nlohmann::json event_json(const Event& e);
 // {"structure", "periods", "param", "parameters", "flows", "range", "start", "ends", "events",
-//  "unstable", "points": [{"value", "points": [{map, x, phase, duration}], "eigenvalues", "stable"}],
-//  "summary"}; phases reduced to [0, 2π).
+//  "unstable", "labels": [label_json], "points": [{"value", "label" (where one is), "points":
+//  [{map, x, phase, duration}], "eigenvalues", "stable"}], "summary"}; phases reduced to [0, 2π).
 nlohmann::json branch_json(const Branch& b);
-// Header "<param>,stable,abs_l1,abs_l2,re_l1,re_l2,map0,x0,phase0,...", one row per point, in
-// branch order, numbers to 15 digits. The stream is checked by the caller.
+// Header "<param>,stable,abs_l1,abs_l2,re_l1,re_l2,map0,x0,phase0,...,label", one row per point,
+// in branch order, numbers to 15 digits, the label where the point has one (else empty). The
+// stream is checked by the caller. The rows follow the provenance as '#' comment lines
+// (write_provenance_comment; by default provenance_json of the branch's parameters).
 void write_branch_csv(std::ostream& out, const Branch& b);
+void write_branch_csv(std::ostream& out, const Branch& b, const nlohmann::json& provenance);
 
 }  // namespace stickslip

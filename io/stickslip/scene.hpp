@@ -4,15 +4,48 @@
 // follows b is left out (so it still follows b when read).
 #pragma once
 
+#include <array>
 #include <iosfwd>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "stickslip/continuation.hpp"  // Direction, SolverKind
 #include "stickslip/parameters.hpp"
 
 namespace stickslip {
+
+// A run file is a scene with a command's settings in a table named after the command, like
+// AUTO's constants files: `stickslip continue --scene run.toml` needs no other option. A key is
+// the command's option without its dashes (max_word for --max-word); each is unset unless the
+// file gives it, and an option on the command line overrides it.
+
+// [continue]. The start is the scene's own value of `param` ([parameters]), so there is no `from`.
+struct ContinueSettings {
+  std::optional<Param> param{};          // default omega
+  std::optional<double> to{};            // a bound on the side it lies
+  std::optional<Direction> direction{};  // default both
+  std::optional<double> tol{};           // ContinuationOptions::tolerance
+  std::optional<SolverKind> solver{};    // the corrector and the seed's solver
+};
+
+// [atlas]: the range [from, to] of `param`, mapped from every branch found.
+struct AtlasSettings {
+  std::optional<Param> param{};
+  std::optional<double> from{}, to{};
+  std::optional<std::string> structure{};  // also start from this structure
+  std::optional<int> max_word{};           // AtlasOptions::max_word
+  std::optional<double> tol{};             // AtlasOptions::continuation.tolerance
+};
+
+// [regions]: the window xrange x yrange in (x, y) and its seeding.
+struct RegionsSettings {
+  std::optional<Param> x{}, y{};
+  std::optional<std::array<double, 2>> xrange{}, yrange{};
+  std::optional<int> lines{}, columns{}, check{};  // RegionsOptions::lines, columns, check_points
+  std::optional<unsigned> seed{};
+};
 
 struct Scene {
   std::string name{};
@@ -21,7 +54,11 @@ struct Scene {
   int periods = 1;                           // [orbit] periods (N)
   std::optional<std::vector<double>> guess{};  // [orbit] guess = [x, phase]
   std::optional<double> x0{}, y0{}, phase0{};  // [initial]
+  std::optional<ContinueSettings> continuation{};  // [continue]
+  std::optional<AtlasSettings> atlas{};            // [atlas]
+  std::optional<RegionsSettings> regions{};        // [regions]
 };
+
 
 // Reads a scene file. Throws InputError naming the file, line, key, what was written and what is
 // allowed (an unknown key, a wrong type, a bad friction or flow name, b with b1, ...). The

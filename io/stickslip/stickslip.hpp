@@ -34,4 +34,5 @@
 
 #include "stickslip/branch_io.hpp"
 #include "stickslip/provenance.hpp"
+#include "stickslip/run.hpp"
 #include "stickslip/scene.hpp"
