@@ -44,3 +44,4 @@ if(STICKSLIP_BUILD_BENCH)
 endif()
 
 include(cmake/Install.cmake)
+include(cmake/Docs.cmake)

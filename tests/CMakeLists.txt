@@ -78,10 +78,19 @@ stickslip_test(test_io)
 target_compile_options(test_io PRIVATE -Wall -Wextra -Werror)
 target_compile_definitions(test_io PRIVATE STICKSLIP_VERSION="${PROJECT_VERSION}")
 
-# A separate CMake project finds the build tree (export(EXPORT) in cmake/Install.cmake), builds
-# the guide's example against it and runs it.
+# A separate CMake project finds the build tree (export(EXPORT) in cmake/Install.cmake), and an
+# install of it, builds the guide's example against each and runs it on the example run file.
+set(consumer_args -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DCXX=${CMAKE_CXX_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+    -DRUN_FILE=${PROJECT_SOURCE_DIR}/examples/run/p201.toml)
 add_test(NAME test_consumer
-  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DBIN=${CMAKE_CURRENT_BINARY_DIR}/consumer
-          -DPREFIX=${PROJECT_BINARY_DIR} -DCXX=${CMAKE_CXX_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+  COMMAND ${CMAKE_COMMAND} ${consumer_args} -DBIN=${CMAKE_CURRENT_BINARY_DIR}/consumer -DPREFIX=${PROJECT_BINARY_DIR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
-set_tests_properties(test_consumer PROPERTIES PASS_REGULAR_EXPRESSION "up: flight-vanishing at omega = 80.21023257")
+add_test(NAME test_consumer_install
+  COMMAND ${CMAKE_COMMAND} ${consumer_args} -DBIN=${CMAKE_CURRENT_BINARY_DIR}/consumer-install
+          -DINSTALL_FROM=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/consumer-prefix
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(test_consumer test_consumer_install PROPERTIES
+  PASS_REGULAR_EXPRESSION "up: flight-vanishing at omega = 80.21023257" RESOURCE_LOCK consumer)
+add_test(NAME test_guide_example
+  COMMAND ${CMAKE_COMMAND} -DGUIDE=${PROJECT_SOURCE_DIR}/docs/guide.md -DMAIN=${CMAKE_CURRENT_SOURCE_DIR}/consumer/main.cpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/guide.cmake)

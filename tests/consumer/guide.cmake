@@ -1,0 +1,20 @@
+# ctest's test_guide_example: the C++ block in docs/guide.md that follows the line naming
+# tests/consumer/main.cpp is that file, character for character (so the guide's program is the
+# one test_consumer builds and runs).
+file(READ ${GUIDE} guide)
+file(READ ${MAIN} main)
+string(FIND "${guide}" "(this is `tests/consumer/main.cpp`" at)
+if(at LESS 0)
+  message(FATAL_ERROR "docs/guide.md does not name tests/consumer/main.cpp")
+endif()
+string(SUBSTRING "${guide}" ${at} -1 rest)
+string(FIND "${rest}" "```cpp\n" open)
+string(SUBSTRING "${rest}" ${open} -1 rest)
+string(LENGTH "```cpp\n" skip)
+string(SUBSTRING "${rest}" ${skip} -1 rest)
+string(FIND "${rest}" "```" close)
+string(SUBSTRING "${rest}" 0 ${close} block)
+if(NOT block STREQUAL main)
+  message(FATAL_ERROR "the guide's C++ example differs from tests/consumer/main.cpp")
+endif()
+message(STATUS "the guide's example is tests/consumer/main.cpp")
