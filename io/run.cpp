@@ -59,8 +59,7 @@ ContinueRun continue_run(const Scene& scene) {
 AtlasRun atlas_run(const Scene& scene) {
   const AtlasSettings a = scene.atlas.value_or(AtlasSettings{});
   if (!a.from || !a.to) throw InputError("atlas: the range needs both from and to ([atlas] from, to)");
-  if (!(*a.from < *a.to))
-    throw InputError("atlas: the range from = " + shortest(*a.from) + " to " + shortest(*a.to) + " must have from < to");
+  // The range itself is map_range's to check (one place, one message).
   AtlasRun r;
   r.params = scene.params;
   r.range = {*a.from, *a.to};

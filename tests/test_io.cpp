@@ -291,7 +291,6 @@ BOOST_AUTO_TEST_CASE(bad_run_files_name_the_line_the_key_and_what_is_allowed) {
   fails("[atlas]\nfrom = 1\n", {"atlas:", "from and to"});
   fails("[atlas]\nfrom = 1\nto = 2\nmax_word = 1.5\n", {"run.toml:4", "[atlas] max_word = 1.5 must be a whole number"});
   fails("[atlas]\nfrom = 1\nto = 2\nmax_word = 0\n", {"atlas:", "maximum word length must be in [1, 512]"});
-  fails("[atlas]\nfrom = 3\nto = 2\n", {"from < to"});
   fails("[regions]\ny = \"A0\"\nxrange = [1]\nyrange = [1, 2]\n", {"run.toml:3", "xrange = [ 1 ] must be an array [low, high] of two numbers"});
   fails("[regions]\ny = \"A0\"\nxrange = [1, 2]\n", {"regions:", "y, xrange and yrange"});
   fails("[regions]\ny = \"A0\"\nxrange = [1, 2]\nyrange = [1, 2]\nlines = -1\n", {"run.toml:5", "lines = -1 must be a whole number >= 0"});
