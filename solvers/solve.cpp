@@ -152,6 +152,7 @@ class SeedTrials {
     std::string seen;
     if (auto seed = seed_from_simulation(sys_, options_.simulate_periods, &seen, options_.progress)) return attempt(*seed);
     note_why("the simulation from rest " + seen);
+    simulated_elsewhere_ = true;
     return false;
   }
   bool from_search() {
@@ -171,6 +172,7 @@ class SeedTrials {
       best_.reason = "no root of " + sys_.structure().str() + " found";
       if (stopped_) best_.reason += " before the solve was stopped";
       for (const std::string& n : explained_) best_.reason += "; " + n;
+      best_.simulated_elsewhere = simulated_elsewhere_;
       if (best_.degenerate) best_.reason += "; " + best_.degeneracy;
     }
     // The distinct outcomes of the seeds tried, for the record.
@@ -222,7 +224,7 @@ class SeedTrials {
   const EquationSystem& sys_;
   const SolveOptions& options_;
   Orbit best_;
-  bool have_root_ = false, stopped_ = false;
+  bool have_root_ = false, stopped_ = false, simulated_elsewhere_ = false;
   std::vector<std::string> notes_, explained_;
 };
 
