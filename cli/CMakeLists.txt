@@ -7,6 +7,8 @@ add_executable(stickslip_cli
   output_file.cpp
   progress.cpp
   plot.cpp
+  plot_labels.cpp
+  plot_regions.cpp
   simulate_command.cpp
   solve_command.cpp
   orbit_output.cpp

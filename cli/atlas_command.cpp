@@ -36,12 +36,14 @@ class AtlasCommand : public Command {
     sub_->add_option("--plot", plot_dir_, "write fig12.png (sweep), fig13.png (branches), fig14.png (eigenvalues) here");
     sub_->add_option("--markdown", markdown_, "write the table in the paper's form (Markdown)");
     sub_->add_option("--csv", csv_, "write the branches as CSV");
+    plot_flags_.add_to(*sub_, "the parameter", "the switching displacement in fig12/fig13, |λ| in fig14; the amplitude unforced");
     sub_->add_option("--compare", compare_, "the paper's table1.csv (table1-events.csv beside it): compare side by side");
   }
 
   int run() override {
     if (!sub_->parsed()) return -1;
     const Param param = parameter_option("atlas", "--param", param_);
+    plot_ = plot_flags_.resolve("atlas");
     const Scene scene = scene_.resolve("atlas", {{param, "--param " + param_ + " --from " + num(from_, 17) + " --to " + num(to_, 17)}});
     if (scene.params.A0 == 0.0) {
       SelfExcitedOptions so;
@@ -49,7 +51,7 @@ class AtlasCommand : public Command {
       so.from = from_;
       so.to = to_;
       if (sub_->count("--tol")) so.tolerance = tol_;
-      return self_excited_atlas_command(scene, scene_.json(), so, plot_dir_);
+      return self_excited_atlas_command(scene, scene_.json(), so, plot_dir_, plot_);
     }
     AtlasOptions o;
     o.param = param;
@@ -123,20 +125,29 @@ class AtlasCommand : public Command {
     if (sw.end == SweepEnd::stopped) return "interrupted";
     const std::vector<SweepSample>& samples = sw.samples;
     const std::string pn(param_name(a.param));
-    std::string why = plot_sweep((std::filesystem::path(plot_dir_) / "fig12.png").string(), samples, pn,
-                                 "Fig. 12: brute-force simulation, 2000 values");
-    if (!why.empty()) return why;
     std::vector<Branch> bs;
     for (const AtlasBranch& b : a.branches) bs.push_back(b.branch);
+    const std::string scene = "\n" + scene_title(p, {a.param});
+    // Each figure's data kept in a directory of its own under --keep-plot-data.
+    auto kept = [&](const char* fig) {
+      PlotOptions o = plot_;
+      if (!o.keep_dir.empty()) o.keep_dir = (std::filesystem::path(o.keep_dir) / fig).string();
+      return o;
+    };
+    std::string why = plot_sweep((std::filesystem::path(plot_dir_) / "fig12.png").string(), samples, pn,
+                                 "Fig. 12: brute-force simulation, 2000 values" + scene, event_marks(bs), kept("fig12"));
+    if (!why.empty()) return why;
     why = plot_branches((std::filesystem::path(plot_dir_) / "fig13.png").string(), bs, pn,
-                        "Fig. 13: the atlas's branches (dashed lines: events)", Panels::switching);
+                        "Fig. 13: switching phases and displacements of the atlas's branches" + scene, Panels::switching, kept("fig13"));
     if (!why.empty()) return why;
     return plot_branches((std::filesystem::path(plot_dir_) / "fig14.png").string(), bs, pn,
-                         "Fig. 14: eigenvalues of DP along the branches", Panels::eigenvalues);
+                         "Fig. 14: eigenvalues of DP along the branches" + scene, Panels::eigenvalues, kept("fig14"));
   }
 
   CLI::App* sub_ = nullptr;
   SceneOptions scene_;
+  PlotFlags plot_flags_;
+  PlotOptions plot_;
   std::string param_ = "omega", structure_, plot_dir_, markdown_, csv_, compare_;
   double from_ = 0.0, to_ = 0.0, tol_ = 1e-10;
   int max_word_ = 24;

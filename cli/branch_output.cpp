@@ -3,6 +3,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <climits>
+#include <cstdint>
 #include <algorithm>
 #include <set>
 #include <sstream>
@@ -10,6 +13,7 @@
 #include "output.hpp"
 #include "output_file.hpp"
 #include "plot.hpp"
+#include "stickslip/atlas.hpp"
 #include "stickslip/error.hpp"
 
 namespace stickslip::cli {
@@ -41,86 +45,139 @@ void write_branch_csv(const std::string& path, const Branch& b) {
   f.commit();
 }
 
+namespace {
+
+// One curve along a branch, split by stability (the paper's line code: stable solid, unstable
+// dashed): the segment between two points is stable when both ends are. Blank rows break the
+// line, also where a phase wraps at 2π.
+struct Split {
+  PlotData stable, unstable;
+};
+
+Split split_by_stability(const std::string& stem, const Branch& b, const std::function<double(const BranchPoint&)>& y, bool wraps) {
+  Split s{{stem + "s.dat", {}}, {stem + "u.dat", {}}};
+  std::size_t last[2] = {SIZE_MAX, SIZE_MAX};  // the point each file ends with
+  for (std::size_t i = 0; i + 1 < b.points.size(); ++i) {
+    const BranchPoint &p = b.points[i], &q = b.points[i + 1];
+    const double yp = y(p), yq = y(q);
+    if (wraps && std::abs(yq - yp) > M_PI) continue;
+    const int k = p.stability.stable && q.stability.stable ? 0 : 1;
+    PlotData& d = k == 0 ? s.stable : s.unstable;
+    if (last[k] != i) {
+      if (!d.rows.empty()) d.rows.push_back({});
+      d.rows.push_back({p.value, yp});
+    }
+    d.rows.push_back({q.value, yq});
+    last[k] = i + 1;
+  }
+  return s;
+}
+
+// The plot clauses of a panel, built a curve at a time: one legend entry per structure.
+struct Panel {
+  std::ostringstream clauses;
+  std::set<std::string> titled;
+  void add(std::vector<PlotData>& data, Split s, const std::string& colour, const std::string& structure, double lw) {
+    for (PlotData* d : {&s.stable, &s.unstable}) {
+      if (d->rows.empty()) continue;
+      const bool title = titled.insert(structure).second;
+      clauses << (clauses.tellp() ? ", " : "") << "'" << d->name << "' u 1:2 w l lw " << lw << " dt " << (d == &s.stable ? 1 : 2)
+              << " lc rgb '" << colour << "' t " << (title ? gnuplot_quote(structure) : "''");
+      data.push_back(std::move(*d));
+    }
+  }
+};
+
+// The points where branches end at events (the paper's hollow circles): value, then per
+// switching point phase and x; and value, |λ1|, |λ2|, Re λ1, Re λ2.
+void branch_ends(const std::vector<Branch>& branches, PlotData& ends, PlotData& ends_eig) {
+  for (const Branch& b : branches)
+    for (const BranchEnd& e : b.ends) {
+      if (e.event.kind == EventKind::range_end || b.points.empty()) continue;
+      const BranchPoint& q = e.direction == Direction::up ? b.points.back() : b.points.front();
+      for (std::size_t k = 0; k < b.structure.size(); ++k) ends.rows.push_back({q.value, reduced_phase(q.unknowns[2 * k + 1]), q.unknowns[2 * k]});
+      const auto& l = q.stability.eigenvalues;
+      ends_eig.rows.push_back({q.value, std::abs(l[0]), std::abs(l[1]), l[0].real(), l[1].real()});
+    }
+  if (ends.rows.empty()) ends.rows.push_back({NAN, NAN, NAN});
+  if (ends_eig.rows.empty()) ends_eig.rows.push_back({NAN, NAN, NAN, NAN, NAN});
+}
+
+}  // namespace
+
+std::vector<EventMark> event_marks(const std::vector<Branch>& branches) {
+  std::vector<EventMark> marks;
+  for (const Branch& b : branches)
+    for (const BranchEnd& e : b.ends) {
+      if (e.event.kind == EventKind::range_end) continue;
+      const bool gb = sliding_or_grazing(b.structure, e.event) == "GB";
+      auto same = std::find_if(marks.begin(), marks.end(), [&](const EventMark& m) {
+        return std::abs(m.value - e.event.value) <= 1e-9 * (1 + std::abs(m.value));
+      });
+      if (same == marks.end()) marks.push_back({e.event.value, gb});
+      else same->grazing = same->grazing || gb;
+    }
+  return marks;
+}
+
 std::string plot_branches(const std::string& path, const std::vector<Branch>& branches, const std::string& param,
-                          const std::string& title, Panels panels) {
+                          const std::string& title, Panels panels, const PlotOptions& po) {
   std::vector<PlotData> data;
-  std::ostringstream phase_plot, x_plot, abs_plot, re_plot;
+  Panel phase, xs, mag, re;
   double lo = INFINITY, hi = -INFINITY;
-  std::set<double> event_lines;
   StructureColours colours;
-  std::vector<std::string> names;  // one colour and one legend entry per structure
-  int curve = 0;
   for (std::size_t bi = 0; bi < branches.size(); ++bi) {
     const Branch& b = branches[bi];
-    const std::string sname = b.structure.describe();
-    auto found = std::find(names.begin(), names.end(), sname);
-    const bool first_of_kind = found == names.end();
-    if (first_of_kind) names.push_back(sname);
-    const std::string file = "branch" + std::to_string(bi) + ".dat";
-    PlotData d{file, {}};
+    const std::string name = b.structure.str(), colour = colours.line(name), stem = "b" + std::to_string(bi);
     for (const BranchPoint& p : b.points) {
-      std::vector<double> row{p.value, std::abs(p.stability.eigenvalues[0]), std::abs(p.stability.eigenvalues[1]),
-                              p.stability.eigenvalues[0].real(), p.stability.eigenvalues[1].real()};
-      for (std::size_t k = 0; k < b.structure.size(); ++k) {
-        row.push_back(p.unknowns[2 * k]);
-        row.push_back(reduced_phase(p.unknowns[2 * k + 1]));
-      }
-      d.rows.push_back(row);
       lo = std::min(lo, p.value);
       hi = std::max(hi, p.value);
     }
-    data.push_back(d);
-    // Phases wrap at 2π: one file per switching point, broken where it wraps.
     for (std::size_t k = 0; k < b.structure.size(); ++k) {
-      PlotData ph{"phase" + std::to_string(bi) + "_" + std::to_string(k) + ".dat", {}};
-      double last = NAN;
-      for (const BranchPoint& p : b.points) {
-        const double v = reduced_phase(p.unknowns[2 * k + 1]);
-        if (std::isfinite(last) && std::abs(v - last) > M_PI) ph.rows.push_back({});
-        ph.rows.push_back({p.value, v});
-        last = v;
-      }
-      data.push_back(ph);
+      const std::string sk = stem + "_" + std::to_string(k);
+      phase.add(data, split_by_stability(sk + "p", b, [k](const BranchPoint& p) { return reduced_phase(p.unknowns[2 * k + 1]); }, true), colour, name, 1.5);
+      xs.add(data, split_by_stability(sk + "x", b, [k](const BranchPoint& p) { return p.unknowns[2 * k]; }, false), colour, name, 1.5);
     }
-    for (const BranchEnd& e : b.ends)
-      if (e.event.kind != EventKind::range_end) event_lines.insert(e.event.value);
-    const std::string color = colours.line(b.structure.str());
-    const std::string label = first_of_kind ? gnuplot_quote(b.structure.str()) : "''";
-    for (std::size_t k = 0; k < b.structure.size(); ++k, ++curve) {
-      const std::string sep = curve ? ", " : "";
-      const std::string t = k == 0 ? "t " + label : "t ''";
-      phase_plot << sep << "'phase" << bi << "_" << k << ".dat' u 1:2 w lp pt 7 ps 0.4 lc rgb '" << color << "' " << t;
-      x_plot << sep << "'" << file << "' u 1:" << 6 + 2 * k << " w lp pt 7 ps 0.4 lc rgb '" << color << "' " << t;
+    for (int e = 0; e < 2; ++e) {  // the first eigenvalue thick, the second thin
+      const double lw = e == 0 ? 2.0 : 1.0;
+      const std::string se = stem + "_l" + std::to_string(e);
+      mag.add(data, split_by_stability(se + "m", b, [e](const BranchPoint& p) { return std::abs(p.stability.eigenvalues[e]); }, false), colour, name, lw);
+      re.add(data, split_by_stability(se + "r", b, [e](const BranchPoint& p) { return p.stability.eigenvalues[e].real(); }, false), colour, name, lw);
     }
-    const std::string sep = bi ? ", " : "";
-    abs_plot << sep << "'" << file << "' u 1:2 w l lw 2 lc rgb '" << color << "' t " << label << ", '" << file
-             << "' u 1:3 w l lw 1 dt 2 lc rgb '" << color << "' t ''";
-    re_plot << sep << "'" << file << "' u 1:4 w l lw 2 lc rgb '" << color << "' t " << label << ", '" << file
-            << "' u 1:5 w l lw 1 dt 2 lc rgb '" << color << "' t ''";
   }
-  std::ostringstream gp;
-  const bool logx = lo > 0.0 && hi / lo > 8.0;
+  PlotData ends{"ends.dat", {}}, ends_eig{"ends_eig.dat", {}};
+  branch_ends(branches, ends, ends_eig);
+  const std::vector<EventMark> marks = event_marks(branches);
+  data.push_back(ends);
+  data.push_back(ends_eig);
+  const Axis x = plot_axis(lo, hi, po.xrange);
   const bool two = panels != Panels::all;
-  gp << gnuplot_terminal(path, 1500, two ? 1100 : 1000)
-     << gnuplot_output()
-     << "set multiplot layout " << (two ? "2,1" : "2,2") << " title " << gnuplot_quote(title) << "\n"
-     << "set tmargin 4\n"
-     << "set grid\nset key outside right top\n"
-     << (logx ? "set logscale x\n" : "") << "set xrange [" << lo << ":" << hi << "]\n"
-     << "set xlabel '" << param << "'\n";
-  for (double v : event_lines)
-    gp << "set arrow from " << v << ", graph 0 to " << v << ", graph 1 nohead dt 2 lc rgb 'gray30'\n"
-       << "set label " << gnuplot_quote(num(v, 5)) << " at " << v << ", graph 1.01 rotate by 90 font ',8' tc rgb 'gray30'\n";
+  const int width = 1500, height = two ? 1100 : 1000;
+  const double left = 0.07, right = 0.84, gap = 0.08;
+  const double panel_px = width * (two ? right - left : (right - left - gap) / 2);
+  std::ostringstream gp;
+  gp << gnuplot_terminal(path, width, height) << gnuplot_output() << "set multiplot layout " << (two ? "2,1" : "2,2") << " title "
+     << gnuplot_quote(title) << " margins " << left << "," << right << ",0.07,0.86 spacing " << (two ? 0.0 : gap) << ",0.14\n"
+     << "set grid\nset xlabel " << gnuplot_quote(param) << "\n"
+     << axis_script("x", x) << event_marks_script(marks, x, panel_px);
+  const std::string circles = ", 'ends.dat' u 1:2 w p pt 6 ps 1.2 lw 1.2 lc rgb 'black' t ''";
+  const std::string keys = line_code_keys(!marks.empty(), true) + ", 1/0 w p pt 6 ps 1.2 lc rgb 'black' t 'branch end'";
+  int drawn = 0;  // the legend on the right-hand panels only (the left ones' would cover their neighbours)
+  auto key = [&]() { return !two && drawn++ % 2 == 0 ? std::string("unset key\n") : std::string("set key outside right top\n"); };
+  auto plot = [&](const Panel& p, const std::string& extra) {
+    return !p.titled.empty() ? "plot " + p.clauses.str() + extra + "\n" : "plot 1/0 t ''" + extra + "\n";
+  };
+  const std::string yrange = po.yrange ? "set yrange [" + num((*po.yrange)[0], 17) + ":" + num((*po.yrange)[1], 17) + "]\n" : "set autoscale y\n";
   if (panels != Panels::eigenvalues)
-    gp << "set ylabel 'switching phase {/Symbol W}t mod 2{/Symbol p}'\nset yrange [0:6.2832]\n"
-       << "plot " << phase_plot.str() << "\n"
-       << "set ylabel 'switching displacement x'\nset autoscale y\nplot " << x_plot.str() << "\n";
+    gp << key() << "set ylabel 'switching phase {/Symbol W}t mod 2{/Symbol p}'\nset yrange [0:6.2832]\n" << plot(phase, circles + keys)
+       << key() << "set ylabel 'switching displacement x'\n" << yrange
+       << plot(xs, ", 'ends.dat' u 1:3 w p pt 6 ps 1.2 lw 1.2 lc rgb 'black' t ''" + keys);
   if (panels != Panels::switching)
-    gp << "set ylabel '|{/Symbol l}| of DP'\nset autoscale y\nplot " << abs_plot.str() << ", 1 w l dt 3 lc rgb 'black' t ''\n"
-       << "set ylabel 'Re {/Symbol l}'\nplot " << re_plot.str()
-       << ", 1 w l dt 3 lc rgb 'black' t '', -1 w l dt 3 lc rgb 'black' t ''\n";
+    gp << key() << "set ylabel '|{/Symbol l}| of DP (thick: {/Symbol l}_1, thin: {/Symbol l}_2)'\n" << (panels == Panels::eigenvalues ? yrange : "set autoscale y\n")
+       << plot(mag, ", 1 w l dt 3 lc rgb 'black' t ''" + keys) << key() << "set ylabel 'Re {/Symbol l}'\nset autoscale y\n"
+       << plot(re, ", 1 w l dt 3 lc rgb 'black' t '', -1 w l dt 3 lc rgb 'black' t ''" + keys);
   gp << "unset multiplot\n";
-  return run_gnuplot(gp.str(), data, path);
+  return run_gnuplot(gp.str(), data, path, po.keep_dir);
 }
 
 }  // namespace stickslip::cli

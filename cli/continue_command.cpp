@@ -13,6 +13,7 @@
 #include "output_file.hpp"
 #include "progress.hpp"
 #include "scene.hpp"
+#include "self_excited_output.hpp"
 #include "stickslip/continuation.hpp"
 #include "stickslip/error.hpp"
 
@@ -39,12 +40,14 @@ class Continue : public Command {
     add_integer(*sub_, "--periods", periods_, "excitation periods N of the orbit (default 1)")->check(CLI::Range(1, 4096));
     add_numbers(*sub_, "--guess", guess_, 2, "first switching point X,PHASE at the start");
     sub_->add_option("--csv", csv_, "write the branch: value, stability, eigenvalues, switching points");
-    sub_->add_option("--plot", plot_, "draw Fig. 13 (switching phases, displacements) and Fig. 14 (eigenvalues) panels");
+    sub_->add_option("--plot", plot_, "draw Fig. 13 (switching phases, displacements) and Fig. 14 (eigenvalues) panels; unforced: amplitude and period");
+    plot_flags_.add_to(*sub_, "the parameter", "the switching displacement; unforced: the amplitude");
   }
 
   int run() override {
     if (!sub_->parsed()) return -1;
     const Param param = parameter_option("continue", "--param", param_);
+    const PlotOptions plot = plot_flags_.resolve("continue");
     Scene scene = scene_.resolve("continue", {{param, "--param " + param_ + " --from " + num(from_, 17)}});
     ContinuationOptions o;
     o.param = param;
@@ -82,7 +85,9 @@ class Continue : public Command {
     }
     if (!csv_.empty()) write_branch_csv(csv_, b);
     if (!plot_.empty()) {
-      const std::string why = plot_branches(plot_, {b}, std::string(param_name(b.param)), "P_{" + s.str() + "}");
+      const std::string title = "P_{" + s.str() + "}: its branch in " + param_ + " from " + num(from_) + "\n" + scene_title(scene.params, {param});
+      const std::string why = scene.params.A0 == 0.0 ? plot_unforced_branch(plot_, b, title, plot)
+                                                     : plot_branches(plot_, {b}, std::string(param_name(b.param)), title, Panels::all, plot);
       if (!why.empty()) {
         std::cerr << "stickslip continue: --plot " << plot_ << ": " << why << '\n';
         return 1;
@@ -96,6 +101,7 @@ class Continue : public Command {
  private:
   CLI::App* sub_ = nullptr;
   SceneOptions scene_;
+  PlotFlags plot_flags_;
   std::string structure_, param_ = "omega", direction_ = "both", solver_ = "newton", csv_, plot_;
   double from_ = 0.0, to_ = 0.0, tol_ = 1e-10;
   int periods_ = 1;

@@ -1,25 +1,38 @@
 #include "plot.hpp"
 
+#include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cerrno>
 #include <cstdint>
 #include <sstream>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <sys/wait.h>
 
+#include <CLI/CLI.hpp>
+
+#include "numbers.hpp"
+#include "output.hpp"
 #include "output_file.hpp"
 #include "progress.hpp"
+#include "stickslip/error.hpp"
+#include "stickslip/scene.hpp"
 
 namespace stickslip::cli {
 
 std::string gnuplot_quote(const std::string& text) {
   std::string out = "\"";
   for (char c : text) {
+    if (c == '\n') {  // a line break in a title
+      out += "\\n";
+      continue;
+    }
     if (c == '"' || c == '\\') out += '\\';
     out += c;
   }
@@ -29,10 +42,17 @@ std::string gnuplot_quote(const std::string& text) {
 namespace {
 constexpr const char* kFigure = "figure.out";
 
-// 24 distinct hues (Kelly's and Tableau's, dark enough on white), and their light fills.
+// 24 distinct hues (Kelly's and Tableau's, dark enough on white; no black or grey, which are the
+// event lines' and NM's), and their light fills.
 constexpr unsigned kLines[] = {0x1f77b4, 0xd62728, 0x2ca02c, 0x9467bd, 0xff7f0e, 0x8c564b, 0xe377c2, 0x17becf,
-                               0x000000, 0xbcbd22, 0x393b79, 0x637939, 0x8c6d31, 0x843c39, 0x7b4173, 0x3182bd,
-                               0xe6550d, 0x31a354, 0x756bb1, 0x636363, 0xad494a, 0x6b6ecf, 0xb5cf6b, 0xde9ed6};
+                               0xf0027f, 0xbcbd22, 0x393b79, 0x637939, 0x8c6d31, 0x843c39, 0x7b4173, 0x3182bd,
+                               0xe6550d, 0x00a087, 0x756bb1, 0x4dbbd5, 0xad494a, 0x6b6ecf, 0xb5cf6b, 0xde9ed6};
+// The structures of the paper's scene (its Figs. 12-16) keep these slots in every figure, whatever
+// else a figure holds: hues apart where their regions and branches touch.
+constexpr std::pair<const char*, std::size_t> kFixed[] = {
+    {"21", 6},        {"201", 0},       {"20", 17},          {"2(01)^2", 4},     {"0201", 1},       {"(02)^2 01", 2},
+    {"(20)^2", 3},    {"(20)^3", 7},    {"2101", 9},         {"(02)^2 (01)^2", 5}, {"(02)^3 01", 10}, {"02(01)^2", 16},
+    {"(20)^4", 20},   {"2(01)^3", 12}};
 
 bool ends_with(const std::string& s, const std::string& tail) {
   if (s.size() < tail.size()) return false;
@@ -53,17 +73,26 @@ std::string gnuplot_terminal(const std::string& target, int width, int height) {
 std::size_t StructureColours::slot(const std::string& structure) {
   for (const auto& [name, k] : taken_)
     if (name == structure) return k;
+  for (const auto& [name, k] : kFixed)
+    if (structure == name) {
+      taken_.emplace_back(structure, k);
+      return k;
+    }
+  // Any other structure: the free slots (not the fixed ones) picked by its hash; two of one figure
+  // that collide are told apart, the later taking the next free slot.
+  std::vector<std::size_t> free;
+  for (std::size_t k = 0; k < std::size(kLines); ++k)
+    if (std::none_of(std::begin(kFixed), std::end(kFixed), [k](const auto& f) { return f.second == k; })) free.push_back(k);
   std::uint64_t h = 1469598103934665603ull;  // FNV-1a: fixed across runs and machines
   for (unsigned char c : structure) h = (h ^ c) * 1099511628211ull;
-  const std::size_t n = std::size(kLines);
-  std::size_t k = h % n;
-  for (std::size_t tries = 0; tries < n; ++tries, k = (k + 1) % n) {
+  std::size_t i = h % free.size();
+  for (std::size_t tries = 0; tries < free.size(); ++tries, i = (i + 1) % free.size()) {
     bool used = false;
-    for (const auto& t : taken_) used = used || t.second == k;
+    for (const auto& t : taken_) used = used || t.second == free[i];
     if (!used) break;
   }
-  taken_.emplace_back(structure, k);
-  return k;
+  taken_.emplace_back(structure, free[i]);
+  return free[i];
 }
 
 std::string StructureColours::line(const std::string& structure) {
@@ -75,13 +104,139 @@ std::string StructureColours::line(const std::string& structure) {
 unsigned StructureColours::fill(const std::string& structure) {
   const unsigned c = kLines[slot(structure)];
   unsigned out = 0;
-  for (int shift : {16, 8, 0}) out |= (((c >> shift & 0xff) + 3u * 255u) / 4u) << shift;  // a quarter of the hue on white
+  for (int shift : {16, 8, 0}) out |= ((2u * (c >> shift & 0xff) + 3u * 255u) / 5u) << shift;  // 40% of the hue on white
   return out;
+}
+
+bool PlotOptions::is_valid(std::string* why) const {
+  for (const auto& [name, r] : {std::pair{"--xrange", xrange}, std::pair{"--yrange", yrange}}) {
+    if (!r) continue;
+    const std::string text = std::string(name) + " " + num((*r)[0]) + "," + num((*r)[1]);
+    if (!std::isfinite((*r)[0]) || !std::isfinite((*r)[1])) {
+      if (why) *why = text + ": both ends must be finite numbers";
+      return false;
+    }
+    if (!((*r)[0] < (*r)[1])) {
+      if (why) *why = text + ": the first value must be below the second (A,B with A < B)";
+      return false;
+    }
+  }
+  return true;
+}
+
+void PlotFlags::add_to(CLI::App& app, const std::string& xwhat, const std::string& ywhat, bool ranges) {
+  if (ranges) {
+    add_numbers(app, "--xrange", x_, 2, "A,B: the plot's horizontal range (" + xwhat + ")");
+    add_numbers(app, "--yrange", y_, 2, "C,D: the plot's vertical range (" + ywhat + ")");
+  }
+  app.add_option("--keep-plot-data", keep_, "keep the gnuplot script and data of --plot in this directory");
+}
+
+PlotOptions PlotFlags::resolve(const std::string& command) const {
+  PlotOptions o;
+  if (x_.size() == 2) o.xrange = std::array<double, 2>{x_[0], x_[1]};
+  if (y_.size() == 2) o.yrange = std::array<double, 2>{y_[0], y_[1]};
+  o.keep_dir = keep_;
+  std::string why;
+  if (!o.is_valid(&why)) throw InputError(command + ": " + why);
+  return o;
+}
+
+Axis plot_axis(double lo, double hi, const std::optional<std::array<double, 2>>& user, double margin, double log_ratio) {
+  if (user) return Axis{(*user)[0], (*user)[1], (*user)[0] > 0.0 && (*user)[1] / (*user)[0] > log_ratio};
+  if (!(std::isfinite(lo) && std::isfinite(hi))) return Axis{0.0, 1.0, false};
+  if (hi <= lo) {  // one value: a small window around it
+    const double d = lo == 0.0 ? 1.0 : 0.05 * std::abs(lo);
+    return Axis{lo - d, hi + d, false};
+  }
+  Axis a{lo, hi, lo > 0.0 && hi / lo > log_ratio};
+  if (a.log) {
+    const double f = std::pow(hi / lo, margin);
+    return Axis{lo / f, hi * f, true};
+  }
+  const double d = margin * (hi - lo);
+  return Axis{lo - d, hi + d, false};
+}
+
+std::string axis_script(const char* axis, const Axis& a) {
+  std::ostringstream os;
+  os.precision(12);
+  os << (a.log ? log_ticks(axis, a) : "unset logscale " + std::string(axis) + "\nset " + axis + "tics autofreq\n");
+  os << "set " << axis << "range [" << a.lo << ":" << a.hi << "]\n";
+  return os.str();
+}
+
+std::string scene_title(const Parameters& p, const std::vector<Param>& varied) {
+  std::istringstream in(p.str());
+  std::string out, word;
+  while (in >> word) {
+    const std::optional<Param> q = param_from_name(word.substr(0, word.find('=')));
+    bool skip = false;
+    for (Param v : varied) skip = skip || (q && (*q == v || overlaps(*q, v)));
+    if (!skip) out += (out.empty() ? "" : "  ") + word;
+  }
+  // Enhanced text: an underscore or caret would start a sub- or superscript.
+  std::string safe;
+  for (char c : out) safe += std::string(std::strchr("_^@&~{}", c) && c ? "\\" : "") + c;
+  return safe;
+}
+
+std::string event_marks_script(const std::vector<EventMark>& marks, const Axis& x, double plot_width_px) {
+  std::vector<double> at;
+  std::vector<EventMark> shown;
+  for (const EventMark& m : marks) {
+    const double f = x.fraction(m.value);
+    if (f < 0.0 || f > 1.0) continue;
+    at.push_back(f);
+    shown.push_back(m);
+  }
+  const std::vector<double> pos = spread_labels(at, 13.0 / plot_width_px);
+  std::ostringstream os;
+  os.precision(12);
+  for (std::size_t i = 0; i < shown.size(); ++i) {
+    const EventMark& m = shown[i];
+    os << "set arrow from " << m.value << ", graph 0 to " << m.value << ", graph 1 nohead back lw 1.2 lc rgb 'gray20' dt "
+       << (m.grazing ? 4 : 2) << "\n"
+       << "set arrow from " << m.value << ", graph 1 to graph " << pos[i] << ", graph 1.035 nohead lw 0.5 lc rgb 'gray35'\n"
+       << "set label " << gnuplot_quote(num(m.value, 5)) << " at graph " << pos[i] << ", graph 1.04 left rotate by 90 offset 0.35,0 font ',8' tc rgb 'gray15'\n";
+  }
+  return os.str();
+}
+
+std::string line_code_keys(bool events, bool stability) {
+  std::string s;
+  if (stability) s += ", 1/0 w l lw 1.5 dt 1 lc rgb 'black' t 'stable', 1/0 w l lw 1.5 dt 2 lc rgb 'black' t 'unstable'";
+  if (events) s += ", 1/0 w l lw 1.2 dt 2 lc rgb 'gray20' t 'SB (sliding)', 1/0 w l lw 1.2 dt 4 lc rgb 'gray20' t 'GB (grazing)'";
+  return s;
 }
 
 std::string gnuplot_output() { return std::string("set output '") + kFigure + "'\n"; }
 
-std::string run_gnuplot(const std::string& script, const std::vector<PlotData>& data, const std::string& target) {
+namespace {
+// Copies the plot's files into `keep`, the script set to write the target's file name there.
+std::string keep_plot_data(const std::filesystem::path& dir, const std::vector<PlotData>& data, const std::string& script,
+                           const std::string& target, const std::string& keep) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(keep, ec);
+  if (ec) return "--keep-plot-data " + keep + ": cannot create the directory: " + ec.message();
+  for (const PlotData& d : data) {
+    fs::copy_file(dir / d.name, fs::path(keep) / d.name, fs::copy_options::overwrite_existing, ec);
+    if (ec) return "--keep-plot-data " + keep + ": cannot write " + d.name + ": " + ec.message();
+  }
+  std::string kept = script;
+  const std::string from = gnuplot_output(), to = "set output " + gnuplot_quote(fs::path(target).filename().string()) + "\n";
+  if (const std::size_t at = kept.find(from); at != std::string::npos) kept.replace(at, from.size(), to);
+  std::ofstream s(fs::path(keep) / "plot.gp");
+  s << kept;
+  s.close();
+  if (!s) return cannot_write((fs::path(keep) / "plot.gp").string(), errno) + " (--keep-plot-data)";
+  return "";
+}
+}  // namespace
+
+std::string run_gnuplot(const std::string& script, const std::vector<PlotData>& data, const std::string& target,
+                        const std::string& keep_dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
   std::random_device rd;
@@ -135,6 +290,7 @@ std::string run_gnuplot(const std::string& script, const std::vector<PlotData>& 
                  ? "gnuplot is not installed (Debian package gnuplot-nox)"
                  : "gnuplot failed: " + (first.empty() ? "exit status " + std::to_string(rc) : first);
   }
+  if (reason.empty() && !keep_dir.empty()) reason = keep_plot_data(dir, data, script, target, keep_dir);
   if (reason.empty()) {
     try {
       install_file((dir / kFigure).string(), target);

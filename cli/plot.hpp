@@ -2,11 +2,67 @@
 // data and a script to a temporary directory and runs gnuplot on it.
 #pragma once
 
+#include <array>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "plot_labels.hpp"
+#include "stickslip/parameters.hpp"
+
+namespace CLI {
+class App;
+}
+
 namespace stickslip::cli {
+
+// What the user asks of every plot: the axes' ranges (--xrange, --yrange; the data's own
+// otherwise) and a directory that keeps the gnuplot script and its data (--keep-plot-data).
+struct PlotOptions {
+  std::optional<std::array<double, 2>> xrange{}, yrange{};
+  std::string keep_dir{};
+  // A range is two finite numbers, the first below the second; on a logarithmic axis both > 0.
+  bool is_valid(std::string* why) const;
+};
+
+// The flags behind PlotOptions on a command: --xrange A,B and --yrange C,D (what they set is
+// the command's `xwhat` and `ywhat`; left out where the command has its own --xrange, as
+// regions does), and --keep-plot-data DIR.
+class PlotFlags {
+ public:
+  void add_to(CLI::App& app, const std::string& xwhat, const std::string& ywhat, bool ranges = true);
+  // Throws InputError naming the flag, its value and what is allowed.
+  PlotOptions resolve(const std::string& command) const;
+
+ private:
+  std::vector<double> x_, y_;
+  std::string keep_;
+};
+
+// An axis for data over [lo, hi]: the user's range when given, else the data's, widened by a
+// margin so that what sits at the ends (an event line, a branch end) is inside the frame;
+// logarithmic when positive and wider than `log_ratio`.
+Axis plot_axis(double lo, double hi, const std::optional<std::array<double, 2>>& user, double margin = 0.02,
+               double log_ratio = 8.0);
+
+// gnuplot's set xrange/yrange (and log ticks) for an axis.
+std::string axis_script(const char* axis, const Axis& a);
+
+// The scene's parameters for a title, leaving out those that vary along the figure's axes.
+std::string scene_title(const Parameters& p, const std::vector<Param>& varied = {});
+
+// The paper's event lines (Figs. 12-14): a vertical line per event, dashed for a sliding
+// bifurcation (SB), dash-dot for a grazing one (GB), labelled with its value above the frame,
+// labels spread so that none overlaps another (a thin leader joins a moved label to its line).
+struct EventMark {
+  double value = 0.0;
+  bool grazing = false;
+};
+// `plot_width_px` is the plot's width in pixels (for the labels' spacing).
+std::string event_marks_script(const std::vector<EventMark>& marks, const Axis& x, double plot_width_px);
+// The legend's entries for the line code: SB, GB (when there are events), stable and unstable.
+std::string line_code_keys(bool events, bool stability);
 
 // A data block: named columns, one row per sample.
 struct PlotData {
@@ -22,16 +78,19 @@ std::string gnuplot_output();
 // directory; the output set by gnuplot_output()) after writing the data files, and installs the
 // figure at `target`. Returns an empty string on success, else the reason. An interrupted gnuplot
 // marks the run interrupted (progress.hpp); a figure that cannot be installed is an OutputError.
-std::string run_gnuplot(const std::string& script, const std::vector<PlotData>& data, const std::string& target);
+// With `keep_dir`, the script and data are also copied there (the script then writes the figure
+// under the target's file name in that directory, so that `gnuplot plot.gp` there redraws it).
+std::string run_gnuplot(const std::string& script, const std::vector<PlotData>& data, const std::string& target,
+                        const std::string& keep_dir = "");
 
 // The "set terminal" line for the figure's file name: a real PDF (pdfcairo) for .pdf, SVG for
 // .svg, PNG (pngcairo) otherwise; the size in pixels at 100 per inch.
 std::string gnuplot_terminal(const std::string& target, int width, int height);
 
-// One colour per structure, the same in every figure and every command: the structure's canonical
-// text picks a slot of a 24-colour palette by its hash, so `21` is the same colour in an atlas's
-// figures and in a continue plot. Two structures of one figure whose slots collide are told apart:
-// the later one takes the next free slot (the figure's own structures only).
+// One colour per structure, the same in every figure and every command: the paper's structures
+// (21, 201, 20, 0201, (02)^2 01, ...) have fixed slots of a 24-colour palette; any other picks one
+// of the remaining slots by the hash of its canonical text. Two of those in one figure whose slots
+// collide are told apart: the later one takes the next free slot (the figure's own structures only).
 class StructureColours {
  public:
   // "#rrggbb" for lines; fill() a light version of the same hue for region maps.

@@ -13,7 +13,7 @@
 #include "output.hpp"
 #include "output_file.hpp"
 #include "progress.hpp"
-#include "plot.hpp"
+#include "plot_regions.hpp"
 #include "scene.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/regions.hpp"
@@ -56,100 +56,6 @@ nlohmann::json regions_json(const RegionMap& m, const std::string& xn, const std
   return j;
 }
 
-// A log axis with tics at 1, 2 and 5 times the powers of ten inside [lo, hi] (gnuplot's own
-// would show one or two over a range of a decade or so).
-std::string log_axis(const char* axis, bool log, double lo, double hi) {
-  if (!log) return "";
-  std::ostringstream os;
-  os << "set logscale " << axis << "\nset " << axis << "tics (";
-  const char* sep = "";
-  for (double decade = std::pow(10.0, std::floor(std::log10(lo))); decade <= hi; decade *= 10.0)
-    for (double m : {1.0, 2.0, 5.0})
-      if (m * decade >= lo * (1 - 1e-12) && m * decade <= hi * (1 + 1e-12)) {
-        os << sep << m * decade;
-        sep = ", ";
-      }
-  os << ")\n";
-  return os.str();
-}
-
-// Cells of a 200 x 140 grid (even in log coordinates where the axis is), each filled with its
-// label's colour: rows x, y, x-, x+, y-, y+, rgb. Returns the plot clause.
-std::string fill_cells(const RegionMap& m, PlotData& fill) {
-  StructureColours colours;  // the same colour for a structure in every map (plot.hpp)
-  const Window& w = m.window;
-  const int nx = 200, ny = 140;
-  auto at = [](double a, double b, double f, bool log) { return log ? a * std::pow(b / a, f) : a + f * (b - a); };
-  std::map<std::string, unsigned> colour;
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const double x = at(w.x0, w.x1, (i + 0.5) / nx, w.log_x()), y = at(w.y0, w.y1, (j + 0.5) / ny, w.log_y());
-      const auto set = m.structures_at(x, y);
-      if (set.empty()) continue;  // undecided: left white
-      std::string key;
-      for (const std::string& l : set) key += (key.empty() ? "" : " or ") + l;
-      auto it = colour.find(key);
-      if (it == colour.end()) {
-        const unsigned c = key == "NM" ? 0xe4e4e4u : colours.fill(key);
-        it = colour.emplace(key, c).first;
-      }
-      fill.rows.push_back({x, y, at(w.x0, w.x1, double(i) / nx, w.log_x()), at(w.x0, w.x1, (i + 1.0) / nx, w.log_x()),
-                           at(w.y0, w.y1, double(j) / ny, w.log_y()), at(w.y0, w.y1, (j + 1.0) / ny, w.log_y()), double(it->second)});
-    }
-  if (fill.rows.empty()) return "";
-  return "'fill.dat' u 1:2:3:4:5:6:7 w boxxyerror fs solid 1.0 noborder lc rgb variable t '', ";
-}
-
-std::string draw(const std::string& path, const RegionMap& m, const std::string& xn, const std::string& yn) {
-  std::vector<PlotData> data;
-  std::ostringstream plots;
-  int i = 0;
-  for (const EventCurve& c : m.curves) {
-    PlotData d{"c" + std::to_string(i) + ".dat", {}};
-    for (const auto& p : c.points) d.rows.push_back({p[0], p[1]});
-    data.push_back(d);
-    const bool graze = c.kind == EventKind::grazing;
-    plots << (i ? ", " : "") << "'" << d.name << "' w l lw 1.6 " << (graze ? "dt 4 lc rgb '#c0392b'" : "lc rgb '#1f4e9c'") << " t ''";
-    ++i;
-  }
-  // The regions filled: the map's label on a grid of cells, a colour per structure.
-  PlotData fill{"fill.dat", {}};
-  const std::string fill_plot = fill_cells(m, fill);
-  data.push_back(fill);
-  PlotData cd{"codim2.dat", {}};
-  for (const EventCurve& c : m.curves)
-    for (const Codim2Point& p : c.codim2) cd.rows.push_back({p.x, p.y});
-  if (cd.rows.empty()) cd.rows.push_back({NAN, NAN});
-  data.push_back(cd);
-  std::ostringstream gp;
-  const Window& w = m.window;
-  gp << gnuplot_terminal(path, 1400, 1000)
-     << gnuplot_output()
-     << "set title " << gnuplot_quote("regions of periodic motions in (" + xn + ", " + yn + "): event curves by continuation") << "\n"
-     << log_axis("x", w.log_x() && w.x1 / w.x0 > 10, w.x0, w.x1) << log_axis("y", w.log_y() && w.y1 / w.y0 > 10, w.y0, w.y1)
-     << "set xrange [" << w.x0 << ":" << w.x1
-     << "]\nset yrange [" << w.y0 << ":" << w.y1 << "]\nset xlabel '" << xn << "'\nset ylabel '" << yn << "'\nset grid\n"
-     << "set key above\n";
-  // One label per structure and line, thinned so that labels do not pile up.
-  std::vector<RegionLabel> shown;
-  for (const RegionLabel& l : m.labels) {
-    bool close = false;
-    for (const RegionLabel& s : shown) {
-      const double dx = w.log_x() ? std::log(l.x / s.x) / std::log(w.x1 / w.x0) : (l.x - s.x) / (w.x1 - w.x0);
-      const double dy = w.log_y() ? std::log(l.y / s.y) / std::log(w.y1 / w.y0) : (l.y - s.y) / (w.y1 - w.y0);
-      close = close || (s.structure == l.structure && std::hypot(dx, dy) < 0.12) || std::hypot(dx, dy) < 0.03;
-    }
-    if (close) continue;
-    shown.push_back(l);
-    gp << "set label " << gnuplot_quote(l.structure == "NM" ? "NM" : "P_{" + l.structure + "}") << " at " << l.x << "," << l.y
-       << " center font ',9' front\n";
-  }
-  gp << "plot " << fill_plot << plots.str() << (i ? ", " : "") << "'codim2.dat' w p pt 7 ps 1 lc rgb 'black' t 'codimension-two points', "
-     << "1/0 w l lw 1.6 lc rgb '#1f4e9c' t 'sliding bifurcations (stick onset, vanishing; flight vanishing)', "
-     << "1/0 w l lw 1.6 dt 4 lc rgb '#c0392b' t 'grazing bifurcations'\n";
-  return run_gnuplot(gp.str(), data, path);
-}
-
 class Regions : public Command {
  public:
   explicit Regions(CLI::App& app) {
@@ -163,12 +69,14 @@ class Regions : public Command {
     add_integer(*sub_, "--columns", columns_, "atlases along x = const that seed curves crossing no line (default 12)");
     add_integer(*sub_, "--check", check_, "simulate at M random points and compare with the map");
     add_integer(*sub_, "--seed", seed_, "of the random check points (default 1)");
-    sub_->add_option("--plot", plot_, "draw the region map (PNG)");
+    sub_->add_option("--plot", plot_, "draw the region map (PNG, or PDF/SVG by the name); its ranges are the window's");
+    plot_flags_.add_to(*sub_, "", "", false);
     sub_->add_option("--csv", csv_, "write the curves: curve, event, x, y");
   }
 
   int run() override {
     if (!sub_->parsed()) return -1;
+    const PlotOptions plot = plot_flags_.resolve("regions");
     const Param px = parameter_option("regions", "--x", x_), py = parameter_option("regions", "--y", y_);
     if (px != py && overlaps(px, py))
       throw InputError("regions: --x " + x_ + " and --y " + y_ + " set the same parameter (b sets b1 = b and b2 = -b); choose two independent ones");
@@ -202,7 +110,7 @@ class Regions : public Command {
       f.commit();
     }
     if (!plot_.empty()) {
-      const std::string why = draw(plot_, m, x_, y_);
+      const std::string why = plot_region_map(plot_, m, x_, y_, plot);
       if (interrupted()) return report_interrupted("regions", "while drawing");
       if (!why.empty()) {
         std::cerr << "stickslip regions: --plot " << plot_ << ": " << why << '\n';
@@ -243,6 +151,7 @@ class Regions : public Command {
  private:
   CLI::App* sub_ = nullptr;
   SceneOptions scene_;
+  PlotFlags plot_flags_;
   std::string x_ = "omega", y_, plot_, csv_;
   std::vector<double> xrange_, yrange_;
   int lines_ = 12, columns_ = 12, check_ = 0;

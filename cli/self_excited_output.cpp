@@ -53,38 +53,54 @@ std::vector<Curve> curves(const SelfExcitedAtlas& a) {
   return cs;
 }
 
-// Stable and unstable stretches as separate data blocks (gnuplot breaks lines at blank rows:
-// a row of NaNs does the same here).
-std::string draw(const std::string& path, const std::vector<Curve>& cs, const std::string& param) {
+// The colour of a curve: steady sliding black, NM grey, a stick-slip structure its own colour
+// (the same as in every other figure, plot.hpp).
+std::string curve_colour(const Curve& c, StructureColours& colours) {
+  if (c.label == "steady sliding") return "#000000";
+  if (c.label.rfind("NM", 0) == 0) return "#606060";
+  return colours.line(c.label.substr(std::string("stick-slip ").size()));
+}
+
+// Stable and unstable stretches as separate data blocks (gnuplot breaks lines at blank rows),
+// the amplitude above, the period below. --xrange sets the parameter axis, --yrange the amplitude's.
+std::string draw(const std::string& path, const std::vector<Curve>& cs, const std::string& param, const std::string& title,
+                 const PlotOptions& po) {
   std::vector<PlotData> data;
   std::ostringstream amp, per;
-  const char* colors[] = {"#000000", "#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e"};
+  StructureColours colours;
+  double lo = INFINITY, hi = -INFINITY;
   for (std::size_t i = 0; i < cs.size(); ++i) {
     bool titled = false;  // one legend entry per curve, on its first drawn block
+    const std::string colour = curve_colour(cs[i], colours);
     for (int stable = 1; stable >= 0; --stable) {
       PlotData d{"curve" + std::to_string(i) + (stable ? "s" : "u") + ".dat", {}};
       for (std::size_t r = 0; r < cs[i].rows.size(); ++r) {
+        lo = std::min(lo, cs[i].rows[r][0]);
+        hi = std::max(hi, cs[i].rows[r][0]);
         const bool here = (cs[i].rows[r][3] == 1.0) == (stable == 1);
         const bool next = r + 1 < cs[i].rows.size() && (cs[i].rows[r + 1][3] == 1.0) == (stable == 1);
         if (here || next) d.rows.push_back(cs[i].rows[r]);
-        else if (!d.rows.empty() && std::isfinite(d.rows.back()[0])) d.rows.push_back({NAN, NAN, NAN, NAN});
+        else if (!d.rows.empty() && !d.rows.back().empty()) d.rows.push_back({});
       }
       if (d.rows.empty()) continue;
-      const std::string style = std::string(" with lines lw 2 lc rgb '") + colors[i % 6] + "' dt " + (stable ? "1" : "2");
-      const std::string title = titled ? "''" : gnuplot_quote(cs[i].label);
+      const std::string style = " with lines lw 2 lc rgb '" + colour + "' dt " + (stable ? "1" : "2");
+      const std::string t = titled ? "''" : gnuplot_quote(cs[i].label);
       titled = true;
-      amp << (amp.tellp() ? ", " : "plot ") << "'" << d.name << "' using 1:2" << style << " title " << title;
-      if (i > 0) per << (per.tellp() ? ", " : "plot ") << "'" << d.name << "' using 1:3" << style << " notitle";
+      amp << (amp.tellp() ? ", " : "plot ") << "'" << d.name << "' using 1:2" << style << " title " << t;
+      if (cs[i].label != "steady sliding") per << (per.tellp() ? ", " : "plot ") << "'" << d.name << "' using 1:3" << style << " notitle";
       data.push_back(std::move(d));
     }
   }
+  if (data.empty()) return "nothing to plot";
+  const Axis x = plot_axis(lo, hi, po.xrange);
+  const std::string keys = line_code_keys(false, true);
   std::ostringstream script;
-  script << "set terminal pngcairo size 900,900 font ',11'\n"
-         << gnuplot_output() << "set datafile missing 'nan'\nset multiplot layout 2,1\n"
-         << "set title 'Self-excited stick-slip: amplitude and period against " << param << " (solid stable, dashed unstable)'\n"
-         << "set xlabel '" << param << "'\nset ylabel 'displacement amplitude'\nset key top right\n"
-         << amp.str() << "\nunset title\nset ylabel 'period T'\n" << per.str() << "\nunset multiplot\n";
-  return run_gnuplot(script.str(), data, path);
+  script << gnuplot_terminal(path, 900, 900) << gnuplot_output() << "set multiplot layout 2,1 title " << gnuplot_quote(title) << "\n"
+         << axis_script("x", x) << "set grid\nset xlabel " << gnuplot_quote(param) << "\nset ylabel 'displacement amplitude'\nset key top left\n"
+         << (po.yrange ? "set yrange [" + num((*po.yrange)[0], 17) + ":" + num((*po.yrange)[1], 17) + "]\n" : "")
+         << amp.str() << keys << "\nset autoscale y\nset ylabel 'period T'\n"
+         << (per.tellp() ? per.str() : std::string("plot 1/0 notitle")) << "\nunset multiplot\n";
+  return run_gnuplot(script.str(), data, path, po.keep_dir);
 }
 
 void print(const SelfExcitedAtlas& a, const std::string& param) {
@@ -147,7 +163,12 @@ nlohmann::json atlas_json(const SelfExcitedAtlas& a, const Parameters& p, const 
 
 }  // namespace
 
-int self_excited_atlas_command(const Scene& scene, bool json, const SelfExcitedOptions& options, const std::string& plot_dir) {
+std::string plot_unforced_branch(const std::string& path, const Branch& b, const std::string& title, const PlotOptions& plot) {
+  return draw(path, {stick_slip_curve(b)}, std::string(param_name(b.param)), title, plot);
+}
+
+int self_excited_atlas_command(const Scene& scene, bool json, const SelfExcitedOptions& options, const std::string& plot_dir,
+                               const PlotOptions& plot) {
   SelfExcitedOptions o = options;
   ProgressReport progress("atlas");
   o.progress = progress.callback();
@@ -159,7 +180,8 @@ int self_excited_atlas_command(const Scene& scene, bool json, const SelfExcitedO
     std::error_code ec;
     std::filesystem::create_directories(plot_dir, ec);
     if (ec) throw OutputError("cannot write " + plot_dir + ": " + ec.message());
-    const std::string why = draw((std::filesystem::path(plot_dir) / "diagram.png").string(), curves(a), param);
+    const std::string title = "self-excited stick-slip: amplitude and period against " + param + "\n" + scene_title(scene.params, {o.param});
+    const std::string why = draw((std::filesystem::path(plot_dir) / "diagram.png").string(), curves(a), param, title, plot);
     if (!why.empty()) {
       std::cerr << "stickslip atlas: --plot " << plot_dir << ": " << why << '\n';
       return 1;

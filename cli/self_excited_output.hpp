@@ -6,11 +6,17 @@
 #include <optional>
 #include <string>
 
+#include "plot.hpp"
 #include "scene.hpp"
+#include "stickslip/continuation.hpp"
 #include "stickslip/self_excited_atlas.hpp"
 
 namespace stickslip::cli {
 
-int self_excited_atlas_command(const Scene& scene, bool json, const SelfExcitedOptions& o, const std::string& plot_dir);
+int self_excited_atlas_command(const Scene& scene, bool json, const SelfExcitedOptions& o, const std::string& plot_dir,
+                               const PlotOptions& plot = {});
+// A stick-slip branch of an unforced scene drawn as the diagram is: displacement amplitude and
+// period against the parameter (continue --plot when A0 = 0). "" on success, else the reason.
+std::string plot_unforced_branch(const std::string& path, const Branch& b, const std::string& title, const PlotOptions& plot = {});
 
 }  // namespace stickslip::cli

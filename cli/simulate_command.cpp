@@ -47,10 +47,13 @@ class Simulate : public Command {
     add_integer(*sub_, "--samples", samples_, "dense samples per excitation period for --csv/--plot (default 200)");
     sub_->add_option("--csv", csv_, "write the dense trajectory: t,x,y,F1,F2,map");
     sub_->add_option("--plot", plot_, "draw x, y, forces against time and the phase plane (PNG)");
+    plot_flags_.add_to(*sub_, "the time window of the time panels; default the last two periods of the orbit",
+                       "the displacement x, in the x(t) panel and across the phase plane");
   }
 
   int run() override {
     if (!sub_->parsed()) return -1;
+    plot_options_ = plot_flags_.resolve("simulate");
     const Scene scene = scene_.resolve("simulate");
     const Parameters& p = scene.params;
     State init{scene.x0.value_or(0.0), scene.y0.value_or(p.V), scene.phase0.value_or(0.0)};
@@ -153,39 +156,49 @@ class Simulate : public Command {
   std::string draw(const Parameters& p, const SimulationResult& r) const {
     const int N = std::max(1, r.steady.periods);
     const double t_end = r.final_state.phase / p.omega;
-    const double t_from = t_end - 2.0 * N * kTwoPi / p.omega;
+    const PlotOptions& po = plot_options_;
+    const double t_from = po.xrange ? (*po.xrange)[0] : t_end - 2.0 * N * kTwoPi / p.omega;
+    const double t_to = po.xrange ? (*po.xrange)[1] : t_end;
     PlotData traj{"trajectory.dat", {}}, sw{"switching.dat", {}};
     for (const TrajectorySample& s : r.samples)
-      if (s.t >= t_from) traj.rows.push_back({s.t, s.x, s.y, s.F1, s.F2, double(s.map)});
+      if (s.t >= t_from && s.t <= t_to) traj.rows.push_back({s.t, s.x, s.y, s.F1, s.F2, double(s.map)});
     for (const SwitchingPoint& q : r.points)
-      if (q.phase / p.omega >= t_from) sw.rows.push_back({q.phase / p.omega, q.x, p.V, q.F1, q.F2, double(q.map)});
+      if (q.phase / p.omega >= t_from && q.phase / p.omega <= t_to) sw.rows.push_back({q.phase / p.omega, q.x, p.V, q.F1, q.F2, double(q.map)});
+    if (traj.rows.empty())
+      return "no sample in the time window [" + num(t_from) + ", " + num(t_to) + "] (the run covers t in [0, " + num(t_end) + "])";
+    if (sw.rows.empty()) sw.rows.push_back({NAN, NAN, NAN, NAN, NAN, NAN});
+    const std::string xrange = "set xrange [" + num(t_from, 17) + ":" + num(t_to, 17) + "]\n";
+    const std::string yrange = po.yrange ? "set yrange [" + num((*po.yrange)[0], 17) + ":" + num((*po.yrange)[1], 17) + "]\n" : "";
     const std::string title = r.steady.kind == SteadyKind::periodic
                                   ? "P_{" + Structure::from_maps(r.steady.maps, r.steady.periods).str() + "}"
                                   : "not periodic";
     std::ostringstream gp;
     gp << gnuplot_terminal(plot_, 1400, 1000)
        << gnuplot_output()
-       << "set multiplot layout 2,2 title " << gnuplot_quote(title + "   Ω = " + num(p.omega) + ",  " + p.str()) << "\n"
-       << "set grid\nset key top right\n"
+       << "set multiplot layout 2,2 title " << gnuplot_quote(title + "\n" + scene_title(p)) << "\n"
+       << "set grid\nset key top right\n" << xrange << yrange
        << "set xlabel 't'\nset ylabel 'x'\n"
        << "plot 'trajectory.dat' u 1:2 w l lw 1.5 lc rgb '#1f4e9c' t 'displacement', "
           "'switching.dat' u 1:2 w p pt 7 ps 1.2 lc rgb 'black' t 'switching points'\n"
-       << "set ylabel 'y = dx/dt'\n"
+       << "set autoscale y\nset ylabel 'y = dx/dt'\n"
        << "plot 'trajectory.dat' u 1:3 w l lw 1.5 lc rgb '#1f4e9c' t 'velocity', " << p.V
        << " w l dt 2 lc rgb 'gray40' t 'belt speed V', 'switching.dat' u 1:3 w p pt 7 ps 1.2 lc rgb 'black' t ''\n"
        << "set ylabel 'force'\n"
        << "plot 'trajectory.dat' u 1:4 w l lw 1.5 lc rgb '#c0392b' t 'F_1', 'trajectory.dat' u 1:5 w l lw 1.5 lc rgb "
           "'#27ae60' t 'F_2', 0 w l dt 2 lc rgb 'gray40' t '', 'switching.dat' u 1:4 w p pt 7 ps 1 lc rgb 'black' t '', "
           "'switching.dat' u 1:5 w p pt 6 ps 1 lc rgb 'black' t ''\n"
+       << "set autoscale y\n" << (po.yrange ? "set xrange [" + num((*po.yrange)[0], 17) + ":" + num((*po.yrange)[1], 17) + "]\n" : "set autoscale x\n")
        << "set xlabel 'x'\nset ylabel 'y'\n"
        << "plot 'trajectory.dat' u 2:3 w l lw 1.5 lc rgb '#1f4e9c' t 'phase trajectory', " << p.V
        << " w l dt 2 lc rgb 'gray40' t 'y = V', 'switching.dat' u 2:3 w p pt 7 ps 1.4 lc rgb 'black' t 'switching points'\n"
        << "unset multiplot\n";
-    return run_gnuplot(gp.str(), {traj, sw}, plot_);
+    return run_gnuplot(gp.str(), {traj, sw}, plot_, po.keep_dir);
   }
 
   CLI::App* sub_ = nullptr;
   SceneOptions scene_;
+  PlotFlags plot_flags_;
+  PlotOptions plot_options_;
   double x0_ = 0.0, y0_ = 0.0, phase0_ = 0.0, periods_ = 400.0;
   int samples_ = 200;
   std::string csv_, plot_;

@@ -33,11 +33,13 @@ class Sweep : public Command {
     add_number(*sub_, "--periods", periods_, "simulated periods at most per value (default 600; stops once settled)");
     sub_->add_option("--csv", csv_, "write value, structure, N and the switching points");
     sub_->add_option("--plot", plot_, "draw switching phases and displacements against the parameter (Fig. 12)");
+    plot_flags_.add_to(*sub_, "the parameter", "the switching displacement");
   }
 
   int run() override {
     if (!sub_->parsed()) return -1;
     const Param param = parameter_option("sweep", "--param", param_);
+    const PlotOptions plot = plot_flags_.resolve("sweep");
     const Scene scene = scene_.resolve("sweep", {{param, "--param " + param_ + " --from " + num(from_, 17) + " --to " + num(to_, 17)}});
     SweepOptions o;
     o.param = param;
@@ -55,7 +57,8 @@ class Sweep : public Command {
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (!csv_.empty()) write_sweep_csv(csv_, samples, param_);
     if (!plot_.empty()) {
-      const std::string why = plot_sweep(plot_, samples, param_, "brute-force simulation (" + std::to_string(points_) + " values)");
+      const std::string why = plot_sweep(plot_, samples, param_,
+                                         "brute-force simulation (" + std::to_string(points_) + " values)\n" + scene_title(scene.params, {param}), {}, plot);
       if (!why.empty()) {
         std::cerr << "stickslip sweep: --plot " << plot_ << ": " << why << '\n';
         return 1;
@@ -76,6 +79,7 @@ class Sweep : public Command {
  private:
   CLI::App* sub_ = nullptr;
   SceneOptions scene_;
+  PlotFlags plot_flags_;
   std::string param_ = "omega", csv_, plot_;
   double from_ = 0.0, to_ = 0.0, periods_ = 600.0;
   int points_ = 200, threads_ = 0;

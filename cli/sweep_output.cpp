@@ -87,7 +87,7 @@ void write_sweep_csv(const std::string& path, const std::vector<SweepSample>& sa
 }
 
 std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& samples, const std::string& param,
-                       const std::string& title) {
+                       const std::string& title, const std::vector<EventMark>& marks, const PlotOptions& po) {
   // One data block per structure, so that each has its colour and legend entry.
   std::map<std::string, PlotData> by;
   for (const SweepSample& s : samples) {
@@ -98,27 +98,30 @@ std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& 
   }
   std::vector<PlotData> data;
   std::ostringstream ph, xs;
+  StructureColours colours;
   int i = 0;
   for (auto& [l, d] : by) {
     d.name = "s" + std::to_string(i) + ".dat";
-    const std::string sep = i ? ", " : "";
-    ph << sep << "'" << d.name << "' u 1:2 w p pt 7 ps 0.35 t " << gnuplot_quote(l);
-    xs << sep << "'" << d.name << "' u 1:3 w p pt 7 ps 0.35 t " << gnuplot_quote(l);
+    const std::string sep = i ? ", " : "", style = " w p pt 7 ps 0.35 lc rgb '" + colours.line(l) + "' t " + gnuplot_quote(l);
+    ph << sep << "'" << d.name << "' u 1:2" << style;
+    xs << sep << "'" << d.name << "' u 1:3" << style;
     data.push_back(d);
     ++i;
   }
   if (data.empty()) return "no periodic steady state to plot";
-  double lo = samples.front().value, hi = samples.back().value;
+  const Axis x = plot_axis(samples.front().value, samples.back().value, po.xrange);
+  const int width = 1500;
+  const double left = 0.07, right = 0.84;
+  const std::string keys = line_code_keys(!marks.empty(), false);
   std::ostringstream gp;
-  gp << gnuplot_terminal(path, 1500, 1100)
-     << gnuplot_output()
-     << "set multiplot layout 2,1 title " << gnuplot_quote(title) << "\n"
-     << "set grid\nset key outside right top\n"
-     << (lo > 0 && hi / lo > 8 ? "set logscale x\n" : "") << "set xrange [" << lo << ":" << hi << "]\n"
-     << "set xlabel '" << param << "'\nset ylabel 'switching phase {/Symbol W}t mod 2{/Symbol p}'\nset yrange [0:6.2832]\n"
-     << "plot " << ph.str() << "\nset ylabel 'switching displacement x'\nset autoscale y\nplot " << xs.str()
-     << "\nunset multiplot\n";
-  return run_gnuplot(gp.str(), data, path);
+  gp << gnuplot_terminal(path, width, 1100) << gnuplot_output() << "set multiplot layout 2,1 title " << gnuplot_quote(title)
+     << " margins " << left << "," << right << ",0.07,0.86 spacing 0,0.14\n"
+     << "set grid\nset key outside right top\n" << axis_script("x", x) << event_marks_script(marks, x, width * (right - left))
+     << "set xlabel " << gnuplot_quote(param) << "\nset ylabel 'switching phase {/Symbol W}t mod 2{/Symbol p}'\nset yrange [0:6.2832]\n"
+     << "plot " << ph.str() << keys << "\nset ylabel 'switching displacement x'\n"
+     << (po.yrange ? "set yrange [" + num((*po.yrange)[0], 17) + ":" + num((*po.yrange)[1], 17) + "]\n" : "set autoscale y\n")
+     << "plot " << xs.str() << keys << "\nunset multiplot\n";
+  return run_gnuplot(gp.str(), data, path, po.keep_dir);
 }
 
 }  // namespace stickslip::cli

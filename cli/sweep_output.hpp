@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "plot.hpp"
 #include "stickslip/sweep.hpp"
 
 namespace stickslip::cli {
@@ -24,7 +25,10 @@ std::vector<SweepRun> sweep_runs(const std::vector<SweepSample>& samples);
 
 nlohmann::json sweep_json(const std::vector<SweepSample>& samples, const std::string& param);
 void write_sweep_csv(const std::string& path, const std::vector<SweepSample>& samples, const std::string& param);
+// Switching phases and displacements of every periodic steady state against the parameter
+// (Fig. 12), a colour per structure; `marks` (the atlas's events) drawn as the paper's SB/GB lines.
+// --xrange sets the parameter axis, --yrange the displacement's.
 std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& samples, const std::string& param,
-                       const std::string& title);
+                       const std::string& title, const std::vector<EventMark>& marks = {}, const PlotOptions& plot = {});
 
 }  // namespace stickslip::cli

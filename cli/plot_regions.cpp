@@ -1,0 +1,271 @@
+#include "plot_regions.hpp"
+
+#include <algorithm>
+#include <boost/geometry.hpp>
+#include <boost/geometry/algorithms/point_on_surface.hpp>
+#include <boost/geometry/geometries/box.hpp>
+#include <boost/geometry/geometries/linestring.hpp>
+#include <boost/geometry/geometries/multi_linestring.hpp>
+#include <boost/geometry/geometries/multi_polygon.hpp>
+#include <boost/geometry/geometries/point_xy.hpp>
+#include <boost/geometry/geometries/polygon.hpp>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "output.hpp"
+
+namespace stickslip::cli {
+
+namespace {
+
+namespace bg = boost::geometry;
+using Point = bg::model::d2::point_xy<double>;
+using Line = bg::model::linestring<Point>;
+using Polygon = bg::model::polygon<Point>;
+using Regions = bg::model::multi_polygon<Polygon>;
+
+// Half the width of the cut a curve makes through the window, in the map's unit square: curves
+// closer than twice this close a region (their ends meet to within it).
+constexpr double kCut = 0.0012;
+constexpr int kGridX = 240, kGridY = 170;  // samples that vote for each face's structure
+
+// The window as drawn: log axes where the window spans more than a decade.
+struct Frame {
+  Axis x, y;
+  Point unit(double a, double b) const { return Point(x.fraction(a), y.fraction(b)); }
+};
+
+std::string region_key(const std::vector<std::string>& set) {
+  std::string key;
+  for (const std::string& l : set) key += (key.empty() ? "" : " or ") + l;
+  return key;
+}
+
+// The structure's canonical text of a label "0201, N = 1" (what picks its colour).
+std::string structure_of(const std::string& label) { return label.substr(0, label.find(", N = ")); }
+
+// "P_{0201}", "P_{(20)^2} (N = 2)", "P_{21}/P_{201}" where two coexist, "NM".
+std::string label_text(const std::string& key) {
+  std::string out;
+  std::size_t at = 0;
+  for (std::size_t next = 0; next != std::string::npos; at = next + 4) {
+    next = key.find(" or ", at);
+    const std::string one = key.substr(at, next == std::string::npos ? std::string::npos : next - at);
+    const std::size_t n = one.find(", N = ");
+    std::string text = one == "NM" ? "NM" : "P_{" + structure_of(one) + "}";
+    if (n != std::string::npos && one.substr(n) != ", N = 1") text += " (N = " + one.substr(n + 6) + ")";
+    out += (out.empty() ? "" : "/") + text;
+  }
+  return out;
+}
+
+// The window cut along every event curve: the faces that remain are the regions.
+Regions faces(const RegionMap& m, const Frame& f) {
+  bg::model::multi_linestring<Line> cuts;
+  for (const EventCurve& c : m.curves) {
+    Line l;
+    for (const auto& p : c.points) l.push_back(f.unit(p[0], p[1]));
+    if (l.size() < 2) continue;
+    Line s;
+    bg::simplify(l, s, 0.2 * kCut);
+    cuts.push_back(s);
+  }
+  Regions cut;
+  bg::buffer(cuts, cut, bg::strategy::buffer::distance_symmetric<double>(kCut), bg::strategy::buffer::side_straight(),
+             bg::strategy::buffer::join_miter(), bg::strategy::buffer::end_flat(), bg::strategy::buffer::point_square());
+  Polygon box;
+  bg::convert(bg::model::box<Point>(Point(0.0, 0.0), Point(1.0, 1.0)), box);
+  Regions out;
+  bg::difference(box, cut, out);
+  return out;
+}
+
+struct Face {
+  Polygon shape;
+  std::string key;     // the structure(s) most samples inside say, "" when undecided
+  double share = 1.0;  // of the samples that say it
+  std::vector<Point> inside;  // the samples that say it
+  // Where the samples disagree (a curve that ends inside the face, so that it does not close a
+  // region): every sample with what it says, drawn as its cell instead of the polygon.
+  std::vector<std::pair<Point, std::string>> mixed;
+};
+// A face whose samples agree less than this is drawn cell by cell (Face::mixed).
+constexpr double kAgree = 0.97;
+
+// Each face's structure, by the vote of the grid samples inside it (the map's structures_at).
+std::vector<Face> label_faces(const RegionMap& m, const Frame& f, const Regions& regions) {
+  std::vector<Face> out;
+  std::vector<bg::model::box<Point>> boxes;
+  for (const Polygon& p : regions) {
+    out.push_back({p, "", 1.0, {}, {}});
+    boxes.push_back(bg::return_envelope<bg::model::box<Point>>(p));
+  }
+  std::vector<std::map<std::string, std::vector<Point>>> votes(out.size());
+  for (int j = 0; j < kGridY; ++j)
+    for (int i = 0; i < kGridX; ++i) {
+      const Point u((i + 0.5) / kGridX, (j + 0.5) / kGridY);
+      for (std::size_t k = 0; k < out.size(); ++k)
+        if (bg::covered_by(u, boxes[k]) && bg::within(u, out[k].shape)) {
+          votes[k][region_key(m.structures_at(f.x.value(u.x()), f.y.value(u.y())))].push_back(u);
+          break;
+        }
+    }
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    if (votes[k].empty()) {  // a sliver between samples: its structure at one point inside it
+      Point u;
+      bg::point_on_surface(out[k].shape, u);
+      out[k].key = region_key(m.structures_at(f.x.value(u.x()), f.y.value(u.y())));
+      continue;
+    }
+    std::size_t total = 0, best = 0;
+    for (const auto& [key, pts] : votes[k]) {
+      total += pts.size();
+      if (pts.size() > best) {
+        best = pts.size();
+        out[k].key = key;
+        out[k].inside = pts;
+      }
+    }
+    out[k].share = double(best) / total;
+    if (out[k].share < kAgree)
+      for (const auto& [key, pts] : votes[k])
+        for (const Point& u : pts) out[k].mixed.emplace_back(u, key);
+  }
+  return out;
+}
+
+// A label per face where it fits inside the face (clear of its curves) and of the labels placed
+// before it, larger faces first; at the sample farthest inside.
+std::string face_labels(const std::vector<Face>& faces, const Frame& f, double width_px, double height_px) {
+  std::vector<std::size_t> order(faces.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return bg::area(faces[a].shape) > bg::area(faces[b].shape); });
+  std::vector<LabelBox> boxes;
+  std::vector<std::string> texts;
+  for (std::size_t k : order) {
+    const Face& face = faces[k];
+    if (face.key.empty() || face.inside.empty() || !face.mixed.empty()) continue;
+    const std::string text = label_text(face.key);
+    std::size_t chars = 0;  // what shows: P and the structure, subscripted
+    for (char c : text) chars += !(c == '_' || c == '{' || c == '}');
+    const double w = (6.0 * chars + 4) / width_px, h = 15.0 / height_px;
+    bg::model::linestring<Point> ring(face.shape.outer().begin(), face.shape.outer().end());
+    std::optional<LabelBox> best;
+    double clearance = 0.0;
+    const std::size_t step = std::max<std::size_t>(1, face.inside.size() / 150);
+    for (std::size_t i = 0; i < face.inside.size(); i += step) {
+      const Point& u = face.inside[i];
+      const double d = bg::distance(u, ring);
+      if (d <= clearance) continue;
+      Polygon b;
+      bg::convert(bg::model::box<Point>(Point(u.x() - w / 2, u.y() - h / 2), Point(u.x() + w / 2, u.y() + h / 2)), b);
+      if (!bg::within(b, face.shape)) continue;
+      clearance = d;
+      best = LabelBox{u.x(), u.y(), w, h};
+    }
+    if (!best) continue;
+    boxes.push_back(*best);
+    texts.push_back(text);
+  }
+  const std::vector<bool> keep = place_labels(boxes);
+  std::ostringstream os;
+  os.precision(12);
+  for (std::size_t i = 0; i < boxes.size(); ++i)
+    if (keep[i])
+      os << "set label " << gnuplot_quote(texts[i]) << " at " << f.x.value(boxes[i].x) << "," << f.y.value(boxes[i].y)
+         << " center font ',9' front\n";
+  return os.str();
+}
+
+}  // namespace
+
+std::string plot_region_map(const std::string& path, const RegionMap& m, const std::string& xn, const std::string& yn,
+                            const PlotOptions& po) {
+  const Window& w = m.window;
+  const Frame f{Axis{w.x0, w.x1, w.log_x() && w.x1 / w.x0 > 10}, Axis{w.y0, w.y1, w.log_y() && w.y1 / w.y0 > 10}};
+  const std::vector<Face> regions = label_faces(m, f, faces(m, f));
+  std::vector<PlotData> data;
+  StructureColours colours;  // the same colour for a structure in every map (plot.hpp)
+  std::map<std::string, unsigned> fill;
+  std::ostringstream fills, keys, lines;
+  // Larger faces first: a face inside another (an island) is drawn over the one around it.
+  std::vector<std::size_t> order(regions.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return bg::area(regions[a].shape) > bg::area(regions[b].shape); });
+  PlotData polys{"regions.dat", {}};
+  bool undecided = false;
+  auto colour_of = [&](const std::string& key) {
+    auto it = fill.find(key);
+    if (it == fill.end()) {
+      it = fill.emplace(key, key == "NM" ? 0xe4e4e4u : colours.fill(structure_of(key))).first;
+      char rgb[8];
+      std::snprintf(rgb, sizeof rgb, "#%06x", it->second);
+      keys << ", 1/0 w boxes fs solid 1.0 lc rgb '" << rgb << "' t " << gnuplot_quote(label_text(key));
+    }
+    return it->second;
+  };
+  PlotData cells{"cells.dat", {}};
+  for (std::size_t k : order) {
+    const Face& face = regions[k];
+    for (const auto& [u, key] : face.mixed) {
+      if (key.empty()) continue;
+      const double dx = 0.65 / kGridX, dy = 0.65 / kGridY;  // overlapping a little: no seams
+      cells.rows.push_back({f.x.value(u.x()), f.y.value(u.y()), f.x.value(u.x() - dx), f.x.value(u.x() + dx), f.y.value(u.y() - dy),
+                            f.y.value(u.y() + dy), double(colour_of(key))});
+    }
+    if (!face.mixed.empty()) continue;
+    if (face.key.empty()) {  // the curves do not decide it: left white, and said so in the legend
+      undecided = true;
+      continue;
+    }
+    const unsigned rgb = colour_of(face.key);
+    // The face grown by the cut's width, so that neighbours meet under the curve drawn between them.
+    Regions grown;
+    bg::buffer(face.shape, grown, bg::strategy::buffer::distance_symmetric<double>(kCut), bg::strategy::buffer::side_straight(),
+               bg::strategy::buffer::join_miter(), bg::strategy::buffer::end_flat(), bg::strategy::buffer::point_square());
+    for (const Polygon& g : grown) {
+      for (const Point& u : g.outer()) polys.rows.push_back({f.x.value(std::clamp(u.x(), 0.0, 1.0)), f.y.value(std::clamp(u.y(), 0.0, 1.0)), double(rgb)});
+      polys.rows.push_back({});
+    }
+  }
+  if (polys.rows.empty()) polys.rows.push_back({NAN, NAN, NAN});
+  if (cells.rows.empty()) cells.rows.push_back({NAN, NAN, NAN, NAN, NAN, NAN, 0.0});
+  data.push_back(polys);
+  data.push_back(cells);
+  int i = 0;
+  for (const EventCurve& c : m.curves) {
+    PlotData d{"c" + std::to_string(i) + ".dat", {}};
+    for (const auto& p : c.points) d.rows.push_back({p[0], p[1]});
+    data.push_back(d);
+    const bool graze = c.kind == EventKind::grazing;
+    lines << ", '" << d.name << "' w l lw 1.6 " << (graze ? "dt 4 lc rgb '#c0392b'" : "dt 2 lc rgb '#1f4e9c'") << " t ''";
+    ++i;
+  }
+  PlotData cd{"codim2.dat", {}};
+  for (const EventCurve& c : m.curves)
+    for (const Codim2Point& p : c.codim2) cd.rows.push_back({p.x, p.y});
+  if (cd.rows.empty()) cd.rows.push_back({NAN, NAN});
+  data.push_back(cd);
+  const int width = 1400, height = 1000;
+  const double left = 0.07, right = 0.80, bottom = 0.08, top = 0.88;
+  std::ostringstream gp;
+  gp << gnuplot_terminal(path, width, height) << gnuplot_output()
+     << "set title " << gnuplot_quote("regions of periodic motions in (" + xn + ", " + yn + "): event curves by continuation\n" +
+                                      scene_title(m.params, {w.x, w.y})) << "\n"
+     << "set lmargin at screen " << left << "\nset rmargin at screen " << right << "\nset bmargin at screen " << bottom
+     << "\nset tmargin at screen " << top << "\n"
+     << axis_script("x", f.x) << axis_script("y", f.y) << "set xlabel " << gnuplot_quote(xn) << "\nset ylabel " << gnuplot_quote(yn)
+     << "\nset grid front lc rgb 'gray70'\nset key outside right top\nset style fill solid 1.0 noborder\n"
+     << face_labels(regions, f, width * (right - left), height * (top - bottom));
+  if (undecided) keys << ", 1/0 w boxes fs empty border lc rgb 'gray60' t 'undecided (white)'";
+  gp << "plot 'regions.dat' u 1:2:3 w filledcurves closed lc rgb variable t '', "
+     << "'cells.dat' u 1:2:3:4:5:6:7 w boxxyerror fs solid 1.0 noborder lc rgb variable t ''" << lines.str()
+     << ", 'codim2.dat' w p pt 6 ps 1.2 lw 1.5 lc rgb 'black' t 'codimension-two points'"
+     << ", 1/0 w l lw 1.6 dt 2 lc rgb '#1f4e9c' t 'SB (sliding)', 1/0 w l lw 1.6 dt 4 lc rgb '#c0392b' t 'GB (grazing)'" << keys.str()
+     << "\n";
+  return run_gnuplot(gp.str(), data, path, po.keep_dir);
+}
+
+}  // namespace stickslip::cli
