@@ -169,11 +169,16 @@ std::string axis_script(const char* axis, const Axis& a) {
 std::string scene_title(const Parameters& p, const std::vector<Param>& varied) {
   std::istringstream in(p.str());
   std::string out, word;
+  int depth = 0;  // inside "(flows: ...)" words are joined by one space, parameters by two
   while (in >> word) {
     const std::optional<Param> q = param_from_name(word.substr(0, word.find('=')));
     bool skip = false;
     for (Param v : varied) skip = skip || (q && (*q == v || overlaps(*q, v)));
-    if (!skip) out += (out.empty() ? "" : "  ") + word;
+    skip = skip || (q == Param::omega && p.A0 == 0.0);  // unforced: Ω means nothing
+    const std::size_t line = out.size() - (out.rfind('\n') == std::string::npos ? 0 : out.rfind('\n') + 1);
+    const std::string sep = out.empty() ? "" : line + word.size() > 100 && depth == 0 ? "\n" : depth > 0 ? " " : "  ";
+    if (!skip) out += sep + word;
+    depth += static_cast<int>(std::count(word.begin(), word.end(), '(')) - static_cast<int>(std::count(word.begin(), word.end(), ')'));
   }
   // Enhanced text: an underscore or caret would start a sub- or superscript.
   std::string safe;

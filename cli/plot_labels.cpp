@@ -34,13 +34,10 @@ std::vector<double> spread_labels(const std::vector<double>& at, double gap, dou
   }
   std::vector<double> q;
   for (const Pool& p : pools) q.insert(q.end(), p.count, p.mean());
-  // Within [lo, hi] where the labels fit: shift the whole row in (the gaps are kept).
-  if (n) {
-    const double first = q.front(), last = q.back() + (n - 1) * gap;
-    double shift = 0.0;
-    if (last - first <= hi - lo) shift = first < lo ? lo - first : last > hi ? hi - last : 0.0;
-    for (double& v : q) v += shift;
-  }
+  // Within [lo, hi] where the labels fit: p_i in [lo, hi] is q_i in [lo, hi - (n-1) gap], and
+  // the isotonic fit under such bounds is the unbounded one clamped to them.
+  if (n && lo + (n - 1) * gap <= hi)
+    for (double& v : q) v = std::clamp(v, lo, hi - (n - 1) * gap);
   std::vector<double> out(n);
   for (std::size_t i = 0; i < n; ++i) out[order[i]] = q[i] + i * gap;
   return out;

@@ -165,7 +165,7 @@ class Simulate : public Command {
     for (const SwitchingPoint& q : r.points)
       if (q.phase / p.omega >= t_from && q.phase / p.omega <= t_to) sw.rows.push_back({q.phase / p.omega, q.x, p.V, q.F1, q.F2, double(q.map)});
     if (traj.rows.empty())
-      return "no sample in the time window [" + num(t_from) + ", " + num(t_to) + "] (the run covers t in [0, " + num(t_end) + "])";
+      throw InputError("simulate: --xrange " + num(t_from) + "," + num(t_to) + ": no sample in it; the run covers t in [0, " + num(t_end) + "]");
     if (sw.rows.empty()) sw.rows.push_back({NAN, NAN, NAN, NAN, NAN, NAN});
     const std::string xrange = "set xrange [" + num(t_from, 17) + ":" + num(t_to, 17) + "]\n";
     const std::string yrange = po.yrange ? "set yrange [" + num((*po.yrange)[0], 17) + ":" + num((*po.yrange)[1], 17) + "]\n" : "";

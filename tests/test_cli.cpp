@@ -568,3 +568,139 @@ BOOST_AUTO_TEST_CASE(plots_are_the_format_their_name_says_and_structures_keep_th
   BOOST_TEST((a != c));
   std::filesystem::remove_all(dir);
 }
+
+namespace {
+// A fresh directory for a plot's kept script and data.
+std::filesystem::path plot_dir(const std::string& what) {
+  const auto d = std::filesystem::temp_directory_path() / ("stickslip-plot-" + what + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(d);
+  return d;
+}
+
+// The [a:b] of the script's first "set <axis>range" line.
+std::pair<double, double> range_of(const std::string& script, const std::string& axis) {
+  std::smatch m;
+  const std::regex r("set " + axis + "range \\[([^:]+):([^\\]]+)\\]");
+  BOOST_REQUIRE(std::regex_search(script, m, r));
+  return {std::stod(m[1]), std::stod(m[2])};
+}
+
+// The colour (lc rgb) of the first clause titled with a structure.
+std::string colour_of(const std::string& script, const std::string& structure) {
+  std::smatch m;
+  const std::regex r("lc rgb '(#[0-9a-f]{6})' t \"" + structure + "\"");
+  return std::regex_search(script, m, r) ? m[1].str() : "";
+}
+}  // namespace
+
+// The paper's line code in the script gnuplot runs: on the Duffing scene's P21 branch (unstable
+// between its two folds, a grazing at its lower end, a stick onset at its upper) stable stretches
+// are solid, unstable ones dashed, the GB line dash-dot and the SB line dashed, both inside the
+// frame, and hollow circles where the branch ends.
+BOOST_AUTO_TEST_CASE(plot_scripts_carry_the_papers_line_code) {
+  const auto dir = plot_dir("code");
+  const auto png = dir / "duffing.png";
+  const Run r = run_cli("continue --scene " + std::string(STICKSLIP_EXAMPLES_DIR) + "/models/duffing.toml --structure 21 --from 8 --plot " +
+                        png.string() + " --keep-plot-data " + dir.string());
+  BOOST_TEST_REQUIRE(r.status == 0, r.err);
+  const std::string gp = slurp(dir / "plot.gp");
+  BOOST_TEST(std::regex_search(gp, std::regex("'b0_0xs\\.dat' u 1:2 w l lw [0-9.]+ dt 1 ")));
+  BOOST_TEST(std::regex_search(gp, std::regex("'b0_0xu\\.dat' u 1:2 w l lw [0-9.]+ dt 2 ")));
+  BOOST_TEST(!slurp(dir / "b0_0xu.dat").empty());
+  BOOST_TEST(std::regex_search(gp, std::regex("set arrow from 4\\.5032[0-9]*, graph 0 to 4\\.5032[0-9]*, graph 1 nohead back [^\\n]* dt 4\\n")));
+  BOOST_TEST(std::regex_search(gp, std::regex("set arrow from 53\\.380[0-9]*, graph 0 to 53\\.380[0-9]*, graph 1 nohead back [^\\n]* dt 2\\n")));
+  const auto [lo, hi] = range_of(gp, "x");
+  BOOST_TEST((lo < 4.5032 && hi > 53.3805));  // the events inside the frame, not on it
+  BOOST_TEST(gp.find("'ends.dat' u 1:2 w p pt 6") != std::string::npos);
+  const std::string ends = slurp(dir / "ends.dat");
+  BOOST_TEST(std::count(ends.begin(), ends.end(), '\n') == 4);  // 2 ends x 2 points
+  BOOST_TEST(gp.find("cubic1=50") != std::string::npos);  // the scene in the title
+  BOOST_TEST(gp.find("set xtics (\"5\" 5, \"10\" 10, \"20\" 20, \"50\" 50)") != std::string::npos);
+  BOOST_TEST(slurp(png).substr(0, 4) == "\x89PNG");
+  // The kept script redraws the figure in its directory.
+  std::filesystem::remove(png);
+  BOOST_TEST(std::system(("cd '" + dir.string() + "' && gnuplot plot.gp").c_str()) == 0);
+  BOOST_TEST(slurp(png).substr(0, 4) == "\x89PNG");
+  std::filesystem::remove_all(dir);
+}
+
+// --xrange and --yrange are what the figure shows, on every command that plots; a structure has
+// the same colour in a sweep and in a continuation.
+BOOST_AUTO_TEST_CASE(plot_ranges_are_honoured_and_colours_agree_across_commands) {
+  const auto c = plot_dir("c"), s = plot_dir("s"), m = plot_dir("m");
+  BOOST_TEST_REQUIRE(run_cli("continue --structure 21 --from 8 --direction up --to 20 --xrange 6,30 --yrange -5,5 --plot " + (c / "c.png").string() +
+                             " --keep-plot-data " + c.string()).status == 0);
+  BOOST_TEST_REQUIRE(run_cli("sweep --from 6 --to 20 --points 12 --xrange 5,25 --yrange -4,4 --plot " + (s / "s.png").string() +
+                             " --keep-plot-data " + s.string()).status == 0);
+  BOOST_TEST_REQUIRE(run_cli("simulate --omega 1.35 --periods 40 --xrange 100,120 --yrange -3,3 --plot " + (m / "m.png").string() +
+                             " --keep-plot-data " + m.string()).status == 0);
+  for (const auto& [dir, x, y] : {std::tuple{c, std::pair{6.0, 30.0}, std::pair{-5.0, 5.0}}, std::tuple{s, std::pair{5.0, 25.0}, std::pair{-4.0, 4.0}},
+                                  std::tuple{m, std::pair{100.0, 120.0}, std::pair{-3.0, 3.0}}}) {
+    const std::string gp = slurp(dir / "plot.gp");
+    BOOST_TEST((range_of(gp, "x") == x), dir);
+    BOOST_TEST(gp.find("set yrange [" + std::to_string(int(y.first)) + ":" + std::to_string(int(y.second)) + "]") != std::string::npos, dir);
+  }
+  const std::string a = colour_of(slurp(c / "plot.gp"), "21"), b = colour_of(slurp(s / "plot.gp"), "21");
+  BOOST_TEST(!a.empty());
+  BOOST_TEST(a == b);
+  // Simulate's time window: only samples inside it are drawn.
+  std::ifstream traj(m / "trajectory.dat");
+  double t = 0, lo = 1e9, hi = -1e9;
+  std::string line;
+  while (std::getline(traj, line))
+    if (std::istringstream(line) >> t) lo = std::min(lo, t), hi = std::max(hi, t);
+  BOOST_TEST((lo >= 100.0 && hi <= 120.0 && hi - lo > 15.0));
+  for (const auto& d : {c, s, m}) std::filesystem::remove_all(d);
+}
+
+// A bad range is one line naming the value and what is allowed, exit 2, before anything is computed.
+BOOST_AUTO_TEST_CASE(bad_plot_ranges_are_refused) {
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"continue --structure 21 --from 8 --xrange 8,5 --plot /tmp/x.png", "--xrange 8,5: the first value must be below the second"},
+      {"sweep --from 1 --to 2 --yrange 1,1 --plot /tmp/x.png", "--yrange 1,1: the first value must be below the second"},
+      {"atlas --from 1 --to 2 --xrange 3,-1 --plot /tmp/xd", "--xrange 3,-1: the first value must be below the second"},
+      {"simulate --periods 20 --xrange 1e6,2e6 --plot /tmp/x.png", "--xrange 1000000,2000000: no sample in it"},
+      {"continue --structure 21 --from 8 --xrange 1 --plot /tmp/x.png", "--xrange"},
+      {"continue --structure 21 --from 8 --yrange 1,nan --plot /tmp/x.png", "--yrange"}};
+  for (const auto& [args, says] : cases) {
+    const Run r = run_cli(args);
+    BOOST_TEST(r.status == 2, args);
+    BOOST_TEST(r.err.find(says) != std::string::npos, args << ": " << r.err);
+    BOOST_TEST(std::count(r.err.begin(), r.err.end(), '\n') == 1, args << ": " << r.err);
+  }
+}
+
+// continue --plot on an unforced scene draws what the self-excited diagram does (amplitude and
+// period against the parameter), not the forced orbits' switching phases.
+BOOST_AUTO_TEST_CASE(unforced_continue_plots_amplitude_and_period) {
+  const auto dir = plot_dir("u");
+  const Run r = run_cli("continue --scene " + std::string(STICKSLIP_EXAMPLES_DIR) + "/self-excited/exponential-belt.toml --structure 20 --param V --from 1 --plot " +
+                        (dir / "u.png").string() + " --keep-plot-data " + dir.string());
+  BOOST_TEST_REQUIRE(r.status == 0, r.err);
+  const std::string gp = slurp(dir / "plot.gp");
+  BOOST_TEST(gp.find("displacement amplitude") != std::string::npos);
+  BOOST_TEST(gp.find("period T") != std::string::npos);
+  BOOST_TEST(gp.find("switching phase") == std::string::npos);
+  BOOST_TEST(gp.find("omega=") == std::string::npos);  // Ω means nothing unforced
+  std::filesystem::remove_all(dir);
+}
+
+// The region map is filled by polygons cut along the curves, not a raster: Fig. 16(b)'s faces all
+// close (no face drawn sample by sample), and its labels do not overlap (each fits in its face).
+BOOST_AUTO_TEST_CASE(region_maps_are_polygons_bounded_by_the_curves) {
+  const auto dir = plot_dir("r");
+  const Run r = run_cli("regions --y b --xrange 0.5,3 --yrange 10,50 --plot " + (dir / "r.png").string() + " --keep-plot-data " + dir.string());
+  BOOST_TEST_REQUIRE(r.status == 0, r.err);
+  const std::string gp = slurp(dir / "plot.gp"), polys = slurp(dir / "regions.dat");
+  BOOST_TEST(gp.find("'regions.dat' u 1:2:3 w filledcurves closed lc rgb variable") != std::string::npos);
+  std::size_t blocks = 0;
+  for (std::size_t at = polys.find("\n\n"); at != std::string::npos; at = polys.find("\n\n", at + 2)) ++blocks;
+  BOOST_TEST(blocks > 15u);
+  const std::string cells = slurp(dir / "cells.dat");
+  BOOST_TEST(std::count(cells.begin(), cells.end(), '\n') == 1);  // only the placeholder row
+  BOOST_TEST(gp.find("set label \"P_{201}\"") != std::string::npos);
+  BOOST_TEST(gp.find(", N = 1") == std::string::npos);
+  BOOST_TEST(gp.find(" dt 2 lc rgb '#1f4e9c'") != std::string::npos);  // SB dashed
+  BOOST_TEST(gp.find(" dt 4 lc rgb '#c0392b'") != std::string::npos);  // GB dash-dot
+  std::filesystem::remove_all(dir);
+}
