@@ -167,7 +167,7 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
   auto plot = [&](const Panel& p, const std::string& extra) {
     return !p.titled.empty() ? "plot " + p.clauses.str() + extra + "\n" : "plot 1/0 t ''" + extra + "\n";
   };
-  const std::string yrange = po.yrange ? "set yrange [" + num((*po.yrange)[0], 17) + ":" + num((*po.yrange)[1], 17) + "]\n" : "set autoscale y\n";
+  const std::string yrange = range_script("y", po.yrange, "set autoscale y\n");
   if (panels != Panels::eigenvalues)
     gp << key() << "set ylabel 'switching phase {/Symbol W}t mod 2{/Symbol p}'\nset yrange [0:6.2832]\n" << plot(phase, circles + keys)
        << key() << "set ylabel 'switching displacement x'\n" << yrange

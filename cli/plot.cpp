@@ -158,6 +158,11 @@ Axis plot_axis(double lo, double hi, const std::optional<std::array<double, 2>>&
   return Axis{lo - d, hi + d, false};
 }
 
+std::string range_script(const char* axis, const std::optional<std::array<double, 2>>& range, const std::string& otherwise) {
+  if (!range) return otherwise;
+  return "set " + std::string(axis) + "range [" + num((*range)[0], 17) + ":" + num((*range)[1], 17) + "]\n";
+}
+
 std::string axis_script(const char* axis, const Axis& a) {
   std::ostringstream os;
   os.precision(12);
@@ -203,7 +208,7 @@ std::string event_marks_script(const std::vector<EventMark>& marks, const Axis& 
     os << "set arrow from " << m.value << ", graph 0 to " << m.value << ", graph 1 nohead back lw 1.2 lc rgb 'gray20' dt "
        << (m.grazing ? 4 : 2) << "\n"
        << "set arrow from " << m.value << ", graph 1 to graph " << pos[i] << ", graph 1.035 nohead lw 0.5 lc rgb 'gray35'\n"
-       << "set label " << gnuplot_quote(num(m.value, 5)) << " at graph " << pos[i] << ", graph 1.04 left rotate by 90 offset 0.35,0 font ',8' tc rgb 'gray15'\n";
+       << "set label " << gnuplot_quote(num(m.value, 5)) << " at graph " << pos[i] << ", graph 1.04 left rotate by 90 offset 0.35,0 font ',9' tc rgb 'black'\n";
   }
   return os.str();
 }

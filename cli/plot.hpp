@@ -46,6 +46,9 @@ class PlotFlags {
 Axis plot_axis(double lo, double hi, const std::optional<std::array<double, 2>>& user, double margin = 0.02,
                double log_ratio = 8.0);
 
+// "set <axis>range [A:B]" for a user's range, else `otherwise` (e.g. "set autoscale y\n").
+std::string range_script(const char* axis, const std::optional<std::array<double, 2>>& range, const std::string& otherwise);
+
 // gnuplot's set xrange/yrange (and log ticks) for an axis.
 std::string axis_script(const char* axis, const Axis& a);
 

@@ -97,7 +97,7 @@ std::string draw(const std::string& path, const std::vector<Curve>& cs, const st
   std::ostringstream script;
   script << gnuplot_terminal(path, 900, 900) << gnuplot_output() << "set multiplot layout 2,1 title " << gnuplot_quote(title) << "\n"
          << axis_script("x", x) << "set grid\nset xlabel " << gnuplot_quote(param) << "\nset ylabel 'displacement amplitude'\nset key top left\n"
-         << (po.yrange ? "set yrange [" + num((*po.yrange)[0], 17) + ":" + num((*po.yrange)[1], 17) + "]\n" : "")
+         << range_script("y", po.yrange, "")
          << amp.str() << keys << "\nset autoscale y\nset ylabel 'period T'\n"
          << (per.tellp() ? per.str() : std::string("plot 1/0 notitle")) << "\nunset multiplot\n";
   return run_gnuplot(script.str(), data, path, po.keep_dir);

@@ -168,7 +168,7 @@ class Simulate : public Command {
       throw InputError("simulate: --xrange " + num(t_from) + "," + num(t_to) + ": no sample in it; the run covers t in [0, " + num(t_end) + "]");
     if (sw.rows.empty()) sw.rows.push_back({NAN, NAN, NAN, NAN, NAN, NAN});
     const std::string xrange = "set xrange [" + num(t_from, 17) + ":" + num(t_to, 17) + "]\n";
-    const std::string yrange = po.yrange ? "set yrange [" + num((*po.yrange)[0], 17) + ":" + num((*po.yrange)[1], 17) + "]\n" : "";
+    const std::string yrange = range_script("y", po.yrange, "");
     const std::string title = r.steady.kind == SteadyKind::periodic
                                   ? "P_{" + Structure::from_maps(r.steady.maps, r.steady.periods).str() + "}"
                                   : "not periodic";
@@ -187,7 +187,7 @@ class Simulate : public Command {
        << "plot 'trajectory.dat' u 1:4 w l lw 1.5 lc rgb '#c0392b' t 'F_1', 'trajectory.dat' u 1:5 w l lw 1.5 lc rgb "
           "'#27ae60' t 'F_2', 0 w l dt 2 lc rgb 'gray40' t '', 'switching.dat' u 1:4 w p pt 7 ps 1 lc rgb 'black' t '', "
           "'switching.dat' u 1:5 w p pt 6 ps 1 lc rgb 'black' t ''\n"
-       << "set autoscale y\n" << (po.yrange ? "set xrange [" + num((*po.yrange)[0], 17) + ":" + num((*po.yrange)[1], 17) + "]\n" : "set autoscale x\n")
+       << "set autoscale y\n" << range_script("x", po.yrange, "set autoscale x\n")
        << "set xlabel 'x'\nset ylabel 'y'\n"
        << "plot 'trajectory.dat' u 2:3 w l lw 1.5 lc rgb '#1f4e9c' t 'phase trajectory', " << p.V
        << " w l dt 2 lc rgb 'gray40' t 'y = V', 'switching.dat' u 2:3 w p pt 7 ps 1.4 lc rgb 'black' t 'switching points'\n"

@@ -119,7 +119,7 @@ std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& 
      << "set grid\nset key outside right top\n" << axis_script("x", x) << event_marks_script(marks, x, width * (right - left))
      << "set xlabel " << gnuplot_quote(param) << "\nset ylabel 'switching phase {/Symbol W}t mod 2{/Symbol p}'\nset yrange [0:6.2832]\n"
      << "plot " << ph.str() << keys << "\nset ylabel 'switching displacement x'\n"
-     << (po.yrange ? "set yrange [" + num((*po.yrange)[0], 17) + ":" + num((*po.yrange)[1], 17) + "]\n" : "set autoscale y\n")
+     << range_script("y", po.yrange, "set autoscale y\n")
      << "plot " << xs.str() << keys << "\nunset multiplot\n";
   return run_gnuplot(gp.str(), data, path, po.keep_dir);
 }
