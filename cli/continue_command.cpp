@@ -13,6 +13,7 @@
 #include "output_file.hpp"
 #include "progress.hpp"
 #include "scene.hpp"
+#include "self_excited_output.hpp"
 #include "stickslip/continuation.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/run.hpp"
@@ -41,11 +42,13 @@ class Continue : public Command {
     add_numbers(*sub_, "--guess", guess_, 2, "first switching point X,PHASE at the start");
     sub_->add_option("--restart", restart_, "FILE:LABEL: start at a labelled point (EP1, LP1, ...) of a branch written by continue --json or atlas --json");
     sub_->add_option("--csv", csv_, "write the branch: value, stability, eigenvalues, switching points");
-    sub_->add_option("--plot", plot_, "draw Fig. 13 (switching phases, displacements) and Fig. 14 (eigenvalues) panels");
+    sub_->add_option("--plot", plot_, "draw Fig. 13 (switching phases, displacements) and Fig. 14 (eigenvalues) panels; unforced: amplitude and period");
+    plot_flags_.add_to(*sub_, "the parameter", "the switching displacement; unforced: the amplitude");
   }
 
   int run() override {
     if (!sub_->parsed()) return -1;
+    plot_options_ = plot_flags_.resolve("continue");
     if (!restart_.empty()) return restart();
     Scene scene = resolve();
     const ContinuationOptions file_options = continuation_options(scene);
@@ -147,7 +150,11 @@ class Continue : public Command {
     }
     if (!csv_.empty()) write_branch_csv(csv_, b, provenance(r.params, run_options(r.options, r.seed)));
     if (!plot_.empty()) {
-      const std::string why = plot_branches(plot_, {b}, std::string(param_name(b.param)), "P_{" + r.structure.str() + "}");
+      const std::string pn(param_name(b.param));
+      const std::string title = "P_{" + r.structure.str() + "}: its branch in " + pn + " from " + num(r.params.get(b.param)) + "\n" +
+                                scene_title(r.params, {b.param});
+      const std::string why = r.params.A0 == 0.0 ? plot_unforced_branch(plot_, b, title, plot_options_)
+                                                 : plot_branches(plot_, {b}, pn, title, Panels::all, plot_options_);
       if (!why.empty()) {
         std::cerr << "stickslip continue: --plot " << plot_ << ": " << why << '\n';
         return 1;
@@ -160,6 +167,8 @@ class Continue : public Command {
 
   CLI::App* sub_ = nullptr;
   SceneOptions scene_;
+  PlotFlags plot_flags_;
+  PlotOptions plot_options_;
   std::string structure_, param_, direction_, solver_, csv_, plot_, restart_;
   double from_ = 0.0, to_ = 0.0, tol_ = 0.0;
   int periods_ = 1;
