@@ -46,11 +46,16 @@ nlohmann::json regions_json(const RegionMap& m, const std::string& xn, const std
       j["codim2"].push_back({{"at", {p.x, p.y}},
                              {"events", {std::string(event_kind_name(p.first)), std::string(event_kind_name(p.second))}},
                              {"detail", p.detail}});
+  j["island_lines"] = m.island_lines;
+  j["unresolved"] = nlohmann::json::array();
+  for (const UnresolvedCell& u : m.unresolved)
+    j["unresolved"].push_back({{"x", {u.x0, u.x1}}, {"y", {u.y0, u.y1}}, {"reason", u.reason}});
   if (m.check) {
     nlohmann::json d = nlohmann::json::array();
     for (const auto& x : m.check->disagreements)
       d.push_back({{"at", {x.x, x.y}}, {"predicted", x.predicted}, {"simulated", x.simulated}, {"explanation", x.explanation}});
-    j["check"] = {{"points", m.check->points}, {"agree", m.check->agree}, {"rate", m.check->rate()}, {"disagreements", d}};
+    j["check"] = {{"points", m.check->points}, {"agree", m.check->agree}, {"rate", m.check->rate()},
+                  {"islands_seeded", m.check->islands}, {"disagreements", d}};
   }
   j["time_ms"] = m.time_ms;
   return j;
@@ -225,6 +230,11 @@ class Regions : public Command {
                 << (c.beyond ? c.beyond->str() : "NM") << ": " << c.points.size() << " points from (" << num(c.points.front()[0], 6)
                 << ", " << num(c.points.front()[1], 6) << ") to (" << num(c.points.back()[0], 6) << ", "
                 << num(c.points.back()[1], 6) << ")\n";
+    if (m.island_lines > 0)
+      std::cout << m.island_lines << " atlas lines through NM cells where the simulator found a periodic motion (islands)\n";
+    for (const UnresolvedCell& u : m.unresolved)
+      std::cout << "  unresolved: [" << num(u.x0, 6) << ", " << num(u.x1, 6) << "] x [" << num(u.y0, 6) << ", " << num(u.y1, 6)
+                << "]: " << u.reason << '\n';
     if (m.check) {
       std::cout << "check: " << m.check->agree << " of " << m.check->points << " random points agree ("
                 << fixed(100.0 * m.check->rate(), 1) << "%)\n";

@@ -370,6 +370,7 @@ class CurveFollower {
  private:
   Control on_step(const ArcStep& st);
   void end_at_codim2(const ArcStep& st, const std::vector<std::size_t>& hits);
+  void fill_chord(const Eigen::VectorXd& zb, double h, const Eigen::VectorXd* tb);
   void add(const Eigen::VectorXd& z) {
     points[dir_].push_back({sys_.lambda_x(z), sys_.lambda_y(z)});
     orbits[dir_].push_back(sys_.unknowns(z));
@@ -428,6 +429,7 @@ Control CurveFollower::on_step(const ArcStep& st) {
     end_at_codim2(st, hits);
     return Control::stop;
   }
+  fill_chord(st.zeta, st.h, &st.tangent);
   add(st.zeta);
   if (!w_.contains(sys_.lambda_x(st.zeta), sys_.lambda_y(st.zeta))) {
     end(CurveEndCause::window, "the curve leaves the window");
@@ -445,6 +447,39 @@ Control CurveFollower::on_step(const ArcStep& st) {
     }
   }
   return Control::go;
+}
+
+// Points between the last one (zc_, t_) and zb (at arclength h along the predictor) where the
+// chord between them would stray from the curve by more than the chord tolerance in the scaled
+// parameters. The chord's sagitta is estimated from the turn of the tangents' projections on the
+// parameter plane (a circle's L·θ/8; the step control bounds the turn of the whole tangent, not
+// of its projection), or measured at the midpoint where zb's tangent is not known. k pieces
+// divide it by k², each point corrected from the chord on the hyperplane normal to it.
+void CurveFollower::fill_chord(const Eigen::VectorXd& zb, double h, const Eigen::VectorXd* tb) {
+  const Eigen::Index n = zb.size();
+  auto plane = [n](const Eigen::VectorXd& v) { return Eigen::Vector2d(v[n - 2], v[n - 1]); };
+  const Eigen::Vector2d a = plane(zc_), b = plane(zb);
+  const double len = (b - a).norm();
+  if (!(len > 0.0) || h <= 0.0) return;
+  double sagitta = 0.0;
+  if (tb) {
+    const Eigen::Vector2d ta = plane(t_), tn = plane(*tb);
+    if (ta.norm() == 0.0 || tn.norm() == 0.0) return;
+    sagitta = len * std::acos(std::clamp(ta.dot(tn) / (ta.norm() * tn.norm()), -1.0, 1.0)) / 8.0;
+  } else {
+    Eigen::VectorXd zm;
+    if (!tr_.point_at(zc_, t_, 0.5 * h, o_.tolerance, zm)) return;
+    const Eigen::Vector2d m = plane(zm), u = (b - a) / len;
+    sagitta = std::abs(u[0] * (m - a)[1] - u[1] * (m - a)[0]);
+  }
+  if (sagitta <= o_.chord_tolerance) return;
+  const int k = static_cast<int>(std::min(64.0, std::ceil(std::sqrt(sagitta / o_.chord_tolerance))));
+  const Eigen::VectorXd chord = zb - zc_, normal = chord.normalized();
+  for (int j = 1; j < k; ++j) {
+    const Eigen::VectorXd pred = zc_ + (static_cast<double>(j) / k) * chord;
+    Eigen::VectorXd z = pred;
+    if (tr_.correct(z, pred, normal, o_.tolerance)) add(z);
+  }
 }
 
 // A codimension-two point: another event function vanishes here too. Of the functions that fired
@@ -470,6 +505,7 @@ void CurveFollower::end_at_codim2(const ArcStep& st, const std::vector<std::size
   const std::size_t hit = watch_.met(fired);
   const Eigen::VectorXd& zr = b.zr;
   const double x = sys_.lambda_x(zr), y = sys_.lambda_y(zr);
+  fill_chord(zr, b.sr, nullptr);
   add(zr);
   if (watch_.contact(hit)) {  // the contact reached an end of its segment
     add(zr);
@@ -534,6 +570,7 @@ bool EventCurveOptions::is_valid(std::string* why) const {
     os << "the tolerance " << tolerance << " is below " << kEventToleranceFloor << ", the floor double precision can deliver";
     return fail(os.str());
   }
+  if (!(chord_tolerance > 0.0 && chord_tolerance < 0.1)) return fail("the chord tolerance must be in (0, 0.1)");
   if (max_points < 1) return fail("the point limit must be positive");
   if (max_corrector_iterations < 2 || max_corrector_iterations > 100) return fail("corrector iterations must be in [2, 100]");
   if (target_iterations < 1 || target_iterations >= max_corrector_iterations) return fail("target iterations must be in [1, max corrector iterations)");

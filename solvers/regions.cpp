@@ -74,16 +74,49 @@ bool RegionsOptions::is_valid(std::string* why) const {
 
 namespace {
 
-// Where the curves cross the vertical line at cx (scaled coordinates), as (height, curve).
-std::vector<std::pair<double, const EventCurve*>> column_crossings(const std::vector<EventCurve>& curves, double cx,
-                                                                  bool lx, bool ly) {
+// Within this distance of a chord (scaled coordinates) a point is placed against the converged
+// curve rather than its chord: chords are within the curves' chord tolerance (2.5e-5) of them.
+constexpr double kRefineNear = 1e-3;
+
+// The height at which curve c crosses the column x (scaled cx) on its chord i, seen from (x, y):
+// the chord's own, unless the point is near the chord; then the converged curve's, refined from
+// the chord's nearer end at fixed x (or, for a steep chord, at fixed y, moved to cx along the
+// chord's slope, which keeps the side). Nullopt when that refinement does not converge.
+std::optional<double> crossing_height(const EventCurve& c, std::size_t i, double x, double y, bool lx, bool ly) {
+  const double cx = coord(x, lx), cy = coord(y, ly);
+  const double ax = coord(c.points[i][0], lx), bx = coord(c.points[i + 1][0], lx);
+  const double ay = coord(c.points[i][1], ly), by = coord(c.points[i + 1][1], ly);
+  const double dx = bx - ax, dy = by - ay;
+  const double chord = ay + dy * (cx - ax) / dx;
+  if (std::abs(cy - chord) * std::abs(dx) / std::hypot(dx, dy) >= kRefineNear) return chord;
+  const std::size_t j = std::hypot(cx - ax, cy - ay) <= std::hypot(cx - bx, cy - by) ? i : i + 1;
+  // Converged at fixed x (or fixed y for a steep chord, then the other); a point far from the
+  // chord is another solution set of the same equations (20's vanishing stick solves them on a
+  // whole line Omega = sqrt(0.3)), not this curve.
+  const bool steep = std::abs(dx) < std::abs(dy);
+  for (int axis : {steep ? 1 : 0, steep ? 0 : 1}) {
+    const auto q = refine_at(c, j, axis, axis == 0 ? x : y);
+    if (!q) continue;
+    const double qx = coord((*q)[0], lx), qy = coord((*q)[1], ly);
+    if (std::abs((qy - ay) * dx - (qx - ax) * dy) / std::hypot(dx, dy) > 10.0 * kRefineNear) continue;
+    return axis == 0 ? qy : cy + (cx - qx) * dy / dx;
+  }
+  return std::nullopt;
+}
+
+// Where the curves cross the vertical line through (x, y), as (height in scaled y, curve); nullopt
+// when a crossing next to the point could not be placed on its curve.
+std::optional<std::vector<std::pair<double, const EventCurve*>>> column_crossings(const std::vector<EventCurve>& curves,
+                                                                                 double x, double y, bool lx, bool ly) {
+  const double cx = coord(x, lx);
   std::vector<std::pair<double, const EventCurve*>> out;
   for (const EventCurve& c : curves)
     for (std::size_t i = 0; i + 1 < c.points.size(); ++i) {
       const double ax = coord(c.points[i][0], lx), bx = coord(c.points[i + 1][0], lx);
       if ((cx < std::min(ax, bx)) || (cx >= std::max(ax, bx)) || ax == bx) continue;
-      const double ay = coord(c.points[i][1], ly), by = coord(c.points[i + 1][1], ly);
-      out.emplace_back(ay + (by - ay) * (cx - ax) / (bx - ax), &c);
+      const std::optional<double> h = crossing_height(c, i, x, y, lx, ly);
+      if (!h) return std::nullopt;
+      out.emplace_back(*h, &c);
     }
   return out;
 }
@@ -100,9 +133,13 @@ std::vector<std::string> stable_set(const Atlas& a, double x) {
 
 std::vector<std::string> RegionMap::structures_at(double x, double y) const {
   if (lines.empty()) return {};
+  for (const UnresolvedCell& u : unresolved)
+    if (x >= u.x0 && x <= u.x1 && y >= u.y0 && y <= u.y1) return {};
   const bool lx = window.log_x(), ly = window.log_y();
-  const double cx = coord(x, lx), cy = coord(y, ly);
-  const auto cuts = column_crossings(curves, cx, lx, ly);
+  const double cy = coord(y, ly);
+  const auto crossed = column_crossings(curves, x, y, lx, ly);
+  if (!crossed) return {};  // the curve next to the point could not be converged there: undecided
+  const auto& cuts = *crossed;
   // A line that reaches (x, y) without crossing a curve labels it directly: of those, the nearest.
   {
     std::optional<std::size_t> best;
@@ -276,7 +313,8 @@ class RegionMapper {
   bool atlas_lines();
   bool curves_from_lines();
   bool atlas_columns();
-  bool curves_from_codim2();
+  bool curves_from_codim2(std::size_t first = 0);
+  bool islands();
   bool check();
 
  private:
@@ -293,7 +331,8 @@ class RegionMapper {
   void curves_from(const Atlas& a, const Parameters& q, bool along_x);
   void label_line(std::size_t j);
   bool known_boundary(const Codim2Point& c2) const;
-  void check_point(double x, double y, CheckResult& ck) const;
+  void check_point(double x, double y, CheckResult& ck);
+  bool seed_island(double x, double y, const std::string& seen, double cx0, double cx1, double cy0, double cy1);
 
   const Parameters& p0_;
   const RegionsOptions& o_;
@@ -390,8 +429,8 @@ bool RegionMapper::known_boundary(const Codim2Point& c2) const {
 
 // At a codimension-two point a second boundary meets the curve: continue it from there, unless
 // it is known.
-bool RegionMapper::curves_from_codim2() {
-  for (std::size_t i = 0; i < map_.curves.size() && map_.curves.size() < kMaxCurves; ++i) {
+bool RegionMapper::curves_from_codim2(std::size_t first) {
+  for (std::size_t i = first; i < map_.curves.size() && map_.curves.size() < kMaxCurves; ++i) {
     for (std::size_t j = 0; j < map_.curves[i].codim2.size(); ++j) {
       const Codim2Point c2 = map_.curves[i].codim2[j];
       if (!c2.meeting) continue;
@@ -418,13 +457,70 @@ bool RegionMapper::curves_from_codim2() {
   return true;
 }
 
-void RegionMapper::check_point(double x, double y, CheckResult& ck) const {
+// Islands: regions of a structure that no atlas line or column crosses, inside what the map calls
+// NM. The simulator from rest at the middle of every NM cell of the grid of lines and columns
+// (as the check: 1000 periods, 4000 where that does not settle); where it settles on a
+// periodic motion, an atlas line through that point seeds the island's curves and labels.
+bool RegionMapper::islands() {
+  if (!o_.islands) return true;
+  std::vector<double> ys = map_.line_values, xs = map_.column_values;
+  xs.push_back(w_.x0);
+  xs.push_back(w_.x1);
+  std::sort(ys.begin(), ys.end());
+  std::sort(xs.begin(), xs.end());
+  auto middle = [](double a, double b, bool log) { return log ? std::sqrt(a * b) : 0.5 * (a + b); };
+  for (std::size_t j = 0; j + 1 < ys.size(); ++j) {
+    for (std::size_t i = 0; i + 1 < xs.size(); ++i) {
+      const double x = middle(xs[i], xs[i + 1], w_.log_x()), y = middle(ys[j], ys[j + 1], w_.log_y());
+      if (map_.structures_at(x, y) != std::vector<std::string>{"NM"}) continue;
+      Parameters q = p0_;
+      q.set(w_.x, x);
+      q.set(w_.y, y);
+      const SimulationResult r = simulate_from_rest(q);  // as the check (long subharmonics need its 4000 periods)
+      if (r.steady.kind != SteadyKind::periodic) continue;
+      seed_island(x, y, simulated_label(r), xs[i], xs[i + 1], ys[j], ys[j + 1]);
+    }
+    if (!news(0.8, "islands: " + std::to_string(map_.island_lines) + " atlas lines through NM cells")) return false;
+  }
+  return true;
+}
+
+// An atlas line through (x, y), where the map says NM and the simulator settles on `seen`: its
+// events start curves, its branches label. Where the map still does not have `seen` at (x, y)
+// the cell [x0, x1] x [y0, y1] is left undecided. Whether the island is now in the map.
+bool RegionMapper::seed_island(double x, double y, const std::string& seen, double x0, double x1, double y0, double y1) {
+  AtlasOptions ao = o_.atlas;
+  ao.param = w_.x;
+  ao.progress = [this](const Progress& pr) { return forward(pr); };
+  Parameters q = p0_;
+  q.set(w_.y, y);
+  const std::size_t first = map_.curves.size();
+  map_.line_values.push_back(y);
+  map_.lines.push_back(map_range(q, {w_.x0, w_.x1}, ao));
+  ++map_.island_lines;
+  curves_from(map_.lines.back(), q, true);
+  label_line(map_.lines.size() - 1);
+  curves_from_codim2(first);
+  const std::vector<std::string> now = map_.structures_at(x, y);
+  if (std::find(now.begin(), now.end(), seen) != now.end()) return true;
+  map_.unresolved.push_back(UnresolvedCell{x0, x1, y0, y1, "the map says " + (now.empty() ? std::string("nothing") : now.front()) +
+                                                               " but the simulator from rest settles on " + seen});
+  return false;
+}
+
+void RegionMapper::check_point(double x, double y, CheckResult& ck) {
   Parameters q = p0_;
   q.set(w_.x, x);
   q.set(w_.y, y);
   const SimulationResult r = simulate_from_rest(q);
   const std::string seen = simulated_label(r);
-  const std::vector<std::string> options = map_.structures_at(x, y);
+  std::vector<std::string> options = map_.structures_at(x, y);
+  // An island the cells' simulations missed: seeded from here, the point judged on the new map.
+  if (o_.islands && options == std::vector<std::string>{"NM"} && r.steady.kind == SteadyKind::periodic) {
+    const double hx = 1e-3 * (w_.log_x() ? x : w_.x1 - w_.x0), hy = 1e-3 * (w_.log_y() ? y : w_.y1 - w_.y0);
+    if (seed_island(x, y, seen, x - hx, x + hx, y - hy, y + hy)) ++ck.islands;
+    options = map_.structures_at(x, y);
+  }
   ++ck.points;
   const bool nm = std::find(options.begin(), options.end(), "NM") != options.end();
   if (std::find(options.begin(), options.end(), seen) != options.end() || (nm && seen == "not periodic")) {
@@ -433,7 +529,10 @@ void RegionMapper::check_point(double x, double y, CheckResult& ck) const {
   }
   std::string predicted;
   for (const std::string& s : options) predicted += (predicted.empty() ? "" : " or ") + s;
-  ck.disagreements.push_back(CheckResult::Disagreement{x, y, predicted.empty() ? "undecided" : predicted, seen, explain(options, r, seen, q)});
+  std::string why = explain(options, r, seen, q);
+  for (const UnresolvedCell& u : map_.unresolved)
+    if (options.empty() && x >= u.x0 && x <= u.x1 && y >= u.y0 && y <= u.y1) why = "unresolved cell: " + u.reason;
+  ck.disagreements.push_back(CheckResult::Disagreement{x, y, predicted.empty() ? "undecided" : predicted, seen, why});
 }
 
 bool RegionMapper::check() {
@@ -467,7 +566,7 @@ RegionMap map_regions(const Parameters& p0, const RegionsOptions& o) {
   map.params = p0;
   RegionMapper mapper(p0, o, map);
   const bool complete = mapper.atlas_lines() && mapper.curves_from_lines() && mapper.atlas_columns() &&
-                        mapper.curves_from_codim2() && (o.check_points == 0 || mapper.check());
+                        mapper.curves_from_codim2() && mapper.islands() && (o.check_points == 0 || mapper.check());
   map.end = complete ? RegionMapEnd::complete : RegionMapEnd::stopped;
   map.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return map;

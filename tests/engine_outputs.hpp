@@ -160,6 +160,12 @@ inline double off_curve(const EventCurve& c, const Window& w, const std::array<d
     const double d = std::hypot(q[0] - sp[0], q[1] - sp[1]);
     if (d < bd) bd = d, best = i;
   }
+  // A point the map reproduces (its own point, to 1e-12) is on its curve: refining there at a fixed
+  // coordinate can be worse than that next to a meeting of several functions (fig15a's grazing
+  // curve of 20 | (20)^2 put its own point 1e-6 from a meeting of four 2.7e-8 off).
+  const auto& nb = c.points[best];
+  if (std::abs(nb[0] - p[0]) <= 1e-12 * std::max(1.0, std::abs(p[0])) && std::abs(nb[1] - p[1]) <= 1e-12 * std::max(1.0, std::abs(p[1])))
+    return 0.0;
   const std::size_t a = best > 0 ? best - 1 : best, b = best + 1 < c.points.size() ? best + 1 : best;
   const std::array<double, 2> qa = scaled(c.points[a]), qb = scaled(c.points[b]);
   const int axis = std::abs(qb[0] - qa[0]) >= std::abs(qb[1] - qa[1]) ? 0 : 1;
@@ -187,14 +193,8 @@ inline std::string on_curve(const EventCurve& c, const Window& w, const std::vec
     return "";
   }
   const std::size_t step = sample ? std::max<std::size_t>(1, (n - 2) / 3) : 1;
-  // Next to an end where several functions vanish at once the curve's equations are near
-  // singular, and refining onto it at a fixed coordinate places a point only to ~3e-8 (fig15a's
-  // grazing curve of 20 | (20)^2, 1e-6 from its meeting of four functions): those neighbours
-  // are not compared; the ends themselves are, as codimension-two points.
-  const bool singular_end = std::any_of(c.codim2.begin(), c.codim2.end(), [](const Codim2Point& q) { return q.fired > 1; });
   for (std::size_t i = 1; i + 1 < n; i += step) {
     if (points[i] == points.front() || points[i] == points.back()) continue;  // an end, stored twice
-    if (singular_end && (i == 1 || i + 2 == n)) continue;
     if (const double d = off_curve(c, w, points[i]); !(d <= tol)) {
       os << "point (" << points[i][0] << ", " << points[i][1] << ") is " << d << " off";
       return os.str();
@@ -203,37 +203,19 @@ inline std::string on_curve(const EventCurve& c, const Window& w, const std::vec
   return "";
 }
 
-// Whether a curve was continued from a meeting that rounding decides (not located to the
-// tolerance, or where several events met at once), or from a curve that was: what a map builds
-// there depends on rounding (with c1 moved by 1e-13, 25 curves of the guide's maps change).
-template <class Curve, class Clean>
-std::vector<bool> rounding_decides(const std::vector<Curve>& curves, Clean&& clean) {
-  std::vector<bool> out(curves.size(), false);
-  for (std::size_t j = 0; j < curves.size(); ++j)  // parents come first
-    if (curves[j].parent >= 0) {
-      const std::size_t p = static_cast<std::size_t>(curves[j].parent);
-      out[j] = out[p] || !clean(curves[p].codim2[curves[j].meeting]);
-    }
-  return out;
-}
-
 // A region map's curves against reference curves, as sets: every reference curve has a curve of
 // the same event and structures through all its points (within `tol`, off_curve; its two ends,
 // where it leaves the window or meets another event, are compared as its codimension-two points,
-// or directly for a curve of two points) with the same codimension-two points (kinds exactly,
-// places within `tol`; where rounding decides the meeting, places within the brackets and kinds
-// free), and every curve of the map has a reference curve; except that curves continued from
-// meetings rounding decides (rounding_decides) need not be in both. Also the labels.
-// `skipped` counts what was not compared. Every difference, one a line, or "".
+// or directly for a curve of two points) with the same codimension-two points (kinds and the
+// number of functions that fired exactly; places within `tol`, or within the two brackets where
+// the curve's singular equations locate the point only so well), and every curve of the map has
+// a reference curve. Also the labels. Every difference, one a line, or "".
 inline std::string region_map_differs(const RegionMap& m, const std::vector<ReferenceCurve>& ref, const std::string& ref_labels,
-                                      double tol, int& skipped) {
-  const std::vector<bool> loose_ref = rounding_decides(ref, [](const ReferenceCurve::Meeting& q) { return q.clean(); });
-  const std::vector<bool> loose_map = rounding_decides(m.curves, [](const Codim2Point& q) { return q.clean(1e-10); });
+                                      double tol) {
   std::vector<bool> used(m.curves.size(), false);
   auto rel = [](double a, double b) { return std::abs(a - b) / std::max(1.0, std::abs(b)); };
   std::ostringstream all;
   all << std::setprecision(17);
-  skipped = 0;
   for (std::size_t r = 0; r < ref.size(); ++r) {
     const ReferenceCurve& rc = ref[r];
     // Of the curves through a sample of its points (one boundary may be continued twice, from
@@ -249,8 +231,7 @@ inline std::string region_map_differs(const RegionMap& m, const std::vector<Refe
     os << std::setprecision(17) << "\n  reference curve " << r << " (" << rc.header << ", from " << rc.points[0][0] << ", "
        << rc.points[0][1] << "): ";
     if (!match) {
-      if (loose_ref[r]) ++skipped;
-      else all << os.str() << "no curve of the map passes through it";
+      all << os.str() << "no curve of the map passes through it";
       continue;
     }
     used[*match] = true;
@@ -266,18 +247,16 @@ inline std::string region_map_differs(const RegionMap& m, const std::vector<Refe
     for (std::size_t i = 0; i < rc.codim2.size(); ++i) {
       const auto& a = rc.codim2[i];
       const Codim2Point& b = c.codim2[i];
-      const bool clean = a.clean() && b.clean(1e-10);
       const std::string kinds = std::string(event_kind_name(b.first)) + "," + std::string(event_kind_name(b.second));
-      const double t = clean ? tol : std::max(tol, 2.0 * (a.bracket + b.bracket));
-      if ((clean && kinds != a.kinds) || rel(b.x, a.x) > t || rel(b.y, a.y) > t)
+      const double t = std::max(tol, 2.0 * (a.bracket + b.bracket));
+      if (kinds != a.kinds || b.fired != a.fired || rel(b.x, a.x) > t || rel(b.y, a.y) > t)
         all << os.str() << "its codimension-two point " << a.kinds << " at (" << a.x << ", " << a.y << ") is " << kinds << " at ("
             << b.x << ", " << b.y << ")";
     }
   }
   for (std::size_t j = 0; j < m.curves.size(); ++j) {
     if (used[j]) continue;
-    if (loose_map[j]) ++skipped;
-    else all << "\n  the map's curve " << j << " (" << header_of(m.curves[j]) << ", from " << m.curves[j].points[0][0] << ", "
+    all << "\n  the map's curve " << j << " (" << header_of(m.curves[j]) << ", from " << m.curves[j].points[0][0] << ", "
              << m.curves[j].points[0][1] << ") is not in the reference";
   }
   std::istringstream sr(ref_labels), sa(labels_text(m));

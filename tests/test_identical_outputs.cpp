@@ -38,17 +38,15 @@ BOOST_AUTO_TEST_CASE(table1_comparison) {
 // located event (which moves the points that follow it along the curve) is not a difference, but
 // a curve that goes elsewhere, ends elsewhere or meets another event is: each reference point lies
 // on a curve of the map within 1e-8 (the curves are corrected to a scaled residual of 1e-10, which
-// places their points to about 1e-9), codimension-two points within 1e-8; and the labels. What a
-// map continues from a meeting that rounding decides (several events at once, or a point its
-// curve's singular equations locate only so well) need not be in both (region_map_differs).
+// places their points to about 1e-9), codimension-two points within 1e-8 (or their brackets) with
+// the same kinds; every curve of the map is in the files and every curve of the files in the map;
+// and the labels (region_map_differs).
 BOOST_AUTO_TEST_CASE(region_maps_of_the_guide) {
   for (const auto& [name, w] : testing::guide_windows()) {
     const RegionMap m = testing::guide_map(w);
     const std::string base = std::string("regions-") + name;
-    int skipped = 0;
     const std::string diff = testing::region_map_differs(m, testing::parse_curves(slurp(kDir / (base + "-curves.csv"))),
-                                                         slurp(kDir / (base + "-labels.csv")), 1e-8, skipped);
+                                                         slurp(kDir / (base + "-labels.csv")), 1e-8);
     BOOST_TEST(diff.empty(), base << ":" << diff);
-    BOOST_TEST_MESSAGE(base << ": " << skipped << " curves continued from meetings that rounding decides, in one map only");
   }
 }

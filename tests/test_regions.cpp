@@ -392,3 +392,101 @@ BOOST_AUTO_TEST_CASE(no_curve_starts_with_its_contact_at_an_end) {
   }
   BOOST_TEST(interior >= 20);
 }
+
+// Issue 12, item 2: labels from the converged curve, not its chords. At (10.5805, 58.4652), 0.002
+// (in log Ω) from the stick-vanishing curve 201 | 21 whose points were 0.4 apart in Ω, the map said
+// 21 (the chord passes on the other side); the simulator settles on 201, as the map now says.
+BOOST_AUTO_TEST_CASE(labels_next_to_a_curve_follow_the_converged_curve) {
+  const RegionMap m = map_of(kFig15, true);
+  Parameters q = Parameters::paper();
+  q.omega = 10.5805;
+  q.A0 = 58.4652;
+  const std::string sim = simulated(q);
+  BOOST_TEST(sim == Structure::parse("201").describe());
+  const std::vector<std::string> labels = m.structures_at(q.omega, q.A0);
+  BOOST_TEST((labels == std::vector<std::string>{sim}));
+}
+
+// Issue 12, item 2: the curve's points read it off by linear interpolation. Every chord's
+// midpoint in its dominant (log) coordinate, converged onto the curve at that coordinate, lies
+// within 1e-4 (relative) of the chord in the other one. And at A0 = 60 near Ω = 11.69 on 201 | 21,
+// where interpolating Ω was 2.7e-3 off, Ω is read off to 1e-4.
+double log_gap(double a, double b) { return std::abs(std::log(a) - std::log(b)); }
+
+BOOST_AUTO_TEST_CASE(curve_points_are_dense_enough_to_interpolate) {
+  const RegionMap m = map_of(kFig15, true);
+  int chords = 0, checked_a60 = 0;
+  double worst = 0.0;
+  for (const EventCurve& c : m.curves)
+    for (std::size_t i = 0; i + 1 < c.points.size(); ++i) {
+      const auto& a = c.points[i];
+      const auto& b = c.points[i + 1];
+      const double lx = log_gap(a[0], b[0]), ly = log_gap(a[1], b[1]);
+      if (std::max(lx, ly) < 1e-6) continue;  // a repeated end point
+      // The chord's midpoint converged onto the curve at fixed x and at fixed y: the smaller gap
+      // is the distance from the curve to within a factor sqrt(2) (the other is that divided by
+      // the chord's slope, or a different solution set of the same equations, such as the vertical
+      // line Omega = sqrt(0.3) on which 20's vanishing stick solves them for any A0).
+      double gap = INFINITY;
+      for (int axis = 0; axis < 2; ++axis) {
+        const int other = 1 - axis;
+        if (log_gap(a[axis], b[axis]) < 1e-9) continue;
+        const double mid = std::sqrt(a[axis] * b[axis]);
+        const auto on = refine_at(c, i, axis, mid);
+        if (!on) continue;
+        const double f = std::log(mid / a[axis]) / std::log(b[axis] / a[axis]);
+        const double chord = std::exp(std::log(a[other]) + f * std::log(b[other] / a[other]));
+        gap = std::min(gap, log_gap((*on)[other], chord));
+      }
+      worst = std::max(worst, gap);
+      BOOST_TEST(gap <= 1e-4, c.structure.str() << " chord " << i << " at (" << a[0] << ", " << a[1] << "): " << gap);
+      ++chords;
+      if (c.structure == Structure::parse("201") && c.beyond && *c.beyond == Structure::parse("21") &&
+          (a[1] - 60.0) * (b[1] - 60.0) <= 0.0 && a[0] > 11.0 && a[0] < 12.5) {
+        const double w = a[0] + (b[0] - a[0]) * (60.0 - a[1]) / (b[1] - a[1]);
+        const auto at60 = refine_at(c, i, 1, 60.0);
+        BOOST_REQUIRE(at60);
+        BOOST_TEST(std::abs(w - (*at60)[0]) <= 1e-4 * (*at60)[0], "Omega at A0 = 60: " << w << " vs " << (*at60)[0]);
+        ++checked_a60;
+      }
+    }
+  BOOST_TEST_MESSAGE(chords << " chords, worst " << worst);
+  BOOST_TEST(chords >= 1000);
+  BOOST_TEST(checked_a60 == 1);
+}
+
+// Issue 12, item 2: islands that no atlas line crosses. With falling friction (d2 = -0.3) the
+// simulator from rest settles on (20)^6 with N = 31 at (83.5357, 55.4615), inside what the lines
+// and columns call NM. A window of +-1% around it, with the point at the middle of its middle cell:
+// without the islands step the map says NM there; with it, the simulation at the cell's middle
+// seeds an atlas line and the map has the simulator's structure; and a cell whose island the
+// seeded line does not bring into the map is left undecided, where the simulator is periodic.
+BOOST_AUTO_TEST_CASE(islands_inside_nm_cells_are_found_or_left_undecided) {
+  Parameters p = Parameters::paper();
+  p.set(Param::d2, -0.3);
+  const double x = 83.5357, y = 55.4615, k = 1.01;
+  RegionsOptions o;
+  o.window = Window{Param::omega, Param::A0, x / k, x * k, y / k, y * k};
+  o.lines = 2;  // lines at 1/4 and 3/4 of the log range and the edges: cells whose middle one is centred on (x, y)
+  o.columns = 0;
+  Parameters q = p;
+  q.omega = x;
+  q.A0 = y;
+  const std::string sim = simulated(q);
+  BOOST_TEST(sim == "(20)^6, N = 31");
+  o.islands = false;
+  const RegionMap before = map_regions(p, o);
+  BOOST_TEST((before.structures_at(x, y) == std::vector<std::string>{"NM"}));  // what the map used to claim
+  o.islands = true;
+  const RegionMap m = map_regions(p, o);
+  BOOST_TEST(m.island_lines >= 1);
+  BOOST_TEST((m.structures_at(x, y) == std::vector<std::string>{sim}));
+  for (const UnresolvedCell& u : m.unresolved) {
+    const double cx = std::sqrt(u.x0 * u.x1), cy = std::sqrt(u.y0 * u.y1);
+    BOOST_TEST(m.structures_at(cx, cy).empty());
+    Parameters qc = p;
+    qc.omega = cx;
+    qc.A0 = cy;
+    BOOST_TEST(simulated(qc) != "NM", "unresolved cell at (" << cx << ", " << cy << "): " << u.reason);
+  }
+}

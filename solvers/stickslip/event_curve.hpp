@@ -34,6 +34,12 @@ struct EventCurveOptions {
   double max_step = 0.05;
   double max_angle = 0.2;
   double tolerance = 1e-10;    // residual of the curve points; codim-2 points to this in the parameters
+  // The largest distance between the curve and the chord of two consecutive points, in the
+  // scaled parameters (log coordinates on log axes; relative to max(1, |value|) on linear ones):
+  // points are added where the chord would be further, so that a linear interpolation of the
+  // points reads the curve off to 1e-4 in either coordinate where the chord's slope is between
+  // 1/4 and 4, and in the one that changes less otherwise.
+  double chord_tolerance = 2.5e-5;
   int max_points = 4000;       // per direction
   int max_corrector_iterations = 10;
   int target_iterations = 3;   // fewer grow the step, more shrink it (arclength.hpp's StepControl)

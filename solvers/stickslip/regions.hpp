@@ -23,6 +23,9 @@ struct RegionsOptions {
   bool scene_line = true;        // include the line through the scene's own y
   AtlasOptions atlas{};
   EventCurveOptions curves{};
+  // Simulate from rest at the middle of every NM cell of the grid of lines and columns and seed
+  // an atlas line where a periodic motion is found (islands that no line or column crosses).
+  bool islands = true;
   int check_points = 0;          // random points to simulate and compare, 0 for none
   unsigned seed = 1;             // of the random check points
   // Called now and then with the share done and a line of news; may stop the run.
@@ -44,11 +47,19 @@ struct CheckResult {
     std::string predicted, simulated, explanation;
   };
   std::vector<Disagreement> disagreements{};
+  int islands = 0;  // disagreements (NM in the map, a periodic motion simulated) that seeded an island
   double rate() const { return points ? double(agree) / points : 1.0; }
 };
 
 // Whether a region map ran to its end or was stopped by its observer (keeping what it found).
 enum class RegionMapEnd { complete, stopped };
+
+// A cell the map labelled NM where the simulator from rest found a periodic motion, and an atlas
+// line through it did not bring that motion's region into the map: left undecided.
+struct UnresolvedCell {
+  double x0 = 0.0, x1 = 0.0, y0 = 0.0, y1 = 0.0;
+  std::string reason{};
+};
 
 struct RegionMap {
   Window window{};
@@ -59,11 +70,13 @@ struct RegionMap {
   std::vector<double> line_values{};  // the y of each atlas line
   std::vector<Atlas> lines{};
   std::vector<double> column_values{};  // the x of each atlas column
+  std::vector<UnresolvedCell> unresolved{};
+  int island_lines = 0;  // atlas lines added through NM cells where the simulator found a periodic motion
   std::optional<CheckResult> check{};
   double time_ms = 0.0;
 
   // The structures at (x, y): the stable ones (several where orbits coexist), "NM" when none,
-  // empty when the curves do not decide it.
+  // empty when the curves do not decide it or the point is in an unresolved cell.
   std::vector<std::string> structures_at(double x, double y) const;
 };
 
