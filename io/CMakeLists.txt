@@ -4,7 +4,8 @@ add_library(stickslip_io
   scene.cpp
   provenance.cpp
   run.cpp
-  branch_io.cpp)
+  branch_io.cpp
+  region_io.cpp)
 add_library(stickslip::io ALIAS stickslip_io)
 target_include_directories(stickslip_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

@@ -120,7 +120,7 @@ Section continue_section() {
               const std::string d = one_of(n, at, "[continue] direction", {"up", "down", "both"});
               c(s).direction = d == "up" ? Direction::up : d == "down" ? Direction::down : Direction::both;
             }},
-           {"tol", Kind::number, [c](Scene& s, const toml::node& n, const std::string& at) { c(s).tol = number(n); }},
+           {"tol", Kind::number, [c](Scene& s, const toml::node& n, const std::string&) { c(s).tol = number(n); }},
            {"solver", Kind::text, [c](Scene& s, const toml::node& n, const std::string& at) {
               c(s).solver = one_of(n, at, "[continue] solver", {"newton", "ceres"}) == "ceres" ? SolverKind::ceres : SolverKind::newton;
             }}}};
@@ -134,7 +134,7 @@ Section atlas_section() {
            {"to", Kind::number, [a](Scene& s, const toml::node& n, const std::string& at) { a(s).to = finite(n, at, "[atlas] to"); }},
            {"structure", Kind::text, [a](Scene& s, const toml::node& n, const std::string&) { a(s).structure = *n.value<std::string>(); }},
            {"max_word", Kind::whole, [a](Scene& s, const toml::node& n, const std::string& at) { a(s).max_word = whole_in(n, at, "[atlas] max_word", 0, INT32_MAX); }},
-           {"tol", Kind::number, [a](Scene& s, const toml::node& n, const std::string& at) { a(s).tol = number(n); }}}};
+           {"tol", Kind::number, [a](Scene& s, const toml::node& n, const std::string&) { a(s).tol = number(n); }}}};
 }
 
 Section regions_section() {

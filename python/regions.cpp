@@ -12,47 +12,12 @@
 #include "output.hpp"
 #include "stickslip/provenance.hpp"
 #include "stickslip/regions.hpp"
+#include "stickslip/region_io.hpp"
 #include "stickslip/scene.hpp"
 
 namespace stickslip::python {
 
 namespace {
-
-// The document of `stickslip regions --json` without its provenance: the same fields, built from
-// the same RegionMap, as cli/regions_command.cpp's regions_json (python/tests/test_regions.py
-// compares the two; the function is private to the command, outside this module's reach).
-nlohmann::json regions_json(const RegionMap& m) {
-  nlohmann::json j;
-  j["x"] = std::string(param_name(m.window.x));
-  j["y"] = std::string(param_name(m.window.y));
-  j["window"] = {{"x", {m.window.x0, m.window.x1}}, {"y", {m.window.y0, m.window.y1}}};
-  j["curves"] = nlohmann::json::array();
-  for (const EventCurve& c : m.curves) {
-    nlohmann::json pts = nlohmann::json::array();
-    for (const auto& p : c.points) pts.push_back({p[0], p[1]});
-    j["curves"].push_back({{"event", std::string(event_kind_name(c.kind))},
-                           {"detail", c.detail},
-                           {"between", {c.structure.str(), c.beyond ? c.beyond->str() : "NM"}},
-                           {"points", pts},
-                           {"ends", {c.ends[0], c.ends[1]}}});
-  }
-  j["regions"] = nlohmann::json::array();
-  for (const RegionLabel& l : m.labels) j["regions"].push_back({{"structure", l.structure}, {"label_at", {l.x, l.y}}});
-  j["codim2"] = nlohmann::json::array();
-  for (const EventCurve& c : m.curves)
-    for (const Codim2Point& p : c.codim2)
-      j["codim2"].push_back({{"at", {p.x, p.y}},
-                             {"events", {std::string(event_kind_name(p.first)), std::string(event_kind_name(p.second))}},
-                             {"detail", p.detail}});
-  if (m.check) {
-    nlohmann::json d = nlohmann::json::array();
-    for (const auto& x : m.check->disagreements)
-      d.push_back({{"at", {x.x, x.y}}, {"predicted", x.predicted}, {"simulated", x.simulated}, {"explanation", x.explanation}});
-    j["check"] = {{"points", m.check->points}, {"agree", m.check->agree}, {"rate", m.check->rate()}, {"disagreements", d}};
-  }
-  j["time_ms"] = m.time_ms;
-  return j;
-}
 
 // (k, 2) float array of (x, y) pairs.
 template <class Range, class XY>
@@ -248,7 +213,7 @@ void bind_region_map(py::module_& m) {
            "The stable structures at (x, y) (several where orbits coexist), ['NM'] when none, [] when undecided.")
       .def("grid", &label_grid, py::arg("nx") = 200, py::arg("ny") = 140,
            "The labels at the centres of an nx x ny grid of cells over the window (a LabelGrid; the cells of the CLI's --plot).")
-      .def("to_dict", [](const RegionMap& r) { return json_to_python(regions_json(r).dump()); },
+      .def("to_dict", [](const RegionMap& r) { return json_to_python(region_map_json(r).dump()); },
            "The JSON of `stickslip regions --json` (without its provenance).")
       .def("__repr__", [](const RegionMap& r) {
         return "RegionMap(" + std::string(param_name(r.window.x)) + " x " + std::string(param_name(r.window.y)) + ", " +

@@ -20,20 +20,20 @@ bool ContinuationOptions::is_valid(std::string* why) const {
     os << v;
     return os.str();
   };
-  if (!(tolerance > 0.0 && tolerance < 1.0)) return fail("the event tolerance must be in (0, 1)");
+  if (!(tolerance > 0.0 && tolerance < 1.0)) return fail("the event tolerance " + text(tolerance) + " must be in (0, 1)");
   if (tolerance < kEventToleranceFloor)
     return fail("the event tolerance " + text(tolerance) + " is below " + text(kEventToleranceFloor) +
                 ", the floor double precision can deliver (a parameter near 100 is resolved to 1.4e-14, and corrected points to rounding)");
-  if (!(corrector_tolerance > 0.0 && corrector_tolerance < 1e-3)) return fail("the corrector tolerance must be in (0, 1e-3)");
+  if (!(corrector_tolerance > 0.0 && corrector_tolerance < 1e-3)) return fail("the corrector tolerance " + text(corrector_tolerance) + " must be in (0, 1e-3)");
   if (corrector_tolerance < kResidualToleranceFloor)
     return fail("the corrector tolerance " + text(corrector_tolerance) + " is below " + text(kResidualToleranceFloor) +
                 ", the floor of a scaled residual in double precision");
   if (!(min_step > 0.0 && min_step <= initial_step && initial_step <= max_step && std::isfinite(max_step)))
     return fail("steps must satisfy 0 < min step <= initial step <= max step");
-  if (!(max_angle > 0.0 && max_angle < 1.5)) return fail("the maximum angle must be in (0, 1.5) radians");
-  if (max_corrector_iterations < 2 || max_corrector_iterations > 100) return fail("corrector iterations must be in [2, 100]");
+  if (!(max_angle > 0.0 && max_angle < 1.5)) return fail("the maximum angle " + text(max_angle) + " must be in (0, 1.5) radians");
+  if (max_corrector_iterations < 2 || max_corrector_iterations > 100) return fail("corrector iterations " + std::to_string(max_corrector_iterations) + " must be in [2, 100]");
   if (target_iterations < 1 || target_iterations >= max_corrector_iterations) return fail("target iterations must be in [1, max corrector iterations)");
-  if (max_steps < 1) return fail("max steps must be positive");
+  if (max_steps < 1) return fail("max steps " + std::to_string(max_steps) + " must be positive");
   if (lower_bound && upper_bound && !(*lower_bound < *upper_bound)) return fail("the lower bound must be below the upper bound");
   return true;
 }

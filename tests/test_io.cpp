@@ -286,7 +286,7 @@ BOOST_AUTO_TEST_CASE(bad_run_files_name_the_line_the_key_and_what_is_allowed) {
   fails("continue = 3\n" + orbit, {"run.toml:1", "[continue] must be a table"});
   fails(orbit + "[continue]\nto = 4\n", {"to = 4 must differ from the start omega = 4"});
   fails(orbit + "[continue]\nto = 3\ndirection = \"up\"\n", {"to = 3 lies below the start omega = 4", "against direction up"});
-  fails(orbit + "[continue]\ntol = 0.0\n", {"continue:", "event tolerance must be in (0, 1)"});
+  fails(orbit + "[continue]\ntol = 0.0\n", {"continue:", "event tolerance 0 must be in (0, 1)"});
   fails("[continue]\ntol = 1e-8\n", {"names no structure", "[orbit] structure"});
   fails("[atlas]\nfrom = 1\n", {"atlas:", "from and to"});
   fails("[atlas]\nfrom = 1\nto = 2\nmax_word = 1.5\n", {"run.toml:4", "[atlas] max_word = 1.5 must be a whole number"});

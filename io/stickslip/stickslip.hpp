@@ -33,6 +33,7 @@
 #include "stickslip/sweep.hpp"
 
 #include "stickslip/branch_io.hpp"
+#include "stickslip/region_io.hpp"
 #include "stickslip/provenance.hpp"
 #include "stickslip/run.hpp"
 #include "stickslip/scene.hpp"

@@ -3,6 +3,7 @@ the example scenes. ctest sets STICKSLIP_BINARY, STICKSLIP_EXAMPLES_DIR, STICKSL
 PYTHONPATH (python/CMakeLists.txt)."""
 
 import json
+import re
 import os
 import signal
 import subprocess
@@ -33,11 +34,16 @@ def run_cli(*args):
 
 
 def same_as_program(error, *args):
-    """The program, run with args, refuses them (exit status 2) with the error's message as its one line."""
+    """The program, run with args, refuses them (exit status 2) with the error's message as its one
+    line; the program may name the flag that carried the value ("regions: --xrange 3,0.5: ..."),
+    which the library, knowing no flags, cannot."""
     cli = run_cli(*args)
     assert cli.status == 2, cli.err
     assert cli.err.count("\n") == 1
-    assert cli.err.strip() == "stickslip: " + str(error)
+    line = cli.err.strip()
+    m = re.fullmatch(r"stickslip: (\w+): --[\w-]+ [^:]*: (.*)", line)
+    flagless = f"stickslip: {m.group(1)}: {m.group(2)}" if m else line
+    assert str(error) in (line[len("stickslip: "):], flagless[len("stickslip: "):]), line
 
 
 def without_times(d):
