@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "output.hpp"
@@ -136,40 +137,130 @@ std::vector<Face> label_faces(const RegionMap& m, const Frame& f, const Regions&
   return out;
 }
 
-// A label per face where it fits inside the face (clear of its curves) and of the labels placed
-// before it, larger faces first; at the sample farthest inside.
+// What a label shows: P and the structure, subscripted; its box in the map's unit square.
+LabelBox label_box(const std::string& text, double x, double y, double width_px, double height_px) {
+  std::size_t chars = 0;
+  for (char c : text) chars += !(c == '_' || c == '{' || c == '}');
+  return LabelBox{x, y, (6.0 * chars + 4) / width_px, 15.0 / height_px};
+}
+
+bool box_within(const LabelBox& b, const Polygon& shape) {
+  Polygon p;
+  bg::convert(bg::model::box<Point>(Point(b.x - b.w / 2, b.y - b.h / 2), Point(b.x + b.w / 2, b.y + b.h / 2)), p);
+  return bg::within(p, shape);
+}
+
+// A region to label: its text, its size (larger first) and where its label may go, best first;
+// `face` is the face whose shape (clear of the curves) the label must lie in.
+struct LabelSite {
+  std::string text;
+  double area = 0.0;
+  std::size_t face = 0;
+  std::vector<LabelBox> at;
+};
+
+// A closed face's site: at the sample farthest inside it whose label fits inside the face.
+std::optional<LabelSite> face_site(const Face& face, std::size_t k, double width_px, double height_px) {
+  if (face.key.empty() || face.inside.empty() || !face.mixed.empty()) return std::nullopt;
+  const std::string text = label_text(face.key);
+  bg::model::linestring<Point> ring(face.shape.outer().begin(), face.shape.outer().end());
+  std::optional<LabelBox> best;
+  double clearance = 0.0;
+  const std::size_t step = std::max<std::size_t>(1, face.inside.size() / 150);
+  for (std::size_t i = 0; i < face.inside.size(); i += step) {
+    const Point& u = face.inside[i];
+    const double d = bg::distance(u, ring);
+    if (d <= clearance) continue;
+    const LabelBox b = label_box(text, u.x(), u.y(), width_px, height_px);
+    if (!box_within(b, face.shape)) continue;
+    clearance = d;
+    best = b;
+  }
+  if (!best) return std::nullopt;
+  return LabelSite{text, bg::area(face.shape), k, {*best}};
+}
+
+// The faces drawn sample by sample: each structure's patches there (4-neighbour connected samples
+// of one face saying one structure), with places for its label where the label's box covers only
+// the patch's cells, most interior first (chamfer distance to the patch's border, in pixels).
+std::vector<LabelSite> patch_sites(const std::vector<Face>& faces, double width_px, double height_px) {
+  constexpr int n = kGridX * kGridY;
+  std::vector<int> face_of(n, -1), patch(n, -1);
+  std::vector<const std::string*> key_of(n, nullptr);
+  for (std::size_t k = 0; k < faces.size(); ++k)
+    for (const auto& [u, key] : faces[k].mixed) {
+      const int c = int(std::lround(u.y() * kGridY - 0.5)) * kGridX + int(std::lround(u.x() * kGridX - 0.5));
+      face_of[c] = int(k);
+      key_of[c] = &key;
+    }
+  auto same = [&](int a, int b) { return face_of[a] >= 0 && face_of[a] == face_of[b] && *key_of[a] == *key_of[b]; };
+  // Distance to the patch's border: two chamfer passes that only step between cells of one patch.
+  const double dx = width_px / kGridX, dy = height_px / kGridY, dd = std::hypot(dx, dy);
+  std::vector<double> depth(n, 0.0);
+  for (int c = 0; c < n; ++c) {
+    const int i = c % kGridX, j = c / kGridX;
+    const bool edge = i == 0 || j == 0 || i == kGridX - 1 || j == kGridY - 1 || !same(c, c - 1) || !same(c, c + 1) ||
+                      !same(c, c - kGridX) || !same(c, c + kGridX);
+    depth[c] = face_of[c] < 0 ? 0.0 : edge ? 0.5 * std::min(dx, dy) : INFINITY;
+  }
+  const int di[4] = {-1, 0, 1, -1}, dj[4] = {0, -1, -1, -1};
+  const double dw[4] = {dx, dy, dd, dd};
+  for (int pass = 0; pass < 2; ++pass)
+    for (int s = 0; s < n; ++s) {
+      const int c = pass ? n - 1 - s : s, i = c % kGridX, j = c / kGridX, sign = pass ? -1 : 1;
+      for (int t = 0; t < 4; ++t) {
+        const int a = i + sign * di[t], b = j + sign * dj[t];
+        if (a >= 0 && a < kGridX && b >= 0 && b < kGridY && same(c, b * kGridX + a)) depth[c] = std::min(depth[c], depth[b * kGridX + a] + dw[t]);
+      }
+    }
+  std::vector<LabelSite> out;
+  for (int seed = 0; seed < n; ++seed) {
+    if (face_of[seed] < 0 || patch[seed] >= 0 || key_of[seed]->empty()) continue;
+    std::vector<int> cells{seed};  // the patch, by flood fill
+    patch[seed] = seed;
+    for (std::size_t q = 0; q < cells.size(); ++q) {
+      const int c = cells[q], i = c % kGridX, j = c / kGridX;
+      for (const int nb : {i > 0 ? c - 1 : -1, i < kGridX - 1 ? c + 1 : -1, j > 0 ? c - kGridX : -1, j < kGridY - 1 ? c + kGridX : -1})
+        if (nb >= 0 && patch[nb] < 0 && same(c, nb)) {
+          patch[nb] = seed;
+          cells.push_back(nb);
+        }
+    }
+    LabelSite site{label_text(*key_of[seed]), double(cells.size()) / n, std::size_t(face_of[seed]), {}};
+    std::stable_sort(cells.begin(), cells.end(), [&](int a, int b) { return depth[a] > depth[b]; });
+    for (int c : cells) {
+      const LabelBox b = label_box(site.text, (c % kGridX + 0.5) / kGridX, (c / kGridX + 0.5) / kGridY, width_px, height_px);
+      const int i0 = int(std::floor((b.x - b.w / 2) * kGridX)), i1 = int(std::floor((b.x + b.w / 2) * kGridX));
+      const int j0 = int(std::floor((b.y - b.h / 2) * kGridY)), j1 = int(std::floor((b.y + b.h / 2) * kGridY));
+      bool fits = i0 >= 0 && j0 >= 0 && i1 < kGridX && j1 < kGridY;
+      for (int j = j0; fits && j <= j1; ++j)
+        for (int i = i0; fits && i <= i1; ++i) fits = patch[j * kGridX + i] == seed;
+      if (fits) site.at.push_back(b);
+      if (site.at.size() == 40) break;
+    }
+    if (!site.at.empty()) out.push_back(std::move(site));
+  }
+  return out;
+}
+
+// A label per region where it fits inside the region (clear of its curves) and of the labels
+// placed before it, larger regions first: the closed faces and the patches of the sampled ones.
 std::string face_labels(const std::vector<Face>& faces, const Frame& f, double width_px, double height_px) {
-  std::vector<std::size_t> order(faces.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return bg::area(faces[a].shape) > bg::area(faces[b].shape); });
+  std::vector<LabelSite> sites = patch_sites(faces, width_px, height_px);
+  for (std::size_t k = 0; k < faces.size(); ++k)
+    if (auto s = face_site(faces[k], k, width_px, height_px)) sites.push_back(std::move(*s));
+  std::stable_sort(sites.begin(), sites.end(), [](const LabelSite& a, const LabelSite& b) { return a.area > b.area; });
   std::vector<LabelBox> boxes;
   std::vector<std::string> texts;
-  for (std::size_t k : order) {
-    const Face& face = faces[k];
-    if (face.key.empty() || face.inside.empty() || !face.mixed.empty()) continue;
-    const std::string text = label_text(face.key);
-    std::size_t chars = 0;  // what shows: P and the structure, subscripted
-    for (char c : text) chars += !(c == '_' || c == '{' || c == '}');
-    const double w = (6.0 * chars + 4) / width_px, h = 15.0 / height_px;
-    bg::model::linestring<Point> ring(face.shape.outer().begin(), face.shape.outer().end());
-    std::optional<LabelBox> best;
-    double clearance = 0.0;
-    const std::size_t step = std::max<std::size_t>(1, face.inside.size() / 150);
-    for (std::size_t i = 0; i < face.inside.size(); i += step) {
-      const Point& u = face.inside[i];
-      const double d = bg::distance(u, ring);
-      if (d <= clearance) continue;
-      Polygon b;
-      bg::convert(bg::model::box<Point>(Point(u.x() - w / 2, u.y() - h / 2), Point(u.x() + w / 2, u.y() + h / 2)), b);
-      if (!bg::within(b, face.shape)) continue;
-      clearance = d;
-      best = LabelBox{u.x(), u.y(), w, h};
+  for (const LabelSite& s : sites)
+    for (const LabelBox& b : s.at) {  // the first place clear of the labels kept so far
+      if (!b.inside(0.0, 1.0, 0.0, 1.0) || std::any_of(boxes.begin(), boxes.end(), [&](const LabelBox& o) { return o.overlaps(b); })) continue;
+      if (!box_within(b, faces[s.face].shape)) continue;  // clear of the curves (a patch's cells may straddle one)
+      boxes.push_back(b);
+      texts.push_back(s.text);
+      break;
     }
-    if (!best) continue;
-    boxes.push_back(*best);
-    texts.push_back(text);
-  }
-  const std::vector<bool> keep = place_labels(boxes);
+  const std::vector<bool> keep = place_labels(boxes);  // all of them, by construction; kept as the guard
   std::ostringstream os;
   os.precision(12);
   for (std::size_t i = 0; i < boxes.size(); ++i)

@@ -2,9 +2,11 @@
 // the examples' expected results.
 #define BOOST_TEST_MODULE cli
 #include <boost/test/unit_test.hpp>
+#include <array>
 #include <map>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -890,5 +892,65 @@ BOOST_AUTO_TEST_CASE(region_maps_are_polygons_bounded_by_the_curves) {
   BOOST_TEST(gp.find(", N = 1") == std::string::npos);
   BOOST_TEST(gp.find(" dt 2 lc rgb '#1f4e9c'") != std::string::npos);  // SB dashed
   BOOST_TEST(gp.find(" dt 4 lc rgb '#c0392b'") != std::string::npos);  // GB dash-dot
+  std::filesystem::remove_all(dir);
+}
+
+// Fig. 15(b), whose lower left (curves ending inside regions) is drawn sample by sample: the
+// structures' patches there are labelled too (none was before), each label on its own colour, NM
+// where the simulator finds no motion reaching y = V, and no two labels' boxes overlap.
+BOOST_AUTO_TEST_CASE(region_maps_label_the_pieces_drawn_sample_by_sample) {
+  const auto dir = plot_dir("s15b");
+  const Run r = run_cli("regions --y A0 --xrange 0.5,3 --yrange 40,150 --plot " + (dir / "r.png").string() + " --keep-plot-data " + dir.string());
+  BOOST_TEST_REQUIRE(r.status == 0, r.err);
+  const std::string gp = slurp(dir / "plot.gp");
+  std::vector<std::array<double, 7>> cells;  // x, y, x0, x1, y0, y1, colour
+  {
+    std::istringstream rows(slurp(dir / "cells.dat"));
+    for (std::array<double, 7> c; rows >> c[0] >> c[1] >> c[2] >> c[3] >> c[4] >> c[5] >> c[6];) cells.push_back(c);
+  }
+  BOOST_TEST_REQUIRE(cells.size() > 100u);  // the window still has a piece drawn sample by sample
+  struct Label {
+    std::string text;
+    double omega, A0;
+  };
+  std::vector<Label> labels;
+  const std::regex set_label("set label \"([^\"]*)\" at ([^,]+),([^ ]+) center");
+  for (auto it = std::sregex_iterator(gp.begin(), gp.end(), set_label); it != std::sregex_iterator(); ++it)
+    labels.push_back({(*it)[1], std::stod((*it)[2]), std::stod((*it)[3])});
+  BOOST_TEST(labels.size() > 5u);
+  // The boxes as the figure draws them: 9-point text about 6 px a character and 15 px high, on
+  // linear axes over a 1022 x 800 px plot (1400 x 1000 less the margins).
+  auto px = [](const Label& l) {
+    std::size_t chars = 0;
+    for (char c : l.text) chars += !(c == '_' || c == '{' || c == '}');
+    return std::array<double, 4>{1022 * (l.omega - 0.5) / 2.5, 800 * (l.A0 - 40) / 110, 6.0 * chars + 4, 15.0};
+  };
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      const auto a = px(labels[i]), c = px(labels[j]);
+      BOOST_TEST(!(std::abs(a[0] - c[0]) < 0.5 * (a[2] + c[2]) && std::abs(a[1] - c[1]) < 0.5 * (a[3] + c[3])),
+                 labels[i].text << " overlaps " << labels[j].text);
+    }
+  std::size_t on_samples = 0;
+  for (const Label& l : labels) {
+    std::smatch legend;
+    BOOST_TEST_REQUIRE(std::regex_search(gp, legend, std::regex("lc rgb '#([0-9a-f]{6})' t \"" + std::regex_replace(l.text, std::regex("[\\^(){}]"), "\\$&") + "\"")));
+    const double colour = double(std::stoul(legend[1], nullptr, 16));
+    bool sampled = false;
+    for (const auto& c : cells)
+      if (c[2] <= l.omega && l.omega <= c[3] && c[4] <= l.A0 && l.A0 <= c[5]) {
+        sampled = true;
+        BOOST_TEST(c[6] == colour, l.text << " at (" << l.omega << ", " << l.A0 << ") on another colour");
+      }
+    if (!sampled) continue;
+    ++on_samples;
+    if (l.text != "NM") continue;
+    std::ostringstream at;
+    at.precision(12);
+    at << "simulate --omega " << l.omega << " --A0 " << l.A0;
+    const Run s = run_cli(at.str());
+    BOOST_TEST(s.out.find("steady state: no motion reaches y = V (NM)") != std::string::npos, at.str() << ": " << s.out);
+  }
+  BOOST_TEST(on_samples > 0u);
   std::filesystem::remove_all(dir);
 }
