@@ -143,7 +143,12 @@ nlohmann::json atlas_json(const Atlas& a) {
   for (const AtlasBranch& b : a.branches) {
     const Branch& br = b.branch;
     nlohmann::json labels = nlohmann::json::array();
-    for (const BranchLabel& l : branch_labels(br, &numbers)) labels.push_back(label_json(br, l));
+    const std::vector<BranchLabel> ls = branch_labels(br, &numbers);
+    for (const BranchLabel& l : ls) labels.push_back(label_json(br, l));
+    // Every point, as continue writes them: the data behind Figs. 13 and 14.
+    nlohmann::json points = nlohmann::json::array();
+    for (const BranchPoint& p : br.points) points.push_back(point_json(br, p));
+    for (const BranchLabel& l : ls) points[l.point]["label"] = l.label;
     j["branches"].push_back({{"structure", br.structure.str()},
                              {"periods", br.structure.periods()},
                              {"low", br.low()},
@@ -153,7 +158,8 @@ nlohmann::json atlas_json(const Atlas& a) {
                              {"stable", br.unstable.empty()},
                              {"unstable", br.unstable},
                              {"origin", b.origin},
-                             {"labels", labels}});
+                             {"labels", labels},
+                             {"points", points}});
   }
   j["events"] = nlohmann::json::array();
   for (const Event& e : a.events)

@@ -75,8 +75,6 @@ nlohmann::json label_json(const Branch& b, const BranchLabel& l) {
           {"unknowns", std::vector<double>(p.unknowns.begin(), p.unknowns.end())}};
 }
 
-namespace {
-
 nlohmann::json point_json(const Branch& b, const BranchPoint& p) {
   const std::size_t n = b.structure.size();
   nlohmann::json pts = nlohmann::json::array();
@@ -92,8 +90,6 @@ nlohmann::json point_json(const Branch& b, const BranchPoint& p) {
     eig.push_back({{"re", p.stability.eigenvalues[i].real()}, {"im", p.stability.eigenvalues[i].imag()}});
   return {{"value", p.value}, {"period", p.period}, {"points", pts}, {"eigenvalues", eig}, {"stable", p.stability.stable}};
 }
-
-}  // namespace
 
 nlohmann::json branch_json(const Branch& b) {
   nlohmann::json j;

@@ -7,6 +7,8 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <iomanip>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -953,4 +955,30 @@ BOOST_AUTO_TEST_CASE(region_maps_label_the_pieces_drawn_sample_by_sample) {
   }
   BOOST_TEST(on_samples > 0u);
   std::filesystem::remove_all(dir);
+}
+
+// The atlas writes every branch's points (the data behind Figs. 13 and 14), as continue does,
+// labelled at their special points; a middle point agrees with an independent solve there.
+BOOST_AUTO_TEST_CASE(atlas_json_has_every_branch_point) {
+  const nlohmann::json j = json_of("atlas --from 3 --to 5 --json");
+  BOOST_REQUIRE(j["branches"].size() >= 2u);
+  for (const auto& b : j["branches"]) {
+    const auto& pts = b["points"];
+    BOOST_REQUIRE(pts.size() >= 2u);
+    BOOST_TEST(pts.front()["value"].get<double>() == b["low"].get<double>());
+    BOOST_TEST(pts.back()["value"].get<double>() == b["high"].get<double>());
+    for (const auto& l : b["labels"]) BOOST_TEST(pts[l["point"].get<std::size_t>()]["label"] == l["label"]);
+    if (b["structure"] != "21") continue;
+    const auto& mid = pts[pts.size() / 2];
+    std::ostringstream w;
+    w << std::setprecision(17) << mid["value"].get<double>();
+    const nlohmann::json s = json_of("solve --structure 21 --omega " + w.str() + " --json");
+    std::vector<double> xa, xs;
+    for (const auto& p : mid["points"]) xa.push_back(p["x"].get<double>());
+    for (const auto& p : s["points"]) xs.push_back(p["x"].get<double>());
+    std::sort(xa.begin(), xa.end());
+    std::sort(xs.begin(), xs.end());
+    BOOST_REQUIRE(xa.size() == xs.size());
+    for (std::size_t k = 0; k < xa.size(); ++k) BOOST_TEST(std::abs(xa[k] - xs[k]) <= 1e-8);
+  }
 }

@@ -52,6 +52,9 @@ nlohmann::json event_json(const Event& e);
 // {"structure", "periods", "param", "parameters", "flows", "range", "start", "ends", "events",
 //  "unstable", "labels": [label_json], "points": [{"value", "label" (where one is), "points":
 //  [{map, x, phase, duration}], "eigenvalues", "stable"}], "summary"}; phases reduced to [0, 2π).
+// One point of a branch as `continue --json` writes it: the value, the period, the switching
+// points with their durations, the eigenvalues and the stability.
+nlohmann::json point_json(const Branch& b, const BranchPoint& p);
 nlohmann::json branch_json(const Branch& b);
 // Header "<param>,stable,abs_l1,abs_l2,re_l1,re_l2,map0,x0,phase0,...,label", one row per point,
 // in branch order, numbers to 15 digits, the label where the point has one (else empty). The
