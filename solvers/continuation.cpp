@@ -7,6 +7,8 @@
 
 #include "stickslip/arclength.hpp"
 #include "stickslip/error.hpp"
+#include "stickslip/no_contact.hpp"
+#include "stickslip/number_text.hpp"
 
 namespace stickslip {
 
@@ -226,6 +228,7 @@ class Trace {
   bool end_if_inadmissible(const ArcStep& st);
   void finish(EventKind k, const Eigen::VectorXd& z, std::string detail);
   void record_end(double s);
+  void confirm_no_contact_beyond();
 
   BranchCurve& c_;
   ArclengthTracker& tr_;
@@ -471,6 +474,29 @@ void Trace::record_passed_bifurcations(const std::vector<Located>& found, const 
   }
 }
 
+// A vanished segment that leaves one lone flight names NM beyond only if the lone flight's domain
+// has an orbit off y = V just beyond. It need not: where that domain is undamped and resonant with
+// the excitation (√c = kΩ) a continuum of free flights meets the branch, and the stick grows back
+// on another branch of the same word instead.
+void Trace::confirm_no_contact_beyond() {
+  const Structure& s = c_.system().structure();
+  const double v = end_.event.value, side = v >= c_.lambda(zeta_) ? 1.0 : -1.0;
+  Parameters p = c_.system().parameters();
+  const double beyond = v + side * std::max(1e-7 * std::abs(v), 100.0 * end_.event.bracket);
+  p.set(o_.param, beyond);
+  NoContactOptions no;
+  no.domain = s.map(end_.event.where + 1);
+  no.periods = s.periods();
+  const NoContactOrbit nm = solve_no_contact(p, no);
+  if (nm.ok()) return;
+  end_.event.beyond_no_contact = false;
+  end_.event.detail += " (not NM beyond: at " + std::string(param_name(o_.param)) + " = " + number_text(beyond, 12) + " " +
+                       (nm.status == NoContactStatus::touches ? "the periodic orbit of Omega" + std::to_string(no.domain) +
+                                                                    "'s flow crosses y = V"
+                                                              : "no periodic orbit of Omega" + std::to_string(no.domain) + "'s flow was found") +
+                       "; the structure beyond is not named)";
+}
+
 void Trace::end_at(const Located& stop) {
   end_.event.bracket = stop.bracket;
   const std::string detail = end_.event.detail;
@@ -480,6 +506,7 @@ void Trace::end_at(const Located& stop) {
     end_.event.next.reset();
     end_.event.detail += " (the stick that begins lasts a finite time: a discontinuous transition, the structure beyond is not named)";
   }
+  if (end_.event.beyond_no_contact) confirm_no_contact_beyond();
   record_end(stop.s);
 }
 

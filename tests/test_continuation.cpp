@@ -483,3 +483,31 @@ BOOST_AUTO_TEST_CASE(the_grazing_clearance_is_continuous_through_a_stick_onset) 
   // With no jump to locate, the branch's events cost a few corrections each.
   BOOST_TEST(b.summary.event_solves <= 40, b.summary.brief_report());
 }
+
+// Issue 12: a vanishing stick that leaves a lone flight names NM beyond only where an orbit of
+// that flight's domain stays off y = V just beyond. With c2 = 30 and d2 = 0 the domain Ω2 is
+// undamped and resonant with the excitation at Ω = √30/5 = √1.2: there the stick of 20 shrinks to
+// zero and grows back on another branch of 20 (a continuum of free flights joins them), while the
+// forced orbit of Ω2 has velocity amplitude A0 Ω/(c2 − Ω²) ≈ 1.04 > V. The lower end, at
+// Ω ≈ 1.05499, is a genuine NM (amplitude < V). Each side is checked by the simulator.
+BOOST_AUTO_TEST_CASE(a_lone_flight_names_nm_beyond_only_where_nm_exists) {
+  Parameters p = Parameters::paper();
+  p.A0 = 27.3813;  // the paper's scene otherwise: c2 = 30, d2 = 0
+  const Branch b = run("20", 1.07, ContinuationOptions{}, p);
+  const BranchEnd& lo = end_of(b, Direction::down);
+  const BranchEnd& hi = end_of(b, Direction::up);
+  BOOST_TEST((lo.event.kind == EventKind::stick_vanishing));
+  BOOST_TEST((hi.event.kind == EventKind::stick_vanishing));
+  BOOST_TEST(lo.event.beyond_no_contact);
+  BOOST_TEST(std::abs(hi.event.value - std::sqrt(1.2)) < 1e-9, hi.event.value);
+  BOOST_TEST(!hi.event.beyond_no_contact, hi.event.detail);  // used to say NM
+  BOOST_TEST(!hi.event.next);
+  // Beyond the upper end the simulator from the branch's orbit settles on 20 again, not NM.
+  const auto above = simulated(p, Param::omega, hi.event.value * (1.0 + 2e-3), b.structure, hi.event.unknowns);
+  BOOST_TEST((above && *above == b.structure));
+  // The forced orbit of the undamped Ω2, in closed form: velocity amplitude A0 Ω/(c2 − Ω²) about
+  // y = 0. Below the lower end it stays under V (NM exists); beyond the upper end it exceeds V.
+  auto amplitude = [&](double w) { return p.A0 * w / (p.domain[1].c - w * w); };
+  BOOST_TEST(amplitude(lo.event.value * (1.0 - 1e-6)) < p.V);
+  BOOST_TEST(amplitude(hi.event.value * (1.0 + 1e-6)) > p.V);
+}
