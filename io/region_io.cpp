@@ -15,7 +15,7 @@ nlohmann::json region_map_json(const RegionMap& m) {
     for (const auto& p : c.points) pts.push_back({p[0], p[1]});
     j["curves"].push_back({{"event", std::string(event_kind_name(c.kind))},
                            {"detail", c.detail},
-                           {"between", {c.structure.str(), c.beyond ? c.beyond->str() : "NM"}},
+                           {"between", {c.structure.str(), c.beyond_text()}},
                            {"points", pts},
                            {"ends", {c.ends[0], c.ends[1]}}});
   }
@@ -28,6 +28,7 @@ nlohmann::json region_map_json(const RegionMap& m) {
                              {"events", {std::string(event_kind_name(p.first)), std::string(event_kind_name(p.second))}},
                              {"detail", p.detail}});
   j["island_lines"] = m.island_lines;
+  j["codim2_lines"] = m.codim2_lines;
   j["unresolved"] = nlohmann::json::array();
   for (const UnresolvedCell& u : m.unresolved)
     j["unresolved"].push_back({{"x", {u.x0, u.x1}}, {"y", {u.y0, u.y1}}, {"reason", u.reason}});

@@ -61,6 +61,8 @@ void bind_events(py::module_& m) {
       .def_readonly("at_end", &Event::at_end, "a grazing at the flight's end point (its arrival), not inside")
       .def_readonly("beta", &Event::beta, "for the inadmissible kinds: the domain whose force reaches zero (1 or 2), else 0")
       .def_readonly("next", &Event::next, "the Structure beyond, when a rewrite names one; else None")
+      .def_readonly("beyond_no_contact", &Event::beyond_no_contact,
+                    "with no structure beyond: whether it is NM (a lone flight whose domain has an orbit off y = V just beyond)")
       .def_readonly("value", &Event::value, "the parameter there")
       .def_readonly("bracket", &Event::bracket, "|dparameter| of the final bracket")
       .def_readonly("unknowns", &Event::unknowns, "the orbit there")

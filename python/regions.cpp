@@ -119,11 +119,14 @@ void bind_curves(py::module_& m) {
       });
   py::class_<EventCurve>(m, "EventCurve",
       "The curve in the window's two parameters along which one event of `structure` happens: the boundary "
-      "between `structure` and `beyond` (None: no motion reaching y = V, NM).")
+      "between `structure` and `beyond` (None: NM where `beyond_no_contact`, else not named).")
       .def_readonly("kind", &EventCurve::kind, "the event (EventKind)")
       .def_readonly("detail", &EventCurve::detail, "the event function's description")
       .def_readonly("structure", &EventCurve::structure, "the structure whose equations are continued")
-      .def_readonly("beyond", &EventCurve::beyond, "the Structure on the other side, or None (NM)")
+      .def_readonly("beyond", &EventCurve::beyond, "the Structure on the other side, or None (then NM or not named)")
+      .def_readonly("beyond_no_contact", &EventCurve::beyond_no_contact,
+                    "with no structure beyond: whether it is NM (checked: the lone flight's domain has an orbit off y = V there)")
+      .def_property_readonly("beyond_text", &EventCurve::beyond_text, "the structure beyond, 'NM' or 'not named'")
       .def_property_readonly("points", [](const EventCurve& c) { return xy_array(c.points, [](const auto& p) { return p; }); },
                              "(x, y) in order along the curve, shape (k, 2) float64")
       .def_readonly("orbits", &EventCurve::orbits, "the orbit (unknowns of structure) at each point, a list of k float arrays")
@@ -138,7 +141,7 @@ void bind_curves(py::module_& m) {
       .def("__len__", [](const EventCurve& c) { return c.points.size(); })
       .def("__repr__", [](const EventCurve& c) {
         return "EventCurve(" + std::string(event_kind_name(c.kind)) + " between " + c.structure.str() + " and " +
-               (c.beyond ? c.beyond->str() : "NM") + ", " + std::to_string(c.points.size()) + " points)";
+               c.beyond_text() + ", " + std::to_string(c.points.size()) + " points)";
       });
 }
 

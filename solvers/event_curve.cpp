@@ -12,6 +12,7 @@
 #include "stickslip/continuation.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/flight_map.hpp"
+#include "stickslip/no_contact.hpp"
 #include "stickslip/stick_map.hpp"
 
 namespace stickslip {
@@ -541,6 +542,20 @@ void CurveFollower::end_at_codim2(const ArcStep& st, const std::vector<std::size
       "a codimension-two point: " + std::string(event_kind_name(f.kind)) + " (" + f.detail + " of " + side + ") here too");
 }
 
+// Whether the domain of the lone flight that vanishing event e leaves has an orbit off y = V next
+// to p, with x moved by 1e-7 (relative) to either side: NM beyond, checked, not read off the word.
+bool no_contact_beside(const Parameters& p, Param x, const Structure& s, const Event& e) {
+  NoContactOptions no;
+  no.domain = s.map(e.where + 1);
+  no.periods = s.periods();
+  for (double side : {-1.0, 1.0}) {
+    Parameters q = p;
+    q.set(x, p.get(x) + side * 1e-7 * std::max(1.0, std::abs(p.get(x))));
+    if (q.is_valid(nullptr) && solve_no_contact(q, no).ok()) return true;
+  }
+  return false;
+}
+
 // The start polished onto the curve at fixed y (the event was located to its own tolerance).
 bool polish_start(ArclengthTracker& tr, Eigen::VectorXd& z, double tol) {
   Eigen::VectorXd ey = Eigen::VectorXd::Zero(tr.size());
@@ -602,6 +617,7 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
   curve.detail = e.detail;
   curve.structure = s;
   curve.beyond = e.next;
+  curve.beyond_no_contact = !e.next && e.beyond_no_contact && no_contact_beside(p, w.x, s, e);
   CurveWatch watch(e, s, sys);
   watch.start(z);
   Eigen::VectorXd t0;

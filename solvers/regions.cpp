@@ -1,6 +1,8 @@
 #include "stickslip/regions.hpp"
 
 #include <algorithm>
+#include <cstdlib>
+#include <numbers>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -125,6 +127,14 @@ std::optional<std::vector<std::pair<double, const EventCurve*>>> column_crossing
   return out;
 }
 
+// Whether branch b is stable at the point next to its end d (the end itself holds a zero-length
+// segment, whose DP is a limit).
+bool stable_next_to(const Branch& b, Direction d) {
+  if (b.points.size() < 2) return false;
+  const BranchPoint& p = d == Direction::up ? b.points[b.points.size() - 2] : b.points[1];
+  return p.stability.stable;
+}
+
 std::vector<RegionStructure> stable_set(const Atlas& a, double x) {
   std::vector<RegionStructure> set;
   for (const Branch* b : stable_at(a, x)) set.push_back(b->structure);
@@ -188,6 +198,7 @@ std::vector<RegionStructure> RegionMap::orbits_at(double x, double y) const {
     else
       ++i;
   for (const auto& [d, c] : crossings) {
+    if (!c->beyond && !c->beyond_no_contact) return {};  // what lies beyond it is not named
     const RegionStructure a = c->structure, b = c->beyond;
     bool swapped = false;
     for (RegionStructure& s : set) {
@@ -327,6 +338,7 @@ class RegionMapper {
   bool curves_from_lines();
   bool atlas_columns();
   bool curves_from_codim2(std::size_t first = 0);
+  bool codim2_neighbourhoods();
   bool islands();
   bool check();
 
@@ -338,14 +350,23 @@ class RegionMapper {
     return !stopped_;
   }
   Control forward(const Progress& pr) { return news(fraction_, pr.news) ? Control::go : Control::stop; }
+  // Whether a curve of the same boundary (between the same two structures, seen from either side:
+  // a stick onset of one is a stick vanishing of the other) passes through (x, y).
   bool near_curve(double x, double y) const {
     return std::any_of(map_.curves.begin(), map_.curves.end(), [&](const EventCurve& c) { return passes_near(c, w_, x, y); });
   }
-  void curves_from(const Atlas& a, const Parameters& q, bool along_x);
+  bool known_boundary(double x, double y, const Structure& on, const std::optional<Structure>& next) const {
+    return std::any_of(map_.curves.begin(), map_.curves.end(), [&](const EventCurve& c) {
+      const bool same = (c.structure == on && c.beyond == next) || (next && c.structure == *next && c.beyond && *c.beyond == on);
+      return same && passes_near(c, w_, x, y);
+    });
+  }
+  void curves_from(const Atlas& a, const Parameters& q, bool along_x, bool near_meeting = false);
   void label_line(std::size_t j);
-  bool known_boundary(const Codim2Point& c2) const;
   void check_point(double x, double y, CheckResult& ck);
   bool seed_island(double x, double y, const SimulationResult& r, double cx0, double cx1, double cy0, double cy1);
+  bool closed_at(const Codim2Point& c2) const;
+  void short_line(double x, double y);
 
   const Parameters& p0_;
   const RegionsOptions& o_;
@@ -375,11 +396,16 @@ bool RegionMapper::atlas_lines() {
 
 // Every event of atlas a (along x, or along y for a column) starts a curve, unless a curve found
 // already passes through it (the same boundary seen from its other side, or from another line).
-void RegionMapper::curves_from(const Atlas& a, const Parameters& q0, bool along_x) {
+// Next to a codimension-two point (`near_meeting`) several boundaries pass close together: there
+// only a curve of the same boundary counts, and only the events of stable branches that name what
+// lies beyond start curves (a short line sees too little of the rest to place it in the map).
+void RegionMapper::curves_from(const Atlas& a, const Parameters& q0, bool along_x, bool near_meeting) {
   for (const AtlasBranch& b : a.branches)
     for (const BranchEnd& e : b.branch.ends) {
       const double x = along_x ? e.event.value : q0.get(w_.x), y = along_x ? q0.get(w_.y) : e.event.value;
-      if (e.event.kind == EventKind::range_end || near_curve(x, y)) continue;
+      if (e.event.kind == EventKind::range_end) continue;
+      if (near_meeting ? known_boundary(x, y, b.branch.structure, e.event.next) : near_curve(x, y)) continue;
+      if (near_meeting && (!stable_next_to(b.branch, e.direction) || (!e.event.next && !e.event.beyond_no_contact))) continue;
       Parameters q = q0;
       q.set(w_.x, x);
       q.set(w_.y, y);
@@ -430,16 +456,6 @@ bool RegionMapper::atlas_columns() {
   return true;
 }
 
-// Whether a curve of the same boundary (between the same two structures, seen from either side:
-// a stick onset of one is a stick vanishing of the other) passes through the point.
-bool RegionMapper::known_boundary(const Codim2Point& c2) const {
-  const auto& [on, e] = *c2.meeting;
-  return std::any_of(map_.curves.begin(), map_.curves.end(), [&](const EventCurve& c) {
-    const bool same = (c.structure == on && c.beyond == e.next) || (e.next && c.structure == *e.next && c.beyond && *c.beyond == on);
-    return same && passes_near(c, w_, c2.x, c2.y);
-  });
-}
-
 // At a codimension-two point a second boundary meets the curve: continue it from there, unless
 // it is known.
 bool RegionMapper::curves_from_codim2(std::size_t first) {
@@ -450,7 +466,7 @@ bool RegionMapper::curves_from_codim2(std::size_t first) {
       const auto& [on, e] = *c2.meeting;
       // Families of ever longer words (the atlas stops them at its maximum word) stop here too.
       if (on.size() > o_.atlas.max_word || (e.next && e.next->size() > o_.atlas.max_word)) continue;
-      if (known_boundary(c2)) continue;
+      if (known_boundary(c2.x, c2.y, on, e.next)) continue;
       Parameters q = p0_;
       q.set(w_.x, c2.x);
       q.set(w_.y, c2.y);
@@ -466,6 +482,85 @@ bool RegionMapper::curves_from_codim2(std::size_t first) {
     if (!news(0.7 + 0.1 * static_cast<double>(i + 1) / static_cast<double>(map_.curves.size()),
               std::to_string(map_.curves.size()) + " curves"))
       return false;
+  }
+  return true;
+}
+
+// Whether the curves at a codimension-two point close up around it: sorted by their direction
+// from the point, each two neighbours bound one sector, whose region must be on both (they share
+// a structure). A curve that ends there alone, or two neighbours of four different structures,
+// leave a boundary unfound: the inadmissibility of (20)^3 where (20)^2 meets (02)^2 01, or a
+// grazing of 20 on its other branch across an undamped domain's resonance.
+bool RegionMapper::closed_at(const Codim2Point& c2) const {
+  const double cx = coord(c2.x, w_.log_x()), cy = coord(c2.y, w_.log_y());
+  const double sx = coord(w_.x1, w_.log_x()) - coord(w_.x0, w_.log_x()), sy = coord(w_.y1, w_.log_y()) - coord(w_.y0, w_.log_y());
+  auto at = [&](const std::array<double, 2>& p) {
+    return Eigen::Vector2d((coord(p[0], w_.log_x()) - cx) / sx, (coord(p[1], w_.log_y()) - cy) / sy);
+  };
+  struct Half {
+    double angle;
+    const EventCurve* curve;
+  };
+  std::vector<Half> halves;
+  constexpr double kAt = 1e-6;  // scaled: the point is located to the tolerance, 1e-10
+  for (const EventCurve& c : map_.curves) {
+    const std::size_t n = c.points.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (at(c.points[i]).norm() > kAt) continue;
+      for (int step : {-1, 1}) {  // the first point away from it, each way along the curve
+        for (std::ptrdiff_t j = static_cast<std::ptrdiff_t>(i) + step; j >= 0 && j < static_cast<std::ptrdiff_t>(n); j += step) {
+          const Eigen::Vector2d d = at(c.points[static_cast<std::size_t>(j)]);
+          if (d.norm() <= kAt) continue;
+          halves.push_back(Half{std::atan2(d[1], d[0]), &c});
+          break;
+        }
+      }
+      break;
+    }
+  }
+  if (halves.size() < 2) return false;
+  std::sort(halves.begin(), halves.end(), [](const Half& a, const Half& b) { return a.angle < b.angle; });
+  auto shares = [](const EventCurve* a, const EventCurve* b) {
+    return a->structure == b->structure || a->structure == b->beyond || a->beyond == b->structure || a->beyond == b->beyond;
+  };
+  for (std::size_t k = 0; k < halves.size(); ++k)
+    if (!shares(halves[k].curve, halves[(k + 1) % halves.size()].curve)) return false;
+  return true;
+}
+
+// An atlas line through (x, y) over 4e-3 of the window (scaled) either way: its events start
+// curves (it does not label: it is too short to see its branches' context).
+void RegionMapper::short_line(double x, double y) {
+  AtlasOptions ao = o_.atlas;
+  ao.param = w_.x;
+  ao.resolution = 0.25;  // what lies between its branches is not claimed: no need to sample it finely
+  ao.longer_tries = 0;    // nor what keeps touching y = V unsettled: only the branches' events are used
+  ao.gap_rounds = 1;
+  ao.progress = [this](const Progress& pr) { return forward(pr); };
+  const double r = 4e-3 * (coord(w_.x1, w_.log_x()) - coord(w_.x0, w_.log_x()));
+  const double cx = coord(x, w_.log_x());
+  const double a = std::max(w_.x0, w_.log_x() ? std::exp(cx - r) : cx - r), b = std::min(w_.x1, w_.log_x() ? std::exp(cx + r) : cx + r);
+  Parameters q = p0_;
+  q.set(w_.y, y);
+  curves_from(map_range(q, {a, b}, ao), q, true, true);
+}
+
+// Every codimension-two point's neighbourhood, until no new curve appears (new curves bring new
+// points, whose second boundaries are continued as before).
+bool RegionMapper::codim2_neighbourhoods() {
+  std::size_t done = 0;
+  while (done < map_.curves.size() && map_.curves.size() < kMaxCurves) {
+    const std::size_t first = map_.curves.size();
+    for (std::size_t i = done; i < first; ++i)
+      for (const Codim2Point& c2 : std::vector<Codim2Point>(map_.curves[i].codim2)) {
+        if (closed_at(c2)) continue;
+        const double cy = coord(c2.y, w_.log_y()), dy = 2e-4 * (coord(w_.y1, w_.log_y()) - coord(w_.y0, w_.log_y()));
+        for (double side : {-1.0, 1.0}) short_line(c2.x, w_.log_y() ? std::exp(cy + side * dy) : cy + side * dy);
+        ++map_.codim2_lines;
+      }
+    done = first;
+    if (!curves_from_codim2(first)) return false;
+    if (!news(0.78, std::to_string(map_.codim2_lines) + " short atlas lines at codimension-two points")) return false;
   }
   return true;
 }
@@ -583,7 +678,7 @@ RegionMap map_regions(const Parameters& p0, const RegionsOptions& o) {
   map.params = p0;
   RegionMapper mapper(p0, o, map);
   const bool complete = mapper.atlas_lines() && mapper.curves_from_lines() && mapper.atlas_columns() &&
-                        mapper.curves_from_codim2() && mapper.islands() && (o.check_points == 0 || mapper.check());
+                        mapper.curves_from_codim2() && mapper.codim2_neighbourhoods() && mapper.islands() && (o.check_points == 0 || mapper.check());
   map.end = complete ? RegionMapEnd::complete : RegionMapEnd::stopped;
   map.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return map;

@@ -95,7 +95,7 @@ inline std::string curves_text(const RegionMap& m) {
   for (std::size_t i = 0; i < m.curves.size(); ++i) {
     const EventCurve& c = m.curves[i];
     os << "curve," << i << ',' << event_kind_name(c.kind) << ",\"" << c.structure.str() << " | "
-       << (c.beyond ? c.beyond->str() : "NM") << "\"," << c.parent << ',' << c.meeting << '\n';
+       << (c.beyond_text()) << "\"," << c.parent << ',' << c.meeting << '\n';
     for (const auto& p : c.points) os << "p," << full(p[0]) << ',' << full(p[1]) << '\n';
     for (const Codim2Point& q : c.codim2)
       os << "codim2," << full(q.x) << ',' << full(q.y) << ',' << event_kind_name(q.first) << ',' << event_kind_name(q.second) << ','
@@ -142,7 +142,7 @@ inline std::vector<ReferenceCurve> parse_curves(const std::string& text) {
 }
 
 inline std::string header_of(const EventCurve& c) {
-  return std::string(event_kind_name(c.kind)) + ",\"" + c.structure.str() + " | " + (c.beyond ? c.beyond->str() : "NM") + "\"";
+  return std::string(event_kind_name(c.kind)) + ",\"" + c.structure.str() + " | " + (c.beyond_text()) + "\"";
 }
 
 // How far point p is from the converged curve c, relative: p is refined onto c (refine_at) from

@@ -897,12 +897,13 @@ BOOST_AUTO_TEST_CASE(region_maps_are_polygons_bounded_by_the_curves) {
   std::filesystem::remove_all(dir);
 }
 
-// Fig. 15(b), whose lower left (curves ending inside regions) is drawn sample by sample: the
+// Fig. 15(a), whose lower left (curves ending inside regions) is drawn sample by sample: the
 // structures' patches there are labelled too (none was before), each label on its own colour, NM
-// where the simulator finds no motion reaching y = V, and no two labels' boxes overlap.
+// where the simulator finds no motion reaching y = V, and no two labels' boxes overlap. (Fig. 15(b)
+// was the case until its codimension-two points were closed by the curves found there.)
 BOOST_AUTO_TEST_CASE(region_maps_label_the_pieces_drawn_sample_by_sample) {
-  const auto dir = plot_dir("s15b");
-  const Run r = run_cli("regions --y A0 --xrange 0.5,3 --yrange 40,150 --plot " + (dir / "r.png").string() + " --keep-plot-data " + dir.string());
+  const auto dir = plot_dir("s15a");
+  const Run r = run_cli("regions --y A0 --xrange 0.5,100 --yrange 40,200 --plot " + (dir / "r.png").string() + " --keep-plot-data " + dir.string());
   BOOST_TEST_REQUIRE(r.status == 0, r.err);
   const std::string gp = slurp(dir / "plot.gp");
   std::vector<std::array<double, 7>> cells;  // x, y, x0, x1, y0, y1, colour
@@ -921,11 +922,11 @@ BOOST_AUTO_TEST_CASE(region_maps_label_the_pieces_drawn_sample_by_sample) {
     labels.push_back({(*it)[1], std::stod((*it)[2]), std::stod((*it)[3])});
   BOOST_TEST(labels.size() > 5u);
   // The boxes as the figure draws them: 9-point text about 6 px a character and 15 px high, on
-  // linear axes over a 1022 x 800 px plot (1400 x 1000 less the margins).
+  // a log x axis and a linear y axis over a 1022 x 800 px plot (1400 x 1000 less the margins).
   auto px = [](const Label& l) {
     std::size_t chars = 0;
     for (char c : l.text) chars += !(c == '_' || c == '{' || c == '}');
-    return std::array<double, 4>{1022 * (l.omega - 0.5) / 2.5, 800 * (l.A0 - 40) / 110, 6.0 * chars + 4, 15.0};
+    return std::array<double, 4>{1022 * std::log(l.omega / 0.5) / std::log(200.0), 800 * (l.A0 - 40) / 160, 6.0 * chars + 4, 15.0};
   };
   for (std::size_t i = 0; i < labels.size(); ++i)
     for (std::size_t j = 0; j < i; ++j) {

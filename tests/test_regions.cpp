@@ -14,6 +14,7 @@
 
 #include "stickslip/regions.hpp"
 #include "stickslip/simulator.hpp"
+#include "stickslip/solve.hpp"
 
 using namespace stickslip;
 
@@ -438,6 +439,12 @@ BOOST_AUTO_TEST_CASE(curve_points_are_dense_enough_to_interpolate) {
         const double chord = std::exp(std::log(a[other]) + f * std::log(b[other] / a[other]));
         gap = std::min(gap, log_gap((*on)[other], chord));
       }
+      // A vertical line Omega = sqrt(c2)/k itself (sqrt(0.3) for k = 10) is a curve of 20's vanishing
+      // stick or grazing: the undamped Omega2 resonates, and its free oscillation lets those orbits
+      // exist along the line for a range of A0 (their equations are singular there, so nothing
+      // converges at fixed A0). Both ends on that line to 1e-9: so is the chord between them.
+      auto on_resonance = [](double w) { return std::abs(w - std::sqrt(30.0) / std::round(std::sqrt(30.0) / w)) < 1e-9 * w; };
+      if (!std::isfinite(gap) && on_resonance(a[0]) && on_resonance(b[0])) gap = 0.0;
       worst = std::max(worst, gap);
       BOOST_TEST(gap <= 1e-4, c.structure.str() << " chord " << i << " at (" << a[0] << ", " << a[1] << "): " << gap);
       ++chords;
@@ -489,4 +496,60 @@ BOOST_AUTO_TEST_CASE(islands_inside_nm_cells_are_found_or_left_undecided) {
     qc.A0 = cy;
     BOOST_TEST(simulated(qc) != "NM", "unresolved cell at (" << cx << ", " << cy << "): " << u.reason);
   }
+}
+
+// Issue 12: where curves meet at a codimension-two point and do not close around it, a boundary
+// of a structure neither curve knows was missing. Two short atlas lines across every such point
+// now find it. (1) Fig. 15(a) at (0.501563, 99.3266) the map said (02)^3 01; the missing
+// (20)^3 | (02)^3 01 boundary leaves (0.502363, 107.794). (2) In (1, 3) x (10, 30) at
+// (1.09622, 27.3813) the map said (20)^2: the undamped Omega2 resonates at Omega = sqrt(30)/5,
+// where 20's stick vanishes and grows back on another branch of 20, whose grazing into (20)^2
+// was not continued. The simulator from rest decides both, and solve confirms each structure.
+BOOST_AUTO_TEST_CASE(boundaries_leaving_an_unclosed_codimension_two_point_are_found) {
+  struct Case {
+    Window w;
+    double x, y;
+    const char* seen;
+  };
+  for (const Case& k : {Case{kFig15, 0.501563, 99.3266, "(20)^3"}, Case{window(Param::A0, 1.0, 3.0, 10.0, 30.0), 1.09622, 27.3813, "20"}}) {
+    const RegionMap m = map_of(k.w, true);
+    BOOST_TEST(m.codim2_lines >= 1);
+    Parameters q = Parameters::paper();
+    q.omega = k.x;
+    q.A0 = k.y;
+    const std::string sim = simulated(q);
+    BOOST_TEST(sim == Structure::parse(k.seen).describe());
+    SolveOptions so;
+    so.simulate_periods = 4000;  // seeded as the simulation above settles
+    const Orbit o = solve(Structure::parse(k.seen), q, so);
+    BOOST_TEST((o.ok() && o.stability.stable), o.reason);
+    BOOST_TEST((m.structures_at(k.x, k.y) == std::vector<std::string>{sim}), "at (" << k.x << ", " << k.y << ")");
+  }
+}
+
+// The curves at a resonance line of the undamped Omega2 whose structure beyond is no motion
+// reaching y = V only by the word are not called NM: beyond them lies "not named", and a label is
+// not carried across them.
+BOOST_AUTO_TEST_CASE(a_vanishing_stick_at_a_resonance_is_not_called_nm) {
+  const RegionMap m = map_of(window(Param::A0, 1.0, 3.0, 10.0, 30.0), true);
+  int resonant = 0, nm = 0;
+  for (const EventCurve& c : m.curves) {
+    if (c.beyond) continue;
+    const bool vertical = std::abs(c.points.front()[0] - c.points.back()[0]) < 1e-9 * c.points.front()[0];
+    const double k = std::round(std::sqrt(30.0) / c.points.front()[0]);
+    if (vertical && std::abs(c.points.front()[0] * k - std::sqrt(30.0)) < 1e-8) {
+      ++resonant;
+      BOOST_TEST(!c.beyond_no_contact, c.beyond_text() << " at Omega = " << c.points.front()[0]);
+      BOOST_TEST(c.beyond_text() == "not named");
+    } else if (c.beyond_no_contact) {
+      ++nm;  // the lower boundary 20 | NM: below it the motion stays off y = V
+      const auto& p = c.points[c.points.size() / 2];
+      Parameters q = Parameters::paper();
+      q.omega = p[0];
+      q.A0 = p[1] * 0.99;
+      BOOST_TEST(simulated(q) == "NM", "below (" << p[0] << ", " << p[1] << ")");
+    }
+  }
+  BOOST_TEST(resonant >= 1);
+  BOOST_TEST(nm >= 1);
 }

@@ -80,6 +80,12 @@ struct EventCurve {
   std::string detail{};              // the event function's description
   Structure structure{};  // the structure whose equations are continued
   std::optional<Structure> beyond{};               // the structure on the other side
+  // With no structure beyond: whether it is NM, the lone flight's domain having an orbit off
+  // y = V next to the start; else what lies beyond is not named (at an undamped domain's
+  // resonance the vanished stick grows back on another branch of the same word).
+  bool beyond_no_contact = false;
+  // "(02)^2 01", "NM" or "not named".
+  std::string beyond_text() const { return beyond ? beyond->str() : beyond_no_contact ? "NM" : "not named"; }
   std::vector<std::array<double, 2>> points{};     // (x, y), in order along the curve
   std::vector<Eigen::VectorXd> orbits{};           // the orbit (unknowns of `structure`) at each point
   std::vector<double> extras{};                    // the contact time or touch phase there (0 when none)

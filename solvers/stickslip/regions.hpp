@@ -78,6 +78,7 @@ struct RegionMap {
   std::vector<double> column_values{};  // the x of each atlas column
   std::vector<UnresolvedCell> unresolved{};
   int island_lines = 0;  // atlas lines added through NM cells where the simulator found a periodic motion
+  int codim2_lines = 0;  // short atlas lines across codimension-two points whose neighbourhood the simulator saw differ from the map
   std::optional<CheckResult> check{};
   double time_ms = 0.0;
 
