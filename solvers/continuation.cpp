@@ -481,19 +481,28 @@ void Trace::record_passed_bifurcations(const std::vector<Located>& found, const 
 void Trace::confirm_no_contact_beyond() {
   const Structure& s = c_.system().structure();
   const double v = end_.event.value, side = v >= c_.lambda(zeta_) ? 1.0 : -1.0;
-  Parameters p = c_.system().parameters();
-  const double beyond = v + side * std::max(1e-7 * std::abs(v), 100.0 * end_.event.bracket);
-  p.set(o_.param, beyond);
+  const double step = std::max(1e-7 * std::abs(v), 100.0 * end_.event.bracket);
   NoContactOptions no;
   no.domain = s.map(end_.event.where + 1);
   no.periods = s.periods();
-  const NoContactOrbit nm = solve_no_contact(p, no);
-  if (nm.ok()) return;
+  auto at = [&](double value) {
+    Parameters p = c_.system().parameters();
+    p.set(o_.param, value);
+    return solve_no_contact(p, no);
+  };
+  const NoContactOrbit beyond = at(v + side * step);
+  if (beyond.ok()) return;
+  const std::string where = std::string(param_name(o_.param)) + " = " + number_text(v + side * step, 12);
+  // Where NM exists on the branch's own side, the two meet at the grazing of NM and the solution
+  // curve turns back as NM (a self-excited cycle's stick vanishing as it detaches from the belt).
+  if (at(v - side * step).ok()) {
+    end_.event.detail += " (NM continues the solution curve back: its orbit exists on the branch's side, not at " + where + ")";
+    return;
+  }
   end_.event.beyond_no_contact = false;
-  end_.event.detail += " (not NM beyond: at " + std::string(param_name(o_.param)) + " = " + number_text(beyond, 12) + " " +
-                       (nm.status == NoContactStatus::touches ? "the periodic orbit of Omega" + std::to_string(no.domain) +
-                                                                    "'s flow crosses y = V"
-                                                              : "no periodic orbit of Omega" + std::to_string(no.domain) + "'s flow was found") +
+  end_.event.detail += " (not NM beyond: at " + where + " " +
+                       (beyond.status == NoContactStatus::touches ? "the periodic orbit of Omega" + std::to_string(no.domain) + "'s flow crosses y = V"
+                                                                  : "no periodic orbit of Omega" + std::to_string(no.domain) + "'s flow was found") +
                        "; the structure beyond is not named)";
 }
 

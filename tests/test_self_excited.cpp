@@ -314,6 +314,13 @@ BOOST_AUTO_TEST_CASE(self_excited_atlas_links_sliding_hopf_nm_grazing_and_stick_
   BOOST_TEST(std::abs(ss.high() - Vg) < 1e-8, ss.high() << " vs " << Vg);
   BOOST_TEST(std::abs(ss.low() - 0.2) < 1e-12);
   BOOST_TEST(ss.unstable.empty());  // a stick makes the multiplier 0
+  // Its stick vanishes where NM grazes, and the NM cycle lies on the branch's own side (V < Vg):
+  // the solution curve turns back as NM, which is said so, not that NM lies beyond.
+  const BranchEnd* up = ss.end(Direction::up);
+  BOOST_REQUIRE(up);
+  BOOST_TEST((up->event.kind == EventKind::stick_vanishing));
+  BOOST_TEST(up->event.beyond_no_contact);
+  BOOST_TEST(up->event.detail.find("NM continues the solution curve back") != std::string::npos, up->event.detail);
   // The period falls as the belt speeds up (the stick shortens).
   BOOST_TEST(ss.points.front().period > ss.points.back().period);
   for (double side : {-1.0, 1.0}) {
