@@ -10,6 +10,7 @@ add_library(stickslip_solvers
   continuation.cpp
   atlas.cpp
   sweep.cpp
+  workers.cpp
   event_curve.cpp
   regions.cpp
   sliding_branch.cpp

@@ -1,7 +1,6 @@
 #include "stickslip/regions.hpp"
 
 #include <algorithm>
-#include <cstdlib>
 #include <numbers>
 #include <array>
 #include <chrono>
@@ -13,6 +12,7 @@
 #include "stickslip/rewrite.hpp"
 #include "stickslip/simulator.hpp"
 #include "stickslip/solve.hpp"
+#include "stickslip/workers.hpp"
 
 namespace stickslip {
 
@@ -74,6 +74,7 @@ bool RegionsOptions::is_valid(std::string* why) const {
   if (lines < 0 || lines > 200) return fail("lines = " + std::to_string(lines) + " must be in [0, 200]");
   if (columns < 0 || columns > 200) return fail("columns = " + std::to_string(columns) + " must be in [0, 200]");
   if (check_points < 0 || check_points > 1000000) return fail("check points = " + std::to_string(check_points) + " must be in [0, 1e6]");
+  if (threads < 0 || threads > 1024) return fail("threads = " + std::to_string(threads) + " must be in [0, 1024]");
   if (!curves.is_valid(why)) return false;
   return atlas.is_valid(why);
 }
@@ -327,6 +328,12 @@ std::string simulated_label(const SimulationResult& r) {
   return r.steady.kind == SteadyKind::no_contact ? "NM" : "not periodic";
 }
 
+// One atlas of a region map: at `value` of the other parameter, over `range`.
+struct AtlasTask {
+  double value = 0.0;
+  std::pair<double, double> range{};
+};
+
 // The steps of a region map, in order; each returns false when the observer asked to stop.
 class RegionMapper {
  public:
@@ -335,6 +342,7 @@ class RegionMapper {
     curve_options_.progress = [this](const Progress& pr) { return forward(pr); };
   }
   bool atlas_lines();
+  std::vector<std::optional<Atlas>> atlases(const AtlasOptions& ao, Param other, const std::vector<AtlasTask>& tasks, double from, double to);
   bool curves_from_lines();
   bool atlas_columns();
   bool curves_from_codim2(std::size_t first = 0);
@@ -366,7 +374,7 @@ class RegionMapper {
   void check_point(double x, double y, CheckResult& ck);
   bool seed_island(double x, double y, const SimulationResult& r, double cx0, double cx1, double cy0, double cy1);
   bool closed_at(const Codim2Point& c2) const;
-  void short_line(double x, double y);
+  void short_lines(const Codim2Point& c2, std::vector<AtlasTask>& tasks) const;
 
   const Parameters& p0_;
   const RegionsOptions& o_;
@@ -377,21 +385,44 @@ class RegionMapper {
   bool stopped_ = false;
 };
 
+// Atlases along ao.param (each over its range, at its value of `other`), on the workers; the
+// calling thread passes news on and stops them when the observer says so. Those not run to the
+// end (the run was stopped) are nullopt.
+std::vector<std::optional<Atlas>> RegionMapper::atlases(const AtlasOptions& ao, Param other, const std::vector<AtlasTask>& tasks, double from,
+                                                        double to) {
+  std::vector<std::optional<Atlas>> out(tasks.size());
+  auto one = [&](int i, const std::atomic<bool>& stop) {
+    AtlasOptions o = ao;
+    o.progress = [&](const Progress&) { return stop ? Control::stop : Control::go; };
+    const AtlasTask& t = tasks[static_cast<std::size_t>(i)];
+    Parameters q = p0_;
+    q.set(other, t.value);
+    Atlas a = map_range(q, t.range, o);
+    if (a.end == AtlasEnd::stopped) return false;
+    out[static_cast<std::size_t>(i)] = std::move(a);
+    return true;
+  };
+  const int n = static_cast<int>(tasks.size());
+  run_workers(n, o_.threads, one, [&](int k) {
+    return news(from + (to - from) * k / std::max(1, n),
+                "atlases along " + std::string(param_name(ao.param)) + ": " + std::to_string(k) + " of " + std::to_string(n));
+  });
+  return out;
+}
+
 bool RegionMapper::atlas_lines() {
+  const std::vector<double> ys = line_values(p0_, o_);
+  std::vector<AtlasTask> tasks;
+  for (double y : ys) tasks.push_back({y, {w_.x0, w_.x1}});
   AtlasOptions ao = o_.atlas;
   ao.param = w_.x;
-  ao.progress = [this](const Progress& pr) { return forward(pr); };
-  const std::vector<double> ys = line_values(p0_, o_);
-  for (double y : ys) {
-    Parameters q = p0_;
-    q.set(w_.y, y);
-    map_.line_values.push_back(y);
-    map_.lines.push_back(map_range(q, {w_.x0, w_.x1}, ao));
-    if (!news(0.4 * static_cast<double>(map_.lines.size()) / static_cast<double>(ys.size()),
-              "atlas line " + std::string(param_name(w_.y)) + " = " + std::to_string(y)))
-      return false;
+  std::vector<std::optional<Atlas>> lines = atlases(ao, w_.y, tasks, 0.0, 0.4);
+  for (std::size_t j = 0; j < ys.size(); ++j) {
+    if (!lines[j]) continue;  // stopped before it was mapped
+    map_.line_values.push_back(ys[j]);
+    map_.lines.push_back(std::move(*lines[j]));
   }
-  return true;
+  return !stopped_;
 }
 
 // Every event of atlas a (along x, or along y for a column) starts a curve, unless a curve found
@@ -439,21 +470,24 @@ bool RegionMapper::curves_from_lines() {
 // Atlases along x = const (columns) catch the curves that cross no line: they start curves from
 // their events too, but do not label.
 bool RegionMapper::atlas_columns() {
-  AtlasOptions ac = o_.atlas;
-  ac.param = w_.y;
-  ac.progress = [this](const Progress& pr) { return forward(pr); };
+  std::vector<double> xs;
   for (int i = 0; i < o_.columns; ++i) {
     const double f = (i + 0.5) / o_.columns;
-    const double x = w_.log_x() ? w_.x0 * std::pow(w_.x1 / w_.x0, f) : w_.x0 + f * (w_.x1 - w_.x0);
-    Parameters q = p0_;
-    q.set(w_.x, x);
-    map_.column_values.push_back(x);
-    if (!news(0.4 + 0.3 * (i + 1.0) / o_.columns, "atlas column " + std::string(param_name(w_.x)) + " = " +
-                                                     std::to_string(x) + ", " + std::to_string(map_.curves.size()) + " curves"))
-      return false;
-    curves_from(map_range(q, {w_.y0, w_.y1}, ac), q, false);
+    xs.push_back(w_.log_x() ? w_.x0 * std::pow(w_.x1 / w_.x0, f) : w_.x0 + f * (w_.x1 - w_.x0));
   }
-  return true;
+  std::vector<AtlasTask> tasks;
+  for (double x : xs) tasks.push_back({x, {w_.y0, w_.y1}});
+  AtlasOptions ao = o_.atlas;
+  ao.param = w_.y;
+  const std::vector<std::optional<Atlas>> columns = atlases(ao, w_.x, tasks, 0.4, 0.7);
+  if (stopped_) return false;
+  for (std::size_t i = 0; i < xs.size(); ++i) {  // in order: which curve a shared event seeds is the first's
+    Parameters q = p0_;
+    q.set(w_.x, xs[i]);
+    map_.column_values.push_back(xs[i]);
+    curves_from(*columns[i], q, false);
+  }
+  return news(0.7, std::to_string(map_.curves.size()) + " curves");
 }
 
 // At a codimension-two point a second boundary meets the curve: continue it from there, unless
@@ -528,41 +562,44 @@ bool RegionMapper::closed_at(const Codim2Point& c2) const {
   return true;
 }
 
-// An atlas line through (x, y) over 4e-3 of the window (scaled) either way: its events start
-// curves (it does not label: it is too short to see its branches' context).
-void RegionMapper::short_line(double x, double y) {
+// The short atlas lines across an open codimension-two point: through (x, y ± 2e-4 of the window)
+// over ±4e-3 of the window in x (scaled). Their events start curves; they do not label (they are
+// too short to see their branches' context).
+void RegionMapper::short_lines(const Codim2Point& c2, std::vector<AtlasTask>& tasks) const {
+  const double r = 4e-3 * (coord(w_.x1, w_.log_x()) - coord(w_.x0, w_.log_x()));
+  const double cx = coord(c2.x, w_.log_x()), cy = coord(c2.y, w_.log_y());
+  const double dy = 2e-4 * (coord(w_.y1, w_.log_y()) - coord(w_.y0, w_.log_y()));
+  auto from = [](double c, bool log) { return log ? std::exp(c) : c; };
+  const std::pair<double, double> range{std::max(w_.x0, from(cx - r, w_.log_x())), std::min(w_.x1, from(cx + r, w_.log_x()))};
+  for (double side : {-1.0, 1.0}) tasks.push_back({from(cy + side * dy, w_.log_y()), range});
+}
+
+// Every open codimension-two point is crossed, round by round, until no new curve appears (new
+// curves bring new points, whose second boundaries are continued as before).
+bool RegionMapper::codim2_neighbourhoods() {
   AtlasOptions ao = o_.atlas;
   ao.param = w_.x;
   ao.resolution = 0.25;  // what lies between its branches is not claimed: no need to sample it finely
-  ao.longer_tries = 0;    // nor what keeps touching y = V unsettled: only the branches' events are used
+  ao.longer_tries = 0;   // nor what keeps touching y = V unsettled: only the branches' events are used
   ao.gap_rounds = 1;
-  ao.progress = [this](const Progress& pr) { return forward(pr); };
-  const double r = 4e-3 * (coord(w_.x1, w_.log_x()) - coord(w_.x0, w_.log_x()));
-  const double cx = coord(x, w_.log_x());
-  const double a = std::max(w_.x0, w_.log_x() ? std::exp(cx - r) : cx - r), b = std::min(w_.x1, w_.log_x() ? std::exp(cx + r) : cx + r);
-  Parameters q = p0_;
-  q.set(w_.y, y);
-  curves_from(map_range(q, {a, b}, ao), q, true, true);
-}
-
-// Every codimension-two point's neighbourhood, until no new curve appears (new curves bring new
-// points, whose second boundaries are continued as before).
-bool RegionMapper::codim2_neighbourhoods() {
   std::size_t done = 0;
   while (done < map_.curves.size() && map_.curves.size() < kMaxCurves) {
     const std::size_t first = map_.curves.size();
+    std::vector<AtlasTask> tasks;
     for (std::size_t i = done; i < first; ++i)
-      for (const Codim2Point& c2 : std::vector<Codim2Point>(map_.curves[i].codim2)) {
-        if (closed_at(c2)) continue;
-        const double cy = coord(c2.y, w_.log_y()), dy = 2e-4 * (coord(w_.y1, w_.log_y()) - coord(w_.y0, w_.log_y()));
-        for (double side : {-1.0, 1.0}) short_line(c2.x, w_.log_y() ? std::exp(cy + side * dy) : cy + side * dy);
-        ++map_.codim2_lines;
-      }
+      for (const Codim2Point& c2 : map_.curves[i].codim2)
+        if (!closed_at(c2)) short_lines(c2, tasks), ++map_.codim2_lines;
     done = first;
+    const std::vector<std::optional<Atlas>> lines = atlases(ao, w_.y, tasks, 0.7, 0.78);
+    if (stopped_) return false;
+    for (std::size_t k = 0; k < tasks.size(); ++k) {  // in order, as the lines' curves
+      Parameters q = p0_;
+      q.set(w_.y, tasks[k].value);
+      curves_from(*lines[k], q, true, true);
+    }
     if (!curves_from_codim2(first)) return false;
-    if (!news(0.78, std::to_string(map_.codim2_lines) + " short atlas lines at codimension-two points")) return false;
   }
-  return true;
+  return news(0.78, std::to_string(map_.codim2_lines) + " codimension-two points crossed by short atlas lines");
 }
 
 // Islands: regions of a structure that no atlas line or column crosses, inside what the map calls
@@ -677,8 +714,8 @@ RegionMap map_regions(const Parameters& p0, const RegionsOptions& o) {
   map.window = o.window;
   map.params = p0;
   RegionMapper mapper(p0, o, map);
-  const bool complete = mapper.atlas_lines() && mapper.curves_from_lines() && mapper.atlas_columns() &&
-                        mapper.curves_from_codim2() && mapper.codim2_neighbourhoods() && mapper.islands() && (o.check_points == 0 || mapper.check());
+  const bool complete = mapper.atlas_lines() && mapper.curves_from_lines() && mapper.atlas_columns() && mapper.curves_from_codim2() &&
+                        mapper.codim2_neighbourhoods() && mapper.islands() && (o.check_points == 0 || mapper.check());
   map.end = complete ? RegionMapEnd::complete : RegionMapEnd::stopped;
   map.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return map;

@@ -1,16 +1,12 @@
 #include "stickslip/sweep.hpp"
 
 #include <atomic>
-#include <chrono>
 #include <cmath>
-#include <condition_variable>
-#include <exception>
-#include <mutex>
 #include <sstream>
 #include <string>
-#include <thread>
 
 #include "stickslip/error.hpp"
+#include "stickslip/workers.hpp"
 
 namespace stickslip {
 
@@ -76,53 +72,23 @@ void check_work(const Parameters& p, const std::vector<SweepSample>& out, const 
 // Simulates every sample on o.threads workers (all cores for 0); the calling thread watches and
 // calls the observer every 50 ms. Returns how many were simulated to the end.
 int simulate_all(const Parameters& p, const SweepOptions& o, std::vector<SweepSample>& out) {
-  std::atomic<int> next{0}, done{0};
-  std::atomic<bool> stop{false};
-  std::exception_ptr failure;
-  std::mutex mutex;  // guards failure and finished
-  std::condition_variable changed;
-  int finished = 0;  // workers done
-  auto work = [&] {
+  auto simulate_one = [&](int i, const std::atomic<bool>& stop) {
     SimulateOptions so = o.simulation;
     so.periods = o.periods;
     so.stop_when_settled = true;
     so.progress = [&](const Progress&) { return stop ? Control::stop : Control::go; };
-    try {
-      for (int i; !stop && (i = next++) < o.points;) {
-        Parameters q = p;
-        q.set(o.param, out[i].value);
-        const SimulationResult r = simulate(q, State{0.0, q.V, 0.0}, so);
-        if (r.stop == SimulationStop::observer) break;  // not simulated to the end: left out
-        out[i].steady = r.steady;
-        out[i].simulated_periods = r.simulated_periods;
-        out[i].simulated = true;
-        ++done;
-      }
-    } catch (...) {
-      const std::lock_guard<std::mutex> lock(mutex);
-      if (!failure) failure = std::current_exception();
-      stop = true;
-    }
-    const std::lock_guard<std::mutex> lock(mutex);
-    ++finished;
-    changed.notify_one();
+    Parameters q = p;
+    q.set(o.param, out[i].value);
+    const SimulationResult r = simulate(q, State{0.0, q.V, 0.0}, so);
+    if (r.stop == SimulationStop::observer) return false;  // not simulated to the end: left out
+    out[i].steady = r.steady;
+    out[i].simulated_periods = r.simulated_periods;
+    out[i].simulated = true;
+    return true;
   };
-  const int n = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
-  std::vector<std::thread> pool;
-  for (int t = 0; t < n; ++t) pool.emplace_back(work);
-  {
-    std::unique_lock<std::mutex> lock(mutex);
-    while (finished < n) {
-      if (changed.wait_for(lock, std::chrono::milliseconds(50), [&] { return finished == n; })) break;
-      lock.unlock();
-      if (!stop && stop_requested(o.progress, double(done) / o.points, std::to_string(done) + " of " + std::to_string(o.points) + " values"))
-        stop = true;
-      lock.lock();
-    }
-  }
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
-  return done;
+  return run_workers(o.points, o.threads, simulate_one, [&](int done) {
+    return !stop_requested(o.progress, double(done) / o.points, std::to_string(done) + " of " + std::to_string(o.points) + " values");
+  });
 }
 
 }  // namespace

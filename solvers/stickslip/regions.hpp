@@ -28,6 +28,9 @@ struct RegionsOptions {
   bool islands = true;
   int check_points = 0;          // random points to simulate and compare, 0 for none
   unsigned seed = 1;             // of the random check points
+  // Worker threads for the atlas lines and columns (0: the machine's hardware threads). The map
+  // is the same for any number: each line's atlas is computed on its own, the curves in order.
+  int threads = 0;
   // Called now and then with the share done and a line of news; may stop the run.
   ProgressObserver progress{};
 
