@@ -97,12 +97,11 @@ struct ForceDirection {
 // mirrored slope. Taken at |w| alone, the slope changes sign across w = 0 (Jacobian errors of
 // 1e-3 on a Stribeck flight at rtol 1e-10); continued analytically, the exponential grows and the
 // rational law has a pole at u = -1 (stages far across w = 0 meet them where vs is tiny).
-double stage_friction(const DomainModel<double>& m, double y, double& slope, double* g) {
-  if (m.law == SlipLaw::coulomb || m.sigma() * (y - m.V) >= 0.0)
-    return g ? m.friction_terms(y, slope, g) : m.friction_with_slope(y, slope);
-  const double mirrored = 2.0 * m.V - y;  // on the domain's side
-  const double f = g ? m.friction_terms(mirrored, slope, g) : m.friction_with_slope(mirrored, slope);
-  return f + 2.0 * (y - m.V) * slope;
+template <bool Partials>
+double stage_friction(const SlipProfile& law, double y, double& slope, double* g) {
+  if (law.own_side(y)) return law.at<Partials>(y, slope, g);
+  const double f = law.at<Partials>(2.0 * law.V - y, slope, g);  // at the mirrored velocity, on the domain's side
+  return f + 2.0 * (y - law.V) * slope;
 }
 
 // The flow's right-hand side. The state is (x, w, cos φ, sin φ): the excitation's phase is carried
@@ -113,16 +112,18 @@ template <int S, int D>
 struct Rhs {
   static constexpr std::size_t N = 4 + 2 * static_cast<std::size_t>(S + D);
   const DomainModel<double>* m;
+  SlipProfile law;  // the slip law's constants, taken once per flight (model.hpp)
   ForceDirection dirs[D > 0 ? D : 1] = {};
 
-  Rhs(const DomainModel<double>* model, const ParamArray<double>* directions = nullptr) : m(model) {
+  Rhs(const DomainModel<double>* model, const ParamArray<double>* directions = nullptr)
+      : m(model), law(model->slip_profile()) {
     for (int j = 0; j < D; ++j) dirs[j] = ForceDirection(*model, directions[j]);
   }
 
   void operator()(const StateN<N>& z, StateN<N>& dz, double t) const {
     const double x = z[0], w = z[1], cs = z[2], sn = z[3], y = m->V + w;
     double slope, g[4];
-    const double friction = stage_friction(*m, y, slope, D > 0 ? g : nullptr);
+    const double friction = stage_friction<(D > 0)>(law, y, slope, g);
     dz[0] = y;
     dz[1] = m->A0 * cs - friction - 2.0 * m->d * y - m->spring(x);
     dz[2] = -m->omega * sn;
@@ -318,7 +319,7 @@ NumericFlow::NumericFlow(const DomainModel<double>& m, double rtol) : m_(m), rto
 double NumericFlow::force_rate(double x, double w, double phase) const {
   double slope;
   const double y = m_.V + w;
-  const double friction = stage_friction(m_, y, slope, nullptr);
+  const double friction = stage_friction<false>(m_.slip_profile(), y, slope, nullptr);
   const double F = m_.A0 * std::cos(phase) - friction - 2.0 * m_.d * y - m_.spring(x);
   return -m_.A0 * m_.omega * std::sin(phase) - (slope + 2.0 * m_.d) * F - (m_.c + 3.0 * m_.cubic * x * x) * y;
 }

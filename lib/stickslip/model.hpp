@@ -46,6 +46,56 @@ inline constexpr std::size_t domain_slot(Param first_domain, int alpha) {
   return slot(first_domain) + static_cast<std::size_t>(alpha - 1);
 }
 
+// The numeric flow's slip law: b_α(y), db_α/dy and, with Partials, ∂b_α/∂(b_α, s_α, vs, δ) from
+// one evaluation (one exp), double only (the hot path), with u = σ_α w / vs: at w = 0 the slope
+// is the one of this domain's side (sign(w) gave domain 2 the wrong one there). The flow
+// evaluates it on its own side only (stage_friction in numeric_flow.cpp extends it across
+// w = 0); at u < 0 it is the analytic continuation (docs/numerics.md, "The slip law on the far
+// side of w = 0"), and a law with δ other than 1 or 2 keeps its value at u = 0 (u^δ has no
+// continuation there). Its constants are taken once (DomainModel::slip_profile): the flow's
+// stages evaluate it several hundred times a flight, and two divisions by vs and the branches on
+// g in every evaluation were on the stages' critical path (docs/numerics.md, issue 10's bars).
+struct SlipProfile {
+  SlipLaw law;
+  double b, ds, V, k, inv_vs, delta;  // ds = s - b, k = σ / vs
+
+  SlipProfile(SlipLaw law_, double b_, double s_, double V_, double sigma, double vs, double delta_)
+      : law(law_), b(b_), ds(s_ - b_), V(V_), k(sigma / vs), inv_vs(1.0 / vs), delta(delta_) {}
+
+  // Whether velocity y lies on the domain's side of y = V (or the law is constant).
+  bool own_side(double y) const { return law == SlipLaw::coulomb || k * (y - V) >= 0.0; }
+
+  template <bool Partials>
+  double at(double y, double& slope, double* g) const {
+    if constexpr (Partials) g[0] = 1.0, g[1] = g[2] = g[3] = 0.0;
+    slope = 0.0;
+    if (law == SlipLaw::coulomb) return b;
+    const double u = k * (y - V);
+    if (law == SlipLaw::rational) {
+      const double q = 1.0 / (1.0 + u);
+      slope = -ds * k * q * q;
+      if constexpr (Partials) g[0] = 1.0 - q, g[1] = q, g[2] = ds * q * q * u * inv_vs;
+      return b + ds * q;
+    }
+    double ud, dud;  // u^δ and d(u^δ)/du
+    if (delta == 1.0) {
+      ud = u, dud = 1.0;
+    } else if (delta == 2.0) {
+      ud = u * u, dud = 2.0 * u;
+    } else {
+      const double ue = std::max(u, 1e-300), pe = std::pow(ue, delta);  // for δ < 1 the slope diverges at w = 0
+      ud = u > 0.0 ? pe : 0.0, dud = delta * pe / ue;
+    }
+    const double e = std::exp(-ud);
+    slope = -ds * k * dud * e;
+    if constexpr (Partials) {
+      g[0] = 1.0 - e, g[1] = e, g[2] = ds * e * dud * u * inv_vs;
+      g[3] = u > 0.0 ? -ds * e * ud * std::log(u) : 0.0;
+    }
+    return b + ds * e;
+  }
+};
+
 // One domain's oscillator, for a scalar T (double or ceres::Jet).
 template <class T>
 struct DomainModel {
@@ -82,39 +132,12 @@ struct DomainModel {
     }
     return b + (s - b) * exp(-pow(u, delta));
   }
-  // The numeric flow's slip law: b_α(y), db_α/dy (and, with g, ∂b_α/∂(b_α, s_α, vs, δ)) from one
-  // evaluation, double only (the hot path), with u = σ_α w / vs: at w = 0 the slope is the one of
-  // this domain's side (sign(w) gave domain 2 the wrong one there). The flow evaluates it on its
-  // own side only (stage_friction in numeric_flow.cpp extends it across w = 0); at u < 0 it is
-  // the analytic continuation (docs/numerics.md, "The slip law on the far side of w = 0"), and a
-  // law with δ other than 1 or 2 keeps its value at u = 0 (u^δ has no continuation there).
-  double friction_with_slope(double y, double& slope) const { return continued_law(y, slope, nullptr); }
-  double friction_terms(double y, double& slope, double g[4]) const { return continued_law(y, slope, g); }
-  double continued_law(double y, double& slope, double* g) const {
-    if (g) g[0] = 1.0, g[1] = g[2] = g[3] = 0.0;
-    slope = 0.0;
-    if (law == SlipLaw::coulomb) return b;
-    const double sg = sigma(), ds = s - b, u = sg * (y - V) / vs;
-    if (law == SlipLaw::rational) {
-      const double q = 1.0 / (1.0 + u);
-      slope = -ds * sg * q * q / vs;
-      if (g) g[0] = 1.0 - q, g[1] = q, g[2] = ds * q * q * u / vs;
-      return b + ds * q;
-    }
-    double ud, dud;  // u^δ and d(u^δ)/du
-    if (delta == 1.0) {
-      ud = u, dud = 1.0;
-    } else if (delta == 2.0) {
-      ud = u * u, dud = 2.0 * u;
-    } else {
-      const double ue = std::max(u, 1e-300), pe = std::pow(ue, delta);  // for δ < 1 the slope diverges at w = 0
-      ud = u > 0.0 ? pe : 0.0, dud = delta * pe / ue;
-    }
-    const double e = std::exp(-ud);
-    slope = -ds * sg * dud * e / vs;
-    if (g) g[0] = 1.0 - e, g[1] = e, g[2] = ds * e * dud * u / vs, g[3] = u > 0.0 ? -ds * e * ud * std::log(u) : 0.0;
-    return b + ds * e;
+  // The numeric flow's slip law (SlipProfile above) with this domain's constants.
+  SlipProfile slip_profile() const {
+    return SlipProfile(law, scalar(b), scalar(s), scalar(V), sigma(), scalar(vs), scalar(delta));
   }
+  double friction_with_slope(double y, double& slope) const { return slip_profile().template at<false>(y, slope, nullptr); }
+  double friction_terms(double y, double& slope, double g[4]) const { return slip_profile().template at<true>(y, slope, g); }
   double friction_slope(double y) const {
     double slope;
     friction_with_slope(y, slope);
