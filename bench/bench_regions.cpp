@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <random>
+#include <string>
 
 #include "stickslip/regions.hpp"
 #include "stickslip/simulator.hpp"
@@ -45,6 +46,7 @@ static void BM_RegionMap(benchmark::State& st) {
   const Window w = window_of(static_cast<int>(st.range(0)));
   RegionsOptions o;
   o.window = w;
+  o.threads = static_cast<int>(st.range(1));  // the map is the same on any number; wall time is what changes
   std::size_t curves = 0;
   for (auto _ : st) {
     const RegionMap m = map_regions(Parameters::paper(), o);
@@ -59,8 +61,9 @@ static void BM_RegionMap(benchmark::State& st) {
     const double points = std::ceil(lx / h) * std::ceil(ly / h);
     st.counters["grid_s_h" + std::to_string(static_cast<int>(-std::log10(h)))] = points * t_sim;
   }
-  st.SetLabel(w.y == Param::A0 ? "Fig. 15(a): (omega, A0)" : "Fig. 16(a): (omega, b)");
+  st.SetLabel(std::string(w.y == Param::A0 ? "Fig. 15(a): (omega, A0)" : "Fig. 16(a): (omega, b)") + ", " +
+              std::to_string(o.threads) + (o.threads == 1 ? " thread" : " threads"));
 }
-BENCHMARK(BM_RegionMap)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_RegionMap)->ArgsProduct({{0, 1}, {1, 2}})->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -39,6 +39,7 @@ class Regions : public Command {
     add_integer(*sub_, "--columns", columns_, "atlases along x = const that seed curves crossing no line (default " + std::to_string(d.columns) + ")");
     add_integer(*sub_, "--check", check_, "simulate at M random points and compare with the map");
     add_integer(*sub_, "--seed", seed_, "of the random check points (default " + std::to_string(d.seed) + ")");
+    add_integer(*sub_, "--threads", threads_, "worker threads for the atlases (default: all hardware threads; the map is the same for any number)");
     sub_->add_option("--plot", plot_, "draw the region map (PNG, or PDF/SVG by the name); its ranges are the window's");
     plot_flags_.add_to(*sub_, "", "", false);
     sub_->add_option("--csv", csv_, "write the curves: curve, event, x, y");
@@ -52,6 +53,13 @@ class Regions : public Command {
     RegionsOptions& o = run.options;
     const std::string xn(param_name(o.window.x)), yn(param_name(o.window.y));
     const std::array<double, 2> xr{o.window.x0, o.window.x1}, yr{o.window.y0, o.window.y1};
+    if (sub_->count("--threads")) {
+      RegionsOptions t;
+      t.window = o.window;
+      t.threads = threads_;
+      check_option("regions", "--threads", std::to_string(threads_), t);
+      o.threads = threads_;
+    }
     ProgressReport progress("regions");
     o.progress = progress.callback();
     o.atlas.progress = interrupt_observer();  // each line's and column's atlas stops on Ctrl-C too
@@ -173,7 +181,7 @@ class Regions : public Command {
   PlotFlags plot_flags_;
   std::string x_, y_, plot_, csv_;
   std::vector<double> xrange_, yrange_;
-  int lines_ = 0, columns_ = 0, check_ = 0;
+  int lines_ = 0, columns_ = 0, check_ = 0, threads_ = 0;
   unsigned seed_ = 0;
 };
 

@@ -321,6 +321,7 @@ BOOST_AUTO_TEST_CASE(hostile_numbers_and_flags_exit_2_naming_what_was_typed) {
   expect_bad("sweep --from 1 --to 2 --param b --b1 3", {"--b1 3", "--param b"});
   // Nothing to map, or nothing that can be mapped, is said at once.
   expect_bad("regions --y A0 --xrange 1,3 --yrange 10,30 --lines 0 --columns 0", {"--lines 0", "--columns 0", "nothing to map"});
+  expect_bad("regions --y A0 --xrange 1,3 --yrange 10,30 --threads -1", {"--threads -1", "[0, 1024]"});
   expect_bad("atlas --from 1 --to 2 --structure '(21)^300'", {"(21)^300", "600 maps", "max word = 24"});
   // Magnitudes that overflow are refused (they used to end in "a degenerate tangency").
   expect_bad("atlas --from 1 --to 10 --A0 1e200", {"A0 = 1e+200", "overflow double precision"});

@@ -553,3 +553,25 @@ BOOST_AUTO_TEST_CASE(a_vanishing_stick_at_a_resonance_is_not_called_nm) {
   BOOST_TEST(resonant >= 1);
   BOOST_TEST(nm >= 1);
 }
+
+// The atlases of lines, columns and short lines run on worker threads, one atlas each, and their
+// curves are taken in order: the map is the same on one thread as on two.
+BOOST_AUTO_TEST_CASE(the_map_is_the_same_on_any_number_of_threads) {
+  RegionsOptions o;
+  o.window = kFig16b;
+  o.threads = 1;
+  const RegionMap one = map_regions(Parameters::paper(), o);
+  o.threads = 2;
+  const RegionMap two = map_regions(Parameters::paper(), o);
+  BOOST_REQUIRE_EQUAL(one.curves.size(), two.curves.size());
+  for (std::size_t i = 0; i < one.curves.size(); ++i) {
+    BOOST_TEST(one.curves[i].points == two.curves[i].points, "curve " << i);
+    BOOST_TEST(one.curves[i].codim2.size() == two.curves[i].codim2.size());
+  }
+  BOOST_TEST(one.codim2_lines == two.codim2_lines);
+  for (int j = 0; j <= 10; ++j)
+    for (int i = 0; i <= 10; ++i) {
+      const double x = 0.5 + 2.5 * i / 10.0, y = 10.0 + 40.0 * j / 10.0;
+      BOOST_TEST(one.structures_at(x, y) == two.structures_at(x, y));
+    }
+}
