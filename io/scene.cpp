@@ -11,6 +11,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "stickslip/continuation.hpp"
 #include "stickslip/error.hpp"
 
 namespace stickslip {
@@ -105,6 +106,16 @@ double finite(const toml::node& n, const std::string& at, const std::string& key
   return v;
 }
 
+// An event tolerance as the continuation accepts it, checked here so that the message names the
+// file and line.
+double event_tolerance(const toml::node& n, const std::string& at, const std::string& key) {
+  ContinuationOptions o;
+  o.tolerance = number(n);
+  std::string why;
+  if (!o.is_valid(&why)) throw InputError("scene " + at + ": " + key + ": " + why);
+  return o.tolerance;
+}
+
 std::array<double, 2> range_value(const toml::node& n, const std::string& at, const std::string& key) {
   const toml::array& a = *n.as_array();
   return {finite(a[0], at, key), finite(a[1], at, key)};
@@ -120,7 +131,7 @@ Section continue_section() {
               const std::string d = one_of(n, at, "[continue] direction", {"up", "down", "both"});
               c(s).direction = d == "up" ? Direction::up : d == "down" ? Direction::down : Direction::both;
             }},
-           {"tol", Kind::number, [c](Scene& s, const toml::node& n, const std::string&) { c(s).tol = number(n); }},
+           {"tol", Kind::number, [c](Scene& s, const toml::node& n, const std::string& at) { c(s).tol = event_tolerance(n, at, "[continue] tol"); }},
            {"solver", Kind::text, [c](Scene& s, const toml::node& n, const std::string& at) {
               c(s).solver = one_of(n, at, "[continue] solver", {"newton", "ceres"}) == "ceres" ? SolverKind::ceres : SolverKind::newton;
             }}}};
@@ -134,7 +145,7 @@ Section atlas_section() {
            {"to", Kind::number, [a](Scene& s, const toml::node& n, const std::string& at) { a(s).to = finite(n, at, "[atlas] to"); }},
            {"structure", Kind::text, [a](Scene& s, const toml::node& n, const std::string&) { a(s).structure = *n.value<std::string>(); }},
            {"max_word", Kind::whole, [a](Scene& s, const toml::node& n, const std::string& at) { a(s).max_word = whole_in(n, at, "[atlas] max_word", 0, INT32_MAX); }},
-           {"tol", Kind::number, [a](Scene& s, const toml::node& n, const std::string&) { a(s).tol = number(n); }}}};
+           {"tol", Kind::number, [a](Scene& s, const toml::node& n, const std::string& at) { a(s).tol = event_tolerance(n, at, "[atlas] tol"); }}}};
 }
 
 Section regions_section() {

@@ -621,6 +621,11 @@ BOOST_AUTO_TEST_CASE(bad_run_files_exit_2_naming_file_line_and_key) {
   expect_bad("continue --scene " + p.string(), {(p.string() + ":4").c_str(), "unknown key 'from' in [continue]", "allowed: param, to"});
   scene_with("[orbit]\nstructure = \"201\"\n[continue]\ndirection = 1\n");
   expect_bad("continue --scene " + p.string(), {(p.string() + ":4").c_str(), "[continue] direction = 1 must be a string"});
+  // A value out of the options' range names the file and line too (it used to name neither).
+  scene_with("[orbit]\nstructure = \"21\"\n[continue]\ntol = 1e-30\n");
+  expect_bad("continue --scene " + p.string() + " --omega 4", {(p.string() + ":4").c_str(), "[continue] tol", "1e-30", "below 1e-13"});
+  scene_with("[atlas]\nfrom = 1\nto = 2\ntol = 0.5e-20\n");
+  expect_bad("atlas --scene " + p.string(), {(p.string() + ":4").c_str(), "[atlas] tol", "5e-21"});
   scene_with("[atlas]\nfrom = \"one\"\n");
   expect_bad("atlas --scene " + p.string(), {(p.string() + ":2").c_str(), "[atlas] from = 'one' must be a number"});
   scene_with("[regions]\nlines = 2.5\n");
