@@ -78,4 +78,5 @@ PYBIND11_MODULE(_stickslip, m) {
   sp::bind_continuation(m);
   sp::bind_atlas(m);
   sp::bind_regions(m);
+  sp::bind_self_excited(m);
 }
