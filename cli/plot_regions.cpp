@@ -68,7 +68,7 @@ Regions faces(const RegionMap& m, const Frame& f) {
   for (const EventCurve& c : m.curves) {
     // A curve with nothing named beyond it (an undamped domain's resonance line, where 20's stick
     // vanishes and grows back on another branch) separates no two structures: drawn, not cut along.
-    if (!c.beyond && !c.beyond_no_contact) continue;
+    if (!c.beyond_known()) continue;
     Line l;
     for (const auto& p : c.points) l.push_back(f.unit(p[0], p[1]));
     if (l.size() < 2) continue;

@@ -13,6 +13,14 @@ namespace stickslip::python {
 
 namespace {
 
+// One field of every point of a branch, as a list.
+template <class Point, class F>
+auto each(const std::vector<Point>& points, F field) {
+  std::vector<std::decay_t<decltype(field(points.front()))>> out;
+  for (const Point& p : points) out.push_back(field(p));
+  return out;
+}
+
 // The fields that SlidingOptions and SelfExcitedOptions share: the parameter, its range, the events' tolerance.
 template <class T>
 void range_fields(py::class_<T>& c) {
@@ -64,16 +72,10 @@ void bind_sliding(py::module_& m) {
       .value("observer", SlidingEnd::observer);
   py::class_<SlidingBranch>(m, "SlidingBranch", "Steady sliding over a parameter, evaluated in closed form, with its events.")
       .def_property_readonly("param", [](const SlidingBranch& b) { return std::string(param_name(b.param)); }, "the parameter's name")
-      .def_property_readonly("values", [](const SlidingBranch& b) {
-        std::vector<double> v;
-        for (const SlidingPoint& p : b.points) v.push_back(p.value);
-        return v;
-      }, "the evaluated values (list of float)")
-      .def_property_readonly("sliding", [](const SlidingBranch& b) {
-        std::vector<std::optional<SteadySliding>> v;
-        for (const SlidingPoint& p : b.points) v.push_back(p.sliding);
-        return v;
-      }, "the SteadySliding at each value, None where there is none")
+      .def_property_readonly("values", [](const SlidingBranch& b) { return each(b.points, [](const SlidingPoint& p) { return p.value; }); },
+                             "the evaluated values (list of float)")
+      .def_property_readonly("sliding", [](const SlidingBranch& b) { return each(b.points, [](const SlidingPoint& p) { return p.sliding; }); },
+                             "the SteadySliding at each value, None where there is none")
       .def_readonly("events", &SlidingBranch::events, "list of SlidingEvent, in parameter order")
       .def_readonly("end", &SlidingBranch::end, "SlidingEnd")
       .def_readonly("spacing", &SlidingBranch::spacing, "between evaluated values");
@@ -132,16 +134,10 @@ void bind_no_contact(py::module_& m) {
   py::class_<NoContactBranch>(m, "NoContactBranch", "An NM orbit continued in one parameter, to its events.")
       .def_property_readonly("param", [](const NoContactBranch& b) { return std::string(param_name(b.param)); }, "the parameter's name")
       .def_readonly("domain", &NoContactBranch::domain, "the domain it stays in")
-      .def_property_readonly("values", [](const NoContactBranch& b) {
-        std::vector<double> v;
-        for (const NoContactPoint& p : b.points) v.push_back(p.value);
-        return v;
-      }, "the parameter at each point (list of float)")
-      .def_property_readonly("orbits", [](const NoContactBranch& b) {
-        std::vector<NoContactOrbit> v;
-        for (const NoContactPoint& p : b.points) v.push_back(p.orbit);
-        return v;
-      }, "the NoContactOrbit at each point")
+      .def_property_readonly("values", [](const NoContactBranch& b) { return each(b.points, [](const NoContactPoint& p) { return p.value; }); },
+                             "the parameter at each point (list of float)")
+      .def_property_readonly("orbits", [](const NoContactBranch& b) { return each(b.points, [](const NoContactPoint& p) { return p.orbit; }); },
+                             "the NoContactOrbit at each point")
       .def_readonly("ends", &NoContactBranch::ends, "list of NoContactEnd, one per direction")
       .def_readonly("ok", &NoContactBranch::ok, "whether it was continued")
       .def_readonly("reason", &NoContactBranch::reason, "why not, when it was not");

@@ -482,13 +482,11 @@ void Trace::confirm_no_contact_beyond() {
   const Structure& s = c_.system().structure();
   const double v = end_.event.value, side = v >= c_.lambda(zeta_) ? 1.0 : -1.0;
   const double step = std::max(1e-7 * std::abs(v), 100.0 * end_.event.bracket);
-  NoContactOptions no;
-  no.domain = s.map(end_.event.where + 1);
-  no.periods = s.periods();
+  const int domain = s.map(end_.event.where + 1);
   auto at = [&](double value) {
     Parameters p = c_.system().parameters();
     p.set(o_.param, value);
-    return solve_no_contact(p, no);
+    return lone_flight_orbit(p, s, end_.event.where);
   };
   const NoContactOrbit beyond = at(v + side * step);
   if (beyond.ok()) return;
@@ -501,8 +499,8 @@ void Trace::confirm_no_contact_beyond() {
   }
   end_.event.beyond_no_contact = false;
   end_.event.detail += " (not NM beyond: at " + where + " " +
-                       (beyond.status == NoContactStatus::touches ? "the periodic orbit of Omega" + std::to_string(no.domain) + "'s flow crosses y = V"
-                                                                  : "no periodic orbit of Omega" + std::to_string(no.domain) + "'s flow was found") +
+                       (beyond.status == NoContactStatus::touches ? "the periodic orbit of Omega" + std::to_string(domain) + "'s flow crosses y = V"
+                                                                  : "no periodic orbit of Omega" + std::to_string(domain) + "'s flow was found") +
                        "; the structure beyond is not named)";
 }
 

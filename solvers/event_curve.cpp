@@ -545,13 +545,10 @@ void CurveFollower::end_at_codim2(const ArcStep& st, const std::vector<std::size
 // Whether the domain of the lone flight that vanishing event e leaves has an orbit off y = V next
 // to p, with x moved by 1e-7 (relative) to either side: NM beyond, checked, not read off the word.
 bool no_contact_beside(const Parameters& p, Param x, const Structure& s, const Event& e) {
-  NoContactOptions no;
-  no.domain = s.map(e.where + 1);
-  no.periods = s.periods();
   for (double side : {-1.0, 1.0}) {
     Parameters q = p;
     q.set(x, p.get(x) + side * 1e-7 * std::max(1.0, std::abs(p.get(x))));
-    if (q.is_valid(nullptr) && solve_no_contact(q, no).ok()) return true;
+    if (q.is_valid(nullptr) && lone_flight_orbit(q, s, e.where).ok()) return true;
   }
   return false;
 }

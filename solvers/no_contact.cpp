@@ -140,6 +140,13 @@ std::optional<Eigen::Vector2d> default_seed(const NoContactSystem& sys, std::str
 
 }  // namespace
 
+NoContactOrbit lone_flight_orbit(const Parameters& p, const Structure& s, std::size_t where) {
+  NoContactOptions o;
+  o.domain = s.map(where + 1);
+  o.periods = s.periods();
+  return solve_no_contact(p, o);
+}
+
 NoContactOrbit solve_no_contact(const Parameters& p, const NoContactOptions& o) {
   std::string why;
   if (!o.is_valid(&why)) throw InputError(why);

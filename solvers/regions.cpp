@@ -19,6 +19,7 @@ namespace stickslip {
 namespace {
 
 double coord(double v, bool log) { return log ? std::log(v) : v; }
+double from_coord(double c, bool log) { return log ? std::exp(c) : c; }
 
 constexpr std::size_t kMaxCurves = 400;  // a guard against curves spawning curves without end
 
@@ -199,7 +200,7 @@ std::vector<RegionStructure> RegionMap::orbits_at(double x, double y) const {
     else
       ++i;
   for (const auto& [d, c] : crossings) {
-    if (!c->beyond && !c->beyond_no_contact) return {};  // what lies beyond it is not named
+    if (!c->beyond_known()) return {};  // what lies beyond it is not named
     const RegionStructure a = c->structure, b = c->beyond;
     bool swapped = false;
     for (RegionStructure& s : set) {
@@ -569,9 +570,8 @@ void RegionMapper::short_lines(const Codim2Point& c2, std::vector<AtlasTask>& ta
   const double r = 4e-3 * (coord(w_.x1, w_.log_x()) - coord(w_.x0, w_.log_x()));
   const double cx = coord(c2.x, w_.log_x()), cy = coord(c2.y, w_.log_y());
   const double dy = 2e-4 * (coord(w_.y1, w_.log_y()) - coord(w_.y0, w_.log_y()));
-  auto from = [](double c, bool log) { return log ? std::exp(c) : c; };
-  const std::pair<double, double> range{std::max(w_.x0, from(cx - r, w_.log_x())), std::min(w_.x1, from(cx + r, w_.log_x()))};
-  for (double side : {-1.0, 1.0}) tasks.push_back({from(cy + side * dy, w_.log_y()), range});
+  const std::pair<double, double> range{std::max(w_.x0, from_coord(cx - r, w_.log_x())), std::min(w_.x1, from_coord(cx + r, w_.log_x()))};
+  for (double side : {-1.0, 1.0}) tasks.push_back({from_coord(cy + side * dy, w_.log_y()), range});
 }
 
 // Every open codimension-two point is crossed, round by round, until no new curve appears (new

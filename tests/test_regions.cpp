@@ -541,6 +541,13 @@ BOOST_AUTO_TEST_CASE(a_vanishing_stick_at_a_resonance_is_not_called_nm) {
       ++resonant;
       BOOST_TEST(!c.beyond_no_contact, c.beyond_text() << " at Omega = " << c.points.front()[0]);
       BOOST_TEST(c.beyond_text() == "not named");
+      // Independently: beside the line the forced response of the undamped Omega2, velocity
+      // amplitude A0 Omega / (c2 - Omega^2), exceeds V, so no orbit of Omega2 stays off y = V there.
+      const auto& p = c.points[c.points.size() / 2];
+      for (double side : {-1.0, 1.0}) {
+        const double w = p[0] * (1.0 + side * 1e-6);
+        BOOST_TEST(p[1] * w / (30.0 - w * w) > 1.0, "at (" << w << ", " << p[1] << ")");
+      }
     } else if (c.beyond_no_contact) {
       ++nm;  // the lower boundary 20 | NM: below it the motion stays off y = V
       const auto& p = c.points[c.points.size() / 2];

@@ -84,6 +84,8 @@ struct EventCurve {
   // y = V next to the start; else what lies beyond is not named (at an undamped domain's
   // resonance the vanished stick grows back on another branch of the same word).
   bool beyond_no_contact = false;
+  // Whether what lies beyond is known: a structure, or NM.
+  bool beyond_known() const { return beyond || beyond_no_contact; }
   // "(02)^2 01", "NM" or "not named".
   std::string beyond_text() const { return beyond ? beyond->str() : beyond_no_contact ? "NM" : "not named"; }
   std::vector<std::array<double, 2>> points{};     // (x, y), in order along the curve

@@ -59,6 +59,9 @@ struct NoContactOrbit {
 NoContactOrbit describe_no_contact(const NoContactSystem& sys, const Eigen::Vector2d& z);
 // Throws InputError for invalid options or parameters.
 NoContactOrbit solve_no_contact(const Parameters& p, const NoContactOptions& options = {});
+// The NM orbit at p of the lone flight's domain that remains of structure s when its map `where`
+// (a stick) vanishes: what decides whether NM lies beyond such a vanishing.
+NoContactOrbit lone_flight_orbit(const Parameters& p, const Structure& s, std::size_t where);
 // Domain the options ask for.
 int no_contact_domain(const Parameters& p, const NoContactOptions& options);
 
