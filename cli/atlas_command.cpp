@@ -25,8 +25,7 @@ namespace {
 
 class AtlasCommand : public Command {
  public:
-  explicit AtlasCommand(CLI::App& app) {
-    sub_ = app.add_subcommand("atlas", "map a whole range: every branch, switched automatically at each event");
+  explicit AtlasCommand(CLI::App& sub) : sub_(&sub) {
     scene_.add_to(*sub_);
     add_number(*sub_, "--from", from_, "lower end of the range (or [atlas] from in the scene)");
     add_number(*sub_, "--to", to_, "upper end of the range (or [atlas] to in the scene)");
@@ -174,6 +173,6 @@ class AtlasCommand : public Command {
 
 }  // namespace
 
-std::unique_ptr<Command> add_atlas(CLI::App& app) { return std::make_unique<AtlasCommand>(app); }
+std::unique_ptr<Command> make_atlas(CLI::App& sub) { return std::make_unique<AtlasCommand>(sub); }
 
 }  // namespace stickslip::cli

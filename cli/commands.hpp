@@ -1,4 +1,4 @@
-// The subcommands. Each registers itself on the app and runs when chosen; run() returns the exit
+// The subcommands. Each adds its options to its subcommand and runs when chosen; run() returns the exit
 // status (0 success, 1 no answer, 2 bad input) and throws InputError for bad input.
 #pragma once
 
@@ -16,12 +16,30 @@ class Command {
   virtual int run() = 0;
 };
 
-std::unique_ptr<Command> add_simulate(CLI::App& app);
-std::unique_ptr<Command> add_solve(CLI::App& app);
-std::unique_ptr<Command> add_continue(CLI::App& app);
-std::unique_ptr<Command> add_atlas(CLI::App& app);
-std::unique_ptr<Command> add_sweep(CLI::App& app);
-std::unique_ptr<Command> add_regions(CLI::App& app);
-std::unique_ptr<Command> add_sliding(CLI::App& app);
+// Each command's options, added to its subcommand.
+std::unique_ptr<Command> make_simulate(CLI::App& sub);
+std::unique_ptr<Command> make_solve(CLI::App& sub);
+std::unique_ptr<Command> make_continue(CLI::App& sub);
+std::unique_ptr<Command> make_atlas(CLI::App& sub);
+std::unique_ptr<Command> make_sweep(CLI::App& sub);
+std::unique_ptr<Command> make_regions(CLI::App& sub);
+std::unique_ptr<Command> make_sliding(CLI::App& sub);
+
+// The commands in the order --help lists them. Only the one named on the command line gets its
+// options (building all seven is half of what a process spends before main's work begins).
+struct CommandSpec {
+  const char* name;
+  const char* description;
+  std::unique_ptr<Command> (*make)(CLI::App& sub);
+};
+inline constexpr CommandSpec kCommands[] = {
+    {"simulate", "event-driven exact simulation; reports the steady-state structure", make_simulate},
+    {"solve", "solve a structure's periodic orbit; admissibility and stability", make_solve},
+    {"continue", "pseudo-arclength continuation of a structure until events end it", make_continue},
+    {"atlas", "map a whole range: every branch, switched automatically at each event", make_atlas},
+    {"sweep", "brute-force simulation at M log-spaced values (multithreaded)", make_sweep},
+    {"regions", "event curves in two parameters and the labelled region map (Figs. 15, 16)", make_regions},
+    {"sliding", "steady sliding of an unforced scene (A0 = 0): equilibrium, eigenvalues, Hopf points", make_sliding},
+};
 
 }  // namespace stickslip::cli

@@ -28,8 +28,7 @@ nlohmann::json run_options(const ContinuationOptions& o, const SolveOptions& see
 
 class Continue : public Command {
  public:
-  explicit Continue(CLI::App& app) {
-    sub_ = app.add_subcommand("continue", "pseudo-arclength continuation of a structure until events end it");
+  explicit Continue(CLI::App& sub) : sub_(&sub) {
     scene_.add_to(*sub_);
     sub_->add_option("--structure", structure_, "mapping structure, e.g. 201 (default: the scene's [orbit] structure)");
     add_number(*sub_, "--from", from_, "start value of the parameter (default: its value in the scene)");
@@ -177,6 +176,6 @@ class Continue : public Command {
 
 }  // namespace
 
-std::unique_ptr<Command> add_continue(CLI::App& app) { return std::make_unique<Continue>(app); }
+std::unique_ptr<Command> make_continue(CLI::App& sub) { return std::make_unique<Continue>(sub); }
 
 }  // namespace stickslip::cli

@@ -19,21 +19,15 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "stickslip " + std::string(stickslip::version()) + " (commit " +
                                         std::string(stickslip::git_commit()) + ")");
   set_command_line(argc, argv);
-  std::vector<std::unique_ptr<Command>> commands;
-  commands.push_back(add_simulate(app));
-  commands.push_back(add_solve(app));
-  commands.push_back(add_continue(app));
-  commands.push_back(add_atlas(app));
-  commands.push_back(add_sweep(app));
-  commands.push_back(add_regions(app));
-  commands.push_back(add_sliding(app));
-  // A first word that is no command: name it and the commands (CLI11 would only say one is required).
+  std::unique_ptr<Command> command;
   std::string names;
-  bool known = false;
-  for (const CLI::App* sub : app.get_subcommands({})) {
+  for (const CommandSpec& spec : kCommands) {
+    CLI::App* sub = app.add_subcommand(spec.name, spec.description);
     names += (names.empty() ? "" : ", ") + sub->get_name();
-    known = known || (argc >= 2 && sub->check_name(argv[1]));
+    if (argc >= 2 && sub->check_name(argv[1])) command = spec.make(*sub);
   }
+  // A first word that is no command: name it and the commands (CLI11 would only say one is required).
+  const bool known = command != nullptr;
   if (argc < 2 || (argv[1][0] != '-' && !known)) {
     std::cerr << "stickslip: " << (argc < 2 ? std::string("a command is required") : "unknown command \"" + std::string(argv[1]) + "\"")
               << "; the commands are " << names << " (stickslip --help)\n";
@@ -55,11 +49,12 @@ int main(int argc, char** argv) {
   }
   install_interrupt_handler();
   try {
-    for (auto& c : commands) {
-      const int rc = c->run();
-      if (rc < 0) continue;
-      check_stdout();
-      return rc;
+    if (command) {
+      const int rc = command->run();
+      if (rc >= 0) {
+        check_stdout();
+        return rc;
+      }
     }
   } catch (const stickslip::InputError& e) {
     std::cerr << "stickslip: " << e.what() << '\n';

@@ -27,8 +27,7 @@ namespace {
 
 class Regions : public Command {
  public:
-  explicit Regions(CLI::App& app) {
-    sub_ = app.add_subcommand("regions", "event curves in two parameters and the labelled region map (Figs. 15, 16)");
+  explicit Regions(CLI::App& sub) : sub_(&sub) {
     scene_.add_to(*sub_);
     sub_->add_option("--x", x_, "the horizontal parameter (default omega)");
     sub_->add_option("--y", y_, "the vertical parameter, e.g. A0 or b (or [regions] y in the scene)");
@@ -187,6 +186,6 @@ class Regions : public Command {
 
 }  // namespace
 
-std::unique_ptr<Command> add_regions(CLI::App& app) { return std::make_unique<Regions>(app); }
+std::unique_ptr<Command> make_regions(CLI::App& sub) { return std::make_unique<Regions>(sub); }
 
 }  // namespace stickslip::cli

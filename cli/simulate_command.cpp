@@ -37,8 +37,7 @@ std::vector<SwitchingPoint> canonical_points(const SteadyState& s) {
 
 class Simulate : public Command {
  public:
-  explicit Simulate(CLI::App& app) {
-    sub_ = app.add_subcommand("simulate", "event-driven exact simulation; reports the steady-state structure");
+  explicit Simulate(CLI::App& sub) : sub_(&sub) {
     scene_.add_to(*sub_);
     add_number(*sub_, "--x0", x0_, "initial displacement (default 0)");
     add_number(*sub_, "--y0", y0_, "initial velocity (default V)");
@@ -207,6 +206,6 @@ class Simulate : public Command {
 
 }  // namespace
 
-std::unique_ptr<Command> add_simulate(CLI::App& app) { return std::make_unique<Simulate>(app); }
+std::unique_ptr<Command> make_simulate(CLI::App& sub) { return std::make_unique<Simulate>(sub); }
 
 }  // namespace stickslip::cli

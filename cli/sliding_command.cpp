@@ -19,8 +19,7 @@ namespace {
 
 class Sliding : public Command {
  public:
-  explicit Sliding(CLI::App& app) {
-    sub_ = app.add_subcommand("sliding", "steady sliding of an unforced scene (A0 = 0): equilibrium, eigenvalues, Hopf points");
+  explicit Sliding(CLI::App& sub) : sub_(&sub) {
     scene_.add_to(*sub_);
     sub_->add_option("--param", param_, "continue it in this parameter: " + param_names());
     add_number(*sub_, "--from", from_, "start value of --param");
@@ -97,6 +96,6 @@ class Sliding : public Command {
 
 }  // namespace
 
-std::unique_ptr<Command> add_sliding(CLI::App& app) { return std::make_unique<Sliding>(app); }
+std::unique_ptr<Command> make_sliding(CLI::App& sub) { return std::make_unique<Sliding>(sub); }
 
 }  // namespace stickslip::cli

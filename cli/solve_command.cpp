@@ -36,8 +36,7 @@ std::string simulated_instead(const Parameters& p, const ProgressObserver& progr
 
 class Solve : public Command {
  public:
-  explicit Solve(CLI::App& app) {
-    sub_ = app.add_subcommand("solve", "solve a structure's periodic orbit; admissibility and stability");
+  explicit Solve(CLI::App& sub) : sub_(&sub) {
     scene_.add_to(*sub_);
     sub_->add_option("--structure", structure_, "mapping structure in the paper's notation, e.g. \"(02)^2 01\"");
     add_integer(*sub_, "--periods", periods_, "excitation periods N of the orbit (default: the scene's, " + std::to_string(Scene{}.periods) + ")")->check(CLI::Range(1, 4096));
@@ -171,6 +170,6 @@ class Solve : public Command {
 
 }  // namespace
 
-std::unique_ptr<Command> add_solve(CLI::App& app) { return std::make_unique<Solve>(app); }
+std::unique_ptr<Command> make_solve(CLI::App& sub) { return std::make_unique<Solve>(sub); }
 
 }  // namespace stickslip::cli

@@ -22,8 +22,7 @@ namespace {
 
 class Sweep : public Command {
  public:
-  explicit Sweep(CLI::App& app) {
-    sub_ = app.add_subcommand("sweep", "brute-force simulation at M log-spaced values (multithreaded)");
+  explicit Sweep(CLI::App& sub) : sub_(&sub) {
     scene_.add_to(*sub_);
     add_number(*sub_, "--from", from_, "lower end of the range")->required();
     add_number(*sub_, "--to", to_, "upper end of the range")->required();
@@ -89,6 +88,6 @@ class Sweep : public Command {
 
 }  // namespace
 
-std::unique_ptr<Command> add_sweep(CLI::App& app) { return std::make_unique<Sweep>(app); }
+std::unique_ptr<Command> make_sweep(CLI::App& sub) { return std::make_unique<Sweep>(sub); }
 
 }  // namespace stickslip::cli

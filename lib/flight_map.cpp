@@ -7,6 +7,35 @@ namespace stickslip {
 
 namespace {
 constexpr long kExactPhaseEvery = 16;
+
+// The last few interior-minima walks of this thread, by their exact inputs. A continuation step
+// asks for each flight's minima twice at the same point (the grazing clearance among the event
+// functions, then the admissibility check); the walk is a pure function of these inputs, so the
+// second asks gets the first's result, bit for bit.
+struct MinimaKey {
+  double d, b, c, A0, omega, V, x0, y0, phase0, tau;
+  int alpha;
+  bool tangent;
+  bool operator==(const MinimaKey&) const = default;
+};
+struct MinimaMemo {
+  static constexpr int kSize = 8;
+  MinimaKey keys[kSize];
+  std::vector<FlightMap::Minimum> values[kSize];
+  int used = 0, next = 0;
+  const std::vector<FlightMap::Minimum>* find(const MinimaKey& k) const {
+    for (int i = 0; i < used; ++i)
+      if (keys[i] == k) return &values[i];
+    return nullptr;
+  }
+  void put(const MinimaKey& k, const std::vector<FlightMap::Minimum>& v) {
+    keys[next] = k;
+    values[next] = v;
+    next = (next + 1) % kSize;
+    used = std::max(used, next == 0 ? kSize : next);
+  }
+};
+thread_local MinimaMemo minima_memo;
 }  // namespace
 
 FlightMap::FlightMap(const Parameters& p, int alpha)
@@ -85,8 +114,17 @@ double FlightMap::bound3(const RootSample& a, const RootSample& b) const {
 
 std::vector<FlightMap::Minimum> FlightMap::interior_minima(double x0, double y0, double phase0, double tau,
                                                            bool tangent_start) const {
-  std::vector<Minimum> out;
   if (numeric_) return numeric_minima(x0, y0, phase0, tau, tangent_start && y0 == V_);
+  const MinimaKey key{osc_.d, osc_.b, osc_.c, osc_.A0, osc_.omega, V_, x0, y0, phase0, tau, alpha_, tangent_start};
+  if (const auto* known = minima_memo.find(key)) return *known;
+  std::vector<Minimum> out = walk_minima(x0, y0, phase0, tau, tangent_start);
+  minima_memo.put(key, out);
+  return out;
+}
+
+std::vector<FlightMap::Minimum> FlightMap::walk_minima(double x0, double y0, double phase0, double tau,
+                                                       bool tangent_start) const {
+  std::vector<Minimum> out;
   const bool tangent = tangent_start && y0 == V_;
   // H = s G' with its derivatives; s flips at each root so that H > 0 left of the next root.
   double s = 1.0;

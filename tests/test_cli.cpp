@@ -989,3 +989,22 @@ BOOST_AUTO_TEST_CASE(atlas_json_has_every_branch_point) {
     for (std::size_t k = 0; k < xa.size(); ++k) BOOST_TEST(std::abs(xa[k] - xs[k]) <= 1e-8);
   }
 }
+
+// Only the command named on the command line gets its options built; the others are names and
+// descriptions. The program's help lists every command, and each command's help its own options
+// (and only its own), as when all seven were built.
+BOOST_AUTO_TEST_CASE(help_lists_every_command_and_each_command_its_own_options) {
+  const Run top = run_cli("--help");
+  BOOST_TEST(top.status == 0, top.err);
+  const std::map<std::string, std::string> own = {{"simulate", "--periods"}, {"solve", "--structure"}, {"continue", "--direction"},
+                                                  {"atlas", "--from"},       {"sweep", "--points"},     {"regions", "--yrange"},
+                                                  {"sliding", "--scene"}};
+  for (const auto& [name, option] : own) {
+    BOOST_TEST(std::regex_search(top.out, std::regex("\\n  " + name + " +[a-z]")), name << " with its description in: " << top.out);
+    const Run sub = run_cli(name + " --help");
+    BOOST_TEST(sub.status == 0, name << ": " << sub.err);
+    BOOST_TEST(sub.out.find(option) != std::string::npos, name << " --help lists " << option << ": " << sub.out);
+  }
+  // An option of another command is refused with its name, not accepted silently.
+  expect_bad("solve --structure 21 --yrange 1,2", {"--yrange"});
+}

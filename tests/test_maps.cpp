@@ -6,6 +6,7 @@
 #include <cmath>
 #include <optional>
 #include <random>
+#include <thread>
 #include <vector>
 
 #include "flow50.hpp"
@@ -316,4 +317,63 @@ BOOST_AUTO_TEST_CASE(an_undecided_tangency_is_not_passed_over_for_a_later_root) 
   BOOST_TEST(!br.has_value(), "returned a bracket ending at " << (br ? br->hi.t : 0.0));
   BOOST_TEST(stats.degenerate);
   BOOST_TEST(stats.bisections < 512);  // the depth limit, not the budget, ended it
+}
+
+// FlightMap keeps the last few interior-minima walks of each thread by their exact inputs (a
+// continuation step asks twice at the same point). A result must not outlive its inputs: walks
+// interleaved over more scenes than it keeps, asked twice each, give exactly what a fresh thread
+// (which has none kept) gives, and each minimum is one of the flow's: G' = F2 = 0 there, G its value.
+BOOST_AUTO_TEST_CASE(interior_minima_are_the_flows_whatever_was_walked_before) {
+  struct Case {
+    Parameters p;
+    double x0, y0, phase0, tau;
+  };
+  // Cases that differ from the one before in one input only, each input in turn.
+  std::mt19937_64 gen(7);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::vector<Case> cases;
+  for (int scene = 0; scene < 2; ++scene) {
+    const Parameters p = random_scene(gen);
+    Case c{p, -2.0 + 4.0 * U(gen), p.V - 0.5 * U(gen), 2.0 * M_PI * U(gen), 3.0 * 2.0 * M_PI / p.omega};
+    cases.push_back(c);
+    for (int change = 0; change < 9; ++change) {
+      switch (change) {
+        case 0: c.p.A0 *= 1.01; break;
+        case 1: c.p.omega *= 1.01; break;
+        case 2: c.p.domain[1].d += 0.01; break;
+        case 3: c.p.domain[1].b += 0.3; break;
+        case 4: c.p.domain[1].c *= 1.01; break;
+        case 5: c.x0 += 0.01; break;
+        case 6: c.y0 -= 0.01; break;
+        case 7: c.phase0 += 0.01; break;
+        case 8: c.tau *= 0.9; break;
+      }
+      cases.push_back(c);
+    }
+  }
+  auto walk = [](const Case& c) { return FlightMap(c.p, 2).interior_minima(c.x0, c.y0, c.phase0, c.tau); };
+  std::vector<std::vector<FlightMap::Minimum>> fresh(cases.size());
+  for (std::size_t i = 0; i < cases.size(); ++i) std::thread([&, i] { fresh[i] = walk(cases[i]); }).join();
+  auto same = [](const std::vector<FlightMap::Minimum>& a, const std::vector<FlightMap::Minimum>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t k = 0; k < a.size(); ++k)
+      if (a[k].t != b[k].t || a[k].g != b[k].g || a[k].through_start != b[k].through_start || a[k].through_end != b[k].through_end)
+        return false;
+    return true;
+  };
+  int with_minima = 0;
+  for (int round = 0; round < 2; ++round)
+    for (std::size_t i = 0; i < cases.size(); ++i) BOOST_TEST(same(walk(cases[i]), fresh[i]), "case " << i << ", round " << round);
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const Case& c = cases[i];
+    const LinearOscillator<double> o = c.p.oscillator(2);
+    with_minima += !fresh[i].empty();
+    for (const FlightMap::Minimum& m : fresh[i]) {
+      const PhaseState<double> z = flow(o, c.x0, c.y0, c.phase0, m.t);
+      const double F = force(o, z.x, z.y, c.phase0 + o.omega * m.t);
+      BOOST_TEST(std::abs(m.g - (c.p.V - z.y)) <= 1e-9 * (1.0 + std::abs(z.y)), "case " << i);
+      BOOST_TEST(std::abs(F) <= 1e-7 * (std::abs(o.A0) + std::abs(o.b) + o.c * std::abs(z.x) + 1.0), "case " << i);
+    }
+  }
+  BOOST_TEST(with_minima >= 10);  // the cases do reach minima: the comparisons above are not empty
 }

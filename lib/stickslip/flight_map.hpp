@@ -85,6 +85,7 @@ class FlightMap {
 
  private:
   Arrival numeric_arrival(double x0, double y0, double phase0, double horizon, bool tangent_start) const;
+  std::vector<Minimum> walk_minima(double x0, double y0, double phase0, double tau, bool tangent_start) const;
   std::vector<Minimum> numeric_minima(double x0, double y0, double phase0, double tau, bool tangent) const;
 
   RootSample sample(double t, double x, double y, double cos_phase, double sin_phase) const;
