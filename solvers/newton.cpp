@@ -96,7 +96,7 @@ template <class Algebra, class Function>
 SolverSummary newton(const Function& F, Eigen::VectorXd& z, const NewtonOptions& o, const StepLimit& limit) {
   SolverSummary s;
   Eigen::VectorXd r, r_trial, z_trial;
-  typename Algebra::Matrix J;
+  typename Algebra::Matrix J, J_trial;
   Algebra algebra;
   F(z, r, &J);
   s.initial_residual = s.residual = r.template lpNorm<Eigen::Infinity>();
@@ -133,16 +133,19 @@ SolverSummary newton(const Function& F, Eigen::VectorXd& z, const NewtonOptions&
       return s;
     }
     const double merit = r.norm();
-    bool accepted = false;
+    bool accepted = false, with_jacobian = true;
     while (alpha >= o.min_damping) {
       z_trial = z + alpha * dz;
-      F(z_trial, r_trial, nullptr);
+      // The first trial is nearly always taken: its Jacobian comes with it (one evaluation of the
+      // new point instead of two); a damped trial's is formed once it is taken.
+      F(z_trial, r_trial, with_jacobian ? &J_trial : nullptr);
       const double trial = r_trial.norm();
       if (std::isfinite(trial) && (trial < (1.0 - 1e-4 * alpha) * merit || r_trial.template lpNorm<Eigen::Infinity>() <= o.tolerance)) {
         accepted = true;
         break;
       }
       alpha *= 0.5;
+      with_jacobian = false;
     }
     if (!accepted && polishing) {
       s.stop = SolverStop::converged;  // already within tolerance; the polish step did not help
@@ -154,7 +157,12 @@ SolverSummary newton(const Function& F, Eigen::VectorXd& z, const NewtonOptions&
       return s;
     }
     z = z_trial;
-    F(z, r, &J);
+    if (with_jacobian) {
+      r.swap(r_trial);
+      std::swap(J, J_trial);
+    } else {
+      F(z, r, &J);
+    }
     s.residual = r.template lpNorm<Eigen::Infinity>();
     const double step = (alpha * dz).template lpNorm<Eigen::Infinity>();
     if (step <= o.step_tolerance * (1.0 + z.template lpNorm<Eigen::Infinity>()) && s.residual <= 1e3 * o.tolerance) {
