@@ -36,6 +36,20 @@ static void BM_MapResidualAndJacobian(benchmark::State& st) {
 }
 BENCHMARK(BM_MapResidualAndJacobian)->Arg(0)->Arg(1)->Arg(2);
 
+// The residual alone: the floor under any Jacobian of the same map (an analytic one still needs
+// the flow's values), against the dual-number Jacobian above.
+static void BM_MapResidual(benchmark::State& st) {
+  const SixMap& m = six();
+  const std::size_t k = static_cast<std::size_t>(st.range(0));
+  Eigen::Vector2d r;
+  for (auto _ : st) {
+    m.sys.map_residual(m.u, k, r);
+    benchmark::DoNotOptimize(r);
+  }
+  st.SetLabel(k == 1 ? "stick P0" : (k == 0 ? "flight P1" : "flight P2"));
+}
+BENCHMARK(BM_MapResidual)->Arg(0)->Arg(1)->Arg(2);
+
 static void BM_Solve6MapsNearbyGuess(benchmark::State& st) {
   const SixMap& m = six();
   SolveOptions o;
