@@ -132,6 +132,7 @@ class BranchCurve final : public WeightedCurve {
   }
   Stability stability_at(const Eigen::VectorXd& zeta) {
     at(lambda(zeta));
+    if (const Eigen::MatrixXd* J = jacobian_at(zeta)) return stability_from_jacobian(*J, sys_.maps(), sys_.autonomous());
     return stability(sys_, unknowns(zeta));
   }
 
@@ -147,6 +148,12 @@ class BranchCurve final : public WeightedCurve {
     Eigen::MatrixXd Ju;
     Eigen::VectorXd col;
     sys_.jacobian(u, H, Ju, param_, col);
+    // Kept for the stability at this point, where its blocks are the maps' own: exact flows (the
+    // numeric ones' one-pass Jacobian differs from map_jacobian's in its last bits) and two or
+    // more maps (one map's two blocks overlap).
+    last_zeta_ = zeta;
+    has_last_ = sys_.maps() >= 2 && !sys_.flows().numeric(1) && !sys_.flows().numeric(2);
+    if (has_last_) last_Ju_ = Ju;
     J->resize(m, m + 1);
     J->leftCols(m) = Ju * w_.head(m).asDiagonal();
     J->col(m) = col * w_[m];
@@ -157,7 +164,10 @@ class BranchCurve final : public WeightedCurve {
   bool events(const Eigen::VectorXd& zeta, const Eigen::VectorXd& t, Eigen::VectorXd& g, Stability* st) {
     if (!at(lambda(zeta))) return false;
     Eigen::VectorXd e;
-    monitor_.evaluate(sys_, unknowns(zeta), t[t.size() - 1], e, st);
+    const Eigen::MatrixXd* J = jacobian_at(zeta);
+    const std::optional<Stability> known =
+        J ? std::optional<Stability>(stability_from_jacobian(*J, sys_.maps(), sys_.autonomous())) : std::nullopt;
+    monitor_.evaluate(sys_, unknowns(zeta), t[t.size() - 1], e, st, known ? &*known : nullptr);
     const double l = lambda(zeta);
     g.resize(e.size() + 2);
     g.head(e.size()) = e;
@@ -180,8 +190,16 @@ class BranchCurve final : public WeightedCurve {
   }
 
  private:
+  // The system's Jacobian at ζ, when the last one evaluated was there and can give the stability.
+  const Eigen::MatrixXd* jacobian_at(const Eigen::VectorXd& zeta) const {
+    return has_last_ && last_zeta_.size() == zeta.size() && (last_zeta_.array() == zeta.array()).all() ? &last_Ju_ : nullptr;
+  }
+
   EquationSystem sys_;
   Param param_;
+  bool has_last_ = false;
+  Eigen::VectorXd last_zeta_;
+  Eigen::MatrixXd last_Ju_;
   double at_ = NAN;  // the parameter sys_ was last set to, and whether that was valid
   bool valid_ = false;
   std::optional<double> lower_, upper_;

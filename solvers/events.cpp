@@ -226,9 +226,9 @@ double EventMonitor::value(const EventFunction& f, const EquationSystem& sys, co
 }
 
 void EventMonitor::evaluate(const EquationSystem& sys, const Eigen::VectorXd& u, double tangent_lambda,
-                            Eigen::VectorXd& g, Stability* st_out) const {
+                            Eigen::VectorXd& g, Stability* st_out, const Stability* known) const {
   Maps maps{sys.parameters(), {}, {}};
-  const Stability st = stability(sys, u);
+  const Stability st = known ? *known : stability(sys, u);
   if (st_out) *st_out = st;
   g.resize(static_cast<Eigen::Index>(functions_.size()));
   for (std::size_t i = 0; i < functions_.size(); ++i)

@@ -42,16 +42,31 @@ Stability stability_of(const Eigen::Matrix2d& DP, bool autonomous) {
   return s;
 }
 
+namespace {
+// DP after map k, whose residual's derivatives are A (its start) and B (its end): B dz1 + A dz0 = 0.
+void through_map(const Eigen::Matrix2d& A, const Eigen::Matrix2d& B, Eigen::Matrix2d& DP) {
+  DP = (-B.partialPivLu().solve(A)) * DP;
+}
+}  // namespace
+
 Stability stability(const EquationSystem& sys, const Eigen::VectorXd& u) {
   Eigen::Matrix2d DP = Eigen::Matrix2d::Identity();
   for (std::size_t k = 0; k < sys.maps(); ++k) {
     Eigen::Vector2d r;
     Eigen::Matrix<double, 2, 4> J;
     sys.map_jacobian(u, k, r, J);
-    const Eigen::Matrix2d A = J.leftCols<2>(), B = J.rightCols<2>();
-    DP = (-B.partialPivLu().solve(A)) * DP;
+    through_map(J.leftCols<2>(), J.rightCols<2>(), DP);
   }
   return stability_of(DP, sys.autonomous());
+}
+
+Stability stability_from_jacobian(const Eigen::MatrixXd& J, std::size_t maps, bool autonomous) {
+  Eigen::Matrix2d DP = Eigen::Matrix2d::Identity();
+  for (std::size_t k = 0; k < maps; ++k) {
+    const auto row = static_cast<Eigen::Index>(2 * k), next = static_cast<Eigen::Index>(2 * ((k + 1) % maps));
+    through_map(J.block<2, 2>(row, row), J.block<2, 2>(row, next), DP);
+  }
+  return stability_of(DP, autonomous);
 }
 
 }  // namespace stickslip

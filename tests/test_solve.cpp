@@ -11,6 +11,8 @@
 #include "reference_tables.hpp"
 #include "stickslip/simulator.hpp"
 #include "stickslip/solve.hpp"
+#include "stickslip/stability.hpp"
+#include "stickslip/equation_system.hpp"
 
 using namespace stickslip;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
@@ -148,6 +150,33 @@ BOOST_AUTO_TEST_CASE(stability_matches_the_simulators_return_map) {
     BOOST_TEST(std::abs(FD.trace() - o.stability.DP.trace()) <= 1e-5 * (1 + std::abs(FD.trace())), c.s);
     BOOST_TEST(std::abs(FD.determinant() - o.stability.DP.determinant()) <= 1e-5 * (1 + std::abs(FD.determinant())), c.s);
     if (s.has_stick()) BOOST_TEST(std::abs(o.stability.DP.determinant()) < 1e-12, c.s << ": a stick gives a zero eigenvalue");
+  }
+}
+
+// Continuation takes a branch point's stability from the Jacobian its corrector has just formed
+// (stability_from_jacobian) instead of forming every map's Jacobian again: the same DP, bit for
+// bit, for structures of two maps and more, with and without a stick (that this DP is the
+// simulator's return map is the test above).
+BOOST_AUTO_TEST_CASE(stability_from_the_systems_jacobian_is_the_maps_own) {
+  struct Case {
+    const char* s;
+    double omega;
+  };
+  for (const Case& c : {Case{"21", 4.0}, Case{"201", 70.0}, Case{"2010", 1.75}, Case{"201020", 1.35}}) {
+    Parameters p = Parameters::paper();
+    p.omega = c.omega;
+    const Structure s = Structure::parse(c.s);
+    const Orbit o = solve(s, p);
+    BOOST_REQUIRE_MESSAGE(o.ok(), c.s << ": " << o.reason);
+    const EquationSystem sys(s, p);
+    Eigen::VectorXd r;
+    Eigen::MatrixXd J;
+    sys.jacobian(o.unknowns, r, J);
+    const Stability a = stability(sys, o.unknowns), b = stability_from_jacobian(J, sys.maps(), sys.autonomous());
+    BOOST_TEST((a.DP.array() == b.DP.array()).all(), c.s << ": " << a.DP << " against " << b.DP);
+    BOOST_TEST(a.spectral_radius == b.spectral_radius, c.s);
+    // A stick collapses the return map to one dimension: det DP = 0.
+    if (s.has_stick()) BOOST_TEST(std::abs(b.DP.determinant()) < 1e-12, c.s);
   }
 }
 

@@ -92,9 +92,10 @@ class EventMonitor {
   const std::vector<EventFunction>& functions() const { return functions_; }
 
   // Every function's value at a branch point: the system at its parameters, the unknowns, and the
-  // tangent's parameter component (for folds); `st` receives the stability computed on the way.
+  // tangent's parameter component (for folds); `st` receives the stability computed on the way,
+  // or the caller's `known` one at this point (from a Jacobian it already has).
   void evaluate(const EquationSystem& sys, const Eigen::VectorXd& u, double tangent_lambda, Eigen::VectorXd& g,
-                Stability* st = nullptr) const;
+                Stability* st = nullptr, const Stability* known = nullptr) const;
   // Function i's value alone, equal to evaluate()'s g[i].
   double evaluate_one(const EquationSystem& sys, const Eigen::VectorXd& u, double tangent_lambda, std::size_t i) const;
 

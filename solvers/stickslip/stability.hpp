@@ -32,6 +32,9 @@ struct Stability {
 };
 
 Stability stability(const EquationSystem& sys, const Eigen::VectorXd& u);
+// The same from the system's Jacobian at u (EquationSystem::jacobian) of a structure of `maps` ≥ 2
+// maps: its 2x2 blocks are the maps' own (for one map they overlap, and this does not apply).
+Stability stability_from_jacobian(const Eigen::MatrixXd& J, std::size_t maps, bool autonomous);
 
 // The stability of a monodromy-like 2x2 matrix (shared by continuation's test functions); with
 // `autonomous`, DP's second eigenvalue is the trivial one.
