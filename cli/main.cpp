@@ -3,6 +3,7 @@
 // 2 bad usage or input (one line); 130 interrupted by Ctrl-C (nothing written).
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <string_view>
 #include <vector>
 
 #include "commands.hpp"
@@ -19,15 +20,22 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "stickslip " + std::string(stickslip::version()) + " (commit " +
                                         std::string(stickslip::git_commit()) + ")");
   set_command_line(argc, argv);
+  // The command is the first word that names one (the program's own flags may come first:
+  // `--help solve` is solve's help, with its options).
+  const char* named = nullptr;
+  for (int i = 1; i < argc && !named && std::string_view(argv[i]) != "--"; ++i)
+    for (const CommandSpec& spec : kCommands)
+      if (std::string_view(argv[i]) == spec.name) named = spec.name;
   std::unique_ptr<Command> command;
   std::string names;
+  bool known = false;
   for (const CommandSpec& spec : kCommands) {
     CLI::App* sub = app.add_subcommand(spec.name, spec.description);
     names += (names.empty() ? "" : ", ") + sub->get_name();
-    if (argc >= 2 && sub->check_name(argv[1])) command = spec.make(*sub);
+    known = known || (argc >= 2 && sub->check_name(argv[1]));
+    if (named == spec.name) command = spec.make(*sub);
   }
   // A first word that is no command: name it and the commands (CLI11 would only say one is required).
-  const bool known = command != nullptr;
   if (argc < 2 || (argv[1][0] != '-' && !known)) {
     std::cerr << "stickslip: " << (argc < 2 ? std::string("a command is required") : "unknown command \"" + std::string(argv[1]) + "\"")
               << "; the commands are " << names << " (stickslip --help)\n";

@@ -159,7 +159,7 @@ SolverSummary newton(const Function& F, Eigen::VectorXd& z, const NewtonOptions&
     z = z_trial;
     if (with_jacobian) {
       r.swap(r_trial);
-      std::swap(J, J_trial);
+      J.swap(J_trial);  // O(1) for the dense and the sparse matrix alike
     } else {
       F(z, r, &J);
     }

@@ -1005,6 +1005,10 @@ BOOST_AUTO_TEST_CASE(help_lists_every_command_and_each_command_its_own_options) 
     BOOST_TEST(sub.status == 0, name << ": " << sub.err);
     BOOST_TEST(sub.out.find(option) != std::string::npos, name << " --help lists " << option << ": " << sub.out);
   }
+  // The program's help flag before the command is that command's help, with its options.
+  const Run before = run_cli("--help solve");
+  BOOST_TEST(before.status == 0, before.err);
+  BOOST_TEST(before.out.find("--structure") != std::string::npos, "--help solve lists --structure: " << before.out);
   // An option of another command is refused with its name, not accepted silently.
   expect_bad("solve --structure 21 --yrange 1,2", {"--yrange"});
 }

@@ -320,38 +320,64 @@ BOOST_AUTO_TEST_CASE(an_undecided_tangency_is_not_passed_over_for_a_later_root) 
 }
 
 // FlightMap keeps the last few interior-minima walks of each thread by their exact inputs (a
-// continuation step asks twice at the same point). A result must not outlive its inputs: walks
-// interleaved over more scenes than it keeps, asked twice each, give exactly what a fresh thread
-// (which has none kept) gives, and each minimum is one of the flow's: G' = F2 = 0 there, G its value.
+// continuation step asks twice at the same point). A kept result must be the right one and must
+// not outlive its inputs: each case asked twice in a row (the second time from what was kept),
+// and all of them again after the others (more than are kept), gives exactly what a fresh thread,
+// which has none kept, gives. Consecutive cases differ in one input each, every input of the key
+// in turn. Each minimum of a flight from inside its domain is one of the flow's: G' = F = 0
+// there, G its distance to y = V.
 BOOST_AUTO_TEST_CASE(interior_minima_are_the_flows_whatever_was_walked_before) {
   struct Case {
     Parameters p;
+    int alpha;
     double x0, y0, phase0, tau;
+    bool tangent;
+    bool inside;  // starts inside Ω_alpha (not on y = V): its minima are checked against the flow
   };
-  // Cases that differ from the one before in one input only, each input in turn.
   std::mt19937_64 gen(7);
   std::uniform_real_distribution<double> U(0.0, 1.0);
   std::vector<Case> cases;
-  for (int scene = 0; scene < 2; ++scene) {
+  for (int alpha : {2, 1}) {
     const Parameters p = random_scene(gen);
-    Case c{p, -2.0 + 4.0 * U(gen), p.V - 0.5 * U(gen), 2.0 * M_PI * U(gen), 3.0 * 2.0 * M_PI / p.omega};
+    const double sigma = alpha == 1 ? 1.0 : -1.0;
+    Case c{p, alpha, -2.0 + 4.0 * U(gen), p.V + sigma * 0.5 * U(gen), 2.0 * M_PI * U(gen), 3.0 * 2.0 * M_PI / p.omega, false, true};
     cases.push_back(c);
-    for (int change = 0; change < 9; ++change) {
+    for (int change = 0; change < 12; ++change) {
+      Case d = cases.back();
+      LinearOscillator<double> o = d.p.oscillator(d.alpha);
+      DomainCoefficients& dc = d.p.domain[static_cast<std::size_t>(d.alpha - 1)];
       switch (change) {
-        case 0: c.p.A0 *= 1.01; break;
-        case 1: c.p.omega *= 1.01; break;
-        case 2: c.p.domain[1].d += 0.01; break;
-        case 3: c.p.domain[1].b += 0.3; break;
-        case 4: c.p.domain[1].c *= 1.01; break;
-        case 5: c.x0 += 0.01; break;
-        case 6: c.y0 -= 0.01; break;
-        case 7: c.phase0 += 0.01; break;
-        case 8: c.tau *= 0.9; break;
+        case 0: d.p.A0 *= 1.01; break;
+        case 1: d.p.omega *= 1.01; break;
+        case 2: dc.d += 0.01; break;
+        case 3: dc.b += 0.3; break;
+        case 4: dc.c *= 1.01; break;
+        case 5: d.x0 += 0.01; break;
+        case 6: d.y0 += sigma * 0.01; break;
+        case 7: d.phase0 += 0.01; break;
+        case 8: d.tau *= 0.9; break;
+        case 9: d.p.V -= sigma * 0.05; break;  // the start stays inside
+        case 10:  // a stick's end on y = V, where F_alpha = 0: a tangent start
+          d.y0 = d.p.V;
+          d.x0 = (o.A0 * std::cos(d.phase0) - o.b - 2.0 * o.d * d.p.V) / o.c;
+          d.tangent = true;
+          d.inside = false;
+          break;
+        case 11: d.tangent = false; break;  // the same start, not marked tangent
       }
-      cases.push_back(c);
+      cases.push_back(d);
     }
   }
-  auto walk = [](const Case& c) { return FlightMap(c.p, 2).interior_minima(c.x0, c.y0, c.phase0, c.tau); };
+  {  // the other domain from the same start, with the same coefficients, nothing else changed
+     // (after its twin, so that a key without the domain would find the twin's walk kept)
+    Case d = cases.front();
+    d.p.domain[0] = d.p.domain[1];
+    cases.push_back(d);
+    d.alpha = 3 - d.alpha;
+    d.inside = false;
+    cases.push_back(d);
+  }
+  auto walk = [](const Case& c) { return FlightMap(c.p, c.alpha).interior_minima(c.x0, c.y0, c.phase0, c.tau, c.tangent); };
   std::vector<std::vector<FlightMap::Minimum>> fresh(cases.size());
   for (std::size_t i = 0; i < cases.size(); ++i) std::thread([&, i] { fresh[i] = walk(cases[i]); }).join();
   auto same = [](const std::vector<FlightMap::Minimum>& a, const std::vector<FlightMap::Minimum>& b) {
@@ -361,19 +387,25 @@ BOOST_AUTO_TEST_CASE(interior_minima_are_the_flows_whatever_was_walked_before) {
         return false;
     return true;
   };
-  int with_minima = 0;
   for (int round = 0; round < 2; ++round)
-    for (std::size_t i = 0; i < cases.size(); ++i) BOOST_TEST(same(walk(cases[i]), fresh[i]), "case " << i << ", round " << round);
+    for (std::size_t i = 0; i < cases.size(); ++i)
+      for (int ask = 0; ask < 2; ++ask) BOOST_TEST(same(walk(cases[i]), fresh[i]), "case " << i << ", round " << round << ", ask " << ask);
+  int with_minima = 0, differ = 0;
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const Case& c = cases[i];
-    const LinearOscillator<double> o = c.p.oscillator(2);
+    differ += i > 0 && !same(fresh[i], fresh[i - 1]);
+    if (!c.inside) continue;
+    const LinearOscillator<double> o = c.p.oscillator(c.alpha);
+    const double sigma = c.alpha == 1 ? 1.0 : -1.0;
     with_minima += !fresh[i].empty();
     for (const FlightMap::Minimum& m : fresh[i]) {
       const PhaseState<double> z = flow(o, c.x0, c.y0, c.phase0, m.t);
       const double F = force(o, z.x, z.y, c.phase0 + o.omega * m.t);
-      BOOST_TEST(std::abs(m.g - (c.p.V - z.y)) <= 1e-9 * (1.0 + std::abs(z.y)), "case " << i);
+      BOOST_TEST(std::abs(m.g - sigma * (z.y - c.p.V)) <= 1e-9 * (1.0 + std::abs(z.y)), "case " << i);
       BOOST_TEST(std::abs(F) <= 1e-7 * (std::abs(o.A0) + std::abs(o.b) + o.c * std::abs(z.x) + 1.0), "case " << i);
     }
   }
   BOOST_TEST(with_minima >= 10);  // the cases do reach minima: the comparisons above are not empty
+  // Nearly every change of one input changes the result, so a key that missed it would be seen.
+  BOOST_TEST(differ >= static_cast<int>(cases.size()) - 4, differ << " of " << cases.size() - 1 << " consecutive cases differ");
 }
