@@ -74,7 +74,7 @@ class Regions : public Command {
       for (std::size_t i = 0; i < m.curves.size(); ++i)
         for (const auto& p : m.curves[i].points)
           out << i << ',' << event_kind_name(m.curves[i].kind) << ",\"" << m.curves[i].structure.str() << " | "
-              << (m.curves[i].beyond_text()) << "\"," << p[0] << ',' << p[1] << '\n';
+              << m.curves[i].beyond_text() << "\"," << p[0] << ',' << p[1] << '\n';
       f.commit();
     }
     if (!plot_.empty()) {
@@ -98,7 +98,7 @@ class Regions : public Command {
               << m.lines.size() << " atlas lines, " << m.column_values.size() << " columns, " << fixed(m.time_ms, 0) << " ms\n";
     for (const EventCurve& c : m.curves)
       std::cout << "  " << event_kind_name(c.kind) << " between " << c.structure.str() << " and "
-                << (c.beyond_text()) << ": " << c.points.size() << " points from (" << num(c.points.front()[0], 6)
+                << c.beyond_text() << ": " << c.points.size() << " points from (" << num(c.points.front()[0], 6)
                 << ", " << num(c.points.front()[1], 6) << ") to (" << num(c.points.back()[0], 6) << ", "
                 << num(c.points.back()[1], 6) << ")\n";
     if (m.codim2_lines > 0)

@@ -32,7 +32,7 @@ struct MinimaMemo {
     keys[next] = k;
     values[next] = v;
     next = (next + 1) % kSize;
-    used = std::max(used, next == 0 ? kSize : next);
+    used = std::min(used + 1, kSize);
   }
 };
 thread_local MinimaMemo minima_memo;

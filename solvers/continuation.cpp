@@ -164,10 +164,8 @@ class BranchCurve final : public WeightedCurve {
   bool events(const Eigen::VectorXd& zeta, const Eigen::VectorXd& t, Eigen::VectorXd& g, Stability* st) {
     if (!at(lambda(zeta))) return false;
     Eigen::VectorXd e;
-    const Eigen::MatrixXd* J = jacobian_at(zeta);
-    const std::optional<Stability> known =
-        J ? std::optional<Stability>(stability_from_jacobian(*J, sys_.maps(), sys_.autonomous())) : std::nullopt;
-    monitor_.evaluate(sys_, unknowns(zeta), t[t.size() - 1], e, st, known ? &*known : nullptr);
+    const Stability known = stability_at(zeta);
+    monitor_.evaluate(sys_, unknowns(zeta), t[t.size() - 1], e, st, &known);
     const double l = lambda(zeta);
     g.resize(e.size() + 2);
     g.head(e.size()) = e;

@@ -20,6 +20,10 @@ namespace {
 
 double coord(double v, bool log) { return log ? std::log(v) : v; }
 double from_coord(double c, bool log) { return log ? std::exp(c) : c; }
+// The window's extent along x (axis 0) or y (1), on the scale its axes use.
+double span(const Window& w, int axis) {
+  return axis == 0 ? coord(w.x1, w.log_x()) - coord(w.x0, w.log_x()) : coord(w.y1, w.log_y()) - coord(w.y0, w.log_y());
+}
 
 constexpr std::size_t kMaxCurves = 400;  // a guard against curves spawning curves without end
 
@@ -528,7 +532,7 @@ bool RegionMapper::curves_from_codim2(std::size_t first) {
 // grazing of 20 on its other branch across an undamped domain's resonance.
 bool RegionMapper::closed_at(const Codim2Point& c2) const {
   const double cx = coord(c2.x, w_.log_x()), cy = coord(c2.y, w_.log_y());
-  const double sx = coord(w_.x1, w_.log_x()) - coord(w_.x0, w_.log_x()), sy = coord(w_.y1, w_.log_y()) - coord(w_.y0, w_.log_y());
+  const double sx = span(w_, 0), sy = span(w_, 1);
   auto at = [&](const std::array<double, 2>& p) {
     return Eigen::Vector2d((coord(p[0], w_.log_x()) - cx) / sx, (coord(p[1], w_.log_y()) - cy) / sy);
   };
@@ -567,9 +571,8 @@ bool RegionMapper::closed_at(const Codim2Point& c2) const {
 // over ±4e-3 of the window in x (scaled). Their events start curves; they do not label (they are
 // too short to see their branches' context).
 void RegionMapper::short_lines(const Codim2Point& c2, std::vector<AtlasTask>& tasks) const {
-  const double r = 4e-3 * (coord(w_.x1, w_.log_x()) - coord(w_.x0, w_.log_x()));
+  const double r = 4e-3 * span(w_, 0), dy = 2e-4 * span(w_, 1);
   const double cx = coord(c2.x, w_.log_x()), cy = coord(c2.y, w_.log_y());
-  const double dy = 2e-4 * (coord(w_.y1, w_.log_y()) - coord(w_.y0, w_.log_y()));
   const std::pair<double, double> range{std::max(w_.x0, from_coord(cx - r, w_.log_x())), std::min(w_.x1, from_coord(cx + r, w_.log_x()))};
   for (double side : {-1.0, 1.0}) tasks.push_back({from_coord(cy + side * dy, w_.log_y()), range});
 }
