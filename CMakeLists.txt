@@ -14,6 +14,14 @@ option(STICKSLIP_BUILD_TESTS "Build the Boost.Test suites" ${PROJECT_IS_TOP_LEVE
 option(STICKSLIP_BUILD_CLI "Build the stickslip program" ON)
 option(STICKSLIP_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(STICKSLIP_BUILD_PYTHON "Build the Python module (python/; needs pybind11-dev and python3-dev)" ON)
+# AddressSanitizer and UndefinedBehaviorSanitizer on every target, and (with clang) the libFuzzer
+# targets of tests/fuzz, each run for STICKSLIP_FUZZ_SECONDS by ctest (scripts/sanitize).
+option(STICKSLIP_SANITIZE "Build with ASan and UBSan, and the fuzzers (clang)" OFF)
+set(STICKSLIP_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzzer runs under ctest")
+if(STICKSLIP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)

@@ -23,25 +23,25 @@ stickslip_test(test_self_excited)
 stickslip_test(test_plot_labels ${PROJECT_SOURCE_DIR}/cli/plot_labels.cpp)
 target_include_directories(test_plot_labels PRIVATE ${PROJECT_SOURCE_DIR}/cli)
 
-# The parser's libFuzzer target, built with Debian's clang and run for a fixed time by ctest.
-find_program(STICKSLIP_CLANGXX NAMES clang++-14 clang++)
-if(STICKSLIP_CLANGXX)
-  set(fuzz_bin ${CMAKE_CURRENT_BINARY_DIR}/fuzz_structure)
-  set(fuzz_src ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_structure.cpp
-               ${PROJECT_SOURCE_DIR}/structures/grammar.cpp ${PROJECT_SOURCE_DIR}/structures/structure.cpp)
-  add_custom_command(OUTPUT ${fuzz_bin}
-    COMMAND ${STICKSLIP_CLANGXX} -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
-            -I${PROJECT_SOURCE_DIR}/lib -I${PROJECT_SOURCE_DIR}/structures
-            ${fuzz_src} -o ${fuzz_bin}
-    DEPENDS ${fuzz_src} ${PROJECT_SOURCE_DIR}/structures/stickslip/grammar.hpp ${PROJECT_SOURCE_DIR}/structures/stickslip/structure.hpp
-    COMMENT "Building the structure-parser fuzzer with clang")
-  add_custom_target(fuzz_structure ALL DEPENDS ${fuzz_bin})
-  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus)
+# The libFuzzer targets (structure parser, scene and run files, restart files) are built and run
+# in the sanitized build (STICKSLIP_SANITIZE with clang, scripts/sanitize), for a fixed time each.
+if(STICKSLIP_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  foreach(target structure scene restart)
+    add_executable(fuzz_${target} fuzz/fuzz_${target}.cpp)
+    target_link_libraries(fuzz_${target} PRIVATE stickslip)
+    target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+    file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus_${target})
+  endforeach()
+  set(fuzz_args -max_total_time=${STICKSLIP_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1)
   add_test(NAME fuzz_structure_parser
-    COMMAND ${fuzz_bin} -max_total_time=20 -max_len=1200 -timeout=5 -rss_limit_mb=2048 -print_final_stats=1
-            ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
-else()
-  message(WARNING "clang++ not found: the parser fuzzer is not built (install clang and libclang-rt-14-dev)")
+    COMMAND fuzz_structure ${fuzz_args} -max_len=1200 ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus_structure ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
+  add_test(NAME fuzz_scene_files
+    COMMAND fuzz_scene ${fuzz_args} -max_len=4096 -dict=${CMAKE_CURRENT_SOURCE_DIR}/fuzz/scene.dict
+            ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus_scene ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus-scene)
+  add_test(NAME fuzz_restart_files
+    COMMAND fuzz_restart ${fuzz_args} -max_len=8192 -dict=${CMAKE_CURRENT_SOURCE_DIR}/fuzz/restart.dict
+            ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus_restart ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus-restart)
 endif()
 stickslip_test(test_equations)
 stickslip_test(test_solve)
@@ -81,19 +81,28 @@ stickslip_test(test_io)
 target_compile_options(test_io PRIVATE -Wall -Wextra -Werror)
 target_compile_definitions(test_io PRIVATE STICKSLIP_VERSION="${PROJECT_VERSION}")
 
-# A separate CMake project finds the build tree (export(EXPORT) in cmake/Install.cmake), and an
-# install of it, builds the guide's example against each and runs it on the example run file.
-set(consumer_args -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DCXX=${CMAKE_CXX_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
-    -DRUN_FILE=${PROJECT_SOURCE_DIR}/examples/run/p201.toml)
-add_test(NAME test_consumer
-  COMMAND ${CMAKE_COMMAND} ${consumer_args} -DBIN=${CMAKE_CURRENT_BINARY_DIR}/consumer -DPREFIX=${PROJECT_BINARY_DIR}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
-add_test(NAME test_consumer_install
-  COMMAND ${CMAKE_COMMAND} ${consumer_args} -DBIN=${CMAKE_CURRENT_BINARY_DIR}/consumer-install
-          -DINSTALL_FROM=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/consumer-prefix
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
-set_tests_properties(test_consumer test_consumer_install PROPERTIES
-  PASS_REGULAR_EXPRESSION "up: flight-vanishing at omega = 80.21023257" RESOURCE_LOCK consumer)
+if(NOT STICKSLIP_SANITIZE)  # the consumer builds without the sanitizers
+  # A separate CMake project finds the build tree (export(EXPORT) in cmake/Install.cmake), and an
+  # install of it, builds the guide's example against each and runs it on the example run file.
+  set(consumer_args -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DCXX=${CMAKE_CXX_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+      -DRUN_FILE=${PROJECT_SOURCE_DIR}/examples/run/p201.toml)
+  add_test(NAME test_consumer
+    COMMAND ${CMAKE_COMMAND} ${consumer_args} -DBIN=${CMAKE_CURRENT_BINARY_DIR}/consumer -DPREFIX=${PROJECT_BINARY_DIR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+  add_test(NAME test_consumer_install
+    COMMAND ${CMAKE_COMMAND} ${consumer_args} -DBIN=${CMAKE_CURRENT_BINARY_DIR}/consumer-install
+            -DINSTALL_FROM=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/consumer-prefix
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+  set_tests_properties(test_consumer test_consumer_install PROPERTIES
+    PASS_REGULAR_EXPRESSION "up: flight-vanishing at omega = 80.21023257" RESOURCE_LOCK consumer)
+endif()
 add_test(NAME test_guide_example
   COMMAND ${CMAKE_COMMAND} -DGUIDE=${PROJECT_SOURCE_DIR}/docs/guide.md -DMAIN=${CMAKE_CURRENT_SOURCE_DIR}/consumer/main.cpp
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/guide.cmake)
+# Claims re-followed by the simulator on random scenes of every model (test_claims.cpp).
+stickslip_test(test_claims)
+# The program under random arguments (test_argument_fuzz.cpp).
+stickslip_test(test_argument_fuzz)
+target_link_libraries(test_argument_fuzz PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(test_argument_fuzz PRIVATE STICKSLIP_BINARY="$<TARGET_FILE:stickslip_cli>")
+add_dependencies(test_argument_fuzz stickslip_cli)
