@@ -350,6 +350,7 @@ SlipState NumericFlow::advance(double x0, double w0, double phase0, double tau, 
 NumericFlow::Return NumericFlow::first_return(double x0, double w0, double phase0, double horizon,
                                               bool tangent_start) const {
   Return out;
+  out.z = SlipState{x0, w0};
   const double sigma = m_.sigma();
   const Rhs<0, 0> rhs{&m_};
   const bool boundary = w0 == 0.0;
@@ -405,7 +406,9 @@ NumericFlow::Return NumericFlow::first_return(double x0, double w0, double phase
         p = polish(m_, rhs, s, sigma, t, lim, stats_);
         if (std::abs(dt) <= 1e-15 * std::max(1.0, std::abs(t))) break;
       }
-      if (t > horizon) return false;
+      // A return after the horizon (the last step reaches past it; the end may fall on the
+      // return itself): the flight is still on at the horizon, whose state is reported below.
+      if (t > horizon) break;
       out.end = End::returned;
       out.t = t;
       out.z = SlipState{p.z.x, 0.0};

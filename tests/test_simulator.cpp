@@ -13,6 +13,8 @@
 
 #include "flow50.hpp"
 #include "reference_tables.hpp"
+#include "stickslip/continuation.hpp"
+#include "stickslip/equation_system.hpp"
 #include "stickslip/force_criteria.hpp"
 #include "stickslip/simulator.hpp"
 #include "stickslip/solve.hpp"
@@ -553,4 +555,41 @@ BOOST_AUTO_TEST_CASE(magnitudes_that_overflow_are_refused) {
   Parameters slow = Parameters::paper();
   slow.omega = 1e-12;
   BOOST_CHECK_THROW(simulate(slow, State{0.0, 1.0, 0.0}, {}), InputError);
+}
+
+// Item 3 of issue 26: whole periods from a solved orbit's first switching point end on that
+// point, where the last flight returns at the end time. The numeric flow dropped that flight (its
+// last step reached past the end, the return was thrown away with the state: x = 0 after 0.483
+// periods). Every point of the P21 branch, exact and numeric: the simulator (which never sees the
+// equations) comes back to the start in state and phase, to the flow's accuracy.
+BOOST_AUTO_TEST_CASE(whole_periods_from_every_branch_point_return_to_it) {
+  for (FlowKind flow : {FlowKind::exact, FlowKind::numeric}) {
+    Parameters p = Parameters::paper();
+    p.omega = 4.0;
+    p.flow.kind = flow;
+    const double tol = flow == FlowKind::exact ? 1e-9 : 2e3 * p.flow.rtol;
+    const Branch b = continue_branch(Structure::parse("21"), p, ContinuationOptions{});
+    BOOST_REQUIRE_MESSAGE(b.ok(), b.reason);
+    BOOST_TEST(b.points.size() > 20u);
+    int failures = 0;
+    for (const BranchPoint& bp : b.points) {
+      Parameters q = b.params;
+      q.set(b.param, bp.value);
+      const EquationSystem sys(b.structure, q);
+      const Eigen::Vector2d start = sys.points(bp.unknowns).front();
+      SimulateOptions o;
+      o.periods = b.structure.periods();
+      const SimulationResult r = simulate(q, State{start[0], q.V, start[1]}, o);
+      const double scale = 1.0 + std::abs(start[0]);
+      const bool back = std::abs(r.simulated_periods - o.periods) <= 1e-12 * o.periods &&
+                        std::abs(r.final_state.x - start[0]) <= tol * scale && std::abs(r.final_state.y - q.V) <= tol * scale &&
+                        std::abs(r.final_state.phase - start[1] - kTwoPi * o.periods) <= tol * kTwoPi;
+      if (!back && ++failures <= 3)
+        BOOST_TEST(back, flow_kind_name(flow) << " at omega = " << bp.value << ": " << r.simulated_periods << " periods, final (x, y, phase) = ("
+                                             << r.final_state.x << ", " << r.final_state.y << ", " << r.final_state.phase << ") from ("
+                                             << start[0] << ", " << q.V << ", " << start[1] << "); " << r.message);
+    }
+    BOOST_TEST_MESSAGE(flow_kind_name(flow) << ": " << b.points.size() << " points over omega in [" << b.low() << ", " << b.high() << "]");
+    BOOST_TEST(failures == 0, flow_kind_name(flow) << ": " << failures << " of " << b.points.size() << " points do not return");
+  }
 }
