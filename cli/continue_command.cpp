@@ -54,6 +54,7 @@ class Continue : public Command {
     const Param param = file_options.param;
     const std::string text = scene.structure ? *scene.structure : "";
     if (text.empty()) throw InputError("continue: --structure is required (e.g. --structure 201), or [orbit] structure in the scene");
+    if (text == "sliding") return continue_sliding_command(scene, scene_.json(), file_options);
     if (text == "NM") {
       const std::vector<double> guess = scene.guess ? *scene.guess : std::vector<double>{};
       return continue_no_contact_command(scene, scene_.json(), param, scene.params.get(param), file_options.lower_bound,

@@ -55,7 +55,7 @@ nlohmann::json sliding_json(const SteadySliding& e) {
   nlohmann::json eig = nlohmann::json::array();
   for (const auto& l : e.eigenvalues) eig.push_back({{"re", l.real()}, {"im", l.imag()}});
   return {{"domain", e.domain}, {"x", e.x}, {"friction", e.friction}, {"slope", e.slope}, {"damping", e.damping},
-          {"stiffness", e.stiffness}, {"eigenvalues", eig}, {"stable", e.stable}, {"lyapunov", e.lyapunov}};
+          {"stiffness", e.stiffness}, {"eigenvalues", eig}, {"stable", e.stable}, {"neutral", e.neutral}, {"lyapunov", e.lyapunov}};
 }
 
 nlohmann::json no_contact_json(const NoContactOrbit& o, const Parameters& p) {
@@ -80,14 +80,15 @@ nlohmann::json no_contact_json(const NoContactOrbit& o, const Parameters& p) {
 int solve_no_contact_command(const Scene& scene, bool json, const std::vector<double>& guess, int periods) {
   const Parameters& p = scene.params;
   const NoContactOrbit o = solve_no_contact(p, options_from(guess, periods));
+  // Only an orbit (NM, or one that crosses y = V) has a period and a verdict to show.
+  const bool orbit = o.status == NoContactStatus::found || o.status == NoContactStatus::touches;
   if (json) {
-    nlohmann::json j = o.status == NoContactStatus::not_converged ? nlohmann::json{{"structure", "NM"}, {"status", "not converged"}}
-                                                                  : no_contact_json(o, p);
+    nlohmann::json j = orbit ? no_contact_json(o, p) : nlohmann::json{{"structure", "NM"}, {"status", no_contact_status_name(o.status)}};
     j["parameters"] = to_json(p);
     j["flows"] = flows_json(p);
     if (!o.ok()) j["reason"] = o.reason;
     std::cout << j.dump(2) << '\n';
-  } else if (o.status != NoContactStatus::not_converged) {
+  } else if (orbit) {
     print_orbit(o, p);
   }
   if (!o.ok()) {
@@ -111,7 +112,7 @@ int solve_sliding_command(const Scene& scene, bool json) {
     eig += (eig.empty() ? "" : ", ") + num(l.real(), 8);
     if (l.imag() != 0.0) eig += (l.imag() > 0 ? " + " : " - ") + num(std::abs(l.imag()), 8) + "i";
   }
-  std::cout << "steady sliding in domain " << e.domain << " (y = 0, w = -V): " << (e.stable ? "stable" : "unstable") << '\n'
+  std::cout << "steady sliding in domain " << e.domain << " (y = 0, w = -V): " << sliding_stability_name(e) << (e.neutral ? " (a centre: no effective damping)" : "") << '\n'
             << "parameters: " << scene.params.str() << '\n'
             << "x = " << num(e.x, 12) << ", friction b(-V) = " << num(e.friction, 10) << ", slope b'(-V) = " << num(e.slope, 10) << '\n'
             << "effective damping 2d + b' = " << num(e.damping, 10) << ", stiffness c + 3 cubic x^2 = " << num(e.stiffness, 10) << '\n'

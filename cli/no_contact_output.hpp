@@ -11,6 +11,10 @@
 #include "stickslip/no_contact.hpp"
 #include "stickslip/sliding_branch.hpp"
 
+namespace stickslip {
+struct ContinuationOptions;
+}
+
 namespace stickslip::cli {
 
 nlohmann::json no_contact_json(const NoContactOrbit& o, const Parameters& p);
@@ -20,6 +24,10 @@ nlohmann::json sliding_json(const SteadySliding& e);
 int solve_no_contact_command(const Scene& scene, bool json, const std::vector<double>& guess, int periods);
 // solve --structure sliding (and `stickslip sliding` without --param).
 int solve_sliding_command(const Scene& scene, bool json);
+// stickslip sliding --param and continue --structure sliding: the branch from o.from to o.to.
+int sliding_branch_command(const char* command, const Scene& scene, bool json, SlidingOptions o);
+// continue --structure sliding: the sliding branch from the parameter's value to --to.
+int continue_sliding_command(const Scene& scene, bool json, const ContinuationOptions& o);
 // continue --structure NM.
 int continue_no_contact_command(const Scene& scene, bool json, Param param, double from, std::optional<double> lower,
                                 std::optional<double> upper, double tol, const std::vector<double>& guess, int periods);

@@ -38,6 +38,7 @@ nlohmann::json orbit_json(const Structure& s, const Parameters& p, const Orbit& 
   j["eigenvalues"] = o.status == OrbitStatus::not_converged ? nlohmann::json::array() : stability_json(o.stability);
   if (o.stability.trivial) j["trivial_multiplier"] = *o.stability.trivial;
   j["stable"] = o.status != OrbitStatus::not_converged && o.stability.stable;
+  if (o.neutral) j["neutral"] = true;  // only then, so other reports stay as they were
   j["bifurcation_tests"] = {{"saddle_node", o.stability.saddle_node},
                             {"period_doubling", o.stability.period_doubling},
                             {"neimark_sacker", o.stability.neimark_sacker}};

@@ -138,7 +138,7 @@ nlohmann::json atlas_json(const SelfExcitedAtlas& a, const Parameters& p, const 
     j["sliding"]["events"].push_back({{"kind", sliding_event_name(e.kind)}, {"value", e.value}, {"bracket", e.bracket},
                                       {"subcritical", e.subcritical}, {"beyond", e.beyond}, {"at", sliding_json(e.at)}});
   for (const SlidingPoint& q : a.sliding.points)
-    if (q.sliding) j["sliding"]["points"].push_back({{"value", q.value}, {"x", q.sliding->x}, {"stable", q.sliding->stable}});
+    if (q.sliding) j["sliding"]["points"].push_back({{"value", q.value}, {"x", q.sliding->x}, {"stable", q.sliding->stable}, {"neutral", q.sliding->neutral}});
   j["NM"] = nlohmann::json::array();
   for (const NoContactBranch& b : a.cycles) {
     nlohmann::json bj{{"domain", b.domain}, {"ends", nlohmann::json::array()}, {"points", nlohmann::json::array()}};

@@ -10,12 +10,49 @@
 #include "output.hpp"
 #include "progress.hpp"
 #include "scene.hpp"
+#include "stickslip/continuation.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/sliding_branch.hpp"
 
 namespace stickslip::cli {
 
 namespace {
+
+void print_branch(const Parameters& p, const SlidingBranch& br, double from, double to, bool json) {
+  const std::string name(param_name(br.param));
+  if (json) {
+    nlohmann::json j;
+    j["structure"] = "sliding";
+    j["param"] = name;
+    j["parameters"] = to_json(p);
+    j["spacing"] = br.spacing;
+    j["events"] = nlohmann::json::array();
+    for (const SlidingEvent& e : br.events)
+      j["events"].push_back({{"kind", sliding_event_name(e.kind)}, {"value", e.value}, {"bracket", e.bracket},
+                             {"subcritical", e.subcritical}, {"beyond", e.beyond}, {"detail", e.detail}, {"at", sliding_json(e.at)}});
+    j["points"] = nlohmann::json::array();
+    for (const SlidingPoint& q : br.points)
+      j["points"].push_back(q.sliding ? nlohmann::json{{"value", q.value}, {"sliding", sliding_json(*q.sliding)}}
+                                      : nlohmann::json{{"value", q.value}, {"sliding", nullptr}});
+    std::cout << j.dump(2) << '\n';
+    return;
+  }
+  std::cout << "steady sliding in " << name << " from " << num(from, 12) << " to " << num(to, 12) << " (" << br.points.size()
+            << " values, spacing " << num(br.spacing, 4) << "; crossings closer than that can pair up unseen)\n"
+            << "parameters at the start: " << p.str() << '\n';
+  for (const SlidingEvent& e : br.events)
+    std::cout << "  " << sliding_event_name(e.kind) << " at " << name << " = " << num(e.value, 15) << " (located to "
+              << num(e.bracket, 2) << "); " << e.detail << (e.beyond.empty() ? "" : "; beyond: " + e.beyond) << '\n';
+  if (br.events.empty()) std::cout << "  no event in the range\n";
+  std::cout << "  " << name << "                x      damping    stability\n";
+  const std::size_t every = std::max<std::size_t>(1, br.points.size() / 10);
+  for (std::size_t i = 0; i < br.points.size(); i += every) {
+    const SlidingPoint& q = br.points[i];
+    std::cout << "  " << fixed(q.value, 8, 12);
+    if (q.sliding) std::cout << fixed(q.sliding->x, 8, 15) << fixed(q.sliding->damping, 6, 13) << "    " << sliding_stability_name(*q.sliding) << '\n';
+    else std::cout << "    none\n";
+  }
+}
 
 class Sliding : public Command {
  public:
@@ -39,53 +76,11 @@ class Sliding : public Command {
     o.points = points_;
     o.tolerance = tol_;
     const Scene scene = scene_.resolve("sliding", {{o.param, "--param " + param_}});
-    ProgressReport progress("sliding");
-    o.progress = progress.callback();
-    const SlidingBranch br = continue_sliding(scene.params, o);
-    progress.finish();
-    if (br.end == SlidingEnd::observer) return report_interrupted("sliding", "after " + std::to_string(br.points.size()) + " values");
-    print(scene.params, br);
-    return 0;
+    return sliding_branch_command("sliding", scene, scene_.json(), o);
   }
 
  private:
   int one_point() const { return solve_sliding_command(scene_.resolve("sliding"), scene_.json()); }
-
-  void print(const Parameters& p, const SlidingBranch& br) const {
-    const std::string name(param_name(br.param));
-    if (scene_.json()) {
-      nlohmann::json j;
-      j["structure"] = "sliding";
-      j["param"] = name;
-      j["parameters"] = to_json(p);
-      j["spacing"] = br.spacing;
-      j["events"] = nlohmann::json::array();
-      for (const SlidingEvent& e : br.events)
-        j["events"].push_back({{"kind", sliding_event_name(e.kind)}, {"value", e.value}, {"bracket", e.bracket},
-                               {"subcritical", e.subcritical}, {"beyond", e.beyond}, {"detail", e.detail}, {"at", sliding_json(e.at)}});
-      j["points"] = nlohmann::json::array();
-      for (const SlidingPoint& q : br.points)
-        j["points"].push_back(q.sliding ? nlohmann::json{{"value", q.value}, {"sliding", sliding_json(*q.sliding)}}
-                                        : nlohmann::json{{"value", q.value}, {"sliding", nullptr}});
-      std::cout << j.dump(2) << '\n';
-      return;
-    }
-    std::cout << "steady sliding in " << name << " from " << num(from_, 12) << " to " << num(to_, 12) << " (" << br.points.size()
-              << " values, spacing " << num(br.spacing, 4) << "; crossings closer than that can pair up unseen)\n"
-              << "parameters at the start: " << p.str() << '\n';
-    for (const SlidingEvent& e : br.events)
-      std::cout << "  " << sliding_event_name(e.kind) << " at " << name << " = " << num(e.value, 15) << " (located to "
-                << num(e.bracket, 2) << "); " << e.detail << (e.beyond.empty() ? "" : "; beyond: " + e.beyond) << '\n';
-    if (br.events.empty()) std::cout << "  no event in the range\n";
-    std::cout << "  " << name << "                x      damping    stability\n";
-    const std::size_t every = std::max<std::size_t>(1, br.points.size() / 10);
-    for (std::size_t i = 0; i < br.points.size(); i += every) {
-      const SlidingPoint& q = br.points[i];
-      std::cout << "  " << fixed(q.value, 8, 12);
-      if (q.sliding) std::cout << fixed(q.sliding->x, 8, 15) << fixed(q.sliding->damping, 6, 13) << "    " << (q.sliding->stable ? "stable" : "unstable") << '\n';
-      else std::cout << "    none\n";
-    }
-  }
 
   CLI::App* sub_ = nullptr;
   SceneOptions scene_;
@@ -95,6 +90,28 @@ class Sliding : public Command {
 };
 
 }  // namespace
+
+int sliding_branch_command(const char* command, const Scene& scene, bool json, SlidingOptions o) {
+  ProgressReport progress(command);
+  o.progress = progress.callback();
+  const SlidingBranch br = continue_sliding(scene.params, o);
+  progress.finish();
+  if (br.end == SlidingEnd::observer) return report_interrupted(command, "after " + std::to_string(br.points.size()) + " values");
+  print_branch(scene.params, br, o.from, o.to, json);
+  return 0;
+}
+
+int continue_sliding_command(const Scene& scene, bool json, const ContinuationOptions& c) {
+  const std::optional<double> to = c.upper_bound ? c.upper_bound : c.lower_bound;
+  if (!to || (c.lower_bound && c.upper_bound))
+    throw InputError("continue --structure sliding: give one --to (steady sliding is evaluated from --from to --to, as `stickslip sliding --param P --from A --to B`)");
+  SlidingOptions o;
+  o.param = c.param;
+  o.from = scene.params.get(c.param);
+  o.to = *to;
+  o.tolerance = c.tolerance;
+  return sliding_branch_command("continue", scene, json, o);
+}
 
 std::unique_ptr<Command> make_sliding(CLI::App& sub) { return std::make_unique<Sliding>(sub); }
 

@@ -132,7 +132,7 @@ class Solve : public Command {
   void print_text(const Structure& s, const Parameters& p, const Orbit& o) const {
     std::cout << "structure " << s.str() << " (as given " << s.word() << "), N = " << s.periods() << ": "
               << orbit_status_name(o.status);
-    if (o.status == OrbitStatus::admissible) std::cout << ", " << (o.stability.stable ? "stable" : "unstable");
+    if (o.status == OrbitStatus::admissible) std::cout << ", " << (o.neutral ? "neutral" : o.stability.stable ? "stable" : "unstable");
     else if (o.status != OrbitStatus::not_converged) std::cout << " root (its DP is " << (o.stability.stable ? "stable" : "unstable") << ")";
     std::cout << "\nparameters: " << p.str() << '\n';
     if (o.degenerate) std::cout << "degenerate orbit: " << o.degeneracy << '\n';

@@ -47,10 +47,15 @@ SteadySliding steady_sliding(const Parameters& p) {
   const std::complex<double> disc = std::sqrt(std::complex<double>(0.25 * e.damping * e.damping - e.stiffness));
   e.eigenvalues = {-0.5 * e.damping + disc, -0.5 * e.damping - disc};
   e.stable = e.eigenvalues[0].real() < 0.0 && e.eigenvalues[1].real() < 0.0;
+  // Zero up to the rounding of 2d + b' itself.
+  e.neutral = e.stiffness > 0.0 && std::abs(e.damping) <= 4e-16 * (2.0 * std::abs(m.d) + std::abs(b[1]));
+  if (e.neutral) e.stable = false;
   e.lyapunov = -b[3] / 16.0;
   e.frequency = e.stiffness > 0.0 ? std::sqrt(e.stiffness) : 0.0;
   return e;
 }
+
+const char* sliding_stability_name(const SteadySliding& e) { return e.neutral ? "neutral" : e.stable ? "stable" : "unstable"; }
 
 std::optional<std::string> nothing_self_excites(const Parameters& p) {
   if (p.A0 != 0.0) return std::nullopt;

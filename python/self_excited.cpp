@@ -96,7 +96,9 @@ void bind_no_contact(py::module_& m) {
   py::enum_<NoContactStatus>(m, "NoContactStatus", "What solving an NM orbit found.")
       .value("found", NoContactStatus::found, "a periodic orbit that stays off y = V")
       .value("touches", NoContactStatus::touches, "a periodic orbit of the domain's flow that crosses y = V: not NM")
-      .value("not_converged", NoContactStatus::not_converged, "no root from the seed");
+      .value("not_converged", NoContactStatus::not_converged, "no root from the seed")
+      .value("equilibrium", NoContactStatus::equilibrium, "unforced: the root is steady sliding (no amplitude), no cycle")
+      .value("unclosed", NoContactStatus::unclosed, "unforced: the root's trivial multiplier is not 1, no cycle");
   py::class_<NoContactOrbit>(m, "NoContactOrbit", "An orbit that never reaches y = V (NM), or why none was found.")
       .def_readonly("status", &NoContactOrbit::status, "NoContactStatus")
       .def_readonly("reason", &NoContactOrbit::reason, "one line")

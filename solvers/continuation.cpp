@@ -78,6 +78,17 @@ std::string ContinuationSummary::brief_report() const {
 
 namespace {
 
+constexpr const char* kBeltStops = "the end of the valid set: at V = 0 an unforced scene's belt stops, and nothing moves";
+
+// An unforced branch in V stays on its side of V = 0 (the valid set's end): the bound there.
+ContinuationOptions within_valid_set(const EquationSystem& sys, ContinuationOptions o) {
+  const double v = sys.parameters().V;
+  if (!sys.autonomous() || o.param != Param::V || v == 0.0) return o;
+  if (v > 0.0 && !(o.lower_bound && *o.lower_bound >= 0.0)) o.lower_bound = 0.0;
+  if (v < 0.0 && !(o.upper_bound && *o.upper_bound <= 0.0)) o.upper_bound = 0.0;
+  return o;
+}
+
 // The branch as a weighted curve: ζ = z / w, z = (u, λ), w the displacement scale for x, 1 for
 // phases, the start value's size for λ. It also evaluates the watched event functions: the
 // monitor's, then the two bounds of the parameter.
@@ -91,9 +102,14 @@ class BranchCurve final : public WeightedCurve {
     for (std::size_t k = 0; k < n; ++k) w_[2 * k] = sys.displacement_scale();
     w_[m] = std::max(std::abs(sys.parameters().get(o.param)), 1.0);
     functions_ = monitor_.functions();
-    functions_.push_back(event_function(sys.structure(), EventKind::range_end, 0, "the lower bound"));
-    functions_.push_back(event_function(sys.structure(), EventKind::range_end, 0, "the upper bound"));
+    const bool belt = sys.autonomous() && o.param == Param::V;
+    belt_stops_[0] = belt && lower_ == 0.0;
+    belt_stops_[1] = belt && upper_ == 0.0;
+    functions_.push_back(event_function(sys.structure(), EventKind::range_end, 0, belt_stops_[0] ? kBeltStops : "the lower bound"));
+    functions_.push_back(event_function(sys.structure(), EventKind::range_end, 0, belt_stops_[1] ? kBeltStops : "the upper bound"));
   }
+  // Whether watched function i is the valid set's end, which no point of the branch may pass.
+  bool valid_set_end(std::size_t i) const { return i >= structural() && belt_stops_[i - structural()]; }
 
   Eigen::Index size() const override { return w_.size(); }
   std::size_t structural() const { return monitor_.functions().size(); }  // the bounds come after these
@@ -201,6 +217,7 @@ class BranchCurve final : public WeightedCurve {
   double at_ = NAN;  // the parameter sys_ was last set to, and whether that was valid
   bool valid_ = false;
   std::optional<double> lower_, upper_;
+  bool belt_stops_[2] = {false, false};
   EventMonitor monitor_;
   Eigen::VectorXd w_;
   std::vector<EventFunction> functions_;
@@ -381,8 +398,10 @@ std::optional<Located> Trace::locate(const Eigen::VectorXd& ta, double h, std::s
   for (int it = 0; it < 200; ++it) {
     const double bracket = std::abs(c_.lambda(zr) - c_.lambda(zl));
     if (bracket <= o_.tolerance || sr - sl <= 1e-15 * h) {
-      out.s = std::abs(gl) < std::abs(gr) ? sl : sr;
-      out.zeta = std::abs(gl) < std::abs(gr) ? zl : zr;
+      // The closer side, but never beyond the valid set's end (its function is positive inside).
+      const bool left = c_.valid_set_end(i) ? gl > 0.0 : std::abs(gl) < std::abs(gr);
+      out.s = left ? sl : sr;
+      out.zeta = left ? zl : zr;
       out.bracket = bracket;
       return out;
     }
@@ -449,6 +468,9 @@ const Located* Trace::terminal_event(const std::vector<Located>& found) const {
   for (const Located& l : found) {
     const EventKind k = c_.functions()[l.function].kind;
     if (!is_terminal(k)) continue;
+    // Beyond a bound the branch has already ended (at the bound, found too): no event there ends it.
+    const double lam = c_.lambda(l.zeta);
+    if (k != EventKind::range_end && ((o_.lower_bound && lam < *o_.lower_bound) || (o_.upper_bound && lam > *o_.upper_bound))) continue;
     if (!stop) {
       stop = &l;
       continue;
@@ -590,11 +612,12 @@ std::vector<std::pair<double, double>> unstable_intervals(const std::vector<Bran
 
 }  // namespace
 
-Branch continue_from(const EquationSystem& sys0, const Eigen::VectorXd& u0, const ContinuationOptions& o,
+Branch continue_from(const EquationSystem& sys0, const Eigen::VectorXd& u0, const ContinuationOptions& given,
                      const Eigen::VectorXd* hint) {
   const auto t0 = std::chrono::steady_clock::now();
   std::string why;
-  if (!o.is_valid(&why)) throw InputError(why);
+  if (!given.is_valid(&why)) throw InputError(why);
+  const ContinuationOptions o = within_valid_set(sys0, given);
   Branch br;
   br.structure = sys0.structure();
   br.param = o.param;

@@ -22,6 +22,8 @@ const char* no_contact_status_name(NoContactStatus s) {
     case NoContactStatus::found: return "found";
     case NoContactStatus::touches: return "touches y = V";
     case NoContactStatus::not_converged: return "not converged";
+    case NoContactStatus::equilibrium: return "steady sliding";
+    case NoContactStatus::unclosed: return "not closed";
   }
   return "?";
 }
@@ -138,12 +140,44 @@ std::optional<Eigen::Vector2d> default_seed(const NoContactSystem& sys, std::str
   return z;
 }
 
+// An unforced root is a cycle only if it moves (steady sliding solves r = 0 for every T) and
+// its monodromy has the time shift's multiplier 1; otherwise it says which it is.
+void check_cycle(const NoContactSystem& sys, NoContactOrbit& o) {
+  if (!sys.autonomous() || o.status == NoContactStatus::not_converged) return;
+  const Parameters& p = sys.parameters();
+  const double x_star = no_steady_sliding(p) ? 0.0 : steady_sliding(p).x;
+  if (o.displacement_amplitude <= kEquilibriumAmplitude * (1.0 + std::abs(x_star))) {
+    o.status = NoContactStatus::equilibrium;
+    o.reason = "no cycle: the solution is the steady-sliding equilibrium (x0 = " + number_text(o.start[0]) + ", displacement amplitude " +
+               number_text(o.displacement_amplitude) + ")";
+    return;
+  }
+  const double trivial = o.stability.trivial ? *o.stability.trivial : NAN;
+  if (!(std::abs(trivial - 1.0) <= kTrivialMultiplierTolerance)) {
+    o.status = NoContactStatus::unclosed;
+    o.reason = "no cycle: the trivial multiplier of the time shift is " + number_text(trivial) + ", not 1 (to " +
+               number_text(kTrivialMultiplierTolerance) + "): the flow does not close on itself there";
+  }
+}
+
 }  // namespace
 
 NoContactOrbit lone_flight_orbit(const Parameters& p, const Structure& s, std::size_t where) {
   NoContactOptions o;
   o.domain = s.map(where + 1);
   o.periods = s.periods();
+  if (p.A0 == 0.0 && !no_steady_sliding(p)) {
+    // Where a stick vanishes the flight is the cycle that grazes y = V, about steady sliding
+    // (y = 0): velocity amplitude about |V|. Far from the Hopf point that seeds it better than
+    // the normal form, which may lead to the equilibrium instead.
+    const SteadySliding e = steady_sliding(p);
+    if (e.frequency > 0.0 && e.domain == o.domain) {
+      o.guess = Eigen::Vector2d(e.x + std::abs(p.V) / e.frequency, kTwoPi / e.frequency);
+      const NoContactOrbit grazing = solve_no_contact(p, o);
+      if (grazing.ok()) return grazing;
+      o.guess.reset();
+    }
+  }
   return solve_no_contact(p, o);
 }
 
@@ -180,6 +214,7 @@ NoContactOrbit solve_no_contact(const Parameters& p, const NoContactOptions& o) 
   }
   out = describe_no_contact(sys, Eigen::Vector2d(z[0], z[1]));
   out.solver = sum;
+  check_cycle(sys, out);
   return out;
 }
 

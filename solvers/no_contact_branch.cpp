@@ -82,7 +82,10 @@ class NoContactTrace {
     e.kind = w == WalkEnd::step_limit ? NoContactEndKind::step_limit
              : w == WalkEnd::corrector ? NoContactEndKind::corrector
                                        : NoContactEndKind::min_step;
-    if (!pts_.empty() && pts_.back().orbit.amplitude < 0.01 * max_amplitude_) {
+    if (e.kind == NoContactEndKind::step_limit) e.detail = "after " + std::to_string(o_.max_steps) + " steps";
+    // Only an unforced cycle can shrink onto steady sliding; a forced orbit's amplitude A0/Ω
+    // shrinks with Ω but never vanishes, and forced scenes have no steady sliding.
+    if (c_.system().autonomous() && !pts_.empty() && pts_.back().orbit.amplitude < 0.01 * max_amplitude_) {
       // Newton's system turns singular as the cycle shrinks onto the equilibrium.
       e.kind = NoContactEndKind::hopf;
       e.beyond = "sliding";
@@ -132,7 +135,9 @@ class NoContactTrace {
     ended_ = true;
     const NoContactOrbit orbit = c_.describe(b.zl);
     pts_.push_back(NoContactPoint{c_.lambda(b.zl), orbit});
-    end_ = NoContactEnd{NoContactEndKind::bound, c_.lambda(b.zl), std::abs(c_.lambda(b.zl) - c_.lambda(b.zr)), orbit.z, "", "the bound"};
+    const bool belt_stops = bound == 0.0 && o_.param == Param::V && c_.system().autonomous();
+    end_ = NoContactEnd{NoContactEndKind::bound, c_.lambda(b.zl), std::abs(c_.lambda(b.zl) - c_.lambda(b.zr)), orbit.z, "",
+                        belt_stops ? "the end of the valid set: at V = 0 an unforced scene's belt stops, and nothing moves" : "the bound"};
   }
 
   // An unforced orbit's section point lies above steady sliding's x*; through the Hopf point
@@ -234,9 +239,14 @@ class NoContactTrace {
 
 }  // namespace
 
-NoContactBranch continue_no_contact(const NoContactSystem& sys, const Eigen::Vector2d& z0, const NoContactBranchOptions& o) {
+NoContactBranch continue_no_contact(const NoContactSystem& sys, const Eigen::Vector2d& z0, const NoContactBranchOptions& given) {
   std::string why;
-  if (!o.is_valid(&why)) throw InputError(why);
+  if (!given.is_valid(&why)) throw InputError(why);
+  // An unforced branch in V stays on its side of V = 0, where the belt stops.
+  NoContactBranchOptions o = given;
+  const double v = sys.parameters().V;
+  if (sys.autonomous() && o.param == Param::V && v > 0.0 && !(o.lower_bound && *o.lower_bound >= 0.0)) o.lower_bound = 0.0;
+  if (sys.autonomous() && o.param == Param::V && v < 0.0 && !(o.upper_bound && *o.upper_bound <= 0.0)) o.upper_bound = 0.0;
   if (sys.autonomous() && (o.param == Param::omega || o.param == Param::A0))
     throw InputError("NM: the continued parameter " + std::string(param_name(o.param)) + " on an unforced scene (A0 = 0): continue in V, s, vs, d, c, ...");
   NoContactBranch br;

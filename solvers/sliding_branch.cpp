@@ -2,6 +2,7 @@
 
 #include <boost/math/tools/toms748_solve.hpp>
 #include <cmath>
+#include <utility>
 
 #include "stickslip/error.hpp"
 
@@ -42,9 +43,11 @@ std::optional<SteadySliding> try_sliding(const Parameters& p) {
   return steady_sliding(p);
 }
 
-// The root of f between a and b (f(a), f(b) of opposite signs), to tol in the parameter.
+// The root of f between a and b (f(a), f(b) of opposite signs, in either order: a range may
+// run downwards), to tol in the parameter.
 template <class F>
 std::pair<double, double> locate(F f, double a, double b, double fa, double fb, double tol) {
+  if (a > b) std::swap(a, b), std::swap(fa, fb);
   boost::uintmax_t iterations = 200;
   const auto r = boost::math::tools::toms748_solve(
       f, a, b, fa, fb, [tol](double l, double h) { return std::abs(h - l) <= tol; }, iterations);

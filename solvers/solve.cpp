@@ -98,6 +98,27 @@ std::string zero_length_map(const EquationSystem& sys, const Eigen::VectorXd& u)
   return "";
 }
 
+// An unforced flight in an undamped domain whose friction does not depend on the slip moves on a
+// centre's closed orbit (the flow conserves energy); leaving the stick tangentially (static limit
+// = kinetic), it comes back to its start after one full turn. The stick has no length in exact
+// arithmetic: the orbit is the grazing member of the centre's one-parameter family of cycles,
+// neutral, and the equations' root is only as isolated as rounding makes it. "" otherwise.
+std::string centre_flight(const Structure& s, const Parameters& p) {
+  if (p.A0 != 0.0) return "";
+  const std::size_t n = s.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const int a = s.map(k);
+    if (a == 0 || s.map((k + n - 1) % n) != 0) continue;
+    const DomainModel<double> m = p.domain_model(a);
+    if (m.d != 0.0 || !(m.law == SlipLaw::coulomb || m.s == m.b) || !m.tangent_after_stick()) continue;
+    return "map " + std::to_string(k + 1) + " (P" + std::to_string(a) + ") flies in domain " + std::to_string(a) +
+           ", undamped (d" + std::to_string(a) + " = 0) with friction independent of the slip and leaving the stick tangentially: "
+           "a centre's closed orbit, back at its start after one turn, so the stick before it has no length and the orbit is the "
+           "grazing member of a one-parameter family of cycles (neutral)";
+  }
+  return "";
+}
+
 }  // namespace
 
 Orbit describe_orbit(const EquationSystem& sys, const Eigen::VectorXd& u) {
@@ -117,6 +138,11 @@ Orbit describe_orbit(const EquationSystem& sys, const Eigen::VectorXd& u) {
   o.status = o.admissibility.ok ? OrbitStatus::admissible : OrbitStatus::inadmissible;
   o.reason = o.admissibility.reason();
   o.degeneracy = zero_length_map(sys, u);
+  if (const std::string c = centre_flight(sys.structure(), o.params); !c.empty()) {
+    o.neutral = true;
+    o.stability.stable = false;
+    if (o.degeneracy.empty()) o.degeneracy = c;
+  }
   o.degenerate = !o.degeneracy.empty();
   return o;
 }

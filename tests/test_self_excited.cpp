@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include "stickslip/continuation.hpp"
 #include "stickslip/error.hpp"
@@ -335,4 +336,183 @@ BOOST_AUTO_TEST_CASE(self_excited_atlas_links_sliding_hopf_nm_grazing_and_stick_
       BOOST_TEST(std::abs(r.final_state.y) < 1e-3);
     }
   }
+}
+
+// Issue 26, item 4: on random unforced exponential belts near their closed-form Hopf point
+// V_H = vs ln((s - b)/(2 d vs)) (both sides, so cycles and their absence both occur), solve NM
+// never returns the steady-sliding equilibrium as a cycle; every cycle it returns has its trivial
+// multiplier 1 and the simulator, from its section point, comes back to it after one period.
+BOOST_AUTO_TEST_CASE(unforced_nm_solve_returns_only_closed_cycles_never_the_equilibrium) {
+  std::mt19937 rng(26);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int cycles = 0, refused = 0;
+  for (int i = 0; i < 24; ++i) {
+    Parameters p = belt();
+    const double b = 0.3 + 0.7 * u(rng), s = b + 0.2 + 0.8 * u(rng), vs = 0.3 + 1.5 * u(rng), d = 0.01 + 0.05 * u(rng);
+    p.set(Param::b, b);
+    p.set(Param::s, s);
+    p.vs = vs;
+    p.domain[0].d = p.domain[1].d = d;
+    p.domain[0].c = 0.5 + 1.5 * u(rng);
+    p.domain[1].c = 0.5 + 1.5 * u(rng);
+    const double VH = vs * std::log((s - b) / (2.0 * d * vs));
+    if (!(VH > 0.1)) continue;
+    p.V = VH * (0.5 + u(rng));
+    const NoContactOrbit o = solve_no_contact(p);
+    if (o.status == NoContactStatus::equilibrium || o.status == NoContactStatus::unclosed) {
+      ++refused;
+      BOOST_TEST(o.reason.find("no cycle") != std::string::npos, o.reason);
+      continue;
+    }
+    BOOST_TEST_MESSAGE("V = " << p.V << " (V_H = " << VH << "): " << no_contact_status_name(o.status));
+    if (!o.ok()) continue;
+    ++cycles;
+    const double x_star = steady_sliding(p).x;
+    BOOST_TEST(o.displacement_amplitude > 1e-6, "V = " << p.V << ": amplitude " << o.displacement_amplitude);
+    BOOST_TEST(std::abs(o.start[0] - x_star) > 1e-6, "V = " << p.V << ": x0 " << o.start[0] << " at x* " << x_star);
+    BOOST_REQUIRE(o.stability.trivial.has_value());
+    BOOST_TEST(std::abs(*o.stability.trivial - 1.0) < 1e-6, "V = " << p.V << ": trivial multiplier " << *o.stability.trivial);
+    SimulateOptions sim;
+    sim.periods = o.period * p.omega / kTwoPi;
+    sim.min_quiet_periods = 1.0;
+    const SimulationResult r = simulate(p, State{o.start[0], o.start[1], 0.0}, sim);
+    BOOST_TEST(r.points.empty());
+    BOOST_TEST(std::abs(r.final_state.x - o.start[0]) < 1e-6, "V = " << p.V << ": " << r.final_state.x << " vs " << o.start[0]);
+    BOOST_TEST(std::abs(r.final_state.y - o.start[1]) < 1e-6, "V = " << p.V << ": " << r.final_state.y << " vs " << o.start[1]);
+  }
+  BOOST_TEST_MESSAGE("NM on random belts: " << cycles << " cycles, " << refused << " refused");
+  BOOST_TEST(cycles > 0);
+  BOOST_TEST(refused > 0);
+  // The issue's scene, far from its Hopf point: Newton's root is x0 = x*, the equilibrium.
+  Parameters q = belt();
+  q.set(Param::b, 0.5215215759885139);
+  q.set(Param::s, 0.5917575904139112);
+  q.vs = 2.074265177971989;
+  q.domain[0].d = q.domain[1].d = 0.14205510390561615;
+  q.domain[0].c = 1.9606558359715673;
+  q.domain[1].c = 1.4660799996814051;
+  q.V = 0.742191853789108;
+  const NoContactOrbit o = solve_no_contact(q);
+  BOOST_TEST(!o.ok());
+  BOOST_TEST((o.status == NoContactStatus::equilibrium || o.status == NoContactStatus::unclosed), o.reason);
+}
+
+// Issue 26, item 7: a forced NM branch in Ω up to 1e8 (the paper's scene, A0 = 90: the velocity
+// amplitude A0/Ω never vanishes) ends by no Hopf point and names no sliding beyond; its points
+// are the linear oscillator's steady state x = -b2/c + X cos(Ωt - θ), X = A0/|c - Ω²| (d2 = 0).
+BOOST_AUTO_TEST_CASE(forced_nm_branch_to_large_omega_has_no_hopf_end_and_is_the_forced_response) {
+  Parameters p = Parameters::paper();
+  p.omega = 95.0;
+  const NoContactOrbit o = solve_no_contact(p);
+  BOOST_REQUIRE_MESSAGE(o.ok(), o.reason);
+  NoContactBranchOptions bo;
+  bo.param = Param::omega;
+  bo.lower_bound = 95.0;
+  bo.upper_bound = 1e8;
+  const NoContactBranch br = continue_no_contact(NoContactSystem(p, o.domain), o.z, bo);
+  BOOST_REQUIRE(br.ok);
+  for (const NoContactEnd& e : br.ends) {
+    BOOST_TEST((e.kind != NoContactEndKind::hopf), "end at " << e.value << ": " << e.detail);
+    BOOST_TEST(e.beyond != "sliding");
+  }
+  BOOST_TEST(br.points.back().value > 5000.0);
+  const double c = p.domain[1].c, b2 = p.domain[1].b;
+  for (std::size_t i = 0; i < br.points.size(); i += std::max<std::size_t>(1, br.points.size() / 8)) {
+    const NoContactPoint& q = br.points[i];
+    const double W = q.value, X = p.A0 / (c - W * W);  // θ = 0 for d = 0; X < 0 above resonance
+    BOOST_TEST(std::abs(q.orbit.start[0] - (-b2 / c + X)) < 1e-9, "Omega " << W);
+    BOOST_TEST(std::abs(q.orbit.start[1]) < 1e-9 * (1.0 + std::abs(X) * W), "Omega " << W);
+  }
+}
+
+// Issue 26, item 16: a range that runs downwards gives the same Hopf point (ln 5, by hand) as
+// the upward one.
+BOOST_AUTO_TEST_CASE(sliding_branch_over_a_reversed_range_locates_the_same_hopf_point) {
+  for (auto [from, to] : {std::pair{0.2, 3.0}, std::pair{3.0, 0.2}}) {
+    SlidingOptions so;
+    so.from = from;
+    so.to = to;
+    const SlidingBranch b = continue_sliding(belt(), so);
+    BOOST_REQUIRE(b.events.size() == 1u);
+    BOOST_TEST(std::abs(b.events[0].value - std::log(5.0)) < 1e-10, from << " to " << to);
+    BOOST_TEST(b.points.front().value == from);
+  }
+}
+
+// Issue 26, item 9: the paper's scene unforced (d2 = 0, constant friction) slides on a centre:
+// eigenvalues ±i√c2, neither stable nor unstable.
+BOOST_AUTO_TEST_CASE(steady_sliding_on_a_centre_is_neutral) {
+  Parameters p = Parameters::paper();
+  p.A0 = 0.0;
+  const SteadySliding e = steady_sliding(p);
+  BOOST_TEST(e.eigenvalues[0].real() == 0.0);
+  BOOST_TEST(std::abs(e.eigenvalues[0].imag() - std::sqrt(p.domain[1].c)) < 1e-12);
+  BOOST_TEST(e.neutral);
+  BOOST_TEST(!e.stable);
+  BOOST_TEST(!steady_sliding(belt()).neutral);  // damped by 2d + b' != 0
+}
+
+// Issue 26, item 9: unforced with d2 = 0 and s2 = b2 (the paper's scene), a 20 orbit's flight
+// leaves the stick tangentially on a centre's closed orbit and returns after one full turn,
+// 2π/√c2 (by hand): the stick has no length, the orbit is degenerate and neutral, not stable.
+BOOST_AUTO_TEST_CASE(stick_slip_orbit_whose_flight_is_a_centres_closed_orbit_is_degenerate_and_neutral) {
+  Parameters p = Parameters::paper();
+  p.A0 = 0.0;
+  const Orbit o = solve(Structure::parse("20"), p);
+  BOOST_REQUIRE(o.status != OrbitStatus::not_converged);
+  BOOST_TEST(std::abs(o.period - kTwoPi / std::sqrt(p.domain[1].c)) < 1e-4 * o.period, o.period);
+  BOOST_TEST(o.degenerate);
+  BOOST_TEST(o.degeneracy.find("centre") != std::string::npos, o.degeneracy);
+  BOOST_TEST(o.neutral);
+  BOOST_TEST(!o.stability.stable);
+  // Static above kinetic: the flight leaves with a push, the orbit is isolated and stable.
+  const Orbit q = solve(Structure::parse("02"), undamped(4.0));
+  BOOST_TEST(!q.degenerate);
+  BOOST_TEST(!q.neutral);
+  BOOST_TEST(q.stability.stable);
+}
+
+// Issue 26, items 9 and 10: an unforced branch in V ends where the belt stops (V = 0, the valid
+// set's end), named so, and never lists a point with V < 0 (the rational belt of the issue).
+BOOST_AUTO_TEST_CASE(unforced_branch_in_v_ends_at_the_belt_stopping) {
+  Parameters p = belt(SlipLaw::rational);
+  p.domain[0].d = p.domain[1].d = 0.02;
+  p.set(Param::b, 0.8);
+  p.set(Param::s, 1.2);
+  p.vs = 0.3;
+  ContinuationOptions co;
+  co.param = Param::V;
+  co.direction = Direction::down;
+  const Branch b = continue_branch(Structure::parse("20"), p, co);
+  BOOST_REQUIRE_MESSAGE(b.ok(), b.reason);
+  for (const BranchPoint& q : b.points) BOOST_TEST(q.value >= 0.0, "V = " << q.value);
+  const BranchEnd* down = b.end(Direction::down);
+  BOOST_REQUIRE(down);
+  BOOST_TEST(down->event.value >= 0.0);
+  BOOST_TEST(down->brief().find("valid set") != std::string::npos, down->brief());
+}
+
+// Issue 26, item 10: on the issue's rational belt (d = 0.02, b = 0.8, s = 1.2, vs = 0.3) the 20
+// branch's stick vanishes where NM grazes; the two are linked (NM continues the solution curve
+// back), as on the exponential belt, not left "not named".
+BOOST_AUTO_TEST_CASE(rational_belt_links_the_stick_vanishing_to_the_nm_grazing) {
+  Parameters p = belt(SlipLaw::rational);
+  p.domain[0].d = p.domain[1].d = 0.02;
+  p.set(Param::b, 0.8);
+  p.set(Param::s, 1.2);
+  p.vs = 0.3;
+  SelfExcitedOptions o;
+  o.from = 0.2;
+  o.to = 3.0;
+  const SelfExcitedAtlas a = map_self_excited(p, o);
+  BOOST_REQUIRE(a.cycles.size() == 1u);
+  BOOST_REQUIRE(a.cycles[0].ends.size() == 2u);
+  BOOST_REQUIRE((a.cycles[0].ends[1].kind == NoContactEndKind::grazing));
+  BOOST_REQUIRE(a.stick_slip.size() == 1u);
+  const BranchEnd* up = a.stick_slip[0].end(Direction::up);
+  BOOST_REQUIRE(up);
+  BOOST_TEST((up->event.kind == EventKind::stick_vanishing));
+  BOOST_TEST(std::abs(up->event.value - a.cycles[0].ends[1].value) < 1e-8);
+  BOOST_TEST(up->event.beyond_no_contact);
+  BOOST_TEST(up->event.detail.find("NM continues the solution curve back") != std::string::npos, up->event.detail);
 }

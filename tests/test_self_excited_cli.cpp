@@ -104,3 +104,57 @@ BOOST_AUTO_TEST_CASE(bad_input_of_unforced_scenes_sliding_and_nm) {
   expect_exit(1, "solve --structure NM", {"no NM orbit", "reaches y = V"});
   expect_exit(1, "solve " + belt + " --structure NM", {"no NM orbit", "normal form"});
 }
+
+// Issue 26, item 4: the issue's unforced scene has no cycle; solve --structure NM returned the
+// steady-sliding equilibrium as one. It is refused, exit 1, and no period or verdict is printed.
+BOOST_AUTO_TEST_CASE(solve_nm_refuses_the_steady_sliding_equilibrium) {
+  const std::string args =
+      "solve --structure NM --A0 0.0 --b 0.5215215759885139 --s 0.5917575904139112 --vs 2.074265177971989 --d1 0.14205510390561615 "
+      "--d2 0.14205510390561615 --c1 1.9606558359715673 --c2 1.4660799996814051 --V 0.742191853789108 --friction exponential";
+  expect_exit(1, args, {"no cycle"});
+  const Run r = run_cli(args);
+  BOOST_TEST(r.out.find("period") == std::string::npos, r.out);
+  const Run j = run_cli(args + " --json");
+  BOOST_TEST(j.status == 1);
+  BOOST_TEST(!json::parse(j.out).contains("period"), j.out);
+}
+
+// Issue 26, item 7: A0 = 90, Ω from 95 to 1e8: no Hopf point, no sliding beyond.
+BOOST_AUTO_TEST_CASE(forced_nm_branch_names_no_hopf_or_sliding) {
+  const Run r = run_cli("continue --structure NM --from 95 --to 1e8");
+  BOOST_TEST(r.status == 0, r.err);
+  BOOST_TEST(r.out.find("Hopf") == std::string::npos, r.out);
+  BOOST_TEST(r.out.find("sliding") == std::string::npos, r.out);
+}
+
+// Issue 26, item 9: the paper's scene unforced slides on a centre (d2 = 0): neutral, in text
+// and JSON (stable false, neutral true); its 20 orbit is degenerate and neutral.
+BOOST_AUTO_TEST_CASE(centre_sliding_and_its_degenerate_orbit_are_neutral) {
+  const Run t = run_cli("sliding --A0 0");
+  BOOST_TEST(t.status == 0, t.err);
+  BOOST_TEST(t.out.find("neutral") != std::string::npos, t.out);
+  BOOST_TEST(t.out.find("unstable") == std::string::npos, t.out);
+  const json s = run_json("sliding --A0 0");
+  BOOST_TEST(!s["stable"].get<bool>());
+  BOOST_TEST(s["neutral"].get<bool>());
+  const json o = run_json("solve --A0 0 --structure 20");
+  BOOST_TEST(o["degenerate"].get<bool>());
+  BOOST_TEST(o["neutral"].get<bool>());
+  BOOST_TEST(!o["stable"].get<bool>());
+  BOOST_TEST(o["degeneracy"].get<std::string>().find("centre") != std::string::npos);
+}
+
+// Issue 26, item 16: a downward range, and continue --structure sliding (routed to the sliding
+// branch): both locate the closed-form Hopf point ln 5 of the exponential belt.
+BOOST_AUTO_TEST_CASE(sliding_runs_downwards_and_continue_routes_sliding) {
+  const std::string belt = "--scene " + kBelts + "exponential-belt.toml";
+  for (const std::string& args : {"sliding " + belt + " --param V --from 3 --to 0.2", "sliding " + belt + " --param V --from 0.5 --to 0.05",
+                                  "continue " + belt + " --structure sliding --param V --from 3 --to 0.2"}) {
+    const json b = run_json(args);
+    BOOST_TEST(b["structure"] == "sliding");
+    const bool has_hopf = args.find("--from 3") != std::string::npos;
+    BOOST_REQUIRE_MESSAGE(b["events"].size() == (has_hopf ? 1u : 0u), args);
+    if (has_hopf) BOOST_TEST(std::abs(b["events"][0]["value"].get<double>() - std::log(5.0)) < 1e-10, args);
+  }
+  expect_exit(2, "continue " + belt + " --structure sliding --param V --from 3", {"--to"});
+}

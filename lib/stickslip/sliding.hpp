@@ -32,6 +32,9 @@ struct SteadySliding {
   double stiffness = 0.0;   // c_α + 3 cubic_α x²
   std::array<std::complex<double>, 2> eigenvalues{};  // of λ² + damping λ + stiffness, larger real part first
   bool stable = false;      // both real parts < 0
+  // Both real parts 0 with positive stiffness (no effective damping: a centre, e.g. an undamped
+  // domain with constant friction): neither stable nor unstable, never claimed to be either.
+  bool neutral = false;
   double lyapunov = 0.0;    // ℓ1 = -b'''(-V)/16 (decides the Hopf point's side where damping = 0)
   double frequency = 0.0;   // √stiffness: the Hopf cycle's angular frequency
 };
@@ -40,6 +43,8 @@ struct SteadySliding {
 std::optional<std::string> no_steady_sliding(const Parameters& p);
 // Throws InputError with no_steady_sliding's reason.
 SteadySliding steady_sliding(const Parameters& p);
+// "stable", "unstable" or "neutral".
+const char* sliding_stability_name(const SteadySliding& e);
 
 // For an unforced scene that provably has no periodic orbit, the reason: constant friction with
 // s = b and d1, d2 > 0 damp every motion into steady sliding (a flight's velocity is itself a

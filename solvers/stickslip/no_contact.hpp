@@ -33,6 +33,9 @@ enum class NoContactStatus {
   found,          // a periodic orbit that stays off y = V
   touches,        // a periodic orbit of the domain's flow that crosses y = V: not an NM orbit
   not_converged,  // no root from the seed
+  // Unforced only: a root (x0, T) that is no cycle.
+  equilibrium,  // the orbit has no amplitude: steady sliding, a root for every T
+  unclosed,     // its trivial multiplier (of the time shift) is not 1: the flow does not close there
 };
 const char* no_contact_status_name(NoContactStatus s);
 
@@ -54,6 +57,12 @@ struct NoContactOrbit {
   SolverSummary solver;
   bool ok() const { return status == NoContactStatus::found; }
 };
+
+// An unforced root below this displacement amplitude, relative to 1 + |x*|, is the equilibrium:
+// the residual cannot tell a cycle that small from it (√ of the solver's tolerance).
+inline constexpr double kEquilibriumAmplitude = 1e-6;
+// An unforced cycle's trivial multiplier is 1 to this (the monodromy matrix's accuracy).
+inline constexpr double kTrivialMultiplierTolerance = 1e-6;
 
 // The orbit's description at a converged z.
 NoContactOrbit describe_no_contact(const NoContactSystem& sys, const Eigen::Vector2d& z);

@@ -79,6 +79,9 @@ struct Orbit {
   // bifurcation boundary, where the structure's equations are singular.
   bool degenerate = false;
   std::string degeneracy{};  // which map, and its length
+  // Unforced, with a flight on a centre's closed orbit (describe_orbit): one of a family, neither
+  // stable nor unstable (stability.stable is false), and degenerate.
+  bool neutral = false;
   bool ok() const { return status == OrbitStatus::admissible; }
 };
 
