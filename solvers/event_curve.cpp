@@ -659,7 +659,7 @@ std::optional<double> refine_crossing(const EventCurve& c, std::size_t best, dou
   return q ? std::optional<double>((*q)[0]) : std::nullopt;
 }
 
-std::optional<std::array<double, 2>> refine_at(const EventCurve& c, std::size_t best, int axis, double value) {
+std::optional<std::array<double, 2>> refine_at(const EventCurve& c, std::size_t best, int axis, double value, Eigen::VectorXd* orbit) {
   // Restart from the start event's definition with the stored orbit and parameters there.
   Parameters p = c.params;
   p.set(c.window.x, c.points[best][0]);
@@ -684,6 +684,7 @@ std::optional<std::array<double, 2>> refine_at(const EventCurve& c, std::size_t 
   Eigen::VectorXd z = as.scaled(e.unknowns, *ex, c.points[best][0], c.points[best][1]);
   z[k] = target[k];
   if (!tr.correct(z, target, ek, 1e-12)) return std::nullopt;
+  if (orbit) *orbit = as.unknowns(z);
   return std::array<double, 2>{as.lambda_x(z), as.lambda_y(z)};
 }
 

@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 
+#include "stickslip/admissibility.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/rewrite.hpp"
 #include "stickslip/simulator.hpp"
@@ -352,6 +353,7 @@ class RegionMapper {
   bool atlas_columns();
   bool curves_from_codim2(std::size_t first = 0);
   bool codim2_neighbourhoods();
+  bool complete_lines();
   bool islands();
   bool check();
 
@@ -376,6 +378,8 @@ class RegionMapper {
   }
   void curves_from(const Atlas& a, const Parameters& q, bool along_x, bool near_meeting = false);
   void label_line(std::size_t j);
+  void complete_line(std::size_t j);
+  std::optional<Branch> branch_from_crossing(const EventCurve& c, std::size_t i, std::size_t line) const;
   void check_point(double x, double y, CheckResult& ck);
   bool seed_island(double x, double y, const SimulationResult& r, double cx0, double cx1, double cy0, double cy1);
   bool closed_at(const Codim2Point& c2) const;
@@ -388,6 +392,7 @@ class RegionMapper {
   EventCurveOptions curve_options_;
   double fraction_ = 0.0;
   bool stopped_ = false;
+  std::vector<std::size_t> line_checked_;  // per line: the curves before this one were checked against it
 };
 
 // Atlases along ao.param (each over its range, at its value of `other`), on the workers; the
@@ -605,6 +610,91 @@ bool RegionMapper::codim2_neighbourhoods() {
   return news(0.78, std::to_string(map_.codim2_lines) + " codimension-two points crossed by short atlas lines");
 }
 
+// A line's atlas claims what lies between its branches from simulations from rest, which do not
+// see a stable orbit that coexists with (or is not reached from) rest; a curve that crosses the
+// line where no branch of its structure ends shows one such orbit. Labels are read off the lines
+// (orbits_at), so each line is completed from the curves crossing it: the curve's structure is
+// continued along the line from the crossing, and the new branch's events start curves.
+bool RegionMapper::complete_lines() {
+  line_checked_.resize(map_.lines.size(), 0);
+  for (std::size_t j = 0; j < map_.lines.size(); ++j) complete_line(j);
+  return news(0.8, "lines completed from the curves crossing them");
+}
+
+// Whether a branch of s in atlas a ends at x (to the curves' accuracy).
+bool ends_at(const Atlas& a, const Structure& s, double x) {
+  return std::any_of(a.branches.begin(), a.branches.end(), [&](const AtlasBranch& b) {
+    const Branch& br = b.branch;
+    const double tol = 1e-7 * (1.0 + std::abs(x));
+    return br.structure == s && (std::abs(br.low() - x) <= tol || std::abs(br.high() - x) <= tol);
+  });
+}
+
+void RegionMapper::complete_line(std::size_t j) {
+  const double y = map_.line_values[j];
+  Atlas& line = map_.lines[j];
+  for (std::size_t k = line_checked_[j]; k < map_.curves.size() && map_.curves.size() < kMaxCurves; ++k) {
+    Atlas added;  // the new branches alone, whose events start curves as a line's do
+    for (std::size_t i = 0; i + 1 < map_.curves[k].points.size(); ++i) {
+      const EventCurve& c = map_.curves[k];
+      const double a = c.points[i][1], b = c.points[i + 1][1];
+      if ((a - y) * (b - y) > 0.0 || a == b) continue;
+      const std::optional<Branch> br = branch_from_crossing(c, i, j);
+      if (!br || std::any_of(line.branches.begin(), line.branches.end(), [&](const AtlasBranch& o) {
+            return o.branch.structure == br->structure && std::abs(o.branch.low() - br->low()) <= 1e-7 * (1 + std::abs(br->low())) &&
+                   std::abs(o.branch.high() - br->high()) <= 1e-7 * (1 + std::abs(br->high()));
+          }))
+        continue;
+      line.branches.push_back(AtlasBranch{*br, "continued from the curve " + c.structure.str() + " | " + c.beyond_text()});
+      added.branches.push_back(line.branches.back());
+    }
+    Parameters q = p0_;
+    q.set(w_.y, y);
+    curves_from(added, q, true);
+  }
+  std::stable_sort(line.branches.begin(), line.branches.end(), [](const AtlasBranch& a, const AtlasBranch& b) { return a.branch.low() < b.branch.low(); });
+  line_checked_[j] = map_.curves.size();
+}
+
+// Where chord i of curve c crosses the line: when no branch of c's structure on the line ends there, the
+// structure solved next to the crossing on its admissible side, continued along the line.
+std::optional<Branch> RegionMapper::branch_from_crossing(const EventCurve& c, std::size_t i, std::size_t line) const {
+  const double y = map_.line_values[line];
+  const std::size_t near = std::abs(c.points[i][1] - y) <= std::abs(c.points[i + 1][1] - y) ? i : i + 1;
+  Eigen::VectorXd u0;
+  const auto at = refine_at(c, near, 1, y, &u0);
+  if (!at || !w_.contains((*at)[0], y)) return std::nullopt;
+  const double xc = (*at)[0];
+  if (ends_at(map_.lines[line], c.structure, xc)) return std::nullopt;
+  // Step off the crossing both ways along the line (as the atlas steps off an event); the way
+  // that leads to an admissible orbit is the structure's side.
+  Parameters q = p0_;
+  q.set(w_.x, xc);
+  q.set(w_.y, y);
+  const EquationSystem sys(c.structure, q);
+  ContinuationOptions co = o_.atlas.continuation;
+  co.param = w_.x;
+  co.lower_bound = w_.x0;
+  co.upper_bound = w_.x1;
+  for (double way : {-1.0, 1.0}) {
+    ContinuationOptions first = co;
+    first.direction = Direction::up;
+    first.max_steps = 3;
+    Eigen::VectorXd hint = Eigen::VectorXd::Zero(u0.size() + 1);
+    hint[u0.size()] = way;
+    const Branch probe = continue_from(sys, u0, first, &hint);
+    if (!probe.ok() || probe.points.size() < 2) continue;
+    const BranchPoint& inside = probe.points.back();
+    Parameters qi = q;
+    qi.set(w_.x, inside.value);
+    const EquationSystem sys2(c.structure, qi);
+    if (!check_admissibility(sys2, inside.unknowns, AdmissibilityText::none).ok) continue;
+    Branch br = continue_from(sys2, inside.unknowns, co);
+    if (br.ok() && br.points.size() >= 2) return br;
+  }
+  return std::nullopt;
+}
+
 // Islands: regions of a structure that no atlas line or column crosses, inside what the map calls
 // NM. The simulator from rest at the middle of every NM cell of the grid of lines and columns
 // (as the check: 1000 periods, 4000 where that does not settle); where it settles on a
@@ -649,6 +739,7 @@ bool RegionMapper::seed_island(double x, double y, const SimulationResult& r, do
   curves_from(map_.lines.back(), q, true);
   label_line(map_.lines.size() - 1);
   curves_from_codim2(first);
+  complete_lines();
   const RegionStructure seen = Structure::from_maps(r.steady.maps, r.steady.periods);
   const std::vector<RegionStructure> now = map_.orbits_at(x, y);
   if (std::find(now.begin(), now.end(), seen) != now.end()) return true;
@@ -718,7 +809,7 @@ RegionMap map_regions(const Parameters& p0, const RegionsOptions& o) {
   map.params = p0;
   RegionMapper mapper(p0, o, map);
   const bool complete = mapper.atlas_lines() && mapper.curves_from_lines() && mapper.atlas_columns() && mapper.curves_from_codim2() &&
-                        mapper.codim2_neighbourhoods() && mapper.islands() && (o.check_points == 0 || mapper.check());
+                        mapper.codim2_neighbourhoods() && mapper.complete_lines() && mapper.islands() && (o.check_points == 0 || mapper.check());
   map.end = complete ? RegionMapEnd::complete : RegionMapEnd::stopped;
   map.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return map;

@@ -582,3 +582,79 @@ BOOST_AUTO_TEST_CASE(the_map_is_the_same_on_any_number_of_threads) {
       BOOST_TEST(one.structures_at(x, y) == two.structures_at(x, y));
     }
 }
+
+// Issue 26, item 11: a label follows the curves that bound it. At points of every curve, 1e-3
+// (in log coordinates, less where another curve is nearer) either way along the normal: the side
+// on which solve() finds the curve's structure admissible and stable is labelled with it, and the
+// other side with what the curve names beyond (a structure solve() finds admissible and stable
+// there, or NM). Before, a line whose atlas had not seen a stable 20 (simulations from rest stay
+// off y = V there) labelled a strip above the curve 20 | NM at Omega = 1.6975, A0 = 16 as NM.
+void check_labels_beside_curves(const RegionMap& m, int& checked) {
+  const Window& w = m.window;
+  for (const EventCurve& c : m.curves) {
+    if (c.points.size() < 5) continue;
+    for (double f : {0.25, 0.5, 0.75}) {
+      const std::size_t i = 1 + static_cast<std::size_t>(f * static_cast<double>(c.points.size() - 3));
+      const double px = std::log(c.points[i][0]), py = std::log(c.points[i][1]);
+      const double tx = std::log(c.points[i + 1][0]) - std::log(c.points[i - 1][0]);
+      const double ty = std::log(c.points[i + 1][1]) - std::log(c.points[i - 1][1]);
+      const double len = std::hypot(tx, ty), room = distance_to_other_curves(m, &c, c.points[i][0], c.points[i][1]);
+      if (len == 0.0 || room < 1e-5 || distance_to_codim2(m, px, py) < 0.02) continue;
+      const double step = std::min(1e-3, 0.3 * room);
+      Parameters q[2] = {m.params, m.params};
+      std::optional<Orbit> own[2];
+      for (int k = 0; k < 2; ++k) {
+        const double s = k == 0 ? step : -step;
+        q[k].set(w.x, std::exp(px - s * ty / len));
+        q[k].set(w.y, std::exp(py + s * tx / len));
+        if (!w.contains(q[k].get(w.x), q[k].get(w.y))) goto next;
+        own[k] = solve(c.structure, q[k]);
+      }
+      if (own[0]->ok() == own[1]->ok()) continue;  // solve does not tell the sides apart here
+      {
+        const int a = own[0]->ok() ? 0 : 1, b = 1 - a;
+        auto labelled = [&](int k, const std::string& s) {
+          const std::vector<std::string> l = m.structures_at(q[k].get(w.x), q[k].get(w.y));
+          std::string all;
+          for (const std::string& t : l) all += t + ";";
+          BOOST_TEST((std::find(l.begin(), l.end(), s) != l.end()),
+                     c.structure.str() << " | " << c.beyond_text() << " at (" << q[k].get(w.x) << ", " << q[k].get(w.y)
+                                       << "): labelled " << all << " where " << s << " is");
+          ++checked;
+        };
+        if (own[a]->stability.stable) labelled(a, c.structure.describe());
+        if (c.beyond) {
+          const Orbit other = solve(*c.beyond, q[b]);
+          if (other.ok() && other.stability.stable) labelled(b, c.beyond->describe());
+        } else if (c.beyond_no_contact) {
+          labelled(b, "NM");
+        }
+      }
+    next:;
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(labels_on_both_sides_of_every_curve) {
+  int checked = 0;
+  check_labels_beside_curves(map_of(kFig15b, true), checked);
+  // A thin strip of the map regions --y A0 --xrange 0.3,500 --yrange 10,2000 --lines 100
+  // --columns 100, its line at A0 = 10 * 200^0.085 (the scene's) and the curve 20 | NM near
+  // Omega = 1.6975 inside.
+  Parameters p = Parameters::paper();
+  p.A0 = 10.0 * std::pow(200.0, 0.085);
+  RegionsOptions o;
+  o.window = window(Param::A0, 0.3, 500.0, 15.5, 16.5);
+  o.lines = 1;
+  o.columns = 2;
+  const RegionMap strip = map_regions(p, o);
+  check_labels_beside_curves(strip, checked);
+  BOOST_TEST(checked >= 30);
+  // The point of the issue: 20 is admissible and stable there (solve) and labelled so.
+  Parameters q = p;
+  q.omega = 1.6975;
+  q.A0 = 16.0;
+  const Orbit o20 = solve(Structure::parse("20"), q);
+  BOOST_TEST((o20.ok() && o20.stability.stable));
+  BOOST_TEST((strip.structures_at(q.omega, q.A0) == std::vector<std::string>{Structure::parse("20").describe()}));
+}

@@ -116,7 +116,9 @@ std::vector<double> curve_crossings(const EventCurve& c, double y);
 // One crossing, refined from curve point i; nullopt when the refinement does not converge.
 std::optional<double> refine_crossing(const EventCurve& c, std::size_t i, double y);
 // The point of the converged curve where coordinate `axis` (0: x, 1: y) equals `value`, refined
-// from curve point i; nullopt when the refinement does not converge.
-std::optional<std::array<double, 2>> refine_at(const EventCurve& c, std::size_t i, int axis, double value);
+// from curve point i, and the orbit there (unknowns of c.structure) into `orbit` when given;
+// nullopt when the refinement does not converge.
+std::optional<std::array<double, 2>> refine_at(const EventCurve& c, std::size_t i, int axis, double value,
+                                               Eigen::VectorXd* orbit = nullptr);
 
 }  // namespace stickslip
