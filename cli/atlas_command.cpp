@@ -31,7 +31,7 @@ class AtlasCommand : public Command {
     add_number(*sub_, "--to", to_, "upper end of the range (or [atlas] to in the scene)");
     sub_->add_option("--param", param_, "the parameter: " + param_names() + " (default omega)");
     sub_->add_option("--structure", structure_, "also start from this structure");
-    add_integer(*sub_, "--max-word", max_word_, "the longest structure followed, in maps (default " + std::to_string(AtlasOptions{}.max_word) + ")");
+    add_integer(*sub_, "--max-word", max_word_, "the longest structure followed, in maps (default " + std::to_string(AtlasOptions{}.max_word) + ")", 1, 512);
     add_number(*sub_, "--tol", tol_, "event location tolerance (default " + num(AtlasOptions{}.continuation.tolerance) + ")");
     sub_->add_option("--plot", plot_dir_, "write fig12.png (sweep), fig13.png (branches), fig14.png (eigenvalues) here");
     sub_->add_option("--markdown", markdown_, "write the table in the paper's form (Markdown)");

@@ -26,7 +26,7 @@ void print_branch(std::ostream& os, const Branch& b) {
      << "range covered: " << p << " in [" << num(b.low(), 15) << ", " << num(b.high(), 15) << "]\n";
   for (const BranchEnd& e : b.ends) {
     os << "  " << (e.direction == Direction::up ? "up end:   " : "down end: ") << event_kind_name(e.event.kind) << " at "
-       << p << " = " << num(e.event.value, 15) << " (located to " << num(e.event.bracket, 2) << ")";
+       << p << " = " << num(e.event.value, 15) << " (" << located_to(e.event.value, e.event.bracket, b.params) << ")";
     if (!e.event.detail.empty()) os << "; " << e.event.detail;
     os << "; beyond: " << (e.event.next ? e.event.next->str() : e.event.beyond_no_contact ? std::string("NM") : std::string("not named")) << '\n';
   }

@@ -37,7 +37,7 @@ class Continue : public Command {
     sub_->add_option("--direction", direction_, "up, down or both (default both)")->check(CLI::IsMember({"up", "down", "both"}));
     add_number(*sub_, "--tol", tol_, "event location tolerance in the parameter (default " + num(ContinuationOptions{}.tolerance) + ")");
     sub_->add_option("--solver", solver_, "corrector: newton (default) or ceres")->check(CLI::IsMember({"newton", "ceres"}));
-    add_integer(*sub_, "--periods", periods_, "excitation periods N of the orbit (default: the scene's, " + std::to_string(Scene{}.periods) + ")")->check(CLI::Range(1, 4096));
+    add_integer(*sub_, "--periods", periods_, "excitation periods N of the orbit (default: the scene's, " + std::to_string(Scene{}.periods) + ")", 1, 4096)->check(CLI::Range(1, 4096));
     add_numbers(*sub_, "--guess", guess_, 2, "first switching point X,PHASE at the start");
     sub_->add_option("--restart", restart_, "FILE:LABEL: start at a labelled point (EP1, LP1, ...) of a branch written by continue --json or atlas --json");
     sub_->add_option("--csv", csv_, "write the branch: value, stability, eigenvalues, switching points");

@@ -1,4 +1,4 @@
-// The stickslip program: wires the library's layers to the command line (../shared/design/CLI.md).
+// The stickslip program: wires the library's layers to the command line (docs/guide.md).
 // Exit status: 0 success; 1 no answer, or an output that could not be written (reason on stderr);
 // 2 bad usage or input (one line); 130 interrupted by Ctrl-C (nothing written).
 #include <CLI/CLI.hpp>
@@ -15,7 +15,8 @@
 
 int main(int argc, char** argv) {
   using namespace stickslip::cli;
-  CLI::App app{"stickslip: periodic stick-slip motions of a forced oscillator with dry friction (Luo & Gegg 2006)"};
+  // Named, so that "Usage:" says stickslip and not the path it was run by.
+  CLI::App app{"stickslip: periodic stick-slip motions of a forced oscillator with dry friction (Luo & Gegg 2006)", "stickslip"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "stickslip " + std::string(stickslip::version()) + " (commit " +
                                         std::string(stickslip::git_commit()) + ")");

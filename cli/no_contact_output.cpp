@@ -77,16 +77,18 @@ nlohmann::json no_contact_json(const NoContactOrbit& o, const Parameters& p) {
   return j;
 }
 
-int solve_no_contact_command(const Scene& scene, bool json, const std::vector<double>& guess, int periods) {
+int solve_no_contact_command(const Scene& scene, bool json, const std::vector<double>& guess, int periods, double tolerance) {
   const Parameters& p = scene.params;
-  const NoContactOrbit o = solve_no_contact(p, options_from(guess, periods));
+  NoContactOptions no = options_from(guess, periods);
+  no.tolerance = tolerance;
+  const NoContactOrbit o = solve_no_contact(p, no);
   if (json) {
     nlohmann::json j = o.status == NoContactStatus::not_converged ? nlohmann::json{{"structure", "NM"}, {"status", "not converged"}}
                                                                   : no_contact_json(o, p);
     j["parameters"] = to_json(p);
     j["flows"] = flows_json(p);
     if (!o.ok()) j["reason"] = o.reason;
-    std::cout << j.dump(2) << '\n';
+    std::cout << with_provenance(j, p, {{"tolerance", tolerance}, {"periods", periods}}).dump(2) << '\n';
   } else if (o.status != NoContactStatus::not_converged) {
     print_orbit(o, p);
   }
@@ -103,7 +105,7 @@ int solve_sliding_command(const Scene& scene, bool json) {
     nlohmann::json j = sliding_json(e);
     j["structure"] = "sliding";
     j["parameters"] = to_json(scene.params);
-    std::cout << j.dump(2) << '\n';
+    std::cout << with_provenance(j, scene.params, nullptr).dump(2) << '\n';
     return 0;
   }
   std::string eig;
@@ -158,7 +160,7 @@ int continue_no_contact_command(const Scene& scene, bool json, Param param, doub
       pj["value"] = q.value;
       j["points"].push_back(pj);
     }
-    std::cout << j.dump(2) << '\n';
+    std::cout << with_provenance(j, p, {{"tolerance", tol}, {"periods", periods}}).dump(2) << '\n';
     return 0;
   }
   std::cout << "branch of NM (domain " << b.domain << ") in " << name << "\nparameters at the start: " << p.str() << '\n'
@@ -166,7 +168,7 @@ int continue_no_contact_command(const Scene& scene, bool json, Param param, doub
   for (std::size_t i = 0; i < b.ends.size(); ++i) {
     const NoContactEnd& e = b.ends[i];
     std::cout << "  " << (i == 0 ? "down end: " : "up end:   ") << no_contact_end_name(e.kind) << " at " << name << " = "
-              << num(e.value, 15) << " (located to " << num(e.bracket, 2) << ")" << (e.detail.empty() ? "" : "; " + e.detail)
+              << num(e.value, 15) << " (" << located_to(e.value, e.bracket, p) << ")" << (e.detail.empty() ? "" : "; " + e.detail)
               << "; beyond: " << (e.beyond.empty() ? "not named" : e.beyond) << '\n';
   }
   std::cout << "  " << name << "           period      amplitude    stability\n";

@@ -1,4 +1,4 @@
-// The NM and sliding structures on the solve and continue commands (MODELS.md: both are
+// The NM and sliding structures on the solve and continue commands (docs/models.md: both are
 // structures like any other): their text and JSON reports.
 #pragma once
 
@@ -17,7 +17,8 @@ nlohmann::json no_contact_json(const NoContactOrbit& o, const Parameters& p);
 nlohmann::json sliding_json(const SteadySliding& e);
 
 // solve --structure NM; exit 0 found, 1 not found (with the reason on stderr).
-int solve_no_contact_command(const Scene& scene, bool json, const std::vector<double>& guess, int periods);
+int solve_no_contact_command(const Scene& scene, bool json, const std::vector<double>& guess, int periods,
+                             double tolerance = NoContactOptions{}.tolerance);
 // solve --structure sliding (and `stickslip sliding` without --param).
 int solve_sliding_command(const Scene& scene, bool json);
 // continue --structure NM.

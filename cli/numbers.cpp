@@ -1,6 +1,7 @@
 #include "numbers.hpp"
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -20,8 +21,10 @@ std::string_view unsigned_part(const std::string& text) {
   return v;
 }
 
-std::string not_a_whole_number(const std::string& text, long long lo, long long hi) {
-  const std::string allowed = "a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + " is required";
+// Text that is no whole number of [lo, hi] (the type's range) is refused naming [allowed_lo,
+// allowed_hi], the option's own range; within the type, the options' is_valid tells its range.
+std::string not_a_whole_number(const std::string& text, long long lo, long long hi, long long allowed_lo, long long allowed_hi) {
+  const std::string allowed = "a whole number from " + std::to_string(allowed_lo) + " to " + std::to_string(allowed_hi) + " is required";
   const std::string_view v = unsigned_part(text);
   long long n = 0;
   const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
@@ -32,10 +35,13 @@ std::string not_a_whole_number(const std::string& text, long long lo, long long 
 }
 
 template <class Int>
-CLI::Option* add_whole(CLI::App& app, const std::string& name, Int& value, const std::string& help) {
+CLI::Option* add_whole(CLI::App& app, const std::string& name, Int& value, const std::string& help, long long allowed_lo,
+                       long long allowed_hi) {
   const long long lo = std::numeric_limits<Int>::min(), hi = std::numeric_limits<Int>::max();
+  allowed_lo = std::max(allowed_lo, lo);
+  allowed_hi = std::min(allowed_hi, hi);
   return app.add_option(name, value, help)->check(CLI::Validator(
-      [lo, hi](std::string& s) { return not_a_whole_number(s, lo, hi); }, "INT", "whole number"));
+      [=](std::string& s) { return not_a_whole_number(s, lo, hi, allowed_lo, allowed_hi); }, "INT", "whole number"));
 }
 
 }  // namespace
@@ -58,12 +64,13 @@ CLI::Option* add_number(CLI::App& app, const std::string& name, double& value, c
   return app.add_option(name, value, help)->check(CLI::Validator([](std::string& s) { return not_a_number(s); }, "NUMBER", "number"));
 }
 
-CLI::Option* add_integer(CLI::App& app, const std::string& name, int& value, const std::string& help) {
-  return add_whole(app, name, value, help);
+CLI::Option* add_integer(CLI::App& app, const std::string& name, int& value, const std::string& help, long long lo, long long hi) {
+  return add_whole(app, name, value, help, lo, hi);
 }
 
-CLI::Option* add_integer(CLI::App& app, const std::string& name, unsigned& value, const std::string& help) {
-  return add_whole(app, name, value, help);
+CLI::Option* add_integer(CLI::App& app, const std::string& name, unsigned& value, const std::string& help, long long lo,
+                         long long hi) {
+  return add_whole(app, name, value, help, lo, hi);
 }
 
 CLI::Option* add_numbers(CLI::App& app, const std::string& name, std::vector<double>& values, int count,

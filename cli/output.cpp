@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <numbers>
 
 namespace stickslip::cli {
@@ -15,11 +16,27 @@ std::string num(double v, int digits) {
 }
 
 std::string fixed(double v, int decimals, int width) {
-  char buf[64];
   // A value that rounds to zero prints as 0, not -0 (a force zero up to rounding at a stick's end).
   if (std::abs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0.0;
+  // %f of 1e300 is 301 digits: the buffer is sized for any double.
+  char buf[400];
   std::snprintf(buf, sizeof buf, "%*.*f", width, decimals, v);
+  // A number as wide as its column or wider keeps one space before it: table columns never run
+  // together, whatever the magnitudes (the rows then stop aligning, but stay readable).
+  if (width > 0 && std::strlen(buf) >= static_cast<std::size_t>(width)) return std::string(" ") + buf;
   return buf;
+}
+
+std::string located_to(double value, double bracket) {
+  // A bracket closed to rounding is not an accuracy of 0: the bound is the spacing of doubles there.
+  const double spacing = std::nextafter(std::abs(value), INFINITY) - std::abs(value);
+  return "located to " + (bracket > spacing ? num(bracket, 2) : "< " + num(spacing, 2));
+}
+
+std::string located_to(double value, double bracket, const Parameters& p) {
+  std::string text = located_to(value, bracket);
+  if (p.numeric(1) || p.numeric(2)) text += "; the numeric flow's rtol " + num(p.flow.rtol, 2) + " limits it (docs/numerics.md)";
+  return text;
 }
 
 nlohmann::json to_json(const SwitchingPoint& q, bool with_duration) {

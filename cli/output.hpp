@@ -16,8 +16,15 @@ namespace stickslip::cli {
 
 // A number with `digits` significant digits, no trailing noise ("1.35", "-6.1126841353").
 std::string num(double v, int digits = 11);
-// Fixed decimals for aligned tables.
+// Fixed decimals for aligned tables, right-aligned in `width`; always led by a space when `width`
+// is given, so that columns never run together.
 std::string fixed(double v, int decimals = 10, int width = 0);
+
+// "located to W", the width W of an event's final bracket in the parameter, never 0: a bracket
+// closed to rounding is "located to < S", S the spacing of doubles at the value. With `p`'s
+// numeric flow in a domain the bracket is not the accuracy, and the text says what limits it.
+std::string located_to(double value, double bracket);
+std::string located_to(double value, double bracket, const Parameters& p);
 
 inline nlohmann::json to_json(const Parameters& p) { return parameters_json(p); }
 // A switching point as the CLI contract writes it: map, x, phase (reduced), F1, F2.

@@ -27,6 +27,30 @@ bool written_in_place(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode);
 }
 
+// The file the path names, its last component's symbolic links followed: the rename then replaces
+// the link's target and the link stays (as a shell's `>` leaves it). Links in the directories do
+// not matter, the temporary being beside the target.
+std::string followed(const std::string& path) {
+  fs::path p(path);
+  std::error_code ec;
+  for (int hops = 0; fs::is_symlink(fs::symlink_status(p, ec)); ++hops) {
+    if (hops == 40) throw OutputError(cannot_write(path, ELOOP));  // the kernel's own limit
+    const fs::path to = fs::read_symlink(p, ec);
+    if (ec) throw OutputError(cannot_write(path, ec.value()));
+    p = to.is_absolute() ? to : p.parent_path() / to;
+  }
+  return p.string();
+}
+
+// Whether an existing regular file may not be written: a rename would replace it all the same.
+// The mode's write bits decide as well as access(), since for root access() grants W_OK on a
+// file of mode 444.
+bool read_only(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return false;
+  return (st.st_mode & (S_IWUSR | S_IWGRP | S_IWOTH)) == 0 || ::access(path.c_str(), W_OK) != 0;
+}
+
 std::string temporary_beside(const std::string& path) {
   const fs::path p(path);
   std::random_device rd;
@@ -39,10 +63,15 @@ std::string temporary_beside(const std::string& path) {
 OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
   if (path_.empty()) throw OutputError("cannot write \"\": no file name given");
   if (fs::is_directory(path_)) throw OutputError("cannot write " + path_ + ": it is a directory");
-  if (!written_in_place(path_)) temp_ = temporary_beside(path_);
+  target_ = followed(path_);
+  if (read_only(target_)) throw OutputError("cannot write " + path_ + ": it is read-only");
+  if (!written_in_place(target_)) temp_ = temporary_beside(target_);
   errno = 0;
-  out_.open(temp_.empty() ? path_ : temp_, std::ios::out | std::ios::trunc);
+  out_.open(temp_.empty() ? target_ : temp_, std::ios::out | std::ios::trunc);
   if (!out_) throw OutputError(cannot_write(path_, errno));
+  // A replaced file keeps its permissions.
+  struct stat st {};
+  if (!temp_.empty() && ::stat(target_.c_str(), &st) == 0) ::chmod(temp_.c_str(), st.st_mode & 07777);
   errno = 0;  // from here on, errno is that of the first failed write (only failures set it)
 }
 
@@ -59,7 +88,7 @@ void OutputFile::commit() {
   const int write_error = errno;
   out_.close();
   if (!written || out_.fail()) throw OutputError(cannot_write(path_, write_error ? write_error : errno));
-  if (!temp_.empty() && std::rename(temp_.c_str(), path_.c_str()) != 0) throw OutputError(cannot_write(path_, errno));
+  if (!temp_.empty() && std::rename(temp_.c_str(), target_.c_str()) != 0) throw OutputError(cannot_write(path_, errno));
   committed_ = true;
 }
 

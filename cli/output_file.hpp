@@ -2,6 +2,7 @@
 // the target, renamed over it only once all of it was written and the file closed without error;
 // a failure or an interrupt leaves the target as it was and no temporary behind. Devices and pipes
 // (/dev/stdout, /dev/full, a FIFO) cannot be replaced and are written directly, and checked.
+// A symbolic link is written through (it stays, its target is replaced); a read-only file is refused.
 // Every failure is an OutputError "cannot write FILE: reason"; stdout is checked the same way.
 #pragma once
 
@@ -37,7 +38,8 @@ class OutputFile {
   void commit();
 
  private:
-  std::string path_, temp_;  // temp_ empty when writing a device or pipe directly
+  std::string path_, target_, temp_;  // target_: path_ with its symbolic links followed; temp_ empty
+                                      // when writing a device or pipe directly
   std::ofstream out_;
   bool committed_ = false;
 };

@@ -1,5 +1,6 @@
 #include "progress.hpp"
 
+#include <sys/ioctl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,7 +18,29 @@ static_assert(std::atomic<bool>::is_always_lock_free, "the SIGINT handler sets a
 
 extern "C" void on_sigint(int) { g_interrupted.store(true); }
 
+// The terminal's columns (80 when it does not say).
+std::size_t terminal_columns() {
+  struct winsize ws {};
+  return ::ioctl(STDERR_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0 ? ws.ws_col : 80;
+}
+
 }  // namespace
+
+std::string status_line(const std::string& name, double fraction, const std::string& pct, const std::string& news,
+                        std::size_t columns) {
+  const std::size_t room = std::max<std::size_t>(columns, 40) - 1;  // narrower terminals wrap anyway
+  const std::size_t fixed_part = name.size() + 4 + pct.size() + 1;  // " [", "] ", ' '
+  std::size_t bar = 30;
+  while (bar > 10 && fixed_part + bar + news.size() > room) --bar;
+  std::string text = news;
+  const std::size_t left = room > fixed_part + bar ? room - fixed_part - bar : 0;
+  if (text.size() > left) {
+    const std::size_t cut = left >= 4 ? text.rfind(' ', left - 4) : std::string::npos;
+    text = (cut == std::string::npos ? "" : text.substr(0, cut)) + " ...";
+  }
+  const auto filled = static_cast<std::size_t>(fraction * static_cast<double>(bar));
+  return name + " [" + std::string(filled, '#') + std::string(bar - filled, ' ') + "] " + pct + ' ' + text;
+}
 
 void install_interrupt_handler() {
   struct sigaction sa {};
@@ -63,9 +86,9 @@ Control ProgressReport::show(const Progress& p) {
   const double fraction = known ? std::clamp(p.fraction, 0.0, 1.0) : 0.0;
   const std::string pct = known ? std::to_string(static_cast<int>(100 * fraction)) + "%" : std::to_string(static_cast<int>(s)) + " s";
   if (tty_) {
-    const int w = 30, f = static_cast<int>(fraction * w);
-    std::cerr << '\r' << name_ << " [" << std::string(f, '#') << std::string(w - f, ' ') << "] " << pct << ' '
-              << line.substr(0, 40) << "        " << std::flush;
+    const std::string text = status_line(name_, fraction, pct, line, terminal_columns());
+    std::cerr << '\r' << text << std::string(text.size() < width_ ? width_ - text.size() : 0, ' ') << std::flush;
+    width_ = text.size();
     shown_ = true;
   } else {
     std::cerr << name_ << ": " << pct << (line.empty() ? "" : "; " + line) << '\n';

@@ -25,6 +25,12 @@ ProgressObserver interrupt_observer();
 // The status after an interrupt: prints "stickslip COMMAND: interrupted ...; nothing written".
 int report_interrupted(const std::string& command, const std::string& what_was_done);
 
+// "name [####      ] 42% news" within `columns` (a longer line would wrap, and '\r' then rewrites
+// only its last row): the bar shrinks first; news that still does not fit is cut at a space and
+// marked "...", never mid-word.
+std::string status_line(const std::string& name, double fraction, const std::string& pct, const std::string& news,
+                        std::size_t columns);
+
 class ProgressReport {
  public:
   explicit ProgressReport(std::string name);
@@ -45,6 +51,7 @@ class ProgressReport {
   bool tty_;
   double last_ = 0.0;
   bool shown_ = false;
+  std::size_t width_ = 0;  // of the status line last shown, cleared by the next
 };
 
 }  // namespace stickslip::cli

@@ -34,11 +34,11 @@ class Regions : public Command {
     add_numbers(*sub_, "--xrange", xrange_, 2, "A,B: the window in x (or [regions] xrange)");
     add_numbers(*sub_, "--yrange", yrange_, 2, "C,D: the window in y (or [regions] yrange)");
     const RegionsOptions d;
-    add_integer(*sub_, "--lines", lines_, "atlases along y = const used to seed and label (default " + std::to_string(d.lines) + ")");
-    add_integer(*sub_, "--columns", columns_, "atlases along x = const that seed curves crossing no line (default " + std::to_string(d.columns) + ")");
-    add_integer(*sub_, "--check", check_, "simulate at M random points and compare with the map");
+    add_integer(*sub_, "--lines", lines_, "atlases along y = const used to seed and label (default " + std::to_string(d.lines) + ")", 0, 200);
+    add_integer(*sub_, "--columns", columns_, "atlases along x = const that seed curves crossing no line (default " + std::to_string(d.columns) + ")", 0, 200);
+    add_integer(*sub_, "--check", check_, "simulate at M random points and compare with the map", 0, 1000000);
     add_integer(*sub_, "--seed", seed_, "of the random check points (default " + std::to_string(d.seed) + ")");
-    add_integer(*sub_, "--threads", threads_, "worker threads for the atlases (default: all hardware threads; the map is the same for any number)");
+    add_integer(*sub_, "--threads", threads_, "worker threads for the atlases (default: all hardware threads; the map is the same for any number)", 0, 1024);
     sub_->add_option("--plot", plot_, "draw the region map (PNG, or PDF/SVG by the name); its ranges are the window's");
     plot_flags_.add_to(*sub_, "", "", false);
     sub_->add_option("--csv", csv_, "write the curves: curve, event, x, y");

@@ -18,7 +18,7 @@ void SceneOptions::add_to(CLI::App& app, bool with_omega) {
   }
   for (const DerivedParam& d : derived_params())
     options_[d.both] = add_number(app, "--" + std::string(param_name(d.both)), values_[d.both], "sets " + d.rule);
-  app.add_option("--friction", friction_, "slip law: coulomb, exponential or rational (MODELS.md)")
+  app.add_option("--friction", friction_, "slip law: coulomb, exponential or rational (docs/models.md)")
       ->check(CLI::IsMember({"coulomb", "exponential", "rational"}));
   app.add_option("--flow", flow_, "flows: auto (exact wherever a domain is linear), exact or numeric")
       ->check(CLI::IsMember({"auto", "exact", "numeric"}));

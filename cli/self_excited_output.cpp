@@ -103,7 +103,7 @@ std::string draw(const std::string& path, const std::vector<Curve>& cs, const st
   return run_gnuplot(script.str(), data, path, po.keep_dir);
 }
 
-void print(const SelfExcitedAtlas& a, const std::string& param) {
+void print(const SelfExcitedAtlas& a, const std::string& param, const Parameters& p) {
   std::cout << "steady sliding over " << param << " in [" << num(a.sliding.points.front().value, 10) << ", "
             << num(a.sliding.points.back().value, 10) << "] (" << a.sliding.points.size() << " values)\n";
   for (const SlidingEvent& e : a.sliding.events)
@@ -114,8 +114,8 @@ void print(const SelfExcitedAtlas& a, const std::string& param) {
               << num(b.points.back().value, 12) << "], " << (b.points[b.points.size() / 2].orbit.stability.stable ? "stable" : "unstable")
               << ", period " << num(b.points.front().orbit.period, 8) << " .. " << num(b.points.back().orbit.period, 8) << '\n';
     for (const NoContactEnd& e : b.ends)
-      std::cout << "  " << no_contact_end_name(e.kind) << " at " << param << " = " << num(e.value, 15) << " (located to "
-                << num(e.bracket, 2) << "); " << e.detail << (e.beyond.empty() ? "" : "; beyond: " + e.beyond) << '\n';
+      std::cout << "  " << no_contact_end_name(e.kind) << " at " << param << " = " << num(e.value, 15) << " ("
+                << located_to(e.value, e.bracket, p) << "); " << e.detail << (e.beyond.empty() ? "" : "; beyond: " + e.beyond) << '\n';
   }
   for (std::size_t i = 0; i < a.stick_slip.size(); ++i) {
     const Branch& b = a.stick_slip[i];
@@ -187,8 +187,8 @@ int self_excited_atlas_command(const Scene& scene, bool json, const SelfExcitedO
       return 1;
     }
   }
-  if (json) std::cout << atlas_json(a, scene.params, param).dump(2) << '\n';
-  else print(a, param);
+  if (json) std::cout << with_provenance(atlas_json(a, scene.params, param), scene.params, nullptr).dump(2) << '\n';
+  else print(a, param, scene.params);
   return 0;
 }
 

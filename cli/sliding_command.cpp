@@ -24,7 +24,7 @@ class Sliding : public Command {
     sub_->add_option("--param", param_, "continue it in this parameter: " + param_names());
     add_number(*sub_, "--from", from_, "start value of --param");
     add_number(*sub_, "--to", to_, "end value of --param");
-    add_integer(*sub_, "--points", points_, "evaluated values of --param, ends included (default " + std::to_string(SlidingOptions{}.points) + ")");
+    add_integer(*sub_, "--points", points_, "evaluated values of --param, ends included (default " + std::to_string(SlidingOptions{}.points) + ")", 2, 1000000);
     add_number(*sub_, "--tol", tol_, "event location tolerance in the parameter (default " + num(SlidingOptions{}.tolerance) + ")");
   }
 
@@ -67,15 +67,15 @@ class Sliding : public Command {
       for (const SlidingPoint& q : br.points)
         j["points"].push_back(q.sliding ? nlohmann::json{{"value", q.value}, {"sliding", sliding_json(*q.sliding)}}
                                         : nlohmann::json{{"value", q.value}, {"sliding", nullptr}});
-      std::cout << j.dump(2) << '\n';
+      std::cout << with_provenance(j, p, {{"from", from_}, {"to", to_}, {"points", points_}, {"tolerance", tol_}}).dump(2) << '\n';
       return;
     }
     std::cout << "steady sliding in " << name << " from " << num(from_, 12) << " to " << num(to_, 12) << " (" << br.points.size()
               << " values, spacing " << num(br.spacing, 4) << "; crossings closer than that can pair up unseen)\n"
               << "parameters at the start: " << p.str() << '\n';
     for (const SlidingEvent& e : br.events)
-      std::cout << "  " << sliding_event_name(e.kind) << " at " << name << " = " << num(e.value, 15) << " (located to "
-                << num(e.bracket, 2) << "); " << e.detail << (e.beyond.empty() ? "" : "; beyond: " + e.beyond) << '\n';
+      std::cout << "  " << sliding_event_name(e.kind) << " at " << name << " = " << num(e.value, 15) << " ("
+                << located_to(e.value, e.bracket) << "); " << e.detail << (e.beyond.empty() ? "" : "; beyond: " + e.beyond) << '\n';
     if (br.events.empty()) std::cout << "  no event in the range\n";
     std::cout << "  " << name << "                x      damping    stability\n";
     const std::size_t every = std::max<std::size_t>(1, br.points.size() / 10);

@@ -39,7 +39,7 @@ class Solve : public Command {
   explicit Solve(CLI::App& sub) : sub_(&sub) {
     scene_.add_to(*sub_);
     sub_->add_option("--structure", structure_, "mapping structure in the paper's notation, e.g. \"(02)^2 01\"");
-    add_integer(*sub_, "--periods", periods_, "excitation periods N of the orbit (default: the scene's, " + std::to_string(Scene{}.periods) + ")")->check(CLI::Range(1, 4096));
+    add_integer(*sub_, "--periods", periods_, "excitation periods N of the orbit (default: the scene's, " + std::to_string(Scene{}.periods) + ")", 1, 4096)->check(CLI::Range(1, 4096));
     add_numbers(*sub_, "--guess", guess_, 2, "first switching point X,PHASE (the start of the first applied map)");
     sub_->add_option("--solver", solver_, "newton (default) or ceres")->check(CLI::IsMember({"newton", "ceres"}));
     add_number(*sub_, "--tol", tol_, "scaled residual tolerance (default " + num(SolveOptions{}.tolerance) + ")");
@@ -53,15 +53,13 @@ class Solve : public Command {
     if (text.empty() && scene.structure) text = *scene.structure;
     if (text.empty()) throw InputError("solve: --structure is required (e.g. --structure 201), or [orbit] structure in the scene");
     const int N = sub_->count("--periods") ? periods_ : scene.periods;
-    if (text == "NM") return solve_no_contact_command(scene, scene_.json(), guess_, N);
+    SolveOptions so;
+    so.tolerance = tol_;
+    check_option("solve", "--tol", tol_, so);  // for every structure, NM's too
+    if (text == "NM") return solve_no_contact_command(scene, scene_.json(), guess_, N, tol_);
     if (text == "sliding") return solve_sliding_command(scene, scene_.json());
     const Structure s = Structure::parse(text, N);
-    SolveOptions so;
     so.solver = solver_ == "ceres" ? SolverKind::ceres : SolverKind::newton;
-    if (sub_->count("--tol")) {
-      if (!(tol_ > 0.0 && tol_ < 1.0)) throw InputError("solve: --tol " + num(tol_) + " must be in (0, 1)");
-      so.tolerance = tol_;
-    }
     if (guess_.size() == 2) so.guess = Eigen::Vector2d(guess_[0], guess_[1]);
     else if (scene.guess && structure_.empty()) so.guess = Eigen::Vector2d((*scene.guess)[0], (*scene.guess)[1]);
     ProgressReport progress("solve");

@@ -26,9 +26,9 @@ class Sweep : public Command {
     scene_.add_to(*sub_);
     add_number(*sub_, "--from", from_, "lower end of the range")->required();
     add_number(*sub_, "--to", to_, "upper end of the range")->required();
-    add_integer(*sub_, "--points", points_, "number of values M (default " + std::to_string(SweepOptions{}.points) + ")");
+    add_integer(*sub_, "--points", points_, "number of values M (default " + std::to_string(SweepOptions{}.points) + ")", 1, 10000000);
     sub_->add_option("--param", param_, "the swept parameter: " + param_names() + " (default omega)");
-    add_integer(*sub_, "--threads", threads_, "worker threads (default: all hardware threads)");
+    add_integer(*sub_, "--threads", threads_, "worker threads (default: all hardware threads)", 0, 1024);
     add_number(*sub_, "--periods", periods_, "simulated periods at most per value (default " + num(SweepOptions{}.periods) + "; stops once settled)");
     sub_->add_option("--csv", csv_, "write value, structure, N and the switching points");
     sub_->add_option("--plot", plot_, "draw switching phases and displacements against the parameter (Fig. 12)");
@@ -67,14 +67,23 @@ class Sweep : public Command {
     }
     if (scene_.json()) {
       std::cout << with_provenance(sweep_json(samples, param_), scene.params, options_json(o)).dump(2) << '\n';
-      return 0;
+    } else {
+      std::cout << "sweep of " << param_ << " over [" << num(from_) << ", " << num(to_) << "]: " << samples.size()
+                << " simulations in " << fixed(ms, 0) << " ms\n"
+                << "runs of one steady state (value range, samples, structure):\n";
+      for (const auto& r : sweep_runs(samples))
+        std::cout << "  [" << num(r.low, 8) << ", " << num(r.high, 8) << "]  " << r.count << "  " << r.label << '\n';
     }
-    std::cout << "sweep of " << param_ << " over [" << num(from_) << ", " << num(to_) << "]: " << samples.size()
-              << " simulations in " << fixed(ms, 0) << " ms\n"
-              << "runs of one steady state (value range, samples, structure):\n";
-    for (const auto& r : sweep_runs(samples))
-      std::cout << "  [" << num(r.low, 8) << ", " << num(r.high, 8) << "]  " << r.count << "  " << r.label << '\n';
-    return 0;
+    return nothing_settled(samples, o.periods);
+  }
+
+  // A sweep where no simulation settled found no answer (exit 1, with the reason).
+  static int nothing_settled(const std::vector<SweepSample>& samples, double periods) {
+    for (const SweepSample& q : samples)
+      if (q.steady.kind != SteadyKind::unsettled) return 0;
+    std::cerr << "stickslip sweep: none of the " << samples.size() << " simulations settled within " << num(periods)
+              << " periods (--periods sets the length)\n";
+    return 1;
   }
 
  private:

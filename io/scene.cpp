@@ -11,7 +11,9 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "stickslip/atlas.hpp"
 #include "stickslip/continuation.hpp"
+#include "stickslip/regions.hpp"
 #include "stickslip/error.hpp"
 
 namespace stickslip {
@@ -66,10 +68,16 @@ std::string where(const std::string& path, const toml::node& n) {
   return path + ":" + std::to_string(n.source().begin.line);
 }
 
+// The value as written, on one line (a table or an array of tables prints on several).
 std::string shown(const toml::node& n) {
   std::ostringstream os;
   n.visit([&](const auto& v) { os << v; });
-  std::string s = os.str();
+  std::string s;
+  for (char c : os.str()) {
+    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+    if (!(c == ' ' && (s.empty() || s.back() == ' '))) s += c;
+  }
+  while (!s.empty() && s.back() == ' ') s.pop_back();
   return s.size() > 60 ? s.substr(0, 57) + "..." : s;
 }
 
@@ -106,19 +114,35 @@ double finite(const toml::node& n, const std::string& at, const std::string& key
   return v;
 }
 
-// An event tolerance as the continuation accepts it, checked here so that the message names the
-// file and line.
+// A value the options accept (`o` holds it, and valid defaults elsewhere), checked here so that
+// the message names the file and line.
+template <class Options>
+void accepted(const Options& o, const std::string& at, const std::string& key) {
+  std::string why;
+  if (!o.is_valid(&why)) throw InputError("scene " + at + ": " + key + ": " + why);
+}
+
 double event_tolerance(const toml::node& n, const std::string& at, const std::string& key) {
   ContinuationOptions o;
   o.tolerance = number(n);
-  std::string why;
-  if (!o.is_valid(&why)) throw InputError("scene " + at + ": " + key + ": " + why);
+  accepted(o, at, key);
   return o.tolerance;
+}
+
+// RegionsOptions with one setting changed, in a window that is valid.
+template <class Set>
+void regions_accept(const std::string& at, const std::string& key, Set set) {
+  RegionsOptions o;
+  o.window = Window{Param::omega, Param::A0, 0.0, 1.0, 0.0, 1.0};
+  set(o);
+  accepted(o, at, key);
 }
 
 std::array<double, 2> range_value(const toml::node& n, const std::string& at, const std::string& key) {
   const toml::array& a = *n.as_array();
-  return {finite(a[0], at, key), finite(a[1], at, key)};
+  const std::array<double, 2> r{finite(a[0], at, key), finite(a[1], at, key)};
+  if (!(r[0] < r[1])) throw InputError("scene " + at + ": " + key + " = " + shown(n) + " must be [low, high] with low < high");
+  return r;
 }
 
 Section continue_section() {
@@ -144,7 +168,12 @@ Section atlas_section() {
            {"from", Kind::number, [a](Scene& s, const toml::node& n, const std::string& at) { a(s).from = finite(n, at, "[atlas] from"); }},
            {"to", Kind::number, [a](Scene& s, const toml::node& n, const std::string& at) { a(s).to = finite(n, at, "[atlas] to"); }},
            {"structure", Kind::text, [a](Scene& s, const toml::node& n, const std::string&) { a(s).structure = *n.value<std::string>(); }},
-           {"max_word", Kind::whole, [a](Scene& s, const toml::node& n, const std::string& at) { a(s).max_word = whole_in(n, at, "[atlas] max_word", 0, INT32_MAX); }},
+           {"max_word", Kind::whole, [a](Scene& s, const toml::node& n, const std::string& at) {
+             AtlasOptions o;
+             o.max_word = static_cast<std::size_t>(whole_in(n, at, "[atlas] max_word", 0, INT32_MAX));
+             accepted(o, at, "[atlas] max_word = " + shown(n));
+             a(s).max_word = static_cast<int>(o.max_word);
+           }},
            {"tol", Kind::number, [a](Scene& s, const toml::node& n, const std::string& at) { a(s).tol = event_tolerance(n, at, "[atlas] tol"); }}}};
 }
 
@@ -155,9 +184,18 @@ Section regions_section() {
            {"y", Kind::text, [r](Scene& s, const toml::node& n, const std::string& at) { r(s).y = param_value(n, at, "[regions] y"); }},
            {"xrange", Kind::range, [r](Scene& s, const toml::node& n, const std::string& at) { r(s).xrange = range_value(n, at, "[regions] xrange"); }},
            {"yrange", Kind::range, [r](Scene& s, const toml::node& n, const std::string& at) { r(s).yrange = range_value(n, at, "[regions] yrange"); }},
-           {"lines", Kind::whole, [r](Scene& s, const toml::node& n, const std::string& at) { r(s).lines = whole_in(n, at, "[regions] lines", 0, INT32_MAX); }},
-           {"columns", Kind::whole, [r](Scene& s, const toml::node& n, const std::string& at) { r(s).columns = whole_in(n, at, "[regions] columns", 0, INT32_MAX); }},
-           {"check", Kind::whole, [r](Scene& s, const toml::node& n, const std::string& at) { r(s).check = whole_in(n, at, "[regions] check", 0, INT32_MAX); }},
+           {"lines", Kind::whole, [r](Scene& s, const toml::node& n, const std::string& at) {
+             r(s).lines = whole_in(n, at, "[regions] lines", 0, INT32_MAX);
+             regions_accept(at, "[regions] lines = " + shown(n), [&](RegionsOptions& o) { o.lines = *r(s).lines; });
+           }},
+           {"columns", Kind::whole, [r](Scene& s, const toml::node& n, const std::string& at) {
+             r(s).columns = whole_in(n, at, "[regions] columns", 0, INT32_MAX);
+             regions_accept(at, "[regions] columns = " + shown(n), [&](RegionsOptions& o) { o.columns = *r(s).columns; });
+           }},
+           {"check", Kind::whole, [r](Scene& s, const toml::node& n, const std::string& at) {
+             r(s).check = whole_in(n, at, "[regions] check", 0, INT32_MAX);
+             regions_accept(at, "[regions] check = " + shown(n), [&](RegionsOptions& o) { o.check_points = *r(s).check; });
+           }},
            {"seed", Kind::whole, [r](Scene& s, const toml::node& n, const std::string& at) {
               r(s).seed = static_cast<unsigned>(whole_in(n, at, "[regions] seed", 0, INT32_MAX));
             }}}};

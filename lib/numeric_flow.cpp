@@ -180,6 +180,13 @@ struct WalkLimits {
   double escape;    // |x| beyond this ends the walk
 };
 
+// A walk's counts, added to the flow's shared counters once, when the walk ends.
+struct Tally {
+  NumericFlowStats& to;
+  long steps = 0, rejected = 0;
+  ~Tally() { to.add(1, steps, rejected); }
+};
+
 // Integrates from z at t = 0 towards t_end (either sign), calling on_step(step) after each
 // accepted step (it returns false to stop); with `land`, the last step ends exactly at t_end.
 template <std::size_t N, class System, class OnStep>
@@ -190,7 +197,7 @@ WalkEnd walk(const System& rhs, StateN<N> z, double t_end, bool land, const Walk
   rhs(z, dz, 0.0);
   const double dir = t_end >= 0.0 ? 1.0 : -1.0;
   double t = 0.0, dt = dir * lim.scale * std::min(1.0, 2.0 * std::pow(lim.error.rtol, 0.2));
-  ++stats.flights;
+  Tally tally{stats};
   int fails = 0;
   for (long n = 0; n < kMaxSteps; ++n) {
     if (dir * (t_end - t) <= 0.0) return WalkEnd::done;
@@ -198,13 +205,13 @@ WalkEnd walk(const System& rhs, StateN<N> z, double t_end, bool land, const Walk
     double h = last ? t_end - t : dt;
     double t1 = t;
     if (ctrl.try_step(rhs, z, dz, t1, z1, dz1, h) == odeint::fail) {
-      ++stats.rejected;
+      ++tally.rejected;
       if (++fails > kMaxFailures || !(std::abs(h) > 1e-300)) return WalkEnd::failed;
       dt = h;
       continue;
     }
     fails = 0;
-    ++stats.steps;
+    ++tally.steps;
     if (last) t1 = t_end;
     if (!std::isfinite(z1[0]) || !std::isfinite(z1[1])) return WalkEnd::failed;
     if (std::abs(z1[0]) > lim.escape) return WalkEnd::escaped;

@@ -50,7 +50,7 @@ Parameters with_keys(Parameters p, const py::kwargs& kw) {
 
 void bind_params_class(py::module_& m) {
   py::class_<Parameters> c(m, "Parameters",
-      "The oscillator's parameters (MODELS.md): belt speed V, forcing A0 cos(omega t), per domain damping d, "
+      "The oscillator's parameters (docs/models.md): belt speed V, forcing A0 cos(omega t), per domain damping d, "
       "kinetic friction b, stiffness c, static limit s and cubic stiffness; the slip law (friction) with vs, delta; "
       "the flow (auto, exact, numeric) and its rtol.\n\nParameters(**keys) starts from the paper's scene and sets "
       "the keys named, e.g. Parameters(omega=1.35, b=20) (b sets b1 = b, b2 = -b; s and cubic likewise). "

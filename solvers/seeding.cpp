@@ -15,6 +15,8 @@ namespace stickslip {
 
 namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
+// A simulation that is converging onto the structure but has not settled is run this long.
+constexpr double kLongerSimulation = 20000.0;
 // Words up to this long get all the search's evaluations.
 constexpr std::size_t kSearchMaps = 512;
 
@@ -107,6 +109,37 @@ SteadyState power(const SteadyState& st, std::size_t k, bool autonomous) {
   return out;
 }
 
+// The last maps of a simulation that has not settled, as a seed when they are the structure's
+// (its maps in some rotation, over 2πN in phase): the solve's Newton then finishes what the
+// simulation's slow convergence (near a fold) had not.
+std::optional<Seed> seed_from_tail(const EquationSystem& sys, const std::vector<SwitchingPoint>& pts, double periods,
+                                   std::string* seen) {
+  const Structure& want = sys.structure();
+  const std::size_t n = want.size(), J = pts.size();
+  if (sys.autonomous() || J < 2 * n + 1) return std::nullopt;
+  SteadyState tail;
+  tail.periods = want.periods();
+  tail.points.assign(pts.end() - static_cast<long>(n) - 1, pts.end() - 1);  // the last point's map may not have ended
+  for (const SwitchingPoint& q : tail.points) tail.maps.push_back(q.map);
+  const double span = pts[J - 1].phase - tail.points.front().phase;
+  if (std::abs(span - kTwoPi * want.periods()) > 1e-2 * kTwoPi * want.periods()) return std::nullopt;
+  if (!(Structure::from_maps(tail.maps, want.periods()) == want)) return std::nullopt;
+  for (std::size_t r0 = 0; r0 < n; ++r0) {
+    bool match = true;
+    for (std::size_t j = 0; j < n && match; ++j) match = tail.maps[(j + r0) % n] == want.maps()[j];
+    if (!match) continue;
+    Seed s;
+    s.kind = SeedKind::simulation;
+    s.unknowns = unknowns_of(tail, r0, false);
+    std::ostringstream os;
+    os << "the last " << n << " maps of a simulation of " << periods << " periods that had not settled";
+    s.detail = os.str();
+    if (seen) *seen += "; its last maps, taken as a seed";
+    return s;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::optional<Seed> seed_from_simulation(const EquationSystem& sys, double periods, std::string* seen,
@@ -119,16 +152,32 @@ std::optional<Seed> seed_from_simulation(const EquationSystem& sys, double perio
   const SteadyState& st = r.steady;
   if (st.kind != SteadyKind::periodic) {
     if (seen) *seen = st.kind == SteadyKind::no_contact ? "never reaches y = V" : "settles on no periodic motion (" + st.reason + ")";
-    return std::nullopt;
+    // Still converging (slowly, near a fold, where a multiplier is near 1): when its last maps
+    // are already the structure's, a longer simulation is cheap (20000 periods of 20 took 0.9 s),
+    // and else they are the seed.
+    if (st.kind != SteadyKind::unsettled) return std::nullopt;
+    std::optional<Seed> tail = seed_from_tail(sys, r.points, periods, seen);
+    if (tail && periods < kLongerSimulation) {
+      std::string longer;
+      if (auto s = seed_from_simulation(sys, kLongerSimulation, &longer, progress)) return s;
+    }
+    return tail;
   }
   const Structure found = Structure::from_maps(st.maps, st.periods);
   if (seen) *seen = "settles on " + found.describe();
   const Structure& want = sys.structure();
   // The structure itself, or a power of it: (21)^400 with N = 400 is 21 with N = 1 taken 400 times.
   const std::size_t k = want.size() % found.size() == 0 ? want.size() / found.size() : 0;
-  if (k == 0 || want.periods() != static_cast<int>(k) * found.periods()) return std::nullopt;
+  if (k == 0) return std::nullopt;
   const SteadyState rep = k == 1 ? st : power(st, k, sys.autonomous());
-  if (!(Structure::from_maps(rep.maps, rep.periods) == want)) return std::nullopt;
+  if (!(Structure::from_maps(rep.maps, want.periods()) == want)) return std::nullopt;
+  if (rep.periods != want.periods()) {
+    // The word asked for, over another number of periods: a different orbit, which is named.
+    if (seen)
+      *seen += ": " + want.str() + " with N = " + std::to_string(rep.periods) + ", not N = " + std::to_string(want.periods()) +
+               " (solve it with --periods " + std::to_string(rep.periods) + ")";
+    return std::nullopt;
+  }
   const std::size_t n = want.size();
   for (std::size_t r0 = 0; r0 < n; ++r0) {
     bool match = true;

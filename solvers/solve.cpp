@@ -10,6 +10,7 @@
 
 #include "stickslip/error.hpp"
 #include "stickslip/force_criteria.hpp"
+#include "stickslip/number_text.hpp"
 
 namespace stickslip {
 
@@ -18,7 +19,11 @@ bool SolveOptions::is_valid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  if (!(tolerance > 0.0 && tolerance < 1.0)) return fail("solve: tolerance must be in (0, 1)");
+  if (!(tolerance > 0.0 && tolerance < 1.0)) {
+    std::ostringstream os;
+    os << "solve: the tolerance " << tolerance << " must be in [1e-14, 1)";
+    return fail(os.str());
+  }
   if (tolerance < 1e-14) {  // continuation.hpp's kResidualToleranceFloor
     std::ostringstream os;
     os << "solve: the tolerance " << tolerance << " is below 1e-14, the floor of a scaled residual in double precision";
@@ -41,6 +46,9 @@ namespace {
 // Structures longer than this many maps are solved with the sparse Jacobian: the dense one of
 // (21)^2048 takes 0.5 GB and its LU some 1e11 operations.
 constexpr std::size_t kDenseMaps = 64;
+// Above this rtol the numeric flow's error moves small admissibility margins through zero: orbits
+// are found inadmissible that are not (docs/numerics.md, the continuation trade's table).
+constexpr double kLooseRtol = 1e-6;
 
 // The residual and the Jacobian as a sparse matrix: each map's 2x4 block, on its own point and
 // the next (the last map's next point is the first, shifted by 2πN).
@@ -116,6 +124,9 @@ Orbit describe_orbit(const EquationSystem& sys, const Eigen::VectorXd& u) {
   o.stability = stability(sys, u);
   o.status = o.admissibility.ok ? OrbitStatus::admissible : OrbitStatus::inadmissible;
   o.reason = o.admissibility.reason();
+  if (!o.admissibility.ok && (o.params.numeric(1) || o.params.numeric(2)) && o.params.flow.rtol > kLooseRtol)
+    o.reason += "; rtol too loose: the numeric flow's rtol " + number_text(o.params.flow.rtol) + " is above " + number_text(kLooseRtol) +
+                ", where its error moves small margins through zero (docs/numerics.md); the orbit may be admissible at --rtol 1e-10";
   o.degeneracy = zero_length_map(sys, u);
   o.degenerate = !o.degeneracy.empty();
   return o;
@@ -172,6 +183,7 @@ class SeedTrials {
       best_.reason = "no root of " + sys_.structure().str() + " found";
       if (stopped_) best_.reason += " before the solve was stopped";
       for (const std::string& n : explained_) best_.reason += "; " + n;
+      best_.reason += stalled_note();
       best_.simulated_elsewhere = simulated_elsewhere_;
       if (best_.degenerate) best_.reason += "; " + best_.degeneracy;
     }
@@ -187,6 +199,7 @@ class SeedTrials {
     Eigen::VectorXd u = seed.unknowns;
     const SolverSummary sum = converge(sys_, u, options_);
     if (!sum.converged()) {
+      if (sum.stop == SolverStop::no_descent) stalled_ = std::min(stalled_, sum.residual);
       if (!have_root_) keep_failure(seed, sum, u);
       notes_.push_back(seed_kind_name(seed.kind) + " seed: " + sum.brief_report());
       return false;
@@ -219,12 +232,22 @@ class SeedTrials {
     notes_.push_back(n);
     explained_.push_back(n);
   }
+  // A seed that stalled close to a root on a numeric flow: the flow's error is the residual's
+  // floor there (near a steep slip law), which the tolerance asked for is below.
+  std::string stalled_note() const {
+    const Parameters& p = sys_.parameters();
+    if (!(p.numeric(1) || p.numeric(2)) || !(stalled_ < 1e-6)) return "";
+    return "; the residual stalled at " + number_text(stalled_, 2) + ", above the tolerance " + number_text(options_.tolerance, 2) +
+           ": the numeric flow's error (rtol " + number_text(p.flow.rtol, 2) +
+           ") is its floor here; a looser --tol (such as " + number_text(std::min(0.1, 10.0 * stalled_), 1) + ") accepts that root";
+  }
   bool stop_now(const char* news) { return stopped_ || (stopped_ = stop_requested(options_.progress, NAN, news)); }
 
   const EquationSystem& sys_;
   const SolveOptions& options_;
   Orbit best_;
   bool have_root_ = false, stopped_ = false, simulated_elsewhere_ = false;
+  double stalled_ = INFINITY;  // the smallest residual a seed's solver stalled at
   std::vector<std::string> notes_, explained_;
 };
 

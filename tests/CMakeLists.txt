@@ -22,6 +22,9 @@ stickslip_test(test_self_excited)
 # The figures' label placement, a pure part of cli/ compiled in.
 stickslip_test(test_plot_labels ${PROJECT_SOURCE_DIR}/cli/plot_labels.cpp)
 target_include_directories(test_plot_labels PRIVATE ${PROJECT_SOURCE_DIR}/cli)
+# The progress line on a terminal (cli/progress.cpp).
+stickslip_test(test_progress ${PROJECT_SOURCE_DIR}/cli/progress.cpp)
+target_include_directories(test_progress PRIVATE ${PROJECT_SOURCE_DIR}/cli)
 
 # The parser's libFuzzer target, built with Debian's clang and run for a fixed time by ctest.
 find_program(STICKSLIP_CLANGXX NAMES clang++-14 clang++)

@@ -398,6 +398,96 @@ BOOST_AUTO_TEST_CASE(write_failures_exit_1_naming_the_file) {
   std::filesystem::remove_all(dir);
 }
 
+BOOST_AUTO_TEST_CASE(nm_sliding_and_unforced_atlas_json_carry_provenance) {
+  // These four documents had no "provenance", every other command's had.
+  const std::string belt = std::string("--scene ") + STICKSLIP_EXAMPLES_DIR + "/self-excited/exponential-belt.toml";
+  for (const std::string& args : std::vector<std::string>{"solve --structure NM --A0 90 --omega 100 --json", "solve --structure sliding " + belt + " --json",
+                                 "sliding " + belt + " --param V --from 0.2 --to 3 --points 41 --json",
+                                 "atlas " + belt + " --param V --from 0.2 --to 3 --json"}) {
+    const Run r = run_cli(args);
+    BOOST_TEST(r.status == 0, args << ": " << r.err);
+    const auto j = nlohmann::json::parse(r.out, nullptr, false);
+    BOOST_TEST((j.is_object() && j.contains("provenance") && j["provenance"]["program"] == "stickslip"), args);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(nothing_settled_exits_1_and_wide_numbers_keep_columns_apart) {
+  // A sweep where no simulation settled exited 0; `simulate --A0 1e12` ran its columns together.
+  const Run sw = run_cli("sweep --from 1 --to 2 --points 3 --periods 0.5");
+  BOOST_TEST(sw.status == 1);
+  BOOST_TEST(sw.err.find("none of the 3 simulations settled") != std::string::npos, sw.err);
+  BOOST_TEST(lines(sw.err) == 1);
+  const Run big = run_cli("simulate --A0 1e12");
+  BOOST_TEST(big.status == 0, big.err);
+  std::istringstream in(big.out);
+  int rows = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("  P", 0) != 0) continue;
+    std::istringstream words(line);
+    std::vector<std::string> w;
+    for (std::string t; words >> t;) w.push_back(t);
+    BOOST_TEST(w.size() == 6u, line);  // map, x, phase, F1, F2, duration: each its own word
+    for (std::size_t i = 1; i < w.size(); ++i) BOOST_TEST(std::isfinite(std::stod(w[i])), line);
+    ++rows;
+  }
+  BOOST_TEST(rows >= 2);
+}
+
+BOOST_AUTO_TEST_CASE(help_names_the_program_and_the_guide_copies_it) {
+  // "Usage:" printed the path the program was run by; the guide's copy lacked `sliding`.
+  const Run r = run_cli("--help");
+  BOOST_TEST(r.status == 0);
+  BOOST_TEST(r.out.find("Usage: stickslip [OPTIONS] SUBCOMMAND\n") != std::string::npos, r.out);
+  BOOST_TEST(run_cli("solve --help").out.find("Usage: stickslip solve [OPTIONS]") != std::string::npos);
+  const std::string guide = slurp(std::string(STICKSLIP_EXAMPLES_DIR) + "/../docs/guide.md");
+  const std::string mark = "$ stickslip --help\n";
+  const std::size_t at = guide.find(mark);
+  BOOST_REQUIRE(at != std::string::npos);
+  const std::size_t from = at + mark.size(), to = guide.find("```", from);
+  auto trimmed = [](std::string t) {  // the program ends with a blank line, the guide's block does not
+    while (!t.empty() && t.back() == '\n') t.pop_back();
+    return t;
+  };
+  BOOST_TEST(trimmed(guide.substr(from, to - from)) == trimmed(r.out));
+}
+
+BOOST_AUTO_TEST_CASE(tolerances_and_whole_numbers_name_the_allowed_range) {
+  // `solve --structure NM` used to take any --tol; a huge --points named the range of int.
+  for (const char* tol : {"-1", "0", "nan", "1e-300", "1"})
+    for (const char* s : {"NM", "21"})
+      expect_bad(std::string("solve --structure ") + s + " --tol " + tol, {"--tol", tol, "1e-14"});
+  expect_bad("sweep --from 1 --to 2 --points 99999999999", {"--points", "\"99999999999\"", "from 1 to 10000000"});
+  expect_bad("sliding --param V --from 1 --to 2 --points 99999999999", {"--points", "from 2 to 1000000"});
+  expect_bad("solve --structure 21 --periods 99999999999", {"--periods", "from 1 to 4096"});
+  const Run nm = run_cli("solve --structure NM --A0 90 --omega 100 --tol 1e-10");
+  BOOST_TEST(nm.status == 0, nm.err);
+}
+
+BOOST_AUTO_TEST_CASE(read_only_targets_are_refused_and_links_written_through) {
+  // A mode-444 file used to be replaced (mode 644, exit 0), a symbolic link replaced by a file.
+  namespace fs = std::filesystem;
+  const auto dir = fs::temp_directory_path() / "stickslip-targets";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path locked = dir / "locked.csv", target = dir / "target.csv", link = dir / "link.csv";
+  std::ofstream(locked) << "keep\n";
+  fs::permissions(locked, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  const Run r = run_cli("sweep --from 1 --to 2 --points 3 --csv " + locked.string());
+  BOOST_TEST(r.status == 1);
+  BOOST_TEST(r.err == "stickslip: cannot write " + locked.string() + ": it is read-only\n");
+  BOOST_TEST(slurp(locked) == "keep\n");
+  BOOST_TEST(((fs::status(locked).permissions() & fs::perms::owner_write) == fs::perms::none));
+  std::ofstream(target) << "old\n";
+  fs::create_symlink(target.filename(), link);  // relative, as `ln -s target.csv link.csv` makes it
+  const Run w = run_cli("sweep --from 1 --to 2 --points 3 --csv " + link.string());
+  BOOST_TEST(w.status == 0, w.err);
+  BOOST_TEST(fs::is_symlink(link));
+  BOOST_TEST(csv_body(slurp(target)).rfind("omega,structure,N,map,x,phase\n", 0) == 0u);
+  BOOST_TEST(std::distance(fs::directory_iterator(dir), fs::directory_iterator()) == 3);  // no temporary left
+  fs::permissions(locked, fs::perms::owner_write, fs::perm_options::add);
+  fs::remove_all(dir);
+}
+
 BOOST_AUTO_TEST_CASE(compare_input_is_checked_before_computing) {
   // A malformed table used to end in "internal error: stod" after the report was printed, leaving
   // the Markdown behind; a missing one was an empty comparison with exit 0.

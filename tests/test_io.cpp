@@ -264,6 +264,31 @@ BOOST_AUTO_TEST_CASE(a_run_files_branch_is_the_branch_of_its_settings) {
   BOOST_TEST(from_file.end(Direction::down)->event.value == by_hand.end(Direction::down)->event.value);
 }
 
+BOOST_AUTO_TEST_CASE(out_of_range_run_file_values_name_file_and_line_on_one_line) {
+  // Ranges were checked only when the run was built, and said no file or line; an array of
+  // tables printed over three lines.
+  auto message = [](const std::string& text) -> std::string {
+    try {
+      parse_scene(text, "run.toml");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  auto fails = [&](const std::string& text, std::initializer_list<const char*> fragments) {
+    const std::string m = message(text);
+    BOOST_TEST(m.find('\n') == std::string::npos, m);
+    for (const char* f : fragments) BOOST_TEST(m.find(f) != std::string::npos, "'" << f << "' not in " << m);
+  };
+  fails("[atlas]\nfrom = 1\nto = 2\nmax_word = 0\n", {"run.toml:4", "max_word = 0", "[1, 512]"});
+  fails("[atlas]\nmax_word = 600\n", {"run.toml:2", "max_word = 600", "[1, 512]"});
+  fails("[regions]\nlines = 500\n", {"run.toml:2", "lines = 500", "[0, 200]"});
+  fails("[regions]\ncolumns = 201\n", {"run.toml:2", "columns = 201", "[0, 200]"});
+  fails("[regions]\ncheck = 2000000\n", {"run.toml:2", "check = 2000000", "[0, 1e6]"});
+  fails("[regions]\nxrange = [2, 1]\n", {"run.toml:2", "xrange", "low < high"});
+  fails("[[parameters]]\nomega = 3\n[[parameters]]\nomega = 4\n", {"run.toml:1", "[parameters] must be a table"});
+}
+
 BOOST_AUTO_TEST_CASE(bad_run_files_name_the_line_the_key_and_what_is_allowed) {
   auto fails = [](const std::string& text, std::initializer_list<const char*> fragments) {
     try {

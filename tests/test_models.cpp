@@ -1,4 +1,4 @@
-// The models beyond the paper (MODELS.md) by independent routes: a closed form for static above
+// The models beyond the paper (docs/models.md) by independent routes: a closed form for static above
 // kinetic friction, the paper's answers where the new keys leave the model unchanged, the limits of
 // the Stribeck laws, and the extremes (a tiny Stribeck velocity, strong hardening, an escaping
 // softening spring).

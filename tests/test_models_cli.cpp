@@ -1,4 +1,4 @@
-// The models beyond the paper end to end (MODELS.md): the example scenes' orbits and branches,
+// The models beyond the paper end to end (docs/models.md): the example scenes' orbits and branches,
 // each confirmed by the independent simulator on both sides of every branch end; every command on
 // the new scenes; and the bad input of the new keys and flags.
 #define BOOST_TEST_MODULE models_cli

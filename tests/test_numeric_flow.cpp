@@ -212,3 +212,21 @@ BOOST_AUTO_TEST_CASE(numeric_equations_match_the_exact_ones_on_the_paper_scene) 
     }
   }
 }
+
+#include <thread>
+
+BOOST_AUTO_TEST_CASE(threads_sharing_a_flow_count_every_flight) {
+  // The counters were plain longs incremented in const methods: threads sharing a system lost
+  // counts (a data race).
+  const Parameters p = stribeck(SlipLaw::exponential);
+  const NumericFlow nf(p.domain_model(1), 1e-8);
+  constexpr int kThreads = 4, kFlights = 20000;
+  std::vector<std::thread> pool;
+  for (int t = 0; t < kThreads; ++t)
+    pool.emplace_back([&nf] {
+      for (int i = 0; i < kFlights; ++i) nf.advance(-1.0, 0.5, 0.3, 1e-3);
+    });
+  for (std::thread& t : pool) t.join();
+  BOOST_TEST(nf.stats().flights.load() == long(kThreads) * kFlights);
+  BOOST_TEST(nf.stats().steps.load() >= nf.stats().flights.load());
+}

@@ -369,3 +369,62 @@ BOOST_AUTO_TEST_CASE(a_solve_stops_when_its_observer_asks) {
   BOOST_TEST(o.attempts.empty());
   BOOST_TEST(o.reason.find("stopped") != std::string::npos, o.reason);
 }
+
+BOOST_AUTO_TEST_CASE(solve_names_the_limit_or_finishes_what_the_simulation_began) {
+  // (20)^2 with N = 1 where the simulation settles on 20: the reason used not to say that the
+  // word exists with N = 2.
+  Parameters p = Parameters::paper();
+  p.omega = 85.0;
+  SolveOptions few;
+  few.search_evaluations = 300;
+  const Orbit twice = solve(Structure::parse("(20)^2"), p, few);
+  BOOST_TEST(!twice.ok());
+  BOOST_TEST(twice.reason.find("(20)^2 with N = 2, not N = 1 (solve it with --periods 2)") != std::string::npos, twice.reason);
+  // Near a fold the simulation converges too slowly to settle, and no seed used to converge.
+  Parameters q = Parameters::paper();
+  q.omega = 1.8257;
+  q.A0 = 16.2433;
+  const Orbit near_fold = solve(Structure::parse("20"), q);
+  BOOST_REQUIRE_MESSAGE(near_fold.ok(), near_fold.reason);
+  BOOST_TEST((near_fold.seed == SeedKind::simulation));
+  // The simulator, from the orbit's stick start, returns to it after one period.
+  const std::size_t k = robust_start(near_fold.structure);
+  const auto [x1, ph1] = simulate_one_period(near_fold, k);
+  BOOST_TEST(std::abs(x1 - near_fold.points[k].x) <= 1e-7 * (1.0 + std::abs(x1)));
+  BOOST_TEST(phase_distance(ph1, near_fold.points[k].phase) <= 1e-7);
+}
+
+namespace {
+// The paper's scene at Ω = 4 with a Stribeck law (s = ±40), as examples/models/stribeck-exponential.toml.
+Parameters stribeck_at(SlipLaw law, double vs, double delta) {
+  Parameters p = Parameters::paper();
+  p.omega = 4.0;
+  p.domain[0].s = 40.0;
+  p.domain[1].s = -40.0;
+  p.friction = law;
+  p.vs = vs;
+  p.delta = delta;
+  return p;
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(steep_slip_laws_solve_or_name_the_residual_floor) {
+  // δ = 1000: u^δ overflowed and the law's derivative was inf · 0 ("Jacobian not finite").
+  const Orbit steep = solve(Structure::parse("21"), stribeck_at(SlipLaw::exponential, 1.0, 1000.0));
+  BOOST_REQUIRE_MESSAGE(steep.ok(), steep.reason);
+  const auto [x1, ph1] = simulate_one_period(steep, 0);
+  BOOST_TEST(std::abs(x1 - steep.points[0].x) <= 1e-6 * (1.0 + std::abs(x1)));
+  BOOST_TEST(phase_distance(ph1, steep.points[0].phase) <= 1e-6);
+  // vs = 1e-7: the numeric flow's error is the residual's floor, above the default tolerance.
+  const Parameters jump = stribeck_at(SlipLaw::rational, 1e-7, 1.0);
+  const Orbit strict = solve(Structure::parse("21"), jump);
+  BOOST_TEST(!strict.ok());
+  BOOST_TEST(strict.reason.find("the residual stalled at") != std::string::npos, strict.reason);
+  BOOST_TEST(strict.reason.find("a looser --tol") != std::string::npos, strict.reason);
+  SolveOptions loose;
+  loose.tolerance = 1e-9;
+  const Orbit found = solve(Structure::parse("21"), jump, loose);
+  BOOST_REQUIRE_MESSAGE(found.ok(), found.reason);
+  const auto [x2, ph2] = simulate_one_period(found, 0);
+  BOOST_TEST(std::abs(x2 - found.points[0].x) <= 1e-6 * (1.0 + std::abs(x2)));
+}

@@ -1,4 +1,4 @@
-// The model a scene declares (../shared/design/MODELS.md), written once: in domain α
+// The model a scene declares (docs/models.md), written once: in domain α
 // (1: y > V, 2: y < V; relative velocity w = y - V)
 //
 //     x'' + 2 d_α x' + c_α x + k_α x³ = A0 cos Ωt - b_α(w)                        (Eq. 5 extended)
@@ -26,7 +26,7 @@
 
 namespace stickslip {
 
-// The slip law φ(u) of MODELS.md (a scene-wide text key, not continuable).
+// The slip law φ(u) of docs/models.md (a scene-wide text key, not continuable).
 enum class SlipLaw { coulomb, exponential, rational };
 std::string_view slip_law_name(SlipLaw law);
 std::optional<SlipLaw> slip_law_from_name(std::string_view name);
@@ -87,6 +87,9 @@ struct SlipProfile {
       ud = u > 0.0 ? pe : 0.0, dud = delta * pe / ue;
     }
     const double e = std::exp(-ud);
+    // Far from the belt speed a steep law (δ ≥ 1000) is its kinetic value: u^δ overflows, and
+    // its infinite derivative times e = 0 would be NaN.
+    if (e == 0.0) return b;
     slope = -ds * k * dud * e;
     if constexpr (Partials) {
       g[0] = 1.0 - e, g[1] = e, g[2] = ds * e * dud * u * inv_vs;
@@ -117,7 +120,7 @@ struct DomainModel {
   // Whether a flight that starts where a stick ends starts tangentially (K_α = S_α = 0 there).
   bool tangent_after_stick() const { return scalar(friction_at_rest()) == scalar(s); }
 
-  // b_α(w) at velocity y (w = y - V): the slip law of MODELS.md.
+  // b_α(w) at velocity y (w = y - V): the slip law of docs/models.md.
   T friction(const T& y) const {
     using std::exp;
     using std::pow;
@@ -130,7 +133,9 @@ struct DomainModel {
       if (delta == 1.0) return b + (s - b) * exp(-u);  // the common laws without a pow
       if (delta == 2.0) return b + (s - b) * exp(-u * u);
     }
-    return b + (s - b) * exp(-pow(u, delta));
+    const T h = pow(u, delta);
+    if (!(scalar(h) < 746.0)) return b;  // exp(-h) = 0 in double precision; h's derivatives overflow
+    return b + (s - b) * exp(-h);
   }
   // The numeric flow's slip law (SlipProfile above) with this domain's constants.
   SlipProfile slip_profile() const {
@@ -160,7 +165,8 @@ struct DomainModel {
                    h2 = delta * (delta - 1.0) * std::pow(u, delta - 2.0),
                    h3 = delta * (delta - 1.0) * (delta - 2.0) * std::pow(u, delta - 3.0);
       const double e = std::exp(-h);
-      g[0] = e, g[1] = -h1 * e, g[2] = (h1 * h1 - h2) * e, g[3] = (-h1 * h1 * h1 + 3.0 * h1 * h2 - h3) * e;
+      if (e == 0.0) g[0] = g[1] = g[2] = g[3] = 0.0;  // a steep law far from V: h's powers overflow
+      else g[0] = e, g[1] = -h1 * e, g[2] = (h1 * h1 - h2) * e, g[3] = (-h1 * h1 * h1 + 3.0 * h1 * h2 - h3) * e;
     }
     double scale = 1.0;
     for (int n = 0; n < 4; ++n) {

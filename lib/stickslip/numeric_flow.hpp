@@ -16,6 +16,8 @@
 // before it and a Newton correction, to the integrator's accuracy.
 #pragma once
 
+#include <atomic>
+
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -53,10 +55,26 @@ struct FlowSensitivities {
   int directions = 0;
 };
 
+// A flow's work. Its methods are const and threads that share a system share its flows, so the
+// counts are atomic (relaxed: they order nothing); each integration adds its counts once, at its end.
 struct NumericFlowStats {
-  long flights = 0;  // integrations started
-  long steps = 0;    // accepted steps
-  long rejected = 0;
+  std::atomic<long> flights{0};  // integrations started
+  std::atomic<long> steps{0};    // accepted steps
+  std::atomic<long> rejected{0};
+
+  NumericFlowStats() = default;
+  NumericFlowStats(const NumericFlowStats& o) { *this = o; }
+  NumericFlowStats& operator=(const NumericFlowStats& o) {
+    flights.store(o.flights.load(std::memory_order_relaxed), std::memory_order_relaxed);
+    steps.store(o.steps.load(std::memory_order_relaxed), std::memory_order_relaxed);
+    rejected.store(o.rejected.load(std::memory_order_relaxed), std::memory_order_relaxed);
+    return *this;
+  }
+  void add(long flights_, long steps_, long rejected_) {
+    flights.fetch_add(flights_, std::memory_order_relaxed);
+    steps.fetch_add(steps_, std::memory_order_relaxed);
+    rejected.fetch_add(rejected_, std::memory_order_relaxed);
+  }
 };
 
 class NumericFlow {

@@ -1,4 +1,4 @@
-// The oscillator's parameters (Eqs. 5, 33; MODELS.md): belt speed V, excitation A0 cos Ωt, and per
+// The oscillator's parameters (Eqs. 5, 33; docs/models.md): belt speed V, excitation A0 cos Ωt, and per
 // domain Ω_α (α = 1: y > V, α = 2: y < V) the damping d_α, kinetic friction-plus-offset b_α, static
 // limit s_α, stiffness c_α and cubic stiffness k_α; the scene's slip law with its Stribeck
 // velocity vs and exponent δ. The formulas that use them are in model.hpp.

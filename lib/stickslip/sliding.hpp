@@ -1,4 +1,4 @@
-// Steady sliding (MODELS.md: the structure `sliding`): in an unforced scene (A0 = 0) the mass can
+// Steady sliding (docs/models.md: the structure `sliding`): in an unforced scene (A0 = 0) the mass can
 // rest while the belt slides under it, y = 0, w = -V. That is an equilibrium of the domain that
 // holds y = 0 (Ω2 for V > 0, Ω1 for V < 0):
 //     c_α x + cubic_α x³ = -b_α(-V),

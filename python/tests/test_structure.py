@@ -10,7 +10,7 @@ from conftest import run_cli
 def test_maps_are_in_application_order():
     s = ss.Structure("(02)^2 01")
     assert s.maps.dtype == np.int32 and s.maps.shape == (6,)
-    assert list(s.maps) == [1, 0, 2, 0, 2, 0]  # the rightmost map first (API.md)
+    assert list(s.maps) == [1, 0, 2, 0, 2, 0]  # the rightmost map first (docs/models.md, the library's conventions)
     assert s.periods == 1 and len(s) == 6
     assert s.str() == "(02)^2 01" and str(s) == "(02)^2 01" and s.word() == "020201"
 

@@ -1,4 +1,4 @@
-// The equations of an orbit that never reaches y = V (MODELS.md: the structure `NM`). It stays in
+// The equations of an orbit that never reaches y = V (docs/models.md: the structure `NM`). It stays in
 // one domain α, so it is a periodic orbit of that domain's flow Φ (exact or numeric, domain_flow.hpp):
 //   forced (A0 ≠ 0): on the stroboscopic section φ = 0, unknowns z = (x0, y0), period 2πN/Ω,
 //                    r = Φ(x0, y0; 2πN/Ω) - (x0, y0);
