@@ -398,6 +398,26 @@ BOOST_AUTO_TEST_CASE(write_failures_exit_1_naming_the_file) {
   std::filesystem::remove_all(dir);
 }
 
+BOOST_AUTO_TEST_CASE(accuracy_statements_name_what_limits_them) {
+  // "located to 0" (a bracket closed to rounding) and "located to 2.1e-14" on a numeric flow at
+  // rtol 1e-6 for an end 1.8e-5 off; an orbit found inadmissible at rtol 1e-5 said nothing of rtol.
+  const std::string models = std::string(STICKSLIP_EXAMPLES_DIR) + "/models/stribeck-exponential.toml";
+  const std::string belt = std::string(STICKSLIP_EXAMPLES_DIR) + "/self-excited/exponential-belt.toml";
+  const Run sl = run_cli("sliding --scene " + belt + " --param V --from 0.2 --to 3 --points 41");
+  BOOST_TEST(sl.status == 0, sl.err);
+  BOOST_TEST(sl.out.find("located to 0") == std::string::npos, sl.out);
+  BOOST_TEST(sl.out.find("located to < ") != std::string::npos, sl.out);
+  const Run br = run_cli("continue --scene " + models + " --structure 21 --from 4 --rtol 1e-6");
+  BOOST_TEST(br.status == 0, br.err);
+  BOOST_TEST(br.out.find("the numeric flow's rtol 1e-06 limits it") != std::string::npos, br.out);
+  const Run loose = run_cli("solve --scene " + models + " --rtol 1e-5");
+  BOOST_TEST(loose.status == 1);
+  BOOST_TEST(loose.err.find("rtol too loose") != std::string::npos, loose.err);
+  // The paper's scene (exact flows) says only the bracket.
+  const Run exact = run_cli("continue --structure 201 --from 52.6");
+  BOOST_TEST(exact.out.find("limits it") == std::string::npos, exact.out);
+}
+
 BOOST_AUTO_TEST_CASE(nm_sliding_and_unforced_atlas_json_carry_provenance) {
   // These four documents had no "provenance", every other command's had.
   const std::string belt = std::string("--scene ") + STICKSLIP_EXAMPLES_DIR + "/self-excited/exponential-belt.toml";
