@@ -108,10 +108,15 @@ const BranchEnd* end_at(const Branch& b, double v) {
   return nullptr;
 }
 
+// What bounds the branch's interval at its low or high value: the end there (end_name), or the
+// local bifurcation passed there, where the branch turns back (a fold; on a doubled branch the
+// period doubling it was born at).
 std::string end_kind(const Branch& b, bool low) {
   const double v = low ? b.low() : b.high();
-  const BranchEnd* e = end_at(b, v);
-  return e ? std::string(event_kind_name(e->event.kind)) : "range-end";
+  if (const BranchEnd* e = end_at(b, v)) return std::string(end_name(*e));
+  for (const Event& e : b.events)
+    if (!is_terminal(e.kind) && std::abs(e.value - v) <= 1e-9 * (1 + std::abs(v))) return std::string(event_kind_name(e.kind));
+  return "not named";
 }
 
 // What the simulator settles on at v (from rest).
@@ -144,7 +149,12 @@ nlohmann::json atlas_json(const Atlas& a) {
     const Branch& br = b.branch;
     nlohmann::json labels = nlohmann::json::array();
     const std::vector<BranchLabel> ls = branch_labels(br, &numbers);
-    for (const BranchLabel& l : ls) labels.push_back(label_json(br, l));
+    for (const BranchLabel& l : ls) {
+      labels.push_back(label_json(br, l));
+      // An end label names its end as the summary does (a corrector failure is no range-end).
+      const BranchEnd* e = l.point == 0 ? br.end(Direction::down) : l.point + 1 == br.points.size() ? br.end(Direction::up) : nullptr;
+      if (e && l.kind == e->event.kind) labels.back()["event"] = std::string(end_name(*e));
+    }
     // Every point, as continue writes them: the data behind Figs. 13 and 14.
     nlohmann::json points = nlohmann::json::array();
     for (const BranchPoint& p : br.points) points.push_back(point_json(br, p));

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "output.hpp"
+#include "orbit_output.hpp"
 #include "output_file.hpp"
 #include "plot.hpp"
 #include "stickslip/atlas.hpp"
@@ -24,8 +25,11 @@ void print_branch(std::ostream& os, const Branch& b) {
   os << "branch of " << b.structure.str() << " (N = " << b.structure.periods() << ") in " << p << '\n'
      << "parameters at the start: " << b.params.str() << '\n'
      << "range covered: " << p << " in [" << num(b.low(), 15) << ", " << num(b.high(), 15) << "]\n";
+  if (!b.points.empty())
+    if (const std::string r = repeated_orbit(b.structure, b.params, b.points[b.start].unknowns); !r.empty())
+      os << "the start is " << r << ": one orbit, continued as " << b.structure.describe() << '\n';
   for (const BranchEnd& e : b.ends) {
-    os << "  " << (e.direction == Direction::up ? "up end:   " : "down end: ") << event_kind_name(e.event.kind) << " at "
+    os << "  " << (e.direction == Direction::up ? "up end:   " : "down end: ") << end_name(e) << " at "
        << p << " = " << num(e.event.value, 15) << " (located to " << num(e.event.bracket, 2) << ")";
     if (!e.event.detail.empty()) os << "; " << e.event.detail;
     os << "; beyond: " << (e.event.next ? e.event.next->str() : e.event.beyond_no_contact ? std::string("NM") : std::string("not named")) << '\n';

@@ -1,6 +1,7 @@
 #include "orbit_output.hpp"
 
 #include "output.hpp"
+#include "stickslip/events.hpp"
 
 namespace stickslip::cli {
 
@@ -19,12 +20,20 @@ nlohmann::json stability_json(const Stability& st) {
   return e;
 }
 
+std::string repeated_orbit(const Structure& s, const Parameters& p, const Eigen::VectorXd& u) {
+  if (structure_powers(s).empty() || u.size() != static_cast<Eigen::Index>(EquationSystem(s, p).size())) return "";
+  const auto r = reduced_orbit(EquationSystem(s, p), u);
+  return r ? "the orbit of " + r->structure.describe() + " traversed " + std::to_string(r->repeats) + " times" : "";
+}
+
 nlohmann::json orbit_json(const Structure& s, const Parameters& p, const Orbit& o, const std::string& solver,
                           const std::string& reason) {
   nlohmann::json j;
   j["structure"] = s.str();
   j["structure_as_given"] = s.word();
   j["periods"] = s.periods();
+  if (o.status != OrbitStatus::not_converged)
+    if (const std::string r = repeated_orbit(s, p, o.unknowns); !r.empty()) j["repeats"] = r;
   j["autonomous"] = p.A0 == 0.0;
   if (o.status != OrbitStatus::not_converged) j["period"] = o.period;
   j["parameters"] = to_json(p);

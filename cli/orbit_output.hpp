@@ -13,6 +13,9 @@ std::string orbit_status_name(OrbitStatus s);
 // The eigenvalues that decide stability, [{"re": r, "im": i}, ...].
 nlohmann::json stability_json(const Stability& st);
 // `solver` names the solver ("newton", "ceres"); `reason` is written when the orbit is not ok.
+// "the orbit of 201, N = 1 traversed 8 times" when the orbit u of s repeats after a shorter block
+// of maps (reduced_orbit): one orbit, whichever word it was asked as; "" otherwise.
+std::string repeated_orbit(const Structure& s, const Parameters& p, const Eigen::VectorXd& u);
 nlohmann::json orbit_json(const Structure& s, const Parameters& p, const Orbit& o, const std::string& solver,
                           const std::string& reason);
 

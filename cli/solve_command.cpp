@@ -134,6 +134,8 @@ class Solve : public Command {
               << orbit_status_name(o.status);
     if (o.status == OrbitStatus::admissible) std::cout << ", " << (o.stability.stable ? "stable" : "unstable");
     else if (o.status != OrbitStatus::not_converged) std::cout << " root (its DP is " << (o.stability.stable ? "stable" : "unstable") << ")";
+    if (o.status != OrbitStatus::not_converged)
+      if (const std::string r = repeated_orbit(s, p, o.unknowns); !r.empty()) std::cout << " (" << r << ")";
     std::cout << "\nparameters: " << p.str() << '\n';
     if (o.degenerate) std::cout << "degenerate orbit: " << o.degeneracy << '\n';
     if (o.status == OrbitStatus::not_converged) {

@@ -101,7 +101,10 @@ nlohmann::json branch_json(const Branch& b) {
   j["range"] = {b.low(), b.high()};
   j["start"] = b.start;
   j["ends"] = nlohmann::json::array();
-  for (const BranchEnd& e : b.ends) j["ends"].push_back(event_json(e.event));
+  for (const BranchEnd& e : b.ends) {
+    j["ends"].push_back(event_json(e.event));
+    j["ends"].back()["event"] = std::string(end_name(e));  // what ended it: the event, a bound, or the cause
+  }
   j["events"] = nlohmann::json::array();
   for (const Event& e : b.events)
     if (!is_terminal(e.kind)) j["events"].push_back(event_json(e));

@@ -236,11 +236,32 @@ class Mapper {
       }
       Task t = std::move(queue_.front());
       queue_.pop_front();
-      process(t);
+      process(std::move(t));
     }
   }
 
-  void process(const Task& t) {
+  // An orbit that is a shorter structure's traversed k times is that structure's: one orbit, one
+  // branch. The structure, the unknowns (the first block) and a direction hint are reduced alike.
+  static void reduce(Structure& s, Eigen::VectorXd& u, std::optional<Eigen::VectorXd>& hint, std::string& origin,
+                     const Parameters& q) {
+    if (structure_powers(s).empty()) return;
+    const auto r = reduced_orbit(EquationSystem(s, q), u);
+    if (!r) return;
+    if (hint) {
+      const Eigen::Index m = r->unknowns.size(), n = u.size();
+      Eigen::VectorXd h(m + 1);
+      h.head(2 * (m / 2)) = hint->head(2 * (m / 2));
+      if (m % 2) h[m - 1] = (*hint)[n - 1] / static_cast<double>(r->repeats);
+      h[m] = (*hint)[n];
+      hint = h.normalized();
+    }
+    origin += " (" + s.describe() + " is the orbit of " + r->structure.describe() + " traversed " + std::to_string(r->repeats) + " times)";
+    s = r->structure;
+    u = r->unknowns;
+  }
+
+  void process(Task t) {
+    reduce(t.s, t.u, t.hint, t.origin, at(t.value));
     if (t.s.size() > o_.max_word) {
       too_long_.push_back({t.s, t.value, t.origin});
       return;
@@ -266,10 +287,14 @@ class Mapper {
         fallback_beyond(t);
         return;
       }
-      const BranchPoint& inside = probe.points.back();
-      if (covered(t.s, inside.value)) return;
-      EquationSystem sys2(t.s, at(inside.value));
-      br = continue_from(sys2, inside.unknowns, co_);
+      // From the probe's last point (its end, where it met the next event).
+      const BranchPoint* in = &probe.points.back();
+      // The orbit born at the event may join a shorter structure's traversed k times.
+      Eigen::VectorXd ui = in->unknowns;
+      std::optional<Eigen::VectorXd> no_hint;
+      reduce(t.s, ui, no_hint, t.origin, at(in->value));
+      if (covered(t.s, in->value)) return;
+      br = continue_from(EquationSystem(t.s, at(in->value)), ui, co_);
     } else {
       if (!check_admissibility(sys, u, AdmissibilityText::none).ok) {
         atlas_.notes.push_back(t.origin + ": the orbit of " + t.s.str() + " is not admissible");
@@ -322,7 +347,7 @@ class Mapper {
     }
     if (o_.follow_period_doubling)
       for (const Event& e : br.events)
-        if (e.kind == EventKind::period_doubling) simulate_beyond(br, e, "beyond the period doubling of " + br.structure.str() + " at " + num(e.value, 12));
+        if (e.kind == EventKind::period_doubling && e.next) simulate_beyond(br, e, "beyond the period doubling of " + br.structure.str() + " at " + num(e.value, 12));
   }
 
   // +1 when the branch lies below the event (so beyond is above), -1 otherwise.

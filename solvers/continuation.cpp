@@ -57,10 +57,22 @@ const BranchEnd* Branch::end(Direction d) const {
   return nullptr;
 }
 
+std::string_view end_name(const BranchEnd& e) {
+  switch (e.cause) {
+    case BranchEndCause::event: return event_kind_name(e.event.kind);
+    case BranchEndCause::observer: return "stopped";
+    case BranchEndCause::min_step: return "min-step";
+    case BranchEndCause::corrector: return "corrector-failure";
+    case BranchEndCause::step_limit: return "step-limit";
+    case BranchEndCause::no_start: return "no-start";
+  }
+  return "?";
+}
+
 std::string BranchEnd::brief() const {
   std::ostringstream os;
   os.precision(15);
-  os << (direction == Direction::up ? "up" : "down") << ": " << event_kind_name(event.kind) << " at " << param_name(param)
+  os << (direction == Direction::up ? "up" : "down") << ": " << end_name(*this) << " at " << param_name(param)
      << " = " << event.value;
   if (!event.detail.empty()) os << " (" << event.detail << ")";
   if (event.next) os << " -> " << event.next->str();
@@ -484,6 +496,12 @@ void Trace::record_passed_bifurcations(const std::vector<Located>& found, const 
     e.bracket = l.bracket;
     e.unknowns = c_.unknowns(l.zeta);
     e.direction = end_.direction;
+    if (f.kind == EventKind::fold)
+      if (const auto root = doubling_of_root(c_.system(), e.unknowns)) {
+        e.kind = EventKind::period_doubling;
+        e.detail = "the period doubling of " + root->describe() + ", where this doubled orbit is born (its branch turns back)";
+        e.next.reset();
+      }
     events_.push_back(e);
     points_.push_back(BranchPoint{lam, e.unknowns, sl, true});  // the branch passes through it
     points_.back().period = c_.period(lam, e.unknowns);

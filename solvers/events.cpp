@@ -8,6 +8,7 @@
 #include "stickslip/force_criteria.hpp"
 #include "stickslip/rewrite.hpp"
 #include "stickslip/seeding.hpp"
+#include "stickslip/solve.hpp"
 #include "stickslip/stick_map.hpp"
 
 namespace stickslip {
@@ -341,6 +342,42 @@ std::optional<std::pair<Structure, Eigen::VectorXd>> orbit_beyond(const Equation
     v[v.size() - 1] -= shift;
   }
   return std::make_pair(*e.next, v);
+}
+
+std::optional<ReducedOrbit> reduced_orbit(const EquationSystem& sys, const Eigen::VectorXd& u, double tolerance) {
+  const Structure& s = sys.structure();
+  const std::size_t n = s.size();
+  const double closing = sys.closing_phase(u) - u[1];  // 2πN, or Θ
+  for (std::size_t k : structure_powers(s)) {
+    const std::size_t m = n / k;
+    bool repeats = true;
+    for (std::size_t i = m; i < n && repeats; ++i) {
+      const std::size_t j = i % m, block = i / m;
+      const double shift = closing * static_cast<double>(block) / static_cast<double>(k);
+      repeats = std::abs(u[2 * i] - u[2 * j]) <= tolerance * sys.displacement_scale() &&
+                std::abs(u[2 * i + 1] - u[2 * j + 1] - shift) <= tolerance;
+    }
+    if (!repeats) continue;
+    ReducedOrbit r{structure_root(s, k), Eigen::VectorXd(2 * m + (sys.autonomous() ? 1 : 0)), k};
+    r.unknowns.head(2 * m) = u.head(2 * m);
+    if (sys.autonomous()) r.unknowns[2 * m] = closing / static_cast<double>(k);
+    return r;
+  }
+  return std::nullopt;
+}
+
+std::optional<Structure> doubling_of_root(const EquationSystem& sys, const Eigen::VectorXd& u) {
+  // Near a period doubling the doubled orbit's halves differ as the square root of the distance
+  // in the parameter: at a fold located to 1e-10, by about 1e-5.
+  constexpr double kNear = 1e-3, kTest = 1e-6;
+  const auto r = reduced_orbit(sys, u, kNear);
+  if (!r || r->repeats != 2) return std::nullopt;
+  const EquationSystem root(r->structure, sys.parameters());
+  Eigen::VectorXd v = r->unknowns;
+  if (!converge(root, v, SolveOptions{}).converged() || (v - r->unknowns).lpNorm<Eigen::Infinity>() > kNear * std::max(1.0, root.displacement_scale()))
+    return std::nullopt;
+  if (std::abs(stability(root, v).period_doubling) > kTest) return std::nullopt;
+  return r->structure;
 }
 
 }  // namespace stickslip

@@ -1,6 +1,8 @@
 #include "stickslip/structure.hpp"
+#include "stickslip/structure_powers.hpp"
 
 #include <algorithm>
+#include <numeric>
 
 namespace stickslip {
 
@@ -129,6 +131,24 @@ bool Structure::is_grazing() const {
   for (std::size_t k = 0; k < n; ++k)
     if (maps_[k] != 0 && maps_[k] == maps_[(k + 1) % n]) return true;
   return false;
+}
+
+std::vector<std::size_t> structure_powers(const Structure& s) {
+  std::vector<std::size_t> out;
+  if (s.empty()) return out;
+  const std::size_t blocks = s.size() / primitive_period(s.maps());
+  const std::size_t g = std::gcd(blocks, static_cast<std::size_t>(s.periods()));
+  for (std::size_t k = g; k > 1; --k)
+    if (g % k == 0) out.push_back(k);
+  return out;
+}
+
+Structure structure_root(const Structure& s, std::size_t k) {
+  const auto p = structure_powers(s);
+  if (k != 1 && std::find(p.begin(), p.end(), k) == p.end())
+    throw InputError("structure " + s.describe() + " is not a structure repeated " + std::to_string(k) + " times");
+  const std::vector<int> first(s.maps().begin(), s.maps().begin() + static_cast<std::ptrdiff_t>(s.size() / k));
+  return Structure::from_maps(first, s.periods() / static_cast<int>(k));
 }
 
 std::size_t Structure::count(int map) const { return static_cast<std::size_t>(std::count(maps_.begin(), maps_.end(), map)); }

@@ -4,6 +4,7 @@
 // of the paper's kinds; a 2000-value sweep agrees with it at >= 99% of the values.
 #define BOOST_TEST_MODULE atlas
 #include <boost/test/unit_test.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -12,6 +13,8 @@
 #include "reference_tables.hpp"
 #include "stickslip/atlas.hpp"
 #include "stickslip/sweep.hpp"
+#include "stickslip/admissibility.hpp"
+#include "stickslip/simulator.hpp"
 
 using namespace stickslip;
 
@@ -362,4 +365,74 @@ BOOST_AUTO_TEST_CASE(an_atlas_stops_when_its_observer_asks) {
   BOOST_TEST(a.no_contact.empty());
   BOOST_REQUIRE(!a.unresolved.empty());
   BOOST_TEST((a.unresolved.front().kind == UnresolvedKind::unsampled));
+}
+
+namespace {
+
+// The paper's scene with static friction far above kinetic (s = 40): at 2->1 crossings near
+// Ω = 76.2 families of long words are born and die within 1e-2 (issue 26, items 5 and 6).
+const Atlas& static_friction_atlas() {
+  static const Atlas a = [] {
+    Parameters p = Parameters::paper();
+    p.set(Param::s, 40.0);  // s1 = 40, s2 = -40
+    return map_range(p, {0.5, 90.0});
+  }();
+  return a;
+}
+
+Parameters at_value(const Branch& b, double v) {
+  Parameters q = b.params;
+  q.set(b.param, v);
+  return q;
+}
+
+}  // namespace
+
+// Issue 26, item 6: (201)^k, N = k were listed beside 201, N = 1 on the same interval: one orbit
+// traversed k times. No branch's orbit repeats after a shorter block, and no two branches are the
+// same orbit (same interval, same first switching point).
+BOOST_AUTO_TEST_CASE(one_orbit_is_one_branch) {
+  const Atlas& a = static_friction_atlas();
+  for (const AtlasBranch& ab : a.branches) {
+    const Branch& b = ab.branch;
+    const BranchPoint& mid = b.points[b.points.size() / 2];
+    BOOST_TEST(!reduced_orbit(EquationSystem(b.structure, at_value(b, mid.value)), mid.unknowns),
+               b.structure.describe() << " (" << ab.origin << ") is a shorter orbit traversed several times");
+    for (const AtlasBranch& other : a.branches) {
+      const Branch& c = other.branch;
+      if (&other == &ab || c.structure.size() <= b.structure.size()) continue;
+      const bool same_interval = std::abs(c.low() - b.low()) < 1e-7 && std::abs(c.high() - b.high()) < 1e-7;
+      const std::size_t k = c.structure.size() / b.structure.size();
+      const auto powers = structure_powers(c.structure);
+      const bool power = c.structure.size() % b.structure.size() == 0 &&
+                         std::find(powers.begin(), powers.end(), k) != powers.end() && structure_root(c.structure, k) == b.structure;
+      BOOST_TEST(!(same_interval && power), c.structure.describe() << " repeats " << b.structure.describe() << " on the same interval");
+    }
+  }
+}
+
+// Issue 26, item 10: the doubled orbit's branch turns back at the period doubling of the orbit
+// it doubles; that point is the period doubling (it was "fold"), at the value the single
+// branch locates its own period doubling.
+BOOST_AUTO_TEST_CASE(a_doubled_branch_names_its_birth_the_period_doubling) {
+  Parameters p = Parameters::paper();
+  p.omega = 3.0;
+  AtlasOptions o;
+  o.param = Param::d2;
+  const Atlas a = map_range(p, {-1.45, -1.0}, o);
+  std::optional<double> single_pd;
+  for (const AtlasBranch& b : a.branches)
+    if (b.branch.structure.describe() == "201, N = 1")
+      for (const Event& e : b.branch.events)
+        if (e.kind == EventKind::period_doubling) single_pd = e.value;
+  BOOST_REQUIRE(single_pd);
+  bool named = false;
+  for (const AtlasBranch& b : a.branches) {
+    if (b.branch.structure.describe() != "(201)^2, N = 2") continue;
+    for (const Event& e : b.branch.events) {
+      BOOST_TEST((e.kind != EventKind::fold), "a fold of (201)^2 at " << e.value);
+      named = named || (e.kind == EventKind::period_doubling && std::abs(e.value - *single_pd) < 1e-8);
+    }
+  }
+  BOOST_TEST(named);
 }

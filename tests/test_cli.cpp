@@ -1012,3 +1012,57 @@ BOOST_AUTO_TEST_CASE(help_lists_every_command_and_each_command_its_own_options) 
   // An option of another command is refused with its name, not accepted silently.
   expect_bad("solve --structure 21 --yrange 1,2", {"--yrange"});
 }
+
+// Issue 26, item 10: the atlas names what bounds each branch's interval. A branch that turns back
+// at a fold was listed "range-end" there; a range-end is only a bound of the range, in the text,
+// the JSON (ends and labels), the CSV and the Markdown alike.
+BOOST_AUTO_TEST_CASE(atlas_ends_are_named_by_what_they_are) {
+  const auto dir = std::filesystem::temp_directory_path() / ("stickslip-test-ends-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string scene = "atlas --s 40 --from 0.6 --to 0.7";
+  const Run r = run_cli(scene + " --json --csv " + (dir / "a.csv").string() + " --markdown " + (dir / "a.md").string());
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
+  const auto j = nlohmann::json::parse(r.out);
+  int folds = 0;
+  for (const auto& b : j["branches"]) {
+    for (const char* side : {"low", "high"}) {
+      const std::string name = b[std::string(side) + "_event"];
+      const double v = b[side], bound = std::string(side) == "low" ? 0.6 : 0.7;
+      BOOST_TEST((name != "range-end" || std::abs(v - bound) < 1e-9), b["structure"] << " " << side << " at " << v << ": range-end");
+      folds += name == "fold";
+    }
+    for (const auto& l : b["labels"])
+      if (l["event"] == "range-end") BOOST_TEST((std::abs(l["value"].get<double>() - 0.6) < 1e-9 || std::abs(l["value"].get<double>() - 0.7) < 1e-9));
+  }
+  BOOST_TEST(folds > 0);
+  const Run t = run_cli(scene);
+  BOOST_REQUIRE(t.status == 0);
+  const std::string csv = slurp(dir / "a.csv"), md = slurp(dir / "a.md");
+  auto count = [](const std::string& s, const std::string& w) {
+    std::size_t n = 0;
+    for (std::size_t i = s.find(w); i != std::string::npos; i = s.find(w, i + 1)) ++n;
+    return n;
+  };
+  // Each output names the same ends: as many folds in each, and range-ends only at the bounds.
+  BOOST_TEST(count(t.out, "fold") == static_cast<std::size_t>(folds), t.out);
+  BOOST_TEST(count(csv, ",fold") == static_cast<std::size_t>(folds), csv);
+  BOOST_TEST(count(md, "| fold |") >= 1u, md);
+  std::istringstream lines(t.out);
+  for (std::string line; std::getline(lines, line);)
+    if (line.find("range-end") != std::string::npos)
+      BOOST_TEST((line.find("(0.6,") != std::string::npos || line.find(", 0.7)") != std::string::npos), line);
+  std::filesystem::remove_all(dir);
+}
+
+// Issue 26, item 6: an orbit asked as a power of a shorter word with N divisible alike is that
+// word's orbit traversed k times, and solve and continue say so; 201, N = 1 itself is no repeat.
+BOOST_AUTO_TEST_CASE(a_repeated_word_is_reported_as_its_root) {
+  const Run r = run_cli("solve --structure \"(201)^2\" --periods 2 --omega 60 --json");
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
+  const auto j = nlohmann::json::parse(r.out);
+  BOOST_TEST(j.value("repeats", std::string()) == "the orbit of 201, N = 1 traversed 2 times");
+  const Run single = run_cli("solve --structure 201 --omega 60 --json");
+  BOOST_TEST(!nlohmann::json::parse(single.out).contains("repeats"));
+  const Run c = run_cli("continue --structure \"(201)^2\" --periods 2 --from 60 --to 61");
+  BOOST_TEST(c.out.find("the start is the orbit of 201, N = 1 traversed 2 times") != std::string::npos, c.out);
+}

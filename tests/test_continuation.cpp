@@ -11,6 +11,7 @@
 #include "stickslip/event_curve.hpp"
 #include "stickslip/rewrite.hpp"
 #include "stickslip/simulator.hpp"
+#include "stickslip/solve.hpp"
 
 using namespace stickslip;
 
@@ -510,4 +511,54 @@ BOOST_AUTO_TEST_CASE(a_lone_flight_names_nm_beyond_only_where_nm_exists) {
   auto amplitude = [&](double w) { return p.A0 * w / (p.domain[1].c - w * w); };
   BOOST_TEST(amplitude(lo.event.value * (1.0 - 1e-6)) < p.V);
   BOOST_TEST(amplitude(hi.event.value * (1.0 + 1e-6)) > p.V);
+}
+
+// Issue 26, item 10: an end is named by what ended it, not "range-end" for every cause: the step
+// limit, the observer, and the bounds (the only range-ends).
+BOOST_AUTO_TEST_CASE(each_end_is_named_by_its_cause) {
+  ContinuationOptions o;
+  o.max_steps = 2;
+  const Branch b = run("21", 4.0, o);
+  BOOST_REQUIRE_MESSAGE(b.ok(), b.reason);
+  for (const BranchEnd& e : b.ends) {
+    BOOST_TEST((e.cause == BranchEndCause::step_limit));
+    BOOST_TEST(end_name(e) == "step-limit");
+    BOOST_TEST(e.brief().find(": step-limit at omega = ") != std::string::npos, e.brief());
+  }
+  o.max_steps = 2000;
+  o.on_point = [](const BranchPoint&) { return Control::stop; };
+  BOOST_TEST(end_name(run("21", 4.0, o).ends.at(0)) == "stopped");
+  o.on_point = {};
+  o.lower_bound = 3.9;
+  o.upper_bound = 4.1;
+  for (const BranchEnd& e : run("21", 4.0, o).ends) BOOST_TEST(end_name(e) == "range-end");
+  BranchEnd c;
+  c.cause = BranchEndCause::corrector;
+  BOOST_TEST(end_name(c) == "corrector-failure");
+  c.cause = BranchEndCause::min_step;
+  BOOST_TEST(end_name(c) == "min-step");
+}
+
+// Issue 26, item 6: an orbit of (201)^3, N = 3 built from 201's orbit traversed three times is
+// 201's; moved off the repetition it is not.
+BOOST_AUTO_TEST_CASE(an_orbit_traversed_k_times_reduces_to_its_root) {
+  Parameters p = Parameters::paper();
+  p.omega = 60.0;
+  const Orbit single = solve(Structure::parse("201"), p);
+  BOOST_REQUIRE(single.ok());
+  const Structure s1 = single.structure;
+  const Structure s3 = Structure::from_maps({s1.maps()[0], s1.maps()[1], s1.maps()[2], s1.maps()[0], s1.maps()[1], s1.maps()[2],
+                                             s1.maps()[0], s1.maps()[1], s1.maps()[2]}, 3);
+  Eigen::VectorXd u(18);
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) u[6 * j + 2 * i] = single.unknowns[2 * i], u[6 * j + 2 * i + 1] = single.unknowns[2 * i + 1] + 2 * M_PI * j;
+  const EquationSystem sys(s3, p);
+  BOOST_TEST(sys.residual_norm(u) < 1e-9);  // an orbit of (201)^3, N = 3
+  const auto r = reduced_orbit(sys, u);
+  BOOST_REQUIRE(r);
+  BOOST_TEST(r->structure.describe() == "201, N = 1");
+  BOOST_TEST(r->repeats == 3u);
+  BOOST_TEST((r->unknowns - single.unknowns).norm() == 0.0);
+  u[8] += 1e-3;
+  BOOST_TEST(!reduced_orbit(sys, u));
 }

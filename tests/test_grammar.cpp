@@ -8,6 +8,7 @@
 #include <random>
 
 #include "stickslip/structure.hpp"
+#include "stickslip/structure_powers.hpp"
 
 using namespace stickslip;
 
@@ -217,4 +218,25 @@ BOOST_AUTO_TEST_CASE(errors_name_the_text_and_the_column) {
   BOOST_TEST(error_of("(20)^3000").find("more than 4096 maps") != std::string::npos);
   BOOST_TEST(error_of("((20)^100)^100").find("more than 4096 maps") != std::string::npos);
   BOOST_TEST(error_of(std::string(500, '(') + "2" + std::string(500, ')')).find("(no error)") != std::string::npos);
+}
+
+// Issue 26, item 6: a word w^k with N divisible by k is (w, N/k) repeated; the counts are those
+// dividing both the number of primitive blocks and N, and the root keeps the rotation.
+BOOST_AUTO_TEST_CASE(a_repeated_structure_has_its_root) {
+  using V = std::vector<std::size_t>;
+  BOOST_TEST((structure_powers(Structure::parse("(201)^8", 8)) == V{8, 4, 2}));
+  BOOST_TEST((structure_powers(Structure::parse("(201)^4", 6)) == V{2}));
+  BOOST_TEST((structure_powers(Structure::parse("(201)^2", 1)).empty()));  // N = 1 cannot be shared
+  BOOST_TEST((structure_powers(Structure::parse("20(201)^7", 8)).empty()));
+  BOOST_TEST((structure_powers(Structure::parse("(02)^2 01", 2)).empty()));
+  BOOST_TEST((structure_powers(Structure::parse("((20)^2)^2", 4)) == V{4, 2}));  // (20)^4: four blocks of 20
+  BOOST_TEST(structure_root(Structure::parse("(201)^8", 8), 4).describe() == "(201)^2, N = 2");
+  BOOST_TEST(structure_root(Structure::parse("(201)^8", 8), 8).describe() == "201, N = 1");
+  // The first maps of this rotation: 012012 (paper order 210210) gives 012, i.e. 210.
+  const Structure r = structure_root(Structure::parse("210210", 2), 2);
+  BOOST_TEST(r.word() == "210");
+  BOOST_TEST(r.periods() == 1);
+  BOOST_TEST(structure_root(Structure::parse("201"), 1).describe() == "201, N = 1");
+  BOOST_CHECK_THROW(structure_root(Structure::parse("(201)^2", 1), 2), InputError);
+  BOOST_CHECK_THROW(structure_root(Structure::parse("(201)^4", 6), 4), InputError);
 }

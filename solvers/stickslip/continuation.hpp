@@ -80,6 +80,11 @@ struct BranchEnd {
   std::string brief() const;
 };
 
+// What ended a direction, by name (the one table every output uses): a structural event by its
+// kind, a bound "range-end", and otherwise the cause: "stopped", "min-step",
+// "corrector-failure", "step-limit", "no-start".
+std::string_view end_name(const BranchEnd& e);
+
 struct ContinuationSummary {
   int steps = 0;
   int rejected = 0;

@@ -28,6 +28,7 @@
 #include "stickslip/equation_system.hpp"
 #include "stickslip/flight_map.hpp"
 #include "stickslip/stability.hpp"
+#include "stickslip/structure_powers.hpp"
 
 namespace stickslip {
 
@@ -144,5 +145,22 @@ std::optional<std::pair<Structure, Eigen::VectorXd>> orbit_beyond(const Equation
 // kinetic it need not hold, and the stick that begins lasts a finite time: the transition is
 // discontinuous and what lies beyond is found by simulation, not named.
 bool continuous_stick_onset(const EquationSystem& sys, const Event& e);
+
+// An orbit of a structure repeated k times (structure_powers) that repeats after its first
+// size()/k maps: each switching point equal to the one a block of size()/k maps before it, its
+// phase advanced by the block's share of the period (2πN/k, or Θ/k unforced), to `tolerance`
+// (relative to the displacement scale for x, in radians for phases). It is the orbit of the root structure
+// traversed k times: that structure and the first block's unknowns, for the largest such k.
+struct ReducedOrbit {
+  Structure structure{};
+  Eigen::VectorXd unknowns{};
+  std::size_t repeats = 1;
+};
+std::optional<ReducedOrbit> reduced_orbit(const EquationSystem& sys, const Eigen::VectorXd& u, double tolerance = 1e-7);
+// The root structure when u, an orbit of a structure repeated twice (w^2, N = 2 N0), lies at the
+// period doubling of w's orbit: its two halves near one orbit of w, solved there, whose
+// det DP + tr DP + 1 vanishes. A doubled orbit's branch is born there and turns back (a fold
+// of its own branch that is the period doubling of the root's).
+std::optional<Structure> doubling_of_root(const EquationSystem& sys, const Eigen::VectorXd& u);
 
 }  // namespace stickslip
