@@ -260,6 +260,28 @@ class Mapper {
     u = r->unknowns;
   }
 
+  // A branch continued from the probe's end (an event, on a boundary of the criteria) runs back
+  // from it, one direction ending there at once. It started past an event of a junction, whose
+  // function cannot change sign from there, and runs through orbits that are not admissible
+  // (issue 26, item 5), where the end fails a junction's force criterion (a crossing, or a
+  // stick's start) clearly (margin below -1e-9), or fails one at rounding and another condition
+  // clearly while the branch runs on both ways from it.
+  bool starts_outside(const Branch& br) const {
+    const BranchPoint& q = br.points[br.start];
+    const Admissibility adm = check_admissibility(EquationSystem(br.structure, at(q.value)), q.unknowns, AdmissibilityText::none);
+    bool junction = false, clear_junction = false;
+    for (const AdmissibilityCheck& c : adm.checks)
+      if (!c.ok && (c.kind == Condition::crossing || c.kind == Condition::stick_start)) {
+        junction = true;
+        clear_junction = clear_junction || c.margin < -1e-9;
+      }
+    if (clear_junction) return true;
+    if (!junction || adm.tightest()->margin >= -1e-9) return false;
+    for (const BranchEnd& e : br.ends)
+      if (std::abs(e.event.value - q.value) <= 1e3 * co_.tolerance * (1.0 + std::abs(q.value))) return false;
+    return true;
+  }
+
   void process(Task t) {
     reduce(t.s, t.u, t.hint, t.origin, at(t.value));
     if (t.s.size() > o_.max_word) {
@@ -304,6 +326,10 @@ class Mapper {
     }
     if (!br.ok() || br.points.size() < 2) {
       atlas_.notes.push_back(t.origin + ": " + t.s.str() + " gives no branch (" + br.reason + ")");
+      return;
+    }
+    if (t.hint && starts_outside(br)) {
+      fallback_beyond(t);
       return;
     }
     // A branch found again from another seed is dropped.

@@ -386,7 +386,56 @@ Parameters at_value(const Branch& b, double v) {
   return q;
 }
 
+// The maps the simulator applies (its own force criteria, never the equation system) from the
+// orbit's stick start k over the orbit's N periods, in application order from map k.
+std::vector<int> simulated_maps(const Branch& b, const BranchPoint& pt, std::size_t k) {
+  const Parameters q = at_value(b, pt.value);
+  SimulateOptions o;
+  o.periods = b.structure.periods();
+  const SimulationResult r = simulate(q, State{pt.unknowns[2 * k], q.V, pt.unknowns[2 * k + 1]}, o);
+  std::vector<int> maps;
+  for (const SwitchingPoint& sp : r.points)
+    if (maps.size() < b.structure.size()) maps.push_back(sp.map);
+  return maps;
+}
+
+// Every point of every branch between its ends passes solve's admissibility check (a bifurcation
+// passed, located on the branch, to rounding). Where such a point is not within 1e-7 of a
+// boundary, the simulator started at its stick applies the structure's maps.
+void every_point_admissible(const Atlas& a) {
+  int simulated = 0;
+  for (const AtlasBranch& ab : a.branches) {
+    const Branch& b = ab.branch;
+    const std::size_t n = b.structure.size();
+    const std::size_t k = b.structure.has_stick() ? std::size_t(std::find(b.structure.maps().begin(), b.structure.maps().end(), 0) - b.structure.maps().begin()) : 0;
+    for (std::size_t i = 0; i < b.points.size(); ++i) {
+      const BranchPoint& pt = b.points[i];
+      const Admissibility adm = check_admissibility(EquationSystem(b.structure, at_value(b, pt.value)), pt.unknowns);
+      // The ends are events: the orbit there holds a segment of zero length or a tangency, on
+      // the boundary of the criteria.
+      if (i == 0 || i + 1 == b.points.size()) continue;
+      const double margin = adm.tightest() ? adm.tightest()->margin : 1.0;
+      BOOST_TEST((adm.ok || (pt.bifurcation && margin > -1e-9)), b.structure.describe() << " (" << ab.origin << ") point " << i << " of "
+                                                          << b.points.size() << " at " << pt.value << " (from " << b.points.front().value << " to " << b.points.back().value << ", start " << b.start << "): " << adm.reason() << " tightest " << margin);
+      if (pt.bifurcation || std::abs(margin) < 1e-7 || !b.structure.has_stick()) continue;
+      std::vector<int> want(n);
+      for (std::size_t j = 0; j < n; ++j) want[j] = b.structure.map(k + j);
+      BOOST_TEST((simulated_maps(b, pt, k) == want), b.structure.describe() << " at " << pt.value << ": the simulator applies other maps");
+      ++simulated;
+    }
+  }
+  BOOST_TEST(simulated > 0);
+}
+
 }  // namespace
+
+// Issue 26, item 5: a branch continued from a point already past one of its events (the probe's
+// end, on the boundary of the criteria) ran on through inadmissible orbits (24 of 90 branches at
+// s = 40, e.g. (20)^4 1201, N = 5 on (76.1965, 76.1979), S1 -0.0011 at a 2->1 crossing).
+BOOST_AUTO_TEST_CASE(every_listed_point_is_admissible) {
+  every_point_admissible(static_friction_atlas());
+  every_point_admissible(default_atlas());
+}
 
 // Issue 26, item 6: (201)^k, N = k were listed beside 201, N = 1 on the same interval: one orbit
 // traversed k times. No branch's orbit repeats after a shorter block, and no two branches are the
