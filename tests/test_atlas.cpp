@@ -4,6 +4,7 @@
 // of the paper's kinds; a 2000-value sweep agrees with it at >= 99% of the values.
 #define BOOST_TEST_MODULE atlas
 #include <boost/test/unit_test.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -12,6 +13,8 @@
 #include "reference_tables.hpp"
 #include "stickslip/atlas.hpp"
 #include "stickslip/sweep.hpp"
+#include "stickslip/admissibility.hpp"
+#include "stickslip/simulator.hpp"
 
 using namespace stickslip;
 
@@ -362,4 +365,123 @@ BOOST_AUTO_TEST_CASE(an_atlas_stops_when_its_observer_asks) {
   BOOST_TEST(a.no_contact.empty());
   BOOST_REQUIRE(!a.unresolved.empty());
   BOOST_TEST((a.unresolved.front().kind == UnresolvedKind::unsampled));
+}
+
+namespace {
+
+// The paper's scene with static friction far above kinetic (s = 40): at 2->1 crossings near
+// Ω = 76.2 families of long words are born and die within 1e-2 (issue 26, items 5 and 6).
+const Atlas& static_friction_atlas() {
+  static const Atlas a = [] {
+    Parameters p = Parameters::paper();
+    p.set(Param::s, 40.0);  // s1 = 40, s2 = -40
+    return map_range(p, {0.5, 90.0});
+  }();
+  return a;
+}
+
+Parameters at_value(const Branch& b, double v) {
+  Parameters q = b.params;
+  q.set(b.param, v);
+  return q;
+}
+
+// The maps the simulator applies (its own force criteria, never the equation system) from the
+// orbit's stick start k over the orbit's N periods, in application order from map k.
+std::vector<int> simulated_maps(const Branch& b, const BranchPoint& pt, std::size_t k) {
+  const Parameters q = at_value(b, pt.value);
+  SimulateOptions o;
+  o.periods = b.structure.periods();
+  const SimulationResult r = simulate(q, State{pt.unknowns[2 * k], q.V, pt.unknowns[2 * k + 1]}, o);
+  std::vector<int> maps;
+  for (const SwitchingPoint& sp : r.points)
+    if (maps.size() < b.structure.size()) maps.push_back(sp.map);
+  return maps;
+}
+
+// Every point of every branch between its ends passes solve's admissibility check (a bifurcation
+// passed, located on the branch, to rounding). Where such a point is not within 1e-7 of a
+// boundary, the simulator started at its stick applies the structure's maps.
+void every_point_admissible(const Atlas& a) {
+  int simulated = 0;
+  for (const AtlasBranch& ab : a.branches) {
+    const Branch& b = ab.branch;
+    const std::size_t n = b.structure.size();
+    const std::size_t k = b.structure.has_stick() ? std::size_t(std::find(b.structure.maps().begin(), b.structure.maps().end(), 0) - b.structure.maps().begin()) : 0;
+    for (std::size_t i = 0; i < b.points.size(); ++i) {
+      const BranchPoint& pt = b.points[i];
+      const Admissibility adm = check_admissibility(EquationSystem(b.structure, at_value(b, pt.value)), pt.unknowns);
+      // The ends are events: the orbit there holds a segment of zero length or a tangency, on
+      // the boundary of the criteria.
+      if (i == 0 || i + 1 == b.points.size()) continue;
+      const double margin = adm.tightest() ? adm.tightest()->margin : 1.0;
+      BOOST_TEST((adm.ok || (pt.bifurcation && margin > -1e-9)), b.structure.describe() << " (" << ab.origin << ") point " << i << " of "
+                                                          << b.points.size() << " at " << pt.value << " (from " << b.points.front().value << " to " << b.points.back().value << ", start " << b.start << "): " << adm.reason() << " tightest " << margin);
+      if (pt.bifurcation || std::abs(margin) < 1e-7 || !b.structure.has_stick()) continue;
+      std::vector<int> want(n);
+      for (std::size_t j = 0; j < n; ++j) want[j] = b.structure.map(k + j);
+      BOOST_TEST((simulated_maps(b, pt, k) == want), b.structure.describe() << " at " << pt.value << ": the simulator applies other maps");
+      ++simulated;
+    }
+  }
+  BOOST_TEST(simulated > 0);
+}
+
+}  // namespace
+
+// Issue 26, item 5: a branch continued from a point already past one of its events (the probe's
+// end, on the boundary of the criteria) ran on through inadmissible orbits (24 of 90 branches at
+// s = 40, e.g. (20)^4 1201, N = 5 on (76.1965, 76.1979), S1 -0.0011 at a 2->1 crossing).
+BOOST_AUTO_TEST_CASE(every_listed_point_is_admissible) {
+  every_point_admissible(static_friction_atlas());
+  every_point_admissible(default_atlas());
+}
+
+// Issue 26, item 6: (201)^k, N = k were listed beside 201, N = 1 on the same interval: one orbit
+// traversed k times. No branch's orbit repeats after a shorter block, and no two branches are the
+// same orbit (same interval, same first switching point).
+BOOST_AUTO_TEST_CASE(one_orbit_is_one_branch) {
+  const Atlas& a = static_friction_atlas();
+  for (const AtlasBranch& ab : a.branches) {
+    const Branch& b = ab.branch;
+    const BranchPoint& mid = b.points[b.points.size() / 2];
+    BOOST_TEST(!reduced_orbit(EquationSystem(b.structure, at_value(b, mid.value)), mid.unknowns),
+               b.structure.describe() << " (" << ab.origin << ") is a shorter orbit traversed several times");
+    for (const AtlasBranch& other : a.branches) {
+      const Branch& c = other.branch;
+      if (&other == &ab || c.structure.size() <= b.structure.size()) continue;
+      const bool same_interval = std::abs(c.low() - b.low()) < 1e-7 && std::abs(c.high() - b.high()) < 1e-7;
+      const std::size_t k = c.structure.size() / b.structure.size();
+      const auto powers = structure_powers(c.structure);
+      const bool power = c.structure.size() % b.structure.size() == 0 &&
+                         std::find(powers.begin(), powers.end(), k) != powers.end() && structure_root(c.structure, k) == b.structure;
+      BOOST_TEST(!(same_interval && power), c.structure.describe() << " repeats " << b.structure.describe() << " on the same interval");
+    }
+  }
+}
+
+// Issue 26, item 10: the doubled orbit's branch turns back at the period doubling of the orbit
+// it doubles; that point is the period doubling (it was "fold"), at the value the single
+// branch locates its own period doubling.
+BOOST_AUTO_TEST_CASE(a_doubled_branch_names_its_birth_the_period_doubling) {
+  Parameters p = Parameters::paper();
+  p.omega = 3.0;
+  AtlasOptions o;
+  o.param = Param::d2;
+  const Atlas a = map_range(p, {-1.45, -1.0}, o);
+  std::optional<double> single_pd;
+  for (const AtlasBranch& b : a.branches)
+    if (b.branch.structure.describe() == "201, N = 1")
+      for (const Event& e : b.branch.events)
+        if (e.kind == EventKind::period_doubling) single_pd = e.value;
+  BOOST_REQUIRE(single_pd);
+  bool named = false;
+  for (const AtlasBranch& b : a.branches) {
+    if (b.branch.structure.describe() != "(201)^2, N = 2") continue;
+    for (const Event& e : b.branch.events) {
+      BOOST_TEST((e.kind != EventKind::fold), "a fold of (201)^2 at " << e.value);
+      named = named || (e.kind == EventKind::period_doubling && std::abs(e.value - *single_pd) < 1e-8);
+    }
+  }
+  BOOST_TEST(named);
 }
