@@ -34,7 +34,8 @@ void print_branch(std::ostream& os, const Branch& b) {
     if (!is_terminal(e.kind))
       os << "  passed " << event_kind_name(e.kind) << " at " << p << " = " << num(e.value, 15) << " (" << e.detail << ")"
          << (e.next ? "; the doubled orbit " + e.next->describe() + " branches off" : "") << '\n';
-  if (b.unstable.empty()) os << "stable along the whole branch\n";
+  // A claim about a branch needs a branch: more than its start.
+  if (b.unstable.empty() && b.points.size() > 1) os << "stable along the whole branch\n";
   for (const auto& [lo, hi] : b.unstable) os << "unstable for " << p << " in [" << num(lo, 12) << ", " << num(hi, 12) << "]\n";
   os << b.points.size() << " branch points; " << b.summary.brief_report() << '\n';
 }

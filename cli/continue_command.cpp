@@ -22,6 +22,14 @@ namespace stickslip::cli {
 
 namespace {
 
+// Why a continued branch holds only its start (empty when it took a step): each end's brief.
+std::string no_step_reason(const Branch& b) {
+  if (b.points.size() > 1) return "";
+  std::string why = "no step from the start " + std::string(param_name(b.param)) + " = " + num(b.params.get(b.param), 17) + "; ";
+  for (std::size_t i = 0; i < b.ends.size(); ++i) why += (i ? "; " : "") + b.ends[i].brief();
+  return why;
+}
+
 nlohmann::json run_options(const ContinuationOptions& o, const SolveOptions& seed) {
   return {{"continuation", options_json(o)}, {"seed", options_json(seed)}};
 }
@@ -87,6 +95,7 @@ class Continue : public Command {
     scene.params = rp.params;
     scene.continuation = settings(ContinueSettings{.param = rp.param});
     ContinueRun r{rp.structure, rp.params, continuation_options(scene), SolveOptions{}};
+    r.options.start_on_event = true;  // a label is often an end: an event
     ProgressReport progress("continue");
     r.options.progress = progress.callback();
     const EquationSystem sys(rp.structure, rp.params);
@@ -138,13 +147,15 @@ class Continue : public Command {
   int report(const Branch& b, const ContinueRun& r) const {
     if (interrupted())
       return report_interrupted("continue", b.ok() ? "after " + std::to_string(b.points.size()) + " branch points" : "while seeding");
-    if (!b.ok()) {
+    // A branch of its start alone is no branch: each direction ended before its first step.
+    const std::string reason = b.ok() ? no_step_reason(b) : b.reason;
+    if (!reason.empty()) {
       if (scene_.json())
-        std::cout << with_provenance({{"structure", r.structure.str()}, {"param", std::string(param_name(b.param))}, {"reason", b.reason}},
+        std::cout << with_provenance({{"structure", r.structure.str()}, {"param", std::string(param_name(b.param))}, {"reason", reason}},
                                      r.params, run_options(r.options, r.seed))
                          .dump(2)
                   << '\n';
-      std::cerr << "stickslip continue: " << b.reason << '\n';
+      std::cerr << "stickslip continue: " << reason << '\n';
       return 1;
     }
     if (!csv_.empty()) write_branch_csv(csv_, b, provenance(r.params, run_options(r.options, r.seed)));

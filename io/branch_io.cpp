@@ -7,7 +7,9 @@
 #include <fstream>
 #include <numbers>
 
+#include "stickslip/equation_system.hpp"
 #include "stickslip/error.hpp"
+#include "stickslip/number_text.hpp"
 #include "stickslip/provenance.hpp"
 
 namespace stickslip {
@@ -72,6 +74,7 @@ nlohmann::json label_json(const Branch& b, const BranchLabel& l) {
           {"event", l.kind ? nlohmann::json(std::string(event_kind_name(*l.kind))) : nlohmann::json(nullptr)},
           {"value", p.value},
           {"point", l.point},
+          {"word", b.structure.word()},
           {"unknowns", std::vector<double>(p.unknowns.begin(), p.unknowns.end())}};
 }
 
@@ -161,17 +164,41 @@ Parameters parameters_from_json(const nlohmann::json& pj, const nlohmann::json& 
   return p;
 }
 
-// Each branch in a document with its labels: continue's JSON is one, atlas's has "branches".
+// Each branch in a document with its labels: continue's JSON is one, atlas's has "branches", the
+// unforced atlas's "stick_slip".
 std::vector<const nlohmann::json*> labelled_branches(const nlohmann::json& doc) {
   std::vector<const nlohmann::json*> out;
   if (doc.is_object() && doc.contains("labels")) out.push_back(&doc);
-  if (doc.is_object() && doc.contains("branches") && doc["branches"].is_array())
-    for (const nlohmann::json& b : doc["branches"])
-      if (b.contains("labels")) out.push_back(&b);
+  for (const char* list : {"branches", "stick_slip"})
+    if (doc.is_object() && doc.contains(list) && doc[list].is_array())
+      for (const nlohmann::json& b : doc[list])
+        if (b.contains("labels")) out.push_back(&b);
   return out;
 }
 
+// The structure in the rotation of a label's unknowns: its "word" (written since the unknowns'
+// rotation differs from the canonical "structure"), or for older files the rotation of
+// "structure" whose equations the unknowns solve best.
+Structure label_structure(const nlohmann::json& b, const nlohmann::json& l, const Parameters& p, const Eigen::VectorXd& u) {
+  const int periods = b.at("periods").get<int>();
+  const Structure s = Structure::parse(b.at("structure").get<std::string>(), periods);
+  if (l.contains("word")) return Structure::parse(l.at("word").get<std::string>(), periods);
+  Structure best = s;
+  double least = INFINITY;
+  for (const Structure& r : s.rotations()) {
+    const EquationSystem sys(r, p);
+    if (static_cast<std::size_t>(u.size()) != sys.size()) continue;
+    if (const double res = sys.residual_norm(u); res < least) least = res, best = r;
+  }
+  return best;
+}
+
 }  // namespace
+
+double restart_residual(const RestartPoint& r) {
+  const EquationSystem sys(r.structure, r.params);
+  return sys.residual_norm(r.unknowns);
+}
 
 RestartPoint read_restart(const std::string& path, const std::string& label) {
   const std::string file = "restart " + path;
@@ -194,16 +221,21 @@ RestartPoint read_restart(const std::string& path, const std::string& label) {
         if (name != label) continue;
         RestartPoint r;
         r.label = name;
-        r.structure = Structure::parse(b->at("structure").get<std::string>(), b->at("periods").get<int>());
         r.param = param_from_name(doc.at("param").get<std::string>()).value();
         const nlohmann::json& pj = b->contains("parameters") ? b->at("parameters") : doc.at("parameters");
         r.params = parameters_from_json(pj, b->contains("flows") ? b->at("flows") : doc.at("flows"));
         r.params.set(r.param, l.at("value").get<double>());
         const std::vector<double> u = l.at("unknowns").get<std::vector<double>>();
-        if (u.size() != 2 * r.structure.size())
-          throw InputError(file + ": label " + name + " holds " + std::to_string(u.size()) + " unknowns, not the " +
-                           std::to_string(2 * r.structure.size()) + " of " + r.structure.str());
         r.unknowns = Eigen::Map<const Eigen::VectorXd>(u.data(), static_cast<Eigen::Index>(u.size()));
+        r.structure = label_structure(*b, l, r.params, r.unknowns);
+        // An unforced orbit's unknowns end with its period's phase length Θ (equation_system.hpp).
+        const std::size_t expected = EquationSystem(r.structure, r.params).size();
+        if (u.size() != expected)
+          throw InputError(file + ": label " + name + " holds " + std::to_string(u.size()) + " unknowns, not the " +
+                           std::to_string(expected) + " of " + r.structure.str());
+        if (const double res = restart_residual(r); !(res <= kRestartResidual))
+          throw InputError(file + ": label " + name + "'s orbit does not solve the equations of " + r.structure.str() +
+                           " there (scaled residual " + number_text(res, 3) + ", above " + number_text(kRestartResidual, 3) + ")");
         if (!l.at("event").is_null()) r.kind = event_kind_from_name(l.at("event").get<std::string>());
         return r;
       }

@@ -1,6 +1,7 @@
 #include "stickslip/run.hpp"
 
 #include <charconv>
+#include <cmath>
 
 #include "stickslip/error.hpp"
 
@@ -20,6 +21,7 @@ const char* direction_word(Direction d) { return d == Direction::up ? "up" : d =
 // A bound `to` on its side of the start `from`, and not against the direction.
 void check_bound(double from, double to, Param p, Direction d) {
   const std::string at = "the start " + name(p) + " = " + shortest(from);
+  if (!std::isfinite(to)) throw InputError("continue: to = " + shortest(to) + " must be a finite number");
   if (to == from) throw InputError("continue: to = " + shortest(to) + " must differ from " + at);
   if ((to < from && d == Direction::up) || (to > from && d == Direction::down))
     throw InputError("continue: to = " + shortest(to) + " lies " + (to < from ? "below " : "above ") + at + ", against direction " +

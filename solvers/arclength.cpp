@@ -123,15 +123,18 @@ WalkEnd walk(ArclengthTracker& tr, const StepControl& c, Eigen::VectorXd zeta, E
   WalkCounts local;
   WalkCounts& n = counts ? *counts : local;
   double h = c.initial;
+  bool first = true;
   for (int i = 0; i < max_steps; ++i) {
     ArcStep st = tr.step(zeta, t, h, tol);
-    if (!st.converged || st.angle > c.max_angle || (admit && !admit(st))) {
+    const double max_angle = first && c.first_max_angle ? *c.first_max_angle : c.max_angle;
+    if (!st.converged || st.angle > max_angle || (admit && !admit(st))) {
       ++n.rejected;
       h *= 0.5;
       if (h < c.min) return st.converged ? WalkEnd::min_step : WalkEnd::corrector;
       continue;
     }
     ++n.accepted;
+    first = false;
     if (on_step(st) == Control::stop) return WalkEnd::stopped;
     zeta = st.zeta;
     t = st.tangent;

@@ -36,6 +36,8 @@ bool ContinuationOptions::is_valid(std::string* why) const {
   if (max_corrector_iterations < 2 || max_corrector_iterations > 100) return fail("corrector iterations " + std::to_string(max_corrector_iterations) + " must be in [2, 100]");
   if (target_iterations < 1 || target_iterations >= max_corrector_iterations) return fail("target iterations must be in [1, max corrector iterations)");
   if (max_steps < 1) return fail("max steps " + std::to_string(max_steps) + " must be positive");
+  for (const auto& bound : {lower_bound, upper_bound})
+    if (bound && !std::isfinite(*bound)) return fail("the bound " + text(*bound) + " must be a finite number");
   if (lower_bound && upper_bound && !(*lower_bound < *upper_bound)) return fail("the lower bound must be below the upper bound");
   return true;
 }
@@ -228,7 +230,12 @@ class Trace {
     locate_tol_ = std::min(o.corrector_tolerance, 1e-14);
   }
 
-  BranchEnd run(const Eigen::VectorXd& zeta0, const Eigen::VectorXd& t0, ContinuationSummary& summary);
+  // From a start on an event (on_event) the first step may turn by more than the angle limit:
+  // the solution curve can have a corner there (a segment of zero length), its tangent one-sided.
+  BranchEnd run(const Eigen::VectorXd& zeta0, const Eigen::VectorXd& t0, ContinuationSummary& summary, bool on_event = false);
+  // The direction ends where it starts: the event of watched function i (zero there) ends the
+  // structure this way; located to `bracket`.
+  BranchEnd end_at_start(const Eigen::VectorXd& zeta0, std::size_t i, double bracket);
 
  private:
   bool admit(ArcStep& st) { return c_.events(st.zeta, st.tangent, g_new_, &st_new_); }
@@ -244,7 +251,7 @@ class Trace {
   bool end_if_inadmissible(const ArcStep& st);
   void finish(EventKind k, const Eigen::VectorXd& z, std::string detail);
   void record_end(double s);
-  void confirm_no_contact_beyond();
+  void confirm_no_contact_beyond(double side);
 
   BranchCurve& c_;
   ArclengthTracker& tr_;
@@ -256,6 +263,7 @@ class Trace {
   Eigen::VectorXd zeta_, t_, g_, g_new_;  // the last accepted point, its tangent and event values
   Stability st_new_;
   std::chrono::steady_clock::time_point last_news_ = std::chrono::steady_clock::now();
+  bool first_from_event_ = false;  // the first step from a start on an event
 };
 
 void Trace::finish(EventKind k, const Eigen::VectorXd& z, std::string detail) {
@@ -285,7 +293,7 @@ void Trace::record_end(double s) {
   events_.push_back(end_.event);
 }
 
-BranchEnd Trace::run(const Eigen::VectorXd& zeta0, const Eigen::VectorXd& t0, ContinuationSummary& summary) {
+BranchEnd Trace::run(const Eigen::VectorXd& zeta0, const Eigen::VectorXd& t0, ContinuationSummary& summary, bool on_event) {
   zeta_ = zeta0;
   t_ = t0;
   Stability st;
@@ -300,6 +308,8 @@ BranchEnd Trace::run(const Eigen::VectorXd& zeta0, const Eigen::VectorXd& t0, Co
   control.min = o_.min_step;
   control.max = o_.max_step;
   control.max_angle = o_.max_angle;
+  if (on_event) control.first_max_angle = 1.5;
+  first_from_event_ = on_event;
   // Ceres's Levenberg-Marquardt takes several iterations where Newton takes one.
   const bool ceres = o_.corrector == SolverKind::ceres;
   control.target_iterations = o_.target_iterations * (ceres ? 4 : 1);
@@ -331,6 +341,7 @@ BranchEnd Trace::run(const Eigen::VectorXd& zeta0, const Eigen::VectorXd& t0, Co
 // An accepted step: its events, then the point itself.
 Control Trace::on_step(const ArcStep& st) {
   std::vector<Located> found = sign_changes(st);
+  first_from_event_ = false;
   bounds_hidden_by_fold(found);
   std::sort(found.begin(), found.end(), [](const Located& a, const Located& b) { return a.s < b.s; });
   const Located* stop = terminal_event(found);
@@ -419,7 +430,10 @@ std::optional<Located> Trace::locate(const Eigen::VectorXd& ta, double h, std::s
 std::vector<Located> Trace::sign_changes(const ArcStep& st) {
   std::vector<Located> found;
   for (Eigen::Index i = 0; i < g_new_.size(); ++i) {
-    if (!c_.functions()[static_cast<std::size_t>(i)].triggered(g_[i], g_new_[i])) continue;
+    const EventFunction& f = c_.functions()[static_cast<std::size_t>(i)];
+    // At a start on an event the tangent and DP are the corner's, not the branch's (record_end):
+    // the bifurcation tests' first values are not the branch's.
+    if (!f.triggered(g_[i], g_new_[i]) || (first_from_event_ && !is_terminal(f.kind))) continue;
     if (auto l = locate(t_, st.h, static_cast<std::size_t>(i), g_[i], g_new_[i])) found.push_back(*l);
   }
   return found;
@@ -494,9 +508,9 @@ void Trace::record_passed_bifurcations(const std::vector<Located>& found, const 
 // has an orbit off y = V just beyond. It need not: where that domain is undamped and resonant with
 // the excitation (√c = kΩ) a continuum of free flights meets the branch, and the stick grows back
 // on another branch of the same word instead.
-void Trace::confirm_no_contact_beyond() {
+void Trace::confirm_no_contact_beyond(double side) {
   const Structure& s = c_.system().structure();
-  const double v = end_.event.value, side = v >= c_.lambda(zeta_) ? 1.0 : -1.0;
+  const double v = end_.event.value;
   const double step = std::max(1e-7 * std::abs(v), 100.0 * end_.event.bracket);
   const int domain = s.map(end_.event.where + 1);
   auto at = [&](double value) {
@@ -529,8 +543,23 @@ void Trace::end_at(const Located& stop) {
     end_.event.next.reset();
     end_.event.detail += " (the stick that begins lasts a finite time: a discontinuous transition, the structure beyond is not named)";
   }
-  if (end_.event.beyond_no_contact) confirm_no_contact_beyond();
+  if (end_.event.beyond_no_contact) confirm_no_contact_beyond(end_.event.value >= c_.lambda(zeta_) ? 1.0 : -1.0);
   record_end(stop.s);
+}
+
+BranchEnd Trace::end_at_start(const Eigen::VectorXd& zeta0, std::size_t i, double bracket) {
+  zeta_ = zeta0;
+  static_cast<EventFunction&>(end_.event) = c_.functions()[i];
+  finish(end_.event.kind, zeta0, end_.event.detail + "; at the start: the structure does not extend this way");
+  end_.event.bracket = bracket;
+  c_.at(end_.event.value);
+  if (!continuous_stick_onset(c_.system(), end_.event)) {
+    end_.event.next.reset();
+    end_.event.detail += " (the stick that begins lasts a finite time: a discontinuous transition, the structure beyond is not named)";
+  }
+  if (end_.event.beyond_no_contact) confirm_no_contact_beyond(end_.direction == Direction::up ? 1.0 : -1.0);
+  events_.push_back(end_.event);  // the start is its point
+  return end_;
 }
 
 // A structural change that no event function watches: bisect the admissibility itself.
@@ -588,6 +617,49 @@ std::vector<std::pair<double, double>> unstable_intervals(const std::vector<Bran
   return out;
 }
 
+// A start on an event (a labelled end of a branch, say) has watched functions at zero. One way
+// along the tangent may leave the structure at once: such a function turns negative within the
+// event tolerance of the start (a stick's or flight's length, a margin).
+struct FirstStep {
+  bool taken = false;    // the step was corrected
+  double dlambda = 0.0;  // its change of the parameter
+  std::optional<std::size_t> leaves{};  // the function whose zero ends the structure this way
+  double bracket = 0.0;  // where that zero is, from the start (its linear estimate)
+};
+
+// The functions zero at the start: the structural ones (falling) within 1e-6 of 0.
+std::vector<std::size_t> zero_at_start(BranchCurve& c, const Eigen::VectorXd& zeta0, const Eigen::VectorXd& t, Eigen::VectorXd& g0) {
+  std::vector<std::size_t> out;
+  if (!c.events(zeta0, t, g0, nullptr)) return out;
+  for (std::size_t i = 0; i < c.structural(); ++i)
+    if (c.functions()[i].trigger == Trigger::falling && std::abs(g0[static_cast<Eigen::Index>(i)]) < 1e-6) out.push_back(i);
+  return out;
+}
+
+FirstStep first_step(BranchCurve& c, ArclengthTracker& tr, const Eigen::VectorXd& zeta0, const Eigen::VectorXd& t,
+                     const Eigen::VectorXd& g0, const std::vector<std::size_t>& zero, const ContinuationOptions& o) {
+  FirstStep f;
+  Eigen::VectorXd z, tz, g1;
+  if (!tr.point_at(zeta0, t, o.initial_step, o.corrector_tolerance, z) || !tr.tangent(z, t, tz) || !c.events(z, tz, g1, nullptr))
+    return f;
+  f.taken = true;
+  const double l0 = c.lambda(zeta0);
+  f.dlambda = c.lambda(z) - l0;
+  for (std::size_t i : zero) {
+    const auto k = static_cast<Eigen::Index>(i);
+    if (!(g1[k] < 0.0 && g1[k] < g0[k])) continue;
+    // Its zero along the step, by linear interpolation: at the start (behind it, or within the
+    // tolerance) this way leaves the structure; further on it is an event the trace locates.
+    const double at = std::max(0.0, g0[k] / (g0[k] - g1[k])) * std::abs(f.dlambda);
+    if (at > o.tolerance) continue;
+    if (!f.leaves || event_priority(c.functions()[i].kind) < event_priority(c.functions()[*f.leaves].kind)) {
+      f.leaves = i;
+      f.bracket = std::max(at, 4e-16 * std::abs(l0));
+    }
+  }
+  return f;
+}
+
 }  // namespace
 
 Branch continue_from(const EquationSystem& sys0, const Eigen::VectorXd& u0, const ContinuationOptions& o,
@@ -622,9 +694,35 @@ Branch continue_from(const EquationSystem& sys0, const Eigen::VectorXd& u0, cons
   curve.at(lambda0);
   BranchPoint start{lambda0, u0, stability(curve.system(), u0)};
   start.period = curve.period(lambda0, u0);
-  if (o.direction != Direction::up) br.ends.push_back(Trace(curve, tr, o, Direction::down, down, ev_down).run(zeta0, -t, br.summary));
+  // Each direction's way along the tangent (down -t, up t); from a start on an event
+  // (options.start_on_event) a way that leaves the structure there ends its direction at the
+  // start, or, where the other way goes in its direction of the parameter too (a segment
+  // vanishing at the turn of its branch, both ways going down, say), takes that way, and the
+  // other direction ends there.
+  Eigen::VectorXd way[2] = {-t, t};
+  std::optional<std::pair<std::size_t, double>> ends_at_start[2];
+  Eigen::VectorXd g0;
+  const std::vector<std::size_t> zero = hint || !o.start_on_event ? std::vector<std::size_t>{} : zero_at_start(curve, zeta0, t, g0);
+  if (!zero.empty()) {
+    const FirstStep f[2] = {first_step(curve, tr, zeta0, -t, g0, zero, o), first_step(curve, tr, zeta0, t, g0, zero, o)};
+    for (int d = 0; d < 2; ++d) {
+      const int other = 1 - d;
+      const bool other_serves = !f[other].leaves && f[other].taken && (d == 1 ? f[other].dlambda > 0.0 : f[other].dlambda < 0.0);
+      if (f[d].leaves && other_serves) way[d] = way[other];
+      else if (f[d].leaves) ends_at_start[d] = std::make_pair(*f[d].leaves, f[d].bracket);
+      else if (f[other].leaves && f[d].taken && (d == 1 ? f[d].dlambda < 0.0 : f[d].dlambda > 0.0))
+        ends_at_start[d] = std::make_pair(*f[other].leaves, f[other].bracket);
+    }
+  }
+  auto trace = [&](Direction dir, std::vector<BranchPoint>& pts, std::vector<Event>& evs) {
+    const int d = dir == Direction::up ? 1 : 0;
+    Trace tc(curve, tr, o, dir, pts, evs);
+    if (ends_at_start[d]) return tc.end_at_start(zeta0, ends_at_start[d]->first, ends_at_start[d]->second);
+    return tc.run(zeta0, way[d], br.summary, !zero.empty());
+  };
+  if (o.direction != Direction::up) br.ends.push_back(trace(Direction::down, down, ev_down));
   const bool stopped = !br.ends.empty() && br.ends.back().cause == BranchEndCause::observer;
-  if (o.direction != Direction::down && !stopped) br.ends.push_back(Trace(curve, tr, o, Direction::up, up, ev_up).run(zeta0, t, br.summary));
+  if (o.direction != Direction::down && !stopped) br.ends.push_back(trace(Direction::up, up, ev_up));
   for (auto it = down.rbegin(); it != down.rend(); ++it) br.points.push_back(*it);
   br.start = br.points.size();
   br.points.push_back(start);

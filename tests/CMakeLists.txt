@@ -77,6 +77,12 @@ stickslip_test(test_self_excited_cli)
 target_link_libraries(test_self_excited_cli PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(test_self_excited_cli PRIVATE STICKSLIP_BINARY="$<TARGET_FILE:stickslip_cli>")
 add_dependencies(test_self_excited_cli stickslip_cli)
+# Restarts from every label of the program's outputs, and the README's usage lines run as written.
+stickslip_test(test_restart_cli)
+target_link_libraries(test_restart_cli PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(test_restart_cli PRIVATE STICKSLIP_BINARY="$<TARGET_FILE:stickslip_cli>"
+  STICKSLIP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_restart_cli stickslip_cli)
 stickslip_test(test_io)
 target_compile_options(test_io PRIVATE -Wall -Wextra -Werror)
 target_compile_definitions(test_io PRIVATE STICKSLIP_VERSION="${PROJECT_VERSION}")

@@ -30,7 +30,9 @@ std::string_view label_type(EventKind k);
 // The labels in branch order. `numbers` continues the numbering of earlier branches (an atlas
 // labels its branches as one run: EP1 ... EP2n); it is updated.
 std::vector<BranchLabel> branch_labels(const Branch& b, std::map<std::string, int>* numbers = nullptr);
-// {"label", "event", "value", "point", "unknowns"} (unknowns as solved, phases not reduced).
+// {"label", "event", "value", "point", "word", "unknowns"}: unknowns as solved (phases not
+// reduced), in the rotation of the branch's structure that `word` spells (Structure::word(); the
+// branch's "structure" is the canonical rotation, Structure::str(), which may be another).
 nlohmann::json label_json(const Branch& b, const BranchLabel& l);
 
 // A labelled point read back from a branch output (continue's JSON, or atlas's, whose branches
@@ -44,8 +46,15 @@ struct RestartPoint {
   std::optional<EventKind> kind{};
 };
 // Throws InputError naming the file and what is wrong in one line: no such file, not JSON, no
-// labelled points, or no such label (with the labels there are).
+// labelled points, no such label (with the labels there are), or an orbit that does not solve
+// its structure's equations to kRestartResidual. Files written before labels carried their
+// "word" are read in the rotation whose equations the unknowns solve.
 RestartPoint read_restart(const std::string& path, const std::string& label);
+// The scaled residual of the point's unknowns in its structure's equations, and the most a
+// restart accepts (points are corrected to 1e-11 at the branch's start scales; the scales at the
+// point differ by the parameter's change).
+double restart_residual(const RestartPoint& r);
+inline constexpr double kRestartResidual = 1e-6;
 
 // One event: direction, kind, value, bracket, the structure beyond, detail.
 nlohmann::json event_json(const Event& e);

@@ -49,6 +49,7 @@ struct StepControl {
   double min = 1e-9;
   double max = 0.5;
   double max_angle = 0.2;  // radians between consecutive tangents; more rejects the step
+  std::optional<double> first_max_angle{};  // the limit for the first step, when it differs
   int target_iterations = 3;
   int slack = 1;
 

@@ -54,6 +54,13 @@ struct ContinuationOptions {
   std::optional<double> lower_bound{};   // stop here with a range-end event
   std::optional<double> upper_bound{};
   SolverKind corrector = SolverKind::newton;  // Ceres solves the same bordered system
+  // The start may lie on an event (a restart at a labelled end): the structural functions zero
+  // there are resolved before the first step. A way along the tangent that leaves the structure
+  // at once ends its direction at the start, named by that event; where the other way goes in
+  // that direction of the parameter too (a segment vanishing at the turn of its branch), it
+  // takes that way instead. The first step may then turn by more than max_angle (the curve can
+  // have a corner there) and the bifurcation tests ignore it (the start's DP is degenerate).
+  bool start_on_event = false;
   CeresOptions ceres{};
   ProgressObserver progress{};                              // a line of news now and then; may stop the run
   std::function<Control(const BranchPoint&)> on_point{};  // each accepted branch point; may stop the run

@@ -1,0 +1,216 @@
+// Restarts (continue --restart FILE:LABEL) from every label of the program's branch outputs, and
+// the README's usage lines run as written.
+#define BOOST_TEST_MODULE restart_cli
+#include <boost/test/unit_test.hpp>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+
+#include "cli_runner.hpp"
+
+using namespace stickslip::testing;
+using nlohmann::json;
+
+namespace {
+
+const std::string kExamples = STICKSLIP_SOURCE_DIR "/examples/";
+
+std::filesystem::path written(const std::string& args) {
+  const Run r = run_cli(args);
+  BOOST_REQUIRE_MESSAGE(r.status == 0, args << ": " << r.err);
+  const auto file = temp_name("json");
+  std::ofstream(file) << r.out;
+  return file;
+}
+
+bool near(double a, double b) { return std::abs(a - b) <= 1e-9 * (1.0 + std::abs(b)); }
+
+// The restarted branch reaches `expected` (a label of the file) at its end `e`: the same event at
+// the same value; a range-end that could not be given as a bound (a fold's restart goes both ways)
+// is passed instead.
+void check_end(const json& restarted, const json& e, const json& expected, bool bounded, const std::string& what) {
+  const double v = expected["value"].get<double>();
+  if (expected["event"] == "range-end" && !bounded) {
+    const double lo = restarted["range"][0].get<double>(), hi = restarted["range"][1].get<double>();
+    BOOST_TEST((lo <= v + 1e-9 && v - 1e-9 <= hi), what << ": the restarted range [" << lo << ", " << hi << "] misses the bound " << v);
+    return;
+  }
+  BOOST_TEST(e["event"] == expected["event"], what << ": ends " << e["event"] << " at " << e["value"] << ", the file " << expected["event"]);
+  BOOST_TEST(near(e["value"].get<double>(), v), what << ": ends at " << e["value"] << ", the file's " << expected["label"] << " at " << v);
+}
+
+// Every label of every branch of `file` restarts into a branch of more than one step, ending in
+// each direction where the file's branch ends on that side of the label. Towards an end that was a
+// bound, the bound is given again (--to); at a fold (both neighbours on one side in the parameter)
+// the restart goes both ways.
+void restart_every_label(const std::filesystem::path& file, const char* list) {
+  const json doc = json::parse(slurp(file));
+  std::vector<const json*> branches;
+  if (doc.contains("labels")) branches.push_back(&doc);
+  if (doc.contains(list))
+    for (const json& b : doc[list]) branches.push_back(&b);
+  BOOST_REQUIRE(!branches.empty());
+  std::size_t restarts = 0;
+  for (const json* b : branches) {
+    const json& pts = (*b)["points"];
+    const json& labels = (*b)["labels"];
+    for (const json& l : labels) {
+      const std::size_t p = l["point"].get<std::size_t>();
+      const std::string name = l["label"].get<std::string>();
+      auto way = [&](std::size_t q) { return pts[q]["value"].get<double>() > pts[p]["value"].get<double>() ? "up" : "down"; };
+      const bool last = p + 1 == pts.size(), first = p == 0;
+      const std::string restart = "continue --restart " + file.string() + ":" + name + " --json";
+      if (!first && !last && std::string(way(p - 1)) == way(p + 1)) {  // a fold: both ways
+        const json r = json::parse(run_cli(restart).out);
+        BOOST_TEST(r["summary"]["steps"].get<int>() > 1, name);
+        for (const json& e : r["ends"]) {
+          const json& expected = near(e["value"].get<double>(), labels.front()["value"].get<double>()) ? labels.front() : labels.back();
+          check_end(r, e, expected, false, name + " both");
+        }
+        ++restarts;
+        continue;
+      }
+      for (const bool towards_last : {true, false}) {
+        if ((towards_last && last) || (!towards_last && first)) continue;
+        const std::string d = way(towards_last ? p + 1 : p - 1);
+        const json& expected = towards_last ? labels.back() : labels.front();
+        const std::string bound = expected["event"] == "range-end" ? " --to " + expected["value"].dump() : "";
+        const Run r = run_cli(restart + " --direction " + d + bound);
+        BOOST_REQUIRE_MESSAGE(r.status == 0, name << " " << d << ": " << r.err);
+        const json j = json::parse(r.out);
+        BOOST_TEST(j["summary"]["steps"].get<int>() > 1, name << " " << d << ": " << j["summary"]["steps"] << " steps");
+        for (const json& e : j["ends"])
+          if (e["direction"] == d) check_end(j, e, expected, true, name + " " + d);
+        ++restarts;
+      }
+    }
+  }
+  BOOST_TEST_MESSAGE(file.string() << ": " << restarts << " restarts");
+}
+
+}  // namespace
+
+// Issue 26, item 1: the labels' unknowns are in the branch's own rotation of its word (which
+// "structure" need not be); 24 of 30 labels of this atlas restarted nowhere.
+BOOST_AUTO_TEST_CASE(every_label_of_the_default_atlas_restarts) {
+  const auto file = written("atlas --from 0.536 --to 90.33 --json");
+  restart_every_label(file, "branches");
+  std::filesystem::remove(file);
+}
+
+// Numeric flows, and words whose own rotation is not the canonical one (0201 as 0102, 2(01)^2 as
+// 10120), which failed before.
+BOOST_AUTO_TEST_CASE(every_label_of_a_stribeck_atlas_restarts) {
+  const auto file = written("atlas --scene " + kExamples + "models/stribeck-exponential.toml --from 2 --to 40 --json");
+  const json doc = json::parse(slurp(file));
+  bool rotated = false;
+  for (const json& b : doc["branches"]) rotated = rotated || b["labels"][0]["word"] != b["structure"];
+  BOOST_TEST(rotated);
+  restart_every_label(file, "branches");
+  std::filesystem::remove(file);
+}
+
+// Unforced: the unknowns end with the period's phase length Θ (one more than 2n).
+BOOST_AUTO_TEST_CASE(labels_of_unforced_branches_restart) {
+  const auto file = written("atlas --scene " + kExamples + "self-excited/exponential-belt.toml --param V --from 0.2 --to 3 --json");
+  restart_every_label(file, "stick_slip");
+  std::filesystem::remove(file);
+}
+
+// Issue 26, item 2: a restart at an event end does not take the event's vanishing function for a
+// new event. Down from 201's stick vanishing (the lower end of its branch) there is no branch: the
+// restart exits 1 naming that end (not the "inadmissible ... 2021" it found beyond); both ways,
+// its down end is that point, where a fresh branch continued down from inside ends too.
+BOOST_AUTO_TEST_CASE(a_restart_at_an_event_end_reports_that_end) {
+  const auto file = written("atlas --from 50 --to 60 --json");
+  const json doc = json::parse(slurp(file));
+  std::string label;
+  double at = 0.0;
+  for (const json& b : doc["branches"])
+    for (const json& l : b["labels"])
+      if (b["structure"] == "201" && l["event"] == "stick-vanishing") label = l["label"], at = l["value"].get<double>();
+  BOOST_REQUIRE(!label.empty());
+  const Run down = run_cli("continue --restart " + file.string() + ":" + label + " --direction down");
+  BOOST_TEST(down.status == 1, down.err);
+  BOOST_TEST(down.err.find("no step") != std::string::npos, down.err);
+  BOOST_TEST(down.err.find("stick-vanishing") != std::string::npos, down.err);
+  BOOST_TEST(down.err.find("-> 21") != std::string::npos, down.err);
+  BOOST_TEST(down.out.find("stable along the whole branch") == std::string::npos, down.out);
+  const Run both = run_cli("continue --restart " + file.string() + ":" + label + " --json");
+  BOOST_REQUIRE(both.status == 0);
+  const json fresh = json::parse(run_cli("continue --structure 201 --from 52.6 --direction down --json").out);
+  const json restarted = json::parse(both.out);
+  for (const json& e : restarted["ends"]) {
+    if (e["direction"] != "down") continue;
+    BOOST_TEST(e["event"] == "stick-vanishing");
+    BOOST_TEST(e["next_structure"] == "21");
+    BOOST_TEST(e["value"].get<double>() == at);
+    BOOST_TEST(std::abs(e["value"].get<double>() - fresh["ends"][0]["value"].get<double>()) <= 2e-10);
+  }
+  BOOST_TEST(restarted["summary"]["steps"].get<int>() > 1);
+  std::filesystem::remove(file);
+}
+
+// Issue 26, item 10: a bound must be a number the branch can reach.
+BOOST_AUTO_TEST_CASE(continue_refuses_a_non_finite_bound) {
+  for (const char* to : {"inf", "-inf", "nan"}) {
+    const Run r = run_cli(std::string("continue --structure 201 --from 52.6 --to ") + to);
+    BOOST_TEST(r.status == 2, to << ": " << r.err);
+    BOOST_TEST(r.err.find("must be a finite number") != std::string::npos, r.err);
+    BOOST_TEST(std::count(r.err.begin(), r.err.end(), '\n') == 1, r.err);
+  }
+}
+
+// Issue 26, item 18: the README's "Using it" lines run as written (in a scratch directory, the
+// examples found where they are), each exits 0, and the restart continues a branch of more than
+// one step from the file's label to the branch's other end.
+BOOST_AUTO_TEST_CASE(the_readme_usage_lines_run_as_written) {
+  const std::string readme = slurp(STICKSLIP_SOURCE_DIR "/README.md");
+  const std::size_t from = readme.find("```sh", readme.find("## Using it"));
+  BOOST_REQUIRE(from != std::string::npos);
+  std::istringstream block(readme.substr(from, readme.find("```\n", from + 5) - from));
+  const auto dir = temp_name("readme");
+  std::filesystem::create_directories(dir);
+  // A line run in the scratch directory; its stdout in out.txt unless it sends it elsewhere.
+  auto run_there = [&](std::string line) {
+    line = std::regex_replace(line, std::regex("examples/"), kExamples);
+    line = std::string(STICKSLIP_BINARY) + line.substr(std::string("build/stickslip").size());
+    const bool redirected = line.find('>') != std::string::npos;
+    const int raw = std::system(("cd " + dir.string() + " && " + line + (redirected ? "" : " > out.txt") + " 2> err.txt").c_str());
+    Run r{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, redirected ? "" : slurp(dir / "out.txt"), slurp(dir / "err.txt")};
+    return r;
+  };
+  std::string restart;
+  int lines = 0;
+  for (std::string line; std::getline(block, line);) {
+    if (line.rfind("build/stickslip ", 0) != 0) continue;
+    ++lines;
+    line = line.substr(0, line.find(" #"));
+    const Run r = run_there(line);
+    BOOST_TEST(r.status == 0, line << ": " << r.err);
+    if (line.find("--restart") == std::string::npos) continue;
+    restart = line;
+    std::smatch m;
+    BOOST_REQUIRE(std::regex_search(r.out, m, std::regex("(\\d+) steps")));
+    BOOST_TEST(std::stoi(m[1]) > 1, r.out);
+  }
+  BOOST_TEST(lines >= 2);
+  BOOST_REQUIRE(!restart.empty());
+  // As JSON: it ends where the file's branch ends on the other side of its label.
+  std::smatch m;
+  BOOST_REQUIRE(std::regex_search(restart, m, std::regex("--restart ([^: ]+):(\\w+)")));
+  const json file = json::parse(slurp(dir / m[1].str()));
+  const json& labels = file["labels"];
+  const json& other = labels.front()["label"] == m[2].str() ? labels.back() : labels.front();
+  const Run rj = run_there(restart + " --json");
+  BOOST_REQUIRE(rj.status == 0);
+  const json r = json::parse(rj.out);
+  BOOST_REQUIRE(r["ends"].size() == 1u);
+  BOOST_TEST(r["ends"][0]["event"] == other["event"]);
+  BOOST_TEST(near(r["ends"][0]["value"].get<double>(), other["value"].get<double>()));
+  std::filesystem::remove_all(dir);
+}
