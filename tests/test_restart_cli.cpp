@@ -111,7 +111,15 @@ BOOST_AUTO_TEST_CASE(every_label_of_a_stribeck_atlas_restarts) {
   for (const json& b : doc["branches"]) rotated = rotated || b["labels"][0]["word"] != b["structure"];
   BOOST_TEST(rotated);
   restart_every_label(file, "branches");
+  // A file written before labels carried their word is read in the rotation its unknowns solve.
+  json old = doc;
+  for (json& b : old["branches"])
+    for (json& l : b["labels"]) l.erase("word");
+  const auto older = temp_name("json");
+  std::ofstream(older) << old.dump();
+  restart_every_label(older, "branches");
   std::filesystem::remove(file);
+  std::filesystem::remove(older);
 }
 
 // Unforced: the unknowns end with the period's phase length Θ (one more than 2n).
