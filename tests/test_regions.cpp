@@ -649,6 +649,7 @@ BOOST_AUTO_TEST_CASE(labels_on_both_sides_of_every_curve) {
   o.columns = 2;
   const RegionMap strip = map_regions(p, o);
   check_labels_beside_curves(strip, checked);
+  BOOST_TEST_MESSAGE(checked << " labels beside curves checked");
   BOOST_TEST(checked >= 30);
   // The point of the issue: 20 is admissible and stable there (solve) and labelled so.
   Parameters q = p;
