@@ -483,10 +483,14 @@ BOOST_AUTO_TEST_CASE(islands_inside_nm_cells_are_found_or_left_undecided) {
   BOOST_TEST(sim == "(20)^6, N = 31");
   o.islands = false;
   const RegionMap before = map_regions(p, o);
-  BOOST_TEST((before.structures_at(x, y) == std::vector<std::string>{"NM"}));  // what the map used to claim
+  // What the map used to claim; since the lines are completed from the curves that cross them
+  // (issue 26, item 11), the structure of a curve that crosses the nearest line is there already.
+  const std::vector<std::string> said = before.structures_at(x, y);
+  BOOST_TEST_MESSAGE("without the islands step: " << (said.empty() ? std::string("undecided") : said.front()));
+  BOOST_TEST((said == std::vector<std::string>{"NM"} || said == std::vector<std::string>{sim}));
   o.islands = true;
   const RegionMap m = map_regions(p, o);
-  BOOST_TEST(m.island_lines >= 1);
+  if (said == std::vector<std::string>{"NM"}) BOOST_TEST(m.island_lines >= 1);
   BOOST_TEST((m.structures_at(x, y) == std::vector<std::string>{sim}));
   for (const UnresolvedCell& u : m.unresolved) {
     const double cx = std::sqrt(u.x0 * u.x1), cy = std::sqrt(u.y0 * u.y1);
