@@ -618,7 +618,7 @@ bool RegionMapper::codim2_neighbourhoods() {
 bool RegionMapper::complete_lines() {
   line_checked_.resize(map_.lines.size(), 0);
   for (std::size_t j = 0; j < map_.lines.size(); ++j) complete_line(j);
-  return news(0.8, "lines completed from the curves crossing them");
+  return news(fraction_, "lines completed from the curves crossing them");
 }
 
 // Whether a branch of s in atlas a ends at x (to the curves' accuracy).
@@ -652,12 +652,13 @@ void RegionMapper::complete_line(std::size_t j) {
     q.set(w_.y, y);
     curves_from(added, q, true);
   }
-  std::stable_sort(line.branches.begin(), line.branches.end(), [](const AtlasBranch& a, const AtlasBranch& b) { return a.branch.low() < b.branch.low(); });
+  std::stable_sort(line.branches.begin(), line.branches.end(),
+                   [](const AtlasBranch& a, const AtlasBranch& b) { return a.branch.low() < b.branch.low(); });
   line_checked_[j] = map_.curves.size();
 }
 
-// Where chord i of curve c crosses the line: when no branch of c's structure on the line ends there, the
-// structure solved next to the crossing on its admissible side, continued along the line.
+// Where chord i of curve c crosses the line and no branch of c's structure on the line ends there:
+// that structure's branch along the line, continued from the crossing into its admissible side.
 std::optional<Branch> RegionMapper::branch_from_crossing(const EventCurve& c, std::size_t i, std::size_t line) const {
   const double y = map_.line_values[line];
   const std::size_t near = std::abs(c.points[i][1] - y) <= std::abs(c.points[i + 1][1] - y) ? i : i + 1;
