@@ -10,8 +10,14 @@ function(stickslip_test name)
   target_compile_definitions(${name} PRIVATE BOOST_TEST_DYN_LINK
     STICKSLIP_REFERENCE_DIR="${STICKSLIP_REFERENCE_DIR}" STICKSLIP_EXAMPLES_DIR="${STICKSLIP_EXAMPLES_DIR}")
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  add_test(NAME ${name} COMMAND ${name} --log_level=message)
+  add_test(NAME ${name} COMMAND ${name} --log_level=message ${STICKSLIP_TEST_FILTER})
 endfunction()
+# The instrumented suites run 5 to 15 times slower: there the cases labelled "slow" (whole
+# atlases and region maps, 50-digit references), which the Release suites run, are left out.
+set(STICKSLIP_TEST_FILTER "")
+if(STICKSLIP_SANITIZE)
+  set(STICKSLIP_TEST_FILTER --run_test=!@slow)
+endif()
 
 stickslip_test(test_flow)
 target_link_libraries(test_flow PRIVATE Ceres::ceres)
