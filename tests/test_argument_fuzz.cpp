@@ -118,19 +118,18 @@ std::size_t lines_of(const std::string& s) {
   return n + (!s.empty() && s.back() != '\n');
 }
 
-}  // namespace
-
-BOOST_AUTO_TEST_CASE(random_arguments_end_by_the_contract) {
+// `per_command` random runs of each command from `seed`, each held to the contract; the count of each exit status.
+std::map<int, int> fuzz_runs(int per_command, unsigned seed) {
   const auto dir = std::filesystem::temp_directory_path() / ("stickslip-argfuzz-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  std::mt19937 g(26);
+  std::mt19937 g(seed);
   const std::vector<std::string> cmds = commands();
   BOOST_REQUIRE_GE(cmds.size(), 7u);
   std::map<std::string, std::vector<Option>> options;
   for (const std::string& c : cmds) options[c] = options_of(c);
   const std::regex not_a_number(R"((^|[^A-Za-z])(nan|-nan|inf|-inf)([^A-Za-z]|$))", std::regex::icase);
   std::map<int, int> statuses;
-  const int runs = 20 * static_cast<int>(cmds.size());
+  const int runs = per_command * static_cast<int>(cmds.size());
   for (int i = 0; i < runs; ++i) {
     const std::string& c = cmds[static_cast<std::size_t>(i) % cmds.size()];
     const Outcome o = random_run(g, c, options[c], dir);
@@ -148,6 +147,18 @@ BOOST_AUTO_TEST_CASE(random_arguments_end_by_the_contract) {
   std::ostringstream s;
   for (const auto& [status, n] : statuses) s << " exit " << status << ": " << n;
   BOOST_TEST_MESSAGE(runs << " runs;" << s.str());
+  return statuses;
+}
+
+}  // namespace
+
+// A few runs of each command (the instrumented build runs these).
+BOOST_AUTO_TEST_CASE(a_few_random_arguments_end_by_the_contract) { fuzz_runs(2, 7); }
+
+BOOST_AUTO_TEST_CASE(random_arguments_end_by_the_contract, *boost::unit_test::label("slow")) {
+  std::map<int, int> statuses = fuzz_runs(20, 26);
+  int runs = 0;
+  for (const auto& [status, n] : statuses) runs += n;
   // The draw must reach the computations, not only the refusals.
   BOOST_TEST(statuses[0] > runs / 10);
   BOOST_TEST(statuses[2] > runs / 10);

@@ -262,7 +262,7 @@ BOOST_AUTO_TEST_CASE(early_returns_below_the_papers_range_are_the_grazings) {
 // its own simulation at the low end kept touching y = V, and (20)^2 is the stable motion at 0.338
 // and 0.34. Now the stretches between branches are sampled; NM is claimed only between samples
 // that stay off y = V, the rest is unresolved with the reason.
-BOOST_AUTO_TEST_CASE(no_motion_is_claimed_only_where_it_was_seen) {
+BOOST_AUTO_TEST_CASE(no_motion_is_claimed_only_where_it_was_seen, *boost::unit_test::label("slow")) {
   const Atlas a = map_range(Parameters::paper(), {0.3, 0.536});
   for (double w : {0.338, 0.34}) {
     const auto seen = simulated_at(w);
@@ -432,7 +432,7 @@ void every_point_admissible(const Atlas& a) {
 // Issue 26, item 5: a branch continued from a point already past one of its events (the probe's
 // end, on the boundary of the criteria) ran on through inadmissible orbits (24 of 90 branches at
 // s = 40, e.g. (20)^4 1201, N = 5 on (76.1965, 76.1979), S1 -0.0011 at a 2->1 crossing).
-BOOST_AUTO_TEST_CASE(every_listed_point_is_admissible) {
+BOOST_AUTO_TEST_CASE(every_listed_point_is_admissible, *boost::unit_test::label("slow")) {
   every_point_admissible(static_friction_atlas());
   every_point_admissible(default_atlas());
 }

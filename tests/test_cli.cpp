@@ -85,7 +85,7 @@ BOOST_AUTO_TEST_CASE(bad_parameters_exit_2_naming_the_value) {
   expect_bad("regions --xrange 0.5,3 --yrange 40,200", {"--y is required"});
 }
 
-BOOST_AUTO_TEST_CASE(regions_end_to_end) {
+BOOST_AUTO_TEST_CASE(regions_end_to_end, *boost::unit_test::label("slow")) {
   // Fig. 16(b)'s detail window: curves as JSON and CSV, the map as PNG, a small check.
   const auto dir = std::filesystem::temp_directory_path() / "stickslip_regions_test";
   std::filesystem::create_directories(dir);
@@ -107,7 +107,7 @@ BOOST_AUTO_TEST_CASE(regions_end_to_end) {
   BOOST_TEST(std::filesystem::file_size(csv) > 1000u);
 }
 
-BOOST_AUTO_TEST_CASE(atlas_and_sweep_end_to_end) {
+BOOST_AUTO_TEST_CASE(atlas_and_sweep_end_to_end, *boost::unit_test::label("slow")) {
   const auto dir = std::filesystem::temp_directory_path() / "stickslip-test-atlas";
   std::filesystem::create_directories(dir);
   const Run r = run_cli("atlas --from 0.536 --to 90.33 --json --markdown " + (dir / "t.md").string() + " --csv " +
@@ -534,7 +534,7 @@ BOOST_AUTO_TEST_CASE(compare_input_is_checked_before_computing) {
   std::filesystem::remove_all(dir);
 }
 
-BOOST_AUTO_TEST_CASE(runs_say_what_they_found_and_how_far_they_got) {
+BOOST_AUTO_TEST_CASE(runs_say_what_they_found_and_how_far_they_got, *boost::unit_test::label("slow")) {
   // NM needs a minimum quiet horizon: --periods 0.3 used to report NM with exit 0.
   const Run shortrun = run_cli("simulate --periods 0.3 --json");
   BOOST_TEST(shortrun.status == 1);
@@ -576,7 +576,7 @@ BOOST_AUTO_TEST_CASE(runs_say_what_they_found_and_how_far_they_got) {
   BOOST_TEST(sol.err.find("zero length") != std::string::npos, sol.err);
 }
 
-BOOST_AUTO_TEST_CASE(long_runs_show_progress) {
+BOOST_AUTO_TEST_CASE(long_runs_show_progress, *boost::unit_test::label("slow")) {
   // simulate --omega 1e-5 used to print nothing for minutes: a run longer than a second shows
   // its progress on stderr (a line a second when stderr is not a terminal). One period there
   // takes about 2 s.
@@ -594,7 +594,7 @@ BOOST_AUTO_TEST_CASE(long_runs_show_progress) {
   BOOST_TEST(nlohmann::json::parse(s.out)["seed"] == "simulation");
 }
 
-BOOST_AUTO_TEST_CASE(ctrl_c_stops_every_command_within_a_second) {
+BOOST_AUTO_TEST_CASE(ctrl_c_stops_every_command_within_a_second, *boost::unit_test::label("slow")) {
   // Each is interrupted 1.5 s in (each would run far longer): it stops within a second, says so,
   // exits 130, and leaves no output file, nor a partial one under the file's name.
   const auto dir = std::filesystem::temp_directory_path() / "stickslip-interrupt";
@@ -995,7 +995,7 @@ BOOST_AUTO_TEST_CASE(unforced_continue_plots_amplitude_and_period) {
 
 // The region map is filled by polygons cut along the curves, not a raster: Fig. 16(b)'s faces all
 // close (no face drawn sample by sample), and its labels do not overlap (each fits in its face).
-BOOST_AUTO_TEST_CASE(region_maps_are_polygons_bounded_by_the_curves) {
+BOOST_AUTO_TEST_CASE(region_maps_are_polygons_bounded_by_the_curves, *boost::unit_test::label("slow")) {
   const auto dir = plot_dir("r");
   const Run r = run_cli("regions --y b --xrange 0.5,3 --yrange 10,50 --plot " + (dir / "r.png").string() + " --keep-plot-data " + dir.string());
   BOOST_TEST_REQUIRE(r.status == 0, r.err);
@@ -1017,7 +1017,7 @@ BOOST_AUTO_TEST_CASE(region_maps_are_polygons_bounded_by_the_curves) {
 // structures' patches there are labelled too (none was before), each label on its own colour, NM
 // where the simulator finds no motion reaching y = V, and no two labels' boxes overlap. (Fig. 15(b)
 // was the case until its codimension-two points were closed by the curves found there.)
-BOOST_AUTO_TEST_CASE(region_maps_label_the_pieces_drawn_sample_by_sample) {
+BOOST_AUTO_TEST_CASE(region_maps_label_the_pieces_drawn_sample_by_sample, *boost::unit_test::label("slow")) {
   const auto dir = plot_dir("s15a");
   const Run r = run_cli("regions --y A0 --xrange 0.5,100 --yrange 40,200 --plot " + (dir / "r.png").string() + " --keep-plot-data " + dir.string());
   BOOST_TEST_REQUIRE(r.status == 0, r.err);
@@ -1126,7 +1126,7 @@ BOOST_AUTO_TEST_CASE(help_lists_every_command_and_each_command_its_own_options) 
 // Issue 26, item 10: the atlas names what bounds each branch's interval. A branch that turns back
 // at a fold was listed "range-end" there; a range-end is only a bound of the range, in the text,
 // the JSON (ends and labels), the CSV and the Markdown alike.
-BOOST_AUTO_TEST_CASE(atlas_ends_are_named_by_what_they_are) {
+BOOST_AUTO_TEST_CASE(atlas_ends_are_named_by_what_they_are, *boost::unit_test::label("slow")) {
   const auto dir = std::filesystem::temp_directory_path() / ("stickslip-test-ends-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string scene = "atlas --s 40 --from 0.6 --to 0.7";

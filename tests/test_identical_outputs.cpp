@@ -41,7 +41,7 @@ BOOST_AUTO_TEST_CASE(table1_comparison) {
 // places their points to about 1e-9), codimension-two points within 1e-8 (or their brackets) with
 // the same kinds; every curve of the map is in the files and every curve of the files in the map;
 // and the labels (region_map_differs).
-BOOST_AUTO_TEST_CASE(region_maps_of_the_guide) {
+BOOST_AUTO_TEST_CASE(region_maps_of_the_guide, *boost::unit_test::label("slow")) {
   for (const auto& [name, w] : testing::guide_windows()) {
     const RegionMap m = testing::guide_map(w);
     const std::string base = std::string("regions-") + name;

@@ -76,7 +76,7 @@ BOOST_AUTO_TEST_CASE(short_flights_keep_the_relative_precision_of_w) {
   }
 }
 
-BOOST_AUTO_TEST_CASE(nonlinear_flows_agree_with_the_50_digit_reference) {
+BOOST_AUTO_TEST_CASE(nonlinear_flows_agree_with_the_50_digit_reference, *boost::unit_test::label("slow")) {
   struct Case {
     Parameters p;
     int alpha;

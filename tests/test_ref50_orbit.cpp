@@ -49,7 +49,7 @@ const Case cases[] = {
 
 }  // namespace
 
-BOOST_AUTO_TEST_CASE(flights_agree_with_the_other_50_digit_flow_and_its_differences) {
+BOOST_AUTO_TEST_CASE(flights_agree_with_the_other_50_digit_flow_and_its_differences, *boost::unit_test::label("slow")) {
   for (const Case& c : cases) {
     const DomainModel<double> m = c.p.domain_model(c.alpha);
     const double tau = inside(c);
@@ -79,7 +79,7 @@ BOOST_AUTO_TEST_CASE(flights_agree_with_the_other_50_digit_flow_and_its_differen
 // the 50-digit variational integration. With the slip law taken at |w| (its kink and its slope's
 // sign flip seen by those stages) the error was 1e-3 to 5e-3; continued from the domain's side it
 // is about 1e-9 (docs/numerics.md, bench/integrators).
-BOOST_AUTO_TEST_CASE(a_stribeck_flight_from_the_boundary_has_the_50_digit_jacobian) {
+BOOST_AUTO_TEST_CASE(a_stribeck_flight_from_the_boundary_has_the_50_digit_jacobian, *boost::unit_test::label("slow")) {
   const Parameters p = stribeck();
   const struct { int alpha; double x0, phase0; } starts[] = {{1, 0.0, 0.5}, {1, -3.0, 5.0}, {2, 4.5, 0.53}, {2, 2.0, 2.5}};
   for (const auto& c : starts) {
@@ -133,7 +133,7 @@ BOOST_AUTO_TEST_CASE(shooting_reproduces_the_exact_orbits_and_eigenvalues_of_the
   }
 }
 
-BOOST_AUTO_TEST_CASE(an_event_condition_locates_the_stick_onset_of_the_exact_branch) {
+BOOST_AUTO_TEST_CASE(an_event_condition_locates_the_stick_onset_of_the_exact_branch, *boost::unit_test::label("slow")) {
   ContinuationOptions opt;
   opt.tolerance = 1e-13;
   opt.direction = Direction::down;

@@ -115,9 +115,9 @@ double distance_to_codim2(const RegionMap& m, double lx, double ly) {
 
 }  // namespace
 
-BOOST_AUTO_TEST_CASE(curves_pass_through_the_atlas_events_at_A0_90) { check_pass_through(kFig15, 90.0); }
+BOOST_AUTO_TEST_CASE(curves_pass_through_the_atlas_events_at_A0_90, *boost::unit_test::label("slow")) { check_pass_through(kFig15, 90.0); }
 
-BOOST_AUTO_TEST_CASE(curves_pass_through_the_atlas_events_at_b_30) { check_pass_through(kFig16, 30.0); }
+BOOST_AUTO_TEST_CASE(curves_pass_through_the_atlas_events_at_b_30, *boost::unit_test::label("slow")) { check_pass_through(kFig16, 30.0); }
 
 // With b1 = -b2 = b, shifting x by b/c leaves the flight P2 and the stick's exit force F2 as they
 // were: an orbit of P0 and P2 alone does not depend on b until F1 reaches 0 in a stick. So in
@@ -125,7 +125,7 @@ BOOST_AUTO_TEST_CASE(curves_pass_through_the_atlas_events_at_b_30) { check_pass_
 // symmetry breaks (a structural event of another kind), never at a loss of stability, which the
 // symmetry would carry along the whole line. (Before the vanishing curves watched the orbit
 // beyond, the zero-length segment's DP ended such curves at spurious eigenvalues ±1.)
-BOOST_AUTO_TEST_CASE(curves_between_words_of_p0_and_p2_are_vertical_in_omega_b) {
+BOOST_AUTO_TEST_CASE(curves_between_words_of_p0_and_p2_are_vertical_in_omega_b, *boost::unit_test::label("slow")) {
   const RegionMap m = map_of(kFig16b, true);
   auto p0_p2_only = [](const Structure& s) {
     return std::all_of(s.maps().begin(), s.maps().end(), [](int k) { return k != 1; });
@@ -144,7 +144,7 @@ BOOST_AUTO_TEST_CASE(curves_between_words_of_p0_and_p2_are_vertical_in_omega_b) 
   BOOST_TEST(vertical >= 4);
 }
 
-BOOST_AUTO_TEST_CASE(the_simulator_confirms_both_sides_of_the_curves) {
+BOOST_AUTO_TEST_CASE(the_simulator_confirms_both_sides_of_the_curves, *boost::unit_test::label("slow")) {
   // At the middle of each curve through an event of the scene's line (the boundaries of Table 1),
   // a step across the curve either way: the simulator finds the curve's two structures.
   for (const Window& w : {kFig15, kFig16}) {
@@ -186,10 +186,10 @@ BOOST_AUTO_TEST_CASE(the_simulator_confirms_both_sides_of_the_curves) {
   }
 }
 
-BOOST_AUTO_TEST_CASE(check_mode_agrees_in_fig15a) { check_rate(kFig15, "Fig. 15(a)"); }
-BOOST_AUTO_TEST_CASE(check_mode_agrees_in_fig16a) { check_rate(kFig16, "Fig. 16(a)"); }
-BOOST_AUTO_TEST_CASE(check_mode_agrees_in_fig15b) { check_rate(kFig15b, "Fig. 15(b)"); }
-BOOST_AUTO_TEST_CASE(check_mode_agrees_in_fig16b) { check_rate(kFig16b, "Fig. 16(b)"); }
+BOOST_AUTO_TEST_CASE(check_mode_agrees_in_fig15a, *boost::unit_test::label("slow")) { check_rate(kFig15, "Fig. 15(a)"); }
+BOOST_AUTO_TEST_CASE(check_mode_agrees_in_fig16a, *boost::unit_test::label("slow")) { check_rate(kFig16, "Fig. 16(a)"); }
+BOOST_AUTO_TEST_CASE(check_mode_agrees_in_fig15b, *boost::unit_test::label("slow")) { check_rate(kFig15b, "Fig. 15(b)"); }
+BOOST_AUTO_TEST_CASE(check_mode_agrees_in_fig16b, *boost::unit_test::label("slow")) { check_rate(kFig16b, "Fig. 16(b)"); }
 
 // Neither parameter need be Ω: in (A0, b) at Ω = 4 the curves, continued from other lines, pass
 // through the events of an atlas in A0 along b = 30, and the simulator agrees with the map.
@@ -237,7 +237,7 @@ BOOST_AUTO_TEST_CASE(bad_windows_are_refused) {
 }
 
 // A region map stopped by its observer ends normally with what it found, and says so.
-BOOST_AUTO_TEST_CASE(an_observer_stops_a_region_map) {
+BOOST_AUTO_TEST_CASE(an_observer_stops_a_region_map, *boost::unit_test::label("slow")) {
   RegionsOptions o;
   o.window = kFig16b;
   int calls = 0;
@@ -280,7 +280,7 @@ std::pair<EquationSystem, Event> atlas_event(const Window& w, double y_line, con
 // moves in and out through that end is the arrival's own tangency, not a grazing inside. It used
 // to end this curve of Fig. 15(b) at (0.68914, 42.843), a "grazing" 1.3e-9 of the flight from
 // its end; the curve goes on to the window's edge, and the simulator confirms the two sides.
-BOOST_AUTO_TEST_CASE(a_tangential_arrival_does_not_end_a_curve) {
+BOOST_AUTO_TEST_CASE(a_tangential_arrival_does_not_end_a_curve, *boost::unit_test::label("slow")) {
   const auto [sys, e] = atlas_event(kFig15b, 40.0 * std::pow(150.0 / 40.0, 0.5 / 12.0), "20", EventKind::stick_vanishing, 0.698);
   const auto c = continue_event(sys, e, kFig15b);
   BOOST_REQUIRE(c);
@@ -368,7 +368,7 @@ BOOST_AUTO_TEST_CASE(a_tangential_exit_is_located_where_the_exit_rate_vanishes) 
 // interior conditions would follow a degenerate family on which the contact's place is rounding
 // noise (and where codimension-two points came and went with it). Such curves are not started:
 // in the four maps of the guide none begins with its contact within 1e-5 of an end (16 did).
-BOOST_AUTO_TEST_CASE(no_curve_starts_with_its_contact_at_an_end) {
+BOOST_AUTO_TEST_CASE(no_curve_starts_with_its_contact_at_an_end, *boost::unit_test::label("slow")) {
   int interior = 0;
   for (const Window& w : {kFig15, kFig16, kFig15b, kFig16b}) {
     const RegionMap m = map_of(w, true);
@@ -397,7 +397,7 @@ BOOST_AUTO_TEST_CASE(no_curve_starts_with_its_contact_at_an_end) {
 // Issue 12, item 2: labels from the converged curve, not its chords. At (10.5805, 58.4652), 0.002
 // (in log Ω) from the stick-vanishing curve 201 | 21 whose points were 0.4 apart in Ω, the map said
 // 21 (the chord passes on the other side); the simulator settles on 201, as the map now says.
-BOOST_AUTO_TEST_CASE(labels_next_to_a_curve_follow_the_converged_curve) {
+BOOST_AUTO_TEST_CASE(labels_next_to_a_curve_follow_the_converged_curve, *boost::unit_test::label("slow")) {
   const RegionMap m = map_of(kFig15, true);
   Parameters q = Parameters::paper();
   q.omega = 10.5805;
@@ -414,7 +414,7 @@ BOOST_AUTO_TEST_CASE(labels_next_to_a_curve_follow_the_converged_curve) {
 // where interpolating Ω was 2.7e-3 off, Ω is read off to 1e-4.
 double log_gap(double a, double b) { return std::abs(std::log(a) - std::log(b)); }
 
-BOOST_AUTO_TEST_CASE(curve_points_are_dense_enough_to_interpolate) {
+BOOST_AUTO_TEST_CASE(curve_points_are_dense_enough_to_interpolate, *boost::unit_test::label("slow")) {
   const RegionMap m = map_of(kFig15, true);
   int chords = 0, checked_a60 = 0;
   double worst = 0.0;
@@ -468,7 +468,7 @@ BOOST_AUTO_TEST_CASE(curve_points_are_dense_enough_to_interpolate) {
 // without the islands step the map says NM there; with it, the simulation at the cell's middle
 // seeds an atlas line and the map has the simulator's structure; and a cell whose island the
 // seeded line does not bring into the map is left undecided, where the simulator is periodic.
-BOOST_AUTO_TEST_CASE(islands_inside_nm_cells_are_found_or_left_undecided) {
+BOOST_AUTO_TEST_CASE(islands_inside_nm_cells_are_found_or_left_undecided, *boost::unit_test::label("slow")) {
   Parameters p = Parameters::paper();
   p.set(Param::d2, -0.3);
   const double x = 83.5357, y = 55.4615, k = 1.01;
@@ -509,7 +509,7 @@ BOOST_AUTO_TEST_CASE(islands_inside_nm_cells_are_found_or_left_undecided) {
 // (1.09622, 27.3813) the map said (20)^2: the undamped Omega2 resonates at Omega = sqrt(30)/5,
 // where 20's stick vanishes and grows back on another branch of 20, whose grazing into (20)^2
 // was not continued. The simulator from rest decides both, and solve confirms each structure.
-BOOST_AUTO_TEST_CASE(boundaries_leaving_an_unclosed_codimension_two_point_are_found) {
+BOOST_AUTO_TEST_CASE(boundaries_leaving_an_unclosed_codimension_two_point_are_found, *boost::unit_test::label("slow")) {
   struct Case {
     Window w;
     double x, y;
@@ -534,7 +534,7 @@ BOOST_AUTO_TEST_CASE(boundaries_leaving_an_unclosed_codimension_two_point_are_fo
 // The curves at a resonance line of the undamped Omega2 whose structure beyond is no motion
 // reaching y = V only by the word are not called NM: beyond them lies "not named", and a label is
 // not carried across them.
-BOOST_AUTO_TEST_CASE(a_vanishing_stick_at_a_resonance_is_not_called_nm) {
+BOOST_AUTO_TEST_CASE(a_vanishing_stick_at_a_resonance_is_not_called_nm, *boost::unit_test::label("slow")) {
   const RegionMap m = map_of(window(Param::A0, 1.0, 3.0, 10.0, 30.0), true);
   int resonant = 0, nm = 0;
   for (const EventCurve& c : m.curves) {
@@ -567,7 +567,7 @@ BOOST_AUTO_TEST_CASE(a_vanishing_stick_at_a_resonance_is_not_called_nm) {
 
 // The atlases of lines, columns and short lines run on worker threads, one atlas each, and their
 // curves are taken in order: the map is the same on one thread as on two.
-BOOST_AUTO_TEST_CASE(the_map_is_the_same_on_any_number_of_threads) {
+BOOST_AUTO_TEST_CASE(the_map_is_the_same_on_any_number_of_threads, *boost::unit_test::label("slow")) {
   RegionsOptions o;
   o.window = kFig16b;
   o.threads = 1;
@@ -639,7 +639,7 @@ void check_labels_beside_curves(const RegionMap& m, int& checked) {
   }
 }
 
-BOOST_AUTO_TEST_CASE(labels_on_both_sides_of_every_curve) {
+BOOST_AUTO_TEST_CASE(labels_on_both_sides_of_every_curve, *boost::unit_test::label("slow")) {
   int checked = 0;
   check_labels_beside_curves(map_of(kFig15b, true), checked);
   // A thin strip of the map regions --y A0 --xrange 0.3,500 --yrange 10,2000 --lines 100

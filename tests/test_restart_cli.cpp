@@ -96,7 +96,7 @@ void restart_every_label(const std::filesystem::path& file, const char* list) {
 
 // Issue 26, item 1: the labels' unknowns are in the branch's own rotation of its word (which
 // "structure" need not be); 24 of 30 labels of this atlas restarted nowhere.
-BOOST_AUTO_TEST_CASE(every_label_of_the_default_atlas_restarts) {
+BOOST_AUTO_TEST_CASE(every_label_of_the_default_atlas_restarts, *boost::unit_test::label("slow")) {
   const auto file = written("atlas --from 0.536 --to 90.33 --json");
   restart_every_label(file, "branches");
   std::filesystem::remove(file);
@@ -104,7 +104,7 @@ BOOST_AUTO_TEST_CASE(every_label_of_the_default_atlas_restarts) {
 
 // Numeric flows, and words whose own rotation is not the canonical one (0201 as 0102, 2(01)^2 as
 // 10120), which failed before.
-BOOST_AUTO_TEST_CASE(every_label_of_a_stribeck_atlas_restarts) {
+BOOST_AUTO_TEST_CASE(every_label_of_a_stribeck_atlas_restarts, *boost::unit_test::label("slow")) {
   const auto file = written("atlas --scene " + kExamples + "models/stribeck-exponential.toml --from 2 --to 40 --json");
   const json doc = json::parse(slurp(file));
   bool rotated = false;
@@ -176,7 +176,7 @@ BOOST_AUTO_TEST_CASE(continue_refuses_a_non_finite_bound) {
 // Issue 26, item 18: the README's "Using it" lines run as written (in a scratch directory, the
 // examples found where they are), each exits 0, and the restart continues a branch of more than
 // one step from the file's label to the branch's other end.
-BOOST_AUTO_TEST_CASE(the_readme_usage_lines_run_as_written) {
+BOOST_AUTO_TEST_CASE(the_readme_usage_lines_run_as_written, *boost::unit_test::label("slow")) {
   const std::string readme = slurp(STICKSLIP_SOURCE_DIR "/README.md");
   const std::size_t from = readme.find("```sh", readme.find("## Using it"));
   BOOST_REQUIRE(from != std::string::npos);

@@ -35,7 +35,7 @@ void expect_exit(int status, const std::string& args, const std::vector<std::str
 
 // Hopf points by hand (d = 0.05, s - b = 0.5, vs = 1): exponential V_H = ln 5; rational
 // 2d = (s - b)/(vs (1 + V/vs)²), V_H = √5 - 1.
-BOOST_AUTO_TEST_CASE(belt_diagrams_link_hopf_nm_grazing_and_stick_slip) {
+BOOST_AUTO_TEST_CASE(belt_diagrams_link_hopf_nm_grazing_and_stick_slip, *boost::unit_test::label("slow")) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "stickslip_self_excited_cli";
   std::filesystem::remove_all(dir);
   for (const auto& [name, VH] : {std::pair{"exponential-belt", std::log(5.0)}, std::pair{"rational-belt", std::sqrt(5.0) - 1.0}}) {

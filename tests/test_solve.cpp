@@ -325,7 +325,7 @@ BOOST_AUTO_TEST_CASE(long_words_are_solved_with_a_sparse_jacobian) {
   BOOST_TEST((newton_solve_sparse(singular, c, no).stop == SolverStop::singular_jacobian));
 }
 
-BOOST_AUTO_TEST_CASE(the_work_of_a_long_word_is_bounded) {
+BOOST_AUTO_TEST_CASE(the_work_of_a_long_word_is_bounded, *boost::unit_test::label("slow")) {
   // (21)^2048 with N = 1 has no orbit; it used to run over 600 s and take 1.6 GB (a dense
   // Jacobian of 8192 unknowns, searched with all 3000 evaluations). The search now takes
   // 3000 × 512/4096 = 375 evaluations, and Newton the sparse Jacobian (5.5 s and 18 MB with
@@ -408,7 +408,7 @@ Parameters stribeck_at(SlipLaw law, double vs, double delta) {
 }
 }  // namespace
 
-BOOST_AUTO_TEST_CASE(steep_slip_laws_solve_or_name_the_residual_floor) {
+BOOST_AUTO_TEST_CASE(steep_slip_laws_solve_or_name_the_residual_floor, *boost::unit_test::label("slow")) {
   // δ = 1000: u^δ overflowed and the law's derivative was inf · 0 ("Jacobian not finite").
   const Orbit steep = solve(Structure::parse("21"), stribeck_at(SlipLaw::exponential, 1.0, 1000.0));
   BOOST_REQUIRE_MESSAGE(steep.ok(), steep.reason);
