@@ -472,14 +472,22 @@ BOOST_AUTO_TEST_CASE(stick_slip_orbit_whose_flight_is_a_centres_closed_orbit_is_
   BOOST_TEST(q.stability.stable);
 }
 
-// Issue 26, items 9 and 10: an unforced branch in V ends where the belt stops (V = 0, the valid
-// set's end), named so, and never lists a point with V < 0 (the rational belt of the issue).
-BOOST_AUTO_TEST_CASE(unforced_branch_in_v_ends_at_the_belt_stopping) {
+// The rational belt of issue 26, items 9 and 10: d = 0.02, b = 0.8, s = 1.2, vs = 0.3.
+namespace {
+Parameters issue_rational_belt() {
   Parameters p = belt(SlipLaw::rational);
   p.domain[0].d = p.domain[1].d = 0.02;
   p.set(Param::b, 0.8);
   p.set(Param::s, 1.2);
   p.vs = 0.3;
+  return p;
+}
+}  // namespace
+
+// Issue 26, items 9 and 10: an unforced branch in V ends where the belt stops (V = 0, the valid
+// set's end), named so, and never lists a point with V < 0 (the rational belt of the issue).
+BOOST_AUTO_TEST_CASE(unforced_branch_in_v_ends_at_the_belt_stopping) {
+  const Parameters p = issue_rational_belt();
   ContinuationOptions co;
   co.param = Param::V;
   co.direction = Direction::down;
@@ -496,11 +504,7 @@ BOOST_AUTO_TEST_CASE(unforced_branch_in_v_ends_at_the_belt_stopping) {
 // branch's stick vanishes where NM grazes; the two are linked (NM continues the solution curve
 // back), as on the exponential belt, not left "not named".
 BOOST_AUTO_TEST_CASE(rational_belt_links_the_stick_vanishing_to_the_nm_grazing) {
-  Parameters p = belt(SlipLaw::rational);
-  p.domain[0].d = p.domain[1].d = 0.02;
-  p.set(Param::b, 0.8);
-  p.set(Param::s, 1.2);
-  p.vs = 0.3;
+  const Parameters p = issue_rational_belt();
   SelfExcitedOptions o;
   o.from = 0.2;
   o.to = 3.0;
