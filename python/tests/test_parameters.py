@@ -43,7 +43,7 @@ def test_scene_initial_state(tmp_path):
 
 def test_options_say_why_they_are_invalid_and_runs_refuse_them():
     why = ss.SolveOptions(tolerance=-1).is_valid()
-    assert why == "solve: tolerance must be in (0, 1)"
+    assert why == "solve: the tolerance -1 must be in [1e-14, 1)"
     assert ss.SolveOptions().is_valid() == ""
     with pytest.raises(ValueError) as e:
         ss.solve("21", ss.Parameters(omega=10), ss.SolveOptions(tolerance=-1))
