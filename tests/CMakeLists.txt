@@ -51,6 +51,28 @@ if(STICKSLIP_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   add_test(NAME fuzz_restart_files
     COMMAND fuzz_restart ${fuzz_args} -max_len=8192 -dict=${CMAKE_CURRENT_SOURCE_DIR}/fuzz/restart.dict
             ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus_restart ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus-restart)
+elseif(NOT STICKSLIP_SANITIZE)
+  # Without the sanitized build, the parser's fuzzer alone, built with Debian's clang and run for a
+  # fixed time by ctest (the scene and restart fuzzers need the whole library built with clang).
+  find_program(STICKSLIP_CLANGXX NAMES clang++-14 clang++)
+  if(STICKSLIP_CLANGXX)
+    set(fuzz_bin ${CMAKE_CURRENT_BINARY_DIR}/fuzz_structure)
+    set(fuzz_src ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_structure.cpp
+                 ${PROJECT_SOURCE_DIR}/structures/grammar.cpp ${PROJECT_SOURCE_DIR}/structures/structure.cpp)
+    add_custom_command(OUTPUT ${fuzz_bin}
+      COMMAND ${STICKSLIP_CLANGXX} -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+              -I${PROJECT_SOURCE_DIR}/lib -I${PROJECT_SOURCE_DIR}/structures
+              ${fuzz_src} -o ${fuzz_bin}
+      DEPENDS ${fuzz_src} ${PROJECT_SOURCE_DIR}/structures/stickslip/grammar.hpp ${PROJECT_SOURCE_DIR}/structures/stickslip/structure.hpp
+      COMMENT "Building the structure-parser fuzzer with clang")
+    add_custom_target(fuzz_structure ALL DEPENDS ${fuzz_bin})
+    file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus)
+    add_test(NAME fuzz_structure_parser
+      COMMAND ${fuzz_bin} -max_total_time=20 -max_len=1200 -timeout=5 -rss_limit_mb=2048 -print_final_stats=1
+              ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
+  else()
+    message(WARNING "clang++ not found: the parser fuzzer is not built (install clang and libclang-rt-14-dev)")
+  endif()
 endif()
 stickslip_test(test_equations)
 stickslip_test(test_solve)
