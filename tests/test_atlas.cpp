@@ -181,13 +181,20 @@ BOOST_AUTO_TEST_CASE(families_stop_at_the_maximum_word_length) {
   for (const AtlasBranch& b : a.branches) BOOST_TEST(b.branch.structure.size() <= 4u);
 }
 
-BOOST_AUTO_TEST_CASE(the_doubled_orbit_is_followed_at_a_period_doubling) {
-  // 201 at Ω = 3 in d2: period doubling at d2 = -1.3878, beyond which (201)^2 (N = 2) is stable.
+namespace {
+// The atlas in d2 at Ω = 3 over (-1.45, -1.0), where 201 doubles (the two period-doubling tests).
+Atlas doubling_atlas() {
   Parameters p = Parameters::paper();
   p.omega = 3.0;
   AtlasOptions o;
   o.param = Param::d2;
-  const Atlas a = map_range(p, {-1.45, -1.0}, o);
+  return map_range(p, {-1.45, -1.0}, o);
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(the_doubled_orbit_is_followed_at_a_period_doubling) {
+  // 201 at Ω = 3 in d2: period doubling at d2 = -1.3878, beyond which (201)^2 (N = 2) is stable.
+  const Atlas a = doubling_atlas();
   bool single = false, doubled = false;
   for (const AtlasBranch& b : a.branches) {
     single = single || b.branch.structure.describe() == "201, N = 1";
@@ -464,11 +471,7 @@ BOOST_AUTO_TEST_CASE(one_orbit_is_one_branch) {
 // it doubles; that point is the period doubling (it was "fold"), at the value the single
 // branch locates its own period doubling.
 BOOST_AUTO_TEST_CASE(a_doubled_branch_names_its_birth_the_period_doubling) {
-  Parameters p = Parameters::paper();
-  p.omega = 3.0;
-  AtlasOptions o;
-  o.param = Param::d2;
-  const Atlas a = map_range(p, {-1.45, -1.0}, o);
+  const Atlas a = doubling_atlas();
   std::optional<double> single_pd;
   for (const AtlasBranch& b : a.branches)
     if (b.branch.structure.describe() == "201, N = 1")
