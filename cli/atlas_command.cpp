@@ -47,6 +47,10 @@ class AtlasCommand : public Command {
     const AtlasSettings& settings = *scene.atlas;
     if (scene.params.A0 == 0.0) {
       if (!settings.from || !settings.to) throw InputError("atlas: the range needs --from and --to (or [atlas] from, to in the scene)");
+      refuse_unforced_options();
+      if (!settings.param)
+        std::cerr << "stickslip atlas: an unforced scene (A0 = 0) is mapped in V (omega means nothing without forcing): "
+                     "--from, --to are values of V\n";
       SelfExcitedOptions so;
       so.param = settings.param.value_or(so.param);
       so.from = *settings.from;
@@ -112,10 +116,19 @@ class AtlasCommand : public Command {
       check_option("atlas", "--tol", tol_, o);
       a.tol = tol_;
     }
-    const Param param = a.param.value_or(AtlasOptions{}.param);
+    // An unforced scene is mapped in V by default (Ω means nothing there).
+    const bool unforced = !a.param && scene_.resolve("atlas", {}, &file).params.A0 == 0.0;
+    const Param param = a.param.value_or(unforced ? Param::V : AtlasOptions{}.param);
     const std::string name(param_name(param));
     auto value = [](const std::optional<double>& v) { return v ? num(*v, 17) : std::string("?"); };
     return scene_.resolve("atlas", {{param, "--param " + name + " --from " + value(a.from) + " --to " + value(a.to)}}, &file);
+  }
+
+  // The options the self-excited diagram has no use for are refused, not dropped.
+  void refuse_unforced_options() const {
+    for (const char* flag : {"--csv", "--markdown", "--compare", "--structure", "--max-word"})
+      if (sub_->count(flag))
+        throw InputError("atlas: " + std::string(flag) + " is not available for unforced scenes (A0 = 0): their diagram is written by --json, --plot and the text");
   }
 
   // Why an atlas found no branch and no stretch without contact, in one line.

@@ -50,6 +50,9 @@ class Regions : public Command {
     const Scene scene = resolve();
     RegionsRun run = regions_run(scene);
     RegionsOptions& o = run.options;
+    // Refused before anything is computed: without forcing there are no forced orbits to map.
+    if (run.params.A0 == 0.0 && o.window.x != Param::A0 && o.window.y != Param::A0)
+      throw InputError("regions: the scene is unforced (A0 = 0): a region map needs forcing (or A0 as --x or --y); map an unforced scene with atlas --param V");
     const std::string xn(param_name(o.window.x)), yn(param_name(o.window.y));
     const std::array<double, 2> xr{o.window.x0, o.window.x1}, yr{o.window.y0, o.window.y1};
     if (sub_->count("--threads")) {

@@ -35,6 +35,26 @@ std::vector<SwitchingPoint> canonical_points(const SteadyState& s) {
   return out;
 }
 
+// The parameters as printed; an unforced scene's without omega, which means nothing there.
+std::string parameters_text(const Parameters& p) {
+  std::string t = p.str();
+  if (p.A0 != 0.0) return t;
+  const std::size_t at = t.find(" omega=");
+  if (at != std::string::npos) t.erase(at, t.find(' ', at + 1) - at);
+  return t;
+}
+
+// A switching point of the report: forced by its phase Ωt mod 2π and its duration in phase (the
+// paper's); unforced by its time and its duration in time.
+nlohmann::json point_json(const Parameters& p, const SwitchingPoint& q) {
+  nlohmann::json j = to_json(q, true);
+  if (p.A0 != 0.0) return j;
+  j.erase("phase");
+  j["t"] = q.phase / p.omega;
+  j["duration"] = q.duration / p.omega;
+  return j;
+}
+
 class Simulate : public Command {
  public:
   explicit Simulate(CLI::App& sub) : sub_(&sub) {
@@ -42,8 +62,9 @@ class Simulate : public Command {
     add_number(*sub_, "--x0", x0_, "initial displacement (default 0)");
     add_number(*sub_, "--y0", y0_, "initial velocity (default V)");
     add_number(*sub_, "--phase0", phase0_, "initial phase Ωt (default 0)");
-    add_number(*sub_, "--periods", periods_, "simulated excitation periods (default " + num(SimulateOptions{}.periods) + ")");
-    add_integer(*sub_, "--samples", samples_, "dense samples per excitation period for --csv/--plot (default 200)");
+    add_number(*sub_, "--periods", periods_, "simulated length in excitation periods 2π/Ω; unforced (A0 = 0) in free-oscillation periods 2π/√c (default " +
+               num(SimulateOptions{}.periods) + ")");
+    add_integer(*sub_, "--samples", samples_, "dense samples per period for --csv/--plot, in [1, 100000] (default 200)");
     sub_->add_option("--csv", csv_, "write the dense trajectory: t,x,y,F1,F2,map");
     sub_->add_option("--plot", plot_, "draw x, y, forces against time and the phase plane (PNG)");
     plot_flags_.add_to(*sub_, "the time window of the time panels; default the last two periods of the orbit",
@@ -61,6 +82,8 @@ class Simulate : public Command {
     if (sub_->count("--phase0")) init.phase = phase0_;
     SimulateOptions so;
     so.periods = periods_;
+    if (sub_->count("--samples") && !(samples_ >= 1 && samples_ <= 100000))
+      throw InputError("simulate: --samples " + std::to_string(samples_) + " must be in [1, 100000] (samples per period for --csv/--plot)");
     if (!csv_.empty() || !plot_.empty()) so.samples_per_period = samples_;
     const auto t0 = std::chrono::steady_clock::now();
     ProgressReport progress("simulate");
@@ -69,7 +92,7 @@ class Simulate : public Command {
     progress.finish();
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (r.stop == SimulationStop::observer)
-      return report_interrupted("simulate", "after " + num(r.simulated_periods, 6) + " of " + num(periods_) + " periods");
+      return report_interrupted("simulate", "after " + num(r.simulated_periods, 6) + " of " + num(periods_) + " " + run_period_unit(p));
     const std::vector<SwitchingPoint> points = canonical_points(r.steady);
     const bool periodic = r.steady.kind == SteadyKind::periodic;
 
@@ -88,9 +111,10 @@ class Simulate : public Command {
                            : nlohmann::json(nullptr);
       j["periods"] = periodic ? nlohmann::json(r.steady.periods) : nlohmann::json(nullptr);
       j["parameters"] = to_json(p);
+      if (p.A0 == 0.0) j["parameters"].erase("omega");  // Ω means nothing without forcing
       j["flows"] = flows_json(p);
       j["points"] = nlohmann::json::array();
-      for (const SwitchingPoint& q : points) j["points"].push_back(to_json(q, true));
+      for (const SwitchingPoint& q : points) j["points"].push_back(point_json(p, q));
       j["steady"] = steady_kind_name(r.steady.kind);
       if (r.steady.kind != SteadyKind::periodic) j["reason"] = r.steady.reason;
       j["closure"] = periodic ? nlohmann::json(r.steady.closure) : nlohmann::json(nullptr);
@@ -99,26 +123,34 @@ class Simulate : public Command {
       j["initial"] = {{"x0", init.x}, {"y0", init.y}, {"phase0", init.phase}};
       j["simulated_periods"] = r.simulated_periods;
       j["requested_periods"] = periods_;
+      j["period_unit"] = run_period_unit(p);
+      j["run_period"] = run_period(p);
       j["stop"] = simulation_stop_name(r.stop);
       j["stop_detail"] = r.message;
       j["maps_applied"] = r.points.size();
       j["time_ms"] = ms;
       std::cout << with_provenance(j, p, options_json(so)).dump(2) << '\n';
     } else {
-      std::cout << "parameters: " << p.str() << '\n'
+      std::cout << "parameters: " << parameters_text(p) << '\n'
                 << "initial state: x0 = " << num(init.x) << ", y0 = " << num(init.y) << ", phase0 = " << num(init.phase)
-                << "; " << simulated_length(r) << " (" << r.points.size() << " maps, " << fixed(ms, 1) << " ms)\n"
+                << "; " << simulated_length(r, p) << " (" << r.points.size() << " maps, " << fixed(ms, 1) << " ms)\n"
                 << "steady state: " << steady_label(r.steady, true);
       if (periodic) std::cout << " (closure " << num(r.steady.closure, 2) << ")";
       else std::cout << ": " << r.steady.reason;
       std::cout << '\n';
       if (r.steady.degenerate) std::cout << "degenerate orbit: " << r.steady.degeneracy << '\n';
-      if (!points.empty()) {
+      if (!points.empty() && p.A0 != 0.0) {
         std::cout << "switching points of one period (each the start of its map; phase = Ωt mod 2π):\n"
                   << "  map            x          phase             F1             F2   duration\n";
         for (const SwitchingPoint& q : points)
           std::cout << "  " << map_name(q.map) << "  " << fixed(q.x, 10, 15) << fixed(reduced_phase(q.phase), 10, 15)
                     << fixed(q.F1, 6, 15) << fixed(q.F2, 6, 15) << fixed(q.duration, 6, 11) << '\n';
+      } else if (!points.empty()) {  // unforced: by time, since Ω means nothing there
+        std::cout << "switching points of one period (each the start of its map; t from the first point; duration in time):\n"
+                  << "  map            x              t             F1             F2   duration\n";
+        for (const SwitchingPoint& q : points)
+          std::cout << "  " << map_name(q.map) << "  " << fixed(q.x, 10, 15) << fixed((q.phase - points.front().phase) / p.omega, 10, 15)
+                    << fixed(q.F1, 6, 15) << fixed(q.F2, 6, 15) << fixed(q.duration / p.omega, 6, 11) << '\n';
       }
     }
     if (r.steady.kind == SteadyKind::unsettled) {
@@ -129,11 +161,13 @@ class Simulate : public Command {
   }
 
  private:
-  // "400 excitation periods simulated", or how far it got and why it stopped there.
-  std::string simulated_length(const SimulationResult& r) const {
+  // "400 excitation periods simulated" (unforced: "free-oscillation periods of 6.28"), or how far
+  // it got and why it stopped there.
+  std::string simulated_length(const SimulationResult& r, const Parameters& p) const {
+    const std::string unit = std::string(run_period_unit(p)) + (p.A0 != 0.0 ? "" : " of " + num(run_period(p), 6));
     const bool whole = r.stop == SimulationStop::end_of_time || r.stop == SimulationStop::stuck;
-    if (whole) return num(r.simulated_periods) + " excitation periods simulated";
-    return num(r.simulated_periods, 10) + " of " + num(periods_) + " excitation periods simulated (" +
+    if (whole) return num(r.simulated_periods) + " " + unit + " simulated";
+    return num(r.simulated_periods, 10) + " of " + num(periods_) + " " + unit + " simulated (" +
            (r.stop == SimulationStop::settled ? "stopped once settled" : r.message) + ")";
   }
 
@@ -151,13 +185,20 @@ class Simulate : public Command {
     f.commit();
   }
 
+  // One period of the steady state in time (2πN/Ω; unforced its maps' sum), else one run period.
+  static double orbit_time(const Parameters& p, const SteadyState& st) {
+    if (p.A0 != 0.0) return std::max(1, st.periods) * kTwoPi / p.omega;
+    double phase = 0.0;
+    for (const SwitchingPoint& q : st.points) phase += q.duration;
+    return phase > 0.0 ? phase / p.omega : run_period(p);
+  }
+
   // The paper's Figs. 17-22: x, y and forces against time over the last periods, and the phase
   // plane, switching points marked.
   std::string draw(const Parameters& p, const SimulationResult& r) const {
-    const int N = std::max(1, r.steady.periods);
     const double t_end = r.final_state.phase / p.omega;
     const PlotOptions& po = plot_options_;
-    const double t_from = po.xrange ? (*po.xrange)[0] : t_end - 2.0 * N * kTwoPi / p.omega;
+    const double t_from = po.xrange ? (*po.xrange)[0] : t_end - 2.0 * orbit_time(p, r.steady);
     const double t_to = po.xrange ? (*po.xrange)[1] : t_end;
     PlotData traj{"trajectory.dat", {}}, sw{"switching.dat", {}};
     for (const TrajectorySample& s : r.samples)

@@ -29,7 +29,8 @@ class Sweep : public Command {
     add_integer(*sub_, "--points", points_, "number of values M (default " + std::to_string(SweepOptions{}.points) + ")", 1, 10000000);
     sub_->add_option("--param", param_, "the swept parameter: " + param_names() + " (default omega)");
     add_integer(*sub_, "--threads", threads_, "worker threads (default: all hardware threads)", 0, 1024);
-    add_number(*sub_, "--periods", periods_, "simulated periods at most per value (default " + num(SweepOptions{}.periods) + "; stops once settled)");
+    add_number(*sub_, "--periods", periods_, "simulated periods at most per value: excitation periods, unforced free-oscillation periods (default " +
+               num(SweepOptions{}.periods) + "; stops once settled)");
     sub_->add_option("--csv", csv_, "write value, structure, N and the switching points");
     sub_->add_option("--plot", plot_, "draw switching phases and displacements against the parameter (Fig. 12)");
     plot_flags_.add_to(*sub_, "the parameter", "the switching displacement");
@@ -40,6 +41,8 @@ class Sweep : public Command {
     const Param param = parameter_option("sweep", "--param", param_);
     const PlotOptions plot = plot_flags_.resolve("sweep");
     const Scene scene = scene_.resolve("sweep", {{param, "--param " + param_ + " --from " + num(from_, 17) + " --to " + num(to_, 17)}});
+    if (scene.params.A0 == 0.0 && param == Param::omega)
+      throw InputError("sweep: --param omega on an unforced scene (A0 = 0) changes nothing (no forcing): sweep V, s, vs, d, c, ...");
     SweepOptions o;
     o.param = param;
     check_option("sweep", "--points", std::to_string(points_), SweepOptions{.points = points_});

@@ -114,10 +114,14 @@ struct Rhs {
   const DomainModel<double>* m;
   SlipProfile law;  // the slip law's constants, taken once per flight (model.hpp)
   ForceDirection dirs[D > 0 ? D : 1] = {};
+  // Without forcing (and no direction along A0) nothing reads the phase: it is held, so that Ω,
+  // which then means nothing, does not set the steps (at Ω = 1e6 they would be 1e-7).
+  bool hold_phase = false;
 
   Rhs(const DomainModel<double>* model, const ParamArray<double>* directions = nullptr)
       : m(model), law(model->slip_profile()) {
     for (int j = 0; j < D; ++j) dirs[j] = ForceDirection(*model, directions[j]);
+    hold_phase = model->A0 == 0.0 && std::all_of(dirs, dirs + D, [](const ForceDirection& th) { return th.A0 == 0.0; });
   }
 
   void operator()(const StateN<N>& z, StateN<N>& dz, double t) const {
@@ -126,8 +130,8 @@ struct Rhs {
     const double friction = stage_friction<(D > 0)>(law, y, slope, g);
     dz[0] = y;
     dz[1] = m->A0 * cs - friction - 2.0 * m->d * y - m->spring(x);
-    dz[2] = -m->omega * sn;
-    dz[3] = m->omega * cs;
+    dz[2] = hold_phase ? 0.0 : -m->omega * sn;
+    dz[3] = hold_phase ? 0.0 : m->omega * cs;
     if constexpr (S + D > 0) {
       const double Fx = -(m->c + 3.0 * m->cubic * x * x), Fw = -(slope + 2.0 * m->d);
       for (std::size_t j = 0; j < static_cast<std::size_t>(S + D); ++j) {

@@ -20,6 +20,9 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
+// One run period as a phase length: exactly 2π when forced.
+double run_phase(const Parameters& p) { return p.A0 != 0.0 ? kTwoPi : p.omega * run_period(p); }
+
 // Dense output of one segment on the global grid φ = k Δφ.
 class Sampler {
  public:
@@ -27,7 +30,7 @@ class Sampler {
       : p_(p),
         model_{p.domain_model(1), p.domain_model(2)},
         out_(out),
-        dphi_(o.samples_per_period > 0 ? kTwoPi / o.samples_per_period : 0.0) {}
+        dphi_(o.samples_per_period > 0 ? run_phase(p) / o.samples_per_period : 0.0) {}
 
   // `first`: the flight starts here (a later piece of a long flight does not repeat its start).
   void flight(const FlightMap& map, double x0, double y0, double phase0, double phase1, bool first = true) {
@@ -117,12 +120,17 @@ int map_from_boundary(const Parameters& p, double x, double phase) {
   return 0;
 }
 
-// Flags a periodic steady state one of whose maps has zero length.
-void mark_degenerate(SteadyState& s) {
+// Flags a periodic steady state one of whose maps has zero length (relative to the orbit's phase
+// length: 2πN, or without forcing its maps' sum, which scales with Ω).
+void mark_degenerate(SteadyState& s, bool autonomous) {
   s.degenerate = false;
   s.degeneracy.clear();
   if (s.kind != SteadyKind::periodic) return;
-  const double period = kTwoPi * s.periods;
+  double period = kTwoPi * s.periods;
+  if (autonomous) {
+    period = 0.0;
+    for (const SwitchingPoint& q : s.points) period += q.duration;
+  }
   for (std::size_t k = 0; k < s.points.size(); ++k) {
     if (s.points[k].duration > kDegenerateLength * period) continue;
     s.degenerate = true;
@@ -219,18 +227,18 @@ class Run {
  public:
   Run(const Parameters& p, const State& initial, const SimulateOptions& o)
       : p_(p), o_(o), initial_(initial), flight_{FlightMap(p, 1), FlightMap(p, 2)}, stick_(p),
-        sampler_(p, o, r_.samples), phase_end_(initial.phase + kTwoPi * o.periods) {}
+        sampler_(p, o, r_.samples), period_(run_phase(p)), phase_end_(initial.phase + period_ * o.periods) {}
 
   SimulationResult go() {
     x_ = initial_.x;
     y_ = initial_.y;
     phase_ = initial_.phase;
     mode_ = (y_ > p_.V) ? 1 : (y_ < p_.V) ? 2 : map_from_boundary(p_, x_, phase_);
-    double next_check = initial_.phase + kTwoPi * 20.0;  // for stop_when_settled
+    double next_check = initial_.phase + period_ * 20.0;  // for stop_when_settled
     std::optional<SteadyState> settled;                  // found by stop_when_settled, kept for the end
     for (long n = 0; phase_ < phase_end_; ++n) {
       if (o_.stop_when_settled && phase_ >= next_check && !r_.points.empty()) {
-        next_check = phase_ + kTwoPi * 10.0;
+        next_check = phase_ + period_ * 10.0;
         SteadyState st = detect_steady_state(r_.points, o_, p_.A0 == 0.0);
         if (st.kind == SteadyKind::periodic) {
           settled = std::move(st);
@@ -253,7 +261,7 @@ class Run {
     }
     r_.final_state = State{x_, y_, phase_};
     r_.final_map = mode_;
-    r_.simulated_periods = (std::min(phase_end_, std::max(phase_, initial_.phase)) - initial_.phase) / kTwoPi;
+    r_.simulated_periods = (std::min(phase_end_, std::max(phase_, initial_.phase)) - initial_.phase) / period_;
     if (r_.message.empty()) r_.message = "reached the end of the simulated time";
     classify(std::move(settled));
     return std::move(r_);
@@ -273,7 +281,7 @@ class Run {
     last_call_ = now;
     const double done = (phase_ - initial_.phase) / (phase_end_ - initial_.phase);
     if (!stop_requested(o_.progress, std::clamp(done, 0.0, 1.0))) return false;
-    stop(SimulationStop::observer, "stopped on request after " + number_text((phase_ - initial_.phase) / kTwoPi) + " periods");
+    stop(SimulationStop::observer, "stopped on request after " + number_text((phase_ - initial_.phase) / period_) + " " + unit_);
     return true;
   }
 
@@ -295,7 +303,10 @@ class Run {
     x_ = e.x;
     phase_ = e.phase;
     if (!e.ended) {
-      if (e.duration * p_.omega > 0.25 * kTwoPi * o_.periods) stop(SimulationStop::stuck, "the mass sticks to the belt until the end");
+      // Stuck needs the evidence: a stick over a whole run period (with the forcing's whole cycle
+      // over it) and a quarter of the run; a shorter one is a stick still in progress.
+      const double held = e.duration * p_.omega;
+      if (held >= period_ && held > 0.25 * period_ * o_.periods) stop(SimulationStop::stuck, "the mass sticks to the belt until the end");
       return false;
     }
     mode_ = e.leaves_to;
@@ -365,7 +376,9 @@ class Run {
     switch (r_.stop) {
       case SimulationStop::stuck:
         r_.steady.kind = SteadyKind::stuck;
-        r_.steady.reason = "the mass sticks to the belt from phase " + number_text(r_.points.back().phase) + " on";
+        r_.steady.reason = "the mass sticks to the belt from " + (p_.A0 != 0.0 ? "phase " + number_text(r_.points.back().phase)
+                                                                                : "t = " + number_text(r_.points.back().phase / p_.omega)) +
+                           " on, over " + number_text(r_.points.back().duration / period_) + " " + unit_;
         return;
       case SimulationStop::chattering:
       case SimulationStop::flight_cannot_start:
@@ -390,7 +403,7 @@ class Run {
   // Whether the motion was off y = V at the end: NM when for long enough, else unsettled. False
   // when it was still touching y = V (the steady state is then looked for in the points).
   bool quiet_at_end() {
-    const double end = initial_.phase + kTwoPi * r_.simulated_periods;
+    const double end = initial_.phase + period_ * r_.simulated_periods;
     const double span = end - initial_.phase;
     // The last contact with y = V: the end of the last map, or, when the time ran out in a flight,
     // its start: a flight that has not come back is time off the boundary, not contact.
@@ -403,18 +416,18 @@ class Run {
     if (!r_.points.empty() && quiet <= 0.25 * span) return false;
     double natural = 0.0;  // the slowest free oscillation's period, as a phase length
     for (int a = 1; a <= 2; ++a) natural = std::max(natural, kTwoPi * p_.omega / std::sqrt(p_.coefficients(a).c));
-    const double needed = std::max({0.25 * span, kTwoPi * o_.min_quiet_periods, kQuietNaturalPeriods * natural});
-    const std::string off = r_.points.empty() ? "the motion has not reached y = V in " + number_text(quiet / kTwoPi) + " periods"
-                                              : "the motion has not reached y = V for the last " + number_text(quiet / kTwoPi) + " excitation periods";
+    const double needed = std::max({0.25 * span, period_ * o_.min_quiet_periods, kQuietNaturalPeriods * natural});
+    const std::string off = r_.points.empty() ? "the motion has not reached y = V in " + number_text(quiet / period_) + " " + unit_
+                                              : "the motion has not reached y = V for the last " + number_text(quiet / period_) + " " + unit_;
     if (quiet >= needed) {
       r_.steady.kind = SteadyKind::no_contact;
       r_.steady.reason = off;
       return true;
     }
     r_.steady.kind = SteadyKind::unsettled;
-    r_.steady.reason = off + ", short of the " + number_text(needed / kTwoPi) + " periods off y = V that NM needs (the most of " +
-                       number_text(o_.min_quiet_periods) + " excitation periods, " + number_text(kQuietNaturalPeriods) +
-                       " free oscillations and a quarter of the run): simulate at least " + number_text(4.0 * needed / kTwoPi) + " periods";
+    r_.steady.reason = off + ", short of the " + number_text(needed / period_) + " periods off y = V that NM needs (the most of " +
+                       number_text(o_.min_quiet_periods) + " " + unit_ + ", " + number_text(kQuietNaturalPeriods) +
+                       " free oscillations and a quarter of the run): simulate at least " + number_text(4.0 * needed / period_) + " periods";
     if (r_.stop != SimulationStop::end_of_time) r_.steady.reason += " (" + r_.message + ")";
     return true;
   }
@@ -426,6 +439,8 @@ class Run {
   const StickMap stick_;
   SimulationResult r_;
   Sampler sampler_;
+  const double period_;  // one run period, as a phase length
+  const std::string unit_ = run_period_unit(p_);
   const double phase_end_;
   double x_ = 0.0, y_ = 0.0, phase_ = 0.0;
   int mode_ = 0;
@@ -437,8 +452,19 @@ class Run {
 
 }  // namespace
 
+double run_period(const Parameters& p) {
+  if (p.A0 != 0.0) return kTwoPi / p.omega;
+  double slowest = 0.0;
+  for (int a = 1; a <= 2; ++a) slowest = std::max(slowest, kTwoPi / std::sqrt(p.coefficients(a).c));
+  return slowest;
+}
+
+const char* run_period_unit(const Parameters& p) { return p.A0 != 0.0 ? "excitation periods" : "free-oscillation periods"; }
+
+// The flights' step is half the fastest time scale.
 double steps_per_period(const Parameters& p) {
-  return kTwoPi / p.omega * 2.0 * std::max(p.omega, p.fastest_rate());  // the flights' step is half the fastest time scale
+  if (p.A0 == 0.0) return run_period(p) * 2.0 * p.fastest_rate();
+  return kTwoPi / p.omega * 2.0 * std::max(p.omega, p.fastest_rate());
 }
 
 SimulationResult simulate(const Parameters& p, const State& initial, const SimulateOptions& options) {
@@ -450,10 +476,14 @@ SimulationResult simulate(const Parameters& p, const State& initial, const Simul
                      ", " + number_text(initial.phase) + ") must be finite");
   if (!magnitudes_in_range(p, &initial, &why)) throw InputError("simulate: " + why);
   const double steps = options.periods * steps_per_period(p);
-  if (steps > kMaxSimulationSteps)
-    throw InputError("simulate: " + number_text(options.periods) + " periods at omega = " + number_text(p.omega) + " span " +
-                     number_text(kTwoPi * options.periods / p.omega) + " time units, " + number_text(steps) + " steps of the fastest time scale; at most " +
-                     number_text(kMaxSimulationSteps) + " are allowed (fewer periods or a larger omega)");
+  if (steps > kMaxSimulationSteps) {
+    const std::string length = p.A0 != 0.0 ? number_text(options.periods) + " periods at omega = " + number_text(p.omega)
+                                           : number_text(options.periods) + " free-oscillation periods of " + number_text(run_period(p), 6);
+    throw InputError("simulate: " + length + " span " + number_text(options.periods * run_period(p), 6) + " time units, " +
+                     number_text(steps, 3) + " steps of the fastest time scale (some " + number_text(steps * 5e-7 / 3600.0, 2) +
+                     " hours at 0.5 µs a step); at most " + number_text(kMaxSimulationSteps, 3) + " are allowed (fewer periods" +
+                     (p.A0 != 0.0 ? std::string(" or a larger omega)") : std::string(")")));
+  }
   return Run(p, initial, options).go();
 }
 
@@ -540,7 +570,7 @@ SteadyState detect_steady_state(const std::vector<SwitchingPoint>& pts, const Si
       // The last point's map may not have ended: take durations from the previous repeat.
       for (long k = 0; k < n; ++k) best.points[k].duration = pts[J - 2 * n + k].duration;
       best.reason.clear();
-      mark_degenerate(best);
+      mark_degenerate(best, autonomous);
       return best;
     }
   }

@@ -18,6 +18,10 @@ double StickMap::boundary_force(int alpha, double x, double phase) const { retur
 StickEnd StickMap::operator()(double x0, double phase0, double horizon) const { return search(0, x0, phase0, horizon); }
 
 namespace {
+// The rate the searches along a stick step by (their certificates hold for any step): the
+// forcing's Ω; without forcing, where Ω means nothing, the scene's fastest rate.
+double stick_rate(const Parameters& p) { return p.A0 != 0.0 ? p.omega : p.fastest_rate(); }
+
 // The roots of dF_α/dt on (φ0, φ1) along a stick with a cubic spring, certified one level of
 // derivatives up (G = ±dF/dt, |G'''| = |d⁴F/dt⁴| = |A0| Ω⁴ |cos φ|, since x is linear in t).
 template <class Visit>
@@ -43,7 +47,7 @@ void stationary_phases_numeric(const Parameters& p, const DomainModel<double>& m
     sign = -1.0;
     a = at(0.0);
   }
-  const double h = 0.5 / W;
+  const double h = 0.5 / stick_rate(p);
   for (double t = 0.0; t < tau && !stats.degenerate;) {
     const double t_next = std::min(tau, t + h);
     const RootSample b = at(t_next);
@@ -158,7 +162,7 @@ StickEnd StickMap::search(int only, double x0, double phase0, double horizon) co
   const bool watch1 = only != 2, watch2 = only != 1;
   if (watch2 && a2.g <= 0.0) return finish(a2, 2);  // on the edge of the stick region: ends at once
   if (watch1 && a1.g <= 0.0) return finish(a1, 1);
-  const double h = 0.5 / W;
+  const double h = 0.5 / stick_rate(p_);
   for (long k = 0;; ++k) {
     const double t = std::min(horizon, (k + 1) * h);
     const double phase = phase0 + W * t, s = std::sin(phase), c = std::cos(phase);

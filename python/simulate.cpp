@@ -19,7 +19,7 @@ namespace {
 void bind_simulate_options(py::module_& m) {
   py::class_<SimulateOptions> c(m, "SimulateOptions", "Options of simulate() (simulator.hpp); keyword arguments set fields.");
   keyword_init(c);
-  c.def_readwrite("periods", &SimulateOptions::periods, "simulated length, in excitation periods (400)")
+  c.def_readwrite("periods", &SimulateOptions::periods, "simulated length, in excitation periods; unforced (A0 = 0) in free-oscillation periods 2π/√c (400)")
       .def_readwrite("samples_per_period", &SimulateOptions::samples_per_period, "dense output per period; 0 records none")
       .def_readwrite("tolerance", &SimulateOptions::tolerance, "steady state: relative closure over a period (1e-9)")
       .def_readwrite("max_word", &SimulateOptions::max_word, "the longest repeating word looked for (64)")
@@ -116,7 +116,7 @@ void bind_simulation_result(py::module_& m) {
       .def_readonly("final_map", &SimulationResult::final_map, "the map (0, 1, 2) in progress at the end")
       .def_readonly("stop", &SimulationResult::stop, "SimulationStop: why it ended")
       .def_readonly("message", &SimulationResult::message, "the stop's detail (one line)")
-      .def_readonly("simulated_periods", &SimulationResult::simulated_periods, "excitation periods simulated")
+      .def_readonly("simulated_periods", &SimulationResult::simulated_periods, "run periods simulated (excitation periods; unforced free-oscillation periods)")
       .def_readonly("params", &Simulation::params, "the Parameters simulated")
       .def_readonly("initial", &Simulation::initial, "the State it started from")
       .def_readonly("time_ms", &Simulation::time_ms, "wall-clock time of the run")
@@ -142,7 +142,7 @@ void bind_sweep(py::module_& m) {
   py::class_<SweepSample>(m, "SweepSample", "One value of a sweep and the steady state simulated there.")
       .def_readonly("value", &SweepSample::value, "the parameter value")
       .def_readonly("simulated", &SweepSample::simulated, "False where a stopped sweep did not get to it")
-      .def_readonly("simulated_periods", &SweepSample::simulated_periods, "excitation periods simulated")
+      .def_readonly("simulated_periods", &SweepSample::simulated_periods, "run periods simulated (excitation periods; unforced free-oscillation periods)")
       .def_readonly("steady", &SweepSample::steady, "the SteadyState seen");
   py::class_<SweepResult>(m, "SweepResult", "The steady state at each value of a sweep.")
       .def_readonly("samples", &SweepResult::samples, "list of SweepSample, in value order")

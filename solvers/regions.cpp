@@ -1,6 +1,7 @@
 #include "stickslip/regions.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <numbers>
 #include <array>
 #include <chrono>
@@ -401,9 +402,13 @@ class RegionMapper {
 std::vector<std::optional<Atlas>> RegionMapper::atlases(const AtlasOptions& ao, Param other, const std::vector<AtlasTask>& tasks, double from,
                                                         double to) {
   std::vector<std::optional<Atlas>> out(tasks.size());
+  std::vector<std::atomic<double>> share(tasks.size());  // of each atlas's range, so that long ones show progress
   auto one = [&](int i, const std::atomic<bool>& stop) {
     AtlasOptions o = ao;
-    o.progress = [&](const Progress&) { return stop ? Control::stop : Control::go; };
+    o.progress = [&, i](const Progress& pr) {
+      if (pr.fraction >= 0.0 && pr.fraction <= 1.0) share[static_cast<std::size_t>(i)] = pr.fraction;
+      return stop ? Control::stop : Control::go;
+    };
     const AtlasTask& t = tasks[static_cast<std::size_t>(i)];
     Parameters q = p0_;
     q.set(other, t.value);
@@ -414,8 +419,12 @@ std::vector<std::optional<Atlas>> RegionMapper::atlases(const AtlasOptions& ao, 
   };
   const int n = static_cast<int>(tasks.size());
   run_workers(n, o_.threads, one, [&](int k) {
-    return news(from + (to - from) * k / std::max(1, n),
-                "atlases along " + std::string(param_name(ao.param)) + ": " + std::to_string(k) + " of " + std::to_string(n));
+    double done = 0.0;
+    for (const std::atomic<double>& f : share) done += f;
+    done = std::max(done, double(k));
+    return news(from + (to - from) * done / std::max(1, n), "atlases along " + std::string(param_name(ao.param)) + ": " +
+                                                               std::to_string(k) + " of " + std::to_string(n) + " done, " +
+                                                               std::to_string(int(100.0 * done / std::max(1, n))) + "% of their ranges");
   });
   return out;
 }

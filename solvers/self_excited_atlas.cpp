@@ -38,7 +38,10 @@ class SelfExcitedMapper {
     if (a_.sliding.end == SlidingEnd::observer) return stopped();
     for (const SlidingEvent& e : a_.sliding.events)
       if (e.kind == SlidingEventKind::hopf) cycle_from_hopf(e);
-    for (double v : {lo_, hi_}) stick_slip_by_simulation(v);
+    // Just inside the range, as the forced atlas does: a branch started on a bound would not see
+    // that bound (its event function starts at 0) and run past it.
+    const double eps = 1e-6 * (hi_ - lo_);
+    for (double v : {lo_ + eps, hi_ - eps}) stick_slip_by_simulation(v);
     return a_;
   }
 

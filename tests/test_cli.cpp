@@ -328,6 +328,10 @@ BOOST_AUTO_TEST_CASE(hostile_numbers_and_flags_exit_2_naming_what_was_typed) {
   expect_bad("simulate --A0 1e200", {"A0 = 1e+200", "overflow double precision"});
   expect_bad("simulate --x0 1e308", {"x0 = 1e+308", "overflow double precision"});
   expect_bad("simulate --omega 1e-12", {"omega = 1e-12", "steps", "fewer periods"});
+  // Issue 26 item 17: no dense output is no --samples 0; a run of hours is refused, naming the
+  // value, the work and the bound (2.75e10 steps at Ω = 1e-6, some 3.8 hours).
+  expect_bad("simulate --samples 0", {"--samples 0", "[1, 100000]"});
+  expect_bad("simulate --omega 1e-6", {"omega = 1e-06", "2.75e+10 steps", "at most 1e+09"});
   expect_bad("simulate --phase0 1e12", {"phase0 = 1e+12", "within ±1e9"});
   // Work that cannot be bounded is refused: an atlas whose end simulations alone exceed its
   // budget (one at Ω = 1e-6 takes 2.75e10 steps, some 4 hours), a sweep of day-long simulations.
@@ -605,7 +609,7 @@ BOOST_AUTO_TEST_CASE(ctrl_c_stops_every_command_within_a_second, *boost::unit_te
     std::ofstream old(f);
     old << "old content\n";
   }
-  for (const std::string args : std::vector<std::string>{"simulate --omega 1e-5 --samples 200 --csv " + f, "solve --structure (21)^2048",
+  for (const std::string args : std::vector<std::string>{"simulate --omega 1e-5 --periods 100 --samples 200 --csv " + f, "solve --structure (21)^2048",
                                  "continue --structure (21)^2048 --from 4 --csv " + f,
                                  "sweep --from 0.001 --to 0.01 --points 1000 --csv " + f,
                                  "atlas --from 0.001 --to 0.01 --markdown " + f}) {

@@ -662,4 +662,30 @@ BOOST_AUTO_TEST_CASE(labels_on_both_sides_of_every_curve, *boost::unit_test::lab
   const Orbit o20 = solve(Structure::parse("20"), q);
   BOOST_TEST((o20.ok() && o20.stability.stable));
   BOOST_TEST((strip.structures_at(q.omega, q.A0) == std::vector<std::string>{Structure::parse("20").describe()}));
+
+// Issue 26 item 17: the progress of the atlas lines moves while they run. It used to advance only
+// when a whole atlas was done ("0 of 4" for minutes on numeric scenes); now the atlases' own shares
+// of their ranges count, and the news says so. Stopped at the first such news.
+BOOST_AUTO_TEST_CASE(atlas_lines_report_progress_while_they_run) {
+  Parameters p = Parameters::paper();
+  p.flow.kind = FlowKind::numeric;  // slow atlases: seconds each
+  RegionsOptions o;
+  o.window = window(Param::A0, 1.0, 10.0, 10.0, 90.0);
+  o.lines = 2;
+  o.columns = 0;
+  o.threads = 1;
+  double first = NAN, moved = NAN;  // the fraction at the first news, and a larger one before any atlas is done
+  bool one_done = false;
+  o.progress = [&](const Progress& pr) {
+    const std::string news(pr.news);
+    if (news.find("atlases along") == std::string::npos) return Control::go;
+    if (news.find(": 0 of ") == std::string::npos) one_done = true;
+    else if (std::isnan(first)) first = pr.fraction;
+    else if (pr.fraction > first) moved = pr.fraction;
+    return one_done || !std::isnan(moved) ? Control::stop : Control::go;
+  };
+  const RegionMap m = map_regions(p, o);
+  BOOST_TEST((m.end == RegionMapEnd::stopped));
+  BOOST_TEST(!std::isnan(moved), "the progress stayed at " << first << " until an atlas was done");
+  BOOST_TEST(moved < 0.8);  // the lines' share of the whole map
 }

@@ -5,6 +5,7 @@
 #define BOOST_TEST_MODULE self_excited_cli
 #include <boost/test/unit_test.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -157,4 +158,52 @@ BOOST_AUTO_TEST_CASE(sliding_runs_downwards_and_continue_routes_sliding) {
     if (has_hopf) BOOST_TEST(std::abs(b["events"][0]["value"].get<double>() - std::log(5.0)) < 1e-10, args);
   }
   expect_exit(2, "continue " + belt + " --structure sliding --param V --from 3", {"--to"});
+
+// Item 8 of issue 26: an unforced scene is simulated in its own time, whatever Ω says, and its
+// reports name neither Ω nor excitation periods. Ω = 1e6 used to say "the mass sticks to the belt"
+// (simulate) and "stuck" (sweep); Ω = 1e-3 took 782 674 maps.
+BOOST_AUTO_TEST_CASE(unforced_runs_are_the_same_at_every_omega) {
+  const std::string belt = "--scene " + kBelts + "exponential-belt.toml";
+  std::vector<json> sims;
+  for (const char* omega : {"1e6", "1", "1e-3"}) {
+    const std::string args = "simulate " + belt + " --omega " + omega;
+    const Run text = run_cli(args);
+    BOOST_TEST(text.status == 0, args << ": " << text.err);
+    BOOST_TEST(text.out.find("omega") == std::string::npos, text.out);
+    BOOST_TEST(text.out.find("excitation period") == std::string::npos, text.out);
+    sims.push_back(run_json(args));
+    const json& j = sims.back();
+    BOOST_TEST(j["structure"] == "20", args);
+    BOOST_TEST(!j["parameters"].contains("omega"));
+    BOOST_TEST(j["period_unit"] == "free-oscillation periods");
+    BOOST_TEST(j.dump().find("excitation period") == std::string::npos);
+    BOOST_TEST(std::abs(j["maps_applied"].get<double>() - sims.front()["maps_applied"].get<double>()) <= 2.0, args);
+    BOOST_TEST(std::abs(j["points"][0]["duration"].get<double>() - sims.front()["points"][0]["duration"].get<double>()) < 1e-6, args);
+    const json sw = run_json("sweep " + belt + " --omega " + omega + " --param V --from 0.5 --to 1.5 --points 3");
+    for (const json& e : sw["samples"]) BOOST_TEST(e["structure"] == "20", omega << ": " << e.dump());
+  }
+}
+
+// Item 13 of issue 26: the unforced atlas says that it maps V, refuses --param omega and the
+// outputs it does not write; regions refuses an unforced scene before computing.
+BOOST_AUTO_TEST_CASE(unforced_atlas_and_regions_say_what_they_do) {
+  const std::string belt = "--scene " + kBelts + "exponential-belt.toml";
+  const Run a = run_cli("atlas " + belt + " --from 0.2 --to 1");
+  BOOST_TEST(a.status == 0, a.err);
+  BOOST_TEST(std::count(a.err.begin(), a.err.end(), '\n') == 1, a.err);
+  BOOST_TEST(a.err.find("mapped in V") != std::string::npos, a.err);
+  BOOST_TEST(a.out.find("in V") != std::string::npos, a.out);
+  // The stick-slip branch found by simulation at the range's end stays in the range (it used to
+  // start on the bound and run past it, down to V = 4e-6 for --from 1).
+  const json inside = run_json("atlas " + belt + " --from 1 --to 2");
+  BOOST_REQUIRE(inside["stick_slip"].size() == 1u);
+  BOOST_TEST(inside["stick_slip"][0]["range"][0].get<double>() >= 1.0 - 1e-9, inside["stick_slip"][0]["range"].dump());
+  BOOST_TEST(inside["stick_slip"][0]["range"][1].get<double>() <= 2.0 + 1e-9, inside["stick_slip"][0]["range"].dump());
+  expect_exit(2, "atlas --A0 0 --param omega --from 1 --to 2", {"parameter omega", "unforced"});
+  for (const char* flag : {"--csv x.csv", "--markdown x.md", "--compare x.csv", "--structure 20", "--max-word 4"})
+    expect_exit(2, "atlas " + belt + " --from 0.2 --to 1 " + flag, {"not available for unforced scenes"});
+  expect_exit(2, "sweep " + belt + " --param omega --from 1 --to 2", {"--param omega", "unforced"});
+  const auto t0 = std::chrono::steady_clock::now();
+  expect_exit(2, "regions " + belt + " --y d1 --xrange 1,2 --yrange 0.01,0.1", {"unforced", "A0 = 0"});
+  BOOST_TEST(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 5.0);
 }

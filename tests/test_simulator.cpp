@@ -593,3 +593,63 @@ BOOST_AUTO_TEST_CASE(whole_periods_from_every_branch_point_return_to_it) {
     BOOST_TEST(failures == 0, flow_kind_name(flow) << ": " << failures << " of " << b.points.size() << " points do not return");
   }
 }
+
+// Item 8 of issue 26: a verdict needs the evidence. A stick still in progress at the end of a run
+// of 0.01 periods is no "stuck" (it used to be); one that holds over the whole run of 400 periods
+// (A0 = 1 against a static limit of 30, the belt at V = 1e-3: the spring needs some 2000 time
+// units to break it loose) is.
+BOOST_AUTO_TEST_CASE(a_stick_in_progress_is_not_stuck) {
+  const SimulationResult brief = run(Parameters::paper(), 0.0, 1.5, 0.01);
+  BOOST_TEST((brief.steady.kind == SteadyKind::unsettled), brief.steady.reason);
+  BOOST_TEST(brief.points.size() == 1u);
+  BOOST_TEST(brief.points.front().map == 0);  // it was sticking all along
+  Parameters weak = Parameters::paper();
+  weak.A0 = 1.0;
+  weak.V = 1e-3;
+  const SimulationResult held = run(weak, 0.0, 0.0, 400);
+  BOOST_TEST((held.steady.kind == SteadyKind::stuck), held.steady.reason);
+}
+
+// Item 8 of issue 26: an unforced run is measured in the scene's own time (free-oscillation
+// periods 2π/√c), not in the excitation periods of an Ω that means nothing there. The exponential
+// belt at Ω = 1e6 "stuck" (400 periods of 6e-6 each) and at Ω = 1e-3 took 782 674 maps; now every Ω
+// sees the same time, the same orbit and the same work, and its points the same times.
+BOOST_AUTO_TEST_CASE(unforced_runs_do_not_depend_on_omega) {
+  Parameters p = Parameters::paper();
+  p.A0 = 0.0;
+  p.V = 1.0;
+  p.friction = SlipLaw::exponential;
+  p.vs = 1.0;
+  p.delta = 1.0;
+  for (int a = 0; a < 2; ++a) {
+    p.domain[a].d = 0.05;
+    p.domain[a].c = 1.0;
+  }
+  p.domain[0].b = 1.0;
+  p.domain[1].b = -1.0;
+  p.set(Param::s1, 1.5);
+  p.set(Param::s2, -1.5);
+  BOOST_TEST(run_period(p) == kTwoPi);
+  std::vector<SimulationResult> runs;
+  for (double omega : {1e6, 1.0, 1e-3}) {
+    p.omega = omega;
+    runs.push_back(simulate(p, State{0.0, p.V, 0.0}, SimulateOptions{}));
+    const SimulationResult& r = runs.back();
+    BOOST_TEST_MESSAGE("omega = " << omega << ": " << r.points.size() << " maps, " << r.steady.reason);
+    BOOST_TEST((r.steady.kind == SteadyKind::periodic), "omega = " << omega << ": " << r.steady.reason);
+    BOOST_TEST(Structure::from_maps(r.steady.maps, r.steady.periods).str() == "20");
+    BOOST_TEST(!r.steady.degenerate, r.steady.degeneracy);
+    BOOST_TEST(std::abs(r.simulated_periods - 400.0) <= 1e-9 * 400.0);
+    BOOST_TEST(std::abs(r.final_state.phase / omega - 400.0 * kTwoPi) <= 1e-9 * 400.0 * kTwoPi);
+  }
+  const double omegas[3] = {1e6, 1.0, 1e-3};
+  auto period_in_time = [&](int i) {  // the orbit's, from its durations
+    double T = 0.0;
+    for (const SwitchingPoint& q : runs[i].steady.points) T += q.duration / omegas[i];
+    return T;
+  };
+  for (int i = 0; i < 3; ++i) {
+    BOOST_TEST(std::abs(double(runs[i].points.size()) - double(runs[1].points.size())) <= 2.0);
+    BOOST_TEST(std::abs(period_in_time(i) - period_in_time(1)) <= 1e-7 * period_in_time(1));
+  }
+}

@@ -20,15 +20,17 @@ struct State {
   double phase = 0.0;
 };
 
+// A run's length is counted in periods of its time scale (run_period): the excitation period, or
+// without forcing the slowest free oscillation's.
 struct SimulateOptions {
-  double periods = 400.0;      // simulated length, in excitation periods (default lets the paper's orbits settle)
-  int samples_per_period = 0;  // dense output for plots/CSV; 0 records none
+  double periods = 400.0;      // simulated length, in run periods (default lets the paper's orbits settle)
+  int samples_per_period = 0;  // dense output for plots/CSV, per run period; 0 records none
   double tolerance = 1e-9;     // steady state: relative closure of the switching points over a period
   int max_word = 64;           // the longest repeating word looked for
   long max_switches = 5'000'000;  // the most maps applied (bounds memory: every switching point is kept)
   bool stop_when_settled = false;  // end as soon as the steady state is found (checked every few periods)
   // NM ("no motion reaches y = V") is claimed only after the motion has stayed off y = V for at
-  // least a quarter of the simulated time, this many excitation periods and kQuietNaturalPeriods
+  // least a quarter of the simulated time, this many run periods and kQuietNaturalPeriods
   // periods of the slowest free oscillation (2π/√c).
   double min_quiet_periods = 20.0;
   ProgressObserver progress{};       // share of the simulated time done; may stop the run
@@ -58,7 +60,7 @@ struct TrajectorySample {
 enum class SteadyKind {
   periodic,    // a repeating word of switching points was found
   no_contact,  // the motion stays off y = V (the paper's "NM")
-  stuck,       // the mass sticks to the belt for good
+  stuck,       // the mass sticks to the belt over the rest of the run, a whole run period at least
   unsettled,   // no repetition within the simulated time
 };
 
@@ -105,8 +107,15 @@ struct SimulationResult {
   int final_map = 0;
   SimulationStop stop = SimulationStop::end_of_time;
   std::string message{};             // why it stopped, in a sentence
-  double simulated_periods = 0.0;  // the length actually simulated, in excitation periods
+  double simulated_periods = 0.0;  // the length actually simulated, in run periods
 };
+
+// The time scale of a run, in time: the excitation period 2π/Ω; without forcing (A0 = 0), where Ω
+// only sets the unit of the phases, the slowest free oscillation's period max over α of 2π/√c_α,
+// so that a run's length, its checks and its verdict do not depend on Ω.
+double run_period(const Parameters& p);
+// Its name in reports: "excitation periods" or "free-oscillation periods".
+const char* run_period_unit(const Parameters& p);
 
 // The largest magnitude of the oscillator's scales (forces, displacements, velocities) that the
 // flows handle: their squares and products stay within double precision.
@@ -115,11 +124,12 @@ inline constexpr double kMaxMagnitude = 1e150;
 // kMaxMagnitude; `why` names the offending value.
 bool magnitudes_in_range(const Parameters& p, const State* initial, std::string* why);
 
-// The work of one excitation period: the steps of the fastest time scale (1/max(Ω, √c, |d|)) in
-// it, which a flight walks. At Ω = 1e-3 on the paper's scene, 7e4, about 30 ms.
+// The work of one run period: the steps of the fastest time scale (1/max(Ω, √c, |d|), unforced
+// 1/max(√c, |d|)) in it, which a flight walks. At Ω = 1e-3 on the paper's scene, 7e4, about 30 ms.
 double steps_per_period(const Parameters& p);
-// A run longer than this many steps is refused (it would take days).
-inline constexpr double kMaxSimulationSteps = 1e12;
+// A run longer than this many steps is refused: at about 0.5 µs a step, some 8 minutes (400
+// periods at Ω = 2.8e-5 on the paper's scene). The maps are bounded by max_switches.
+inline constexpr double kMaxSimulationSteps = 1e9;
 
 // Throws InputError on invalid parameters, options or initial state (including magnitudes
 // beyond kMaxMagnitude, and runs longer than kMaxSimulationSteps).
