@@ -662,6 +662,7 @@ BOOST_AUTO_TEST_CASE(labels_on_both_sides_of_every_curve, *boost::unit_test::lab
   const Orbit o20 = solve(Structure::parse("20"), q);
   BOOST_TEST((o20.ok() && o20.stability.stable));
   BOOST_TEST((strip.structures_at(q.omega, q.A0) == std::vector<std::string>{Structure::parse("20").describe()}));
+}
 
 // Issue 26 item 17: the progress of the atlas lines moves while they run. It used to advance only
 // when a whole atlas was done ("0 of 4" for minutes on numeric scenes); now the atlases' own shares

@@ -158,6 +158,7 @@ BOOST_AUTO_TEST_CASE(sliding_runs_downwards_and_continue_routes_sliding) {
     if (has_hopf) BOOST_TEST(std::abs(b["events"][0]["value"].get<double>() - std::log(5.0)) < 1e-10, args);
   }
   expect_exit(2, "continue " + belt + " --structure sliding --param V --from 3", {"--to"});
+}
 
 // Item 8 of issue 26: an unforced scene is simulated in its own time, whatever Ω says, and its
 // reports name neither Ω nor excitation periods. Ω = 1e6 used to say "the mass sticks to the belt"
