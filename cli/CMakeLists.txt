@@ -10,6 +10,7 @@ add_executable(stickslip_cli
   plot_labels.cpp
   plot_regions.cpp
   simulate_command.cpp
+  simulation_output.cpp
   solve_command.cpp
   orbit_output.cpp
   continue_command.cpp

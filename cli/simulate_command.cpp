@@ -15,6 +15,7 @@
 #include "sweep_output.hpp"
 #include "plot.hpp"
 #include "scene.hpp"
+#include "simulation_output.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/simulator.hpp"
 #include "stickslip/structure.hpp"
@@ -25,16 +26,6 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-// One period's points, rotated so the canonical rotation's first map comes first.
-std::vector<SwitchingPoint> canonical_points(const SteadyState& s) {
-  if (s.kind != SteadyKind::periodic) return {};
-  const Structure st = Structure::from_maps(s.maps, s.periods);
-  const std::size_t r = st.canonical_offset(), n = s.points.size();
-  std::vector<SwitchingPoint> out;
-  for (std::size_t k = 0; k < n; ++k) out.push_back(s.points[(k + r) % n]);
-  return out;
-}
-
 // The parameters as printed; an unforced scene's without omega, which means nothing there.
 std::string parameters_text(const Parameters& p) {
   std::string t = p.str();
@@ -42,17 +33,6 @@ std::string parameters_text(const Parameters& p) {
   const std::size_t at = t.find(" omega=");
   if (at != std::string::npos) t.erase(at, t.find(' ', at + 1) - at);
   return t;
-}
-
-// A switching point of the report: forced by its phase Ωt mod 2π and its duration in phase (the
-// paper's); unforced by its time and its duration in time.
-nlohmann::json point_json(const Parameters& p, const SwitchingPoint& q) {
-  nlohmann::json j = to_json(q, true);
-  if (p.A0 != 0.0) return j;
-  j.erase("phase");
-  j["t"] = q.phase / p.omega;
-  j["duration"] = q.duration / p.omega;
-  return j;
 }
 
 class Simulate : public Command {
@@ -105,30 +85,7 @@ class Simulate : public Command {
       }
     }
     if (scene_.json()) {
-      nlohmann::json j;
-      j["structure"] = r.steady.kind == SteadyKind::periodic
-                           ? nlohmann::json(Structure::from_maps(r.steady.maps, r.steady.periods).str())
-                           : nlohmann::json(nullptr);
-      j["periods"] = periodic ? nlohmann::json(r.steady.periods) : nlohmann::json(nullptr);
-      j["parameters"] = to_json(p);
-      if (p.A0 == 0.0) j["parameters"].erase("omega");  // Ω means nothing without forcing
-      j["flows"] = flows_json(p);
-      j["points"] = nlohmann::json::array();
-      for (const SwitchingPoint& q : points) j["points"].push_back(point_json(p, q));
-      j["steady"] = steady_kind_name(r.steady.kind);
-      if (r.steady.kind != SteadyKind::periodic) j["reason"] = r.steady.reason;
-      j["closure"] = periodic ? nlohmann::json(r.steady.closure) : nlohmann::json(nullptr);
-      j["degenerate"] = r.steady.degenerate;
-      if (r.steady.degenerate) j["degeneracy"] = r.steady.degeneracy;
-      j["initial"] = {{"x0", init.x}, {"y0", init.y}, {"phase0", init.phase}};
-      j["simulated_periods"] = r.simulated_periods;
-      j["requested_periods"] = periods_;
-      j["period_unit"] = run_period_unit(p);
-      j["run_period"] = run_period(p);
-      j["stop"] = simulation_stop_name(r.stop);
-      j["stop_detail"] = r.message;
-      j["maps_applied"] = r.points.size();
-      j["time_ms"] = ms;
+      const nlohmann::json j = simulation_json(p, r, init, periods_, ms);
       std::cout << with_provenance(j, p, options_json(so)).dump(2) << '\n';
     } else {
       std::cout << "parameters: " << parameters_text(p) << '\n'

@@ -7,6 +7,7 @@
 #include "bindings.hpp"
 #include "observer.hpp"
 #include "output.hpp"
+#include "simulation_output.hpp"
 #include "stickslip/simulator.hpp"
 #include "stickslip/structure.hpp"
 #include "stickslip/sweep.hpp"
@@ -62,34 +63,9 @@ struct Simulation : SimulationResult {
   double time_ms = 0.0;
 };
 
-// The document of `stickslip simulate --json` without its provenance: the same fields as
-// cli/simulate_command.cpp writes (python/tests/test_simulate.py compares the two), the steady
-// state's points from the canonical rotation's first map on.
+// The document of `stickslip simulate --json` without its provenance (cli/simulation_output.cpp).
 nlohmann::json simulation_json(const Simulation& r) {
-  const bool periodic = r.steady.kind == SteadyKind::periodic;
-  nlohmann::json j;
-  j["structure"] = periodic ? nlohmann::json(Structure::from_maps(r.steady.maps, r.steady.periods).str()) : nlohmann::json(nullptr);
-  j["periods"] = periodic ? nlohmann::json(r.steady.periods) : nlohmann::json(nullptr);
-  j["parameters"] = cli::to_json(r.params);
-  j["flows"] = flows_json(r.params);
-  j["points"] = nlohmann::json::array();
-  if (periodic) {
-    const std::size_t k = Structure::from_maps(r.steady.maps, r.steady.periods).canonical_offset(), n = r.steady.points.size();
-    for (std::size_t i = 0; i < n; ++i) j["points"].push_back(cli::to_json(r.steady.points[(i + k) % n], true));
-  }
-  j["steady"] = cli::steady_kind_name(r.steady.kind);
-  if (!periodic) j["reason"] = r.steady.reason;
-  j["closure"] = periodic ? nlohmann::json(r.steady.closure) : nlohmann::json(nullptr);
-  j["degenerate"] = r.steady.degenerate;
-  if (r.steady.degenerate) j["degeneracy"] = r.steady.degeneracy;
-  j["initial"] = {{"x0", r.initial.x}, {"y0", r.initial.y}, {"phase0", r.initial.phase}};
-  j["simulated_periods"] = r.simulated_periods;
-  j["requested_periods"] = r.requested_periods;
-  j["stop"] = simulation_stop_name(r.stop);
-  j["stop_detail"] = r.message;
-  j["maps_applied"] = r.points.size();
-  j["time_ms"] = r.time_ms;
-  return j;
+  return cli::simulation_json(r.params, r, r.initial, r.requested_periods, r.time_ms);
 }
 
 void bind_simulation_result(py::module_& m) {

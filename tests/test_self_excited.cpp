@@ -197,7 +197,7 @@ BOOST_AUTO_TEST_CASE(supercritical_hopf_cycle_amplitude_is_the_simulated_one) {
     const double mu = -0.5 * e.damping, r = std::sqrt(-mu / e.lyapunov);
     SimulateOptions sim;
     const double T = 12.0 / mu;  // the cycle attracts at the rate 2μ
-    sim.periods = T * q.omega / kTwoPi;
+    sim.periods = T / run_period(q);
     sim.samples_per_period = 40;
     sim.min_quiet_periods = 1.0;
     const SimulationResult run = simulate(q, State{e.x, 0.5 * r, 0.0}, sim);
@@ -280,7 +280,7 @@ BOOST_AUTO_TEST_CASE(unforced_nm_cycles_close_under_the_simulator) {
     BOOST_TEST(o.stability.count == 1);
     BOOST_TEST(std::abs(*o.stability.trivial - 1.0) < 1e-7);
     SimulateOptions sim;
-    sim.periods = o.period * p.omega / kTwoPi;
+    sim.periods = o.period / run_period(p);
     sim.min_quiet_periods = 1.0;
     const SimulationResult r = simulate(p, State{o.start[0], o.start[1], 0.0}, sim);
     BOOST_TEST(r.points.empty());  // it never reaches y = V
@@ -373,7 +373,7 @@ BOOST_AUTO_TEST_CASE(unforced_nm_solve_returns_only_closed_cycles_never_the_equi
     BOOST_REQUIRE(o.stability.trivial.has_value());
     BOOST_TEST(std::abs(*o.stability.trivial - 1.0) < 1e-6, "V = " << p.V << ": trivial multiplier " << *o.stability.trivial);
     SimulateOptions sim;
-    sim.periods = o.period * p.omega / kTwoPi;
+    sim.periods = o.period / run_period(p);
     sim.min_quiet_periods = 1.0;
     const SimulationResult r = simulate(p, State{o.start[0], o.start[1], 0.0}, sim);
     BOOST_TEST(r.points.empty());
