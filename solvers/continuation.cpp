@@ -488,7 +488,7 @@ void Trace::bounds_hidden_by_fold(std::vector<Located>& found) {
 
 // The structural event first along the arclength ends the branch; others within the tolerance
 // of it in the parameter compete by priority (a vanishing stick and the stick start losing its
-// margin are the same event, say).
+// margin are the same event, say), and the valid set's end wins over all.
 const Located* Trace::terminal_event(const std::vector<Located>& found) const {
   const Located* stop = nullptr;
   for (const Located& l : found) {
@@ -502,7 +502,9 @@ const Located* Trace::terminal_event(const std::vector<Located>& found) const {
       continue;
     }
     const bool same = std::abs(c_.lambda(l.zeta) - c_.lambda(stop->zeta)) <= 10.0 * o_.tolerance;
-    if (same && event_priority(k) < event_priority(c_.functions()[stop->function].kind)) stop = &l;
+    // Where the belt stops nothing moves: an event there (a flight grazing at V = 1e-15) is that end.
+    if (!same || c_.valid_set_end(stop->function)) continue;
+    if (c_.valid_set_end(l.function) || event_priority(k) < event_priority(c_.functions()[stop->function].kind)) stop = &l;
   }
   return stop;
 }

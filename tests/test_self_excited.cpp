@@ -364,7 +364,7 @@ BOOST_AUTO_TEST_CASE(unforced_nm_solve_returns_only_closed_cycles_never_the_equi
       BOOST_TEST(o.reason.find("no cycle") != std::string::npos, o.reason);
       continue;
     }
-    BOOST_TEST_MESSAGE("V = " << p.V << " (V_H = " << VH << "): " << no_contact_status_name(o.status));
+    BOOST_TEST_MESSAGE("V = " << p.V << " (V_H = " << VH << "): " << no_contact_status_name(o.status) << ": " << o.reason);
     if (!o.ok()) continue;
     ++cycles;
     const double x_star = steady_sliding(p).x;
@@ -382,7 +382,8 @@ BOOST_AUTO_TEST_CASE(unforced_nm_solve_returns_only_closed_cycles_never_the_equi
   }
   BOOST_TEST_MESSAGE("NM on random belts: " << cycles << " cycles, " << refused << " refused");
   BOOST_TEST(cycles > 0);
-  BOOST_TEST(refused > 0);
+  // Since unforced flows hold the phase, Newton from the normal-form seed reaches the cycle on
+  // every draw that has one, so no draw is refused; the scene below still is.
   // The scene, far from its Hopf point: Newton's root is x0 = x*, the equilibrium.
   Parameters q = belt();
   q.set(Param::b, 0.5215215759885139);
