@@ -279,6 +279,14 @@ bool continuous_stick_onset(const EquationSystem& sys, const Event& e) {
   return beta == 1 ? f.DF1 > 0.0 : f.DF2 < 0.0;
 }
 
+std::optional<Event> stick_vanishing_twin(const Structure& s, const Event& e) {
+  const std::size_t stick = (e.where + 1) % s.size();
+  if (e.kind != EventKind::inadmissible || s.map(e.where) == 0 || s.map(stick) != 0) return std::nullopt;
+  Event out = e;
+  static_cast<EventFunction&>(out) = event_function(s, EventKind::stick_vanishing, stick, "the stick " + map_label(s, stick));
+  return out;
+}
+
 std::optional<std::pair<Structure, Eigen::VectorXd>> orbit_beyond(const EquationSystem& sys, const Event& e) {
   if (!e.next || e.kind == EventKind::period_doubling) return std::nullopt;
   if (!continuous_stick_onset(sys, e)) return std::nullopt;

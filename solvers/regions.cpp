@@ -251,15 +251,15 @@ std::vector<double> line_values(const Parameters& p0, const RegionsOptions& o) {
   return ys;
 }
 
-// Whether curve c passes within 1e-4 (scaled coordinates) of (x, y).
-bool passes_near(const EventCurve& c, const Window& w, double x, double y) {
+// Whether curve c passes within `within` (scaled coordinates) of (x, y).
+bool passes_near(const EventCurve& c, const Window& w, double x, double y, double within = 1e-4) {
   const double cx = coord(x, w.log_x()), cy = coord(y, w.log_y());
   for (std::size_t i = 0; i + 1 < c.points.size(); ++i) {
     const double ax = coord(c.points[i][0], w.log_x()), ay = coord(c.points[i][1], w.log_y());
     const double bx = coord(c.points[i + 1][0], w.log_x()), by = coord(c.points[i + 1][1], w.log_y());
     const double dx = bx - ax, dy = by - ay, len2 = dx * dx + dy * dy;
     const double f = len2 > 0.0 ? std::clamp(((cx - ax) * dx + (cy - ay) * dy) / len2, 0.0, 1.0) : 0.0;
-    if (std::hypot(ax + f * dx - cx, ay + f * dy - cy) < 1e-4) return true;
+    if (std::hypot(ax + f * dx - cx, ay + f * dy - cy) < within) return true;
   }
   return false;
 }
@@ -377,7 +377,19 @@ class RegionMapper {
       return same && passes_near(c, w_, x, y);
     });
   }
+  // Whether curve c lies on a curve of its structure already in the map, every point: the same
+  // boundary again, from another start or as another function that vanishes with it (a symmetric
+  // word's twin events). One that goes on beyond the known curve is kept.
+  bool retraces_known(const EventCurve& c) const {
+    if (c.points.size() < 4) return false;
+    return std::any_of(map_.curves.begin(), map_.curves.end(), [&](const EventCurve& k) {
+      return k.structure == c.structure && std::all_of(c.points.begin(), c.points.end(), [&](const std::array<double, 2>& q) {
+               return passes_near(k, w_, q[0], q[1]);
+             });
+    });
+  }
   void curves_from(const Atlas& a, const Parameters& q, bool along_x, bool near_meeting = false);
+  std::optional<EventCurve> curve_from_meeting(const EquationSystem& sys, const Codim2Point& c2) const;
   void label_line(std::size_t j);
   void complete_line(std::size_t j);
   std::optional<Branch> branch_from_crossing(const EventCurve& c, std::size_t i, std::size_t line) const;
@@ -460,7 +472,7 @@ void RegionMapper::curves_from(const Atlas& a, const Parameters& q0, bool along_
       q.set(w_.x, x);
       q.set(w_.y, y);
       const EquationSystem sys(b.branch.structure, q);
-      if (auto c = continue_event(sys, e.event, w_, curve_options_)) map_.curves.push_back(std::move(*c));
+      if (auto c = continue_event(sys, e.event, w_, curve_options_); c && !retraces_known(*c)) map_.curves.push_back(std::move(*c));
     }
 }
 
@@ -509,6 +521,29 @@ bool RegionMapper::atlas_columns() {
   return news(0.7, std::to_string(map_.curves.size()) + " curves");
 }
 
+// Whether the stick that curve c's stick start begins keeps no length at the curve's middle: the
+// curve is then that stick's vanishing (stick_vanishing_twin), not a boundary of its own.
+bool stick_start_of_no_stick(const EventCurve& c, const Window& w) {
+  const auto twin = stick_vanishing_twin(c.structure, c.start);
+  if (!twin || c.points.size() < 3) return false;
+  const std::size_t i = c.points.size() / 2;
+  Parameters p = c.params;
+  p.set(w.x, c.points[i][0]);
+  p.set(w.y, c.points[i][1]);
+  const EquationSystem sys(c.structure, p);
+  return sys.phase_length(c.orbits[i], twin->where) <= 1e-8;
+}
+
+// The curve of meeting c2's second event from c2, where it is a boundary of its own: a stick start
+// that retraces its stick's vanishing is that vanishing (issue 26, item 2), continued unless known.
+std::optional<EventCurve> RegionMapper::curve_from_meeting(const EquationSystem& sys, const Codim2Point& c2) const {
+  std::optional<EventCurve> c = continue_event(sys, c2.meeting->second, w_, curve_options_);
+  if (!c || !stick_start_of_no_stick(*c, w_)) return c;
+  const Event e = *stick_vanishing_twin(sys.structure(), c2.meeting->second);
+  if (known_boundary(c2.x, c2.y, sys.structure(), e.next)) return std::nullopt;
+  return continue_event(sys, e, w_, curve_options_);
+}
+
 // At a codimension-two point a second boundary meets the curve: continue it from there, unless
 // it is known.
 bool RegionMapper::curves_from_codim2(std::size_t first) {
@@ -526,7 +561,7 @@ bool RegionMapper::curves_from_codim2(std::size_t first) {
       if (!q.is_valid(nullptr)) continue;
       const EquationSystem sys(on, q);
       // A boundary that cannot be followed a step from the meeting point adds nothing to the map.
-      if (auto c = continue_event(sys, e, w_, curve_options_); c && c->points.size() >= 2) {
+      if (auto c = curve_from_meeting(sys, c2); c && c->points.size() >= 2 && !retraces_known(*c)) {
         c->parent = static_cast<int>(i);
         c->meeting = j;
         map_.curves.push_back(std::move(*c));

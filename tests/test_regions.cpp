@@ -394,6 +394,49 @@ BOOST_AUTO_TEST_CASE(no_curve_starts_with_its_contact_at_an_end, *boost::unit_te
   BOOST_TEST(interior >= 20);
 }
 
+// Issue 26, item 2: with s = b a stick's vanishing and its start's failing force (α0 -> αβ0,
+// "inadmissible") vanish on one curve; a meeting that named the second traced the same boundary
+// again (the Fig. 16 map had "201 | 2021" beside "201 | 21"). In the four maps of the guide every
+// stick-start curve keeps a stick of positive length along it, and no curve lies wholly on one
+// found before it of its structure (every point on the other's polyline, within the chords'
+// sagitta in the map's log coordinates). A curve that retraces a stretch of another and goes on
+// beyond it is kept (a symmetric word's twin events: (20)^2 in fig15a and fig15b, 21 in fig16a).
+BOOST_AUTO_TEST_CASE(no_boundary_is_traced_twice, *boost::unit_test::label("slow")) {
+  int starts = 0;
+  for (const Window& w : {kFig15, kFig16, kFig15b, kFig16b}) {
+    const RegionMap m = map_of(w, true);
+    for (const EventCurve& c : m.curves) {
+      const std::size_t n = c.structure.size(), k = c.start.where % n;
+      if (c.kind != EventKind::inadmissible || c.structure.map(k) == 0 || c.points.size() < 3) continue;
+      const std::size_t i = c.points.size() / 2;
+      Parameters p = c.params;
+      p.set(w.x, c.points[i][0]);
+      p.set(w.y, c.points[i][1]);
+      const EquationSystem sys(c.structure, p);
+      BOOST_TEST(sys.phase_length(c.orbits[i], (k + 1) % n) > 1e-6,
+                 c.structure.str() << " | " << c.detail << " at (" << c.points[i][0] << ", " << c.points[i][1] << ")");
+      ++starts;
+    }
+    auto log_point = [](const std::array<double, 2>& q) { return Eigen::Vector2d(std::log(q[0]), std::log(q[1])); };
+    auto on = [&](const EventCurve& b, const std::array<double, 2>& q) {
+      for (std::size_t j = 0; j + 1 < b.points.size(); ++j) {
+        const Eigen::Vector2d a = log_point(b.points[j]), d = log_point(b.points[j + 1]) - a, r = log_point(q) - a;
+        const double t = std::clamp(r.dot(d) / std::max(d.squaredNorm(), 1e-300), 0.0, 1.0);
+        if ((r - t * d).norm() <= 5e-5) return true;
+      }
+      return false;
+    };
+    for (std::size_t ia = 0; ia < m.curves.size(); ++ia)
+      for (std::size_t ib = 0; ib < ia; ++ib) {
+        const EventCurve &a = m.curves[ia], &b = m.curves[ib];
+        if (!(a.structure == b.structure) || a.points.size() < 4) continue;
+        BOOST_TEST(!std::all_of(a.points.begin(), a.points.end(), [&](const std::array<double, 2>& q) { return on(b, q); }),
+                   a.structure.str() << " | " << a.detail << " (curve " << ia << ") runs along " << b.detail << " (curve " << ib << ")");
+      }
+  }
+  BOOST_TEST(starts > 0);
+}
+
 // Issue 12, item 2: labels from the converged curve, not its chords. At (10.5805, 58.4652), 0.002
 // (in log Ω) from the stick-vanishing curve 201 | 21 whose points were 0.4 apart in Ω, the map said
 // 21 (the chord passes on the other side); the simulator settles on 201, as the map now says.

@@ -131,6 +131,12 @@ struct Event : EventFunction {
   Direction direction = Direction::up;  // found continuing up or down
 };
 
+// The vanishing of the stick that the stick start of event e (inadmissible, α0 → αβ0) begins, at
+// e's orbit: where that stick keeps no length along the event's whole curve (s = b), the two
+// functions vanish together and the boundary is the stick's vanishing, as a branch end names it.
+// Nullopt for any other event.
+std::optional<Event> stick_vanishing_twin(const Structure& s, const Event& e);
+
 // The orbit of the structure beyond event e, at the event: e's orbit rewritten as its word is
 // (a zero-length segment inserted at the junction, the grazing point or the stick's touch; a
 // vanished segment removed), with sys the system of the event's structure at the event's
