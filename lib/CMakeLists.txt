@@ -7,7 +7,10 @@ add_library(stickslip_physics
   flight_map.cpp
   stick_map.cpp
   simulator.cpp
-  sliding.cpp)
+  sliding.cpp
+  linear_system.cpp
+  linear_flow.cpp
+  system_simulator.cpp)
 add_library(stickslip::physics ALIAS stickslip_physics)
 target_include_directories(stickslip_physics PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
