@@ -8,6 +8,7 @@
 #include <boost/numeric/odeint.hpp>
 #include <boost/test/unit_test.hpp>
 #include <cmath>
+#include <map>
 #include <numbers>
 
 #include "reference_tables.hpp"
@@ -16,6 +17,7 @@
 #include "stickslip/linear_system.hpp"
 #include "stickslip/parameters.hpp"
 #include "stickslip/simulator.hpp"
+#include "stickslip/structure.hpp"
 #include "stickslip/system_simulator.hpp"
 
 using namespace stickslip;
@@ -130,4 +132,259 @@ BOOST_AUTO_TEST_CASE(a_decoupled_second_mass_leaves_the_first_the_paper_oscillat
     BOOST_TEST_MESSAGE(sc.name << ": gaps " << gap << ", " << gap2 << " with " << second << " switches of contact 2");
     BOOST_TEST(gap2 <= 1e-12, sc.name);
   }
+}
+
+namespace {
+
+// Three DOFs, a full mass matrix, a non-symmetric stiffness (a circulatory coupling) and two
+// contacts, on DOFs 1 and 3.
+LinearSystem three_dofs() {
+  LinearSystem s;
+  s.mass.resize(3, 3);
+  s.mass << 2.0, 0.3, 0.0, 0.3, 1.5, 0.2, 0.0, 0.2, 1.0;
+  Eigen::MatrixXd K(3, 3), C(3, 3);
+  K << 40, -10, 0, -12, 30, -8, 0, -8, 20;
+  C << 0.5, -0.1, 0, -0.1, 0.4, -0.05, 0, -0.05, 0.3;
+  s.damping = {C, C};
+  s.stiffness = {K, K};
+  s.forcing = vec({20.0, 0.0, 5.0});
+  s.omega = 3.0;
+  s.contacts = {Contact{0, 1.0, 5.0, 6.0}, Contact{2, -0.5, 3.0, 4.0}};
+  return s;
+}
+
+// The reference: the second-order equations of the free DOFs integrated by Boost.Odeint's
+// Runge-Kutta-Fehlberg 7(8) at 1e-13, the held DOFs moved with their belts, the stick force
+// from row k of M x'' = ... with the reference's accelerations.
+struct Reference {
+  const LinearSystem& s;
+  JointDomain d;
+  double phase0;
+  Eigen::VectorXd xh0;  // the held DOFs' displacements at t = 0 (others unused)
+  std::vector<int> held, free;
+  Eigen::VectorXd f;    // friction on the free DOFs
+
+  Reference(const LinearSystem& sys, JointDomain dom, double ph, Eigen::VectorXd x0) : s(sys), d(std::move(dom)), phase0(ph), xh0(std::move(x0)) {
+    const int n = s.dofs();
+    std::vector<int> is_held(n, 0);
+    f = Eigen::VectorXd::Zero(n);
+    for (std::size_t i = 0; i < s.contacts.size(); ++i) {
+      if (d[i] == 0) is_held[s.contacts[i].dof] = 1;
+      else f[s.contacts[i].dof] = d[i] == 1 ? s.contacts[i].b : -s.contacts[i].b;
+    }
+    for (int j = 0; j < n; ++j) (is_held[j] ? held : free).push_back(j);
+  }
+  double V_of(int dof) const {
+    for (const Contact& c : s.contacts)
+      if (c.dof == dof) return c.V;
+    return 0.0;
+  }
+  // The full x, v at time t from the free DOFs' state z = (x_F, v_F).
+  void full(const std::vector<double>& z, double t, Eigen::VectorXd& x, Eigen::VectorXd& v) const {
+    const int n = s.dofs(), nf = static_cast<int>(free.size());
+    x.resize(n);
+    v.resize(n);
+    for (int k : held) x[k] = xh0[k] + V_of(k) * t, v[k] = V_of(k);
+    for (int a = 0; a < nf; ++a) x[free[a]] = z[a], v[free[a]] = z[nf + a];
+  }
+  Eigen::VectorXd accelerations(const Eigen::VectorXd& x, const Eigen::VectorXd& v, double t) const {
+    const int nf = static_cast<int>(free.size()), m = LinearSystem::matrix_index(d);
+    Eigen::MatrixXd MFF(nf, nf);
+    Eigen::VectorXd rhs(nf);
+    for (int a = 0; a < nf; ++a) {
+      const int r = free[a];
+      rhs[a] = s.forcing[r] * std::cos(phase0 + s.omega * t) - s.damping[m].row(r).dot(v) - s.stiffness[m].row(r).dot(x) - f[r];
+      for (int b = 0; b < nf; ++b) MFF(a, b) = s.mass(r, free[b]);
+    }
+    return MFF.llt().solve(rhs);
+  }
+  void operator()(const std::vector<double>& z, std::vector<double>& dz, double t) const {
+    Eigen::VectorXd x, v;
+    full(z, t, x, v);
+    const Eigen::VectorXd a = accelerations(x, v, t);
+    const int nf = static_cast<int>(free.size());
+    dz.resize(2 * nf);
+    for (int i = 0; i < nf; ++i) dz[i] = z[nf + i], dz[nf + i] = a[i];
+  }
+  double stick_force(int k, const Eigen::VectorXd& x, const Eigen::VectorXd& v, double t) const {
+    const int m = LinearSystem::matrix_index(d);
+    const Eigen::VectorXd a = accelerations(x, v, t);
+    double F = s.forcing[k] * std::cos(phase0 + s.omega * t) - s.damping[m].row(k).dot(v) - s.stiffness[m].row(k).dot(x);
+    for (std::size_t j = 0; j < free.size(); ++j) F -= s.mass(k, free[j]) * a[j];
+    return F;
+  }
+};
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(the_exponential_flow_against_runge_kutta_fehlberg) {
+  // Every joint domain of the three-DOF system, from one state, over 2.5 time units (more than
+  // three excitation periods): x, v, each contact's w and each stuck contact's force against
+  // the reference. Measured: at most 4e-12 relative to the state's scale (the reference's own
+  // tolerance, accumulated), so 1e-10 is asserted.
+  const LinearSystem s = three_dofs();
+  s.validate();
+  const Eigen::VectorXd x0 = vec({0.3, -0.2, 0.5});
+  const double phase0 = 0.7, T = 2.5;
+  double worst = 0.0;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) {
+      const JointDomain d = {a, b};
+      Eigen::VectorXd v0 = vec({1.3, 0.4, -0.9});
+      const LinearDomainFlow flow(s, d);
+      Eigen::VectorXd u0, u;
+      flow.augment(x0, v0, phase0, u0);
+      v0 = flow.v(u0);  // the held DOFs at their belts' speeds
+      const Reference ref(s, d, phase0, x0);
+      std::vector<double> z;
+      for (int k : ref.free) z.push_back(x0[k]);
+      for (int k : ref.free) z.push_back(v0[k]);
+      namespace odeint = boost::numeric::odeint;
+      double t = 0.0;
+      for (int step = 1; step <= 10; ++step) {
+        const double t1 = T * step / 10;
+        if (!z.empty())
+          odeint::integrate_adaptive(odeint::make_controlled(1e-13, 1e-13, odeint::runge_kutta_fehlberg78<std::vector<double>>()),
+                                     std::cref(ref), z, t, t1, 1e-3);
+        t = t1;
+        Eigen::VectorXd x, v;
+        ref.full(z, t, x, v);
+        flow.advance(u0, t, u);
+        const double scale = 1.0 + x.cwiseAbs().maxCoeff() + v.cwiseAbs().maxCoeff();
+        double err = std::max((flow.x(u) - x).cwiseAbs().maxCoeff(), (flow.v(u) - v).cwiseAbs().maxCoeff()) / scale;
+        for (std::size_t i = 0; i < s.contacts.size(); ++i) {
+          const int k = s.contacts[i].dof;
+          err = std::max(err, std::abs(flow.relative_velocity(static_cast<int>(i)).value(u) - (v[k] - s.contacts[i].V)) / scale);
+          if (d[i] == 0) {
+            const double F = ref.stick_force(k, x, v, t);
+            for (int toward = 1; toward <= 2; ++toward)
+              err = std::max(err, std::abs(flow.stick_force(static_cast<int>(i), toward).value(u) - F) / (1.0 + std::abs(F)));
+          }
+        }
+        worst = std::max(worst, err);
+        BOOST_TEST(err <= 1e-10, joint_domain_text(d) << " at t = " << t);
+      }
+    }
+  BOOST_TEST_MESSAGE("the exponential flow against RKF78: largest relative difference " << worst);
+}
+
+BOOST_AUTO_TEST_CASE(a_stiff_coupling_moves_two_masses_as_one_of_twice_the_weight) {
+  // Two masses m = 1/2, each with half the paper's spring and damper and forcing, coupled by a
+  // spring kc and a damper cc; the belt holds DOF 1 only. Their centre of mass X obeys exactly the
+  // paper's oscillator (mass 1) driven by the contact force F; the difference r = x1 − x2 obeys
+  //   m r'' + (d + 2 cc) r' + (c/2 + 2 kc) r = −F,     |F| ≤ s always (slip ±b = ±s, stick within ±s),
+  // so from r(0) = r'(0) = 0, |r| ≤ s ∫|h| ≤ s / (k_r ζ √(1 − ζ²)) (h the impulse response,
+  // k_r = c/2 + 2kc, ζ = c_r / (2 √(m k_r))); r' likewise shrinks like 1/√kc, so the centre's
+  // motion tends to the one-mass motion (d1 = d2 = 1 here: a split damping would have to differ
+  // on both rows).
+  Parameters p = Parameters::paper();
+  p.domain[1].d = 1.0;
+  const double m = 0.5, c = 30.0, dd = 2.0, s_lim = 30.0;
+  SimulateOptions o;
+  o.periods = 200;
+  o.samples_per_period = 200;
+  const SimulationResult one = simulate(p, State{0.0, p.V, 0.0}, o);
+  BOOST_REQUIRE((one.steady.kind == SteadyKind::periodic));
+  std::vector<double> gaps;
+  for (double kc : {1e2, 1e4, 1e6}) {
+    const double kr = c / 2 + 2 * kc, zeta = 0.5, cr = zeta * 2.0 * std::sqrt(m * kr), cc = (cr - dd / 2) / 2;
+    LinearSystem two;
+    two.mass = Eigen::Vector2d(m, m).asDiagonal();
+    Eigen::MatrixXd K(2, 2), C(2, 2);
+    K << c / 2 + kc, -kc, -kc, c / 2 + kc;
+    C << dd / 2 + cc, -cc, -cc, dd / 2 + cc;
+    two.damping = {C, C};
+    two.stiffness = {K, K};
+    two.forcing = vec({p.A0 / 2, p.A0 / 2});
+    two.omega = p.omega;
+    two.contacts = {Contact{0, p.V, s_lim, s_lim}};
+    const SystemSimulation r = simulate(two, start(vec({0.0, 0.0}), vec({p.V, p.V}), 0.0), o);
+    double rmax = 0.0;
+    for (const SystemSample& q : r.samples) rmax = std::max(rmax, std::abs(q.x[0] - q.x[1]));
+    const double bound = s_lim / (kr * zeta * std::sqrt(1 - zeta * zeta));
+    BOOST_TEST_MESSAGE("kc = " << kc << ": max |x1 - x2| = " << rmax << " (bound " << bound << ")");
+    BOOST_TEST(rmax <= bound);
+    BOOST_TEST(rmax > 0.0);
+    BOOST_REQUIRE((r.steady.kind == SteadyKind::periodic));
+    BOOST_TEST(r.steady.periods == one.steady.periods);
+    std::vector<int> maps;
+    for (const JointDomain& dm : r.steady.maps) maps.push_back(dm[0]);
+    // Holding mass 1 alone leaves mass 2 ringing on the stiff spring at ω2 = √((c/2 + kc)/m):
+    // the held force swings beyond ±s within half of that period, so the 2-DOF orbit has sticks
+    // of phase length at most Ω π/ω2 where the one mass crosses. Without them, the words agree.
+    std::vector<int> slips;
+    for (int l : maps)
+      if (l != 0) slips.push_back(l);
+    BOOST_TEST((Structure::from_maps(slips, r.steady.periods) == Structure::from_maps(one.steady.maps, one.steady.periods)));
+    // The centre of mass against the one-mass motion on the common sample times.
+    std::map<long long, double> one_x;
+    for (const TrajectorySample& q : one.samples) one_x[std::llround(q.t * 1e9)] = q.x;
+    double gap = 0.0, stick = 0.0;
+    for (const SystemSample& q : r.samples)
+      if (auto it = one_x.find(std::llround(q.t * 1e9)); it != one_x.end()) gap = std::max(gap, std::abs(0.5 * (q.x[0] + q.x[1]) - it->second));
+    for (const SystemSwitchingPoint& q : r.steady.points)
+      if (q.domain[0] == 0) stick = std::max(stick, q.duration);
+    BOOST_TEST_MESSAGE("kc = " << kc << ": " << Structure::from_maps(maps, r.steady.periods).describe() << ", longest stick " << stick << ", centre within " << gap);
+    BOOST_TEST(stick <= p.omega * std::numbers::pi / std::sqrt((c / 2 + kc) / m));
+    gaps.push_back(gap);
+  }
+  // The centre's distance from the one-mass motion shrinks like 1/√kc (measured: 0.098, 0.015,
+  // 0.0015 for kc = 1e2, 1e4, 1e6); at least a factor 5 per factor 100 is asserted.
+  BOOST_TEST(gaps[1] <= gaps[0] / 5);
+  BOOST_TEST(gaps[2] <= gaps[1] / 5);
+  BOOST_TEST(gaps[2] <= 1e-2);
+}
+
+BOOST_AUTO_TEST_CASE(bad_systems_are_refused_naming_the_offence) {
+  auto refused = [](const LinearSystem& s, const std::string& needle) {
+    try {
+      s.validate();
+    } catch (const InputError& e) {
+      BOOST_TEST(std::string(e.what()).find(needle) != std::string::npos, e.what() << " (expected: " << needle << ")");
+      return;
+    }
+    BOOST_TEST(false, "accepted; expected: " << needle);
+  };
+  const LinearSystem good = three_dofs();
+  BOOST_CHECK_NO_THROW(good.validate());
+  LinearSystem s = good;
+  s.mass(0, 0) = -1.0;
+  refused(s, "positive definite");
+  s = good;
+  s.mass(0, 1) = 0.5;
+  refused(s, "symmetric");
+  s = good;
+  s.stiffness[1] = Eigen::MatrixXd::Identity(2, 2);
+  refused(s, "stiffness2 is 2x2, must be 3x3");
+  s = good;
+  s.forcing = vec({1.0, 2.0});
+  refused(s, "forcing has 2 entries, must have 3");
+  s = good;
+  s.contacts[1].dof = 3;
+  refused(s, "contact 2: dof = 4 must be in [1, 3]");
+  s = good;
+  s.contacts[1].dof = 0;
+  refused(s, "contact 2: dof 1 already has contact 1");
+  s = good;
+  s.contacts[0].b = -1.0;
+  refused(s, "contact 1: b = -1 must be at least 0");
+  s = good;
+  s.contacts[1].s = 1.0;
+  refused(s, "contact 2: s = 1 must be at least b = 3");
+  s = good;
+  s.contacts[0].friction = SlipLaw::exponential;
+  refused(s, "friction = \"exponential\" is not yet for several masses");
+  s = good;
+  s.damping[1](1, 1) = 9.0;
+  refused(s, "damping1 and damping2 differ in row 2");
+  s = good;
+  s.stiffness[1](0, 0) = 9.0;  // the first contact's own row may differ
+  BOOST_CHECK_NO_THROW(s.validate());
+  s = good;
+  s.omega = 0.0;
+  refused(s, "omega = 0 must be positive");
+  Parameters p = Parameters::paper();
+  p.domain[1].b = -20.0;
+  BOOST_CHECK_THROW(LinearSystem::one_mass(p), InputError);
+  BOOST_CHECK_THROW(simulate(good, start(vec({0.0}), vec({0.0}), 0.0)), InputError);
 }
