@@ -6,7 +6,8 @@ add_library(stickslip_structures
   shooting.cpp
   admissibility.cpp
   rewrite.cpp
-  no_contact_system.cpp)
+  no_contact_system.cpp
+  joint_word.cpp)
 add_library(stickslip::structures ALIAS stickslip_structures)
 target_include_directories(stickslip_structures PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

@@ -13,6 +13,7 @@
 
 #include "reference_tables.hpp"
 #include "stickslip/error.hpp"
+#include "stickslip/joint_word.hpp"
 #include "stickslip/linear_flow.hpp"
 #include "stickslip/linear_system.hpp"
 #include "stickslip/parameters.hpp"
@@ -387,4 +388,40 @@ BOOST_AUTO_TEST_CASE(bad_systems_are_refused_naming_the_offence) {
   p.domain[1].b = -20.0;
   BOOST_CHECK_THROW(LinearSystem::one_mass(p), InputError);
   BOOST_CHECK_THROW(simulate(good, start(vec({0.0}), vec({0.0}), 0.0)), InputError);
+}
+
+BOOST_AUTO_TEST_CASE(joint_words_print_parse_and_round_trip) {
+  // One contact: today's structures, letter for letter (the paper's 201 applies P1, P0, P2).
+  BOOST_TEST(joint_word({{1}, {0}, {2}}) == Structure::from_maps({1, 0, 2}).str());
+  BOOST_TEST(joint_word({{0}, {2}, {0}, {1}, {0}, {2}, {0}, {1}}) == "(0201)^2");
+  // Two contacts, applied [01], [21], [01], [21]: the least rotation starts with [01] (1 < 0 < 2
+  // contact by contact), the paper's order is reversed, the repeat is a power.
+  const std::vector<JointDomain> m = {{2, 1}, {0, 1}, {2, 1}, {0, 1}};
+  BOOST_TEST(joint_word(m) == "([21][01])^2");
+  BOOST_TEST(joint_describe(m, 3) == "([21][01])^2, N = 3");
+  BOOST_TEST(joint_word({{1, 0}, {2, 2}, {0, 0}}) == "[00][22][10]");
+  for (const std::vector<JointDomain>& w : {m, std::vector<JointDomain>{{1, 0, 2}, {0, 0, 2}, {0, 1, 1}, {1, 0, 2}, {0, 0, 2}}}) {
+    const int k = static_cast<int>(w.front().size());
+    const std::vector<JointDomain> back = joint_parse(joint_word(w), k);
+    BOOST_TEST(same_joint_word(back, w), joint_word(w));
+    BOOST_TEST(joint_word(back) == joint_word(w));
+  }
+  BOOST_TEST(same_joint_word(joint_parse("[10] ([01][22])^2", 2), {{2, 2}, {0, 1}, {2, 2}, {0, 1}, {1, 0}}));
+  BOOST_TEST(!same_joint_word(joint_parse("[10][01]", 2), joint_parse("[10][10]", 2)));
+  auto refused = [](const std::string& text, int k, const std::string& needle) {
+    try {
+      joint_parse(text, k);
+    } catch (const InputError& e) {
+      BOOST_TEST(std::string(e.what()).find(needle) != std::string::npos, e.what());
+      return;
+    }
+    BOOST_TEST(false, text << " accepted");
+  };
+  refused("[0]", 2, "expected a digit 0, 1 or 2 at column 3");
+  refused("[012]", 2, "expected ']' after 2 digits at column 4");
+  refused("01", 2, "expected '[' (a letter of 2 contacts) at column 1");
+  refused("([01]", 2, "expected ')'");
+  refused("([01])^0", 2, "exponent");
+  refused("", 1, "empty");
+  refused("[01])", 2, "')' has no '('");
 }
