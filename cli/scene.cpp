@@ -9,6 +9,7 @@
 namespace stickslip::cli {
 
 void SceneOptions::add_to(CLI::App& app, bool with_omega) {
+  command_ = app.get_name();
   app.add_option("--scene", scene_path_, "scene file (TOML); default: the paper's scene")->check(CLI::ExistingFile);
   app.add_flag("--json", json_, "write one JSON document on stdout instead of text");
   for (Param p : all_params()) {
@@ -27,6 +28,10 @@ void SceneOptions::add_to(CLI::App& app, bool with_omega) {
 
 std::string SceneOptions::first_given() const {
   if (!scene_path_.empty()) return "--scene";
+  return first_override();
+}
+
+std::string SceneOptions::first_override() const {
   for (const auto& [p, opt] : options_)
     if (opt->count() > 0) return "--" + std::string(param_name(p));
   if (!friction_.empty()) return "--friction";
@@ -35,7 +40,14 @@ std::string SceneOptions::first_given() const {
   return "";
 }
 
-Scene SceneOptions::read() const { return scene_path_.empty() ? Scene{} : read_scene(scene_path_); }
+Scene SceneOptions::read(bool several) const {
+  if (scene_path_.empty()) return Scene{};
+  Scene s = read_scene(scene_path_);
+  if (s.several && !several)
+    throw InputError(command_ + ": the scene " + scene_path_ + " has several masses ([system]); " + command_ +
+                     " does not take several masses yet (simulate does)");
+  return s;
+}
 
 Scene SceneOptions::resolve(const std::string& command, const std::vector<OwnedParam>& owned, const Scene* base) const {
   auto given = [&](Param p) { return options_.count(p) && options_.at(p)->count() > 0; };

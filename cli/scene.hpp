@@ -34,7 +34,10 @@ class SceneOptions {
   // `base` is the scene to override (read() when null).
   Scene resolve(const std::string& command, const std::vector<OwnedParam>& owned = {}, const Scene* base = nullptr) const;
   // The scene file as read (a run file's settings included), or the default scene; no overrides.
-  Scene read() const;
+  // A scene of several masses ([system]) is refused unless `several` (only simulate takes them yet).
+  Scene read(bool several = false) const;
+  // The first parameter override given (--omega, --b, --friction, ...), or "" for none.
+  std::string first_override() const;
   bool json() const { return json_; }
   bool has_file() const { return !scene_path_.empty(); }
   // The first scene option given (--scene or a parameter override), or "" for none.
@@ -42,6 +45,7 @@ class SceneOptions {
 
  private:
   std::string scene_path_;
+  std::string command_;
   bool json_ = false;
   std::map<Param, double> values_;
   std::map<Param, CLI::Option*> options_;

@@ -18,7 +18,9 @@
 #include "simulation_output.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/simulator.hpp"
+#include "stickslip/joint_word.hpp"
 #include "stickslip/structure.hpp"
+#include "stickslip/system_simulator.hpp"
 
 namespace stickslip::cli {
 
@@ -54,6 +56,7 @@ class Simulate : public Command {
   int run() override {
     if (!sub_->parsed()) return -1;
     plot_options_ = plot_flags_.resolve("simulate");
+    if (const Scene file = scene_.read(true); file.several) return several(*file.several);
     const Scene scene = scene_.resolve("simulate");
     const Parameters& p = scene.params;
     State init{scene.x0.value_or(0.0), scene.y0.value_or(p.V), scene.phase0.value_or(0.0)};
@@ -118,6 +121,97 @@ class Simulate : public Command {
   }
 
  private:
+  // A scene of several masses (docs/several-masses.md): the n-DOF simulator, its steady word
+  // (joint_word.hpp) and one period's switching points, each with every DOF's x and v.
+  int several(const SystemScene& sc) const {
+    const LinearSystem& sys = sc.system;
+    const int n = sys.dofs();
+    for (const char* opt : {"--x0", "--y0", "--csv", "--plot"})
+      if (sub_->count(opt)) throw InputError(std::string("simulate: ") + opt + " does not apply to a scene of several masses yet (give [initial] x0 and v0 lists in the scene)");
+    if (const std::string o = scene_.first_override(); !o.empty())
+      throw InputError("simulate: " + o + " does not apply to a scene of several masses (its values are in [system] and [[contact]])");
+    SystemState init{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), sc.phase0.value_or(0.0)};
+    for (const Contact& c : sys.contacts) init.v[c.dof] = c.V;
+    if (sc.x0) init.x = Eigen::Map<const Eigen::VectorXd>(sc.x0->data(), n);
+    if (sc.v0) init.v = Eigen::Map<const Eigen::VectorXd>(sc.v0->data(), n);
+    if (sub_->count("--phase0")) init.phase = phase0_;
+    SimulateOptions so;
+    so.periods = periods_;
+    const auto t0 = std::chrono::steady_clock::now();
+    const SystemSimulation r = simulate(sys, init, so);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const bool periodic = r.steady.kind == SteadyKind::periodic;
+    const std::vector<SystemSwitchingPoint> points = rotated(r.steady);
+    auto vec = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+    const bool forced = !sys.forcing.isZero();
+    const std::string unit = forced ? "excitation periods" : "free-oscillation periods";
+    if (scene_.json()) {
+      nlohmann::json j;
+      j["structure"] = periodic ? nlohmann::json(joint_word(r.steady.maps)) : nlohmann::json(nullptr);
+      j["periods"] = periodic ? nlohmann::json(r.steady.periods) : nlohmann::json(nullptr);
+      j["dofs"] = n;
+      j["contacts"] = sys.contacts.size();
+      j["points"] = nlohmann::json::array();
+      for (const SystemSwitchingPoint& q : points)
+        j["points"].push_back({{"map", joint_domain_text(q.domain)}, {"contact", q.contact + 1}, {"x", vec(q.x)}, {"v", vec(q.v)},
+                               {"phase", reduced_phase(q.phase)}, {"duration", q.duration}});
+      j["steady"] = steady_kind_name(r.steady.kind);
+      if (!periodic) j["reason"] = r.steady.reason;
+      j["closure"] = periodic ? nlohmann::json(r.steady.closure) : nlohmann::json(nullptr);
+      j["initial"] = {{"x0", vec(init.x)}, {"v0", vec(init.v)}, {"phase0", init.phase}};
+      j["simulated_periods"] = r.simulated_periods;
+      j["requested_periods"] = periods_;
+      j["period_unit"] = unit;
+      j["stop"] = simulation_stop_name(r.stop);
+      j["stop_detail"] = r.message;
+      j["maps_applied"] = r.points.size();
+      j["time_ms"] = ms;
+      std::cout << j.dump(2) << '\n';
+    } else {
+      std::cout << "system: " << n << " DOFs, " << sys.contacts.size() << " contact" << (sys.contacts.size() > 1 ? "s" : "")
+                << (forced ? ", omega = " + num(sys.omega) : std::string(", unforced")) << '\n'
+                << "initial state: x0 = " << list(init.x) << ", v0 = " << list(init.v) << ", phase0 = " << num(init.phase) << "; "
+                << num(r.simulated_periods) << " " << unit << " simulated (" << r.points.size() << " segments, " << fixed(ms, 1) << " ms)\n"
+                << "steady state: ";
+      if (periodic) std::cout << "periodic " << joint_describe(r.steady.maps, r.steady.periods) << " (closure " << num(r.steady.closure, 2) << ")";
+      else std::cout << steady_kind_name(r.steady.kind) << ": " << r.steady.reason;
+      std::cout << '\n';
+      if (!points.empty()) {
+        std::cout << "switching points of one period (each the start of its joint domain; phase = Ωt mod 2π; c: the contact that switched):\n";
+        for (const SystemSwitchingPoint& q : points)
+          std::cout << "  " << joint_domain_text(q.domain) << "  c" << q.contact + 1 << "  phase " << fixed(reduced_phase(q.phase), 10, 13)
+                    << "  duration " << fixed(q.duration, 6, 9) << "  x = " << list(q.x) << "  v = " << list(q.v) << '\n';
+      }
+    }
+    if (r.steady.kind == SteadyKind::unsettled) {
+      std::cerr << "stickslip simulate: " << r.steady.reason << '\n';
+      return 1;
+    }
+    return 0;
+  }
+
+  static std::string list(const Eigen::VectorXd& v) {
+    std::string s = "[";
+    for (int i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i], 10);
+    return s + "]";
+  }
+
+  // One period's points from the canonical rotation's first letter (as joint_word writes it).
+  static std::vector<SystemSwitchingPoint> rotated(const SystemSteadyState& s) {
+    if (s.kind != SteadyKind::periodic || s.points.empty()) return {};
+    const std::vector<JointDomain> canon = joint_parse(joint_word(s.maps), static_cast<int>(s.maps.front().size()));
+    const std::size_t n = s.points.size();
+    for (std::size_t off = 0; off < n; ++off) {
+      bool same = true;
+      for (std::size_t k = 0; k < n && same; ++k) same = s.points[(off + k) % n].domain == canon[k];
+      if (!same) continue;
+      std::vector<SystemSwitchingPoint> out;
+      for (std::size_t k = 0; k < n; ++k) out.push_back(s.points[(off + k) % n]);
+      return out;
+    }
+    return s.points;
+  }
+
   // "400 excitation periods simulated" (unforced: "free-oscillation periods of 6.28"), or how far
   // it got and why it stopped there.
   std::string simulated_length(const SimulationResult& r, const Parameters& p) const {

@@ -2,6 +2,7 @@
 # The program's outputs are written by these, so a C++ user writes the same files.
 add_library(stickslip_io
   scene.cpp
+  system_scene.cpp
   provenance.cpp
   run.cpp
   branch_io.cpp

@@ -15,6 +15,7 @@
 #include "stickslip/continuation.hpp"
 #include "stickslip/regions.hpp"
 #include "stickslip/error.hpp"
+#include "system_scene.hpp"
 
 namespace stickslip {
 
@@ -359,7 +360,8 @@ Scene parse_scene(std::string_view text, const std::string& path) {
     throw InputError(os.str());
   }
   Scene s;
-  read_section(doc, section(""), s, path);
+  if (scene_detail::has_several(doc)) scene_detail::read_several(doc, path, s);
+  else read_section(doc, section(""), s, path);
   return s;
 }
 
@@ -368,6 +370,12 @@ Scene read_scene(const std::string& path) { return parse_scene(read_text(path), 
 std::string scene_toml(const Scene& scene) {
   toml::table doc;
   if (!scene.name.empty()) doc.insert("name", scene.name);
+  if (scene.several) {
+    scene_detail::insert_several(doc, *scene.several);
+    std::ostringstream os;
+    os << doc << '\n';
+    return os.str();
+  }
   toml::table params;
   const Parameters& p = scene.params;
   for (Param q : all_params()) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "stickslip/continuation.hpp"  // Direction, SolverKind
+#include "stickslip/linear_system.hpp"
 #include "stickslip/parameters.hpp"
 
 namespace stickslip {
@@ -47,6 +48,15 @@ struct RegionsSettings {
   std::optional<unsigned> seed{};
 };
 
+// [system] and [[contact]] tables (docs/several-masses.md): several masses and contacts. A scene
+// with them has no [parameters]; [initial] then takes x0 and v0 as lists and phase0.
+struct SystemScene {
+  LinearSystem system{};
+  std::optional<std::vector<double>> x0{}, v0{};  // default: x = 0, each contact's DOF at its belt's speed
+  std::optional<double> phase0{};
+  int line = 0;  // of [system], for messages
+};
+
 struct Scene {
   std::string name{};
   Parameters params = Parameters::paper();
@@ -57,6 +67,7 @@ struct Scene {
   std::optional<ContinueSettings> continuation{};  // [continue]
   std::optional<AtlasSettings> atlas{};            // [atlas]
   std::optional<RegionsSettings> regions{};        // [regions]
+  std::optional<SystemScene> several{};            // [system], [[contact]]: params is then unused
 };
 
 
