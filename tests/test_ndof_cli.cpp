@@ -1,0 +1,187 @@
+// End-to-end: scenes of several masses ([system], [[contact]]) through `stickslip simulate`, the
+// examples in examples/ndof, n = 1 written as [system] against the one-mass scene, and every bad
+// input refused with exit 2 and one line naming the file, the line and the key.
+#define BOOST_TEST_MODULE ndof_cli
+#include <boost/test/unit_test.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "cli_runner.hpp"
+#include "stickslip/joint_word.hpp"
+#include "stickslip/scene.hpp"
+
+using namespace stickslip;
+using stickslip::testing::run_cli;
+
+namespace {
+
+const std::string kExamples = std::string(STICKSLIP_EXAMPLES_DIR) + "/ndof/";
+
+// A scene file with this text, removed at the end of the scope.
+struct TempScene {
+  std::filesystem::path path = stickslip::testing::temp_name("toml");
+  explicit TempScene(const std::string& text) { std::ofstream(path) << text; }
+  ~TempScene() { std::filesystem::remove(path); }
+};
+
+int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+const std::string kTwo = R"([system]
+mass = [1.0, 2.0]
+stiffness = [[25, -5], [-5, 5]]
+damping = [[0.4, -0.1], [-0.1, 0.1]]
+forcing = [60, 0]
+omega = 4
+
+[[contact]]
+dof = 1
+V = 1
+b = 20
+s = 25
+)";
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(every_example_simulates_to_a_consistent_periodic_orbit) {
+  // At each switching point the contact that switched is on its belt (v = V exactly) and is the
+  // only contact whose letter changed from the previous point's; the word printed is the word of
+  // the points' joint domains.
+  for (const char* name : {"two-masses-one-belt", "three-block-chain", "two-belts"}) {
+    const std::string file = kExamples + name + ".toml";
+    const Scene scene = read_scene(file);
+    BOOST_REQUIRE(scene.several);
+    const LinearSystem& sys = scene.several->system;
+    const auto r = run_cli("simulate --scene " + file + " --json");
+    BOOST_REQUIRE_MESSAGE(r.status == 0, name << ": " << r.err);
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    BOOST_TEST(j["steady"] == "periodic", name);
+    BOOST_TEST(j["dofs"] == sys.dofs());
+    const nlohmann::json& pts = j["points"];
+    BOOST_REQUIRE(pts.size() >= 2u);
+    std::vector<JointDomain> maps;
+    for (const auto& q : pts) maps.push_back(joint_parse(q["map"].get<std::string>(), static_cast<int>(sys.contacts.size())).front());
+    BOOST_TEST(j["structure"].get<std::string>() == joint_word(maps), name);
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      const auto& q = pts[k];
+      BOOST_TEST(q["x"].size() == static_cast<std::size_t>(sys.dofs()));
+      BOOST_TEST(q["v"].size() == static_cast<std::size_t>(sys.dofs()));
+      BOOST_TEST((q["phase"].get<double>() >= 0.0 && q["phase"].get<double>() < 2 * std::numbers::pi));
+      const int c = q["contact"].get<int>() - 1;
+      BOOST_REQUIRE((c >= 0 && c < static_cast<int>(sys.contacts.size())));
+      BOOST_TEST(q["v"][sys.contacts[c].dof].get<double>() == sys.contacts[c].V, name << " point " << k);
+      const JointDomain& before = maps[(k + maps.size() - 1) % maps.size()];
+      for (std::size_t i = 0; i < before.size(); ++i)
+        BOOST_TEST((maps[k][i] != before[i]) == (static_cast<int>(i) == c), name << " point " << k << " contact " << i + 1);
+    }
+    const auto text = run_cli("simulate --scene " + file);
+    BOOST_TEST(text.status == 0);
+    BOOST_TEST(text.out.find("steady state: periodic " + j["structure"].get<std::string>() + ", N = " +
+                             std::to_string(j["periods"].get<int>())) != std::string::npos, text.out);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(one_mass_written_as_a_system_is_the_one_mass_scene) {
+  // The paper's scene (d1 = 1, d2 = 0: damping1 = 2, damping2 = 0) as [system]: the same
+  // structure and switching points as the built-in one-mass scene, to 1e-12.
+  const TempScene one(R"([system]
+mass = [1]
+stiffness = [30]
+damping1 = [2]
+damping2 = [0]
+forcing = [90]
+omega = 4
+
+[[contact]]
+dof = 1
+V = 1
+b = 30
+)");
+  const auto a = run_cli("simulate --json");
+  const auto b = run_cli("simulate --json --scene " + one.path.string());
+  BOOST_REQUIRE(a.status == 0);
+  BOOST_REQUIRE_MESSAGE(b.status == 0, b.err);
+  const nlohmann::json ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  BOOST_TEST(ja["structure"] == jb["structure"]);
+  BOOST_TEST(ja["periods"] == jb["periods"]);
+  BOOST_REQUIRE(ja["points"].size() == jb["points"].size());
+  for (std::size_t k = 0; k < ja["points"].size(); ++k) {
+    BOOST_TEST(std::abs(ja["points"][k]["x"].get<double>() - jb["points"][k]["x"][0].get<double>()) <= 1e-12);
+    BOOST_TEST(std::abs(ja["points"][k]["phase"].get<double>() - jb["points"][k]["phase"].get<double>()) <= 1e-12);
+    BOOST_TEST(std::to_string(ja["points"][k]["map"].get<int>()) == jb["points"][k]["map"].get<std::string>());
+  }
+}
+
+BOOST_AUTO_TEST_CASE(bad_scenes_of_several_masses_exit_2_naming_file_line_and_key) {
+  struct Case {
+    std::string text, needle;
+    int line;
+  };
+  const std::string contact = "\n[[contact]]\ndof = 1\nb = 1\n";
+  const std::vector<Case> cases = {
+      {"[parameters]\nV = 1\n" + kTwo, "[parameters] (the one-mass keys) cannot be mixed with [system]", 1},
+      {kTwo + "[orbit]\nstructure = \"201\"\n", "[orbit] is not yet for several masses", 13},
+      {"[system]\nmass = [[1, 2], [2, 1]]\nstiffness = [1, 1]\n" + contact, "[system] mass = [ [ 1, 2 ], [ 2, 1 ] ] must be positive definite", 2},
+      {"[system]\nmass = [[1, 0.5], [0, 1]]\nstiffness = [1, 1]\n" + contact, "must be symmetric", 2},
+      {"[system]\nmass = [1, 1]\nstiffness = [1, 1, 1]\n" + contact, "[system] stiffness has 3 rows, must have 2 (the size of mass)", 3},
+      {"[system]\nmass = [1, 1]\nstiffness = [[1, 0], [0]]\n" + contact, "[system] stiffness row 2 = [ 0 ] must be a list of 2 numbers", 3},
+      {"[system]\nmass = [1, 1]\nstiffness = [1, 1]\nforcing = [1]\nomega = 2\n" + contact, "[system] forcing = [ 1 ] must be a list of 2 numbers", 4},
+      {"[system]\nmass = [1, 1]\nstiffness = [1, 1]\nforcing = [1, 0]\n" + contact, "[system] needs omega", 1},
+      {"[system]\nmass = [1, 1]\nstiffness = [1, 1]\nstiff = 3\n" + contact, "unknown key 'stiff' in [system]; allowed: mass, stiffness", 4},
+      {"[system]\nmass = [1, 1]\nstiffness1 = [1, 1]\n" + contact, "[system] stiffness1 needs stiffness2", 3},
+      {"[system]\nmass = [1, 1]\nstiffness = [1, 1]\nstiffness2 = [1, 1]\n" + contact, "[system] stiffness cannot be given with stiffness2", 4},
+      {"[system]\nmass = [1, 1]\nstiffness = [1, 1]\ndamping1 = [1, 1]\ndamping2 = [1, 2]\n" + contact,
+       "damping1 and damping2 differ in row 2: they may differ only in row 1", 1},
+      {"[system]\nmass = [1, 1]\nstiffness = [1, 1]\n\n[[contact]]\ndof = 3\nb = 1\n", "[[contact]] 1 dof = 3 must be a whole number from 1 to 2", 6},
+      {"[system]\nmass = [1, 1]\nstiffness = [1, 1]\n" + contact + contact, "[[contact]] 2 dof = 1 already has [[contact]] 1 (one contact per DOF)", 10},
+      {"[system]\nmass = [1, 1]\nstiffness = [1, 1]\n\n[[contact]]\ndof = 1\nb = 2\ns = 1\n", "[[contact]] 1 s = 1 must be at least b = 2", 8},
+      {"[system]\nmass = [1, 1]\nstiffness = [1, 1]\n\n[[contact]]\ndof = 1\nb = -2\n", "[[contact]] 1 b = -2 must be at least 0", 7},
+      {"[system]\nmass = [1, 1]\nstiffness = [1, 1]\n" + contact + "friction = \"exponential\"\n",
+       "[[contact]] 1 friction = \"exponential\" is not yet for several masses (only \"coulomb\")", 8},
+      {"[system]\nmass = [1, 1]\nstiffness = [1, 1]\n" + contact + "mu = 1\n", "unknown key 'mu' in [[contact]] 1; allowed: dof, V, b, s", 8},
+      {"[system]\nmass = [1, 1]\nstiffness = [1, 1]\n", "[system] needs at least one [[contact]] table", 1},
+      {contact, "[[contact]] needs a [system] table", 2},
+      {kTwo + "\n[initial]\nx0 = [1]\n", "[initial] x0 = [ 1 ] must be a list of 2 numbers", 15},
+  };
+  for (const Case& c : cases) {
+    const TempScene t(c.text);
+    const auto r = run_cli("simulate --scene " + t.path.string());
+    BOOST_TEST(r.status == 2, c.needle << ": exit " << r.status << ", " << r.err);
+    BOOST_TEST(lines(r.err) == 1, r.err);
+    BOOST_TEST(r.err.find(t.path.string() + ":" + std::to_string(c.line) + ": ") != std::string::npos, c.needle << " -> " << r.err);
+    BOOST_TEST(r.err.find(c.needle) != std::string::npos, c.needle << " -> " << r.err);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(other_commands_refuse_several_masses) {
+  const std::string file = kExamples + "two-belts.toml";
+  for (const std::string cmd : {"solve --structure 201", "continue --structure 201 --param omega --to 5", "atlas --param omega --from 1 --to 2",
+                                "regions --x omega --xrange 1,2 --y A0 --yrange 1,2", "sweep --param omega --from 1 --to 2", "sliding"}) {
+    const auto r = run_cli(cmd + " --scene " + file);
+    const std::string name = cmd.substr(0, cmd.find(' '));
+    BOOST_TEST(r.status == 2, cmd << ": " << r.err);
+    BOOST_TEST(lines(r.err) == 1, r.err);
+    BOOST_TEST(r.err.find(name + " does not take several masses yet") != std::string::npos, cmd << ": " << r.err);
+  }
+  const auto r = run_cli("simulate --omega 3 --scene " + file);
+  BOOST_TEST(r.status == 2);
+  BOOST_TEST(r.err.find("--omega does not apply to a scene of several masses") != std::string::npos, r.err);
+}
+
+BOOST_AUTO_TEST_CASE(scenes_of_several_masses_round_trip) {
+  for (const char* name : {"two-masses-one-belt", "three-block-chain", "two-belts"}) {
+    const Scene a = read_scene(kExamples + name + ".toml");
+    const Scene b = parse_scene(scene_toml(a), "written");
+    BOOST_REQUIRE(b.several);
+    const LinearSystem &s = a.several->system, &t = b.several->system;
+    BOOST_TEST(b.name == a.name);
+    BOOST_TEST((s.mass == t.mass && s.damping == t.damping && s.stiffness == t.stiffness && s.forcing == t.forcing), name);
+    BOOST_TEST(s.omega == t.omega);
+    BOOST_REQUIRE(s.contacts.size() == t.contacts.size());
+    for (std::size_t i = 0; i < s.contacts.size(); ++i)
+      BOOST_TEST((s.contacts[i].dof == t.contacts[i].dof && s.contacts[i].V == t.contacts[i].V && s.contacts[i].b == t.contacts[i].b &&
+                  s.contacts[i].s == t.contacts[i].s));
+  }
+}
