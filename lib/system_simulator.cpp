@@ -1,6 +1,7 @@
 #include "stickslip/system_simulator.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <boost/math/tools/minima.hpp>
 #include <boost/math/tools/toms748_solve.hpp>
 #include <cmath>
@@ -75,7 +76,16 @@ class Run {
     if (!settle()) return finish();
     if (on_boundary) push_point(-1);
     long zero_steps = 0;
+    double next_check = initial_.phase + period_ * 20.0;  // for stop_when_settled
     for (long n = 0; phase_ < phase_end_; ++n) {
+      if (o_.stop_when_settled && phase_ >= next_check && !r_.points.empty()) {
+        next_check = phase_ + period_ * 10.0;
+        if (detect_steady_state(r_.points, o_, s_.forcing.isZero()).kind == SteadyKind::periodic) {
+          stop(SimulationStop::settled, "the steady state was found");
+          break;
+        }
+      }
+      if (watched_stop()) break;
       if (n >= o_.max_switches) {
         stop(SimulationStop::map_limit, "stopped at the limit of " + std::to_string(n) + " segments");
         break;
@@ -115,6 +125,18 @@ class Run {
       }
     }
     return *slot;
+  }
+
+  // The observer, at most every 50 ms (as lib/simulator.cpp).
+  bool watched_stop() {
+    if (!o_.progress) return false;
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_call_).count() < 0.05) return false;
+    last_call_ = now;
+    const double done = (phase_ - initial_.phase) / (phase_end_ - initial_.phase);
+    if (!stop_requested(o_.progress, std::clamp(done, 0.0, 1.0))) return false;
+    stop(SimulationStop::observer, "stopped on request after " + number_text((phase_ - initial_.phase) / period_) + " periods");
+    return true;
   }
 
   void stop(SimulationStop s, std::string m) {
@@ -291,7 +313,11 @@ class Run {
       st.reason = "every contact sticks to its belt from phase " + number_text(r_.points.empty() ? initial_.phase : r_.points.back().phase) + " on";
       return;
     }
-    if (r_.stop != SimulationStop::end_of_time && r_.stop != SimulationStop::map_limit) {
+    if (r_.stop == SimulationStop::settled) {
+      st = detect_steady_state(r_.points, o_, s_.forcing.isZero());
+      return;
+    }
+    if (r_.stop != SimulationStop::end_of_time && r_.stop != SimulationStop::map_limit && r_.stop != SimulationStop::observer) {
       st.kind = SteadyKind::unsettled;
       st.reason = "the simulation stopped early: " + r_.message;
       return;
@@ -322,6 +348,7 @@ class Run {
   JointDomain domain_;
   bool stuck_at_end_ = false;
   int trigger_contact_ = -1, trigger_kind_ = 0, trigger_letter_ = 0;
+  std::chrono::steady_clock::time_point last_call_{};  // the first check calls the observer
 };
 
 // The closure of the last repeat of n segments ending before `end` (as lib/simulator.cpp's, over
@@ -391,6 +418,14 @@ SystemSimulation simulate(const LinearSystem& s, const SystemState& initial, con
                      std::to_string(initial.v.size()) + " velocities, must have " + std::to_string(n) + " of each");
   if (!initial.x.allFinite() || !initial.v.allFinite() || !std::isfinite(initial.phase))
     throw InputError("simulate: the initial state must be finite");
+  // The walk's steps: eight per unit of the fastest time scale of the all-slipping domain (holding
+  // a DOF does not raise a symmetric system's fastest frequency), bounded as for one mass.
+  const LinearDomainFlow slipping(s, JointDomain(s.contacts.size(), 1));
+  const double steps = options.periods * run_period(s) / slipping.step_length();
+  if (!(steps <= kMaxSimulationSteps))
+    throw InputError("simulate: " + number_text(options.periods) + " periods span " + number_text(steps, 3) +
+                     " steps of an eighth of the fastest time scale; at most " + number_text(kMaxSimulationSteps, 3) +
+                     " are allowed (fewer periods, or a larger omega)");
   return Run(s, initial, options).go();
 }
 

@@ -425,3 +425,36 @@ BOOST_AUTO_TEST_CASE(joint_words_print_parse_and_round_trip) {
   refused("", 1, "empty");
   refused("[01])", 2, "')' has no '('");
 }
+
+BOOST_AUTO_TEST_CASE(runs_that_stick_never_touch_or_are_too_long_say_so) {
+  LinearSystem s = three_dofs();
+  for (Contact& c : s.contacts) c.b = c.s = 1e4;  // no force of the run reaches them
+  s.contacts.push_back(Contact{1, 1.0, 1e4, 1e4});
+  SystemState x0 = start(vec({0.0, 0.0, 0.0}), vec({1.0, 1.0, -0.5}), 0.0);
+  SimulateOptions o;
+  o.periods = 50;
+  const SystemSimulation stuck = simulate(s, x0, o);
+  BOOST_TEST((stuck.steady.kind == SteadyKind::stuck), stuck.steady.reason);
+  BOOST_TEST((stuck.final_domain == JointDomain{0, 0, 0}));
+  // A belt far faster than the mass can move: w < 0 throughout, no contact reaches w = 0.
+  LinearSystem fast = three_dofs();
+  fast.contacts = {Contact{0, 100.0, 5.0, 6.0}};
+  const SystemSimulation nm = simulate(fast, start(vec({0.0, 0.0, 0.0}), vec({0.0, 0.0, 0.0}), 0.0), o);
+  BOOST_TEST((nm.steady.kind == SteadyKind::no_contact), nm.steady.reason);
+  BOOST_TEST(nm.points.empty());
+  // A settled run stops early; an observer's request stops it.
+  o.periods = 400;
+  o.stop_when_settled = true;
+  const SystemSimulation settled = simulate(LinearSystem::one_mass(Parameters::paper()), start(vec({0.0}), vec({1.0}), 0.0), o);
+  BOOST_TEST((settled.stop == SimulationStop::settled));
+  BOOST_TEST((settled.steady.kind == SteadyKind::periodic));
+  BOOST_TEST(settled.simulated_periods < 100.0);
+  o.stop_when_settled = false;
+  o.progress = [](const Progress&) { return Control::stop; };
+  const SystemSimulation stopped = simulate(with_decoupled_mass(Parameters::paper()), start(vec({0.0, 0.0}), vec({1.0, 0.0}), 0.0), o);
+  BOOST_TEST(stopped.simulated_periods < 400.0);
+  // Too long a run is refused before it starts.
+  LinearSystem slow = LinearSystem::one_mass(Parameters::paper());
+  slow.omega = 1e-6;
+  BOOST_CHECK_THROW(simulate(slow, start(vec({0.0}), vec({1.0}), 0.0)), InputError);
+}
