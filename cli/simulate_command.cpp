@@ -126,8 +126,8 @@ class Simulate : public Command {
   int several(const SystemScene& sc) const {
     const LinearSystem& sys = sc.system;
     const int n = sys.dofs();
-    for (const char* opt : {"--x0", "--y0", "--csv", "--plot"})
-      if (sub_->count(opt)) throw InputError(std::string("simulate: ") + opt + " does not apply to a scene of several masses yet (give [initial] x0 and v0 lists in the scene)");
+    for (const char* opt : {"--x0", "--y0", "--plot"})
+      if (sub_->count(opt)) throw InputError(std::string("simulate: ") + opt + " does not apply to a scene of several masses yet (give [initial] x0 and v0 lists in the scene; plots of several masses are not written yet)");
     if (const std::string o = scene_.first_override(); !o.empty())
       throw InputError("simulate: " + o + " does not apply to a scene of several masses (its values are in [system] and [[contact]])");
     SystemState init{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), sc.phase0.value_or(0.0)};
@@ -137,13 +137,22 @@ class Simulate : public Command {
     if (sub_->count("--phase0")) init.phase = phase0_;
     SimulateOptions so;
     so.periods = periods_;
+    if (sub_->count("--samples") && !(samples_ >= 1 && samples_ <= 100000))
+      throw InputError("simulate: --samples " + std::to_string(samples_) + " must be in [1, 100000] (samples per period for --csv)");
+    if (!csv_.empty()) so.samples_per_period = samples_;
     const auto t0 = std::chrono::steady_clock::now();
+    ProgressReport progress("simulate");
+    so.progress = progress.callback();
     const SystemSimulation r = simulate(sys, init, so);
+    progress.finish();
+    if (r.stop == SimulationStop::observer)
+      return report_interrupted("simulate", "after " + num(r.simulated_periods, 6) + " of " + num(periods_) + " periods");
+    if (!csv_.empty()) write_system_csv(r, n);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const bool periodic = r.steady.kind == SteadyKind::periodic;
     const std::vector<SystemSwitchingPoint> points = rotated(r.steady);
     auto vec = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
-    const bool forced = !sys.forcing.isZero();
+    const bool forced = !sys.forcing.isZero(), one = sys.contacts.size() == 1;  // one contact: maps 0, 1, 2 as for one mass
     const std::string unit = forced ? "excitation periods" : "free-oscillation periods";
     if (scene_.json()) {
       nlohmann::json j;
@@ -153,7 +162,8 @@ class Simulate : public Command {
       j["contacts"] = sys.contacts.size();
       j["points"] = nlohmann::json::array();
       for (const SystemSwitchingPoint& q : points)
-        j["points"].push_back({{"map", joint_domain_text(q.domain)}, {"contact", q.contact + 1}, {"x", vec(q.x)}, {"v", vec(q.v)},
+        j["points"].push_back({{"map", one ? nlohmann::json(q.domain[0]) : nlohmann::json(joint_domain_text(q.domain))},
+                               {"contact", q.contact + 1}, {"x", vec(q.x)}, {"v", vec(q.v)},
                                {"phase", reduced_phase(q.phase)}, {"duration", q.duration}});
       j["steady"] = steady_kind_name(r.steady.kind);
       if (!periodic) j["reason"] = r.steady.reason;
@@ -188,6 +198,26 @@ class Simulate : public Command {
       return 1;
     }
     return 0;
+  }
+
+  // t, x1..xn, v1..vn, map (the joint domain: a digit for one contact, else "[01]").
+  void write_system_csv(const SystemSimulation& r, int n) const {
+    OutputFile f(csv_);
+    std::ostream& out = f.stream();
+    out.precision(12);
+    out << "t";
+    for (const char* q : {"x", "v"})
+      for (int i = 1; i <= n; ++i) out << ',' << q << i;
+    out << ",map\n";
+    std::size_t k = 0;
+    for (const SystemSample& s : r.samples) {
+      if ((++k & 0xffff) == 0 && interrupted()) throw Interrupted();
+      out << s.t;
+      for (int i = 0; i < n; ++i) out << ',' << s.x[i];
+      for (int i = 0; i < n; ++i) out << ',' << s.v[i];
+      out << ',' << joint_domain_text(s.domain) << '\n';
+    }
+    f.commit();
   }
 
   static std::string list(const Eigen::VectorXd& v) {

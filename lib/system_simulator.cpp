@@ -234,7 +234,8 @@ class Run {
     const DomainEntry& e = entry(domain_);
     const LinearDomainFlow& f = e.flow;
     f.augment(x_, v_, phase_, u0_);
-    std::vector<char> departing(e.events.size());
+    std::vector<char>& departing = departing_;  // kept: no allocation per segment
+    departing.resize(e.events.size());
     for (std::size_t j = 0; j < e.events.size(); ++j)
       departing[j] = is_trigger(e.events[j]) || e.events[j].g.value(u0_) <= e.events[j].g.noise(u0_);
     trigger_contact_ = -1;
@@ -344,6 +345,7 @@ class Run {
   std::map<int, std::unique_ptr<DomainEntry>> cache_;
   SystemSimulation r_;
   Eigen::VectorXd x_, v_, u_, u0_, ua_, ub_, tmp_;
+  std::vector<char> departing_;  // per event of the segment: it starts at zero
   double phase_ = 0.0;
   JointDomain domain_;
   bool stuck_at_end_ = false;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <sstream>
 
 #include "cli_runner.hpp"
 #include "stickslip/joint_word.hpp"
@@ -110,7 +111,7 @@ b = 30
   for (std::size_t k = 0; k < ja["points"].size(); ++k) {
     BOOST_TEST(std::abs(ja["points"][k]["x"].get<double>() - jb["points"][k]["x"][0].get<double>()) <= 1e-12);
     BOOST_TEST(std::abs(ja["points"][k]["phase"].get<double>() - jb["points"][k]["phase"].get<double>()) <= 1e-12);
-    BOOST_TEST(std::to_string(ja["points"][k]["map"].get<int>()) == jb["points"][k]["map"].get<std::string>());
+    BOOST_TEST(ja["points"][k]["map"].get<int>() == jb["points"][k]["map"].get<int>());
   }
 }
 
@@ -184,4 +185,34 @@ BOOST_AUTO_TEST_CASE(scenes_of_several_masses_round_trip) {
       BOOST_TEST((s.contacts[i].dof == t.contacts[i].dof && s.contacts[i].V == t.contacts[i].V && s.contacts[i].b == t.contacts[i].b &&
                   s.contacts[i].s == t.contacts[i].s));
   }
+}
+
+BOOST_AUTO_TEST_CASE(the_csv_of_several_masses_holds_every_dof) {
+  // Where a contact sticks, its DOF moves with its belt: v = V in every such sample.
+  const std::string file = kExamples + "two-belts.toml";
+  const LinearSystem sys = read_scene(file).several->system;
+  const auto csv = stickslip::testing::temp_name("csv");
+  const auto r = run_cli("simulate --scene " + file + " --periods 40 --samples 50 --csv " + csv.string());
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  BOOST_TEST(line == "t,x1,x2,v1,v2,map");
+  int rows = 0, stuck = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    BOOST_REQUIRE(f.size() == 6u);
+    const JointDomain d = joint_parse(f[5], 2).front();
+    for (int i = 0; i < 2; ++i)
+      if (d[i] == 0) {
+        ++stuck;
+        BOOST_TEST(std::abs(std::stod(f[3 + sys.contacts[i].dof]) - sys.contacts[i].V) <= 1e-9, line);
+      }
+    ++rows;
+  }
+  std::filesystem::remove(csv);
+  BOOST_TEST(rows >= 40 * 50);
+  BOOST_TEST(stuck > 0);
 }

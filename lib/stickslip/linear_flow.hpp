@@ -20,6 +20,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <limits>
 #include <vector>
 
 #include "stickslip/linear_system.hpp"
@@ -33,8 +34,9 @@ struct LinearFunctional {
   double rate(const Eigen::VectorXd& u) const { return c1.dot(u); }
   double curvature(const Eigen::VectorXd& u) const { return c2.dot(u); }
   // The rounding of c·u: a few ulps of the sum of its terms' magnitudes.
-  double noise(const Eigen::VectorXd& u) const { return 64.0 * 2.2e-16 * c.cwiseAbs().dot(u.cwiseAbs()); }
-  double rate_noise(const Eigen::VectorXd& u) const { return 64.0 * 2.2e-16 * c1.cwiseAbs().dot(u.cwiseAbs()); }
+  double noise(const Eigen::VectorXd& u) const { return kUlps * c.cwiseAbs().dot(u.cwiseAbs()); }
+  double rate_noise(const Eigen::VectorXd& u) const { return kUlps * c1.cwiseAbs().dot(u.cwiseAbs()); }
+  static constexpr double kUlps = 64.0 * std::numeric_limits<double>::epsilon();
 };
 
 class LinearDomainFlow {
