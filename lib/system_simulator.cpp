@@ -200,14 +200,23 @@ class Run {
   // the closed form from ua; the time returned is the bracket's end with g ≤ 0.
   std::optional<double> root(const LinearDomainFlow& f, const Event& e, double ta, double tb, const Eigen::VectorXd& ua,
                              const Eigen::VectorXd& ub, bool departing) {
+    // g on the step by its Taylor series at ta (exact to rounding within the step: its terms
+    // fall like (‖S‖ h)^k / k!, h an eighth of the fastest time scale), else the exponential.
+    const bool series = taylor(f, ua, tb - ta, e.g);
     auto G = [&](double t) {
+      if (series) {
+        const double tau = t - ta;
+        double g = 0.0;
+        for (std::size_t k = coef_.size(); k-- > 0;) g = g * tau + coef_[k];
+        return g;
+      }
       f.advance(ua, t - ta, tmp_);
       return e.g.value(tmp_);
     };
     double lo = ta, hi = tb, glo = e.g.value(ua), ghi = e.g.value(ub);
     const int bits = std::numeric_limits<double>::digits / 2;
     if (departing) {
-      if (ghi > 0.0) return std::nullopt;
+      if (ghi >= -e.g.noise(ub)) return std::nullopt;  // not back beyond rounding (a tangent start)
       // Left zero upwards and came back: the root follows the maximum.
       const auto m = boost::math::tools::brent_find_minima([&](double t) { return -G(t); }, ta, tb, bits);
       // Never rose above zero: the domain cannot hold, unless g is still within rounding (a step
@@ -224,9 +233,37 @@ class Run {
       ghi = m.second;
     }
     if (ghi == 0.0) return hi;
+    if (glo <= 0.0) return lo;  // already at zero where the step starts (within rounding of the last)
     std::uintmax_t iters = 200;
     const auto br = boost::math::tools::toms748_solve(G, lo, hi, glo, ghi, boost::math::tools::eps_tolerance<double>(), iters);
     return br.second;
+  }
+
+  // The coefficients coef_ of g(ta + τ) = Σ coef_k τ^k from the Krylov terms S^k u(ta) / k! of
+  // the current step (built once a step); false when they do not fall below rounding by k = 40.
+  bool taylor(const LinearDomainFlow& f, const Eigen::VectorXd& ua, double h, const LinearFunctional& g) {
+    if (series_step_ != step_) {
+      series_step_ = step_;
+      series_terms_ = 0;
+      if (krylov_.empty()) krylov_.resize(41);
+      krylov_[0] = ua;
+      double scale = ua.cwiseAbs().maxCoeff(), hk = 1.0;
+      for (int k = 1; k <= 40; ++k) {
+        krylov_[k].noalias() = f.generator() * krylov_[k - 1];
+        krylov_[k] /= k;
+        hk *= h;
+        const double size = krylov_[k].cwiseAbs().maxCoeff() * hk;
+        scale = std::max(scale, size);
+        if (size <= 1e-18 * scale && k >= 4) {
+          series_terms_ = k + 1;
+          break;
+        }
+      }
+    }
+    if (series_terms_ == 0) return false;
+    coef_.resize(series_terms_);
+    for (int k = 0; k < series_terms_; ++k) coef_[k] = g.c.dot(krylov_[k]);
+    return true;
   }
 
   // One segment in domain_ from (x_, v_, phase_); false when the run ends in it.
@@ -244,14 +281,17 @@ class Run {
     double ta = 0.0;
     std::optional<double> te;
     int who = -1;
-    while (ta < horizon) {
-      const double tb = std::min(ta + h, horizon);
-      if (tb - ta == h) f.step(ua_, ub_);
+    for (long k = 1; ta < horizon; ++k) {
+      // Step ends at k h (not a sum of h's); a whole step by the precomputed e^{S h}, whose time
+      // differs from tb - ta by rounding only.
+      const double tb = std::min(static_cast<double>(k) * h, horizon);
+      if (tb < horizon) f.step(ua_, ub_);
       else f.advance(ua_, tb - ta, ub_);
       if (!ub_.allFinite()) {
         stop(SimulationStop::overflow, "the state overflowed double precision near phase " + number_text(phase_ + s_.omega * tb));
         return false;
       }
+      ++step_;
       for (std::size_t j = 0; j < e.events.size(); ++j) {
         const auto t = root(f, e.events[j], ta, tb, ua_, ub_, ta == 0.0 && departing[j]);
         if (t && (!te || *t < *te)) te = t, who = static_cast<int>(j);
@@ -346,6 +386,10 @@ class Run {
   SystemSimulation r_;
   Eigen::VectorXd x_, v_, u_, u0_, ua_, ub_, tmp_;
   std::vector<char> departing_;  // per event of the segment: it starts at zero
+  std::vector<Eigen::VectorXd> krylov_;  // S^k u(ta) / k! of the current step
+  std::vector<double> coef_;
+  long step_ = 0, series_step_ = -1;
+  int series_terms_ = 0;
   double phase_ = 0.0;
   JointDomain domain_;
   bool stuck_at_end_ = false;
