@@ -14,6 +14,20 @@ namespace stickslip::python {
 
 namespace {
 
+// A scene of several masses ([system]) is not for the Python module yet: refused, not read as the
+// paper's scene.
+stickslip::Scene load_one_mass_scene(const std::string& path) {
+  stickslip::Scene s = stickslip::read_scene(path);
+  if (s.several)
+    throw stickslip::InputError("Scene.load: the scene " + path +
+                                " has several masses ([system]); the Python module does not take several masses yet");
+  return s;
+}
+
+}  // namespace
+
+namespace {
+
 std::string allowed_keys() { return param_names() + ", friction, flow, rtol"; }
 
 // One keyword of Parameters(...) or replace(...): a parameter, the slip law, the flow or its rtol.
@@ -132,7 +146,7 @@ void bind_parameters(py::module_& m) {
            }),
            py::arg("params") = Parameters::paper(), py::arg("structure") = py::none(), py::arg("periods") = 1,
            py::arg("guess") = py::none())
-      .def_static("load", &stickslip::read_scene, py::arg("path"),
+      .def_static("load", &load_one_mass_scene, py::arg("path"),
                   "Reads a scene file (TOML); ValueError naming the file, line, key and what is allowed.")
       .def_static("paper", [] { return stickslip::Scene{}; }, "The built-in default scene: the paper's parameters.")
       .def_readonly("name", &stickslip::Scene::name, "the scene's name")
@@ -148,7 +162,7 @@ void bind_parameters(py::module_& m) {
         return "Scene(" + (s.name.empty() ? std::string() : "'" + s.name + "', ") + s.params.str() +
                (s.structure ? ", structure='" + *s.structure + "'" : "") + ")";
       });
-  m.def("load_scene", &stickslip::read_scene, py::arg("path"), "Scene.load(path).");
+  m.def("load_scene", &load_one_mass_scene, py::arg("path"), "Scene.load(path).");
 }
 
 }  // namespace stickslip::python

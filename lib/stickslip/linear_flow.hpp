@@ -10,7 +10,8 @@
 // S_free singular, so S zc = −f0 has no solution; the ramp needs another), no resonance exception
 // (S − iΩ singular), and no diagonalisability (two equal decoupled masses, critical damping). The
 // cost is one (2n+3)² exponential per evaluation at an arbitrary time; the walk over a segment
-// reuses one precomputed e^{S h}, a matrix-vector product a step.
+// reuses one precomputed e^{S h}, a matrix-vector product a step (and the simulator evaluates
+// within a step by the Taylor series, system_simulator.cpp).
 //
 // Every event quantity is a linear functional g = c·u: the relative velocity w_i = v_k − V_i,
 // and the force F_i needed to hold a stuck contact, from row k of M x'' = …:

@@ -76,3 +76,12 @@ def test_bad_structure_text_given_to_a_run():
             run()
     with pytest.raises(TypeError, match="a structure must be a stickslip.Structure or its text"):
         ss.solve(201, ss.Parameters())
+
+
+def test_a_scene_of_several_masses_is_refused(tmp_path):
+    path = tmp_path / "two.toml"
+    path.write_text("[system]\nmass = [1, 1]\nstiffness = [1, 1]\n\n[[contact]]\ndof = 1\nb = 1\n")
+    with pytest.raises(ValueError, match="has several masses"):
+        ss.Scene.load(str(path))
+    with pytest.raises(ValueError, match="does not take several masses yet"):
+        ss.load_scene(str(path))
