@@ -16,10 +16,13 @@
 #include "stickslip/regions.hpp"
 #include "stickslip/error.hpp"
 #include "system_scene.hpp"
+#include "toml_text.hpp"
 
 namespace stickslip {
 
 namespace {
+
+using scene_detail::shown;
 
 // What a key holds, and how that is said in a message.
 enum class Kind { number, whole, text, pair, range, table };
@@ -69,18 +72,6 @@ std::string where(const std::string& path, const toml::node& n) {
   return path + ":" + std::to_string(n.source().begin.line);
 }
 
-// The value as written, on one line (a table or an array of tables prints on several).
-std::string shown(const toml::node& n) {
-  std::ostringstream os;
-  n.visit([&](const auto& v) { os << v; });
-  std::string s;
-  for (char c : os.str()) {
-    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
-    if (!(c == ' ' && (s.empty() || s.back() == ' '))) s += c;
-  }
-  while (!s.empty() && s.back() == ' ') s.pop_back();
-  return s.size() > 60 ? s.substr(0, 57) + "..." : s;
-}
 
 // The value of a text key that must be one of `allowed`.
 std::string one_of(const toml::node& n, const std::string& at, const std::string& key, const std::vector<std::string>& allowed) {

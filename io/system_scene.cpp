@@ -1,4 +1,5 @@
 #include "system_scene.hpp"
+#include "toml_text.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -15,16 +16,6 @@ int line_of(const toml::node& n) { return static_cast<int>(n.source().begin.line
   throw InputError("scene " + path + ":" + std::to_string(line_of(n)) + ": " + what);
 }
 
-std::string shown(const toml::node& n) {
-  std::ostringstream os;
-  n.visit([&](const auto& v) { os << v; });
-  std::string s;
-  for (char c : os.str()) {
-    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
-    if (!(c == ' ' && (s.empty() || s.back() == ' '))) s += c;
-  }
-  return s.size() > 60 ? s.substr(0, 57) + "..." : s;
-}
 
 double finite_number(const std::string& path, const toml::node& n, const std::string& key) {
   if (!n.is_number()) fail(path, n, key + " = " + shown(n) + " must be a number");

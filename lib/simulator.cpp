@@ -1,4 +1,5 @@
 #include "stickslip/simulator.hpp"
+#include "stickslip/repeat_closure.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -489,59 +490,16 @@ SimulationResult simulate(const Parameters& p, const State& initial, const Simul
 
 namespace {
 
-// The closure of the last 2n switching points ending before index `end` (a repeat of n maps):
-// the largest relative change in x and in phase over one repeat, with the repeat's periods N.
-// Nullopt when the maps do not repeat or the phases do not advance by whole periods. Without
-// forcing (`autonomous`) the period is free: every point must advance by the same phase, N = 1.
-std::optional<std::pair<double, long>> repeat_closure(const std::vector<SwitchingPoint>& pts, long end, long n,
-                                                      bool autonomous) {
-  if (end < 2 * n) return std::nullopt;
-  long N = -1;
-  double closure = 0.0;
-  const double advance = pts[end - 1].phase - pts[end - 1 - n].phase;
-  for (long j = end - n; j < end; ++j) {
-    const SwitchingPoint& a = pts[j - n];
-    const SwitchingPoint& b = pts[j];
-    if (a.map != b.map) return std::nullopt;
-    const double dphi = b.phase - a.phase;
-    if (autonomous) {
-      if (!(advance > 0.0)) return std::nullopt;
-      N = 1;
-      closure = std::max({closure, std::abs(b.x - a.x) / (1.0 + std::abs(b.x)), std::abs(dphi - advance) / advance});
-      continue;
-    }
-    const long Nj = std::lround(dphi / kTwoPi);
-    if (Nj < 1 || (N >= 0 && Nj != N)) return std::nullopt;
-    N = Nj;
-    closure = std::max({closure, std::abs(b.x - a.x) / (1.0 + std::abs(b.x)), std::abs(dphi - kTwoPi * Nj) / (kTwoPi * Nj)});
-  }
-  return std::make_pair(closure, N);
+// Two points start the same map; the relative change of x between them.
+bool same_map(const SwitchingPoint& a, const SwitchingPoint& b) { return a.map == b.map; }
+double x_change(const SwitchingPoint& a, const SwitchingPoint& b) { return std::abs(b.x - a.x) / (1.0 + std::abs(b.x)); }
+
+std::optional<std::pair<double, long>> repeat_closure(const std::vector<SwitchingPoint>& pts, long end, long n, bool autonomous) {
+  return repeats::closure(pts, end, n, autonomous, same_map, x_change);
 }
 
-// A repeat of n maps whose word is a shorter word repeated may be a transient still converging to
-// that shorter orbit (a multiplier near -1 alternates, so every second return closes first). The
-// shorter repeat's closure tells: a genuine orbit of n maps keeps it (it measures the orbit), a
-// transient shrinks it. Shrinking by a tenth over the last 20 repeats of n is not settled yet; a
-// genuine orbit still converging itself is only delayed by this.
-// Fewer repeats than this behind the last cannot tell a slow approach (a multiplier of modulus
-// 0.997 shrinks the shorter closure by 10 % only over some 40 of its own returns) from an orbit.
-constexpr long kConvergenceRepeats = 5;
-
 bool shorter_orbit_converging(const std::vector<SwitchingPoint>& pts, long n, bool autonomous) {
-  const long J = static_cast<long>(pts.size());
-  for (long m = 1; m < n; ++m) {
-    if (n % m) continue;
-    const auto now = repeat_closure(pts, J, m, autonomous);
-    if (!now) continue;  // the word is not a repetition of m maps
-    // The furthest repeat back (up to 20) whose maps still repeat: the start of a run may not.
-    long back = std::min<long>(20, (J - 2 * m) / n);
-    std::optional<std::pair<double, long>> past;
-    for (; back >= kConvergenceRepeats; --back)
-      if ((past = repeat_closure(pts, J - back * n, m, autonomous))) break;
-    if (!past) return true;  // too short a history to tell
-    if (now->first < 0.9 * past->first) return true;
-  }
-  return false;
+  return repeats::shorter_orbit_converging(pts, n, autonomous, same_map, x_change);
 }
 
 }  // namespace

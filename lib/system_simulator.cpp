@@ -1,4 +1,5 @@
 #include "stickslip/system_simulator.hpp"
+#include "stickslip/repeat_closure.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -397,51 +398,21 @@ class Run {
   std::chrono::steady_clock::time_point last_call_{};  // the first check calls the observer
 };
 
-// The closure of the last repeat of n segments ending before `end` (as lib/simulator.cpp's, over
-// the whole state): the largest relative change of x, v and phase, with N.
-std::optional<std::pair<double, long>> repeat_closure(const std::vector<SystemSwitchingPoint>& pts, long end, long n,
-                                                      bool autonomous) {
-  if (end < 2 * n) return std::nullopt;
-  long N = -1;
-  double closure = 0.0;
-  const double advance = pts[end - 1].phase - pts[end - 1 - n].phase;
-  for (long j = end - n; j < end; ++j) {
-    const SystemSwitchingPoint &a = pts[j - n], &b = pts[j];
-    if (a.domain != b.domain) return std::nullopt;
-    const double dx = ((b.x - a.x).array().abs() / (1.0 + b.x.array().abs())).maxCoeff();
-    const double dv = ((b.v - a.v).array().abs() / (1.0 + b.v.array().abs())).maxCoeff();
-    const double dphi = b.phase - a.phase;
-    double target = advance;
-    if (autonomous) {
-      if (!(advance > 0.0)) return std::nullopt;
-      N = 1;
-    } else {
-      const long Nj = std::lround(dphi / kTwoPi);
-      if (Nj < 1 || (N >= 0 && Nj != N)) return std::nullopt;
-      N = Nj;
-      target = kTwoPi * Nj;
-    }
-    closure = std::max({closure, dx, dv, std::abs(dphi - target) / target});
-  }
-  return std::make_pair(closure, N);
+// Two points start the same joint domain; the largest relative change of x and v between them.
+bool same_domain(const SystemSwitchingPoint& a, const SystemSwitchingPoint& b) { return a.domain == b.domain; }
+double state_change(const SystemSwitchingPoint& a, const SystemSwitchingPoint& b) {
+  const double dx = ((b.x - a.x).array().abs() / (1.0 + b.x.array().abs())).maxCoeff();
+  const double dv = ((b.v - a.v).array().abs() / (1.0 + b.v.array().abs())).maxCoeff();
+  return std::max(dx, dv);
 }
 
-// A repeat whose word is a shorter word repeated may still be converging to the shorter orbit
-// (lib/simulator.cpp, shorter_orbit_converging): its shorter closure must not be shrinking.
+std::optional<std::pair<double, long>> repeat_closure(const std::vector<SystemSwitchingPoint>& pts, long end, long n,
+                                                      bool autonomous) {
+  return repeats::closure(pts, end, n, autonomous, same_domain, state_change);
+}
+
 bool shorter_orbit_converging(const std::vector<SystemSwitchingPoint>& pts, long n, bool autonomous) {
-  const long J = static_cast<long>(pts.size());
-  for (long m = 1; m < n; ++m) {
-    if (n % m) continue;
-    const auto now = repeat_closure(pts, J, m, autonomous);
-    if (!now) continue;
-    long back = std::min<long>(20, (J - 2 * m) / n);
-    std::optional<std::pair<double, long>> past;
-    for (; back >= 5; --back)
-      if ((past = repeat_closure(pts, J - back * n, m, autonomous))) break;
-    if (!past) return true;
-    if (now->first < 0.9 * past->first) return true;
-  }
-  return false;
+  return repeats::shorter_orbit_converging(pts, n, autonomous, same_domain, state_change);
 }
 
 }  // namespace
