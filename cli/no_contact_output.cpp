@@ -172,13 +172,14 @@ int continue_no_contact_command(const Scene& scene, bool json, Param param, doub
               << num(e.value, 15) << " (" << located_to(e.value, e.bracket, p) << ")" << (e.detail.empty() ? "" : "; " + e.detail)
               << "; beyond: " << (e.beyond.empty() ? "not named" : e.beyond) << '\n';
   }
-  std::cout << "  " << name << "           period      amplitude    stability\n";
+  NumberTable t({{"", 0, 8, 12}, {"period", 17, 8, 15}, {"amplitude", 15, 8, 15}});
   const std::size_t every = std::max<std::size_t>(1, b.points.size() / 10);
   for (std::size_t i = 0; i < b.points.size(); i += every) {
     const NoContactPoint& q = b.points[i];
-    std::cout << "  " << fixed(q.value, 8, 12) << fixed(q.orbit.period, 8, 15) << fixed(q.orbit.amplitude, 8, 15) << "    "
-              << (q.orbit.neutral ? "neutral" : q.orbit.stability.stable ? "stable" : "unstable") << '\n';
+    t.add("  ", {q.value, q.orbit.period, q.orbit.amplitude},
+          std::string("    ") + (q.orbit.neutral ? "neutral" : q.orbit.stability.stable ? "stable" : "unstable"));
   }
+  std::cout << t.str("  " + name, "    stability");
   std::cout << b.points.size() << " branch points\n";
   return 0;
 }

@@ -2,6 +2,7 @@
 
 #include "stickslip/error.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -25,6 +26,33 @@ std::string fixed(double v, int decimals, int width) {
   // together, whatever the magnitudes (the rows then stop aligning, but stay readable).
   if (width > 0 && std::strlen(buf) >= static_cast<std::size_t>(width)) return std::string(" ") + buf;
   return buf;
+}
+
+void NumberTable::add(std::string lead, std::vector<double> values, std::string tail) {
+  rows_.push_back({std::move(lead), std::move(values), std::move(tail)});
+}
+
+std::string NumberTable::str(const std::string& header_lead, const std::string& header_tail) const {
+  std::vector<int> extra(columns_.size(), 0);  // the widening each column's values need
+  for (const Row& r : rows_)
+    for (std::size_t i = 0; i < r.values.size() && i < columns_.size(); ++i) {
+      // fixed() leads a value with a space even when it fills its width
+      const int need = static_cast<int>(fixed(r.values[i], columns_[i].decimals).size());
+      extra[i] = std::max(extra[i], need - columns_[i].width);
+    }
+  std::string out = header_lead;
+  for (std::size_t i = 0; i < columns_.size(); ++i) {
+    const std::size_t w = static_cast<std::size_t>(columns_[i].header_width + extra[i]);
+    out += std::string(columns_[i].header.size() < w ? w - columns_[i].header.size() : 0, ' ') + columns_[i].header;
+  }
+  out += header_tail + '\n';
+  for (const Row& r : rows_) {
+    out += r.lead;
+    for (std::size_t i = 0; i < r.values.size() && i < columns_.size(); ++i)
+      out += fixed(r.values[i], columns_[i].decimals, columns_[i].width + extra[i]);
+    out += r.tail + '\n';
+  }
+  return out;
 }
 
 std::string located_to(double value, double bracket) {

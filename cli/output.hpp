@@ -20,6 +20,34 @@ std::string num(double v, int digits = 11);
 // is given, so that columns never run together.
 std::string fixed(double v, int decimals = 10, int width = 0);
 
+// A text table of numbers whose columns are sized from their values: a column is `width` wide
+// (its header label right-aligned in `header_width`) unless a value needs more, and then the
+// column and its header widen together, so that large magnitudes (A0 = 1e12) never run into the
+// next column. A row is a lead (the map's name), values (fewer than the columns: the rest are
+// left empty) and a tail (a verdict).
+struct NumberColumn {
+  std::string header;
+  int header_width;
+  int decimals;
+  int width;
+};
+class NumberTable {
+ public:
+  explicit NumberTable(std::vector<NumberColumn> columns) : columns_(std::move(columns)) {}
+  void add(std::string lead, std::vector<double> values, std::string tail = "");
+  // The header (header_lead, the labels, header_tail) and the rows.
+  std::string str(const std::string& header_lead, const std::string& header_tail = "") const;
+
+ private:
+  struct Row {
+    std::string lead;
+    std::vector<double> values;
+    std::string tail;
+  };
+  std::vector<NumberColumn> columns_;
+  std::vector<Row> rows_;
+};
+
 // "located to W", the width W of an event's final bracket in the parameter, never 0: a bracket
 // closed to rounding is "located to < S", S the spacing of doubles at the value. With `p`'s
 // numeric flow in a domain the bracket is not the accuracy, and the text says what limits it.

@@ -1,6 +1,7 @@
 #include "scene.hpp"
 
 #include <CLI/CLI.hpp>
+#include <functional>
 
 #include "numbers.hpp"
 #include "output.hpp"
@@ -37,8 +38,32 @@ std::string SceneOptions::first_given() const {
 
 Scene SceneOptions::read() const { return scene_path_.empty() ? Scene{} : read_scene(scene_path_); }
 
+namespace {
+
+// "scene PATH:LINE: [parameters] " when `why` (Parameters::is_valid's "parameter NAME = ...")
+// refuses a value the file gave and the command line did not override; "" otherwise.
+std::string file_line_of(const Scene& s, std::string& why, const std::function<bool(Param)>& given) {
+  const std::string lead = "parameter ";
+  if (why.rfind(lead, 0) != 0) return "";
+  const std::string name = why.substr(lead.size(), why.find(' ', lead.size()) - lead.size());
+  auto names = [&](Param p) {
+    if (param_name(p) == name) return true;
+    for (const DerivedParam& d : derived_params())
+      if (d.both == p && (param_name(d.first) == name || param_name(d.second) == name)) return true;
+    return false;
+  };
+  for (const auto& [p, at] : s.given_at)
+    if (names(p) && !given(p) && !(param_from_name(name) && given(*param_from_name(name)))) {
+      why.erase(0, lead.size());
+      return "scene " + at + ": [parameters] ";
+    }
+  return "";
+}
+
+}  // namespace
+
 Scene SceneOptions::resolve(const std::string& command, const std::vector<OwnedParam>& owned, const Scene* base) const {
-  auto given = [&](Param p) { return options_.count(p) && options_.at(p)->count() > 0; };
+  const std::function<bool(Param)> given = [&](Param p) { return options_.count(p) && options_.at(p)->count() > 0; };
   auto flag = [&](Param p) { return "--" + std::string(param_name(p)) + " " + num(values_.at(p), 17); };
   for (const DerivedParam& d : derived_params())
     for (Param part : {d.first, d.second})
@@ -60,7 +85,11 @@ Scene SceneOptions::resolve(const std::string& command, const std::vector<OwnedP
   if (!friction_.empty()) s.params.friction = *slip_law_from_name(friction_);
   if (!flow_.empty()) s.params.flow.kind = *flow_kind_from_name(flow_);
   if (rtol_option_->count() > 0) s.params.flow.rtol = rtol_;
-  s.params.validate();
+  std::string why;
+  if (!s.params.is_valid(&why)) {
+    const std::string at = file_line_of(s, why, given);
+    throw InputError(at + why);
+  }
   return s;
 }
 

@@ -96,18 +96,18 @@ class Simulate : public Command {
       else std::cout << ": " << r.steady.reason;
       std::cout << '\n';
       if (r.steady.degenerate) std::cout << "degenerate orbit: " << r.steady.degeneracy << '\n';
-      if (!points.empty() && p.A0 != 0.0) {
-        std::cout << "switching points of one period (each the start of its map; phase = Ωt mod 2π):\n"
-                  << "  map            x          phase             F1             F2   duration\n";
+      if (!points.empty()) {
+        // Forced by phase Ωt; unforced by time from the first point, since Ω means nothing there.
+        const bool forced = p.A0 != 0.0;
+        NumberTable t({{"x", 13, 10, 15}, {forced ? "phase" : "t", 15, 10, 15}, {"F1", 15, 6, 15}, {"F2", 15, 6, 15},
+                       {"duration", 11, 6, 11}});
         for (const SwitchingPoint& q : points)
-          std::cout << "  " << map_name(q.map) << "  " << fixed(q.x, 10, 15) << fixed(reduced_phase(q.phase), 10, 15)
-                    << fixed(q.F1, 6, 15) << fixed(q.F2, 6, 15) << fixed(q.duration, 6, 11) << '\n';
-      } else if (!points.empty()) {  // unforced: by time, since Ω means nothing there
-        std::cout << "switching points of one period (each the start of its map; t from the first point; duration in time):\n"
-                  << "  map            x              t             F1             F2   duration\n";
-        for (const SwitchingPoint& q : points)
-          std::cout << "  " << map_name(q.map) << "  " << fixed(q.x, 10, 15) << fixed((q.phase - points.front().phase) / p.omega, 10, 15)
-                    << fixed(q.F1, 6, 15) << fixed(q.F2, 6, 15) << fixed(q.duration / p.omega, 6, 11) << '\n';
+          t.add("  " + map_name(q.map) + "  ",
+                {q.x, forced ? reduced_phase(q.phase) : (q.phase - points.front().phase) / p.omega, q.F1, q.F2,
+                 forced ? q.duration : q.duration / p.omega});
+        std::cout << (forced ? "switching points of one period (each the start of its map; phase = Ωt mod 2π):\n"
+                             : "switching points of one period (each the start of its map; t from the first point; duration in time):\n")
+                  << t.str("  map");
       }
     }
     if (r.steady.kind == SteadyKind::unsettled) {

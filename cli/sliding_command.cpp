@@ -44,14 +44,14 @@ void print_branch(const Parameters& p, const SlidingBranch& br, double from, dou
     std::cout << "  " << sliding_event_name(e.kind) << " at " << name << " = " << num(e.value, 15) << " ("
               << located_to(e.value, e.bracket) << "); " << e.detail << (e.beyond.empty() ? "" : "; beyond: " + e.beyond) << '\n';
   if (br.events.empty()) std::cout << "  no event in the range\n";
-  std::cout << "  " << name << "                x      damping    stability\n";
+  NumberTable t({{"", 0, 8, 12}, {"x", 17, 8, 15}, {"damping", 13, 6, 13}});
   const std::size_t every = std::max<std::size_t>(1, br.points.size() / 10);
   for (std::size_t i = 0; i < br.points.size(); i += every) {
     const SlidingPoint& q = br.points[i];
-    std::cout << "  " << fixed(q.value, 8, 12);
-    if (q.sliding) std::cout << fixed(q.sliding->x, 8, 15) << fixed(q.sliding->damping, 6, 13) << "    " << sliding_stability_name(*q.sliding) << '\n';
-    else std::cout << "    none\n";
+    if (q.sliding) t.add("  ", {q.value, q.sliding->x, q.sliding->damping}, std::string("    ") + sliding_stability_name(*q.sliding));
+    else t.add("  ", {q.value}, "    none");
   }
+  std::cout << t.str("  " + name, "    stability");
 }
 
 class Sliding : public Command {

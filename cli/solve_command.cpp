@@ -92,15 +92,13 @@ class Solve : public Command {
   static void print_points(const Parameters& p, const Orbit& o) {
     const bool unforced = p.A0 == 0.0;
     std::cout << (unforced ? "switching points (application order; t from the first point; duration in time):\n"
-                           : "switching points (application order; phase = Ωt mod 2π; duration in phase):\n")
-              << (unforced ? "  map            x              t       duration             F1             F2\n"
-                           : "  map            x          phase       duration             F1             F2\n");
-    for (const OrbitPoint& q : o.points) {
-      const double at = unforced ? q.phase / p.omega : reduced_phase(q.phase);
-      const double length = unforced ? q.duration / p.omega : q.duration;
-      std::cout << "  " << map_name(q.map) << "  " << fixed(q.x, 10, 15) << fixed(at, 10, 15) << fixed(length, 8, 15)
-                << fixed(q.F1, 6, 15) << fixed(q.F2, 6, 15) << '\n';
-    }
+                           : "switching points (application order; phase = Ωt mod 2π; duration in phase):\n");
+    NumberTable t({{"x", 13, 10, 15}, {unforced ? "t" : "phase", 15, 10, 15}, {"duration", 15, 8, 15}, {"F1", 15, 6, 15},
+                   {"F2", 15, 6, 15}});
+    for (const OrbitPoint& q : o.points)
+      t.add("  " + map_name(q.map) + "  ", {q.x, unforced ? q.phase / p.omega : reduced_phase(q.phase),
+                                             unforced ? q.duration / p.omega : q.duration, q.F1, q.F2});
+    std::cout << t.str("  map");
     std::cout << "period T = " << num(o.period, 12) << (unforced ? " (unforced: an unknown of the equations)" : " (2πN/Ω)")
               << '\n';
   }

@@ -206,7 +206,10 @@ const std::vector<Section>& sections() {
     Section params{"parameters", {}};
     for (Param q : all_param_names())
       params.keys.push_back({std::string(param_name(q)), Kind::number,
-                             [q](Scene& s, const toml::node& n, const std::string&) { s.params.set(q, number(n)); }});
+                             [q](Scene& s, const toml::node& n, const std::string& at) {
+                               s.params.set(q, number(n));
+                               s.given_at.emplace_back(q, at);
+                             }});
     params.keys.push_back({"friction", Kind::text, [](Scene& s, const toml::node& n, const std::string& at) {
                              const std::string text = *n.value<std::string>();
                              const auto law = slip_law_from_name(text);

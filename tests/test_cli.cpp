@@ -196,6 +196,16 @@ BOOST_AUTO_TEST_CASE(bad_scene_files_exit_2_naming_the_key) {
     f << "[orbit]\nguess = [1, 2, 3]\n";
   }
   expect_bad("solve --structure 21 --scene " + p.string(), {(p.string() + ":2").c_str(), "guess = [ 1, 2, 3 ]", "[x, phase] of two numbers"});
+  // A value out of range names its line, unless the command line overrides it (issue 26, item 19).
+  {
+    std::ofstream f(p);
+    f << "[parameters]\nV = 1.0\nomega = -4\nb = 30\ns1 = 10\n";
+  }
+  expect_bad("simulate --scene " + p.string(), {(p.string() + ":3: [parameters] omega = -4 must be > 0").c_str()});
+  expect_bad("simulate --omega 4 --scene " + p.string(), {(p.string() + ":5: [parameters] s1 = 10 must be >= b1 = 30").c_str()});
+  const Run over = run_cli("simulate --omega -2 --scene " + p.string());
+  BOOST_TEST(over.status == 2);
+  BOOST_TEST(over.err.find(p.string()) == std::string::npos, over.err);
   std::filesystem::remove(p);
 }
 
@@ -1179,4 +1189,38 @@ BOOST_AUTO_TEST_CASE(a_repeated_word_is_reported_as_its_root) {
   BOOST_TEST(!nlohmann::json::parse(single.out).contains("repeats"));
   const Run c = run_cli("continue --structure \"(201)^2\" --periods 2 --from 60 --to 61");
   BOOST_TEST(c.out.find("the start is the orbit of 201, N = 1 traversed 2 times") != std::string::npos, c.out);
+}
+
+namespace {
+// The right ends of the whitespace-separated words of a line.
+std::vector<std::size_t> word_ends(const std::string& line) {
+  std::vector<std::size_t> ends;
+  for (std::size_t i = 0; i < line.size(); ++i)
+    if (line[i] != ' ' && (i + 1 == line.size() || line[i + 1] == ' ')) ends.push_back(i + 1);
+  return ends;
+}
+}  // namespace
+
+// Tables size their columns from the values (issue 26, item 19): at A0 = 1e12 every column's
+// values still end where the column ends in every row, and each header label sits over its column.
+BOOST_AUTO_TEST_CASE(tables_stay_aligned_for_large_magnitudes) {
+  for (const char* args : {"simulate --A0 1e12", "solve --structure 21 --omega 4 --A0 1e12"}) {
+    const Run r = run_cli(args);
+    BOOST_TEST_REQUIRE(r.status == 0, args << ": " << r.err);
+    std::istringstream in(r.out);
+    std::string line;
+    std::vector<std::size_t> header;
+    std::vector<std::vector<std::size_t>> rows;
+    while (std::getline(in, line)) {
+      if (line.rfind("  map ", 0) == 0) header = word_ends(line);
+      else if (!header.empty() && line.rfind("  P", 0) == 0) rows.push_back(word_ends(line));
+    }
+    BOOST_TEST_REQUIRE(rows.size() >= 2, args);
+    for (const auto& row : rows) {
+      BOOST_TEST_REQUIRE(row.size() == header.size(), args);
+      BOOST_TEST((row == rows.front()), args << ": a row's columns end elsewhere than the first row's");
+    }
+    for (std::size_t i = 1; i < header.size(); ++i)
+      BOOST_TEST((header[i] <= rows[0][i] && header[i] > rows[0][i - 1]), args << ": header label " << i << " is not over its column");
+  }
 }

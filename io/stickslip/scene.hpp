@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "stickslip/continuation.hpp"  // Direction, SolverKind
@@ -57,6 +58,9 @@ struct Scene {
   std::optional<ContinueSettings> continuation{};  // [continue]
   std::optional<AtlasSettings> atlas{};            // [atlas]
   std::optional<RegionsSettings> regions{};        // [regions]
+  // Where the file gave each parameter ("path:line"), so that a value validate() refuses later
+  // is named with its line (read_scene fills it; the parameter's own name, b not b1).
+  std::vector<std::pair<Param, std::string>> given_at{};
 };
 
 
