@@ -95,6 +95,7 @@ class Continue : public Command {
     Scene scene;
     scene.params = rp.params;
     scene.continuation = settings(ContinueSettings{.param = rp.param});
+    if (rp.no_contact) return restart_no_contact(rp, scene);
     ContinueRun r{rp.structure, rp.params, continuation_options(scene), SolveOptions{}};
     r.options.start_on_event = true;  // a label is often an end: an event
     ProgressReport progress("continue");
@@ -103,6 +104,25 @@ class Continue : public Command {
     const Branch b = continue_from(sys, rp.unknowns, r.options);
     progress.finish();
     return report(b, r);
+  }
+
+  // An NM label: its orbit, checked in the NM equations, continued from there both ways.
+  int restart_no_contact(const RestartPoint& rp, const Scene& scene) const {
+    const std::string file = "restart " + restart_.substr(0, restart_.rfind(':'));
+    if (rp.domain != 1 && rp.domain != 2) throw InputError(file + ": label " + rp.label + "'s NM domain " + std::to_string(rp.domain) + " must be 1 or 2");
+    const NoContactSystem sys(rp.params, rp.domain, rp.periods);
+    const Eigen::Vector2d z(rp.unknowns[0], rp.unknowns[1]);
+    Eigen::Vector2d res;
+    sys.residual(z, res);
+    const double scaled = res.norm() / (1.0 + z.norm());
+    if (!(scaled <= kRestartResidual))
+      throw InputError(file + ": label " + rp.label + "'s orbit does not solve the NM equations there (scaled residual " + num(scaled, 3) +
+                       ", above " + num(kRestartResidual, 3) + ")");
+    if (scene.continuation->direction.value_or(Direction::both) != Direction::both)
+      throw InputError("continue: --direction " + direction_ + ": an NM branch is continued both ways from " + rp.label +
+                       " (NM continuation has no one-way mode); leave out --direction, bound it with --to");
+    const ContinuationOptions o = continuation_options(scene);
+    return continue_no_contact_from(rp.params, scene_.json(), rp.param, rp.domain, rp.periods, z, o.lower_bound, o.upper_bound, o.tolerance);
   }
 
   // The options given here over the run file's settings `s`.

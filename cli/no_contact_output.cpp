@@ -123,6 +123,45 @@ int solve_sliding_command(const Scene& scene, bool json) {
   return 0;
 }
 
+std::vector<NoContactLabel> no_contact_labels(const NoContactBranch& b, std::map<std::string, int>* numbers) {
+  std::map<std::string, int> own;
+  std::map<std::string, int>& n = numbers ? *numbers : own;
+  std::vector<NoContactLabel> out;
+  if (b.points.empty()) return out;
+  auto add = [&](std::size_t point, std::size_t end) {
+    out.push_back({"EP" + std::to_string(++n["EP"]), point, end < b.ends.size() ? no_contact_end_name(b.ends[end].kind) : ""});
+  };
+  add(0, 0);
+  if (b.points.size() > 1) add(b.points.size() - 1, 1);
+  return out;
+}
+
+nlohmann::json no_contact_branch_json(const NoContactBranch& b, const Parameters& p, int periods, std::map<std::string, int>* numbers) {
+  nlohmann::json j{{"structure", "NM"}, {"domain", b.domain}, {"periods", periods}, {"param", std::string(param_name(b.param))}};
+  j["ends"] = nlohmann::json::array();
+  for (const NoContactEnd& e : b.ends)
+    j["ends"].push_back({{"kind", no_contact_end_name(e.kind)}, {"value", e.value}, {"bracket", e.bracket}, {"beyond", e.beyond},
+                         {"detail", e.detail}});
+  j["points"] = nlohmann::json::array();
+  for (const NoContactPoint& q : b.points) {
+    nlohmann::json pj = no_contact_json(q.orbit, p);
+    pj["value"] = q.value;
+    j["points"].push_back(pj);
+  }
+  j["labels"] = nlohmann::json::array();
+  for (const NoContactLabel& l : no_contact_labels(b, numbers)) {
+    const NoContactPoint& q = b.points[l.point];
+    j["labels"].push_back({{"label", l.label},
+                           {"event", l.event.empty() ? nlohmann::json(nullptr) : nlohmann::json(l.event)},
+                           {"value", q.value},
+                           {"point", l.point},
+                           {"word", "NM"},
+                           {"unknowns", {q.orbit.z[0], q.orbit.z[1]}}});
+    j["points"][l.point]["label"] = l.label;
+  }
+  return j;
+}
+
 int continue_no_contact_command(const Scene& scene, bool json, Param param, double from, std::optional<double> lower,
                                 std::optional<double> upper, double tol, const std::vector<double>& guess, int periods) {
   Parameters p = scene.params;
@@ -133,42 +172,37 @@ int continue_no_contact_command(const Scene& scene, bool json, Param param, doub
     std::cerr << "stickslip continue: no NM orbit at " << param_name(param) << " = " << num(from) << ": " << o.reason << '\n';
     return 1;
   }
+  return continue_no_contact_from(p, json, param, o.domain, periods, o.z, lower, upper, tol);
+}
+
+int continue_no_contact_from(const Parameters& p, bool json, Param param, int domain, int periods, const Eigen::Vector2d& z,
+                             std::optional<double> lower, std::optional<double> upper, double tol) {
   NoContactBranchOptions bo;
   bo.param = param;
   bo.lower_bound = lower;
   bo.upper_bound = upper;
   bo.tolerance = tol;
-  const NoContactSystem sys(p, o.domain, periods);
-  const NoContactBranch b = continue_no_contact(sys, o.z, bo);
+  const NoContactSystem sys(p, domain, periods);
+  const NoContactBranch b = continue_no_contact(sys, z, bo);
   if (!b.ok) {
     std::cerr << "stickslip continue: " << b.reason << '\n';
     return 1;
   }
   const std::string name(param_name(param));
   if (json) {
-    nlohmann::json j;
-    j["structure"] = "NM";
-    j["param"] = name;
+    nlohmann::json j = no_contact_branch_json(b, p, periods, nullptr);
     j["parameters"] = to_json(p);
     j["flows"] = flows_json(p);
-    j["ends"] = nlohmann::json::array();
-    for (const NoContactEnd& e : b.ends)
-      j["ends"].push_back({{"kind", no_contact_end_name(e.kind)}, {"value", e.value}, {"bracket", e.bracket}, {"beyond", e.beyond},
-                           {"detail", e.detail}});
-    j["points"] = nlohmann::json::array();
-    for (const NoContactPoint& q : b.points) {
-      nlohmann::json pj = no_contact_json(q.orbit, p);
-      pj["value"] = q.value;
-      j["points"].push_back(pj);
-    }
     std::cout << with_provenance(j, p, {{"tolerance", tol}, {"periods", periods}}).dump(2) << '\n';
     return 0;
   }
   std::cout << "branch of NM (domain " << b.domain << ") in " << name << "\nparameters at the start: " << p.str() << '\n'
             << "range covered: " << name << " in [" << num(b.points.front().value, 15) << ", " << num(b.points.back().value, 15) << "]\n";
+  const std::vector<NoContactLabel> labels = no_contact_labels(b, nullptr);
   for (std::size_t i = 0; i < b.ends.size(); ++i) {
     const NoContactEnd& e = b.ends[i];
-    std::cout << "  " << (i == 0 ? "down end: " : "up end:   ") << no_contact_end_name(e.kind) << " at " << name << " = "
+    const std::string label = i < labels.size() ? " (" + labels[i].label + ")" : "";
+    std::cout << "  " << (i == 0 ? "down end" + label + ": " : "up end" + label + ":   ") << no_contact_end_name(e.kind) << " at " << name << " = "
               << num(e.value, 15) << " (" << located_to(e.value, e.bracket, p) << ")" << (e.detail.empty() ? "" : "; " + e.detail)
               << "; beyond: " << (e.beyond.empty() ? "not named" : e.beyond) << '\n';
   }

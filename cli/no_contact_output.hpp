@@ -2,7 +2,9 @@
 // structures like any other): their text and JSON reports.
 #pragma once
 
+#include <map>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -29,6 +31,20 @@ int solve_sliding_command(const Scene& scene, bool json);
 int sliding_branch_command(const char* command, const Scene& scene, bool json, SlidingOptions o);
 // continue --structure sliding: the sliding branch from the parameter's value to --to.
 int continue_sliding_command(const Scene& scene, bool json, const ContinuationOptions& o);
+// An NM branch's labels, as a stick-slip branch's (branch_labels): EP at its two ends, named by
+// the end's kind; `numbers` continues a document's numbering.
+struct NoContactLabel {
+  std::string label;
+  std::size_t point = 0;
+  std::string event;  // no_contact_end_name of the end
+};
+std::vector<NoContactLabel> no_contact_labels(const NoContactBranch& b, std::map<std::string, int>* numbers);
+// {"structure": "NM", "domain", "periods", "param", "ends", "points" (a "label" where one is),
+//  "labels": [{"label", "event", "value", "point", "word": "NM", "unknowns": z}]}.
+nlohmann::json no_contact_branch_json(const NoContactBranch& b, const Parameters& p, int periods, std::map<std::string, int>* numbers);
+// The NM branch through z of (p, domain, N), printed or as JSON (continue --restart FILE:EPn of an NM label).
+int continue_no_contact_from(const Parameters& p, bool json, Param param, int domain, int periods, const Eigen::Vector2d& z,
+                             std::optional<double> lower, std::optional<double> upper, double tol);
 // continue --structure NM.
 int continue_no_contact_command(const Scene& scene, bool json, Param param, double from, std::optional<double> lower,
                                 std::optional<double> upper, double tol, const std::vector<double>& guess, int periods);

@@ -109,13 +109,19 @@ void print(const SelfExcitedAtlas& a, const std::string& param, const Parameters
   for (const SlidingEvent& e : a.sliding.events)
     std::cout << "  " << sliding_event_name(e.kind) << " at " << param << " = " << num(e.value, 15) << "; " << e.detail
               << (e.beyond.empty() ? "" : "; beyond: " + e.beyond) << '\n';
+  // The labels of the JSON (atlas_json): stick-slip first, then NM.
+  std::map<std::string, int> numbers;
+  for (const Branch& b : a.stick_slip) branch_labels(b, &numbers);
   for (const NoContactBranch& b : a.cycles) {
+    const std::vector<NoContactLabel> labels = no_contact_labels(b, &numbers);
     std::cout << "NM (pure-slip cycle, domain " << b.domain << ") on [" << num(b.points.front().value, 12) << ", "
               << num(b.points.back().value, 12) << "], " << (b.points[b.points.size() / 2].orbit.stability.stable ? "stable" : "unstable")
               << ", period " << num(b.points.front().orbit.period, 8) << " .. " << num(b.points.back().orbit.period, 8) << '\n';
-    for (const NoContactEnd& e : b.ends)
-      std::cout << "  " << no_contact_end_name(e.kind) << " at " << param << " = " << num(e.value, 15) << " ("
+    for (std::size_t i = 0; i < b.ends.size(); ++i) {
+      const NoContactEnd& e = b.ends[i];
+      std::cout << "  " << (i < labels.size() ? labels[i].label + ": " : "") << no_contact_end_name(e.kind) << " at " << param << " = " << num(e.value, 15) << " ("
                 << located_to(e.value, e.bracket, p) << "); " << e.detail << (e.beyond.empty() ? "" : "; beyond: " + e.beyond) << '\n';
+    }
   }
   for (std::size_t i = 0; i < a.stick_slip.size(); ++i) {
     const Branch& b = a.stick_slip[i];
@@ -139,24 +145,16 @@ nlohmann::json atlas_json(const SelfExcitedAtlas& a, const Parameters& p, const 
                                       {"subcritical", e.subcritical}, {"beyond", e.beyond}, {"at", sliding_json(e.at)}});
   for (const SlidingPoint& q : a.sliding.points)
     if (q.sliding) j["sliding"]["points"].push_back({{"value", q.value}, {"x", q.sliding->x}, {"stable", q.sliding->stable}, {"neutral", q.sliding->neutral}});
-  j["NM"] = nlohmann::json::array();
-  for (const NoContactBranch& b : a.cycles) {
-    nlohmann::json bj{{"domain", b.domain}, {"ends", nlohmann::json::array()}, {"points", nlohmann::json::array()}};
-    for (const NoContactEnd& e : b.ends)
-      bj["ends"].push_back({{"kind", no_contact_end_name(e.kind)}, {"value", e.value}, {"bracket", e.bracket}, {"beyond", e.beyond}, {"detail", e.detail}});
-    for (const NoContactPoint& q : b.points) {
-      nlohmann::json pj = no_contact_json(q.orbit, p);
-      pj["value"] = q.value;
-      bj["points"].push_back(pj);
-    }
-    j["NM"].push_back(bj);
-  }
+  // Labels numbered across the document, so that each names one point: stick-slip first, then NM.
+  std::map<std::string, int> numbers;
   j["stick_slip"] = nlohmann::json::array();
   for (std::size_t i = 0; i < a.stick_slip.size(); ++i) {
-    nlohmann::json bj = branch_json(a.stick_slip[i]);
+    nlohmann::json bj = branch_json(a.stick_slip[i], &numbers);
     bj["origin"] = a.origins[i];
     j["stick_slip"].push_back(bj);
   }
+  j["NM"] = nlohmann::json::array();
+  for (const NoContactBranch& b : a.cycles) j["NM"].push_back(no_contact_branch_json(b, p, 1, &numbers));
   j["notes"] = a.notes;
   return j;
 }

@@ -94,7 +94,7 @@ nlohmann::json point_json(const Branch& b, const BranchPoint& p) {
   return {{"value", p.value}, {"period", p.period}, {"points", pts}, {"eigenvalues", eig}, {"stable", p.stability.stable}};
 }
 
-nlohmann::json branch_json(const Branch& b) {
+nlohmann::json branch_json(const Branch& b, std::map<std::string, int>* numbers) {
   nlohmann::json j;
   j["structure"] = b.structure.str();
   j["periods"] = b.structure.periods();
@@ -113,7 +113,7 @@ nlohmann::json branch_json(const Branch& b) {
     if (!is_terminal(e.kind)) j["events"].push_back(event_json(e));
   j["unstable"] = nlohmann::json::array();
   for (const auto& [lo, hi] : b.unstable) j["unstable"].push_back({lo, hi});
-  const std::vector<BranchLabel> labels = branch_labels(b);
+  const std::vector<BranchLabel> labels = branch_labels(b, numbers);
   j["labels"] = nlohmann::json::array();
   for (const BranchLabel& l : labels) j["labels"].push_back(label_json(b, l));
   j["points"] = nlohmann::json::array();
@@ -168,11 +168,11 @@ Parameters parameters_from_json(const nlohmann::json& pj, const nlohmann::json& 
 }
 
 // Each branch in a document with its labels: continue's JSON is one, atlas's has "branches", the
-// unforced atlas's "stick_slip".
+// unforced atlas's "stick_slip" and "NM".
 std::vector<const nlohmann::json*> labelled_branches(const nlohmann::json& doc) {
   std::vector<const nlohmann::json*> out;
   if (doc.is_object() && doc.contains("labels")) out.push_back(&doc);
-  for (const char* list : {"branches", "stick_slip"})
+  for (const char* list : {"branches", "stick_slip", "NM"})
     if (doc.is_object() && doc.contains(list) && doc[list].is_array())
       for (const nlohmann::json& b : doc[list])
         if (b.contains("labels")) out.push_back(&b);
@@ -230,6 +230,14 @@ RestartPoint read_restart(const std::string& path, const std::string& label) {
         r.params.set(r.param, l.at("value").get<double>());
         const std::vector<double> u = l.at("unknowns").get<std::vector<double>>();
         r.unknowns = Eigen::Map<const Eigen::VectorXd>(u.data(), static_cast<Eigen::Index>(u.size()));
+        if (!l.at("event").is_null()) r.event_name = l.at("event").get<std::string>();
+        if (l.contains("word") && l.at("word") == "NM") {  // checked by the caller, which has the NM equations
+          r.no_contact = true;
+          r.domain = b->at("domain").get<int>();
+          r.periods = b->at("periods").get<int>();
+          if (u.size() != 2) throw InputError(file + ": label " + name + " holds " + std::to_string(u.size()) + " unknowns, not the 2 of NM");
+          return r;
+        }
         r.structure = label_structure(*b, l, r.params, r.unknowns);
         // An unforced orbit's unknowns end with its period's phase length Θ (equation_system.hpp).
         const std::size_t expected = EquationSystem(r.structure, r.params).size();

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <set>
 #include <sstream>
 
 #include "cli_runner.hpp"
@@ -127,6 +128,50 @@ BOOST_AUTO_TEST_CASE(labels_of_unforced_branches_restart) {
   const auto file = written("atlas --scene " + kExamples + "self-excited/exponential-belt.toml --param V --from 0.2 --to 3 --json");
   restart_every_label(file, "stick_slip");
   std::filesystem::remove(file);
+}
+
+// Issue 26, item 1: NM branches carry labels (EP at each end, named by the end), in text and JSON,
+// numbered with the stick-slip labels of an unforced atlas so that each names one point, and each
+// restarts into the branch the file holds: the same ends at the same values.
+void restart_nm_labels(const std::filesystem::path& file, const json& nm, const std::string& bound) {
+  BOOST_REQUIRE_EQUAL(nm["labels"].size(), 2u);
+  for (const json& l : nm["labels"]) {
+    BOOST_TEST(l["event"] == nm["ends"][l["point"].get<std::size_t>() == 0 ? 0 : 1]["kind"]);
+    const Run r = run_cli("continue --restart " + file.string() + ":" + l["label"].get<std::string>() + bound + " --json");
+    BOOST_REQUIRE_MESSAGE(r.status == 0, l["label"] << ": " << r.err);
+    const json j = json::parse(r.out);
+    BOOST_TEST(j["points"].size() > 2u);
+    for (std::size_t i = 0; i < 2; ++i) {
+      BOOST_TEST(j["ends"][i]["kind"] == nm["ends"][i]["kind"], l["label"] << " end " << i);
+      BOOST_TEST(near(j["ends"][i]["value"].get<double>(), nm["ends"][i]["value"].get<double>()), l["label"] << " end " << i);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(nm_branches_carry_labels_that_restart) {
+  const auto file = written("continue --structure NM --from 95 --to 200 --json");
+  const json nm = json::parse(slurp(file));
+  restart_nm_labels(file, nm, " --to 200");
+  const Run text = run_cli("continue --structure NM --from 95 --to 200");
+  BOOST_TEST(text.out.find("down end (EP1): grazing") != std::string::npos, text.out);
+  BOOST_TEST(text.out.find("up end (EP2):   range-end") != std::string::npos, text.out);
+  // One way is not what NM continuation does: refused, saying so.
+  const Run one_way = run_cli("continue --restart " + file.string() + ":EP1 --direction up");
+  BOOST_TEST(one_way.status == 2);
+  BOOST_TEST(one_way.err.find("both ways") != std::string::npos, one_way.err);
+  std::filesystem::remove(file);
+
+  const auto atlas = written("atlas --scene " + kExamples + "self-excited/exponential-belt.toml --param V --from 0.2 --to 3 --json");
+  const json doc = json::parse(slurp(atlas));
+  std::set<std::string> names;
+  std::size_t count = 0;
+  for (const char* list : {"stick_slip", "NM"})
+    for (const json& b : doc[list])
+      for (const json& l : b["labels"]) names.insert(l["label"].get<std::string>()), ++count;
+  BOOST_TEST(names.size() == count, "labels repeat across the atlas");
+  BOOST_REQUIRE_EQUAL(doc["NM"].size(), 1u);
+  restart_nm_labels(atlas, doc["NM"][0], "");
+  std::filesystem::remove(atlas);
 }
 
 // Issue 26, item 2: a restart at an event end does not take the event's vanishing function for a

@@ -44,6 +44,11 @@ struct RestartPoint {
   Eigen::VectorXd unknowns{};
   std::string label{};
   std::optional<EventKind> kind{};
+  // A label of an NM branch (its "word" is "NM"): `structure` is unset and `unknowns` are the NM
+  // unknowns z (no_contact_system.hpp) of that domain and N; the caller checks and continues them.
+  bool no_contact = false;
+  int domain = 0, periods = 1;
+  std::string event_name{};  // the end's name as written (NM ends are no EventKind)
 };
 // Throws InputError naming the file and what is wrong in one line: no such file, not JSON, no
 // labelled points, no such label (with the labels there are), or an orbit that does not solve
@@ -64,7 +69,8 @@ nlohmann::json event_json(const Event& e);
 // One point of a branch as `continue --json` writes it: the value, the period, the switching
 // points with their durations, the eigenvalues and the stability.
 nlohmann::json point_json(const Branch& b, const BranchPoint& p);
-nlohmann::json branch_json(const Branch& b);
+// `numbers` as for branch_labels: a document of several branches numbers its labels as one run.
+nlohmann::json branch_json(const Branch& b, std::map<std::string, int>* numbers = nullptr);
 // Header "<param>,stable,abs_l1,abs_l2,re_l1,re_l2,map0,x0,phase0,...,label", one row per point,
 // in branch order, numbers to 15 digits, the label where the point has one (else empty). The
 // stream is checked by the caller. The rows follow the provenance as '#' comment lines
