@@ -19,6 +19,15 @@
 
 namespace stickslip::cli {
 
+namespace {
+// On a numeric flow the bracket is not the end's accuracy: the flow's error is measured too.
+std::string end_accuracy(const Branch& b, const BranchEnd& e) {
+  const double tight = relocation_rtol(b.params);
+  const std::optional<double> moved = tight > 0.0 ? end_flow_error(b, e, tight) : std::nullopt;
+  return located_to(e.event.value, e.event.bracket, b.params, moved, tight);
+}
+}  // namespace
+
 void print_branch(std::ostream& os, const Branch& b) {
   const std::string p(param_name(b.param));
   os.precision(15);
@@ -30,7 +39,7 @@ void print_branch(std::ostream& os, const Branch& b) {
       os << "the start is " << r << ": one orbit, continued as " << b.structure.describe() << '\n';
   for (const BranchEnd& e : b.ends) {
     os << "  " << (e.direction == Direction::up ? "up end:   " : "down end: ") << end_name(e) << " at "
-       << p << " = " << num(e.event.value, 15) << " (" << located_to(e.event.value, e.event.bracket, b.params) << ")";
+       << p << " = " << num(e.event.value, 15) << " (" << end_accuracy(b, e) << ")";
     if (!e.event.detail.empty()) os << "; " << e.event.detail;
     os << "; beyond: " << (e.event.next ? e.event.next->str() : e.event.beyond_no_contact ? std::string("NM") : std::string("not named")) << '\n';
   }

@@ -67,6 +67,21 @@ std::string located_to(double value, double bracket, const Parameters& p) {
   return text;
 }
 
+double relocation_rtol(const Parameters& p) {
+  const double tight = std::max(p.flow.rtol * 1e-3, 1e-13);
+  return tight < p.flow.rtol ? tight : 0.0;
+}
+
+std::string located_to(double value, double bracket, const Parameters& p, std::optional<double> moved, double tight) {
+  if (!moved) return located_to(value, bracket, p);
+  const double spacing = std::nextafter(std::abs(value), INFINITY) - std::abs(value);
+  // An accuracy is a bound: rounded up to its two digits, never down.
+  const double worst = std::max({bracket, *moved, spacing});
+  const double unit = std::pow(10.0, std::floor(std::log10(worst)) - 1.0);
+  return "located to " + num(std::ceil(worst / unit * (1.0 - 1e-12)) * unit, 2) + "; the bracket " + num(bracket, 2) + ", and re-located at rtol " + num(tight, 2) +
+         " the end moves by " + (*moved > spacing ? num(*moved, 2) : "< " + num(spacing, 2));
+}
+
 nlohmann::json to_json(const SwitchingPoint& q, bool with_duration) {
   nlohmann::json j = {{"map", q.map}, {"x", q.x}, {"phase", reduced_phase(q.phase)}, {"F1", q.F1}, {"F2", q.F2}};
   if (with_duration) j["duration"] = q.duration;

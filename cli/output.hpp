@@ -3,6 +3,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,12 @@ class NumberTable {
 // numeric flow in a domain the bracket is not the accuracy, and the text says what limits it.
 std::string located_to(double value, double bracket);
 std::string located_to(double value, double bracket, const Parameters& p);
+// A branch end on a numeric flow with the flow's error measured (end_flow_error at rtol
+// `tight`): "located to E; the bracket W, and re-located at rtol T the end moves by D", E the
+// larger of W and D; without a measurement, as located_to(value, bracket, p).
+std::string located_to(double value, double bracket, const Parameters& p, std::optional<double> moved, double tight);
+// The rtol an end is re-located at: 1e-3 of the branch's, at least 1e-13; 0 when that is no tighter.
+double relocation_rtol(const Parameters& p);
 
 inline nlohmann::json to_json(const Parameters& p) { return parameters_json(p); }
 // A switching point as the CLI contract writes it: map, x, phase (reduced), F1, F2.

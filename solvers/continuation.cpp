@@ -814,4 +814,23 @@ Branch continue_branch(const Structure& s, const Parameters& p, const Continuati
   return continue_from(sys, orbit.unknowns, o);
 }
 
+std::optional<double> end_flow_error(const Branch& b, const BranchEnd& e, double rtol) {
+  if (!(b.params.numeric(1) || b.params.numeric(2)) || e.cause != BranchEndCause::event || e.event.kind == EventKind::range_end ||
+      b.points.size() < 2)
+    return std::nullopt;
+  const bool up = e.direction == Direction::up;
+  const BranchPoint& next = up ? b.points[b.points.size() - 2] : b.points[1];
+  Parameters q = b.params;
+  q.set(b.param, next.value);
+  q.flow.rtol = rtol;
+  ContinuationOptions o;
+  o.param = b.param;
+  o.direction = e.direction;
+  o.max_steps = 200;
+  const Branch r = continue_from(EquationSystem(b.structure, q), next.unknowns, o);
+  const BranchEnd* again = r.end(e.direction);
+  if (!r.ok() || !again || again->cause != BranchEndCause::event || again->event.kind != e.event.kind) return std::nullopt;
+  return std::abs(again->event.value - e.event.value);
+}
+
 }  // namespace stickslip

@@ -423,7 +423,7 @@ BOOST_AUTO_TEST_CASE(accuracy_statements_name_what_limits_them) {
   BOOST_TEST(sl.out.find("located to < ") != std::string::npos, sl.out);
   const Run br = run_cli("continue --scene " + models + " --structure 21 --from 4 --rtol 1e-6");
   BOOST_TEST(br.status == 0, br.err);
-  BOOST_TEST(br.out.find("the numeric flow's rtol 1e-06 limits it") != std::string::npos, br.out);
+  BOOST_TEST(br.out.find("re-located at rtol 1e-09 the end moves by") != std::string::npos, br.out);
   const Run loose = run_cli("solve --scene " + models + " --rtol 1e-5");
   BOOST_TEST(loose.status == 1);
   BOOST_TEST(loose.err.find("rtol too loose") != std::string::npos, loose.err);

@@ -5,6 +5,8 @@
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
+#include <regex>
+#include <sstream>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -177,4 +179,30 @@ BOOST_AUTO_TEST_CASE(a_softening_spring_that_escapes_says_so) {
   const Run s = run_cli("solve --structure 21 --omega 4 --cubic -2");
   BOOST_TEST(s.status == 1, s.err);
   BOOST_TEST(s.out.find("nan") == std::string::npos);
+}
+
+// Issue 26, item 12: on a numeric flow "located to" includes the flow's error. At --rtol 1e-6 the
+// Stribeck branch's ends lie 2e-6 and 2.5e-5 from where a run at rtol 1e-12 puts them, while the
+// bracket alone said 3e-13: each end's stated accuracy covers its distance to the tight run.
+BOOST_AUTO_TEST_CASE(located_to_covers_the_numeric_flows_error) {
+  const std::string scene = "continue --scene " + kModels + "stribeck-exponential.toml --from 4";
+  const json tight = run_json(scene + " --rtol 1e-12 --json");
+  const Run loose = run_cli(scene + " --rtol 1e-6");
+  BOOST_REQUIRE_MESSAGE(loose.status == 0, loose.err);
+  std::istringstream in(loose.out);
+  std::string line;
+  int ends = 0;
+  while (std::getline(in, line)) {
+    std::smatch m;
+    if (!std::regex_search(line, m, std::regex("(up|down) end: +stick-onset at omega = ([-0-9.e+]+) \\(located to ([-0-9.e+]+)"))) continue;
+    const double at = std::stod(m[2]), accuracy = std::stod(m[3]);
+    for (const json& e : tight["ends"])
+      if (e["direction"] == m[1].str()) {
+        const double off = std::abs(at - e["value"].get<double>());
+        BOOST_TEST(off <= accuracy, line << ": off by " << off << " from the rtol 1e-12 run");
+        BOOST_TEST(accuracy <= 100.0 * off, line << ": the stated accuracy is far looser than the error");
+        ++ends;
+      }
+  }
+  BOOST_TEST(ends == 2, loose.out);
 }

@@ -138,4 +138,11 @@ Branch continue_branch(const Structure& s, const Parameters& p, const Continuati
 Branch continue_from(const EquationSystem& sys, const Eigen::VectorXd& u0, const ContinuationOptions& options,
                      const Eigen::VectorXd* direction_hint = nullptr);
 
+// The numeric flow's part of the accuracy of a branch end located on it: the end re-located at
+// rtol `rtol` (tighter than the branch's), continued from the branch's point next to it, and the
+// distance between the two values. Nullopt where it means nothing or was not measured: an exact
+// flow, an end that is no structural event (a bound is exact), a branch of one point, or a
+// re-location that does not end at the same event.
+std::optional<double> end_flow_error(const Branch& b, const BranchEnd& e, double rtol);
+
 }  // namespace stickslip
