@@ -1,7 +1,9 @@
 // An NM orbit continued in one parameter on the arclength engine (arclength.hpp): the curve is
 // r(z; λ) = 0 with ζ = (z, λ / w_λ); each accepted step is described (closest approach to y = V,
 // stability), and the first touch of y = V is located by bisection in arclength.
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 #include "stickslip/arclength.hpp"
@@ -14,10 +16,20 @@ namespace stickslip {
 
 namespace {
 
+// A parameter that must stay positive (Ω, c, vs, δ) is followed in log λ, so that a step covers
+// a factor of λ, not an amount: a forced NM orbit exists for all large Ω (its amplitude A0/Ω
+// shrinks), and from Ω = 95 to 1e8 in steps of a fixed amount took millions of steps. Near the
+// start log λ moves as λ / λ0 does, the other parameters' scaling.
+bool positive_param(Param p) {
+  return p == Param::omega || p == Param::c1 || p == Param::c2 || p == Param::vs || p == Param::delta;
+}
+
 class NoContactCurve final : public WeightedCurve {
  public:
   NoContactCurve(const NoContactSystem& sys, Param param) : sys_(sys), param_(param) {
-    w_lambda_ = std::max(std::abs(sys.parameters().get(param)), 1.0);
+    const double lambda0 = sys.parameters().get(param);
+    log_ = positive_param(param) && lambda0 > 0.0;
+    w_lambda_ = std::max(std::abs(lambda0), 1.0);
   }
   Eigen::Index size() const override { return 3; }
   bool at(double lambda) {
@@ -28,22 +40,29 @@ class NoContactCurve final : public WeightedCurve {
     return true;
   }
   bool evaluate(const Eigen::VectorXd& zeta, Eigen::VectorXd& F, Eigen::MatrixXd* J) override {
-    if (!at(lambda(zeta))) return false;
+    const double lam = lambda(zeta);
+    if (!std::isfinite(lam) || !at(lam)) return false;
     Eigen::Vector2d r, col;
     Eigen::Matrix2d Jz;
     sys_.jacobian(z(zeta), r, Jz, param_, col);
-    F = r;
+    // Over a short forced period T the map is the identity to O(T): r/T is the residual that
+    // fixes z (at Ω = 1e8 an r of 1e-11 leaves x0 off by 1e-6).
+    const double period = 2.0 * std::numbers::pi * sys_.periods() / sys_.parameters().omega;
+    const double s = sys_.autonomous() ? 1.0 : 1.0 / std::min(1.0, period);
+    F = s * r;
     if (J) {
       J->resize(2, 3);
-      J->leftCols<2>() = Jz;
-      J->col(2) = col * w_lambda_;
+      J->leftCols<2>() = s * Jz;
+      J->col(2) = s * col * (log_ ? lam : w_lambda_);  // dλ/dζ
     }
     if (sys_.autonomous() && !(zeta[1] > 0.0)) return false;  // the period stays positive
     return F.allFinite() && (!J || J->allFinite());
   }
   Eigen::Vector2d z(const Eigen::VectorXd& zeta) const { return {zeta[0], zeta[1]}; }
-  double lambda(const Eigen::VectorXd& zeta) const { return zeta[2] * w_lambda_; }
-  Eigen::VectorXd scaled(const Eigen::Vector2d& z, double lambda) const { return Eigen::Vector3d(z[0], z[1], lambda / w_lambda_); }
+  double lambda(const Eigen::VectorXd& zeta) const { return log_ ? std::exp(zeta[2]) : zeta[2] * w_lambda_; }
+  Eigen::VectorXd scaled(const Eigen::Vector2d& z, double lambda) const {
+    return Eigen::Vector3d(z[0], z[1], log_ ? std::log(lambda) : lambda / w_lambda_);
+  }
   NoContactOrbit describe(const Eigen::VectorXd& zeta) {
     at(lambda(zeta));
     return describe_no_contact(sys_, z(zeta));
@@ -53,6 +72,7 @@ class NoContactCurve final : public WeightedCurve {
  private:
   NoContactSystem sys_;
   Param param_;
+  bool log_ = false;  // ζ's last coordinate is log λ, else λ / w_λ
   double w_lambda_ = 1.0;
 };
 

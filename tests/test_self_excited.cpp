@@ -425,6 +425,28 @@ BOOST_AUTO_TEST_CASE(forced_nm_branch_to_large_omega_has_no_hopf_end_and_is_the_
   }
 }
 
+// Issue 26, item 7: the same branch reaches its bound 1e8 (it ended at its step limit near
+// 9e3, 2000 steps of a fixed amount of Ω): Ω is followed in log Ω, a factor a step; the orbit at
+// the bound is the forced response there.
+BOOST_AUTO_TEST_CASE(forced_nm_branch_reaches_omega_1e8) {
+  Parameters p = Parameters::paper();
+  p.omega = 95.0;
+  const NoContactOrbit o = solve_no_contact(p);
+  BOOST_REQUIRE_MESSAGE(o.ok(), o.reason);
+  NoContactBranchOptions bo;
+  bo.param = Param::omega;
+  bo.upper_bound = 1e8;
+  const NoContactBranch br = continue_no_contact(NoContactSystem(p, o.domain), o.z, bo);
+  BOOST_REQUIRE(br.ok);
+  BOOST_REQUIRE_EQUAL(br.ends.size(), 2u);
+  BOOST_TEST((br.ends[1].kind == NoContactEndKind::bound), "the up end: " << no_contact_end_name(br.ends[1].kind) << " at " << br.ends[1].value);
+  BOOST_TEST(std::abs(br.ends[1].value - 1e8) <= 1e-6);
+  BOOST_TEST((br.ends[0].kind == NoContactEndKind::grazing));  // at 90.33, as without the log
+  const NoContactPoint& last = br.points.back();
+  const double c = p.domain[1].c, X = p.A0 / (c - last.value * last.value);
+  BOOST_TEST(std::abs(last.orbit.start[0] - (-p.domain[1].b / c + X)) < 1e-9);
+}
+
 // Issue 26, item 16: a range that runs downwards gives the same Hopf point (ln 5, by hand) as
 // the upward one.
 BOOST_AUTO_TEST_CASE(sliding_branch_over_a_reversed_range_locates_the_same_hopf_point) {
