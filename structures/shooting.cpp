@@ -1,9 +1,13 @@
 #include "stickslip/shooting.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <numbers>
 
 #include "stickslip/flight_map.hpp"
+#include "stickslip/number_text.hpp"
+#include "stickslip/simulator.hpp"  // run_period
 #include "stickslip/stick_map.hpp"
 
 namespace stickslip {
@@ -19,7 +23,12 @@ Shooter::Shooter(const Structure& s, const Parameters& p)
     : s_(s), p_(validated(p)), flights_{FlightMap(p_, 1), FlightMap(p_, 2)}, stick_(p_) {}
 
 Shot Shooter::operator()(double x0, double phase0, double horizon_periods) const {
-  const double horizon = horizon_periods * 2.0 * std::numbers::pi / p_.omega;
+  // A map lasts at most the whole orbit, N run periods; unforced, the run period is the slowest
+  // free oscillation's, since Ω means nothing there (at Ω = 1e6 a stick never ended "in time").
+  const double periods = std::max(horizon_periods, s_.periods() + 1.0);
+  const double horizon = periods * run_period(p_);
+  const std::string within = "within the horizon of " + number_text(periods) + " " + run_period_unit(p_) + " (" +
+                             number_text(horizon, 6) + " time units)";
   Shot shot;
   // A flight that starts where a stick ends starts on the curve F_α = 0 (Eq. 39): a point given
   // near it (a rounded initial condition) is moved onto it at the same phase.
@@ -40,7 +49,7 @@ Shot Shooter::operator()(double x0, double phase0, double horizon_periods) const
     };
     if (m == 0) {
       const StickEnd e = stick_.towards(s_.map(k + 1), x, phase, horizon);
-      if (!e.ended) return fail("the stick does not end within the horizon");
+      if (!e.ended) return fail("the stick does not end " + within);
       x = e.x;
       phase = e.phase;
     } else {
@@ -48,7 +57,7 @@ Shot Shooter::operator()(double x0, double phase0, double horizon_periods) const
       const bool tangent = (prev == 0 && p_.domain_model(m).tangent_after_stick()) || prev == m;
       const Arrival a = flights_[m - 1](x, p_.V, phase, horizon, tangent);
       if (a.end == FlightEnd::leaves_domain) return fail("the flight cannot start: the force points out of its domain");
-      if (!a.returned()) return fail("no return to y = V within the horizon");
+      if (!a.returned()) return fail("no return to y = V " + within);
       x = a.x;
       phase = a.phase;
     }

@@ -542,3 +542,22 @@ BOOST_AUTO_TEST_CASE(rational_belt_links_the_stick_vanishing_to_the_nm_grazing) 
   BOOST_TEST(up->event.beyond_no_contact);
   BOOST_TEST(up->event.detail.find("NM continues the solution curve back") != std::string::npos, up->event.detail);
 }
+
+// Issue 26, item 15: the shooting horizon of an unforced scene was 4 periods of the irrelevant
+// Ω (at Ω = 1e6, 2.5e-5 time units: "the stick does not end within the horizon"), so a guess was
+// refused there that Ω = 4 takes; now it is in free-oscillation periods, and the same guess
+// gives the same orbit (the period does not depend on Ω) from the guess at both.
+BOOST_AUTO_TEST_CASE(an_unforced_guess_is_shot_whatever_omega) {
+  std::vector<double> periods;
+  for (double omega : {4.0, 1e6}) {
+    Parameters p = belt();
+    p.omega = omega;
+    SolveOptions so;
+    so.guess = Eigen::Vector2d(0.463, 0.0);  // the stick's start P0 of 20
+    const Orbit o = solve(Structure::parse("20"), p, so);
+    BOOST_REQUIRE_MESSAGE(o.ok(), "omega " << omega << ": " << o.reason);
+    BOOST_TEST((o.seed == SeedKind::guess), "omega " << omega);
+    periods.push_back(o.period);
+  }
+  BOOST_TEST(std::abs(periods[0] - periods[1]) <= 1e-9 * periods[0]);
+}

@@ -24,8 +24,9 @@ struct Shot {
 class Shooter {
  public:
   Shooter(const Structure& s, const Parameters& p);
-  // From point 0 = (x0, φ0) through every map; each map may last at most `horizon_periods`
-  // excitation periods.
+  // From point 0 = (x0, φ0) through every map; each map may last at most `horizon_periods` run
+  // periods (excitation periods; unforced, of the slowest free oscillation), and never less
+  // than the orbit's N + 1.
   Shot operator()(double x0, double phase0, double horizon_periods = 4.0) const;
 
  private:
