@@ -51,6 +51,14 @@ void print_orbit(const NoContactOrbit& o, const Parameters& p) {
 
 }  // namespace
 
+std::string no_contact_end_accuracy(const NoContactSystem& sys, const NoContactBranch& b, std::size_t end) {
+  const NoContactEnd& e = b.ends[end];
+  if (e.without_flow) return located_to(e.value, e.bracket);
+  const double tight = relocation_rtol(sys.parameters());
+  const std::optional<double> moved = tight > 0.0 ? no_contact_end_flow_error(sys, b, end, tight) : std::nullopt;
+  return located_to(e.value, e.bracket, sys.parameters(), moved, tight);
+}
+
 nlohmann::json sliding_json(const SteadySliding& e) {
   nlohmann::json eig = nlohmann::json::array();
   for (const auto& l : e.eigenvalues) eig.push_back({{"re", l.real()}, {"im", l.imag()}});
@@ -203,7 +211,7 @@ int continue_no_contact_from(const Parameters& p, bool json, Param param, int do
     const NoContactEnd& e = b.ends[i];
     const std::string label = i < labels.size() ? " (" + labels[i].label + ")" : "";
     std::cout << "  " << (i == 0 ? "down end" + label + ": " : "up end" + label + ":   ") << no_contact_end_name(e.kind) << " at " << name << " = "
-              << num(e.value, 15) << " (" << located_to(e.value, e.bracket, p) << ")" << (e.detail.empty() ? "" : "; " + e.detail)
+              << num(e.value, 15) << " (" << no_contact_end_accuracy(sys, b, i) << ")" << (e.detail.empty() ? "" : "; " + e.detail)
               << "; beyond: " << (e.beyond.empty() ? "not named" : e.beyond) << '\n';
   }
   NumberTable t({{"", 0, 8, 12}, {"period", 17, 8, 15}, {"amplitude", 15, 8, 15}});

@@ -45,6 +45,10 @@ nlohmann::json no_contact_branch_json(const NoContactBranch& b, const Parameters
 // The NM branch through z of (p, domain, N), printed or as JSON (continue --restart FILE:EPn of an NM label).
 int continue_no_contact_from(const Parameters& p, bool json, Param param, int domain, int periods, const Eigen::Vector2d& z,
                              std::optional<double> lower, std::optional<double> upper, double tol);
+// "located to ..." of end `end` (0 down, 1 up) of b, a branch of sys's structure: on a numeric
+// flow a grazing end is re-located at a tighter rtol (no_contact_end_flow_error), so that it
+// covers the flow's error.
+std::string no_contact_end_accuracy(const NoContactSystem& sys, const NoContactBranch& b, std::size_t end);
 // continue --structure NM.
 int continue_no_contact_command(const Scene& scene, bool json, Param param, double from, std::optional<double> lower,
                                 std::optional<double> upper, double tol, const std::vector<double>& guess, int periods);

@@ -120,7 +120,8 @@ void print(const SelfExcitedAtlas& a, const std::string& param, const Parameters
     for (std::size_t i = 0; i < b.ends.size(); ++i) {
       const NoContactEnd& e = b.ends[i];
       std::cout << "  " << (i < labels.size() ? labels[i].label + ": " : "") << no_contact_end_name(e.kind) << " at " << param << " = " << num(e.value, 15) << " ("
-                << located_to(e.value, e.bracket, p) << "); " << e.detail << (e.beyond.empty() ? "" : "; beyond: " + e.beyond) << '\n';
+                << no_contact_end_accuracy(NoContactSystem(p, b.domain), b, i) << "); " << e.detail
+                << (e.beyond.empty() ? "" : "; beyond: " + e.beyond) << '\n';
     }
   }
   for (std::size_t i = 0; i < a.stick_slip.size(); ++i) {

@@ -198,6 +198,7 @@ class NoContactTrace {
         end_.value = e.value;
         end_.bracket = e.bracket;
         end_.detail = "the cycle shrinks onto steady sliding at its Hopf point (" + e.detail + ")";
+        end_.without_flow = true;
         break;
       }
   }
@@ -298,6 +299,32 @@ NoContactBranch continue_no_contact(const NoContactSystem& sys, const Eigen::Vec
   br.points.push_back(NoContactPoint{lambda0, start});
   br.points.insert(br.points.end(), up.begin(), up.end());
   return br;
+}
+
+std::optional<double> no_contact_end_flow_error(const NoContactSystem& sys, const NoContactBranch& b, std::size_t end,
+                                                 double rtol) {
+  const Parameters& p = sys.parameters();
+  if (!p.numeric(b.domain) || end >= b.ends.size() || b.points.size() < 2) return std::nullopt;
+  const NoContactEnd& e = b.ends[end];
+  if (e.kind != NoContactEndKind::grazing) return std::nullopt;
+  const bool up = end == 1;
+  const NoContactPoint& next = up ? b.points[b.points.size() - 2] : b.points[1];
+  Parameters q = p;
+  q.set(b.param, next.value);
+  q.flow.rtol = rtol;
+  NoContactOptions no;
+  no.domain = b.domain;
+  no.periods = sys.periods();
+  no.guess = next.orbit.z;
+  const NoContactOrbit start = solve_no_contact(q, no);
+  if (!start.ok()) return std::nullopt;
+  NoContactBranchOptions bo;
+  bo.param = b.param;
+  (up ? bo.lower_bound : bo.upper_bound) = next.value;  // the other way ends at once
+  bo.max_steps = 200;
+  const NoContactBranch r = continue_no_contact(NoContactSystem(q, b.domain, sys.periods()), start.z, bo);
+  if (!r.ok || r.ends.size() <= end || r.ends[end].kind != e.kind) return std::nullopt;
+  return std::abs(r.ends[end].value - e.value);
 }
 
 }  // namespace stickslip

@@ -206,3 +206,20 @@ BOOST_AUTO_TEST_CASE(located_to_covers_the_numeric_flows_error) {
   }
   BOOST_TEST(ends == 2, loose.out);
 }
+
+// The same for an NM branch's grazing end (the exponential belt's cycle, in V), whose stated
+// accuracy covers its distance to a run at rtol 1e-12; its Hopf end is located on steady
+// sliding, which no flow integrates, and says only its bracket.
+BOOST_AUTO_TEST_CASE(located_to_of_nm_ends_covers_the_numeric_flows_error) {
+  const std::string scene = "continue --scene " + std::string(STICKSLIP_EXAMPLES_DIR) +
+                            "/self-excited/exponential-belt.toml --structure NM --param V --from 1.65 --to 3";
+  const json tight = run_json(scene + " --rtol 1e-12 --json");
+  const Run r = run_cli(scene);
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
+  std::smatch m;
+  BOOST_REQUIRE_MESSAGE(std::regex_search(r.out, m, std::regex("up end \\(EP2\\): +grazing at V = ([-0-9.e+]+) \\(located to ([-0-9.e+]+)")), r.out);
+  const double off = std::abs(std::stod(m[1]) - tight["ends"][1]["value"].get<double>());
+  BOOST_TEST(tight["ends"][1]["kind"] == "grazing");
+  BOOST_TEST(off <= std::stod(m[2]), m[0] << ": off by " << off << " from the rtol 1e-12 run");
+  BOOST_TEST(std::regex_search(r.out, std::regex("down end \\(EP1\\): Hopf at V = [-0-9.e+]+ \\(located to < [-0-9.e+]+\\);")), r.out);
+}

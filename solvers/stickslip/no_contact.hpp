@@ -84,6 +84,7 @@ struct NoContactEnd {
   Eigen::Vector2d z = Eigen::Vector2d::Zero();
   std::string beyond;     // the structure that takes over: "20" (or "10") at a grazing, "sliding" at a Hopf point
   std::string detail;
+  bool without_flow = false;  // located on steady sliding (a Hopf point), which no flow integrates
 };
 
 struct NoContactPoint {
@@ -113,5 +114,14 @@ struct NoContactBranch {
 
 // Continues an NM orbit of sys at z0 (sys at the start value) in both directions.
 NoContactBranch continue_no_contact(const NoContactSystem& sys, const Eigen::Vector2d& z0, const NoContactBranchOptions& o);
+
+// The numeric flow's part of the accuracy of end `end` (0 down, 1 up) of branch b of sys's
+// structure: the end re-located at rtol `rtol`, continued from the branch's point next to it,
+// and the distance between the two values (as end_flow_error for stick-slip branches). Nullopt
+// where it means nothing or was not measured: an exact flow, a bound, a Hopf point (located on
+// steady sliding, which no flow integrates), a branch of one point, or a re-location that does
+// not end at the same kind of end.
+std::optional<double> no_contact_end_flow_error(const NoContactSystem& sys, const NoContactBranch& b, std::size_t end,
+                                                 double rtol);
 
 }  // namespace stickslip
