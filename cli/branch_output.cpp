@@ -21,12 +21,21 @@ namespace stickslip::cli {
 
 namespace {
 // On a numeric flow the bracket is not the end's accuracy: the flow's error is measured too.
+std::optional<double> moved_at(const Branch& b, const BranchEnd& e, double tight) {
+  return tight > 0.0 ? end_flow_error(b, e, tight) : std::nullopt;
+}
 std::string end_accuracy(const Branch& b, const BranchEnd& e) {
   const double tight = relocation_rtol(b.params);
-  const std::optional<double> moved = tight > 0.0 ? end_flow_error(b, e, tight) : std::nullopt;
-  return located_to(e.event.value, e.event.bracket, b.params, moved, tight);
+  return located_to(e.event.value, e.event.bracket, b.params, moved_at(b, e, tight), tight);
 }
 }  // namespace
+
+nlohmann::json branch_json_with_accuracy(const Branch& b) {
+  nlohmann::json j = branch_json(b);
+  const double tight = relocation_rtol(b.params);
+  for (std::size_t i = 0; i < b.ends.size(); ++i) add_accuracy(j["ends"][i], b.ends[i].event.value, b.ends[i].event.bracket, b.params, moved_at(b, b.ends[i], tight), tight);
+  return j;
+}
 
 void print_branch(std::ostream& os, const Branch& b) {
   const std::string p(param_name(b.param));

@@ -13,6 +13,8 @@
 namespace stickslip::cli {
 
 void print_branch(std::ostream& os, const Branch& b);
+// branch_json with each end's "accuracy" (add_accuracy: on a numeric flow the end re-located).
+nlohmann::json branch_json_with_accuracy(const Branch& b);
 // The library's CSV into a file written atomically (OutputFile).
 void write_branch_csv(const std::string& path, const Branch& b, const nlohmann::json& provenance);
 // Panels against the parameter, terminal events as vertical lines: switching phases and

@@ -191,7 +191,7 @@ class Continue : public Command {
         return 1;
       }
     }
-    if (scene_.json()) std::cout << with_provenance(branch_json(b), r.params, run_options(r.options, r.seed)).dump(2) << '\n';
+    if (scene_.json()) std::cout << with_provenance(branch_json_with_accuracy(b), r.params, run_options(r.options, r.seed)).dump(2) << '\n';
     else print_branch(std::cout, b);
     return 0;
   }

@@ -199,6 +199,12 @@ int continue_no_contact_from(const Parameters& p, bool json, Param param, int do
   const std::string name(param_name(param));
   if (json) {
     nlohmann::json j = no_contact_branch_json(b, p, periods, nullptr);
+    const double tight = relocation_rtol(p);
+    for (std::size_t i = 0; i < b.ends.size(); ++i) {
+      const bool measured = !b.ends[i].without_flow && tight > 0.0;
+      const std::optional<double> moved = measured ? no_contact_end_flow_error(sys, b, i, tight) : std::nullopt;
+      add_accuracy(j["ends"][i], b.ends[i].value, b.ends[i].bracket, p, moved, tight, b.ends[i].without_flow);
+    }
     j["parameters"] = to_json(p);
     j["flows"] = flows_json(p);
     std::cout << with_provenance(j, p, {{"tolerance", tol}, {"periods", periods}}).dump(2) << '\n';

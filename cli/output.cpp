@@ -67,6 +67,12 @@ std::string located_to(double value, double bracket, const Parameters& p) {
   return text;
 }
 
+// An accuracy is a bound: rounded up to two significant digits, never down.
+double rounded_up(double x) {
+  const double unit = std::pow(10.0, std::floor(std::log10(x)) - 1.0);
+  return std::ceil(x / unit * (1.0 - 1e-12)) * unit;
+}
+
 double relocation_rtol(const Parameters& p) {
   const double tight = std::max(p.flow.rtol * 1e-3, 1e-13);
   return tight < p.flow.rtol ? tight : 0.0;
@@ -75,11 +81,20 @@ double relocation_rtol(const Parameters& p) {
 std::string located_to(double value, double bracket, const Parameters& p, std::optional<double> moved, double tight) {
   if (!moved) return located_to(value, bracket, p);
   const double spacing = std::nextafter(std::abs(value), INFINITY) - std::abs(value);
-  // An accuracy is a bound: rounded up to its two digits, never down.
-  const double worst = std::max({bracket, *moved, spacing});
-  const double unit = std::pow(10.0, std::floor(std::log10(worst)) - 1.0);
-  return "located to " + num(std::ceil(worst / unit * (1.0 - 1e-12)) * unit, 2) + "; the bracket " + num(bracket, 2) + ", and re-located at rtol " + num(tight, 2) +
+  return "located to " + num(rounded_up(std::max({bracket, *moved, spacing})), 2) + "; the bracket " + num(bracket, 2) + ", and re-located at rtol " + num(tight, 2) +
          " the end moves by " + (*moved > spacing ? num(*moved, 2) : "< " + num(spacing, 2));
+}
+
+void add_accuracy(nlohmann::json& end, double value, double bracket, const Parameters& p, std::optional<double> moved, double tight,
+                  bool without_flow) {
+  const double spacing = std::nextafter(std::abs(value), INFINITY) - std::abs(value);
+  if (without_flow || !(p.numeric(1) || p.numeric(2))) {
+    end["accuracy"] = std::max(bracket, spacing);
+    return;
+  }
+  end["accuracy"] = moved ? nlohmann::json(rounded_up(std::max({bracket, *moved, spacing}))) : nlohmann::json(nullptr);
+  end["flow_error"] = moved ? nlohmann::json(*moved) : nlohmann::json(nullptr);
+  end["relocated_at_rtol"] = moved ? nlohmann::json(tight) : nlohmann::json(nullptr);
 }
 
 nlohmann::json to_json(const SwitchingPoint& q, bool with_duration) {

@@ -58,6 +58,15 @@ std::string located_to(double value, double bracket, const Parameters& p);
 // `tight`): "located to E; the bracket W, and re-located at rtol T the end moves by D", E the
 // larger of W and D; without a measurement, as located_to(value, bracket, p).
 std::string located_to(double value, double bracket, const Parameters& p, std::optional<double> moved, double tight);
+// The same in JSON, merged into an end: "accuracy" (the bracket on an exact flow, the larger of
+// the bracket and the move on a numeric one, null where the flow's error was not measured),
+// "flow_error" (the move, or null) and "relocated_at_rtol" (numeric flows); a measured accuracy
+// is rounded up to two digits, as the text's.
+// A flow-free end (a Hopf point on steady sliding) takes its bracket. Never 0: at least the
+// spacing of doubles at the value.
+void add_accuracy(nlohmann::json& end, double value, double bracket, const Parameters& p, std::optional<double> moved, double tight,
+                  bool without_flow = false);
+double rounded_up(double x);
 // The rtol an end is re-located at: 1e-3 of the branch's, at least 1e-13; 0 when that is no tighter.
 double relocation_rtol(const Parameters& p);
 

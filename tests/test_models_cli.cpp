@@ -205,6 +205,13 @@ BOOST_AUTO_TEST_CASE(located_to_covers_the_numeric_flows_error) {
       }
   }
   BOOST_TEST(ends == 2, loose.out);
+  // The JSON's "accuracy" of each end says the same.
+  const json j = run_json(scene + " --rtol 1e-6 --json");
+  for (std::size_t i = 0; i < 2; ++i) {
+    const double off = std::abs(j["ends"][i]["value"].get<double>() - tight["ends"][i]["value"].get<double>());
+    BOOST_TEST(j["ends"][i]["accuracy"].get<double>() >= off, "end " << i);
+    BOOST_TEST(j["ends"][i]["relocated_at_rtol"] == 1e-9);
+  }
 }
 
 // The same for an NM branch's grazing end (the exponential belt's cycle, in V), whose stated
