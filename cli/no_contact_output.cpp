@@ -51,6 +51,14 @@ void print_orbit(const NoContactOrbit& o, const Parameters& p) {
 
 }  // namespace
 
+std::string no_contact_end_accuracy(const NoContactSystem& sys, const NoContactBranch& b, std::size_t end) {
+  const NoContactEnd& e = b.ends[end];
+  if (e.without_flow) return located_to(e.value, e.bracket);
+  const double tight = relocation_rtol(sys.parameters());
+  const std::optional<double> moved = tight > 0.0 ? no_contact_end_flow_error(sys, b, end, tight) : std::nullopt;
+  return located_to(e.value, e.bracket, sys.parameters(), moved, tight);
+}
+
 nlohmann::json sliding_json(const SteadySliding& e) {
   nlohmann::json eig = nlohmann::json::array();
   for (const auto& l : e.eigenvalues) eig.push_back({{"re", l.real()}, {"im", l.imag()}});
@@ -123,6 +131,45 @@ int solve_sliding_command(const Scene& scene, bool json) {
   return 0;
 }
 
+std::vector<NoContactLabel> no_contact_labels(const NoContactBranch& b, std::map<std::string, int>* numbers) {
+  std::map<std::string, int> own;
+  std::map<std::string, int>& n = numbers ? *numbers : own;
+  std::vector<NoContactLabel> out;
+  if (b.points.empty()) return out;
+  auto add = [&](std::size_t point, std::size_t end) {
+    out.push_back({"EP" + std::to_string(++n["EP"]), point, end < b.ends.size() ? no_contact_end_name(b.ends[end].kind) : ""});
+  };
+  add(0, 0);
+  if (b.points.size() > 1) add(b.points.size() - 1, 1);
+  return out;
+}
+
+nlohmann::json no_contact_branch_json(const NoContactBranch& b, const Parameters& p, int periods, std::map<std::string, int>* numbers) {
+  nlohmann::json j{{"structure", "NM"}, {"domain", b.domain}, {"periods", periods}, {"param", std::string(param_name(b.param))}};
+  j["ends"] = nlohmann::json::array();
+  for (const NoContactEnd& e : b.ends)
+    j["ends"].push_back({{"kind", no_contact_end_name(e.kind)}, {"value", e.value}, {"bracket", e.bracket}, {"beyond", e.beyond},
+                         {"detail", e.detail}});
+  j["points"] = nlohmann::json::array();
+  for (const NoContactPoint& q : b.points) {
+    nlohmann::json pj = no_contact_json(q.orbit, p);
+    pj["value"] = q.value;
+    j["points"].push_back(pj);
+  }
+  j["labels"] = nlohmann::json::array();
+  for (const NoContactLabel& l : no_contact_labels(b, numbers)) {
+    const NoContactPoint& q = b.points[l.point];
+    j["labels"].push_back({{"label", l.label},
+                           {"event", l.event.empty() ? nlohmann::json(nullptr) : nlohmann::json(l.event)},
+                           {"value", q.value},
+                           {"point", l.point},
+                           {"word", "NM"},
+                           {"unknowns", {q.orbit.z[0], q.orbit.z[1]}}});
+    j["points"][l.point]["label"] = l.label;
+  }
+  return j;
+}
+
 int continue_no_contact_command(const Scene& scene, bool json, Param param, double from, std::optional<double> lower,
                                 std::optional<double> upper, double tol, const std::vector<double>& guess, int periods) {
   Parameters p = scene.params;
@@ -133,52 +180,54 @@ int continue_no_contact_command(const Scene& scene, bool json, Param param, doub
     std::cerr << "stickslip continue: no NM orbit at " << param_name(param) << " = " << num(from) << ": " << o.reason << '\n';
     return 1;
   }
+  return continue_no_contact_from(p, json, param, o.domain, periods, o.z, lower, upper, tol);
+}
+
+int continue_no_contact_from(const Parameters& p, bool json, Param param, int domain, int periods, const Eigen::Vector2d& z,
+                             std::optional<double> lower, std::optional<double> upper, double tol) {
   NoContactBranchOptions bo;
   bo.param = param;
   bo.lower_bound = lower;
   bo.upper_bound = upper;
   bo.tolerance = tol;
-  const NoContactSystem sys(p, o.domain, periods);
-  const NoContactBranch b = continue_no_contact(sys, o.z, bo);
+  const NoContactSystem sys(p, domain, periods);
+  const NoContactBranch b = continue_no_contact(sys, z, bo);
   if (!b.ok) {
     std::cerr << "stickslip continue: " << b.reason << '\n';
     return 1;
   }
   const std::string name(param_name(param));
   if (json) {
-    nlohmann::json j;
-    j["structure"] = "NM";
-    j["param"] = name;
+    nlohmann::json j = no_contact_branch_json(b, p, periods, nullptr);
+    const double tight = relocation_rtol(p);
+    for (std::size_t i = 0; i < b.ends.size(); ++i) {
+      const bool measured = !b.ends[i].without_flow && tight > 0.0;
+      const std::optional<double> moved = measured ? no_contact_end_flow_error(sys, b, i, tight) : std::nullopt;
+      add_accuracy(j["ends"][i], b.ends[i].value, b.ends[i].bracket, p, moved, tight, b.ends[i].without_flow);
+    }
     j["parameters"] = to_json(p);
     j["flows"] = flows_json(p);
-    j["ends"] = nlohmann::json::array();
-    for (const NoContactEnd& e : b.ends)
-      j["ends"].push_back({{"kind", no_contact_end_name(e.kind)}, {"value", e.value}, {"bracket", e.bracket}, {"beyond", e.beyond},
-                           {"detail", e.detail}});
-    j["points"] = nlohmann::json::array();
-    for (const NoContactPoint& q : b.points) {
-      nlohmann::json pj = no_contact_json(q.orbit, p);
-      pj["value"] = q.value;
-      j["points"].push_back(pj);
-    }
     std::cout << with_provenance(j, p, {{"tolerance", tol}, {"periods", periods}}).dump(2) << '\n';
     return 0;
   }
   std::cout << "branch of NM (domain " << b.domain << ") in " << name << "\nparameters at the start: " << p.str() << '\n'
             << "range covered: " << name << " in [" << num(b.points.front().value, 15) << ", " << num(b.points.back().value, 15) << "]\n";
+  const std::vector<NoContactLabel> labels = no_contact_labels(b, nullptr);
   for (std::size_t i = 0; i < b.ends.size(); ++i) {
     const NoContactEnd& e = b.ends[i];
-    std::cout << "  " << (i == 0 ? "down end: " : "up end:   ") << no_contact_end_name(e.kind) << " at " << name << " = "
-              << num(e.value, 15) << " (" << located_to(e.value, e.bracket, p) << ")" << (e.detail.empty() ? "" : "; " + e.detail)
+    const std::string label = i < labels.size() ? " (" + labels[i].label + ")" : "";
+    std::cout << "  " << (i == 0 ? "down end" + label + ": " : "up end" + label + ":   ") << no_contact_end_name(e.kind) << " at " << name << " = "
+              << num(e.value, 15) << " (" << no_contact_end_accuracy(sys, b, i) << ")" << (e.detail.empty() ? "" : "; " + e.detail)
               << "; beyond: " << (e.beyond.empty() ? "not named" : e.beyond) << '\n';
   }
-  std::cout << "  " << name << "           period      amplitude    stability\n";
+  NumberTable t({{"", 0, 8, 12}, {"period", 17, 8, 15}, {"amplitude", 15, 8, 15}});
   const std::size_t every = std::max<std::size_t>(1, b.points.size() / 10);
   for (std::size_t i = 0; i < b.points.size(); i += every) {
     const NoContactPoint& q = b.points[i];
-    std::cout << "  " << fixed(q.value, 8, 12) << fixed(q.orbit.period, 8, 15) << fixed(q.orbit.amplitude, 8, 15) << "    "
-              << (q.orbit.neutral ? "neutral" : q.orbit.stability.stable ? "stable" : "unstable") << '\n';
+    t.add("  ", {q.value, q.orbit.period, q.orbit.amplitude},
+          std::string("    ") + (q.orbit.neutral ? "neutral" : q.orbit.stability.stable ? "stable" : "unstable"));
   }
+  std::cout << t.str("  " + name, "    stability");
   std::cout << b.points.size() << " branch points\n";
   return 0;
 }

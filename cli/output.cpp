@@ -2,6 +2,7 @@
 
 #include "stickslip/error.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -27,6 +28,33 @@ std::string fixed(double v, int decimals, int width) {
   return buf;
 }
 
+void NumberTable::add(std::string lead, std::vector<double> values, std::string tail) {
+  rows_.push_back({std::move(lead), std::move(values), std::move(tail)});
+}
+
+std::string NumberTable::str(const std::string& header_lead, const std::string& header_tail) const {
+  std::vector<int> extra(columns_.size(), 0);  // the widening each column's values need
+  for (const Row& r : rows_)
+    for (std::size_t i = 0; i < r.values.size() && i < columns_.size(); ++i) {
+      // fixed() leads a value with a space even when it fills its width
+      const int need = static_cast<int>(fixed(r.values[i], columns_[i].decimals).size());
+      extra[i] = std::max(extra[i], need - columns_[i].width);
+    }
+  std::string out = header_lead;
+  for (std::size_t i = 0; i < columns_.size(); ++i) {
+    const std::size_t w = static_cast<std::size_t>(columns_[i].header_width + extra[i]);
+    out += std::string(columns_[i].header.size() < w ? w - columns_[i].header.size() : 0, ' ') + columns_[i].header;
+  }
+  out += header_tail + '\n';
+  for (const Row& r : rows_) {
+    out += r.lead;
+    for (std::size_t i = 0; i < r.values.size() && i < columns_.size(); ++i)
+      out += fixed(r.values[i], columns_[i].decimals, columns_[i].width + extra[i]);
+    out += r.tail + '\n';
+  }
+  return out;
+}
+
 std::string located_to(double value, double bracket) {
   // A bracket closed to rounding is not an accuracy of 0: the bound is the spacing of doubles there.
   const double spacing = std::nextafter(std::abs(value), INFINITY) - std::abs(value);
@@ -37,6 +65,36 @@ std::string located_to(double value, double bracket, const Parameters& p) {
   std::string text = located_to(value, bracket);
   if (p.numeric(1) || p.numeric(2)) text += "; the numeric flow's rtol " + num(p.flow.rtol, 2) + " limits it (docs/numerics.md)";
   return text;
+}
+
+// An accuracy is a bound: rounded up to two significant digits, never down.
+double rounded_up(double x) {
+  const double unit = std::pow(10.0, std::floor(std::log10(x)) - 1.0);
+  return std::ceil(x / unit * (1.0 - 1e-12)) * unit;
+}
+
+double relocation_rtol(const Parameters& p) {
+  const double tight = std::max(p.flow.rtol * 1e-3, 1e-13);
+  return tight < p.flow.rtol ? tight : 0.0;
+}
+
+std::string located_to(double value, double bracket, const Parameters& p, std::optional<double> moved, double tight) {
+  if (!moved) return located_to(value, bracket, p);
+  const double spacing = std::nextafter(std::abs(value), INFINITY) - std::abs(value);
+  return "located to " + num(rounded_up(std::max({bracket, *moved, spacing})), 2) + "; the bracket " + num(bracket, 2) + ", and re-located at rtol " + num(tight, 2) +
+         " the end moves by " + (*moved > spacing ? num(*moved, 2) : "< " + num(spacing, 2));
+}
+
+void add_accuracy(nlohmann::json& end, double value, double bracket, const Parameters& p, std::optional<double> moved, double tight,
+                  bool without_flow) {
+  const double spacing = std::nextafter(std::abs(value), INFINITY) - std::abs(value);
+  if (without_flow || !(p.numeric(1) || p.numeric(2))) {
+    end["accuracy"] = std::max(bracket, spacing);
+    return;
+  }
+  end["accuracy"] = moved ? nlohmann::json(rounded_up(std::max({bracket, *moved, spacing}))) : nlohmann::json(nullptr);
+  end["flow_error"] = moved ? nlohmann::json(*moved) : nlohmann::json(nullptr);
+  end["relocated_at_rtol"] = moved ? nlohmann::json(tight) : nlohmann::json(nullptr);
 }
 
 nlohmann::json to_json(const SwitchingPoint& q, bool with_duration) {

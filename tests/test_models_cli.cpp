@@ -5,6 +5,8 @@
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
+#include <regex>
+#include <sstream>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -177,4 +179,54 @@ BOOST_AUTO_TEST_CASE(a_softening_spring_that_escapes_says_so) {
   const Run s = run_cli("solve --structure 21 --omega 4 --cubic -2");
   BOOST_TEST(s.status == 1, s.err);
   BOOST_TEST(s.out.find("nan") == std::string::npos);
+}
+
+// Issue 26, item 12: on a numeric flow "located to" includes the flow's error. At --rtol 1e-6 the
+// Stribeck branch's ends lie 2e-6 and 2.5e-5 from where a run at rtol 1e-12 puts them, while the
+// bracket alone said 3e-13: each end's stated accuracy covers its distance to the tight run.
+BOOST_AUTO_TEST_CASE(located_to_covers_the_numeric_flows_error) {
+  const std::string scene = "continue --scene " + kModels + "stribeck-exponential.toml --from 4";
+  const json tight = run_json(scene + " --rtol 1e-12 --json");
+  const Run loose = run_cli(scene + " --rtol 1e-6");
+  BOOST_REQUIRE_MESSAGE(loose.status == 0, loose.err);
+  std::istringstream in(loose.out);
+  std::string line;
+  int ends = 0;
+  while (std::getline(in, line)) {
+    std::smatch m;
+    if (!std::regex_search(line, m, std::regex("(up|down) end: +stick-onset at omega = ([-0-9.e+]+) \\(located to ([-0-9.e+]+)"))) continue;
+    const double at = std::stod(m[2]), accuracy = std::stod(m[3]);
+    for (const json& e : tight["ends"])
+      if (e["direction"] == m[1].str()) {
+        const double off = std::abs(at - e["value"].get<double>());
+        BOOST_TEST(off <= accuracy, line << ": off by " << off << " from the rtol 1e-12 run");
+        BOOST_TEST(accuracy <= 100.0 * off, line << ": the stated accuracy is far looser than the error");
+        ++ends;
+      }
+  }
+  BOOST_TEST(ends == 2, loose.out);
+  // The JSON's "accuracy" of each end says the same.
+  const json j = run_json(scene + " --rtol 1e-6 --json");
+  for (std::size_t i = 0; i < 2; ++i) {
+    const double off = std::abs(j["ends"][i]["value"].get<double>() - tight["ends"][i]["value"].get<double>());
+    BOOST_TEST(j["ends"][i]["accuracy"].get<double>() >= off, "end " << i);
+    BOOST_TEST(j["ends"][i]["relocated_at_rtol"] == 1e-9);
+  }
+}
+
+// The same for an NM branch's grazing end (the exponential belt's cycle, in V), whose stated
+// accuracy covers its distance to a run at rtol 1e-12; its Hopf end is located on steady
+// sliding, which no flow integrates, and says only its bracket.
+BOOST_AUTO_TEST_CASE(located_to_of_nm_ends_covers_the_numeric_flows_error) {
+  const std::string scene = "continue --scene " + std::string(STICKSLIP_EXAMPLES_DIR) +
+                            "/self-excited/exponential-belt.toml --structure NM --param V --from 1.65 --to 3";
+  const json tight = run_json(scene + " --rtol 1e-12 --json");
+  const Run r = run_cli(scene);
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
+  std::smatch m;
+  BOOST_REQUIRE_MESSAGE(std::regex_search(r.out, m, std::regex("up end \\(EP2\\): +grazing at V = ([-0-9.e+]+) \\(located to ([-0-9.e+]+)")), r.out);
+  const double off = std::abs(std::stod(m[1]) - tight["ends"][1]["value"].get<double>());
+  BOOST_TEST(tight["ends"][1]["kind"] == "grazing");
+  BOOST_TEST(off <= std::stod(m[2]), m[0] << ": off by " << off << " from the rtol 1e-12 run");
+  BOOST_TEST(std::regex_search(r.out, std::regex("down end \\(EP1\\): Hopf at V = [-0-9.e+]+ \\(located to < [-0-9.e+]+\\);")), r.out);
 }

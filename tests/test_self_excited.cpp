@@ -426,6 +426,28 @@ BOOST_AUTO_TEST_CASE(forced_nm_branch_to_large_omega_has_no_hopf_end_and_is_the_
   }
 }
 
+// Issue 26, item 7: the same branch reaches its bound 1e8 (it ended at its step limit near
+// 9e3, 2000 steps of a fixed amount of Ω): Ω is followed in log Ω, a factor a step; the orbit at
+// the bound is the forced response there.
+BOOST_AUTO_TEST_CASE(forced_nm_branch_reaches_omega_1e8) {
+  Parameters p = Parameters::paper();
+  p.omega = 95.0;
+  const NoContactOrbit o = solve_no_contact(p);
+  BOOST_REQUIRE_MESSAGE(o.ok(), o.reason);
+  NoContactBranchOptions bo;
+  bo.param = Param::omega;
+  bo.upper_bound = 1e8;
+  const NoContactBranch br = continue_no_contact(NoContactSystem(p, o.domain), o.z, bo);
+  BOOST_REQUIRE(br.ok);
+  BOOST_REQUIRE_EQUAL(br.ends.size(), 2u);
+  BOOST_TEST((br.ends[1].kind == NoContactEndKind::bound), "the up end: " << no_contact_end_name(br.ends[1].kind) << " at " << br.ends[1].value);
+  BOOST_TEST(std::abs(br.ends[1].value - 1e8) <= 1e-6);
+  BOOST_TEST((br.ends[0].kind == NoContactEndKind::grazing));  // at 90.33, as without the log
+  const NoContactPoint& last = br.points.back();
+  const double c = p.domain[1].c, X = p.A0 / (c - last.value * last.value);
+  BOOST_TEST(std::abs(last.orbit.start[0] - (-p.domain[1].b / c + X)) < 1e-9);
+}
+
 // Issue 26, item 16: a range that runs downwards gives the same Hopf point (ln 5, by hand) as
 // the upward one.
 BOOST_AUTO_TEST_CASE(sliding_branch_over_a_reversed_range_locates_the_same_hopf_point) {
@@ -520,4 +542,23 @@ BOOST_AUTO_TEST_CASE(rational_belt_links_the_stick_vanishing_to_the_nm_grazing) 
   BOOST_TEST(std::abs(up->event.value - a.cycles[0].ends[1].value) < 1e-8);
   BOOST_TEST(up->event.beyond_no_contact);
   BOOST_TEST(up->event.detail.find("NM continues the solution curve back") != std::string::npos, up->event.detail);
+}
+
+// Issue 26, item 15: the shooting horizon of an unforced scene was 4 periods of the irrelevant
+// Ω (at Ω = 1e6, 2.5e-5 time units: "the stick does not end within the horizon"), so a guess was
+// refused there that Ω = 4 takes; now it is in free-oscillation periods, and the same guess
+// gives the same orbit (the period does not depend on Ω) from the guess at both.
+BOOST_AUTO_TEST_CASE(an_unforced_guess_is_shot_whatever_omega) {
+  std::vector<double> periods;
+  for (double omega : {4.0, 1e6}) {
+    Parameters p = belt();
+    p.omega = omega;
+    SolveOptions so;
+    so.guess = Eigen::Vector2d(0.463, 0.0);  // the stick's start P0 of 20
+    const Orbit o = solve(Structure::parse("20"), p, so);
+    BOOST_REQUIRE_MESSAGE(o.ok(), "omega " << omega << ": " << o.reason);
+    BOOST_TEST((o.seed == SeedKind::guess), "omega " << omega);
+    periods.push_back(o.period);
+  }
+  BOOST_TEST(std::abs(periods[0] - periods[1]) <= 1e-9 * periods[0]);
 }

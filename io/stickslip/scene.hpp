@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "stickslip/continuation.hpp"  // Direction, SolverKind
@@ -68,6 +69,9 @@ struct Scene {
   std::optional<AtlasSettings> atlas{};            // [atlas]
   std::optional<RegionsSettings> regions{};        // [regions]
   std::optional<SystemScene> several{};            // [system], [[contact]]: params is then unused
+  // Where the file gave each parameter ("path:line"), so that a value validate() refuses later
+  // is named with its line (read_scene fills it; the parameter's own name, b not b1).
+  std::vector<std::pair<Param, std::string>> given_at{};
 };
 
 
