@@ -14,6 +14,7 @@ add_library(stickslip_solvers
   event_curve.cpp
   regions.cpp
   sliding_branch.cpp
+  system_orbit.cpp
   no_contact.cpp
   no_contact_branch.cpp
   self_excited_atlas.cpp)

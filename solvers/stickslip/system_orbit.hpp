@@ -1,0 +1,79 @@
+// Periodic orbits of a LinearSystem (n DOFs, one or more contacts) of a given word and N
+// (docs/several-masses.md, "Periodic orbits"). The unknowns are the switching points: at point j
+// (the start of segment j, in joint domain word[j]) every x, the velocities not pinned there (a
+// contact stuck in word[j], or the contact c_j that switched, moves at its belt's speed) and the
+// phase. Segment j's exact flow (linear_flow.hpp) from point j over the phase difference to
+// point j + 1 (the last one closing after 2πN) must end on it: the x's, its free velocities, and
+// the switching condition of c_{j+1} (w = 0 where it slipped; its stick force at +s or −s where
+// it stuck). The Jacobian is the closed form's: ∂u(T)/∂u0 = e^{S T}, ∂u(T)/∂T = S u(T).
+//
+// The simulator (system_simulator.hpp) never uses these equations: it seeds them and checks them.
+#pragma once
+
+#include <Eigen/Dense>
+#include <complex>
+#include <string>
+#include <vector>
+
+#include "stickslip/linear_system.hpp"
+#include "stickslip/system_simulator.hpp"
+
+namespace stickslip {
+
+// One admissibility condition (as the one-mass Admissibility): ok when margin ≥ −tolerance.
+struct SystemOrbitCheck {
+  int segment = 0;          // 0-based, application order
+  std::string condition{};  // "duration", "stays in its domain", "crossing force", "stick force"
+  std::string detail{};
+  double margin = 0.0;
+  bool ok = true;
+};
+
+struct SystemOrbit {
+  std::vector<JointDomain> word{};            // application order
+  int periods = 1;                            // N
+  bool converged = false;
+  int iterations = 0;
+  double residual = 0.0;                      // max |equation| at the end
+  std::vector<SystemSwitchingPoint> points{};  // the start of each segment; phase not reduced
+  // Stability: the monodromy of (x, v) over N periods, the product of the segments'
+  // state-transition matrices and the saltation matrix at each switching; its 2n multipliers,
+  // larger modulus first (a stick makes one exactly 0).
+  Eigen::MatrixXd monodromy{};
+  std::vector<std::complex<double>> eigenvalues{};
+  double spectral_radius = 0.0;
+  bool stable = false;  // every multiplier inside the unit circle
+  bool admissible = false;
+  std::vector<SystemOrbitCheck> checks{};
+  std::string reason{};  // why not converged / not admissible (one line)
+  double time_ms = 0.0;
+
+  const SystemOrbitCheck* first_failure() const;
+  const SystemOrbitCheck* tightest() const;
+};
+
+struct SystemOrbitOptions {
+  double tolerance = 1e-11;  // on the equations, relative to 1 + |unknown|
+  int max_iterations = 60;
+};
+
+// Solves the word (application order; consecutive letters, cyclically, differ in exactly one
+// contact) with N periods from `seed` (one point per letter, the start of its segment). Throws
+// InputError on a bad word, a seed of the wrong size or an unforced system.
+SystemOrbit solve_system_orbit(const LinearSystem& s, const std::vector<JointDomain>& word, int periods,
+                               const std::vector<SystemSwitchingPoint>& seed, const SystemOrbitOptions& options = {});
+
+// A seed from the simulator from `initial`: its steady state (word empty: whatever it is, in its
+// canonical rotation), or the last stretch of the run whose segments follow `word` over N periods.
+// Empty points with `why` set when there is none.
+struct SystemSeed {
+  std::vector<JointDomain> word{};
+  int periods = 0;
+  std::vector<SystemSwitchingPoint> points{};
+  std::string detail{};  // where it came from
+  std::string why{};     // why there is none
+};
+SystemSeed seed_by_simulation(const LinearSystem& s, const SystemState& initial, const std::vector<JointDomain>& word,
+                              int periods, const SimulateOptions& options = {});
+
+}  // namespace stickslip
