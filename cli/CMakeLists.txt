@@ -12,6 +12,7 @@ add_executable(stickslip_cli
   simulate_command.cpp
   simulation_output.cpp
   solve_command.cpp
+  system_solve.cpp
   orbit_output.cpp
   continue_command.cpp
   branch_output.cpp

@@ -40,6 +40,7 @@ class SceneOptions {
   std::string first_override() const;
   bool json() const { return json_; }
   bool has_file() const { return !scene_path_.empty(); }
+  const std::string& path() const { return scene_path_; }
   // The first scene option given (--scene or a parameter override), or "" for none.
   std::string first_given() const;
 

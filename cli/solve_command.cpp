@@ -13,6 +13,8 @@
 #include "stickslip/error.hpp"
 #include "stickslip/simulator.hpp"
 #include "stickslip/solve.hpp"
+#include "stickslip/system_orbit.hpp"
+#include "system_solve.hpp"
 
 namespace stickslip::cli {
 
@@ -47,6 +49,7 @@ class Solve : public Command {
 
   int run() override {
     if (!sub_->parsed()) return -1;
+    if (const Scene file = scene_.read(true); file.several) return several(*file.several);
     const Scene scene = scene_.resolve("solve");
     const Parameters& p = scene.params;
     std::string text = structure_;
@@ -88,6 +91,18 @@ class Solve : public Command {
   }
 
  private:
+  // A scene of several masses: the n-DOF orbit solver (cli/system_solve.cpp).
+  int several(const SystemScene& sc) const {
+    for (const char* opt : {"--guess", "--solver"})
+      if (sub_->count(opt))
+        throw InputError(std::string("solve: ") + opt + " does not apply to a scene of several masses yet (it is seeded by simulation from [initial], and solved by Newton)");
+    if (const std::string o = scene_.first_override(); !o.empty())
+      throw InputError("solve: " + o + " does not apply to a scene of several masses (its values are in [system] and [[contact]])");
+    const double tol = sub_->count("--tol") ? tol_ : SystemOrbitOptions{}.tolerance;
+    return solve_several(sc, scene_.path(), structure_, sub_->count("--periods") ? std::optional<int>(periods_) : std::nullopt, tol,
+                         scene_.json());
+  }
+
   // Forced orbits by phase Ωt (the paper's); unforced ones by time, since Ω means nothing there.
   static void print_points(const Parameters& p, const Orbit& o) {
     const bool unforced = p.A0 == 0.0;

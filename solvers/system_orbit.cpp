@@ -16,6 +16,25 @@
 
 namespace stickslip {
 
+std::vector<int> switching_contacts(const LinearSystem& s, const std::vector<JointDomain>& word) {
+  const int nc = static_cast<int>(s.contacts.size()), M = static_cast<int>(word.size());
+  std::vector<int> out;
+  for (int j = 0; j < M; ++j) {
+    const JointDomain &prev = word[(j + M - 1) % M], &cur = word[j];
+    if (static_cast<int>(cur.size()) != nc)
+      throw InputError("solve: letter " + joint_domain_text(cur) + " has " + std::to_string(cur.size()) + " digits, the system has " +
+                       std::to_string(nc) + " contacts");
+    std::vector<int> changed;
+    for (int i = 0; i < nc; ++i)
+      if (prev[i] != cur[i]) changed.push_back(i);
+    if (changed.size() != 1)
+      throw InputError("solve: the letters " + joint_domain_text(prev) + " then " + joint_domain_text(cur) + " differ in " +
+                       std::to_string(changed.size()) + " contacts; consecutive letters (also the last then the first) must differ in exactly one (simultaneous switches are not solved)");
+    out.push_back(changed[0]);
+  }
+  return out;
+}
+
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
@@ -26,19 +45,7 @@ class OrbitEquations {
   OrbitEquations(const LinearSystem& s, const std::vector<JointDomain>& word, int periods)
       : s_(s), word_(word), N_(periods), n_(s.dofs()), M_(static_cast<int>(word.size())) {
     const int nc = static_cast<int>(s.contacts.size());
-    for (int j = 0; j < M_; ++j) {
-      const JointDomain &prev = word[(j + M_ - 1) % M_], &cur = word[j];
-      if (static_cast<int>(cur.size()) != nc)
-        throw InputError("solve: letter " + joint_domain_text(cur) + " has " + std::to_string(cur.size()) + " digits, the system has " +
-                         std::to_string(nc) + " contacts");
-      std::vector<int> changed;
-      for (int i = 0; i < nc; ++i)
-        if (prev[i] != cur[i]) changed.push_back(i);
-      if (changed.size() != 1)
-        throw InputError("solve: the letters " + joint_domain_text(prev) + " then " + joint_domain_text(cur) + " differ in " +
-                         std::to_string(changed.size()) + " contacts; consecutive letters (also the last then the first) must differ in exactly one (simultaneous switches are not solved)");
-      switching_.push_back(changed[0]);
-    }
+    switching_ = switching_contacts(s, word);
     for (int j = 0; j < M_; ++j) {
       std::vector<char> pinned(n_, 0);
       for (int i = 0; i < nc; ++i)
@@ -278,14 +285,17 @@ void admissibility(const LinearSystem& s, const OrbitEquations& eq, const Eigen:
         f.advance(u0, t, tmp);
         return e.g.value(tmp) + e.offset;
       };
-      // Interior: away from the ends by 1e-7 of the segment (where a switching's own zero lies).
+      // At the ends (by 1e-7 of the segment, where a switching's own zero lies) only the sign
+      // counts; the margin is the least value at the interior steps and minima.
       const double edge = 1e-7 * T, h = f.step_length();
-      double worst = INFINITY, at = 0.0;
       const int steps = std::max(2, static_cast<int>(std::ceil(T / h)));
-      double ta = edge, ga = G(ta);
+      const double g0 = G(edge), gT = G(T - edge);
+      double worst = INFINITY, at = 0.0, ta = edge;
       for (int k = 1; k <= steps; ++k) {
-        const double tb = edge + (T - 2 * edge) * k / steps, gb = G(tb);
-        if (ga < worst) worst = ga, at = ta;
+        const double tb = edge + (T - 2 * edge) * k / steps;
+        if (k < steps) {
+          if (const double gb = G(tb); gb < worst) worst = gb, at = tb;
+        }
         f.advance(u0, ta, ua);
         f.advance(u0, tb, ub);
         if (e.g.rate(ua) < 0.0 && e.g.rate(ub) > 0.0) {
@@ -293,9 +303,9 @@ void admissibility(const LinearSystem& s, const OrbitEquations& eq, const Eigen:
           if (mn.second < worst) worst = mn.second, at = mn.first;
         }
         ta = tb;
-        ga = gb;
       }
-      if (ga < worst) worst = ga, at = ta;
+      if (g0 < std::min(-tol, worst)) worst = g0, at = edge;
+      if (gT < std::min(-tol, worst)) worst = gT, at = T - edge;
       add(r, j, "stays in its domain",
           "segment " + joint_domain_text(p.domain) + ": " + e.name + " (least " + number_text(worst, 4) + " at phase " +
               number_text(std::fmod(p.phase + s.omega * at, kTwoPi), 6) + ")",

@@ -158,7 +158,7 @@ BOOST_AUTO_TEST_CASE(bad_scenes_of_several_masses_exit_2_naming_file_line_and_ke
 
 BOOST_AUTO_TEST_CASE(other_commands_refuse_several_masses) {
   const std::string file = kExamples + "two-belts.toml";
-  for (const std::string cmd : {"solve --structure 201", "continue --structure 201 --param omega --to 5", "atlas --param omega --from 1 --to 2",
+  for (const std::string cmd : {"continue --structure 201 --param omega --to 5", "atlas --param omega --from 1 --to 2",
                                 "regions --x omega --xrange 1,2 --y A0 --yrange 1,2", "sweep --param omega --from 1 --to 2", "sliding"}) {
     const auto r = run_cli(cmd + " --scene " + file);
     const std::string name = cmd.substr(0, cmd.find(' '));
@@ -215,4 +215,112 @@ BOOST_AUTO_TEST_CASE(the_csv_of_several_masses_holds_every_dof) {
   std::filesystem::remove(csv);
   BOOST_TEST(rows >= 40 * 50);
   BOOST_TEST(stuck > 0);
+}
+
+namespace {
+
+// The largest gap between two lists of JSON points (x and v lists, reduced phase), in order.
+double points_gap(const nlohmann::json& a, const nlohmann::json& b) {
+  BOOST_REQUIRE_EQUAL(a.size(), b.size());
+  double gap = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    BOOST_TEST(a[k]["map"] == b[k]["map"]);
+    for (const char* key : {"x", "v"})
+      for (std::size_t i = 0; i < a[k][key].size(); ++i)
+        gap = std::max(gap, std::abs(a[k][key][i].get<double>() - b[k][key][i].get<double>()));
+    const double d = std::abs(a[k]["phase"].get<double>() - b[k]["phase"].get<double>());
+    gap = std::max(gap, std::min(d, 2.0 * std::numbers::pi - d));
+  }
+  return gap;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(solve_takes_several_masses_and_the_simulator_confirms_it) {
+  // Each example: solve (seeded by simulation) gives the simulated steady state's word, N and
+  // switching points (the simulator's own, never the equations') to 1e-9, admissible and stable
+  // with 2n multipliers inside the unit circle; the same word given in another rotation gives
+  // the same orbit.
+  for (const char* name : {"two-masses-one-belt", "three-block-chain", "two-belts"}) {
+    const std::string file = kExamples + name + ".toml";
+    const auto sim = run_cli("simulate --json --scene " + file);
+    const auto sol = run_cli("solve --json --scene " + file);
+    BOOST_REQUIRE_MESSAGE(sim.status == 0, sim.err);
+    BOOST_REQUIRE_MESSAGE(sol.status == 0, name << ": " << sol.err);
+    const nlohmann::json js = nlohmann::json::parse(sim.out), jo = nlohmann::json::parse(sol.out);
+    BOOST_TEST(jo["structure"] == js["structure"], name);
+    BOOST_TEST(jo["periods"] == js["periods"], name);
+    BOOST_TEST(jo["admissible"].get<bool>(), name);
+    BOOST_TEST(jo["stable"].get<bool>(), name);
+    BOOST_TEST(jo["eigenvalues"].size() == 2 * js["dofs"].get<std::size_t>(), name);
+    for (const auto& l : jo["eigenvalues"]) BOOST_TEST(std::hypot(l["re"].get<double>(), l["im"].get<double>()) < 1.0);
+    const double gap = points_gap(js["points"], jo["points"]);
+    BOOST_TEST_MESSAGE(name << ": solve against simulate " << gap);
+    BOOST_TEST(gap <= 1e-9, name);
+    // The word in another rotation: the letters of the simulated word, the first moved last.
+    const std::vector<JointDomain> w = joint_parse(js["structure"].get<std::string>(), js["contacts"].get<int>());
+    std::string rotated;
+    for (std::size_t k = w.size(); k-- > 0;) rotated += joint_domain_text(w[(k + 1) % w.size()]);
+    const auto again = run_cli("solve --json --scene " + file + " --periods 1 --structure \"" + rotated + "\"");
+    BOOST_REQUIRE_MESSAGE(again.status == 0, again.err);
+    const nlohmann::json ja = nlohmann::json::parse(again.out);
+    BOOST_TEST(ja["structure"] == js["structure"]);
+    BOOST_TEST(ja["points"][0]["map"] == jo["points"][1]["map"]);
+    BOOST_TEST(std::abs(ja["points"][0]["phase"].get<double>() - jo["points"][1]["phase"].get<double>()) <= 1e-9);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(solve_of_one_mass_as_a_system_is_the_one_mass_solve) {
+  // The paper's scene as [system] at Ω = 60 (Table 1: 201): the one-mass solve's points and
+  // multipliers to 1e-10.
+  const TempScene one(R"([system]
+mass = [1]
+stiffness = [30]
+damping1 = [2]
+damping2 = [0]
+forcing = [90]
+omega = 60
+
+[[contact]]
+dof = 1
+V = 1
+b = 30
+)");
+  const auto a = run_cli("solve --json --structure 201 --omega 60");
+  const auto b = run_cli("solve --json --structure 201 --scene " + one.path.string());
+  BOOST_REQUIRE_MESSAGE(a.status == 0, a.err);
+  BOOST_REQUIRE_MESSAGE(b.status == 0, b.err);
+  const nlohmann::json ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  BOOST_TEST(ja["structure"] == jb["structure"]);
+  BOOST_REQUIRE(ja["points"].size() == jb["points"].size());
+  for (std::size_t k = 0; k < ja["points"].size(); ++k) {
+    BOOST_TEST(ja["points"][k]["map"].get<int>() == jb["points"][k]["map"].get<int>());
+    BOOST_TEST(std::abs(ja["points"][k]["x"].get<double>() - jb["points"][k]["x"][0].get<double>()) <= 1e-10);
+    BOOST_TEST(std::abs(ja["points"][k]["phase"].get<double>() - jb["points"][k]["phase"].get<double>()) <= 1e-10);
+  }
+  BOOST_REQUIRE(ja["eigenvalues"].size() == jb["eigenvalues"].size());
+  for (std::size_t i = 0; i < ja["eigenvalues"].size(); ++i)
+    BOOST_TEST(std::abs(ja["eigenvalues"][i]["re"].get<double>() - jb["eigenvalues"][i]["re"].get<double>()) <= 1e-10);
+  BOOST_TEST(ja["stable"] == jb["stable"]);
+}
+
+BOOST_AUTO_TEST_CASE(solve_of_several_masses_refuses_bad_input_and_says_why_there_is_no_orbit) {
+  const std::string file = kExamples + "two-masses-one-belt.toml";
+  struct Bad {
+    std::string args, needle;
+  };
+  for (const Bad& c : {Bad{"--structure \"[1]\"", "[1]"}, Bad{"--structure \"[11][22]\"", "differ in 2 contacts"},
+                       Bad{"--structure 12", "12"}, Bad{"--guess 1,2", "--guess does not apply"},
+                       Bad{"--omega 3", "--omega does not apply"}, Bad{"--periods 2", "--periods 2 needs --structure"},
+                       Bad{"--solver ceres", "--solver does not apply"}}) {
+    const auto r = run_cli("solve --scene " + file + " " + c.args);
+    BOOST_TEST(r.status == 2, c.args << ": " << r.err);
+    BOOST_TEST(lines(r.err) == 1, r.err);
+    BOOST_TEST(r.err.find(c.needle) != std::string::npos, c.args << " -> " << r.err);
+  }
+  // A word the simulation never follows: no seed, exit 1, with what it follows instead.
+  const auto r = run_cli("solve --scene " + file + " --structure \"[01][02]\"");
+  BOOST_TEST(r.status == 1, r.err);
+  BOOST_TEST(r.err.find("never follows") != std::string::npos, r.err);
+  BOOST_TEST(r.err.find("[22][21][22][12]") != std::string::npos, r.err);
 }

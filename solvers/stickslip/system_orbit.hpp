@@ -57,6 +57,11 @@ struct SystemOrbitOptions {
   int max_iterations = 60;
 };
 
+// The contact that switches at the start of each letter (the one in which it differs from the
+// letter before, cyclically); throws InputError unless exactly one differs, or on a letter of
+// the wrong size.
+std::vector<int> switching_contacts(const LinearSystem& s, const std::vector<JointDomain>& word);
+
 // Solves the word (application order; consecutive letters, cyclically, differ in exactly one
 // contact) with N periods from `seed` (one point per letter, the start of its segment). Throws
 // InputError on a bad word, a seed of the wrong size or an unforced system.

@@ -1,0 +1,128 @@
+#include "system_solve.hpp"
+
+#include <iostream>
+#include <numbers>
+#include <nlohmann/json.hpp>
+
+#include "output.hpp"
+#include "progress.hpp"
+#include "stickslip/error.hpp"
+#include "stickslip/joint_word.hpp"
+#include "stickslip/system_orbit.hpp"
+
+namespace stickslip::cli {
+
+namespace {
+
+std::vector<double> values(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+std::string multiplier_text(std::complex<double> l) {
+  std::string s = num(l.real(), 8);
+  if (l.imag() != 0.0) s += (l.imag() > 0 ? " + " : " - ") + num(std::abs(l.imag()), 8) + "i";
+  return s;
+}
+
+nlohmann::json orbit_json(const LinearSystem& sys, const SystemOrbit& o, const SystemSeed& seed) {
+  const bool one = sys.contacts.size() == 1;  // one contact: maps 0, 1, 2 as for one mass
+  nlohmann::json j;
+  j["structure"] = joint_word(o.word);
+  j["periods"] = o.periods;
+  j["dofs"] = sys.dofs();
+  j["contacts"] = sys.contacts.size();
+  j["converged"] = o.converged;
+  j["admissible"] = o.converged && o.admissible;
+  j["stable"] = o.converged && o.stable;
+  j["reason"] = o.reason;
+  j["seed"] = seed.detail;
+  j["solver"] = {{"method", "newton"}, {"jacobian", "closed form"}, {"iterations", o.iterations}, {"residual", o.residual}};
+  j["points"] = nlohmann::json::array();
+  for (const SystemSwitchingPoint& q : o.points)
+    j["points"].push_back({{"map", one ? nlohmann::json(q.domain[0]) : nlohmann::json(joint_domain_text(q.domain))},
+                           {"contact", q.contact + 1}, {"x", values(q.x)}, {"v", values(q.v)},
+                           {"phase", reduced_phase(q.phase)}, {"duration", q.duration}});
+  j["eigenvalues"] = nlohmann::json::array();
+  for (const auto& l : o.eigenvalues) j["eigenvalues"].push_back({{"re", l.real()}, {"im", l.imag()}});
+  j["spectral_radius"] = o.converged ? nlohmann::json(o.spectral_radius) : nlohmann::json(nullptr);
+  j["admissibility"] = nlohmann::json::array();
+  for (const SystemOrbitCheck& c : o.checks)
+    j["admissibility"].push_back({{"segment", c.segment + 1}, {"condition", c.condition}, {"detail", c.detail}, {"margin", c.margin}, {"ok", c.ok}});
+  j["time_ms"] = o.time_ms;
+  return j;
+}
+
+void print_text(const LinearSystem& sys, const SystemOrbit& o, const SystemSeed& seed) {
+  std::cout << "system: " << sys.dofs() << " DOFs, " << sys.contacts.size() << " contact" << (sys.contacts.size() > 1 ? "s" : "")
+            << ", omega = " << num(sys.omega) << '\n'
+            << "structure " << joint_describe(o.word, o.periods) << ": "
+            << (!o.converged ? "not converged" : o.admissible ? "admissible" : "not admissible");
+  if (o.converged) std::cout << ", " << (o.stable ? "stable" : "unstable") << (o.admissible ? "" : " root");
+  std::cout << "\nseed: " << seed.detail << '\n'
+            << "solver: newton (closed-form Jacobian), " << o.iterations << " Newton step" << (o.iterations == 1 ? "" : "s") << ", residual " << num(o.residual, 2) << "; "
+            << fixed(o.time_ms, 2) << " ms\n";
+  if (!o.converged) return;
+  std::cout << "switching points (application order; phase = Ωt mod 2π; duration in phase; c: the contact that switched):\n";
+  for (const SystemSwitchingPoint& q : o.points) {
+    std::cout << "  " << joint_domain_text(q.domain) << "  c" << q.contact + 1 << "  phase " << fixed(reduced_phase(q.phase), 10, 13)
+              << "  duration " << fixed(q.duration, 6, 9) << "  x = [";
+    for (int i = 0; i < q.x.size(); ++i) std::cout << (i ? ", " : "") << num(q.x[i], 10);
+    std::cout << "]  v = [";
+    for (int i = 0; i < q.v.size(); ++i) std::cout << (i ? ", " : "") << num(q.v[i], 10);
+    std::cout << "]\n";
+  }
+  std::cout << "period T = " << num(2.0 * std::numbers::pi * o.periods / sys.omega, 12) << " (2πN/Ω)\n"
+            << "multipliers (eigenvalues of the monodromy, " << o.eigenvalues.size() << "): ";
+  for (std::size_t i = 0; i < o.eigenvalues.size(); ++i) std::cout << (i ? ", " : "") << multiplier_text(o.eigenvalues[i]);
+  std::cout << "  (|λ|max = " << num(o.spectral_radius, 6) << ")\n";
+  std::size_t met = 0;
+  for (const auto& c : o.checks) met += c.ok;
+  std::cout << "admissibility: " << met << " of " << o.checks.size() << " conditions met";
+  if (const SystemOrbitCheck* f = o.first_failure())
+    std::cout << "; first broken: " << f->condition << " at segment " << f->segment + 1 << ": " << f->detail << " (margin " << num(f->margin, 4) << ")";
+  else if (const SystemOrbitCheck* t = o.tightest())
+    std::cout << "; closest to failing: " << t->condition << " at segment " << t->segment + 1 << ": " << t->detail << " (margin "
+              << num(t->margin, 4) << ")";
+  std::cout << '\n';
+}
+
+}  // namespace
+
+int solve_several(const SystemScene& sc, const std::string& path, const std::string& structure, std::optional<int> periods,
+                  double tolerance, bool json) {
+  const LinearSystem& sys = sc.system;
+  sys.validate();
+  if (sys.forcing.isZero())
+    throw InputError("solve: the scene " + path + " is unforced (forcing = 0); solve takes forced scenes of several masses yet");
+  if (!(tolerance > 0.0 && tolerance < 1e-2)) throw InputError("solve: --tol " + num(tolerance) + " must be in (0, 0.01)");
+  if (periods && structure.empty())
+    throw InputError("solve: --periods " + std::to_string(*periods) + " needs --structure (without it the simulated steady state gives N)");
+  const int nc = static_cast<int>(sys.contacts.size()), n = sys.dofs();
+  const std::vector<JointDomain> word = structure.empty() ? std::vector<JointDomain>{} : joint_parse(structure, nc);
+  if (!word.empty()) switching_contacts(sys, word);  // a bad word before the simulation
+  SystemState init{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), sc.phase0.value_or(0.0)};
+  for (const Contact& c : sys.contacts) init.v[c.dof] = c.V;
+  if (sc.x0) init.x = Eigen::Map<const Eigen::VectorXd>(sc.x0->data(), n);
+  if (sc.v0) init.v = Eigen::Map<const Eigen::VectorXd>(sc.v0->data(), n);
+  ProgressReport progress("solve");
+  SimulateOptions so;
+  so.progress = progress.callback();
+  const SystemSeed seed = seed_by_simulation(sys, init, word, periods.value_or(1), so);
+  progress.finish();
+  if (interrupted()) return report_interrupted("solve", "before an orbit was found");
+  if (seed.points.empty()) {
+    std::cerr << "stickslip solve: no seed" << (structure.empty() ? "" : " for " + joint_describe(word, periods.value_or(1))) << ": " << seed.why << '\n';
+    return 1;
+  }
+  SystemOrbitOptions oo;
+  oo.tolerance = tolerance;
+  const SystemOrbit o = solve_system_orbit(sys, seed.word, seed.periods, seed.points, oo);
+  if (json) std::cout << orbit_json(sys, o, seed).dump(2) << '\n';
+  else print_text(sys, o, seed);
+  if (!o.converged || !o.admissible) {
+    std::cerr << "stickslip solve: no admissible orbit of " << joint_describe(o.word, o.periods) << " at omega = " << num(sys.omega) << ": "
+              << o.reason << '\n';
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace stickslip::cli
