@@ -283,3 +283,37 @@ BOOST_AUTO_TEST_CASE(inadmissible_and_bad_words_are_refused_with_why) {
   BOOST_TEST(none.points.empty());
   BOOST_TEST(none.why.find("never follows") != std::string::npos, none.why);
 }
+
+BOOST_AUTO_TEST_CASE(an_orbit_of_two_contacts_followed_out_of_its_existence_is_refused) {
+  // The two masses' orbit followed in Ω (each root seeding the next) until it is not admissible:
+  // its reason names the condition, and the simulator, started on that root's first crossing
+  // point, leaves the word within one period: it does not follow it.
+  const Scene scene = read_scene(std::string(STICKSLIP_EXAMPLES_DIR) + "/ndof/two-masses-one-belt.toml");
+  LinearSystem s = scene.several->system;
+  const SystemSeed seed = seed_by_simulation(s, default_start(s, *scene.several), {}, 0);
+  BOOST_REQUIRE(!seed.points.empty());
+  for (double step : {0.02, -0.02}) {
+    s.omega = scene.several->system.omega;
+    std::vector<SystemSwitchingPoint> pts = seed.points;
+    SystemOrbit o;
+    for (int k = 0; k < 150; ++k) {
+      o = solve_system_orbit(s, seed.word, seed.periods, pts);
+      if (!o.converged || !o.admissible) break;
+      pts = o.points;
+      s.omega += step;
+    }
+    BOOST_TEST_MESSAGE("omega " << s.omega << ": " << (o.converged ? o.reason : "not converged: " + o.reason));
+    BOOST_TEST_REQUIRE(o.converged, o.reason);
+    BOOST_TEST_REQUIRE(!o.admissible);
+    BOOST_TEST(o.reason.find("not admissible") == 0u);
+    const std::size_t M = o.points.size();
+    std::size_t j = 0;
+    while (j + 1 < M && o.points[(j + M - 1) % M].domain[o.points[j].contact] == 0) ++j;
+    SimulateOptions so;
+    so.periods = 1.5 * o.periods;
+    const SystemSimulation sim = simulate(s, state_of(o.points[j]), so);
+    bool follows = sim.points.size() > M;
+    for (std::size_t k = 0; follows && k <= M; ++k) follows = sim.points[k].domain == o.points[(j + k) % M].domain;
+    BOOST_TEST(!follows, "the simulator follows the refused orbit at omega " << s.omega);
+  }
+}
