@@ -130,10 +130,7 @@ class Simulate : public Command {
       if (sub_->count(opt)) throw InputError(std::string("simulate: ") + opt + " does not apply to a scene of several masses yet (give [initial] x0 and v0 lists in the scene; plots of several masses are not written yet)");
     if (const std::string o = scene_.first_override(); !o.empty())
       throw InputError("simulate: " + o + " does not apply to a scene of several masses (its values are in [system] and [[contact]])");
-    SystemState init{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), sc.phase0.value_or(0.0)};
-    for (const Contact& c : sys.contacts) init.v[c.dof] = c.V;
-    if (sc.x0) init.x = Eigen::Map<const Eigen::VectorXd>(sc.x0->data(), n);
-    if (sc.v0) init.v = Eigen::Map<const Eigen::VectorXd>(sc.v0->data(), n);
+    SystemState init = sc.initial();
     if (sub_->count("--phase0")) init.phase = phase0_;
     SimulateOptions so;
     so.periods = periods_;

@@ -95,13 +95,10 @@ int solve_several(const SystemScene& sc, const std::string& path, const std::str
   if (!(tolerance > 0.0 && tolerance < 1e-2)) throw InputError("solve: --tol " + num(tolerance) + " must be in (0, 0.01)");
   if (periods && structure.empty())
     throw InputError("solve: --periods " + std::to_string(*periods) + " needs --structure (without it the simulated steady state gives N)");
-  const int nc = static_cast<int>(sys.contacts.size()), n = sys.dofs();
+  const int nc = static_cast<int>(sys.contacts.size());
   const std::vector<JointDomain> word = structure.empty() ? std::vector<JointDomain>{} : joint_parse(structure, nc);
   if (!word.empty()) switching_contacts(sys, word);  // a bad word before the simulation
-  SystemState init{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), sc.phase0.value_or(0.0)};
-  for (const Contact& c : sys.contacts) init.v[c.dof] = c.V;
-  if (sc.x0) init.x = Eigen::Map<const Eigen::VectorXd>(sc.x0->data(), n);
-  if (sc.v0) init.v = Eigen::Map<const Eigen::VectorXd>(sc.v0->data(), n);
+  const SystemState init = sc.initial();
   ProgressReport progress("solve");
   SimulateOptions so;
   so.progress = progress.callback();

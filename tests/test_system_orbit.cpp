@@ -68,14 +68,7 @@ std::vector<SystemSwitchingPoint> off(std::vector<SystemSwitchingPoint> pts, dou
 
 SystemState state_of(const SystemSwitchingPoint& p) { return SystemState{p.x, p.v, p.phase}; }
 
-SystemState default_start(const LinearSystem& s, const SystemScene& sc) {
-  const int n = s.dofs();
-  SystemState init{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), sc.phase0.value_or(0.0)};
-  for (const Contact& c : s.contacts) init.v[c.dof] = c.V;
-  if (sc.x0) init.x = Eigen::Map<const Eigen::VectorXd>(sc.x0->data(), n);
-  if (sc.v0) init.v = Eigen::Map<const Eigen::VectorXd>(sc.v0->data(), n);
-  return init;
-}
+SystemState default_start(const LinearSystem&, const SystemScene& sc) { return sc.initial(); }
 
 // The largest relative gap of x and v between two states, and of their phases by 2πN.
 double state_gap(const SystemSwitchingPoint& a, const SystemSwitchingPoint& b, double dphase) {

@@ -13,6 +13,7 @@
 
 #include "stickslip/continuation.hpp"  // Direction, SolverKind
 #include "stickslip/linear_system.hpp"
+#include "stickslip/system_simulator.hpp"  // SystemState
 #include "stickslip/parameters.hpp"
 
 namespace stickslip {
@@ -55,6 +56,16 @@ struct SystemScene {
   std::optional<std::vector<double>> x0{}, v0{};  // default: x = 0, each contact's DOF at its belt's speed
   std::optional<double> phase0{};
   int line = 0;  // of [system], for messages
+
+  // The [initial] state with its defaults (x = 0, each contact's DOF at its belt's speed, others 0).
+  SystemState initial() const {
+    const int n = system.dofs();
+    SystemState s{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), phase0.value_or(0.0)};
+    for (const Contact& c : system.contacts) s.v[c.dof] = c.V;
+    if (x0) s.x = Eigen::Map<const Eigen::VectorXd>(x0->data(), n);
+    if (v0) s.v = Eigen::Map<const Eigen::VectorXd>(v0->data(), n);
+    return s;
+  }
 };
 
 struct Scene {
