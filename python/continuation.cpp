@@ -183,7 +183,7 @@ void bind_branch(py::module_& m) {
       .def_readonly("reason", &Branch::reason, "why the start orbit was not found ('' when ok)")
       .def("low", &Branch::low, "The parameter at the branch's lower end.")
       .def("high", &Branch::high, "The parameter at the branch's upper end.")
-      .def("to_dict", [](const Branch& b) { return json_to_python(stickslip::branch_json(b).dump()); },
+      .def("to_dict", [](const Branch& b) { return json_to_python(cli::branch_json_with_accuracy(b).dump()); },
            "The JSON of `stickslip continue --json`.")
       .def("__len__", [](const Branch& b) { return b.points.size(); })
       .def("__repr__", [](const Branch& b) {
