@@ -44,6 +44,12 @@ b = 20
 s = 25
 )";
 
+// The paper's scene (d1 = 1, d2 = 0: damping1 = 2, damping2 = 0) as [system], at omega.
+std::string paper_as_system(int omega) {
+  return "[system]\nmass = [1]\nstiffness = [30]\ndamping1 = [2]\ndamping2 = [0]\nforcing = [90]\nomega = " +
+         std::to_string(omega) + "\n\n[[contact]]\ndof = 1\nV = 1\nb = 30\n";
+}
+
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(every_example_simulates_to_a_consistent_periodic_orbit) {
@@ -87,19 +93,7 @@ BOOST_AUTO_TEST_CASE(every_example_simulates_to_a_consistent_periodic_orbit) {
 BOOST_AUTO_TEST_CASE(one_mass_written_as_a_system_is_the_one_mass_scene) {
   // The paper's scene (d1 = 1, d2 = 0: damping1 = 2, damping2 = 0) as [system]: the same
   // structure and switching points as the built-in one-mass scene, to 1e-12.
-  const TempScene one(R"([system]
-mass = [1]
-stiffness = [30]
-damping1 = [2]
-damping2 = [0]
-forcing = [90]
-omega = 4
-
-[[contact]]
-dof = 1
-V = 1
-b = 30
-)");
+  const TempScene one(paper_as_system(4));
   const auto a = run_cli("simulate --json");
   const auto b = run_cli("simulate --json --scene " + one.path.string());
   BOOST_REQUIRE(a.status == 0);
@@ -273,19 +267,7 @@ BOOST_AUTO_TEST_CASE(solve_takes_several_masses_and_the_simulator_confirms_it) {
 BOOST_AUTO_TEST_CASE(solve_of_one_mass_as_a_system_is_the_one_mass_solve) {
   // The paper's scene as [system] at Ω = 60 (Table 1: 201): the one-mass solve's points and
   // multipliers to 1e-10.
-  const TempScene one(R"([system]
-mass = [1]
-stiffness = [30]
-damping1 = [2]
-damping2 = [0]
-forcing = [90]
-omega = 60
-
-[[contact]]
-dof = 1
-V = 1
-b = 30
-)");
+  const TempScene one(paper_as_system(60));
   const auto a = run_cli("solve --json --structure 201 --omega 60");
   const auto b = run_cli("solve --json --structure 201 --scene " + one.path.string());
   BOOST_REQUIRE_MESSAGE(a.status == 0, a.err);

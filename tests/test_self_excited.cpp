@@ -398,19 +398,27 @@ BOOST_AUTO_TEST_CASE(unforced_nm_solve_returns_only_closed_cycles_never_the_equi
   BOOST_TEST((o.status == NoContactStatus::equilibrium || o.status == NoContactStatus::unclosed), o.reason);
 }
 
+namespace {
+// The paper's scene's NM orbit at Ω = 95 continued in Ω up to 1e8 (and down to `lower`, if given).
+NoContactBranch forced_nm_branch(const Parameters& p, std::optional<double> lower) {
+  Parameters q = p;
+  q.omega = 95.0;
+  const NoContactOrbit o = solve_no_contact(q);
+  BOOST_REQUIRE_MESSAGE(o.ok(), o.reason);
+  NoContactBranchOptions bo;
+  bo.param = Param::omega;
+  bo.lower_bound = lower;
+  bo.upper_bound = 1e8;
+  return continue_no_contact(NoContactSystem(q, o.domain), o.z, bo);
+}
+}  // namespace
+
 // Issue 26, item 7: a forced NM branch in Ω up to 1e8 (the paper's scene, A0 = 90: the velocity
 // amplitude A0/Ω never vanishes) ends by no Hopf point and names no sliding beyond; its points
 // are the linear oscillator's steady state x = -b2/c + X cos(Ωt - θ), X = A0/|c - Ω²| (d2 = 0).
 BOOST_AUTO_TEST_CASE(forced_nm_branch_to_large_omega_has_no_hopf_end_and_is_the_forced_response) {
-  Parameters p = Parameters::paper();
-  p.omega = 95.0;
-  const NoContactOrbit o = solve_no_contact(p);
-  BOOST_REQUIRE_MESSAGE(o.ok(), o.reason);
-  NoContactBranchOptions bo;
-  bo.param = Param::omega;
-  bo.lower_bound = 95.0;
-  bo.upper_bound = 1e8;
-  const NoContactBranch br = continue_no_contact(NoContactSystem(p, o.domain), o.z, bo);
+  const Parameters p = Parameters::paper();
+  const NoContactBranch br = forced_nm_branch(p, 95.0);
   BOOST_REQUIRE(br.ok);
   for (const NoContactEnd& e : br.ends) {
     BOOST_TEST((e.kind != NoContactEndKind::hopf), "end at " << e.value << ": " << e.detail);
@@ -430,14 +438,8 @@ BOOST_AUTO_TEST_CASE(forced_nm_branch_to_large_omega_has_no_hopf_end_and_is_the_
 // 9e3, 2000 steps of a fixed amount of Ω): Ω is followed in log Ω, a factor a step; the orbit at
 // the bound is the forced response there.
 BOOST_AUTO_TEST_CASE(forced_nm_branch_reaches_omega_1e8) {
-  Parameters p = Parameters::paper();
-  p.omega = 95.0;
-  const NoContactOrbit o = solve_no_contact(p);
-  BOOST_REQUIRE_MESSAGE(o.ok(), o.reason);
-  NoContactBranchOptions bo;
-  bo.param = Param::omega;
-  bo.upper_bound = 1e8;
-  const NoContactBranch br = continue_no_contact(NoContactSystem(p, o.domain), o.z, bo);
+  const Parameters p = Parameters::paper();
+  const NoContactBranch br = forced_nm_branch(p, std::nullopt);
   BOOST_REQUIRE(br.ok);
   BOOST_REQUIRE_EQUAL(br.ends.size(), 2u);
   BOOST_TEST((br.ends[1].kind == NoContactEndKind::bound), "the up end: " << no_contact_end_name(br.ends[1].kind) << " at " << br.ends[1].value);
