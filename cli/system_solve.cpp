@@ -31,7 +31,8 @@ nlohmann::json orbit_json(const LinearSystem& sys, const SystemOrbit& o, const S
   j["contacts"] = sys.contacts.size();
   j["converged"] = o.converged;
   j["admissible"] = o.converged && o.admissible;
-  j["stable"] = o.converged && o.stable;
+  j["transversal"] = o.transversal;
+  j["stable"] = o.converged && o.transversal ? nlohmann::json(o.stable) : nlohmann::json(nullptr);  // no multipliers, no claim
   j["reason"] = o.reason;
   j["seed"] = seed.detail;
   j["solver"] = {{"method", "newton"}, {"jacobian", "closed form"}, {"iterations", o.iterations}, {"residual", o.residual}};
@@ -42,7 +43,7 @@ nlohmann::json orbit_json(const LinearSystem& sys, const SystemOrbit& o, const S
                            {"phase", reduced_phase(q.phase)}, {"duration", q.duration}});
   j["eigenvalues"] = nlohmann::json::array();
   for (const auto& l : o.eigenvalues) j["eigenvalues"].push_back({{"re", l.real()}, {"im", l.imag()}});
-  j["spectral_radius"] = o.converged ? nlohmann::json(o.spectral_radius) : nlohmann::json(nullptr);
+  j["spectral_radius"] = o.converged && o.transversal ? nlohmann::json(o.spectral_radius) : nlohmann::json(nullptr);
   j["admissibility"] = nlohmann::json::array();
   for (const SystemOrbitCheck& c : o.checks)
     j["admissibility"].push_back({{"segment", c.segment + 1}, {"condition", c.condition}, {"detail", c.detail}, {"margin", c.margin}, {"ok", c.ok}});
@@ -55,7 +56,7 @@ void print_text(const LinearSystem& sys, const SystemOrbit& o, const SystemSeed&
             << ", omega = " << num(sys.omega) << '\n'
             << "structure " << joint_describe(o.word, o.periods) << ": "
             << (!o.converged ? "not converged" : o.admissible ? "admissible" : "not admissible");
-  if (o.converged) std::cout << ", " << (o.stable ? "stable" : "unstable") << (o.admissible ? "" : " root");
+  if (o.converged) std::cout << ", " << (!o.transversal ? "stability not computed" : o.stable ? "stable" : "unstable") << (o.admissible ? "" : " root");
   std::cout << "\nseed: " << seed.detail << '\n'
             << "solver: newton (closed-form Jacobian), " << o.iterations << " Newton step" << (o.iterations == 1 ? "" : "s") << ", residual " << num(o.residual, 2) << "; "
             << fixed(o.time_ms, 2) << " ms\n";
@@ -69,10 +70,13 @@ void print_text(const LinearSystem& sys, const SystemOrbit& o, const SystemSeed&
     for (int i = 0; i < q.v.size(); ++i) std::cout << (i ? ", " : "") << num(q.v[i], 10);
     std::cout << "]\n";
   }
-  std::cout << "period T = " << num(2.0 * std::numbers::pi * o.periods / sys.omega, 12) << " (2πN/Ω)\n"
-            << "multipliers (eigenvalues of the monodromy, " << o.eigenvalues.size() << "): ";
-  for (std::size_t i = 0; i < o.eigenvalues.size(); ++i) std::cout << (i ? ", " : "") << multiplier_text(o.eigenvalues[i]);
-  std::cout << "  (|λ|max = " << num(o.spectral_radius, 6) << ")\n";
+  std::cout << "period T = " << num(2.0 * std::numbers::pi * o.periods / sys.omega, 12) << " (2πN/Ω)\n";
+  if (!o.transversal) std::cout << "multipliers: none (" << o.reason << ")\n";
+  else {
+    std::cout << "multipliers (eigenvalues of the monodromy, " << o.eigenvalues.size() << "): ";
+    for (std::size_t i = 0; i < o.eigenvalues.size(); ++i) std::cout << (i ? ", " : "") << multiplier_text(o.eigenvalues[i]);
+    std::cout << "  (|λ|max = " << num(o.spectral_radius, 6) << ")\n";
+  }
   std::size_t met = 0;
   for (const auto& c : o.checks) met += c.ok;
   std::cout << "admissibility: " << met << " of " << o.checks.size() << " conditions met";

@@ -52,7 +52,9 @@ LinearDomainFlow::LinearDomainFlow(const LinearSystem& sys, JointDomain domain) 
     for (int j = 0; j < 2 * n; ++j) rate = std::max(rate, std::abs(es.eigenvalues()[j]));
   }
   h_ = 0.125 / rate;
-  step_map_ = (S_ * h_).exp();
+  balance_ = balancing(S_);
+  B_ = balance_.cwiseInverse().asDiagonal() * S_ * balance_.asDiagonal();
+  step_map_ = exponential(h_);
 
   for (std::size_t i = 0; i < sys.contacts.size(); ++i) {
     const Contact& c = sys.contacts[i];
@@ -96,8 +98,39 @@ void LinearDomainFlow::augment(const Eigen::VectorXd& x, const Eigen::VectorXd& 
 }
 
 void LinearDomainFlow::advance(const Eigen::VectorXd& u0, double t, Eigen::VectorXd& u) const {
-  work_ = (S_ * t).exp();
-  u.noalias() = work_ * u0;
+  work_ = (B_ * t).exp();
+  u.noalias() = balance_.asDiagonal() * (work_ * (balance_.cwiseInverse().asDiagonal() * u0));
 }
+
+Eigen::MatrixXd LinearDomainFlow::exponential(double t) const {
+  return balance_.asDiagonal() * Eigen::MatrixXd((B_ * t).exp()) * balance_.cwiseInverse().asDiagonal();
+}
+
+Eigen::VectorXd balancing(const Eigen::MatrixXd& A) {
+  const Eigen::Index N = A.rows();
+  Eigen::VectorXd d = Eigen::VectorXd::Ones(N);
+  Eigen::MatrixXd B = A;
+  for (int sweep = 0; sweep < 64; ++sweep) {
+    bool done = true;
+    for (Eigen::Index i = 0; i < N; ++i) {
+      const double diag = std::abs(B(i, i));
+      double c = B.col(i).cwiseAbs().sum() - diag, r = B.row(i).cwiseAbs().sum() - diag;
+      if (c == 0.0 || r == 0.0) continue;  // a row or column of its own: nothing to trade
+      const double sum = c + r;
+      double f = 1.0;
+      while (c < 0.5 * r) c *= 4.0, f *= 2.0;  // c becomes c·f²: (c + r)/f is the new column plus row norm
+      while (c >= 2.0 * r) c *= 0.25, f *= 0.5;
+      if ((c + r) / f < 0.95 * sum) {
+        done = false;
+        d[i] *= f;
+        B.col(i) *= f;
+        B.row(i) /= f;
+      }
+    }
+    if (done) break;
+  }
+  return d;
+}
+
 
 }  // namespace stickslip

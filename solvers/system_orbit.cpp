@@ -39,136 +39,137 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-// The layout of the unknowns and the ends of the segments, fixed by the word.
-class OrbitEquations {
- public:
-  OrbitEquations(const LinearSystem& s, const std::vector<JointDomain>& word, int periods)
-      : s_(s), word_(word), N_(periods), n_(s.dofs()), M_(static_cast<int>(word.size())) {
-    const int nc = static_cast<int>(s.contacts.size());
-    switching_ = switching_contacts(s, word);
-    for (int j = 0; j < M_; ++j) {
-      std::vector<char> pinned(n_, 0);
-      for (int i = 0; i < nc; ++i)
-        if (word[j][i] == 0 || i == switching_[j]) pinned[s.contacts[i].dof] = 1;
-      std::vector<int> fr;
-      for (int k = 0; k < n_; ++k)
-        if (!pinned[k]) fr.push_back(k);
-      offset_.push_back(size_);
-      size_ += n_ + static_cast<int>(fr.size()) + 1;
-      free_.push_back(std::move(fr));
-    }
-  }
+}  // namespace
 
-  int size() const { return size_; }
-  int segments() const { return M_; }
-  int switching(int j) const { return switching_[j]; }
-  const LinearDomainFlow& flow(const JointDomain& d) const {
-    int code = 0;
-    for (int l : d) code = 3 * code + l;
-    auto& slot = cache_[code];
-    if (!slot) slot = std::make_unique<LinearDomainFlow>(s_, d);
-    return *slot;
+SystemOrbitEquations::SystemOrbitEquations(const LinearSystem& s, const std::vector<JointDomain>& word, int periods)
+    : s_(s), word_(word), N_(periods), n_(s.dofs()), M_(static_cast<int>(word.size())) {
+  const int nc = static_cast<int>(s.contacts.size());
+  switching_ = switching_contacts(s, word);
+  for (int j = 0; j < M_; ++j) {
+    std::vector<char> pinned(n_, 0);
+    for (int i = 0; i < nc; ++i)
+      if (word[j][i] == 0 || i == switching_[j]) pinned[s.contacts[i].dof] = 1;
+    std::vector<int> fr;
+    for (int k = 0; k < n_; ++k)
+      if (!pinned[k]) fr.push_back(k);
+    offset_.push_back(size_);
+    size_ += n_ + static_cast<int>(fr.size()) + 1;
+    free_.push_back(std::move(fr));
   }
-  const LinearDomainFlow& flow(int j) const { return flow(word_[j]); }
+}
 
-  // The event that ends segment j (contact c_{j+1} switching) as g·u + offset = 0.
-  std::pair<const LinearFunctional*, double> end_event(int j) const {
-    const int next = (j + 1) % M_, c = switching_[next];
-    const LinearDomainFlow& f = flow(j);
-    if (word_[j][c] != 0) return {&f.relative_velocity(c), 0.0};
-    const int toward = word_[next][c];
-    const double si = s_.contacts[c].s;
-    return {&f.stick_force(c, toward), toward == 1 ? -si : si};
-  }
+const LinearDomainFlow& SystemOrbitEquations::flow(const JointDomain& d) const {
+  int code = 0;
+  for (int l : d) code = 3 * code + l;
+  auto& slot = cache_[code];
+  if (!slot) slot = std::make_unique<LinearDomainFlow>(s_, d);
+  return *slot;
+}
 
-  // Point j of the unknowns: pinned velocities at their belts' speeds.
-  SystemSwitchingPoint point(const Eigen::VectorXd& z, int j) const {
-    SystemSwitchingPoint p;
-    p.domain = word_[j];
-    p.contact = switching_[j];
+std::pair<const LinearFunctional*, double> SystemOrbitEquations::end_event(int j) const {
+  const int next = (j + 1) % M_, c = switching_[next];
+  const LinearDomainFlow& f = flow(j);
+  if (word_[j][c] != 0) return {&f.relative_velocity(c), 0.0};
+  const int toward = word_[next][c];
+  const double si = s_.contacts[c].s;
+  return {&f.stick_force(c, toward), toward == 1 ? -si : si};
+}
+
+SystemSwitchingPoint SystemOrbitEquations::point(const Eigen::VectorXd& z, int j) const {
+  SystemSwitchingPoint p;
+  p.domain = word_[j];
+  p.contact = switching_[j];
+  const int o = offset_[j];
+  p.x = z.segment(o, n_);
+  p.v = Eigen::VectorXd::Zero(n_);
+  for (std::size_t i = 0; i < s_.contacts.size(); ++i)
+    if (word_[j][i] == 0 || static_cast<int>(i) == switching_[j]) p.v[s_.contacts[i].dof] = s_.contacts[i].V;
+  for (std::size_t a = 0; a < free_[j].size(); ++a) p.v[free_[j][a]] = z[o + n_ + static_cast<int>(a)];
+  p.phase = z[o + n_ + static_cast<int>(free_[j].size())];
+  return p;
+}
+
+Eigen::VectorXd SystemOrbitEquations::unknowns(const std::vector<SystemSwitchingPoint>& pts) const {
+  Eigen::VectorXd z(size_);
+  for (int j = 0; j < M_; ++j) {
     const int o = offset_[j];
-    p.x = z.segment(o, n_);
-    p.v = Eigen::VectorXd::Zero(n_);
-    for (std::size_t i = 0; i < s_.contacts.size(); ++i)
-      if (word_[j][i] == 0 || static_cast<int>(i) == switching_[j]) p.v[s_.contacts[i].dof] = s_.contacts[i].V;
-    for (std::size_t a = 0; a < free_[j].size(); ++a) p.v[free_[j][a]] = z[o + n_ + static_cast<int>(a)];
-    p.phase = z[o + n_ + static_cast<int>(free_[j].size())];
-    return p;
+    z.segment(o, n_) = pts[j].x;
+    for (std::size_t a = 0; a < free_[j].size(); ++a) z[o + n_ + static_cast<int>(a)] = pts[j].v[free_[j][a]];
+    z[o + n_ + static_cast<int>(free_[j].size())] = pts[j].phase;
   }
+  return z;
+}
 
-  Eigen::VectorXd unknowns(const std::vector<SystemSwitchingPoint>& pts) const {
-    Eigen::VectorXd z(size_);
-    for (int j = 0; j < M_; ++j) {
-      const int o = offset_[j];
-      z.segment(o, n_) = pts[j].x;
-      for (std::size_t a = 0; a < free_[j].size(); ++a) z[o + n_ + static_cast<int>(a)] = pts[j].v[free_[j][a]];
-      z[o + n_ + static_cast<int>(free_[j].size())] = pts[j].phase;
-    }
-    return z;
-  }
+double SystemOrbitEquations::end_phase(const Eigen::VectorXd& z, int j) const {
+  const int next = (j + 1) % M_;
+  return z[phase_index(next)] + (next == 0 ? kTwoPi * N_ : 0.0);
+}
 
-  // The phase at which segment j ends (point j + 1's, by 2πN more for the last).
-  double end_phase(const Eigen::VectorXd& z, int j) const {
+bool SystemOrbitEquations::is_phase(int i) const {
+  for (int j = 0; j < M_; ++j)
+    if (i == phase_index(j)) return true;
+  return false;
+}
+
+void SystemOrbitEquations::evaluate(const Eigen::VectorXd& z, Eigen::VectorXd& F, Eigen::MatrixXd* J, Eigen::VectorXd* size) const {
+  F.setZero(size_);
+  if (size) size->setZero(size_);
+  if (J) J->setZero(size_, size_);
+  Eigen::VectorXd u0, ue;
+  for (int j = 0; j < M_; ++j) {
     const int next = (j + 1) % M_;
-    return z[phase_index(next)] + (next == 0 ? kTwoPi * N_ : 0.0);
-  }
-  int phase_index(int j) const { return offset_[j] + n_ + static_cast<int>(free_[j].size()); }
-
-  // The residual F and (with J) its Jacobian by the closed form.
-  void evaluate(const Eigen::VectorXd& z, Eigen::VectorXd& F, Eigen::MatrixXd* J) const {
-    F.setZero(size_);
-    if (J) J->setZero(size_, size_);
-    Eigen::VectorXd u0, ue;
-    for (int j = 0; j < M_; ++j) {
-      const int next = (j + 1) % M_;
-      const LinearDomainFlow& f = flow(j);
-      const SystemSwitchingPoint p = point(z, j), q = point(z, next);
-      const double T = (end_phase(z, j) - p.phase) / s_.omega;
-      f.augment(p.x, p.v, p.phase, u0);
-      const Eigen::MatrixXd E = (f.generator() * T).exp();
-      ue = E * u0;
-      const auto [g, off] = end_event(j);
-      // Rows of segment j: point j + 1's x, its free v, the switching condition.
-      const int r0 = offset_[next], nf = static_cast<int>(free_[next].size());
-      Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n_ + nf + 1, f.size());
-      P.leftCols(n_).topRows(n_).setIdentity();
-      for (int a = 0; a < nf; ++a) P(n_ + a, n_ + free_[next][a]) = 1.0;
-      P.row(n_ + nf) = g->c;
-      Eigen::VectorXd r = P * ue;
-      r.head(n_) -= q.x;
-      for (int a = 0; a < nf; ++a) r[n_ + a] -= q.v[free_[next][a]];
-      r[n_ + nf] += off;
-      F.segment(r0, n_ + nf + 1) = r;
-      if (!J) continue;
-      const Eigen::VectorXd dT = f.generator() * ue / s_.omega;  // ∂u(T)/∂phase_end
-      Eigen::VectorXd du0 = Eigen::VectorXd::Zero(f.size());
-      du0[2 * n_ + 1] = -std::sin(p.phase);
-      du0[2 * n_ + 2] = std::cos(p.phase);
-      const int o = offset_[j], nfj = static_cast<int>(free_[j].size());
-      J->block(r0, o, n_ + nf + 1, n_) += P * E.leftCols(n_);
-      for (int a = 0; a < nfj; ++a) J->col(o + n_ + a).segment(r0, n_ + nf + 1) += P * E.col(n_ + free_[j][a]);
-      J->col(phase_index(j)).segment(r0, n_ + nf + 1) += P * (E * du0 - dT);
-      J->col(phase_index(next)).segment(r0, n_ + nf + 1) += P * dT;
-      J->block(r0, r0, n_ + nf, n_ + nf) -= Eigen::MatrixXd::Identity(n_ + nf, n_ + nf);
+    const LinearDomainFlow& f = flow(j);
+    const SystemSwitchingPoint p = point(z, j), q = point(z, next);
+    const double T = (end_phase(z, j) - p.phase) / s_.omega;
+    f.augment(p.x, p.v, p.phase, u0);
+    const Eigen::MatrixXd E = f.exponential(T);
+    ue = E * u0;
+    const auto [g, off] = end_event(j);
+    // Rows of segment j: point j + 1's x, its free v, the switching condition.
+    const int r0 = offset_[next], nf = static_cast<int>(free_[next].size());
+    Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n_ + nf + 1, f.size());
+    P.leftCols(n_).topRows(n_).setIdentity();
+    for (int a = 0; a < nf; ++a) P(n_ + a, n_ + free_[next][a]) = 1.0;
+    P.row(n_ + nf) = g->c;
+    Eigen::VectorXd r = P * ue;
+    r.head(n_) -= q.x;
+    for (int a = 0; a < nf; ++a) r[n_ + a] -= q.v[free_[next][a]];
+    r[n_ + nf] += off;
+    F.segment(r0, n_ + nf + 1) = r;
+    if (size) {
+      Eigen::VectorXd qv(n_ + nf + 1);
+      qv.head(n_) = q.x.cwiseAbs();
+      for (int a = 0; a < nf; ++a) qv[n_ + a] = std::abs(q.v[free_[next][a]]);
+      qv[n_ + nf] = std::abs(off);
+      size->segment(r0, n_ + nf + 1) = P.cwiseAbs() * (E.cwiseAbs() * u0.cwiseAbs()) + qv;
     }
+    if (!J) continue;
+    const Eigen::VectorXd dT = f.generator() * ue / s_.omega;  // ∂u(T)/∂phase_end
+    Eigen::VectorXd du0 = Eigen::VectorXd::Zero(f.size());
+    du0[2 * n_ + 1] = -std::sin(p.phase);
+    du0[2 * n_ + 2] = std::cos(p.phase);
+    const int o = offset_[j], nfj = static_cast<int>(free_[j].size());
+    J->block(r0, o, n_ + nf + 1, n_) += P * E.leftCols(n_);
+    for (int a = 0; a < nfj; ++a) J->col(o + n_ + a).segment(r0, n_ + nf + 1) += P * E.col(n_ + free_[j][a]);
+    J->col(phase_index(j)).segment(r0, n_ + nf + 1) += P * (E * du0 - dT);
+    J->col(phase_index(next)).segment(r0, n_ + nf + 1) += P * dT;
+    J->block(r0, r0, n_ + nf, n_ + nf) -= Eigen::MatrixXd::Identity(n_ + nf, n_ + nf);
   }
+}
 
- private:
-  const LinearSystem& s_;
-  std::vector<JointDomain> word_;
-  int N_, n_, M_;
-  int size_ = 0;
-  std::vector<int> switching_, offset_;
-  std::vector<std::vector<int>> free_;
-  mutable std::map<int, std::unique_ptr<LinearDomainFlow>> cache_;
-};
+namespace {
+
+using OrbitEquations = SystemOrbitEquations;
 
 // Newton with halving of the step while the residual does not fall.
 void newton(const OrbitEquations& eq, Eigen::VectorXd& z, const SystemOrbitOptions& o, SystemOrbit& r) {
-  Eigen::VectorXd F, Ft;
+  Eigen::VectorXd F, Ft, size;
   Eigen::MatrixXd J;
-  eq.evaluate(z, F, &J);
-  auto scaled = [&](const Eigen::VectorXd& v) { return (v.array().abs() / (1.0 + z.array().abs())).maxCoeff(); };
+  eq.evaluate(z, F, &J, &size);
+  // Each equation relative to the size of its own terms (a displacement's, a velocity's, a
+  // force's): 1 + |unknown| would be absolute for a system of small quantities and would pair a
+  // switching condition with a phase.
+  auto scaled = [&](const Eigen::VectorXd& v) { return (v.array().abs() / size.array().max(1e-300)).maxCoeff(); };
   for (r.iterations = 0; r.iterations < o.max_iterations; ++r.iterations) {
     if (!F.allFinite()) break;
     const bool polish = scaled(F) <= o.tolerance;  // met: one more step, kept where it lowers |F|
@@ -193,13 +194,13 @@ void newton(const OrbitEquations& eq, Eigen::VectorXd& z, const SystemOrbitOptio
       break;
     }
     if (!Ft.allFinite() || !(Ft.norm() < F.norm())) {
-      // Rounding floor: accept when the step itself is negligible.
-      r.converged = scaled(F) <= 1e3 * o.tolerance;
-      if (!r.converged) r.reason = "Newton stalled at a scaled residual " + number_text(scaled(F), 3);
+      // No step lowers |F| (a rounding floor above the tolerance): not converged, say so.
+      r.reason = "Newton stalled at a scaled residual " + number_text(scaled(F), 3) + " above the tolerance " +
+                 number_text(o.tolerance, 3) + " (no step lowers it; iteration " + std::to_string(r.iterations) + ")";
       break;
     }
     z = zt;
-    eq.evaluate(z, F, &J);
+    eq.evaluate(z, F, &J, &size);
   }
   r.residual = F.allFinite() ? F.cwiseAbs().maxCoeff() : INFINITY;
   if (!r.converged && r.reason.empty())
@@ -209,29 +210,47 @@ void newton(const OrbitEquations& eq, Eigen::VectorXd& z, const SystemOrbitOptio
 // The monodromy of (x, v): Sal_{M-1} Φ_{M-1} ⋯ Sal_0 Φ_0 with Φ_j the (x, v) block of e^{S_j T_j}
 // (the held velocities projected out: they are no state while stuck) and the saltation
 // Sal = I + (f⁺ − f⁻) ∇hᵀ / ḣ at each switching (a stick's makes the held velocity's row zero).
-Eigen::MatrixXd monodromy(const LinearSystem& s, const OrbitEquations& eq, const Eigen::VectorXd& z) {
+// The arrival rates σ ḣ / |terms of ḣ| go to r.arrival_rates (σ: positive when transversal); at
+// one within kTransversal the saltation is not formed (it would divide by ~0): r.transversal is
+// false and r.reason names the switching.
+void monodromy(const LinearSystem& s, const OrbitEquations& eq, const Eigen::VectorXd& z, SystemOrbit& r) {
   const int n = s.dofs(), m = 2 * n;
   Eigen::MatrixXd Mo = Eigen::MatrixXd::Identity(m, m);
   Eigen::VectorXd u0, ue, up;
+  r.arrival_rates.clear();
   for (int j = 0; j < eq.segments(); ++j) {
     const int next = (j + 1) % eq.segments();
     const LinearDomainFlow& f = eq.flow(j);
     const SystemSwitchingPoint p = eq.point(z, j);
     const double T = (eq.end_phase(z, j) - p.phase) / s.omega;
     f.augment(p.x, p.v, p.phase, u0);
-    const Eigen::MatrixXd E = (f.generator() * T).exp();
+    const Eigen::MatrixXd E = f.exponential(T);
     ue = E * u0;
+    const LinearFunctional& h = *eq.end_event(j).first;
+    // The condition falls to 0 from inside: w from domain 1, −w from 2, s − F₁ and F₂ + s.
+    const int c = eq.switching(next), letter = p.domain[c];
+    const double sigma = letter == 1 ? -1.0 : letter == 2 ? 1.0 : eq.word()[next][c] == 1 ? 1.0 : -1.0;
+    const double scale = h.c1.cwiseAbs().dot(ue.cwiseAbs());
+    const double rate = scale > 0.0 ? sigma * h.rate(ue) / scale : 0.0;
+    r.arrival_rates.push_back(rate);
+    if (!(std::abs(rate) > kTransversal) && r.transversal) {
+      r.transversal = false;
+      r.reason = "non-transversal: segment " + std::to_string(j + 1) + " (" + joint_domain_text(p.domain) + ") ends with contact " +
+                 std::to_string(c + 1) + (letter == 0 ? "'s stick force reaching its limit" : " reaching its belt's speed") +
+                 " at a rate " + number_text(rate, 3) + " of its terms' size (within " + number_text(kTransversal, 1) +
+                 "): no saltation, no multipliers";
+    }
+    if (!r.transversal) continue;
     Eigen::MatrixXd Phi = E.topLeftCorner(m, m);
     for (std::size_t i = 0; i < s.contacts.size(); ++i)
       if (p.domain[i] == 0) Phi.col(n + s.contacts[i].dof).setZero();
     const LinearDomainFlow& g = eq.flow(next);
     g.augment(f.x(ue), f.v(ue), eq.end_phase(z, j), up);
     const Eigen::VectorXd fm = (f.generator() * ue).head(m), fp = (g.generator() * up).head(m);
-    const LinearFunctional& h = *eq.end_event(j).first;
     const Eigen::MatrixXd Sal = Eigen::MatrixXd::Identity(m, m) + (fp - fm) * h.c.head(m) / h.rate(ue);
     Mo = Sal * Phi * Mo;
   }
-  return Mo;
+  if (r.transversal) r.monodromy = Mo;
 }
 
 // The event functions of a joint domain, positive inside it (as the simulator's): σ w of each
@@ -269,9 +288,15 @@ void add(SystemOrbit& r, int seg, std::string cond, std::string detail, double m
 // Each segment stays in its domain: every event function positive inside (0, T), on the closed
 // form at steps of the flow's step length and at each interior minimum (Brent), as the simulator
 // locates events; and the switching rules at each point (the one-mass force criteria).
+// Each margin's tolerance is kAdmissible of its own quantity's size, the sum of the magnitudes of
+// its terms (a velocity's for w, a force's for a stick force, with s), at the segment's ends:
+// one absolute number would be loose for a system of small forces and tight for large ones.
+constexpr double kAdmissible = 1e-9;
+
+double terms(const LinearFunctional& g, const Eigen::VectorXd& u) { return g.c.cwiseAbs().dot(u.cwiseAbs()); }
+
 void admissibility(const LinearSystem& s, const OrbitEquations& eq, const Eigen::VectorXd& z, SystemOrbit& r) {
-  const int n = s.dofs();
-  Eigen::VectorXd u0, ua, ub, tmp;
+  Eigen::VectorXd u0, ue, ua, ub, tmp;
   for (int j = 0; j < eq.segments(); ++j) {
     const LinearDomainFlow& f = eq.flow(j);
     const SystemSwitchingPoint p = eq.point(z, j);
@@ -279,8 +304,9 @@ void admissibility(const LinearSystem& s, const OrbitEquations& eq, const Eigen:
     add(r, j, "duration", "segment " + joint_domain_text(p.domain) + " lasts " + number_text(T * s.omega, 6) + " in phase", T, 0.0);
     if (!(T > 0.0)) continue;
     f.augment(p.x, p.v, p.phase, u0);
-    const double tol = 1e-9 * (1.0 + u0.cwiseAbs().maxCoeff());
+    f.advance(u0, T, ue);
     for (const DomainEvent& e : domain_events(s, f)) {
+      const double tol = kAdmissible * (std::max(terms(e.g, u0), terms(e.g, ue)) + std::abs(e.offset));
       auto G = [&](double t) {
         f.advance(u0, t, tmp);
         return e.g.value(tmp) + e.offset;
@@ -321,7 +347,7 @@ void admissibility(const LinearSystem& s, const OrbitEquations& eq, const Eigen:
     hf.augment(p.x, p.v, p.phase, tmp);
     const double F1 = hf.stick_force(c, 1).value(tmp), F2 = hf.stick_force(c, 2).value(tmp), si = s.contacts[c].s;
     const std::string at_point = "contact " + std::to_string(c + 1) + " at point " + std::to_string(j + 1);
-    const double ftol = 1e-9 * (1.0 + si);
+    const double ftol = kAdmissible * (std::max(terms(hf.stick_force(c, 1), tmp), terms(hf.stick_force(c, 2), tmp)) + si);
     if (to != 0) {
       const double margin = from == 1 ? -si - F2 : F1 - si;
       add(r, j, "crossing force", at_point + " crosses: holding it needs " + number_text(from == 1 ? F2 : F1, 6) + ", beyond " +
@@ -330,7 +356,6 @@ void admissibility(const LinearSystem& s, const OrbitEquations& eq, const Eigen:
       add(r, j, "stick force", at_point + " sticks: holding it needs F1 = " + number_text(F1, 6) + " ≤ s = " + number_text(si, 6), si - F1, ftol);
       add(r, j, "stick force", at_point + " sticks: holding it needs F2 = " + number_text(F2, 6) + " ≥ -s = " + number_text(-si, 6), F2 + si, ftol);
     }
-    (void)n;
   }
 }
 
@@ -349,6 +374,43 @@ const SystemOrbitCheck* SystemOrbit::tightest() const {
   return t;
 }
 
+namespace {
+
+// The orbit's points, stability and admissibility at z (a root).
+void describe(const OrbitEquations& eq, const Eigen::VectorXd& z, SystemOrbit& r) {
+  const LinearSystem& s = eq.system();
+  r.points.clear();
+  for (int j = 0; j < eq.segments(); ++j) {
+    r.points.push_back(eq.point(z, j));
+    r.points.back().duration = eq.end_phase(z, j) - r.points.back().phase;
+  }
+  monodromy(s, eq, z, r);
+  if (r.transversal) {
+    const Eigen::VectorXcd ev = r.monodromy.eigenvalues();
+    r.eigenvalues.assign(ev.data(), ev.data() + ev.size());
+    std::stable_sort(r.eigenvalues.begin(), r.eigenvalues.end(), [](auto a, auto b) { return std::abs(a) > std::abs(b); });
+    r.spectral_radius = r.eigenvalues.empty() ? 0.0 : std::abs(r.eigenvalues.front());
+    r.stable = r.spectral_radius < 1.0;
+  }
+  admissibility(s, eq, z, r);
+  const SystemOrbitCheck* bad = r.first_failure();
+  r.admissible = !bad;
+  if (bad)
+    r.reason = "not admissible: " + bad->condition + " at segment " + std::to_string(bad->segment + 1) + ": " + bad->detail +
+               (r.transversal ? "" : "; " + r.reason);
+}
+
+}  // namespace
+
+SystemOrbit system_orbit_at(const SystemOrbitEquations& eq, const Eigen::VectorXd& z) {
+  SystemOrbit r;
+  r.word = eq.word();
+  r.periods = eq.periods();
+  r.converged = true;
+  describe(eq, z, r);
+  return r;
+}
+
 SystemOrbit solve_system_orbit(const LinearSystem& s, const std::vector<JointDomain>& word, int periods,
                                const std::vector<SystemSwitchingPoint>& seed, const SystemOrbitOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -362,24 +424,20 @@ SystemOrbit solve_system_orbit(const LinearSystem& s, const std::vector<JointDom
   SystemOrbit r;
   r.word = word;
   r.periods = periods;
-  Eigen::VectorXd z = eq.unknowns(seed);
+  // The forcing is 2π-periodic in phase: the seed's phases (a simulated run's, after many periods)
+  // are shifted by whole turns to start in [0, 2π), where cos and sin keep their digits and the
+  // residual's scale 1 + |phase| is that of one period.
+  std::vector<SystemSwitchingPoint> start = seed;
+  const double turns = std::floor(seed.front().phase / kTwoPi) * kTwoPi;
+  for (SystemSwitchingPoint& q : start) q.phase -= turns;
+  Eigen::VectorXd z = eq.unknowns(start);
   newton(eq, z, options, r);
-  for (int j = 0; j < eq.segments(); ++j) {
-    r.points.push_back(eq.point(z, j));
-    r.points.back().duration = eq.end_phase(z, j) - r.points.back().phase;
-  }
-  if (r.converged) {
-    r.monodromy = monodromy(s, eq, z);
-    const Eigen::VectorXcd ev = r.monodromy.eigenvalues();
-    r.eigenvalues.assign(ev.data(), ev.data() + ev.size());
-    std::stable_sort(r.eigenvalues.begin(), r.eigenvalues.end(), [](auto a, auto b) { return std::abs(a) > std::abs(b); });
-    r.spectral_radius = r.eigenvalues.empty() ? 0.0 : std::abs(r.eigenvalues.front());
-    r.stable = r.spectral_radius < 1.0;
-    admissibility(s, eq, z, r);
-    const SystemOrbitCheck* bad = r.first_failure();
-    r.admissible = !bad;
-    if (bad) r.reason = "not admissible: " + bad->condition + " at segment " + std::to_string(bad->segment + 1) + ": " + bad->detail;
-  }
+  if (r.converged) describe(eq, z, r);
+  else
+    for (int j = 0; j < eq.segments(); ++j) {
+      r.points.push_back(eq.point(z, j));
+      r.points.back().duration = eq.end_phase(z, j) - r.points.back().phase;
+    }
   r.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

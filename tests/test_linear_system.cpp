@@ -5,6 +5,7 @@
 // flow; and the rigid-coupling limit of two equal masses for a stiff coupling.
 #define BOOST_TEST_MODULE linear_system
 #include <Eigen/Dense>
+#include <boost/multiprecision/cpp_bin_float.hpp>
 #include <boost/numeric/odeint.hpp>
 #include <boost/test/unit_test.hpp>
 #include <cmath>
@@ -457,4 +458,85 @@ BOOST_AUTO_TEST_CASE(runs_that_stick_never_touch_or_are_too_long_say_so) {
   LinearSystem slow = LinearSystem::one_mass(Parameters::paper());
   slow.omega = 1e-6;
   BOOST_CHECK_THROW(simulate(slow, start(vec({0.0}), vec({1.0}), 0.0)), InputError);
+}
+
+namespace {
+
+// e^{A} in 50 digits: Taylor series of A/2^k (‖A/2^k‖ ≤ 1/8) to rounding, then k squarings.
+using R50 = boost::multiprecision::cpp_bin_float_50;
+using M50 = std::vector<std::vector<R50>>;
+M50 product(const M50& a, const M50& b) {
+  const std::size_t N = a.size();
+  M50 c(N, std::vector<R50>(N, R50(0)));
+  for (std::size_t i = 0; i < N; ++i)
+    for (std::size_t k = 0; k < N; ++k)
+      if (a[i][k] != 0)
+        for (std::size_t j = 0; j < N; ++j) c[i][j] += a[i][k] * b[k][j];
+  return c;
+}
+M50 exponential50(const Eigen::MatrixXd& A) {
+  const std::size_t N = static_cast<std::size_t>(A.rows());
+  int k = 0;
+  double norm = A.cwiseAbs().rowwise().sum().maxCoeff();
+  while (norm > 0.125) norm /= 2, ++k;
+  M50 B(N, std::vector<R50>(N)), E(N, std::vector<R50>(N, R50(0))), term(N, std::vector<R50>(N, R50(0)));
+  for (std::size_t i = 0; i < N; ++i) {
+    for (std::size_t j = 0; j < N; ++j) B[i][j] = R50(A(i, j)) / boost::multiprecision::pow(R50(2), k);
+    E[i][i] = term[i][i] = 1;
+  }
+  for (int m = 1; m <= 60; ++m) {
+    term = product(term, B);
+    for (auto& row : term)
+      for (auto& t : row) t /= m;
+    for (std::size_t i = 0; i < N; ++i)
+      for (std::size_t j = 0; j < N; ++j) E[i][j] += term[i][j];
+  }
+  for (int s = 0; s < k; ++s) E = product(E, E);
+  return E;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(a_stiff_coupling_flows_as_the_50_digit_exponential) {
+  // Two unit masses on springs 1 coupled by kc = 1e4 (so the generator's entries span 1 to 2e4
+  // and the fast mode rings at ω ≈ 141): every column of e^{S t} (the flow of each unit start)
+  // against the 50-digit Taylor series with scaling and squaring (independent code), each entry's
+  // error relative to its row's and its column's largest entries of the reference (x rows are
+  // ω² smaller than v rows), over t = 0.1, 1, 3 (up to 67 fast periods). Measured: 7.7e-13 with
+  // the balancing, 2.1e-9 without (Eigen's exp() of S itself); 5e-12 is asserted.
+  LinearSystem s;
+  s.mass = Eigen::MatrixXd::Identity(2, 2);
+  const double kc = 1e4;
+  Eigen::MatrixXd K(2, 2), C(2, 2);
+  K << 1 + kc, -kc, -kc, 1 + kc;
+  C << 0.02, -0.01, -0.01, 0.02;
+  s.damping = {C, C};
+  s.stiffness = {K, K};
+  s.forcing = vec({1.0, 0.0});
+  s.omega = 1.3;
+  s.contacts = {Contact{0, 1.0, 0.5, 0.6}};
+  double worst = 0.0;
+  for (const JointDomain& d : {JointDomain{1}, JointDomain{0}})
+    for (double t : {0.1, 1.0, 3.0}) {
+      const LinearDomainFlow f(s, d);
+      const M50 ref = exponential50(f.generator() * t);
+      const int N = f.size();
+      Eigen::MatrixXd R(N, N), E(N, N);
+      Eigen::VectorXd e, u;
+      for (int j = 0; j < N; ++j) {
+        e = Eigen::VectorXd::Unit(N, j);
+        f.advance(e, t, u);
+        E.col(j) = u;
+        for (int i = 0; i < N; ++i) R(i, j) = static_cast<double>(ref[i][j]);
+      }
+      const Eigen::VectorXd row = R.cwiseAbs().rowwise().maxCoeff(), col = R.cwiseAbs().colwise().maxCoeff().transpose();
+      double err = 0.0;
+      for (int i = 0; i < N; ++i)
+        for (int j = 0; j < N; ++j)
+          if (row[i] > 0 && col[j] > 0) err = std::max(err, std::abs(E(i, j) - R(i, j)) / std::min(row[i], col[j]));
+      BOOST_TEST_MESSAGE("stiff coupling, " << joint_domain_text(d) << ", t = " << t << ": largest relative error " << err);
+      worst = std::max(worst, err);
+      BOOST_TEST(err <= 5e-12, joint_domain_text(d) << " at t = " << t);
+    }
+  BOOST_TEST_MESSAGE("stiff coupling: largest relative error of the exponential " << worst);
 }

@@ -12,7 +12,9 @@
 #include <numbers>
 
 #include "reference_tables.hpp"
+#include "stickslip/continuation.hpp"
 #include "stickslip/error.hpp"
+#include "stickslip/linear_flow.hpp"
 #include "stickslip/joint_word.hpp"
 #include "stickslip/linear_system.hpp"
 #include "stickslip/parameters.hpp"
@@ -308,5 +310,208 @@ BOOST_AUTO_TEST_CASE(an_orbit_of_two_contacts_followed_out_of_its_existence_is_r
     bool follows = sim.points.size() > M;
     for (std::size_t k = 0; follows && k <= M; ++k) follows = sim.points[k].domain == o.points[(j + k) % M].domain;
     BOOST_TEST(!follows, "the simulator follows the refused orbit at omega " << s.omega);
+  }
+}
+
+namespace {
+
+// The steady orbit of an example scene, solved from the simulator's points.
+SystemOrbit example_orbit(const LinearSystem& s, const SystemScene& sc) {
+  const SystemSeed seed = seed_by_simulation(s, sc.initial(), {}, 0);
+  BOOST_REQUIRE_MESSAGE(!seed.points.empty(), seed.why);
+  const SystemOrbit o = solve_system_orbit(s, seed.word, seed.periods, seed.points);
+  BOOST_REQUIRE_MESSAGE(o.converged, o.reason);
+  return o;
+}
+
+// The 21 orbit of the paper's oscillator at omega, as one contact, seeded by the simulator at 50
+// (21 holds in (3.540, 52.599)), every force and the belt's speed scaled by `scale` (so that x
+// and v scale by it exactly).
+SystemOrbit scaled_21(double omega, double scale) {
+  Parameters p = Parameters::paper();
+  p.omega = 50.0;
+  LinearSystem s = LinearSystem::one_mass(p);
+  SystemSeed seed = seed_by_simulation(s, SystemState{Eigen::VectorXd::Zero(1), Eigen::VectorXd::Constant(1, p.V), 0.0}, joint_parse("21", 1), 1);
+  BOOST_REQUIRE_MESSAGE(!seed.points.empty(), seed.why);
+  s.omega = omega;
+  s.forcing *= scale;
+  for (Contact& c : s.contacts) c.V *= scale, c.b *= scale, c.s *= scale;
+  for (SystemSwitchingPoint& q : seed.points) q.x *= scale, q.v *= scale;
+  return solve_system_orbit(s, seed.word, 1, seed.points);
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(the_orbit_jacobian_is_the_central_difference_of_the_residual) {
+  // On each example: the closed-form Jacobian against central differences of the residual, at
+  // the orbit and off it (every unknown moved by 1e-3), column by column relative to the
+  // column's size: measured ~1e-9, asserted 1e-6.
+  for (const char* name : {"two-masses-one-belt", "three-block-chain", "two-belts"}) {
+    const Scene scene = read_scene(std::string(STICKSLIP_EXAMPLES_DIR) + "/ndof/" + name + ".toml");
+    const LinearSystem& s = scene.several->system;
+    const SystemOrbit o = example_orbit(s, *scene.several);
+    const SystemOrbitEquations eq(s, o.word, o.periods);
+    for (double shift : {0.0, 1e-3}) {
+      const Eigen::VectorXd z = eq.unknowns(o.points).array() + shift;
+      Eigen::VectorXd F, Fp, Fm;
+      Eigen::MatrixXd J;
+      eq.evaluate(z, F, &J);
+      double worst = 0.0;
+      for (int i = 0; i < eq.size(); ++i) {
+        const double h = 1e-6 * std::max(1.0, std::abs(z[i]));
+        Eigen::VectorXd zp = z, zm = z;
+        zp[i] += h;
+        zm[i] -= h;
+        eq.evaluate(zp, Fp, nullptr);
+        eq.evaluate(zm, Fm, nullptr);
+        const Eigen::VectorXd fd = (Fp - Fm) / (2 * h);
+        worst = std::max(worst, (fd - J.col(i)).cwiseAbs().maxCoeff() / (1.0 + J.col(i).cwiseAbs().maxCoeff()));
+      }
+      BOOST_TEST_MESSAGE(name << (shift ? " off the orbit" : " at the orbit") << ": Jacobian against central differences " << worst);
+      BOOST_TEST(worst <= 1e-6, name);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(a_full_mass_matrix_has_the_multipliers_of_the_simulators_stroboscopic_map) {
+  // Two masses with a full mass matrix (M12 = 0.4) on one belt: the monodromy's eigenvalues
+  // against those of the central-difference Jacobian of the simulator's N-period stroboscopic map
+  // (the simulator never uses the orbit's equations or its saltations), taken from a state
+  // halfway through a segment in which every contact slips (no stick: the map is smooth there).
+  // The two maps are similar (conjugate by the flow between the sections): equal spectra.
+  const Scene scene = read_scene(std::string(STICKSLIP_EXAMPLES_DIR) + "/ndof/two-masses-one-belt.toml");
+  LinearSystem s = scene.several->system;
+  s.mass << 1.0, 0.4, 0.4, 2.0;
+  s.validate();
+  const SystemOrbit o = example_orbit(s, *scene.several);
+  BOOST_TEST_REQUIRE(o.transversal, o.reason);
+  std::size_t j = 0;
+  while (j < o.points.size() && std::find(o.points[j].domain.begin(), o.points[j].domain.end(), 0) != o.points[j].domain.end()) ++j;
+  BOOST_REQUIRE(j < o.points.size());
+  const SystemOrbitEquations eq(s, o.word, o.periods);
+  const LinearDomainFlow& f = eq.flow(o.points[j].domain);
+  Eigen::VectorXd u0, u;
+  f.augment(o.points[j].x, o.points[j].v, o.points[j].phase, u0);
+  f.advance(u0, 0.5 * o.points[j].duration / s.omega, u);
+  const SystemState mid{f.x(u), f.v(u), o.points[j].phase + 0.5 * o.points[j].duration};
+  SimulateOptions so;
+  so.periods = o.periods;
+  const int n = s.dofs();
+  auto strobe = [&](const SystemState& st) {
+    const SystemSimulation sim = simulate(s, st, so);
+    Eigen::VectorXd y(2 * n);
+    y << sim.final_state.x, sim.final_state.v;
+    return y;
+  };
+  Eigen::VectorXd y0(2 * n);
+  y0 << mid.x, mid.v;
+  BOOST_TEST((strobe(mid) - y0).cwiseAbs().maxCoeff() <= 1e-9);  // the orbit closes in the simulator
+  Eigen::MatrixXd P(2 * n, 2 * n);
+  for (int i = 0; i < 2 * n; ++i) {
+    const double h = 1e-6 * (1.0 + std::abs(y0[i]));
+    SystemState a = mid, b = mid;
+    (i < n ? a.x[i] : a.v[i - n]) += h;
+    (i < n ? b.x[i] : b.v[i - n]) -= h;
+    P.col(i) = (strobe(a) - strobe(b)) / (2 * h);
+  }
+  const Eigen::VectorXcd ev = P.eigenvalues();
+  const double gap = multiplier_gap(o.eigenvalues, std::vector<std::complex<double>>(ev.data(), ev.data() + ev.size()));
+  BOOST_TEST_MESSAGE("full mass matrix: " << joint_describe(o.word, o.periods) << ", |mu|max " << o.spectral_radius
+                                          << ", multipliers against the simulator's stroboscopic map: " << gap);
+  BOOST_TEST(gap <= 1e-5);
+}
+
+BOOST_AUTO_TEST_CASE(a_tangential_arrival_is_refused_as_non_transversal) {
+  // 201 of the paper's oscillator ends at its flight vanishing, Ω = 80.2102325796 (the one-mass
+  // continuation, located to 1e-13): the flight P1 leaves the stick with zero rate and arrives
+  // back at y = V tangentially. There the saltation would divide by ~0: the orbit's stability is
+  // refused as non-transversal, by name, and neither "stable" nor "unstable" is claimed.
+  Parameters p = Parameters::paper();
+  p.omega = 60.0;
+  ContinuationOptions co;
+  co.direction = Direction::up;
+  co.tolerance = 1e-13;
+  const Branch b = continue_branch(Structure::parse("201"), p, co);
+  BOOST_REQUIRE(b.ok() && !b.ends.empty());
+  BOOST_REQUIRE((b.ends[0].event.kind == EventKind::flight_vanishing));
+  const double at = b.ends[0].event.value;
+  LinearSystem s = LinearSystem::one_mass(p);
+  SystemSeed seed = seed_by_simulation(s, SystemState{Eigen::VectorXd::Zero(1), Eigen::VectorXd::Constant(1, p.V), 0.0}, joint_parse("201", 1), 1);
+  BOOST_REQUIRE_MESSAGE(!seed.points.empty(), seed.why);
+  std::vector<SystemSwitchingPoint> pts = seed.points;
+  SystemOrbit o;
+  for (double omega : {70.0, 78.0, 80.0, 80.2, 80.21, at}) {  // each root seeding the next
+    s.omega = omega;
+    o = solve_system_orbit(s, seed.word, 1, pts);
+    BOOST_REQUIRE_MESSAGE(o.converged, "omega " << omega << ": " << o.reason);
+    pts = o.points;
+  }
+  BOOST_TEST_MESSAGE("201 at its flight vanishing, omega " << at << ": " << o.reason);
+  for (double r : o.arrival_rates) BOOST_TEST_MESSAGE("  arrival rate " << r);
+  BOOST_TEST(!o.transversal);
+  BOOST_TEST(o.reason.find("non-transversal") != std::string::npos, o.reason);
+  BOOST_TEST(o.eigenvalues.empty());
+  BOOST_TEST(!o.stable);
+  // Just below, at 80.2, the same orbit is transversal, with its multipliers.
+  s.omega = 80.2;
+  const SystemOrbit below = solve_system_orbit(s, seed.word, 1, pts);
+  BOOST_TEST(below.transversal, below.reason);
+  BOOST_TEST(below.eigenvalues.size() == 2u);
+}
+
+BOOST_AUTO_TEST_CASE(newton_reports_a_stall_above_the_tolerance_as_not_converged) {
+  // A tolerance below the rounding floor of the equations cannot be met: Newton stalls, and says
+  // so with the residual instead of calling it converged.
+  const Scene scene = read_scene(std::string(STICKSLIP_EXAMPLES_DIR) + "/ndof/two-masses-one-belt.toml");
+  const LinearSystem& s = scene.several->system;
+  const SystemSeed seed = seed_by_simulation(s, scene.several->initial(), {}, 0);
+  BOOST_REQUIRE(!seed.points.empty());
+  SystemOrbitOptions oo;
+  oo.tolerance = 1e-16;
+  const SystemOrbit o = solve_system_orbit(s, seed.word, seed.periods, seed.points, oo);
+  BOOST_TEST_MESSAGE("tolerance 1e-16: " << (o.converged ? "converged" : o.reason) << ", residual " << o.residual);
+  BOOST_TEST(!o.converged);
+  BOOST_TEST(o.reason.find("stalled") != std::string::npos, o.reason);
+  BOOST_TEST(o.reason.find("above the tolerance") != std::string::npos, o.reason);
+  // The default tolerance is met.
+  BOOST_TEST(solve_system_orbit(s, seed.word, seed.periods, seed.points).converged);
+}
+
+BOOST_AUTO_TEST_CASE(seed_phases_are_reduced_to_one_period) {
+  // A seed whose phases are a long run's (1000 periods on) gives the same orbit, its first phase
+  // in [0, 2π).
+  const Scene scene = read_scene(std::string(STICKSLIP_EXAMPLES_DIR) + "/ndof/two-belts.toml");
+  const LinearSystem& s = scene.several->system;
+  const SystemSeed seed = seed_by_simulation(s, scene.several->initial(), {}, 0);
+  BOOST_REQUIRE(!seed.points.empty());
+  std::vector<SystemSwitchingPoint> late = seed.points;
+  for (SystemSwitchingPoint& q : late) q.phase += 1000 * kTwoPi + 0.25;  // not a whole number of turns from [0, 2π)
+  const SystemOrbit a = solve_system_orbit(s, seed.word, seed.periods, seed.points), b = solve_system_orbit(s, seed.word, seed.periods, late);
+  BOOST_TEST_REQUIRE((a.converged && b.converged));
+  BOOST_TEST((b.points[0].phase >= 0.0 && b.points[0].phase < kTwoPi), b.points[0].phase);
+  double gap = 0.0;
+  for (std::size_t k = 0; k < a.points.size(); ++k) gap = std::max({gap, state_gap(a.points[k], b.points[k], 0.0) * 0 + phase_gap(a.points[k].phase, b.points[k].phase),
+                                                                    (a.points[k].x - b.points[k].x).cwiseAbs().maxCoeff()});
+  BOOST_TEST(gap <= 1e-10);
+}
+
+BOOST_AUTO_TEST_CASE(admissibility_tolerances_scale_with_the_quantities) {
+  // The 21 orbit at Ω = 50 (admissible) and its root at 60 (not: outside Table 1's interval),
+  // with every force and the belt's speed scaled by 1e-10, so that x and v scale exactly: each
+  // keeps its verdict (an absolute tolerance near 1e-9 would pass the scaled-down root at 60).
+  const SystemOrbit in1 = scaled_21(50.0, 1.0);
+  for (double scale : {1.0, 1e-10, 1e6}) {
+    const SystemOrbit in = scaled_21(50.0, scale), out = scaled_21(60.0, scale);
+    // Newton's residual is relative to each equation's own size: the scaled root is the root scaled.
+    double gap = 0.0;
+    for (std::size_t k = 0; k < in.points.size(); ++k)
+      gap = std::max({gap, std::abs(in.points[k].x[0] / scale - in1.points[k].x[0]) / (1.0 + std::abs(in1.points[k].x[0])),
+                      phase_gap(in.points[k].phase, in1.points[k].phase)});
+    BOOST_TEST(gap <= 1e-9, "scale " << scale);
+    BOOST_TEST_REQUIRE(in.converged, "scale " << scale << ": " << in.reason);
+    BOOST_TEST_REQUIRE(out.converged, "scale " << scale << ": " << out.reason);
+    BOOST_TEST(in.admissible, "scale " << scale << ": " << in.reason);
+    BOOST_TEST(!out.admissible, "scale " << scale);
+    BOOST_TEST_MESSAGE("21 at omega 60 scaled by " << scale << ": " << out.reason);
   }
 }

@@ -55,6 +55,8 @@ class LinearDomainFlow {
   void augment(const Eigen::VectorXd& x, const Eigen::VectorXd& v, double phase, Eigen::VectorXd& u) const;
   // u = e^{S t} u0 (u must not alias u0).
   void advance(const Eigen::VectorXd& u0, double t, Eigen::VectorXd& u) const;
+  // e^{S t} = D e^{B t} D⁻¹, B = D⁻¹ S D balanced (balancing below).
+  Eigen::MatrixXd exponential(double t) const;
   // u = e^{S h} u0, h = step_length().
   void step(const Eigen::VectorXd& u0, Eigen::VectorXd& u) const { u.noalias() = step_map_ * u0; }
   auto x(const Eigen::VectorXd& u) const { return u.head(n_); }
@@ -79,7 +81,16 @@ class LinearDomainFlow {
   std::vector<LinearFunctional> w_;
   std::vector<std::array<LinearFunctional, 2>> force_;
   std::vector<std::pair<int, double>> held_;  // (index of v_k in u, V) of the stuck contacts
+  Eigen::VectorXd balance_;  // D: S = D B D⁻¹ with B_ balanced
+  Eigen::MatrixXd B_;
   mutable Eigen::MatrixXd work_;
 };
+
+// Parlett–Reinsch balancing by powers of 2 (so exact): d with D⁻¹ A D (D = diag d) of rows and
+// columns of comparable norms. Why: the Padé error of scaling and squaring is relative to the
+// matrix's norm, so where a stiff coupling makes entries span orders of magnitude (v rows ω²
+// larger than x rows) the small entries of e^A lose digits (2e-9 relative for a coupling 1e4 times
+// the other springs); balanced, every entry keeps its own precision (1e-13).
+Eigen::VectorXd balancing(const Eigen::MatrixXd& A);
 
 }  // namespace stickslip
