@@ -17,6 +17,7 @@
 #include "stickslip/continuation.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/run.hpp"
+#include "system_solve.hpp"
 
 namespace stickslip::cli {
 
@@ -56,6 +57,8 @@ class Continue : public Command {
   int run() override {
     if (!sub_->parsed()) return -1;
     plot_options_ = plot_flags_.resolve("continue");
+    if (scene_.has_file() && restart_.empty())
+      if (const Scene file = scene_.read(true); file.several) return several(*file.several);
     if (!restart_.empty()) return restart();
     Scene scene = resolve();
     const ContinuationOptions file_options = continuation_options(scene);
@@ -78,6 +81,26 @@ class Continue : public Command {
   }
 
  private:
+  // A scene of several masses: the n-DOF branch (cli/system_solve.cpp).
+  int several(const SystemScene& sc) const {
+    for (const char* opt : {"--guess", "--solver", "--csv", "--plot"})
+      if (sub_->count(opt)) throw InputError(std::string("continue: ") + opt + " does not apply to a scene of several masses yet");
+    if (const std::string o = scene_.first_override(); !o.empty())
+      throw InputError("continue: " + o + " does not apply to a scene of several masses (its values are in [system] and [[contact]]; continue one with --param)");
+    SystemContinueRequest rq;
+    rq.structure = structure_;
+    rq.param = param_;
+    if (sub_->count("--periods")) {
+      if (structure_.empty()) throw InputError("continue: --periods " + std::to_string(periods_) + " needs --structure (without it the simulated steady state gives N)");
+      rq.periods = periods_;
+    }
+    if (sub_->count("--from")) rq.from = from_;
+    if (sub_->count("--to")) rq.to = to_;
+    if (sub_->count("--direction")) rq.direction = direction_ == "up" ? Direction::up : direction_ == "down" ? Direction::down : Direction::both;
+    if (sub_->count("--tol")) rq.tolerance = tol_;
+    return continue_several(sc, scene_.path(), rq, scene_.json());
+  }
+
   // From a labelled point of a branch output: its structure, parameters and orbit, continued with
   // the options given here ([continue]'s defaults otherwise).
   int restart() const {

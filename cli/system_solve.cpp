@@ -8,6 +8,7 @@
 #include "progress.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/joint_word.hpp"
+#include "stickslip/system_continuation.hpp"
 #include "stickslip/system_orbit.hpp"
 
 namespace stickslip::cli {
@@ -22,8 +23,23 @@ std::string multiplier_text(std::complex<double> l) {
   return s;
 }
 
-nlohmann::json orbit_json(const LinearSystem& sys, const SystemOrbit& o, const SystemSeed& seed) {
+nlohmann::json points_json(const LinearSystem& sys, const SystemOrbit& o) {
   const bool one = sys.contacts.size() == 1;  // one contact: maps 0, 1, 2 as for one mass
+  nlohmann::json pts = nlohmann::json::array();
+  for (const SystemSwitchingPoint& q : o.points)
+    pts.push_back({{"map", one ? nlohmann::json(q.domain[0]) : nlohmann::json(joint_domain_text(q.domain))},
+                   {"contact", q.contact + 1}, {"x", values(q.x)}, {"v", values(q.v)},
+                   {"phase", reduced_phase(q.phase)}, {"duration", q.duration}});
+  return pts;
+}
+
+nlohmann::json eigenvalues_json(const SystemOrbit& o) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& l : o.eigenvalues) j.push_back({{"re", l.real()}, {"im", l.imag()}});
+  return j;
+}
+
+nlohmann::json orbit_json(const LinearSystem& sys, const SystemOrbit& o, const SystemSeed& seed) {
   nlohmann::json j;
   j["structure"] = joint_word(o.word);
   j["periods"] = o.periods;
@@ -36,13 +52,8 @@ nlohmann::json orbit_json(const LinearSystem& sys, const SystemOrbit& o, const S
   j["reason"] = o.reason;
   j["seed"] = seed.detail;
   j["solver"] = {{"method", "newton"}, {"jacobian", "closed form"}, {"iterations", o.iterations}, {"residual", o.residual}};
-  j["points"] = nlohmann::json::array();
-  for (const SystemSwitchingPoint& q : o.points)
-    j["points"].push_back({{"map", one ? nlohmann::json(q.domain[0]) : nlohmann::json(joint_domain_text(q.domain))},
-                           {"contact", q.contact + 1}, {"x", values(q.x)}, {"v", values(q.v)},
-                           {"phase", reduced_phase(q.phase)}, {"duration", q.duration}});
-  j["eigenvalues"] = nlohmann::json::array();
-  for (const auto& l : o.eigenvalues) j["eigenvalues"].push_back({{"re", l.real()}, {"im", l.imag()}});
+  j["points"] = points_json(sys, o);
+  j["eigenvalues"] = eigenvalues_json(o);
   j["spectral_radius"] = o.converged && o.transversal ? nlohmann::json(o.spectral_radius) : nlohmann::json(nullptr);
   j["admissibility"] = nlohmann::json::array();
   for (const SystemOrbitCheck& c : o.checks)
@@ -88,7 +99,103 @@ void print_text(const LinearSystem& sys, const SystemOrbit& o, const SystemSeed&
   std::cout << '\n';
 }
 
+nlohmann::json branch_json(const LinearSystem& sys, const SystemBranch& b, std::size_t start) {
+  nlohmann::json j;
+  j["structure"] = joint_word(b.word);
+  j["periods"] = b.periods;
+  j["param"] = b.param.name();
+  j["dofs"] = sys.dofs();
+  j["contacts"] = sys.contacts.size();
+  j["range"] = {b.points.front().value, b.points.back().value};
+  j["start"] = start;
+  j["ends"] = nlohmann::json::array();
+  for (const SystemBranchEnd& e : b.ends)
+    j["ends"].push_back({{"direction", e.direction == Direction::up ? "up" : "down"}, {"event", e.event}, {"value", e.value},
+                         {"bracket", e.bracket}, {"detail", e.detail}, {"beyond", e.beyond}});
+  j["unstable"] = nlohmann::json::array();
+  for (const auto& [lo, hi] : b.unstable) j["unstable"].push_back({lo, hi});
+  j["points"] = nlohmann::json::array();
+  for (const SystemBranchPoint& p : b.points)
+    j["points"].push_back({{"value", p.value}, {"transversal", p.orbit.transversal},
+                           {"stable", p.orbit.transversal ? nlohmann::json(p.orbit.stable) : nlohmann::json(nullptr)},
+                           {"spectral_radius", p.orbit.transversal ? nlohmann::json(p.orbit.spectral_radius) : nlohmann::json(nullptr)},
+                           {"eigenvalues", eigenvalues_json(p.orbit)}, {"points", points_json(sys, p.orbit)}});
+  j["summary"] = {{"steps", b.steps}, {"rejected", b.rejected}, {"event_solves", b.event_solves}, {"time_ms", b.time_ms}};
+  return j;
+}
+
+void print_branch(const LinearSystem& sys, const SystemBranch& b) {
+  const std::string p = b.param.name();
+  std::cout << "branch of " << joint_word(b.word) << " (N = " << b.periods << ") in " << p << '\n'
+            << "system: " << sys.dofs() << " DOFs, " << sys.contacts.size() << " contact" << (sys.contacts.size() > 1 ? "s" : "")
+            << "; " << p << " = " << num(b.param.get(sys), 15) << " at the start\n"
+            << "range covered: " << p << " in [" << num(b.points.front().value, 15) << ", " << num(b.points.back().value, 15) << "]\n";
+  for (const SystemBranchEnd& e : b.ends) {
+    std::cout << "  " << (e.direction == Direction::up ? "up end:   " : "down end: ") << e.event << " at " << p << " = " << num(e.value, 15);
+    if (e.event != "step-limit" && e.event != "min-step" && e.event != "corrector-failure") std::cout << " (located to " << num(e.bracket, 2) << ")";
+    if (!e.detail.empty()) std::cout << "; " << e.detail;
+    if (!e.beyond.empty()) std::cout << "; beyond: " << e.beyond;
+    std::cout << '\n';
+  }
+  bool all = true;
+  for (const SystemBranchPoint& q : b.points) all = all && q.orbit.transversal;
+  if (b.unstable.empty() && b.points.size() > 1 && all) std::cout << "stable along the whole branch\n";
+  for (const auto& [lo, hi] : b.unstable) std::cout << "unstable (or not transversal) for " << p << " in [" << num(lo, 12) << ", " << num(hi, 12) << "]\n";
+  std::cout << b.points.size() << " branch points; " << b.steps << " steps (" << b.rejected << " rejected), " << b.event_solves
+            << " event solves; " << fixed(b.time_ms, 1) << " ms\n";
+}
+
 }  // namespace
+
+int continue_several(const SystemScene& sc, const std::string& path, const SystemContinueRequest& rq, bool json) {
+  LinearSystem sys = sc.system;
+  sys.validate();
+  if (sys.forcing.isZero())
+    throw InputError("continue: the scene " + path + " is unforced (forcing = 0); continue takes forced scenes of several masses yet");
+  const SystemParameter param = system_parameter(rq.param.empty() ? "omega" : rq.param, sys);
+  if (rq.from) {
+    param.set(sys, *rq.from);
+    try {
+      sys.validate();
+    } catch (const InputError& e) {
+      throw InputError("continue: --from " + num(*rq.from, 17) + " for " + param.name() + ": " + e.what());
+    }
+  }
+  if (!(rq.tolerance >= 1e-13 && rq.tolerance < 1e-2)) throw InputError("continue: --tol " + num(rq.tolerance) + " must be in [1e-13, 0.01)");
+  SystemContinuationOptions o;
+  o.tolerance = rq.tolerance;
+  o.direction = rq.direction;
+  const double at = param.get(sys);
+  if (rq.to) {
+    if (*rq.to == at) throw InputError("continue: --to " + num(*rq.to, 17) + " is the start value of " + param.name() + "; it must lie on one side of it");
+    (*rq.to > at ? o.upper_bound : o.lower_bound) = *rq.to;
+  }
+  const int nc = static_cast<int>(sys.contacts.size());
+  const std::vector<JointDomain> word = rq.structure.empty() ? std::vector<JointDomain>{} : joint_parse(rq.structure, nc);
+  if (!word.empty()) switching_contacts(sys, word);
+  ProgressReport progress("continue");
+  SimulateOptions so;
+  so.progress = progress.callback();
+  const SystemSeed seed = seed_by_simulation(sys, sc.initial(), word, rq.periods.value_or(1), so);
+  progress.finish();
+  if (interrupted()) return report_interrupted("continue", "before an orbit was found");
+  if (seed.points.empty()) {
+    std::cerr << "stickslip continue: no seed" << (rq.structure.empty() ? "" : " for " + joint_describe(word, rq.periods.value_or(1))) << ": " << seed.why << '\n';
+    return 1;
+  }
+  const SystemOrbit start = solve_system_orbit(sys, seed.word, seed.periods, seed.points);
+  const SystemBranch b = continue_system_orbit(sys, start, param, o);
+  if (!b.ok()) {
+    std::cerr << "stickslip continue: " << b.reason << '\n';
+    return 1;
+  }
+  std::size_t s0 = 0;
+  for (std::size_t i = 0; i < b.points.size(); ++i)
+    if (b.points[i].value == at) s0 = i;
+  if (json) std::cout << branch_json(sys, b, s0).dump(2) << '\n';
+  else print_branch(sys, b);
+  return 0;
+}
 
 int solve_several(const SystemScene& sc, const std::string& path, const std::string& structure, std::optional<int> periods,
                   double tolerance, bool json) {

@@ -15,6 +15,7 @@ add_library(stickslip_solvers
   regions.cpp
   sliding_branch.cpp
   system_orbit.cpp
+  system_continuation.cpp
   no_contact.cpp
   no_contact_branch.cpp
   self_excited_atlas.cpp)

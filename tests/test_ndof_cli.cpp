@@ -152,7 +152,7 @@ BOOST_AUTO_TEST_CASE(bad_scenes_of_several_masses_exit_2_naming_file_line_and_ke
 
 BOOST_AUTO_TEST_CASE(other_commands_refuse_several_masses) {
   const std::string file = kExamples + "two-belts.toml";
-  for (const std::string cmd : {"continue --structure 201 --param omega --to 5", "atlas --param omega --from 1 --to 2",
+  for (const std::string cmd : {"atlas --param omega --from 1 --to 2",
                                 "regions --x omega --xrange 1,2 --y A0 --yrange 1,2", "sweep --param omega --from 1 --to 2", "sliding"}) {
     const auto r = run_cli(cmd + " --scene " + file);
     const std::string name = cmd.substr(0, cmd.find(' '));
@@ -305,4 +305,46 @@ BOOST_AUTO_TEST_CASE(solve_of_several_masses_refuses_bad_input_and_says_why_ther
   BOOST_TEST(r.status == 1, r.err);
   BOOST_TEST(r.err.find("never follows") != std::string::npos, r.err);
   BOOST_TEST(r.err.find("[22][21][22][12]") != std::string::npos, r.err);
+}
+
+BOOST_AUTO_TEST_CASE(continue_takes_several_masses) {
+  // The two masses' branch in Ω through the program: text and --json agree on the ends, which lie
+  // either side of the start and are located to 1e-10; the start's orbit is solve's; a bound ends
+  // it by range-end; bad options exit 2 with one line.
+  const std::string file = kExamples + "two-masses-one-belt.toml";
+  const auto r = run_cli("continue --scene " + file + " --json");
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  BOOST_TEST(j["param"] == "omega");
+  BOOST_TEST(j["structure"] == "[22][21][22][12]");
+  BOOST_REQUIRE(j["ends"].size() == 2u);
+  const auto& pts = j["points"];
+  BOOST_REQUIRE(pts.size() > 10u);
+  const double start = pts[j["start"].get<std::size_t>()]["value"].get<double>();
+  BOOST_TEST(start == 4.0);
+  for (const auto& e : j["ends"]) {
+    BOOST_TEST(e["bracket"].get<double>() <= 1e-10);
+    BOOST_TEST((e["direction"] == "up" ? e["value"].get<double>() > start : e["value"].get<double>() < start));
+  }
+  const auto solved = run_cli("solve --scene " + file + " --json");
+  BOOST_REQUIRE(solved.status == 0);
+  const nlohmann::json sj = nlohmann::json::parse(solved.out);
+  const auto& p0 = pts[j["start"].get<std::size_t>()]["points"];
+  BOOST_REQUIRE(p0.size() == sj["points"].size());
+  for (std::size_t k = 0; k < p0.size(); ++k) BOOST_TEST(std::abs(p0[k]["phase"].get<double>() - sj["points"][k]["phase"].get<double>()) <= 1e-10);
+  const auto text = run_cli("continue --scene " + file);
+  BOOST_REQUIRE(text.status == 0);
+  BOOST_TEST(text.out.find("branch of [22][21][22][12] (N = 1) in omega") != std::string::npos, text.out);
+  BOOST_TEST(text.out.find("up end:   " + j["ends"][1]["event"].get<std::string>()) != std::string::npos, text.out);
+  const auto bounded = run_cli("continue --scene " + file + " --to 4.2 --direction up --json");
+  BOOST_REQUIRE_MESSAGE(bounded.status == 0, bounded.err);
+  const nlohmann::json bj = nlohmann::json::parse(bounded.out);
+  BOOST_REQUIRE(bj["ends"].size() == 1u);
+  BOOST_TEST(bj["ends"][0]["event"] == "range-end");
+  BOOST_TEST(std::abs(bj["ends"][0]["value"].get<double>() - 4.2) <= 1e-10);
+  for (const std::string bad : {"--param contact3.V", "--param A0", "--structure 201", "--omega 3", "--tol 0", "--to 4"}) {
+    const auto b = run_cli("continue --scene " + file + " " + bad);
+    BOOST_TEST(b.status == 2, bad << ": " << b.err);
+    BOOST_TEST(lines(b.err) == 1, bad << ": " << b.err);
+  }
 }

@@ -1,0 +1,70 @@
+// Pseudo-arclength continuation of an n-DOF orbit (system_orbit.hpp) in one parameter of the
+// system (docs/several-masses.md, "Continuation"): the generic ArclengthTracker (arclength.hpp)
+// on the switching-point equations with their closed-form Jacobian. Every admissibility
+// condition, each segment's duration, each switching's arrival rate and the stability tests are
+// watched; the first to change its verdict ends the direction, located by bisection in arclength
+// until the bracket in the parameter is within the tolerance.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "stickslip/events.hpp"
+#include "stickslip/system_orbit.hpp"
+
+namespace stickslip {
+
+// A continuable parameter: omega, or contact i's V, b or s ("V" or "contact1.V" for contact 1,
+// "contact2.V", ...).
+struct SystemParameter {
+  enum Kind { omega, V, b, s } kind = omega;
+  int contact = 0;
+  std::string name() const;
+  double get(const LinearSystem& sys) const;
+  void set(LinearSystem& sys, double value) const;
+};
+// Throws InputError naming the allowed names.
+SystemParameter system_parameter(const std::string& name, const LinearSystem& sys);
+
+struct SystemBranchPoint {
+  double value = 0.0;
+  SystemOrbit orbit{};
+};
+
+struct SystemBranchEnd {
+  Direction direction = Direction::up;
+  std::string event{};   // event_kind_name, "range-end", "min-step", "corrector-failure", "step-limit"
+  double value = 0.0;
+  double bracket = 0.0;  // |Δparameter| of the final bracket
+  std::string detail{};
+  std::string beyond{};  // "not named (why)"
+};
+
+struct SystemContinuationOptions {
+  double tolerance = 1e-10;  // events located to |Δparameter| ≤ this
+  double corrector_tolerance = 1e-11;
+  Direction direction = Direction::both;
+  std::optional<double> lower_bound{}, upper_bound{};
+  int max_steps = 400;  // per direction
+  double initial_step = 0.02, max_step = 0.3;
+};
+
+struct SystemBranch {
+  std::vector<JointDomain> word{};
+  int periods = 1;
+  SystemParameter param{};
+  std::vector<SystemBranchPoint> points{};  // lower end to upper end (in arclength)
+  std::vector<SystemBranchEnd> ends{};
+  std::vector<std::pair<double, double>> unstable{};
+  int steps = 0, rejected = 0, event_solves = 0;
+  double time_ms = 0.0;
+  std::string reason{};  // why it was not continued (empty: it was)
+  bool ok() const { return reason.empty(); }
+};
+
+// Continues the admissible orbit `start` (solved on s) in `param` from its value in s.
+SystemBranch continue_system_orbit(const LinearSystem& s, const SystemOrbit& start, const SystemParameter& param,
+                                   const SystemContinuationOptions& options = {});
+
+}  // namespace stickslip

@@ -1,0 +1,370 @@
+#include "stickslip/system_continuation.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "stickslip/arclength.hpp"
+#include "stickslip/error.hpp"
+#include "stickslip/joint_word.hpp"
+#include "stickslip/number_text.hpp"
+
+namespace stickslip {
+
+std::string SystemParameter::name() const {
+  if (kind == omega) return "omega";
+  const char* field = kind == V ? "V" : kind == b ? "b" : "s";
+  return contact == 0 ? std::string(field) : "contact" + std::to_string(contact + 1) + "." + field;
+}
+
+double SystemParameter::get(const LinearSystem& sys) const {
+  if (kind == omega) return sys.omega;
+  const Contact& c = sys.contacts[contact];
+  return kind == V ? c.V : kind == b ? c.b : c.s;
+}
+
+void SystemParameter::set(LinearSystem& sys, double value) const {
+  if (kind == omega) sys.omega = value;
+  else (kind == V ? sys.contacts[contact].V : kind == b ? sys.contacts[contact].b : sys.contacts[contact].s) = value;
+}
+
+SystemParameter system_parameter(const std::string& name, const LinearSystem& sys) {
+  const int nc = static_cast<int>(sys.contacts.size());
+  auto field = [](const std::string& f) -> std::optional<SystemParameter::Kind> {
+    if (f == "V") return SystemParameter::V;
+    if (f == "b") return SystemParameter::b;
+    if (f == "s") return SystemParameter::s;
+    return std::nullopt;
+  };
+  SystemParameter p;
+  if (name == "omega") return p;
+  if (const auto k = field(name)) return SystemParameter{*k, 0};
+  const std::string lead = "contact";
+  if (name.rfind(lead, 0) == 0) {
+    const auto dot = name.find('.');
+    const std::string num = name.substr(lead.size(), dot == std::string::npos ? std::string::npos : dot - lead.size());
+    const auto k = dot == std::string::npos ? std::nullopt : field(name.substr(dot + 1));
+    if (k && !num.empty() && num.find_first_not_of("0123456789") == std::string::npos && num.size() < 6) {
+      const int i = std::stoi(num);
+      if (i >= 1 && i <= nc) return SystemParameter{*k, i - 1};
+    }
+  }
+  throw InputError("continue: --param " + name + " is not a parameter of this scene; allowed: omega, V, b, s (contact 1), contactK.V, contactK.b, contactK.s for K in 1.." +
+                   std::to_string(nc));
+}
+
+namespace {
+
+// The branch in scaled coordinates ζ = (z / w, λ / wλ): the orbit equations at the parameter λ.
+class OrbitCurve : public WeightedCurve {
+ public:
+  OrbitCurve(const LinearSystem& s, const SystemOrbit& o, const SystemParameter& p, const Eigen::VectorXd& z0)
+      : s_(s), word_(o.word), N_(o.periods), p_(p) {
+    w_ = (1.0 + z0.array().abs()).matrix();
+    wl_ = std::max(1.0, std::abs(p.get(s)));
+  }
+  Eigen::Index size() const override { return w_.size() + 1; }
+  double lambda(const Eigen::VectorXd& zeta) const { return zeta[w_.size()] * wl_; }
+  Eigen::VectorXd z(const Eigen::VectorXd& zeta) const { return zeta.head(w_.size()).cwiseProduct(w_); }
+  Eigen::VectorXd zeta(const Eigen::VectorXd& z, double lambda) const {
+    Eigen::VectorXd q(size());
+    q << z.cwiseQuotient(w_), lambda / wl_;
+    return q;
+  }
+  // The system at λ, or nullopt where λ leaves the valid set.
+  std::optional<LinearSystem> system(double lambda) const {
+    LinearSystem s = s_;
+    p_.set(s, lambda);
+    try {
+      s.validate();
+    } catch (const InputError&) {
+      return std::nullopt;
+    }
+    return s;
+  }
+  std::optional<SystemOrbit> orbit(const Eigen::VectorXd& zeta) const {
+    const auto s = system(lambda(zeta));
+    if (!s) return std::nullopt;
+    return system_orbit_at(SystemOrbitEquations(*s, word_, N_), z(zeta));
+  }
+  // The parameter's column is a central difference (the flows' dependence on Ω enters every
+  // exponential; V, b and s enter linearly, but one route for all keeps this short); the
+  // unknowns' columns are the closed form's.
+  bool evaluate(const Eigen::VectorXd& zeta, Eigen::VectorXd& F, Eigen::MatrixXd* J) override {
+    const double l = lambda(zeta);
+    const auto s = system(l);
+    if (!s) return false;
+    const Eigen::VectorXd zz = z(zeta);
+    Eigen::MatrixXd Jz;
+    SystemOrbitEquations(*s, word_, N_).evaluate(zz, F, J ? &Jz : nullptr);
+    if (!F.allFinite()) return false;
+    if (!J) return true;
+    const double h = 1e-6 * wl_;
+    const auto sp = system(l + h), sm = system(l - h);
+    if (!sp || !sm) return false;
+    Eigen::VectorXd Fp, Fm;
+    SystemOrbitEquations(*sp, word_, N_).evaluate(zz, Fp, nullptr);
+    SystemOrbitEquations(*sm, word_, N_).evaluate(zz, Fm, nullptr);
+    J->resize(F.size(), size());
+    J->leftCols(w_.size()) = Jz * w_.asDiagonal();
+    J->col(w_.size()) = (Fp - Fm) / (2 * h) * wl_;
+    return J->allFinite();
+  }
+
+  const std::vector<JointDomain>& word() const { return word_; }
+
+ private:
+  LinearSystem s_;
+  std::vector<JointDomain> word_;
+  int N_;
+  SystemParameter p_;
+  Eigen::VectorXd w_;
+  double wl_ = 1.0;
+};
+
+// What is watched at a branch point: each check's verdict and each switching's transversality
+// (falling: true to false), and the stability tests (crossing: a sign change).
+struct Watch {
+  std::vector<char> ok;
+  std::vector<std::string> names;
+  std::vector<EventKind> kinds;
+  double pd = NAN, ns = NAN, fold = NAN;
+};
+
+EventKind check_kind(const SystemOrbit& o, const SystemOrbitCheck& c) {
+  if (c.condition == "duration") {
+    const SystemSwitchingPoint& p = o.points[c.segment];
+    return p.domain[p.contact] == 0 ? EventKind::stick_vanishing : EventKind::flight_vanishing;
+  }
+  if (c.condition == "crossing force") return EventKind::stick_onset;
+  if (c.condition == "stays in its domain" && c.detail.find("'s w ") != std::string::npos) return EventKind::grazing;
+  return EventKind::inadmissible;  // a stick interrupted inside, or a stick start that cannot hold
+}
+
+Watch watch(const SystemOrbit& o, double tangent_lambda) {
+  Watch w;
+  for (const SystemOrbitCheck& c : o.checks) {
+    w.ok.push_back(c.margin > 0.0);  // the margin's zero, not the verdict's tolerance: no bias in the parameter
+    w.names.push_back(c.condition + " at segment " + std::to_string(c.segment + 1) + ": " + c.detail);
+    w.kinds.push_back(check_kind(o, c));
+  }
+  for (std::size_t j = 0; j < o.arrival_rates.size(); ++j) {
+    w.ok.push_back(o.arrival_rates[j] > kTransversal);
+    w.names.push_back("segment " + std::to_string(j + 1) + " " + joint_domain_text(o.word[j]) + " ends tangentially (its switching's rate reaches 0)");
+    w.kinds.push_back(EventKind::grazing);
+  }
+  if (o.transversal) {
+    const int m = static_cast<int>(o.monodromy.rows());
+    w.pd = (o.monodromy + Eigen::MatrixXd::Identity(m, m)).determinant();
+    std::complex<double> bi = 1.0;  // Π_{i<j} (μ_i μ_j − 1): 0 where a pair's product is 1
+    for (std::size_t i = 0; i < o.eigenvalues.size(); ++i)
+      for (std::size_t j = i + 1; j < o.eigenvalues.size(); ++j) bi *= o.eigenvalues[i] * o.eigenvalues[j] - 1.0;
+    w.ns = bi.real();
+  }
+  w.fold = tangent_lambda;
+  return w;
+}
+
+// Which watched quantity changed between a and b (index into ok; then -1 pd, -2 ns, -3 fold).
+std::vector<int> changes(const Watch& a, const Watch& b) {
+  std::vector<int> out;
+  for (std::size_t i = 0; i < a.ok.size() && i < b.ok.size(); ++i)
+    if (a.ok[i] && !b.ok[i]) out.push_back(static_cast<int>(i));
+  auto flips = [](double x, double y) { return std::isfinite(x) && std::isfinite(y) && (x < 0) != (y < 0) && std::abs(x) < 1e4 && std::abs(y) < 1e4; };
+  if (flips(a.pd, b.pd)) out.push_back(-1);
+  if (flips(a.ns, b.ns)) out.push_back(-2);
+  if (flips(a.fold, b.fold)) out.push_back(-3);
+  return out;
+}
+
+bool same_side(const Watch& a, const Watch& b, int i) {
+  if (i >= 0) return static_cast<std::size_t>(i) < b.ok.size() && b.ok[i] == a.ok[i];
+  const double x = i == -1 ? a.pd : i == -2 ? a.ns : a.fold, y = i == -1 ? b.pd : i == -2 ? b.ns : b.fold;
+  return std::isfinite(y) && (x < 0) == (y < 0);
+}
+
+std::string event_name(const Watch& w, int i, std::string* detail) {
+  if (i >= 0) {
+    *detail = w.names[i];
+    return std::string(event_kind_name(w.kinds[i]));
+  }
+  *detail = i == -1 ? "a multiplier through -1 (det(M + I) = 0)" : i == -2 ? "a pair of multipliers with product 1 (a complex pair on the unit circle, or a neutral saddle)"
+                                                                          : "the branch turns back in the parameter";
+  return std::string(event_kind_name(i == -1 ? EventKind::period_doubling : i == -2 ? EventKind::neimark_sacker : EventKind::fold));
+}
+
+// The word beyond a structural end where a rewrite names it: a vanished segment removed (its
+// neighbours merged when they are equal), or a stick inserted at a crossing that turns into a
+// stick (s = b only: with s > b the stick that begins may last a finite time, a jump that the
+// simulation decides). "not named (why)" otherwise.
+std::string beyond(const LinearSystem& s, const SystemOrbit& o, const SystemOrbitCheck* c, EventKind kind) {
+  if (kind == EventKind::period_doubling) return "not named (the doubled orbit branches off here; it is not followed)";
+  if (kind == EventKind::neimark_sacker) return "not named (a torus, not a periodic word, branches off or a neutral saddle)";
+  if (kind == EventKind::fold) return "not named (the branch of the same word turns back)";
+  std::vector<JointDomain> w = o.word;
+  const std::size_t M = w.size();
+  std::string swapped;
+  if (c && (kind == EventKind::stick_vanishing || kind == EventKind::flight_vanishing)) {
+    if (M <= 2) return "not named (removing a segment leaves fewer than two)";
+    // The segment between two switches vanishes: they meet. Of one contact, the letters either
+    // side merge (or differ in it alone); of two, their order swaps: the letter between becomes
+    // the one with the other contact switched first.
+    const std::size_t j = static_cast<std::size_t>(c->segment);
+    const JointDomain &a = w[(j + M - 1) % M], &b = w[(j + 1) % M];
+    std::vector<int> differ;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (a[i] != b[i]) differ.push_back(static_cast<int>(i));
+    if (differ.size() == 2) {
+      JointDomain L = a;
+      const int first = w[j][differ[0]] == a[differ[0]] ? differ[0] : differ[1];  // the one that had not switched in w[j]
+      L[first] = b[first];
+      w[j] = L;
+      swapped = " (the switches of contacts " + std::to_string(differ[0] + 1) + " and " + std::to_string(differ[1] + 1) + " meet; beyond, their order swaps)";
+    } else {
+      w.erase(w.begin() + static_cast<long>(j));
+      for (std::size_t k = 0; k < w.size() && w.size() > 1; ++k)
+        if (w[k] == w[(k + 1) % w.size()]) w.erase(w.begin() + static_cast<long>((k + 1) % w.size())), k = 0;
+    }
+  } else if (c && kind == EventKind::stick_onset) {
+    const int k = o.points[c->segment].contact;
+    if (s.contacts[k].s != s.contacts[k].b) return "not named (s > b: the stick that begins may last a finite time; simulate beyond)";
+    JointDomain L = w[c->segment];
+    L[k] = 0;
+    w.insert(w.begin() + c->segment, L);
+  } else {
+    return "not named (whether the contact sticks or crosses where it touches is not decided here; simulate beyond)";
+  }
+  try {
+    switching_contacts(s, w);
+  } catch (const InputError&) {
+    return "not named (the rewritten word has letters that differ in two contacts: a simultaneous switch)";
+  }
+  return joint_describe(w, o.periods) + swapped;
+}
+
+struct Walker {
+  OrbitCurve& curve;
+  ArclengthTracker& tracker;
+  const SystemContinuationOptions& o;
+  SystemBranch& b;
+
+  // One direction from (ζ0, t0); appends its points (in walk order) and its end.
+  void run(Eigen::VectorXd zeta, Eigen::VectorXd t, Direction d, std::vector<SystemBranchPoint>& pts) {
+    const double tol = o.corrector_tolerance;
+    StepControl sc;
+    sc.initial = o.initial_step;
+    sc.max = o.max_step;
+    SystemBranchEnd end{d, "step-limit", curve.lambda(zeta), 0.0, "", ""};
+    auto orbit = curve.orbit(zeta);
+    Watch prev = watch(*orbit, t[t.size() - 1]);
+    Eigen::VectorXd zprev = zeta, tprev = t;
+    const std::optional<double> bound = d == Direction::up ? o.upper_bound : o.lower_bound;
+    WalkCounts counts;
+    const WalkEnd we = walk(tracker, sc, zeta, t, o.max_steps, tol, nullptr, [&](const ArcStep& st) {
+      const auto ob = curve.orbit(st.zeta);
+      if (!ob) return Control::go;
+      const Watch now = watch(*ob, st.tangent[st.tangent.size() - 1]);
+      const double l = curve.lambda(st.zeta);
+      std::vector<int> ch = changes(prev, now);
+      const bool past = bound && (d == Direction::up ? l >= *bound : l <= *bound);
+      if (ch.empty() && !past) {
+        pts.push_back({l, *ob});
+        prev = now, zprev = st.zeta, tprev = st.tangent;
+        return Control::go;
+      }
+      // Locate each change (and the bound) in arclength; the first ends the direction.
+      double best = INFINITY;
+      bool located = false;
+      for (int i : ch.empty() ? std::vector<int>{-99} : ch) {
+        if (i == -99) break;
+        ArcBracket br{0.0, st.h, zprev, st.zeta};
+        br = bisect(tracker, zprev, tprev, br, tol, [&](const Eigen::VectorXd& z) -> std::optional<bool> {
+          ++b.event_solves;
+          const auto oz = curve.orbit(z);
+          if (!oz) return std::nullopt;
+          Eigen::VectorXd tz;
+          if (!tracker.tangent(z, tprev, tz)) return std::nullopt;
+          return same_side(prev, watch(*oz, tz[tz.size() - 1]), i);
+        }, [&](const Eigen::VectorXd& a, const Eigen::VectorXd& c) { return std::abs(curve.lambda(a) - curve.lambda(c)); }, o.tolerance, 1e-15);
+        if (br.sl < best) {
+          std::string detail;
+          const auto oz = curve.orbit(br.zl);  // the last point on the old side: its margin is the event's ~0
+          end.event = event_name(oz && i >= 0 ? watch(*oz, 0.0) : prev, i, &detail);
+          end.detail = detail;
+          end.value = curve.lambda(br.zl);
+          end.bracket = std::abs(curve.lambda(br.zr) - curve.lambda(br.zl));
+          const SystemOrbitCheck* ck = oz && i >= 0 && static_cast<std::size_t>(i) < oz->checks.size() ? &oz->checks[i] : nullptr;
+          const EventKind kind = i >= 0 ? prev.kinds[i] : i == -1 ? EventKind::period_doubling : i == -2 ? EventKind::neimark_sacker : EventKind::fold;
+          end.beyond = oz ? beyond(curve.system(end.value).value_or(LinearSystem{}), *oz, ck, kind) : "not named (no orbit at the end)";
+          if (located) pts.pop_back(), located = false;
+          if (oz) pts.push_back({end.value, *oz}), located = true;
+          best = br.sl;
+        }
+      }
+      if (past && !(best < INFINITY && (d == Direction::up ? end.value < *bound : end.value > *bound))) {
+        ArcBracket br{0.0, st.h, zprev, st.zeta};
+        br = bisect(tracker, zprev, tprev, br, tol, [&](const Eigen::VectorXd& z) -> std::optional<bool> {
+          const double lz = curve.lambda(z);
+          return d == Direction::up ? lz < *bound : lz > *bound;
+        }, [&](const Eigen::VectorXd& a, const Eigen::VectorXd& c) { return std::abs(curve.lambda(a) - curve.lambda(c)); }, o.tolerance, 1e-15);
+        if (located) pts.pop_back();
+        end = SystemBranchEnd{d, "range-end", curve.lambda(br.zl), std::abs(curve.lambda(br.zr) - curve.lambda(br.zl)), "the bound", ""};
+        if (auto oz = curve.orbit(br.zl)) pts.push_back({end.value, *oz});
+      }
+      return Control::stop;
+    }, &counts);
+    if (we == WalkEnd::min_step) end.event = "min-step", end.detail = "the step fell below its minimum";
+    if (we == WalkEnd::corrector) end.event = "corrector-failure", end.detail = "the corrector failed (the parameter leaves the valid set, or the equations are singular)";
+    if (we != WalkEnd::stopped && !pts.empty()) end.value = pts.back().value;
+    b.steps += counts.accepted;
+    b.rejected += counts.rejected;
+    b.ends.push_back(end);
+  }
+};
+
+}  // namespace
+
+SystemBranch continue_system_orbit(const LinearSystem& s, const SystemOrbit& start, const SystemParameter& param,
+                                   const SystemContinuationOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SystemBranch b;
+  b.word = start.word;
+  b.periods = start.periods;
+  b.param = param;
+  if (!start.converged || !start.admissible) {
+    b.reason = "no admissible orbit at the start: " + start.reason;
+    return b;
+  }
+  const SystemOrbitEquations eq(s, start.word, start.periods);
+  const Eigen::VectorXd z0 = eq.unknowns(start.points);
+  OrbitCurve curve(s, start, param, z0);
+  CorrectorOptions co;
+  ArclengthTracker tracker(curve, co);
+  const Eigen::VectorXd zeta0 = curve.zeta(z0, param.get(s));
+  Walker w{curve, tracker, o, b};
+  std::vector<SystemBranchPoint> down, up;
+  for (Direction d : {Direction::down, Direction::up}) {
+    if (o.direction != Direction::both && o.direction != d) continue;
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(curve.size()), t;
+    e[curve.size() - 1] = d == Direction::up ? 1.0 : -1.0;
+    if (!tracker.tangent(zeta0, e, t)) {
+      b.reason = "the equations are singular at the start: no tangent";
+      return b;
+    }
+    w.run(zeta0, t, d, d == Direction::up ? up : down);
+  }
+  for (auto it = down.rbegin(); it != down.rend(); ++it) b.points.push_back(*it);
+  b.points.push_back({param.get(s), start});
+  for (const auto& p : up) b.points.push_back(p);
+  // Unstable stretches, from consecutive points.
+  for (std::size_t i = 0; i + 1 < b.points.size(); ++i) {
+    const SystemOrbit &p = b.points[i].orbit, &q = b.points[i + 1].orbit;
+    if (p.stable && q.stable) continue;
+    const double lo = std::min(b.points[i].value, b.points[i + 1].value), hi = std::max(b.points[i].value, b.points[i + 1].value);
+    if (!b.unstable.empty() && b.unstable.back().second >= lo) b.unstable.back().second = std::max(hi, b.unstable.back().second);
+    else b.unstable.push_back({lo, hi});
+  }
+  b.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return b;
+}
+
+}  // namespace stickslip

@@ -1,0 +1,155 @@
+// Continuation of n-DOF orbits (solvers/system_continuation): the two masses' branch in Ω, its
+// points and both sides of its ends confirmed by the simulator (which never uses the orbit's
+// equations), and a decoupled second mass reproducing the one-mass branch of the paper's scene.
+#define BOOST_TEST_MODULE system_continuation
+#include <Eigen/Dense>
+#include <boost/test/unit_test.hpp>
+#include <cmath>
+#include <numbers>
+
+#include "stickslip/continuation.hpp"
+#include "stickslip/error.hpp"
+#include "stickslip/joint_word.hpp"
+#include "stickslip/linear_system.hpp"
+#include "stickslip/parameters.hpp"
+#include "stickslip/scene.hpp"
+#include "stickslip/system_continuation.hpp"
+#include "stickslip/system_orbit.hpp"
+#include "stickslip/system_simulator.hpp"
+
+using namespace stickslip;
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+SystemOrbit steady_orbit(const LinearSystem& s, const SystemState& start) {
+  const SystemSeed seed = seed_by_simulation(s, start, {}, 0);
+  BOOST_REQUIRE_MESSAGE(!seed.points.empty(), seed.why);
+  const SystemOrbit o = solve_system_orbit(s, seed.word, seed.periods, seed.points);
+  BOOST_REQUIRE_MESSAGE(o.converged && o.admissible, o.reason);
+  return o;
+}
+
+SystemState state_of(const SystemSwitchingPoint& p) { return SystemState{p.x, p.v, p.phase}; }
+
+// A point of the orbit where a slipping contact arrives at w = 0 (the simulator, started exactly
+// on a stick's end, F = s to rounding, may hold the stick a moment longer).
+std::size_t arrival(const SystemOrbit& o) {
+  const std::size_t M = o.points.size();
+  std::size_t j = 0;
+  while (j + 1 < M && o.points[(j + M - 1) % M].domain[o.points[j].contact] == 0) ++j;
+  return j;
+}
+
+// The simulator from the orbit's arrival point over 3 N periods: whether it follows the word
+// there and comes back to the point after each N periods (to 1e-9).
+bool simulator_follows(const LinearSystem& s, const SystemOrbit& o, double* gap = nullptr) {
+  const std::size_t M = o.points.size(), j = arrival(o);
+  SimulateOptions so;
+  so.periods = 3.0 * o.periods + 0.5;
+  const SystemSimulation sim = simulate(s, state_of(o.points[j]), so);
+  if (sim.points.size() <= 3 * M) return false;
+  double worst = 0.0;
+  for (std::size_t k = 0; k <= 3 * M; ++k) {
+    const SystemSwitchingPoint &q = sim.points[k], &e = o.points[(j + k) % M];
+    if (q.domain != e.domain) return false;
+    const double turns = kTwoPi * o.periods * static_cast<double>((j + k) / M);
+    worst = std::max({worst, (q.x - e.x).cwiseAbs().maxCoeff() / (1.0 + e.x.cwiseAbs().maxCoeff()),
+                      (q.v - e.v).cwiseAbs().maxCoeff() / (1.0 + e.v.cwiseAbs().maxCoeff()), std::abs(q.phase - e.phase - turns)});
+  }
+  if (gap) *gap = worst;
+  return worst <= 1e-9;
+}
+
+// The simulated steady word at the parameter value, started from the orbit's arrival point.
+std::string steady_word(LinearSystem s, const SystemParameter& p, double value, const SystemOrbit& o) {
+  p.set(s, value);
+  SimulateOptions so;
+  so.periods = 300;
+  const SystemSimulation sim = simulate(s, state_of(o.points[arrival(o)]), so);
+  return sim.steady.kind == SteadyKind::periodic ? joint_describe(sim.steady.maps, sim.steady.periods) : "not periodic";
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(the_two_masses_branch_in_omega_is_what_the_simulator_follows) {
+  // The two masses' orbit continued both ways in Ω from 4: a few of its points confirmed by the
+  // simulator (the orbit closes after N periods to 1e-9 on the same word), each end located to
+  // 1e-10 and checked on both sides by the simulator: 1e-3 inside, its steady state is the
+  // branch's word; 1e-2 beyond, it is not (and where the end names the word beyond, it is that).
+  const Scene scene = read_scene(std::string(STICKSLIP_EXAMPLES_DIR) + "/ndof/two-masses-one-belt.toml");
+  const LinearSystem& s = scene.several->system;
+  const SystemOrbit o = steady_orbit(s, scene.several->initial());
+  const SystemParameter omega = system_parameter("omega", s);
+  const SystemBranch b = continue_system_orbit(s, o, omega);
+  BOOST_REQUIRE_MESSAGE(b.ok(), b.reason);
+  BOOST_TEST_MESSAGE(b.points.size() << " points, " << b.steps << " steps, " << b.event_solves << " event solves, " << b.time_ms << " ms");
+  BOOST_REQUIRE(b.points.size() >= 10u);
+  BOOST_REQUIRE(b.ends.size() == 2u);
+  for (std::size_t k = 1; k + 1 < b.points.size(); k += b.points.size() / 4) {  // inside: the ends are on their events
+    LinearSystem at = s;
+    omega.set(at, b.points[k].value);
+    double gap = 0.0;
+    BOOST_TEST(simulator_follows(at, b.points[k].orbit, &gap), "omega " << b.points[k].value << ": gap " << gap);
+  }
+  const std::string word = joint_describe(o.word, o.periods);
+  for (const SystemBranchEnd& e : b.ends) {
+    BOOST_TEST_MESSAGE((e.direction == Direction::up ? "up" : "down") << ": " << e.event << " at " << e.value << " (" << e.bracket
+                                                                       << "): " << e.detail << "; beyond: " << e.beyond);
+    BOOST_TEST((e.event == "stick-onset" || e.event == "flight-vanishing" || e.event == "stick-vanishing" || e.event == "grazing"), e.event);
+    BOOST_TEST(e.bracket <= 1e-10);
+    const double sign = e.direction == Direction::up ? 1.0 : -1.0;
+    const SystemOrbit& last = e.direction == Direction::up ? b.points.back().orbit : b.points.front().orbit;
+    BOOST_TEST(steady_word(s, omega, e.value - 1e-3 * sign, last) == word, "inside the " << e.event);
+    const std::string out = steady_word(s, omega, e.value + 1e-2 * sign, last);
+    BOOST_TEST(out != word, "beyond the " << e.event);
+    if (e.beyond.rfind("not named", 0) != 0) BOOST_TEST(e.beyond.rfind(out, 0) == 0u, "beyond: simulated " << out << ", named " << e.beyond);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(a_decoupled_second_mass_has_the_one_mass_branch) {
+  // The paper's oscillator with a second mass coupled to nothing (2 x'' + 0.3 x' + 7 x = 5 cos Ωt,
+  // no contact): the branch of 21 from Ω = 30 ends where the one-mass continuation (its own
+  // equations, Eqs. 62-65, and events) ends it, both ends to 1e-8, by the same kind of event.
+  Parameters p = Parameters::paper();
+  p.omega = 30.0;
+  const Branch one = continue_branch(Structure::parse("21"), p, ContinuationOptions{});
+  BOOST_REQUIRE(one.ok());
+  const LinearSystem base = LinearSystem::one_mass(p);
+  LinearSystem s;
+  s.mass = Eigen::Vector2d(1.0, 2.0).asDiagonal();
+  for (int a = 0; a < 2; ++a) {
+    s.damping[a] = Eigen::Vector2d(base.damping[a](0, 0), 0.3).asDiagonal();
+    s.stiffness[a] = Eigen::Vector2d(base.stiffness[a](0, 0), 7.0).asDiagonal();
+  }
+  s.forcing = Eigen::Vector2d(base.forcing[0], 5.0);
+  s.omega = p.omega;
+  s.contacts = base.contacts;
+  const std::complex<double> X = 5.0 / std::complex<double>(7.0 - 2.0 * p.omega * p.omega, 0.3 * p.omega);
+  const SystemOrbit o = steady_orbit(s, SystemState{Eigen::Vector2d(0.0, X.real()), Eigen::Vector2d(p.V, (std::complex<double>(0.0, p.omega) * X).real()), 0.0});
+  BOOST_REQUIRE(joint_word(o.word) == "21");
+  const SystemBranch b = continue_system_orbit(s, o, system_parameter("omega", s));
+  BOOST_REQUIRE_MESSAGE(b.ok(), b.reason);
+  BOOST_REQUIRE(b.ends.size() == 2u);
+  for (const SystemBranchEnd& e : b.ends) {
+    const BranchEnd* ref = one.end(e.direction);
+    BOOST_REQUIRE(ref);
+    BOOST_TEST_MESSAGE((e.direction == Direction::up ? "up" : "down") << ": " << e.event << " at " << e.value << ", one mass: "
+                                                                       << end_name(*ref) << " at " << ref->event.value << " (gap "
+                                                                       << std::abs(e.value - ref->event.value) << ")");
+    BOOST_TEST(e.event == std::string(end_name(*ref)));
+    BOOST_TEST(std::abs(e.value - ref->event.value) <= 1e-8);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(parameter_names) {
+  const Scene scene = read_scene(std::string(STICKSLIP_EXAMPLES_DIR) + "/ndof/two-belts.toml");
+  const LinearSystem& s = scene.several->system;
+  BOOST_TEST(system_parameter("contact2.V", s).get(s) == -0.5);
+  BOOST_TEST(system_parameter("V", s).get(s) == 1.0);
+  BOOST_TEST(system_parameter("contact1.b", s).name() == "b");
+  BOOST_TEST(system_parameter("contact2.s", s).name() == "contact2.s");
+  for (const char* bad : {"contact3.V", "contact0.V", "contact2.x", "A0", "contact.V"}) BOOST_CHECK_THROW(system_parameter(bad, s), InputError);
+}
+
