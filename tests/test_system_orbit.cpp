@@ -497,10 +497,10 @@ BOOST_AUTO_TEST_CASE(seed_phases_are_reduced_to_one_period) {
 
 BOOST_AUTO_TEST_CASE(admissibility_tolerances_scale_with_the_quantities) {
   // The 21 orbit at Ω = 50 (admissible) and its root at 60 (not: outside Table 1's interval),
-  // with every force and the belt's speed scaled by 1e-10, so that x and v scale exactly: each
+  // with every force and the belt's speed scaled by 1e-12 and 1e6, so that x and v scale exactly: each
   // keeps its verdict (an absolute tolerance near 1e-9 would pass the scaled-down root at 60).
   const SystemOrbit in1 = scaled_21(50.0, 1.0);
-  for (double scale : {1.0, 1e-10, 1e6}) {
+  for (double scale : {1.0, 1e-12, 1e6}) {
     const SystemOrbit in = scaled_21(50.0, scale), out = scaled_21(60.0, scale);
     // Newton's residual is relative to each equation's own size: the scaled root is the root scaled.
     double gap = 0.0;
