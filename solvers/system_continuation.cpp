@@ -155,10 +155,11 @@ Watch watch(const SystemOrbit& o, double tangent_lambda) {
   if (o.transversal) {
     const int m = static_cast<int>(o.monodromy.rows());
     w.pd = (o.monodromy + Eigen::MatrixXd::Identity(m, m)).determinant();
-    std::complex<double> bi = 1.0;  // Π_{i<j} (μ_i μ_j − 1): 0 where a pair's product is 1
-    for (std::size_t i = 0; i < o.eigenvalues.size(); ++i)
-      for (std::size_t j = i + 1; j < o.eigenvalues.size(); ++j) bi *= o.eigenvalues[i] * o.eigenvalues[j] - 1.0;
-    w.ns = bi.real();
+    // The complex multipliers outside the unit circle, counted: a pair crossing it changes the
+    // count by 2 (a real pair whose product passes 1, a neutral saddle, does not).
+    int outside = 0;
+    for (const auto& mu : o.eigenvalues) outside += std::abs(mu.imag()) > 1e-9 * std::abs(mu) && std::abs(mu) > 1.0;
+    w.ns = outside % 4 == 0 ? 1.0 : -1.0;
   }
   w.fold = tangent_lambda;
   return w;
@@ -187,7 +188,7 @@ std::string event_name(const Watch& w, int i, std::string* detail) {
     *detail = w.names[i];
     return std::string(event_kind_name(w.kinds[i]));
   }
-  *detail = i == -1 ? "a multiplier through -1 (det(M + I) = 0)" : i == -2 ? "a pair of multipliers with product 1 (a complex pair on the unit circle, or a neutral saddle)"
+  *detail = i == -1 ? "a multiplier through -1 (det(M + I) = 0)" : i == -2 ? "a complex pair of multipliers crosses the unit circle"
                                                                           : "the branch turns back in the parameter";
   return std::string(event_kind_name(i == -1 ? EventKind::period_doubling : i == -2 ? EventKind::neimark_sacker : EventKind::fold));
 }
@@ -198,7 +199,7 @@ std::string event_name(const Watch& w, int i, std::string* detail) {
 // simulation decides). "not named (why)" otherwise.
 std::string beyond(const LinearSystem& s, const SystemOrbit& o, const SystemOrbitCheck* c, EventKind kind) {
   if (kind == EventKind::period_doubling) return "not named (the doubled orbit branches off here; it is not followed)";
-  if (kind == EventKind::neimark_sacker) return "not named (a torus, not a periodic word, branches off or a neutral saddle)";
+  if (kind == EventKind::neimark_sacker) return "not named (a torus, not a periodic orbit, branches off)";
   if (kind == EventKind::fold) return "not named (the branch of the same word turns back)";
   std::vector<JointDomain> w = o.word;
   const std::size_t M = w.size();
@@ -230,8 +231,10 @@ std::string beyond(const LinearSystem& s, const SystemOrbit& o, const SystemOrbi
     JointDomain L = w[c->segment];
     L[k] = 0;
     w.insert(w.begin() + c->segment, L);
-  } else {
+  } else if (kind == EventKind::grazing) {
     return "not named (whether the contact sticks or crosses where it touches is not decided here; simulate beyond)";
+  } else {
+    return "not named (a stick's force reaches its limit where it starts or inside it; that rewrite is not derived for several masses; simulate beyond)";
   }
   try {
     switching_contacts(s, w);
@@ -239,6 +242,13 @@ std::string beyond(const LinearSystem& s, const SystemOrbit& o, const SystemOrbi
     return "not named (the rewritten word has letters that differ in two contacts: a simultaneous switch)";
   }
   return joint_describe(w, o.periods) + swapped;
+}
+
+// A complex pair of multipliers on the unit circle (to the bisection's precision).
+bool on_circle(const SystemOrbit& o) {
+  for (const auto& mu : o.eigenvalues)
+    if (std::abs(mu.imag()) > 1e-9 * std::abs(mu) && std::abs(std::abs(mu) - 1.0) < 1e-4) return true;
+  return false;
 }
 
 struct Walker {
@@ -281,13 +291,14 @@ struct Walker {
           ++b.event_solves;
           const auto oz = curve.orbit(z);
           if (!oz) return std::nullopt;
-          Eigen::VectorXd tz;
-          if (!tracker.tangent(z, tprev, tz)) return std::nullopt;
+          Eigen::VectorXd tz = tprev;  // the tangent only for a fold (it costs a Jacobian)
+          if (i == -3 && !tracker.tangent(z, tprev, tz)) return std::nullopt;
           return same_side(prev, watch(*oz, tz[tz.size() - 1]), i);
         }, [&](const Eigen::VectorXd& a, const Eigen::VectorXd& c) { return std::abs(curve.lambda(a) - curve.lambda(c)); }, o.tolerance, 1e-15);
+        const auto oz = curve.orbit(br.zl);  // the last point on the old side: its margin is the event's ~0
+        if (i == -2 && !(oz && on_circle(*oz))) continue;  // a pair met on the real axis outside the circle: no NS
         if (br.sl < best) {
           std::string detail;
-          const auto oz = curve.orbit(br.zl);  // the last point on the old side: its margin is the event's ~0
           end.event = event_name(oz && i >= 0 ? watch(*oz, 0.0) : prev, i, &detail);
           end.detail = detail;
           end.value = curve.lambda(br.zl);
@@ -299,6 +310,11 @@ struct Walker {
           if (oz) pts.push_back({end.value, *oz}), located = true;
           best = br.sl;
         }
+      }
+      if (best == INFINITY && !past) {  // nothing confirmed: an ordinary step
+        pts.push_back({l, *ob});
+        prev = now, zprev = st.zeta, tprev = st.tangent;
+        return Control::go;
       }
       if (past && !(best < INFINITY && (d == Direction::up ? end.value < *bound : end.value > *bound))) {
         ArcBracket br{0.0, st.h, zprev, st.zeta};

@@ -153,3 +153,42 @@ BOOST_AUTO_TEST_CASE(parameter_names) {
   for (const char* bad : {"contact3.V", "contact0.V", "contact2.x", "A0", "contact.V"}) BOOST_CHECK_THROW(system_parameter(bad, s), InputError);
 }
 
+
+BOOST_AUTO_TEST_CASE(a_fold_ends_the_branch_where_the_one_mass_branch_turns) {
+  // The one-mass fold case (d2 = -0.3, A0 = 20, b = 3: 201 from Ω = 2 turns back at Ω = 1.6535)
+  // as a system of one mass: the branch ends there by a fold, at the one-mass continuation's
+  // fold (its own equations and test) to 1e-8; the simulator 0.01 inside settles on 201, 0.01
+  // beyond it does not.
+  Parameters p = Parameters::paper();
+  p.domain[1].d = -0.3;
+  p.A0 = 20.0;
+  p.set(Param::b, 3.0);
+  p.omega = 2.0;
+  ContinuationOptions co;
+  co.direction = Direction::down;
+  co.lower_bound = 0.3;
+  const Branch one = continue_branch(Structure::parse("201"), p, co);
+  BOOST_REQUIRE(one.ok());
+  const Event* fold = nullptr;
+  for (const Event& e : one.events)
+    if (e.kind == EventKind::fold) fold = &e;
+  BOOST_REQUIRE(fold);
+  const LinearSystem s = LinearSystem::one_mass(p);
+  const SystemSeed seed = seed_by_simulation(s, SystemState{Eigen::VectorXd::Zero(1), Eigen::VectorXd::Constant(1, p.V), 0.0}, joint_parse("201", 1), 1);
+  BOOST_REQUIRE_MESSAGE(!seed.points.empty(), seed.why);
+  const SystemOrbit o = solve_system_orbit(s, seed.word, 1, seed.points);
+  BOOST_REQUIRE_MESSAGE(o.converged && o.admissible, o.reason);
+  SystemContinuationOptions so;
+  so.direction = Direction::down;
+  const SystemParameter omega = system_parameter("omega", s);
+  const SystemBranch b = continue_system_orbit(s, o, omega, so);
+  BOOST_REQUIRE_MESSAGE(b.ok(), b.reason);
+  BOOST_REQUIRE(b.ends.size() == 1u);
+  const SystemBranchEnd& e = b.ends[0];
+  BOOST_TEST_MESSAGE("down: " << e.event << " at " << e.value << " (" << e.bracket << "); one mass: fold at " << fold->value);
+  BOOST_TEST(e.event == "fold");
+  BOOST_TEST(std::abs(e.value - fold->value) <= 1e-8);
+  const SystemOrbit& last = b.points.front().orbit;
+  BOOST_TEST(steady_word(s, omega, e.value + 0.01, last) == "201, N = 1");
+  BOOST_TEST(steady_word(s, omega, e.value - 0.01, last) != "201, N = 1");
+}
