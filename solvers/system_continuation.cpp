@@ -12,44 +12,78 @@ namespace stickslip {
 
 std::string SystemParameter::name() const {
   if (kind == omega) return "omega";
+  if (kind == forcing) return "forcing[" + std::to_string(i + 1) + "]";
+  if (kind == matrix)
+    return which + "[" + std::to_string(i + 1) + (which == "mass" && i == j ? "" : "," + std::to_string(j + 1)) + "]";
   const char* field = kind == V ? "V" : kind == b ? "b" : "s";
   return contact == 0 ? std::string(field) : "contact" + std::to_string(contact + 1) + "." + field;
 }
 
+namespace {
+
+// The matrices a name sets: both domains' for "damping" and "stiffness".
+std::vector<Eigen::MatrixXd*> matrices(LinearSystem& sys, const std::string& which) {
+  if (which == "mass") return {&sys.mass};
+  if (which == "damping") return {&sys.damping[0], &sys.damping[1]};
+  if (which == "stiffness") return {&sys.stiffness[0], &sys.stiffness[1]};
+  if (which == "damping1" || which == "damping2") return {&sys.damping[which.back() - '1']};
+  return {&sys.stiffness[which.back() - '1']};
+}
+
+}  // namespace
+
 double SystemParameter::get(const LinearSystem& sys) const {
   if (kind == omega) return sys.omega;
+  if (kind == forcing) return sys.forcing[i];
+  if (kind == matrix) return (*matrices(const_cast<LinearSystem&>(sys), which).front())(i, j);
   const Contact& c = sys.contacts[contact];
   return kind == V ? c.V : kind == b ? c.b : c.s;
 }
 
 void SystemParameter::set(LinearSystem& sys, double value) const {
   if (kind == omega) sys.omega = value;
+  else if (kind == forcing) sys.forcing[i] = value;
+  else if (kind == matrix)
+    for (Eigen::MatrixXd* m : matrices(sys, which)) (*m)(i, j) = (*m)(j, i) = value;  // symmetric entries together
   else (kind == V ? sys.contacts[contact].V : kind == b ? sys.contacts[contact].b : sys.contacts[contact].s) = value;
 }
 
 SystemParameter system_parameter(const std::string& name, const LinearSystem& sys) {
-  const int nc = static_cast<int>(sys.contacts.size());
+  const int nc = static_cast<int>(sys.contacts.size()), n = sys.dofs();
   auto field = [](const std::string& f) -> std::optional<SystemParameter::Kind> {
     if (f == "V") return SystemParameter::V;
     if (f == "b") return SystemParameter::b;
     if (f == "s") return SystemParameter::s;
     return std::nullopt;
   };
+  // A 1-based index in [1, hi] from digits, or -1.
+  auto index = [](const std::string& t, int hi) {
+    if (t.empty() || t.size() > 5 || t.find_first_not_of("0123456789") != std::string::npos) return -1;
+    const int k = std::stoi(t);
+    return k >= 1 && k <= hi ? k - 1 : -1;
+  };
   SystemParameter p;
   if (name == "omega") return p;
   if (const auto k = field(name)) return SystemParameter{*k, 0};
   const std::string lead = "contact";
-  if (name.rfind(lead, 0) == 0) {
+  if (name.rfind(lead, 0) == 0 && name.find('.') != std::string::npos) {
     const auto dot = name.find('.');
-    const std::string num = name.substr(lead.size(), dot == std::string::npos ? std::string::npos : dot - lead.size());
-    const auto k = dot == std::string::npos ? std::nullopt : field(name.substr(dot + 1));
-    if (k && !num.empty() && num.find_first_not_of("0123456789") == std::string::npos && num.size() < 6) {
-      const int i = std::stoi(num);
-      if (i >= 1 && i <= nc) return SystemParameter{*k, i - 1};
-    }
+    const auto k = field(name.substr(dot + 1));
+    const int c = index(name.substr(lead.size(), dot - lead.size()), nc);
+    if (k && c >= 0) return SystemParameter{*k, c};
   }
-  throw InputError("continue: --param " + name + " is not a parameter of this scene; allowed: omega, V, b, s (contact 1), contactK.V, contactK.b, contactK.s for K in 1.." +
-                   std::to_string(nc));
+  const auto open = name.find('['), close = name.size() - 1;
+  if (open != std::string::npos && open > 0 && name[close] == ']') {
+    const std::string which = name.substr(0, open), inside = name.substr(open + 1, close - open - 1);
+    const auto comma = inside.find(',');
+    const int i = index(inside.substr(0, comma), n), j = comma == std::string::npos ? i : index(inside.substr(comma + 1), n);
+    for (const char* m : {"mass", "damping", "damping1", "damping2", "stiffness", "stiffness1", "stiffness2"})
+      if (which == m && i >= 0 && j >= 0) return SystemParameter{SystemParameter::matrix, 0, which, i, j};
+    if (which == "forcing" && i >= 0 && comma == std::string::npos) return SystemParameter{SystemParameter::forcing, 0, "", i, i};
+  }
+  throw InputError("continue: --param " + name + " is not a parameter of this scene; allowed: omega, V, b, s (contact 1), contactK.V, contactK.b, contactK.s (K in 1.." +
+                   std::to_string(nc) + "), mass[i], mass[i,j], damping[i,j], damping1[i,j], damping2[i,j], stiffness[i,j], stiffness1[i,j], stiffness2[i,j], forcing[i] (i, j in 1.." +
+                   std::to_string(n) + ")");
 }
 
 namespace {

@@ -63,10 +63,10 @@ bool simulator_follows(const LinearSystem& s, const SystemOrbit& o, double* gap 
 }
 
 // The simulated steady word at the parameter value, started from the orbit's arrival point.
-std::string steady_word(LinearSystem s, const SystemParameter& p, double value, const SystemOrbit& o) {
+std::string steady_word(LinearSystem s, const SystemParameter& p, double value, const SystemOrbit& o, double periods = 300) {
   p.set(s, value);
   SimulateOptions so;
-  so.periods = 300;
+  so.periods = periods;
   const SystemSimulation sim = simulate(s, state_of(o.points[arrival(o)]), so);
   return sim.steady.kind == SteadyKind::periodic ? joint_describe(sim.steady.maps, sim.steady.periods) : "not periodic";
 }
@@ -150,7 +150,15 @@ BOOST_AUTO_TEST_CASE(parameter_names) {
   BOOST_TEST(system_parameter("V", s).get(s) == 1.0);
   BOOST_TEST(system_parameter("contact1.b", s).name() == "b");
   BOOST_TEST(system_parameter("contact2.s", s).name() == "contact2.s");
-  for (const char* bad : {"contact3.V", "contact0.V", "contact2.x", "A0", "contact.V"}) BOOST_CHECK_THROW(system_parameter(bad, s), InputError);
+  BOOST_TEST(system_parameter("stiffness[1,2]", s).get(s) == -10.0);
+  BOOST_TEST(system_parameter("mass[2]", s).name() == "mass[2]");
+  BOOST_TEST(system_parameter("damping2[2,1]", s).name() == "damping2[2,1]");
+  BOOST_TEST(system_parameter("forcing[2]", s).get(s) == 10.0);
+  LinearSystem t = s;
+  system_parameter("stiffness[1,2]", t).set(t, -7.0);
+  BOOST_TEST((t.stiffness[0](1, 0) == -7.0 && t.stiffness[1](0, 1) == -7.0));
+  for (const char* bad : {"contact3.V", "contact0.V", "contact2.x", "A0", "contact.V", "mass[3]", "stiffness[1,0]", "forcing[1,1]", "damping3[1,1]", "mass[]"})
+    BOOST_CHECK_THROW(system_parameter(bad, s), InputError);
 }
 
 
@@ -191,4 +199,43 @@ BOOST_AUTO_TEST_CASE(a_fold_ends_the_branch_where_the_one_mass_branch_turns) {
   const SystemOrbit& last = b.points.front().orbit;
   BOOST_TEST(steady_word(s, omega, e.value + 0.01, last) == "201, N = 1");
   BOOST_TEST(steady_word(s, omega, e.value - 0.01, last) != "201, N = 1");
+}
+
+BOOST_AUTO_TEST_CASE(a_period_doubling_ends_the_branch_in_a_damping_entry) {
+  // The one-mass period doubling (201 at Ω = 3, d1 = 1, d2 = 0, continued down in d2: a multiplier
+  // through -1 at d2 = -1.38778) as a system of one mass in damping2[1,1] = 2 d2: the branch ends
+  // there by a period doubling, at twice the one-mass continuation's d2 to 1e-8; the simulator
+  // 0.06 beyond settles on an orbit of N = 2, 0.06 inside on 201 itself.
+  Parameters p = Parameters::paper();
+  p.omega = 3.0;
+  p.domain[1].d = 0.0;
+  ContinuationOptions co;
+  co.param = Param::d2;
+  co.direction = Direction::down;
+  co.lower_bound = -1.6;
+  const Branch one = continue_branch(Structure::parse("201"), p, co);
+  BOOST_REQUIRE(one.ok());
+  const Event* pd = nullptr;
+  for (const Event& e : one.events)
+    if (e.kind == EventKind::period_doubling) pd = &e;
+  BOOST_REQUIRE(pd);
+  const LinearSystem s = LinearSystem::one_mass(p);
+  const SystemSeed seed = seed_by_simulation(s, SystemState{Eigen::VectorXd::Zero(1), Eigen::VectorXd::Constant(1, p.V), 0.0}, joint_parse("201", 1), 1);
+  BOOST_REQUIRE_MESSAGE(!seed.points.empty(), seed.why);
+  const SystemOrbit o = solve_system_orbit(s, seed.word, 1, seed.points);
+  BOOST_REQUIRE_MESSAGE(o.converged && o.admissible, o.reason);
+  SystemContinuationOptions so;
+  so.direction = Direction::down;
+  const SystemParameter d2 = system_parameter("damping2[1,1]", s);
+  const SystemBranch b = continue_system_orbit(s, o, d2, so);
+  BOOST_REQUIRE_MESSAGE(b.ok(), b.reason);
+  BOOST_REQUIRE(b.ends.size() == 1u);
+  const SystemBranchEnd& e = b.ends[0];
+  BOOST_TEST_MESSAGE("down: " << e.event << " at " << e.value << " (" << e.bracket << "); one mass: PD at 2 d2 = " << 2 * pd->value);
+  BOOST_TEST(e.event == "period-doubling");
+  BOOST_TEST(std::abs(e.value - 2 * pd->value) <= 1e-8);
+  const SystemOrbit& last = b.points.front().orbit;
+  BOOST_TEST(steady_word(s, d2, e.value + 0.06, last, 1500) == "201, N = 1");  // multipliers near -1 settle slowly
+  const std::string beyond = steady_word(s, d2, e.value - 0.06, last, 1500);
+  BOOST_TEST(beyond.find("N = 2") != std::string::npos, beyond);
 }

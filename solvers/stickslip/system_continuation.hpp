@@ -15,11 +15,15 @@
 
 namespace stickslip {
 
-// A continuable parameter: omega, or contact i's V, b or s ("V" or "contact1.V" for contact 1,
-// "contact2.V", ...).
+// A continuable parameter: omega; contact i's V, b or s ("V" or "contact1.V" for contact 1,
+// "contact2.V", ...); an entry of a matrix, "mass[2]" (a diagonal entry), "stiffness[1,2]" (both
+// symmetric entries, in both domains' matrices), "damping2[1,1]" (domain 2's only), or of the
+// forcing, "forcing[1]" (1-based, as in scenes).
 struct SystemParameter {
-  enum Kind { omega, V, b, s } kind = omega;
+  enum Kind { omega, V, b, s, matrix, forcing } kind = omega;
   int contact = 0;
+  std::string which{};  // the matrix: mass, damping, damping1, damping2, stiffness, stiffness1, stiffness2
+  int i = 0, j = 0;     // 0-based entry
   std::string name() const;
   double get(const LinearSystem& sys) const;
   void set(LinearSystem& sys, double value) const;
