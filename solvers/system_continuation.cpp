@@ -104,14 +104,19 @@ class OrbitCurve : public WeightedCurve {
     q << z.cwiseQuotient(w_), lambda / wl_;
     return q;
   }
-  // The system at λ, or nullopt where λ leaves the valid set.
+  // The system at λ, or nullopt where the equations mean nothing (Ω ≤ 0, M not positive
+  // definite). The physical edges b ≥ 0, s ≥ b are bounds of the walk instead: a step may cross
+  // them, to be located there (the equations hold on either side).
   std::optional<LinearSystem> system(double lambda) const {
     LinearSystem s = s_;
     p_.set(s, lambda);
-    try {
-      s.validate();
-    } catch (const InputError&) {
-      return std::nullopt;
+    if (!std::isfinite(lambda) || !(s.omega > 0.0)) return std::nullopt;
+    if (p_.kind == SystemParameter::matrix || p_.kind == SystemParameter::forcing) {
+      try {
+        s.validate();
+      } catch (const InputError&) {
+        return std::nullopt;
+      }
     }
     return s;
   }
@@ -290,6 +295,7 @@ struct Walker {
   ArclengthTracker& tracker;
   const SystemContinuationOptions& o;
   SystemBranch& b;
+  std::string lower_detail, upper_detail;
 
   // One direction from (ζ0, t0); appends its points (in walk order) and its end.
   void run(Eigen::VectorXd zeta, Eigen::VectorXd t, Direction d, std::vector<SystemBranchPoint>& pts) {
@@ -302,6 +308,7 @@ struct Walker {
     Watch prev = watch(*orbit, t[t.size() - 1]);
     Eigen::VectorXd zprev = zeta, tprev = t;
     const std::optional<double> bound = d == Direction::up ? o.upper_bound : o.lower_bound;
+    const std::string& bound_detail = d == Direction::up ? upper_detail : lower_detail;
     WalkCounts counts;
     const WalkEnd we = walk(tracker, sc, zeta, t, o.max_steps, tol, nullptr, [&](const ArcStep& st) {
       const auto ob = curve.orbit(st.zeta);
@@ -357,7 +364,7 @@ struct Walker {
           return d == Direction::up ? lz < *bound : lz > *bound;
         }, [&](const Eigen::VectorXd& a, const Eigen::VectorXd& c) { return std::abs(curve.lambda(a) - curve.lambda(c)); }, o.tolerance, 1e-15);
         if (located) pts.pop_back();
-        end = SystemBranchEnd{d, "range-end", curve.lambda(br.zl), std::abs(curve.lambda(br.zr) - curve.lambda(br.zl)), "the bound", ""};
+        end = SystemBranchEnd{d, "range-end", curve.lambda(br.zl), std::abs(curve.lambda(br.zr) - curve.lambda(br.zl)), bound_detail, ""};
         if (auto oz = curve.orbit(br.zl)) pts.push_back({end.value, *oz});
       }
       return Control::stop;
@@ -390,10 +397,29 @@ SystemBranch continue_system_orbit(const LinearSystem& s, const SystemOrbit& sta
   CorrectorOptions co;
   ArclengthTracker tracker(curve, co);
   const Eigen::VectorXd zeta0 = curve.zeta(z0, param.get(s));
-  Walker w{curve, tracker, o, b};
+  // The valid set's edges (b ≤ s, b ≥ 0) end a branch as bounds do, by name, not by a failing corrector.
+  SystemContinuationOptions ov = o;
+  std::string lower = "the bound", upper = "the bound";
+  auto tighten = [](std::optional<double>& bound, double edge, bool up, std::string& detail, std::string why) {
+    if (!bound || (up ? edge < *bound : edge > *bound)) bound = edge, detail = std::move(why);
+  };
+  if (param.kind == SystemParameter::b) {
+    const Contact& c = s.contacts[param.contact];
+    tighten(ov.upper_bound, c.s, true, upper, "b reaches s = " + number_text(c.s, 6) + " (b ≤ s)");
+    tighten(ov.lower_bound, 0.0, false, lower, "b reaches 0 (b ≥ 0)");
+  }
+  if (param.kind == SystemParameter::s) {
+    const Contact& c = s.contacts[param.contact];
+    tighten(ov.lower_bound, c.b, false, lower, "s reaches b = " + number_text(c.b, 6) + " (s ≥ b)");
+  }
+  Walker w{curve, tracker, ov, b, lower, upper};
   std::vector<SystemBranchPoint> down, up;
   for (Direction d : {Direction::down, Direction::up}) {
     if (o.direction != Direction::both && o.direction != d) continue;
+    if (const auto& edge = d == Direction::up ? ov.upper_bound : ov.lower_bound; edge && *edge == param.get(s)) {
+      b.ends.push_back({d, "range-end", *edge, 0.0, d == Direction::up ? upper : lower, ""});  // the start is on the edge
+      continue;
+    }
     Eigen::VectorXd e = Eigen::VectorXd::Zero(curve.size()), t;
     e[curve.size() - 1] = d == Direction::up ? 1.0 : -1.0;
     if (!tracker.tangent(zeta0, e, t)) {

@@ -239,3 +239,21 @@ BOOST_AUTO_TEST_CASE(a_period_doubling_ends_the_branch_in_a_damping_entry) {
   const std::string beyond = steady_word(s, d2, e.value - 0.06, last, 1500);
   BOOST_TEST(beyond.find("N = 2") != std::string::npos, beyond);
 }
+
+BOOST_AUTO_TEST_CASE(the_valid_set_ends_a_branch_by_name) {
+  // Mass 2's kinetic level b continued both ways: the orbit keeps its word from b = 0 to b = s = 5,
+  // so both ends are the valid set's edges (b ≥ 0, b ≤ s), located to 1e-10 and named, not a
+  // failing corrector.
+  const Scene scene = read_scene(std::string(STICKSLIP_EXAMPLES_DIR) + "/ndof/two-masses-one-belt.toml");
+  const LinearSystem& s = scene.several->system;
+  const SystemBranch b = continue_system_orbit(s, steady_orbit(s, scene.several->initial()), system_parameter("contact2.b", s));
+  BOOST_REQUIRE_MESSAGE(b.ok(), b.reason);
+  BOOST_REQUIRE(b.ends.size() == 2u);
+  for (const SystemBranchEnd& e : b.ends) {
+    BOOST_TEST_MESSAGE(e.event << " at " << e.value << ": " << e.detail);
+    BOOST_TEST(e.event == "range-end");
+    const bool up = e.direction == Direction::up;
+    BOOST_TEST(std::abs(e.value - (up ? 5.0 : 0.0)) <= 1e-10);
+    BOOST_TEST(e.detail.find(up ? "b reaches s = 5" : "b reaches 0") == 0u, e.detail);
+  }
+}
