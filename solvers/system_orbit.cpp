@@ -296,7 +296,7 @@ constexpr double kAdmissible = 1e-9;
 double terms(const LinearFunctional& g, const Eigen::VectorXd& u) { return g.c.cwiseAbs().dot(u.cwiseAbs()); }
 
 void admissibility(const LinearSystem& s, const OrbitEquations& eq, const Eigen::VectorXd& z, SystemOrbit& r) {
-  Eigen::VectorXd u0, ue, ua, ub, tmp;
+  Eigen::VectorXd u0, ue, tmp;
   for (int j = 0; j < eq.segments(); ++j) {
     const LinearDomainFlow& f = eq.flow(j);
     const SystemSwitchingPoint p = eq.point(z, j);
@@ -305,30 +305,33 @@ void admissibility(const LinearSystem& s, const OrbitEquations& eq, const Eigen:
     if (!(T > 0.0)) continue;
     f.augment(p.x, p.v, p.phase, u0);
     f.advance(u0, T, ue);
+    // At the ends (by 1e-7 of the segment, where a switching's own zero lies) only the sign
+    // counts; the margin is the least value at the interior steps and minima. The states at the
+    // steps come from one exponential of the step, shared by every event function.
+    const double edge = 1e-7 * T, h = f.step_length();
+    const int steps = std::max(2, static_cast<int>(std::ceil(T / h)));
+    const double dt = (T - 2 * edge) / steps;
+    std::vector<Eigen::VectorXd> us(steps + 1);
+    f.advance(u0, edge, us[0]);
+    const Eigen::MatrixXd Ed = f.exponential(dt);
+    for (int k = 1; k <= steps; ++k) us[k].noalias() = Ed * us[k - 1];
     for (const DomainEvent& e : domain_events(s, f)) {
       const double tol = kAdmissible * (std::max(terms(e.g, u0), terms(e.g, ue)) + std::abs(e.offset));
       auto G = [&](double t) {
         f.advance(u0, t, tmp);
         return e.g.value(tmp) + e.offset;
       };
-      // At the ends (by 1e-7 of the segment, where a switching's own zero lies) only the sign
-      // counts; the margin is the least value at the interior steps and minima.
-      const double edge = 1e-7 * T, h = f.step_length();
-      const int steps = std::max(2, static_cast<int>(std::ceil(T / h)));
-      const double g0 = G(edge), gT = G(T - edge);
-      double worst = INFINITY, at = 0.0, ta = edge;
+      const double g0 = e.g.value(us[0]) + e.offset, gT = e.g.value(us[steps]) + e.offset;
+      double worst = INFINITY, at = 0.0;
       for (int k = 1; k <= steps; ++k) {
-        const double tb = edge + (T - 2 * edge) * k / steps;
+        const double ta = edge + dt * (k - 1), tb = edge + dt * k;
         if (k < steps) {
-          if (const double gb = G(tb); gb < worst) worst = gb, at = tb;
+          if (const double gb = e.g.value(us[k]) + e.offset; gb < worst) worst = gb, at = tb;
         }
-        f.advance(u0, ta, ua);
-        f.advance(u0, tb, ub);
-        if (e.g.rate(ua) < 0.0 && e.g.rate(ub) > 0.0) {
+        if (e.g.rate(us[k - 1]) < 0.0 && e.g.rate(us[k]) > 0.0) {
           const auto mn = boost::math::tools::brent_find_minima(G, ta, tb, 40);
           if (mn.second < worst) worst = mn.second, at = mn.first;
         }
-        ta = tb;
       }
       if (g0 < std::min(-tol, worst)) worst = g0, at = edge;
       if (gT < std::min(-tol, worst)) worst = gT, at = T - edge;
