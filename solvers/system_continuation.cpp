@@ -304,7 +304,11 @@ struct Walker {
     sc.initial = o.initial_step;
     sc.max = o.max_step;
     SystemBranchEnd end{d, "step-limit", curve.lambda(zeta), 0.0, "", ""};
-    auto orbit = curve.orbit(zeta);
+    const auto orbit = curve.orbit(zeta);
+    if (!orbit) {
+      b.ends.push_back({d, "no-start", curve.lambda(zeta), 0.0, "the orbit cannot be evaluated at the start", ""});
+      return;
+    }
     Watch prev = watch(*orbit, t[t.size() - 1]);
     Eigen::VectorXd zprev = zeta, tprev = t;
     const std::optional<double> bound = d == Direction::up ? o.upper_bound : o.lower_bound;
@@ -325,8 +329,7 @@ struct Walker {
       // Locate each change (and the bound) in arclength; the first ends the direction.
       double best = INFINITY;
       bool located = false;
-      for (int i : ch.empty() ? std::vector<int>{-99} : ch) {
-        if (i == -99) break;
+      for (int i : ch) {
         ArcBracket br{0.0, st.h, zprev, st.zeta};
         br = bisect(tracker, zprev, tprev, br, tol, [&](const Eigen::VectorXd& z) -> std::optional<bool> {
           ++b.event_solves;

@@ -38,7 +38,7 @@ struct SystemBranchPoint {
 
 struct SystemBranchEnd {
   Direction direction = Direction::up;
-  std::string event{};   // event_kind_name, "range-end", "min-step", "corrector-failure", "step-limit"
+  std::string event{};   // event_kind_name, "range-end", "min-step", "corrector-failure", "step-limit", "no-start"
   double value = 0.0;
   double bracket = 0.0;  // |Δparameter| of the final bracket
   std::string detail{};
