@@ -296,6 +296,61 @@ struct Walker {
   const SystemContinuationOptions& o;
   SystemBranch& b;
   std::string lower_detail, upper_detail;
+  // The trial orbits' tolerance: near a vanishing segment the equations turn singular and
+  // their rounding floor rises (~1e-10); a trial is a side's witness, not a branch point.
+  double trial_tolerance = 1e-9;
+
+  // Bisection in arclength along the predictor from (za, ta) over (0, h], zb the corrected point
+  // at h: `side` says true on the old side. A trial point the corrector cannot reach (near a
+  // vanishing segment the equations turn singular) or cannot judge counts as beyond, its
+  // predictor standing in for it, so that the bracket closes on the last point of the branch.
+  ArcBracket locate(const Eigen::VectorXd& za, const Eigen::VectorXd& ta, double h, const Eigen::VectorXd& zb,
+                    const std::function<std::optional<bool>(const Eigen::VectorXd&)>& side) {
+    ArcBracket br{0.0, h, za, zb};
+    Eigen::VectorXd z;
+    while (std::abs(curve.lambda(br.zl) - curve.lambda(br.zr)) > o.tolerance && br.sr - br.sl > 1e-15 * h) {
+      const double s = 0.5 * (br.sl + br.sr);
+      const bool ok = tracker.point_at(za, ta, s, o.corrector_tolerance, z);
+      const std::optional<bool> left = ok ? side(z) : std::nullopt;
+      if (left && *left) br.sl = s, br.zl = z;
+      else br.sr = s, br.zr = ok ? z : Eigen::VectorXd(za + s * ta);
+    }
+    return br;
+  }
+
+  // Bisection in the parameter between the old side's ζa and ζb: each trial orbit solved by
+  // Newton at its value from the last one on the old side; one that does not converge counts as
+  // beyond. Unlike a bisection in arclength, it closes also where the corrector cannot reach
+  // beyond a vanishing segment (the equations turn singular there). Not for folds.
+  // Nullopt where a trial leaves the valid set (b > s): the change is the bound's, not an event.
+  std::optional<ArcBracket> locate_in_lambda(const Eigen::VectorXd& za, const Eigen::VectorXd& zb,
+                                             const std::function<std::optional<bool>(const Eigen::VectorXd&)>& side) {
+    ArcBracket br{curve.lambda(za), curve.lambda(zb), za, zb};
+    auto last = curve.orbit(za);
+    while (last && std::abs(br.sr - br.sl) > o.tolerance) {
+      const double l = 0.5 * (br.sl + br.sr);
+      const auto sys = curve.system(l);
+      std::optional<bool> left;
+      Eigen::VectorXd z;
+      if (sys) {
+        SystemOrbitOptions so;
+        so.tolerance = trial_tolerance;
+        SystemOrbit t;
+        try {
+          t = solve_system_orbit(*sys, last->word, last->periods, last->points, so);
+        } catch (const InputError&) {
+          return std::nullopt;
+        }
+        if (t.converged) {
+          z = curve.zeta(SystemOrbitEquations(*sys, t.word, t.periods).unknowns(t.points), l);
+          left = side(z);
+        }
+      }
+      if (left && *left) br.sl = l, br.zl = z, last = curve.orbit(z);
+      else br.sr = l, br.zr = z.size() ? z : br.zr;
+    }
+    return br;
+  }
 
   // One direction from (ζ0, t0); appends its points (in walk order) and its end.
   void run(Eigen::VectorXd zeta, Eigen::VectorXd t, Direction d, std::vector<SystemBranchPoint>& pts) {
@@ -326,34 +381,57 @@ struct Walker {
         prev = now, zprev = st.zeta, tprev = st.tangent;
         return Control::go;
       }
-      // Locate each change (and the bound) in arclength; the first ends the direction.
-      double best = INFINITY;
-      bool located = false;
+      // Locate each change in arclength. The first along the branch ends the direction; of those
+      // at the same place (a vanishing segment takes its neighbours' margins with it), the
+      // specific one (event_priority: a vanishing before the margins it makes vanish).
+      struct Found {
+        int i;
+        ArcBracket br;
+        EventKind kind;
+      };
+      std::vector<Found> found;
       for (int i : ch) {
-        ArcBracket br{0.0, st.h, zprev, st.zeta};
-        br = bisect(tracker, zprev, tprev, br, tol, [&](const Eigen::VectorXd& z) -> std::optional<bool> {
+        const auto judge = [&](const Eigen::VectorXd& z) -> std::optional<bool> {
           ++b.event_solves;
           const auto oz = curve.orbit(z);
           if (!oz) return std::nullopt;
           Eigen::VectorXd tz = tprev;  // the tangent only for a fold (it costs a Jacobian)
           if (i == -3 && !tracker.tangent(z, tprev, tz)) return std::nullopt;
           return same_side(prev, watch(*oz, tz[tz.size() - 1]), i);
-        }, [&](const Eigen::VectorXd& a, const Eigen::VectorXd& c) { return std::abs(curve.lambda(a) - curve.lambda(c)); }, o.tolerance, 1e-15);
+        };
+        const std::optional<ArcBracket> located_at = i == -3 ? locate(zprev, tprev, st.h, st.zeta, judge) : locate_in_lambda(zprev, st.zeta, judge);
+        if (!located_at) continue;
+        ArcBracket br = *located_at;
+        if (i != -3) br.sl = std::abs(br.sl - curve.lambda(zprev));  // the distance from the step's start, as for folds
+        if (i == -2)
+          if (const auto oz = curve.orbit(br.zl); !(oz && on_circle(*oz))) continue;  // a pair met on the real axis outside the circle: no NS
+        found.push_back({i, br, i >= 0 ? prev.kinds[i] : i == -1 ? EventKind::period_doubling : i == -2 ? EventKind::neimark_sacker : EventKind::fold});
+      }
+      const Found* pick = nullptr;
+      for (const Found& f : found)
+        if (!pick || f.br.sl < pick->br.sl) pick = &f;
+      double best = INFINITY;
+      bool located = false;
+      if (pick) {
+        const double at = curve.lambda(pick->br.zl);
+        for (const Found& f : found)
+          if (std::abs(curve.lambda(f.br.zl) - at) <= 1e3 * o.tolerance && event_priority(f.kind) < event_priority(pick->kind)) pick = &f;
+        const int i = pick->i;
+        const ArcBracket& br = pick->br;
         const auto oz = curve.orbit(br.zl);  // the last point on the old side: its margin is the event's ~0
-        if (i == -2 && !(oz && on_circle(*oz))) continue;  // a pair met on the real axis outside the circle: no NS
-        if (br.sl < best) {
-          std::string detail;
-          end.event = event_name(oz && i >= 0 ? watch(*oz, 0.0) : prev, i, &detail);
-          end.detail = detail;
-          end.value = curve.lambda(br.zl);
-          end.bracket = std::abs(curve.lambda(br.zr) - curve.lambda(br.zl));
-          const SystemOrbitCheck* ck = oz && i >= 0 && static_cast<std::size_t>(i) < oz->checks.size() ? &oz->checks[i] : nullptr;
-          const EventKind kind = i >= 0 ? prev.kinds[i] : i == -1 ? EventKind::period_doubling : i == -2 ? EventKind::neimark_sacker : EventKind::fold;
-          end.beyond = oz ? beyond(curve.system(end.value).value_or(LinearSystem{}), *oz, ck, kind) : "not named (no orbit at the end)";
-          if (located) pts.pop_back(), located = false;
-          if (oz) pts.push_back({end.value, *oz}), located = true;
-          best = br.sl;
-        }
+        std::string detail;
+        end.event = event_name(oz && i >= 0 ? watch(*oz, 0.0) : prev, i, &detail);
+        end.detail = detail;
+        // A tangential switching there (a flight that starts and ends at zero rate, say) makes the
+        // roots double: resolved to ~1e-8 in phase only, so the value is not good to its bracket.
+        if (oz && !oz->transversal)
+          end.detail += "; a switching is tangential here (double roots, resolved to ~1e-8 in phase): the value is good to ~1e-6 only, not to its bracket";
+        end.value = curve.lambda(br.zl);
+        end.bracket = std::abs(curve.lambda(br.zr) - curve.lambda(br.zl));
+        const SystemOrbitCheck* ck = oz && i >= 0 && static_cast<std::size_t>(i) < oz->checks.size() ? &oz->checks[i] : nullptr;
+        end.beyond = oz ? beyond(curve.system(end.value).value_or(LinearSystem{}), *oz, ck, pick->kind) : "not named (no orbit at the end)";
+        if (oz) pts.push_back({end.value, *oz}), located = true;
+        best = br.sl;
       }
       if (best == INFINITY && !past) {  // nothing confirmed: an ordinary step
         pts.push_back({l, *ob});
@@ -361,11 +439,10 @@ struct Walker {
         return Control::go;
       }
       if (past && !(best < INFINITY && (d == Direction::up ? end.value < *bound : end.value > *bound))) {
-        ArcBracket br{0.0, st.h, zprev, st.zeta};
-        br = bisect(tracker, zprev, tprev, br, tol, [&](const Eigen::VectorXd& z) -> std::optional<bool> {
+        const ArcBracket br = locate(zprev, tprev, st.h, st.zeta, [&](const Eigen::VectorXd& z) -> std::optional<bool> {
           const double lz = curve.lambda(z);
           return d == Direction::up ? lz < *bound : lz > *bound;
-        }, [&](const Eigen::VectorXd& a, const Eigen::VectorXd& c) { return std::abs(curve.lambda(a) - curve.lambda(c)); }, o.tolerance, 1e-15);
+        });
         if (located) pts.pop_back();
         end = SystemBranchEnd{d, "range-end", curve.lambda(br.zl), std::abs(curve.lambda(br.zr) - curve.lambda(br.zl)), bound_detail, ""};
         if (auto oz = curve.orbit(br.zl)) pts.push_back({end.value, *oz});

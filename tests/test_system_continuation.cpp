@@ -257,3 +257,30 @@ BOOST_AUTO_TEST_CASE(the_valid_set_ends_a_branch_by_name) {
     BOOST_TEST(e.detail.find(up ? "b reaches s = 5" : "b reaches 0") == 0u, e.detail);
   }
 }
+
+BOOST_AUTO_TEST_CASE(the_paper_201_as_a_system_ends_where_the_one_mass_branch_ends) {
+  // 201 of the paper's scene from Ω = 60: its stick vanishes at 52.598 (to 1e-8 of the one-mass
+  // continuation) and its flight P1 at 80.210, where that flight leaves the stick and comes back
+  // at zero rate: the roots are double there, so the end says it is good to ~1e-6 only (measured
+  // 4e-7 from the one-mass value), not to its bracket.
+  Parameters p = Parameters::paper();
+  p.omega = 60.0;
+  const Branch one = continue_branch(Structure::parse("201"), p, ContinuationOptions{});
+  BOOST_REQUIRE(one.ok());
+  const LinearSystem s = LinearSystem::one_mass(p);
+  const SystemSeed seed = seed_by_simulation(s, SystemState{Eigen::VectorXd::Zero(1), Eigen::VectorXd::Constant(1, p.V), 0.0}, joint_parse("201", 1), 1);
+  BOOST_REQUIRE_MESSAGE(!seed.points.empty(), seed.why);
+  const SystemBranch b = continue_system_orbit(s, solve_system_orbit(s, seed.word, 1, seed.points), system_parameter("omega", s));
+  BOOST_REQUIRE_MESSAGE(b.ok(), b.reason);
+  BOOST_REQUIRE(b.ends.size() == 2u);
+  for (const SystemBranchEnd& e : b.ends) {
+    const BranchEnd* ref = one.end(e.direction);
+    BOOST_REQUIRE(ref);
+    BOOST_TEST_MESSAGE(e.event << " at " << e.value << ", one mass " << end_name(*ref) << " at " << ref->event.value << ": " << e.detail);
+    BOOST_TEST(e.event == std::string(end_name(*ref)));
+    const bool tangential = e.detail.find("tangential here") != std::string::npos;
+    BOOST_TEST(tangential == (e.direction == Direction::up));
+    BOOST_TEST(std::abs(e.value - ref->event.value) <= (tangential ? 1e-6 : 1e-8));
+    BOOST_TEST(e.beyond.rfind(ref->event.next->describe(), 0) == 0u, e.beyond);
+  }
+}
