@@ -261,8 +261,11 @@ std::string beyond(const LinearSystem& s, const SystemOrbit& o, const SystemOrbi
       swapped = " (the switches of contacts " + std::to_string(differ[0] + 1) + " and " + std::to_string(differ[1] + 1) + " meet; beyond, their order swaps)";
     } else {
       w.erase(w.begin() + static_cast<long>(j));
-      for (std::size_t k = 0; k < w.size() && w.size() > 1; ++k)
-        if (w[k] == w[(k + 1) % w.size()]) w.erase(w.begin() + static_cast<long>((k + 1) % w.size())), k = 0;
+      for (bool merged = true; merged && w.size() > 1;) {  // equal neighbours merge, cyclically
+        merged = false;
+        for (std::size_t k = 0; k < w.size() && !merged; ++k)
+          if (w[k] == w[(k + 1) % w.size()]) w.erase(w.begin() + static_cast<long>((k + 1) % w.size())), merged = true;
+      }
     }
   } else if (c && kind == EventKind::stick_onset) {
     const int k = o.points[c->segment].contact;
