@@ -13,6 +13,7 @@ add_executable(stickslip_cli
   simulation_output.cpp
   solve_command.cpp
   system_solve.cpp
+  system_plot.cpp
   orbit_output.cpp
   continue_command.cpp
   branch_output.cpp

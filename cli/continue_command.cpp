@@ -59,7 +59,11 @@ class Continue : public Command {
     plot_options_ = plot_flags_.resolve("continue");
     if (scene_.has_file() && restart_.empty())
       if (const Scene file = scene_.read(true); file.several) return several(*file.several);
-    if (!restart_.empty()) return restart();
+    if (!restart_.empty()) {
+      const std::string file = restart_.substr(0, restart_.rfind(':'));
+      if (restart_.rfind(':') != std::string::npos && is_system_branch(file)) return restart_several();
+      return restart();
+    }
     Scene scene = resolve();
     const ContinuationOptions file_options = continuation_options(scene);
     const Param param = file_options.param;
@@ -83,7 +87,7 @@ class Continue : public Command {
  private:
   // A scene of several masses: the n-DOF branch (cli/system_solve.cpp).
   int several(const SystemScene& sc) const {
-    for (const char* opt : {"--guess", "--solver", "--csv", "--plot"})
+    for (const char* opt : {"--guess", "--solver"})
       if (sub_->count(opt)) throw InputError(std::string("continue: ") + opt + " does not apply to a scene of several masses yet");
     if (const std::string o = scene_.first_override(); !o.empty())
       throw InputError("continue: " + o + " does not apply to a scene of several masses (its values are in [system] and [[contact]]; continue one with --param)");
@@ -98,7 +102,31 @@ class Continue : public Command {
     if (sub_->count("--to")) rq.to = to_;
     if (sub_->count("--direction")) rq.direction = direction_ == "up" ? Direction::up : direction_ == "down" ? Direction::down : Direction::both;
     if (sub_->count("--tol")) rq.tolerance = tol_;
+    rq.csv = csv_;
+    rq.plot = plot_;
+    rq.plot_options = plot_options_;
     return continue_several(sc, scene_.path(), rq, scene_.json());
+  }
+
+  // From a label of a branch of several masses: its system, parameter and orbit from the file.
+  int restart_several() const {
+    for (const char* flag : {"--structure", "--from", "--periods", "--guess", "--solver"})
+      if (sub_->count(flag)) throw InputError(std::string("continue: --restart takes the structure, system and start from its file; leave out ") + flag);
+    if (const std::string given = scene_.first_given(); !given.empty())
+      throw InputError("continue: --restart takes the structure, system and start from its file; leave out " + given);
+    const auto colon = restart_.rfind(':');
+    const std::string file = restart_.substr(0, colon);
+    if (colon == 0 || colon + 1 == restart_.size()) throw InputError("continue: --restart " + restart_ + " must be FILE:LABEL, e.g. branch.json:EP2");
+    SystemContinueRequest rq;
+    if (sub_->count("--direction")) rq.direction = direction_ == "up" ? Direction::up : direction_ == "down" ? Direction::down : Direction::both;
+    if (sub_->count("--tol")) rq.tolerance = tol_;
+    if (sub_->count("--to")) rq.to = to_;
+    if (sub_->count("--param") && param_ != nlohmann::json::parse(std::ifstream(file)).value("param", std::string()))
+      throw InputError("continue: --param " + param_ + " differs from the branch's parameter in " + file);
+    rq.csv = csv_;
+    rq.plot = plot_;
+    rq.plot_options = plot_options_;
+    return stickslip::cli::restart_several(file, restart_.substr(colon + 1), rq, scene_.json());
   }
 
   // From a labelled point of a branch output: its structure, parameters and orbit, continued with

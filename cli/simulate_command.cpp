@@ -16,6 +16,7 @@
 #include "plot.hpp"
 #include "scene.hpp"
 #include "simulation_output.hpp"
+#include "system_plot.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/simulator.hpp"
 #include "stickslip/joint_word.hpp"
@@ -126,8 +127,8 @@ class Simulate : public Command {
   int several(const SystemScene& sc) const {
     const LinearSystem& sys = sc.system;
     const int n = sys.dofs();
-    for (const char* opt : {"--x0", "--y0", "--plot"})
-      if (sub_->count(opt)) throw InputError(std::string("simulate: ") + opt + " does not apply to a scene of several masses yet (give [initial] x0 and v0 lists in the scene; plots of several masses are not written yet)");
+    for (const char* opt : {"--x0", "--y0"})
+      if (sub_->count(opt)) throw InputError(std::string("simulate: ") + opt + " does not apply to a scene of several masses (give [initial] x0 and v0 lists in the scene)");
     if (const std::string o = scene_.first_override(); !o.empty())
       throw InputError("simulate: " + o + " does not apply to a scene of several masses (its values are in [system] and [[contact]])");
     SystemState init = sc.initial();
@@ -135,8 +136,8 @@ class Simulate : public Command {
     SimulateOptions so;
     so.periods = periods_;
     if (sub_->count("--samples") && !(samples_ >= 1 && samples_ <= 100000))
-      throw InputError("simulate: --samples " + std::to_string(samples_) + " must be in [1, 100000] (samples per period for --csv)");
-    if (!csv_.empty()) so.samples_per_period = samples_;
+      throw InputError("simulate: --samples " + std::to_string(samples_) + " must be in [1, 100000] (samples per period for --csv/--plot)");
+    if (!csv_.empty() || !plot_.empty()) so.samples_per_period = samples_;
     const auto t0 = std::chrono::steady_clock::now();
     ProgressReport progress("simulate");
     so.progress = progress.callback();
@@ -145,6 +146,11 @@ class Simulate : public Command {
     if (r.stop == SimulationStop::observer)
       return report_interrupted("simulate", "after " + num(r.simulated_periods, 6) + " of " + num(periods_) + " periods");
     if (!csv_.empty()) write_system_csv(r, n);
+    if (!plot_.empty())
+      if (const std::string why = draw_several(sys, r); !why.empty()) {
+        std::cerr << "stickslip simulate: --plot " << plot_ << ": " << why << '\n';
+        return 1;
+      }
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const bool periodic = r.steady.kind == SteadyKind::periodic;
     const std::vector<SystemSwitchingPoint> points = rotated(r.steady);
@@ -195,6 +201,21 @@ class Simulate : public Command {
       return 1;
     }
     return 0;
+  }
+
+  // The last two periods of the steady state (one run period each when it is not periodic), or --xrange.
+  std::string draw_several(const LinearSystem& sys, const SystemSimulation& r) const {
+    const double t_end = r.final_state.phase / sys.omega;
+    const bool periodic = r.steady.kind == SteadyKind::periodic;
+    const double T = sys.forcing.isZero() ? run_period(sys) : kTwoPi * (periodic ? r.steady.periods : 1) / sys.omega;
+    const PlotOptions& po = plot_options_;
+    const double from = po.xrange ? (*po.xrange)[0] : t_end - 2.0 * T, to = po.xrange ? (*po.xrange)[1] : t_end;
+    const std::string title = "simulate: " + std::to_string(sys.dofs()) + " DOFs, " + std::to_string(sys.contacts.size()) + " contact(s)" +
+                              (sys.forcing.isZero() ? std::string(", unforced") : ", omega = " + num(sys.omega)) + "; steady state " +
+                              (periodic ? joint_describe(r.steady.maps, r.steady.periods) : std::string(steady_kind_name(r.steady.kind)));
+    const std::string why = draw_system_motion(sys, SystemMotion{r.samples, r.points}, from, to, title, plot_, po);
+    if (!why.empty() && po.xrange) throw InputError("simulate: --xrange " + num(from) + "," + num(to) + ": " + why + "; the run covers t in [0, " + num(t_end) + "]");
+    return why;
   }
 
   // t, x1..xn, v1..vn, map (the joint domain: a digit for one contact, else "[01]").

@@ -7,6 +7,7 @@
 #include "no_contact_output.hpp"
 #include "numbers.hpp"
 #include "orbit_output.hpp"
+#include "plot.hpp"
 #include "output.hpp"
 #include "progress.hpp"
 #include "scene.hpp"
@@ -45,11 +46,17 @@ class Solve : public Command {
     add_numbers(*sub_, "--guess", guess_, 2, "first switching point X,PHASE (the start of the first applied map)");
     sub_->add_option("--solver", solver_, "newton (default) or ceres")->check(CLI::IsMember({"newton", "ceres"}));
     add_number(*sub_, "--tol", tol_, "scaled residual tolerance (default " + num(SolveOptions{}.tolerance) + ")");
+    sub_->add_option("--plot", plot_, "scenes of several masses: draw the orbit's motion over two periods (PNG)");
+    plot_flags_.add_to(*sub_, "the time window; default two periods from the first switching point",
+                       "the displacement x, in the x(t) panel and across the phase planes");
   }
 
   int run() override {
     if (!sub_->parsed()) return -1;
+    plot_options_ = plot_flags_.resolve("solve");
     if (const Scene file = scene_.read(true); file.several) return several(*file.several);
+    for (const char* opt : {"--plot", "--xrange", "--yrange", "--keep-plot-data"})
+      if (sub_->count(opt)) throw InputError(std::string("solve: ") + opt + " applies to scenes of several masses; one mass: simulate --plot draws the motion");
     const Scene scene = scene_.resolve("solve");
     const Parameters& p = scene.params;
     std::string text = structure_;
@@ -100,7 +107,7 @@ class Solve : public Command {
       throw InputError("solve: " + o + " does not apply to a scene of several masses (its values are in [system] and [[contact]])");
     const double tol = sub_->count("--tol") ? tol_ : SystemOrbitOptions{}.tolerance;
     return solve_several(sc, scene_.path(), structure_, sub_->count("--periods") ? std::optional<int>(periods_) : std::nullopt, tol,
-                         scene_.json());
+                         scene_.json(), plot_, plot_options_);
   }
 
   // Forced orbits by phase Ωt (the paper's); unforced ones by time, since Ω means nothing there.
@@ -175,7 +182,9 @@ class Solve : public Command {
 
   CLI::App* sub_ = nullptr;
   SceneOptions scene_;
-  std::string structure_, solver_ = "newton";
+  std::string structure_, solver_ = "newton", plot_;
+  PlotFlags plot_flags_;
+  PlotOptions plot_options_;
   int periods_ = Scene{}.periods;
   std::vector<double> guess_;
   double tol_ = SolveOptions{}.tolerance;

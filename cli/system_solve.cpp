@@ -1,11 +1,15 @@
 #include "system_solve.hpp"
 
+#include <fstream>
 #include <iostream>
 #include <numbers>
 #include <nlohmann/json.hpp>
 
 #include "output.hpp"
+#include "output_file.hpp"
 #include "progress.hpp"
+#include "stickslip/provenance.hpp"
+#include "system_plot.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/joint_word.hpp"
 #include "stickslip/system_continuation.hpp"
@@ -37,6 +41,48 @@ nlohmann::json eigenvalues_json(const SystemOrbit& o) {
   nlohmann::json j = nlohmann::json::array();
   for (const auto& l : o.eigenvalues) j.push_back({{"re", l.real()}, {"im", l.imag()}});
   return j;
+}
+
+nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
+  nlohmann::json j = nlohmann::json::array();
+  for (int r = 0; r < m.rows(); ++r) j.push_back(values(m.row(r).transpose()));
+  return j;
+}
+
+// The system as the branch's JSON carries it, so that a restart needs no scene.
+nlohmann::json system_json(const LinearSystem& sys) {
+  nlohmann::json j{{"mass", matrix_json(sys.mass)}, {"damping1", matrix_json(sys.damping[0])}, {"damping2", matrix_json(sys.damping[1])},
+                   {"stiffness1", matrix_json(sys.stiffness[0])}, {"stiffness2", matrix_json(sys.stiffness[1])},
+                   {"forcing", values(sys.forcing)}, {"omega", sys.omega}, {"contacts", nlohmann::json::array()}};
+  for (const Contact& c : sys.contacts)
+    j["contacts"].push_back({{"dof", c.dof + 1}, {"V", c.V}, {"b", c.b}, {"s", c.s}, {"friction", std::string(slip_law_name(c.friction))}});
+  return j;
+}
+
+Eigen::MatrixXd matrix_from_json(const nlohmann::json& j) {
+  const auto rows = j.get<std::vector<std::vector<double>>>();
+  Eigen::MatrixXd m(rows.size(), rows.empty() ? 0 : rows.front().size());
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    if (rows[r].size() != static_cast<std::size_t>(m.cols())) throw InputError("a ragged matrix");
+    for (std::size_t c = 0; c < rows[r].size(); ++c) m(r, c) = rows[r][c];
+  }
+  return m;
+}
+
+LinearSystem system_from_json(const nlohmann::json& j) {
+  LinearSystem s;
+  s.mass = matrix_from_json(j.at("mass"));
+  s.damping = {matrix_from_json(j.at("damping1")), matrix_from_json(j.at("damping2"))};
+  s.stiffness = {matrix_from_json(j.at("stiffness1")), matrix_from_json(j.at("stiffness2"))};
+  const auto a = j.at("forcing").get<std::vector<double>>();
+  s.forcing = Eigen::Map<const Eigen::VectorXd>(a.data(), static_cast<Eigen::Index>(a.size()));
+  s.omega = j.at("omega").get<double>();
+  for (const nlohmann::json& c : j.at("contacts")) {
+    const auto law = slip_law_from_name(c.at("friction").get<std::string>());
+    if (!law) throw InputError("an unknown slip law " + c.at("friction").dump());
+    s.contacts.push_back(Contact{c.at("dof").get<int>() - 1, c.at("V").get<double>(), c.at("b").get<double>(), c.at("s").get<double>(), *law});
+  }
+  return s;
 }
 
 nlohmann::json orbit_json(const LinearSystem& sys, const SystemOrbit& o, const SystemSeed& seed) {
@@ -99,6 +145,68 @@ void print_text(const LinearSystem& sys, const SystemOrbit& o, const SystemSeed&
   std::cout << '\n';
 }
 
+// The ends as AUTO labels them, EP1 the lower (first point), EP2 the upper (last): each with its
+// parameter value, its end's event (null: the start of a one-way branch), its letters in
+// application order and its unknowns, what `continue --restart FILE:EP2` starts from.
+nlohmann::json branch_labels(const LinearSystem& sys, const SystemBranch& b) {
+  nlohmann::json labels = nlohmann::json::array();
+  for (const bool upper : {false, true}) {
+    const SystemBranchPoint& p = upper ? b.points.back() : b.points.front();
+    nlohmann::json event = nullptr;
+    for (const SystemBranchEnd& e : b.ends)
+      if ((e.direction == Direction::up) == upper) event = e.event;
+    LinearSystem at = sys;
+    b.param.set(at, p.value);
+    const SystemOrbitEquations eq(at, p.orbit.word, p.orbit.periods);
+    labels.push_back({{"label", upper ? "EP2" : "EP1"}, {"point", upper ? b.points.size() - 1 : 0}, {"value", p.value}, {"event", event},
+                      {"letters", p.orbit.word}, {"unknowns", values(eq.unknowns(p.orbit.points))}});
+  }
+  return labels;
+}
+
+// One row per branch point: the parameter, the period 2πN/Ω, each switching point's phase
+// (mod 2π), x's and v's, the stability (1, 0; empty where not transversal) and the multipliers'
+// moduli (empty where not transversal). Headed by the provenance's '#' lines as every CSV.
+void write_branch_csv(const std::string& path, const LinearSystem& sys, const SystemBranch& b, const nlohmann::json& provenance) {
+  OutputFile f(path);
+  std::ostream& out = f.stream();
+  write_provenance_comment(out, provenance);
+  out.precision(17);
+  const int n = sys.dofs(), M = static_cast<int>(b.word.size());
+  out << "value,period";
+  for (int j = 1; j <= M; ++j) {
+    const std::string p = "p" + std::to_string(j) + "_";
+    out << ',' << p << "phase";
+    for (const char* q : {"x", "v"})
+      for (int i = 1; i <= n; ++i) out << ',' << p << q << i;
+  }
+  out << ",stable";
+  for (int k = 1; k <= 2 * n; ++k) out << ",mu" << k << "_abs";
+  out << '\n';
+  for (const SystemBranchPoint& bp : b.points) {
+    LinearSystem at = sys;
+    b.param.set(at, bp.value);
+    out << bp.value << ',' << 2.0 * std::numbers::pi * bp.orbit.periods / at.omega;
+    for (const SystemSwitchingPoint& q : bp.orbit.points) {
+      out << ',' << reduced_phase(q.phase);
+      for (int i = 0; i < n; ++i) out << ',' << q.x[i];
+      for (int i = 0; i < n; ++i) out << ',' << q.v[i];
+    }
+    out << ',' << (bp.orbit.transversal ? (bp.orbit.stable ? "1" : "0") : "");
+    for (int k = 0; k < 2 * n; ++k) {
+      out << ',';
+      if (bp.orbit.transversal && k < static_cast<int>(bp.orbit.eigenvalues.size())) out << std::abs(bp.orbit.eigenvalues[k]);
+    }
+    out << '\n';
+  }
+  f.commit();
+}
+
+nlohmann::json branch_provenance(const LinearSystem& sys, const SystemBranch& b, const SystemContinueRequest& rq) {
+  return {{"program", "stickslip"}, {"version", std::string(version())}, {"commit", std::string(git_commit())}, {"command", command_line()},
+          {"options", {{"system", system_json(sys)}, {"param", b.param.name()}, {"tolerance", rq.tolerance}}}};
+}
+
 nlohmann::json branch_json(const LinearSystem& sys, const SystemBranch& b, std::size_t start) {
   nlohmann::json j;
   j["structure"] = joint_word(b.word);
@@ -121,6 +229,8 @@ nlohmann::json branch_json(const LinearSystem& sys, const SystemBranch& b, std::
                            {"spectral_radius", p.orbit.transversal ? nlohmann::json(p.orbit.spectral_radius) : nlohmann::json(nullptr)},
                            {"eigenvalues", eigenvalues_json(p.orbit)}, {"points", points_json(sys, p.orbit)}});
   j["summary"] = {{"steps", b.steps}, {"rejected", b.rejected}, {"event_solves", b.event_solves}, {"time_ms", b.time_ms}};
+  j["labels"] = branch_labels(sys, b);
+  j["system"] = system_json(sys);
   return j;
 }
 
@@ -143,6 +253,26 @@ void print_branch(const LinearSystem& sys, const SystemBranch& b) {
   for (const auto& [lo, hi] : b.unstable) std::cout << "unstable (or not transversal) for " << p << " in [" << num(lo, 12) << ", " << num(hi, 12) << "]\n";
   std::cout << b.points.size() << " branch points; " << b.steps << " steps (" << b.rejected << " rejected), " << b.event_solves
             << " event solves; " << fixed(b.time_ms, 1) << " ms\n";
+}
+
+// The branch as text or JSON, its CSV and its figure; 1 when it was not continued.
+int report_branch(const LinearSystem& sys, const SystemBranch& b, double at, const SystemContinueRequest& rq, bool json) {
+  if (!b.ok()) {
+    std::cerr << "stickslip continue: " << b.reason << '\n';
+    return 1;
+  }
+  std::size_t s0 = 0;
+  for (std::size_t i = 0; i < b.points.size(); ++i)
+    if (b.points[i].value == at) s0 = i;
+  if (!rq.csv.empty()) write_branch_csv(rq.csv, sys, b, branch_provenance(sys, b, rq));
+  if (!rq.plot.empty())
+    if (const std::string why = draw_system_branch(sys, b, rq.plot, rq.plot_options); !why.empty()) {
+      std::cerr << "stickslip continue: --plot " << rq.plot << ": " << why << '\n';
+      return 1;
+    }
+  if (json) std::cout << branch_json(sys, b, s0).dump(2) << '\n';
+  else print_branch(sys, b);
+  return 0;
 }
 
 }  // namespace
@@ -184,21 +314,77 @@ int continue_several(const SystemScene& sc, const std::string& path, const Syste
     return 1;
   }
   const SystemOrbit start = solve_system_orbit(sys, seed.word, seed.periods, seed.points);
-  const SystemBranch b = continue_system_orbit(sys, start, param, o);
-  if (!b.ok()) {
-    std::cerr << "stickslip continue: " << b.reason << '\n';
-    return 1;
+  return report_branch(sys, continue_system_orbit(sys, start, param, o), at, rq, json);
+}
+
+namespace {
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in, nullptr, false);
+}
+
+// The label's point on the branch's system; throws InputError naming the file and what is wrong.
+SystemOrbit restart_orbit(const nlohmann::json& doc, const std::string& file, const std::string& label, LinearSystem& sys,
+                          SystemParameter& param) {
+  std::string known;
+  for (const nlohmann::json& l : doc.at("labels")) {
+    known += (known.empty() ? "" : ", ") + l.at("label").get<std::string>();
+    if (l.at("label") != label) continue;
+    sys = system_from_json(doc.at("system"));
+    sys.validate();
+    param = system_parameter(doc.at("param").get<std::string>(), sys);
+    param.set(sys, l.at("value").get<double>());
+    sys.validate();
+    const SystemOrbitEquations eq(sys, l.at("letters").get<std::vector<JointDomain>>(), doc.at("periods").get<int>());
+    const auto u = l.at("unknowns").get<std::vector<double>>();
+    if (static_cast<int>(u.size()) != eq.size())
+      throw InputError(file + ": label " + label + " holds " + std::to_string(u.size()) + " unknowns, not the " + std::to_string(eq.size()) + " of its word");
+    const Eigen::VectorXd z = Eigen::Map<const Eigen::VectorXd>(u.data(), static_cast<Eigen::Index>(u.size()));
+    Eigen::VectorXd F, size;
+    eq.evaluate(z, F, nullptr, &size);
+    const double res = (F.array().abs() / (1.0 + size.array())).maxCoeff();
+    if (!(res <= 1e-8))
+      throw InputError(file + ": label " + label + "'s orbit does not solve its equations there (scaled residual " + num(res, 3) + ", above 1e-08)");
+    return system_orbit_at(eq, z);
   }
-  std::size_t s0 = 0;
-  for (std::size_t i = 0; i < b.points.size(); ++i)
-    if (b.points[i].value == at) s0 = i;
-  if (json) std::cout << branch_json(sys, b, s0).dump(2) << '\n';
-  else print_branch(sys, b);
-  return 0;
+  throw InputError(file + ": no label '" + label + "'; the labels are " + known);
+}
+
+}  // namespace
+
+bool is_system_branch(const std::string& path) {
+  const nlohmann::json doc = read_json(path);
+  return doc.is_object() && doc.contains("system") && doc.contains("labels");
+}
+
+int restart_several(const std::string& path, const std::string& label, const SystemContinueRequest& rq, bool json) {
+  const std::string file = "restart " + path;
+  LinearSystem sys;
+  SystemParameter param;
+  SystemOrbit start;
+  try {
+    start = restart_orbit(read_json(path), file, label, sys, param);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file + ": not a branch output of several masses (" + e.what() + ")");
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    throw InputError(what.rfind(file, 0) == 0 ? what : file + ": " + what);
+  }
+  if (!(rq.tolerance >= 1e-13 && rq.tolerance < 1e-2)) throw InputError("continue: --tol " + num(rq.tolerance) + " must be in [1e-13, 0.01)");
+  SystemContinuationOptions o;
+  o.tolerance = rq.tolerance;
+  o.direction = rq.direction;
+  const double at = param.get(sys);
+  if (rq.to) {
+    if (*rq.to == at) throw InputError("continue: --to " + num(*rq.to, 17) + " is the restart's value of " + param.name() + "; it must lie on one side of it");
+    (*rq.to > at ? o.upper_bound : o.lower_bound) = *rq.to;
+  }
+  return report_branch(sys, continue_system_orbit(sys, start, param, o), at, rq, json);
 }
 
 int solve_several(const SystemScene& sc, const std::string& path, const std::string& structure, std::optional<int> periods,
-                  double tolerance, bool json) {
+                  double tolerance, bool json, const std::string& plot, const PlotOptions& po) {
   const LinearSystem& sys = sc.system;
   sys.validate();
   if (sys.forcing.isZero())
@@ -223,6 +409,17 @@ int solve_several(const SystemScene& sc, const std::string& path, const std::str
   SystemOrbitOptions oo;
   oo.tolerance = tolerance;
   const SystemOrbit o = solve_system_orbit(sys, seed.word, seed.periods, seed.points, oo);
+  if (!plot.empty() && o.converged) {
+    const SystemMotion m = orbit_motion(sys, o, 200, 2);
+    const double t0 = o.points.front().phase / sys.omega, T = 2.0 * std::numbers::pi * o.periods / sys.omega;
+    const std::string title = "orbit " + joint_describe(o.word, o.periods) + " at omega = " + num(sys.omega) + ": " + std::to_string(sys.dofs()) +
+                              " DOFs, " + std::to_string(sys.contacts.size()) + " contact(s); two periods";
+    if (const std::string why = draw_system_motion(sys, m, po.xrange ? (*po.xrange)[0] : t0, po.xrange ? (*po.xrange)[1] : t0 + 2.0 * T, title, plot, po);
+        !why.empty()) {
+      std::cerr << "stickslip solve: --plot " << plot << ": " << why << '\n';
+      return 1;
+    }
+  }
   if (json) std::cout << orbit_json(sys, o, seed).dump(2) << '\n';
   else print_text(sys, o, seed);
   if (!o.converged || !o.admissible) {

@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "plot.hpp"
 #include "stickslip/events.hpp"
 #include "stickslip/scene.hpp"
 
@@ -12,8 +13,9 @@ namespace stickslip::cli {
 // The orbit of `structure` (a joint word; empty: the simulated steady state's) with N periods
 // (nullopt: 1, or the steady state's), seeded by the n-DOF simulator from the scene's [initial].
 // Prints text or JSON; returns 0 for an admissible orbit, 1 otherwise (the reason on stderr).
+// With `plot`, the orbit's motion over two of its periods is drawn there (system_plot.hpp).
 int solve_several(const SystemScene& scene, const std::string& path, const std::string& structure, std::optional<int> periods,
-                  double tolerance, bool json);
+                  double tolerance, bool json, const std::string& plot = "", const PlotOptions& po = {});
 
 // stickslip continue on a scene of several masses (docs/several-masses.md, "Continuation"): the
 // orbit of `structure` (empty: the simulated steady state's), seeded as solve seeds it, continued
@@ -24,7 +26,16 @@ struct SystemContinueRequest {
   std::optional<double> from{}, to{};
   Direction direction = Direction::both;
   double tolerance = 1e-10;
+  std::string csv{}, plot{};  // the branch as CSV (one row per point) and its figure
+  PlotOptions plot_options{};
 };
 int continue_several(const SystemScene& scene, const std::string& path, const SystemContinueRequest& request, bool json);
+
+// Whether `path` holds a branch of several masses (continue --json on such a scene: "system").
+bool is_system_branch(const std::string& path);
+// continue --restart FILE:LABEL from such a branch: the label's unknowns and parameter value on
+// the system it carries, checked in the equations, continued in the branch's parameter
+// (request: direction, --to, --tol, --csv, --plot; its structure, param, from, periods unused).
+int restart_several(const std::string& path, const std::string& label, const SystemContinueRequest& request, bool json);
 
 }  // namespace stickslip::cli

@@ -16,6 +16,7 @@
 
 using namespace stickslip;
 using stickslip::testing::run_cli;
+using stickslip::testing::run_cli_to;
 
 namespace {
 
@@ -347,4 +348,120 @@ BOOST_AUTO_TEST_CASE(continue_takes_several_masses) {
     BOOST_TEST(b.status == 2, bad << ": " << b.err);
     BOOST_TEST(lines(b.err) == 1, bad << ": " << b.err);
   }
+}
+
+namespace {
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// The CSV's header names and rows, past its '#' provenance lines; empty cells are NaN.
+std::pair<std::vector<std::string>, std::vector<std::vector<double>>> read_csv(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> rows;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (!line.empty() && line.back() == ',') cells.push_back("");
+    if (names.empty()) {
+      names = cells;
+      continue;
+    }
+    std::vector<double> r;
+    for (const std::string& c : cells) r.push_back(c.empty() ? NAN : std::stod(c));
+    rows.push_back(r);
+  }
+  return {names, rows};
+}
+
+bool same(double a, double b) { return std::abs(a - b) <= 1e-14 * (1.0 + std::abs(a)); }
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(every_ndof_figure_is_drawn_and_names_every_dof) {
+  // simulate and solve draw the motion, continue the branch; the kept script names each DOF.
+  const std::string chain = kExamples + "three-block-chain.toml", two = kExamples + "two-masses-one-belt.toml";
+  const std::vector<std::pair<std::string, int>> runs{{"simulate --scene " + chain, 3}, {"solve --scene " + two, 2}, {"continue --scene " + two, 2}};
+  for (const auto& [command, dofs] : runs) {
+    const auto png = stickslip::testing::temp_name("png"), keep = stickslip::testing::temp_name("dir");
+    const auto r = run_cli(command + " --plot " + png.string() + " --keep-plot-data " + keep.string());
+    BOOST_REQUIRE_MESSAGE(r.status == 0, command << ": " << r.err);
+    const std::string image = slurp(png);
+    BOOST_TEST(image.size() > 1000u, command);
+    BOOST_TEST(image.substr(0, 8) == std::string("\x89PNG\r\n\x1a\n"), command);
+    const std::string script = slurp(keep / "plot.gp");
+    for (int i = 1; i <= dofs; ++i) BOOST_TEST(script.find("(DOF " + std::to_string(i) + ")") != std::string::npos, command << ": DOF " << i);
+    BOOST_TEST(script.find("(DOF " + std::to_string(dofs + 1) + ")") == std::string::npos, command);
+    std::filesystem::remove(png);
+    std::filesystem::remove_all(keep);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(ndof_branch_csv_holds_the_json_points) {
+  const std::string two = kExamples + "two-masses-one-belt.toml";
+  const auto csv = stickslip::testing::temp_name("csv");
+  const auto r = run_cli("continue --scene " + two + " --csv " + csv.string() + " --json");
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const auto [names, rows] = read_csv(csv);
+  std::filesystem::remove(csv);
+  const std::size_t n = 2, M = j["points"][0]["points"].size();
+  BOOST_REQUIRE(names.size() == 2 + M * (1 + 2 * n) + 1 + 2 * n);
+  BOOST_TEST(names.front() == "value");
+  BOOST_TEST(names[2 + M * (1 + 2 * n)] == "stable");
+  BOOST_REQUIRE(rows.size() == j["points"].size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& p = j["points"][i];
+    const auto& row = rows[i];
+    BOOST_REQUIRE(row.size() == names.size());
+    BOOST_TEST(same(row[0], p["value"].get<double>()));
+    BOOST_TEST(same(row[1], 2 * std::numbers::pi / p["value"].get<double>()));  // omega is the parameter, N = 1
+    for (std::size_t k = 0; k < M; ++k) {
+      const auto& q = p["points"][k];
+      const std::size_t c = 2 + k * (1 + 2 * n);
+      BOOST_TEST(same(row[c], q["phase"].get<double>()));
+      for (std::size_t d = 0; d < n; ++d) {
+        BOOST_TEST(same(row[c + 1 + d], q["x"][d].get<double>()));
+        BOOST_TEST(same(row[c + 1 + n + d], q["v"][d].get<double>()));
+      }
+    }
+    const std::size_t s = 2 + M * (1 + 2 * n);
+    BOOST_TEST(row[s] == (p["stable"].get<bool>() ? 1.0 : 0.0));
+    for (std::size_t k = 0; k < 2 * n; ++k)
+      BOOST_TEST(same(row[s + 1 + k], std::hypot(p["eigenvalues"][k]["re"].get<double>(), p["eigenvalues"][k]["im"].get<double>())));
+  }
+}
+
+BOOST_AUTO_TEST_CASE(ndof_restart_from_ep2_starts_at_the_end_and_continues) {
+  const std::string two = kExamples + "two-masses-one-belt.toml";
+  const auto file = stickslip::testing::temp_name("json");
+  const auto r = run_cli_to("continue --scene " + two + " --json", file.string());
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
+  const nlohmann::json j = nlohmann::json::parse(slurp(file));
+  const auto again = run_cli("continue --restart " + file.string() + ":EP2 --direction down --json");
+  const auto missing = run_cli("continue --restart " + file.string() + ":LP7");
+  std::filesystem::remove(file);
+  BOOST_REQUIRE_MESSAGE(again.status == 0, again.err);
+  const nlohmann::json k = nlohmann::json::parse(again.out);
+  // Its start, the upper end, is the branch's end point: value and every switching point.
+  const auto& end = j["points"].back();
+  const auto& start = k["points"].back();
+  BOOST_TEST(start["value"].get<double>() == end["value"].get<double>());
+  BOOST_REQUIRE(start["points"].size() == end["points"].size());
+  for (std::size_t q = 0; q < end["points"].size(); ++q)
+    for (const char* c : {"x", "v"})
+      for (std::size_t d = 0; d < 2; ++d)
+        BOOST_TEST(std::abs(start["points"][q][c][d].get<double>() - end["points"][q][c][d].get<double>()) <= 1e-9);
+  // Continued down from there, it ends where the branch's lower end is, by the same event.
+  BOOST_TEST(k["points"].size() > 10u);
+  BOOST_REQUIRE(k["ends"].size() == 1u);
+  BOOST_TEST(k["ends"][0]["event"] == j["ends"][0]["event"]);
+  BOOST_TEST(std::abs(k["ends"][0]["value"].get<double>() - j["ends"][0]["value"].get<double>()) <= 1e-9);
+  BOOST_TEST(missing.status == 2);
+  BOOST_TEST(lines(missing.err) == 1, missing.err);
 }
