@@ -77,6 +77,7 @@ std::string base_of(const std::string& command) {
   if (command == "regions") return "--y A0 --xrange 50,53 --yrange 80,90 --lines 2 --columns 2";
   if (command == "sliding") return "--A0 0 --s 40 --friction exponential";
   if (command == "simulate") return "--omega 4 --periods 20";
+  if (command == "lyapunov") return "--periods 20 --transient 20";
   return "";
 }
 

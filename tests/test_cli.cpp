@@ -1224,3 +1224,25 @@ BOOST_AUTO_TEST_CASE(tables_stay_aligned_for_large_magnitudes) {
       BOOST_TEST((header[i] <= rows[0][i] && header[i] > rows[0][i - 1]), args << ": header label " << i << " is not over its column");
   }
 }
+
+// lyapunov: the spectrum as JSON, the stick's collapse as null with its reason; bad windows exit 2.
+BOOST_AUTO_TEST_CASE(lyapunov_end_to_end) {
+  const Run r = run_cli("lyapunov --omega 2 --periods 50 --transient 100 --json");
+  BOOST_TEST_REQUIRE(r.status == 0, r.err);
+  const auto j = nlohmann::json::parse(r.out);
+  BOOST_TEST(j["structure"] == "0201");
+  BOOST_TEST(j["exponents"][0]["per_time"].get<double>() < 0.0);
+  BOOST_TEST(std::abs(j["exponents"][0]["per_period"].get<double>() - j["exponents"][0]["per_time"].get<double>() * j["period"].get<double>()) < 1e-12);
+  BOOST_TEST(j["exponents"][1]["per_time"].is_null());
+  BOOST_TEST(j["exponents"][1]["collapsed"] == "collapsed by a stick");
+  BOOST_TEST(j["two_routes"].is_null());
+  const Run t = run_cli("lyapunov --omega 2 --periods 50 --transient 100 --two-routes");
+  BOOST_TEST(t.status == 0, t.err);
+  BOOST_TEST(t.out.find("lambda2 = -inf (collapsed by a stick") != std::string::npos, t.out);
+  BOOST_TEST(t.out.find("by two nearby trajectories") != std::string::npos, t.out);
+  expect_bad("lyapunov --periods 0", {"--periods 0", "periods = 0", "[2, "});
+  expect_bad("lyapunov --transient -5", {"--transient -5", "[0, "});
+  expect_bad("lyapunov --two-routes --separation 0.5", {"--separation 0.5", "(1e-14, 1e-2)"});
+  expect_bad("lyapunov --friction exponential --s 40", {"numeric", "variational"});
+  expect_bad("lyapunov --A0 0", {"A0 = 0"});
+}
