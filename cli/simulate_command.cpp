@@ -17,6 +17,7 @@
 #include "scene.hpp"
 #include "simulation_output.hpp"
 #include "stickslip/error.hpp"
+#include "stickslip/section.hpp"
 #include "stickslip/simulator.hpp"
 #include "stickslip/joint_word.hpp"
 #include "stickslip/structure.hpp"
@@ -49,6 +50,8 @@ class Simulate : public Command {
     add_integer(*sub_, "--samples", samples_, "dense samples per period for --csv/--plot, in [1, 100000] (default 200)");
     sub_->add_option("--csv", csv_, "write the dense trajectory: t,x,y,F1,F2,map");
     sub_->add_option("--plot", plot_, "draw x, y, forces against time and the phase plane (PNG)");
+    sub_->add_option("--section", section_, "Poincaré section of the whole run: stroboscopic (x, y at each period's end), stick "
+                                            "(each stick's start) or V (every switching point on y = V); --csv, --json and --plot then carry its points");
     plot_flags_.add_to(*sub_, "the time window of the time panels; default the last two periods of the orbit",
                        "the displacement x, in the x(t) panel and across the phase plane");
   }
@@ -67,7 +70,8 @@ class Simulate : public Command {
     so.periods = periods_;
     if (sub_->count("--samples") && !(samples_ >= 1 && samples_ <= 100000))
       throw InputError("simulate: --samples " + std::to_string(samples_) + " must be in [1, 100000] (samples per period for --csv/--plot)");
-    if (!csv_.empty() || !plot_.empty()) so.samples_per_period = samples_;
+    const std::optional<SectionKind> section = section_kind();
+    if ((!csv_.empty() || !plot_.empty()) && !section) so.samples_per_period = samples_;
     const auto t0 = std::chrono::steady_clock::now();
     ProgressReport progress("simulate");
     so.progress = progress.callback();
@@ -76,6 +80,7 @@ class Simulate : public Command {
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (r.stop == SimulationStop::observer)
       return report_interrupted("simulate", "after " + num(r.simulated_periods, 6) + " of " + num(periods_) + " " + run_period_unit(p));
+    if (section) return with_section(p, init, r, *section, so, ms);
     const std::vector<SwitchingPoint> points = canonical_points(r.steady);
     const bool periodic = r.steady.kind == SteadyKind::periodic;
 
@@ -121,12 +126,86 @@ class Simulate : public Command {
   }
 
  private:
+  std::optional<SectionKind> section_kind() const {
+    if (!sub_->count("--section")) return std::nullopt;
+    const std::optional<SectionKind> k = section_from_name(section_);
+    if (!k) throw InputError("simulate: --section " + section_ + " is not a section; allowed: stroboscopic, stick, V");
+    return k;
+  }
+
+  // The run's section points: --csv, --json and --plot carry them, the text shows the last few. A
+  // section the motion never meets is no answer (exit 1), not an empty success.
+  int with_section(const Parameters& p, const State& init, const SimulationResult& r, SectionKind kind, const SimulateOptions& so,
+                   double ms) const {
+    const std::vector<SectionPoint> pts = section_points(p, init, r, kind);
+    const std::string name = section_name(kind);
+    // A stroboscopic point's phase is φ0 + 2πk exactly; reduced, rounding would show it as 0 or 2π.
+    auto phase = [&](const SectionPoint& q) { return reduced_phase(kind == SectionKind::stroboscopic ? init.phase : q.phase); };
+    if (pts.empty()) {
+      std::cerr << "stickslip simulate: the motion never meets the " << name << " section in the " << num(r.simulated_periods)
+                << " periods simulated (" << steady_label(r.steady, true) << ")\n";
+      return 1;
+    }
+    if (!csv_.empty()) write_section_csv(pts, p, phase, provenance(p, options_json(so)));
+    if (!plot_.empty()) {
+      const std::string why = draw_section(p, r, pts, kind);
+      if (!why.empty()) {
+        std::cerr << "stickslip simulate: --plot " << plot_ << ": " << why << '\n';
+        return 1;
+      }
+    }
+    if (scene_.json()) {
+      nlohmann::json j = simulation_json(p, r, init, periods_, ms);
+      nlohmann::json rows = nlohmann::json::array();
+      for (const SectionPoint& q : pts)
+        rows.push_back({{"t", q.phase / p.omega}, {"x", q.x}, {"y", q.y}, {"phase", phase(q)}, {"map", q.map}});
+      j["section"] = {{"kind", name}, {"count", pts.size()}, {"points", rows}};
+      std::cout << with_provenance(j, p, options_json(so)).dump(2) << '\n';
+      return 0;
+    }
+    std::cout << "parameters: " << parameters_text(p) << '\n'
+              << "initial state: x0 = " << num(init.x) << ", y0 = " << num(init.y) << ", phase0 = " << num(init.phase) << "; "
+              << simulated_length(r, p) << " (" << r.points.size() << " maps, " << fixed(ms, 1) << " ms)\n"
+              << "steady state: " << steady_label(r.steady, true) << '\n'
+              << "section " << name << ": " << pts.size() << " points" << (pts.size() > 5 ? "; the last 5" : "") << ":\n";
+    NumberTable t({{"t", 15, 6, 15}, {"x", 15, 10, 15}, {"y", 15, 10, 15}, {"phase", 15, 10, 15}});
+    for (std::size_t k = pts.size() > 5 ? pts.size() - 5 : 0; k < pts.size(); ++k)
+      t.add("  " + map_name(pts[k].map) + "  ", {pts[k].phase / p.omega, pts[k].x, pts[k].y, phase(pts[k])});
+    std::cout << t.str("  map");
+    return 0;
+  }
+
+  template <class Phase>
+  void write_section_csv(const std::vector<SectionPoint>& pts, const Parameters& p, Phase phase, const nlohmann::json& provenance) const {
+    OutputFile f(csv_);
+    std::ostream& out = f.stream();
+    write_provenance_comment(out, provenance);
+    out.precision(17);
+    out << "t,x,y,phase,map\n";
+    for (const SectionPoint& q : pts) out << q.phase / p.omega << ',' << q.x << ',' << q.y << ',' << phase(q) << ',' << q.map << '\n';
+    f.commit();
+  }
+
+  // The section's points: (x, y) for the stroboscopic one, (phase, x) on y = V.
+  std::string draw_section(const Parameters& p, const SimulationResult& r, const std::vector<SectionPoint>& pts, SectionKind kind) const {
+    const bool strobe = kind == SectionKind::stroboscopic;
+    PlotData d{"section.dat", {}};
+    for (const SectionPoint& q : pts) d.rows.push_back(strobe ? std::vector<double>{q.x, q.y} : std::vector<double>{reduced_phase(q.phase), q.x});
+    const std::string title = "Poincaré section " + section_name(kind) + " (" + std::to_string(pts.size()) + " points, " +
+                              (r.steady.kind == SteadyKind::periodic ? "P_{" + Structure::from_maps(r.steady.maps, r.steady.periods).str() + "}" : "not periodic") + ")";
+    std::ostringstream gp;
+    gp << gnuplot_terminal(plot_, 1000, 800) << gnuplot_output() << "set title " << gnuplot_quote(title + "\n" + scene_title(p)) << "\n"
+       << "set grid\nunset key\n" << (strobe ? "set xlabel 'x'\nset ylabel 'y = dx/dt'\n" : "set xlabel 'phase {/Symbol W}t mod 2{/Symbol p}'\nset ylabel 'x'\n")
+       << "plot 'section.dat' u 1:2 w p pt 7 ps 0.4 lc rgb '#1f4e9c'\n";
+    return run_gnuplot(gp.str(), {d}, plot_, plot_options_.keep_dir);
+  }
+
   // A scene of several masses (docs/several-masses.md): the n-DOF simulator, its steady word
   // (joint_word.hpp) and one period's switching points, each with every DOF's x and v.
   int several(const SystemScene& sc) const {
     const LinearSystem& sys = sc.system;
     const int n = sys.dofs();
-    for (const char* opt : {"--x0", "--y0", "--plot"})
+    for (const char* opt : {"--x0", "--y0", "--plot", "--section"})
       if (sub_->count(opt)) throw InputError(std::string("simulate: ") + opt + " does not apply to a scene of several masses yet (give [initial] x0 and v0 lists in the scene; plots of several masses are not written yet)");
     if (const std::string o = scene_.first_override(); !o.empty())
       throw InputError("simulate: " + o + " does not apply to a scene of several masses (its values are in [system] and [[contact]])");
@@ -320,7 +399,7 @@ class Simulate : public Command {
   PlotOptions plot_options_;
   double x0_ = 0.0, y0_ = 0.0, phase0_ = 0.0, periods_ = SimulateOptions{}.periods;
   int samples_ = 200;
-  std::string csv_, plot_;
+  std::string csv_, plot_, section_;
 };
 
 }  // namespace

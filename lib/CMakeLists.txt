@@ -7,6 +7,7 @@ add_library(stickslip_physics
   flight_map.cpp
   stick_map.cpp
   simulator.cpp
+  section.cpp
   sliding.cpp
   linear_system.cpp
   linear_flow.cpp

@@ -1246,3 +1246,38 @@ BOOST_AUTO_TEST_CASE(lyapunov_end_to_end) {
   expect_bad("lyapunov --friction exponential --s 40", {"numeric", "variational"});
   expect_bad("lyapunov --A0 0", {"A0 = 0"});
 }
+
+// simulate --section: each kind's points in the JSON and the CSV; a section the motion never meets
+// exits 1 with one line; an unknown kind exits 2.
+BOOST_AUTO_TEST_CASE(simulate_sections_end_to_end) {
+  const auto csv = temp_name("csv");
+  const Run s = run_cli("simulate --omega 2 --periods 30 --section stroboscopic --json --csv " + csv.string());
+  BOOST_TEST_REQUIRE(s.status == 0, s.err);
+  const auto j = nlohmann::json::parse(s.out);
+  BOOST_TEST(j["section"]["kind"] == "stroboscopic");
+  BOOST_TEST(j["section"]["count"] == 30);
+  BOOST_TEST(j["section"]["points"].size() == 30u);
+  BOOST_TEST(lines(csv_body(slurp(csv))) == 31);  // the header and a row per point
+  std::filesystem::remove(csv);
+  const Run k = run_cli("simulate --omega 2 --periods 30 --section stick --json");
+  BOOST_TEST_REQUIRE(k.status == 0, k.err);
+  const auto jk = nlohmann::json::parse(k.out);
+  std::size_t sticks = 0;
+  for (const auto& q : jk["section"]["points"]) sticks += q["map"] == 0;
+  BOOST_TEST(sticks == jk["section"]["points"].size());
+  BOOST_TEST(sticks >= 58u);
+  const auto png = temp_name("png");
+  const Run v = run_cli("simulate --omega 2 --periods 30 --section V --plot " + png.string());
+  BOOST_TEST(v.status == 0, v.err);
+  BOOST_TEST(v.out.find("section V: ") != std::string::npos, v.out);
+  BOOST_TEST(std::filesystem::exists(png));
+  BOOST_TEST(std::filesystem::file_size(png) > 1000u);
+  std::filesystem::remove(png);
+  const Run nm = run_cli("simulate --V 100 --y0 0 --periods 30 --section stick");
+  BOOST_TEST(nm.status == 1);
+  BOOST_TEST(lines(nm.err) == 1, nm.err);
+  BOOST_TEST(nm.err.find("never meets the stick section") != std::string::npos, nm.err);
+  BOOST_TEST(nm.out.empty(), nm.out);
+  expect_bad("simulate --section poincare", {"--section poincare", "stroboscopic, stick, V"});
+  expect_bad("simulate --A0 0 --section stroboscopic", {"A0 = 0"});
+}

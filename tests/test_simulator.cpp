@@ -16,6 +16,8 @@
 #include "stickslip/continuation.hpp"
 #include "stickslip/equation_system.hpp"
 #include "stickslip/force_criteria.hpp"
+#include "stickslip/error.hpp"
+#include "stickslip/section.hpp"
 #include "stickslip/simulator.hpp"
 #include "stickslip/solve.hpp"
 #include "stickslip/structure.hpp"
@@ -652,4 +654,44 @@ BOOST_AUTO_TEST_CASE(unforced_runs_do_not_depend_on_omega) {
     BOOST_TEST(std::abs(double(runs[i].points.size()) - double(runs[1].points.size())) <= 2.0);
     BOOST_TEST(std::abs(period_in_time(i) - period_in_time(1)) <= 1e-7 * period_in_time(1));
   }
+}
+
+// Poincaré sections (section.hpp). The stroboscopic points, rebuilt from the switching points and
+// the flights' flows, are the final states of runs of that many periods (the simulator's own end
+// state, an independent route); the stick and V sections are the run's stick starts and its
+// switching points; a motion off y = V meets neither.
+BOOST_AUTO_TEST_CASE(poincare_sections_of_each_kind) {
+  Parameters p = Parameters::paper();
+  p.omega = 2.0;  // 0201: two sticks a period
+  const State init{0.3, 2.0, 0.5};  // off y = V: the first flight has no switching point
+  SimulateOptions o;
+  o.periods = 40;
+  const SimulationResult r = simulate(p, init, o);
+  const std::vector<SectionPoint> strobe = section_points(p, init, r, SectionKind::stroboscopic);
+  BOOST_TEST(strobe.size() == 40u);
+  for (int k : {1, 7, 40}) {
+    o.periods = k;
+    const State end = simulate(p, init, o).final_state;
+    const SectionPoint& q = strobe[k - 1];
+    BOOST_TEST(std::abs(q.x - end.x) < 1e-9 * (1.0 + std::abs(end.x)), k << ": " << q.x << " vs " << end.x);
+    BOOST_TEST(std::abs(q.y - end.y) < 1e-9 * (1.0 + std::abs(end.y)), k << ": " << q.y << " vs " << end.y);
+    BOOST_TEST(std::abs(q.phase - end.phase) < 1e-12 * end.phase);
+  }
+  // Settled on a period-1 orbit: the last stroboscopic points coincide.
+  BOOST_TEST(std::abs(strobe[39].x - strobe[38].x) < 1e-9);
+  const std::vector<SectionPoint> stick = section_points(p, init, r, SectionKind::stick);
+  const std::vector<SectionPoint> boundary = section_points(p, init, r, SectionKind::boundary);
+  BOOST_TEST(boundary.size() == r.points.size());
+  BOOST_TEST(stick.size() >= 78u);  // two a period once settled
+  for (const SectionPoint& q : stick) BOOST_TEST((q.map == 0 && q.y == p.V));
+  Parameters off = Parameters::paper();
+  off.V = 100.0;  // the mass never reaches the belt's speed
+  o.periods = 20;
+  const SimulationResult nm = simulate(off, State{0.0, 0.0, 0.0}, o);
+  BOOST_TEST(section_points(off, State{0.0, 0.0, 0.0}, nm, SectionKind::stick).empty());
+  BOOST_TEST(section_points(off, State{0.0, 0.0, 0.0}, nm, SectionKind::boundary).empty());
+  BOOST_TEST(section_points(off, State{0.0, 0.0, 0.0}, nm, SectionKind::stroboscopic).size() == 20u);
+  Parameters unforced = Parameters::paper();
+  unforced.A0 = 0.0;
+  BOOST_CHECK_THROW(section_points(unforced, init, r, SectionKind::stroboscopic), InputError);
 }
