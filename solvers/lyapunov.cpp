@@ -37,19 +37,20 @@ class TangentWalk {
  public:
   TangentWalk(const Parameters& p, double phase0, long transient, long periods)
       : p_(p), model_{p.domain_model(1), p.domain_model(2)}, phase0_(phase0), transient_(transient), periods_(periods) {}
-  TangentWalk(const Parameters& p, const State& initial, long transient, long periods)
+  // `keep_states`: the states at every period end, from the start, for the second route.
+  TangentWalk(const Parameters& p, const State& initial, long transient, long periods, bool keep_states)
       : TangentWalk(p, initial.phase, transient, periods) {
-    if (transient == 0) states_.push_back(initial);
+    keep_states_ = keep_states;
+    if (keep_states_) states_.push_back(initial);
   }
 
-  // The flow of map `map` (0 stick, 1 or 2 flight) from (x0, y0) over phases [a, b]; the states
-  // at the window's period ends are kept for the second route.
+  // The flow of map `map` (0 stick, 1 or 2 flight) from (x0, y0) over phases [a, b].
   void segment(int map, double x0, double y0, double a, double b) {
     const double start = a;
     for (; j_ <= transient_ + periods_ && boundary(j_) <= b; ++j_) {
       flow(map, boundary(j_) - a);
       a = boundary(j_);
-      if (j_ >= transient_) states_.push_back(state_at(map, x0, y0, start, a));
+      if (keep_states_) states_.push_back(state_at(map, x0, y0, start, a));
       renormalise();
     }
     flow(map, b - a);
@@ -85,7 +86,7 @@ class TangentWalk {
     if (r.collapsed) r.exponents[1] = ExponentEstimate{-std::numeric_limits<double>::infinity(), 0.0, r.period};
     return r;
   }
-  // The motion's states at the window's period ends φ0 + 2πj, j = transient, ..., transient + periods.
+  // The motion's states at the period ends φ0 + 2πj, j = 0, ..., transient + periods (when kept).
   const std::vector<State>& states() const { return states_; }
 
  private:
@@ -131,6 +132,7 @@ class TangentWalk {
   long j_ = 1;  // the next period end to renormalise at
   Eigen::Matrix2d M_ = Eigen::Matrix2d::Identity(), Q_ = Eigen::Matrix2d::Identity();
   HalfSums sums_[2];
+  bool keep_states_ = false;
   std::vector<State> states_;
   long sticks_ = 0, crossings_ = 0;
 };
@@ -143,22 +145,25 @@ void check_run(const SimulationResult& r, const char* what) {
 
 // The second route: a neighbour δ away from the motion's state at each period end, simulated over
 // the period by the plain simulator and compared with the motion's next period end; its growth is
-// summed and it is put back to δ along the difference (Benettin). The motion is the same run the
+// summed once past the transient (through which its direction aligns, as the first route's frame
+// does) and it is put back to δ along the difference (Benettin). The motion is the same run the
 // first route walked, so the two differ only by linearisation.
 ExponentEstimate benettin(const Parameters& p, const std::vector<State>& states, const LyapunovOptions& o) {
+  if (states.size() != std::size_t(o.transient + o.periods + 1))
+    throw LyapunovUnresolved("the run's period ends were not all reached (" + std::to_string(states.size()) + " states)");
   SimulateOptions so;
   so.periods = 1.0;
-  const double eps = o.separation * (1.0 + std::abs(states[0].x) + std::abs(states[0].y));
   double ux = 1.0 / std::sqrt(2.0), uy = ux;
   HalfSums sums;
-  for (long j = 1; j <= o.periods; ++j) {
+  for (long j = 1; j <= o.transient + o.periods; ++j) {
     const State& a = states[j - 1];
+    const double eps = o.separation * (1.0 + std::abs(a.x) + std::abs(a.y));
     const SimulationResult rb = simulate(p, State{a.x + eps * ux, a.y + eps * uy, a.phase}, so);
     check_run(rb, "the neighbour's simulation");
     const double dx = rb.final_state.x - states[j].x, dy = rb.final_state.y - states[j].y, d = std::hypot(dx, dy);
     if (!(d > 0.0) || !std::isfinite(d))
       throw LyapunovUnresolved("the neighbour merged with the motion or overflowed after " + std::to_string(j) + " periods");
-    sums.add(j, o.periods, std::log(d / eps));
+    if (j > o.transient) sums.add(j - o.transient, o.periods, std::log(d / eps));
     ux = dx / d, uy = dy / d;
   }
   return sums.estimate(o.periods, kTwoPi / p.omega);
@@ -194,7 +199,7 @@ LyapunovResult lyapunov_spectrum(const Parameters& p, const State& initial, cons
   so.periods = double(o.transient + o.periods);
   const SimulationResult r = simulate(p, initial, so);
   check_run(r, "the simulation");
-  TangentWalk walk(p, initial, o.transient, o.periods);
+  TangentWalk walk(p, initial, o.transient, o.periods, o.two_routes);
   const double end = initial.phase + kTwoPi * double(o.transient + o.periods);
   const int first = initial.y > p.V ? 1 : initial.y < p.V ? 2 : 0;
   if (r.points.empty()) walk.segment(first, initial.x, initial.y, initial.phase, end);

@@ -42,7 +42,9 @@ LyapunovOptions window(long periods, long transient) {
 BOOST_AUTO_TEST_CASE(spectrum_matches_multipliers_of_a_stable_crossing_orbit) {
   const Parameters p = paper_at(10.0);
   const auto mu = multiplier_exponents("21", p);
-  const LyapunovResult r = lyapunov_spectrum(p, State{0.0, p.V, 0.0}, window(200, 200));
+  LyapunovOptions o = window(200, 200);
+  o.two_routes = true;
+  const LyapunovResult r = lyapunov_spectrum(p, State{0.0, p.V, 0.0}, o);
   BOOST_TEST((r.steady.kind == SteadyKind::periodic));
   BOOST_TEST(!r.collapsed);
   BOOST_TEST(r.crossings == 400);
@@ -50,6 +52,9 @@ BOOST_AUTO_TEST_CASE(spectrum_matches_multipliers_of_a_stable_crossing_orbit) {
   BOOST_TEST(std::abs(r.exponents[1].per_time - mu[1]) < 1e-6, r.exponents[1].per_time << " vs " << mu[1]);
   BOOST_TEST(std::abs(r.exponents[0].per_period() - mu[0] * 2.0 * M_PI / 10.0) < 1e-6);
   BOOST_TEST(r.exponents[0].spread < 1e-6);
+  // The neighbours of the plain simulator, aligned through the transient: no O(1/n) bias left.
+  BOOST_REQUIRE(r.benettin.has_value());
+  BOOST_TEST(std::abs(r.benettin->per_time - mu[0]) < 1e-5, r.benettin->per_time << " vs " << mu[0]);
 }
 
 // 0201 at Ω = 2: a stick collapses one direction (multiplier 0, λ2 = -inf); λ1 from the other.
@@ -83,7 +88,7 @@ BOOST_AUTO_TEST_CASE(sum_is_the_trace_off_the_boundary) {
 }
 
 // Static friction above kinetic (s = 60, b = 30), light damping: a positive exponent, converged
-// (its halves within 10 %), that the two nearby trajectories confirm to two digits (1 %). The stick
+// (its halves within 10 %), that the two nearby trajectories confirm to three digits (0.1 %). The stick
 // ends there start flights with a nonzero force, where the saltation's shear term counts.
 BOOST_AUTO_TEST_CASE(two_routes_agree_on_a_chaotic_scene) {
   Parameters p = Parameters::paper();
@@ -98,7 +103,7 @@ BOOST_AUTO_TEST_CASE(two_routes_agree_on_a_chaotic_scene) {
   BOOST_TEST(r.exponents[0].per_time > 0.0);
   BOOST_TEST(r.exponents[0].spread < 0.1 * r.exponents[0].per_time);
   BOOST_REQUIRE(r.benettin.has_value());
-  BOOST_TEST(std::abs(r.benettin->per_time - r.exponents[0].per_time) < 0.01 * r.exponents[0].per_time,
+  BOOST_TEST(std::abs(r.benettin->per_time - r.exponents[0].per_time) < 1e-3 * r.exponents[0].per_time,
              r.benettin->per_time << " vs " << r.exponents[0].per_time);
 }
 

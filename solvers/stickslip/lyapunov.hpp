@@ -31,7 +31,7 @@ struct LyapunovOptions {
   long periods = 1000;   // forcing periods over which the exponents are averaged
   long transient = 200;  // forcing periods simulated (and the frame aligned) before
   bool two_routes = false;   // also Benettin's estimate of the largest exponent
-  double separation = 1e-7;  // Benettin: the neighbour's distance, relative to 1 + |x| + |x'|
+  double separation = 1e-7;  // Benettin: the neighbour's distance, relative to 1 + |x| + |x'| of the motion there
 
   bool is_valid(std::string* why) const;
 };
