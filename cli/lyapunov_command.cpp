@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "numbers.hpp"
 #include "output.hpp"
+#include "progress.hpp"
 #include "scene.hpp"
 #include "sweep_output.hpp"
 #include "stickslip/error.hpp"
@@ -65,12 +66,17 @@ class Lyapunov : public Command {
     }
     const auto t0 = std::chrono::steady_clock::now();
     LyapunovResult r;
+    ProgressReport progress("lyapunov");
+    o.progress = progress.callback();
     try {
       r = lyapunov_spectrum(p, init, o);
     } catch (const LyapunovUnresolved& e) {
+      progress.finish();
+      if (interrupted()) return report_interrupted("lyapunov", e.what());
       std::cerr << "stickslip lyapunov: " << e.what() << '\n';
       return 1;
     }
+    progress.finish();
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const bool periodic = r.steady.kind == SteadyKind::periodic;
     if (scene_.json()) {

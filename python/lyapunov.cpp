@@ -53,9 +53,9 @@ void bind_lyapunov(py::module_& m) {
   }, py::arg("params"), py::arg("initial") = py::none(), py::arg("periods") = LyapunovOptions{}.periods,
         py::arg("transient") = LyapunovOptions{}.transient, py::arg("two_routes") = false,
         py::arg("separation") = LyapunovOptions{}.separation,
-        "The Lyapunov spectrum of an exact-flow one-mass scene from `initial` (default x = 0, y = V, phase = 0): the exact "
-        "Jacobians and saltations along the simulation, QR every forcing period, averaged over `periods` after `transient`. "
-        "two_routes: also λ1 by two nearby trajectories. ValueError for bad input, an unforced scene or numeric flows; "
+        "The Lyapunov spectrum of a forced one-mass scene from `initial` (default x = 0, y = V, phase = 0): the exact "
+        "Jacobians (exact flows' closed form, numeric flows' variational equations) and saltations along the simulation, QR every forcing period, averaged over `periods` after `transient`. "
+        "two_routes: also λ1 by two nearby trajectories. ValueError for bad input or an unforced scene; "
         "RuntimeError when the simulation stops early (the exponents are then not claimed).");
 }
 

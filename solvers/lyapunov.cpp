@@ -4,10 +4,12 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 #include "stickslip/error.hpp"
 #include "stickslip/flow.hpp"
+#include "stickslip/numeric_flow.hpp"
 #include "stickslip/number_text.hpp"
 
 namespace stickslip {
@@ -36,7 +38,10 @@ struct HalfSums {
 class TangentWalk {
  public:
   TangentWalk(const Parameters& p, double phase0, long transient, long periods)
-      : p_(p), model_{p.domain_model(1), p.domain_model(2)}, phase0_(phase0), transient_(transient), periods_(periods) {}
+      : p_(p), model_{p.domain_model(1), p.domain_model(2)}, phase0_(phase0), transient_(transient), periods_(periods) {
+    for (int a = 1; a <= 2; ++a)
+      if (p.numeric(a)) numeric_[a - 1].emplace(model_[a - 1], p.flow.rtol);
+  }
   // `keep_states`: the states at every period end, from the start, for the second route.
   TangentWalk(const Parameters& p, const State& initial, long transient, long periods, bool keep_states)
       : TangentWalk(p, initial.phase, transient, periods) {
@@ -46,14 +51,13 @@ class TangentWalk {
 
   // The flow of map `map` (0 stick, 1 or 2 flight) from (x0, y0) over phases [a, b].
   void segment(int map, double x0, double y0, double a, double b) {
-    const double start = a;
+    State s{x0, y0, a};
     for (; j_ <= transient_ + periods_ && boundary(j_) <= b; ++j_) {
-      flow(map, boundary(j_) - a);
-      a = boundary(j_);
-      if (keep_states_) states_.push_back(state_at(map, x0, y0, start, a));
+      advance(map, s, boundary(j_));
+      if (keep_states_) states_.push_back(s);
       renormalise();
     }
-    flow(map, b - a);
+    advance(map, s, b);
   }
 
   // The saltation where map `from` hands over to map `to` at (x, V) and phase φ.
@@ -90,21 +94,35 @@ class TangentWalk {
   const std::vector<State>& states() const { return states_; }
 
  private:
-  State state_at(int map, double x0, double y0, double phase0, double phase) const {
-    const double t = (phase - phase0) / p_.omega;
-    if (map == 0) return State{x0 + p_.V * t, p_.V, phase};
-    const PhaseState<double> z = stickslip::flow(model_[map - 1].linear_oscillator(), x0, y0, phase0, t);
-    return State{z.x, z.y, phase};
-  }
-
   double boundary(long j) const { return phase0_ + kTwoPi * double(j); }
 
-  void flow(int map, double dphase) {
-    if (map == 0 || dphase <= 0.0) return;  // a stick keeps δx; δy is 0 from its start
-    const LinearOscillator<double> o = model_[map - 1].linear_oscillator();
-    const Propagator<double> P = make_propagator(o, dphase / p_.omega);
+  // The state and the variations carried from s to phase φ in map `map`: the exact flow's
+  // closed-form transition matrix, or the numeric flow's variational equations.
+  void advance(int map, State& s, double phase) {
+    const double t = (phase - s.phase) / p_.omega, phase0 = s.phase;
+    if (!(t > 0.0)) return;
+    s.phase = phase;
+    if (map == 0) {  // a stick keeps δx; δy is 0 from its start
+      s.x += p_.V * t;
+      return;
+    }
     Eigen::Matrix2d F;
-    transition_matrix(o, P, F(0, 0), F(0, 1), F(1, 0), F(1, 1));
+    if (numeric_[map - 1]) {
+      FlowSensitivities d;
+      const SlipState z = numeric_[map - 1]->advance(s.x, s.y - p_.V, phase0, t, nullptr, 0, d, true);
+      if (!std::isfinite(z.x) || !std::isfinite(z.w))
+        throw LyapunovUnresolved("the numeric flow of domain " + std::to_string(map) + " failed near phase " + number_text(phase));
+      F << d.start[0][0], d.start[0][1], d.start[1][0], d.start[1][1];
+      s.x = z.x;
+      s.y = p_.V + z.w;
+    } else {
+      const LinearOscillator<double> o = model_[map - 1].linear_oscillator();
+      const Propagator<double> P = make_propagator(o, t);
+      transition_matrix(o, P, F(0, 0), F(0, 1), F(1, 0), F(1, 1));
+      const PhaseState<double> z = stickslip::advance(o, P, s.x, s.y, phase0);
+      s.x = z.x;
+      s.y = z.y;
+    }
     M_ = F * M_;
   }
 
@@ -127,6 +145,7 @@ class TangentWalk {
 
   const Parameters& p_;
   const DomainModel<double> model_[2];
+  std::optional<NumericFlow> numeric_[2];
   const double phase0_;
   const long transient_, periods_;
   long j_ = 1;  // the next period end to renormalise at
@@ -164,6 +183,8 @@ ExponentEstimate benettin(const Parameters& p, const std::vector<State>& states,
     if (!(d > 0.0) || !std::isfinite(d))
       throw LyapunovUnresolved("the neighbour merged with the motion or overflowed after " + std::to_string(j) + " periods");
     if (j > o.transient) sums.add(j - o.transient, o.periods, std::log(d / eps));
+    if (j % 256 == 0 && stop_requested(o.progress, 0.5 + 0.5 * double(j) / double(o.transient + o.periods)))
+      throw LyapunovUnresolved("stopped on request after " + std::to_string(j) + " of the second route's periods");
     ux = dx / d, uy = dy / d;
   }
   return sums.estimate(o.periods, kTwoPi / p.omega);
@@ -191,12 +212,14 @@ LyapunovResult lyapunov_spectrum(const Parameters& p, const State& initial, cons
   std::string why;
   if (!o.is_valid(&why)) throw InputError("lyapunov: " + why);
   if (p.A0 == 0.0) throw InputError("lyapunov: A0 = 0 leaves no forcing period to renormalise over; give a forced scene (A0 != 0)");
-  for (int a = 1; a <= 2; ++a)
-    if (p.numeric(a))
-      throw InputError("lyapunov: domain " + std::to_string(a) + "'s flow is numeric (a Stribeck law, a cubic spring or --flow numeric); " +
-                       "its variational equations are not available yet: only exact-flow scenes (coulomb friction, linear springs)");
   SimulateOptions so;
   so.periods = double(o.transient + o.periods);
+  // The run is the work's first half when the second route follows (about as long again).
+  if (o.progress) so.progress = [&](const Progress& q) {
+    Progress scaled = q;
+    scaled.fraction = o.two_routes ? 0.5 * q.fraction : q.fraction;
+    return o.progress(scaled);
+  };
   const SimulationResult r = simulate(p, initial, so);
   check_run(r, "the simulation");
   TangentWalk walk(p, initial, o.transient, o.periods, o.two_routes);

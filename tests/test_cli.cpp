@@ -1243,7 +1243,6 @@ BOOST_AUTO_TEST_CASE(lyapunov_end_to_end) {
   expect_bad("lyapunov --periods 0", {"--periods 0", "periods = 0", "[2, "});
   expect_bad("lyapunov --transient -5", {"--transient -5", "[0, "});
   expect_bad("lyapunov --two-routes --separation 0.5", {"--separation 0.5", "(1e-14, 1e-2)"});
-  expect_bad("lyapunov --friction exponential --s 40", {"numeric", "variational"});
   expect_bad("lyapunov --A0 0", {"A0 = 0"});
 }
 

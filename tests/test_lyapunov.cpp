@@ -1,7 +1,7 @@
 // Lyapunov exponents (solvers/stickslip/lyapunov.hpp) against the multipliers of stable periodic
 // orbits that solve computes from the structure's equations (never from the simulator), against
 // the trace of the linear flow where the motion never reaches y = V, and against the second
-// route (two nearby trajectories of the plain simulator) on a chaotic scene.
+// route (two nearby trajectories of the plain simulator) on a chaotic scene; numeric flows too.
 #define BOOST_TEST_MODULE lyapunov
 #include <boost/test/unit_test.hpp>
 #include <cmath>
@@ -117,9 +117,25 @@ BOOST_AUTO_TEST_CASE(bad_input_is_refused) {
   Parameters unforced = p;
   unforced.A0 = 0.0;
   BOOST_CHECK_THROW(lyapunov_spectrum(unforced, s, window(10, 10)), InputError);
-  Parameters stribeck = p;
-  stribeck.friction = SlipLaw::exponential;
-  stribeck.domain[0].s = 40.0;
-  stribeck.domain[1].s = -40.0;
-  BOOST_CHECK_THROW(lyapunov_spectrum(stribeck, s, window(10, 10)), InputError);
+}
+
+// Numeric flows: their variational equations carry the variations. On a Stribeck scene's stable
+// orbit the exponents are solve's ln|μ|/T; on the paper's scene --flow numeric gives the exact
+// flow's.
+BOOST_AUTO_TEST_CASE(numeric_flows_carry_the_variations) {
+  Parameters p = paper_at(10.0);
+  p.friction = SlipLaw::exponential;
+  p.domain[0].s = 40.0;
+  p.domain[1].s = -40.0;
+  BOOST_REQUIRE(p.numeric(1) && p.numeric(2));
+  const auto mu = multiplier_exponents("21", p);
+  const LyapunovResult r = lyapunov_spectrum(p, State{0.0, p.V, 0.0}, window(50, 150));
+  BOOST_TEST(std::abs(r.exponents[0].per_time - mu[0]) < 1e-6, r.exponents[0].per_time << " vs " << mu[0]);
+  BOOST_TEST(std::abs(r.exponents[1].per_time - mu[1]) < 1e-6, r.exponents[1].per_time << " vs " << mu[1]);
+  Parameters q = paper_at(2.0);
+  const LyapunovResult exact = lyapunov_spectrum(q, State{0.0, q.V, 0.0}, window(50, 150));
+  q.flow.kind = FlowKind::numeric;
+  const LyapunovResult numeric = lyapunov_spectrum(q, State{0.0, q.V, 0.0}, window(50, 150));
+  BOOST_TEST(std::abs(numeric.exponents[0].per_time - exact.exponents[0].per_time) < 1e-8);
+  BOOST_TEST(numeric.collapsed);
 }

@@ -25,5 +25,7 @@ def test_exponents_match_the_multipliers_and_the_program():
 def test_bad_input_raises_value_error():
     with pytest.raises(ValueError, match="periods = 0"):
         ss.lyapunov(ss.Parameters(), periods=0)
-    with pytest.raises(ValueError, match="numeric"):
-        ss.lyapunov(ss.Parameters(friction="exponential", s1=40, s2=-40))
+    with pytest.raises(ValueError, match="transient = -1"):
+        ss.lyapunov(ss.Parameters(), transient=-1)
+    with pytest.raises(ValueError, match="A0 = 0"):
+        ss.lyapunov(ss.Parameters(A0=0))

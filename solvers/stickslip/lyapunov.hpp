@@ -6,7 +6,8 @@
 // and renormalised.
 //
 // Between switchings the linear flow's transition matrix Φ_α(τ) is closed form and depends on
-// the duration only (flow.hpp). At a switching the variations jump by the saltation matrix
+// the duration only (flow.hpp); a numeric flow (Stribeck laws, cubic springs) integrates its
+// variational equations with the state (numeric_flow.hpp). At a switching the variations jump by the saltation matrix
 //     S = I + (f+ - f-) ∇g^T / (∇g·f- + ∂g/∂t)
 // for a transversal crossing of the event surface g = 0, f∓ the vector fields before and after:
 //   crossing y = V from Ω_α to Ω_β (g = y - V):  S = diag(1, K_β / K_α);
@@ -23,6 +24,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "stickslip/observer.hpp"
 #include "stickslip/simulator.hpp"
 
 namespace stickslip {
@@ -31,6 +33,7 @@ struct LyapunovOptions {
   long periods = 1000;   // forcing periods over which the exponents are averaged
   long transient = 200;  // forcing periods simulated (and the frame aligned) before
   bool two_routes = false;   // also Benettin's estimate of the largest exponent
+  ProgressObserver progress{};  // share of the work done (the run, then the second route's neighbours); may stop it
   double separation = 1e-7;  // Benettin: the neighbour's distance, relative to 1 + |x| + |x'| of the motion there
 
   bool is_valid(std::string* why) const;
@@ -59,8 +62,8 @@ struct LyapunovUnresolved : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Throws InputError for bad options, an unforced scene (A0 = 0: no forcing period) and numeric
-// flows (their variational equations are not available); LyapunovUnresolved with the
+// Throws InputError for bad options and an unforced scene (A0 = 0: no forcing period);
+// LyapunovUnresolved with the
 // simulation's message when the run stops early (overflow, chattering, a permanent stick...).
 LyapunovResult lyapunov_spectrum(const Parameters& p, const State& initial, const LyapunovOptions& options = {});
 
