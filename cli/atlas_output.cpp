@@ -211,7 +211,6 @@ std::string atlas_end_name(AtlasEnd e) {
 void write_atlas_csv(const std::string& path, const Atlas& a, const nlohmann::json& provenance) {
   OutputFile f(path);
   std::ostream& out = f.stream();
-  write_provenance_comment(out, provenance);
   out.precision(15);
   out << "structure,N,low,high,low_event,high_event,stable\n";
   for (const AtlasBranch& b : a.branches)
@@ -219,6 +218,7 @@ void write_atlas_csv(const std::string& path, const Atlas& a, const nlohmann::js
         << b.branch.high() << ',' << end_kind(b.branch, true) << ',' << end_kind(b.branch, false) << ','
         << (b.branch.unstable.empty() ? "yes" : "no") << '\n';
   f.commit();
+  write_csv_provenance(path, provenance);
 }
 
 std::string atlas_markdown(const Atlas& a) {

@@ -64,8 +64,9 @@ void print_branch(std::ostream& os, const Branch& b) {
 
 void write_branch_csv(const std::string& path, const Branch& b, const nlohmann::json& provenance) {
   OutputFile f(path);
-  write_branch_csv(f.stream(), b, provenance);
+  write_branch_csv(f.stream(), b);
   f.commit();
+  write_csv_provenance(path, provenance);
 }
 
 namespace {
@@ -104,7 +105,7 @@ struct Panel {
     for (PlotData* d : {&s.stable, &s.unstable}) {
       if (d->rows.empty()) continue;
       const bool title = titled.insert(structure).second;
-      clauses << (clauses.tellp() ? ", " : "") << "'" << d->name << "' u 1:2 w l lw " << lw << " dt " << (d == &s.stable ? 1 : 2)
+      clauses << (clauses.tellp() ? ", " : "") << "'" << d->name << "' u 1:2 w l lw " << lw << " dt " << line_style(d == &s.stable ? LineCode::stable : LineCode::unstable).dash
               << " lc rgb '" << colour << "' t " << (title ? gnuplot_quote(structure) : "''");
       data.push_back(std::move(*d));
     }

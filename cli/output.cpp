@@ -1,5 +1,9 @@
 #include "output.hpp"
 
+#include <filesystem>
+
+#include "output_file.hpp"
+
 #include "stickslip/error.hpp"
 
 #include <algorithm>
@@ -125,6 +129,15 @@ void set_command_line(int argc, char** argv) {
 const std::string& command_line() { return command_line_text(); }
 
 nlohmann::json provenance(const Parameters& p, const nlohmann::json& options) { return provenance_json(p, options, command_line()); }
+
+std::string provenance_path(const std::string& csv) { return csv + ".provenance.json"; }
+
+void write_csv_provenance(const std::string& csv, const nlohmann::json& provenance) {
+  if (!std::filesystem::is_regular_file(csv)) return;
+  OutputFile f(provenance_path(csv));
+  f.stream() << provenance.dump(2) << '\n';
+  f.commit();
+}
 
 nlohmann::json with_provenance(nlohmann::json j, const Parameters& p, const nlohmann::json& options) {
   j["provenance"] = provenance(p, options);

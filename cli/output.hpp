@@ -80,8 +80,13 @@ const std::string& command_line();
 // j with "provenance": the program, version, commit, command line, parameters and the run's
 // options (provenance_json). Every JSON document the program writes goes through this.
 nlohmann::json with_provenance(nlohmann::json j, const Parameters& p, const nlohmann::json& options);
-// The provenance alone (the '#' header of every CSV, write_provenance_comment).
+// The provenance alone (what csv_provenance writes beside a CSV).
 nlohmann::json provenance(const Parameters& p, const nlohmann::json& options);
+// A CSV's provenance beside it, as `<csv>.provenance.json` (the CSV itself is its header and rows,
+// which numpy, pandas and gnuplot read as they are); none beside a device or pipe (/dev/stdout).
+// Call after the CSV is committed. Throws OutputError.
+std::string provenance_path(const std::string& csv);
+void write_csv_provenance(const std::string& csv, const nlohmann::json& provenance);
 
 // "P1" etc.
 std::string map_name(int map);

@@ -108,6 +108,23 @@ unsigned StructureColours::fill(const std::string& structure) {
   return out;
 }
 
+LineStyle line_style(LineCode code) {
+  switch (code) {
+    case LineCode::stable: return {1, 1.5, ""};
+    case LineCode::unstable: return {2, 1.5, ""};
+    case LineCode::sliding_event: return {2, 1.2, "#333333"};  // gnuplot's gray20
+    case LineCode::grazing_event: return {4, 1.2, "#333333"};
+    case LineCode::unit_circle: return {3, 1.0, "#000000"};
+    case LineCode::sliding_curve: return {2, 1.6, "#1f4e9c"};
+    case LineCode::grazing_curve: return {4, 1.6, "#c0392b"};
+  }
+  return {};
+}
+
+unsigned region_fill(StructureColours& colours, const std::string& label) {
+  return label == "NM" ? 0xe4e4e4u : colours.fill(label.substr(0, label.find(", N = ")));
+}
+
 bool PlotOptions::is_valid(std::string* why) const {
   for (const auto& [name, r] : {std::pair{"--xrange", xrange}, std::pair{"--yrange", yrange}}) {
     if (!r) continue;
@@ -206,7 +223,7 @@ std::string event_marks_script(const std::vector<EventMark>& marks, const Axis& 
   for (std::size_t i = 0; i < shown.size(); ++i) {
     const EventMark& m = shown[i];
     os << "set arrow from " << m.value << ", graph 0 to " << m.value << ", graph 1 nohead back lw 1.2 lc rgb 'gray20' dt "
-       << (m.grazing ? 4 : 2) << "\n"
+       << line_style(m.grazing ? LineCode::grazing_event : LineCode::sliding_event).dash << "\n"
        << "set arrow from " << m.value << ", graph 1 to graph " << pos[i] << ", graph 1.035 nohead lw 0.5 lc rgb 'gray35'\n"
        << "set label " << gnuplot_quote(num(m.value, 5)) << " at graph " << pos[i] << ", graph 1.04 left rotate by 90 offset 0.35,0 font ',9' tc rgb 'black'\n";
   }
@@ -215,8 +232,13 @@ std::string event_marks_script(const std::vector<EventMark>& marks, const Axis& 
 
 std::string line_code_keys(bool events, bool stability) {
   std::string s;
-  if (stability) s += ", 1/0 w l lw 1.5 dt 1 lc rgb 'black' t 'stable', 1/0 w l lw 1.5 dt 2 lc rgb 'black' t 'unstable'";
-  if (events) s += ", 1/0 w l lw 1.2 dt 2 lc rgb 'gray20' t 'SB (sliding)', 1/0 w l lw 1.2 dt 4 lc rgb 'gray20' t 'GB (grazing)'";
+  const auto dt = [](LineCode c) { return std::to_string(line_style(c).dash); };
+  if (stability)
+    s += ", 1/0 w l lw 1.5 dt " + dt(LineCode::stable) + " lc rgb 'black' t 'stable', 1/0 w l lw 1.5 dt " + dt(LineCode::unstable) +
+         " lc rgb 'black' t 'unstable'";
+  if (events)
+    s += ", 1/0 w l lw 1.2 dt " + dt(LineCode::sliding_event) + " lc rgb 'gray20' t 'SB (sliding)', 1/0 w l lw 1.2 dt " +
+         dt(LineCode::grazing_event) + " lc rgb 'gray20' t 'GB (grazing)'";
   return s;
 }
 

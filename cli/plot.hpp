@@ -105,6 +105,29 @@ class StructureColours {
   std::vector<std::pair<std::string, std::size_t>> taken_;
 };
 
+// The line code of the figures: how each kind of line is drawn (gnuplot's dash type, its width
+// and colour; an empty colour is the structure's), one table for the gnuplot scripts and for
+// Python's figure helper (stickslip.plot). Dash types: 1 solid, 2 dashed, 3 dotted, 4 dash-dot.
+enum class LineCode {
+  stable,          // a branch where its orbit is stable
+  unstable,        // and where it is not
+  sliding_event,   // an event line of Figs. 12-14 at a sliding bifurcation (SB)
+  grazing_event,   // at a grazing one (GB)
+  unit_circle,     // |lambda| = 1 and Re lambda = +-1 in the eigenvalue panels
+  sliding_curve,   // a region map's curve of a sliding bifurcation
+  grazing_curve,   // and of a grazing one
+};
+struct LineStyle {
+  int dash = 1;
+  double width = 1.5;
+  const char* colour = "";
+};
+LineStyle line_style(LineCode code);
+
+// A region map's fill for a label ("0201, N = 1", "NM"): NM light grey, a structure the light
+// version of its line colour.
+unsigned region_fill(StructureColours& colours, const std::string& label);
+
 // The gnuplot string literal for a text (quotes and backslashes escaped).
 std::string gnuplot_quote(const std::string& text);
 

@@ -44,6 +44,12 @@ std::string region_key(const std::vector<std::string>& set) {
   return key;
 }
 
+// "dt 2 lc rgb '#1f4e9c'": a curve's dash and colour from the line code (plot.hpp).
+std::string curve_style(LineCode code) {
+  const LineStyle s = line_style(code);
+  return "dt " + std::to_string(s.dash) + " lc rgb '" + s.colour + "'";
+}
+
 // The structure's canonical text of a label "0201, N = 1" (what picks its colour).
 std::string structure_of(const std::string& label) { return label.substr(0, label.find(", N = ")); }
 
@@ -293,7 +299,7 @@ std::string plot_region_map(const std::string& path, const RegionMap& m, const s
   auto colour_of = [&](const std::string& key) {
     auto it = fill.find(key);
     if (it == fill.end()) {
-      it = fill.emplace(key, key == "NM" ? 0xe4e4e4u : colours.fill(structure_of(key))).first;
+      it = fill.emplace(key, region_fill(colours, key)).first;
       char rgb[8];
       std::snprintf(rgb, sizeof rgb, "#%06x", it->second);
       keys << ", 1/0 w boxes fs solid 1.0 lc rgb '" << rgb << "' t " << gnuplot_quote(label_text(key));
@@ -334,7 +340,7 @@ std::string plot_region_map(const std::string& path, const RegionMap& m, const s
     for (const auto& p : c.points) d.rows.push_back({p[0], p[1]});
     data.push_back(d);
     const bool graze = c.kind == EventKind::grazing;
-    lines << ", '" << d.name << "' w l lw 1.6 " << (graze ? "dt 4 lc rgb '#c0392b'" : "dt 2 lc rgb '#1f4e9c'") << " t ''";
+    lines << ", '" << d.name << "' w l lw 1.6 " << curve_style(graze ? LineCode::grazing_curve : LineCode::sliding_curve) << " t ''";
     ++i;
   }
   PlotData cd{"codim2.dat", {}};
@@ -357,7 +363,8 @@ std::string plot_region_map(const std::string& path, const RegionMap& m, const s
   gp << "plot 'regions.dat' u 1:2:3 w filledcurves closed lc rgb variable t '', "
      << "'cells.dat' u 1:2:3:4:5:6:7 w boxxyerror fs solid 1.0 noborder lc rgb variable t ''" << lines.str()
      << ", 'codim2.dat' w p pt 6 ps 1.2 lw 1.5 lc rgb 'black' t 'codimension-two points'"
-     << ", 1/0 w l lw 1.6 dt 2 lc rgb '#1f4e9c' t 'SB (sliding)', 1/0 w l lw 1.6 dt 4 lc rgb '#c0392b' t 'GB (grazing)'" << keys.str()
+     << ", 1/0 w l lw 1.6 " << curve_style(LineCode::sliding_curve) << " t 'SB (sliding)', 1/0 w l lw 1.6 "
+     << curve_style(LineCode::grazing_curve) << " t 'GB (grazing)'" << keys.str()
      << "\n";
   return run_gnuplot(gp.str(), data, path, po.keep_dir);
 }

@@ -71,7 +71,6 @@ class Regions : public Command {
     if (!csv_.empty()) {
       OutputFile f(csv_);
       std::ostream& out = f.stream();
-      write_provenance_comment(out, provenance(run.params, options_json(o)));
       out.precision(12);
       out << "curve,event,between," << xn << ',' << yn << '\n';
       for (std::size_t i = 0; i < m.curves.size(); ++i)
@@ -79,6 +78,7 @@ class Regions : public Command {
           out << i << ',' << event_kind_name(m.curves[i].kind) << ",\"" << m.curves[i].structure.str() << " | "
               << m.curves[i].beyond_text() << "\"," << p[0] << ',' << p[1] << '\n';
       f.commit();
+      write_csv_provenance(csv_, provenance(run.params, options_json(o)));
     }
     if (!plot_.empty()) {
       const std::string why = plot_region_map(plot_, m, xn, yn, plot);

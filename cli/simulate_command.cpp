@@ -252,7 +252,6 @@ class Simulate : public Command {
   void write_csv(const SimulationResult& r, const nlohmann::json& provenance) const {
     OutputFile f(csv_);
     std::ostream& out = f.stream();
-    write_provenance_comment(out, provenance);
     out.precision(12);
     out << "t,x,y,F1,F2,map\n";
     std::size_t i = 0;
@@ -261,6 +260,7 @@ class Simulate : public Command {
       out << s.t << ',' << s.x << ',' << s.y << ',' << s.F1 << ',' << s.F2 << ',' << s.map << '\n';
     }
     f.commit();
+    write_csv_provenance(csv_, provenance);
   }
 
   // One period of the steady state in time (2πN/Ω; unforced its maps' sum), else one run period.

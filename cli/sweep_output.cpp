@@ -73,7 +73,6 @@ void write_sweep_csv(const std::string& path, const std::vector<SweepSample>& sa
                      const nlohmann::json& provenance) {
   OutputFile f(path);
   std::ostream& out = f.stream();
-  write_provenance_comment(out, provenance);
   out.precision(12);
   out << param << ",structure,N,map,x,phase\n";
   for (const SweepSample& s : samples) {
@@ -86,6 +85,7 @@ void write_sweep_csv(const std::string& path, const std::vector<SweepSample>& sa
       out << s.value << ",\"" << l << "\"," << N << ',' << q.map << ',' << q.x << ',' << reduced_phase(q.phase) << '\n';
   }
   f.commit();
+  write_csv_provenance(path, provenance);
 }
 
 std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& samples, const std::string& param,

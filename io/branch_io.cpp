@@ -2,10 +2,12 @@
 
 #include <cerrno>
 #include <cmath>
+#include <complex>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <tuple>
 
 #include "stickslip/equation_system.hpp"
 #include "stickslip/error.hpp"
@@ -124,10 +126,7 @@ nlohmann::json branch_json(const Branch& b, std::map<std::string, int>* numbers)
   return j;
 }
 
-void write_branch_csv(std::ostream& out, const Branch& b) { write_branch_csv(out, b, provenance_json(b.params, nullptr, "")); }
-
-void write_branch_csv(std::ostream& out, const Branch& b, const nlohmann::json& provenance) {
-  write_provenance_comment(out, provenance);
+void write_branch_csv(std::ostream& out, const Branch& b) {
   out.precision(15);
   out << param_name(b.param) << ",stable,abs_l1,abs_l2,re_l1,re_l2";
   for (std::size_t k = 0; k < b.structure.size(); ++k) out << ",map" << k << ",x" << k << ",phase" << k;
@@ -146,15 +145,12 @@ void write_branch_csv(std::ostream& out, const Branch& b, const nlohmann::json& 
   }
 }
 
-namespace {
-
 std::optional<EventKind> event_kind_from_name(const std::string& name) {
   for (int k = 0; k <= static_cast<int>(EventKind::range_end); ++k)
     if (event_kind_name(static_cast<EventKind>(k)) == name) return static_cast<EventKind>(k);
   return std::nullopt;
 }
 
-// The parameters as parameters_json and flows_json wrote them.
 Parameters parameters_from_json(const nlohmann::json& pj, const nlohmann::json& flows) {
   Parameters p;
   for (Param q : all_params()) p.set(q, pj.at(std::string(param_name(q))).get<double>());
@@ -166,6 +162,8 @@ Parameters parameters_from_json(const nlohmann::json& pj, const nlohmann::json& 
   if (flows.contains("rtol")) p.flow.rtol = flows.at("rtol").get<double>();
   return p;
 }
+
+namespace {
 
 // Each branch in a document with its labels: continue's JSON is one, atlas's has "branches", the
 // unforced atlas's "stick_slip" and "NM".
@@ -257,6 +255,118 @@ RestartPoint read_restart(const std::string& path, const std::string& label) {
   }
   if (known.empty()) throw InputError(file + ": holds no labelled points (continue --json or atlas --json writes them)");
   throw InputError(file + ": no label '" + label + "'; the labels are " + known);
+}
+
+}  // namespace stickslip
+
+namespace stickslip {
+
+namespace {
+
+Direction direction_from_json(const nlohmann::json& d) { return d == "up" ? Direction::up : Direction::down; }
+
+Event event_from_json(const nlohmann::json& e, const Structure& s, Direction d) {
+  Event ev;
+  const std::string name = e.at("event").get<std::string>();
+  ev.kind = event_kind_from_name(name).value_or(EventKind::range_end);
+  ev.value = e.at("value").get<double>();
+  ev.bracket = e.value("bracket", 0.0);
+  ev.detail = e.value("detail", std::string());
+  ev.direction = e.contains("direction") ? direction_from_json(e.at("direction")) : d;
+  const nlohmann::json next = e.value("next_structure", nlohmann::json());
+  if (next == "NM") ev.beyond_no_contact = true;
+  else if (next.is_string())
+    ev.next = Structure::parse(next.get<std::string>(), s.periods() * (ev.kind == EventKind::period_doubling ? 2 : 1));
+  return ev;
+}
+
+// An end as branch_json writes it: "event" is end_name (an event kind, or the cause).
+BranchEnd end_from_json(const nlohmann::json& e, const Structure& s, Param param) {
+  BranchEnd end;
+  end.direction = direction_from_json(e.at("direction"));
+  end.param = param;
+  end.event = event_from_json(e, s, end.direction);
+  const std::string name = e.at("event").get<std::string>();
+  if (event_kind_from_name(name)) return end;
+  for (BranchEndCause c : {BranchEndCause::observer, BranchEndCause::min_step, BranchEndCause::corrector, BranchEndCause::step_limit,
+                           BranchEndCause::no_start}) {
+    end.cause = c;
+    if (end_name(end) == name) return end;
+  }
+  throw InputError("branch: end '" + name + "' is no event or cause this program writes");
+}
+
+BranchPoint point_from_json(const nlohmann::json& pj) {
+  BranchPoint p;
+  p.value = pj.at("value").get<double>();
+  p.period = pj.value("period", 0.0);
+  const nlohmann::json& sw = pj.at("points");
+  p.unknowns.resize(static_cast<Eigen::Index>(2 * sw.size()));
+  double phase = sw.empty() ? 0.0 : sw[0].at("phase").get<double>();
+  for (std::size_t k = 0; k < sw.size(); ++k) {
+    p.unknowns[static_cast<Eigen::Index>(2 * k)] = sw[k].at("x").get<double>();
+    p.unknowns[static_cast<Eigen::Index>(2 * k + 1)] = phase;
+    phase += sw[k].at("duration").get<double>();
+  }
+  const nlohmann::json& eig = pj.at("eigenvalues");
+  p.stability.count = static_cast<int>(std::min<std::size_t>(eig.size(), 2));
+  p.stability.eigenvalues = {std::complex<double>(NAN, NAN), std::complex<double>(NAN, NAN)};
+  for (int i = 0; i < p.stability.count; ++i) {
+    p.stability.eigenvalues[i] = {eig[i].at("re").get<double>(), eig[i].at("im").get<double>()};
+    p.stability.spectral_radius = std::max(p.stability.spectral_radius, std::abs(p.stability.eigenvalues[i]));
+  }
+  p.stability.stable = pj.at("stable").get<bool>();
+  return p;
+}
+
+}  // namespace
+
+Branch branch_from_json(const nlohmann::json& b, const nlohmann::json& doc) {
+  try {
+    Branch br;
+    br.structure = Structure::parse(b.at("structure").get<std::string>(), b.at("periods").get<int>());
+    br.param = param_from_name((b.contains("param") ? b : doc).at("param").get<std::string>()).value();
+    const nlohmann::json& holder = b.contains("parameters") ? b : doc;
+    br.params = parameters_from_json(holder.at("parameters"), holder.at("flows"));
+    for (const nlohmann::json& p : b.at("points")) br.points.push_back(point_from_json(p));
+    br.start = b.value("start", std::size_t{0});
+    if (!br.points.empty() && !b.contains("start")) br.params.set(br.param, br.points.front().value);
+    for (const nlohmann::json& l : b.value("labels", nlohmann::json::array())) {
+      const auto i = l.at("point").get<std::size_t>();
+      if (i >= br.points.size()) throw InputError("branch: label " + l.at("label").get<std::string>() + " names no point");
+      const std::vector<double> u = l.at("unknowns").get<std::vector<double>>();
+      br.points[i].unknowns = Eigen::Map<const Eigen::VectorXd>(u.data(), static_cast<Eigen::Index>(u.size()));
+      const std::string type = l.at("label").get<std::string>().substr(0, 2);
+      br.points[i].bifurcation = type != "EP";
+    }
+    for (const nlohmann::json& e : b.value("events", nlohmann::json::array()))
+      br.events.push_back(event_from_json(e, br.structure, Direction::up));
+    if (b.contains("ends")) {
+      for (const nlohmann::json& e : b.at("ends")) br.ends.push_back(end_from_json(e, br.structure, br.param));
+    } else if (!br.points.empty()) {  // an atlas's branch: its ends by name at its two ends
+      for (const auto& [key, end, d] : {std::tuple{"low_event", "low", Direction::down}, std::tuple{"high_event", "high", Direction::up}}) {
+        if (!b.contains(key) || !b.contains(end)) continue;
+        nlohmann::json e{{"direction", d == Direction::up ? "up" : "down"}, {"event", b.at(key)}, {"value", b.at(end)}};
+        try {
+          br.ends.push_back(end_from_json(e, br.structure, br.param));
+        } catch (const InputError&) {  // "not named": no end to give
+        }
+      }
+    }
+    for (const nlohmann::json& u : b.value("unstable", nlohmann::json::array()))
+      br.unstable.emplace_back(u.at(0).get<double>(), u.at(1).get<double>());
+    if (b.contains("summary")) {
+      br.summary.steps = b["summary"].value("steps", 0);
+      br.summary.rejected = b["summary"].value("rejected", 0);
+      br.summary.time_ms = b["summary"].value("time_ms", 0.0);
+    }
+    br.status = BranchStatus::continued;
+    return br;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(std::string("branch: not a branch output of this program (") + e.what() + ")");
+  } catch (const std::bad_optional_access&) {
+    throw InputError("branch: names a parameter or slip law this program does not know");
+  }
 }
 
 }  // namespace stickslip

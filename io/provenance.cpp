@@ -95,15 +95,6 @@ nlohmann::json options_json(const RegionsOptions& o) {
           {"curves", curve_options_json(o.curves)}, {"check_points", o.check_points}, {"seed", o.seed}};
 }
 
-void write_provenance_comment(std::ostream& out, const nlohmann::json& provenance) {
-  const auto text = [&](const char* key) { return provenance.contains(key) ? provenance.at(key).get<std::string>() : std::string("unknown"); };
-  out << "# " << text("program") << ' ' << text("version") << ", commit " << text("commit") << '\n';
-  // One line each: a command line or option holding a newline would otherwise end the comment.
-  out << "# command: " << nlohmann::json(text("command")).dump() << '\n';
-  for (const char* key : {"parameters", "flows", "options"})
-    if (provenance.contains(key)) out << "# " << key << ": " << provenance.at(key).dump() << '\n';
-}
-
 nlohmann::json provenance_json(const Parameters& p, const nlohmann::json& options, const std::string& command) {
   return {{"program", "stickslip"}, {"version", std::string(version())}, {"commit", std::string(git_commit())},
           {"command", command}, {"parameters", parameters_json(p)}, {"flows", flows_json(p)}, {"options", options}};

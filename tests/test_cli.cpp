@@ -408,7 +408,9 @@ BOOST_AUTO_TEST_CASE(write_failures_exit_1_naming_the_file) {
   const Run ok = run_cli("sweep --from 1 --to 2 --points 5 --csv " + (dir / "s.csv").string());
   BOOST_TEST(ok.status == 0, ok.err);
   BOOST_TEST(csv_body(slurp(dir / "s.csv")).rfind("omega,structure,N,map,x,phase\n", 0) == 0u);
-  BOOST_TEST(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()) == 1);
+  // The CSV and its provenance beside it, no temporary.
+  BOOST_TEST(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()) == 2);
+  BOOST_TEST(std::filesystem::is_regular_file(dir / "s.csv.provenance.json"));
   std::filesystem::remove_all(dir);
 }
 
@@ -517,7 +519,9 @@ BOOST_AUTO_TEST_CASE(read_only_targets_are_refused_and_links_written_through) {
   BOOST_TEST(w.status == 0, w.err);
   BOOST_TEST(fs::is_symlink(link));
   BOOST_TEST(csv_body(slurp(target)).rfind("omega,structure,N,map,x,phase\n", 0) == 0u);
-  BOOST_TEST(std::distance(fs::directory_iterator(dir), fs::directory_iterator()) == 3);  // no temporary left
+  // No temporary left: the three files and the provenance written beside the link.
+  BOOST_TEST(std::distance(fs::directory_iterator(dir), fs::directory_iterator()) == 4);
+  BOOST_TEST(fs::is_regular_file(dir / "link.csv.provenance.json"));
   fs::permissions(locked, fs::perms::owner_write, fs::perm_options::add);
   fs::remove_all(dir);
 }
@@ -860,8 +864,9 @@ BOOST_AUTO_TEST_CASE(bad_restarts_exit_2_naming_the_file_and_the_labels) {
   std::filesystem::remove(text);
 }
 
-// Every CSV opens with its provenance as '#' lines: the program, version and commit, the command
-// line, the parameters, flows and options (as JSON the same as in the JSON output's provenance).
+// Every CSV has its provenance beside it, FILE.provenance.json: the program, version and commit,
+// the command line, the parameters, flows and options (the JSON output's provenance); the CSV
+// itself opens with its header, so that numpy, pandas and gnuplot read it as it is.
 BOOST_AUTO_TEST_CASE(every_csv_output_carries_its_provenance) {
   const auto csv = temp_name("csv");
   const std::string c = csv.string();
@@ -871,22 +876,13 @@ BOOST_AUTO_TEST_CASE(every_csv_output_carries_its_provenance) {
     const Run r = run_cli(args + " --json");
     BOOST_REQUIRE_MESSAGE(r.status == 0, args << ": " << r.err);
     const std::string text = slurp(csv);
-    BOOST_TEST(text.rfind("# stickslip ", 0) == 0u, args << ": " << text.substr(0, 200));
-    std::map<std::string, std::string> lines_of;
-    std::istringstream in(text);
-    std::string line;
-    while (std::getline(in, line) && line.rfind("# ", 0) == 0) {
-      const auto colon = line.find(": ");
-      if (colon != std::string::npos) lines_of[line.substr(2, colon - 2)] = line.substr(colon + 2);
-    }
-    BOOST_TEST(line.find(',') != std::string::npos, args << ": the header follows the comment: " << line);
+    BOOST_TEST(text.find('#') == std::string::npos, args << ": " << text.substr(0, 200));
+    BOOST_TEST(text.substr(0, text.find('\n')).find(',') != std::string::npos, args << ": the header first: " << text.substr(0, 200));
+    const auto side = nlohmann::json::parse(slurp(c + ".provenance.json"));
     const auto j = nlohmann::json::parse(r.out)["provenance"];
-    BOOST_REQUIRE(lines_of.count("command"));
-    BOOST_TEST(nlohmann::json::parse(lines_of["command"]) == j["command"]);
+    BOOST_TEST(side == j, args);
     BOOST_TEST(j["command"].get<std::string>().find(args.substr(0, 8)) != std::string::npos);
-    BOOST_TEST(nlohmann::json::parse(lines_of["parameters"]) == j["parameters"], args);
-    BOOST_TEST(nlohmann::json::parse(lines_of["options"]) == j["options"], args);
-    BOOST_TEST(text.find("commit " + j["commit"].get<std::string>()) != std::string::npos);
+    std::filesystem::remove(c + ".provenance.json");
   }
   std::filesystem::remove(csv);
 }

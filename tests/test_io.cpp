@@ -194,9 +194,7 @@ BOOST_AUTO_TEST_CASE(a_branch_exports_to_json_and_csv_with_its_stability) {
   write_branch_csv(csv, b);
   std::istringstream in(csv.str());
   std::string line;
-  std::getline(in, line);
-  BOOST_TEST(line.rfind("# stickslip " + std::string(version()) + ", commit ", 0) == 0u, line);  // the provenance first
-  while (line.rfind("# ", 0) == 0) std::getline(in, line);
+  std::getline(in, line);  // the header first: the provenance is written beside the file
   BOOST_TEST(line == "omega,stable,abs_l1,abs_l2,re_l1,re_l2,map0,x0,phase0,map1,x1,phase1,map2,x2,phase2,label");
   std::size_t rows = 0;
   while (std::getline(in, line)) {

@@ -61,6 +61,18 @@ RestartPoint read_restart(const std::string& path, const std::string& label);
 double restart_residual(const RestartPoint& r);
 inline constexpr double kRestartResidual = 1e-6;
 
+// A branch read back from its JSON: a branch_json document (continue --json), or one branch of
+// an atlas document (atlas --json; `doc` the whole document, which holds the parameter and the
+// parameters). Switching phases are the written (reduced) first phase plus the durations; a
+// labelled point carries its label's unknowns as solved. DP is not written: each point's
+// stability has its eigenvalues and stable, DP the identity. An event's next structure has the
+// branch's N (2N after a period doubling). Throws InputError naming what is missing.
+Branch branch_from_json(const nlohmann::json& branch, const nlohmann::json& doc);
+// The parameters as parameters_json and flows_json wrote them.
+Parameters parameters_from_json(const nlohmann::json& parameters, const nlohmann::json& flows);
+// An event kind by its name (event_kind_name), or none.
+std::optional<EventKind> event_kind_from_name(const std::string& name);
+
 // One event: direction, kind, value, bracket, the structure beyond, detail.
 nlohmann::json event_json(const Event& e);
 // {"structure", "periods", "param", "parameters", "flows", "range", "start", "ends", "events",
@@ -73,9 +85,8 @@ nlohmann::json point_json(const Branch& b, const BranchPoint& p);
 nlohmann::json branch_json(const Branch& b, std::map<std::string, int>* numbers = nullptr);
 // Header "<param>,stable,abs_l1,abs_l2,re_l1,re_l2,map0,x0,phase0,...,label", one row per point,
 // in branch order, numbers to 15 digits, the label where the point has one (else empty). The
-// stream is checked by the caller. The rows follow the provenance as '#' comment lines
-// (write_provenance_comment; by default provenance_json of the branch's parameters).
+// stream is checked by the caller. Nothing but the header and rows, so that numpy, pandas and
+// gnuplot read it as it is; the program writes the provenance beside it (FILE.provenance.json).
 void write_branch_csv(std::ostream& out, const Branch& b);
-void write_branch_csv(std::ostream& out, const Branch& b, const nlohmann::json& provenance);
 
 }  // namespace stickslip

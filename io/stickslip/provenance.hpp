@@ -42,11 +42,4 @@ nlohmann::json options_json(const RegionsOptions& o);
 // of the run's options (or null).
 nlohmann::json provenance_json(const Parameters& p, const nlohmann::json& options, const std::string& command);
 
-// The provenance as the '#' comment lines that open every CSV file the program writes:
-//   # stickslip 0.1.0, commit 0123456789ab
-//   # command: stickslip continue --structure 201 --from 52.6 --csv b.csv
-//   # parameters: {"A0":90.0,...}   (and flows, options: one JSON object a line)
-// Readers that skip '#' lines (pandas comment='#', numpy, gnuplot, --compare) read the rest as before.
-void write_provenance_comment(std::ostream& out, const nlohmann::json& provenance);
-
 }  // namespace stickslip
