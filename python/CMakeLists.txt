@@ -7,7 +7,7 @@ set(pkg_dir ${PROJECT_BINARY_DIR}/python/stickslip)
 # to_dict() is the CLI's JSON by construction (until scene I/O moves into the library).
 set(cli_dir ${PROJECT_SOURCE_DIR}/cli)
 pybind11_add_module(stickslip_python MODULE NO_EXTRAS  # no LTO: it costs minutes of link on 2 cores
-  module.cpp observer.cpp parameters.cpp structure.cpp simulate.cpp solve.cpp continuation.cpp atlas.cpp regions.cpp self_excited.cpp
+  module.cpp observer.cpp parameters.cpp structure.cpp simulate.cpp solve.cpp continuation.cpp atlas.cpp regions.cpp self_excited.cpp load.cpp style.cpp
   ${cli_dir}/scene.cpp ${cli_dir}/numbers.cpp ${cli_dir}/output.cpp ${cli_dir}/output_file.cpp
   ${cli_dir}/progress.cpp ${cli_dir}/plot.cpp ${cli_dir}/plot_labels.cpp ${cli_dir}/branch_output.cpp ${cli_dir}/atlas_output.cpp
   ${cli_dir}/sweep_output.cpp ${cli_dir}/orbit_output.cpp ${cli_dir}/simulation_output.cpp)
@@ -16,11 +16,12 @@ target_link_libraries(stickslip_python PRIVATE stickslip CLI11::CLI11 tomlpluspl
 target_compile_options(stickslip_python PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>>)
 set_target_properties(stickslip_python PROPERTIES OUTPUT_NAME _stickslip LIBRARY_OUTPUT_DIRECTORY ${pkg_dir})
 configure_file(stickslip/__init__.py ${pkg_dir}/__init__.py COPYONLY)
+configure_file(stickslip/plot.py ${pkg_dir}/plot.py COPYONLY)
 
 set(STICKSLIP_PYTHON_INSTALL_DIR lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages/stickslip
     CACHE STRING "Where `cmake --install` puts the Python package (relative to the prefix)")
 install(TARGETS stickslip_python LIBRARY DESTINATION ${STICKSLIP_PYTHON_INSTALL_DIR})
-install(FILES stickslip/__init__.py DESTINATION ${STICKSLIP_PYTHON_INSTALL_DIR})
+install(FILES stickslip/__init__.py stickslip/plot.py DESTINATION ${STICKSLIP_PYTHON_INSTALL_DIR})
 
 # pytest (python3-pytest) with the same interpreter, one ctest test per file.
 if(STICKSLIP_BUILD_TESTS)
@@ -42,6 +43,10 @@ if(STICKSLIP_BUILD_TESTS)
   add_test(NAME python_example_region_map
     COMMAND ${Python_EXECUTABLE} ${example_dir}/region_map.py --out ${example_out}/regions.png
             --xrange 0.6,1.2 --yrange 60,120 --lines 2 --columns 2 --check 10)
-  set_tests_properties(python_example_table1 python_example_region_map PROPERTIES ENVIRONMENT
+  # Figs. 13, 14 and 15(a) from files the program saved, in a small window (the guide's are the paper's).
+  add_test(NAME python_example_paper_figures
+    COMMAND sh -c "mkdir -p \"$2\" && \"$1\" atlas --from 3 --to 5 --json > \"$2/atlas.json\" && \"$1\" regions --y A0 --xrange 3,5 --yrange 80,90 --lines 1 --columns 0 --json > \"$2/regions.json\" && ${Python_EXECUTABLE} ${example_dir}/paper_figures.py --atlas \"$2/atlas.json\" --regions \"$2/regions.json\" --out \"$2\""
+            sh $<TARGET_FILE:stickslip_cli> ${example_out}/paper_figures)
+  set_tests_properties(python_example_table1 python_example_region_map python_example_paper_figures PROPERTIES ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLCONFIGDIR=${example_out}/matplotlib")
 endif()

@@ -90,7 +90,7 @@ void bind_atlas_result(py::module_& m) {
       .def_readonly("simulation_steps", &Atlas::simulation_steps, "integration steps of all simulations")
       .def_readonly("resolution", &Atlas::resolution, "the sampling of stretches without a branch it reached, a share of the range")
       .def_readonly("end", &Atlas::end, "AtlasEnd: complete, stopped or branch_limit")
-      .def("empty", &Atlas::empty, "No branch and no no-contact stretch was found.")
+      .def_property_readonly("empty", &Atlas::empty, "No branch and no no-contact stretch was found.")
       .def("to_dict", [](const Atlas& a) { return json_to_python(cli::atlas_json(a).dump()); },
            "The JSON of `stickslip atlas --json`.")
       .def("markdown", &cli::atlas_markdown, "The table in the paper's form (Table 1), as the CLI's --markdown writes it.")

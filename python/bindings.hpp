@@ -26,6 +26,8 @@ void bind_continuation(py::module_& m);
 void bind_atlas(py::module_& m);
 void bind_regions(py::module_& m);
 void bind_self_excited(py::module_& m);
+void bind_load(py::module_& m);
+void bind_style(py::module_& m);  // the figures' colours and line code (cli/plot.hpp)  // after the classes it returns and Scene
 
 // A structure given as a Structure or as text (parsed: stickslip.ParseError for bad text).
 Structure to_structure(const py::handle& value);

@@ -14,6 +14,8 @@
 
 namespace stickslip::python {
 
+Branch restart_branch(const std::string& restart, ContinuationOptions options, Watch& watch);  // load.cpp
+
 namespace {
 
 void bind_continuation_options(py::module_& m) {
@@ -100,7 +102,8 @@ void bind_events(py::module_& m) {
       .def_readonly("corrector_iterations", &ContinuationSummary::corrector_iterations, "Newton/Ceres iterations of the corrector in all")
       .def_readonly("event_solves", &ContinuationSummary::event_solves, "solves spent locating events")
       .def_readonly("time_ms", &ContinuationSummary::time_ms, "wall-clock time inside the library")
-      .def("brief_report", &ContinuationSummary::brief_report, "Steps, iterations and time in one line.");
+      .def("brief_report", &ContinuationSummary::brief_report, "Steps, iterations and time in one line.")
+      .def("__repr__", [](const ContinuationSummary& s) { return "ContinuationSummary(" + s.brief_report() + ")"; });
 }
 
 // One column per switching point k of every branch point: its x, phase or duration.
@@ -181,8 +184,8 @@ void bind_branch(py::module_& m) {
       .def_readonly("summary", &Branch::summary, "ContinuationSummary: steps, iterations, time")
       .def_property_readonly("ok", &Branch::ok, "Whether the start orbit was found (else reason says why).")
       .def_readonly("reason", &Branch::reason, "why the start orbit was not found ('' when ok)")
-      .def("low", &Branch::low, "The parameter at the branch's lower end.")
-      .def("high", &Branch::high, "The parameter at the branch's upper end.")
+      .def_property_readonly("low", &Branch::low, "The parameter at the branch's lower end.")
+      .def_property_readonly("high", &Branch::high, "The parameter at the branch's upper end.")
       .def("to_dict", [](const Branch& b) { return json_to_python(cli::branch_json_with_accuracy(b).dump()); },
            "The JSON of `stickslip continue --json`.")
       .def("__len__", [](const Branch& b) { return b.points.size(); })
@@ -192,24 +195,37 @@ void bind_branch(py::module_& m) {
                ", " + cli::num(b.high(), 12) + "], " + std::to_string(b.points.size()) + " points)";
       });
   bind_branch_arrays(c);
-  m.def("continue_branch", [](const py::object& structure, const Parameters& p, double from, const ContinuationOptions& o,
-                              const SolveOptions& seed, const py::object& progress, const py::object& on_point) {
-    const Structure s = to_structure(structure);
+  m.def("continue_branch", [](const py::object& structure, const py::object& params, const py::object& start, const ContinuationOptions& o,
+                              const SolveOptions& seed, const py::object& progress, const py::object& on_point,
+                              const std::optional<std::string>& restart) {
     Watch watch(progress);
     ContinuationOptions options = o;
     options.progress = watch.progress();
     options.on_point = watch.typed<BranchPoint>(on_point);
+    if (restart) {
+      if (!structure.is_none() || !params.is_none() || !start.is_none())
+        throw py::value_error("continue_branch: restart takes the structure, parameters and start from its file; leave them out");
+      return restart_branch(*restart, options, watch);
+    }
+    if (structure.is_none() || params.is_none() || start.is_none())
+      throw py::value_error("continue_branch: give structure, params and start, or restart='FILE:LABEL'");
+    const Structure s = to_structure(structure);
+    const Parameters p = params.cast<Parameters>();
+    const double from = start.cast<double>();
     SolveOptions seeding = seed;
     seeding.progress = options.progress;
     Parameters q = p;
     q.set(options.param, from);
     return run_released(watch, [&] { return continue_branch(s, q, options, seeding); });
-  }, py::arg("structure"), py::arg("params"), py::arg("start"), py::arg_v("options", ContinuationOptions{}, "ContinuationOptions()"),
-        py::arg_v("seed", SolveOptions{}, "SolveOptions()"), py::arg("progress") = py::none(), py::arg("on_point") = py::none(),
+  }, py::arg("structure") = py::none(), py::arg("params") = py::none(), py::arg("start") = py::none(),
+        py::arg_v("options", ContinuationOptions{}, "ContinuationOptions()"), py::arg_v("seed", SolveOptions{}, "SolveOptions()"),
+        py::arg("progress") = py::none(), py::arg("on_point") = py::none(), py::arg("restart") = py::none(),
         "Seeds the orbit of `structure` at options.param = start (solve() with `seed` options) and continues it until "
         "events end it. on_point(BranchPoint) sees each accepted point and progress(ProgressReport) hears now and "
         "then; either may return 'stop' (the branch keeps its points; its end says BranchEndCause.observer). The GIL "
-        "is released; Ctrl-C raises KeyboardInterrupt. ValueError for bad parameters or options.");
+        "is released; Ctrl-C raises KeyboardInterrupt. ValueError for bad parameters or options. restart='FILE:LABEL' (without "
+        "structure, params and start) continues from a labelled point (EP1, LP1, ...) of a file continue --json or atlas "
+        "--json wrote, as `stickslip continue --restart` does (options.param is the file's).");
 }
 
 }  // namespace

@@ -79,4 +79,6 @@ PYBIND11_MODULE(_stickslip, m) {
   sp::bind_atlas(m);
   sp::bind_regions(m);
   sp::bind_self_excited(m);
+  sp::bind_load(m);
+  sp::bind_style(m);
 }

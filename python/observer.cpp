@@ -20,7 +20,10 @@ ProgressObserver Watch::progress() {
       return Control::stop;
     }
     if (progress_.is_none()) return Control::go;
-    return call(progress_, py::cast(ProgressReport{p.fraction, std::string(p.news)}));
+    // The library says NaN where it cannot tell the share (a solve, a continuation): Python
+    // hears the last share known, so that a bar or a comparison never meets NaN.
+    if (p.fraction >= 0.0 && p.fraction <= 1.0) fraction_ = p.fraction;
+    return call(progress_, py::cast(ProgressReport{fraction_, std::string(p.news)}));
   };
 }
 
@@ -57,8 +60,8 @@ void bind_observer(py::module_& m) {
       .value("go", Control::go)
       .value("stop", Control::stop);
   py::class_<ProgressReport>(m, "ProgressReport", "What a progress callback receives: the share of the run done "
-                                                  "(NaN when unknown) and a line of news (may be empty).")
-      .def_readonly("fraction", &ProgressReport::fraction, "share of the run done in [0, 1], NaN when unknown")
+                                                  "(never NaN: the last share known, 0 until the run tells one) and a line of news (may be empty).")
+      .def_readonly("fraction", &ProgressReport::fraction, "share of the run done in [0, 1]; where the run cannot tell (a solve, a continuation) the last share known, 0 at first")
       .def_readonly("news", &ProgressReport::news, "one line of what just happened (may be empty)")
       .def("__repr__", [](const ProgressReport& p) {
         return "ProgressReport(fraction=" + std::string(py::repr(py::float_(p.fraction))) + ", news=" +

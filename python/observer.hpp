@@ -53,6 +53,7 @@ class Watch {
 
   py::object progress_, typed_;
   std::optional<py::error_already_set> error_;
+  double fraction_ = 0.0;  // the last share the run told (ProgressReport never carries NaN)
 };
 
 // Runs f() without the GIL, then raises what the watch's callbacks raised.

@@ -153,8 +153,8 @@ void bind_map_parts(py::module_& m) {
       .def_readonly("x1", &Window::x1, "x's upper end")
       .def_readonly("y0", &Window::y0, "y's lower end")
       .def_readonly("y1", &Window::y1, "y's upper end")
-      .def("log_x", &Window::log_x, "Whether x is mapped on a log axis (x0 > 0).")
-      .def("log_y", &Window::log_y, "Whether y is mapped on a log axis (y0 > 0).")
+      .def_property_readonly("log_x", &Window::log_x, "Whether x is mapped on a log axis (x0 > 0).")
+      .def_property_readonly("log_y", &Window::log_y, "Whether y is mapped on a log axis (y0 > 0).")
       .def("__repr__", [](const Window& w) {
         return "Window(" + std::string(param_name(w.x)) + " in [" + cli::num(w.x0) + ", " + cli::num(w.x1) + "], " +
                std::string(param_name(w.y)) + " in [" + cli::num(w.y0) + ", " + cli::num(w.y1) + "])";
@@ -171,12 +171,19 @@ void bind_map_parts(py::module_& m) {
       .def_readonly("y", &CheckResult::Disagreement::y, "where (y)")
       .def_readonly("predicted", &CheckResult::Disagreement::predicted, "the map's label")
       .def_readonly("simulated", &CheckResult::Disagreement::simulated, "the simulated steady state")
-      .def_readonly("explanation", &CheckResult::Disagreement::explanation, "coexistence, unsettled transient, period doubling, not settled, or unexplained, with detail");
+      .def_readonly("explanation", &CheckResult::Disagreement::explanation, "coexistence, unsettled transient, period doubling, not settled, or unexplained, with detail")
+      .def("__repr__", [](const CheckResult::Disagreement& d) {
+        return "CheckDisagreement(at (" + cli::num(d.x, 8) + ", " + cli::num(d.y, 8) + "): map " + d.predicted + ", simulated " + d.simulated + ")";
+      });
   py::class_<CheckResult>(m, "CheckResult", "The check against the simulator at random points (options.check_points).")
       .def_readonly("points", &CheckResult::points, "random points simulated")
       .def_readonly("agree", &CheckResult::agree, "of them, where the simulator saw the map's label")
       .def_readonly("disagreements", &CheckResult::disagreements, "list of CheckDisagreement")
-      .def("rate", &CheckResult::rate, "agree / points");
+      .def_property_readonly("rate", &CheckResult::rate, "agree / points")
+      .def("__repr__", [](const CheckResult& c) {
+        return "CheckResult(" + std::to_string(c.agree) + " of " + std::to_string(c.points) + " points agree, " +
+               std::to_string(c.disagreements.size()) + " disagreements)";
+      });
   py::class_<LabelGrid>(m, "LabelGrid",
       "The map's labels on a grid: x (nx,) and y (ny,) the cell centres, index (ny, nx) int32 into names "
       "(-1 where the curves do not decide), names the labels ('S', 'S1 or S2' where stable orbits coexist, 'NM').")
@@ -186,7 +193,10 @@ void bind_map_parts(py::module_& m) {
         return py::array_t<std::int32_t>({static_cast<py::ssize_t>(g.y.size()), static_cast<py::ssize_t>(g.x.size())},
                                          g.index.data());
       }, "index[j, i]: the label of cell (x[i], y[j]) in names, -1 where undecided; shape (ny, nx) int32")
-      .def_readonly("names", &LabelGrid::names, "the labels index refers to");
+      .def_readonly("names", &LabelGrid::names, "the labels index refers to")
+      .def("__repr__", [](const LabelGrid& g) {
+        return "LabelGrid(" + std::to_string(g.x.size()) + " x " + std::to_string(g.y.size()) + " cells, " + std::to_string(g.names.size()) + " labels)";
+      });
 }
 
 void bind_region_map(py::module_& m) {

@@ -66,7 +66,10 @@ void bind_sliding(py::module_& m) {
       .def_readonly("at", &SlidingEvent::at, "the SteadySliding there")
       .def_readonly("subcritical", &SlidingEvent::subcritical, "hopf: l1 > 0 (the cycle lives on the stable side)")
       .def_readonly("beyond", &SlidingEvent::beyond, "the structure born there ('NM' at a Hopf point)")
-      .def_readonly("detail", &SlidingEvent::detail, "one line");
+      .def_readonly("detail", &SlidingEvent::detail, "one line")
+      .def("__repr__", [](const SlidingEvent& e) {
+        return "SlidingEvent(" + std::string(sliding_event_name(e.kind)) + " at " + cli::num(e.value, 12) + (e.beyond.empty() ? "" : " -> " + e.beyond) + ")";
+      });
   py::enum_<SlidingEnd>(m, "SlidingEnd", "Whether a sliding branch ran to its end or was stopped by its observer.")
       .value("finished", SlidingEnd::finished)
       .value("observer", SlidingEnd::observer);
@@ -78,7 +81,12 @@ void bind_sliding(py::module_& m) {
                              "the SteadySliding at each value, None where there is none")
       .def_readonly("events", &SlidingBranch::events, "list of SlidingEvent, in parameter order")
       .def_readonly("end", &SlidingBranch::end, "SlidingEnd")
-      .def_readonly("spacing", &SlidingBranch::spacing, "between evaluated values");
+      .def_readonly("spacing", &SlidingBranch::spacing, "between evaluated values")
+      .def("__repr__", [](const SlidingBranch& b) {
+        std::string r = "SlidingBranch(" + std::string(param_name(b.param)) + ", " + std::to_string(b.points.size()) + " values";
+        if (!b.points.empty()) r += " in [" + cli::num(b.points.front().value, 12) + ", " + cli::num(b.points.back().value, 12) + "]";
+        return r + ", " + std::to_string(b.events.size()) + " events)";
+      });
   m.def("sliding", [](const Parameters& p, const SlidingOptions& o, const py::object& progress) {
     return run_watched(o, progress, [&](const SlidingOptions& options) { return continue_sliding(p, options); });
   }, py::arg("params"), py::arg_v("options", SlidingOptions{}, "SlidingOptions()"), py::arg("progress") = py::none(),
@@ -110,7 +118,7 @@ void bind_no_contact(py::module_& m) {
       .def_readonly("stability", &NoContactOrbit::stability, "Stability from the monodromy matrix")
       .def_readonly("neutral", &NoContactOrbit::neutral, "every deciding multiplier on the unit circle (an undamped domain): neither stable nor unstable")
       .def_readonly("residual", &NoContactOrbit::residual, "of the converged equations")
-      .def("ok", &NoContactOrbit::ok, "An orbit that stays off y = V was found.")
+      .def_property_readonly("ok", &NoContactOrbit::ok, "An orbit that stays off y = V was found.")
       .def("__repr__", [](const NoContactOrbit& n) {
         return "NoContactOrbit(" + std::string(no_contact_status_name(n.status)) + ", domain " + std::to_string(n.domain) + ")";
       });
@@ -132,7 +140,10 @@ void bind_no_contact(py::module_& m) {
       .def_readonly("value", &NoContactEnd::value, "the parameter there")
       .def_readonly("bracket", &NoContactEnd::bracket, "of the located event")
       .def_readonly("beyond", &NoContactEnd::beyond, "the structure that takes over: '20' at a grazing, 'sliding' at a Hopf point")
-      .def_readonly("detail", &NoContactEnd::detail, "one line");
+      .def_readonly("detail", &NoContactEnd::detail, "one line")
+      .def("__repr__", [](const NoContactEnd& e) {
+        return "NoContactEnd(" + std::string(no_contact_end_name(e.kind)) + " at " + cli::num(e.value, 12) + (e.beyond.empty() ? "" : " -> " + e.beyond) + ")";
+      });
   py::class_<NoContactBranch>(m, "NoContactBranch", "An NM orbit continued in one parameter, to its events.")
       .def_property_readonly("param", [](const NoContactBranch& b) { return std::string(param_name(b.param)); }, "the parameter's name")
       .def_readonly("domain", &NoContactBranch::domain, "the domain it stays in")
@@ -142,7 +153,13 @@ void bind_no_contact(py::module_& m) {
                              "the NoContactOrbit at each point")
       .def_readonly("ends", &NoContactBranch::ends, "list of NoContactEnd, one per direction")
       .def_readonly("ok", &NoContactBranch::ok, "whether it was continued")
-      .def_readonly("reason", &NoContactBranch::reason, "why not, when it was not");
+      .def_readonly("reason", &NoContactBranch::reason, "why not, when it was not")
+      .def("__repr__", [](const NoContactBranch& b) {
+        if (!b.ok) return "NoContactBranch(NM: " + b.reason + ")";
+        std::string r = "NoContactBranch(NM in domain " + std::to_string(b.domain) + ", " + std::string(param_name(b.param));
+        if (!b.points.empty()) r += " in [" + cli::num(b.points.front().value, 12) + ", " + cli::num(b.points.back().value, 12) + "]";
+        return r + ", " + std::to_string(b.points.size()) + " points)";
+      });
 }
 
 void bind_self_excited_atlas(py::module_& m) {
@@ -156,7 +173,11 @@ void bind_self_excited_atlas(py::module_& m) {
       .def_readonly("stick_slip", &SelfExcitedAtlas::stick_slip, "list of Branch")
       .def_readonly("origins", &SelfExcitedAtlas::origins, "how each stick-slip branch was found")
       .def_readonly("notes", &SelfExcitedAtlas::notes, "what was tried and not found, and why")
-      .def_readonly("stopped", &SelfExcitedAtlas::stopped, "the observer stopped it");
+      .def_readonly("stopped", &SelfExcitedAtlas::stopped, "the observer stopped it")
+      .def("__repr__", [](const SelfExcitedAtlas& a) {
+        return "SelfExcitedAtlas(" + std::to_string(a.sliding.events.size()) + " sliding events, " + std::to_string(a.cycles.size()) +
+               " NM branches, " + std::to_string(a.stick_slip.size()) + " stick-slip branches" + (a.stopped ? ", stopped" : "") + ")";
+      });
   auto run = [](const Parameters& p, const SelfExcitedOptions& o, const py::object& progress) {
     return run_watched(o, progress, [&](const SelfExcitedOptions& options) { return map_self_excited(p, options); });
   };

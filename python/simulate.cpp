@@ -51,7 +51,7 @@ void bind_steady(py::module_& m) {
         if (s.kind != SteadyKind::periodic) return std::nullopt;
         return Structure::from_maps(s.maps, s.periods);
       }, "the periodic steady state's Structure, or None")
-      .def("label", [](const SteadyState& s) { return cli::steady_label(s); }, "'2(01)^2, N = 1', 'NM', 'stuck' or 'unsettled'")
+      .def_property_readonly("label", [](const SteadyState& s) { return cli::steady_label(s); }, "'2(01)^2, N = 1', 'NM', 'stuck' or 'unsettled'")
       .def("__repr__", [](const SteadyState& s) { return "SteadyState(" + cli::steady_label(s) + ")"; });
 }
 
@@ -119,7 +119,10 @@ void bind_sweep(py::module_& m) {
       .def_readonly("value", &SweepSample::value, "the parameter value")
       .def_readonly("simulated", &SweepSample::simulated, "False where a stopped sweep did not get to it")
       .def_readonly("simulated_periods", &SweepSample::simulated_periods, "run periods simulated (excitation periods; unforced free-oscillation periods)")
-      .def_readonly("steady", &SweepSample::steady, "the SteadyState seen");
+      .def_readonly("steady", &SweepSample::steady, "the SteadyState seen")
+      .def("__repr__", [](const SweepSample& s) {
+        return "SweepSample(" + cli::num(s.value, 12) + ": " + (s.simulated ? cli::steady_label(s.steady) : "not simulated") + ")";
+      });
   py::class_<SweepResult>(m, "SweepResult", "The steady state at each value of a sweep.")
       .def_readonly("samples", &SweepResult::samples, "list of SweepSample, in value order")
       .def_readonly("end", &SweepResult::end, "SweepEnd: complete or stopped")
@@ -136,7 +139,12 @@ void bind_sweep(py::module_& m) {
       }, "each value's steady state as text ('' where a stopped sweep did not reach)")
       .def("to_dict", [](const SweepResult& r, const py::handle& param) {
         return json_to_python(cli::sweep_json(r.samples, std::string(param_name(to_param(param, "param")))).dump());
-      }, py::arg("param") = "omega", "The CLI's JSON (stickslip sweep --json).");
+      }, py::arg("param") = "omega", "The CLI's JSON (stickslip sweep --json).")
+      .def("__repr__", [](const SweepResult& r) {
+        const std::string range = r.samples.empty() ? "" : " in [" + cli::num(r.samples.front().value, 12) + ", " + cli::num(r.samples.back().value, 12) + "]";
+        return "SweepResult(" + std::to_string(r.samples.size()) + " values" + range + ", " + std::to_string(r.simulated) + " simulated, " +
+               (r.end == SweepEnd::complete ? "complete" : "stopped") + ")";
+      });
   m.def("sweep", [](const Parameters& p, std::pair<double, double> range, const SweepOptions& o, const py::object& progress) {
     return run_watched(o, progress, [&](const SweepOptions& options) { return sweep(p, range, options); });
   }, py::arg("params"), py::arg("range"), py::arg_v("options", SweepOptions{}, "SweepOptions()"), py::arg("progress") = py::none(),

@@ -44,8 +44,9 @@ void bind_reports(py::module_& m) {
       .def_readonly("initial_residual", &SolverSummary::initial_residual, "max-norm of the scaled residual at the start")
       .def_readonly("residual", &SolverSummary::residual, "max-norm of the scaled residual at the end")
       .def_readonly("message", &SolverSummary::message, "the solver's own line")
-      .def("converged", &SolverSummary::converged, "Whether the residual met the tolerance.")
-      .def("brief_report", &SolverSummary::brief_report, "Stop, iterations and residuals in one line.");
+      .def_property_readonly("converged", &SolverSummary::converged, "Whether the residual met the tolerance.")
+      .def("brief_report", &SolverSummary::brief_report, "Stop, iterations and residuals in one line.")
+      .def("__repr__", [](const SolverSummary& s) { return "SolverSummary(" + s.brief_report() + ")"; });
   py::class_<AdmissibilityCheck>(m, "AdmissibilityCheck", "One condition of admissibility with its margin (> 0 when met).")
       .def_readonly("condition", &AdmissibilityCheck::condition, "what is required (one line)")
       .def_readonly("map", &AdmissibilityCheck::map, "the map (0-based) it is about")
@@ -71,7 +72,10 @@ void bind_reports(py::module_& m) {
         if (const auto* c = a.tightest()) return *c;
         return std::nullopt;
       }, "The check with the smallest margin, or None.")
-      .def("reason", &Admissibility::reason, "'' when admissible");
+      .def_property_readonly("reason", &Admissibility::reason, "why not admissible (one line); '' when admissible")
+      .def("__repr__", [](const Admissibility& a) {
+        return "Admissibility(" + std::string(a.ok ? "ok" : "not ok: " + a.reason()) + ", " + std::to_string(a.checks.size()) + " checks)";
+      });
 }
 
 void bind_stability(py::module_& m) {
@@ -121,7 +125,7 @@ void bind_orbit(py::module_& m) {
       .def_readonly("structure", &Orbit::structure, "the solved Structure")
       .def_readonly("params", &Orbit::params, "the Parameters solved at")
       .def_readonly("status", &Orbit::status, "OrbitStatus: admissible, inadmissible or not_converged")
-      .def("ok", &Orbit::ok, "status == OrbitStatus.admissible")
+      .def_property_readonly("ok", &Orbit::ok, "status == OrbitStatus.admissible")
       .def_readonly("reason", &Orbit::reason, "why it is not admissible / not found (one line)")
       .def_readonly("attempts", &Orbit::attempts, "the seeds tried, one line each")
       .def_readonly("unknowns", &Orbit::unknowns, "x0, phase0, x1, phase1, ... (float array of 2n)")

@@ -58,15 +58,15 @@ def draw(m, path, title):
     if len(m.codim2):
         ax.plot(m.codim2[:, 0], m.codim2[:, 1], "k.", ms=4)
     w = m.window
-    if w.log_x():
+    if w.log_x:
         ax.set_xscale("log")
-    if w.log_y():
+    if w.log_y:
         ax.set_yscale("log")
     ax.set_xlim(w.x0, w.x1)
     ax.set_ylim(w.y0, w.y1)
     ax.set_xlabel({"omega": r"excitation frequency $\Omega$", "A0": r"excitation amplitude $A_0$"}.get(w.x, w.x))
     ax.set_ylabel({"omega": r"excitation frequency $\Omega$", "A0": r"excitation amplitude $A_0$"}.get(w.y, w.y))
-    for axis, log, lo, hi in ((ax.xaxis, w.log_x(), w.x0, w.x1), (ax.yaxis, w.log_y(), w.y0, w.y1)):
+    for axis, log, lo, hi in ((ax.xaxis, w.log_x, w.x0, w.x1), (ax.yaxis, w.log_y, w.y0, w.y1)):
         if log:  # tics at 1, 1.5, 2, 3, 4, 5, 7 times the powers of ten (a log axis's own show one or two here)
             axis.set_ticks(log_ticks(lo, hi))
             axis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))

@@ -38,11 +38,11 @@ def print_table(atlas, paper):
     print(f"{'structure':<10} {'ours':<29} {'paper':<17} {'ends':<36} stable")
     for b in (ab.branch for ab in atlas.branches):
         s = b.structure
-        row = [p for p in paper if ss.Structure(p[0]) == s and p[2] > b.low() and p[1] < b.high()]
+        row = [p for p in paper if ss.Structure(p[0]) == s and p[2] > b.low and p[1] < b.high]
         printed = f"({row[0][1]:.3f}, {row[0][2]:.3f})" if row else "-"
         ends = " .. ".join(str(e.event.kind) for e in sorted(b.ends, key=lambda e: e.event.value))
         stable = "yes" if b.stable.all() else "no" if not b.stable.any() else "partly"
-        ours = f"({b.low():.10g}, {b.high():.10g})"
+        ours = f"({b.low:.10g}, {b.high:.10g})"
         print(f"{s.str():<10} {ours:<29} {printed:<17} {ends:<36} {stable}")
         missing += not row
     return missing

@@ -65,7 +65,7 @@ if __name__ == "__main__":
     ap.add_argument("--cxx", help="bench/bench_continuation, to time the same branch from C++")
     args = ap.parse_args()
     total, inside, b = p21_branch(args.reps)
-    print(f"P21 branch from omega = 4 ({len(b.points)} points, ends {b.low():.10g} and {b.high():.10g}): "
+    print(f"P21 branch from omega = 4 ({len(b.points)} points, ends {b.low:.10g} and {b.high:.10g}): "
           f"{total:.3f} ms CPU from Python (min of {args.reps}); the continuation inside it {inside:.3f} ms")
     if args.cxx:
         cxx, points = cxx_p21_branch(args.cxx, 5)

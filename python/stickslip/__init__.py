@@ -7,7 +7,7 @@ is the orbit's switching points::
 
     import stickslip as ss
     p = ss.Parameters(omega=1.35)            # the paper's scene with omega = 1.35
-    orbit = ss.solve("(02)^2 01", p)          # orbit.ok(), orbit.points["x"], orbit.stability
+    orbit = ss.solve("(02)^2 01", p)          # orbit.ok, orbit.points["x"], orbit.stability
     branch = ss.continue_branch("201", p, 52.6)
     branch.values, branch.x, branch.eigenvalues   # numpy arrays
     atlas = ss.atlas(p, (0.536, 90.33))
@@ -20,5 +20,6 @@ release the GIL, take a ``progress`` callback that may return ``"stop"``, and st
 
 from ._stickslip import *  # noqa: F401,F403
 from ._stickslip import __doc__ as _doc  # noqa: F401
+from . import plot  # noqa: F401  (figures with matplotlib in the program's style)
 
 __all__ = [name for name in dir() if not name.startswith("_")]

@@ -41,9 +41,9 @@ def test_table1_at_the_papers_printed_precision(table1):
         if "k" in text:
             continue  # (20)^k lies below the range
         s = ss.Structure(text)
-        found = [b.branch for b in table1.branches if b.branch.structure == s and b.branch.high() > lo and b.branch.low() < hi]
+        found = [b.branch for b in table1.branches if b.branch.structure == s and b.branch.high > lo and b.branch.low < hi]
         assert len(found) == 1, f"{text} on ({lo}, {hi})"
-        for paper, ours, end in ((lo, found[0].low(), "low"), (hi, found[0].high(), "high")):
+        for paper, ours, end in ((lo, found[0].low, "low"), (hi, found[0].high, "high")):
             if abs(paper - ours) > 1e-3 + 1e-12:
                 differing.add(f"{s} {end}")
     assert differing == known

@@ -46,7 +46,7 @@ def test_the_p21_branch_between_the_201_branches():
     # 21 on (3.540, 52.599): both its ends lead into 201.
     b = ss.continue_branch("21", ss.Parameters.paper(), 10.0)
     assert b.ok
-    assert abs(b.low() - 3.540) < 3e-3 and abs(b.high() - 52.599) < 3e-3
+    assert abs(b.low - 3.540) < 3e-3 and abs(b.high - 52.599) < 3e-3
     assert all(e.event.next == ss.Structure("201") for e in b.ends)
     cli = run_cli("continue", "--structure", "21", "--from", "10", "--json").json()
     assert [e["value"] for e in cli["ends"]] == [e.event.value for e in b.ends]
@@ -65,7 +65,7 @@ def test_branch_arrays_have_the_documented_shapes_and_dtypes(branch201):
     assert b.stable.shape == (m,) and b.stable.dtype == np.bool_
     assert b.unstable.shape == (len(b.unstable), 2)
     assert np.all(np.diff(b.values) > 0)  # 201 has no fold: the parameter rises along the arclength
-    assert b.values[0] == b.low() and b.values[-1] == b.high()
+    assert b.values[0] == b.low and b.values[-1] == b.high
     assert np.array_equal(b.stable, np.max(np.abs(b.eigenvalues), axis=1) < 1)
 
 

@@ -66,7 +66,7 @@ def test_bad_range_of_an_atlas():
 
 def test_no_orbit_is_not_an_exception():
     orbit = ss.solve("21", ss.Parameters(omega=1.35), ss.SolveOptions(use_search=False))
-    assert not orbit.ok() and orbit.reason
+    assert not orbit.ok and orbit.reason
 
 
 def test_bad_structure_text_given_to_a_run():

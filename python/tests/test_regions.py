@@ -59,7 +59,7 @@ def test_the_simulator_sees_the_maps_label_in_its_cells(small):
             if k < 0 or " or " in g.names[k] or g.names[k] == "NM":
                 continue
             sim = ss.simulate(ss.Parameters(omega=g.x[i], A0=g.y[j]), options=ss.SimulateOptions(periods=1000))
-            assert sim.steady.label() == g.names[k], f"at omega = {g.x[i]}, A0 = {g.y[j]}"
+            assert sim.steady.label == g.names[k], f"at omega = {g.x[i]}, A0 = {g.y[j]}"
             checked += 1
     assert checked >= 12
 

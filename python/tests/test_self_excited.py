@@ -40,7 +40,7 @@ def test_the_hopf_point_has_its_closed_form_and_the_program_agrees():
 def test_an_undamped_forced_nm_orbit_is_the_closed_form_response():
     p = ss.Parameters(A0=27.3813, omega=1.05)  # the paper's scene otherwise: d2 = 0, c2 = 30
     nm = ss.solve_no_contact(p, ss.NoContactOptions(domain=2))
-    assert nm.ok(), nm.reason
+    assert nm.ok, nm.reason
     assert nm.neutral  # an undamped domain: never called stable
     assert nm.amplitude == pytest.approx(27.3813 * 1.05 / (30 - 1.05**2), rel=1e-9)
     # At the resonance sqrt(30)/5 the forced response exceeds V = 1: that orbit touches y = V.
@@ -56,7 +56,7 @@ def test_the_self_excited_atlas_links_hopf_nm_grazing_and_stick_slip():
     grazing = ends[ss.NoContactEndKind.grazing]
     assert grazing.beyond == "20"
     assert [b.structure.str() for b in a.stick_slip] == ["20"]
-    assert a.stick_slip[0].high() == pytest.approx(grazing.value, abs=1e-8)
+    assert a.stick_slip[0].high == pytest.approx(grazing.value, abs=1e-8)
     # The simulator, which never uses the equations, settles on 20 just below the grazing.
     p = belt()
     p.V = grazing.value - 1e-2

@@ -31,7 +31,7 @@ def test_table2_orbit_equals_the_programs_json_to_the_last_bit():
     cli = run_cli("solve", "--scene", path, "--json")
     assert cli.status == 0, cli.err
     j = cli.json()
-    assert orbit.ok() and j["admissible"]
+    assert orbit.ok and j["admissible"]
     pts = orbit.points
     assert [p["map"] for p in j["points"]] == list(pts["map"])
     assert [p["x"] for p in j["points"]] == list(pts["x"])  # exact: the same doubles
@@ -53,7 +53,7 @@ def test_table2_orbit_at_the_papers_printed_precision():
 def test_the_simulator_confirms_a_solved_orbit():
     p = ss.Parameters(omega=1.35)
     orbit = ss.solve("(02)^2 01", p)
-    assert orbit.ok(), orbit.reason
+    assert orbit.ok, orbit.reason
     q = orbit.points[0]
     # From the orbit's first switching point, the simulator (which never uses the equations)
     # settles at once on the same structure and the same switching points.
@@ -94,7 +94,7 @@ def test_stability_of_given_unknowns_is_the_solves():
 def test_no_orbit_is_a_result_with_a_reason():
     # 21 exists for omega in (3.54, 52.6) (Table 1); at omega = 1.35 no seed finds an admissible root.
     orbit = ss.solve("21", ss.Parameters(omega=1.35), ss.SolveOptions(use_search=False))
-    assert not orbit.ok()
+    assert not orbit.ok
     assert orbit.status in (ss.OrbitStatus.inadmissible, ss.OrbitStatus.not_converged)
     assert orbit.reason and "\n" not in orbit.reason
     cli = run_cli("solve", "--structure", "21", "--omega", "1.35", "--json")
@@ -131,8 +131,8 @@ def test_every_example_scene_solves_as_the_program_does(path):
     cli = run_cli("solve", "--scene", path, "--json")
     assert cli.status in (0, 1), cli.err
     j = cli.json()
-    assert orbit.ok() == j["admissible"]
+    assert orbit.ok == j["admissible"]
     d = orbit.to_dict()
-    if not orbit.ok():  # the program's reason also says what the simulator sees
+    if not orbit.ok:  # the program's reason also says what the simulator sees
         assert j["reason"].startswith(d.pop("reason")) and j.pop("reason")
     assert without_times(d) == without_times(j)

@@ -1,0 +1,84 @@
+"""stickslip.plot draws with matplotlib in the program's style: each structure in the colour its
+gnuplot figures give it (read from the script the program keeps), stable solid and unstable
+dashed, the event lines and region curves in their line code."""
+
+import os
+import re
+
+import numpy as np
+import pytest
+
+import stickslip as ss
+from conftest import EXAMPLES, run_cli
+
+matplotlib = pytest.importorskip("matplotlib")
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from stickslip import plot  # noqa: E402
+
+
+def gnuplot_colours(script):
+    """Each structure's colour in a kept gnuplot script: lc rgb '#rrggbb' t '<structure>'."""
+    return dict((t, c) for c, t in re.findall(r"lc rgb '(#[0-9a-f]{6})' t \"([^\"]+)\"", script))
+
+
+def test_the_colours_are_the_programs(tmp_path):
+    keep = tmp_path / "keep"
+    r = run_cli("atlas", "--from", "3", "--to", "5", "--plot", str(tmp_path), "--keep-plot-data", str(keep), "--json")
+    assert r.status == 0, r.err
+    scripts = [os.path.join(d, f) for d, _, fs in os.walk(keep) for f in fs if f.endswith(".gp") and "fig13" in d]
+    assert scripts
+    program = gnuplot_colours(open(scripts[0]).read())
+    assert set(program) == {"201", "21"}
+    fig, ax = plt.subplots()
+    colours = plot.atlas(ax, ss.atlas(ss.Parameters.paper(), (3, 5)), "x")
+    drawn = {l.get_label(): matplotlib.colors.to_hex(l.get_color()) for l in ax.get_lines() if l.get_label() in program}
+    assert drawn == program
+    assert {s: colours.line(s) for s in program} == program
+    plt.close(fig)
+
+
+def test_stable_solid_unstable_dashed():
+    scene = ss.Scene.load(os.path.join(EXAMPLES, "models/duffing.toml"))
+    branch = ss.continue_branch("21", scene.params, 8.0)
+    assert (~branch.stable).any() and branch.stable.any()
+    fig, ax = plt.subplots()
+    plot.branch(ax, branch, "x")
+    styles = {"-": [], "--": []}
+    for line in ax.get_lines():
+        styles[line.get_linestyle()].append(line.get_xdata())
+    # Every drawn point lies where the branch has that stability (a run shares its first point
+    # with the run before it, where stability changes).
+    for ls, want in (("-", True), ("--", False)):
+        assert styles[ls]
+        for xs in styles[ls]:
+            inner = [np.flatnonzero(branch.values == v)[0] for v in xs[1:] if not np.isnan(v)]
+            assert all(branch.stable[i] == want for i in inner)
+    plt.close(fig)
+
+
+def test_line_code_is_the_programs():
+    assert ss.line_style("stable")["linestyle"] == "-" and ss.line_style("unstable")["linestyle"] == "--"
+    assert ss.line_style("grazing_curve")["linestyle"] == "-." and ss.line_style("unit_circle")["linestyle"] == ":"
+    with pytest.raises(ValueError, match="allowed: stable"):
+        ss.line_style("dotted")
+
+
+def test_region_map_curves_and_fill():
+    m = ss.regions(ss.Parameters.paper(), (3, 5), (80, 90), options=ss.RegionsOptions(lines=1, columns=0))
+    fig, ax = plt.subplots()
+    colours = plot.regions(ax, m, nx=20, ny=10)
+    curves = [l for l in ax.get_lines() if len(l.get_xdata()) > 0]
+    assert len(curves) == len(m.curves)
+    assert all(l.get_linestyle() == ss.line_style("sliding_curve")["linestyle"] for l in curves)  # stick-vanishing: SB
+    assert colours.fill("201, N = 1") != colours.fill("21, N = 1")
+    plt.close(fig)
+
+
+def test_phases_break_where_they_wrap():
+    fig, ax = plt.subplots()
+    plot.atlas(ax, ss.atlas(ss.Parameters.paper(), (0.536, 90.33)), "phase")
+    jumps = [np.nanmax(np.abs(np.diff(l.get_ydata()))) for l in ax.get_lines() if len(l.get_ydata()) > 1]
+    assert jumps and max(jumps) < np.pi
+    plt.close(fig)
