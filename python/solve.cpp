@@ -64,11 +64,11 @@ void bind_reports(py::module_& m) {
         for (std::size_t i = 0; i < a.checks.size(); ++i) v.mutable_at(i) = a.checks[i].margin;
         return v;
       }, "every check's margin (float array)")
-      .def("first_failure", [](const Admissibility& a) -> std::optional<AdmissibilityCheck> {
+      .def_property_readonly("first_failure", [](const Admissibility& a) -> std::optional<AdmissibilityCheck> {
         if (const auto* c = a.first_failure()) return *c;
         return std::nullopt;
       }, "The first check that fails, or None.")
-      .def("tightest", [](const Admissibility& a) -> std::optional<AdmissibilityCheck> {
+      .def_property_readonly("tightest", [](const Admissibility& a) -> std::optional<AdmissibilityCheck> {
         if (const auto* c = a.tightest()) return *c;
         return std::nullopt;
       }, "The check with the smallest margin, or None.")

@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """A two-parameter region map from Python: the regions of the (omega, A0) plane in which each
 structure is the stable periodic motion (the paper's Fig. 15(b) window by default), filled from
-the map's label grid, with the event curves continued between them (sliding bifurcations solid
-blue, grazing dashed red) and the codimension-two points.
+the map's label grid, with the event curves continued between them and the codimension-two
+points, in the program's colours and line code (stickslip.plot: sliding bifurcations dashed blue,
+grazing dash-dot red, as `stickslip regions --plot` draws them).
 
     PYTHONPATH=build/python /usr/bin/python3 examples/python/region_map.py [--out FILE.png]
         [--y A0] [--xrange 0.5,3] [--yrange 40,150] [--lines 12] [--columns 12] [--check 0]
@@ -15,10 +16,8 @@ import matplotlib
 matplotlib.use("Agg")  # files only, no display
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.colors import ListedColormap  # noqa: E402
-from matplotlib.patches import Patch  # noqa: E402
-
 import stickslip as ss  # noqa: E402
+from stickslip import plot  # noqa: E402
 
 
 def pair(text):
@@ -32,50 +31,18 @@ def log_ticks(lo, hi):
     return [t for t in ticks if lo * (1 - 1e-12) <= t <= hi * (1 + 1e-12)]
 
 
-def fill_colours(names):
-    """A light colour per label (NM grey), in the order of the grid's names."""
-    cycle = plt.get_cmap("Pastel1").colors + plt.get_cmap("Pastel2").colors
-    out, k = [], 0
-    for n in names:
-        if n == "NM":
-            out.append((0.89, 0.89, 0.89))
-        else:
-            out.append(cycle[k % len(cycle)])
-            k += 1
-    return out
-
-
 def draw(m, path, title):
-    g = m.grid(200, 140)
-    colours = fill_colours(g.names)
     fig, ax = plt.subplots(figsize=(8, 5.6))
-    if g.names:
-        index = np.ma.masked_less(g.index, 0)  # undecided cells stay white
-        ax.pcolormesh(g.x, g.y, index, cmap=ListedColormap(colours), vmin=-0.5, vmax=len(g.names) - 0.5, shading="nearest")
-    for c in m.curves:
-        grazing = c.kind == ss.EventKind.grazing
-        ax.plot(c.points[:, 0], c.points[:, 1], "--" if grazing else "-", color="#c0392b" if grazing else "#1f4e9c", lw=1.2)
-    if len(m.codim2):
-        ax.plot(m.codim2[:, 0], m.codim2[:, 1], "k.", ms=4)
+    plot.regions(ax, m, nx=200, ny=140)  # the program's colours and line code
     w = m.window
-    if w.log_x:
-        ax.set_xscale("log")
-    if w.log_y:
-        ax.set_yscale("log")
-    ax.set_xlim(w.x0, w.x1)
-    ax.set_ylim(w.y0, w.y1)
-    ax.set_xlabel({"omega": r"excitation frequency $\Omega$", "A0": r"excitation amplitude $A_0$"}.get(w.x, w.x))
-    ax.set_ylabel({"omega": r"excitation frequency $\Omega$", "A0": r"excitation amplitude $A_0$"}.get(w.y, w.y))
-    for axis, log, lo, hi in ((ax.xaxis, w.log_x, w.x0, w.x1), (ax.yaxis, w.log_y, w.y0, w.y1)):
-        if log:  # tics at 1, 1.5, 2, 3, 4, 5, 7 times the powers of ten (a log axis's own show one or two here)
+    names = {"omega": r"excitation frequency $\Omega$", "A0": r"excitation amplitude $A_0$"}
+    ax.set_xlabel(names.get(w.x, w.x))
+    ax.set_ylabel(names.get(w.y, w.y))
+    for axis, scale, lo, hi in ((ax.xaxis, ax.get_xscale(), w.x0, w.x1), (ax.yaxis, ax.get_yscale(), w.y0, w.y1)):
+        if scale == "log":  # tics at 1, 1.5, 2, 3, 4, 5, 7 times the powers of ten (a log axis's own show one or two here)
             axis.set_ticks(log_ticks(lo, hi))
             axis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
             axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
-    handles = [Patch(facecolor=c, edgecolor="0.5", lw=0.3, label=n.replace(", N = 1", "")) for n, c in zip(g.names, colours)]
-    handles += [plt.Line2D([], [], color="#1f4e9c", lw=1.2, label="sliding bifurcation"),
-                plt.Line2D([], [], color="#c0392b", ls="--", lw=1.2, label="grazing bifurcation"),
-                plt.Line2D([], [], color="k", marker=".", ls="", label="codimension-two point")]
-    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
     ax.set_title(title, fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=80)

@@ -77,7 +77,7 @@ def _unwrapped(xs, ys):
 
 def _event_lines(ax, marks):
     for value, grazing in marks:
-        ax.axvline(value, **_ss.line_style("grazing_event" if grazing else "sliding_event"))
+        ax.axvline(value, zorder=0.5, **_ss.line_style("grazing_event" if grazing else "sliding_event"))  # behind the branches
 
 
 def _line_code_keys(ax, marks, unstable):
@@ -93,8 +93,11 @@ def atlas(ax, atlas, y="x", colours=None, events=True, legend=True):
     """Every branch of an atlas (Figs. 13: y "phase" or "x"; 14: "abs" or "re"), with the event
     lines (SB dashed, GB dash-dot) and |lambda| = 1 dotted in the eigenvalue panels."""
     colours = colours if colours is not None else _ss.StructureColours()
+    titled = set()  # one legend entry per structure, as the program's legends
     for b in atlas.branches:
-        branch(ax, b.branch, y, colours)
+        name = str(b.branch.structure)
+        branch(ax, b.branch, y, colours, label=name not in titled)
+        titled.add(name)
     marks = _ss.event_marks(atlas) if events else []
     _event_lines(ax, marks)
     if y == "abs":
@@ -128,7 +131,8 @@ def _one_label_each(regions):
 def regions(ax, regions, colours=None, nx=200, ny=140, legend=True):
     """A region map (Fig. 15): the regions filled in the structures' light colours (from
     regions.grid(nx, ny); a map read by stickslip.load has no atlas lines to label cells, so its
-    regions are named at their label points instead), the event curves (SB dashed, GB dash-dot)."""
+    regions are named at their label points instead), the event curves (SB dashed, GB dash-dot)
+    and the codimension-two points (hollow circles)."""
     colours = colours if colours is not None else _ss.StructureColours()
     w = regions.window
     grid = regions.grid(nx, ny)
@@ -140,7 +144,7 @@ def regions(ax, regions, colours=None, nx=200, ny=140, legend=True):
         ax.pcolormesh(grid.x, grid.y, grid.index + 1, cmap=cmap, vmin=0, vmax=len(names), shading="nearest")
         if legend:
             from matplotlib.patches import Patch
-            handles = [Patch(facecolor=colours.fill(n), label=n) for n in names]
+            handles = [Patch(facecolor=colours.fill(n), label=n.replace(", N = 1", "")) for n in names]
     else:
         handles = []
         for l in _one_label_each(regions):
@@ -150,6 +154,9 @@ def regions(ax, regions, colours=None, nx=200, ny=140, legend=True):
         p = c.points
         grazing = str(c.kind) == "grazing"
         ax.plot(p[:, 0], p[:, 1], **_ss.line_style("grazing_curve" if grazing else "sliding_curve"))
+    codim2 = regions.codim2
+    if len(codim2):  # hollow black circles, as the program's
+        ax.plot(codim2[:, 0], codim2[:, 1], "o", mfc="none", color="black", ms=5, label="codimension-two points")
     # The program's rule (plot_regions.cpp): a log axis where positive and wider than a decade.
     if w.log_x and w.x1 / w.x0 > 10:
         ax.set_xscale("log")
@@ -162,5 +169,7 @@ def regions(ax, regions, colours=None, nx=200, ny=140, legend=True):
     if legend:
         handles += [ax.plot([], [], label="SB (sliding)", **_ss.line_style("sliding_curve"))[0],
                     ax.plot([], [], label="GB (grazing)", **_ss.line_style("grazing_curve"))[0]]
+        if len(codim2):
+            handles.append(ax.plot([], [], "o", mfc="none", color="black", ms=5, label="codimension-two points")[0])
         ax.legend(handles=handles, loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize="small", frameon=False)
     return colours

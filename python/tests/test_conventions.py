@@ -7,7 +7,7 @@ import math
 import stickslip as ss
 
 # Argument-less queries of a result's state: properties wherever a class has one of them.
-STATE = ("ok", "converged", "empty", "rate", "low", "high", "label", "reason", "log_x", "log_y")
+STATE = ("ok", "converged", "empty", "rate", "low", "high", "label", "reason", "log_x", "log_y", "first_failure", "tightest")
 
 
 def bound_classes():
@@ -27,6 +27,7 @@ def test_orbit_ok_is_a_truth_value():
     assert orbit.ok is True and orbit.solver.converged is True
     bad = ss.solve("201", p, ss.SolveOptions(guess=(0.0, 0.0), use_simulation=False, use_search=False))
     assert bad.ok is False and bad.reason  # a method object would be truthy here
+    assert orbit.admissibility.first_failure is None and orbit.admissibility.tightest.margin > 0
 
 
 def test_every_result_class_has_its_own_repr():

@@ -82,3 +82,13 @@ def test_phases_break_where_they_wrap():
     jumps = [np.nanmax(np.abs(np.diff(l.get_ydata()))) for l in ax.get_lines() if len(l.get_ydata()) > 1]
     assert jumps and max(jumps) < np.pi
     plt.close(fig)
+
+
+def test_one_legend_entry_per_structure():
+    fig, ax = plt.subplots()
+    a = ss.atlas(ss.Parameters.paper(), (0.536, 90.33))
+    plot.atlas(ax, a, "x")
+    labels = [l.get_label() for l in ax.get_lines() if not l.get_label().startswith("_")]
+    structures = [l for l in labels if l in set(a.structures)]
+    assert sorted(structures) == sorted(set(a.structures))
+    plt.close(fig)
