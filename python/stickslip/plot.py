@@ -24,6 +24,11 @@ _YLABEL = {"phase": "switching phase $\\Omega t$ mod $2\\pi$", "x": "switching d
            "abs": "$|\\lambda|$ of DP (thick: $\\lambda_1$, thin: $\\lambda_2$)", "re": "Re $\\lambda$"}
 
 
+def _check(y):
+    if y not in QUANTITIES:
+        raise ValueError(f"plot: y {y!r} is not allowed; allowed: {', '.join(QUANTITIES)}")
+
+
 def _columns(branch, y):
     """(column, line width) per curve of the branch for quantity y."""
     if y == "phase":
@@ -34,7 +39,7 @@ def _columns(branch, y):
         lam = branch.eigenvalues
         f = np.abs if y == "abs" else np.real
         return [(f(lam[:, e]), 2.0 if e == 0 else 1.0) for e in range(lam.shape[1])]
-    raise ValueError(f"plot: y '{y}' is not one of {', '.join(QUANTITIES)}")
+    _check(y)
 
 
 def _runs(stable):
@@ -52,6 +57,7 @@ def branch(ax, branch, y="x", colours=None, label=True):
     """One branch against its parameter: every switching point's y ("phase", "x") or both
     eigenvalues' modulus or real part ("abs", "re"), solid where stable, dashed where not, in the
     structure's colour; a legend entry per structure."""
+    _check(y)
     colours = colours if colours is not None else _ss.StructureColours()
     name = str(branch.structure)
     colour = colours.line(name)
@@ -92,6 +98,7 @@ def _line_code_keys(ax, marks, unstable):
 def atlas(ax, atlas, y="x", colours=None, events=True, legend=True):
     """Every branch of an atlas (Figs. 13: y "phase" or "x"; 14: "abs" or "re"), with the event
     lines (SB dashed, GB dash-dot) and |lambda| = 1 dotted in the eigenvalue panels."""
+    _check(y)
     colours = colours if colours is not None else _ss.StructureColours()
     titled = set()  # one legend entry per structure, as the program's legends
     for b in atlas.branches:

@@ -63,6 +63,10 @@ def test_line_code_is_the_programs():
     assert ss.line_style("grazing_curve")["linestyle"] == "-." and ss.line_style("unit_circle")["linestyle"] == ":"
     with pytest.raises(ValueError, match="allowed: stable"):
         ss.line_style("dotted")
+    fig, ax = plt.subplots()
+    with pytest.raises(ValueError, match="allowed: phase, x, abs, re"):
+        plot.atlas(ax, ss.atlas(ss.Parameters.paper(), (4, 5)), "y")
+    plt.close(fig)
 
 
 def test_region_map_curves_and_fill():
