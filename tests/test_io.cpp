@@ -213,6 +213,50 @@ BOOST_AUTO_TEST_CASE(a_branch_exports_to_json_and_csv_with_its_stability) {
 }
 
 // A run file: a scene with the settings of continue, atlas and regions (examples/run/p201.toml).
+// A branch read back from its JSON (what Python's stickslip.load returns) is the branch: the same
+// values, switching displacements, eigenvalues and stability at every point, the labelled points'
+// unknowns as solved, the same ends and events, and it writes the same document again.
+BOOST_AUTO_TEST_CASE(a_branch_reads_back_from_its_json) {
+  Parameters p = Parameters::paper();  // the fold of the test above: stable and unstable points, an LP label
+  p.domain[1].d = -0.3;
+  p.A0 = 20.0;
+  p.set(Param::b, 3.0);
+  p.omega = 2.0;
+  const Branch b = continue_branch(Structure::parse("201"), p, ContinuationOptions{.direction = Direction::down, .lower_bound = 0.3});
+  BOOST_REQUIRE_MESSAGE(b.ok(), b.reason);
+  const nlohmann::json j = nlohmann::json::parse(branch_json(b).dump());  // through the text, as from a file
+  const Branch r = branch_from_json(j, j);
+  BOOST_TEST(r.ok());
+  BOOST_TEST((r.structure == b.structure && r.param == b.param && r.start == b.start));
+  BOOST_REQUIRE(r.points.size() == b.points.size());
+  for (std::size_t i = 0; i < b.points.size(); ++i) {
+    const BranchPoint &q = r.points[i], &o = b.points[i];
+    BOOST_TEST(q.value == o.value);
+    BOOST_TEST(q.stability.stable == o.stability.stable);
+    BOOST_TEST(q.stability.count == o.stability.count);
+    for (int e = 0; e < o.stability.count; ++e) BOOST_TEST(q.stability.eigenvalues[e] == o.stability.eigenvalues[e]);
+    for (std::size_t k = 0; k < b.structure.size(); ++k) {
+      BOOST_TEST(q.unknowns[2 * k] == o.unknowns[2 * k]);
+      BOOST_TEST(reduced_phase(q.unknowns[2 * k + 1]) == reduced_phase(o.unknowns[2 * k + 1]), 1e-12);
+    }
+  }
+  for (const auto& l : j.at("labels")) {
+    const std::size_t i = l.at("point").get<std::size_t>();
+    BOOST_TEST(r.points[i].unknowns == b.points[i].unknowns);
+    BOOST_TEST(r.points[i].bifurcation == b.points[i].bifurcation);
+  }
+  BOOST_REQUIRE(r.ends.size() == b.ends.size());
+  for (std::size_t e = 0; e < b.ends.size(); ++e) {
+    BOOST_TEST((r.ends[e].direction == b.ends[e].direction && r.ends[e].cause == b.ends[e].cause));
+    BOOST_TEST(end_name(r.ends[e]) == end_name(b.ends[e]));
+    BOOST_TEST(r.ends[e].event.value == b.ends[e].event.value);
+  }
+  BOOST_TEST(r.unstable == b.unstable);
+  const nlohmann::json again = branch_json(r);
+  for (const char* key : {"structure", "range", "ends", "events", "unstable", "labels"}) BOOST_TEST(again.at(key) == j.at(key), key);
+  BOOST_CHECK_THROW(branch_from_json(nlohmann::json{{"structure", "201"}}, nlohmann::json::object()), InputError);
+}
+
 BOOST_AUTO_TEST_CASE(a_run_file_holds_each_commands_settings_and_round_trips) {
   const Scene s = read_scene(std::string(STICKSLIP_EXAMPLES_DIR) + "/run/p201.toml");
   BOOST_REQUIRE(s.continuation.has_value());
