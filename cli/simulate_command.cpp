@@ -180,11 +180,11 @@ class Simulate : public Command {
   void write_section_csv(const std::vector<SectionPoint>& pts, const Parameters& p, Phase phase, const nlohmann::json& provenance) const {
     OutputFile f(csv_);
     std::ostream& out = f.stream();
-    write_provenance_comment(out, provenance);
     out.precision(17);
     out << "t,x,y,phase,map\n";
     for (const SectionPoint& q : pts) out << q.phase / p.omega << ',' << q.x << ',' << q.y << ',' << phase(q) << ',' << q.map << '\n';
     f.commit();
+    write_csv_provenance(csv_, provenance);
   }
 
   // The section's points: (x, y) for the stroboscopic one, (phase, x) on y = V.
@@ -353,7 +353,6 @@ class Simulate : public Command {
   void write_csv(const SimulationResult& r, const nlohmann::json& provenance) const {
     OutputFile f(csv_);
     std::ostream& out = f.stream();
-    write_provenance_comment(out, provenance);
     out.precision(12);
     out << "t,x,y,F1,F2,map\n";
     std::size_t i = 0;
@@ -362,6 +361,7 @@ class Simulate : public Command {
       out << s.t << ',' << s.x << ',' << s.y << ',' << s.F1 << ',' << s.F2 << ',' << s.map << '\n';
     }
     f.commit();
+    write_csv_provenance(csv_, provenance);
   }
 
   // One period of the steady state in time (2πN/Ω; unforced its maps' sum), else one run period.

@@ -166,11 +166,11 @@ nlohmann::json branch_labels(const LinearSystem& sys, const SystemBranch& b) {
 
 // One row per branch point: the parameter, the period 2πN/Ω, each switching point's phase
 // (mod 2π), x's and v's, the stability (1, 0; empty where not transversal) and the multipliers'
-// moduli (empty where not transversal). Headed by the provenance's '#' lines as every CSV.
+// moduli (empty where not transversal). Its header and rows alone, as every CSV: the provenance
+// beside it (FILE.provenance.json).
 void write_branch_csv(const std::string& path, const LinearSystem& sys, const SystemBranch& b, const nlohmann::json& provenance) {
   OutputFile f(path);
   std::ostream& out = f.stream();
-  write_provenance_comment(out, provenance);
   out.precision(17);
   const int n = sys.dofs(), M = static_cast<int>(b.word.size());
   out << "value,period";
@@ -200,6 +200,7 @@ void write_branch_csv(const std::string& path, const LinearSystem& sys, const Sy
     out << '\n';
   }
   f.commit();
+  write_csv_provenance(path, provenance);
 }
 
 nlohmann::json branch_provenance(const LinearSystem& sys, const SystemBranch& b, const SystemContinueRequest& rq) {

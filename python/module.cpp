@@ -80,4 +80,6 @@ PYBIND11_MODULE(_stickslip, m) {
   sp::bind_regions(m);
   sp::bind_self_excited(m);
   sp::bind_lyapunov(m);
+  sp::bind_load(m);
+  sp::bind_style(m);
 }

@@ -357,13 +357,14 @@ std::string slurp(const std::filesystem::path& p) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-// The CSV's header names and rows, past its '#' provenance lines; empty cells are NaN.
+// The CSV's header names and rows (no comment lines: the provenance is beside it); empty cells are NaN.
 std::pair<std::vector<std::string>, std::vector<std::vector<double>>> read_csv(const std::filesystem::path& p) {
   std::ifstream in(p);
   std::vector<std::string> names;
   std::vector<std::vector<double>> rows;
   for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#') continue;
+    BOOST_REQUIRE(line.empty() || line[0] != '#');
+    if (line.empty()) continue;
     std::vector<std::string> cells;
     std::stringstream ss(line);
     for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
