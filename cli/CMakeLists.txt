@@ -8,6 +8,7 @@ add_executable(stickslip_cli
   progress.cpp
   plot.cpp
   plot_labels.cpp
+  plot_text.cpp
   plot_regions.cpp
   simulate_command.cpp
   simulation_output.cpp

@@ -1,6 +1,7 @@
 // stickslip atlas: every branch over a range, switched automatically at every event.
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <cmath>
 #include <fstream>
 #include <iostream>
 
@@ -33,7 +34,11 @@ class AtlasCommand : public Command {
     sub_->add_option("--structure", structure_, "also start from this structure");
     add_integer(*sub_, "--max-word", max_word_, "the longest structure followed, in maps (default " + std::to_string(AtlasOptions{}.max_word) + ")", 1, 512);
     add_number(*sub_, "--tol", tol_, "event location tolerance (default " + num(AtlasOptions{}.continuation.tolerance) + ")");
-    sub_->add_option("--plot", plot_dir_, "write fig12.png (sweep), fig13.png (branches), fig14.png (eigenvalues) here");
+    sub_->add_option("--plot", plot_dir_, "write fig12 (sweep), fig13 (branches), fig14 (eigenvalues) here");
+    sub_->add_option("--format", format_, "the figures' format: png (the default), svg or pdf");
+    add_integer(*sub_, "--sweep-points", sweep_points_, "the values of fig12's brute-force sweep (default 2000)", 2, 1000000);
+    sub_->add_flag("--no-sweep", no_sweep_, "leave out fig12's sweep (on numeric flows it takes 10-30 times the atlas)");
+    add_numbers(*sub_, "--lambda-range", lambda_range_, 2, "C,D: fig14's range of |λ| (default: the data's, clipped at 4)");
     sub_->add_option("--markdown", markdown_, "write the table in the paper's form (Markdown)");
     sub_->add_option("--csv", csv_, "write the branches as CSV");
     plot_flags_.add_to(*sub_, "the parameter", "the switching displacement in fig12/fig13, |λ| in fig14; the amplitude unforced");
@@ -43,6 +48,11 @@ class AtlasCommand : public Command {
   int run() override {
     if (!sub_->parsed()) return -1;
     plot_ = plot_flags_.resolve("atlas");
+    if (format_ != "png" && format_ != "svg" && format_ != "pdf")
+      throw InputError("atlas: --format " + format_ + ": the figures are png, svg or pdf");
+    if (sweep_points_ < 2 || sweep_points_ > 1000000)
+      throw InputError("atlas: --sweep-points " + std::to_string(sweep_points_) + ": fig12's sweep takes from 2 to 1000000 values");
+    check_lambda_range();
     const Scene scene = resolve();
     const AtlasSettings& settings = *scene.atlas;
     if (scene.params.A0 == 0.0) {
@@ -56,7 +66,7 @@ class AtlasCommand : public Command {
       so.from = *settings.from;
       so.to = *settings.to;
       if (settings.tol) so.tolerance = *settings.tol;
-      return self_excited_atlas_command(scene, scene_.json(), so, plot_dir_, plot_);
+      return self_excited_atlas_command(scene, scene_.json(), so, plot_dir_, plot_, format_);
     }
     AtlasRun r = atlas_run(scene);
     AtlasOptions& o = r.options;
@@ -126,7 +136,7 @@ class AtlasCommand : public Command {
 
   // The options the self-excited diagram has no use for are refused, not dropped.
   void refuse_unforced_options() const {
-    for (const char* flag : {"--csv", "--markdown", "--compare", "--structure", "--max-word"})
+    for (const char* flag : {"--csv", "--markdown", "--compare", "--structure", "--max-word", "--sweep-points", "--no-sweep", "--lambda-range"})
       if (sub_->count(flag))
         throw InputError("atlas: " + std::string(flag) + " is not available for unforced scenes (A0 = 0): their diagram is written by --json, --plot and the text");
   }
@@ -146,15 +156,6 @@ class AtlasCommand : public Command {
     std::error_code ec;
     std::filesystem::create_directories(plot_dir_, ec);
     if (ec) throw OutputError("cannot write " + plot_dir_ + ": " + ec.message());
-    SweepOptions so;
-    so.param = a.param;
-    so.points = 2000;
-    ProgressReport progress("atlas: the 2000-value sweep for fig12");
-    so.progress = progress.callback();
-    const SweepResult sw = sweep(p, {a.from, a.to}, so);
-    progress.finish();
-    if (sw.end == SweepEnd::stopped) return "interrupted";
-    const std::vector<SweepSample>& samples = sw.samples;
     const std::string pn(param_name(a.param));
     std::vector<Branch> bs;
     for (const AtlasBranch& b : a.branches) bs.push_back(b.branch);
@@ -165,21 +166,47 @@ class AtlasCommand : public Command {
       if (!o.keep_dir.empty()) o.keep_dir = (std::filesystem::path(o.keep_dir) / fig).string();
       return o;
     };
-    std::string why = plot_sweep((std::filesystem::path(plot_dir_) / "fig12.png").string(), samples, pn,
-                                 "Fig. 12: brute-force simulation, 2000 values" + scene, event_marks(bs), kept("fig12"));
+    const auto file = [&](const char* fig) { return (std::filesystem::path(plot_dir_) / (fig + ("." + format_))).string(); };
+    if (!no_sweep_) {
+      SweepOptions so;
+      so.param = a.param;
+      so.points = sweep_points_;
+      const std::string values = std::to_string(sweep_points_) + "-value";
+      ProgressReport progress("atlas: the " + values + " sweep for fig12");
+      so.progress = progress.callback();
+      const SweepResult sw = sweep(p, {a.from, a.to}, so);
+      progress.finish();
+      if (sw.end == SweepEnd::stopped) return "interrupted";
+      const std::string why = plot_sweep(file("fig12"), sw.samples, pn, "Fig. 12: brute-force simulation, " + std::to_string(sweep_points_) +
+                                         " values" + scene, event_marks(bs), kept("fig12"));
+      if (!why.empty()) return why;
+    }
+    const std::string why = plot_branches(file("fig13"), bs, pn, "Fig. 13: switching phases and displacements of the atlas's branches" + scene,
+                                          Panels::switching, kept("fig13"));
     if (!why.empty()) return why;
-    why = plot_branches((std::filesystem::path(plot_dir_) / "fig13.png").string(), bs, pn,
-                        "Fig. 13: switching phases and displacements of the atlas's branches" + scene, Panels::switching, kept("fig13"));
-    if (!why.empty()) return why;
-    return plot_branches((std::filesystem::path(plot_dir_) / "fig14.png").string(), bs, pn,
-                         "Fig. 14: eigenvalues of DP along the branches" + scene, Panels::eigenvalues, kept("fig14"));
+    // --yrange is fig12's and fig13's (the displacement); fig14's is --lambda-range.
+    PlotOptions eig = kept("fig14");
+    eig.yrange.reset();
+    if (lambda_range_.size() == 2) eig.yrange = std::array<double, 2>{lambda_range_[0], lambda_range_[1]};
+    return plot_branches(file("fig14"), bs, pn, "Fig. 14: eigenvalues of DP along the branches" + scene, Panels::eigenvalues, eig);
+  }
+
+  // --lambda-range C,D: two finite numbers, C < D (as --yrange).
+  void check_lambda_range() const {
+    if (lambda_range_.size() != 2) return;
+    const double c = lambda_range_[0], d = lambda_range_[1];
+    if (!(std::isfinite(c) && std::isfinite(d) && c < d))
+      throw InputError("atlas: --lambda-range " + num(c) + "," + num(d) + ": two finite numbers C,D with C < D");
   }
 
   CLI::App* sub_ = nullptr;
   SceneOptions scene_;
   PlotFlags plot_flags_;
   PlotOptions plot_;
-  std::string param_, structure_, plot_dir_, markdown_, csv_, compare_;
+  std::string param_, structure_, plot_dir_, markdown_, csv_, compare_, format_ = "png";
+  int sweep_points_ = 2000;
+  bool no_sweep_ = false;
+  std::vector<double> lambda_range_;
   double from_ = 0.0, to_ = 0.0, tol_ = 0.0;
   int max_word_ = 0;
 };

@@ -7,6 +7,7 @@
 #include <climits>
 #include <cstdint>
 #include <algorithm>
+#include <numeric>
 #include <set>
 #include <sstream>
 
@@ -14,6 +15,7 @@
 #include "orbit_output.hpp"
 #include "output_file.hpp"
 #include "plot.hpp"
+#include "plot_text.hpp"
 #include "stickslip/atlas.hpp"
 #include "stickslip/error.hpp"
 
@@ -100,12 +102,15 @@ Split split_by_stability(const std::string& stem, const Branch& b, const std::fu
 struct Panel {
   std::ostringstream clauses;
   std::set<std::string> titled;
-  void add(std::vector<PlotData>& data, Split s, const std::string& colour, const std::string& structure, double lw) {
+  bool unstable = false;  // whether a dashed stretch is drawn (the legend's "unstable" entry)
+  void add(std::vector<PlotData>& data, Split s, const std::string& colour, const Structure& structure, double lw) {
     for (PlotData* d : {&s.stable, &s.unstable}) {
       if (d->rows.empty()) continue;
-      const bool title = titled.insert(structure).second;
+      const std::string text = structure_text(structure);
+      const bool title = titled.insert(text).second;
+      unstable = unstable || d == &s.unstable;
       clauses << (clauses.tellp() ? ", " : "") << "'" << d->name << "' u 1:2 w l lw " << lw << " dt " << (d == &s.stable ? 1 : 2)
-              << " lc rgb '" << colour << "' t " << (title ? gnuplot_quote(structure) : "''");
+              << " lc rgb '" << colour << "' t " << (title ? gnuplot_quote(text) : "''");
       data.push_back(std::move(*d));
     }
   }
@@ -143,15 +148,24 @@ std::vector<EventMark> event_marks(const std::vector<Branch>& branches) {
   return marks;
 }
 
+// Where fig14's |λ| axis is clipped when the data go beyond it (and no range is given).
+constexpr double kLambdaClip = 4.0;
+
 std::string plot_branches(const std::string& path, const std::vector<Branch>& branches, const std::string& param,
                           const std::string& title, Panels panels, const PlotOptions& po) {
   std::vector<PlotData> data;
   Panel phase, xs, mag, re;
   double lo = INFINITY, hi = -INFINITY;
   StructureColours colours;
-  for (std::size_t bi = 0; bi < branches.size(); ++bi) {
+  // The legend lists the structures in their order (plot_text.hpp), whatever the branches' order.
+  std::vector<std::size_t> order(branches.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t i, std::size_t j) { return structure_before(branches[i].structure, branches[j].structure); });
+  for (std::size_t bi : order) {
     const Branch& b = branches[bi];
-    const std::string name = b.structure.str(), colour = colours.line(name), stem = "b" + std::to_string(bi);
+    const Structure& name = b.structure;
+    const std::string colour = colours.line(name.str()), stem = "b" + std::to_string(bi);
     for (const BranchPoint& p : b.points) {
       lo = std::min(lo, p.value);
       hi = std::max(hi, p.value);
@@ -181,10 +195,14 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
   std::ostringstream gp;
   gp << gnuplot_terminal(path, width, height) << gnuplot_output() << "set multiplot layout " << (two ? "2,1" : "2,2") << " title "
      << gnuplot_quote(title) << " margins " << left << "," << right << ",0.07,0.86 spacing " << (two ? 0.0 : gap) << ",0.14\n"
-     << "set grid\nset xlabel " << gnuplot_quote(param) << "\n"
+     << "set grid\nset offsets 0, 0, graph 0.04, graph 0.04\nset xlabel " << gnuplot_quote(param_text(param)) << "\n"
      << axis_script("x", x) << event_marks_script(marks, x, panel_px);
   const std::string circles = ", 'ends.dat' u 1:2 w p pt 6 ps 1.2 lw 1.2 lc rgb 'black' t ''";
-  const std::string keys = line_code_keys(!marks.empty(), true) + ", 1/0 w p pt 6 ps 1.2 lc rgb 'black' t 'branch end'";
+  // Legend entries only for what is drawn: the unstable dash, the events' lines, the end circles.
+  const bool unstable = phase.unstable || xs.unstable || mag.unstable || re.unstable;
+  const bool circles_drawn = !std::isnan(ends.rows.front().front());
+  const std::string eig_keys = line_code_keys(!marks.empty(), true, unstable);
+  const std::string keys = eig_keys + (circles_drawn ? ", 1/0 w p pt 6 ps 1.2 lc rgb 'black' t 'branch end'" : "");
   int drawn = 0;  // the legend on the right-hand panels only (the left ones' would cover their neighbours)
   auto key = [&]() { return !two && drawn++ % 2 == 0 ? std::string("unset key\n") : std::string("set key outside right top\n"); };
   auto plot = [&](const Panel& p, const std::string& extra) {
@@ -192,13 +210,21 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
   };
   const std::string yrange = range_script("y", po.yrange, "set autoscale y\n");
   if (panels != Panels::eigenvalues)
-    gp << key() << "set ylabel 'switching phase {/Symbol W}t mod 2{/Symbol p}'\nset yrange [0:6.2832]\n" << plot(phase, circles + keys)
+    gp << key() << "set ylabel 'switching phase Ωt mod 2π'\nset yrange [0:6.2832]\n" << plot(phase, circles + keys)
        << key() << "set ylabel 'switching displacement x'\n" << yrange
        << plot(xs, ", 'ends.dat' u 1:3 w p pt 6 ps 1.2 lw 1.2 lc rgb 'black' t ''" + keys);
-  if (panels != Panels::switching)
-    gp << key() << "set ylabel '|{/Symbol l}| of DP (thick: {/Symbol l}_1, thin: {/Symbol l}_2)'\n" << (panels == Panels::eigenvalues ? yrange : "set autoscale y\n")
-       << plot(mag, ", 1 w l dt 3 lc rgb 'black' t ''" + keys) << key() << "set ylabel 'Re {/Symbol l}'\nset autoscale y\n"
-       << plot(re, ", 1 w l dt 3 lc rgb 'black' t '', -1 w l dt 3 lc rgb 'black' t ''" + keys);
+  if (panels != Panels::switching) {
+    // A multiplier of hundreds (a Stribeck branch far from stable) would flatten every other
+    // curve: |λ| is clipped at kLambdaClip, and the label says so.
+    double lambda_max = 0.0;
+    for (const Branch& b : branches)
+      for (const BranchPoint& p : b.points) lambda_max = std::max({lambda_max, std::abs(p.stability.eigenvalues[0]), std::abs(p.stability.eigenvalues[1])});
+    const bool own = panels == Panels::eigenvalues && po.yrange, clipped = !own && lambda_max > kLambdaClip;
+    gp << key() << "set ylabel '|λ| of DP (thick: λ_1, thin: λ_2)" << (clipped ? ", clipped at " + num(kLambdaClip) : std::string()) << "'\n"
+       << (own ? yrange : clipped ? "set yrange [0:" + num(kLambdaClip) + "]\n" : std::string("set autoscale y\n"))
+       << plot(mag, ", 1 w l dt 3 lc rgb 'black' t ''" + eig_keys) << key() << "set ylabel 'Re λ'\nset autoscale y\n"
+       << plot(re, ", 1 w l dt 3 lc rgb 'black' t '', -1 w l dt 3 lc rgb 'black' t ''" + eig_keys);
+  }
   gp << "unset multiplot\n";
   return run_gnuplot(gp.str(), data, path, po.keep_dir);
 }

@@ -20,6 +20,7 @@
 #include "numbers.hpp"
 #include "output.hpp"
 #include "output_file.hpp"
+#include "plot_text.hpp"
 #include "progress.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/scene.hpp"
@@ -64,6 +65,7 @@ bool ends_with(const std::string& s, const std::string& tail) {
 
 std::string gnuplot_terminal(const std::string& target, int width, int height) {
   std::ostringstream os;
+  os << "set encoding utf8\n";  // Ω, λ, φ as Unicode: SVG viewers map no Symbol font
   if (ends_with(target, ".pdf")) os << "set terminal pdfcairo size " << width / 100.0 << "in," << height / 100.0 << "in font 'Sans,7'\n";
   else if (ends_with(target, ".svg")) os << "set terminal svg size " << width << "," << height << " dynamic font 'Sans,11'\n";
   else os << "set terminal pngcairo size " << width << "," << height << " font 'Sans,11'\n";
@@ -182,13 +184,11 @@ std::string scene_title(const Parameters& p, const std::vector<Param>& varied) {
     skip = skip || (q == Param::omega && p.A0 == 0.0);  // unforced: Ω means nothing
     const std::size_t line = out.size() - (out.rfind('\n') == std::string::npos ? 0 : out.rfind('\n') + 1);
     const std::string sep = out.empty() ? "" : line + word.size() > 100 && depth == 0 ? "\n" : depth > 0 ? " " : "  ";
-    if (!skip) out += sep + word;
+    const std::size_t eq = word.find('=');
+    if (!skip) out += sep + (q && eq != std::string::npos ? param_text(word.substr(0, eq)) + enhanced_escape(word.substr(eq)) : enhanced_escape(word));
     depth += static_cast<int>(std::count(word.begin(), word.end(), '(')) - static_cast<int>(std::count(word.begin(), word.end(), ')'));
   }
-  // Enhanced text: an underscore or caret would start a sub- or superscript.
-  std::string safe;
-  for (char c : out) safe += std::string(std::strchr("_^@&~{}", c) && c ? "\\" : "") + c;
-  return safe;
+  return out;
 }
 
 std::string event_marks_script(const std::vector<EventMark>& marks, const Axis& x, double plot_width_px) {
@@ -213,9 +213,10 @@ std::string event_marks_script(const std::vector<EventMark>& marks, const Axis& 
   return os.str();
 }
 
-std::string line_code_keys(bool events, bool stability) {
+std::string line_code_keys(bool events, bool stability, bool unstable) {
   std::string s;
-  if (stability) s += ", 1/0 w l lw 1.5 dt 1 lc rgb 'black' t 'stable', 1/0 w l lw 1.5 dt 2 lc rgb 'black' t 'unstable'";
+  if (stability) s += ", 1/0 w l lw 1.5 dt 1 lc rgb 'black' t 'stable'";
+  if (stability && unstable) s += ", 1/0 w l lw 1.5 dt 2 lc rgb 'black' t 'unstable'";
   if (events) s += ", 1/0 w l lw 1.2 dt 2 lc rgb 'gray20' t 'SB (sliding)', 1/0 w l lw 1.2 dt 4 lc rgb 'gray20' t 'GB (grazing)'";
   return s;
 }

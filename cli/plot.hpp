@@ -64,8 +64,9 @@ struct EventMark {
 };
 // `plot_width_px` is the plot's width in pixels (for the labels' spacing).
 std::string event_marks_script(const std::vector<EventMark>& marks, const Axis& x, double plot_width_px);
-// The legend's entries for the line code: SB, GB (when there are events), stable and unstable.
-std::string line_code_keys(bool events, bool stability);
+// The legend's entries for the line code: SB, GB (when there are events), stable (when
+// `stability`) and unstable (when `unstable` too: only where a dashed stretch is drawn).
+std::string line_code_keys(bool events, bool stability, bool unstable = true);
 
 // A data block: named columns, one row per sample.
 struct PlotData {
@@ -87,7 +88,7 @@ std::string run_gnuplot(const std::string& script, const std::vector<PlotData>& 
                         const std::string& keep_dir = "");
 
 // The "set terminal" line for the figure's file name: a real PDF (pdfcairo) for .pdf, SVG for
-// .svg, PNG (pngcairo) otherwise; the size in pixels at 100 per inch.
+// .svg, PNG (pngcairo) otherwise; the size in pixels at 100 per inch; UTF-8 text.
 std::string gnuplot_terminal(const std::string& target, int width, int height);
 
 // One colour per structure, the same in every figure and every command: the paper's structures

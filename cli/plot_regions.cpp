@@ -1,4 +1,5 @@
 #include "plot_regions.hpp"
+#include "plot_text.hpp"
 
 #include <algorithm>
 #include <boost/geometry.hpp>
@@ -55,7 +56,7 @@ std::string label_text(const std::string& key) {
     next = key.find(" or ", at);
     const std::string one = key.substr(at, next == std::string::npos ? std::string::npos : next - at);
     const std::size_t n = one.find(", N = ");
-    std::string text = one == "NM" ? "NM" : "P_{" + structure_of(one) + "}";
+    std::string text = one == "NM" ? "NM" : "P_{" + structure_text(structure_of(one)) + "}";
     if (n != std::string::npos && one.substr(n) != ", N = 1") text += " (N = " + one.substr(n + 6) + ")";
     out += (out.empty() ? "" : "/") + text;
   }
@@ -346,11 +347,11 @@ std::string plot_region_map(const std::string& path, const RegionMap& m, const s
   const double left = 0.07, right = 0.80, bottom = 0.08, top = 0.88;
   std::ostringstream gp;
   gp << gnuplot_terminal(path, width, height) << gnuplot_output()
-     << "set title " << gnuplot_quote("regions of periodic motions in (" + xn + ", " + yn + "): event curves by continuation\n" +
+     << "set title " << gnuplot_quote("regions of periodic motions in (" + param_text(xn) + ", " + param_text(yn) + "): event curves by continuation\n" +
                                       scene_title(m.params, {w.x, w.y})) << "\n"
      << "set lmargin at screen " << left << "\nset rmargin at screen " << right << "\nset bmargin at screen " << bottom
      << "\nset tmargin at screen " << top << "\n"
-     << axis_script("x", f.x) << axis_script("y", f.y) << "set xlabel " << gnuplot_quote(xn) << "\nset ylabel " << gnuplot_quote(yn)
+     << axis_script("x", f.x) << axis_script("y", f.y) << "set xlabel " << gnuplot_quote(param_text(xn)) << "\nset ylabel " << gnuplot_quote(param_text(yn))
      << "\nset grid front lc rgb 'gray70'\nset key outside right top\nset style fill solid 1.0 noborder\n"
      << face_labels(regions, f, width * (right - left), height * (top - bottom));
   if (undecided) keys << ", 1/0 w boxes fs empty border lc rgb 'gray60' t 'undecided (white)'";

@@ -10,6 +10,7 @@
 #include "output.hpp"
 #include "output_file.hpp"
 #include "plot.hpp"
+#include "plot_text.hpp"
 #include "progress.hpp"
 
 namespace stickslip::cli {
@@ -61,6 +62,13 @@ std::string curve_colour(const Curve& c, StructureColours& colours) {
   return colours.line(c.label.substr(std::string("stick-slip ").size()));
 }
 
+// A curve's legend entry: a stick-slip structure with its exponents braced (plot_text.hpp).
+std::string curve_text(const Curve& c) {
+  const std::string prefix = "stick-slip ";
+  if (c.label.rfind(prefix, 0) != 0) return enhanced_escape(c.label);
+  return prefix + structure_text(c.label.substr(prefix.size()));
+}
+
 // Stable and unstable stretches as separate data blocks (gnuplot breaks lines at blank rows),
 // the amplitude above, the period below. --xrange sets the parameter axis, --yrange the amplitude's.
 std::string draw(const std::string& path, const std::vector<Curve>& cs, const std::string& param, const std::string& title,
@@ -84,7 +92,7 @@ std::string draw(const std::string& path, const std::vector<Curve>& cs, const st
       }
       if (d.rows.empty()) continue;
       const std::string style = " with lines lw 2 lc rgb '" + colour + "' dt " + (stable ? "1" : "2");
-      const std::string t = titled ? "''" : gnuplot_quote(cs[i].label);
+      const std::string t = titled ? "''" : gnuplot_quote(curve_text(cs[i]));
       titled = true;
       amp << (amp.tellp() ? ", " : "plot ") << "'" << d.name << "' using 1:2" << style << " title " << t;
       if (cs[i].label != "steady sliding") per << (per.tellp() ? ", " : "plot ") << "'" << d.name << "' using 1:3" << style << " notitle";
@@ -96,7 +104,7 @@ std::string draw(const std::string& path, const std::vector<Curve>& cs, const st
   const std::string keys = line_code_keys(false, true);
   std::ostringstream script;
   script << gnuplot_terminal(path, 900, 900) << gnuplot_output() << "set multiplot layout 2,1 title " << gnuplot_quote(title) << "\n"
-         << axis_script("x", x) << "set grid\nset xlabel " << gnuplot_quote(param) << "\nset ylabel 'displacement amplitude'\nset key top left\n"
+         << axis_script("x", x) << "set grid\nset xlabel " << gnuplot_quote(param_text(param)) << "\nset ylabel 'displacement amplitude'\nset key top left\n"
          << range_script("y", po.yrange, "")
          << amp.str() << keys << "\nset autoscale y\nset ylabel 'period T'\n"
          << (per.tellp() ? per.str() : std::string("plot 1/0 notitle")) << "\nunset multiplot\n";
@@ -167,7 +175,7 @@ std::string plot_unforced_branch(const std::string& path, const Branch& b, const
 }
 
 int self_excited_atlas_command(const Scene& scene, bool json, const SelfExcitedOptions& options, const std::string& plot_dir,
-                               const PlotOptions& plot) {
+                               const PlotOptions& plot, const std::string& format) {
   SelfExcitedOptions o = options;
   ProgressReport progress("atlas");
   o.progress = progress.callback();
@@ -180,7 +188,7 @@ int self_excited_atlas_command(const Scene& scene, bool json, const SelfExcitedO
     std::filesystem::create_directories(plot_dir, ec);
     if (ec) throw OutputError("cannot write " + plot_dir + ": " + ec.message());
     const std::string title = "self-excited stick-slip: amplitude and period against " + param + "\n" + scene_title(scene.params, {o.param});
-    const std::string why = draw((std::filesystem::path(plot_dir) / "diagram.png").string(), curves(a), param, title, plot);
+    const std::string why = draw((std::filesystem::path(plot_dir) / ("diagram." + format)).string(), curves(a), param, title, plot);
     if (!why.empty()) {
       std::cerr << "stickslip atlas: --plot " << plot_dir << ": " << why << '\n';
       return 1;

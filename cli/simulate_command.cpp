@@ -14,6 +14,7 @@
 #include "progress.hpp"
 #include "sweep_output.hpp"
 #include "plot.hpp"
+#include "plot_text.hpp"
 #include "scene.hpp"
 #include "simulation_output.hpp"
 #include "stickslip/error.hpp"
@@ -289,7 +290,7 @@ class Simulate : public Command {
     const std::string xrange = "set xrange [" + num(t_from, 17) + ":" + num(t_to, 17) + "]\n";
     const std::string yrange = range_script("y", po.yrange, "");
     const std::string title = r.steady.kind == SteadyKind::periodic
-                                  ? "P_{" + Structure::from_maps(r.steady.maps, r.steady.periods).str() + "}"
+                                  ? "P_{" + structure_text(Structure::from_maps(r.steady.maps, r.steady.periods)) + "}"
                                   : "not periodic";
     std::ostringstream gp;
     gp << gnuplot_terminal(plot_, 1400, 1000)

@@ -8,6 +8,7 @@
 #include "output.hpp"
 #include "output_file.hpp"
 #include "plot.hpp"
+#include "plot_text.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/structure.hpp"
 
@@ -91,11 +92,12 @@ void write_sweep_csv(const std::string& path, const std::vector<SweepSample>& sa
 std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& samples, const std::string& param,
                        const std::string& title, const std::vector<EventMark>& marks, const PlotOptions& po) {
   // One data block per structure, so that each has its colour and legend entry.
-  std::map<std::string, PlotData> by;
+  // In the legend's structure order, each with a swatch larger than its dots.
+  const auto before = [](const Structure& a, const Structure& b) { return structure_before(a, b); };
+  std::map<Structure, PlotData, decltype(before)> by(before);
   for (const SweepSample& s : samples) {
     if (s.steady.kind != SteadyKind::periodic) continue;
-    const std::string l = Structure::from_maps(s.steady.maps, s.steady.periods).str();
-    PlotData& d = by[l];
+    PlotData& d = by[Structure::from_maps(s.steady.maps, s.steady.periods).canonical()];
     for (const SwitchingPoint& q : s.steady.points) d.rows.push_back({s.value, reduced_phase(q.phase), q.x});
   }
   std::vector<PlotData> data;
@@ -104,7 +106,9 @@ std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& 
   int i = 0;
   for (auto& [l, d] : by) {
     d.name = "s" + std::to_string(i) + ".dat";
-    const std::string sep = i ? ", " : "", style = " w p pt 7 ps 0.35 lc rgb '" + colours.line(l) + "' t " + gnuplot_quote(l);
+    const std::string colour = " lc rgb '" + colours.line(l.str()) + "'", sep = i ? ", " : "";
+    const std::string style = " w p pt 7 ps 0.35" + colour + " t '', keyentry w p pt 7 ps 1.5" + colour + " t " +
+                              gnuplot_quote(structure_text(l));
     ph << sep << "'" << d.name << "' u 1:2" << style;
     xs << sep << "'" << d.name << "' u 1:3" << style;
     data.push_back(d);
@@ -119,7 +123,7 @@ std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& 
   gp << gnuplot_terminal(path, width, 1100) << gnuplot_output() << "set multiplot layout 2,1 title " << gnuplot_quote(title)
      << " margins " << left << "," << right << ",0.07,0.86 spacing 0,0.14\n"
      << "set grid\nset key outside right top\n" << axis_script("x", x) << event_marks_script(marks, x, width * (right - left))
-     << "set xlabel " << gnuplot_quote(param) << "\nset ylabel 'switching phase {/Symbol W}t mod 2{/Symbol p}'\nset yrange [0:6.2832]\n"
+     << "set xlabel " << gnuplot_quote(param_text(param)) << "\nset ylabel 'switching phase Ωt mod 2π'\nset yrange [0:6.2832]\n"
      << "plot " << ph.str() << keys << "\nset ylabel 'switching displacement x'\n"
      << range_script("y", po.yrange, "set autoscale y\n")
      << "plot " << xs.str() << keys << "\nunset multiplot\n";
