@@ -9,6 +9,7 @@ add_executable(stickslip_cli
   plot.cpp
   plot_labels.cpp
   plot_text.cpp
+  structure_colours.cpp
   plot_regions.cpp
   simulate_command.cpp
   simulation_output.cpp

@@ -43,18 +43,6 @@ std::string gnuplot_quote(const std::string& text) {
 namespace {
 constexpr const char* kFigure = "figure.out";
 
-// 24 distinct hues (Kelly's and Tableau's, dark enough on white; no black or grey, which are the
-// event lines' and NM's), and their light fills.
-constexpr unsigned kLines[] = {0x1f77b4, 0xd62728, 0x2ca02c, 0x9467bd, 0xff7f0e, 0x8c564b, 0xe377c2, 0x17becf,
-                               0xf0027f, 0xbcbd22, 0x393b79, 0x637939, 0x8c6d31, 0x843c39, 0x7b4173, 0x3182bd,
-                               0xe6550d, 0x00a087, 0x756bb1, 0x4dbbd5, 0xad494a, 0x6b6ecf, 0xb5cf6b, 0xde9ed6};
-// The structures of the paper's scene (its Figs. 12-16) keep these slots in every figure, whatever
-// else a figure holds: hues apart where their regions and branches touch.
-constexpr std::pair<const char*, std::size_t> kFixed[] = {
-    {"21", 6},        {"201", 0},       {"20", 17},          {"2(01)^2", 4},     {"0201", 1},       {"(02)^2 01", 2},
-    {"(20)^2", 3},    {"(20)^3", 7},    {"2101", 9},         {"(02)^2 (01)^2", 5}, {"(02)^3 01", 10}, {"02(01)^2", 16},
-    {"(20)^4", 20},   {"2(01)^3", 12}};
-
 bool ends_with(const std::string& s, const std::string& tail) {
   if (s.size() < tail.size()) return false;
   for (std::size_t i = 0; i < tail.size(); ++i)
@@ -70,44 +58,6 @@ std::string gnuplot_terminal(const std::string& target, int width, int height) {
   else if (ends_with(target, ".svg")) os << "set terminal svg size " << width << "," << height << " dynamic font 'Sans,11'\n";
   else os << "set terminal pngcairo size " << width << "," << height << " font 'Sans,11'\n";
   return os.str();
-}
-
-std::size_t StructureColours::slot(const std::string& structure) {
-  for (const auto& [name, k] : taken_)
-    if (name == structure) return k;
-  for (const auto& [name, k] : kFixed)
-    if (structure == name) {
-      taken_.emplace_back(structure, k);
-      return k;
-    }
-  // Any other structure: the free slots (not the fixed ones) picked by its hash; two of one figure
-  // that collide are told apart, the later taking the next free slot.
-  std::vector<std::size_t> free;
-  for (std::size_t k = 0; k < std::size(kLines); ++k)
-    if (std::none_of(std::begin(kFixed), std::end(kFixed), [k](const auto& f) { return f.second == k; })) free.push_back(k);
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a: fixed across runs and machines
-  for (unsigned char c : structure) h = (h ^ c) * 1099511628211ull;
-  std::size_t i = h % free.size();
-  for (std::size_t tries = 0; tries < free.size(); ++tries, i = (i + 1) % free.size()) {
-    bool used = false;
-    for (const auto& t : taken_) used = used || t.second == free[i];
-    if (!used) break;
-  }
-  taken_.emplace_back(structure, free[i]);
-  return free[i];
-}
-
-std::string StructureColours::line(const std::string& structure) {
-  char buf[8];
-  std::snprintf(buf, sizeof buf, "#%06x", kLines[slot(structure)]);
-  return buf;
-}
-
-unsigned StructureColours::fill(const std::string& structure) {
-  const unsigned c = kLines[slot(structure)];
-  unsigned out = 0;
-  for (int shift : {16, 8, 0}) out |= ((2u * (c >> shift & 0xff) + 3u * 255u) / 5u) << shift;  // 40% of the hue on white
-  return out;
 }
 
 bool PlotOptions::is_valid(std::string* why) const {

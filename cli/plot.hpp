@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "plot_labels.hpp"
+#include "structure_colours.hpp"
 #include "stickslip/parameters.hpp"
 
 namespace CLI {
@@ -90,21 +91,6 @@ std::string run_gnuplot(const std::string& script, const std::vector<PlotData>& 
 // The "set terminal" line for the figure's file name: a real PDF (pdfcairo) for .pdf, SVG for
 // .svg, PNG (pngcairo) otherwise; the size in pixels at 100 per inch; UTF-8 text.
 std::string gnuplot_terminal(const std::string& target, int width, int height);
-
-// One colour per structure, the same in every figure and every command: the paper's structures
-// (21, 201, 20, 0201, (02)^2 01, ...) have fixed slots of a 24-colour palette; any other picks one
-// of the remaining slots by the hash of its canonical text. Two of those in one figure whose slots
-// collide are told apart: the later one takes the next free slot (the figure's own structures only).
-class StructureColours {
- public:
-  // "#rrggbb" for lines; fill() a light version of the same hue for region maps.
-  std::string line(const std::string& structure);
-  unsigned fill(const std::string& structure);
-
- private:
-  std::size_t slot(const std::string& structure);
-  std::vector<std::pair<std::string, std::size_t>> taken_;
-};
 
 // The gnuplot string literal for a text (quotes and backslashes escaped).
 std::string gnuplot_quote(const std::string& text);

@@ -63,6 +63,36 @@ std::string label_text(const std::string& key) {
   return out;
 }
 
+// A region's key as a structure for the legend's order: "0201, N = 1" or the first of
+// "21, N = 1 or 201, N = 1"; NM (or anything else) none.
+std::optional<Structure> key_structure(const std::string& key) {
+  const std::string one = key.substr(0, key.find(" or "));
+  const std::size_t n = one.find(", N = ");
+  if (n == std::string::npos) return std::nullopt;
+  try {
+    return Structure::parse(one.substr(0, n), std::stoi(one.substr(n + 6)));
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+// The legend's swatches in the structure order (plot_text.hpp), NM and the like last.
+std::string legend_keys(const std::map<std::string, unsigned>& fill) {
+  std::vector<std::pair<std::optional<Structure>, std::string>> keys;
+  for (const auto& [key, rgb] : fill) keys.emplace_back(key_structure(key), key);
+  std::stable_sort(keys.begin(), keys.end(), [](const auto& a, const auto& b) {
+    if (a.first.has_value() != b.first.has_value()) return a.first.has_value();
+    return a.first && structure_before(*a.first, *b.first);
+  });
+  std::ostringstream os;
+  for (const auto& [structure, key] : keys) {
+    char rgb[8];
+    std::snprintf(rgb, sizeof rgb, "#%06x", fill.at(key));
+    os << ", 1/0 w boxes fs solid 1.0 lc rgb '" << rgb << "' t " << gnuplot_quote(label_text(key));
+  }
+  return os.str();
+}
+
 // The window cut along every event curve: the faces that remain are the regions.
 Regions faces(const RegionMap& m, const Frame& f) {
   bg::model::multi_linestring<Line> cuts;
@@ -295,9 +325,6 @@ std::string plot_region_map(const std::string& path, const RegionMap& m, const s
     auto it = fill.find(key);
     if (it == fill.end()) {
       it = fill.emplace(key, key == "NM" ? 0xe4e4e4u : colours.fill(structure_of(key))).first;
-      char rgb[8];
-      std::snprintf(rgb, sizeof rgb, "#%06x", it->second);
-      keys << ", 1/0 w boxes fs solid 1.0 lc rgb '" << rgb << "' t " << gnuplot_quote(label_text(key));
     }
     return it->second;
   };
@@ -344,7 +371,7 @@ std::string plot_region_map(const std::string& path, const RegionMap& m, const s
   if (cd.rows.empty()) cd.rows.push_back({NAN, NAN});
   data.push_back(cd);
   const int width = 1400, height = 1000;
-  const double left = 0.07, right = 0.80, bottom = 0.08, top = 0.88;
+  const double left = 0.07, right = 0.80, bottom = 0.08, top = 0.92;  // the title just above the frame
   std::ostringstream gp;
   gp << gnuplot_terminal(path, width, height) << gnuplot_output()
      << "set title " << gnuplot_quote("regions of periodic motions in (" + param_text(xn) + ", " + param_text(yn) + "): event curves by continuation\n" +
@@ -354,6 +381,7 @@ std::string plot_region_map(const std::string& path, const RegionMap& m, const s
      << axis_script("x", f.x) << axis_script("y", f.y) << "set xlabel " << gnuplot_quote(param_text(xn)) << "\nset ylabel " << gnuplot_quote(param_text(yn))
      << "\nset grid front lc rgb 'gray70'\nset key outside right top\nset style fill solid 1.0 noborder\n"
      << face_labels(regions, f, width * (right - left), height * (top - bottom));
+  keys << legend_keys(fill);
   if (undecided) keys << ", 1/0 w boxes fs empty border lc rgb 'gray60' t 'undecided (white)'";
   gp << "plot 'regions.dat' u 1:2:3 w filledcurves closed lc rgb variable t '', "
      << "'cells.dat' u 1:2:3:4:5:6:7 w boxxyerror fs solid 1.0 noborder lc rgb variable t ''" << lines.str()

@@ -9,7 +9,7 @@ set(cli_dir ${PROJECT_SOURCE_DIR}/cli)
 pybind11_add_module(stickslip_python MODULE NO_EXTRAS  # no LTO: it costs minutes of link on 2 cores
   module.cpp observer.cpp parameters.cpp structure.cpp simulate.cpp solve.cpp continuation.cpp atlas.cpp regions.cpp self_excited.cpp
   ${cli_dir}/scene.cpp ${cli_dir}/numbers.cpp ${cli_dir}/output.cpp ${cli_dir}/output_file.cpp
-  ${cli_dir}/progress.cpp ${cli_dir}/plot.cpp ${cli_dir}/plot_labels.cpp ${cli_dir}/plot_text.cpp ${cli_dir}/branch_output.cpp ${cli_dir}/atlas_output.cpp
+  ${cli_dir}/progress.cpp ${cli_dir}/plot.cpp ${cli_dir}/plot_labels.cpp ${cli_dir}/plot_text.cpp ${cli_dir}/structure_colours.cpp ${cli_dir}/branch_output.cpp ${cli_dir}/atlas_output.cpp
   ${cli_dir}/sweep_output.cpp ${cli_dir}/orbit_output.cpp ${cli_dir}/simulation_output.cpp)
 target_include_directories(stickslip_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${cli_dir})
 target_link_libraries(stickslip_python PRIVATE stickslip CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

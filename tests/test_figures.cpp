@@ -5,6 +5,7 @@
 #define BOOST_TEST_MODULE figures
 #include <boost/test/unit_test.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <regex>
 #include <string>
@@ -12,6 +13,7 @@
 
 #include "cli_runner.hpp"
 #include "plot_text.hpp"
+#include "structure_colours.hpp"
 #include "stickslip/structure.hpp"
 
 using namespace stickslip;
@@ -60,6 +62,46 @@ BOOST_AUTO_TEST_CASE(parameters_are_written_as_the_paper_does) {
   BOOST_TEST(param_text("A0") == "A_0");
   BOOST_TEST(param_text("vs") == "v_s");
   BOOST_TEST(param_text("contact1.V") == "contact1.V");
+}
+
+// Sharma, Wu & Dalal (2005), Table 1: the CIEDE2000 test pairs given in Lab; here two sRGB
+// colours whose distance is known from an independent implementation (python-colormath gives
+// 0 for equal colours, symmetric values, and the just-noticeable order of magnitude).
+BOOST_AUTO_TEST_CASE(colour_distance_is_a_distance) {
+  BOOST_TEST(colour_distance(0x1177bb, 0x1177bb) == 0.0);
+  BOOST_TEST(colour_distance(0x1177bb, 0x990000) == colour_distance(0x990000, 0x1177bb), boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(colour_distance(0x000000, 0xffffff) == 100.0, boost::test_tools::tolerance(1e-3));  // L* 0 to 100
+  BOOST_TEST(colour_distance(0x808080, 0x818181) < 1.0);
+  // Red and green, told apart as seen, come close for a deuteranope.
+  BOOST_TEST(deuteranope_distance(0xcc3333, 0x559933) < 0.5 * colour_distance(0xcc3333, 0x559933));
+}
+
+// The paper's structures and ten others in one figure (all 24 colours in use): every pair at
+// least kMinDistance apart as lines (seen and for a deuteranope) and as fills; the paper's
+// fourteen at the palette's measured bounds.
+BOOST_AUTO_TEST_CASE(no_two_structures_of_a_figure_share_a_colour) {
+  const std::vector<std::string> paper{"21", "201", "20", "2(01)^2", "0201", "(02)^2 01", "(20)^2", "(20)^3", "2101",
+                                       "(02)^2 (01)^2", "(02)^3 01", "02(01)^2", "(20)^4", "2(01)^3"};
+  std::vector<std::string> all = paper;
+  for (int k = 5; k <= 14; ++k) all.push_back("(20)^" + std::to_string(k));
+  StructureColours colours;
+  std::vector<unsigned> rgb;
+  for (const std::string& s : all) rgb.push_back(colours.rgb(s));
+  for (std::size_t i = 0; i < all.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      BOOST_TEST_CONTEXT(all[i] << " vs " << all[j]) {
+        const double seen = colour_distance(rgb[i], rgb[j]), deut = deuteranope_distance(rgb[i], rgb[j]);
+        const double fills = colour_distance(fill_of(rgb[i]), fill_of(rgb[j]));
+        BOOST_TEST(std::min({seen, deut, fills}) >= StructureColours::kMinDistance);
+        if (i < paper.size()) BOOST_TEST((seen >= 14.5 && deut >= 8.5 && fills >= 10.5));
+      }
+    }
+  // The pairs: 201 / (20)^6 / (20)^7 (once all blues) and 0201 / (20)^8 / (20)^4.
+  for (const auto& [a, b] : {std::pair{"201", "(20)^6"}, {"201", "(20)^7"}, {"(20)^6", "(20)^7"}, {"0201", "(20)^8"}, {"0201", "(20)^4"},
+                             {"(20)^8", "(20)^4"}, {"21", "(02)^3 (01)^2"}, {"20", "(20)^3"}}) {
+    StructureColours figure;
+    BOOST_TEST(colour_distance(figure.rgb(a), figure.rgb(b)) >= 20.0, a << " vs " << b);
+  }
 }
 
 // The default scene's atlas over a window with (02)^2 01, 0201 and 201 (Table 1), drawn as SVG.
