@@ -1,5 +1,6 @@
 #include "branch_output.hpp"
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -7,6 +8,7 @@
 #include <climits>
 #include <cstdint>
 #include <algorithm>
+#include <map>
 #include <numeric>
 #include <set>
 #include <sstream>
@@ -17,6 +19,7 @@
 #include "plot.hpp"
 #include "plot_text.hpp"
 #include "stickslip/atlas.hpp"
+#include "stickslip/branch_io.hpp"
 #include "stickslip/error.hpp"
 
 namespace stickslip::cli {
@@ -103,11 +106,12 @@ struct Panel {
   std::ostringstream clauses;
   std::set<std::string> titled;
   bool unstable = false;  // whether a dashed stretch is drawn (the legend's "unstable" entry)
+  const std::set<std::string>* legend = nullptr;  // the structures this panel's legend lists (all when null)
   void add(std::vector<PlotData>& data, Split s, const std::string& colour, const Structure& structure, double lw) {
     for (PlotData* d : {&s.stable, &s.unstable}) {
       if (d->rows.empty()) continue;
       const std::string text = structure_text(structure);
-      const bool title = titled.insert(text).second;
+      const bool title = (!legend || legend->count(text)) && titled.insert(text).second;
       unstable = unstable || d == &s.unstable;
       clauses << (clauses.tellp() ? ", " : "") << "'" << d->name << "' u 1:2 w l lw " << lw << " dt " << (d == &s.stable ? 1 : 2)
               << " lc rgb '" << colour << "' t " << (title ? gnuplot_quote(text) : "''");
@@ -131,6 +135,68 @@ void branch_ends(const std::vector<Branch>& branches, PlotData& ends, PlotData& 
   if (ends_eig.rows.empty()) ends_eig.rows.push_back({NAN, NAN, NAN, NAN, NAN});
 }
 
+// The branches' local bifurcations (AUTO's labels LP, PD, NS, SN, branch_io.hpp) as markers on
+// every panel, one style per kind, with their labels in the phase panel (whose range is fixed)
+// wherever a label overlaps no other.
+struct BifurcationMarks {
+  std::vector<PlotData> data;  // per kind: value, then per switching point phase and x; |λ1|, Re λ1
+  std::vector<std::pair<std::string, std::string>> styles;  // per kind drawn: its style and legend name
+  std::string labels, unset_labels;  // set before the phase panel, unset after it
+  // The plot clauses of the markers: column 2 phase, 3 x, 4 |λ1|, 5 Re λ1; with legend entries or not.
+  std::string clauses(int column, bool titled) const {
+    std::string out;
+    for (std::size_t i = 0; i < data.size(); ++i)
+      out += ", '" + data[i].name + "' u 1:" + std::to_string(column) + " w p " + styles[i].first + " lc rgb 'black' t '" +
+             (titled ? styles[i].second : "") + "'";
+    return out;
+  }
+};
+
+BifurcationMarks bifurcation_marks(const std::vector<Branch>& branches, const Axis& x, double panel_w_px, double panel_h_px) {
+  struct Kind {
+    EventKind kind;
+    const char *file, *style, *name;
+  };
+  static constexpr Kind kinds[] = {{EventKind::fold, "lp.dat", "pt 9 ps 1.6", "LP (fold)"},
+                                   {EventKind::period_doubling, "pd.dat", "pt 5 ps 1.0", "PD (period doubling)"},
+                                   {EventKind::neimark_sacker, "ns.dat", "pt 13 ps 1.6", "NS (Neimark-Sacker)"},
+                                   {EventKind::saddle_node, "sn.dat", "pt 11 ps 1.6", "SN (saddle-node)"}};
+  BifurcationMarks m;
+  std::vector<LabelBox> boxes;
+  std::vector<std::pair<std::string, std::array<double, 2>>> texts;
+  std::map<std::string, int> numbers;  // one numbering over the branches, as the atlas labels them
+  for (const Kind& k : kinds) {
+    PlotData d{k.file, {}};
+    for (const Branch& b : branches)
+      for (const BranchLabel& l : branch_labels(b, &numbers)) {
+        if (l.kind != k.kind) continue;
+        const BranchPoint& p = b.points[l.point];
+        for (std::size_t j = 0; j < b.structure.size(); ++j)
+          d.rows.push_back({p.value, reduced_phase(p.unknowns[2 * j + 1]), p.unknowns[2 * j], std::abs(p.stability.eigenvalues[0]),
+                            p.stability.eigenvalues[0].real()});
+        const double ph = reduced_phase(p.unknowns[1]);
+        texts.push_back({l.label, {p.value, ph}});
+        boxes.push_back({x.fraction(p.value), ph / (2.0 * M_PI) + 14.0 / panel_h_px, (7.0 * l.label.size() + 4.0) / panel_w_px, 14.0 / panel_h_px});
+      }
+    numbers.clear();
+    if (d.rows.empty()) continue;
+    m.styles.emplace_back(k.style, k.name);
+    m.data.push_back(std::move(d));
+  }
+  const std::vector<bool> keep = place_labels(boxes);
+  std::ostringstream os, un;
+  os.precision(12);
+  for (std::size_t i = 0; i < texts.size(); ++i)
+    if (keep[i]) {
+      os << "set label " << 1000 + i << " " << gnuplot_quote(texts[i].first) << " at " << texts[i].second[0] << "," << texts[i].second[1]
+         << " center offset 0,1 font ',9' front\n";
+      un << "unset label " << 1000 + i << "\n";
+    }
+  m.labels = os.str();
+  m.unset_labels = un.str();
+  return m;
+}
+
 }  // namespace
 
 std::vector<EventMark> event_marks(const std::vector<Branch>& branches) {
@@ -148,6 +214,27 @@ std::vector<EventMark> event_marks(const std::vector<Branch>& branches) {
   return marks;
 }
 
+// A legend too long for one panel's height is split between a column's two panels: the upper
+// lists the first structures, the lower the rest and the line code. Empty sets: no split.
+struct LegendSplit {
+  std::set<std::string> upper, lower;
+  bool split() const { return !upper.empty(); }
+};
+
+LegendSplit split_legend(const std::vector<Branch>& branches, const std::vector<std::size_t>& order, double panel_h_px) {
+  std::vector<std::string> names;
+  for (std::size_t i : order)
+    if (const std::string t = structure_text(branches[i].structure); std::find(names.begin(), names.end(), t) == names.end()) names.push_back(t);
+  constexpr std::size_t kLineCode = 8;  // stable, unstable, SB, GB, branch end and the bifurcations at most
+  const std::size_t rows = static_cast<std::size_t>(panel_h_px / 15.0);  // at the split legend's spacing
+  LegendSplit l;
+  if (names.size() + kLineCode <= rows) return l;
+  const std::size_t upper = std::min(names.size(), std::max(rows, (names.size() + kLineCode + 1) / 2));
+  l.upper.insert(names.begin(), names.begin() + upper);
+  l.lower.insert(names.begin() + upper, names.end());
+  return l;
+}
+
 // Where fig14's |λ| axis is clipped when the data go beyond it (and no range is given).
 constexpr double kLambdaClip = 4.0;
 
@@ -162,6 +249,14 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t i, std::size_t j) { return structure_before(branches[i].structure, branches[j].structure); });
+  const bool two = panels != Panels::all;
+  const int width = 1500, height = two ? 1100 : 1000;
+  const double panel_h_px = height * (0.86 - 0.07 - 0.14) / 2.0;
+  const LegendSplit legend = split_legend(branches, order, panel_h_px);
+  if (legend.split()) {  // the upper panels (the legend's column: the right ones of a 2×2) and the lower
+    phase.legend = xs.legend = mag.legend = re.legend = &legend.lower;
+    (two ? (panels == Panels::eigenvalues ? mag : phase) : xs).legend = &legend.upper;
+  }
   for (std::size_t bi : order) {
     const Branch& b = branches[bi];
     const Structure& name = b.structure;
@@ -188,8 +283,6 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
   data.push_back(ends);
   data.push_back(ends_eig);
   const Axis x = plot_axis(lo, hi, po.xrange);
-  const bool two = panels != Panels::all;
-  const int width = 1500, height = two ? 1100 : 1000;
   const double left = 0.07, right = 0.84, gap = 0.08;
   const double panel_px = width * (two ? right - left : (right - left - gap) / 2);
   std::ostringstream gp;
@@ -197,6 +290,8 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
      << gnuplot_quote(title) << " margins " << left << "," << right << ",0.07,0.86 spacing " << (two ? 0.0 : gap) << ",0.14\n"
      << "set grid\nset offsets 0, 0, graph 0.04, graph 0.04\nset xlabel " << gnuplot_quote(param_text(param)) << "\n"
      << axis_script("x", x) << event_marks_script(marks, x, panel_px);
+  const BifurcationMarks bif = bifurcation_marks(branches, x, panel_px, panel_h_px);
+  data.insert(data.end(), bif.data.begin(), bif.data.end());
   const std::string circles = ", 'ends.dat' u 1:2 w p pt 6 ps 1.2 lw 1.2 lc rgb 'black' t ''";
   // Legend entries only for what is drawn: the unstable dash, the events' lines, the end circles.
   const bool unstable = phase.unstable || xs.unstable || mag.unstable || re.unstable;
@@ -204,15 +299,20 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
   const std::string eig_keys = line_code_keys(!marks.empty(), true, unstable);
   const std::string keys = eig_keys + (circles_drawn ? ", 1/0 w p pt 6 ps 1.2 lc rgb 'black' t 'branch end'" : "");
   int drawn = 0;  // the legend on the right-hand panels only (the left ones' would cover their neighbours)
-  auto key = [&]() { return !two && drawn++ % 2 == 0 ? std::string("unset key\n") : std::string("set key outside right top\n"); };
-  auto plot = [&](const Panel& p, const std::string& extra) {
-    return !p.titled.empty() ? "plot " + p.clauses.str() + extra + "\n" : "plot 1/0 t ''" + extra + "\n";
+  const std::string key_style = legend.split() ? "set key outside right top spacing 0.85 font ',10'\n" : "set key outside right top\n";
+  auto key = [&]() { return !two && drawn++ % 2 == 0 ? std::string("unset key\n") : key_style; };
+  // A panel's plot: its curves, what it draws besides (`extra`), the bifurcation markers, and the
+  // line code in its legend unless the legend is split and this panel lists the first structures.
+  auto plot = [&](const Panel& p, const std::string& extra, int column, const std::string& line_code) {
+    const bool upper = p.legend == &legend.upper;
+    const std::string rest = extra + bif.clauses(column, !upper) + (upper ? std::string() : line_code);
+    return !p.clauses.str().empty() ? "plot " + p.clauses.str() + rest + "\n" : "plot 1/0 t ''" + rest + "\n";
   };
   const std::string yrange = range_script("y", po.yrange, "set autoscale y\n");
   if (panels != Panels::eigenvalues)
-    gp << key() << "set ylabel 'switching phase Ωt mod 2π'\nset yrange [0:6.2832]\n" << plot(phase, circles + keys)
-       << key() << "set ylabel 'switching displacement x'\n" << yrange
-       << plot(xs, ", 'ends.dat' u 1:3 w p pt 6 ps 1.2 lw 1.2 lc rgb 'black' t ''" + keys);
+    gp << key() << "set ylabel 'switching phase Ωt mod 2π'\nset yrange [0:6.2832]\n" << bif.labels << plot(phase, circles, 2, keys)
+       << bif.unset_labels << key() << "set ylabel 'switching displacement x'\n" << yrange
+       << plot(xs, ", 'ends.dat' u 1:3 w p pt 6 ps 1.2 lw 1.2 lc rgb 'black' t ''", 3, keys);
   if (panels != Panels::switching) {
     // A multiplier of hundreds (a Stribeck branch far from stable) would flatten every other
     // curve: |λ| is clipped at kLambdaClip, and the label says so.
@@ -222,8 +322,8 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
     const bool own = panels == Panels::eigenvalues && po.yrange, clipped = !own && lambda_max > kLambdaClip;
     gp << key() << "set ylabel '|λ| of DP (thick: λ_1, thin: λ_2)" << (clipped ? ", clipped at " + num(kLambdaClip) : std::string()) << "'\n"
        << (own ? yrange : clipped ? "set yrange [0:" + num(kLambdaClip) + "]\n" : std::string("set autoscale y\n"))
-       << plot(mag, ", 1 w l dt 3 lc rgb 'black' t ''" + eig_keys) << key() << "set ylabel 'Re λ'\nset autoscale y\n"
-       << plot(re, ", 1 w l dt 3 lc rgb 'black' t '', -1 w l dt 3 lc rgb 'black' t ''" + eig_keys);
+       << plot(mag, ", 1 w l dt 3 lc rgb 'black' t ''", 4, eig_keys) << key() << "set ylabel 'Re λ'\nset autoscale y\n"
+       << plot(re, ", 1 w l dt 3 lc rgb 'black' t '', -1 w l dt 3 lc rgb 'black' t ''", 5, eig_keys);
   }
   gp << "unset multiplot\n";
   return run_gnuplot(gp.str(), data, path, po.keep_dir);

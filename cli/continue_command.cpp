@@ -11,6 +11,7 @@
 #include "numbers.hpp"
 #include "output.hpp"
 #include "output_file.hpp"
+#include "plot_text.hpp"
 #include "progress.hpp"
 #include "scene.hpp"
 #include "self_excited_output.hpp"
@@ -182,7 +183,7 @@ class Continue : public Command {
     if (!csv_.empty()) write_branch_csv(csv_, b, provenance(r.params, run_options(r.options, r.seed)));
     if (!plot_.empty()) {
       const std::string pn(param_name(b.param));
-      const std::string title = "P_{" + r.structure.str() + "}: its branch in " + pn + " from " + num(r.params.get(b.param)) + "\n" +
+      const std::string title = "P_{" + structure_text(r.structure.str()) + "}: its branch in " + param_text(pn) + " from " + num(r.params.get(b.param)) + "\n" +
                                 scene_title(r.params, {b.param});
       const std::string why = r.params.A0 == 0.0 ? plot_unforced_branch(plot_, b, title, plot_options_)
                                                  : plot_branches(plot_, {b}, pn, title, Panels::all, plot_options_);

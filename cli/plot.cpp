@@ -126,39 +126,51 @@ std::string axis_script(const char* axis, const Axis& a) {
 std::string scene_title(const Parameters& p, const std::vector<Param>& varied) {
   std::istringstream in(p.str());
   std::string out, word;
-  int depth = 0;  // inside "(flows: ...)" words are joined by one space, parameters by two
+  int depth = 0;  // inside "(flows: ...)": how the flows are computed is no part of a figure's scene
   while (in >> word) {
+    const int opened = depth;
+    depth += static_cast<int>(std::count(word.begin(), word.end(), '(')) - static_cast<int>(std::count(word.begin(), word.end(), ')'));
+    if (opened > 0 || depth > 0) continue;
     const std::optional<Param> q = param_from_name(word.substr(0, word.find('=')));
     bool skip = false;
     for (Param v : varied) skip = skip || (q && (*q == v || overlaps(*q, v)));
     skip = skip || (q == Param::omega && p.A0 == 0.0);  // unforced: Ω means nothing
+    if (skip) continue;
     const std::size_t line = out.size() - (out.rfind('\n') == std::string::npos ? 0 : out.rfind('\n') + 1);
-    const std::string sep = out.empty() ? "" : line + word.size() > 100 && depth == 0 ? "\n" : depth > 0 ? " " : "  ";
     const std::size_t eq = word.find('=');
-    if (!skip) out += sep + (q && eq != std::string::npos ? param_text(word.substr(0, eq)) + enhanced_escape(word.substr(eq)) : enhanced_escape(word));
-    depth += static_cast<int>(std::count(word.begin(), word.end(), '(')) - static_cast<int>(std::count(word.begin(), word.end(), ')'));
+    out += (out.empty() ? "" : line + word.size() > 100 ? "\n" : "  ") +
+           (q && eq != std::string::npos ? param_text(word.substr(0, eq)) + enhanced_escape(word.substr(eq)) : enhanced_escape(word));
   }
   return out;
 }
 
 std::string event_marks_script(const std::vector<EventMark>& marks, const Axis& x, double plot_width_px) {
-  std::vector<double> at;
   std::vector<EventMark> shown;
-  for (const EventMark& m : marks) {
-    const double f = x.fraction(m.value);
-    if (f < 0.0 || f > 1.0) continue;
-    at.push_back(f);
-    shown.push_back(m);
-  }
-  const std::vector<double> pos = spread_labels(at, 13.0 / plot_width_px);
+  for (const EventMark& m : marks)
+    if (const double f = x.fraction(m.value); f >= 0.0 && f <= 1.0) shown.push_back(m);
+  std::sort(shown.begin(), shown.end(), [](const EventMark& a, const EventMark& b) { return a.value < b.value; });
   std::ostringstream os;
   os.precision(12);
-  for (std::size_t i = 0; i < shown.size(); ++i) {
-    const EventMark& m = shown[i];
+  // Every event its line; one label per value as printed (5 digits), over the lines it names.
+  std::vector<std::string> texts;
+  std::vector<std::vector<double>> under;
+  for (const EventMark& m : shown) {
     os << "set arrow from " << m.value << ", graph 0 to " << m.value << ", graph 1 nohead back lw 1.2 lc rgb 'gray20' dt "
-       << (m.grazing ? 4 : 2) << "\n"
-       << "set arrow from " << m.value << ", graph 1 to graph " << pos[i] << ", graph 1.035 nohead lw 0.5 lc rgb 'gray35'\n"
-       << "set label " << gnuplot_quote(num(m.value, 5)) << " at graph " << pos[i] << ", graph 1.04 left rotate by 90 offset 0.35,0 font ',9' tc rgb 'black'\n";
+       << (m.grazing ? 4 : 2) << "\n";
+    const std::string text = num(m.value, 5);
+    if (texts.empty() || texts.back() != text) {
+      texts.push_back(text);
+      under.emplace_back();
+    }
+    under.back().push_back(m.value);
+  }
+  std::vector<double> at;
+  for (const auto& values : under) at.push_back(0.5 * (x.fraction(values.front()) + x.fraction(values.back())));
+  const std::vector<double> pos = spread_labels(at, 13.0 / plot_width_px);
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    for (double v : under[i])
+      os << "set arrow from " << v << ", graph 1 to graph " << pos[i] << ", graph 1.035 nohead lw 0.5 lc rgb 'gray35'\n";
+    os << "set label " << gnuplot_quote(texts[i]) << " at graph " << pos[i] << ", graph 1.04 left rotate by 90 offset 0.35,0 font ',9' tc rgb 'black'\n";
   }
   return os.str();
 }

@@ -153,5 +153,6 @@ add_dependencies(test_ndof_cli stickslip_cli)
 # The figures' text and legends, and the atlas's figure options (cli/plot_text.cpp compiled in).
 stickslip_test(test_figures ${PROJECT_SOURCE_DIR}/cli/plot_text.cpp ${PROJECT_SOURCE_DIR}/cli/structure_colours.cpp)
 target_include_directories(test_figures PRIVATE ${PROJECT_SOURCE_DIR}/cli)
+target_link_libraries(test_figures PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(test_figures PRIVATE STICKSLIP_BINARY="$<TARGET_FILE:stickslip_cli>")
 add_dependencies(test_figures stickslip_cli)

@@ -11,6 +11,9 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+#include <sstream>
+
 #include "cli_runner.hpp"
 #include "plot_text.hpp"
 #include "structure_colours.hpp"
@@ -128,10 +131,9 @@ BOOST_AUTO_TEST_CASE(atlas_figures_label_and_legend_what_they_draw) {
       BOOST_TEST(order.size() >= 3u);
       for (std::size_t i = 1; i < order.size(); ++i) BOOST_TEST(!structure_before(order[i], order[i - 1]));
       // "unstable" only where a dashed branch stretch is drawn; "branch end" only where circles are.
-      const std::string plot = first_plot(script);
-      const bool dashed = std::regex_search(plot, std::regex("\\.dat' u 1:2 w l lw [0-9.]+ dt 2"));
-      BOOST_TEST((plot.find("'unstable'") != std::string::npos) == dashed);
-      BOOST_TEST((plot.find("'branch end'") != std::string::npos) == (plot.find("'ends.dat'") != std::string::npos));
+      const bool dashed = std::regex_search(script, std::regex("\\.dat' u 1:[0-9] w l lw [0-9.]+ dt 2"));
+      BOOST_TEST((script.find("'unstable'") != std::string::npos) == dashed);
+      BOOST_TEST((script.find("'branch end'") != std::string::npos) == (script.find("'ends.dat'") != std::string::npos));
     }
   }
   fs::remove_all(dir);
@@ -156,4 +158,40 @@ BOOST_AUTO_TEST_CASE(bad_figure_options_are_refused) {
     BOOST_TEST(std::count(r.err.begin(), r.err.end(), '\n') == 1, r.err);
     BOOST_TEST(r.err.find(args.substr(0, args.find(' '))) != std::string::npos, r.err);
   }
+}
+
+// The static-friction example over (0.6, 0.7): folds inside its branches. Each LP label of the
+// atlas's JSON is a marker of fig13 at its value, a turning point of its branch (its neighbours
+// on one side) with a multiplier at 1 (computed by the stability, not by the fold's location).
+BOOST_AUTO_TEST_CASE(folds_are_marked_where_the_branch_turns) {
+  const fs::path dir = temp_name("figs"), kept = temp_name("kept");
+  const auto r = run_cli("atlas --scene " + std::string(STICKSLIP_EXAMPLES_DIR) + "/models/static-friction.toml --from 0.6 --to 0.7 --json --no-sweep --plot " +
+                         dir.string() + " --keep-plot-data " + kept.string());
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  std::vector<double> folds;
+  for (const auto& b : j["branches"])
+    for (const auto& l : b["labels"]) {
+      if (l["label"].get<std::string>().rfind("LP", 0) != 0) continue;
+      const std::size_t i = l["point"];
+      const auto& pts = b["points"];
+      BOOST_REQUIRE(i > 0 && i + 1 < pts.size());
+      const double v = pts[i]["value"], before = pts[i - 1]["value"], after = pts[i + 1]["value"];
+      BOOST_TEST((before - v) * (after - v) > 0.0, l["label"]);
+      folds.push_back(v);
+    }
+  BOOST_REQUIRE(!folds.empty());
+  std::istringstream lp(slurp(kept / "fig13" / "lp.dat"));
+  std::vector<double> drawn;
+  for (double v, ph, x, mag, re; lp >> v >> ph >> x >> mag >> re;) {
+    drawn.push_back(v);
+    BOOST_TEST(mag == 1.0, boost::test_tools::tolerance(2e-3));
+  }
+  for (double v : folds)
+    BOOST_TEST(std::any_of(drawn.begin(), drawn.end(), [v](double d) { return std::abs(d - v) <= 1e-9 * std::abs(v); }), v);
+  const std::string script = slurp(kept / "fig13" / "plot.gp");
+  BOOST_TEST(script.find("'LP (fold)'") != std::string::npos);
+  BOOST_TEST(std::regex_search(script, std::regex("set label [0-9]+ \"LP1\"")));
+  fs::remove_all(dir);
+  fs::remove_all(kept);
 }
