@@ -46,7 +46,7 @@ void print_branch(std::ostream& os, const Branch& b) {
   const std::string p(param_name(b.param));
   os.precision(15);
   os << "branch of " << b.structure.str() << " (N = " << b.structure.periods() << ") in " << p << '\n'
-     << "parameters at the start: " << b.params.str() << '\n'
+     << "parameters at the start: " << parameters_text(b.params) << '\n'
      << "range covered: " << p << " in [" << num(b.low(), 15) << ", " << num(b.high(), 15) << "]\n";
   if (!b.points.empty())
     if (const std::string r = repeated_orbit(b.structure, b.params, b.points[b.start].unknowns); !r.empty())

@@ -123,7 +123,7 @@ int solve_sliding_command(const Scene& scene, bool json) {
     if (l.imag() != 0.0) eig += (l.imag() > 0 ? " + " : " - ") + num(std::abs(l.imag()), 8) + "i";
   }
   std::cout << "steady sliding in domain " << e.domain << " (y = 0, w = -V): " << sliding_stability_name(e) << (e.neutral ? " (a centre: no effective damping)" : "") << '\n'
-            << "parameters: " << scene.params.str() << '\n'
+            << "parameters: " << parameters_text(scene.params) << '\n'
             << "x = " << num(e.x, 12) << ", friction b(-V) = " << num(e.friction, 10) << ", slope b'(-V) = " << num(e.slope, 10) << '\n'
             << "effective damping 2d + b' = " << num(e.damping, 10) << ", stiffness c + 3 cubic x^2 = " << num(e.stiffness, 10) << '\n'
             << "eigenvalues: " << eig << '\n'
@@ -210,7 +210,7 @@ int continue_no_contact_from(const Parameters& p, bool json, Param param, int do
     std::cout << with_provenance(j, p, {{"tolerance", tol}, {"periods", periods}}).dump(2) << '\n';
     return 0;
   }
-  std::cout << "branch of NM (domain " << b.domain << ") in " << name << "\nparameters at the start: " << p.str() << '\n'
+  std::cout << "branch of NM (domain " << b.domain << ") in " << name << "\nparameters at the start: " << parameters_text(p) << '\n'
             << "range covered: " << name << " in [" << num(b.points.front().value, 15) << ", " << num(b.points.back().value, 15) << "]\n";
   const std::vector<NoContactLabel> labels = no_contact_labels(b, nullptr);
   for (std::size_t i = 0; i < b.ends.size(); ++i) {

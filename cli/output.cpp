@@ -10,6 +10,14 @@
 
 namespace stickslip::cli {
 
+std::string parameters_text(const Parameters& p) {
+  std::string t = p.str();
+  if (p.A0 != 0.0) return t;
+  const std::size_t at = t.find(" omega=");
+  if (at != std::string::npos) t.erase(at, t.find(' ', at + 1) - at);
+  return t;
+}
+
 std::string num(double v, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*g", digits, v);

@@ -17,6 +17,10 @@ namespace stickslip::cli {
 
 // A number with `digits` significant digits, no trailing noise ("1.35", "-6.1126841353").
 std::string num(double v, int digits = 11);
+
+// The parameters as a report prints them: an unforced scene's (A0 = 0) without omega, which
+// means nothing there.
+std::string parameters_text(const Parameters& p);
 // Fixed decimals for aligned tables, right-aligned in `width`; always led by a space when `width`
 // is given, so that columns never run together.
 std::string fixed(double v, int decimals = 10, int width = 0);

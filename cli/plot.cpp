@@ -156,8 +156,8 @@ std::string event_marks_script(const std::vector<EventMark>& marks, const Axis& 
   std::vector<std::vector<double>> under;
   for (const EventMark& m : shown) {
     os << "set arrow from " << m.value << ", graph 0 to " << m.value << ", graph 1 nohead back lw 1.2 lc rgb 'gray20' dt "
-       << (m.grazing ? 4 : 2) << "\n";
-    const std::string text = num(m.value, 5);
+       << (m.hopf ? 3 : m.grazing ? 4 : 2) << "\n";
+    const std::string text = (m.hopf ? "Hopf " : "") + num(m.value, 5);
     if (texts.empty() || texts.back() != text) {
       texts.push_back(text);
       under.emplace_back();

@@ -62,6 +62,7 @@ std::string scene_title(const Parameters& p, const std::vector<Param>& varied = 
 struct EventMark {
   double value = 0.0;
   bool grazing = false;
+  bool hopf = false;  // a Hopf point of steady sliding (unforced scenes): dotted, labelled "Hopf"
 };
 // `plot_width_px` is the plot's width in pixels (for the labels' spacing).
 std::string event_marks_script(const std::vector<EventMark>& marks, const Axis& x, double plot_width_px);

@@ -1,5 +1,6 @@
 #include "self_excited_output.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -69,10 +70,21 @@ std::string curve_text(const Curve& c) {
   return prefix + structure_text(c.label.substr(prefix.size()));
 }
 
+// The diagram's events: Hopf points of steady sliding and the grazings that end NM branches.
+std::vector<EventMark> marks(const SelfExcitedAtlas& a) {
+  std::vector<EventMark> out;
+  for (const SlidingEvent& e : a.sliding.events)
+    if (e.kind == SlidingEventKind::hopf) out.push_back({e.value, false, true});
+  for (const NoContactBranch& b : a.cycles)
+    for (const NoContactEnd& e : b.ends)
+      if (e.kind == NoContactEndKind::grazing) out.push_back({e.value, true, false});
+  return out;
+}
+
 // Stable and unstable stretches as separate data blocks (gnuplot breaks lines at blank rows),
 // the amplitude above, the period below. --xrange sets the parameter axis, --yrange the amplitude's.
 std::string draw(const std::string& path, const std::vector<Curve>& cs, const std::string& param, const std::string& title,
-                 const PlotOptions& po) {
+                 const PlotOptions& po, const std::vector<EventMark>& marks = {}) {
   std::vector<PlotData> data;
   std::ostringstream amp, per;
   StructureColours colours;
@@ -101,10 +113,17 @@ std::string draw(const std::string& path, const std::vector<Curve>& cs, const st
   }
   if (data.empty()) return "nothing to plot";
   const Axis x = plot_axis(lo, hi, po.xrange);
-  const std::string keys = line_code_keys(false, true);
+  std::string keys = line_code_keys(false, true);
+  for (const auto& [on, entry] : {std::pair{std::any_of(marks.begin(), marks.end(), [](const EventMark& m) { return m.hopf; }),
+                                            ", 1/0 w l lw 1.2 dt 3 lc rgb 'gray20' t 'Hopf'"},
+                                  std::pair{std::any_of(marks.begin(), marks.end(), [](const EventMark& m) { return m.grazing; }),
+                                            ", 1/0 w l lw 1.2 dt 4 lc rgb 'gray20' t 'GB (grazing)'"}})
+    if (on) keys += entry;
   std::ostringstream script;
-  script << gnuplot_terminal(path, 900, 900) << gnuplot_output() << "set multiplot layout 2,1 title " << gnuplot_quote(title) << "\n"
-         << axis_script("x", x) << "set grid\nset xlabel " << gnuplot_quote(param_text(param)) << "\nset ylabel 'displacement amplitude'\nset key top left\n"
+  script << gnuplot_terminal(path, 900, 900) << gnuplot_output() << "set multiplot layout 2,1 title " << gnuplot_quote(title) << " margins 0.1,0.96,0.07,0.82 spacing 0,0.15\n"
+         << axis_script("x", x) << event_marks_script(marks, x, 900 * 0.86)
+         // Steady sliding's amplitude 0 off the frame, so that its line code shows its stability.
+         << "set offsets 0, 0, graph 0.05, graph 0.05\nset grid\nset xlabel " << gnuplot_quote(param_text(param)) << "\nset ylabel 'displacement amplitude'\nset key top left\n"
          << range_script("y", po.yrange, "")
          << amp.str() << keys << "\nset autoscale y\nset ylabel 'period T'\n"
          << (per.tellp() ? per.str() : std::string("plot 1/0 notitle")) << "\nunset multiplot\n";
@@ -188,7 +207,7 @@ int self_excited_atlas_command(const Scene& scene, bool json, const SelfExcitedO
     std::filesystem::create_directories(plot_dir, ec);
     if (ec) throw OutputError("cannot write " + plot_dir + ": " + ec.message());
     const std::string title = "self-excited stick-slip: amplitude and period against " + param + "\n" + scene_title(scene.params, {o.param});
-    const std::string why = draw((std::filesystem::path(plot_dir) / ("diagram." + format)).string(), curves(a), param, title, plot);
+    const std::string why = draw((std::filesystem::path(plot_dir) / ("diagram." + format)).string(), curves(a), param, title, plot, marks(a));
     if (!why.empty()) {
       std::cerr << "stickslip atlas: --plot " << plot_dir << ": " << why << '\n';
       return 1;

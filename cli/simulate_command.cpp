@@ -29,14 +29,6 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-// The parameters as printed; an unforced scene's without omega, which means nothing there.
-std::string parameters_text(const Parameters& p) {
-  std::string t = p.str();
-  if (p.A0 != 0.0) return t;
-  const std::size_t at = t.find(" omega=");
-  if (at != std::string::npos) t.erase(at, t.find(' ', at + 1) - at);
-  return t;
-}
 
 class Simulate : public Command {
  public:

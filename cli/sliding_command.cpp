@@ -39,7 +39,7 @@ void print_branch(const Parameters& p, const SlidingBranch& br, double from, dou
   }
   std::cout << "steady sliding in " << name << " from " << num(from, 12) << " to " << num(to, 12) << " (" << br.points.size()
             << " values, spacing " << num(br.spacing, 4) << "; crossings closer than that can pair up unseen)\n"
-            << "parameters at the start: " << p.str() << '\n';
+            << "parameters at the start: " << parameters_text(p) << '\n';
   for (const SlidingEvent& e : br.events)
     std::cout << "  " << sliding_event_name(e.kind) << " at " << name << " = " << num(e.value, 15) << " ("
               << located_to(e.value, e.bracket) << "); " << e.detail << (e.beyond.empty() ? "" : "; beyond: " + e.beyond) << '\n';

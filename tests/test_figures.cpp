@@ -195,3 +195,28 @@ BOOST_AUTO_TEST_CASE(folds_are_marked_where_the_branch_turns) {
   fs::remove_all(dir);
   fs::remove_all(kept);
 }
+
+// The unforced exponential-belt example: the diagram in V draws steady sliding off the frame
+// (the amplitude axis autoscaled with offsets, so that its line code shows the change of
+// stability) and marks the Hopf point the JSON reports, dotted; reports leave omega out.
+BOOST_AUTO_TEST_CASE(the_unforced_diagram_marks_its_hopf_point) {
+  const std::string scene = std::string(STICKSLIP_EXAMPLES_DIR) + "/self-excited/exponential-belt.toml";
+  const fs::path dir = temp_name("figs"), kept = temp_name("kept");
+  const auto r = run_cli("atlas --scene " + scene + " --param V --from 0.2 --to 3 --json --plot " + dir.string() + " --keep-plot-data " + kept.string());
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  BOOST_REQUIRE(!j["sliding"]["events"].empty());
+  const double hopf = j["sliding"]["events"][0]["value"];
+  BOOST_REQUIRE(j["sliding"]["events"][0]["kind"] == "Hopf");
+  const std::string script = slurp(kept / "plot.gp");
+  std::smatch m;
+  BOOST_REQUIRE(std::regex_search(script, m, std::regex("set arrow from ([0-9.e+-]+), graph 0 to [^\\n]* dt 3")));
+  BOOST_TEST(std::stod(m[1]) == hopf, boost::test_tools::tolerance(1e-10));
+  BOOST_TEST(script.find("t 'Hopf'") != std::string::npos);
+  BOOST_TEST(script.find("set offsets 0, 0, graph 0.05") != std::string::npos);
+  const auto text = run_cli("sliding --scene " + scene + " --param V --from 0.2 --to 3");
+  BOOST_REQUIRE_EQUAL(text.status, 0);
+  BOOST_TEST(text.out.find("omega=") == std::string::npos, text.out.substr(0, 300));
+  fs::remove_all(dir);
+  fs::remove_all(kept);
+}
