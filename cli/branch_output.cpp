@@ -189,7 +189,7 @@ BifurcationMarks bifurcation_marks(const std::vector<Branch>& branches, const Ax
   for (std::size_t i = 0; i < texts.size(); ++i)
     if (keep[i]) {
       os << "set label " << 1000 + i << " " << gnuplot_quote(texts[i].first) << " at " << texts[i].second[0] << "," << texts[i].second[1]
-         << " center offset 0,1 font ',9' front\n";
+         << " center offset 0,1 font small front\n";
       un << "unset label " << 1000 + i << "\n";
     }
   m.labels = os.str();
@@ -250,9 +250,21 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t i, std::size_t j) { return structure_before(branches[i].structure, branches[j].structure); });
   const bool two = panels != Panels::all;
-  const int width = 1500, height = two ? 1100 : 1000;
-  const double panel_h_px = height * (0.86 - 0.07 - 0.14) / 2.0;
-  const LegendSplit legend = split_legend(branches, order, panel_h_px);
+  const Canvas canvas = figure_canvas(path, 1500, two ? 1100 : 1000, po, two ? 0.8 : 0.7, two ? 1.4 : 1.25);
+  // The legend's widest entry: a structure, the line code ("SB (sliding)") or a bifurcation's.
+  std::size_t chars = std::string("SB (sliding)").size(), bifurcations = 0;
+  std::set<std::string> names;
+  for (const Branch& b : branches) {
+    names.insert(structure_text(b.structure));
+    chars = std::max(chars, visible_length(structure_text(b.structure)));
+    for (const BranchPoint& p : b.points) bifurcations += p.bifurcation;
+  }
+  if (bifurcations) chars = std::max(chars, std::string("PD (period doubling)").size());
+  // Its entries: the structures, stable and unstable, SB and GB, the branch end, the bifurcations' kinds.
+  const std::size_t entries = names.size() + 5 + std::min<std::size_t>(bifurcations, 4);
+  const PanelLayout layout = panel_layout(canvas, 2, two ? 1 : 2, title, chars, entries, true);
+  const double panel_h_px = layout.panel_height_px;
+  const LegendSplit legend = layout.key_below ? LegendSplit{} : split_legend(branches, order, panel_h_px);
   if (legend.split()) {  // the upper panels (the legend's column: the right ones of a 2×2) and the lower
     phase.legend = xs.legend = mag.legend = re.legend = &legend.lower;
     (two ? (panels == Panels::eigenvalues ? mag : phase) : xs).legend = &legend.upper;
@@ -283,13 +295,12 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
   data.push_back(ends);
   data.push_back(ends_eig);
   const Axis x = plot_axis(lo, hi, po.xrange);
-  const double left = 0.07, right = 0.84, gap = 0.08;
-  const double panel_px = width * (two ? right - left : (right - left - gap) / 2);
+  const double panel_px = layout.panel_width_px;
   std::ostringstream gp;
-  gp << gnuplot_terminal(path, width, height) << gnuplot_output() << "set multiplot layout " << (two ? "2,1" : "2,2") << " title "
-     << gnuplot_quote(title) << " margins " << left << "," << right << ",0.07,0.86 spacing " << (two ? 0.0 : gap) << ",0.14\n"
-     << "set grid\nset offsets 0, 0, graph 0.04, graph 0.04\nset xlabel " << gnuplot_quote(param_text(param)) << "\n"
-     << axis_script("x", x) << event_marks_script(marks, x, panel_px);
+  gp << canvas.terminal << gnuplot_output() << layout.multiplot << "set grid\nset offsets 0, 0, graph 0.04, graph 0.04\nset xlabel " << gnuplot_quote(param_text(param)) << "\n"
+     << axis_script("x", x);
+  const EventMarksScript events = event_marks_script(marks, x, panel_px);
+  gp << events.lines << events.labels;
   const BifurcationMarks bif = bifurcation_marks(branches, x, panel_px, panel_h_px);
   data.insert(data.end(), bif.data.begin(), bif.data.end());
   const std::string circles = ", 'ends.dat' u 1:2 w p pt 6 ps 1.2 lw 1.2 lc rgb 'black' t ''";
@@ -298,9 +309,18 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
   const bool circles_drawn = !std::isnan(ends.rows.front().front());
   const std::string eig_keys = line_code_keys(!marks.empty(), true, unstable);
   const std::string keys = eig_keys + (circles_drawn ? ", 1/0 w p pt 6 ps 1.2 lc rgb 'black' t 'branch end'" : "");
-  int drawn = 0;  // the legend on the right-hand panels only (the left ones' would cover their neighbours)
-  const std::string key_style = legend.split() ? "set key outside right top spacing 0.85 font ',10'\n" : "set key outside right top\n";
-  auto key = [&]() { return !two && drawn++ % 2 == 0 ? std::string("unset key\n") : key_style; };
+  // The legend on the right-hand panels only (the left ones' would cover their neighbours); below
+  // the figure, on a narrow canvas, with the last panel's entries.
+  int drawn = 0;
+  const int last = panels == Panels::all ? 4 : 2;
+  const std::string key_style = legend.split() ? "set key outside right top spacing 0.85 font ',10'\n" : layout.key;
+  // Before each panel: the event labels unset once the top row is drawn, and its legend.
+  auto key = [&]() {
+    const int n = ++drawn;
+    const std::string unset = n == (two ? 2 : 3) ? events.unset_labels : "";
+    if (layout.key_below) return unset + (n == last ? key_style : std::string("unset key\n"));
+    return unset + (!two && n % 2 == 1 ? std::string("unset key\n") : key_style);
+  };
   // A panel's plot: its curves, what it draws besides (`extra`), the bifurcation markers, and the
   // line code in its legend unless the legend is split and this panel lists the first structures.
   auto plot = [&](const Panel& p, const std::string& extra, int column, const std::string& line_code) {

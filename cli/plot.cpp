@@ -42,6 +42,8 @@ std::string gnuplot_quote(const std::string& text) {
 
 namespace {
 constexpr const char* kFigure = "figure.out";
+// The tags of the event labels and their leaders (others' labels take tags below).
+constexpr int kEventTags = 5000;
 
 bool ends_with(const std::string& s, const std::string& tail) {
   if (s.size() < tail.size()) return false;
@@ -60,7 +62,62 @@ std::string gnuplot_terminal(const std::string& target, int width, int height) {
   return os.str();
 }
 
+Canvas figure_canvas(const std::string& target, int width, int height, const PlotOptions& po, double page_aspect,
+                     double column_aspect) {
+  Canvas c;
+  if (!ends_with(target, ".pdf")) {
+    c.width = width;
+    c.height = height;
+    c.terminal = gnuplot_terminal(target, width, height) + "small = ',9'\n";  // annotations' font
+    return c;
+  }
+  c.narrow = po.size == "column";
+  const double inches = c.narrow ? 3.5 : 7.0, points = c.narrow ? 8.0 : 9.0;
+  c.width = inches * 72.0 * 11.0 / points;
+  const double aspect = c.narrow ? column_aspect : page_aspect;
+  c.height = c.width * aspect;
+  std::ostringstream os;
+  os << "set encoding utf8\nset terminal pdfcairo size " << inches << "in," << inches * aspect << "in font 'Sans," << points
+     << "' linewidth " << (c.narrow ? 0.6 : 0.8) << " pointscale " << (c.narrow ? 0.45 : 0.55) << "\n"  // markers as large against the text as in a PNG
+     << "small = '," << (c.narrow ? 7 : 8) << "'\n"  // annotations' font
+     << "set grid lt 0 lw 0.5 lc rgb '#a0a0a0'\nunset grid\n";  // the PNG's light grid, where a figure sets one
+  c.terminal = os.str();
+  return c;
+}
+
+PanelLayout panel_layout(const Canvas& c, int rows, int cols, const std::string& title, std::size_t legend_chars,
+                         std::size_t legend_rows, bool event_labels) {
+  PanelLayout l;
+  l.key_below = c.narrow;
+  const double title_px = 15.0 * (1 + std::count(title.begin(), title.end(), '\n')) + 8.0;
+  const double labels_px = event_labels ? 54.0 : 12.0, xlabel_px = 46.0, left_px = 78.0;
+  const double entry_px = 5.6 * legend_chars + 50.0;  // its text and its sample
+  const double legend_px = l.key_below ? 16.0 : entry_px + 12.0;
+  const int per_row = std::max(1, static_cast<int>((c.width - 40.0) / entry_px));
+  const double below_px = l.key_below ? 12.5 * std::ceil(double(legend_rows) / per_row) + 10.0 : 0.0;
+  const double hgap_px = cols > 1 ? 90.0 : 0.0, vgap_px = xlabel_px + 22.0;  // event labels over the top row only
+  const double left = c.x(left_px), right = 1.0 - c.x(legend_px), top = 1.0 - c.y(title_px + labels_px),
+               bottom = c.y(xlabel_px + below_px);
+  l.panel_width_px = (c.width * (right - left) - hgap_px * (cols - 1)) / cols;
+  l.panel_height_px = (c.height * (top - bottom) - vgap_px * (rows - 1)) / rows;
+  std::ostringstream os;
+  os << "set multiplot layout " << rows << "," << cols << " title " << gnuplot_quote(title) << " margins " << left << "," << right << ","
+     << bottom << "," << top << " spacing " << c.x(hgap_px) << "," << c.y(vgap_px) << "\n";
+  l.multiplot = os.str();
+  std::ostringstream key;
+  if (l.key_below)
+    key << "set key at screen 0.5, screen " << c.y(below_px) << " center top horizontal maxcols " << per_row << " spacing 0.9\n";
+  else
+    key << "set key outside right top\n";
+  l.key = key.str();
+  return l;
+}
+
 bool PlotOptions::is_valid(std::string* why) const {
+  if (size != "page" && size != "column") {
+    if (why) *why = "--size " + size + ": a PDF figure is page (7 in) or column (3.5 in) wide";
+    return false;
+  }
   for (const auto& [name, r] : {std::pair{"--xrange", xrange}, std::pair{"--yrange", yrange}}) {
     if (!r) continue;
     const std::string text = std::string(name) + " " + num((*r)[0]) + "," + num((*r)[1]);
@@ -82,6 +139,7 @@ void PlotFlags::add_to(CLI::App& app, const std::string& xwhat, const std::strin
     add_numbers(app, "--yrange", y_, 2, "C,D: the plot's vertical range (" + ywhat + ")");
   }
   app.add_option("--keep-plot-data", keep_, "keep the gnuplot script and data of --plot in this directory");
+  app.add_option("--size", size_, "a PDF figure's width: page (7 in, 9-pt text; the default) or column (3.5 in, 8-pt)");
 }
 
 PlotOptions PlotFlags::resolve(const std::string& command) const {
@@ -89,6 +147,7 @@ PlotOptions PlotFlags::resolve(const std::string& command) const {
   if (x_.size() == 2) o.xrange = std::array<double, 2>{x_[0], x_[1]};
   if (y_.size() == 2) o.yrange = std::array<double, 2>{y_[0], y_[1]};
   o.keep_dir = keep_;
+  o.size = size_;
   std::string why;
   if (!o.is_valid(&why)) throw InputError(command + ": " + why);
   return o;
@@ -144,19 +203,20 @@ std::string scene_title(const Parameters& p, const std::vector<Param>& varied) {
   return out;
 }
 
-std::string event_marks_script(const std::vector<EventMark>& marks, const Axis& x, double plot_width_px) {
+EventMarksScript event_marks_script(const std::vector<EventMark>& marks, const Axis& x, double plot_width_px) {
   std::vector<EventMark> shown;
   for (const EventMark& m : marks)
     if (const double f = x.fraction(m.value); f >= 0.0 && f <= 1.0) shown.push_back(m);
   std::sort(shown.begin(), shown.end(), [](const EventMark& a, const EventMark& b) { return a.value < b.value; });
-  std::ostringstream os;
-  os.precision(12);
+  std::ostringstream lines, labels, unset;
+  lines.precision(12);
+  labels.precision(12);
   // Every event its line; one label per value as printed (5 digits), over the lines it names.
   std::vector<std::string> texts;
   std::vector<std::vector<double>> under;
   for (const EventMark& m : shown) {
-    os << "set arrow from " << m.value << ", graph 0 to " << m.value << ", graph 1 nohead back lw 1.2 lc rgb 'gray20' dt "
-       << (m.hopf ? 3 : m.grazing ? 4 : 2) << "\n";
+    lines << "set arrow from " << m.value << ", graph 0 to " << m.value << ", graph 1 nohead back lw 1.2 lc rgb 'gray20' dt "
+          << (m.hopf ? 3 : m.grazing ? 4 : 2) << "\n";
     const std::string text = (m.hopf ? "Hopf " : "") + num(m.value, 5);
     if (texts.empty() || texts.back() != text) {
       texts.push_back(text);
@@ -167,12 +227,17 @@ std::string event_marks_script(const std::vector<EventMark>& marks, const Axis& 
   std::vector<double> at;
   for (const auto& values : under) at.push_back(0.5 * (x.fraction(values.front()) + x.fraction(values.back())));
   const std::vector<double> pos = spread_labels(at, 13.0 / plot_width_px);
+  int tag = kEventTags;
   for (std::size_t i = 0; i < texts.size(); ++i) {
-    for (double v : under[i])
-      os << "set arrow from " << v << ", graph 1 to graph " << pos[i] << ", graph 1.035 nohead lw 0.5 lc rgb 'gray35'\n";
-    os << "set label " << gnuplot_quote(texts[i]) << " at graph " << pos[i] << ", graph 1.04 left rotate by 90 offset 0.35,0 font ',9' tc rgb 'black'\n";
+    for (double v : under[i]) {
+      labels << "set arrow " << tag << " from " << v << ", graph 1 to graph " << pos[i] << ", graph 1.035 nohead lw 0.5 lc rgb 'gray35'\n";
+      unset << "unset arrow " << tag++ << "\n";
+    }
+    labels << "set label " << tag << " " << gnuplot_quote(texts[i]) << " at graph " << pos[i]
+           << ", graph 1.04 left rotate by 90 offset 0.35,0 font small tc rgb 'black'\n";
+    unset << "unset label " << tag++ << "\n";
   }
-  return os.str();
+  return {lines.str(), labels.str(), unset.str()};
 }
 
 std::string line_code_keys(bool events, bool stability, bool unstable) {

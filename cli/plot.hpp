@@ -23,6 +23,9 @@ namespace stickslip::cli {
 struct PlotOptions {
   std::optional<std::array<double, 2>> xrange{}, yrange{};
   std::string keep_dir{};
+  // A PDF figure's width (--size): "page" 7 in with 9-pt text (the default) or "column" 3.5 in
+  // with 8-pt text, its legend below the panels. PNG and SVG keep their pixel sizes.
+  std::string size = "page";
   // A range is two finite numbers, the first below the second; on a logarithmic axis both > 0.
   bool is_valid(std::string* why) const;
 };
@@ -38,7 +41,7 @@ class PlotFlags {
 
  private:
   std::vector<double> x_, y_;
-  std::string keep_;
+  std::string keep_, size_ = "page";
 };
 
 // An axis for data over [lo, hi]: the user's range when given, else the data's, widened by a
@@ -64,8 +67,13 @@ struct EventMark {
   bool grazing = false;
   bool hopf = false;  // a Hopf point of steady sliding (unforced scenes): dotted, labelled "Hopf"
 };
-// `plot_width_px` is the plot's width in pixels (for the labels' spacing).
-std::string event_marks_script(const std::vector<EventMark>& marks, const Axis& x, double plot_width_px);
+// `plot_width_px` is the plot's width in pixels (for the labels' spacing). The lines are kept for
+// every panel; the labels (and their leaders) are set before the top row of panels and unset
+// after it, so that the panels below need no room for them.
+struct EventMarksScript {
+  std::string lines, labels, unset_labels;
+};
+EventMarksScript event_marks_script(const std::vector<EventMark>& marks, const Axis& x, double plot_width_px);
 // The legend's entries for the line code: SB, GB (when there are events), stable (when
 // `stability`) and unstable (when `unstable` too: only where a dashed stretch is drawn).
 std::string line_code_keys(bool events, bool stability, bool unstable = true);
@@ -92,6 +100,33 @@ std::string run_gnuplot(const std::string& script, const std::vector<PlotData>& 
 // The "set terminal" line for the figure's file name: a real PDF (pdfcairo) for .pdf, SVG for
 // .svg, PNG (pngcairo) otherwise; the size in pixels at 100 per inch; UTF-8 text.
 std::string gnuplot_terminal(const std::string& target, int width, int height);
+
+// The page a figure is laid out on. PNG and SVG: `width` × `height` pixels with 11-pt text. PDF:
+// the width PlotOptions::size names, its height `page_aspect` (7 in) or `column_aspect` (3.5 in,
+// where the legend goes below) times that; laid out in the pixels
+// of a PNG whose text is as large against the page (7 in at 9 pt: 616 px), so that margins
+// given in pixels hold in every format.
+struct Canvas {
+  double width = 1500.0, height = 1100.0;  // layout pixels
+  std::string terminal;                    // "set encoding ... set terminal ..." lines
+  bool narrow = false;                     // a column: legends go below the panels
+  double x(double px) const { return px / width; }
+  double y(double px) const { return px / height; }
+};
+Canvas figure_canvas(const std::string& target, int width, int height, const PlotOptions& po, double page_aspect,
+                     double column_aspect);
+
+// Stacked panels (rows × cols) under a title, in pixels of the canvas: the multiplot line, the
+// legend's "set key" (right of the panels, or below them on a narrow canvas) and a panel's size.
+struct PanelLayout {
+  std::string multiplot, key;
+  double panel_width_px = 0.0, panel_height_px = 0.0;
+  bool key_below = false;
+};
+// `legend_chars` is the longest legend entry; `legend_rows` the entries a legend below must hold;
+// `event_labels` leaves room above each panel for the rotated event labels.
+PanelLayout panel_layout(const Canvas& c, int rows, int cols, const std::string& title, std::size_t legend_chars,
+                         std::size_t legend_rows, bool event_labels);
 
 // The gnuplot string literal for a text (quotes and backslashes escaped).
 std::string gnuplot_quote(const std::string& text);

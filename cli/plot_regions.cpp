@@ -300,7 +300,7 @@ std::string face_labels(const std::vector<Face>& faces, const Frame& f, double w
   for (std::size_t i = 0; i < boxes.size(); ++i)
     if (keep[i])
       os << "set label " << gnuplot_quote(texts[i]) << " at " << f.x.value(boxes[i].x) << "," << f.y.value(boxes[i].y)
-         << " center font ',9' front\n";
+         << " center font small front\n";
   return os.str();
 }
 
@@ -370,22 +370,31 @@ std::string plot_region_map(const std::string& path, const RegionMap& m, const s
     for (const Codim2Point& p : c.codim2) cd.rows.push_back({p.x, p.y});
   if (cd.rows.empty()) cd.rows.push_back({NAN, NAN});
   data.push_back(cd);
-  const int width = 1400, height = 1000;
-  const double left = 0.07, right = 0.80, bottom = 0.08, top = 0.92;  // the title just above the frame
+  const std::string title = "regions of periodic motions in (" + param_text(xn) + ", " + param_text(yn) + "): event curves by continuation\n" +
+                            scene_title(m.params, {w.x, w.y});
+  // Margins in the canvas's pixels (plot.hpp): the legend right of the map, or below it in a column.
+  const Canvas c = figure_canvas(path, 1400, 1000, po, 0.8, 1.2);
+  const std::size_t entries = fill.size() + 4;
+  const double entry_px = 5.6 * std::string("codimension 2").size() + 50.0;
+  const int per_row = std::max(1, static_cast<int>((c.width - 40.0) / entry_px));
+  const double below_px = c.narrow ? 12.5 * std::ceil(double(entries) / per_row) + 10.0 : 0.0;
+  const double left = c.x(78.0), right = 1.0 - c.x(c.narrow ? 16.0 : entry_px + 12.0), bottom = c.y(48.0 + below_px),
+               top = 1.0 - c.y(16.0 * (1 + std::count(title.begin(), title.end(), '\n')) + 14.0);
   std::ostringstream gp;
-  gp << gnuplot_terminal(path, width, height) << gnuplot_output()
-     << "set title " << gnuplot_quote("regions of periodic motions in (" + param_text(xn) + ", " + param_text(yn) + "): event curves by continuation\n" +
-                                      scene_title(m.params, {w.x, w.y})) << "\n"
+  gp << c.terminal << gnuplot_output() << "set title " << gnuplot_quote(title) << "\n"
      << "set lmargin at screen " << left << "\nset rmargin at screen " << right << "\nset bmargin at screen " << bottom
      << "\nset tmargin at screen " << top << "\n"
      << axis_script("x", f.x) << axis_script("y", f.y) << "set xlabel " << gnuplot_quote(param_text(xn)) << "\nset ylabel " << gnuplot_quote(param_text(yn))
-     << "\nset grid front lc rgb 'gray70'\nset key outside right top\nset style fill solid 1.0 noborder\n"
-     << face_labels(regions, f, width * (right - left), height * (top - bottom));
+     << "\nset grid front lc rgb 'gray70'\n"
+     << (c.narrow ? "set key at screen 0.5, screen " + num(c.y(below_px)) + " center top horizontal maxcols " + std::to_string(per_row) + " spacing 0.9\n"
+                  : std::string("set key outside right top\n"))
+     << "set style fill solid 1.0 noborder\n"
+     << face_labels(regions, f, c.width * (right - left), c.height * (top - bottom));
   keys << legend_keys(fill);
   if (undecided) keys << ", 1/0 w boxes fs empty border lc rgb 'gray60' t 'undecided (white)'";
   gp << "plot 'regions.dat' u 1:2:3 w filledcurves closed lc rgb variable t '', "
      << "'cells.dat' u 1:2:3:4:5:6:7 w boxxyerror fs solid 1.0 noborder lc rgb variable t ''" << lines.str()
-     << ", 'codim2.dat' w p pt 6 ps 1.2 lw 1.5 lc rgb 'black' t 'codimension-two points'"
+     << ", 'codim2.dat' w p pt 6 ps 1.2 lw 1.5 lc rgb 'black' t 'codimension 2'"
      << ", 1/0 w l lw 1.6 dt 2 lc rgb '#1f4e9c' t 'SB (sliding)', 1/0 w l lw 1.6 dt 4 lc rgb '#c0392b' t 'GB (grazing)'" << keys.str()
      << "\n";
   return run_gnuplot(gp.str(), data, path, po.keep_dir);

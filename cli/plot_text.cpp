@@ -15,6 +15,20 @@ std::string enhanced_escape(const std::string& text) {
   return out;
 }
 
+std::size_t visible_length(const std::string& enhanced) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < enhanced.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(enhanced[i]);
+    if (c == '\\' && i + 1 < enhanced.size()) {
+      ++i;
+      ++n;
+    } else if (!std::strchr("_^{}", c) && (c & 0xc0) != 0x80) {
+      ++n;
+    }
+  }
+  return n;
+}
+
 std::string structure_text(const std::string& text, int periods) {
   std::string out;
   for (std::size_t i = 0; i < text.size(); ++i) {

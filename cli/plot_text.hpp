@@ -12,6 +12,10 @@ namespace stickslip::cli {
 // Plain text safe in enhanced mode: _ ^ @ & ~ { } escaped.
 std::string enhanced_escape(const std::string& text);
 
+// The characters an enhanced text shows (its markup _ ^ { } and escapes left out; a UTF-8
+// character counts once): for a legend's width.
+std::size_t visible_length(const std::string& enhanced);
+
 // A structure's canonical text with every exponent braced ("(20)^{11}", "2(01)^{2}"), other
 // characters escaped, and " (N = k)" when N ≠ 1; `text` is a Structure::str().
 std::string structure_text(const std::string& text, int periods = 1);

@@ -119,13 +119,15 @@ std::string draw(const std::string& path, const std::vector<Curve>& cs, const st
                                   std::pair{std::any_of(marks.begin(), marks.end(), [](const EventMark& m) { return m.grazing; }),
                                             ", 1/0 w l lw 1.2 dt 4 lc rgb 'gray20' t 'GB (grazing)'"}})
     if (on) keys += entry;
+  const Canvas canvas = figure_canvas(path, 900, 900, po, 0.9, 1.3);
+  const PanelLayout layout = panel_layout(canvas, 2, 1, title, 0, 0, !marks.empty());
+  const EventMarksScript events = event_marks_script(marks, x, layout.panel_width_px);
   std::ostringstream script;
-  script << gnuplot_terminal(path, 900, 900) << gnuplot_output() << "set multiplot layout 2,1 title " << gnuplot_quote(title) << " margins 0.1,0.96,0.07,0.82 spacing 0,0.15\n"
-         << axis_script("x", x) << event_marks_script(marks, x, 900 * 0.86)
+  script << canvas.terminal << gnuplot_output() << layout.multiplot << axis_script("x", x) << events.lines << events.labels
          // Steady sliding's amplitude 0 off the frame, so that its line code shows its stability.
-         << "set offsets 0, 0, graph 0.05, graph 0.05\nset grid\nset xlabel " << gnuplot_quote(param_text(param)) << "\nset ylabel 'displacement amplitude'\nset key top left\n"
-         << range_script("y", po.yrange, "")
-         << amp.str() << keys << "\nset autoscale y\nset ylabel 'period T'\n"
+         << "set offsets 0, 0, graph 0.05, graph 0.05\nset grid\nset xlabel " << gnuplot_quote(param_text(param))
+         << "\nset ylabel 'displacement amplitude'\nset key top left\n"  // inside: the diagram leaves that corner free
+         << range_script("y", po.yrange, "") << amp.str() << keys << "\n" << events.unset_labels << "set autoscale y\nset ylabel 'period T'\n"
          << (per.tellp() ? per.str() : std::string("plot 1/0 notitle")) << "\nunset multiplot\n";
   return run_gnuplot(script.str(), data, path, po.keep_dir);
 }

@@ -285,7 +285,7 @@ class Simulate : public Command {
                                   ? "P_{" + structure_text(Structure::from_maps(r.steady.maps, r.steady.periods)) + "}"
                                   : "not periodic";
     std::ostringstream gp;
-    gp << gnuplot_terminal(plot_, 1400, 1000)
+    gp << figure_canvas(plot_, 1400, 1000, po, 0.72, 1.0).terminal
        << gnuplot_output()
        << "set multiplot layout 2,2 title " << gnuplot_quote(title + "\n" + scene_title(p)) << "\n"
        << "set grid\nset key top right\n" << xrange << yrange

@@ -1,5 +1,6 @@
 #include "sweep_output.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -116,16 +117,18 @@ std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& 
   }
   if (data.empty()) return "no periodic steady state to plot";
   const Axis x = plot_axis(samples.front().value, samples.back().value, po.xrange);
-  const int width = 1500;
-  const double left = 0.07, right = 0.84;
+  std::size_t chars = std::string("GB (grazing)").size();
+  for (const auto& [l, d] : by) chars = std::max(chars, visible_length(structure_text(l)));
+  const Canvas canvas = figure_canvas(path, 1500, 1100, po, 0.8, 1.4);
+  const PanelLayout layout = panel_layout(canvas, 2, 1, title, chars, by.size() + 2, !marks.empty());
+  const EventMarksScript events = event_marks_script(marks, x, layout.panel_width_px);
   const std::string keys = line_code_keys(!marks.empty(), false);
   std::ostringstream gp;
-  gp << gnuplot_terminal(path, width, 1100) << gnuplot_output() << "set multiplot layout 2,1 title " << gnuplot_quote(title)
-     << " margins " << left << "," << right << ",0.07,0.86 spacing 0,0.14\n"
-     << "set grid\nset key outside right top\n" << axis_script("x", x) << event_marks_script(marks, x, width * (right - left))
-     << "set xlabel " << gnuplot_quote(param_text(param)) << "\nset ylabel 'switching phase Ωt mod 2π'\nset yrange [0:6.2832]\n"
-     << "plot " << ph.str() << keys << "\nset ylabel 'switching displacement x'\n"
-     << range_script("y", po.yrange, "set autoscale y\n")
+  gp << canvas.terminal << gnuplot_output() << layout.multiplot << "set grid\n" << (layout.key_below ? "unset key\n" : layout.key)
+     << axis_script("x", x) << events.lines << events.labels << "set xlabel " << gnuplot_quote(param_text(param))
+     << "\nset ylabel 'switching phase Ωt mod 2π'\nset yrange [0:6.2832]\n"
+     << "plot " << ph.str() << keys << "\n" << events.unset_labels << layout.key << "set ylabel 'switching displacement x'\n"
+     << "set offsets 0, 0, graph 0.04, graph 0.04\n" << range_script("y", po.yrange, "set autoscale y\n")
      << "plot " << xs.str() << keys << "\nunset multiplot\n";
   return run_gnuplot(gp.str(), data, path, po.keep_dir);
 }

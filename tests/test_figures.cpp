@@ -140,19 +140,38 @@ BOOST_AUTO_TEST_CASE(atlas_figures_label_and_legend_what_they_draw) {
   fs::remove_all(kept);
 }
 
+// The page's width in points from a PDF's MediaBox.
+double pdf_width(const std::string& pdf) {
+  std::smatch m;
+  BOOST_REQUIRE(std::regex_search(pdf, m, std::regex("MediaBox *\\[ *0 +0 +([0-9.]+) +([0-9.]+) *\\]")));
+  return std::stod(m[1]);
+}
+
 BOOST_AUTO_TEST_CASE(atlas_figures_in_the_format_asked_and_without_the_sweep) {
-  const fs::path dir = temp_name("figs");
-  const auto r = run_cli("atlas --from 2 --to 3 --plot " + dir.string() + " --format pdf --no-sweep");
+  const fs::path dir = temp_name("figs"), kept = temp_name("kept");
+  const auto r = run_cli("atlas --from 2 --to 3 --plot " + dir.string() + " --format pdf --no-sweep --keep-plot-data " + kept.string());
   BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
   BOOST_TEST(!fs::exists(dir / "fig12.pdf"));
   for (const char* fig : {"fig13.pdf", "fig14.pdf"}) BOOST_TEST(slurp(dir / fig).rfind("%PDF", 0) == 0u, fig);
   BOOST_TEST(!fs::exists(dir / "fig13.png"));
+  // A journal's page: 7 in (504 pt) wide with 9-pt text; a column 3.5 in with 8-pt.
+  BOOST_TEST(pdf_width(slurp(dir / "fig13.pdf")) == 504.0, boost::test_tools::tolerance(0.01));
+  BOOST_TEST(slurp(kept / "fig13" / "plot.gp").find("font 'Sans,9'") != std::string::npos);
+  const fs::path column = temp_name("figs");
+  const auto c = run_cli("atlas --from 2 --to 3 --plot " + column.string() + " --format pdf --size column --no-sweep --keep-plot-data " + kept.string());
+  BOOST_REQUIRE_MESSAGE(c.status == 0, c.err);
+  BOOST_TEST(pdf_width(slurp(column / "fig13.pdf")) == 252.0, boost::test_tools::tolerance(0.01));
+  const std::string script = slurp(kept / "fig13" / "plot.gp");
+  BOOST_TEST(script.find("font 'Sans,8'") != std::string::npos);
+  BOOST_TEST(script.find("set key at screen") != std::string::npos);  // the legend below the panels
   fs::remove_all(dir);
+  fs::remove_all(column);
+  fs::remove_all(kept);
 }
 
 BOOST_AUTO_TEST_CASE(bad_figure_options_are_refused) {
   for (const std::string& args : {std::string("--format jpg"), std::string("--lambda-range 3,1"), std::string("--sweep-points 1"),
-                                  std::string("--lambda-range nan,1")}) {
+                                  std::string("--lambda-range nan,1"), std::string("--size a4")}) {
     const auto r = run_cli("atlas --from 2 --to 3 " + args);
     BOOST_TEST(r.status == 2, args);
     BOOST_TEST(std::count(r.err.begin(), r.err.end(), '\n') == 1, r.err);
