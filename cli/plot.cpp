@@ -74,6 +74,8 @@ Canvas figure_canvas(const std::string& target, int width, int height, const Plo
   c.narrow = po.size == "column";
   const double inches = c.narrow ? 3.5 : 7.0, points = c.narrow ? 8.0 : 9.0;
   c.width = inches * 72.0 * 11.0 / points;
+  c.em = 5.2;  // Sans at its own size, in pixels of 11/points pt (as measured on the figures)
+  c.line = 13.5;
   const double aspect = c.narrow ? column_aspect : page_aspect;
   c.height = c.width * aspect;
   std::ostringstream os;
@@ -89,13 +91,15 @@ PanelLayout panel_layout(const Canvas& c, int rows, int cols, const std::string&
                          std::size_t legend_rows, bool event_labels) {
   PanelLayout l;
   l.key_below = c.narrow;
-  const double title_px = 15.0 * (1 + std::count(title.begin(), title.end(), '\n')) + 8.0;
-  const double labels_px = event_labels ? 54.0 : 12.0, xlabel_px = 46.0, left_px = 78.0;
-  const double entry_px = 5.6 * legend_chars + 50.0;  // its text and its sample
-  const double legend_px = l.key_below ? 16.0 : entry_px + 12.0;
-  const int per_row = std::max(1, static_cast<int>((c.width - 40.0) / entry_px));
-  const double below_px = l.key_below ? 12.5 * std::ceil(double(legend_rows) / per_row) + 10.0 : 0.0;
-  const double hgap_px = cols > 1 ? 90.0 : 0.0, vgap_px = xlabel_px + 22.0;  // event labels over the top row only
+  const double title_px = c.line * (1.5 + std::count(title.begin(), title.end(), '\n'));
+  // Rotated event values (7 characters of the annotations' smaller font) and their leaders.
+  const double labels_px = event_labels ? 6.0 * c.em + 0.8 * c.line : 0.7 * c.line;
+  const double xlabel_px = 2.7 * c.line, left_px = 5.5 * c.em + 1.5 * c.line;
+  const double entry_px = c.em * (legend_chars + 7.0);  // its text and its sample
+  const double legend_px = l.key_below ? 2.0 * c.em : entry_px + c.em;
+  const int per_row = std::max(1, static_cast<int>((c.width - 4.0 * c.em) / entry_px));
+  const double below_px = l.key_below ? 0.9 * c.line * std::ceil(double(legend_rows) / per_row) + 0.8 * c.line : 0.0;
+  const double hgap_px = cols > 1 ? left_px + 2.0 * c.em : 0.0, vgap_px = xlabel_px + 0.6 * c.line;  // event labels over the top row only
   const double left = c.x(left_px), right = 1.0 - c.x(legend_px), top = 1.0 - c.y(title_px + labels_px),
                bottom = c.y(xlabel_px + below_px);
   l.panel_width_px = (c.width * (right - left) - hgap_px * (cols - 1)) / cols;

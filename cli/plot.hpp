@@ -110,6 +110,7 @@ struct Canvas {
   double width = 1500.0, height = 1100.0;  // layout pixels
   std::string terminal;                    // "set encoding ... set terminal ..." lines
   bool narrow = false;                     // a column: legends go below the panels
+  double em = 8.4, line = 19.0;            // a character's width and a line's height, in layout pixels
   double x(double px) const { return px / width; }
   double y(double px) const { return px / height; }
 };
