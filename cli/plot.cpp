@@ -20,6 +20,7 @@
 #include "numbers.hpp"
 #include "output.hpp"
 #include "output_file.hpp"
+#include "plot_text.hpp"
 #include "progress.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/scene.hpp"
@@ -41,18 +42,8 @@ std::string gnuplot_quote(const std::string& text) {
 
 namespace {
 constexpr const char* kFigure = "figure.out";
-
-// 24 distinct hues (Kelly's and Tableau's, dark enough on white; no black or grey, which are the
-// event lines' and NM's), and their light fills.
-constexpr unsigned kLines[] = {0x1f77b4, 0xd62728, 0x2ca02c, 0x9467bd, 0xff7f0e, 0x8c564b, 0xe377c2, 0x17becf,
-                               0xf0027f, 0xbcbd22, 0x393b79, 0x637939, 0x8c6d31, 0x843c39, 0x7b4173, 0x3182bd,
-                               0xe6550d, 0x00a087, 0x756bb1, 0x4dbbd5, 0xad494a, 0x6b6ecf, 0xb5cf6b, 0xde9ed6};
-// The structures of the paper's scene (its Figs. 12-16) keep these slots in every figure, whatever
-// else a figure holds: hues apart where their regions and branches touch.
-constexpr std::pair<const char*, std::size_t> kFixed[] = {
-    {"21", 6},        {"201", 0},       {"20", 17},          {"2(01)^2", 4},     {"0201", 1},       {"(02)^2 01", 2},
-    {"(20)^2", 3},    {"(20)^3", 7},    {"2101", 9},         {"(02)^2 (01)^2", 5}, {"(02)^3 01", 10}, {"02(01)^2", 16},
-    {"(20)^4", 20},   {"2(01)^3", 12}};
+// The tags of the event labels and their leaders (others' labels take tags below).
+constexpr int kEventTags = 5000;
 
 bool ends_with(const std::string& s, const std::string& tail) {
   if (s.size() < tail.size()) return false;
@@ -64,48 +55,66 @@ bool ends_with(const std::string& s, const std::string& tail) {
 
 std::string gnuplot_terminal(const std::string& target, int width, int height) {
   std::ostringstream os;
+  os << "set encoding utf8\n";  // Ω, λ, φ as Unicode: SVG viewers map no Symbol font
   if (ends_with(target, ".pdf")) os << "set terminal pdfcairo size " << width / 100.0 << "in," << height / 100.0 << "in font 'Sans,7'\n";
   else if (ends_with(target, ".svg")) os << "set terminal svg size " << width << "," << height << " dynamic font 'Sans,11'\n";
   else os << "set terminal pngcairo size " << width << "," << height << " font 'Sans,11'\n";
   return os.str();
 }
 
-std::size_t StructureColours::slot(const std::string& structure) {
-  for (const auto& [name, k] : taken_)
-    if (name == structure) return k;
-  for (const auto& [name, k] : kFixed)
-    if (structure == name) {
-      taken_.emplace_back(structure, k);
-      return k;
-    }
-  // Any other structure: the free slots (not the fixed ones) picked by its hash; two of one figure
-  // that collide are told apart, the later taking the next free slot.
-  std::vector<std::size_t> free;
-  for (std::size_t k = 0; k < std::size(kLines); ++k)
-    if (std::none_of(std::begin(kFixed), std::end(kFixed), [k](const auto& f) { return f.second == k; })) free.push_back(k);
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a: fixed across runs and machines
-  for (unsigned char c : structure) h = (h ^ c) * 1099511628211ull;
-  std::size_t i = h % free.size();
-  for (std::size_t tries = 0; tries < free.size(); ++tries, i = (i + 1) % free.size()) {
-    bool used = false;
-    for (const auto& t : taken_) used = used || t.second == free[i];
-    if (!used) break;
+Canvas figure_canvas(const std::string& target, int width, int height, const PlotOptions& po, double page_aspect,
+                     double column_aspect) {
+  Canvas c;
+  if (!ends_with(target, ".pdf")) {
+    c.width = width;
+    c.height = height;
+    c.terminal = gnuplot_terminal(target, width, height) + "small = ',9'\n";  // annotations' font
+    return c;
   }
-  taken_.emplace_back(structure, free[i]);
-  return free[i];
+  c.narrow = po.size == "column";
+  const double inches = c.narrow ? 3.5 : 7.0, points = c.narrow ? 8.0 : 9.0;
+  c.width = inches * 72.0 * 11.0 / points;
+  c.em = 5.2;  // Sans at its own size, in pixels of 11/points pt (as measured on the figures)
+  c.line = 13.5;
+  const double aspect = c.narrow ? column_aspect : page_aspect;
+  c.height = c.width * aspect;
+  std::ostringstream os;
+  os << "set encoding utf8\nset terminal pdfcairo size " << inches << "in," << inches * aspect << "in font 'Sans," << points
+     << "' linewidth " << (c.narrow ? 0.6 : 0.8) << " pointscale " << (c.narrow ? 0.45 : 0.55) << "\n"  // markers as large against the text as in a PNG
+     << "small = '," << (c.narrow ? 7 : 8) << "'\n"  // annotations' font
+     << "set grid lt 0 lw 0.5 lc rgb '#a0a0a0'\nunset grid\n";  // the PNG's light grid, where a figure sets one
+  c.terminal = os.str();
+  return c;
 }
 
-std::string StructureColours::line(const std::string& structure) {
-  char buf[8];
-  std::snprintf(buf, sizeof buf, "#%06x", kLines[slot(structure)]);
-  return buf;
-}
-
-unsigned StructureColours::fill(const std::string& structure) {
-  const unsigned c = kLines[slot(structure)];
-  unsigned out = 0;
-  for (int shift : {16, 8, 0}) out |= ((2u * (c >> shift & 0xff) + 3u * 255u) / 5u) << shift;  // 40% of the hue on white
-  return out;
+PanelLayout panel_layout(const Canvas& c, int rows, int cols, const std::string& title, std::size_t legend_chars,
+                         std::size_t legend_rows, bool event_labels) {
+  PanelLayout l;
+  l.key_below = c.narrow;
+  const double title_px = c.line * (1.5 + std::count(title.begin(), title.end(), '\n'));
+  // Rotated event values (7 characters of the annotations' smaller font) and their leaders.
+  const double labels_px = event_labels ? 6.0 * c.em + 0.8 * c.line : 0.7 * c.line;
+  const double xlabel_px = 2.7 * c.line, left_px = 5.5 * c.em + 1.5 * c.line;
+  const double entry_px = c.em * (legend_chars + 7.0);  // its text and its sample
+  const double legend_px = l.key_below ? 2.0 * c.em : entry_px + c.em;
+  const int per_row = std::max(1, static_cast<int>((c.width - 4.0 * c.em) / entry_px));
+  const double below_px = l.key_below ? 0.9 * c.line * std::ceil(double(legend_rows) / per_row) + 0.8 * c.line : 0.0;
+  const double hgap_px = cols > 1 ? left_px + 2.0 * c.em : 0.0, vgap_px = xlabel_px + 0.6 * c.line;  // event labels over the top row only
+  const double left = c.x(left_px), right = 1.0 - c.x(legend_px), top = 1.0 - c.y(title_px + labels_px),
+               bottom = c.y(xlabel_px + below_px);
+  l.panel_width_px = (c.width * (right - left) - hgap_px * (cols - 1)) / cols;
+  l.panel_height_px = (c.height * (top - bottom) - vgap_px * (rows - 1)) / rows;
+  std::ostringstream os;
+  os << "set multiplot layout " << rows << "," << cols << " title " << gnuplot_quote(title) << " margins " << left << "," << right << ","
+     << bottom << "," << top << " spacing " << c.x(hgap_px) << "," << c.y(vgap_px) << "\n";
+  l.multiplot = os.str();
+  std::ostringstream key;
+  if (l.key_below)
+    key << "set key at screen 0.5, screen " << c.y(below_px) << " center top horizontal maxcols " << per_row << " spacing 0.9\n";
+  else
+    key << "set key outside right top\n";
+  l.key = key.str();
+  return l;
 }
 
 LineStyle line_style(LineCode code) {
@@ -114,6 +123,7 @@ LineStyle line_style(LineCode code) {
     case LineCode::unstable: return {2, 1.5, ""};
     case LineCode::sliding_event: return {2, 1.2, "#333333"};  // gnuplot's gray20
     case LineCode::grazing_event: return {4, 1.2, "#333333"};
+    case LineCode::hopf_event: return {3, 1.2, "#333333"};
     case LineCode::unit_circle: return {3, 1.0, "#000000"};
     case LineCode::sliding_curve: return {2, 1.6, "#1f4e9c"};
     case LineCode::grazing_curve: return {4, 1.6, "#c0392b"};
@@ -126,6 +136,10 @@ unsigned region_fill(StructureColours& colours, const std::string& label) {
 }
 
 bool PlotOptions::is_valid(std::string* why) const {
+  if (size != "page" && size != "column") {
+    if (why) *why = "--size " + size + ": a PDF figure is page (7 in) or column (3.5 in) wide";
+    return false;
+  }
   for (const auto& [name, r] : {std::pair{"--xrange", xrange}, std::pair{"--yrange", yrange}}) {
     if (!r) continue;
     const std::string text = std::string(name) + " " + num((*r)[0]) + "," + num((*r)[1]);
@@ -147,6 +161,7 @@ void PlotFlags::add_to(CLI::App& app, const std::string& xwhat, const std::strin
     add_numbers(app, "--yrange", y_, 2, "C,D: the plot's vertical range (" + ywhat + ")");
   }
   app.add_option("--keep-plot-data", keep_, "keep the gnuplot script and data of --plot in this directory");
+  app.add_option("--size", size_, "a PDF figure's width: page (7 in, 9-pt text; the default) or column (3.5 in, 8-pt)");
 }
 
 PlotOptions PlotFlags::resolve(const std::string& command) const {
@@ -154,6 +169,7 @@ PlotOptions PlotFlags::resolve(const std::string& command) const {
   if (x_.size() == 2) o.xrange = std::array<double, 2>{x_[0], x_[1]};
   if (y_.size() == 2) o.yrange = std::array<double, 2>{y_[0], y_[1]};
   o.keep_dir = keep_;
+  o.size = size_;
   std::string why;
   if (!o.is_valid(&why)) throw InputError(command + ": " + why);
   return o;
@@ -191,51 +207,66 @@ std::string axis_script(const char* axis, const Axis& a) {
 std::string scene_title(const Parameters& p, const std::vector<Param>& varied) {
   std::istringstream in(p.str());
   std::string out, word;
-  int depth = 0;  // inside "(flows: ...)" words are joined by one space, parameters by two
+  int depth = 0;  // inside "(flows: ...)": how the flows are computed is no part of a figure's scene
   while (in >> word) {
+    const int opened = depth;
+    depth += static_cast<int>(std::count(word.begin(), word.end(), '(')) - static_cast<int>(std::count(word.begin(), word.end(), ')'));
+    if (opened > 0 || depth > 0) continue;
     const std::optional<Param> q = param_from_name(word.substr(0, word.find('=')));
     bool skip = false;
     for (Param v : varied) skip = skip || (q && (*q == v || overlaps(*q, v)));
     skip = skip || (q == Param::omega && p.A0 == 0.0);  // unforced: Ω means nothing
+    if (skip) continue;
     const std::size_t line = out.size() - (out.rfind('\n') == std::string::npos ? 0 : out.rfind('\n') + 1);
-    const std::string sep = out.empty() ? "" : line + word.size() > 100 && depth == 0 ? "\n" : depth > 0 ? " " : "  ";
-    if (!skip) out += sep + word;
-    depth += static_cast<int>(std::count(word.begin(), word.end(), '(')) - static_cast<int>(std::count(word.begin(), word.end(), ')'));
+    const std::size_t eq = word.find('=');
+    out += (out.empty() ? "" : line + word.size() > 100 ? "\n" : "  ") +
+           (q && eq != std::string::npos ? param_text(word.substr(0, eq)) + enhanced_escape(word.substr(eq)) : enhanced_escape(word));
   }
-  // Enhanced text: an underscore or caret would start a sub- or superscript.
-  std::string safe;
-  for (char c : out) safe += std::string(std::strchr("_^@&~{}", c) && c ? "\\" : "") + c;
-  return safe;
+  return out;
 }
 
-std::string event_marks_script(const std::vector<EventMark>& marks, const Axis& x, double plot_width_px) {
-  std::vector<double> at;
+EventMarksScript event_marks_script(const std::vector<EventMark>& marks, const Axis& x, double plot_width_px) {
   std::vector<EventMark> shown;
-  for (const EventMark& m : marks) {
-    const double f = x.fraction(m.value);
-    if (f < 0.0 || f > 1.0) continue;
-    at.push_back(f);
-    shown.push_back(m);
+  for (const EventMark& m : marks)
+    if (const double f = x.fraction(m.value); f >= 0.0 && f <= 1.0) shown.push_back(m);
+  std::sort(shown.begin(), shown.end(), [](const EventMark& a, const EventMark& b) { return a.value < b.value; });
+  std::ostringstream lines, labels, unset;
+  lines.precision(12);
+  labels.precision(12);
+  // Every event its line; one label per value as printed (5 digits), over the lines it names.
+  std::vector<std::string> texts;
+  std::vector<std::vector<double>> under;
+  for (const EventMark& m : shown) {
+    lines << "set arrow from " << m.value << ", graph 0 to " << m.value << ", graph 1 nohead back lw 1.2 lc rgb 'gray20' dt "
+          << line_style(m.hopf ? LineCode::hopf_event : m.grazing ? LineCode::grazing_event : LineCode::sliding_event).dash << "\n";
+    const std::string text = (m.hopf ? "Hopf " : "") + num(m.value, 5);
+    if (texts.empty() || texts.back() != text) {
+      texts.push_back(text);
+      under.emplace_back();
+    }
+    under.back().push_back(m.value);
   }
+  std::vector<double> at;
+  for (const auto& values : under) at.push_back(0.5 * (x.fraction(values.front()) + x.fraction(values.back())));
   const std::vector<double> pos = spread_labels(at, 13.0 / plot_width_px);
-  std::ostringstream os;
-  os.precision(12);
-  for (std::size_t i = 0; i < shown.size(); ++i) {
-    const EventMark& m = shown[i];
-    os << "set arrow from " << m.value << ", graph 0 to " << m.value << ", graph 1 nohead back lw 1.2 lc rgb 'gray20' dt "
-       << line_style(m.grazing ? LineCode::grazing_event : LineCode::sliding_event).dash << "\n"
-       << "set arrow from " << m.value << ", graph 1 to graph " << pos[i] << ", graph 1.035 nohead lw 0.5 lc rgb 'gray35'\n"
-       << "set label " << gnuplot_quote(num(m.value, 5)) << " at graph " << pos[i] << ", graph 1.04 left rotate by 90 offset 0.35,0 font ',9' tc rgb 'black'\n";
+  int tag = kEventTags;
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    for (double v : under[i]) {
+      labels << "set arrow " << tag << " from " << v << ", graph 1 to graph " << pos[i] << ", graph 1.035 nohead lw 0.5 lc rgb 'gray35'\n";
+      unset << "unset arrow " << tag++ << "\n";
+    }
+    labels << "set label " << tag << " " << gnuplot_quote(texts[i]) << " at graph " << pos[i]
+           << ", graph 1.04 left rotate by 90 offset 0.35,0 font small tc rgb 'black'\n";
+    unset << "unset label " << tag++ << "\n";
   }
-  return os.str();
+  return {lines.str(), labels.str(), unset.str()};
 }
 
-std::string line_code_keys(bool events, bool stability) {
+std::string line_code_keys(bool events, bool stability, bool unstable) {
   std::string s;
   const auto dt = [](LineCode c) { return std::to_string(line_style(c).dash); };
-  if (stability)
-    s += ", 1/0 w l lw 1.5 dt " + dt(LineCode::stable) + " lc rgb 'black' t 'stable', 1/0 w l lw 1.5 dt " + dt(LineCode::unstable) +
-         " lc rgb 'black' t 'unstable'";
+  if (stability) s += ", 1/0 w l lw 1.5 dt " + dt(LineCode::stable) + " lc rgb 'black' t 'stable'";
+  if (stability && unstable) s += ", 1/0 w l lw 1.5 dt " + dt(LineCode::unstable) + " lc rgb 'black' t 'unstable'";
   if (events)
     s += ", 1/0 w l lw 1.2 dt " + dt(LineCode::sliding_event) + " lc rgb 'gray20' t 'SB (sliding)', 1/0 w l lw 1.2 dt " +
          dt(LineCode::grazing_event) + " lc rgb 'gray20' t 'GB (grazing)'";

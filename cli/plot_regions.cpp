@@ -1,4 +1,5 @@
 #include "plot_regions.hpp"
+#include "plot_text.hpp"
 
 #include <algorithm>
 #include <boost/geometry.hpp>
@@ -61,11 +62,41 @@ std::string label_text(const std::string& key) {
     next = key.find(" or ", at);
     const std::string one = key.substr(at, next == std::string::npos ? std::string::npos : next - at);
     const std::size_t n = one.find(", N = ");
-    std::string text = one == "NM" ? "NM" : "P_{" + structure_of(one) + "}";
+    std::string text = one == "NM" ? "NM" : "P_{" + structure_text(structure_of(one)) + "}";
     if (n != std::string::npos && one.substr(n) != ", N = 1") text += " (N = " + one.substr(n + 6) + ")";
     out += (out.empty() ? "" : "/") + text;
   }
   return out;
+}
+
+// A region's key as a structure for the legend's order: "0201, N = 1" or the first of
+// "21, N = 1 or 201, N = 1"; NM (or anything else) none.
+std::optional<Structure> key_structure(const std::string& key) {
+  const std::string one = key.substr(0, key.find(" or "));
+  const std::size_t n = one.find(", N = ");
+  if (n == std::string::npos) return std::nullopt;
+  try {
+    return Structure::parse(one.substr(0, n), std::stoi(one.substr(n + 6)));
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+// The legend's swatches in the structure order (plot_text.hpp), NM and the like last.
+std::string legend_keys(const std::map<std::string, unsigned>& fill) {
+  std::vector<std::pair<std::optional<Structure>, std::string>> keys;
+  for (const auto& [key, rgb] : fill) keys.emplace_back(key_structure(key), key);
+  std::stable_sort(keys.begin(), keys.end(), [](const auto& a, const auto& b) {
+    if (a.first.has_value() != b.first.has_value()) return a.first.has_value();
+    return a.first && structure_before(*a.first, *b.first);
+  });
+  std::ostringstream os;
+  for (const auto& [structure, key] : keys) {
+    char rgb[8];
+    std::snprintf(rgb, sizeof rgb, "#%06x", fill.at(key));
+    os << ", 1/0 w boxes fs solid 1.0 lc rgb '" << rgb << "' t " << gnuplot_quote(label_text(key));
+  }
+  return os.str();
 }
 
 // The window cut along every event curve: the faces that remain are the regions.
@@ -275,7 +306,7 @@ std::string face_labels(const std::vector<Face>& faces, const Frame& f, double w
   for (std::size_t i = 0; i < boxes.size(); ++i)
     if (keep[i])
       os << "set label " << gnuplot_quote(texts[i]) << " at " << f.x.value(boxes[i].x) << "," << f.y.value(boxes[i].y)
-         << " center font ',9' front\n";
+         << " center font small front\n";
   return os.str();
 }
 
@@ -300,9 +331,6 @@ std::string plot_region_map(const std::string& path, const RegionMap& m, const s
     auto it = fill.find(key);
     if (it == fill.end()) {
       it = fill.emplace(key, region_fill(colours, key)).first;
-      char rgb[8];
-      std::snprintf(rgb, sizeof rgb, "#%06x", it->second);
-      keys << ", 1/0 w boxes fs solid 1.0 lc rgb '" << rgb << "' t " << gnuplot_quote(label_text(key));
     }
     return it->second;
   };
@@ -348,21 +376,31 @@ std::string plot_region_map(const std::string& path, const RegionMap& m, const s
     for (const Codim2Point& p : c.codim2) cd.rows.push_back({p.x, p.y});
   if (cd.rows.empty()) cd.rows.push_back({NAN, NAN});
   data.push_back(cd);
-  const int width = 1400, height = 1000;
-  const double left = 0.07, right = 0.80, bottom = 0.08, top = 0.88;
+  const std::string title = "regions of periodic motions in (" + param_text(xn) + ", " + param_text(yn) + "): event curves by continuation\n" +
+                            scene_title(m.params, {w.x, w.y});
+  // Margins in the canvas's pixels (plot.hpp): the legend right of the map, or below it in a column.
+  const Canvas c = figure_canvas(path, 1400, 1000, po, 0.8, 1.2);
+  const std::size_t entries = fill.size() + 4;
+  const double entry_px = c.em * (std::string("codimension 2").size() + 7.0);
+  const int per_row = std::max(1, static_cast<int>((c.width - 4.0 * c.em) / entry_px));
+  const double below_px = c.narrow ? 0.9 * c.line * std::ceil(double(entries) / per_row) + 0.8 * c.line : 0.0;
+  const double left = c.x(5.5 * c.em + 1.5 * c.line), right = 1.0 - c.x(c.narrow ? 2.0 * c.em : entry_px + c.em),
+               bottom = c.y(2.7 * c.line + below_px), top = 1.0 - c.y(c.line * (1.5 + std::count(title.begin(), title.end(), '\n')));
   std::ostringstream gp;
-  gp << gnuplot_terminal(path, width, height) << gnuplot_output()
-     << "set title " << gnuplot_quote("regions of periodic motions in (" + xn + ", " + yn + "): event curves by continuation\n" +
-                                      scene_title(m.params, {w.x, w.y})) << "\n"
+  gp << c.terminal << gnuplot_output() << "set title " << gnuplot_quote(title) << "\n"
      << "set lmargin at screen " << left << "\nset rmargin at screen " << right << "\nset bmargin at screen " << bottom
      << "\nset tmargin at screen " << top << "\n"
-     << axis_script("x", f.x) << axis_script("y", f.y) << "set xlabel " << gnuplot_quote(xn) << "\nset ylabel " << gnuplot_quote(yn)
-     << "\nset grid front lc rgb 'gray70'\nset key outside right top\nset style fill solid 1.0 noborder\n"
-     << face_labels(regions, f, width * (right - left), height * (top - bottom));
+     << axis_script("x", f.x) << axis_script("y", f.y) << "set xlabel " << gnuplot_quote(param_text(xn)) << "\nset ylabel " << gnuplot_quote(param_text(yn))
+     << "\nset grid front lc rgb 'gray70'\n"
+     << (c.narrow ? "set key at screen 0.5, screen " + num(c.y(below_px)) + " center top horizontal maxcols " + std::to_string(per_row) + " spacing 0.9\n"
+                  : std::string("set key outside right top\n"))
+     << "set style fill solid 1.0 noborder\n"
+     << face_labels(regions, f, c.width * (right - left), c.height * (top - bottom));
+  keys << legend_keys(fill);
   if (undecided) keys << ", 1/0 w boxes fs empty border lc rgb 'gray60' t 'undecided (white)'";
   gp << "plot 'regions.dat' u 1:2:3 w filledcurves closed lc rgb variable t '', "
      << "'cells.dat' u 1:2:3:4:5:6:7 w boxxyerror fs solid 1.0 noborder lc rgb variable t ''" << lines.str()
-     << ", 'codim2.dat' w p pt 6 ps 1.2 lw 1.5 lc rgb 'black' t 'codimension-two points'"
+     << ", 'codim2.dat' w p pt 6 ps 1.2 lw 1.5 lc rgb 'black' t 'codimension 2'"
      << ", 1/0 w l lw 1.6 " << curve_style(LineCode::sliding_curve) << " t 'SB (sliding)', 1/0 w l lw 1.6 "
      << curve_style(LineCode::grazing_curve) << " t 'GB (grazing)'" << keys.str()
      << "\n";

@@ -14,6 +14,7 @@
 #include "progress.hpp"
 #include "sweep_output.hpp"
 #include "plot.hpp"
+#include "plot_text.hpp"
 #include "scene.hpp"
 #include "simulation_output.hpp"
 #include "system_plot.hpp"
@@ -30,14 +31,6 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-// The parameters as printed; an unforced scene's without omega, which means nothing there.
-std::string parameters_text(const Parameters& p) {
-  std::string t = p.str();
-  if (p.A0 != 0.0) return t;
-  const std::size_t at = t.find(" omega=");
-  if (at != std::string::npos) t.erase(at, t.find(' ', at + 1) - at);
-  return t;
-}
 
 class Simulate : public Command {
  public:
@@ -390,10 +383,10 @@ class Simulate : public Command {
     const std::string xrange = "set xrange [" + num(t_from, 17) + ":" + num(t_to, 17) + "]\n";
     const std::string yrange = range_script("y", po.yrange, "");
     const std::string title = r.steady.kind == SteadyKind::periodic
-                                  ? "P_{" + Structure::from_maps(r.steady.maps, r.steady.periods).str() + "}"
+                                  ? "P_{" + structure_text(Structure::from_maps(r.steady.maps, r.steady.periods)) + "}"
                                   : "not periodic";
     std::ostringstream gp;
-    gp << gnuplot_terminal(plot_, 1400, 1000)
+    gp << figure_canvas(plot_, 1400, 1000, po, 0.72, 1.0).terminal
        << gnuplot_output()
        << "set multiplot layout 2,2 title " << gnuplot_quote(title + "\n" + scene_title(p)) << "\n"
        << "set grid\nset key top right\n" << xrange << yrange

@@ -58,7 +58,7 @@ void bind_style(py::module_& m) {
   m.def("line_style", [](const std::string& kind) {
     static const std::pair<const char*, cli::LineCode> codes[] = {
         {"stable", cli::LineCode::stable},           {"unstable", cli::LineCode::unstable},
-        {"sliding_event", cli::LineCode::sliding_event}, {"grazing_event", cli::LineCode::grazing_event},
+        {"sliding_event", cli::LineCode::sliding_event}, {"grazing_event", cli::LineCode::grazing_event}, {"hopf_event", cli::LineCode::hopf_event},
         {"unit_circle", cli::LineCode::unit_circle}, {"sliding_curve", cli::LineCode::sliding_curve},
         {"grazing_curve", cli::LineCode::grazing_curve}};
     std::string allowed;

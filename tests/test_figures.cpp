@@ -1,0 +1,241 @@
+// The figures' text and legends: structure labels braced (cli/plot_text.cpp), legends in the
+// structure order with entries only for what is drawn, Greek letters as Unicode in every format,
+// and the atlas's figure options (--format, --no-sweep, --sweep-points, --lambda-range). The
+// end-to-end cases read the gnuplot scripts that --keep-plot-data keeps, and the files drawn.
+#define BOOST_TEST_MODULE figures
+#include <boost/test/unit_test.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli_runner.hpp"
+#include "plot_text.hpp"
+#include "structure_colours.hpp"
+#include "stickslip/structure.hpp"
+
+using namespace stickslip;
+using namespace stickslip::cli;
+using stickslip::testing::run_cli;
+using stickslip::testing::slurp;
+using stickslip::testing::temp_name;
+namespace fs = std::filesystem;
+
+namespace {
+// The legend titles of a gnuplot script's plot clauses, in order ("t \"...\"" only: '' is none).
+std::vector<std::string> legend_titles(const std::string& script) {
+  std::vector<std::string> out;
+  const std::regex title("t \"((?:[^\"\\\\]|\\\\.)*)\"");
+  for (auto it = std::sregex_iterator(script.begin(), script.end(), title); it != std::sregex_iterator(); ++it) out.push_back((*it)[1]);
+  return out;
+}
+
+// The first plot line of a script (one panel).
+std::string first_plot(const std::string& script) {
+  const std::size_t at = script.find("\nplot ");
+  return script.substr(at + 1, script.find('\n', at + 1) - at - 1);
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(exponents_are_braced_and_n_written) {
+  BOOST_TEST(structure_text("(20)^11") == "(20)^{11}");
+  BOOST_TEST(structure_text("(02)^2 01") == "(02)^{2} 01");
+  BOOST_TEST(structure_text("2(01)^2", 3) == "2(01)^{2} (N = 3)");
+  BOOST_TEST(structure_text(Structure::parse("(20)^11", 11)) == "(20)^{11} (N = 11)");
+  BOOST_TEST(structure_text("201") == "201");
+  BOOST_TEST(enhanced_escape("a_b^c{d}") == "a\\_b\\^c\\{d\\}");
+}
+
+BOOST_AUTO_TEST_CASE(legends_follow_the_structure_order) {
+  // Lexically "(20)^11" < "(20)^2" and "201" < "21"; in the structure order the shorter first.
+  BOOST_TEST(structure_before(Structure::parse("(20)^2"), Structure::parse("(20)^11")));
+  BOOST_TEST(!structure_before(Structure::parse("(20)^11"), Structure::parse("(20)^2")));
+  BOOST_TEST(structure_before(Structure::parse("21"), Structure::parse("201")));
+  BOOST_TEST(structure_before(Structure::parse("20", 1), Structure::parse("20", 2)));
+}
+
+BOOST_AUTO_TEST_CASE(parameters_are_written_as_the_paper_does) {
+  BOOST_TEST(param_text("omega") == "Ω");
+  BOOST_TEST(param_text("delta") == "δ");
+  BOOST_TEST(param_text("A0") == "A_0");
+  BOOST_TEST(param_text("vs") == "v_s");
+  BOOST_TEST(param_text("contact1.V") == "contact1.V");
+}
+
+// Sharma, Wu & Dalal (2005), Table 1: the CIEDE2000 test pairs given in Lab; here two sRGB
+// colours whose distance is known from an independent implementation (python-colormath gives
+// 0 for equal colours, symmetric values, and the just-noticeable order of magnitude).
+BOOST_AUTO_TEST_CASE(colour_distance_is_a_distance) {
+  BOOST_TEST(colour_distance(0x1177bb, 0x1177bb) == 0.0);
+  BOOST_TEST(colour_distance(0x1177bb, 0x990000) == colour_distance(0x990000, 0x1177bb), boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(colour_distance(0x000000, 0xffffff) == 100.0, boost::test_tools::tolerance(1e-3));  // L* 0 to 100
+  BOOST_TEST(colour_distance(0x808080, 0x818181) < 1.0);
+  // Red and green, told apart as seen, come close for a deuteranope.
+  BOOST_TEST(deuteranope_distance(0xcc3333, 0x559933) < 0.5 * colour_distance(0xcc3333, 0x559933));
+}
+
+// The paper's structures and ten others in one figure (all 24 colours in use): every pair at
+// least kMinDistance apart as lines (seen and for a deuteranope) and as fills; the paper's
+// fourteen at the palette's measured bounds.
+BOOST_AUTO_TEST_CASE(no_two_structures_of_a_figure_share_a_colour) {
+  const std::vector<std::string> paper{"21", "201", "20", "2(01)^2", "0201", "(02)^2 01", "(20)^2", "(20)^3", "2101",
+                                       "(02)^2 (01)^2", "(02)^3 01", "02(01)^2", "(20)^4", "2(01)^3"};
+  std::vector<std::string> all = paper;
+  for (int k = 5; k <= 14; ++k) all.push_back("(20)^" + std::to_string(k));
+  StructureColours colours;
+  std::vector<unsigned> rgb;
+  for (const std::string& s : all) rgb.push_back(colours.rgb(s));
+  for (std::size_t i = 0; i < all.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      BOOST_TEST_CONTEXT(all[i] << " vs " << all[j]) {
+        const double seen = colour_distance(rgb[i], rgb[j]), deut = deuteranope_distance(rgb[i], rgb[j]);
+        const double fills = colour_distance(fill_of(rgb[i]), fill_of(rgb[j]));
+        BOOST_TEST(std::min({seen, deut, fills}) >= StructureColours::kMinDistance);
+        if (i < paper.size()) BOOST_TEST((seen >= 14.5 && deut >= 8.5 && fills >= 10.5));
+      }
+    }
+  // The issue's pairs: 201 / (20)^6 / (20)^7 (once all blues) and 0201 / (20)^8 / (20)^4.
+  for (const auto& [a, b] : {std::pair{"201", "(20)^6"}, {"201", "(20)^7"}, {"(20)^6", "(20)^7"}, {"0201", "(20)^8"}, {"0201", "(20)^4"},
+                             {"(20)^8", "(20)^4"}, {"21", "(02)^3 (01)^2"}, {"20", "(20)^3"}}) {
+    StructureColours figure;
+    BOOST_TEST(colour_distance(figure.rgb(a), figure.rgb(b)) >= 20.0, a << " vs " << b);
+  }
+}
+
+// The default scene's atlas over a window with (02)^2 01, 0201 and 201 (Table 1), drawn as SVG.
+BOOST_AUTO_TEST_CASE(atlas_figures_label_and_legend_what_they_draw) {
+  const fs::path dir = temp_name("figs"), kept = temp_name("kept");
+  const auto r = run_cli("atlas --from 0.7 --to 3 --plot " + dir.string() + " --format svg --sweep-points 60 --keep-plot-data " + kept.string());
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
+  for (const char* fig : {"fig12", "fig13", "fig14"}) {
+    BOOST_TEST_CONTEXT(fig) {
+      const std::string script = slurp(kept / fig / "plot.gp"), svg = slurp(dir / (std::string(fig) + ".svg"));
+      BOOST_TEST(!svg.empty());
+      BOOST_TEST(script.find("/Symbol") == std::string::npos);  // no Symbol font: SVG viewers lose it
+      BOOST_TEST(svg.find("Ω") != std::string::npos);           // the axis as Unicode text
+      // Every exponent of a legend entry braced; the structures in the structure order.
+      std::vector<Structure> order;
+      for (const std::string& t : legend_titles(first_plot(script))) {
+        BOOST_TEST(!std::regex_search(t, std::regex("\\^[^{]")), t);
+        const std::string plain = std::regex_replace(std::regex_replace(t, std::regex("\\^\\{([0-9]+)\\}"), "^$1"), std::regex(" \\(N = [0-9]+\\)"), "");
+        try {
+          order.push_back(Structure::parse(plain));
+        } catch (const std::exception&) {  // a line-code entry ("stable", "SB (sliding)")
+        }
+      }
+      BOOST_TEST(order.size() >= 3u);
+      for (std::size_t i = 1; i < order.size(); ++i) BOOST_TEST(!structure_before(order[i], order[i - 1]));
+      // "unstable" only where a dashed branch stretch is drawn; "branch end" only where circles are.
+      const bool dashed = std::regex_search(script, std::regex("\\.dat' u 1:[0-9] w l lw [0-9.]+ dt 2"));
+      BOOST_TEST((script.find("'unstable'") != std::string::npos) == dashed);
+      BOOST_TEST((script.find("'branch end'") != std::string::npos) == (script.find("'ends.dat'") != std::string::npos));
+    }
+  }
+  fs::remove_all(dir);
+  fs::remove_all(kept);
+}
+
+// The page's width in points from a PDF's MediaBox.
+double pdf_width(const std::string& pdf) {
+  std::smatch m;
+  BOOST_REQUIRE(std::regex_search(pdf, m, std::regex("MediaBox *\\[ *0 +0 +([0-9.]+) +([0-9.]+) *\\]")));
+  return std::stod(m[1]);
+}
+
+BOOST_AUTO_TEST_CASE(atlas_figures_in_the_format_asked_and_without_the_sweep) {
+  const fs::path dir = temp_name("figs"), kept = temp_name("kept");
+  const auto r = run_cli("atlas --from 2 --to 3 --plot " + dir.string() + " --format pdf --no-sweep --keep-plot-data " + kept.string());
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
+  BOOST_TEST(!fs::exists(dir / "fig12.pdf"));
+  for (const char* fig : {"fig13.pdf", "fig14.pdf"}) BOOST_TEST(slurp(dir / fig).rfind("%PDF", 0) == 0u, fig);
+  BOOST_TEST(!fs::exists(dir / "fig13.png"));
+  // A journal's page: 7 in (504 pt) wide with 9-pt text; a column 3.5 in with 8-pt.
+  BOOST_TEST(pdf_width(slurp(dir / "fig13.pdf")) == 504.0, boost::test_tools::tolerance(0.01));
+  BOOST_TEST(slurp(kept / "fig13" / "plot.gp").find("font 'Sans,9'") != std::string::npos);
+  const fs::path column = temp_name("figs");
+  const auto c = run_cli("atlas --from 2 --to 3 --plot " + column.string() + " --format pdf --size column --no-sweep --keep-plot-data " + kept.string());
+  BOOST_REQUIRE_MESSAGE(c.status == 0, c.err);
+  BOOST_TEST(pdf_width(slurp(column / "fig13.pdf")) == 252.0, boost::test_tools::tolerance(0.01));
+  const std::string script = slurp(kept / "fig13" / "plot.gp");
+  BOOST_TEST(script.find("font 'Sans,8'") != std::string::npos);
+  BOOST_TEST(script.find("set key at screen") != std::string::npos);  // the legend below the panels
+  fs::remove_all(dir);
+  fs::remove_all(column);
+  fs::remove_all(kept);
+}
+
+BOOST_AUTO_TEST_CASE(bad_figure_options_are_refused) {
+  for (const std::string& args : {std::string("--format jpg"), std::string("--lambda-range 3,1"), std::string("--sweep-points 1"),
+                                  std::string("--lambda-range nan,1"), std::string("--size a4")}) {
+    const auto r = run_cli("atlas --from 2 --to 3 " + args);
+    BOOST_TEST(r.status == 2, args);
+    BOOST_TEST(std::count(r.err.begin(), r.err.end(), '\n') == 1, r.err);
+    BOOST_TEST(r.err.find(args.substr(0, args.find(' '))) != std::string::npos, r.err);
+  }
+}
+
+// The static-friction example over (0.6, 0.7): folds inside its branches. Each LP label of the
+// atlas's JSON is a marker of fig13 at its value, a turning point of its branch (its neighbours
+// on one side) with a multiplier at 1 (computed by the stability, not by the fold's location).
+BOOST_AUTO_TEST_CASE(folds_are_marked_where_the_branch_turns) {
+  const fs::path dir = temp_name("figs"), kept = temp_name("kept");
+  const auto r = run_cli("atlas --scene " + std::string(STICKSLIP_EXAMPLES_DIR) + "/models/static-friction.toml --from 0.6 --to 0.7 --json --no-sweep --plot " +
+                         dir.string() + " --keep-plot-data " + kept.string());
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  std::vector<double> folds;
+  for (const auto& b : j["branches"])
+    for (const auto& l : b["labels"]) {
+      if (l["label"].get<std::string>().rfind("LP", 0) != 0) continue;
+      const std::size_t i = l["point"];
+      const auto& pts = b["points"];
+      BOOST_REQUIRE(i > 0 && i + 1 < pts.size());
+      const double v = pts[i]["value"], before = pts[i - 1]["value"], after = pts[i + 1]["value"];
+      BOOST_TEST((before - v) * (after - v) > 0.0, l["label"]);
+      folds.push_back(v);
+    }
+  BOOST_REQUIRE(!folds.empty());
+  std::istringstream lp(slurp(kept / "fig13" / "lp.dat"));
+  std::vector<double> drawn;
+  for (double v, ph, x, mag, re; lp >> v >> ph >> x >> mag >> re;) {
+    drawn.push_back(v);
+    BOOST_TEST(mag == 1.0, boost::test_tools::tolerance(2e-3));
+  }
+  for (double v : folds)
+    BOOST_TEST(std::any_of(drawn.begin(), drawn.end(), [v](double d) { return std::abs(d - v) <= 1e-9 * std::abs(v); }), v);
+  const std::string script = slurp(kept / "fig13" / "plot.gp");
+  BOOST_TEST(script.find("'LP (fold)'") != std::string::npos);
+  BOOST_TEST(std::regex_search(script, std::regex("set label [0-9]+ \"LP1\"")));
+  fs::remove_all(dir);
+  fs::remove_all(kept);
+}
+
+// The unforced exponential-belt example: the diagram in V draws steady sliding off the frame
+// (the amplitude axis autoscaled with offsets, so that its line code shows the change of
+// stability) and marks the Hopf point the JSON reports, dotted; reports leave omega out.
+BOOST_AUTO_TEST_CASE(the_unforced_diagram_marks_its_hopf_point) {
+  const std::string scene = std::string(STICKSLIP_EXAMPLES_DIR) + "/self-excited/exponential-belt.toml";
+  const fs::path dir = temp_name("figs"), kept = temp_name("kept");
+  const auto r = run_cli("atlas --scene " + scene + " --param V --from 0.2 --to 3 --json --plot " + dir.string() + " --keep-plot-data " + kept.string());
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  BOOST_REQUIRE(!j["sliding"]["events"].empty());
+  const double hopf = j["sliding"]["events"][0]["value"];
+  BOOST_REQUIRE(j["sliding"]["events"][0]["kind"] == "Hopf");
+  const std::string script = slurp(kept / "plot.gp");
+  std::smatch m;
+  BOOST_REQUIRE(std::regex_search(script, m, std::regex("set arrow from ([0-9.e+-]+), graph 0 to [^\\n]* dt 3")));
+  BOOST_TEST(std::stod(m[1]) == hopf, boost::test_tools::tolerance(1e-10));
+  BOOST_TEST(script.find("t 'Hopf'") != std::string::npos);
+  BOOST_TEST(script.find("set offsets 0, 0, graph 0.05") != std::string::npos);
+  const auto text = run_cli("sliding --scene " + scene + " --param V --from 0.2 --to 3");
+  BOOST_REQUIRE_EQUAL(text.status, 0);
+  BOOST_TEST(text.out.find("omega=") == std::string::npos, text.out.substr(0, 300));
+  fs::remove_all(dir);
+  fs::remove_all(kept);
+}
