@@ -18,7 +18,8 @@ add_library(stickslip_solvers
   no_contact.cpp
   no_contact_branch.cpp
   self_excited_atlas.cpp
-  lyapunov.cpp)
+  lyapunov.cpp
+  basins.cpp)
 add_library(stickslip::solvers ALIAS stickslip_solvers)
 target_include_directories(stickslip_solvers PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

@@ -1280,3 +1280,41 @@ BOOST_AUTO_TEST_CASE(simulate_sections_end_to_end) {
   expect_bad("simulate --section poincare", {"--section poincare", "stroboscopic, stick, V"});
   expect_bad("simulate --A0 0 --section stroboscopic", {"A0 = 0"});
 }
+
+// basins: two coexisting attractors, each confirmed by solve; JSON, the CSV's label grid, the plot;
+// bad grids, ranges and coordinates exit 2 with one line.
+BOOST_AUTO_TEST_CASE(basins_end_to_end) {
+  const std::string scene = "basins --s 40 --A0 60 --omega 1.3 --x x0 --y y0 --xrange -8,8 --yrange -8,8 --grid 8x6";
+  const auto csv = temp_name("csv"), png = temp_name("png");
+  const Run r = run_cli(scene + " --json --csv " + csv.string() + " --plot " + png.string());
+  BOOST_TEST_REQUIRE(r.status == 0, r.err);
+  const auto j = nlohmann::json::parse(r.out);
+  BOOST_TEST(j["labels"].size() == 6u);
+  BOOST_TEST(j["labels"][0].size() == 8u);
+  BOOST_TEST_REQUIRE(j["attractors"].size() == 2u);
+  int counted = j["unsettled"]["count"];
+  for (std::size_t k = 0; k < 2; ++k) {
+    BOOST_TEST(j["attractors"][k]["confirmed"] == true);
+    int in_grid = 0;
+    for (const auto& row : j["labels"])
+      for (const auto& l : row) in_grid += l == int(k);
+    BOOST_TEST(j["attractors"][k]["count"] == in_grid);
+    counted += in_grid;
+  }
+  BOOST_TEST(counted == 48);
+  BOOST_TEST(lines(csv_body(slurp(csv))) == 49);  // the header and a row per start
+  BOOST_TEST(std::filesystem::file_size(png) > 1000u);
+  std::filesystem::remove(csv);
+  std::filesystem::remove(png);
+  const Run t = run_cli(scene);
+  BOOST_TEST(t.status == 0, t.err);
+  BOOST_TEST(t.out.find("(20)^2, N = 1") != std::string::npos, t.out);
+  BOOST_TEST(t.out.find("solved: admissible, stable") != std::string::npos, t.out);
+  BOOST_TEST(t.out.find("unsettled") != std::string::npos, t.out);
+  expect_bad("basins --xrange 0,1 --yrange 0,1 --grid 0x10", {"--grid \"0x10\"", "1 to 2000"});
+  expect_bad("basins --xrange 0,1 --yrange 0,1 --grid 10", {"--grid \"10\"", "NxM"});
+  expect_bad("basins --xrange 3,-3 --yrange 0,1", {"--xrange 3,-3", "below the second"});
+  expect_bad("basins --x v0 --xrange 0,1 --yrange 0,1", {"\"v0\"", "x0, y0, phase0"});
+  expect_bad("basins --x y0 --y y0 --xrange 0,1 --yrange 0,1", {"both y0", "two different coordinates"});
+  expect_bad("basins --A0 0 --xrange 0,1 --yrange 0,1", {"A0 = 0"});
+}
