@@ -7,7 +7,7 @@ set(pkg_dir ${PROJECT_BINARY_DIR}/python/stickslip)
 # to_dict() is the CLI's JSON by construction (until scene I/O moves into the library).
 set(cli_dir ${PROJECT_SOURCE_DIR}/cli)
 pybind11_add_module(stickslip_python MODULE NO_EXTRAS  # no LTO: it costs minutes of link on 2 cores
-  module.cpp observer.cpp parameters.cpp structure.cpp simulate.cpp solve.cpp continuation.cpp atlas.cpp regions.cpp self_excited.cpp lyapunov.cpp
+  module.cpp observer.cpp parameters.cpp structure.cpp simulate.cpp solve.cpp continuation.cpp atlas.cpp regions.cpp self_excited.cpp lyapunov.cpp basins.cpp
   ${cli_dir}/scene.cpp ${cli_dir}/numbers.cpp ${cli_dir}/output.cpp ${cli_dir}/output_file.cpp
   ${cli_dir}/progress.cpp ${cli_dir}/plot.cpp ${cli_dir}/plot_labels.cpp ${cli_dir}/branch_output.cpp ${cli_dir}/atlas_output.cpp
   ${cli_dir}/sweep_output.cpp ${cli_dir}/orbit_output.cpp ${cli_dir}/simulation_output.cpp)

@@ -27,6 +27,7 @@ void bind_atlas(py::module_& m);
 void bind_regions(py::module_& m);
 void bind_self_excited(py::module_& m);
 void bind_lyapunov(py::module_& m);
+void bind_basins(py::module_& m);
 
 // A structure given as a Structure or as text (parsed: stickslip.ParseError for bad text).
 Structure to_structure(const py::handle& value);

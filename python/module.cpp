@@ -80,4 +80,5 @@ PYBIND11_MODULE(_stickslip, m) {
   sp::bind_regions(m);
   sp::bind_self_excited(m);
   sp::bind_lyapunov(m);
+  sp::bind_basins(m);
 }

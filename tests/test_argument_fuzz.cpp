@@ -78,6 +78,7 @@ std::string base_of(const std::string& command) {
   if (command == "sliding") return "--A0 0 --s 40 --friction exponential";
   if (command == "simulate") return "--omega 4 --periods 20";
   if (command == "lyapunov") return "--periods 20 --transient 20";
+  if (command == "basins") return "--xrange -1,1 --yrange 0,1 --grid 3x3 --periods 50";
   return "";
 }
 
