@@ -31,6 +31,8 @@ class Sweep : public Command {
     add_integer(*sub_, "--threads", threads_, "worker threads (default: all hardware threads)", 0, 1024);
     add_number(*sub_, "--periods", periods_, "simulated periods at most per value: excitation periods, unforced free-oscillation periods (default " +
                num(SweepOptions{}.periods) + "; stops once settled)");
+    add_integer(*sub_, "--cloud", cloud_, "keep each value's last K stroboscopic section points (JSON; the plot draws the unsettled ones as grey dots)", 0, 100000);
+    sub_->add_flag("--lyapunov", lyapunov_, "also the largest Lyapunov exponent per value (lyapunov's default window; the plot's third panel)");
     sub_->add_option("--csv", csv_, "write value, structure, N and the switching points");
     sub_->add_option("--plot", plot_, "draw switching phases and displacements against the parameter (Fig. 12)");
     plot_flags_.add_to(*sub_, "the parameter", "the switching displacement");
@@ -50,6 +52,9 @@ class Sweep : public Command {
     o.points = points_;
     o.threads = threads_;
     o.periods = periods_;
+    check_option("sweep", "--cloud", std::to_string(cloud_), SweepOptions{.cloud = cloud_});
+    o.cloud = cloud_;
+    o.lyapunov = lyapunov_;
     const auto t0 = std::chrono::steady_clock::now();
     ProgressReport progress("sweep");
     o.progress = progress.callback();
@@ -76,6 +81,7 @@ class Sweep : public Command {
                 << "runs of one steady state (value range, samples, structure):\n";
       for (const auto& r : sweep_runs(samples))
         std::cout << "  [" << num(r.low, 8) << ", " << num(r.high, 8) << "]  " << r.count << "  " << r.label << '\n';
+      if (lyapunov_) std::cout << lyapunov_summary(samples) << '\n';
     }
     return nothing_settled(samples, o.periods);
   }
@@ -95,7 +101,8 @@ class Sweep : public Command {
   PlotFlags plot_flags_;
   std::string param_ = "omega", csv_, plot_;
   double from_ = 0.0, to_ = 0.0, periods_ = SweepOptions{}.periods;
-  int points_ = SweepOptions{}.points, threads_ = SweepOptions{}.threads;
+  int points_ = SweepOptions{}.points, threads_ = SweepOptions{}.threads, cloud_ = 0;
+  bool lyapunov_ = false;
 };
 
 }  // namespace

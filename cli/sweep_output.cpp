@@ -47,6 +47,22 @@ std::vector<SweepRun> sweep_runs(const std::vector<SweepSample>& samples) {
   return runs;
 }
 
+std::string lyapunov_summary(const std::vector<SweepSample>& samples) {
+  int positive = 0, known = 0, unresolved = 0;
+  const SweepSample* top = nullptr;
+  for (const SweepSample& s : samples) {
+    if (!s.lyapunov) { unresolved += !s.lyapunov_unresolved.empty(); continue; }
+    ++known;
+    positive += *s.lyapunov > 0.0;
+    if (!top || *s.lyapunov > *top->lyapunov) top = &s;
+  }
+  std::ostringstream os;
+  os << "largest Lyapunov exponent > 0 at " << positive << " of " << known << " values";
+  if (top) os << " (the largest " << num(*top->lyapunov, 4) << " per unit time at " << num(top->value, 8) << ")";
+  if (unresolved) os << "; " << unresolved << " not resolved (the run stopped early)";
+  return os.str();
+}
+
 nlohmann::json sweep_json(const std::vector<SweepSample>& samples, const std::string& param) {
   nlohmann::json j;
   j["param"] = param;
@@ -64,6 +80,13 @@ nlohmann::json sweep_json(const std::vector<SweepSample>& samples, const std::st
                         {"points", pts}};
     if (!periodic) e["reason"] = s.steady.reason;
     if (s.steady.degenerate) e["degeneracy"] = s.steady.degeneracy;
+    if (!s.cloud.empty()) {
+      nlohmann::json c = nlohmann::json::array();
+      for (const SectionPoint& q : s.cloud) c.push_back({q.x, q.y});
+      e["cloud"] = c;  // the last stroboscopic section points, (x, x')
+    }
+    if (s.lyapunov) e["lyapunov"] = *s.lyapunov;
+    else if (!s.lyapunov_unresolved.empty()) e["lyapunov"] = nullptr, e["lyapunov_unresolved"] = s.lyapunov_unresolved;
     j["samples"].push_back(e);
   }
   return j;
@@ -110,19 +133,40 @@ std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& 
     data.push_back(d);
     ++i;
   }
-  if (data.empty()) return "no periodic steady state to plot";
+  // The clouds of the unsettled samples, drawn first so that the branches lie over them.
+  PlotData cloud{"cloud.dat", {}};
+  PlotData lyap{"lyapunov.dat", {}};
+  for (const SweepSample& s : samples) {
+    if (s.steady.kind == SteadyKind::unsettled)
+      for (const SectionPoint& q : s.cloud) cloud.rows.push_back({s.value, q.x});
+    if (s.lyapunov) lyap.rows.push_back({s.value, *s.lyapunov});
+  }
+  std::string cloud_plot;
+  if (!cloud.rows.empty()) {
+    cloud_plot = "'cloud.dat' u 1:2 w p pt 7 ps 0.15 lc rgb '#909090' t 'unsettled: x at the forcing periods'' ends', ";
+    data.push_back(cloud);
+  }
+  if (!lyap.rows.empty()) data.push_back(lyap);
+  if (by.empty() && cloud.rows.empty()) return "no periodic steady state to plot";
   const Axis x = plot_axis(samples.front().value, samples.back().value, po.xrange);
-  const int width = 1500;
+  const int width = 1500, panels = lyap.rows.empty() ? 2 : 3;
   const double left = 0.07, right = 0.84;
   const std::string keys = line_code_keys(!marks.empty(), false);
+  std::string phases = ph.str(), displacements = cloud_plot + xs.str();
+  if (phases.empty()) phases = "NaN notitle";
+  if (by.empty()) displacements.resize(displacements.size() - 2);  // only the cloud: its trailing ", "
   std::ostringstream gp;
-  gp << gnuplot_terminal(path, width, 1100) << gnuplot_output() << "set multiplot layout 2,1 title " << gnuplot_quote(title)
-     << " margins " << left << "," << right << ",0.07,0.86 spacing 0,0.14\n"
+  gp << gnuplot_terminal(path, width, panels == 2 ? 1100 : 1500) << gnuplot_output() << "set multiplot layout " << panels
+     << ",1 title " << gnuplot_quote(title) << " margins " << left << "," << right << ",0.07,0.86 spacing 0," << (panels == 2 ? 0.14 : 0.1) << "\n"
      << "set grid\nset key outside right top\n" << axis_script("x", x) << event_marks_script(marks, x, width * (right - left))
      << "set xlabel " << gnuplot_quote(param) << "\nset ylabel 'switching phase {/Symbol W}t mod 2{/Symbol p}'\nset yrange [0:6.2832]\n"
-     << "plot " << ph.str() << keys << "\nset ylabel 'switching displacement x'\n"
+     << "plot " << phases << keys << "\nset ylabel 'switching displacement x'\n"
      << range_script("y", po.yrange, "set autoscale y\n")
-     << "plot " << xs.str() << keys << "\nunset multiplot\n";
+     << "plot " << displacements << keys << '\n';
+  if (panels == 3)
+    gp << "set ylabel 'largest Lyapunov exponent {/Symbol l}_1'\nset autoscale y\nset yrange [*:*]\n"
+       << "plot 'lyapunov.dat' u 1:2 w lp pt 7 ps 0.5 lc rgb '#000000' t '{/Symbol l}_1 per unit time', 0 w l dt 2 lc rgb '#c00000' t 'zero'\n";
+  gp << "unset multiplot\n";
   return run_gnuplot(gp.str(), data, path, po.keep_dir);
 }
 

@@ -23,12 +23,17 @@ struct SweepRun {
 };
 std::vector<SweepRun> sweep_runs(const std::vector<SweepSample>& samples);
 
+// "largest Lyapunov exponent > 0 at 7 of 20 values (the largest 0.083 at omega = 1.52); 1 not resolved".
+std::string lyapunov_summary(const std::vector<SweepSample>& samples);
+
 nlohmann::json sweep_json(const std::vector<SweepSample>& samples, const std::string& param);
 void write_sweep_csv(const std::string& path, const std::vector<SweepSample>& samples, const std::string& param,
                      const nlohmann::json& provenance);
 // Switching phases and displacements of every periodic steady state against the parameter
 // (Fig. 12), a colour per structure; `marks` (the atlas's events) drawn as the paper's SB/GB lines.
-// --xrange sets the parameter axis, --yrange the displacement's.
+// --xrange sets the parameter axis, --yrange the displacement's. Samples with a cloud (SweepOptions::cloud)
+// that did not settle add their stroboscopic x as grey dots under the branches; samples with λ1 add
+// a third panel, λ1 against the parameter with the zero line.
 std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& samples, const std::string& param,
                        const std::string& title, const std::vector<EventMark>& marks = {}, const PlotOptions& plot = {});
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "stickslip/error.hpp"
+#include "stickslip/lyapunov.hpp"
 #include "stickslip/workers.hpp"
 
 namespace stickslip {
@@ -18,10 +19,14 @@ bool SweepOptions::is_valid(std::string* why) const {
   if (points < 1 || points > 10000000) return fail("points = " + std::to_string(points) + " must be in [1, 1e7]");
   if (threads < 0 || threads > 1024) return fail("threads = " + std::to_string(threads) + " must be in [0, 1024]");
   if (!(periods > 0.0 && periods <= 1e6)) return fail("the simulated periods must be in (0, 1e6]");
+  if (cloud < 0 || cloud > 100000) return fail("cloud = " + std::to_string(cloud) + " must be in [0, 100000]");
   return true;
 }
 
 namespace {
+
+// The forcing periods a Lyapunov estimate simulates (its transient and window).
+const long kLyapunovWindow = LyapunovOptions{}.transient + LyapunovOptions{}.periods;
 
 // Both ends of the range valid parameters with magnitudes the simulator handles.
 void check_range(const Parameters& p, double a, double b, const SweepOptions& o) {
@@ -31,6 +36,9 @@ void check_range(const Parameters& p, double a, double b, const SweepOptions& o)
     Parameters q = p;
     q.set(o.param, v);
     q.validate();
+    if ((o.cloud > 0 || o.lyapunov) && q.A0 == 0.0)
+      throw InputError("sweep: a cloud of stroboscopic points and the Lyapunov exponent need forcing; at " +
+                       std::string(param_name(o.param)) + " = " + std::to_string(v) + " A0 = 0 (no forcing period)");
     if (!magnitudes_in_range(q, nullptr, &why)) {
       std::ostringstream os;
       os.precision(10);
@@ -57,7 +65,7 @@ void check_work(const Parameters& p, const std::vector<SweepSample>& out, const 
   for (const SweepSample& x : out) {
     Parameters q = p;
     q.set(o.param, x.value);
-    steps += o.periods * steps_per_period(q);
+    steps += (o.periods + (o.lyapunov ? double(kLyapunovWindow) : 0.0)) * steps_per_period(q);
   }
   if (steps > kMaxSweepSteps) {
     std::ostringstream os;
@@ -66,6 +74,24 @@ void check_work(const Parameters& p, const std::vector<SweepSample>& out, const 
        << " steps of the fastest time scale; at most " << kMaxSweepSteps << " are allowed (fewer values, fewer periods, or larger "
        << param_name(o.param) << ")";
     throw InputError(os.str());
+  }
+}
+
+// The run's last `k` stroboscopic section points (fewer when it is shorter).
+std::vector<SectionPoint> last_section_points(const Parameters& q, const SimulationResult& r, int k) {
+  std::vector<SectionPoint> all = section_points(q, State{0.0, q.V, 0.0}, r, SectionKind::stroboscopic);
+  if (all.size() > std::size_t(k)) all.erase(all.begin(), all.end() - k);
+  return all;
+}
+
+// λ1 from rest over LyapunovOptions' default window; a run that stops early leaves it unclaimed.
+void largest_exponent(const Parameters& q, const std::atomic<bool>& stop, SweepSample& s) {
+  LyapunovOptions lo;
+  lo.progress = [&](const Progress&) { return stop ? Control::stop : Control::go; };
+  try {
+    s.lyapunov = lyapunov_spectrum(q, State{0.0, q.V, 0.0}, lo).exponents[0].per_time;
+  } catch (const LyapunovUnresolved& e) {
+    s.lyapunov_unresolved = e.what();
   }
 }
 
@@ -83,6 +109,8 @@ int simulate_all(const Parameters& p, const SweepOptions& o, std::vector<SweepSa
     if (r.stop == SimulationStop::observer) return false;  // not simulated to the end: left out
     out[i].steady = r.steady;
     out[i].simulated_periods = r.simulated_periods;
+    if (o.cloud > 0) out[i].cloud = last_section_points(q, r, o.cloud);
+    if (o.lyapunov) largest_exponent(q, stop, out[i]);
     out[i].simulated = true;
     return true;
   };

@@ -1318,3 +1318,52 @@ BOOST_AUTO_TEST_CASE(basins_end_to_end) {
   expect_bad("basins --x y0 --y y0 --xrange 0,1 --yrange 0,1", {"both y0", "two different coordinates"});
   expect_bad("basins --A0 0 --xrange 0,1 --yrange 0,1", {"A0 = 0"});
 }
+
+// sweep --cloud K --lyapunov around the chaotic scene: each value keeps its last K stroboscopic
+// points (a periodic value's tail repeats after N periods, an unsettled one's do not), λ1 per value (negative
+// on every periodic value, positive only where the motion did not settle), the plot's three panels;
+// without the flags the JSON has neither.
+BOOST_AUTO_TEST_CASE(sweep_cloud_and_lyapunov) {
+  const std::string sweep = "sweep --s 60 --d1 0.1 --from 1.4 --to 1.65 --points 20";
+  const auto png = temp_name("png");
+  const Run r = run_cli(sweep + " --cloud 40 --lyapunov --json --plot " + png.string());
+  BOOST_TEST_REQUIRE(r.status == 0, r.err);
+  const auto j = nlohmann::json::parse(r.out);
+  int chaotic = 0, periodic = 0;
+  for (const auto& s : j["samples"]) {
+    BOOST_TEST_REQUIRE(s.contains("cloud"));
+    BOOST_TEST_REQUIRE(s["lyapunov"].is_number());
+    const double l1 = s["lyapunov"];
+    std::set<long long> xs;  // the cloud's x to 1e-6
+    for (const auto& q : s["cloud"]) xs.insert(std::llround(double(q[0]) * 1e6));
+    if (s["steady"] == "periodic") {
+      ++periodic;
+      BOOST_TEST(l1 < 0.0, s["value"]);
+      // The run stops once settled: the cloud's tail repeats after N forcing periods.
+      const auto& c = s["cloud"];
+      const std::size_t n = c.size(), N = s["periods"];
+      BOOST_TEST_REQUIRE(n > N);
+      BOOST_TEST(std::abs(double(c[n - 1][0]) - double(c[n - 1 - N][0])) < 1e-6, s["value"]);
+      BOOST_TEST(std::abs(double(c[n - 1][1]) - double(c[n - 1 - N][1])) < 1e-6, s["value"]);
+    } else {
+      BOOST_TEST(s["cloud"].size() == 40u);
+      BOOST_TEST(xs.size() > 20u, s["value"]);
+      chaotic += l1 > 0.01;
+    }
+    if (l1 > 0.01) BOOST_TEST(s["steady"] == "unsettled", s["value"]);
+  }
+  BOOST_TEST(periodic >= 5);
+  BOOST_TEST(chaotic >= 3);
+  BOOST_TEST(std::filesystem::file_size(png) > 1000u);
+  std::filesystem::remove(png);
+  const Run t = run_cli(sweep + " --lyapunov");
+  BOOST_TEST(t.status == 0, t.err);
+  BOOST_TEST(t.out.find("largest Lyapunov exponent > 0 at ") != std::string::npos, t.out);
+  const Run plain = run_cli(sweep + " --json");
+  BOOST_TEST_REQUIRE(plain.status == 0, plain.err);
+  const auto k = nlohmann::json::parse(plain.out);
+  BOOST_TEST(!k["samples"][0].contains("cloud"));
+  BOOST_TEST(!k["samples"][0].contains("lyapunov"));
+  expect_bad(sweep + " --cloud -1", {"--cloud"});
+  expect_bad("sweep --A0 0 --param V --from 1 --to 2 --points 2 --lyapunov", {"need forcing", "A0 = 0"});
+}

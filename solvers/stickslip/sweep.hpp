@@ -3,9 +3,12 @@
 // each; the values are shared out over threads.
 #pragma once
 
+#include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
+#include "stickslip/section.hpp"
 #include "stickslip/simulator.hpp"
 
 namespace stickslip {
@@ -18,6 +21,8 @@ struct SweepOptions {
   bool log_spaced = true;       // when the range is positive
   ProgressObserver progress{};    // share of the values done, from the calling thread; may stop the run
   SimulateOptions simulation{};   // the simulations' other options (periods and stop_when_settled are set by the sweep)
+  int cloud = 0;                  // keep each value's last `cloud` stroboscopic section points (0: none)
+  bool lyapunov = false;          // also the largest Lyapunov exponent at each value (lyapunov.hpp, its default window)
 
   bool is_valid(std::string* why) const;
 };
@@ -27,6 +32,9 @@ struct SweepSample {
   bool simulated = false;  // false for the values a stopped sweep did not reach
   double simulated_periods = 0.0;  // how long its simulation ran (it stops once settled)
   SteadyState steady{};
+  std::vector<SectionPoint> cloud{};  // the last SweepOptions::cloud stroboscopic section points, in time order
+  std::optional<double> lyapunov{};   // λ1 per unit time (-inf never: λ1 of a collapsed pair is finite), when asked
+  std::string lyapunov_unresolved{};  // why λ1 is missing when it was asked for
 };
 
 // How a sweep ended: every value simulated, or stopped by its observer (the values done are kept).
