@@ -14,6 +14,7 @@
 #include "stickslip/basins.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/structure.hpp"
+#include "sweep_output.hpp"
 
 namespace stickslip::cli {
 
@@ -37,7 +38,7 @@ std::string label_name(const BasinMap& m, int l) {
 }
 
 nlohmann::json attractor_json(const Attractor& a) {
-  nlohmann::json j = {{"name", a.name}, {"steady", a.steady.kind == SteadyKind::periodic ? "periodic" : a.name},
+  nlohmann::json j = {{"name", a.name}, {"steady", steady_kind_name(a.steady.kind)},
                       {"structure", a.structure.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.structure)},
                       {"periods", a.steady.periods}, {"count", a.count}, {"fraction", a.fraction},
                       {"confirmed", a.confirmed}, {"confirmation", a.confirmation}};
@@ -123,7 +124,7 @@ void print_basins(const BasinMap& m, const Parameters& p) {
   for (std::size_t k = 0; k < m.attractors.size(); ++k) {
     const Attractor& a = m.attractors[k];
     std::cout << "  " << k << "  " << label_name(m, int(k)) << "  " << a.count << "  " << fixed(100 * a.fraction, 2) << "%  ";
-    if (a.confirmed) {
+    if (a.confirmed && !a.orbit.points.empty()) {
       // The point that starts the canonical word, so that the same orbit prints the same point.
       const OrbitPoint& q = a.orbit.points[a.orbit.structure.canonical_offset()];
       std::cout << map_name(q.map) << " at x = " << num(q.x, 10) << ", phase = " << num(reduced_phase(q.phase), 10) << "; "

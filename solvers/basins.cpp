@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "stickslip/error.hpp"
+#include "stickslip/no_contact.hpp"
 #include "stickslip/seeding.hpp"
 #include "stickslip/structure.hpp"
 #include "stickslip/workers.hpp"
@@ -80,11 +81,31 @@ Attractor new_attractor(const SteadyState& s) {
   return a;
 }
 
+// NM: the orbit of the domain's flow that never reaches y = V (no_contact.hpp), found and stable.
+void confirm_no_contact(Attractor& a, const Parameters& p) {
+  NoContactOrbit o;
+  try {
+    o = solve_no_contact(p);
+  } catch (const std::exception& e) {
+    a.confirmation = std::string("solve refused NM: ") + e.what();
+    return;
+  }
+  a.confirmed = o.status == NoContactStatus::found && o.stability.stable && !o.neutral;
+  std::ostringstream os;
+  os.precision(10);
+  if (a.confirmed) os << "solved NM: stable, (x, x') = (" << o.start[0] << ", " << o.start[1] << ") at phase 0";
+  else if (o.status == NoContactStatus::found && o.neutral) os << "solve's NM orbit is neutral (an undamped domain): a family of orbits, no attractor";
+  else if (o.status == NoContactStatus::found) os << "solve's NM orbit is unstable";
+  else os << "solve found no NM orbit: " << (o.reason.empty() ? no_contact_status_name(o.status) : o.reason);
+  a.confirmation = os.str();
+}
+
 // Solves the attractor's structure from its simulated switching points: confirmed when the root
 // is admissible, stable and the simulated orbit.
 void confirm(Attractor& a, const Parameters& p, double tol) {
+  if (a.steady.kind == SteadyKind::no_contact) return confirm_no_contact(a, p);
   if (a.steady.kind != SteadyKind::periodic) {
-    a.confirmation = a.name == "NM" ? "no switching points: solve does not apply (not confirmed)" : "solve does not apply to a permanent stick";
+    a.confirmation = "solve does not apply to a permanent stick (not confirmed)";
     return;
   }
   SolveOptions so;

@@ -129,3 +129,26 @@ BOOST_AUTO_TEST_CASE(bad_grids_and_coordinates_are_input_errors) {
   unforced.A0 = 0.0;
   BOOST_CHECK_THROW(basins(unforced, grid(4)), InputError);
 }
+
+// A belt too fast for the motion to reach: every start ends on NM, which solve's NM orbit (the
+// domain's flow, never the simulator) confirms as stable.
+BOOST_AUTO_TEST_CASE(no_contact_attractor_confirmed_by_the_nm_orbit) {
+  Parameters p = Parameters::paper();
+  p.V = 100.0;
+  p.domain[1].d = 1.0;  // damped below the belt's speed: the NM orbit attracts
+  BasinsOptions o = grid(3);
+  o.x = {InitialCoordinate::x0, -1.0, 1.0, 3};
+  o.y = {InitialCoordinate::phase0, 0.0, 1.0, 3};
+  o.base = State{0.0, 0.0, 0.0};
+  o.periods = 100;
+  const BasinMap m = basins(p, o);
+  BOOST_REQUIRE_EQUAL(m.attractors.size(), 1u);
+  BOOST_TEST(m.attractors[0].name == "NM");
+  BOOST_TEST(m.attractors[0].confirmed, m.attractors[0].confirmation);
+  BOOST_TEST(m.attractors[0].count == 9);
+  p.domain[1].d = 0.0;  // undamped: a family of NM orbits, none attracting, so not confirmed
+  const BasinMap u = basins(p, o);
+  BOOST_REQUIRE_EQUAL(u.attractors.size(), 1u);
+  BOOST_TEST(!u.attractors[0].confirmed);
+  BOOST_TEST(u.attractors[0].confirmation.find("neutral") != std::string::npos, u.attractors[0].confirmation);
+}
