@@ -174,6 +174,8 @@ class Basins : public Command {
     if (sub_->count("--phase0")) o.base.phase = phase0_;
     o.threads = threads_;
     o.periods = periods_;
+    check_option("basins", "--threads", std::to_string(threads_), BasinsOptions{.threads = threads_});
+    check_option("basins", "--periods", periods_, BasinsOptions{.periods = periods_});
     check_range("--xrange", xrange_);
     check_range("--yrange", yrange_);
     std::string why;
