@@ -189,7 +189,7 @@ class Simulate : public Command {
                               (r.steady.kind == SteadyKind::periodic ? "P_{" + Structure::from_maps(r.steady.maps, r.steady.periods).str() + "}" : "not periodic") + ")";
     std::ostringstream gp;
     gp << gnuplot_terminal(plot_, 1000, 800) << gnuplot_output() << "set title " << gnuplot_quote(title + "\n" + scene_title(p)) << "\n"
-       << "set grid\nunset key\n" << (strobe ? "set xlabel 'x'\nset ylabel 'y = dx/dt'\n" : "set xlabel 'phase {/Symbol W}t mod 2{/Symbol p}'\nset ylabel 'x'\n")
+       << "set grid\nunset key\n" << (strobe ? "set xlabel 'x'\nset ylabel 'y = dx/dt'\n" : "set xlabel 'phase Ωt mod 2π'\nset ylabel 'x'\n")
        << "plot 'section.dat' u 1:2 w p pt 7 ps 0.4 lc rgb '#1f4e9c'\n";
     return run_gnuplot(gp.str(), {d}, plot_, plot_options_.keep_dir);
   }

@@ -49,6 +49,22 @@ std::vector<SweepRun> sweep_runs(const std::vector<SweepSample>& samples) {
   return runs;
 }
 
+std::string lyapunov_summary(const std::vector<SweepSample>& samples) {
+  int positive = 0, known = 0, unresolved = 0;
+  const SweepSample* top = nullptr;
+  for (const SweepSample& s : samples) {
+    if (!s.lyapunov) { unresolved += !s.lyapunov_unresolved.empty(); continue; }
+    ++known;
+    positive += *s.lyapunov > 0.0;
+    if (!top || *s.lyapunov > *top->lyapunov) top = &s;
+  }
+  std::ostringstream os;
+  os << "largest Lyapunov exponent > 0 at " << positive << " of " << known << " values";
+  if (top) os << " (the largest " << num(*top->lyapunov, 4) << " per unit time at " << num(top->value, 8) << ")";
+  if (unresolved) os << "; " << unresolved << " not resolved (the run stopped early)";
+  return os.str();
+}
+
 nlohmann::json sweep_json(const std::vector<SweepSample>& samples, const std::string& param) {
   nlohmann::json j;
   j["param"] = param;
@@ -66,6 +82,13 @@ nlohmann::json sweep_json(const std::vector<SweepSample>& samples, const std::st
                         {"points", pts}};
     if (!periodic) e["reason"] = s.steady.reason;
     if (s.steady.degenerate) e["degeneracy"] = s.steady.degeneracy;
+    if (!s.cloud.empty()) {
+      nlohmann::json c = nlohmann::json::array();
+      for (const SectionPoint& q : s.cloud) c.push_back({q.x, q.y});
+      e["cloud"] = c;  // the last stroboscopic section points, (x, x')
+    }
+    if (s.lyapunov) e["lyapunov"] = *s.lyapunov;
+    else if (!s.lyapunov_unresolved.empty()) e["lyapunov"] = nullptr, e["lyapunov_unresolved"] = s.lyapunov_unresolved;
     j["samples"].push_back(e);
   }
   return j;
@@ -115,21 +138,45 @@ std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& 
     data.push_back(d);
     ++i;
   }
-  if (data.empty()) return "no periodic steady state to plot";
+  // The clouds of the unsettled samples, drawn first so that the branches lie over them.
+  PlotData cloud{"cloud.dat", {}};
+  PlotData lyap{"lyapunov.dat", {}};
+  for (const SweepSample& s : samples) {
+    if (s.steady.kind == SteadyKind::unsettled)
+      for (const SectionPoint& q : s.cloud) cloud.rows.push_back({s.value, q.x});
+    if (s.lyapunov) lyap.rows.push_back({s.value, *s.lyapunov});
+  }
+  std::string cloud_plot;
+  if (!cloud.rows.empty()) {
+    cloud_plot = "'cloud.dat' u 1:2 w p pt 7 ps 0.15 lc rgb '#909090' t 'unsettled: x at the forcing periods'' ends', ";
+    data.push_back(cloud);
+  }
+  if (!lyap.rows.empty()) data.push_back(lyap);
+  if (by.empty() && cloud.rows.empty()) return "no periodic steady state to plot";
   const Axis x = plot_axis(samples.front().value, samples.back().value, po.xrange);
+  const int panels = lyap.rows.empty() ? 2 : 3;
   std::size_t chars = std::string("GB (grazing)").size();
   for (const auto& [l, d] : by) chars = std::max(chars, visible_length(structure_text(l)));
-  const Canvas canvas = figure_canvas(path, 1500, 1100, po, 0.8, 1.4);
-  const PanelLayout layout = panel_layout(canvas, 2, 1, title, chars, by.size() + 2, !marks.empty());
+  if (!cloud.rows.empty()) chars = std::max(chars, std::string("unsettled: x at the forcing periods' ends").size());
+  const Canvas canvas = figure_canvas(path, 1500, panels == 2 ? 1100 : 1500, po, panels == 2 ? 0.8 : 1.1, panels == 2 ? 1.4 : 1.9);
+  const PanelLayout layout = panel_layout(canvas, panels, 1, title, chars, by.size() + 3, !marks.empty());
   const EventMarksScript events = event_marks_script(marks, x, layout.panel_width_px);
   const std::string keys = line_code_keys(!marks.empty(), false);
+  std::string phases = ph.str(), displacements = cloud_plot + xs.str();
+  if (phases.empty()) phases = "NaN notitle";
+  if (by.empty()) displacements.resize(displacements.size() - 2);  // only the cloud: its trailing ", "
   std::ostringstream gp;
-  gp << canvas.terminal << gnuplot_output() << layout.multiplot << "set grid\n" << (layout.key_below ? "unset key\n" : layout.key)
-     << axis_script("x", x) << events.lines << events.labels << "set xlabel " << gnuplot_quote(param_text(param))
-     << "\nset ylabel 'switching phase Ωt mod 2π'\nset yrange [0:6.2832]\n"
-     << "plot " << ph.str() << keys << "\n" << events.unset_labels << layout.key << "set ylabel 'switching displacement x'\n"
+  // The legend right of each panel, or below the last one on a narrow canvas.
+  const auto key = [&](int panel) { return !layout.key_below || panel == panels ? layout.key : std::string("unset key\n"); };
+  gp << canvas.terminal << gnuplot_output() << layout.multiplot << "set grid\n" << key(1) << axis_script("x", x) << events.lines
+     << events.labels << "set xlabel " << gnuplot_quote(param_text(param)) << "\nset ylabel 'switching phase Ωt mod 2π'\nset yrange [0:6.2832]\n"
+     << "plot " << phases << keys << "\n" << events.unset_labels << key(2) << "set ylabel 'switching displacement x'\n"
      << "set offsets 0, 0, graph 0.04, graph 0.04\n" << range_script("y", po.yrange, "set autoscale y\n")
-     << "plot " << xs.str() << keys << "\nunset multiplot\n";
+     << "plot " << displacements << keys << '\n';
+  if (panels == 3)
+    gp << key(3) << "set ylabel 'largest Lyapunov exponent λ_1'\nset autoscale y\nset yrange [*:*]\n"
+       << "plot 'lyapunov.dat' u 1:2 w lp pt 7 ps 0.5 lc rgb '#000000' t 'λ_1 per unit time', 0 w l dt 2 lc rgb '#c00000' t 'zero'\n";
+  gp << "unset multiplot\n";
   return run_gnuplot(gp.str(), data, path, po.keep_dir);
 }
 

@@ -247,7 +247,7 @@ std::string draw_system_branch(const LinearSystem& sys, const SystemBranch& b, c
     for (int i = 0; i < n; ++i) xs.push_back({col(j, 1 + i), "x_" + std::to_string(i + 1) + " (DOF " + std::to_string(i + 1) + ")" + at});
     for (int i = 0; i < n; ++i) vs.push_back({col(j, 1 + n + i), "v_" + std::to_string(i + 1) + " (DOF " + std::to_string(i + 1) + ")" + at});
   }
-  for (int k = 0; k < 2 * n; ++k) mus.push_back({2 + M * stride + k, "|{/Symbol m}_" + std::to_string(k + 1) + "|"});
+  for (int k = 0; k < 2 * n; ++k) mus.push_back({2 + M * stride + k, "|μ_" + std::to_string(k + 1) + "|"});
   auto by_index = [](std::size_t k) { return colour(static_cast<int>(k)); };
   auto by_dof = [n](std::size_t k) { return colour(static_cast<int>(k) % n); };
   auto none = [](std::size_t) { return 0; };
@@ -255,13 +255,13 @@ std::string draw_system_branch(const LinearSystem& sys, const SystemBranch& b, c
     static const int kTypes[] = {1, 2, 4, 8, 10, 12, 3, 14};
     return kTypes[(k / n) % 8];
   };
-  gp << "set ylabel 'switching phase {/Symbol W}t (unwrapped along the branch)'\nplot " << curves(phases, by_index, none) << "\n";
+  gp << "set ylabel 'switching phase Ωt (unwrapped along the branch)'\nplot " << curves(phases, by_index, none) << "\n";
   gp << "set ylabel 'switching displacements x'\n";
   if (po.yrange) gp << "set yrange [" << (*po.yrange)[0] << ":" << (*po.yrange)[1] << "]\n";
   gp << "plot " << curves(xs, by_dof, by_point) << "\nset autoscale y\n";
   gp << "set ylabel 'switching velocities v'\nplot " << curves(vs, by_dof, by_point) << "\n";
-  gp << "set ylabel 'multiplier moduli |{/Symbol m}|'\nset yrange [0:1.1<*]\nplot " << curves(mus, by_index, none)
-     << ", 1 w l dt 3 lw 1.5 lc rgb 'black' t '|{/Symbol m}| = 1'\nunset multiplot\n";
+  gp << "set ylabel 'multiplier moduli |μ|'\nset yrange [0:1.1<*]\nplot " << curves(mus, by_index, none)
+     << ", 1 w l dt 3 lw 1.5 lc rgb 'black' t '|μ| = 1'\nunset multiplot\n";
   return run_gnuplot(gp.str(), {stable, other, ends}, target, po.keep_dir);
 }
 

@@ -29,6 +29,7 @@ void bind_self_excited(py::module_& m);
 void bind_lyapunov(py::module_& m);
 void bind_load(py::module_& m);
 void bind_style(py::module_& m);  // the figures' colours and line code (cli/plot.hpp)  // after the classes it returns and Scene
+void bind_basins(py::module_& m);
 
 // A structure given as a Structure or as text (parsed: stickslip.ParseError for bad text).
 Structure to_structure(const py::handle& value);

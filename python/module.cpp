@@ -82,4 +82,5 @@ PYBIND11_MODULE(_stickslip, m) {
   sp::bind_lyapunov(m);
   sp::bind_load(m);
   sp::bind_style(m);
+  sp::bind_basins(m);
 }

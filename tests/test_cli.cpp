@@ -1276,3 +1276,90 @@ BOOST_AUTO_TEST_CASE(simulate_sections_end_to_end) {
   expect_bad("simulate --section poincare", {"--section poincare", "stroboscopic, stick, V"});
   expect_bad("simulate --A0 0 --section stroboscopic", {"A0 = 0"});
 }
+
+// basins: two coexisting attractors, each confirmed by solve; JSON, the CSV's label grid, the plot;
+// bad grids, ranges and coordinates exit 2 with one line.
+BOOST_AUTO_TEST_CASE(basins_end_to_end) {
+  const std::string scene = "basins --s 40 --A0 60 --omega 1.3 --x x0 --y y0 --xrange -8,8 --yrange -8,8 --grid 8x6";
+  const auto csv = temp_name("csv"), png = temp_name("png");
+  const Run r = run_cli(scene + " --json --csv " + csv.string() + " --plot " + png.string());
+  BOOST_TEST_REQUIRE(r.status == 0, r.err);
+  const auto j = nlohmann::json::parse(r.out);
+  BOOST_TEST(j["labels"].size() == 6u);
+  BOOST_TEST(j["labels"][0].size() == 8u);
+  BOOST_TEST_REQUIRE(j["attractors"].size() == 2u);
+  int counted = j["unsettled"]["count"];
+  for (std::size_t k = 0; k < 2; ++k) {
+    BOOST_TEST(j["attractors"][k]["confirmed"] == true);
+    int in_grid = 0;
+    for (const auto& row : j["labels"])
+      for (const auto& l : row) in_grid += l == int(k);
+    BOOST_TEST(j["attractors"][k]["count"] == in_grid);
+    counted += in_grid;
+  }
+  BOOST_TEST(counted == 48);
+  BOOST_TEST(lines(csv_body(slurp(csv))) == 49);  // the header and a row per start
+  BOOST_TEST(std::filesystem::file_size(png) > 1000u);
+  std::filesystem::remove(csv);
+  std::filesystem::remove(png);
+  const Run t = run_cli(scene);
+  BOOST_TEST(t.status == 0, t.err);
+  BOOST_TEST(t.out.find("(20)^2, N = 1") != std::string::npos, t.out);
+  BOOST_TEST(t.out.find("solved: admissible, stable") != std::string::npos, t.out);
+  BOOST_TEST(t.out.find("unsettled") != std::string::npos, t.out);
+  expect_bad("basins --xrange 0,1 --yrange 0,1 --grid 0x10", {"--grid \"0x10\"", "1 to 2000"});
+  expect_bad("basins --xrange 0,1 --yrange 0,1 --grid 10", {"--grid \"10\"", "NxM"});
+  expect_bad("basins --xrange 3,-3 --yrange 0,1", {"--xrange 3,-3", "below the second"});
+  expect_bad("basins --x v0 --xrange 0,1 --yrange 0,1", {"\"v0\"", "x0, y0, phase0"});
+  expect_bad("basins --x y0 --y y0 --xrange 0,1 --yrange 0,1", {"both y0", "two different coordinates"});
+  expect_bad("basins --A0 0 --xrange 0,1 --yrange 0,1", {"A0 = 0"});
+}
+
+// sweep --cloud K --lyapunov around the chaotic scene: each value keeps its last K stroboscopic
+// points (a periodic value's tail repeats after N periods, an unsettled one's do not), λ1 per value (negative
+// on every periodic value, positive only where the motion did not settle), the plot's three panels;
+// without the flags the JSON has neither.
+BOOST_AUTO_TEST_CASE(sweep_cloud_and_lyapunov) {
+  const std::string sweep = "sweep --s 60 --d1 0.1 --from 1.4 --to 1.65 --points 20";
+  const auto png = temp_name("png");
+  const Run r = run_cli(sweep + " --cloud 40 --lyapunov --json --plot " + png.string());
+  BOOST_TEST_REQUIRE(r.status == 0, r.err);
+  const auto j = nlohmann::json::parse(r.out);
+  int chaotic = 0, periodic = 0;
+  for (const auto& s : j["samples"]) {
+    BOOST_TEST_REQUIRE(s.contains("cloud"));
+    BOOST_TEST_REQUIRE(s["lyapunov"].is_number());
+    const double l1 = s["lyapunov"];
+    std::set<long long> xs;  // the cloud's x to 1e-6
+    for (const auto& q : s["cloud"]) xs.insert(std::llround(double(q[0]) * 1e6));
+    if (s["steady"] == "periodic") {
+      ++periodic;
+      BOOST_TEST(l1 < 0.0, s["value"]);
+      // The run stops once settled: the cloud's tail repeats after N forcing periods.
+      const auto& c = s["cloud"];
+      const std::size_t n = c.size(), N = s["periods"];
+      BOOST_TEST_REQUIRE(n > N);
+      BOOST_TEST(std::abs(double(c[n - 1][0]) - double(c[n - 1 - N][0])) < 1e-6, s["value"]);
+      BOOST_TEST(std::abs(double(c[n - 1][1]) - double(c[n - 1 - N][1])) < 1e-6, s["value"]);
+    } else {
+      BOOST_TEST(s["cloud"].size() == 40u);
+      BOOST_TEST(xs.size() > 20u, s["value"]);
+      chaotic += l1 > 0.01;
+    }
+    if (l1 > 0.01) BOOST_TEST(s["steady"] == "unsettled", s["value"]);
+  }
+  BOOST_TEST(periodic >= 5);
+  BOOST_TEST(chaotic >= 3);
+  BOOST_TEST(std::filesystem::file_size(png) > 1000u);
+  std::filesystem::remove(png);
+  const Run t = run_cli(sweep + " --lyapunov");
+  BOOST_TEST(t.status == 0, t.err);
+  BOOST_TEST(t.out.find("largest Lyapunov exponent > 0 at ") != std::string::npos, t.out);
+  const Run plain = run_cli(sweep + " --json");
+  BOOST_TEST_REQUIRE(plain.status == 0, plain.err);
+  const auto k = nlohmann::json::parse(plain.out);
+  BOOST_TEST(!k["samples"][0].contains("cloud"));
+  BOOST_TEST(!k["samples"][0].contains("lyapunov"));
+  expect_bad(sweep + " --cloud -1", {"--cloud"});
+  expect_bad("sweep --A0 0 --param V --from 1 --to 2 --points 2 --lyapunov", {"need forcing", "A0 = 0"});
+}
