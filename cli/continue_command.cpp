@@ -48,6 +48,9 @@ class Continue : public Command {
     add_integer(*sub_, "--periods", periods_, "excitation periods N of the orbit (default: the scene's, " + std::to_string(Scene{}.periods) + ")", 1, 4096)->check(CLI::Range(1, 4096));
     add_numbers(*sub_, "--guess", guess_, 2, "first switching point X,PHASE at the start");
     sub_->add_option("--restart", restart_, "FILE:LABEL: start at a labelled point (EP1, LP1, ...) of a branch written by continue --json or atlas --json");
+    sub_->add_flag("--switch", switch_,
+                   "with --restart: switch branches at the label: at PD onto the doubled orbit, at an EP of a structural event onto "
+                   "the structure beyond, at LP back from the fold (default: continue the label's own branch both ways)");
     sub_->add_option("--csv", csv_, "write the branch: value, stability, eigenvalues, switching points");
     sub_->add_option("--plot", plot_, "draw Fig. 13 (switching phases, displacements) and Fig. 14 (eigenvalues) panels; unforced: amplitude and period");
     plot_flags_.add_to(*sub_, "the parameter", "the switching displacement; unforced: the amplitude");
@@ -56,6 +59,7 @@ class Continue : public Command {
   int run() override {
     if (!sub_->parsed()) return -1;
     plot_options_ = plot_flags_.resolve("continue");
+    if (switch_ && restart_.empty()) throw InputError("continue: --switch needs --restart FILE:LABEL (the label to switch at)");
     if (!restart_.empty()) return restart();
     Scene scene = resolve();
     const ContinuationOptions file_options = continuation_options(scene);
@@ -95,14 +99,18 @@ class Continue : public Command {
     Scene scene;
     scene.params = rp.params;
     scene.continuation = settings(ContinueSettings{.param = rp.param});
+    if (switch_ && rp.no_contact) throw InputError("continue: --switch at " + rp.label + ", a label of an NM branch: no switch there (leave out --switch)");
+    if (switch_ && sub_->count("--direction")) throw InputError("continue: --switch decides the direction; leave out --direction " + direction_);
     if (rp.no_contact) return restart_no_contact(rp, scene);
     ContinueRun r{rp.structure, rp.params, continuation_options(scene), SolveOptions{}};
     r.options.start_on_event = true;  // a label is often an end: an event
     ProgressReport progress("continue");
     r.options.progress = progress.callback();
     const EquationSystem sys(rp.structure, rp.params);
-    const Branch b = continue_from(sys, rp.unknowns, r.options);
+    const Branch b = switch_ ? switch_branch(sys, rp.unknowns, switch_start(rp), r.options) : continue_from(sys, rp.unknowns, r.options);
     progress.finish();
+    r.structure = b.structure;
+    if (b.ok()) r.params = b.params;
     return report(b, r);
   }
 
@@ -203,6 +211,7 @@ class Continue : public Command {
   std::string structure_, param_, direction_, solver_, csv_, plot_, restart_;
   double from_ = 0.0, to_ = 0.0, tol_ = 0.0;
   int periods_ = 1;
+  bool switch_ = false;
   std::vector<double> guess_;
 };
 

@@ -12,6 +12,7 @@
 #include "stickslip/equation_system.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/number_text.hpp"
+#include "stickslip/orbit_measures.hpp"
 #include "stickslip/provenance.hpp"
 
 namespace stickslip {
@@ -80,6 +81,22 @@ nlohmann::json label_json(const Branch& b, const BranchLabel& l) {
           {"unknowns", std::vector<double>(p.unknowns.begin(), p.unknowns.end())}};
 }
 
+OrbitMeasures point_measures(const Branch& b, const BranchPoint& p) {
+  Parameters q = b.params;
+  q.set(b.param, p.value);
+  return orbit_measures(EquationSystem(b.structure, q), p.unknowns);
+}
+
+nlohmann::json measures_json(const OrbitMeasures& m) {
+  return {{"period", m.period},
+          {"max_abs_x", m.max_abs_x},
+          {"max_abs_v", m.max_abs_v},
+          {"peak_to_peak", m.peak_to_peak},
+          {"max_friction", m.max_friction},
+          {"dissipated", m.dissipated},
+          {"stick_fraction", m.stick_fraction}};
+}
+
 nlohmann::json point_json(const Branch& b, const BranchPoint& p) {
   const std::size_t n = b.structure.size();
   nlohmann::json pts = nlohmann::json::array();
@@ -93,7 +110,8 @@ nlohmann::json point_json(const Branch& b, const BranchPoint& p) {
   nlohmann::json eig = nlohmann::json::array();
   for (int i = 0; i < p.stability.count; ++i)
     eig.push_back({{"re", p.stability.eigenvalues[i].real()}, {"im", p.stability.eigenvalues[i].imag()}});
-  return {{"value", p.value}, {"period", p.period}, {"points", pts}, {"eigenvalues", eig}, {"stable", p.stability.stable}};
+  return {{"value", p.value}, {"period", p.period}, {"points", pts}, {"eigenvalues", eig}, {"stable", p.stability.stable},
+          {"measures", measures_json(point_measures(b, p))}};
 }
 
 nlohmann::json branch_json(const Branch& b, std::map<std::string, int>* numbers) {
@@ -130,7 +148,7 @@ void write_branch_csv(std::ostream& out, const Branch& b) {
   out.precision(15);
   out << param_name(b.param) << ",stable,abs_l1,abs_l2,re_l1,re_l2";
   for (std::size_t k = 0; k < b.structure.size(); ++k) out << ",map" << k << ",x" << k << ",phase" << k;
-  out << ",label\n";
+  out << ",period,max_abs_x,max_abs_v,peak_to_peak,max_friction,dissipated,stick_fraction,label\n";
   const std::vector<BranchLabel> labels = branch_labels(b);
   std::vector<std::string> label(b.points.size());
   for (const BranchLabel& l : labels) label[l.point] = l.label;
@@ -141,7 +159,9 @@ void write_branch_csv(std::ostream& out, const Branch& b) {
         << ',' << l[1].real();
     for (std::size_t k = 0; k < b.structure.size(); ++k)
       out << ',' << b.structure.map(k) << ',' << p.unknowns[2 * k] << ',' << reduced_phase(p.unknowns[2 * k + 1]);
-    out << ',' << label[i] << '\n';
+    const OrbitMeasures m = point_measures(b, p);
+    out << ',' << m.period << ',' << m.max_abs_x << ',' << m.max_abs_v << ',' << m.peak_to_peak << ',' << m.max_friction << ','
+        << m.dissipated << ',' << m.stick_fraction << ',' << label[i] << '\n';
   }
 }
 
@@ -194,7 +214,37 @@ Structure label_structure(const nlohmann::json& b, const nlohmann::json& l, cons
   return best;
 }
 
+// The label's place on its branch, and its neighbour towards the start with the label's phases.
+void place_on_branch(const nlohmann::json& b, const nlohmann::json& l, RestartPoint& r) {
+  const nlohmann::json& pts = b.at("points");
+  r.point = l.at("point").get<std::size_t>();
+  r.points = pts.size();
+  r.start = b.value("start", std::size_t{0});
+  if (r.points < 2 || r.point >= r.points) return;
+  const std::size_t nb = r.point > r.start || r.point + 1 == r.points ? r.point - 1 : r.point + 1;
+  const nlohmann::json& sw = pts[nb].at("points");
+  if (2 * sw.size() != static_cast<std::size_t>(r.unknowns.size())) return;  // an unforced orbit's Θ: no turn
+  Eigen::VectorXd u(r.unknowns.size());
+  double phase = sw[0].at("phase").get<double>();
+  phase += 2.0 * std::numbers::pi * std::round((r.unknowns[1] - phase) / (2.0 * std::numbers::pi));
+  for (std::size_t k = 0; k < sw.size(); ++k) {
+    u[static_cast<Eigen::Index>(2 * k)] = sw[k].at("x").get<double>();
+    u[static_cast<Eigen::Index>(2 * k + 1)] = phase;
+    phase += sw[k].at("duration").get<double>();
+  }
+  r.towards_start = std::make_pair(u, pts[nb].at("value").get<double>());
+}
+
 }  // namespace
+
+SwitchStart switch_start(const RestartPoint& r) {
+  SwitchStart s;
+  s.kind = r.kind.value_or(EventKind::range_end);
+  if (r.point == 0) s.end = Direction::down;
+  else if (r.point + 1 == r.points) s.end = Direction::up;
+  s.back = r.towards_start;
+  return s;
+}
 
 double restart_residual(const RestartPoint& r) {
   const EquationSystem sys(r.structure, r.params);
@@ -237,6 +287,7 @@ RestartPoint read_restart(const std::string& path, const std::string& label) {
           return r;
         }
         r.structure = label_structure(*b, l, r.params, r.unknowns);
+        place_on_branch(*b, l, r);
         // An unforced orbit's unknowns end with its period's phase length Θ (equation_system.hpp).
         const std::size_t expected = EquationSystem(r.structure, r.params).size();
         if (u.size() != expected)

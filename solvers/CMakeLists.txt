@@ -17,7 +17,9 @@ add_library(stickslip_solvers
   system_orbit.cpp
   no_contact.cpp
   no_contact_branch.cpp
-  self_excited_atlas.cpp)
+  self_excited_atlas.cpp
+  orbit_measures.cpp
+  switching.cpp)
 add_library(stickslip::solvers ALIAS stickslip_solvers)
 target_include_directories(stickslip_solvers PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

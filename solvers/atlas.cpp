@@ -10,6 +10,7 @@
 
 #include "stickslip/error.hpp"
 #include "stickslip/simulator.hpp"
+#include "stickslip/switching.hpp"
 
 namespace stickslip {
 
@@ -357,19 +358,8 @@ class Mapper {
       }
       // Step along the new segment's growth, and away from the branch in the parameter.
       const auto& [s2, u2] = *beyond;
-      const double away = side_of(br, e);
-      Eigen::VectorXd hint = Eigen::VectorXd::Zero(u2.size() + 1);
-      hint[u2.size()] = away;
-      const std::size_t n2 = s2.size();
-      for (std::size_t k = 0; k < n2; ++k) {
-        const double len = (k + 1 < n2 ? u2[2 * k + 3] : u2[1] + 2 * M_PI * s2.periods()) - u2[2 * k + 1];
-        if (std::abs(len) < 1e-6) {  // a zero-length segment: it must grow
-          hint[2 * k + 1] -= 1.0;
-          if (k + 1 < n2) hint[2 * k + 3] += 1.0;
-          else hint[1] += 1.0;
-        }
-      }
-      queue_.push_back(Task{s2, u2, e.value, hint.normalized(), origin});
+      const Eigen::VectorXd hint = growth_hint(s2, u2, side_of(br, e));
+      queue_.push_back(Task{s2, u2, e.value, hint, origin});
     }
     if (o_.follow_period_doubling)
       for (const Event& e : br.events)

@@ -288,7 +288,7 @@ BOOST_AUTO_TEST_CASE(continue_writes_its_plot_and_csv) {
   const Run r = run_cli("continue --structure 21 --from 4 --plot " + png.string() + " --csv " + csv.string());
   BOOST_TEST(r.status == 0, r.err);
   BOOST_TEST(std::filesystem::file_size(png) > 10000u);
-  BOOST_TEST(csv_body(slurp(csv)).rfind("omega,stable,abs_l1,abs_l2,re_l1,re_l2,map0,x0,phase0,map1,x1,phase1,label\n", 0) == 0u);
+  BOOST_TEST(csv_body(slurp(csv)).rfind("omega,stable,abs_l1,abs_l2,re_l1,re_l2,map0,x0,phase0,map1,x1,phase1,period,max_abs_x,max_abs_v,peak_to_peak,max_friction,dissipated,stick_fraction,label\n", 0) == 0u);
   std::filesystem::remove(png);
   std::filesystem::remove(csv);
 }

@@ -267,3 +267,131 @@ BOOST_AUTO_TEST_CASE(the_readme_usage_lines_run_as_written, *boost::unit_test::l
   BOOST_TEST(near(r["ends"][0]["value"].get<double>(), other["value"].get<double>()));
   std::filesystem::remove_all(dir);
 }
+
+// Branch switching (continue --restart FILE:LABEL --switch) on the static-friction scene.
+namespace {
+
+const std::string kStatic = kExamples + "models/static-friction.toml";
+
+json run_json(const std::string& args) {
+  const Run r = run_cli(args);
+  BOOST_REQUIRE_MESSAGE(r.status == 0, args << ": " << r.err);
+  return json::parse(r.out);
+}
+
+// The switching points of a point as (phase mod 2π, x), sorted: an orbit's points whatever the
+// rotation and the period its first point was taken in.
+std::vector<std::pair<double, double>> orbit_points(const json& points) {
+  std::vector<std::pair<double, double>> v;
+  for (const json& q : points) v.emplace_back(std::fmod(q["phase"].get<double>(), 2.0 * M_PI), q["x"].get<double>());
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(a_switch_at_a_period_doubling_gives_the_doubled_orbit_solve_finds) {
+  const auto file = written("continue --scene " + kStatic + " --structure \"(02)^2 01\" --from 0.85 --to 0.95 --json");
+  const json single = json::parse(slurp(file));
+  const json& pd = *std::find_if(single["labels"].begin(), single["labels"].end(), [](const json& l) { return l["event"] == "period-doubling"; });
+  const json b = run_json("continue --restart " + file.string() + ":" + pd["label"].get<std::string>() + " --switch --json");
+  BOOST_TEST(b["periods"] == 2 * single["periods"].get<int>());
+  const json& start = b["points"][b["start"].get<std::size_t>()];
+  const std::string word = b["labels"][0]["word"];
+  BOOST_TEST(word == pd["word"].get<std::string>() + pd["word"].get<std::string>());
+  // Next to the doubling, on the side the doubled orbit exists, and truly doubled: its halves differ.
+  BOOST_TEST(std::abs(start["value"].get<double>() - pd["value"].get<double>()) <= 1e-2 * pd["value"].get<double>());
+  const json& pts = start["points"];
+  const std::size_t n = pts.size() / 2;
+  double apart = 0.0;
+  for (std::size_t k = 0; k < n; ++k) apart = std::max(apart, std::abs(pts[k]["x"].get<double>() - pts[k + n]["x"].get<double>()));
+  BOOST_TEST(apart > 1e-3);
+  // The doubled word solved there from its own seeds (simulation, search) is the same orbit.
+  const json o = run_json("solve --scene " + kStatic + " --omega " +
+                          start["value"].dump() + " --structure " + word + " --periods 2 --json");
+  const auto a = orbit_points(pts), c = orbit_points(o["points"]);
+  BOOST_REQUIRE(a.size() == c.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    BOOST_TEST(std::abs(a[k].first - c[k].first) <= 1e-8, "phase " << k << ": " << a[k].first << " vs " << c[k].first);
+    BOOST_TEST(std::abs(a[k].second - c[k].second) <= 1e-8, "x " << k << ": " << a[k].second << " vs " << c[k].second);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(a_switch_at_an_event_end_continues_the_structure_beyond_from_the_event) {
+  const auto file = written("continue --scene " + kStatic + " --structure 201 --from 3.5 --direction up --json");
+  const json first = json::parse(slurp(file));
+  const json& end = first["ends"].back();
+  BOOST_REQUIRE(end["event"] == "stick-vanishing");
+  const json b = run_json("continue --restart " + file.string() + ":EP2 --switch --to 4 --json");
+  BOOST_TEST(b["structure"] == end["next_structure"]);
+  BOOST_TEST(std::abs(b["range"][0].get<double>() - end["value"].get<double>()) <= 1e-9, b["range"][0] << " vs the event at " << end["value"]);
+  BOOST_TEST(b["range"][1].get<double>() > end["value"].get<double>() + 0.1);
+}
+
+BOOST_AUTO_TEST_CASE(a_switch_at_a_fold_turns_back_along_the_side_it_was_reached_from) {
+  const auto file = written("continue --scene " + kStatic + " --structure \"(02)^3 01\" --from 0.66 --json");
+  const json first = json::parse(slurp(file));
+  const json& labels = first["labels"];
+  const auto lp = std::find_if(labels.begin(), labels.end(), [](const json& l) { return l["label"] == "LP1"; });
+  BOOST_REQUIRE(lp != labels.end());
+  BOOST_REQUIRE((*lp)["point"].get<std::size_t>() < first["start"].get<std::size_t>());  // reached going down the points
+  const json b = run_json("continue --restart " + file.string() + ":LP1 --switch --json");
+  BOOST_TEST(b["ends"].size() == 1u);  // one way
+  BOOST_TEST(near(b["points"][b["start"].get<std::size_t>()]["value"].get<double>(), (*lp)["value"].get<double>()));
+  // Back through the start's side to the file's far end beyond it.
+  check_end(b, b["ends"][0], labels.back(), true, "LP1 turned");
+}
+
+BOOST_AUTO_TEST_CASE(a_switch_where_none_exists_is_one_line_and_exit_2) {
+  const auto file = written("continue --scene " + kStatic + " --structure 201 --from 3.5 --direction up --json");
+  const std::pair<std::string, std::string> cases[] = {
+      {"continue --restart " + file.string() + ":EP1 --switch", "has no switch"},  // the start of a one-way branch
+      {"continue --switch --scene " + kStatic + " --structure 201 --from 3.5", "needs --restart"},
+      {"continue --restart " + file.string() + ":EP2 --switch --direction up", "decides the direction"}};
+  for (const auto& [args, why] : cases) {
+    const Run r = run_cli(args);
+    BOOST_TEST(r.status == 2, args << ": exit " << r.status);
+    BOOST_TEST(std::count(r.err.begin(), r.err.end(), '\n') == 1, args << ": " << r.err);
+    BOOST_TEST(r.err.find(why) != std::string::npos, args << ": " << r.err);
+    BOOST_TEST(r.out.empty(), args);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(a_switch_tried_that_finds_nothing_is_one_line_and_exit_1) {
+  // Above kinetic friction the stick that begins at this onset lasts a finite time: no continuous
+  // orbit beyond (continuous_stick_onset), which the atlas finds by simulation instead.
+  const auto file = written("continue --scene " + kStatic + " --structure 201 --from 3 --direction down --json");
+  const Run r = run_cli("continue --restart " + file.string() + ":EP1 --switch");
+  BOOST_TEST(r.status == 1, r.err);
+  BOOST_TEST(std::count(r.err.begin(), r.err.end(), '\n') == 1, r.err);
+  BOOST_TEST(r.err.find("not continuous") != std::string::npos, r.err);
+  BOOST_TEST(r.out.empty());
+}
+
+// Every branch point carries its orbit measures in the JSON and the CSV (orbit_measures.hpp, checked
+// against the simulator in test_solve); the atlas's points too.
+BOOST_AUTO_TEST_CASE(branch_points_carry_their_orbit_measures_in_json_and_csv) {
+  const auto csv = temp_name("csv");
+  const json b = run_json("continue --scene " + kStatic + " --structure 201 --from 3 --to 3.2 --direction up --json --csv " + csv.string());
+  std::istringstream in(slurp(csv));
+  std::string header, row;
+  std::getline(in, header);
+  std::vector<std::string> names;
+  for (std::istringstream h(header); std::getline(h, row, ',');) names.push_back(row);
+  const char* measures[] = {"period", "max_abs_x", "max_abs_v", "peak_to_peak", "max_friction", "dissipated", "stick_fraction"};
+  for (const json& p : b["points"]) {
+    BOOST_REQUIRE(std::getline(in, row));
+    std::vector<std::string> cells;
+    for (std::istringstream r(row); std::getline(r, header, ',');) cells.push_back(header);
+    const json& m = p["measures"];
+    BOOST_TEST(near(m["period"].get<double>(), p["period"].get<double>()));
+    BOOST_TEST(m["stick_fraction"].get<double>() > 0.0);
+    BOOST_TEST(m["max_abs_x"].get<double>() <= m["peak_to_peak"].get<double>());
+    for (const char* name : measures) {
+      const auto at = std::find(names.begin(), names.end(), name) - names.begin();
+      BOOST_REQUIRE(static_cast<std::size_t>(at) < cells.size());
+      BOOST_TEST(near(std::stod(cells[at]), m[name].get<double>()), name);
+    }
+  }
+  std::filesystem::remove(csv);
+}

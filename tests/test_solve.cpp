@@ -11,6 +11,7 @@
 #include "reference_tables.hpp"
 #include "stickslip/simulator.hpp"
 #include "stickslip/solve.hpp"
+#include "stickslip/orbit_measures.hpp"
 #include "stickslip/stability.hpp"
 #include "stickslip/equation_system.hpp"
 
@@ -427,4 +428,73 @@ BOOST_AUTO_TEST_CASE(steep_slip_laws_solve_or_name_the_residual_floor, *boost::u
   BOOST_REQUIRE_MESSAGE(found.ok(), found.reason);
   const auto [x2, ph2] = simulate_one_period(found, 0);
   BOOST_TEST(std::abs(x2 - found.points[0].x) <= 1e-6 * (1.0 + std::abs(x2)));
+}
+
+// The orbit measures (orbit_measures.hpp: flights from the flows, sticks from the stick map) against
+// the simulator's samples over one period of the solved orbit, to the sampling's accuracy (the
+// simulator never uses the equation system).
+namespace {
+
+OrbitMeasures simulated_measures(const Parameters& p, const Orbit& o, int samples) {
+  SimulateOptions so;
+  so.periods = o.structure.periods() * (1.0 + 1e-9);
+  so.samples_per_period = samples;
+  const SimulationResult r = simulate(p, State{o.points[0].x, p.V, o.points[0].phase}, so);
+  const double t0 = o.points[0].phase / p.omega, t1 = t0 + o.period;
+  const DomainModel<double> dm[2] = {p.domain_model(1), p.domain_model(2)};
+  OrbitMeasures m;
+  m.period = o.period;
+  double xmin = INFINITY, xmax = -INFINITY, stuck = 0.0;
+  const TrajectorySample* prev = nullptr;
+  auto friction = [&](const TrajectorySample& s) {
+    if (s.map != 0) return dm[s.map - 1].friction(s.y);
+    const double f1 = s.F1 + dm[0].friction(p.V), f2 = s.F2 + dm[1].friction(p.V);  // the holding force
+    return f1 > 0.0 ? f1 : f2 < 0.0 ? f2 : 0.0;
+  };
+  for (const TrajectorySample& s : r.samples) {
+    if (s.t < t0 - 1e-12 || s.t > t1 + 1e-12) continue;
+    xmin = std::min(xmin, s.x), xmax = std::max(xmax, s.x);
+    m.max_abs_v = std::max(m.max_abs_v, std::abs(s.y));
+    m.max_friction = std::max(m.max_friction, std::abs(friction(s)));
+    if (prev && prev->map == s.map) {  // the trapezoid within one map
+      const double h = s.t - prev->t;
+      if (s.map == 0) stuck += h;
+      else m.dissipated += 0.5 * h * (friction(*prev) * (prev->y - p.V) + friction(s) * (s.y - p.V));
+    }
+    prev = &s;
+  }
+  m.max_abs_x = std::max(std::abs(xmin), std::abs(xmax));
+  m.peak_to_peak = xmax - xmin;
+  m.stick_fraction = stuck / o.period;
+  return m;
+}
+
+void check_measures(const Parameters& p, const char* word) {
+  const Orbit o = solve(Structure::parse(word), p);
+  BOOST_REQUIRE_MESSAGE(o.ok(), word << ": " << o.reason);
+  const OrbitMeasures m = orbit_measures(EquationSystem(o.structure, p), o.unknowns);
+  const OrbitMeasures s = simulated_measures(p, o, 20000);
+  auto close = [&](double a, double b, double rel, const char* what) {
+    BOOST_TEST(std::abs(a - b) <= rel * (1.0 + std::abs(b)), word << " " << what << ": orbit " << a << ", simulated " << b);
+  };
+  close(m.period, s.period, 1e-12, "period");
+  close(m.max_abs_x, s.max_abs_x, 1e-6, "max |x|");
+  close(m.max_abs_v, s.max_abs_v, 1e-6, "max |x'|");
+  close(m.peak_to_peak, s.peak_to_peak, 1e-6, "peak to peak");
+  close(m.max_friction, s.max_friction, 1e-6, "max friction");
+  close(m.dissipated, s.dissipated, 1e-5, "dissipated");
+  close(m.stick_fraction, s.stick_fraction, 1e-4, "stick fraction");
+  BOOST_TEST(m.dissipated > 0.0);
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(orbit_measures_match_the_simulated_period) {
+  Parameters p = Parameters::paper();
+  p.omega = 3.0;
+  check_measures(p, "201");
+  Parameters q = p;  // static above kinetic: the stick holds up to s = 40
+  q.set(Param::s1, 40.0);
+  q.set(Param::s2, -40.0);
+  check_measures(q, "201");
 }

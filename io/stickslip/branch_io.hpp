@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "stickslip/continuation.hpp"
+#include "stickslip/orbit_measures.hpp"
+#include "stickslip/switching.hpp"
 
 namespace stickslip {
 
@@ -49,7 +51,16 @@ struct RestartPoint {
   bool no_contact = false;
   int domain = 0, periods = 1;
   std::string event_name{};  // the end's name as written (NM ends are no EventKind)
+  // Where on its branch: the label's point, the branch's points and its start (0 where not written).
+  std::size_t point = 0, points = 0, start = 0;
+  // The neighbouring point towards the start (unknowns with the label's phase origin, value), for
+  // a fold's turn back; none for a branch of one point.
+  std::optional<std::pair<Eigen::VectorXd, double>> towards_start{};
 };
+// The switch a restart's label offers (switching.hpp): its event, which end it is (the first
+// point the down end, the last the up end), and a fold's neighbour towards the branch's start
+// (an atlas branch, which writes no start, counts as reached from its lower end).
+SwitchStart switch_start(const RestartPoint& r);
 // Throws InputError naming the file and what is wrong in one line: no such file, not JSON, no
 // labelled points, no such label (with the labels there are), or an orbit that does not solve
 // its structure's equations to kRestartResidual. Files written before labels carried their
@@ -77,13 +88,18 @@ std::optional<EventKind> event_kind_from_name(const std::string& name);
 nlohmann::json event_json(const Event& e);
 // {"structure", "periods", "param", "parameters", "flows", "range", "start", "ends", "events",
 //  "unstable", "labels": [label_json], "points": [{"value", "label" (where one is), "points":
-//  [{map, x, phase, duration}], "eigenvalues", "stable"}], "summary"}; phases reduced to [0, 2π).
+//  [{map, x, phase, duration}], "eigenvalues", "stable", "measures"}], "summary"}; phases reduced to [0, 2π).
 // One point of a branch as `continue --json` writes it: the value, the period, the switching
 // points with their durations, the eigenvalues and the stability.
 nlohmann::json point_json(const Branch& b, const BranchPoint& p);
+// A branch point's orbit measures (orbit_measures.hpp) at its value, and as JSON: {"period",
+// "max_abs_x", "max_abs_v", "peak_to_peak", "max_friction", "dissipated", "stick_fraction"}.
+OrbitMeasures point_measures(const Branch& b, const BranchPoint& p);
+nlohmann::json measures_json(const OrbitMeasures& m);
 // `numbers` as for branch_labels: a document of several branches numbers its labels as one run.
 nlohmann::json branch_json(const Branch& b, std::map<std::string, int>* numbers = nullptr);
-// Header "<param>,stable,abs_l1,abs_l2,re_l1,re_l2,map0,x0,phase0,...,label", one row per point,
+// Header "<param>,stable,abs_l1,abs_l2,re_l1,re_l2,map0,x0,phase0,...,period,max_abs_x,max_abs_v,
+// peak_to_peak,max_friction,dissipated,stick_fraction,label" (the measures: point_measures), one row per point,
 // in branch order, numbers to 15 digits, the label where the point has one (else empty). The
 // stream is checked by the caller. Nothing but the header and rows, so that numpy, pandas and
 // gnuplot read it as it is; the program writes the provenance beside it (FILE.provenance.json).
