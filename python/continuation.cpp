@@ -10,11 +10,12 @@
 #include "branch_output.hpp"
 #include "observer.hpp"
 #include "output.hpp"
+#include "stickslip/branch_io.hpp"
 #include "stickslip/continuation.hpp"
 
 namespace stickslip::python {
 
-Branch restart_branch(const std::string& restart, ContinuationOptions options, Watch& watch);  // load.cpp
+Branch restart_branch(const std::string& restart, ContinuationOptions options, Watch& watch, bool switch_);  // load.cpp
 
 namespace {
 
@@ -167,7 +168,22 @@ void bind_branch_arrays(py::class_<Branch>& c) {
           v(i, 1) = b.unstable[i].second;
         }
         return a;
-      }, "parameter intervals where the orbit is unstable, shape (k, 2)");
+      }, "parameter intervals where the orbit is unstable, shape (k, 2)")
+      .def_property_readonly("measures", [](const Branch& b) {
+        const auto m = static_cast<py::ssize_t>(b.points.size());
+        const char* names[] = {"period", "max_abs_x", "max_abs_v", "peak_to_peak", "max_friction", "dissipated", "stick_fraction"};
+        std::vector<py::array_t<double>> a(7, py::array_t<double>(m));
+        for (auto& v : a) v = py::array_t<double>(m);
+        for (py::ssize_t i = 0; i < m; ++i) {
+          const OrbitMeasures q = point_measures(b, b.points[static_cast<std::size_t>(i)]);
+          const double vals[] = {q.period, q.max_abs_x, q.max_abs_v, q.peak_to_peak, q.max_friction, q.dissipated, q.stick_fraction};
+          for (int k = 0; k < 7; ++k) a[k].mutable_at(i) = vals[k];
+        }
+        py::dict d;
+        for (int k = 0; k < 7; ++k) d[names[k]] = a[k];
+        return d;
+      }, "the orbit measures at each point (as continue --json's \"measures\"): a dict of shape (m,) arrays period, "
+         "max_abs_x, max_abs_v, peak_to_peak, max_friction, dissipated (by the friction per period), stick_fraction");
 }
 
 void bind_branch(py::module_& m) {
@@ -197,7 +213,7 @@ void bind_branch(py::module_& m) {
   bind_branch_arrays(c);
   m.def("continue_branch", [](const py::object& structure, const py::object& params, const py::object& start, const ContinuationOptions& o,
                               const SolveOptions& seed, const py::object& progress, const py::object& on_point,
-                              const std::optional<std::string>& restart) {
+                              const std::optional<std::string>& restart, bool switch_) {
     Watch watch(progress);
     ContinuationOptions options = o;
     options.progress = watch.progress();
@@ -205,8 +221,9 @@ void bind_branch(py::module_& m) {
     if (restart) {
       if (!structure.is_none() || !params.is_none() || !start.is_none())
         throw py::value_error("continue_branch: restart takes the structure, parameters and start from its file; leave them out");
-      return restart_branch(*restart, options, watch);
+      return restart_branch(*restart, options, watch, switch_);
     }
+    if (switch_) throw py::value_error("continue_branch: switch=True needs restart='FILE:LABEL' (the label to switch at)");
     if (structure.is_none() || params.is_none() || start.is_none())
       throw py::value_error("continue_branch: give structure, params and start, or restart='FILE:LABEL'");
     const Structure s = to_structure(structure);
@@ -219,13 +236,16 @@ void bind_branch(py::module_& m) {
     return run_released(watch, [&] { return continue_branch(s, q, options, seeding); });
   }, py::arg("structure") = py::none(), py::arg("params") = py::none(), py::arg("start") = py::none(),
         py::arg_v("options", ContinuationOptions{}, "ContinuationOptions()"), py::arg_v("seed", SolveOptions{}, "SolveOptions()"),
-        py::arg("progress") = py::none(), py::arg("on_point") = py::none(), py::arg("restart") = py::none(),
+        py::arg("progress") = py::none(), py::arg("on_point") = py::none(), py::arg("restart") = py::none(), py::arg("switch") = false,
         "Seeds the orbit of `structure` at options.param = start (solve() with `seed` options) and continues it until "
         "events end it. on_point(BranchPoint) sees each accepted point and progress(ProgressReport) hears now and "
         "then; either may return 'stop' (the branch keeps its points; its end says BranchEndCause.observer). The GIL "
         "is released; Ctrl-C raises KeyboardInterrupt. ValueError for bad parameters or options. restart='FILE:LABEL' (without "
         "structure, params and start) continues from a labelled point (EP1, LP1, ...) of a file continue --json or atlas "
-        "--json wrote, as `stickslip continue --restart` does (options.param is the file's).");
+        "--json wrote, as `stickslip continue --restart` does (options.param is the file's); with switch=True it switches "
+        "branches there as `--switch` does: at PD onto the doubled orbit, at an EP of a structural event onto the structure "
+        "beyond, at LP back from the fold (options.direction is the switch's). ValueError where the label has no switch; "
+        "a branch that is not ok (its reason says why) where the switch found nothing.");
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "stickslip/error.hpp"
 #include "stickslip/number_text.hpp"
 #include "stickslip/regions.hpp"
+#include "stickslip/switching.hpp"
 #include "stickslip/run.hpp"
 #include "stickslip/scene.hpp"
 
@@ -170,8 +171,9 @@ void bind_runs(py::module_& m) {
 
 }  // namespace
 
-// A restart "FILE:LABEL": the label's orbit continued, as `continue --restart` does.
-Branch restart_branch(const std::string& restart, ContinuationOptions options, Watch& watch) {
+// A restart "FILE:LABEL": the label's orbit continued, or with switch_ the branch beyond it, as
+// `continue --restart [--switch]` does.
+Branch restart_branch(const std::string& restart, ContinuationOptions options, Watch& watch, bool switch_) {
   const auto colon = restart.rfind(':');
   if (colon == std::string::npos || colon == 0 || colon + 1 == restart.size())
     throw InputError("continue_branch: restart '" + restart + "' must be FILE:LABEL, e.g. branch.json:EP2");
@@ -181,7 +183,7 @@ Branch restart_branch(const std::string& restart, ContinuationOptions options, W
   options.start_on_event = true;  // a label is often an end: an event
   return run_released(watch, [&] {
     const EquationSystem sys(rp.structure, rp.params);
-    return continue_from(sys, rp.unknowns, options);
+    return switch_ ? switch_branch(sys, rp.unknowns, switch_start(rp), options) : continue_from(sys, rp.unknowns, options);
   });
 }
 

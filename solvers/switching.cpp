@@ -172,8 +172,10 @@ Branch switch_branch(const EquationSystem& sys, const Eigen::VectorXd& u, const 
       if (!at.end) throw InputError("continue --switch: the event label lies at no end of its branch");
       return switch_beyond_event(sys, u, at, o);
     default:
-      throw InputError("continue --switch: a " + std::string(event_kind_name(at.kind)) +
-                       " label has no switch (one exists at PD, LP and structural events: stick onset or vanishing, flight vanishing, grazing, inadmissible)");
+      throw InputError("continue --switch: " +
+                       (at.kind == EventKind::range_end ? std::string("a label at a bound or at the start of a one-way branch")
+                                                        : "a " + std::string(event_kind_name(at.kind)) + " label") +
+                       " has no switch (one exists at PD, LP and structural events: stick onset or vanishing, flight vanishing, grazing, inadmissible)");
   }
 }
 

@@ -106,3 +106,22 @@ def test_run_tables_are_read_as_the_program_reads_them(tmp_path):
     assert b.to_dict()["range"] == program["range"]
     with pytest.raises(ValueError):
         ss.Scene.paper().atlas_run()  # no [atlas] from and to
+
+
+def test_a_switch_from_a_label_is_the_programs(tmp_path):
+    scene = os.path.join(EXAMPLES, "models/static-friction.toml")
+    path = saved(tmp_path, "pd.json", "continue", "--scene", scene, "--structure", "(02)^2 01", "--from", "0.85", "--to", "0.95")
+    b = ss.continue_branch(restart=path + ":PD1", switch=True)
+    program = run_cli("continue", "--restart", path + ":PD1", "--switch", "--json").json()
+    assert b.ok and b.to_dict()["periods"] == 2
+    assert b.to_dict()["range"] == program["range"]
+    assert b.to_dict()["points"][0]["measures"] == program["points"][0]["measures"]
+    # The branch arrays carry the measures the JSON writes.
+    for name, values in b.measures.items():
+        assert values.shape == (len(b),)
+        assert list(values) == [p["measures"][name] for p in program["points"]]
+    one_way = saved(tmp_path, "up.json", "continue", "--scene", scene, "--structure", "201", "--from", "3.5", "--direction", "up")
+    with pytest.raises(ValueError, match="has no switch"):
+        ss.continue_branch(restart=one_way + ":EP1", switch=True)
+    with pytest.raises(ValueError, match="needs restart"):
+        ss.continue_branch("201", ss.Parameters.paper(), 52.6, switch=True)
