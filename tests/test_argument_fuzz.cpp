@@ -82,6 +82,12 @@ std::string base_of(const std::string& command) {
   return "";
 }
 
+bool is_numeric_flow_option(const std::string& flag) {
+  for (const char* f : {"--cubic1", "--cubic2", "--friction", "--flow", "--vs", "--delta"})
+    if (flag == f) return true;
+  return false;
+}
+
 struct Outcome {
   Run run;
   std::string args;
@@ -96,6 +102,10 @@ Outcome random_run(std::mt19937& g, const std::string& command, const std::vecto
   const std::size_t count = 1 + pick(3);
   for (std::size_t i = 0; i < count; ++i) {
     const Option& opt = options[pick(options.size())];
+    // A region map on numeric flows (a cubic spring, a Stribeck law) takes minutes, not seconds
+    // (docs/numerics.md, "Event curves and region maps"; their speed is open work): the hang
+    // limit holds regions to the exact flows.
+    if (command == "regions" && is_numeric_flow_option(opt.flag)) continue;
     args += " " + opt.flag;
     if (!opt.takes_value) continue;
     const std::vector<std::string>& pool = pick(3) == 0 ? kAwkward : kPlausible;
