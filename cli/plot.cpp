@@ -94,7 +94,7 @@ PanelLayout panel_layout(const Canvas& c, int rows, int cols, const std::string&
   const double title_px = c.line * (1.5 + std::count(title.begin(), title.end(), '\n'));
   // Rotated event values (7 characters of the annotations' smaller font) and their leaders.
   const double labels_px = event_labels ? 6.0 * c.em + 0.8 * c.line : 0.7 * c.line;
-  const double xlabel_px = 2.7 * c.line, left_px = 5.5 * c.em + 1.5 * c.line;
+  const double xlabel_px = 3.0 * c.line, left_px = 5.5 * c.em + 1.5 * c.line;
   const double entry_px = c.em * (legend_chars + 7.0);  // its text and its sample
   const double legend_px = l.key_below ? 2.0 * c.em : entry_px + c.em;
   const int per_row = std::max(1, static_cast<int>((c.width - 4.0 * c.em) / entry_px));

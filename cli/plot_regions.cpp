@@ -381,11 +381,11 @@ std::string plot_region_map(const std::string& path, const RegionMap& m, const s
   // Margins in the canvas's pixels (plot.hpp): the legend right of the map, or below it in a column.
   const Canvas c = figure_canvas(path, 1400, 1000, po, 0.8, 1.2);
   const std::size_t entries = fill.size() + 4;
-  const double entry_px = c.em * (std::string("codimension 2").size() + 7.0);
+  const double entry_px = c.em * (std::string("codimension 2").size() + 9.0);
   const int per_row = std::max(1, static_cast<int>((c.width - 4.0 * c.em) / entry_px));
   const double below_px = c.narrow ? 0.9 * c.line * std::ceil(double(entries) / per_row) + 0.8 * c.line : 0.0;
   const double left = c.x(5.5 * c.em + 1.5 * c.line), right = 1.0 - c.x(c.narrow ? 2.0 * c.em : entry_px + c.em),
-               bottom = c.y(2.7 * c.line + below_px), top = 1.0 - c.y(c.line * (1.5 + std::count(title.begin(), title.end(), '\n')));
+               bottom = c.y(3.0 * c.line + below_px), top = 1.0 - c.y(c.line * (1.5 + std::count(title.begin(), title.end(), '\n')));
   std::ostringstream gp;
   gp << c.terminal << gnuplot_output() << "set title " << gnuplot_quote(title) << "\n"
      << "set lmargin at screen " << left << "\nset rmargin at screen " << right << "\nset bmargin at screen " << bottom
