@@ -278,6 +278,23 @@ int report_branch(const LinearSystem& sys, const SystemBranch& b, double at, con
 
 }  // namespace
 
+namespace {
+// The continuation's options from the request: --tol checked, --direction, and --to on one side
+// of `at` (`what` names that value in the message).
+SystemContinuationOptions continuation_options(const SystemContinueRequest& rq, const SystemParameter& param, double at,
+                                               const std::string& what) {
+  if (!(rq.tolerance >= 1e-13 && rq.tolerance < 1e-2)) throw InputError("continue: --tol " + num(rq.tolerance) + " must be in [1e-13, 0.01)");
+  SystemContinuationOptions o;
+  o.tolerance = rq.tolerance;
+  o.direction = rq.direction;
+  if (rq.to) {
+    if (*rq.to == at) throw InputError("continue: --to " + num(*rq.to, 17) + " is " + what + " of " + param.name() + "; it must lie on one side of it");
+    (*rq.to > at ? o.upper_bound : o.lower_bound) = *rq.to;
+  }
+  return o;
+}
+}  // namespace
+
 int continue_several(const SystemScene& sc, const std::string& path, const SystemContinueRequest& rq, bool json) {
   LinearSystem sys = sc.system;
   sys.validate();
@@ -292,15 +309,8 @@ int continue_several(const SystemScene& sc, const std::string& path, const Syste
       throw InputError("continue: --from " + num(*rq.from, 17) + " for " + param.name() + ": " + e.what());
     }
   }
-  if (!(rq.tolerance >= 1e-13 && rq.tolerance < 1e-2)) throw InputError("continue: --tol " + num(rq.tolerance) + " must be in [1e-13, 0.01)");
-  SystemContinuationOptions o;
-  o.tolerance = rq.tolerance;
-  o.direction = rq.direction;
   const double at = param.get(sys);
-  if (rq.to) {
-    if (*rq.to == at) throw InputError("continue: --to " + num(*rq.to, 17) + " is the start value of " + param.name() + "; it must lie on one side of it");
-    (*rq.to > at ? o.upper_bound : o.lower_bound) = *rq.to;
-  }
+  const SystemContinuationOptions o = continuation_options(rq, param, at, "the start value");
   const int nc = static_cast<int>(sys.contacts.size());
   const std::vector<JointDomain> word = rq.structure.empty() ? std::vector<JointDomain>{} : joint_parse(rq.structure, nc);
   if (!word.empty()) switching_contacts(sys, word);
@@ -372,15 +382,8 @@ int restart_several(const std::string& path, const std::string& label, const Sys
     const std::string what = e.what();
     throw InputError(what.rfind(file, 0) == 0 ? what : file + ": " + what);
   }
-  if (!(rq.tolerance >= 1e-13 && rq.tolerance < 1e-2)) throw InputError("continue: --tol " + num(rq.tolerance) + " must be in [1e-13, 0.01)");
-  SystemContinuationOptions o;
-  o.tolerance = rq.tolerance;
-  o.direction = rq.direction;
   const double at = param.get(sys);
-  if (rq.to) {
-    if (*rq.to == at) throw InputError("continue: --to " + num(*rq.to, 17) + " is the restart's value of " + param.name() + "; it must lie on one side of it");
-    (*rq.to > at ? o.upper_bound : o.lower_bound) = *rq.to;
-  }
+  const SystemContinuationOptions o = continuation_options(rq, param, at, "the restart's value");
   return report_branch(sys, continue_system_orbit(sys, start, param, o), at, rq, json);
 }
 
