@@ -6,24 +6,13 @@
 #include <benchmark/benchmark.h>
 
 #include "stickslip/system_continuation.hpp"
+#include "two_masses.hpp"
 
 using namespace stickslip;
 
 namespace {
 struct TwoMasses {
-  LinearSystem s = [] {
-    LinearSystem q;
-    q.mass = Eigen::Vector2d(1.0, 2.0).asDiagonal();
-    Eigen::Matrix2d K, C;
-    K << 25, -5, -5, 5;
-    C << 0.4, -0.1, -0.1, 0.1;
-    q.stiffness = {K, K};
-    q.damping = {C, C};
-    q.forcing = Eigen::Vector2d(60, 0);
-    q.omega = 4;
-    q.contacts = {Contact{0, 1.0, 20.0, 25.0}, Contact{1, 1.0, 4.0, 5.0}};
-    return q;
-  }();
+  LinearSystem s = bench::two_masses();
   SystemOrbit start = [this] {
     const SystemSeed seed = seed_by_simulation(s, SystemState{Eigen::Vector2d::Zero(), Eigen::Vector2d(1, 1), 0.0}, {}, 0);
     return solve_system_orbit(s, seed.word, seed.periods, seed.points);

@@ -168,7 +168,7 @@ class Basins : public Command {
     const auto [nx, ny] = parse_grid(grid_);
     o.x = {parse_initial_coordinate(x_), xrange_[0], xrange_[1], nx};
     o.y = {parse_initial_coordinate(y_), yrange_[0], yrange_[1], ny};
-    o.base = State{scene.x0.value_or(0.0), scene.y0.value_or(scene.params.V), scene.phase0.value_or(0.0)};
+    o.base = scene.initial();
     if (sub_->count("--x0")) o.base.x = x0_;
     if (sub_->count("--y0")) o.base.y = y0_;
     if (sub_->count("--phase0")) o.base.phase = phase0_;

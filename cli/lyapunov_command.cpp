@@ -50,7 +50,7 @@ class Lyapunov : public Command {
     if (!sub_->parsed()) return -1;
     const Scene scene = scene_.resolve("lyapunov");
     const Parameters& p = scene.params;
-    State init{scene.x0.value_or(0.0), scene.y0.value_or(p.V), scene.phase0.value_or(0.0)};
+    State init = scene.initial();
     if (sub_->count("--x0")) init.x = x0_;
     if (sub_->count("--y0")) init.y = y0_;
     if (sub_->count("--phase0")) init.phase = phase0_;

@@ -14,6 +14,7 @@
 
 #include "stickslip/continuation.hpp"  // Direction, SolverKind
 #include "stickslip/linear_system.hpp"
+#include "stickslip/simulator.hpp"         // State
 #include "stickslip/system_simulator.hpp"  // SystemState
 #include "stickslip/parameters.hpp"
 
@@ -76,6 +77,8 @@ struct Scene {
   int periods = 1;                           // [orbit] periods (N)
   std::optional<std::vector<double>> guess{};  // [orbit] guess = [x, phase]
   std::optional<double> x0{}, y0{}, phase0{};  // [initial]
+  // The [initial] state with its defaults: x0 = 0, y0 = V, phase0 = 0.
+  State initial() const { return State{x0.value_or(0.0), y0.value_or(params.V), phase0.value_or(0.0)}; }
   std::optional<ContinueSettings> continuation{};  // [continue]
   std::optional<AtlasSettings> atlas{};            // [atlas]
   std::optional<RegionsSettings> regions{};        // [regions]
