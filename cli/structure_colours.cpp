@@ -26,10 +26,6 @@ constexpr std::pair<const char*, std::size_t> kFixed[] = {
     {"201", 0},    {"21", 7},       {"20", 3},          {"0201", 2},        {"(02)^2 01", 8}, {"2(01)^2", 1}, {"(20)^2", 10},
     {"(20)^3", 12}, {"2101", 4},     {"(02)^2 (01)^2", 13}, {"(02)^3 01", 5}, {"02(01)^2", 6}, {"(20)^4", 11}, {"2(01)^3", 9}};
 
-struct Lab {
-  double L, a, b;
-};
-
 double linear(unsigned c8) {
   const double c = c8 / 255.0;
   return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
@@ -55,7 +51,20 @@ Lab deuteranope_lab(unsigned rgb) {
 double degrees(double rad) { return rad * 180.0 / std::numbers::pi; }
 double radians(double deg) { return deg * std::numbers::pi / 180.0; }
 
-// CIEDE2000 (Sharma, Wu & Dalal 2005).
+
+bool is_fixed(std::size_t k) {
+  return std::any_of(std::begin(kFixed), std::end(kFixed), [k](const auto& f) { return f.second == k; });
+}
+
+}  // namespace
+
+unsigned fill_of(unsigned c) {
+  unsigned out = 0;
+  for (int shift : {16, 8, 0})
+    out |= static_cast<unsigned>(std::lround(kFillShare * (c >> shift & 0xff) + (1.0 - kFillShare) * 255.0)) << shift;
+  return out;
+}
+
 double ciede2000(const Lab& p, const Lab& q) {
   const double c7 = std::pow((std::hypot(p.a, p.b) + std::hypot(q.a, q.b)) / 2.0, 7.0);
   const double G = 0.5 * (1.0 - std::sqrt(c7 / (c7 + std::pow(25.0, 7.0))));
@@ -79,19 +88,6 @@ double ciede2000(const Lab& p, const Lab& q) {
   const double Sc = 1.0 + 0.045 * Cm, Sh = 1.0 + 0.015 * Cm * T;
   const double dL = (q.L - p.L) / Sl, dC = (C2 - C1) / Sc, dHs = dH / Sh;
   return std::sqrt(dL * dL + dC * dC + dHs * dHs + Rt * dC * dHs);
-}
-
-bool is_fixed(std::size_t k) {
-  return std::any_of(std::begin(kFixed), std::end(kFixed), [k](const auto& f) { return f.second == k; });
-}
-
-}  // namespace
-
-unsigned fill_of(unsigned c) {
-  unsigned out = 0;
-  for (int shift : {16, 8, 0})
-    out |= static_cast<unsigned>(std::lround(kFillShare * (c >> shift & 0xff) + (1.0 - kFillShare) * 255.0)) << shift;
-  return out;
 }
 
 double colour_distance(unsigned a, unsigned b) { return ciede2000(lab(a), lab(b)); }

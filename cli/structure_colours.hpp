@@ -12,6 +12,13 @@
 
 namespace stickslip::cli {
 
+// A colour in CIE L*a*b* (D65 white).
+struct Lab {
+  double L, a, b;
+};
+// CIEDE2000 (Sharma, Wu & Dalal 2005) of two Lab colours.
+double ciede2000(const Lab& p, const Lab& q);
+
 // CIEDE2000 distance of two sRGB colours 0xrrggbb (about 2.3 is a just noticeable difference).
 double colour_distance(unsigned a, unsigned b);
 

@@ -67,10 +67,13 @@ BOOST_AUTO_TEST_CASE(parameters_are_written_as_the_paper_does) {
   BOOST_TEST(param_text("contact1.V") == "contact1.V");
 }
 
-// Sharma, Wu & Dalal (2005), Table 1: the CIEDE2000 test pairs given in Lab; here two sRGB
-// colours whose distance is known from an independent implementation (python-colormath gives
-// 0 for equal colours, symmetric values, and the just-noticeable order of magnitude).
+// Sharma, Wu & Dalal (2005), Table 1: CIEDE2000 test pairs and their published distances; and
+// the sRGB route: black to white is L* 0 to 100.
 BOOST_AUTO_TEST_CASE(colour_distance_is_a_distance) {
+  BOOST_TEST(ciede2000({50.0, 2.6772, -79.7751}, {50.0, 0.0, -82.7485}) == 2.0425, boost::test_tools::tolerance(1e-4));   // pair 1
+  BOOST_TEST(ciede2000({50.0, 0.0, 0.0}, {50.0, -1.0, 2.0}) == 2.3669, boost::test_tools::tolerance(1e-4));               // pair 7
+  BOOST_TEST(ciede2000({50.0, 2.5, 0.0}, {73.0, 25.0, -18.0}) == 27.1492, boost::test_tools::tolerance(1e-4));            // pair 17
+  BOOST_TEST(ciede2000({60.2574, -34.0099, 36.2677}, {60.4626, -34.1751, 39.4387}) == 1.2644, boost::test_tools::tolerance(1e-3));  // pair 25
   BOOST_TEST(colour_distance(0x1177bb, 0x1177bb) == 0.0);
   BOOST_TEST(colour_distance(0x1177bb, 0x990000) == colour_distance(0x990000, 0x1177bb), boost::test_tools::tolerance(1e-12));
   BOOST_TEST(colour_distance(0x000000, 0xffffff) == 100.0, boost::test_tools::tolerance(1e-3));  // L* 0 to 100
