@@ -237,6 +237,7 @@ class Run {
     mode_ = (y_ > p_.V) ? 1 : (y_ < p_.V) ? 2 : map_from_boundary(p_, x_, phase_);
     double next_check = initial_.phase + period_ * 20.0;  // for stop_when_settled
     std::optional<SteadyState> settled;                  // found by stop_when_settled, kept for the end
+    std::size_t asked = 0;                               // points seen by o_.recognise
     for (long n = 0; phase_ < phase_end_; ++n) {
       if (o_.stop_when_settled && phase_ >= next_check && !r_.points.empty()) {
         next_check = phase_ + period_ * 10.0;
@@ -244,6 +245,15 @@ class Run {
         if (st.kind == SteadyKind::periodic) {
           settled = std::move(st);
           stop(SimulationStop::settled, "the steady state was found");
+          break;
+        }
+      }
+      if (o_.recognise && r_.points.size() > asked) {
+        asked = r_.points.size();
+        SteadyState st;
+        if (o_.recognise(r_.points, st)) {
+          settled = std::move(st);
+          stop(SimulationStop::settled, "the caller recognised the steady state");
           break;
         }
       }

@@ -166,6 +166,52 @@ void classify(BasinMap& m, const std::vector<SteadyState>& steady, const std::ve
   m.unsettled_fraction = m.unsettled / n;
 }
 
+// The seeds: every second cell or more along each axis, at most about 16 a side, whose attractors the other
+// starts may be captured by.
+std::vector<char> seed_cells(const BasinsOptions& o) {
+  const int sx = std::max(2, o.x.cells / 16), sy = std::max(2, o.y.cells / 16);
+  std::vector<char> seed(std::size_t(o.x.cells) * o.y.cells, 0);
+  for (int j = 0; j < o.y.cells; j += sy)
+    for (int i = 0; i < o.x.cells; i += sx) seed[std::size_t(j) * o.x.cells + i] = 1;
+  return seed;
+}
+
+// The periodic attractors the seeds reached that solve confirms, each with its capture tolerance.
+struct Capture {
+  SteadyState steady;
+  double tol;
+};
+std::vector<Capture> captures(const std::vector<SteadyState>& steady, const std::vector<char>& seed, const Parameters& p,
+                              const BasinsOptions& o) {
+  std::vector<Attractor> found;
+  for (std::size_t k = 0; k < steady.size(); ++k) {
+    if (!seed[k] || steady[k].kind != SteadyKind::periodic) continue;
+    if (std::none_of(found.begin(), found.end(), [&](const Attractor& a) { return reaches(steady[k], a, o.match); }))
+      found.push_back(new_attractor(steady[k]));
+  }
+  std::vector<Capture> out;
+  for (Attractor& a : found) {
+    confirm(a, p, o.match);
+    if (!a.confirmed || a.steady.degenerate) continue;
+    double shortest = INFINITY;  // a capture must not reach across a map's end
+    for (const SwitchingPoint& q : a.steady.points) shortest = std::min(shortest, q.duration);
+    out.push_back(Capture{a.steady, std::min(o.capture, 0.1 * shortest / (2.0 * std::numbers::pi))});
+  }
+  return out;
+}
+
+// Whether the run's last two words of switching points follow the orbit's, point by point.
+bool follows(const std::vector<SwitchingPoint>& run, const std::vector<SwitchingPoint>& orbit, double tol) {
+  const std::size_t n = orbit.size(), J = run.size();
+  if (n == 0 || J < 2 * n) return false;
+  for (std::size_t at = 0; at < n; ++at) {
+    bool all = true;
+    for (std::size_t k = 0; k < 2 * n && all; ++k) all = points_agree(run[J - 1 - k], orbit[(at + 2 * n - k) % n], tol);
+    if (all) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 bool BasinsOptions::is_valid(std::string* why) const {
@@ -180,6 +226,7 @@ bool BasinsOptions::is_valid(std::string* why) const {
   if (threads < 0 || threads > 1024) return fail("threads = " + std::to_string(threads) + " must be in [0, 1024]");
   if (!(periods > 0.0 && periods <= 1e6)) return fail("the simulated periods must be in (0, 1e6]");
   if (!(match > 0.0 && match < 1e-2)) return fail("the attractors' match tolerance must be in (0, 1e-2)");
+  if (!(capture >= 0.0 && capture <= 1e-2)) return fail("the capture tolerance must be in [0, 1e-2]");
   return true;
 }
 
@@ -202,26 +249,53 @@ BasinMap basins(const Parameters& p, const BasinsOptions& o) {
   const int n = o.x.cells * o.y.cells;
   std::vector<SteadyState> steady(static_cast<std::size_t>(n));
   std::vector<char> done(std::size_t(n), 0);
+  std::vector<double> periods(std::size_t(n), 0.0);
+  std::vector<Capture> known;  // fixed by the seeds before the other starts
+  std::vector<char> captured(std::size_t(n), 0);
   auto simulate_one = [&](int k, const std::atomic<bool>& stop) {
     SimulateOptions so = o.simulation;
     so.periods = o.periods;
     so.stop_when_settled = true;
     so.progress = [&](const Progress&) { return stop ? Control::stop : Control::go; };
+    if (!known.empty()) so.recognise = [&](const std::vector<SwitchingPoint>& points, SteadyState& out) {
+      for (const Capture& c : known)
+        if (follows(points, c.steady.points, c.tol)) return out = c.steady, captured[k] = 1, true;
+      return false;
+    };
     State s = o.base;
     coordinate(s, o.x.coordinate) = o.x.value(k % o.x.cells);
     coordinate(s, o.y.coordinate) = o.y.value(k / o.x.cells);
     SimulationResult r = simulate(p, s, so);
     if (r.stop == SimulationStop::observer) return false;
     steady[k] = std::move(r.steady);
+    periods[k] = r.simulated_periods;
     done[k] = 1;
     return true;
   };
-  const int simulated = run_workers(n, o.threads, simulate_one, [&](int d) {
-    return !stop_requested(o.progress, double(d) / n, std::to_string(d) + " of " + std::to_string(n) + " starts");
-  });
+  // The seeds, then the rest, once the seeds' attractors are known.
+  const std::vector<char> seed = seed_cells(o);
+  int simulated = 0;
+  auto pass = [&](bool seeds) {
+    std::vector<int> cells;
+    for (int k = 0; k < n; ++k)
+      if (bool(seed[k]) == seeds) cells.push_back(k);
+    const int before = simulated;
+    simulated += run_workers(int(cells.size()), o.threads, [&](int i, const std::atomic<bool>& stop) { return simulate_one(cells[i], stop); },
+                             [&](int d) {
+                               const int all = before + d;
+                               return !stop_requested(o.progress, double(all) / n, std::to_string(all) + " of " + std::to_string(n) + " starts");
+                             });
+    return simulated == before + int(cells.size());
+  };
+  if (pass(true)) {
+    if (o.capture > 0.0) known = captures(steady, seed, p, o);
+    pass(false);
+  }
   m.stopped = simulated < n;
   m.labels.assign(std::size_t(n), kNotReachedLabel);
   classify(m, steady, done, p, o.match);
+  for (int k = 0; k < n; ++k) m.simulated_periods += periods[k];
+  m.captured = int(std::count(captured.begin(), captured.end(), 1));
   m.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return m;
 }

@@ -104,6 +104,47 @@ BOOST_AUTO_TEST_CASE(fractions_stable_under_refinement) {
   BOOST_TEST(std::abs(sum - 1.0) < 1e-12);
 }
 
+// Capture labels every start as its own run to settling (capture = 0, the independent route) does,
+// in far fewer periods: most starts are stopped as soon as they follow a seed attractor's orbit.
+BOOST_AUTO_TEST_CASE(captured_starts_get_the_labels_of_runs_to_their_own_settling) {
+  BasinsOptions o = grid(24);
+  const BasinMap fast = basins(coexistence(), o);
+  o.capture = 0.0;
+  const BasinMap full = basins(coexistence(), o);
+  BOOST_TEST_MESSAGE("periods: " << fast.simulated_periods << " captured, " << full.simulated_periods << " each run to settling");
+  BOOST_TEST(fast.labels == full.labels);
+  BOOST_TEST(full.captured == 0);
+  BOOST_TEST(fast.captured > 24 * 24 / 2);
+  BOOST_TEST(full.simulated_periods > 0.0);
+  BOOST_TEST(fast.simulated_periods < 0.5 * full.simulated_periods);
+  BOOST_REQUIRE_EQUAL(fast.attractors.size(), full.attractors.size());
+  for (std::size_t k = 0; k < fast.attractors.size(); ++k) {
+    BOOST_TEST(fast.attractors[k].confirmed);
+    BOOST_TEST(fast.attractors[k].structure == full.attractors[k].structure);
+    BOOST_TEST(fast.attractors[k].count == full.attractors[k].count);
+  }
+}
+
+// Issue 23's check, a basin map's fractions stable under refinement to ±1 % (of all starts):
+// 50x50 against 150x150, whose centres 3i + 1 are the coarse grid's, so their labels agree too.
+// Not every pair of grids that coarse meets it: 50x50 and 100x100 differ by 1.2 %, 100x100 and
+// 200x200 by 0.3 % (docs/guide.md's basins section).
+BOOST_AUTO_TEST_CASE(fractions_agree_to_one_percent_from_50x50_to_150x150, *boost::unit_test::label("slow")) {
+  const Parameters p = coexistence();
+  const BasinMap coarse = basins(p, grid(50)), fine = basins(p, grid(150));
+  int agree = 0;
+  for (int j = 0; j < 50; ++j)
+    for (int i = 0; i < 50; ++i) agree += coarse.label(i, j) == fine.label(3 * i + 1, 3 * j + 1);
+  BOOST_TEST(agree == 50 * 50);
+  BOOST_TEST(coarse.unsettled == 0);
+  BOOST_TEST(fine.unsettled == 0);
+  BOOST_REQUIRE_EQUAL(coarse.attractors.size(), fine.attractors.size());
+  for (const Attractor& a : coarse.attractors) {
+    BOOST_TEST_MESSAGE(a.name << ": " << 100 * a.fraction << " % against " << 100 * fraction_of(fine, a.structure) << " %");
+    BOOST_TEST(std::abs(a.fraction - fraction_of(fine, a.structure)) <= 0.01);
+  }
+}
+
 BOOST_AUTO_TEST_CASE(the_map_is_the_same_on_any_number_of_threads) {
   BasinsOptions o = grid(8);
   const BasinMap two = basins(coexistence(), o);

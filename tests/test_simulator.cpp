@@ -492,6 +492,33 @@ BOOST_AUTO_TEST_CASE(every_run_says_why_it_ended_and_how_far_it_got) {
   BOOST_TEST((simulate(q, State{0.0, 0.0, 0.0}, SimulateOptions{}).stop == SimulationStop::stuck));
 }
 
+// A steady state the caller recognises ends the run at once as settled onto it (basins.hpp's
+// capture), and the motion up to there is the plain run's, bit for bit.
+BOOST_AUTO_TEST_CASE(a_recognised_steady_state_ends_the_run_without_changing_the_motion) {
+  const Parameters p = Parameters::paper();
+  const SimulationResult plain = simulate(p, State{0.0, p.V, 0.0}, SimulateOptions{});
+  SimulateOptions o;
+  o.recognise = [](const std::vector<SwitchingPoint>& points, SteadyState& out) {
+    if (points.size() < 10) return false;
+    out.kind = SteadyKind::periodic;
+    out.reason = "recognised";
+    return true;
+  };
+  const SimulationResult r = simulate(p, State{0.0, p.V, 0.0}, o);
+  BOOST_TEST((r.stop == SimulationStop::settled));
+  BOOST_TEST((r.steady.kind == SteadyKind::periodic));
+  BOOST_TEST(r.steady.reason == "recognised");
+  BOOST_TEST(r.simulated_periods < 10.0);
+  BOOST_REQUIRE_EQUAL(r.points.size(), 10u);
+  BOOST_REQUIRE(plain.points.size() > 10u);
+  for (std::size_t k = 0; k < r.points.size(); ++k) {
+    BOOST_TEST(r.points[k].map == plain.points[k].map);
+    BOOST_TEST(r.points[k].x == plain.points[k].x);
+    BOOST_TEST(r.points[k].phase == plain.points[k].phase);
+    BOOST_TEST(r.points[k].duration == plain.points[k].duration);
+  }
+}
+
 BOOST_AUTO_TEST_CASE(a_flight_that_does_not_return_is_followed_in_pieces) {
   // A0 = 30, Ω = 0.5: Ω2's forced response x = 1 + A0 cos φ/(c2 - Ω²) has velocity amplitude
   // Ω A0/(c2 - Ω²) = 0.504 < V, so started on it the undamped mass never reaches y = V. The flight

@@ -5,6 +5,7 @@
 // as the independent check of everything compiled from one.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,9 @@ struct State {
   double phase = 0.0;
 };
 
+struct SwitchingPoint;
+struct SteadyState;
+
 // A run's length is counted in periods of its time scale (run_period): the excitation period, or
 // without forcing the slowest free oscillation's.
 struct SimulateOptions {
@@ -34,6 +38,10 @@ struct SimulateOptions {
   // periods of the slowest free oscillation (2π/√c).
   double min_quiet_periods = 20.0;
   ProgressObserver progress{};       // share of the simulated time done; may stop the run
+  // Asked after each map with the switching points so far: true when the caller recognises a
+  // steady state it knows in them (e.g. a known attractor's orbit, basins.hpp), which it writes
+  // to `out`; the run then ends as settled onto it. Does not change the motion simulated.
+  std::function<bool(const std::vector<SwitchingPoint>& points, SteadyState& out)> recognise{};
 
   bool is_valid(std::string* why) const;
 };
@@ -86,7 +94,7 @@ inline constexpr double kQuietNaturalPeriods = 10.0;
 // Why a simulation ended.
 enum class SimulationStop {
   end_of_time,          // the requested length was simulated
-  settled,              // stop_when_settled: the steady state was found before the end
+  settled,              // stop_when_settled (or recognise): the steady state was found before the end
   stuck,                // the mass sticks to the belt until the end
   map_limit,            // max_switches maps were applied before the end
   chattering,           // zero-length segments repeat without time advancing

@@ -3,7 +3,10 @@
 // the attractor it reaches. An attractor is a steady state (its structure and its switching
 // points, mod 2π in phase); a periodic one is confirmed by solving its structure's equations from
 // the simulation's switching points (solve.hpp): the root must be admissible, stable, and the
-// simulated orbit. The starts are shared out over threads (workers.hpp).
+// simulated orbit. The starts are shared out over threads (workers.hpp): first a sub-grid of
+// seeds, each simulated until it settles; then the rest, each stopped as soon as it follows a
+// confirmed seed attractor's orbit closely (`capture`), which the seeds fix before, so that the
+// map does not depend on the threads.
 #pragma once
 
 #include <string>
@@ -35,6 +38,10 @@ struct BasinsOptions {
   int threads = 0;          // 0: all hardware threads
   double periods = 400.0;   // simulated at most per start; each stops once settled
   double match = 1e-6;      // two steady states are one attractor when their points agree to this (relative)
+  // A start is labelled as soon as its last two words of switching points follow, point by point
+  // within this (relative; at most a tenth of the orbit's shortest map), the orbit of an attractor
+  // that a sub-grid of seed starts reached and solve confirmed; 0: every start runs until it settles.
+  double capture = 1e-3;
   ProgressObserver progress{};  // share of the starts done, from the calling thread; may stop the map
   SimulateOptions simulation{};   // the simulations' other options (periods, stop_when_settled set here)
 
@@ -63,6 +70,8 @@ struct BasinMap {
   double unsettled_fraction = 0.0;
   bool stopped = false;               // the observer stopped it: labels of the starts not reached are kNotReachedLabel
   double time_ms = 0.0;
+  double simulated_periods = 0.0;     // summed over the starts
+  int captured = 0;                   // starts labelled by `capture`
   int label(int i, int j) const { return labels[std::size_t(j) * x.cells + i]; }
 };
 
