@@ -1,7 +1,8 @@
 // Issue 23's bar: a 200x200 basin map of an exact-flow scene in 10 s on two threads. The scene is
 // the coexistence scene of tests/test_basins.cpp (the paper's with static friction s = 40, A0 = 60,
 // Ω = 1.3: (02)^2 01 and (20)^2), over x0, y0 in [-8, 8]. One iteration (each is 40 000
-// simulations): build/bench/bench_basins
+// simulations, most of them captured early by the seeds' attractors): build/bench/bench_basins.
+// Its CPU column is the calling thread's only (the workers' is not counted): read the wall time.
 #include <benchmark/benchmark.h>
 
 #include "stickslip/basins.hpp"

@@ -1,6 +1,6 @@
 // Issue 23's bar: the Lyapunov spectrum over 10 000 forcing periods of a chaotic exact-flow scene
 // (the paper's scene with static friction s = 60 above the kinetic b = 30, d1 = 0.1, Ω = 1.523227;
-// λ1 ≈ 0.083 per unit time) in 50 ms. The simulation is most of it. Run once, briefly:
+// λ1 ≈ 0.083 per unit time) in 50 ms. The simulation is most of it (93 % of the instructions, docs/numerics.md). Run once, briefly:
 // build/bench/bench_lyapunov --benchmark_min_time=0.1
 #include <benchmark/benchmark.h>
 
