@@ -27,6 +27,7 @@ add_executable(stickslip_cli
   sliding_command.cpp
   lyapunov_command.cpp
   basins_command.cpp
+  study_command.cpp
   no_contact_output.cpp
   self_excited_output.cpp)
 set_target_properties(stickslip_cli PROPERTIES OUTPUT_NAME stickslip RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

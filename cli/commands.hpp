@@ -26,6 +26,7 @@ std::unique_ptr<Command> make_regions(CLI::App& sub);
 std::unique_ptr<Command> make_sliding(CLI::App& sub);
 std::unique_ptr<Command> make_lyapunov(CLI::App& sub);
 std::unique_ptr<Command> make_basins(CLI::App& sub);
+std::unique_ptr<Command> make_study(CLI::App& sub);
 
 // The commands in the order --help lists them. Only the one named on the command line gets its
 // options (building all seven is half of what a process spends before main's work begins).
@@ -44,6 +45,7 @@ inline constexpr CommandSpec kCommands[] = {
     {"sliding", "steady sliding of an unforced scene (A0 = 0): equilibrium, eigenvalues, Hopf points", make_sliding},
     {"lyapunov", "Lyapunov exponents of a one-mass scene: the spectrum from the exact Jacobians, QR each period", make_lyapunov},
     {"basins", "basins of attraction over two initial-state coordinates: each start labelled by its solved attractor (multithreaded)", make_basins},
+    {"study", "many regions or atlas runs over a grid or a sample of parameters, on threads or a Dask cluster; resumable", make_study},
 };
 
 }  // namespace stickslip::cli

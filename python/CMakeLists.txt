@@ -17,11 +17,17 @@ target_compile_options(stickslip_python PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-
 set_target_properties(stickslip_python PROPERTIES OUTPUT_NAME _stickslip LIBRARY_OUTPUT_DIRECTORY ${pkg_dir})
 configure_file(stickslip/__init__.py ${pkg_dir}/__init__.py COPYONLY)
 configure_file(stickslip/plot.py ${pkg_dir}/plot.py COPYONLY)
+configure_file(stickslip/studies.py ${pkg_dir}/studies.py COPYONLY)
 
 set(STICKSLIP_PYTHON_INSTALL_DIR lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages/stickslip
     CACHE STRING "Where `cmake --install` puts the Python package (relative to the prefix)")
 install(TARGETS stickslip_python LIBRARY DESTINATION ${STICKSLIP_PYTHON_INSTALL_DIR})
-install(FILES stickslip/__init__.py stickslip/plot.py DESTINATION ${STICKSLIP_PYTHON_INSTALL_DIR})
+install(FILES stickslip/__init__.py stickslip/plot.py stickslip/studies.py DESTINATION ${STICKSLIP_PYTHON_INSTALL_DIR})
+# `stickslip study` runs the module's stickslip.studies with this interpreter: from the install's
+# package when the program runs from its install (bin/ beside the prefix's STICKSLIP_PYTHON_INSTALL_DIR),
+# else from the build tree's.
+set_source_files_properties(${cli_dir}/study_command.cpp DIRECTORY ${cli_dir} PROPERTIES COMPILE_DEFINITIONS
+  "STICKSLIP_PYTHON=\"${Python_EXECUTABLE}\";STICKSLIP_PYTHON_BUILD_DIR=\"${PROJECT_BINARY_DIR}/python\";STICKSLIP_PYTHON_INSTALL_DIR=\"${STICKSLIP_PYTHON_INSTALL_DIR}\";STICKSLIP_BINDIR=\"${CMAKE_INSTALL_BINDIR}\"")
 
 # pytest (python3-pytest) with the same interpreter, one ctest test per file.
 if(STICKSLIP_BUILD_TESTS)

@@ -5,6 +5,7 @@
 #include "bindings.hpp"
 #include "observer.hpp"
 #include "stickslip/grammar.hpp"
+#include "stickslip/provenance.hpp"
 
 namespace stickslip::python {
 
@@ -83,4 +84,11 @@ PYBIND11_MODULE(_stickslip, m) {
   sp::bind_load(m);
   sp::bind_style(m);
   sp::bind_basins(m);
+  // The provenance the program writes beside its CSVs, for what Python writes (stickslip.study's table).
+  m.def("provenance", [](const stickslip::Parameters& p, const py::object& options, const std::string& command) {
+    const std::string text = py::str(py::module_::import("json").attr("dumps")(options));
+    return sp::json_to_python(stickslip::provenance_json(p, nlohmann::json::parse(text), command).dump());
+  }, py::arg("params"), py::arg("options"), py::arg("command"),
+        "The provenance document of the program's outputs (FILE.provenance.json): program, version, commit, command, "
+        "parameters, flows and options (any JSON-able object).");
 }

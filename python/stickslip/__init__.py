@@ -15,11 +15,13 @@ is the orbit's switching points::
 Input errors raise ValueError with the library's one-line message (ParseError, a ValueError, for
 a structure's text); a computation that finds nothing returns a result that says why. Long runs
 release the GIL, take a ``progress`` callback that may return ``"stop"``, and stop on Ctrl-C
-(KeyboardInterrupt). See docs/python.md.
+(KeyboardInterrupt). ``study(file)`` runs many of them over a grid or a sample of parameters, on
+threads or a Dask cluster (docs/studies.md). See docs/python.md.
 """
 
 from ._stickslip import *  # noqa: F401,F403
 from ._stickslip import __doc__ as _doc  # noqa: F401
 from . import plot  # noqa: F401  (figures with matplotlib in the program's style)
+from .studies import StudyError, StudyResult, read_study, study  # noqa: F401  (docs/studies.md)
 
 __all__ = [name for name in dir() if not name.startswith("_")]
