@@ -53,9 +53,10 @@ class Study : public Command {
     const std::string parent = package_parent();
     const char* old = std::getenv("PYTHONPATH");
     ::setenv("PYTHONPATH", (old && *old ? parent + ":" + old : parent).c_str(), 1);
-    // Not -m stickslip.studies: the package imports it, and runpy warns about running an imported module.
+    // Not -m stickslip.studies: the package imports it, and runpy warns about running an imported
+    // module. sys.path[0] is the working directory, which must not lend its own stickslip/.
     std::vector<std::string> words{STICKSLIP_PYTHON, "-c",
-                                   "import sys; from stickslip.studies import main; sys.exit(main(sys.argv[1:]))"};
+                                   "import sys; del sys.path[0]; from stickslip.studies import main; sys.exit(main(sys.argv[1:]))"};
     for (const std::string& w : sub_.remaining()) words.push_back(w);
     std::vector<char*> argv;
     for (std::string& w : words) argv.push_back(w.data());
