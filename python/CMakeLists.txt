@@ -53,11 +53,15 @@ if(STICKSLIP_BUILD_TESTS)
   add_test(NAME python_example_paper_figures
     COMMAND sh -c "mkdir -p \"$2\" && \"$1\" atlas --from 3 --to 5 --json > \"$2/atlas.json\" && \"$1\" regions --y A0 --xrange 3,5 --yrange 80,90 --lines 1 --columns 0 --json > \"$2/regions.json\" && ${Python_EXECUTABLE} ${example_dir}/paper_figures.py --atlas \"$2/atlas.json\" --regions \"$2/regions.json\" --out \"$2\""
             sh $<TARGET_FILE:stickslip_cli> ${example_out}/paper_figures)
+  # The guide's study figure: 50 small region maps on threads (a few seconds).
+  add_test(NAME python_example_study_boundary
+    COMMAND ${Python_EXECUTABLE} ${example_dir}/study_boundary.py --out ${example_out}/study-boundary.png
+            --runs ${example_out}/study-boundary-runs)
   # `stickslip study` from an install runs the install's package (its provenance names it), not the build tree's.
   set(study_prefix ${PROJECT_BINARY_DIR}/python/study-prefix)
   add_test(NAME python_study_installed
     COMMAND sh -c "rm -rf \"$1\" && ${CMAKE_COMMAND} --install \"$2\" --prefix \"$1\" > /dev/null && env -u PYTHONPATH \"$1/bin/stickslip\" study \"$3\" --out \"$1/runs\" --quiet | grep -q \"(2 computed\" && grep -qF \"$1/$4\" \"$1/runs/study.csv.provenance.json\""
             sh ${study_prefix} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/tests/installed.study.toml ${STICKSLIP_PYTHON_INSTALL_DIR})
-  set_tests_properties(python_example_table1 python_example_region_map python_example_paper_figures PROPERTIES ENVIRONMENT
+  set_tests_properties(python_example_table1 python_example_region_map python_example_paper_figures python_example_study_boundary PROPERTIES ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLCONFIGDIR=${example_out}/matplotlib")
 endif()

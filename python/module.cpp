@@ -5,7 +5,9 @@
 #include "bindings.hpp"
 #include "observer.hpp"
 #include "stickslip/grammar.hpp"
+#include "stickslip/atlas.hpp"
 #include "stickslip/provenance.hpp"
+#include "stickslip/regions.hpp"
 
 namespace stickslip::python {
 
@@ -91,4 +93,8 @@ PYBIND11_MODULE(_stickslip, m) {
   }, py::arg("params"), py::arg("options"), py::arg("command"),
         "The provenance document of the program's outputs (FILE.provenance.json): program, version, commit, command, "
         "parameters, flows and options (any JSON-able object).");
+  // The options as the program's provenance records them (options_json).
+  const char* options_doc = "The options as the program's provenance records them (a dict).";
+  m.def("options_dict", [](const stickslip::RegionsOptions& o) { return sp::json_to_python(stickslip::options_json(o).dump()); }, py::arg("options"), options_doc);
+  m.def("options_dict", [](const stickslip::AtlasOptions& o) { return sp::json_to_python(stickslip::options_json(o).dump()); }, py::arg("options"), options_doc);
 }

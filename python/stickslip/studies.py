@@ -450,7 +450,7 @@ def _write_table(result, command_line):
     run = _base_run(spec.command, ss.Scene.load(spec.scene_path))
     options = {"study": spec.table, "scene": spec.scene_path, "command": spec.command, "method": spec.method,
                "runs": len(set(run_key(spec, p) for p in spec.points)), "finished": len(result.records),
-               "run_options": repr(run.options), "package": os.path.dirname(os.path.abspath(__file__))}
+               "run_options": ss.options_dict(run.options), "package": os.path.dirname(os.path.abspath(__file__))}
     prov = ss.provenance(run.params, options, command_line)
     _write_atomic(csv + ".provenance.json", json.dumps(prov, indent=2) + "\n")
 

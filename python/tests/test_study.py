@@ -138,6 +138,8 @@ def test_the_table_reads_back_with_its_provenance(tmp_path):
     assert {"program", "version", "commit", "command", "parameters", "flows", "options"} <= set(prov)
     assert prov["command"].startswith("stickslip study ") and prov["options"]["study"]["grid"]["b"] == [25.0, 35.0]
     assert prov["parameters"] == ss.Scene.load(SCENE).params.to_dict()
+    program = run_cli("regions", "--scene", SCENE, "--json").json()["provenance"]
+    assert prov["options"]["run_options"] == program["options"] and prov["flows"] == program["flows"]
 
 
 def test_a_grids_dataset_has_its_axes_and_label_maps(tmp_path):
