@@ -410,35 +410,50 @@ def study(path, out=None, client=None, threads=None, progress=True, on_run=None,
     stop = threading.Event()
     executor = _client_executor(client) if client is not None else cf.ThreadPoolExecutor(threads or os.cpu_count() or 1)
     local = client is None
-    futures = {}
+    futures, failed = {}, None
+
+    def keep(fut):
+        """Writes a finished run's record; None for a run that was stopped or cancelled."""
+        k, p = futures[fut]
+        record = fut.result()
+        if record is None or k in found:
+            return None
+        record["key"] = k
+        _write_atomic(_run_path(out, k), json.dumps(record, indent=1) + "\n")
+        found[k] = record
+        computed.append(k)
+        meter.tick()
+        return record
+
     try:
         for k, p in todo:
-            futures[executor.submit(run_one, spec.command, spec.scene_text, p, spec.cells, *((stop,) if local else ()))] = k
+            futures[executor.submit(run_one, spec.command, spec.scene_text, p, spec.cells, *((stop,) if local else ()))] = k, p
         for fut in cf.as_completed(futures):
-            record = fut.result()
-            if record is None:
-                continue
-            k = futures[fut]
-            record["key"] = k
-            _write_atomic(_run_path(out, k), json.dumps(record, indent=1) + "\n")
-            found[k] = record
-            computed.append(k)
-            meter.tick()
-            if on_run is not None:
+            try:
+                record = keep(fut)
+            except ValueError as e:  # the library refused this run: the others stop, what is done stays
+                failed = StudyError(f"study: the run at {_values_text(futures[fut][1])}: {e}")
+                break
+            if record is not None and on_run is not None:
                 on_run(record)
     except KeyboardInterrupt:
         interrupted = True
-        stop.set()
+    finally:
+        stop.set()  # runs in flight stop (and are not kept); those not started are cancelled
         for fut in futures:
             fut.cancel()
-    finally:
         if local:
             executor.shutdown(wait=True, cancel_futures=True)
+    for fut in futures:  # what finished while stopping is kept too
+        if fut.done() and not fut.cancelled() and fut.exception() is None:
+            keep(fut)
     meter.tick(final=True)
     records = [found[k] for k in dict.fromkeys(keys) if k in found]
     missing = [k for k in dict.fromkeys(keys) if k not in found]
     result = StudyResult(spec, out, records, computed, missing, interrupted)
     _write_table(result, command_line or f"stickslip.study({spec.path!r})")
+    if failed is not None:
+        raise failed
     return result
 
 
@@ -498,6 +513,8 @@ def main(argv=None):
     try:
         a = parser.parse_args(argv)
         threads = _whole(a.threads, "--threads", 1) if a.threads is not None else None
+        if threads is not None and a.scheduler:
+            raise StudyError(f"study: --threads {a.threads} is for local runs; with --scheduler the cluster's workers run them")
         timeout = _seconds(a.timeout)
         spec = read_study(a.file)
         if a.scheduler:

@@ -98,6 +98,22 @@ def test_a_killed_worker_loses_only_its_run(tmp_path, client):
     assert [comparable(r) for r in on_cluster.records] == [comparable(r) for r in on_threads.records]
 
 
+def test_a_run_the_library_refuses_stops_the_study_naming_it(tmp_path, monkeypatch):
+    import stickslip.studies as st
+    path = write_study(tmp_path, "[grid]\nb = [21.0, 24.0, 27.0]\n")
+    real = st.run_one
+
+    def refuse_24(command, scene_text, values, cells, stop=None):
+        if values["b"] == 24.0:
+            raise ValueError("regions: refused for the test")
+        return real(command, scene_text, values, cells, stop)
+
+    monkeypatch.setattr(st, "run_one", refuse_24)
+    with pytest.raises(ss.StudyError, match=r"^study: the run at b = 24.0: regions: refused for the test$"):
+        ss.study(path, out=str(tmp_path / "out"), threads=1, progress=False)
+    assert "b" in pd.read_csv(tmp_path / "out" / "study.csv").columns  # what was done before is in the table
+
+
 def test_ctrl_c_to_the_program_keeps_what_is_done(tmp_path):
     binary = os.environ.get("STICKSLIP_BINARY") or pytest.skip("STICKSLIP_BINARY is not set (run through ctest)")
     path = write_study(tmp_path, "[grid]\nb = { from = 20.0, to = 40.0, count = 12 }\n")
@@ -195,6 +211,7 @@ def test_bad_options_and_an_unreachable_scheduler_exit_2(tmp_path):
     path = write_study(tmp_path, "[grid]\nb = [25.0]\n")
     for args, message in ((["--threads", "0"], "--threads 0: a whole number >= 1"),
                           (["--scheduler", "tcp://127.0.0.1:9", "--timeout", "1"], "--scheduler tcp://127.0.0.1:9: no Dask scheduler answered"),
-                          (["--frobnicate"], "unrecognized arguments: --frobnicate")):
+                          (["--frobnicate"], "unrecognized arguments: --frobnicate"),
+                          (["--threads", "2", "--scheduler", "tcp://127.0.0.1:9"], "--threads 2 is for local runs")):
         r = run_cli("study", path, "--out", str(tmp_path / "out"), *args)
         assert r.status == 2 and r.err.count("\n") == 1 and message in r.err, r.err
