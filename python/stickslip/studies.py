@@ -352,7 +352,10 @@ class StudyResult:
         axes = self.spec.axes
         shape = tuple(len(v) for v in axes.values())
         at = {tuple(r["values"][n] for n in axes): r for r in self.records}
-        where = lambda key: tuple(axes[n].index(v) for n, v in zip(axes, key))  # noqa: E731
+
+        def where(key):
+            return tuple(axes[n].index(v) for n, v in zip(axes, key))
+
         numeric = [k for k, v in (self.records[0]["row"].items() if self.records else []) if _number(v)]
         data = {k: np.full(shape, np.nan) for k in numeric}
         for key, r in at.items():
@@ -372,10 +375,6 @@ class StudyResult:
             ds = ds.assign_coords({run.x: g0["x"], run.y: g0["y"]})
             ds["label"].attrs["labels"] = labels
         return ds
-
-
-def _client_executor(client):
-    return client.get_executor(pure=False)
 
 
 def _connect(scheduler, timeout):
@@ -408,7 +407,8 @@ def study(path, out=None, client=None, threads=None, progress=True, on_run=None,
     meter = _Progress(len(set(keys)), len(found), progress)
     computed, interrupted = [], False
     stop = threading.Event()
-    executor = _client_executor(client) if client is not None else cf.ThreadPoolExecutor(threads or os.cpu_count() or 1)
+    # One loop for both engines: a Client's executor hands out concurrent.futures futures.
+    executor = client.get_executor(pure=False) if client is not None else cf.ThreadPoolExecutor(threads or os.cpu_count() or 1)
     local = client is None
     futures, failed = {}, None
 

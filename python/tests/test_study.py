@@ -98,6 +98,15 @@ def test_a_killed_worker_loses_only_its_run(tmp_path, client):
     assert [comparable(r) for r in on_cluster.records] == [comparable(r) for r in on_threads.records]
 
 
+def test_the_program_runs_on_the_scheduler_it_is_named(tmp_path, client):
+    path = write_study(tmp_path, "[grid]\nb = [25.0, 35.0]\n")
+    r = run_cli("study", path, "--scheduler", client.scheduler.address, "--out", str(tmp_path / "cluster"), "--quiet")
+    assert r.status == 0 and "2 runs (2 computed, 0 found)" in r.out, r.err
+    on_threads = ss.study(path, out=str(tmp_path / "threads"), progress=False)
+    on_cluster = ss.study(path, out=str(tmp_path / "cluster"), progress=False)  # found, not computed
+    assert on_cluster.computed == [] and [comparable(r) for r in on_cluster.records] == [comparable(r) for r in on_threads.records]
+
+
 def test_a_run_the_library_refuses_stops_the_study_naming_it(tmp_path, monkeypatch):
     import stickslip.studies as st
     path = write_study(tmp_path, "[grid]\nb = [21.0, 24.0, 27.0]\n")
@@ -170,6 +179,19 @@ def test_a_grids_dataset_has_its_axes_and_label_maps(tmp_path):
     g = m.grid(8, 4)
     assert [[labels[c] if c >= 0 else None for c in row] for row in ds["label"].values[1].tolist()] == \
         [[g.names[c] if c >= 0 else None for c in row] for row in g.index.tolist()]
+
+
+def test_an_atlas_study_is_the_programs_atlas_at_each_point(tmp_path):
+    path = tmp_path / "atlas.toml"
+    path.write_text(f'[study]\nscene = "{example("run", "p201.toml")}"\ncommand = "atlas"\n'
+                    '[sample]\nmethod = "latin-hypercube"\ncount = 2\nseed = 2\n[sample.bounds]\nd1 = [0.5, 1.5]\n')
+    s = ss.study(str(path), out=str(tmp_path / "out"), progress=False)
+    assert len(s.records) == 2 and list(s.table.columns[:2]) == ["d1", "branches"]
+    for r in s.records:
+        cli = run_cli("atlas", "--scene", example("run", "p201.toml"), "--d1", repr(r["values"]["d1"]), "--json")
+        assert cli.status == 0, cli.err
+        assert without_times(cli.json()) == without_times(r["result"])
+        assert r["row"]["branches"] == len(cli.json()["branches"])
 
 
 @pytest.mark.parametrize("method", ["sobol", "latin-hypercube"])
