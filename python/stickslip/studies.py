@@ -336,6 +336,11 @@ class StudyResult:
         self.spec, self.out, self.records = spec, out, records
         self.computed, self.missing, self.interrupted = computed, missing, interrupted
 
+    def __repr__(self):
+        state = ", interrupted" if self.interrupted else ""
+        return (f"StudyResult({self.spec.command}, {len(self.records)} of {len(self.records) + len(self.missing)} runs, "
+                f"{len(self.computed)} computed{state}, in {self.out!r})")
+
     @property
     def table(self):
         """The runs as a pandas DataFrame: the values, then the run's numbers and names (study.csv's columns)."""

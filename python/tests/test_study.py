@@ -78,7 +78,9 @@ def test_a_stopped_study_resumes_computing_only_the_missing_runs(tmp_path):
     again = ss.study(path, out=out, threads=2, progress=False)
     assert not again.interrupted and len(again.records) == 6 and not again.missing
     assert sorted(again.computed) == sorted({r["key"] for r in again.records} - {k[:-5] for k in kept})
-    assert ss.study(path, out=out, progress=False).computed == []  # nothing left to compute
+    last = ss.study(path, out=out, progress=False)
+    assert last.computed == []  # nothing left to compute
+    assert repr(last) == f"StudyResult(regions, 6 of 6 runs, 0 computed, in {out!r})"
 
 
 def test_a_killed_worker_loses_only_its_run(tmp_path, client):
