@@ -55,8 +55,18 @@ class Study : public Command {
     ::setenv("PYTHONPATH", (old && *old ? parent + ":" + old : parent).c_str(), 1);
     // Not -m stickslip.studies: the package imports it, and runpy warns about running an imported
     // module. sys.path[0] is the working directory, which must not lend its own stickslip/.
-    std::vector<std::string> words{STICKSLIP_PYTHON, "-c",
-                                   "import sys; del sys.path[0]; from stickslip.studies import main; sys.exit(main(sys.argv[1:]))"};
+    const std::string code =  // the program's one line, not a traceback, where the module is missing
+        "import sys\n"
+        "del sys.path[0]\n"
+        "try:\n"
+        "    from stickslip.studies import main\n"
+        "except ImportError as e:\n"
+        "    import os\n"
+        "    where = os.environ['PYTHONPATH'].split(':')[0]\n"
+        "    print(f'stickslip: study: the Python module is not in {where} ({e}); build the stickslip_python target or install it', file=sys.stderr)\n"
+        "    sys.exit(2)\n"
+        "sys.exit(main(sys.argv[1:]))\n";
+    std::vector<std::string> words{STICKSLIP_PYTHON, "-c", code};
     for (const std::string& w : sub_.remaining()) words.push_back(w);
     std::vector<char*> argv;
     for (std::string& w : words) argv.push_back(w.data());
