@@ -46,6 +46,7 @@ class Study : public Command {
 
   int run() override {
 #ifndef STICKSLIP_PYTHON
+    (void)sub_;
     std::cerr << "stickslip: study: this program was built without the Python module (STICKSLIP_BUILD_PYTHON=OFF or no "
                  "pybind11); study runs in it\n";
     return 2;
