@@ -17,11 +17,17 @@ target_compile_options(stickslip_python PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-
 set_target_properties(stickslip_python PROPERTIES OUTPUT_NAME _stickslip LIBRARY_OUTPUT_DIRECTORY ${pkg_dir})
 configure_file(stickslip/__init__.py ${pkg_dir}/__init__.py COPYONLY)
 configure_file(stickslip/plot.py ${pkg_dir}/plot.py COPYONLY)
+configure_file(stickslip/studies.py ${pkg_dir}/studies.py COPYONLY)
 
 set(STICKSLIP_PYTHON_INSTALL_DIR lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages/stickslip
     CACHE STRING "Where `cmake --install` puts the Python package (relative to the prefix)")
 install(TARGETS stickslip_python LIBRARY DESTINATION ${STICKSLIP_PYTHON_INSTALL_DIR})
-install(FILES stickslip/__init__.py stickslip/plot.py DESTINATION ${STICKSLIP_PYTHON_INSTALL_DIR})
+install(FILES stickslip/__init__.py stickslip/plot.py stickslip/studies.py DESTINATION ${STICKSLIP_PYTHON_INSTALL_DIR})
+# `stickslip study` runs the module's stickslip.studies with this interpreter: from the install's
+# package when the program runs from its install (bin/ beside the prefix's STICKSLIP_PYTHON_INSTALL_DIR),
+# else from the build tree's.
+set_source_files_properties(${cli_dir}/study_command.cpp DIRECTORY ${cli_dir} PROPERTIES COMPILE_DEFINITIONS
+  "STICKSLIP_PYTHON=\"${Python_EXECUTABLE}\";STICKSLIP_PYTHON_BUILD_DIR=\"${PROJECT_BINARY_DIR}/python\";STICKSLIP_PYTHON_INSTALL_DIR=\"${STICKSLIP_PYTHON_INSTALL_DIR}\";STICKSLIP_BINDIR=\"${CMAKE_INSTALL_BINDIR}\"")
 
 # pytest (python3-pytest) with the same interpreter, one ctest test per file.
 if(STICKSLIP_BUILD_TESTS)
@@ -47,6 +53,15 @@ if(STICKSLIP_BUILD_TESTS)
   add_test(NAME python_example_paper_figures
     COMMAND sh -c "mkdir -p \"$2\" && \"$1\" atlas --from 3 --to 5 --json > \"$2/atlas.json\" && \"$1\" regions --y A0 --xrange 3,5 --yrange 80,90 --lines 1 --columns 0 --json > \"$2/regions.json\" && ${Python_EXECUTABLE} ${example_dir}/paper_figures.py --atlas \"$2/atlas.json\" --regions \"$2/regions.json\" --out \"$2\""
             sh $<TARGET_FILE:stickslip_cli> ${example_out}/paper_figures)
-  set_tests_properties(python_example_table1 python_example_region_map python_example_paper_figures PROPERTIES ENVIRONMENT
+  # The guide's study figure: 50 small region maps on threads (a few seconds).
+  add_test(NAME python_example_study_boundary
+    COMMAND ${Python_EXECUTABLE} ${example_dir}/study_boundary.py --out ${example_out}/study-boundary.png
+            --runs ${example_out}/study-boundary-runs)
+  # `stickslip study` from an install runs the install's package (its provenance names it), not the build tree's.
+  set(study_prefix ${PROJECT_BINARY_DIR}/python/study-prefix)
+  add_test(NAME python_study_installed
+    COMMAND sh -c "rm -rf \"$1\" && ${CMAKE_COMMAND} --install \"$2\" --prefix \"$1\" > /dev/null && env -u PYTHONPATH \"$1/bin/stickslip\" study \"$3\" --out \"$1/runs\" --quiet | grep -q \"(2 computed\" && grep -qF \"$1/$4\" \"$1/runs/study.csv.provenance.json\""
+            sh ${study_prefix} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/tests/installed.study.toml ${STICKSLIP_PYTHON_INSTALL_DIR})
+  set_tests_properties(python_example_table1 python_example_region_map python_example_paper_figures python_example_study_boundary PROPERTIES ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLCONFIGDIR=${example_out}/matplotlib")
 endif()

@@ -5,6 +5,9 @@
 #include "bindings.hpp"
 #include "observer.hpp"
 #include "stickslip/grammar.hpp"
+#include "stickslip/atlas.hpp"
+#include "stickslip/provenance.hpp"
+#include "stickslip/regions.hpp"
 
 namespace stickslip::python {
 
@@ -83,4 +86,15 @@ PYBIND11_MODULE(_stickslip, m) {
   sp::bind_load(m);
   sp::bind_style(m);
   sp::bind_basins(m);
+  // The provenance the program writes beside its CSVs, for what Python writes (stickslip.study's table).
+  m.def("provenance", [](const stickslip::Parameters& p, const py::object& options, const std::string& command) {
+    const std::string text = py::str(py::module_::import("json").attr("dumps")(options));
+    return sp::json_to_python(stickslip::provenance_json(p, nlohmann::json::parse(text), command).dump());
+  }, py::arg("params"), py::arg("options"), py::arg("command"),
+        "The provenance document of the program's outputs (FILE.provenance.json): program, version, commit, command, "
+        "parameters, flows and options (any JSON-able object).");
+  // The options as the program's provenance records them (options_json).
+  const char* options_doc = "The options as the program's provenance records them (a dict).";
+  m.def("options_dict", [](const stickslip::RegionsOptions& o) { return sp::json_to_python(stickslip::options_json(o).dump()); }, py::arg("options"), options_doc);
+  m.def("options_dict", [](const stickslip::AtlasOptions& o) { return sp::json_to_python(stickslip::options_json(o).dump()); }, py::arg("options"), options_doc);
 }
