@@ -127,9 +127,14 @@ LineStyle line_style(LineCode code) {
     case LineCode::unit_circle: return {3, 1.0, "#000000"};
     case LineCode::sliding_curve: return {2, 1.6, "#1f4e9c"};
     case LineCode::grazing_curve: return {4, 1.6, "#c0392b"};
+    case LineCode::fold_curve: return {3, 1.8, "#1e8449"};
+    case LineCode::period_doubling_curve: return {5, 1.6, "#7d3c98"};
+    case LineCode::neimark_sacker_curve: return {6, 1.6, "#b9770e"};
   }
   return {};
 }
+
+std::string gnuplot_dash(int dash) { return dash == 6 ? "(14,6)" : std::to_string(dash); }
 
 unsigned region_fill(StructureColours& colours, const std::string& label) {
   return label == "NM" ? 0xe4e4e4u : colours.fill(label.substr(0, label.find(", N = ")));

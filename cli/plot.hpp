@@ -131,7 +131,8 @@ PanelLayout panel_layout(const Canvas& c, int rows, int cols, const std::string&
 
 // The line code of the figures: how each kind of line is drawn (gnuplot's dash type, its width
 // and colour; an empty colour is the structure's), one table for the gnuplot scripts and for
-// Python's figure helper (stickslip.plot). Dash types: 1 solid, 2 dashed, 3 dotted, 4 dash-dot.
+// Python's figure helper (stickslip.plot). Dash types: 1 solid, 2 dashed, 3 dotted, 4 dash-dot,
+// 5 dash-dot-dot, 6 long dashes (gnuplot_dash).
 enum class LineCode {
   stable,          // a branch where its orbit is stable
   unstable,        // and where it is not
@@ -141,6 +142,9 @@ enum class LineCode {
   unit_circle,     // |lambda| = 1 and Re lambda = +-1 in the eigenvalue panels
   sliding_curve,   // a region map's curve of a sliding bifurcation
   grazing_curve,   // and of a grazing one
+  fold_curve,             // a region map's curve of folds (LP)
+  period_doubling_curve,  // of period doublings (PD)
+  neimark_sacker_curve,   // of Neimark-Sacker points (NS)
 };
 struct LineStyle {
   int dash = 1;
@@ -148,6 +152,8 @@ struct LineStyle {
   const char* colour = "";
 };
 LineStyle line_style(LineCode code);
+// gnuplot's dash type for a LineStyle's dash: its number, or the pattern of the long dashes (6).
+std::string gnuplot_dash(int dash);
 
 // A region map's fill for a label ("0201, N = 1", "NM"): NM light grey, a structure the light
 // version of its line colour.

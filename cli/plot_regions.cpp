@@ -48,7 +48,47 @@ std::string region_key(const std::vector<std::string>& set) {
 // "dt 2 lc rgb '#1f4e9c'": a curve's dash and colour from the line code (plot.hpp).
 std::string curve_style(LineCode code) {
   const LineStyle s = line_style(code);
-  return "dt " + std::to_string(s.dash) + " lc rgb '" + s.colour + "'";
+  return "dt " + gnuplot_dash(s.dash) + " lc rgb '" + s.colour + "'";
+}
+
+// A local bifurcation's curve: its line code, its label on the map and its legend entry.
+struct BifurcationStyle {
+  LineCode code;
+  const char* label;
+  const char* legend;
+};
+BifurcationStyle bifurcation_style(EventKind k) {
+  switch (test_function_kind(k)) {
+    case EventKind::period_doubling: return {LineCode::period_doubling_curve, "PD", "PD (period doubling)"};
+    case EventKind::neimark_sacker: return {LineCode::neimark_sacker_curve, "NS", "NS (Neimark-Sacker)"};
+    default: return {LineCode::fold_curve, "LP", "LP (fold)"};
+  }
+}
+
+// The curves of local bifurcations, each with its label at its middle point, and a legend entry
+// for each kind drawn, LP, PD, NS in that order (`kinds` counts them).
+void bifurcation_lines(const RegionMap& m, std::vector<PlotData>& data, std::ostringstream& lines, std::ostringstream& labels,
+                       std::ostringstream& keys, std::size_t& kinds) {
+  std::vector<EventKind> drawn;
+  int i = 0;
+  for (const EventCurve& c : m.bifurcations) {
+    const BifurcationStyle st = bifurcation_style(c.kind);
+    PlotData d{"b" + std::to_string(i++) + ".dat", {}};
+    for (const auto& p : c.points) d.rows.push_back({p[0], p[1]});
+    data.push_back(d);
+    lines << ", '" << d.name << "' w l lw " << line_style(st.code).width << ' ' << curve_style(st.code) << " t ''";
+    const auto& mid = c.points[c.points.size() / 2];
+    labels << "set label " << gnuplot_quote(st.label) << " at first " << mid[0] << ", first " << mid[1]
+           << " offset 0.4,0.4 front font small tc rgb '" << line_style(st.code).colour << "'\n";
+    drawn.push_back(test_function_kind(c.kind));
+  }
+  kinds = 0;
+  for (EventKind k : {EventKind::saddle_node, EventKind::period_doubling, EventKind::neimark_sacker}) {
+    if (std::find(drawn.begin(), drawn.end(), k) == drawn.end()) continue;
+    const BifurcationStyle st = bifurcation_style(k);
+    keys << ", 1/0 w l lw " << line_style(st.code).width << ' ' << curve_style(st.code) << " t " << gnuplot_quote(st.legend);
+    ++kinds;
+  }
 }
 
 // The structure's canonical text of a label "0201, N = 1" (what picks its colour).
@@ -371,16 +411,20 @@ std::string plot_region_map(const std::string& path, const RegionMap& m, const s
     lines << ", '" << d.name << "' w l lw 1.6 " << curve_style(graze ? LineCode::grazing_curve : LineCode::sliding_curve) << " t ''";
     ++i;
   }
+  std::ostringstream bif_labels, bif_keys;
+  std::size_t bif_kinds = 0;
+  bifurcation_lines(m, data, lines, bif_labels, bif_keys, bif_kinds);
   PlotData cd{"codim2.dat", {}};
-  for (const EventCurve& c : m.curves)
-    for (const Codim2Point& p : c.codim2) cd.rows.push_back({p.x, p.y});
+  for (const auto* set : {&m.curves, &m.bifurcations})
+    for (const EventCurve& c : *set)
+      for (const Codim2Point& p : c.codim2) cd.rows.push_back({p.x, p.y});
   if (cd.rows.empty()) cd.rows.push_back({NAN, NAN});
   data.push_back(cd);
   const std::string title = "regions of periodic motions in (" + param_text(xn) + ", " + param_text(yn) + "): event curves by continuation\n" +
                             scene_title(m.params, {w.x, w.y});
   // Margins in the canvas's pixels (plot.hpp): the legend right of the map, or below it in a column.
   const Canvas c = figure_canvas(path, 1400, 1000, po, 0.8, 1.2);
-  const std::size_t entries = fill.size() + 4;
+  const std::size_t entries = fill.size() + 4 + bif_kinds;
   const double entry_px = c.em * (std::string("codimension 2").size() + 9.0);
   const int per_row = std::max(1, static_cast<int>((c.width - 4.0 * c.em) / entry_px));
   const double below_px = c.narrow ? 0.9 * c.line * std::ceil(double(entries) / per_row) + 0.8 * c.line : 0.0;
@@ -395,14 +439,14 @@ std::string plot_region_map(const std::string& path, const RegionMap& m, const s
      << (c.narrow ? "set key at screen 0.5, screen " + num(c.y(below_px)) + " center top horizontal maxcols " + std::to_string(per_row) + " spacing 0.9\n"
                   : std::string("set key outside right top\n"))
      << "set style fill solid 1.0 noborder\n"
-     << face_labels(regions, f, c.width * (right - left), c.height * (top - bottom));
+     << face_labels(regions, f, c.width * (right - left), c.height * (top - bottom)) << bif_labels.str();
   keys << legend_keys(fill);
   if (undecided) keys << ", 1/0 w boxes fs empty border lc rgb 'gray60' t 'undecided (white)'";
   gp << "plot 'regions.dat' u 1:2:3 w filledcurves closed lc rgb variable t '', "
      << "'cells.dat' u 1:2:3:4:5:6:7 w boxxyerror fs solid 1.0 noborder lc rgb variable t ''" << lines.str()
      << ", 'codim2.dat' w p pt 6 ps 1.2 lw 1.5 lc rgb 'black' t 'codimension 2'"
      << ", 1/0 w l lw 1.6 " << curve_style(LineCode::sliding_curve) << " t 'SB (sliding)', 1/0 w l lw 1.6 "
-     << curve_style(LineCode::grazing_curve) << " t 'GB (grazing)'" << keys.str()
+     << curve_style(LineCode::grazing_curve) << " t 'GB (grazing)'" << bif_keys.str() << keys.str()
      << "\n";
   return run_gnuplot(gp.str(), data, path, po.keep_dir);
 }

@@ -77,6 +77,11 @@ class Regions : public Command {
         for (const auto& p : m.curves[i].points)
           out << i << ',' << event_kind_name(m.curves[i].kind) << ",\"" << m.curves[i].structure.str() << " | "
               << m.curves[i].beyond_text() << "\"," << p[0] << ',' << p[1] << '\n';
+      // The curves of local bifurcations after them, numbered on; "between" holds their structure alone.
+      for (std::size_t i = 0; i < m.bifurcations.size(); ++i)
+        for (const auto& p : m.bifurcations[i].points)
+          out << m.curves.size() + i << ',' << event_kind_name(m.bifurcations[i].kind) << ",\"" << m.bifurcations[i].structure.str()
+              << "\"," << p[0] << ',' << p[1] << '\n';
       f.commit();
       write_csv_provenance(csv_, provenance(run.params, options_json(o)));
     }
@@ -89,7 +94,7 @@ class Regions : public Command {
       }
     }
     // Nothing found: neither a curve nor a label (a window where every atlas came back empty).
-    const bool empty = m.curves.empty() && m.labels.empty();
+    const bool empty = m.curves.empty() && m.labels.empty() && m.bifurcations.empty();
     if (scene_.json()) {
       std::cout << with_provenance(region_map_json(m), scene.params, options_json(o)).dump(2) << '\n';
       return empty ? nothing_mapped() : 0;
@@ -104,6 +109,16 @@ class Regions : public Command {
                 << c.beyond_text() << ": " << c.points.size() << " points from (" << num(c.points.front()[0], 6)
                 << ", " << num(c.points.front()[1], 6) << ") to (" << num(c.points.back()[0], 6) << ", "
                 << num(c.points.back()[1], 6) << ")\n";
+    if (!m.bifurcations.empty())
+      std::cout << m.bifurcations.size() << " curves of local bifurcations (LP fold, PD period doubling, NS Neimark-Sacker):\n";
+    for (const EventCurve& c : m.bifurcations) {
+      std::cout << "  " << event_kind_name(c.kind) << " of " << c.structure.str() << ": " << c.points.size() << " points from ("
+                << num(c.points.front()[0], 6) << ", " << num(c.points.front()[1], 6) << ") to (" << num(c.points.back()[0], 6) << ", "
+                << num(c.points.back()[1], 6) << ")\n";
+      for (const Codim2Point& p : c.codim2)
+        std::cout << "    codimension two at (" << num(p.x, 6) << ", " << num(p.y, 6) << "): " << event_kind_name(p.second) << ", "
+                  << p.detail << '\n';
+    }
     if (m.codim2_lines > 0)
       std::cout << m.codim2_lines << " codimension-two points whose curves did not close around them, each crossed by two short atlas lines\n";
     if (m.island_lines > 0)

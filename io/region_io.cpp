@@ -19,6 +19,24 @@ nlohmann::json region_map_json(const RegionMap& m) {
                            {"points", pts},
                            {"ends", {c.ends[0], c.ends[1]}}});
   }
+  // The curves of local bifurcations, only where the map has some (the documents of maps without
+  // them stay as they were).
+  if (!m.bifurcations.empty()) {
+    nlohmann::json& b = j["bifurcation_curves"] = nlohmann::json::array();
+    for (const EventCurve& c : m.bifurcations) {
+      nlohmann::json pts = nlohmann::json::array(), c2 = nlohmann::json::array();
+      for (const auto& p : c.points) pts.push_back({p[0], p[1]});
+      for (const Codim2Point& p : c.codim2)
+        c2.push_back({{"at", {p.x, p.y}}, {"events", {std::string(event_kind_name(p.first)), std::string(event_kind_name(p.second))}},
+                      {"detail", p.detail}});
+      b.push_back({{"event", std::string(event_kind_name(c.kind))},
+                   {"detail", c.detail},
+                   {"structure", c.structure.str()},
+                   {"points", pts},
+                   {"ends", {c.ends[0], c.ends[1]}},
+                   {"codim2", c2}});
+    }
+  }
   j["regions"] = nlohmann::json::array();
   for (const RegionLabel& l : m.labels) j["regions"].push_back({{"structure", l.structure}, {"label_at", {l.x, l.y}}});
   j["codim2"] = nlohmann::json::array();

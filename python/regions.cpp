@@ -210,6 +210,9 @@ void bind_region_map(py::module_& m) {
       .def_readonly("end", &RegionMap::end, "RegionMapEnd.stopped when progress returned 'stop' (what was found is kept)")
       .def_readonly("params", &RegionMap::params, "the scene's parameters (x and y vary)")
       .def_readonly("curves", &RegionMap::curves, "list of EventCurve")
+      .def_readonly("bifurcations", &RegionMap::bifurcations,
+                    "the curves of local bifurcations (fold, period-doubling, neimark-sacker: EventCurve.kind), a list of "
+                    "EventCurve; drawn as boundaries, the labels do not swap across them")
       .def_readonly("labels", &RegionMap::labels, "list of RegionLabel")
       .def_property_readonly("line_values", [](const RegionMap& r) { return doubles(r.line_values); }, "the y of each atlas line, shape (lines,)")
       .def_readonly("lines", &RegionMap::lines, "each line's Atlas (in x)")

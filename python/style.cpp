@@ -20,12 +20,14 @@ std::string hex(unsigned rgb) {
 }
 
 // gnuplot's dash types as matplotlib's line styles.
-std::string matplotlib_dash(int dt) {
+py::object matplotlib_dash(int dt) {
   switch (dt) {
-    case 2: return "--";
-    case 3: return ":";
-    case 4: return "-.";
-    default: return "-";
+    case 2: return py::str("--");
+    case 3: return py::str(":");
+    case 4: return py::str("-.");
+    case 5: return py::make_tuple(0, py::make_tuple(6, 2, 1.5, 2, 1.5, 2));  // dash-dot-dot
+    case 6: return py::make_tuple(0, py::make_tuple(10, 4));                 // long dashes
+    default: return py::str("-");
   }
 }
 
@@ -60,7 +62,8 @@ void bind_style(py::module_& m) {
         {"stable", cli::LineCode::stable},           {"unstable", cli::LineCode::unstable},
         {"sliding_event", cli::LineCode::sliding_event}, {"grazing_event", cli::LineCode::grazing_event}, {"hopf_event", cli::LineCode::hopf_event},
         {"unit_circle", cli::LineCode::unit_circle}, {"sliding_curve", cli::LineCode::sliding_curve},
-        {"grazing_curve", cli::LineCode::grazing_curve}};
+        {"grazing_curve", cli::LineCode::grazing_curve}, {"fold_curve", cli::LineCode::fold_curve},
+        {"period_doubling_curve", cli::LineCode::period_doubling_curve}, {"neimark_sacker_curve", cli::LineCode::neimark_sacker_curve}};
     std::string allowed;
     for (const auto& [name, code] : codes) {
       if (kind == name) {
@@ -77,7 +80,7 @@ void bind_style(py::module_& m) {
   }, py::arg("kind"),
         "The line code of the program's figures for one kind of line, as matplotlib keywords (linestyle, linewidth, and "
         "color where the kind has its own): 'stable', 'unstable', 'sliding_event', 'grazing_event', 'unit_circle', "
-        "'sliding_curve', 'grazing_curve'.");
+        "'sliding_curve', 'grazing_curve', 'fold_curve', 'period_doubling_curve', 'neimark_sacker_curve'.");
 }
 
 }  // namespace stickslip::python

@@ -22,9 +22,16 @@ namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 // A contact within this fraction of its segment from an end sits at that end.
 constexpr double kContactAtEnd = 1e-5;
+// A local bifurcation located on a branch: its test function of DP at the located orbit is below
+// this (a fold located to 1e-10 in the parameter is ~1e-5 from it in arclength, where the test
+// function is linear); a doubled orbit's birth, at its test function's O(1), is not one.
+constexpr double kSmoothStart = 1e-3;
 
 // The event's defining equations and whether they need an extra unknown (a contact time or phase).
 enum class Extra { none, contact_time, touch_phase };
+
+bool is_smooth(EventKind k) { return is_local_bifurcation(k); }
+EventKind smooth_kind(EventKind k) { return test_function_kind(k); }
 
 struct Defining {
   EventKind kind;
@@ -38,7 +45,21 @@ struct Defining {
     return Extra::none;
   }
   bool where_is_stick = false;
+  // A local bifurcation's curve: its defining equation is a test function of DP, not an event
+  // function of the switching points.
+  bool smooth() const { return is_smooth(kind); }
 };
+
+// The test function of DP whose zero a smooth bifurcation is (stability.hpp): det - tr + 1 for a
+// fold (and a saddle-node without one), det + tr + 1 for a period doubling, det - 1 for a
+// Neimark-Sacker pair.
+double smooth_test(EventKind k, const Stability& st) {
+  switch (smooth_kind(k)) {
+    case EventKind::period_doubling: return st.period_doubling;
+    case EventKind::neimark_sacker: return st.neimark_sacker;
+    default: return st.saddle_node;
+  }
+}
 
 // E = 0, scaled; p0, p1 the points of map `where` (p1 of the next point, wrapped), P the
 // parameter vector, e the extra unknown.
@@ -129,21 +150,7 @@ class AugmentedSystem final : public WeightedCurve {
 
   // The system at the point's parameters; false outside the valid parameters.
   // (set_parameters validates them; a point's evaluations and its watched functions share it.)
-  bool at(const Eigen::VectorXd& z) {
-    const double lx = lambda_x(z), ly = lambda_y(z);
-    if (lx == at_[0] && ly == at_[1]) return valid_;
-    at_ = {lx, ly};
-    Parameters p = sys_.parameters();
-    p.set(w_.x, lx);
-    p.set(w_.y, ly);
-    try {
-      sys_.set_parameters(p, false);
-      valid_ = true;
-    } catch (const InputError&) {
-      valid_ = false;
-    }
-    return valid_;
-  }
+  bool at(const Eigen::VectorXd& z) { return set_at(lambda_x(z), lambda_y(z)); }
   const EquationSystem& system() const { return sys_; }
 
   bool evaluate(const Eigen::VectorXd& zs, Eigen::VectorXd& F, Eigen::MatrixXd* J) override {
@@ -157,6 +164,7 @@ class AugmentedSystem final : public WeightedCurve {
     if (J) sys_.jacobian(u, H, Ju);
     else sys_.residual(u, H);
     F.head(m2) = H;
+    if (d_.smooth()) return smooth_row(zs, F, J, Ju);
     // The defining rows, with their derivatives by forward-mode differentiation.
     using J7 = ceres::Jet<double, 7>;  // x_k, φ_k, x_k+1, φ_k+1, extra, μx, μy
     const std::size_t k = d_.where % n_;
@@ -194,6 +202,55 @@ class AugmentedSystem final : public WeightedCurve {
   }
 
  private:
+  // The parameters of the system set to (lx, ly); false outside the valid parameters.
+  bool set_at(double lx, double ly) {
+    if (lx == at_[0] && ly == at_[1]) return valid_;
+    at_ = {lx, ly};
+    Parameters p = sys_.parameters();
+    p.set(w_.x, lx);
+    p.set(w_.y, ly);
+    try {
+      sys_.set_parameters(p, false);
+      valid_ = true;
+    } catch (const InputError&) {
+      valid_ = false;
+    }
+    return valid_;
+  }
+  // The smooth bifurcation's test function at z (unscaled: u, mu_x, mu_y); NaN outside the valid parameters.
+  double test_at(const Eigen::VectorXd& z) {
+    if (!set_at(to_param(z[size_ - 2], w_.log_x()), to_param(z[size_ - 1], w_.log_y()))) return NAN;
+    return smooth_test(d_.kind, stability(sys_, z.head(static_cast<Eigen::Index>(2 * n_))));
+  }
+  // The defining row of a smooth bifurcation: the test function of DP, and its derivatives by
+  // central differences (DP is a product of the maps' first derivatives, whose own derivatives
+  // no map provides), each step eps^(1/3) of the unknown's scale.
+  bool smooth_row(const Eigen::VectorXd& zs, Eigen::VectorXd& F, Eigen::MatrixXd* J, const Eigen::MatrixXd& Ju) {
+    const Eigen::Index m2 = static_cast<Eigen::Index>(2 * n_);
+    const Eigen::VectorXd z = zs.cwiseProduct(weights_);
+    const double lx = lambda_x(zs), ly = lambda_y(zs);
+    F[m2] = smooth_test(d_.kind, stability(sys_, z.head(m2)));
+    if (!J) return F.allFinite();
+    J->setZero(rows_, size_);
+    J->topLeftCorner(m2, m2) = Ju;
+    Eigen::VectorXd col;
+    const Eigen::VectorXd u = z.head(m2);
+    sys_.parameter_column(u, w_.x, col);
+    J->block(0, size_ - 2, m2, 1) = col * (w_.log_x() ? lx : 1.0);
+    sys_.parameter_column(u, w_.y, col);
+    J->block(0, size_ - 1, m2, 1) = col * (w_.log_y() ? ly : 1.0);
+    for (Eigen::Index j = 0; j < size_; ++j) {
+      if (j >= m2 && j < size_ - 2) continue;  // no extra unknown
+      const double h = 6e-6 * weights_[j];
+      Eigen::VectorXd zp = z, zm = z;
+      zp[j] += h;
+      zm[j] -= h;
+      (*J)(m2, j) = (test_at(zp) - test_at(zm)) / (2.0 * h);
+    }
+    set_at(lx, ly);
+    *J = *J * weights_.asDiagonal();
+    return F.allFinite() && J->allFinite();
+  }
   static double to_param(double v, bool log) { return log ? std::exp(v) : v; }
   static double from_param(double v, bool log) { return log ? std::log(v) : v; }
   template <class J>
@@ -239,7 +296,8 @@ class CurveWatch {
   CurveWatch(const Event& e, const Structure& s, AugmentedSystem& sys) : e_(e), sys_(sys), monitor_(s) {
     // The structure beyond, whose orbit at each curve point is this orbit rewritten
     // (orbit_beyond): the curve separates the two only while both keep their other events away.
-    if (e.next && e.kind != EventKind::period_doubling) beyond_.emplace(*e.next);
+    // (A smooth bifurcation's curve has none: the orbit continues through it, or a new one branches off.)
+    if (e.next && !is_smooth(e.kind)) beyond_.emplace(*e.next);
     nf_ = monitor_.functions().size();
     nb_ = beyond_ ? beyond_->functions().size() : 0;
     functions_ = monitor_.functions();
@@ -342,6 +400,10 @@ class CurveWatch {
  private:
   bool stability_watched(std::size_t i) const {
     const EventKind k = functions_[i].kind;
+    // On a smooth bifurcation's curve, the other test functions of DP (a second eigenvalue at +1
+    // or -1, |tr DP| reaching 2 on a Neimark-Sacker curve); its own vanishes all along it.
+    if (is_smooth(e_.kind))
+      return k != EventKind::fold && k != smooth_kind(e_.kind) && (k != EventKind::neimark_sacker || !sys_.system().autonomous());
     return (k == EventKind::saddle_node || k == EventKind::period_doubling) && ((i < nf_) != own_degenerate_);
   }
 
@@ -354,6 +416,18 @@ class CurveWatch {
   bool own_degenerate_ = false;
   std::vector<bool> ignored_, ignored_at_start_, zero_at_start_;
 };
+
+// What two local bifurcations at once are: the curve's own (own) and the test function of `other`
+// vanishing there too (DP's eigenvalues: a second one at +1 or -1, or |tr DP| = 2 on det DP = 1).
+std::string smooth_meeting(EventKind own, EventKind other) {
+  const EventKind a = smooth_kind(own), b = smooth_kind(other);
+  if (a == EventKind::neimark_sacker)
+    return b == EventKind::saddle_node ? "a 1:1 resonance (tr DP reaches 2 on det DP = 1)" : "a 1:2 resonance (tr DP reaches -2 on det DP = 1)";
+  if (a == b) return "a second eigenvalue at the same place";
+  if (b == EventKind::neimark_sacker)
+    return a == EventKind::saddle_node ? "a 1:1 resonance (a double eigenvalue +1)" : "a 1:2 resonance (a double eigenvalue -1)";
+  return "a fold-flip point (eigenvalues +1 and -1)";
+}
 
 // Follows one event curve both ways from its start.
 class CurveFollower {
@@ -519,6 +593,12 @@ void CurveFollower::end_at_codim2(const ArcStep& st, const std::vector<std::size
   const EventFunction& f = watch_.function(hit);
   const std::string side = watch_.of_beyond(hit) ? e_.next->str() : curve_.structure.str();
   Codim2Point c2{x, y, e_.kind, f.kind, f.detail + " of " + side, std::nullopt, spread(b.zl, b.zr), static_cast<int>(fired.size())};
+  if (is_smooth(e_.kind) && !is_terminal(f.kind)) {
+    c2.detail = smooth_meeting(e_.kind, f.kind) + " of " + side;
+    curve_.codim2.push_back(c2);
+    end(CurveEndCause::codim2, "a codimension-two point: " + c2.detail);
+    return;
+  }
   if (is_terminal(f.kind)) {
     // The second event as an event of the structure it belongs to, with that structure's orbit.
     Event m;
@@ -568,6 +648,12 @@ CorrectorOptions curve_corrector(const EventCurveOptions& o) {
 
 }  // namespace
 
+bool is_local_bifurcation(EventKind k) {
+  return k == EventKind::fold || k == EventKind::saddle_node || k == EventKind::period_doubling || k == EventKind::neimark_sacker;
+}
+
+EventKind test_function_kind(EventKind k) { return k == EventKind::fold ? EventKind::saddle_node : k; }
+
 bool EventCurveOptions::is_valid(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = "event curves: " + m;
@@ -593,7 +679,15 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
                                          const EventCurveOptions& o) {
   std::string why;
   if (!o.is_valid(&why)) throw InputError(why);
-  if (!is_terminal(e.kind) || e.kind == EventKind::range_end) return std::nullopt;
+  if ((!is_terminal(e.kind) && !is_smooth(e.kind)) || e.kind == EventKind::range_end) return std::nullopt;
+  // A local bifurcation is continued from an orbit where its test function of DP vanishes (a
+  // doubled orbit's birth, named period-doubling on its own branch, is not its own doubling; an
+  // autonomous orbit's one multiplier has no Neimark-Sacker pair).
+  if (is_smooth(e.kind)) {
+    const Stability st = stability(sys0, e.unknowns);
+    if (!(std::abs(smooth_test(e.kind, st)) < kSmoothStart)) return std::nullopt;
+    if (e.kind == EventKind::neimark_sacker && (sys0.autonomous() || std::abs(st.DP.trace()) >= 2.0)) return std::nullopt;
+  }
   if (e.kind == EventKind::grazing && e.at_start) return std::nullopt;  // no defining equations here
   const Structure& s = sys0.structure();
   Defining d{e.kind, e.where % s.size(), e.beta, e.at_end};

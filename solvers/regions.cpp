@@ -356,6 +356,7 @@ class RegionMapper {
   bool codim2_neighbourhoods();
   bool complete_lines();
   bool islands();
+  bool bifurcation_curves();
   bool check();
 
  private:
@@ -389,6 +390,11 @@ class RegionMapper {
     });
   }
   void curves_from(const Atlas& a, const Parameters& q, bool along_x, bool near_meeting = false);
+  bool known_bifurcation(double x, double y, const Structure& s, EventKind k) const {
+    return std::any_of(map_.bifurcations.begin(), map_.bifurcations.end(), [&](const EventCurve& c) {
+      return c.structure == s && test_function_kind(c.kind) == test_function_kind(k) && passes_near(c, w_, x, y);
+    });
+  }
   std::optional<EventCurve> curve_from_meeting(const EquationSystem& sys, const Codim2Point& c2) const;
   void label_line(std::size_t j);
   void complete_line(std::size_t j);
@@ -465,7 +471,7 @@ void RegionMapper::curves_from(const Atlas& a, const Parameters& q0, bool along_
   for (const AtlasBranch& b : a.branches)
     for (const BranchEnd& e : b.branch.ends) {
       const double x = along_x ? e.event.value : q0.get(w_.x), y = along_x ? q0.get(w_.y) : e.event.value;
-      if (e.event.kind == EventKind::range_end) continue;
+      if (e.event.kind == EventKind::range_end || !is_terminal(e.event.kind)) continue;  // local bifurcations: bifurcation_curves()
       if (near_meeting ? known_boundary(x, y, b.branch.structure, e.event.next) : near_curve(x, y)) continue;
       if (near_meeting && (!stable_next_to(b.branch, e.direction) || (!e.event.next && !e.event.beyond_no_contact))) continue;
       Parameters q = q0;
@@ -474,6 +480,25 @@ void RegionMapper::curves_from(const Atlas& a, const Parameters& q0, bool along_
       const EquationSystem sys(b.branch.structure, q);
       if (auto c = continue_event(sys, e.event, w_, curve_options_); c && !retraces_known(*c)) map_.curves.push_back(std::move(*c));
     }
+}
+
+// Every local bifurcation on the lines' branches starts a curve of it, unless one of the same
+// structure and test function passes through it already.
+bool RegionMapper::bifurcation_curves() {
+  for (std::size_t j = 0; j < map_.lines.size() && map_.bifurcations.size() < kMaxCurves; ++j) {
+    Parameters q = p0_;
+    q.set(w_.y, map_.line_values[j]);
+    for (const AtlasBranch& b : map_.lines[j].branches)
+      for (const Event& e : b.branch.events) {
+        const double x = e.value, y = map_.line_values[j];
+        if (!is_local_bifurcation(e.kind) || !w_.contains(x, y) || b.branch.structure.size() > o_.atlas.max_word) continue;
+        if (known_bifurcation(x, y, b.branch.structure, e.kind)) continue;
+        q.set(w_.x, x);
+        const EquationSystem sys(b.branch.structure, q);
+        if (auto c = continue_event(sys, e, w_, curve_options_); c && c->points.size() >= 2) map_.bifurcations.push_back(std::move(*c));
+      }
+  }
+  return news(fraction_, std::to_string(map_.bifurcations.size()) + " curves of local bifurcations");
 }
 
 // Labels: each stable branch of line j at its middle, each stretch without contact.
@@ -854,7 +879,7 @@ RegionMap map_regions(const Parameters& p0, const RegionsOptions& o) {
   map.params = p0;
   RegionMapper mapper(p0, o, map);
   const bool complete = mapper.atlas_lines() && mapper.curves_from_lines() && mapper.atlas_columns() && mapper.curves_from_codim2() &&
-                        mapper.codim2_neighbourhoods() && mapper.complete_lines() && mapper.islands() && (o.check_points == 0 || mapper.check());
+                        mapper.codim2_neighbourhoods() && mapper.complete_lines() && mapper.islands() && mapper.bifurcation_curves() && (o.check_points == 0 || mapper.check());
   map.end = complete ? RegionMapEnd::complete : RegionMapEnd::stopped;
   map.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return map;

@@ -911,6 +911,39 @@ std::string colour_of(const std::string& script, const std::string& structure) {
 }
 }  // namespace
 
+// Issue 23: a region map draws the period-doubling curve of 0201 on the chaotic Stribeck scene
+// (s = 60, d1 = 0.1) as a boundary of its own: a dash and colour that no other curve of the map
+// uses, its label PD in that colour, a legend entry only for what is drawn (no LP, no NS here),
+// and the curve in the JSON with its kind and structure.
+BOOST_AUTO_TEST_CASE(regions_draw_the_period_doubling_curve_with_its_dash_and_label) {
+  const auto dir = plot_dir("pd");
+  const Run r = run_cli("regions --s 60 --d1 0.1 --y A0 --xrange 1.51,1.55 --yrange 88,91 --lines 0 --columns 1 --threads 1 --json --plot " +
+                        (dir / "pd.png").string() + " --keep-plot-data " + dir.string());
+  BOOST_TEST_REQUIRE(r.status == 0, r.err);
+  const auto j = nlohmann::json::parse(r.out);
+  BOOST_TEST_REQUIRE(j.contains("bifurcation_curves"));
+  BOOST_TEST_REQUIRE(j["bifurcation_curves"].size() == 1u);
+  const auto& c = j["bifurcation_curves"][0];
+  BOOST_TEST(c["event"] == "period-doubling");
+  BOOST_TEST(c["structure"] == "0201");
+  BOOST_TEST(c["points"].size() >= 2u);
+  const std::string gp = slurp(dir / "plot.gp");
+  std::smatch key;
+  BOOST_TEST_REQUIRE(std::regex_search(gp, key, std::regex("1/0 w l lw [0-9.]+ (dt [^ ]+) lc rgb '(#[0-9a-f]+)' t \"PD \\(period doubling\\)\"")), gp);
+  const std::string dash = key[1], colour = key[2];
+  BOOST_TEST(std::regex_search(gp, std::regex("'b0\\.dat' w l lw [0-9.]+ " + dash + " lc rgb '" + colour + "'")));
+  BOOST_TEST(gp.find("set label \"PD\" at first ") != std::string::npos);
+  BOOST_TEST(gp.find("tc rgb '" + colour + "'") != std::string::npos);
+  for (const char* other : {"SB \\(sliding\\)", "GB \\(grazing\\)"}) {
+    std::smatch o;
+    BOOST_TEST_REQUIRE(std::regex_search(gp, o, std::regex("1/0 w l lw [0-9.]+ (dt [^ ]+) lc rgb '(#[0-9a-f]+)' t '" + std::string(other) + "'")));
+    BOOST_TEST(o[1].str() != dash, other);
+  }
+  BOOST_TEST(gp.find("LP (fold)") == std::string::npos);
+  BOOST_TEST(gp.find("NS (Neimark-Sacker)") == std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
 // The paper's line code in the script gnuplot runs: on the Duffing scene's P21 branch (unstable
 // between its two folds, a grazing at its lower end, a stick onset at its upper) stable stretches
 // are solid, unstable ones dashed, the GB line dash-dot and the SB line dashed, both inside the

@@ -733,3 +733,97 @@ BOOST_AUTO_TEST_CASE(atlas_lines_report_progress_while_they_run) {
   BOOST_TEST(!std::isnan(moved), "the progress stayed at " << first << " until an atlas was done");
   BOOST_TEST(moved < 0.8);  // the lines' share of the whole map
 }
+
+// Issue 23: curves of smooth bifurcations. The chaotic Stribeck scene of the guide (s = 60,
+// d1 = 0.1): 0201 doubles at Ω ≈ 1.528 and folds at Ω ≈ 2.838 on A0 = 90.
+namespace {
+
+Parameters stribeck_scene() {
+  Parameters p = Parameters::paper();
+  p.set(Param::s, 60.0);
+  p.set(Param::d1, 0.1);
+  return p;
+}
+
+bool smooth_kind_match(EventKind want, EventKind k) {
+  if (want == EventKind::period_doubling) return k == EventKind::period_doubling;
+  return k == EventKind::fold || k == EventKind::saddle_node;
+}
+
+// The event of `kind` on s's branch in w.x over [lo, hi] from x0, at y = w's scene value.
+std::pair<EquationSystem, Event> branch_event(const Parameters& p0, const Window& w, const char* s, double x0, double lo, double hi,
+                                              EventKind kind) {
+  Parameters p = p0;
+  p.set(w.x, x0);
+  ContinuationOptions co;
+  co.param = w.x;
+  co.lower_bound = lo;
+  co.upper_bound = hi;
+  const Branch br = continue_branch(Structure::parse(s), p, co);
+  BOOST_REQUIRE_MESSAGE(br.ok(), br.reason);
+  for (const Event& e : br.events)
+    if (smooth_kind_match(kind, e.kind)) {
+      p.set(w.x, e.value);
+      return {EquationSystem(br.structure, p), e};
+    }
+  BOOST_FAIL("no " << event_kind_name(kind) << " of " << s);
+  return {EquationSystem(br.structure, p), Event{}};
+}
+
+// The located `kind` of s's branch continued in w.y at x fixed, from y ± 1e-3 y (whichever side
+// has the orbit) towards y: the value nearest y, or NaN.
+double located_in_y(const Parameters& p0, const Window& w, const Structure& s, double x, double y, EventKind kind) {
+  const double dy = 1e-3 * std::abs(y);
+  double best = NAN;
+  for (double side : {-1.0, 1.0}) {
+    Parameters q = p0;
+    q.set(w.x, x);
+    q.set(w.y, y + side * dy);
+    ContinuationOptions co;
+    co.param = w.y;
+    co.lower_bound = y - 3.0 * dy;
+    co.upper_bound = y + 3.0 * dy;
+    const Branch br = continue_branch(s, q, co);
+    if (!br.ok()) continue;
+    for (const Event& e : br.events)
+      if (smooth_kind_match(kind, e.kind) && (std::isnan(best) || std::abs(e.value - y) < std::abs(best - y))) best = e.value;
+  }
+  return best;
+}
+
+// Points of a smooth bifurcation's curve are that bifurcation of the branch continued in the
+// other parameter: the extended system (orbit + test function of DP, by central differences) and
+// the branch's own event location (a sign change of the test function bisected along it) agree.
+void check_smooth_curve(const Window& w, const char* s, double x0, double lo, double hi, EventKind kind) {
+  const Parameters p = stribeck_scene();
+  const auto [sys, e] = branch_event(p, w, s, x0, lo, hi, kind);
+  const auto c = continue_event(sys, e, w);
+  BOOST_REQUIRE(c);
+  BOOST_TEST_MESSAGE(event_kind_name(c->kind) << " curve of " << s << ": " << c->points.size() << " points; ends: " << c->ends[0] << "; "
+                                              << c->ends[1]);
+  BOOST_REQUIRE(c->points.size() >= 5);
+  double yspan = 0.0;
+  for (const auto& q : c->points) yspan = std::max(yspan, std::abs(q[1] - p.get(w.y)));
+  BOOST_TEST(yspan > 1.0, "the curve stays near its start");
+  int checked = 0;
+  for (double f : {0.15, 0.5, 0.85}) {
+    const auto i = static_cast<std::size_t>(f * static_cast<double>(c->points.size() - 1));
+    const auto [x, y] = c->points[i];
+    if (!w.contains(x, y)) continue;
+    const double found = located_in_y(p, w, c->structure, x, y, kind);
+    BOOST_TEST_MESSAGE("  at x = " << x << ": curve y = " << y << ", |branch's - curve's| = " << std::abs(found - y));
+    BOOST_TEST(std::abs(found - y) < 1e-8, event_kind_name(kind) << " at x = " << x << ": curve y = " << y << ", branch in y " << found);
+    ++checked;
+  }
+  BOOST_TEST(checked >= 2);
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(period_doubling_curve_points_are_period_doublings_in_the_other_parameter) {
+  check_smooth_curve(Window{Param::omega, Param::A0, 1.3, 1.8, 80.0, 100.0}, "0201", 1.45, 1.4, 1.6, EventKind::period_doubling);
+}
+
+BOOST_AUTO_TEST_CASE(fold_curve_points_are_folds_in_the_other_parameter) {
+  check_smooth_curve(Window{Param::omega, Param::A0, 2.5, 3.2, 80.0, 100.0}, "0201", 2.6, 2.5, 2.95, EventKind::fold);
+}

@@ -6,6 +6,13 @@
 // (λx, λy), in logarithmic coordinates for positive windows. Along the curve the orbit's other
 // event functions are watched: where one vanishes too the curve has a codimension-two point (two
 // events at once), which is located and ends it; so does leaving the window.
+// A local bifurcation (fold, period doubling, Neimark-Sacker) is continued the same way, with the
+// test function of the monodromy DP as its defining equation: det DP - tr DP + 1 = 0 (an
+// eigenvalue +1), det DP + tr DP + 1 = 0 (-1), det DP - 1 = 0 while |tr DP| < 2 (a complex pair on
+// the unit circle); its derivatives by central differences. The structural events end it as they
+// end every curve, and so do the other two test functions: a second eigenvalue at +1 or -1 (a
+// fold-flip point, a 1:1 or 1:2 resonance), or |tr DP| reaching 2 on a Neimark-Sacker curve (a 1:1
+// or 1:2 resonance).
 #pragma once
 
 #include <Eigen/Dense>
@@ -105,8 +112,17 @@ struct EventCurve {
   EventCurveOptions options{};
 };
 
+// A local bifurcation (fold, saddle-node, period doubling, Neimark-Sacker): its curve's defining
+// equation is a test function of DP, not an event function of the switching points.
+bool is_local_bifurcation(EventKind k);
+// The test function a local bifurcation's curve follows: a fold's is the saddle-node's
+// det DP - tr DP + 1; the others their own.
+EventKind test_function_kind(EventKind k);
+
 // Continues event e of an orbit of sys (at its parameters) in the window's two parameters.
-// Nullopt when the event has no defining equation here (a fold, say) or the start does not converge.
+// Nullopt when the event has no defining equation here (a grazing at a flight's start, a local
+// bifurcation whose test function does not vanish at e's orbit, a Neimark-Sacker point of an
+// autonomous orbit or with |tr DP| >= 2) or the start does not converge.
 std::optional<EventCurve> continue_event(const EquationSystem& sys, const Event& e, const Window& w,
                                          const EventCurveOptions& options = {});
 

@@ -75,6 +75,10 @@ struct RegionMap {
   RegionMapEnd end = RegionMapEnd::complete;
   Parameters params{};
   std::vector<EventCurve> curves{};
+  // The curves of local bifurcations (fold, period doubling, Neimark-Sacker) started from the
+  // lines' branches: where an orbit is born, doubles or meets a torus. Drawn and reported; the
+  // labels do not swap across them (a region's stable orbit changes there, not its structure).
+  std::vector<EventCurve> bifurcations{};
   std::vector<RegionLabel> labels{};
   std::vector<double> line_values{};  // the y of each atlas line
   std::vector<Atlas> lines{};
