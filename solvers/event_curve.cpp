@@ -30,9 +30,6 @@ constexpr double kSmoothStart = 1e-3;
 // The event's defining equations and whether they need an extra unknown (a contact time or phase).
 enum class Extra { none, contact_time, touch_phase };
 
-bool is_smooth(EventKind k) { return is_local_bifurcation(k); }
-EventKind smooth_kind(EventKind k) { return test_function_kind(k); }
-
 struct Defining {
   EventKind kind;
   std::size_t where;
@@ -47,14 +44,14 @@ struct Defining {
   bool where_is_stick = false;
   // A local bifurcation's curve: its defining equation is a test function of DP, not an event
   // function of the switching points.
-  bool smooth() const { return is_smooth(kind); }
+  bool smooth() const { return is_local_bifurcation(kind); }
 };
 
 // The test function of DP whose zero a smooth bifurcation is (stability.hpp): det - tr + 1 for a
 // fold (and a saddle-node without one), det + tr + 1 for a period doubling, det - 1 for a
 // Neimark-Sacker pair.
 double smooth_test(EventKind k, const Stability& st) {
-  switch (smooth_kind(k)) {
+  switch (test_function_kind(k)) {
     case EventKind::period_doubling: return st.period_doubling;
     case EventKind::neimark_sacker: return st.neimark_sacker;
     default: return st.saddle_node;
@@ -297,7 +294,7 @@ class CurveWatch {
     // The structure beyond, whose orbit at each curve point is this orbit rewritten
     // (orbit_beyond): the curve separates the two only while both keep their other events away.
     // (A smooth bifurcation's curve has none: the orbit continues through it, or a new one branches off.)
-    if (e.next && !is_smooth(e.kind)) beyond_.emplace(*e.next);
+    if (e.next && !is_local_bifurcation(e.kind)) beyond_.emplace(*e.next);
     nf_ = monitor_.functions().size();
     nb_ = beyond_ ? beyond_->functions().size() : 0;
     functions_ = monitor_.functions();
@@ -402,8 +399,8 @@ class CurveWatch {
     const EventKind k = functions_[i].kind;
     // On a smooth bifurcation's curve, the other test functions of DP (a second eigenvalue at +1
     // or -1, |tr DP| reaching 2 on a Neimark-Sacker curve); its own vanishes all along it.
-    if (is_smooth(e_.kind))
-      return k != EventKind::fold && k != smooth_kind(e_.kind) && (k != EventKind::neimark_sacker || !sys_.system().autonomous());
+    if (is_local_bifurcation(e_.kind))
+      return k != EventKind::fold && k != test_function_kind(e_.kind);
     return (k == EventKind::saddle_node || k == EventKind::period_doubling) && ((i < nf_) != own_degenerate_);
   }
 
@@ -420,10 +417,9 @@ class CurveWatch {
 // What two local bifurcations at once are: the curve's own (own) and the test function of `other`
 // vanishing there too (DP's eigenvalues: a second one at +1 or -1, or |tr DP| = 2 on det DP = 1).
 std::string smooth_meeting(EventKind own, EventKind other) {
-  const EventKind a = smooth_kind(own), b = smooth_kind(other);
+  const EventKind a = test_function_kind(own), b = test_function_kind(other);
   if (a == EventKind::neimark_sacker)
     return b == EventKind::saddle_node ? "a 1:1 resonance (tr DP reaches 2 on det DP = 1)" : "a 1:2 resonance (tr DP reaches -2 on det DP = 1)";
-  if (a == b) return "a second eigenvalue at the same place";
   if (b == EventKind::neimark_sacker)
     return a == EventKind::saddle_node ? "a 1:1 resonance (a double eigenvalue +1)" : "a 1:2 resonance (a double eigenvalue -1)";
   return "a fold-flip point (eigenvalues +1 and -1)";
@@ -593,7 +589,7 @@ void CurveFollower::end_at_codim2(const ArcStep& st, const std::vector<std::size
   const EventFunction& f = watch_.function(hit);
   const std::string side = watch_.of_beyond(hit) ? e_.next->str() : curve_.structure.str();
   Codim2Point c2{x, y, e_.kind, f.kind, f.detail + " of " + side, std::nullopt, spread(b.zl, b.zr), static_cast<int>(fired.size())};
-  if (is_smooth(e_.kind) && !is_terminal(f.kind)) {
+  if (is_local_bifurcation(e_.kind) && !is_terminal(f.kind)) {
     c2.detail = smooth_meeting(e_.kind, f.kind) + " of " + side;
     curve_.codim2.push_back(c2);
     end(CurveEndCause::codim2, "a codimension-two point: " + c2.detail);
@@ -679,11 +675,11 @@ std::optional<EventCurve> continue_event(const EquationSystem& sys0, const Event
                                          const EventCurveOptions& o) {
   std::string why;
   if (!o.is_valid(&why)) throw InputError(why);
-  if ((!is_terminal(e.kind) && !is_smooth(e.kind)) || e.kind == EventKind::range_end) return std::nullopt;
+  if ((!is_terminal(e.kind) && !is_local_bifurcation(e.kind)) || e.kind == EventKind::range_end) return std::nullopt;
   // A local bifurcation is continued from an orbit where its test function of DP vanishes (a
   // doubled orbit's birth, named period-doubling on its own branch, is not its own doubling; an
   // autonomous orbit's one multiplier has no Neimark-Sacker pair).
-  if (is_smooth(e.kind)) {
+  if (is_local_bifurcation(e.kind)) {
     const Stability st = stability(sys0, e.unknowns);
     if (!(std::abs(smooth_test(e.kind, st)) < kSmoothStart)) return std::nullopt;
     if (e.kind == EventKind::neimark_sacker && (sys0.autonomous() || std::abs(st.DP.trace()) >= 2.0)) return std::nullopt;

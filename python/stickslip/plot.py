@@ -161,6 +161,20 @@ def regions(ax, regions, colours=None, nx=200, ny=140, legend=True):
         p = c.points
         grazing = str(c.kind) == "grazing"
         ax.plot(p[:, 0], p[:, 1], **_ss.line_style("grazing_curve" if grazing else "sliding_curve"))
+    # The curves of local bifurcations, each kind its own dash (the program's LP, PD, NS).
+    kinds = {"fold": ("fold_curve", "LP (fold)"), "saddle-node": ("fold_curve", "LP (fold)"),
+             "period-doubling": ("period_doubling_curve", "PD (period doubling)"),
+             "neimark-sacker": ("neimark_sacker_curve", "NS (Neimark-Sacker)")}
+    drawn = []
+    for c in getattr(regions, "bifurcations", []):
+        code, name = kinds[str(c.kind)]
+        p = c.points
+        ax.plot(p[:, 0], p[:, 1], **_ss.line_style(code))
+        m = p[len(p) // 2]
+        ax.annotate(name.split()[0], (m[0], m[1]), xytext=(3, 3), textcoords="offset points", fontsize="small",
+                    color=_ss.line_style(code).get("color", "black"))
+        if (code, name) not in drawn:
+            drawn.append((code, name))
     codim2 = regions.codim2
     if len(codim2):  # hollow black circles, as the program's
         ax.plot(codim2[:, 0], codim2[:, 1], "o", mfc="none", color="black", ms=5, label="codimension-two points")
@@ -176,6 +190,7 @@ def regions(ax, regions, colours=None, nx=200, ny=140, legend=True):
     if legend:
         handles += [ax.plot([], [], label="SB (sliding)", **_ss.line_style("sliding_curve"))[0],
                     ax.plot([], [], label="GB (grazing)", **_ss.line_style("grazing_curve"))[0]]
+        handles += [ax.plot([], [], label=name, **_ss.line_style(code))[0] for code, name in sorted(drawn, key=lambda d: "LPN".index(d[1][0]))]
         if len(codim2):
             handles.append(ax.plot([], [], "o", mfc="none", color="black", ms=5, label="codimension-two points")[0])
         ax.legend(handles=handles, loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize="small", frameon=False)

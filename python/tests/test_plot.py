@@ -96,3 +96,21 @@ def test_one_legend_entry_per_structure():
     structures = [l for l in labels if l in set(a.structures)]
     assert sorted(structures) == sorted(set(a.structures))
     plt.close(fig)
+
+
+def test_a_region_map_draws_its_period_doubling_curve_with_the_line_code():
+    # Issue 23: the PD curve of 0201 on the Stribeck scene (s = 60, d1 = 0.1), in the program's
+    # PD dash and colour, labelled PD on the curve and in the legend; no LP or NS entry.
+    p = ss.Parameters.paper()
+    p.set("s", 60.0)
+    p.set("d1", 0.1)
+    m = ss.regions(p, (1.51, 1.55), (88.0, 91.0), y="A0", options=ss.RegionsOptions(lines=0, columns=1))
+    fig, ax = plt.subplots()
+    plot.regions(ax, m)
+    style = ss.line_style("period_doubling_curve")
+    pd = [l for l in ax.lines if len(l.get_xdata()) == len(m.bifurcations[0]) and l.get_color() == style["color"]]
+    assert len(pd) == 1 and np.allclose(pd[0].get_xdata(), m.bifurcations[0].points[:, 0])
+    assert [t.get_text() for t in ax.texts if t.get_text() in ("LP", "PD", "NS")] == ["PD"]
+    keys = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert "PD (period doubling)" in keys and "LP (fold)" not in keys and "NS (Neimark-Sacker)" not in keys
+    plt.close(fig)

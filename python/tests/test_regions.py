@@ -117,3 +117,19 @@ def test_help_is_useful():
         assert word in doc
     for cls in (ss.RegionMap, ss.EventCurve, ss.RegionsOptions, ss.LabelGrid, ss.Codim2Point):
         assert cls.__doc__ and len(cls.__doc__) > 40
+
+
+def test_the_curves_of_local_bifurcations_are_carried_as_the_programs():
+    # Issue 23: the period-doubling curve of 0201 on the chaotic Stribeck scene (s = 60, d1 = 0.1),
+    # in RegionMap.bifurcations with its kind, the same points as the program's JSON.
+    p = ss.Parameters.paper()
+    p.set("s", 60.0)
+    p.set("d1", 0.1)
+    m = ss.regions(p, (1.51, 1.55), (88.0, 91.0), y="A0", options=ss.RegionsOptions(lines=0, columns=1))
+    assert [str(c.kind) for c in m.bifurcations] == ["period-doubling"]
+    c = m.bifurcations[0]
+    assert c.structure.str() == "0201" and c.points.shape[1] == 2 and len(c) >= 2
+    cli = run_cli("regions", "--s", "60", "--d1", "0.1", "--y", "A0", "--xrange", "1.51,1.55", "--yrange", "88,91",
+                  "--lines", "0", "--columns", "1", "--threads", "1", "--json")
+    assert cli.status == 0, cli.err
+    assert [b["points"] for b in cli.json()["bifurcation_curves"]] == [b.points.tolist() for b in m.bifurcations]
