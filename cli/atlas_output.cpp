@@ -1,5 +1,6 @@
 #include "atlas_output.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -137,6 +138,39 @@ std::string simulated_at(const Atlas& a, double v) {
 
 std::string paper_kind(const Structure& s, const Event& e) { return sliding_or_grazing(s, e); }
 
+std::string ratio_text(double ratio, double error) {
+  // As many decimals as the error leaves certain, and the error's bound itself.
+  const int decimals = std::clamp(static_cast<int>(std::floor(-std::log10(std::max(error, 1e-15)))), 0, 10);
+  return fixed(ratio, decimals) + " (±" + num(error, 1) + ")";
+}
+
+namespace {
+
+// A cascade in three lines: its doublings, their Feigenbaum ratios, and where it was left.
+void print_cascade(std::ostream& os, const Cascade& c, const std::string& p) {
+  os << "  period-doubling cascade from " << c.first.describe() << ", doublings at " << p << " =";
+  for (std::size_t k = 0; k < c.doublings.size(); ++k) {
+    const Doubling& d = c.doublings[k];
+    os << (k ? "," : "") << " " << num(d.value, 12) << " (" << d.structure.describe() << (d.on_own_branch ? "" : "; at the doubled branch's birth") << ")";
+  }
+  os << "\n    Feigenbaum ratios (v_k - v_(k-1)) / (v_(k+1) - v_k):";
+  if (c.ratios.empty()) os << " none (three doublings are needed, " << c.doublings.size() << " located)";
+  for (std::size_t k = 0; k < c.ratios.size(); ++k) os << (k ? "," : "") << " δ_" << k + 1 << " = " << ratio_text(c.ratios[k], c.ratio_errors[k]);
+  os << "\n    left: " << c.left << " (" << c.why << ")\n";
+}
+
+nlohmann::json cascade_json(const Cascade& c) {
+  nlohmann::json d = nlohmann::json::array(), r = nlohmann::json::array();
+  for (const Doubling& x : c.doublings)
+    d.push_back({{"structure", x.structure.str()}, {"periods", x.structure.periods()}, {"value", x.value}, {"bracket", x.bracket},
+                 {"on_own_branch", x.on_own_branch}});
+  for (std::size_t k = 0; k < c.ratios.size(); ++k) r.push_back({{"k", k + 1}, {"delta", c.ratios[k]}, {"error", c.ratio_errors[k]}});
+  return {{"first", c.first.str()}, {"first_periods", c.first.periods()}, {"doublings", d}, {"feigenbaum_ratios", r},
+          {"left", c.left}, {"end", cascade_end_name(c.end)}, {"why", c.why}};
+}
+
+}  // namespace
+
 nlohmann::json atlas_json(const Atlas& a) {
   nlohmann::json j;
   j["param"] = std::string(param_name(a.param));
@@ -191,6 +225,8 @@ nlohmann::json atlas_json(const Atlas& a) {
     bj["neutral"] = b.points[b.points.size() / 2].orbit.neutral;
     j["NM"].push_back(bj);
   }
+  j["cascades"] = nlohmann::json::array();
+  for (const Cascade& c : a.cascades) j["cascades"].push_back(cascade_json(c));
   j["notes"] = a.notes;
   j["end"] = atlas_end_name(a.end);
   j["time_ms"] = a.time_ms;
@@ -267,6 +303,7 @@ void print_atlas(std::ostream& os, const Atlas& a) {
       os << "; " << no_contact_end_name(e.kind) << " at " << num(e.value, 12) << (e.beyond.empty() ? "" : " (beyond: " + e.beyond + ")");
     os << '\n';
   }
+  for (const Cascade& c : a.cascades) print_cascade(os, c, p);
   if (a.end == AtlasEnd::branch_limit) os << "  stopped at the limit of branches: the map is incomplete\n";
 }
 

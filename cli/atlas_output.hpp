@@ -21,6 +21,8 @@ void write_atlas_csv(const std::string& path, const Atlas& a, const nlohmann::js
 // The table in the paper's form: structure, intervals, grazing and sliding bifurcations.
 std::string atlas_markdown(const Atlas& a);
 void print_atlas(std::ostream& os, const Atlas& a);
+// A Feigenbaum ratio with the decimals its error bound leaves certain: "1.3309 (±3e-05)".
+std::string ratio_text(double ratio, double error);
 
 // The paper's Table 1 as read from its two reference CSV files (table1.csv, table1-events.csv).
 struct PaperInterval {

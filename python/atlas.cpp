@@ -62,6 +62,22 @@ void bind_atlas_result(py::module_& m) {
       .value("complete", AtlasEnd::complete)
       .value("stopped", AtlasEnd::stopped)
       .value("branch_limit", AtlasEnd::branch_limit);
+  py::class_<Doubling>(m, "Doubling", "A located period doubling of a cascade.")
+      .def_readonly("structure", &Doubling::structure, "the orbit that doubles")
+      .def_readonly("value", &Doubling::value, "the located period-doubling point")
+      .def_readonly("bracket", &Doubling::bracket, "its final bracket in the parameter")
+      .def_readonly("on_own_branch", &Doubling::on_own_branch, "located on its own branch (False: as the doubled branch's birth)")
+      .def("__repr__", [](const Doubling& d) { return "Doubling(" + d.structure.describe() + " at " + cli::num(d.value, 12) + ")"; });
+  py::class_<Cascade>(m, "Cascade", "A period-doubling cascade of an atlas: its doublings, Feigenbaum ratios and where it was left.")
+      .def_readonly("first", &Cascade::first, "the first member w (the members are w^(2^k))")
+      .def_readonly("doublings", &Cascade::doublings, "list of Doubling, in the chain's order")
+      .def_readonly("ratios", &Cascade::ratios, "the Feigenbaum ratios (v_k - v_(k-1)) / (v_(k+1) - v_k), k = 1, 2, ...")
+      .def_readonly("ratio_errors", &Cascade::ratio_errors, "a bound on each ratio's error, from the doublings' brackets")
+      .def_property_readonly("end", [](const Cascade& c) { return cascade_end_name(c.end); },
+                             "why it was left: 'depth limit', 'window', 'step limit', 'branch limit', 'not found' or 'ended'")
+      .def_readonly("left", &Cascade::left, "where it was left: '(21201)^(2^k), k >= 3, unresolved', or 'ends at ...'")
+      .def_readonly("why", &Cascade::why, "the reason, in one sentence")
+      .def("__repr__", [](const Cascade& c) { return "Cascade(" + c.first.describe() + ", " + std::to_string(c.doublings.size()) + " doublings, " + c.left + ")"; });
   py::class_<Atlas>(m, "Atlas",
       "Every branch over a range (ordered by lower end), the terminal events, the NM stretches and what stayed unresolved.")
       .def_property_readonly("param", [](const Atlas& a) { return std::string(param_name(a.param)); }, "the mapped parameter's name")
@@ -83,6 +99,7 @@ void bind_atlas_result(py::module_& m) {
         for (const AtlasBranch& b : a.branches) s.push_back(b.branch.structure.str());
         return s;
       }, "each branch's structure, canonical text")
+      .def_readonly("cascades", &Atlas::cascades, "the period-doubling cascades (list of Cascade), by their first doubling")
       .def_readonly("notes", &Atlas::notes, "remarks on the run (list of str)")
       .def_readonly("time_ms", &Atlas::time_ms, "wall-clock time of the run")
       .def_readonly("simulations", &Atlas::simulations, "how many simulations it ran")

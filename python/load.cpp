@@ -36,6 +36,21 @@ std::optional<Structure> next_of(const json& e) {
   return n.is_string() && n != "NM" ? std::optional<Structure>(Structure::parse(n.get<std::string>())) : std::nullopt;
 }
 
+Cascade cascade_from_json(const json& j) {
+  Cascade c;
+  c.first = Structure::parse(j.at("first").get<std::string>(), j.at("first_periods").get<int>());
+  for (const json& d : j.at("doublings"))
+    c.doublings.push_back({Structure::parse(d.at("structure").get<std::string>(), d.at("periods").get<int>()), d.at("value").get<double>(),
+                           d.at("bracket").get<double>(), d.at("on_own_branch").get<bool>()});
+  for (const json& r : j.at("feigenbaum_ratios")) c.ratios.push_back(r.at("delta").get<double>()), c.ratio_errors.push_back(r.at("error").get<double>());
+  c.end = by_name(j.at("end").get<std::string>(),
+                  {CascadeEnd::depth_limit, CascadeEnd::window, CascadeEnd::step_limit, CascadeEnd::branch_limit, CascadeEnd::not_found, CascadeEnd::ended},
+                  cascade_end_name, "cascade end");
+  c.left = j.at("left").get<std::string>();
+  c.why = j.at("why").get<std::string>();
+  return c;
+}
+
 Atlas atlas_from_json(const json& doc) {
   Atlas a;
   a.param = param_from_name(doc.at("param").get<std::string>()).value();
@@ -59,6 +74,7 @@ Atlas atlas_from_json(const json& doc) {
                                     unresolved_kind_name, "unresolved kind"),
                             u.value("what", std::string()), u.value("evidence", std::string())});
   for (const json& n : doc.value("no_contact", json::array())) a.no_contact.emplace_back(n.at(0).get<double>(), n.at(1).get<double>());
+  for (const json& c : doc.value("cascades", json::array())) a.cascades.push_back(cascade_from_json(c));
   a.notes = doc.value("notes", std::vector<std::string>{});
   const std::string end = doc.value("end", std::string("complete"));
   a.end = end == "stopped" ? AtlasEnd::stopped : end == "branch_limit" || end == "branch-limit" ? AtlasEnd::branch_limit : AtlasEnd::complete;

@@ -9,6 +9,7 @@ add_library(stickslip_solvers
   events.cpp
   continuation.cpp
   atlas.cpp
+  cascades.cpp
   sweep.cpp
   workers.cpp
   event_curve.cpp

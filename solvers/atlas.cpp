@@ -392,17 +392,31 @@ class Mapper {
         if (q.value > e.value + 1e-9 && (!above || q.value < above->value)) above = &q;
       }
       const BranchPoint* side = below && !below->stability.stable ? below : above && !above->stability.stable ? above : nullptr;
-      if (!side) return;
+      const std::string p(param_name(o_.param));
+      if (!side) return searched(br, e, CascadeEnd::not_found, "no unstable point of the branch next to the doubling to simulate at");
       // Near the doubling the doubled orbit attracts slowly: further out until it settles.
+      std::string tried;
       for (double f : {0.5, 1.0, 2.0}) {
         const double w = e.value + f * (side->value - e.value);
-        if (w < from_ || w > to_) return;
-        if (simulate_from(br.structure, e.unknowns, w, origin, 8.0)) return;
+        if (w < from_ || w > to_)
+          return searched(br, e, CascadeEnd::window, "the simulation for the doubled orbit at " + p + " = " + num(w, 8) + " would lie beyond the range" +
+                                                         (tried.empty() ? "" : " (at " + tried + " it did not settle)"));
+        const int before = atlas_.simulations;
+        if (simulate_from(br.structure, e.unknowns, w, origin, 8.0))
+          return searched(br, e, CascadeEnd::not_found, "the simulation at " + p + " = " + num(w, 8) + " settled on " + samples_.back().what);
+        if (atlas_.simulations == before && budget_spent_)
+          return searched(br, e, CascadeEnd::step_limit, "the atlas's budget of " + num(o_.max_simulation_steps, 3) + " simulation steps was spent");
+        tried += (tried.empty() ? "" : ", ") + num(w, 8);
       }
-      return;
+      return searched(br, e, CascadeEnd::not_found, "the simulations at " + p + " = " + tried + " did not settle");
     }
     if (v < from_ || v > to_) return;
     simulate_from(br.structure, e.unknowns, v, origin);
+  }
+
+  // What the search beyond a doubling found (the cascade's reason where its doubled branch is missing).
+  void searched(const Branch& br, const Event& e, CascadeEnd end, const std::string& what) {
+    searches_.push_back(DoublingSearch{br.structure, e.value, end, what});
   }
 
   // A simulation started on an orbit (its first switching point), so that it settles on what
@@ -512,6 +526,7 @@ class Mapper {
       atlas_.unresolved.push_back(u);
     }
     std::sort(atlas_.unresolved.begin(), atlas_.unresolved.end(), [](const Unresolved& a, const Unresolved& b) { return a.low < b.low; });
+    atlas_.cascades = find_cascades(atlas_, o_.max_word, co_.tolerance, searches_);
   }
 
   // ---- What lies between the branches ----
@@ -679,6 +694,7 @@ class Mapper {
   std::deque<Task> queue_;
   std::vector<double> no_contact_points_;
   std::vector<TooLong> too_long_;
+  std::vector<DoublingSearch> searches_;  // beyond each period doubling followed
   std::deque<Sample> samples_;  // a deque: the marks of open_pieces() point into it
   bool stopped_ = false;        // the observer asked to stop
   std::string activity_;        // what the atlas is doing, for the observer's news

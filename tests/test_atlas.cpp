@@ -488,3 +488,57 @@ BOOST_AUTO_TEST_CASE(a_doubled_branch_names_its_birth_the_period_doubling) {
   }
   BOOST_TEST(named);
 }
+
+// Issue 23: the period-doubling cascade of 21201 (N = 2) in d2 at Ω = 3 over (-1.75, -1.5): its
+// doublings located on the branches 21201, (21201)^2 and (21201)^4, the Feigenbaum ratio of the
+// three, and where it was left: (21201)^8 has 40 maps, beyond the longest followed (24). The
+// ratios are checked against the doublings re-located by a continuation of each member's branch
+// of its own (from the branch's middle, so another path of steps), within both error bounds.
+BOOST_AUTO_TEST_CASE(a_cascade_reports_the_feigenbaum_ratios_of_its_located_doublings) {
+  Parameters p = Parameters::paper();
+  p.omega = 3.0;
+  AtlasOptions o;
+  o.param = Param::d2;
+  const Atlas a = map_range(p, {-1.75, -1.5}, o);
+  const Cascade* c = nullptr;
+  for (const Cascade& x : a.cascades)
+    if (x.first == Structure::parse("21201", 2) && (!c || x.doublings.size() > c->doublings.size())) c = &x;
+  BOOST_REQUIRE(c);
+  BOOST_REQUIRE(c->doublings.size() >= 3);
+  BOOST_REQUIRE(c->ratios.size() == c->doublings.size() - 2);
+  // Each doubling re-located on its member's own branch.
+  std::vector<double> v, err;
+  for (const Doubling& d : c->doublings) {
+    const AtlasBranch* own = nullptr;
+    for (const AtlasBranch& b : a.branches)
+      if (b.branch.structure == d.structure && b.branch.low() <= d.value + 1e-9 && d.value <= b.branch.high() + 1e-9) own = &b;
+    BOOST_REQUIRE_MESSAGE(own, "no branch of " << d.structure.describe() << " at " << d.value);
+    const BranchPoint& mid = own->branch.points[own->branch.points.size() / 2];
+    Parameters q = p;
+    q.set(Param::d2, mid.value);
+    ContinuationOptions co = o.continuation;
+    co.param = Param::d2;
+    co.lower_bound = -1.75;
+    co.upper_bound = -1.5;
+    const Branch again = continue_from(EquationSystem(d.structure, q), mid.unknowns, co);
+    std::optional<double> found, bracket;
+    for (const Event& e : again.events)
+      if (e.kind == EventKind::period_doubling && std::abs(e.value - d.value) < 1e-6) found = e.value, bracket = e.bracket;
+    BOOST_REQUIRE_MESSAGE(found, d.structure.describe() << ": no period doubling re-located near " << d.value);
+    v.push_back(*found);
+    err.push_back(*bracket);
+  }
+  for (std::size_t k = 1; k + 1 < v.size(); ++k) {
+    const double again = (v[k] - v[k - 1]) / (v[k + 1] - v[k]);
+    const double bound = std::abs(again) * ((err[k] + err[k - 1]) / std::abs(v[k] - v[k - 1]) + (err[k + 1] + err[k]) / std::abs(v[k + 1] - v[k]));
+    BOOST_TEST(std::abs(again - c->ratios[k - 1]) <= bound + c->ratio_errors[k - 1],
+               "delta_" << k << ": atlas " << c->ratios[k - 1] << " +- " << c->ratio_errors[k - 1] << ", re-located " << again << " +- " << bound);
+  }
+  // Where it was left, and why: the next member's word is longer than max_word.
+  const Structure last = c->doublings.back().structure;
+  BOOST_TEST(2 * last.size() > o.max_word);
+  BOOST_TEST((c->end == CascadeEnd::depth_limit));
+  BOOST_TEST(c->left == "(21201)^(2^k), k >= " + std::to_string(c->doublings.size()) + ", unresolved");
+  BOOST_TEST(c->why.find("depth limit") == 0, c->why);
+  BOOST_TEST(c->why.find("max word = 24") != std::string::npos, c->why);
+}

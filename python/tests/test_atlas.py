@@ -69,3 +69,25 @@ def test_progress_that_returns_stop_stops_the_atlas_and_keeps_what_it_found():
     a = ss.atlas(ss.Parameters.paper(), (0.536, 90.33), progress=progress)
     assert a.end == ss.AtlasEnd.stopped
     assert len(calls) == 2
+
+
+def test_cascade_feigenbaum_ratios_from_the_located_doublings():
+    """Issue 23: 21201 (N = 2) doubles three times in d2 at omega = 3; the ratio is computed from
+    the located doublings, the cascade is left at the depth limit, as the program reports."""
+    a = ss.atlas(ss.Parameters(omega=3.0), (-1.75, -1.5), ss.AtlasOptions(param="d2"))
+    found = [c for c in a.cascades if str(c.first) == "21201" and len(c.doublings) == 3]
+    assert found, a.cascades
+    c = found[0]
+    v = [d.value for d in c.doublings]
+    assert c.ratios == pytest.approx([(v[1] - v[0]) / (v[2] - v[1])], rel=1e-12)
+    assert c.end == "depth limit" and c.left == "(21201)^(2^k), k >= 3, unresolved"
+    assert c.why.startswith("depth limit")
+    cli = run_cli("atlas", "--omega", "3", "--param", "d2", "--from", "-1.75", "--to", "-1.5", "--json")
+    assert cli.status == 0, cli.err
+    assert a.to_dict()["cascades"] == cli.json()["cascades"]
+    path = os.path.join(os.environ.get("TMPDIR", "/tmp"), f"stickslip-cascade-{os.getpid()}.json")
+    with open(path, "w") as f:
+        f.write(cli.out)
+    loaded = ss.load(path)
+    os.remove(path)
+    assert loaded.to_dict()["cascades"] == cli.json()["cascades"]

@@ -73,6 +73,42 @@ struct Unresolved {
   std::string evidence{};  // the members found and where, or the simulations seen there
 };
 
+// A doubling of a period-doubling cascade: where the orbit of `structure` doubles.
+struct Doubling {
+  Structure structure{};  // the orbit that doubles (its doubled orbit is the word twice, N doubled)
+  double value = 0.0;     // the located period-doubling point
+  double bracket = 0.0;   // its final bracket in the parameter
+  // Located on the branch of `structure` (its period-doubling point), or, where that branch is not
+  // in the atlas, as the birth of the doubled orbit's branch (which ends there).
+  bool on_own_branch = true;
+};
+
+// Why a cascade was left where it was.
+enum class CascadeEnd {
+  depth_limit,  // the next doubled word is longer than max_word
+  window,       // the next doubling lies beyond the range (or its orbit was not sought beyond it)
+  step_limit,   // the continuation's step limit, or the atlas's budget of simulation steps
+  branch_limit, // the atlas stopped at its branch limit
+  not_found,    // the simulation beyond the last doubling did not settle on the doubled orbit
+  ended,        // the last member's branch ends at an event without doubling: the cascade is finite
+};
+std::string cascade_end_name(CascadeEnd e);  // "depth limit", "window", ...
+
+// A period-doubling cascade the atlas followed: a chain of branches, each the doubled orbit of the
+// one before, and the doublings located along it.
+struct Cascade {
+  Structure first{};                // the chain's first member, w (its members are w^(2^k))
+  std::vector<Doubling> doublings{};  // in the chain's order
+  // The Feigenbaum ratios of consecutive doublings, δ_k = (v_k - v_(k-1)) / (v_(k+1) - v_k) for
+  // k = 1 .. n-2 (v_0 the first doubling), each with a bound on its error from the doublings'
+  // (each its bracket, at least the continuation's location tolerance).
+  std::vector<double> ratios{}, ratio_errors{};
+  CascadeEnd end = CascadeEnd::ended;
+  // Where it was left, in the atlas's family notation: "(21201)^(2^k), k >= 3, unresolved", or
+  // "ends at (21201)^4, N = 8"; and why, in one sentence.
+  std::string left{}, why{};
+};
+
 // How an atlas ended.
 enum class AtlasEnd {
   complete,      // everything was followed and sampled
@@ -92,6 +128,7 @@ struct Atlas {
   // The NM orbits there (no_contact.hpp): each stretch's orbit solved at its middle and
   // continued to its first touch of y = V (a grazing) or the range's ends.
   std::vector<NoContactBranch> no_contact_branches{};
+  std::vector<Cascade> cascades{};      // the period-doubling cascades, by their first doubling
   std::vector<std::string> notes{};     // what was tried and did not lead anywhere
   double time_ms = 0.0;
   int simulations = 0;
@@ -108,6 +145,19 @@ struct Atlas {
 // that remains touches y = V) or "SB" (a sliding bifurcation: stick onset or vanishing, a flight
 // vanishing, a stick interrupted or failing to start), for event e on a branch of s.
 std::string sliding_or_grazing(const Structure& s, const Event& e);
+
+// What the atlas did beyond a period doubling of `structure` at `value` (the search for its
+// doubled orbit by simulation): the cascade's reason where no doubled branch was found.
+struct DoublingSearch {
+  Structure structure{};
+  double value = 0.0;
+  CascadeEnd end = CascadeEnd::not_found;  // window, step_limit or not_found
+  std::string what{};                      // "the simulation at d2 = -1.7 did not settle", ...
+};
+// The cascades of an atlas's branches (map_range fills Atlas::cascades with them). `tolerance` is
+// the continuation's, within which two located values are one point.
+std::vector<Cascade> find_cascades(const Atlas& a, std::size_t max_word, double tolerance,
+                                   const std::vector<DoublingSearch>& searches);
 
 // Throws InputError for invalid parameters, range or options, or a start longer than max_word.
 Atlas map_range(const Parameters& p, std::pair<double, double> range, const AtlasOptions& options = {},
