@@ -37,11 +37,15 @@ class AtlasCommand : public Command {
     sub_->add_option("--plot", plot_dir_, "write fig12 (sweep), fig13 (branches), fig14 (eigenvalues) here");
     sub_->add_option("--format", format_, "the figures' format: png (the default), svg or pdf");
     add_integer(*sub_, "--sweep-points", sweep_points_, "the values of fig12's brute-force sweep (default 2000)", 2, 1000000);
+    add_integer(*sub_, "--cloud", cloud_, "fig12 as the stroboscopic section: each sweep value's last K section points (x at the forcing "
+                                          "periods' ends, from the run already made) with the branches' own over them", 1, 100000);
     sub_->add_flag("--no-sweep", no_sweep_, "leave out fig12's sweep (on numeric flows it takes 10-30 times the atlas)");
     add_numbers(*sub_, "--lambda-range", lambda_range_, 2, "C,D: fig14's range of |λ| (default: the data's, clipped at 4)");
     sub_->add_option("--markdown", markdown_, "write the table in the paper's form (Markdown)");
     sub_->add_option("--csv", csv_, "write the branches as CSV");
     plot_flags_.add_to(*sub_, "the parameter", "the switching displacement in fig12/fig13, |λ| in fig14; the amplitude unforced");
+    sub_->add_option("--measure", measure_name_, "with --plot: fig13's lower panel draws this orbit measure (the JSON's \"measures\" key) "
+                                                 "instead of the switching displacements: " + measure_names());
     sub_->add_option("--compare", compare_, "the paper's table1.csv (table1-events.csv beside it): compare side by side");
   }
 
@@ -53,6 +57,14 @@ class AtlasCommand : public Command {
     if (sweep_points_ < 2 || sweep_points_ > 1000000)
       throw InputError("atlas: --sweep-points " + std::to_string(sweep_points_) + ": fig12's sweep takes from 2 to 1000000 values");
     check_lambda_range();
+    if (sub_->count("--cloud")) {
+      if (cloud_ < 1 || cloud_ > 100000) throw InputError("atlas: --cloud " + std::to_string(cloud_) + ": fig12 keeps from 1 to 100000 section points a value");
+      if (plot_dir_.empty() || no_sweep_) throw InputError("atlas: --cloud " + std::to_string(cloud_) + " draws fig12's sweep; it needs --plot DIR (and no --no-sweep)");
+    }
+    if (sub_->count("--measure")) {
+      measure_ = &measure_choice("atlas", measure_name_);
+      if (plot_dir_.empty()) throw InputError("atlas: --measure " + measure_name_ + " is a choice of fig13; it needs --plot DIR");
+    }
     const Scene scene = resolve();
     const AtlasSettings& settings = *scene.atlas;
     if (scene.params.A0 == 0.0) {
@@ -136,7 +148,7 @@ class AtlasCommand : public Command {
 
   // The options the self-excited diagram has no use for are refused, not dropped.
   void refuse_unforced_options() const {
-    for (const char* flag : {"--csv", "--markdown", "--compare", "--structure", "--max-word", "--sweep-points", "--no-sweep", "--lambda-range"})
+    for (const char* flag : {"--csv", "--markdown", "--compare", "--structure", "--max-word", "--sweep-points", "--no-sweep", "--lambda-range", "--measure", "--cloud"})
       if (sub_->count(flag))
         throw InputError("atlas: " + std::string(flag) + " is not available for unforced scenes (A0 = 0): their diagram is written by --json, --plot and the text");
   }
@@ -171,18 +183,21 @@ class AtlasCommand : public Command {
       SweepOptions so;
       so.param = a.param;
       so.points = sweep_points_;
+      so.cloud = sub_->count("--cloud") ? cloud_ : 0;  // the section points of each run, no further simulation
       const std::string values = std::to_string(sweep_points_) + "-value";
       ProgressReport progress("atlas: the " + values + " sweep for fig12");
       so.progress = progress.callback();
       const SweepResult sw = sweep(p, {a.from, a.to}, so);
       progress.finish();
       if (sw.end == SweepEnd::stopped) return "interrupted";
+      const std::string clouds = so.cloud ? ", the last " + std::to_string(so.cloud) + " stroboscopic points of each, the branches over them" : "";
       const std::string why = plot_sweep(file("fig12"), sw.samples, pn, "Fig. 12: brute-force simulation, " + std::to_string(sweep_points_) +
-                                         " values" + scene, event_marks(bs), kept("fig12"));
+                                         " values" + clouds + scene, event_marks(bs), kept("fig12"), so.cloud ? &bs : nullptr);
       if (!why.empty()) return why;
     }
-    const std::string why = plot_branches(file("fig13"), bs, pn, "Fig. 13: switching phases and displacements of the atlas's branches" + scene,
-                                          Panels::switching, kept("fig13"));
+    const std::string what = measure_ ? std::string("switching phases and ") + measure_->label : std::string("switching phases and displacements");
+    const std::string why = plot_branches(file("fig13"), bs, pn, "Fig. 13: " + what + " of the atlas's branches" + scene,
+                                          Panels::switching, kept("fig13"), measure_);
     if (!why.empty()) return why;
     // --yrange is fig12's and fig13's (the displacement); fig14's is --lambda-range.
     PlotOptions eig = kept("fig14");
@@ -203,8 +218,9 @@ class AtlasCommand : public Command {
   SceneOptions scene_;
   PlotFlags plot_flags_;
   PlotOptions plot_;
-  std::string param_, structure_, plot_dir_, markdown_, csv_, compare_, format_ = "png";
-  int sweep_points_ = 2000;
+  std::string param_, structure_, plot_dir_, markdown_, csv_, compare_, measure_name_, format_ = "png";
+  const MeasureChoice* measure_ = nullptr;  // --measure: fig13's lower panel
+  int sweep_points_ = 2000, cloud_ = 0;
   bool no_sweep_ = false;
   std::vector<double> lambda_range_;
   double from_ = 0.0, to_ = 0.0, tol_ = 0.0;

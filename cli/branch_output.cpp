@@ -124,16 +124,21 @@ struct Panel {
 
 // The points where branches end at events (the paper's hollow circles): value, then per
 // switching point phase and x; and value, |λ1|, |λ2|, Re λ1, Re λ2.
-void branch_ends(const std::vector<Branch>& branches, PlotData& ends, PlotData& ends_eig) {
+// With a measure, a fourth column: the measure of the orbit there.
+void branch_ends(const std::vector<Branch>& branches, PlotData& ends, PlotData& ends_eig, const MeasureChoice* measure) {
   for (const Branch& b : branches)
     for (const BranchEnd& e : b.ends) {
       if (e.event.kind == EventKind::range_end || b.points.empty()) continue;
       const BranchPoint& q = e.direction == Direction::up ? b.points.back() : b.points.front();
-      for (std::size_t k = 0; k < b.structure.size(); ++k) ends.rows.push_back({q.value, reduced_phase(q.unknowns[2 * k + 1]), q.unknowns[2 * k]});
+      for (std::size_t k = 0; k < b.structure.size(); ++k) {
+        ends.rows.push_back({q.value, reduced_phase(q.unknowns[2 * k + 1]), q.unknowns[2 * k]});
+        if (measure) ends.rows.back().push_back(point_measures(b, q).*(measure->field));
+      }
       const auto& l = q.stability.eigenvalues;
       ends_eig.rows.push_back({q.value, std::abs(l[0]), std::abs(l[1]), l[0].real(), l[1].real()});
     }
   if (ends.rows.empty()) ends.rows.push_back({NAN, NAN, NAN});
+  if (measure && ends.rows.front().size() == 3) ends.rows.front().push_back(NAN);
   if (ends_eig.rows.empty()) ends_eig.rows.push_back({NAN, NAN, NAN, NAN, NAN});
 }
 
@@ -154,7 +159,9 @@ struct BifurcationMarks {
   }
 };
 
-BifurcationMarks bifurcation_marks(const std::vector<Branch>& branches, const Axis& x, double panel_w_px, double panel_h_px) {
+// With a measure, a sixth column: the measure of the orbit there.
+BifurcationMarks bifurcation_marks(const std::vector<Branch>& branches, const Axis& x, double panel_w_px, double panel_h_px,
+                                   const MeasureChoice* measure) {
   struct Kind {
     EventKind kind;
     const char *file, *style, *name;
@@ -173,9 +180,11 @@ BifurcationMarks bifurcation_marks(const std::vector<Branch>& branches, const Ax
       for (const BranchLabel& l : branch_labels(b, &numbers)) {
         if (l.kind != k.kind) continue;
         const BranchPoint& p = b.points[l.point];
-        for (std::size_t j = 0; j < b.structure.size(); ++j)
+        for (std::size_t j = 0; j < b.structure.size(); ++j) {
           d.rows.push_back({p.value, reduced_phase(p.unknowns[2 * j + 1]), p.unknowns[2 * j], std::abs(p.stability.eigenvalues[0]),
                             p.stability.eigenvalues[0].real()});
+          if (measure) d.rows.back().push_back(point_measures(b, p).*(measure->field));
+        }
         const double ph = reduced_phase(p.unknowns[1]);
         texts.push_back({l.label, {p.value, ph}});
         boxes.push_back({x.fraction(p.value), ph / (2.0 * M_PI) + 14.0 / panel_h_px, (7.0 * l.label.size() + 4.0) / panel_w_px, 14.0 / panel_h_px});
@@ -237,11 +246,63 @@ LegendSplit split_legend(const std::vector<Branch>& branches, const std::vector<
   return l;
 }
 
+const std::vector<MeasureChoice>& measure_choices() {
+  static const std::vector<MeasureChoice> choices = {
+      {"period", "period T = 2πN/Ω", &OrbitMeasures::period},
+      {"max_abs_x", "max |x|", &OrbitMeasures::max_abs_x},
+      {"max_abs_v", "max |x′|", &OrbitMeasures::max_abs_v},
+      {"peak_to_peak", "peak-to-peak amplitude max x − min x", &OrbitMeasures::peak_to_peak},
+      {"max_friction", "largest friction force max |b_α|", &OrbitMeasures::max_friction},
+      {"dissipated", "energy dissipated per period ∫ b_α(w) w dt", &OrbitMeasures::dissipated},
+      {"stick_fraction", "stick fraction of the period", &OrbitMeasures::stick_fraction},
+      {"amplitude", "amplitude max x − min x", &OrbitMeasures::peak_to_peak},
+  };
+  return choices;
+}
+
+std::string measure_names() {
+  std::string out;
+  for (const MeasureChoice& m : measure_choices())
+    out += (out.empty() ? "" : ", ") + std::string(m.key) + (std::string(m.key) == "amplitude" ? " (= peak_to_peak)" : "");
+  return out;
+}
+
+const MeasureChoice& measure_choice(const std::string& command, const std::string& name) {
+  for (const MeasureChoice& m : measure_choices())
+    if (name == m.key) return m;
+  throw InputError(command + ": --measure " + name + ": not an orbit measure; one of " + measure_names());
+}
+
+BranchCurves branch_curves(const std::vector<Branch>& branches, const std::string& stem,
+                           const std::function<std::vector<double>(const Branch&, const BranchPoint&)>& ys, StructureColours& colours) {
+  BranchCurves out;
+  std::vector<std::size_t> order(branches.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t i, std::size_t j) { return structure_before(branches[i].structure, branches[j].structure); });
+  for (std::size_t bi : order) {
+    const Branch& b = branches[bi];
+    std::vector<std::vector<double>> y;  // per point, its y_j
+    for (const BranchPoint& p : b.points) y.push_back(ys(b, p));
+    const std::size_t n = y.empty() ? 0 : y.front().size();
+    Panel panel;
+    const std::set<std::string> none;
+    panel.legend = &none;  // untitled
+    for (std::size_t j = 0; j < n; ++j)
+      panel.add(out.data, split_by_stability(stem + std::to_string(bi) + "_" + std::to_string(j), b,
+                                             [&](const BranchPoint& p) { return y[static_cast<std::size_t>(&p - b.points.data())][j]; }, false),
+                colours.line(b.structure.str()), b.structure, 1.5);
+    if (!panel.clauses.str().empty()) out.clauses += (out.clauses.empty() ? "" : ", ") + panel.clauses.str();
+    out.unstable = out.unstable || panel.unstable;
+  }
+  return out;
+}
+
 // Where fig14's |λ| axis is clipped when the data go beyond it (and no range is given).
 constexpr double kLambdaClip = 4.0;
 
 std::string plot_branches(const std::string& path, const std::vector<Branch>& branches, const std::string& param,
-                          const std::string& title, Panels panels, const PlotOptions& po) {
+                          const std::string& title, Panels panels, const PlotOptions& po, const MeasureChoice* measure) {
   std::vector<PlotData> data;
   Panel phase, xs, mag, re;
   double lo = INFINITY, hi = -INFINITY;
@@ -282,8 +343,10 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
     for (std::size_t k = 0; k < b.structure.size(); ++k) {
       const std::string sk = stem + "_" + std::to_string(k);
       phase.add(data, split_by_stability(sk + "p", b, [k](const BranchPoint& p) { return reduced_phase(p.unknowns[2 * k + 1]); }, true), colour, name, 1.5);
-      xs.add(data, split_by_stability(sk + "x", b, [k](const BranchPoint& p) { return p.unknowns[2 * k]; }, false), colour, name, 1.5);
+      if (!measure) xs.add(data, split_by_stability(sk + "x", b, [k](const BranchPoint& p) { return p.unknowns[2 * k]; }, false), colour, name, 1.5);
     }
+    if (measure)  // one curve a branch: the orbit's measure at each point
+      xs.add(data, split_by_stability(stem + "_m", b, [&](const BranchPoint& p) { return point_measures(b, p).*(measure->field); }, false), colour, name, 1.5);
     for (int e = 0; e < 2; ++e) {  // the first eigenvalue thick, the second thin
       const double lw = e == 0 ? 2.0 : 1.0;
       const std::string se = stem + "_l" + std::to_string(e);
@@ -292,7 +355,7 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
     }
   }
   PlotData ends{"ends.dat", {}}, ends_eig{"ends_eig.dat", {}};
-  branch_ends(branches, ends, ends_eig);
+  branch_ends(branches, ends, ends_eig, measure);
   const std::vector<EventMark> marks = event_marks(branches);
   data.push_back(ends);
   data.push_back(ends_eig);
@@ -303,7 +366,7 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
      << axis_script("x", x);
   const EventMarksScript events = event_marks_script(marks, x, panel_px);
   gp << events.lines << events.labels;
-  const BifurcationMarks bif = bifurcation_marks(branches, x, panel_px, panel_h_px);
+  const BifurcationMarks bif = bifurcation_marks(branches, x, panel_px, panel_h_px, measure);
   data.insert(data.end(), bif.data.begin(), bif.data.end());
   const std::string circles = ", 'ends.dat' u 1:2 w p pt 6 ps 1.2 lw 1.2 lc rgb 'black' t ''";
   // Legend entries only for what is drawn: the unstable dash, the events' lines, the end circles.
@@ -333,8 +396,8 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
   const std::string yrange = range_script("y", po.yrange, "set autoscale y\n");
   if (panels != Panels::eigenvalues)
     gp << key() << "set ylabel 'switching phase Ωt mod 2π'\nset yrange [0:6.2832]\n" << bif.labels << plot(phase, circles, 2, keys)
-       << bif.unset_labels << key() << "set ylabel 'switching displacement x'\n" << yrange
-       << plot(xs, ", 'ends.dat' u 1:3 w p pt 6 ps 1.2 lw 1.2 lc rgb 'black' t ''", 3, keys);
+       << bif.unset_labels << key() << "set ylabel " << gnuplot_quote(measure ? measure->label : "switching displacement x") << "\n" << yrange
+       << plot(xs, std::string(", 'ends.dat' u 1:") + (measure ? "4" : "3") + " w p pt 6 ps 1.2 lw 1.2 lc rgb 'black' t ''", measure ? 6 : 3, keys);
   if (panels != Panels::switching) {
     // A multiplier of hundreds (a Stribeck branch far from stable) would flatten every other
     // curve: |λ| is clipped at kLambdaClip, and the label says so.

@@ -56,11 +56,17 @@ class Continue : public Command {
     sub_->add_option("--csv", csv_, "write the branch: value, stability, eigenvalues, switching points");
     sub_->add_option("--plot", plot_, "draw Fig. 13 (switching phases, displacements) and Fig. 14 (eigenvalues) panels; unforced: amplitude and period");
     plot_flags_.add_to(*sub_, "the parameter", "the switching displacement; unforced: the amplitude");
+    sub_->add_option("--measure", measure_name_, "with --plot: draw this orbit measure (the JSON's \"measures\" key) instead of the switching "
+                                                 "displacements: " + measure_names());
   }
 
   int run() override {
     if (!sub_->parsed()) return -1;
     plot_options_ = plot_flags_.resolve("continue");
+    if (sub_->count("--measure")) {
+      measure_ = &measure_choice("continue", measure_name_);
+      if (plot_.empty()) throw InputError("continue: --measure " + measure_name_ + " is a choice of the figure; it needs --plot FILE");
+    }
     if (switch_ && restart_.empty()) throw InputError("continue: --switch needs --restart FILE:LABEL (the label to switch at)");
     if (scene_.has_file() && restart_.empty())
       if (const Scene file = scene_.read(true); file.several) return several(*file.several);
@@ -68,6 +74,7 @@ class Continue : public Command {
       const std::string file = restart_.substr(0, restart_.rfind(':'));
       if (restart_.rfind(':') != std::string::npos && is_system_branch(file)) {
         if (switch_) throw InputError("continue: --switch is not available for branches of several masses yet (a plain --restart is)");
+        if (measure_) throw InputError("continue: --measure does not apply to branches of several masses yet");
         return restart_several();
       }
       return restart();
@@ -95,7 +102,7 @@ class Continue : public Command {
  private:
   // A scene of several masses: the n-DOF branch (cli/system_solve.cpp).
   int several(const SystemScene& sc) const {
-    for (const char* opt : {"--guess", "--solver"})
+    for (const char* opt : {"--guess", "--solver", "--measure"})
       if (sub_->count(opt)) throw InputError(std::string("continue: ") + opt + " does not apply to a scene of several masses yet");
     if (const std::string o = scene_.first_override(); !o.empty())
       throw InputError("continue: " + o + " does not apply to a scene of several masses (its values are in [system] and [[contact]]; continue one with --param)");
@@ -247,8 +254,10 @@ class Continue : public Command {
       const std::string pn(param_name(b.param));
       const std::string title = "P_{" + structure_text(r.structure.str()) + "}: its branch in " + param_text(pn) + " from " + num(r.params.get(b.param)) + "\n" +
                                 scene_title(r.params, {b.param});
+      if (r.params.A0 == 0.0 && measure_)
+        throw InputError("continue: --measure " + measure_name_ + ": an unforced branch's figure draws its amplitude and period; leave out --measure");
       const std::string why = r.params.A0 == 0.0 ? plot_unforced_branch(plot_, b, title, plot_options_)
-                                                 : plot_branches(plot_, {b}, pn, title, Panels::all, plot_options_);
+                                                 : plot_branches(plot_, {b}, pn, title, Panels::all, plot_options_, measure_);
       if (!why.empty()) {
         std::cerr << "stickslip continue: --plot " << plot_ << ": " << why << '\n';
         return 1;
@@ -263,7 +272,8 @@ class Continue : public Command {
   SceneOptions scene_;
   PlotFlags plot_flags_;
   PlotOptions plot_options_;
-  std::string structure_, param_, direction_, solver_, csv_, plot_, restart_;
+  std::string structure_, param_, direction_, solver_, csv_, plot_, restart_, measure_name_;
+  const MeasureChoice* measure_ = nullptr;  // --measure: fig13's lower panel
   double from_ = 0.0, to_ = 0.0, tol_ = 0.0;
   int periods_ = 1;
   bool switch_ = false;

@@ -4,13 +4,16 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "output.hpp"
 #include "output_file.hpp"
 #include "plot.hpp"
 #include "plot_text.hpp"
+#include "branch_output.hpp"
 #include "stickslip/error.hpp"
+#include "stickslip/orbit_measures.hpp"
 #include "stickslip/structure.hpp"
 
 namespace stickslip::cli {
@@ -113,8 +116,43 @@ void write_sweep_csv(const std::string& path, const std::vector<SweepSample>& sa
   write_csv_provenance(path, provenance);
 }
 
+namespace {
+
+// The lower panel of fig12 with clouds: every sample's cloud under the branches' stroboscopic x,
+// and a legend entry per branch structure. Returns its plot clauses; its data go to `data`.
+std::string cloud_panel(const std::vector<SweepSample>& samples, const std::vector<Branch>& branches, StructureColours& colours,
+                        std::vector<PlotData>& data, bool& unstable) {
+  PlotData cloud{"cloud.dat", {}};
+  for (const SweepSample& s : samples)
+    for (const SectionPoint& q : s.cloud) cloud.rows.push_back({s.value, q.x});
+  std::string clauses;
+  if (!cloud.rows.empty()) {
+    clauses = "'cloud.dat' u 1:2 w p pt 7 ps 0.15 lc rgb '#909090' t 'sweep: x at the last periods'' ends'";
+    data.push_back(std::move(cloud));
+  }
+  const BranchCurves curves = branch_curves(branches, "strobe", [](const Branch& b, const BranchPoint& p) {
+    Parameters q = b.params;
+    q.set(b.param, p.value);
+    std::vector<double> x;
+    for (const Eigen::Vector2d& z : orbit_stroboscopic(EquationSystem(b.structure, q), p.unknowns)) x.push_back(z[0]);
+    return x;
+  }, colours);
+  data.insert(data.end(), curves.data.begin(), curves.data.end());
+  unstable = curves.unstable;
+  if (!curves.clauses.empty()) clauses += (clauses.empty() ? "" : ", ") + curves.clauses;
+  std::set<std::string> named;
+  for (const Branch& b : branches)
+    if (named.insert(structure_text(b.structure)).second)
+      clauses += (clauses.empty() ? "" : ", ") + std::string("keyentry w l lw 1.5 lc rgb '") + colours.line(b.structure.str()) + "' t " +
+                 gnuplot_quote(structure_text(b.structure));
+  return clauses;
+}
+
+}  // namespace
+
 std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& samples, const std::string& param,
-                       const std::string& title, const std::vector<EventMark>& marks, const PlotOptions& po) {
+                       const std::string& title, const std::vector<EventMark>& marks, const PlotOptions& po,
+                       const std::vector<Branch>* over) {
   // One data block per structure, so that each has its colour and legend entry.
   // In the legend's structure order, each with a swatch larger than its dots.
   const auto before = [](const Structure& a, const Structure& b) { return structure_before(a, b); };
@@ -142,7 +180,7 @@ std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& 
   PlotData cloud{"cloud.dat", {}};
   PlotData lyap{"lyapunov.dat", {}};
   for (const SweepSample& s : samples) {
-    if (s.steady.kind == SteadyKind::unsettled)
+    if (s.steady.kind == SteadyKind::unsettled && !over)
       for (const SectionPoint& q : s.cloud) cloud.rows.push_back({s.value, q.x});
     if (s.lyapunov) lyap.rows.push_back({s.value, *s.lyapunov});
   }
@@ -151,28 +189,39 @@ std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& 
     cloud_plot = "'cloud.dat' u 1:2 w p pt 7 ps 0.15 lc rgb '#909090' t 'unsettled: x at the forcing periods'' ends', ";
     data.push_back(cloud);
   }
+  bool unstable = false;
+  const std::string strobe = over ? cloud_panel(samples, *over, colours, data, unstable) : "";
   if (!lyap.rows.empty()) data.push_back(lyap);
-  if (by.empty() && cloud.rows.empty()) return "no periodic steady state to plot";
+  if (by.empty() && cloud.rows.empty() && strobe.empty()) return "no periodic steady state to plot";
   const Axis x = plot_axis(samples.front().value, samples.back().value, po.xrange);
   const int panels = lyap.rows.empty() ? 2 : 3;
   std::size_t chars = std::string("GB (grazing)").size();
   for (const auto& [l, d] : by) chars = std::max(chars, visible_length(structure_text(l)));
   if (!cloud.rows.empty()) chars = std::max(chars, std::string("unsettled: x at the forcing periods' ends").size());
+  std::size_t rows = by.size() + 3;
+  if (over) {  // the cloud's entry, the branches' structures and the line code
+    chars = std::max(chars, std::string("sweep: x at the last periods' ends").size());
+    std::set<std::string> names;
+    for (const Branch& b : *over) names.insert(structure_text(b.structure)), chars = std::max(chars, visible_length(structure_text(b.structure)));
+    rows = std::max(rows, names.size() + 5);
+  }
   const Canvas canvas = figure_canvas(path, 1500, panels == 2 ? 1100 : 1500, po, panels == 2 ? 0.8 : 1.1, panels == 2 ? 1.4 : 1.9);
-  const PanelLayout layout = panel_layout(canvas, panels, 1, title, chars, by.size() + 3, !marks.empty());
+  const PanelLayout layout = panel_layout(canvas, panels, 1, title, chars, rows, !marks.empty());
   const EventMarksScript events = event_marks_script(marks, x, layout.panel_width_px);
   const std::string keys = line_code_keys(!marks.empty(), false);
   std::string phases = ph.str(), displacements = cloud_plot + xs.str();
   if (phases.empty()) phases = "NaN notitle";
-  if (by.empty()) displacements.resize(displacements.size() - 2);  // only the cloud: its trailing ", "
+  if (by.empty() && !displacements.empty()) displacements.resize(displacements.size() - 2);  // only the cloud: its trailing ", "
+  if (over) displacements = strobe.empty() ? "NaN notitle" : strobe;
   std::ostringstream gp;
   // The legend right of each panel, or below the last one on a narrow canvas.
   const auto key = [&](int panel) { return !layout.key_below || panel == panels ? layout.key : std::string("unset key\n"); };
   gp << canvas.terminal << gnuplot_output() << layout.multiplot << "set grid\n" << key(1) << axis_script("x", x) << events.lines
      << events.labels << "set xlabel " << gnuplot_quote(param_text(param)) << "\nset ylabel 'switching phase Ωt mod 2π'\nset yrange [0:6.2832]\n"
-     << "plot " << phases << keys << "\n" << events.unset_labels << key(2) << "set ylabel 'switching displacement x'\n"
+     << "plot " << phases << keys << "\n" << events.unset_labels << key(2)
+     << (over ? "set ylabel 'x at the forcing periods'' ends (stroboscopic)'\n" : "set ylabel 'switching displacement x'\n")
      << "set offsets 0, 0, graph 0.04, graph 0.04\n" << range_script("y", po.yrange, "set autoscale y\n")
-     << "plot " << displacements << keys << '\n';
+     << "plot " << displacements << (over ? line_code_keys(!marks.empty(), true, unstable) : keys) << '\n';
   if (panels == 3)
     gp << key(3) << "set ylabel 'largest Lyapunov exponent λ_1'\nset autoscale y\nset yrange [*:*]\n"
        << "plot 'lyapunov.dat' u 1:2 w lp pt 7 ps 0.5 lc rgb '#000000' t 'λ_1 per unit time', 0 w l dt 2 lc rgb '#c00000' t 'zero'\n";

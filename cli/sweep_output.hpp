@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "plot.hpp"
+#include "stickslip/continuation.hpp"
 #include "stickslip/sweep.hpp"
 
 namespace stickslip::cli {
@@ -34,7 +35,12 @@ void write_sweep_csv(const std::string& path, const std::vector<SweepSample>& sa
 // --xrange sets the parameter axis, --yrange the displacement's. Samples with a cloud (SweepOptions::cloud)
 // that did not settle add their stroboscopic x as grey dots under the branches; samples with λ1 add
 // a third panel, λ1 against the parameter with the zero line.
+// With `over` (atlas --cloud K), the lower panel is the stroboscopic section instead: every
+// sample's cloud (x at its run's last forcing periods' ends, small grey dots) with the branches'
+// own stroboscopic x (orbit_stroboscopic, from their orbits, no simulation) over it, stable solid
+// and unstable dashed.
 std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& samples, const std::string& param,
-                       const std::string& title, const std::vector<EventMark>& marks = {}, const PlotOptions& plot = {});
+                       const std::string& title, const std::vector<EventMark>& marks = {}, const PlotOptions& plot = {},
+                       const std::vector<Branch>* over = nullptr);
 
 }  // namespace stickslip::cli

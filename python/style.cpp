@@ -78,6 +78,17 @@ void bind_style(py::module_& m) {
         "The line code of the program's figures for one kind of line, as matplotlib keywords (linestyle, linewidth, and "
         "color where the kind has its own): 'stable', 'unstable', 'sliding_event', 'grazing_event', 'unit_circle', "
         "'sliding_curve', 'grazing_curve'.");
+  m.def("measure_choice", [](const std::string& name) {
+    for (const cli::MeasureChoice& c : cli::measure_choices())
+      if (name == c.key) {
+        // The JSON key behind the name ("amplitude" is peak_to_peak) and the axis label.
+        for (const cli::MeasureChoice& k : cli::measure_choices())
+          if (k.field == c.field) return std::make_pair(std::string(k.key), std::string(c.label));
+      }
+    throw py::value_error("measure: '" + name + "' is not an orbit measure; allowed: " + cli::measure_names());
+  }, py::arg("name"),
+        "An orbit measure as a figure's y quantity (the program's --measure NAME): (the key of Branch.measures, the axis "
+        "label); ValueError naming the allowed ones otherwise.");
 }
 
 }  // namespace stickslip::python

@@ -91,4 +91,27 @@ OrbitMeasures orbit_measures(const EquationSystem& sys, const Eigen::VectorXd& u
   return m;
 }
 
+std::vector<Eigen::Vector2d> orbit_stroboscopic(const EquationSystem& sys, const Eigen::VectorXd& u, double phase0) {
+  if (sys.autonomous()) return {};
+  const Parameters& p = sys.parameters();
+  const long n = sys.structure().periods();
+  std::vector<Eigen::Vector2d> out(static_cast<std::size_t>(n), Eigen::Vector2d::Constant(NAN));
+  for (std::size_t k = 0; k < sys.maps(); ++k) {
+    const Eigen::Vector2d q = sys.point(u, k);
+    const double a = q[1], b = a + sys.phase_length(u, k);
+    // The boundaries phase0 + 2πm in [a, b).
+    for (long m = static_cast<long>(std::ceil((a - phase0) / (2.0 * M_PI))); phase0 + 2.0 * M_PI * m < b; ++m) {
+      const double t = (phase0 + 2.0 * M_PI * m - a) / p.omega;
+      const int alpha = sys.structure().map(k);
+      Eigen::Vector2d z(q[0] + p.V * t, p.V);
+      if (alpha != 0) {
+        const PhaseState<double> s = FlightMap(p, alpha).state_at(q[0], p.V, a, t);
+        z = {s.x, s.y};
+      }
+      out[static_cast<std::size_t>(((m % n) + n) % n)] = z;
+    }
+  }
+  return out;
+}
+
 }  // namespace stickslip

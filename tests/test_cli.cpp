@@ -1363,3 +1363,104 @@ BOOST_AUTO_TEST_CASE(sweep_cloud_and_lyapunov) {
   expect_bad(sweep + " --cloud -1", {"--cloud"});
   expect_bad("sweep --A0 0 --param V --from 1 --to 2 --points 2 --lyapunov", {"need forcing", "A0 = 0"});
 }
+
+namespace {
+// The rows of a kept plot data file (blank lines, which break a curve, left out).
+std::vector<std::vector<double>> data_rows(const std::filesystem::path& file) {
+  std::vector<std::vector<double>> rows;
+  std::istringstream in(slurp(file));
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream l(line);
+    std::vector<double> row;
+    for (std::string w; l >> w;) row.push_back(std::stod(w));
+    if (!row.empty()) rows.push_back(row);
+  }
+  return rows;
+}
+}  // namespace
+
+// Issue 23: the atlas reports each period-doubling cascade's Feigenbaum ratios, computed from the
+// doublings it located (the JSON's values), and where the cascade was left, with the reason.
+BOOST_AUTO_TEST_CASE(atlas_reports_the_feigenbaum_ratios_and_where_a_cascade_was_left) {
+  const std::string atlas = "atlas --omega 3 --param d2 --from -1.75 --to -1.5";
+  const Run t = run_cli(atlas);
+  BOOST_TEST_REQUIRE(t.status == 0, t.err);
+  BOOST_TEST(t.out.find("period-doubling cascade from 21201, N = 2, doublings at d2 =") != std::string::npos, t.out);
+  BOOST_TEST(t.out.find("Feigenbaum ratios (v_k - v_(k-1)) / (v_(k+1) - v_k): δ_1 = ") != std::string::npos, t.out);
+  BOOST_TEST(t.out.find("left: (21201)^(2^k), k >= 3, unresolved (depth limit: ") != std::string::npos, t.out);
+  const Run j = run_cli(atlas + " --json");
+  BOOST_TEST_REQUIRE(j.status == 0, j.err);
+  const auto a = nlohmann::json::parse(j.out);
+  bool seen = false;
+  for (const auto& c : a["cascades"]) {
+    const auto& d = c["doublings"];
+    BOOST_TEST_REQUIRE(c["feigenbaum_ratios"].size() == (d.size() >= 2 ? d.size() - 2 : 0));
+    for (std::size_t k = 1; k + 1 < d.size(); ++k) {
+      const double v0 = d[k - 1]["value"], v1 = d[k]["value"], v2 = d[k + 1]["value"];
+      BOOST_TEST(double(c["feigenbaum_ratios"][k - 1]["delta"]) == (v1 - v0) / (v2 - v1), boost::test_tools::tolerance(1e-12));
+    }
+    BOOST_TEST(!std::string(c["left"]).empty());
+    BOOST_TEST(std::string(c["why"]).find(std::string(c["end"])) == 0, c["why"]);  // the reason is named first
+    seen = seen || (c["first"] == "21201" && d.size() == 3u && c["end"] == "depth limit");
+  }
+  BOOST_TEST(seen, a["cascades"].dump());
+}
+
+// Issue 23: --measure NAME draws an orbit measure in fig13's lower panel: the plotted column is
+// the JSON's "measures" at the same points; a name that is no measure exits 2 listing them.
+BOOST_AUTO_TEST_CASE(plot_measure_draws_the_json_measures) {
+  const auto dir = plot_dir("measure");
+  const Run r = run_cli("continue --structure 201 --from 3 --to 3.6 --direction up --json --measure amplitude --plot " +
+                        (dir / "m.png").string() + " --keep-plot-data " + dir.string());
+  BOOST_TEST_REQUIRE(r.status == 0, r.err);
+  const auto b = nlohmann::json::parse(r.out);
+  std::map<double, double> measure;  // value -> peak_to_peak
+  for (const auto& p : b["points"]) measure[p["value"]] = p["measures"]["peak_to_peak"];
+  std::size_t rows = 0;
+  for (const char* f : {"b0_ms.dat", "b0_mu.dat"}) {
+    if (!std::filesystem::exists(dir / f)) continue;
+    for (const auto& row : data_rows(dir / f)) {
+      const auto near = measure.lower_bound(row[0] - 1e-10);
+      BOOST_TEST_REQUIRE((near != measure.end() && std::abs(near->first - row[0]) <= 1e-10), row[0]);
+      BOOST_TEST(row[1] == near->second, boost::test_tools::tolerance(1e-10));
+      ++rows;
+    }
+  }
+  BOOST_TEST(rows >= measure.size());
+  const std::string gp = slurp(dir / "plot.gp");
+  BOOST_TEST(gp.find("set ylabel \"amplitude max x − min x\"") != std::string::npos);
+  BOOST_TEST(!std::filesystem::exists(dir / "b0_0xs.dat"));  // not the switching displacements
+  std::filesystem::remove_all(dir);
+  expect_bad("continue --structure 201 --from 3 --measure width --plot m.png", {"--measure width", "period", "stick_fraction", "amplitude"});
+  expect_bad("continue --structure 201 --from 3 --measure period", {"--measure period", "--plot"});
+  expect_bad("atlas --from 3 --to 3.5 --measure widths --plot d", {"--measure widths", "peak_to_peak"});
+}
+
+// Issue 23: atlas --cloud K draws fig12 as the stroboscopic section: the sweep's last K section
+// points of every value and the branches' own stroboscopic x over them, stable solid and unstable
+// dashed; without --cloud fig12 is the switching points as before.
+BOOST_AUTO_TEST_CASE(atlas_cloud_draws_the_section_points_with_the_branches_over_them) {
+  const auto dir = plot_dir("cloud"), keep = plot_dir("cloud-keep");
+  const std::string atlas = "atlas --from 2.5 --to 3.5 --sweep-points 12 --plot " + dir.string() + " --keep-plot-data " + keep.string();
+  const Run r = run_cli(atlas + " --cloud 5");
+  BOOST_TEST_REQUIRE(r.status == 0, r.err);
+  const auto cloud = data_rows(keep / "fig12" / "cloud.dat");
+  std::map<double, int> per_value;
+  for (const auto& row : cloud) ++per_value[row[0]];
+  BOOST_TEST(per_value.size() == 12u);
+  for (const auto& [v, n] : per_value) BOOST_TEST((n >= 1 && n <= 5), v << ": " << n);
+  const std::string gp = slurp(keep / "fig12" / "plot.gp");
+  BOOST_TEST(gp.find("'cloud.dat' u 1:2 w p pt 7 ps 0.15") != std::string::npos);
+  BOOST_TEST(std::regex_search(gp, std::regex("'strobe[0-9]+_0s\\.dat' u 1:2 w l lw [0-9.]+ dt 1 ")));
+  BOOST_TEST(gp.find("cloud.dat") < gp.find("strobe"));  // the branches drawn over the cloud
+  BOOST_TEST(std::filesystem::file_size(dir / "fig12.png") > 1000u);
+  std::filesystem::remove_all(keep);
+  const Run plain = run_cli(atlas);
+  BOOST_TEST_REQUIRE(plain.status == 0, plain.err);
+  BOOST_TEST(!std::filesystem::exists(keep / "fig12" / "cloud.dat"));
+  BOOST_TEST(slurp(keep / "fig12" / "plot.gp").find("strobe") == std::string::npos);
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(keep);
+  expect_bad("atlas --from 2.5 --to 3.5 --cloud 0 --plot d", {"--cloud"});
+  expect_bad("atlas --from 2.5 --to 3.5 --cloud 5", {"--cloud 5", "--plot"});
+}

@@ -12,6 +12,7 @@
 #include "stickslip/simulator.hpp"
 #include "stickslip/solve.hpp"
 #include "stickslip/orbit_measures.hpp"
+#include "stickslip/section.hpp"
 #include "stickslip/stability.hpp"
 #include "stickslip/equation_system.hpp"
 
@@ -497,4 +498,29 @@ BOOST_AUTO_TEST_CASE(orbit_measures_match_the_simulated_period) {
   q.set(Param::s1, 40.0);
   q.set(Param::s2, -40.0);
   check_measures(q, "201");
+}
+
+// Issue 23: an orbit's stroboscopic section from its flows (what atlas --cloud draws the branches
+// with) is where the simulator's run from rest, settled on that stable orbit, meets the section:
+// the simulator never uses the equation system. For the paper scene's 201 at Ω = 3 and 2.5, at
+// phase0 = 0 and 1 (a section inside a map, not at a switching point).
+BOOST_AUTO_TEST_CASE(orbit_stroboscopic_points_are_the_simulated_section) {
+  for (const double omega : {3.0, 2.5}) {
+    Parameters p = Parameters::paper();
+    p.omega = omega;
+    const Orbit o = solve(Structure::parse("201"), p);
+    BOOST_REQUIRE_MESSAGE(o.ok(), o.reason);
+    for (const double phase0 : {0.0, 1.0}) {
+      SimulateOptions so;
+      so.periods = 300.0;
+      const State start{0.0, p.V, phase0};
+      const SimulationResult r = simulate(p, start, so);
+      const std::vector<SectionPoint> sec = section_points(p, start, r, SectionKind::stroboscopic);
+      BOOST_REQUIRE(!sec.empty());
+      const std::vector<Eigen::Vector2d> z = orbit_stroboscopic(EquationSystem(o.structure, p), o.unknowns, phase0);
+      BOOST_REQUIRE(z.size() == 1u);
+      BOOST_TEST(std::abs(z[0][0] - sec.back().x) <= 1e-8, "omega " << omega << " phase0 " << phase0 << ": " << z[0][0] << " vs " << sec.back().x);
+      BOOST_TEST(std::abs(z[0][1] - sec.back().y) <= 1e-8, "omega " << omega << " phase0 " << phase0 << ": " << z[0][1] << " vs " << sec.back().y);
+    }
+  }
 }

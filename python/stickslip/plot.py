@@ -53,22 +53,31 @@ def _runs(stable):
     return runs
 
 
-def branch(ax, branch, y="x", colours=None, label=True):
+def _measure_columns(branch, measure):
+    """The one curve of an orbit measure (the program's --measure NAME), from Branch.measures."""
+    key, _ = _ss.measure_choice(measure)
+    return [(np.asarray(branch.measures[key]), 1.5)]
+
+
+def branch(ax, branch, y="x", colours=None, label=True, measure=None):
     """One branch against its parameter: every switching point's y ("phase", "x") or both
     eigenvalues' modulus or real part ("abs", "re"), solid where stable, dashed where not, in the
-    structure's colour; a legend entry per structure."""
-    _check(y)
+    structure's colour; a legend entry per structure. With measure (a key of Branch.measures, or
+    "amplitude"), that orbit measure instead of y, one curve (the program's --measure)."""
+    if measure is None:
+        _check(y)
     colours = colours if colours is not None else _ss.StructureColours()
     name = str(branch.structure)
     colour = colours.line(name)
     values, stable = branch.values, branch.stable
     titled = not label
-    for column, width in _columns(branch, y):
+    columns = _measure_columns(branch, measure) if measure is not None else _columns(branch, y)
+    for column, width in columns:
         for a, b, s in _runs(stable):
             style = _ss.line_style("stable" if s else "unstable")
             style["linewidth"] = width
             xs, ys = values[a:b], column[a:b]
-            if y == "phase":
+            if y == "phase" and measure is None:
                 xs, ys = _unwrapped(xs, ys)
             ax.plot(xs, ys, color=colour, label=None if titled else name, **style)
             titled = True
@@ -95,15 +104,20 @@ def _line_code_keys(ax, marks, unstable):
         ax.plot([], [], label="GB (grazing)", **_ss.line_style("grazing_event"))
 
 
-def atlas(ax, atlas, y="x", colours=None, events=True, legend=True):
+def atlas(ax, atlas, y="x", colours=None, events=True, legend=True, measure=None):
     """Every branch of an atlas (Figs. 13: y "phase" or "x"; 14: "abs" or "re"), with the event
-    lines (SB dashed, GB dash-dot) and |lambda| = 1 dotted in the eigenvalue panels."""
-    _check(y)
+    lines (SB dashed, GB dash-dot) and |lambda| = 1 dotted in the eigenvalue panels. With measure
+    (a key of Branch.measures, or "amplitude"), that orbit measure instead of y (atlas --measure)."""
+    label = _ss.measure_choice(measure)[1] if measure is not None else None
+    if measure is None:
+        _check(y)
+    else:
+        y = "measure"
     colours = colours if colours is not None else _ss.StructureColours()
     titled = set()  # one legend entry per structure, as the program's legends
     for b in atlas.branches:
         name = str(b.branch.structure)
-        branch(ax, b.branch, y, colours, label=name not in titled)
+        branch(ax, b.branch, y, colours, label=name not in titled, measure=measure)
         titled.add(name)
     marks = _ss.event_marks(atlas) if events else []
     _event_lines(ax, marks)
@@ -117,7 +131,7 @@ def atlas(ax, atlas, y="x", colours=None, events=True, legend=True):
     if atlas.low > 0 and atlas.high / atlas.low > 8:  # the program's rule (plot_axis): positive and wide
         ax.set_xscale("log")
     ax.set_xlabel(atlas.param)
-    ax.set_ylabel(_YLABEL[y])
+    ax.set_ylabel(label if measure is not None else _YLABEL[y])
     if legend:
         _line_code_keys(ax, marks, any(not b.branch.stable.all() for b in atlas.branches))
         ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize="small", frameon=False)

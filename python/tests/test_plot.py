@@ -96,3 +96,21 @@ def test_one_legend_entry_per_structure():
     structures = [l for l in labels if l in set(a.structures)]
     assert sorted(structures) == sorted(set(a.structures))
     plt.close(fig)
+
+
+def test_measure_draws_the_branch_measures():
+    """Issue 23: measure= draws an orbit measure (the program's --measure) from Branch.measures;
+    "amplitude" is the peak-to-peak amplitude; a name that is no measure is a ValueError."""
+    branch = ss.continue_branch("201", ss.Parameters(omega=3.0), 3.0)
+    fig, ax = plt.subplots()
+    plot.branch(ax, branch, measure="amplitude")
+    ys = np.concatenate([l.get_ydata() for l in ax.get_lines() if len(l.get_ydata())])
+    assert set(ys.tolist()) <= set(np.asarray(branch.measures["peak_to_peak"]).tolist())
+    assert len(set(ys.tolist())) == len(branch.values)
+    plt.close(fig)
+    fig, ax = plt.subplots()
+    plot.atlas(ax, ss.atlas(ss.Parameters.paper(), (3, 5)), measure="dissipated")
+    assert "dissipated" in ax.get_ylabel()
+    plt.close(fig)
+    with pytest.raises(ValueError, match="width.*stick_fraction"):
+        plot.branch(ax, branch, measure="width")

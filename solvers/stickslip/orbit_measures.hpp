@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <vector>
 
 #include "stickslip/equation_system.hpp"
 
@@ -27,5 +28,11 @@ inline constexpr int kMeasureSamples = 256;
 
 // The measures of sys's orbit at its solved unknowns u.
 OrbitMeasures orbit_measures(const EquationSystem& sys, const Eigen::VectorXd& u);
+
+// The orbit's stroboscopic section (section.hpp's for a run): its state (x, x') at the N phases
+// ≡ phase0 (mod 2π) of one period, from the flows (no simulation). Entry j is the state at phase
+// phase0 + 2πm with m ≡ j (mod N), so that along a branch each entry moves continuously even where
+// a switching point's phase passes phase0. Empty for an autonomous (unforced) orbit.
+std::vector<Eigen::Vector2d> orbit_stroboscopic(const EquationSystem& sys, const Eigen::VectorXd& u, double phase0 = 0.0);
 
 }  // namespace stickslip
