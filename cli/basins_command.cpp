@@ -2,6 +2,9 @@
 // (solvers/stickslip/basins.hpp): text, --json, --csv (the label grid) and --plot.
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <numeric>
+#include <optional>
+#include <set>
 #include <regex>
 
 #include "commands.hpp"
@@ -9,6 +12,7 @@
 #include "output.hpp"
 #include "output_file.hpp"
 #include "plot.hpp"
+#include "plot_text.hpp"
 #include "progress.hpp"
 #include "scene.hpp"
 #include "stickslip/basins.hpp"
@@ -84,19 +88,43 @@ void write_basins_csv(const std::string& path, const BasinMap& m, const nlohmann
   write_csv_provenance(path, prov);
 }
 
-// The map as an RGB image: a colour per attractor (StructureColours), unsettled grey.
+// An attractor's legend text: "P_{(20)^{3}}", "P_{20} (N = 2)", "NM", "stuck", "unconfirmed" before
+// one solve did not confirm.
+std::string attractor_text(const Attractor& a) {
+  const std::string name = a.structure.empty() ? a.name : orbit_text(Structure::from_maps(a.steady.maps, a.steady.periods));
+  return a.confirmed ? name : "unconfirmed " + name;
+}
+
+// The map as an RGB image: a colour per attractor (StructureColours), unsettled grey; the legend
+// in the structure order (the others after), with only what the map shows.
 std::string plot_basins(const std::string& path, const BasinMap& m, const std::string& title, const PlotOptions& po) {
   constexpr const char* kGrey = "#b0b0b0";
-  StructureColours colours;
-  std::vector<std::string> rgb;  // by label + 1
-  std::ostringstream keys;
-  rgb.push_back(kGrey);
-  keys << ", NaN w p pt 5 ps 2 lc rgb '" << kGrey << "' t 'unsettled (" << fixed(100 * m.unsettled_fraction, 1) << "%)'";
-  for (std::size_t k = 0; k < m.attractors.size(); ++k) {
+  std::vector<std::size_t> order(m.attractors.size());
+  std::iota(order.begin(), order.end(), 0);
+  const auto structure = [&](std::size_t k) {
     const Attractor& a = m.attractors[k];
-    rgb.push_back(colours.line(a.structure.empty() ? a.name : a.structure));
-    keys << ", NaN w p pt 5 ps 2 lc rgb '" << rgb.back() << "' t " << gnuplot_quote(label_name(m, int(k)) + " (" + fixed(100 * a.fraction, 1) + "%)");
+    return a.structure.empty() ? std::optional<Structure>() : Structure::from_maps(a.steady.maps, a.steady.periods);
+  };
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
+    const std::optional<Structure> a = structure(i), b = structure(j);
+    if (a.has_value() != b.has_value()) return a.has_value();
+    return a && structure_before(*a, *b);
+  });
+  StructureColours colours;
+  std::vector<std::string> rgb(m.attractors.size() + 1, kGrey);  // by label + 1
+  std::vector<std::pair<std::string, std::string>> entries;  // colour, text
+  std::set<std::string> seen;
+  for (std::size_t k : order) {
+    const Attractor& a = m.attractors[k];
+    // Two attractors of one structure (shifted in phase) get two colours.
+    std::string key = a.structure.empty() ? a.name : a.structure;
+    while (!seen.insert(key).second) key += "'";
+    rgb[k + 1] = colours.line(key);
+    if (a.count > 0) entries.emplace_back(rgb[k + 1], attractor_text(a) + " (" + fixed(100 * a.fraction, 1) + "%)");
   }
+  if (m.unsettled > 0) entries.emplace_back(kGrey, "unsettled (" + fixed(100 * m.unsettled_fraction, 1) + "%)");
+  std::size_t chars = 0;
+  for (const auto& e : entries) chars = std::max(chars, visible_length(e.second));
   PlotData d{"basins.dat", {}};
   for (int r = 0; r < m.y.cells; ++r)
     for (int i = 0; i < m.x.cells; ++i) {
@@ -104,12 +132,16 @@ std::string plot_basins(const std::string& path, const BasinMap& m, const std::s
       d.rows.push_back({m.x.value(i), m.y.value(r), double(c >> 16), double((c >> 8) & 255), double(c & 255)});
     }
   const std::string xn = initial_coordinate_name(m.x.coordinate), yn = initial_coordinate_name(m.y.coordinate);
+  const Canvas canvas = figure_canvas(path, 1100, 850, po, 0.72, 1.15);
+  const PanelLayout layout = panel_layout(canvas, 1, 1, title, chars, entries.size(), false);
   std::ostringstream gp;
-  gp << gnuplot_terminal(path, 1100, 850) << gnuplot_output() << "set title " << gnuplot_quote(title) << '\n'
-     << "set key outside right top\n"
+  gp.precision(12);
+  gp << canvas.terminal << gnuplot_output() << layout.multiplot << layout.key
      << "set xrange [" << m.x.from << ":" << m.x.to << "]\nset yrange [" << m.y.from << ":" << m.y.to << "]\n"
-     << "set xlabel " << gnuplot_quote(xn) << "\nset ylabel " << gnuplot_quote(yn) << '\n'
-     << "plot 'basins.dat' u 1:2:3:4:5 w rgbimage notitle" << keys.str() << '\n';
+     << "set xlabel " << gnuplot_quote(param_text(xn)) << "\nset ylabel " << gnuplot_quote(param_text(yn)) << '\n'
+     << "plot 'basins.dat' u 1:2:3:4:5 w rgbimage notitle";
+  for (const auto& [colour, text] : entries) gp << ", NaN w p pt 5 ps 2 lc rgb '" << colour << "' t " << gnuplot_quote(text);
+  gp << "\nunset multiplot\n";
   return run_gnuplot(gp.str(), {d}, path, po.keep_dir);
 }
 

@@ -343,8 +343,10 @@ std::string plot_branches(const std::string& path, const std::vector<Branch>& br
       for (const BranchPoint& p : b.points) lambda_max = std::max({lambda_max, std::abs(p.stability.eigenvalues[0]), std::abs(p.stability.eigenvalues[1])});
     const bool own = panels == Panels::eigenvalues && po.yrange, clipped = !own && lambda_max > kLambdaClip;
     gp << key() << "set ylabel '|λ| of DP (thick: λ_1, thin: λ_2)" << (clipped ? ", clipped at " + num(kLambdaClip) : std::string()) << "'\n"
-       << (own ? yrange : clipped ? "set yrange [0:" + num(kLambdaClip) + "]\n" : std::string("set autoscale y\n"))
-       << plot(mag, ", 1 w l dt 3 lc rgb 'black' t ''", 4, eig_keys) << key() << "set ylabel 'Re λ'\nset autoscale y\n"
+       // |λ| ≥ 0: the axis starts at 0, the autoscale's offset only above.
+       << (own ? yrange : clipped ? "set yrange [0:" + num(kLambdaClip) + "]\n" : std::string("set offsets 0, 0, graph 0.04, 0\nset yrange [0:*]\n"))
+       << plot(mag, ", 1 w l dt 3 lc rgb 'black' t ''", 4, eig_keys) << key()
+       << "set offsets 0, 0, graph 0.04, graph 0.04\nset ylabel 'Re λ'\nset autoscale y\n"
        << plot(re, ", 1 w l dt 3 lc rgb 'black' t '', -1 w l dt 3 lc rgb 'black' t ''", 5, eig_keys);
   }
   gp << "unset multiplot\n";

@@ -44,6 +44,9 @@ namespace {
 constexpr const char* kFigure = "figure.out";
 // The tags of the event labels and their leaders (others' labels take tags below).
 constexpr int kEventTags = 5000;
+// The grid's style for the vector formats, where a figure sets one: PNG's thin antialiased black
+// dots read light grey, but a viewer strokes a PDF's or SVG's hairline at full colour (a dark grid).
+constexpr const char* kLightGrid = "set grid lt 0 lw 0.5 lc rgb '#c0c0c0'\nunset grid\n";
 
 bool ends_with(const std::string& s, const std::string& tail) {
   if (s.size() < tail.size()) return false;
@@ -59,6 +62,7 @@ std::string gnuplot_terminal(const std::string& target, int width, int height) {
   if (ends_with(target, ".pdf")) os << "set terminal pdfcairo size " << width / 100.0 << "in," << height / 100.0 << "in font 'Sans,7'\n";
   else if (ends_with(target, ".svg")) os << "set terminal svg size " << width << "," << height << " dynamic font 'Sans,11'\n";
   else os << "set terminal pngcairo size " << width << "," << height << " font 'Sans,11'\n";
+  if (ends_with(target, ".pdf") || ends_with(target, ".svg")) os << kLightGrid;
   return os.str();
 }
 
@@ -82,7 +86,7 @@ Canvas figure_canvas(const std::string& target, int width, int height, const Plo
   os << "set encoding utf8\nset terminal pdfcairo size " << inches << "in," << inches * aspect << "in font 'Sans," << points
      << "' linewidth " << (c.narrow ? 0.6 : 0.8) << " pointscale " << (c.narrow ? 0.45 : 0.55) << "\n"  // markers as large against the text as in a PNG
      << "small = '," << (c.narrow ? 7 : 8) << "'\n"  // annotations' font
-     << "set grid lt 0 lw 0.5 lc rgb '#a0a0a0'\nunset grid\n";  // the PNG's light grid, where a figure sets one
+     << kLightGrid;
   c.terminal = os.str();
   return c;
 }
@@ -94,11 +98,11 @@ PanelLayout panel_layout(const Canvas& c, int rows, int cols, const std::string&
   const double title_px = c.line * (1.5 + std::count(title.begin(), title.end(), '\n'));
   // Rotated event values (7 characters of the annotations' smaller font) and their leaders.
   const double labels_px = event_labels ? 6.0 * c.em + 0.8 * c.line : 0.7 * c.line;
-  const double xlabel_px = 3.0 * c.line, left_px = 5.5 * c.em + 1.5 * c.line;
+  const double xlabel_px = 3.0 * c.line, left_px = 6.5 * c.em + 1.5 * c.line;  // tick labels as wide as "-0.15"
   const double entry_px = c.em * (legend_chars + 7.0);  // its text and its sample
-  const double legend_px = l.key_below ? 2.0 * c.em : entry_px + c.em;
+  const double legend_px = l.key_below || legend_rows == 0 ? 2.0 * c.em : entry_px + c.em;  // no legend: no room for one
   const int per_row = std::max(1, static_cast<int>((c.width - 4.0 * c.em) / entry_px));
-  const double below_px = l.key_below ? 0.9 * c.line * std::ceil(double(legend_rows) / per_row) + 0.8 * c.line : 0.0;
+  const double below_px = l.key_below && legend_rows > 0 ? 0.9 * c.line * std::ceil(double(legend_rows) / per_row) + 0.8 * c.line : 0.0;
   const double hgap_px = cols > 1 ? left_px + 2.0 * c.em : 0.0, vgap_px = xlabel_px + 0.6 * c.line;  // event labels over the top row only
   const double left = c.x(left_px), right = 1.0 - c.x(legend_px), top = 1.0 - c.y(title_px + labels_px),
                bottom = c.y(xlabel_px + below_px);

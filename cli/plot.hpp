@@ -124,7 +124,7 @@ struct PanelLayout {
   double panel_width_px = 0.0, panel_height_px = 0.0;
   bool key_below = false;
 };
-// `legend_chars` is the longest legend entry; `legend_rows` the entries a legend below must hold;
+// `legend_chars` is the longest legend entry; `legend_rows` the entries a legend must hold (none: no room kept);
 // `event_labels` leaves room above each panel for the rotated event labels.
 PanelLayout panel_layout(const Canvas& c, int rows, int cols, const std::string& title, std::size_t legend_chars,
                          std::size_t legend_rows, bool event_labels);

@@ -310,6 +310,17 @@ std::string face_labels(const std::vector<Face>& faces, const Frame& f, double w
   return os.str();
 }
 
+// A face grown by `by` (in the map's unit square), as closed rings of (x, y, colour) rows.
+void add_polygons(PlotData& out, const Polygon& shape, double by, unsigned rgb, const Frame& f) {
+  Regions grown;
+  bg::buffer(shape, grown, bg::strategy::buffer::distance_symmetric<double>(by), bg::strategy::buffer::side_straight(),
+             bg::strategy::buffer::join_miter(), bg::strategy::buffer::end_flat(), bg::strategy::buffer::point_square());
+  for (const Polygon& g : grown) {
+    for (const Point& u : g.outer()) out.rows.push_back({f.x.value(std::clamp(u.x(), 0.0, 1.0)), f.y.value(std::clamp(u.y(), 0.0, 1.0)), double(rgb)});
+    out.rows.push_back({});
+  }
+}
+
 }  // namespace
 
 std::string plot_region_map(const std::string& path, const RegionMap& m, const std::string& xn, const std::string& yn,
@@ -325,7 +336,7 @@ std::string plot_region_map(const std::string& path, const RegionMap& m, const s
   std::vector<std::size_t> order(regions.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return bg::area(regions[a].shape) > bg::area(regions[b].shape); });
-  PlotData polys{"regions.dat", {}};
+  PlotData polys{"regions.dat", {}}, under{"under.dat", {}};
   bool undecided = false;
   auto colour_of = [&](const std::string& key) {
     auto it = fill.find(key);
@@ -338,43 +349,43 @@ std::string plot_region_map(const std::string& path, const RegionMap& m, const s
   for (std::size_t k : order) {
     const Face& face = regions[k];
     for (const auto& [u, key] : face.mixed) {
-      if (key.empty()) continue;
+      undecided = undecided || key.empty();
       const double dx = 0.65 / kGridX, dy = 0.65 / kGridY;  // overlapping a little: no seams
       cells.rows.push_back({f.x.value(u.x()), f.y.value(u.y()), f.x.value(u.x() - dx), f.x.value(u.x() + dx), f.y.value(u.y() - dy),
-                            f.y.value(u.y() + dy), double(colour_of(key))});
+                            f.y.value(u.y() + dy), double(key.empty() ? 0xffffffu : colour_of(key))});
     }
-    if (!face.mixed.empty()) continue;
-    if (face.key.empty()) {  // the curves do not decide it: left white, and said so in the legend
-      undecided = true;
-      continue;
-    }
-    const unsigned rgb = colour_of(face.key);
-    // The face grown by the cut's width, so that neighbours meet under the curve drawn between them.
-    Regions grown;
-    bg::buffer(face.shape, grown, bg::strategy::buffer::distance_symmetric<double>(kCut), bg::strategy::buffer::side_straight(),
-               bg::strategy::buffer::join_miter(), bg::strategy::buffer::end_flat(), bg::strategy::buffer::point_square());
-    for (const Polygon& g : grown) {
-      for (const Point& u : g.outer()) polys.rows.push_back({f.x.value(std::clamp(u.x(), 0.0, 1.0)), f.y.value(std::clamp(u.y(), 0.0, 1.0)), double(rgb)});
-      polys.rows.push_back({});
-    }
+    if (face.key.empty() && face.mixed.empty()) undecided = true;  // the curves do not decide it: white, said in the legend
+    if (face.key.empty() && !face.mixed.empty()) continue;
+    // A face drawn cell by cell is also filled with what most of its samples say, under its cells:
+    // the cells end short of the face's curves, which would leave a white rim.
+    const unsigned rgb = face.key.empty() ? 0xffffffu : colour_of(face.key);
+    add_polygons(polys, face.shape, kCut, rgb, f);  // neighbours meet under the curve between them
+    // Where two curves run closer than the cut's width no face lies between them: an underlay of
+    // every face grown further fills that strip with a neighbour's colour, hidden elsewhere.
+    if (!face.key.empty()) add_polygons(under, face.shape, 2.5 * kCut, rgb, f);
   }
   if (polys.rows.empty()) polys.rows.push_back({NAN, NAN, NAN});
+  if (under.rows.empty()) under.rows.push_back({NAN, NAN, NAN});
+  data.push_back(under);
   if (cells.rows.empty()) cells.rows.push_back({NAN, NAN, NAN, NAN, NAN, NAN, 0.0});
   data.push_back(polys);
   data.push_back(cells);
   int i = 0;
+  bool sliding = false, grazing = false;  // drawn, so in the legend
   for (const EventCurve& c : m.curves) {
     PlotData d{"c" + std::to_string(i) + ".dat", {}};
     for (const auto& p : c.points) d.rows.push_back({p[0], p[1]});
     data.push_back(d);
     const bool graze = c.kind == EventKind::grazing;
+    (graze ? grazing : sliding) = true;
     lines << ", '" << d.name << "' w l lw 1.6 " << curve_style(graze ? LineCode::grazing_curve : LineCode::sliding_curve) << " t ''";
     ++i;
   }
   PlotData cd{"codim2.dat", {}};
   for (const EventCurve& c : m.curves)
     for (const Codim2Point& p : c.codim2) cd.rows.push_back({p.x, p.y});
-  if (cd.rows.empty()) cd.rows.push_back({NAN, NAN});
+  const bool codim2 = !cd.rows.empty();
+  if (!codim2) cd.rows.push_back({NAN, NAN});
   data.push_back(cd);
   const std::string title = "regions of periodic motions in (" + param_text(xn) + ", " + param_text(yn) + "): event curves by continuation\n" +
                             scene_title(m.params, {w.x, w.y});
@@ -385,7 +396,7 @@ std::string plot_region_map(const std::string& path, const RegionMap& m, const s
   const int per_row = std::max(1, static_cast<int>((c.width - 4.0 * c.em) / entry_px));
   const double below_px = c.narrow ? 0.9 * c.line * std::ceil(double(entries) / per_row) + 0.8 * c.line : 0.0;
   const double left = c.x(5.5 * c.em + 1.5 * c.line), right = 1.0 - c.x(c.narrow ? 2.0 * c.em : entry_px + c.em),
-               bottom = c.y(3.0 * c.line + below_px), top = 1.0 - c.y(c.line * (1.5 + std::count(title.begin(), title.end(), '\n')));
+               bottom = c.y(3.0 * c.line + below_px), top = 1.0 - c.y(c.line * (1.9 + std::count(title.begin(), title.end(), '\n')));
   std::ostringstream gp;
   gp << c.terminal << gnuplot_output() << "set title " << gnuplot_quote(title) << "\n"
      << "set lmargin at screen " << left << "\nset rmargin at screen " << right << "\nset bmargin at screen " << bottom
@@ -398,11 +409,14 @@ std::string plot_region_map(const std::string& path, const RegionMap& m, const s
      << face_labels(regions, f, c.width * (right - left), c.height * (top - bottom));
   keys << legend_keys(fill);
   if (undecided) keys << ", 1/0 w boxes fs empty border lc rgb 'gray60' t 'undecided (white)'";
-  gp << "plot 'regions.dat' u 1:2:3 w filledcurves closed lc rgb variable t '', "
+  // No white seams: the underlay first; then each face, also stroked in its own fill colour (two
+  // abutting antialiased fills leave a light seam, which the stroke covers; the cells overlap).
+  gp << "plot 'under.dat' u 1:2:3 w filledcurves closed lc rgb variable t '', 'regions.dat' u 1:2:3 w filledcurves closed lc rgb variable t '', "
+     << "'regions.dat' u 1:2:3 w l lw 1 lc rgb variable t '', "
      << "'cells.dat' u 1:2:3:4:5:6:7 w boxxyerror fs solid 1.0 noborder lc rgb variable t ''" << lines.str()
-     << ", 'codim2.dat' w p pt 6 ps 1.2 lw 1.5 lc rgb 'black' t 'codimension 2'"
-     << ", 1/0 w l lw 1.6 " << curve_style(LineCode::sliding_curve) << " t 'SB (sliding)', 1/0 w l lw 1.6 "
-     << curve_style(LineCode::grazing_curve) << " t 'GB (grazing)'" << keys.str()
+     << ", 'codim2.dat' w p pt 6 ps 1.2 lw 1.5 lc rgb 'black' t '" << (codim2 ? "codimension 2" : "") << "'"
+     << (sliding ? ", 1/0 w l lw 1.6 " + curve_style(LineCode::sliding_curve) + " t 'SB (sliding)'" : std::string())
+     << (grazing ? ", 1/0 w l lw 1.6 " + curve_style(LineCode::grazing_curve) + " t 'GB (grazing)'" : std::string()) << keys.str()
      << "\n";
   return run_gnuplot(gp.str(), data, path, po.keep_dir);
 }

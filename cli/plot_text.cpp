@@ -47,6 +47,10 @@ std::string structure_text(const std::string& text, int periods) {
 
 std::string structure_text(const Structure& s) { return structure_text(s.str(), s.periods()); }
 
+std::string orbit_text(const Structure& s) {
+  return "P_{" + structure_text(s.str()) + "}" + (s.periods() != 1 ? " (N = " + std::to_string(s.periods()) + ")" : "");
+}
+
 bool structure_before(const Structure& a, const Structure& b) {
   return std::make_tuple(a.size(), a.periods(), a.str()) < std::make_tuple(b.size(), b.periods(), b.str());
 }
@@ -55,6 +59,7 @@ std::string param_text(const std::string& name) {
   if (name == "omega") return "Ω";
   if (name == "delta") return "δ";
   if (name == "vs") return "v_s";
+  if (name == "phase0") return "φ_0";  // an initial coordinate (basins' axes)
   // A0, b1, d2, c1: the letter with its index as a subscript.
   if (name.size() == 2 && std::isalpha(static_cast<unsigned char>(name[0])) && std::isdigit(static_cast<unsigned char>(name[1])))
     return name.substr(0, 1) + "_" + name.substr(1);

@@ -20,12 +20,15 @@ std::size_t visible_length(const std::string& enhanced);
 // characters escaped, and " (N = k)" when N ≠ 1; `text` is a Structure::str().
 std::string structure_text(const std::string& text, int periods = 1);
 std::string structure_text(const Structure& s);
+// A periodic motion's name: "P_{(20)^{3}}", with " (N = 2)" after the subscript when N ≠ 1.
+std::string orbit_text(const Structure& s);
 
 // The order of structures in legends: fewer maps first, then fewer periods, then the canonical
 // text, so that (20)^2 comes before (20)^11 and 21 before 201.
 bool structure_before(const Structure& a, const Structure& b);
 
-// A parameter's name as the paper writes it: "Ω" for omega, "δ" for delta, "A_0", "d_1", "v_s";
+// A parameter's name as the paper writes it: "Ω" for omega, "δ" for delta, "A_0", "d_1", "v_s",
+// and the initial coordinates "x_0", "y_0", "φ_0";
 // any other name escaped as it is.
 std::string param_text(const std::string& name);
 

@@ -186,11 +186,13 @@ class Simulate : public Command {
     PlotData d{"section.dat", {}};
     for (const SectionPoint& q : pts) d.rows.push_back(strobe ? std::vector<double>{q.x, q.y} : std::vector<double>{reduced_phase(q.phase), q.x});
     const std::string title = "Poincaré section " + section_name(kind) + " (" + std::to_string(pts.size()) + " points, " +
-                              (r.steady.kind == SteadyKind::periodic ? "P_{" + Structure::from_maps(r.steady.maps, r.steady.periods).str() + "}" : "not periodic") + ")";
+                              (r.steady.kind == SteadyKind::periodic ? orbit_text(Structure::from_maps(r.steady.maps, r.steady.periods)) : "not periodic") + ")";
+    const Canvas canvas = figure_canvas(plot_, 1000, 800, plot_options_, 0.8, 1.0);
+    const PanelLayout layout = panel_layout(canvas, 1, 1, title + "\n" + scene_title(p), 0, 0, false);
     std::ostringstream gp;
-    gp << gnuplot_terminal(plot_, 1000, 800) << gnuplot_output() << "set title " << gnuplot_quote(title + "\n" + scene_title(p)) << "\n"
-       << "set grid\nunset key\n" << (strobe ? "set xlabel 'x'\nset ylabel 'y = dx/dt'\n" : "set xlabel 'phase Ωt mod 2π'\nset ylabel 'x'\n")
-       << "plot 'section.dat' u 1:2 w p pt 7 ps 0.4 lc rgb '#1f4e9c'\n";
+    gp << canvas.terminal << gnuplot_output() << layout.multiplot << "set grid\nunset key\n"
+       << (strobe ? "set xlabel 'x'\nset ylabel 'y = dx/dt'\n" : "set xlabel 'phase Ωt mod 2π'\nset ylabel 'x'\n")
+       << "plot 'section.dat' u 1:2 w p pt 7 ps 0.4 lc rgb '#1f4e9c'\nunset multiplot\n";
     return run_gnuplot(gp.str(), {d}, plot_, plot_options_.keep_dir);
   }
 
@@ -284,8 +286,8 @@ class Simulate : public Command {
     const PlotOptions& po = plot_options_;
     const double from = po.xrange ? (*po.xrange)[0] : t_end - 2.0 * T, to = po.xrange ? (*po.xrange)[1] : t_end;
     const std::string title = "simulate: " + std::to_string(sys.dofs()) + " DOFs, " + std::to_string(sys.contacts.size()) + " contact(s)" +
-                              (sys.forcing.isZero() ? std::string(", unforced") : ", omega = " + num(sys.omega)) + "; steady state " +
-                              (periodic ? joint_describe(r.steady.maps, r.steady.periods) : std::string(steady_kind_name(r.steady.kind)));
+                              (sys.forcing.isZero() ? std::string(", unforced") : ", Ω = " + num(sys.omega)) + "; steady state " +
+                              (periodic ? structure_text(joint_describe(r.steady.maps, r.steady.periods)) : std::string(steady_kind_name(r.steady.kind)));
     const std::string why = draw_system_motion(sys, SystemMotion{r.samples, r.points}, from, to, title, plot_, po);
     if (!why.empty() && po.xrange) throw InputError("simulate: --xrange " + num(from) + "," + num(to) + ": " + why + "; the run covers t in [0, " + num(t_end) + "]");
     return why;
@@ -383,13 +385,16 @@ class Simulate : public Command {
     const std::string xrange = "set xrange [" + num(t_from, 17) + ":" + num(t_to, 17) + "]\n";
     const std::string yrange = range_script("y", po.yrange, "");
     const std::string title = r.steady.kind == SteadyKind::periodic
-                                  ? "P_{" + structure_text(Structure::from_maps(r.steady.maps, r.steady.periods)) + "}"
+                                  ? orbit_text(Structure::from_maps(r.steady.maps, r.steady.periods))
                                   : "not periodic";
     std::ostringstream gp;
-    gp << figure_canvas(plot_, 1400, 1000, po, 0.72, 1.0).terminal
-       << gnuplot_output()
-       << "set multiplot layout 2,2 title " << gnuplot_quote(title + "\n" + scene_title(p)) << "\n"
-       << "set grid\nset key top right\n" << xrange << yrange
+    // The page's canvas and panels (plot.hpp): 2×2, or one column of four in a column; the legends
+    // inside the panels.
+    const Canvas canvas = figure_canvas(plot_, 1400, 1000, po, 0.72, 1.9);
+    const PanelLayout layout = panel_layout(canvas, canvas.narrow ? 4 : 2, canvas.narrow ? 1 : 2, title + "\n" + scene_title(p), 0, 0, false);
+    gp << canvas.terminal << gnuplot_output() << layout.multiplot
+       << "set grid\nset key top right" << (canvas.narrow ? " font small samplen 1" : "") << "\n" << xrange << yrange
+       << "set offsets 0, 0, graph 0.05, graph 0.05\n"  // curves clear of the frame (a range given is kept)
        << "set xlabel 't'\nset ylabel 'x'\n"
        << "plot 'trajectory.dat' u 1:2 w l lw 1.5 lc rgb '#1f4e9c' t 'displacement', "
           "'switching.dat' u 1:2 w p pt 7 ps 1.2 lc rgb 'black' t 'switching points'\n"
@@ -401,7 +406,7 @@ class Simulate : public Command {
           "'#27ae60' t 'F_2', 0 w l dt 2 lc rgb 'gray40' t '', 'switching.dat' u 1:4 w p pt 7 ps 1 lc rgb 'black' t '', "
           "'switching.dat' u 1:5 w p pt 6 ps 1 lc rgb 'black' t ''\n"
        << "set autoscale y\n" << range_script("x", po.yrange, "set autoscale x\n")
-       << "set xlabel 'x'\nset ylabel 'y'\n"
+       << "set offsets graph 0.03, graph 0.03, graph 0.05, graph 0.05\nset xlabel 'x'\nset ylabel 'y'\n"
        << "plot 'trajectory.dat' u 2:3 w l lw 1.5 lc rgb '#1f4e9c' t 'phase trajectory', " << p.V
        << " w l dt 2 lc rgb 'gray40' t 'y = V', 'switching.dat' u 2:3 w p pt 7 ps 1.4 lc rgb 'black' t 'switching points'\n"
        << "unset multiplot\n";

@@ -1,5 +1,6 @@
 #include "system_plot.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -7,6 +8,7 @@
 
 #include "numbers.hpp"
 #include "output.hpp"
+#include "plot_text.hpp"
 #include "stickslip/branch_io.hpp"
 #include "stickslip/joint_word.hpp"
 #include "stickslip/linear_flow.hpp"
@@ -71,12 +73,15 @@ std::string quoted(const std::string& s) { return gnuplot_quote(s); }
 std::string motion_script(const LinearSystem& sys, const std::string& title, const std::string& target, const PlotOptions& po,
                           double t_from, double t_to) {
   const int n = sys.dofs(), m = static_cast<int>(sys.contacts.size());
-  const int width = 1100, height = 3 * 250 + 380;
-  const double top = 0.96, plane = 380.0 / height, panel = (top - plane) / 3.0;
+  // The page's canvas (plot.hpp); in a column the legends go below the panels.
+  const Canvas canvas = figure_canvas(target, 1100, 3 * 250 + 380, po, 1.05, 1.9);
+  const double top = 1.0 - canvas.y(canvas.line * (1.5 + std::count(title.begin(), title.end(), '\n'))), plane = canvas.narrow ? 0.3 : 380.0 / 1130,
+               panel = (top - plane) / 3.0;
   std::ostringstream gp;
   gp.precision(12);
-  gp << gnuplot_terminal(target, width, height) << gnuplot_output() << "set multiplot title " << quoted(title) << "\n"
-     << "set grid\nset key outside right top vertical samplen 2\nset lmargin 12\nset rmargin 28\n"
+  gp << canvas.terminal << gnuplot_output() << "set multiplot title " << quoted(title) << "\n"
+     << (canvas.narrow ? "set grid\nset key outside below horizontal samplen 2\nset lmargin 9\nset rmargin 2\n"
+                  : "set grid\nset key outside right top vertical samplen 2\nset lmargin 12\nset rmargin 28\n")
      << axis_script("x", plot_axis(t_from, t_to, std::nullopt, 0.0, INFINITY));
   auto at = [&](int k) { gp << "set origin 0," << top - (k + 1) * panel << "\nset size 1," << panel << "\n"; };
   // x(t)
@@ -113,12 +118,13 @@ std::string motion_script(const LinearSystem& sys, const std::string& title, con
   }
   gp << "\n";
   // one phase plane per contact's DOF
-  gp << "set offsets 0,0,0,0\nset autoscale x\nunset logscale x\nset xtics autofreq\nset key outside below horizontal samplen 2\nset rmargin 3\n";
+  gp << "set offsets 0,0,0,0\nset autoscale x\nunset logscale x\nset xtics autofreq\nset key outside below horizontal samplen 2\nset rmargin "
+     << (canvas.narrow ? 1 : 3) << "\n";
   for (int c = 0; c < m; ++c) {
     const int k = sys.contacts[c].dof;
     const std::string dof = std::to_string(k + 1);
     gp << "set origin " << double(c) / m << ",0\nset size " << 1.0 / m << "," << plane - 0.01 << "\n"
-       << "set lmargin " << (m > 2 ? 9 : 12) << "\nset xlabel " << quoted("x_" + dof) << "\nset ylabel " << quoted("v_" + dof) << "\n";
+       << "set lmargin " << (m > 2 || canvas.narrow ? 9 : 12) << "\nset xlabel " << quoted("x_" + dof) << "\nset ylabel " << quoted("v_" + dof) << "\n";
     if (po.yrange) gp << "set xrange [" << (*po.yrange)[0] << ":" << (*po.yrange)[1] << "]\n";
     gp << "set title " << quoted("phase plane of DOF " + dof + " (contact " + std::to_string(c + 1) + ")") << "\n"
        << "plot 'trajectory.dat' u " << 2 + k << ":" << 2 + n + k << " w l lw 1.5 lc rgb '" << colour(k) << "' notitle, "
@@ -220,10 +226,11 @@ std::string draw_system_branch(const LinearSystem& sys, const SystemBranch& b, c
   const std::string p = b.param.name();
   std::ostringstream gp;
   gp.precision(12);
-  gp << gnuplot_terminal(target, 1200, 1100) << gnuplot_output() << "set multiplot layout 2,2 title "
-     << quoted("branch of " + joint_word(b.word) + " (N = " + std::to_string(b.periods) + ") in " + p + ": " + std::to_string(n) +
-               " DOFs; solid stable, dashed unstable or not transversal, circles the ends")
-     << "\nset grid\nset key outside below horizontal maxrows 4 samplen 2 font ',9'\nset xlabel " << quoted(p) << "\n";
+  const Canvas c = figure_canvas(target, 1200, 1100, po, 0.92, 2.0);
+  gp << c.terminal << gnuplot_output() << "set multiplot layout " << (c.narrow ? "4,1" : "2,2") << " title "
+     << quoted("branch of " + structure_text(joint_word(b.word)) + (b.periods != 1 ? " (N = " + std::to_string(b.periods) + ")" : "") + " in " +
+               param_text(p) + ": " + std::to_string(n) + " DOFs\nsolid stable, dashed unstable or not transversal, circles the ends")
+     << "\nset grid\nset key outside below horizontal maxrows 4 samplen 2 font small\nset xlabel " << quoted(param_text(p)) << "\n";
   double lo = rows.front()[0], hi = rows.back()[0];
   gp << axis_script("x", plot_axis(std::min(lo, hi), std::max(lo, hi), po.xrange, 0.04, INFINITY));
   // One curve per (switching point, coordinate): solid on the stable runs, dashed on the others.
@@ -255,7 +262,7 @@ std::string draw_system_branch(const LinearSystem& sys, const SystemBranch& b, c
     static const int kTypes[] = {1, 2, 4, 8, 10, 12, 3, 14};
     return kTypes[(k / n) % 8];
   };
-  gp << "set ylabel 'switching phase Ωt (unwrapped along the branch)'\nplot " << curves(phases, by_index, none) << "\n";
+  gp << "set ylabel " << (c.narrow ? "'phase Ωt (unwrapped)'" : "'switching phase Ωt (unwrapped along the branch)'") << "\nplot " << curves(phases, by_index, none) << "\n";
   gp << "set ylabel 'switching displacements x'\n";
   if (po.yrange) gp << "set yrange [" << (*po.yrange)[0] << ":" << (*po.yrange)[1] << "]\n";
   gp << "plot " << curves(xs, by_dof, by_point) << "\nset autoscale y\n";

@@ -9,6 +9,7 @@
 #include "output_file.hpp"
 #include "progress.hpp"
 #include "stickslip/provenance.hpp"
+#include "plot_text.hpp"
 #include "system_plot.hpp"
 #include "stickslip/error.hpp"
 #include "stickslip/joint_word.hpp"
@@ -416,7 +417,7 @@ int solve_several(const SystemScene& sc, const std::string& path, const std::str
   if (!plot.empty() && o.converged) {
     const SystemMotion m = orbit_motion(sys, o, 200, 2);
     const double t0 = o.points.front().phase / sys.omega, T = 2.0 * std::numbers::pi * o.periods / sys.omega;
-    const std::string title = "orbit " + joint_describe(o.word, o.periods) + " at omega = " + num(sys.omega) + ": " + std::to_string(sys.dofs()) +
+    const std::string title = "orbit " + structure_text(joint_describe(o.word, o.periods)) + " at Ω = " + num(sys.omega) + ": " + std::to_string(sys.dofs()) +
                               " DOFs, " + std::to_string(sys.contacts.size()) + " contact(s); two periods";
     if (const std::string why = draw_system_motion(sys, m, po.xrange ? (*po.xrange)[0] : t0, po.xrange ? (*po.xrange)[1] : t0 + 2.0 * T, title, plot, po);
         !why.empty()) {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <regex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -241,4 +242,209 @@ BOOST_AUTO_TEST_CASE(the_unforced_diagram_marks_its_hopf_point) {
   BOOST_TEST(text.out.find("omega=") == std::string::npos, text.out.substr(0, 300));
   fs::remove_all(dir);
   fs::remove_all(kept);
+}
+
+namespace {
+// The (colour, title) of every legend swatch of a plot line: "lc rgb '#rrggbb' t \"...\"".
+std::vector<std::pair<unsigned, std::string>> swatches(const std::string& plot) {
+  std::vector<std::pair<unsigned, std::string>> out;
+  const std::regex swatch("lc rgb '#([0-9a-f]{6})' t (?:\"((?:[^\"\\\\]|\\\\.)*)\"|'([^']*)')");
+  for (auto it = std::sregex_iterator(plot.begin(), plot.end(), swatch); it != std::sregex_iterator(); ++it)
+    if ((*it)[2].length() + (*it)[3].length() > 0) out.emplace_back(std::stoul((*it)[1], nullptr, 16), (*it)[2].str() + (*it)[3].str());
+  return out;
+}
+
+// The rings of a polygon file (x y colour rows, a blank line after each ring): each ring's colours.
+std::vector<std::vector<double>> ring_colours(const std::string& text) {
+  std::vector<std::vector<double>> rings(1);
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty()) {
+      if (!rings.back().empty()) rings.emplace_back();
+      continue;
+    }
+    double x, y, c;
+    std::istringstream(line) >> x >> y >> c;
+    rings.back().push_back(c);
+  }
+  if (rings.back().empty()) rings.pop_back();
+  return rings;
+}
+
+void check_braced(const std::string& text) { BOOST_TEST(!std::regex_search(text, std::regex("\\^[^{]")), text); }
+
+// No two legend colours of a figure within StructureColours::kMinDistance.
+void check_apart(const std::vector<std::pair<unsigned, std::string>>& keys) {
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      BOOST_TEST(colour_distance(keys[i].first, keys[j].first) >= StructureColours::kMinDistance, keys[i].second << " vs " << keys[j].second);
+}
+}  // namespace
+
+// A region map with a thin region closing at a codimension-two point (its two curves run closer
+// than the cut there): no white seam, as the script draws it. An underlay (every face grown past
+// the cut) first, then each face filled and stroked with the same colour column, one colour per
+// ring (so every polygon's border is its fill); legend swatches of colours drawn, apart, braced;
+// line-code entries only for curves drawn; Ω in the SVG's axis and title; no empty top margin.
+BOOST_AUTO_TEST_CASE(region_maps_have_no_seams_and_legend_what_they_draw) {
+  const fs::path dir = temp_name("figs"), kept = temp_name("kept");
+  fs::create_directories(dir);
+  const std::string args = "regions --y A0 --xrange 2,3 --yrange 60,100 --lines 2 --columns 2 --plot ";
+  const auto r = run_cli(args + (dir / "r.svg").string() + " --keep-plot-data " + kept.string());
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
+  const std::string gp = slurp(kept / "plot.gp"), plot = gp.substr(gp.find("\nplot ") + 1);
+  const std::size_t under = plot.find("'under.dat' u 1:2:3 w filledcurves closed lc rgb variable"),
+                    fill = plot.find("'regions.dat' u 1:2:3 w filledcurves closed lc rgb variable"),
+                    stroke = plot.find("'regions.dat' u 1:2:3 w l lw 1 lc rgb variable");
+  BOOST_TEST_REQUIRE((under != std::string::npos && fill != std::string::npos && stroke != std::string::npos));
+  BOOST_TEST((under < fill && fill < stroke));
+  std::set<double> drawn;
+  for (const auto& ring : ring_colours(slurp(kept / "regions.dat"))) {
+    BOOST_TEST(std::all_of(ring.begin(), ring.end(), [&](double c) { return c == ring.front(); }));
+    drawn.insert(ring.front());
+  }
+  std::set<double> underlay;
+  for (const auto& ring : ring_colours(slurp(kept / "under.dat"))) underlay.insert(ring.front());
+  for (double c : drawn)
+    if (c != double(0xffffff)) BOOST_TEST(underlay.count(c) == 1u, c);
+  BOOST_TEST(drawn.size() >= 3u);
+  std::vector<std::pair<unsigned, std::string>> fills;
+  for (const auto& [rgb, text] : swatches(plot))
+    if (text.rfind("P_{", 0) == 0 || text == "NM") {
+      fills.emplace_back(rgb, text);
+      check_braced(text);
+      BOOST_TEST(drawn.count(double(rgb)) == 1u, text);  // a swatch only for a colour drawn
+    }
+  BOOST_TEST(fills.size() == drawn.size());
+  check_apart(fills);
+  const bool grazing = plot.find(" dt 4 lc rgb '#c0392b' t ''") != std::string::npos, sliding = plot.find(" dt 2 lc rgb '#1f4e9c' t ''") != std::string::npos;
+  BOOST_TEST((plot.find("t 'GB (grazing)'") != std::string::npos) == grazing);
+  BOOST_TEST((plot.find("t 'SB (sliding)'") != std::string::npos) == sliding);
+  const std::string svg = slurp(dir / "r.svg");
+  BOOST_TEST(svg.find("(Ω, A") != std::string::npos);  // the title
+  BOOST_TEST(std::regex_search(svg, std::regex(">\\s*Ω\\s*<")));  // the x axis
+  std::smatch top;
+  BOOST_REQUIRE(std::regex_search(gp, top, std::regex("set tmargin at screen ([0-9.]+)")));
+  BOOST_TEST(std::stod(top[1]) > 0.92);  // the title's two lines and no more
+  // In a column's PDF: 3.5 in wide.
+  const auto c = run_cli(args + (dir / "r.pdf").string() + " --size column");
+  BOOST_REQUIRE_MESSAGE(c.status == 0, c.err);
+  BOOST_TEST(pdf_width(slurp(dir / "r.pdf")) == 252.0, boost::test_tools::tolerance(0.01));
+  fs::remove_all(dir);
+  fs::remove_all(kept);
+}
+
+// The grid of the vector formats as light as the PNG's: a viewer strokes a PDF's or SVG's hairline
+// at full colour, so the grid's colour is light grey there, and no figure sets another.
+BOOST_AUTO_TEST_CASE(vector_figures_have_a_light_grid) {
+  for (const char* format : {"pdf", "svg"}) {
+    BOOST_TEST_CONTEXT(format) {
+      const fs::path dir = temp_name("figs"), kept = temp_name("kept");
+      const auto r = run_cli("atlas --from 2 --to 3 --no-sweep --format " + std::string(format) + " --plot " + dir.string() + " --keep-plot-data " + kept.string());
+      BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
+      for (const char* fig : {"fig13", "fig14"}) {
+        const std::string gp = slurp(kept / fig / "plot.gp");
+        std::smatch m;
+        BOOST_REQUIRE(std::regex_search(gp, m, std::regex("set grid lt 0 lw [0-9.]+ lc rgb '#([0-9a-f]{6})'")));
+        const unsigned rgb = std::stoul(m[1], nullptr, 16);
+        for (int shift : {0, 8, 16}) BOOST_TEST(((rgb >> shift) & 0xffu) >= 0xb8u, fig << " #" << m[1]);  // gray72 or lighter
+        BOOST_TEST(gp.find("\nset grid\n") != std::string::npos, fig);  // the figure's grid takes that style
+        BOOST_TEST(!std::regex_search(m.suffix().str(), std::regex("set grid [^\n]*lc")), fig);
+      }
+      fs::remove_all(dir);
+      fs::remove_all(kept);
+    }
+  }
+}
+
+// fig14's |λ| panel: |λ| >= 0, so its axis starts at 0 (the autoscale's offset above only), with
+// |λ| = 1 drawn; the Re λ panel after it gets its offsets back.
+BOOST_AUTO_TEST_CASE(the_modulus_axis_starts_at_zero) {
+  const fs::path dir = temp_name("figs"), kept = temp_name("kept");
+  const auto r = run_cli("atlas --from 2 --to 3 --no-sweep --plot " + dir.string() + " --keep-plot-data " + kept.string());
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
+  const std::string gp = slurp(kept / "fig14" / "plot.gp");
+  const std::size_t at = gp.find("set ylabel '|λ|"), re = gp.find("set ylabel 'Re λ'");
+  BOOST_REQUIRE((at != std::string::npos && re != std::string::npos && at < re));
+  const std::string panel = gp.substr(at, re - at);
+  BOOST_TEST(std::regex_search(panel, std::regex("set yrange \\[0:")));
+  BOOST_TEST(!std::regex_search(panel, std::regex("set autoscale y")));
+  if (panel.find("set yrange [0:*]") != std::string::npos) BOOST_TEST(panel.find("set offsets 0, 0, graph 0.04, 0\n") != std::string::npos);
+  BOOST_TEST(panel.find(", 1 w l dt 3") != std::string::npos);  // |λ| = 1
+  const std::string after = gp.substr(gp.find("\nplot ", at) + 1);  // from the |λ| panel's plot on
+  BOOST_TEST(after.find("set offsets 0, 0, graph 0.04, graph 0.04") < after.find("\nplot "));
+  fs::remove_all(dir);
+  fs::remove_all(kept);
+}
+
+// The basin map on the page's canvas: φ_0 and x_0 as symbols (Unicode in the SVG), one legend
+// entry per attractor that has starts (and unsettled only when some are), in the structure
+// order, braced, colours apart and each drawn in the image; a PDF page or column wide.
+BOOST_AUTO_TEST_CASE(basin_maps_are_figures_like_the_others) {
+  const fs::path dir = temp_name("figs"), kept = temp_name("kept");
+  fs::create_directories(dir);
+  const std::string args = "basins --s 40 --A0 60 --omega 1.3 --x x0 --y phase0 --xrange -8,8 --yrange 0,6.2832 --grid 12x12 --plot ";
+  const auto r = run_cli(args + (dir / "b.svg").string() + " --json --keep-plot-data " + kept.string());
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  std::size_t with_starts = 0;
+  for (const auto& a : j["attractors"]) with_starts += a["count"].get<int>() > 0;
+  with_starts += j["unsettled"]["count"].get<int>() > 0;
+  const std::string gp = slurp(kept / "plot.gp"), svg = slurp(dir / "b.svg");
+  BOOST_TEST(gp.find("set multiplot layout 1,1") != std::string::npos);  // panel_layout's margins
+  BOOST_TEST(gp.find("set ylabel \"φ_0\"") != std::string::npos);
+  BOOST_TEST(gp.find("set xlabel \"x_0\"") != std::string::npos);
+  BOOST_TEST(svg.find("φ") != std::string::npos);
+  BOOST_TEST(svg.find("Ω") != std::string::npos);
+  const auto keys = swatches(first_plot(gp));
+  BOOST_TEST(keys.size() == with_starts);
+  std::set<unsigned> image;
+  {
+    std::istringstream in(slurp(kept / "basins.dat"));
+    for (double x, y, R, G, B; in >> x >> y >> R >> G >> B;) image.insert((unsigned(R) << 16) | (unsigned(G) << 8) | unsigned(B));
+  }
+  std::vector<Structure> order;
+  for (const auto& [rgb, text] : keys) {
+    check_braced(text);
+    BOOST_TEST(image.count(rgb) == 1u, text);
+    std::smatch m;
+    if (std::regex_search(text, m, std::regex("P_\\{(.*)\\}")))
+      order.push_back(Structure::parse(std::regex_replace(m[1].str(), std::regex("\\^\\{([0-9]+)\\}"), "^$1")));
+  }
+  BOOST_TEST(!order.empty());
+  for (std::size_t i = 1; i < order.size(); ++i) BOOST_TEST(!structure_before(order[i], order[i - 1]));
+  check_apart(keys);
+  for (const auto& [size, width] : {std::pair{"page", 504.0}, std::pair{"column", 252.0}}) {
+    const auto p = run_cli(args + (dir / "b.pdf").string() + " --size " + size);
+    BOOST_REQUIRE_MESSAGE(p.status == 0, p.err);
+    BOOST_TEST(pdf_width(slurp(dir / "b.pdf")) == width, boost::test_tools::tolerance(0.01));
+  }
+  fs::remove_all(dir);
+  fs::remove_all(kept);
+}
+
+// simulate --section, the n-DOF motion and branch figures: on the canvas (a PDF page or column
+// wide), Unicode in the SVG (Ω, not "omega"), joint words escaped.
+BOOST_AUTO_TEST_CASE(section_and_ndof_figures_are_on_the_canvas) {
+  const std::string two = std::string(STICKSLIP_EXAMPLES_DIR) + "/ndof/two-masses-one-belt.toml";
+  const std::vector<std::string> commands{"simulate --s 60 --d1 0.1 --omega 1.523227 --periods 200 --section stroboscopic",
+                                          "simulate --scene " + two, "continue --scene " + two};
+  for (const std::string& command : commands) {
+    BOOST_TEST_CONTEXT(command) {
+      const fs::path dir = temp_name("figs");
+      fs::create_directories(dir);
+      const auto r = run_cli(command + " --plot " + (dir / "f.svg").string());
+      BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
+      const std::string svg = slurp(dir / "f.svg");
+      BOOST_TEST(svg.find("Ω") != std::string::npos);
+      BOOST_TEST(svg.find("omega") == std::string::npos);
+      BOOST_TEST(svg.find("Symbol") == std::string::npos);
+      for (const auto& [size, width] : {std::pair{"page", 504.0}, std::pair{"column", 252.0}}) {
+        const auto p = run_cli(command + " --plot " + (dir / "f.pdf").string() + " --size " + size);
+        BOOST_REQUIRE_MESSAGE(p.status == 0, p.err);
+        BOOST_TEST(pdf_width(slurp(dir / "f.pdf")) == width, boost::test_tools::tolerance(0.01));
+      }
+      fs::remove_all(dir);
+    }
+  }
 }
