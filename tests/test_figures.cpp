@@ -425,7 +425,7 @@ BOOST_AUTO_TEST_CASE(basin_maps_are_figures_like_the_others) {
 
 // simulate --section, the n-DOF motion and branch figures: on the canvas (a PDF page or column
 // wide), Unicode in the SVG (Ω, not "omega"), joint words escaped.
-BOOST_AUTO_TEST_CASE(section_and_ndof_figures_are_on_the_canvas) {
+BOOST_AUTO_TEST_CASE(section_and_ndof_figures_are_on_the_canvas, *boost::unit_test::label("slow")) {
   const std::string two = std::string(STICKSLIP_EXAMPLES_DIR) + "/ndof/two-masses-one-belt.toml";
   const std::vector<std::string> commands{"simulate --s 60 --d1 0.1 --omega 1.523227 --periods 200 --section stroboscopic",
                                           "simulate --scene " + two, "continue --scene " + two};
@@ -439,11 +439,9 @@ BOOST_AUTO_TEST_CASE(section_and_ndof_figures_are_on_the_canvas) {
       BOOST_TEST(svg.find("Ω") != std::string::npos);
       BOOST_TEST(svg.find("omega") == std::string::npos);
       BOOST_TEST(svg.find("Symbol") == std::string::npos);
-      for (const auto& [size, width] : {std::pair{"page", 504.0}, std::pair{"column", 252.0}}) {
-        const auto p = run_cli(command + " --plot " + (dir / "f.pdf").string() + " --size " + size);
-        BOOST_REQUIRE_MESSAGE(p.status == 0, p.err);
-        BOOST_TEST(pdf_width(slurp(dir / "f.pdf")) == width, boost::test_tools::tolerance(0.01));
-      }
+      const auto p = run_cli(command + " --plot " + (dir / "f.pdf").string() + " --size column");  // the page: atlas's case
+      BOOST_REQUIRE_MESSAGE(p.status == 0, p.err);
+      BOOST_TEST(pdf_width(slurp(dir / "f.pdf")) == 252.0, boost::test_tools::tolerance(0.01));
       fs::remove_all(dir);
     }
   }
