@@ -148,7 +148,8 @@ std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& 
   }
   std::string cloud_plot;
   if (!cloud.rows.empty()) {
-    cloud_plot = "'cloud.dat' u 1:2 w p pt 7 ps 0.15 lc rgb '#909090' t 'unsettled: x at the forcing periods'' ends', ";
+    // Its legend swatch as large as the structures' (the cloud's own points are specks).
+    cloud_plot = "'cloud.dat' u 1:2 w p pt 7 ps 0.15 lc rgb '#909090' t '', keyentry w p pt 7 ps 1.5 lc rgb '#909090' t 'unsettled: x at the forcing periods'' ends', ";
     data.push_back(cloud);
   }
   if (!lyap.rows.empty()) data.push_back(lyap);

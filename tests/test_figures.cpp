@@ -446,3 +446,26 @@ BOOST_AUTO_TEST_CASE(section_and_ndof_figures_are_on_the_canvas, *boost::unit_te
     }
   }
 }
+
+// A sweep's legend: every swatch (the structures' and the unsettled cloud's) drawn at a readable
+// size (ps >= 1), though the points it names are specks; the structures braced.
+BOOST_AUTO_TEST_CASE(sweep_legend_swatches_are_readable) {
+  const fs::path dir = temp_name("figs"), kept = temp_name("kept");
+  fs::create_directories(dir);
+  const auto r = run_cli("sweep --s 60 --d1 0.1 --from 1.44 --to 1.5 --points 4 --cloud 20 --periods 200 --plot " + (dir / "s.png").string() +
+                         " --keep-plot-data " + kept.string());
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
+  const std::string gp = slurp(kept / "plot.gp");
+  const std::regex entry("w p pt 7 ps ([0-9.]+) lc rgb '#[0-9a-f]{6}' t (\"[^\"]+\"|'(?:[^']|'')+')");
+  std::size_t n = 0;
+  bool cloud = false;
+  for (auto it = std::sregex_iterator(gp.begin(), gp.end(), entry); it != std::sregex_iterator(); ++it, ++n) {
+    BOOST_TEST(std::stod((*it)[1]) >= 1.0, (*it)[2]);
+    check_braced((*it)[2]);
+    cloud = cloud || (*it)[2].str().find("unsettled") != std::string::npos;
+  }
+  BOOST_TEST(n >= 2u);
+  BOOST_TEST(cloud);
+  fs::remove_all(dir);
+  fs::remove_all(kept);
+}
