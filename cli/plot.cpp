@@ -102,7 +102,7 @@ PanelLayout panel_layout(const Canvas& c, int rows, int cols, const std::string&
   const double entry_px = c.em * (legend_chars + 7.0);  // its text and its sample
   const double legend_px = l.key_below || legend_rows == 0 ? 2.0 * c.em : entry_px + c.em;  // no legend: no room for one
   const int per_row = std::max(1, static_cast<int>((c.width - 4.0 * c.em) / entry_px));
-  const double below_px = l.key_below && legend_rows > 0 ? 0.9 * c.line * std::ceil(double(legend_rows) / per_row) + 0.8 * c.line : 0.0;
+  const double below_px = l.key_below && legend_rows > 0 ? kKeyRow * c.line * std::ceil(double(legend_rows) / per_row) + 0.8 * c.line : 0.0;
   const double hgap_px = cols > 1 ? left_px + 2.0 * c.em : 0.0, vgap_px = xlabel_px + 0.6 * c.line;  // event labels over the top row only
   const double left = c.x(left_px), right = 1.0 - c.x(legend_px), top = 1.0 - c.y(title_px + labels_px),
                bottom = c.y(xlabel_px + below_px);

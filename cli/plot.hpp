@@ -114,6 +114,9 @@ struct Canvas {
   double x(double px) const { return px / width; }
   double y(double px) const { return px / height; }
 };
+// A legend row's height in lines of the canvas (Canvas::line) at "set key ... spacing 0.9", as
+// measured on the column PDFs: a legend below the panels takes no more room than it needs.
+constexpr double kKeyRow = 0.65;
 Canvas figure_canvas(const std::string& target, int width, int height, const PlotOptions& po, double page_aspect,
                      double column_aspect);
 

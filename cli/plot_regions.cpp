@@ -394,7 +394,7 @@ std::string plot_region_map(const std::string& path, const RegionMap& m, const s
   const std::size_t entries = fill.size() + 4;
   const double entry_px = c.em * (std::string("codimension 2").size() + 9.0);
   const int per_row = std::max(1, static_cast<int>((c.width - 4.0 * c.em) / entry_px));
-  const double below_px = c.narrow ? 0.9 * c.line * std::ceil(double(entries) / per_row) + 0.8 * c.line : 0.0;
+  const double below_px = c.narrow ? kKeyRow * c.line * std::ceil(double(entries) / per_row) + 0.8 * c.line : 0.0;
   const double left = c.x(5.5 * c.em + 1.5 * c.line), right = 1.0 - c.x(c.narrow ? 2.0 * c.em : entry_px + c.em),
                bottom = c.y(3.0 * c.line + below_px), top = 1.0 - c.y(c.line * (1.9 + std::count(title.begin(), title.end(), '\n')));
   std::ostringstream gp;
