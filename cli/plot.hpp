@@ -114,6 +114,9 @@ struct Canvas {
   double x(double px) const { return px / width; }
   double y(double px) const { return px / height; }
 };
+// A legend row's height in lines of the canvas (Canvas::line) at "set key ... spacing 0.9", as
+// measured on the column PDFs: a legend below the panels takes no more room than it needs.
+constexpr double kKeyRow = 0.65;
 Canvas figure_canvas(const std::string& target, int width, int height, const PlotOptions& po, double page_aspect,
                      double column_aspect);
 
@@ -124,7 +127,7 @@ struct PanelLayout {
   double panel_width_px = 0.0, panel_height_px = 0.0;
   bool key_below = false;
 };
-// `legend_chars` is the longest legend entry; `legend_rows` the entries a legend below must hold;
+// `legend_chars` is the longest legend entry; `legend_rows` the entries a legend must hold (none: no room kept);
 // `event_labels` leaves room above each panel for the rotated event labels.
 PanelLayout panel_layout(const Canvas& c, int rows, int cols, const std::string& title, std::size_t legend_chars,
                          std::size_t legend_rows, bool event_labels);
