@@ -35,7 +35,23 @@ void sort_unique(std::vector<RegionStructure>& set) {
   set.erase(std::unique(set.begin(), set.end()), set.end());
 }
 
-// The stable branches of an atlas at x.
+// Whether a stretch of branch br that is not unstable passes strictly over x. Branch::unstable
+// holds parameter intervals: past a fold the branch covers an interval twice, and an unstable
+// interval there hides the stable orbit beside it. A chord between two stable points (or ending
+// at a located bifurcation, where the stable side meets the unstable one) is such a stretch.
+bool stable_stretch_over(const Branch& br, double x) {
+  const std::vector<BranchPoint>& pts = br.points;
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+    const BranchPoint &p = pts[i], &q = pts[i + 1];
+    if (!(x > std::min(p.value, q.value) && x < std::max(p.value, q.value))) continue;
+    const bool ps = p.stability.stable || (p.bifurcation && i > 0 && pts[i - 1].stability.stable);
+    const bool qs = q.stability.stable || (q.bifurcation && i + 2 < pts.size() && pts[i + 2].stability.stable);
+    if (ps && qs) return true;
+  }
+  return false;
+}
+
+// The branches of an atlas with a stable orbit at x.
 std::vector<const Branch*> stable_at(const Atlas& a, double x) {
   std::vector<const Branch*> out;
   for (const AtlasBranch& b : a.branches) {
@@ -43,7 +59,7 @@ std::vector<const Branch*> stable_at(const Atlas& a, double x) {
     if (x < br.low() - 1e-12 || x > br.high() + 1e-12) continue;
     bool stable = true;
     for (const auto& [lo, hi] : br.unstable) stable = stable && (x < lo || x > hi);
-    if (stable) out.push_back(&br);
+    if (stable || stable_stretch_over(br, x)) out.push_back(&br);
   }
   return out;
 }
@@ -120,19 +136,46 @@ std::optional<double> crossing_height(const EventCurve& c, std::size_t i, double
 
 // Where the curves cross the vertical line through (x, y), as (height in scaled y, curve); nullopt
 // when a crossing next to the point could not be placed on its curve.
-std::optional<std::vector<std::pair<double, const EventCurve*>>> column_crossings(const std::vector<EventCurve>& curves,
-                                                                                 double x, double y, bool lx, bool ly) {
+struct Crossing {
+  double height = 0.0;  // in scaled y
+  const EventCurve* curve = nullptr;
+  std::size_t chord = 0;
+};
+
+std::optional<std::vector<Crossing>> column_crossings(const std::vector<EventCurve>& curves, double x, double y, bool lx, bool ly) {
   const double cx = coord(x, lx);
-  std::vector<std::pair<double, const EventCurve*>> out;
+  std::vector<Crossing> out;
   for (const EventCurve& c : curves)
     for (std::size_t i = 0; i + 1 < c.points.size(); ++i) {
       const double ax = coord(c.points[i][0], lx), bx = coord(c.points[i + 1][0], lx);
       if ((cx < std::min(ax, bx)) || (cx >= std::max(ax, bx)) || ax == bx) continue;
       const std::optional<double> h = crossing_height(c, i, x, y, lx, ly);
       if (!h) return std::nullopt;
-      out.emplace_back(*h, &c);
+      out.push_back(Crossing{*h, &c, i});
     }
   return out;
+}
+
+// Whether the orbit of curve c's structure next to the end of chord i nearer x is unstable: solved
+// a step 1e-4 off the curve in y, from the curve's orbit, on the side where it is admissible (on
+// the curve itself a map has length 0 or a margin is 0, and DP there is no orbit's: |λ| 2e7 where
+// 20's stick vanishes into NM). Such an orbit is not the stable one a region holds: the curve is
+// where an unstable orbit ends. Nullopt where neither side gives an admissible orbit.
+std::optional<bool> ends_unstable(const EventCurve& c, std::size_t i, double x, const Parameters& p0, const Window& w) {
+  if (c.orbits.size() != c.points.size()) return false;
+  const std::size_t j = std::abs(c.points[i][0] - x) <= std::abs(c.points[i + 1][0] - x) ? i : i + 1;
+  for (double side : {-1.0, 1.0}) {
+    Parameters q = p0;
+    q.set(w.x, c.points[j][0]);
+    const double y = c.points[j][1];
+    q.set(w.y, w.log_y() ? y * std::exp(side * 1e-4) : y + side * 1e-4 * std::max(1.0, std::abs(y)));
+    const EquationSystem sys(c.structure, q);
+    Eigen::VectorXd u = c.orbits[j];
+    if (!converge(sys, u, SolveOptions{}).converged()) continue;
+    const Orbit o = describe_orbit(sys, u);
+    if (o.ok() && !o.degenerate) return !o.stability.stable;
+  }
+  return std::nullopt;
 }
 
 // Whether branch b is stable at the point next to its end d (the end itself holds a zero-length
@@ -175,8 +218,8 @@ std::vector<RegionStructure> RegionMap::orbits_at(double x, double y) const {
     std::optional<std::size_t> best;
     for (std::size_t i = 0; i < lines.size(); ++i) {
       const double yl = coord(line_values[i], ly);
-      const bool clear = std::none_of(cuts.begin(), cuts.end(), [&](const auto& k) {
-        return k.first > std::min(yl, cy) && k.first < std::max(yl, cy);
+      const bool clear = std::none_of(cuts.begin(), cuts.end(), [&](const Crossing& k) {
+        return k.height > std::min(yl, cy) && k.height < std::max(yl, cy);
       });
       if (clear && (!best || std::abs(yl - cy) < std::abs(coord(line_values[*best], ly) - cy))) best = i;
     }
@@ -189,10 +232,10 @@ std::vector<RegionStructure> RegionMap::orbits_at(double x, double y) const {
     if (std::abs(coord(line_values[i], ly) - cy) < std::abs(coord(line_values[j], ly) - cy)) j = i;
   std::vector<RegionStructure> set = stable_set(lines[j], x);
   const double yj = coord(line_values[j], ly);
-  std::vector<std::pair<double, const EventCurve*>> crossings;
-  for (const auto& [h, c] : cuts)
-    if (h > std::min(yj, cy) && h < std::max(yj, cy)) crossings.emplace_back(std::abs(h - yj), c);
-  std::sort(crossings.begin(), crossings.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Crossing> crossings;  // height: the distance from the line
+  for (const Crossing& k : cuts)
+    if (k.height > std::min(yj, cy) && k.height < std::max(yj, cy)) crossings.push_back(Crossing{std::abs(k.height - yj), k.curve, k.chord});
+  std::sort(crossings.begin(), crossings.end(), [](const Crossing& a, const Crossing& b) { return a.height < b.height; });
   // One boundary continued twice (from either side, or from two starts) is crossed once: drop a
   // crossing of the same two structures right after another (within 1e-3 in scaled y).
   auto pair_of = [](const EventCurve* c) {
@@ -201,12 +244,18 @@ std::vector<RegionStructure> RegionMap::orbits_at(double x, double y) const {
     return p;
   };
   for (std::size_t i = 1; i < crossings.size();)
-    if (crossings[i].first - crossings[i - 1].first < 1e-3 && pair_of(crossings[i].second) == pair_of(crossings[i - 1].second))
+    if (crossings[i].height - crossings[i - 1].height < 1e-3 && pair_of(crossings[i].curve) == pair_of(crossings[i - 1].curve))
       crossings.erase(crossings.begin() + static_cast<std::ptrdiff_t>(i));
     else
       ++i;
-  for (const auto& [d, c] : crossings) {
+  for (const Crossing& k : crossings) {
+    const EventCurve* c = k.curve;
     if (!c->beyond_known()) return {};  // what lies beyond it is not named
+    // The swap exchanges the stable orbit ending at the curve for the one beyond it. Where the
+    // orbit ending there is unstable, a stable orbit of the same structure in the set is another
+    // one (a folded branch's), which the curve does not end: undecided. An orbit not solved beside
+    // the curve (the 1e-4 step can miss its side) keeps the swap.
+    if (ends_unstable(*c, k.chord, x, params, window).value_or(false)) return {};
     const RegionStructure a = c->structure, b = c->beyond;
     bool swapped = false;
     for (RegionStructure& s : set) {

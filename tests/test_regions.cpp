@@ -827,3 +827,46 @@ BOOST_AUTO_TEST_CASE(period_doubling_curve_points_are_period_doublings_in_the_ot
 BOOST_AUTO_TEST_CASE(fold_curve_points_are_folds_in_the_other_parameter) {
   check_smooth_curve(Window{Param::omega, Param::A0, 2.5, 3.2, 80.0, 100.0}, "0201", 2.6, 2.5, 2.95, EventKind::fold);
 }
+
+// Past its fold (LP at Ω ≈ 2.838 on A0 = 90) the 0201 branch of the Stribeck scene turns back,
+// unstable, to the stick vanishing at Ω ≈ 2.740 where 201 begins: on (2.740, 2.838) the branch
+// covers Ω twice, its stable orbit beside the unstable one, and 201 coexists with it. The map
+// read the branch's unstable parameter interval as "no stable 0201 here" and said P201 alone.
+namespace {
+
+// What the simulator settles on from the first switching point of s's orbit, solved from `guess`,
+// nudged off it (a stable orbit attracts its neighbourhood): s itself only if the orbit is stable.
+std::string settles_from_orbit(const Parameters& q, const char* s, double gx, double gphase) {
+  SolveOptions so;
+  so.guess = Eigen::Vector2d(gx, gphase);
+  const Orbit o = solve(Structure::parse(s), q, so);
+  BOOST_REQUIRE_MESSAGE(o.ok(), s << ": " << o.reason);
+  SimulateOptions sim;
+  sim.periods = 1000;
+  sim.stop_when_settled = true;
+  const OrbitPoint& p0 = o.points.front();
+  const SimulationResult r = simulate(q, State{p0.x + 1e-3, q.V, p0.phase}, sim);
+  if (r.steady.kind != SteadyKind::periodic) return "NM";
+  const std::string seen = Structure::from_maps(r.steady.maps, r.steady.periods).describe();
+  BOOST_TEST((seen == Structure::parse(s).describe()) == o.stability.stable, s << ": solve says stable = " << o.stability.stable << ", the simulator settles on " << seen);
+  return seen;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(a_stable_orbit_past_its_own_unstable_return_is_in_the_map) {
+  RegionsOptions o;
+  o.window = Window{Param::omega, Param::A0, 2.6, 3.0, 86.0, 94.0};
+  const RegionMap m = map_regions(stribeck_scene(), o);
+  for (double x : {2.75, 2.8}) {
+    Parameters q = stribeck_scene();
+    q.set(Param::omega, x);
+    q.set(Param::A0, 90.0);
+    // The independent truth: the stable 0201 (its first switching point near (-3.9, 4.0)) and 201.
+    std::vector<std::string> truth{settles_from_orbit(q, "0201", -3.95, 4.0), settles_from_orbit(q, "201", -5.0, 3.3)};
+    std::sort(truth.begin(), truth.end());
+    BOOST_TEST(truth == (std::vector<std::string>{Structure::parse("0201").describe(), Structure::parse("201").describe()}));
+    const std::vector<std::string> said = m.structures_at(x, 90.0);
+    BOOST_TEST(said == truth, "at (" << x << ", 90): the map says " << said.size() << " structure(s)" << (said.empty() ? "" : ", first " + said.front()));
+  }
+}
