@@ -140,10 +140,6 @@ LineStyle line_style(LineCode code) {
 
 std::string gnuplot_dash(int dash) { return dash == 6 ? "(14,6)" : std::to_string(dash); }
 
-unsigned region_fill(StructureColours& colours, const std::string& label) {
-  return label == "NM" ? 0xe4e4e4u : colours.fill(label.substr(0, label.find(", N = ")));
-}
-
 bool PlotOptions::is_valid(std::string* why) const {
   if (size != "page" && size != "column") {
     if (why) *why = "--size " + size + ": a PDF figure is page (7 in) or column (3.5 in) wide";

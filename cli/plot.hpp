@@ -158,10 +158,6 @@ LineStyle line_style(LineCode code);
 // gnuplot's dash type for a LineStyle's dash: its number, or the pattern of the long dashes (6).
 std::string gnuplot_dash(int dash);
 
-// A region map's fill for a label ("0201, N = 1", "NM"): NM light grey, a structure the light
-// version of its line colour.
-unsigned region_fill(StructureColours& colours, const std::string& label);
-
 // The gnuplot string literal for a text (quotes and backslashes escaped).
 std::string gnuplot_quote(const std::string& text);
 

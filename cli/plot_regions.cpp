@@ -436,7 +436,10 @@ std::string plot_region_map(const std::string& path, const RegionMap& m, const s
   // Margins in the canvas's pixels (plot.hpp): the legend right of the map, or below it in a column.
   const Canvas c = figure_canvas(path, 1400, 1000, po, 0.8, 1.2);
   const std::size_t entries = fill.size() + 4 + bif_kinds;
-  const double entry_px = c.em * (std::string("codimension 2").size() + 9.0);
+  // The widest legend text: of the line code's entries drawn, and of the regions' swatches.
+  std::size_t chars = std::string(bif_kinds ? "PD (period doubling)" : "codimension 2").size();
+  for (const auto& [key, rgb] : fill) chars = std::max(chars, visible_length(label_text(key)));
+  const double entry_px = c.em * (chars + 6.0);
   const int per_row = std::max(1, static_cast<int>((c.width - 4.0 * c.em) / entry_px));
   const double below_px = c.narrow ? kKeyRow * c.line * std::ceil(double(entries) / per_row) + 0.8 * c.line : 0.0;
   const double left = c.x(5.5 * c.em + 1.5 * c.line), right = 1.0 - c.x(c.narrow ? 2.0 * c.em : entry_px + c.em),

@@ -142,4 +142,14 @@ std::string StructureColours::line(const std::string& structure) {
 
 unsigned StructureColours::fill(const std::string& structure) { return fill_of(rgb(structure)); }
 
+unsigned region_fill(StructureColours& colours, const std::string& label) {
+  if (label == "NM") return 0xe4e4e4u;
+  // One structure of period one: its own colour (the paper's structures have fixed slots). Its
+  // N-fold orbit and orbits that coexist: colours of their own, kept apart from the figure's
+  // others (they border the regions of their first structure).
+  const std::size_t n = label.find(", N = 1");
+  const bool plain = label.find(" or ") == std::string::npos && n != std::string::npos && n + 7 == label.size();
+  return colours.fill(plain ? label.substr(0, n) : label);
+}
+
 }  // namespace stickslip::cli

@@ -44,4 +44,8 @@ class StructureColours {
   std::vector<std::pair<std::string, std::size_t>> taken_;
 };
 
+// A region map's fill for a label ("0201, N = 1", "0201, N = 1 or 201, N = 1", "NM"): NM light
+// grey, a structure the light version of its line colour, coexisting orbits a colour of their own.
+unsigned region_fill(StructureColours& colours, const std::string& label);
+
 }  // namespace stickslip::cli

@@ -126,6 +126,10 @@ std::string motion_script(const LinearSystem& sys, const std::string& title, con
     gp << "set origin " << double(c) / m << ",0\nset size " << 1.0 / m << "," << plane - 0.01 << "\n"
        << "set lmargin " << (m > 2 || canvas.narrow ? 9 : 12) << "\nset xlabel " << quoted("x_" + dof) << "\nset ylabel " << quoted("v_" + dof) << "\n";
     if (po.yrange) gp << "set xrange [" << (*po.yrange)[0] << ":" << (*po.yrange)[1] << "]\n";
+    // A column's phase plane is a third of 3.5 in wide: at most about four x tics (1, 2 or 5 times a power of ten).
+    if (canvas.narrow && !po.yrange)
+      gp << "stats 'trajectory.dat' u " << 2 + k << " nooutput\nr = (STATS_max - STATS_min) / 3.0\ne = r > 0 ? 10**floor(log10(r)) : 1\n"
+         << "t = r / e >= 5 ? 5 * e : r / e >= 2 ? 2 * e : e\nset xtics t\n";
     gp << "set title " << quoted("phase plane of DOF " + dof + " (contact " + std::to_string(c + 1) + ")") << "\n"
        << "plot 'trajectory.dat' u " << 2 + k << ":" << 2 + n + k << " w l lw 1.5 lc rgb '" << colour(k) << "' notitle, "
        << sys.contacts[c].V << " w l dt 2 lc rgb 'gray40' t " << quoted("V_" + std::to_string(c + 1)) << ", 'switching.dat' u "

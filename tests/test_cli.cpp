@@ -934,10 +934,17 @@ BOOST_AUTO_TEST_CASE(regions_draw_the_period_doubling_curve_with_its_dash_and_la
   BOOST_TEST(std::regex_search(gp, std::regex("'b0\\.dat' w l lw [0-9.]+ " + dash + " lc rgb '" + colour + "'")));
   BOOST_TEST(gp.find("set label \"PD\" at first ") != std::string::npos);
   BOOST_TEST(gp.find("tc rgb '" + colour + "'") != std::string::npos);
+  // The SB and GB curves drawn (their legend entries are there only when they are): other dashes.
+  const std::regex curve("'c[0-9]+\\.dat' w l lw [0-9.]+ (dt [^ ]+) lc rgb");
+  int curves = 0;
+  for (auto it = std::sregex_iterator(gp.begin(), gp.end(), curve); it != std::sregex_iterator(); ++it, ++curves)
+    BOOST_TEST((*it)[1].str() != dash);
   for (const char* other : {"SB \\(sliding\\)", "GB \\(grazing\\)"}) {
     std::smatch o;
-    BOOST_TEST_REQUIRE(std::regex_search(gp, o, std::regex("1/0 w l lw [0-9.]+ (dt [^ ]+) lc rgb '(#[0-9a-f]+)' t '" + std::string(other) + "'")));
-    BOOST_TEST(o[1].str() != dash, other);
+    if (std::regex_search(gp, o, std::regex("1/0 w l lw [0-9.]+ (dt [^ ]+) lc rgb '(#[0-9a-f]+)' t '" + std::string(other) + "'")))
+      BOOST_TEST(o[1].str() != dash, other);
+    else
+      BOOST_TEST(curves == 0, other << " drawn without its legend entry");
   }
   BOOST_TEST(gp.find("LP (fold)") == std::string::npos);
   BOOST_TEST(gp.find("NS (Neimark-Sacker)") == std::string::npos);

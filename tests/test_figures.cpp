@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "cli_runner.hpp"
+#include "plot.hpp"
 #include "plot_text.hpp"
 #include "structure_colours.hpp"
 #include "stickslip/structure.hpp"
@@ -109,6 +110,21 @@ BOOST_AUTO_TEST_CASE(no_two_structures_of_a_figure_share_a_colour) {
     StructureColours figure;
     BOOST_TEST(colour_distance(figure.rgb(a), figure.rgb(b)) >= 20.0, a << " vs " << b);
   }
+}
+
+// A region of coexisting orbits, or of an N-fold orbit, is not drawn in the colour of its first
+// structure: 0201 and "0201 or 201", (02)^2 01 and its N = 2 orbit border each other in the
+// Stribeck region map of the guide (bifurcations.png).
+BOOST_AUTO_TEST_CASE(coexistence_regions_have_colours_of_their_own) {
+  StructureColours colours;
+  const std::vector<std::string> keys{"0201, N = 1", "201, N = 1", "0201, N = 1 or 201, N = 1", "(02)^2 01, N = 1",
+                                      "(02)^2 01, N = 1 or (02)^3 01, N = 3", "(02)^2 01, N = 1 or (02)^2 01, N = 2", "(02)^2 01, N = 2"};
+  std::vector<unsigned> rgb;
+  for (const std::string& k : keys) rgb.push_back(region_fill(colours, k));
+  BOOST_TEST(rgb[0] == fill_of(colours.rgb("0201")));  // one structure: its own colour, N aside
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      BOOST_TEST(colour_distance(rgb[i], rgb[j]) >= StructureColours::kMinDistance, keys[i] << " vs " << keys[j]);
 }
 
 // The default scene's atlas over a window with (02)^2 01, 0201 and 201 (Table 1), drawn as SVG.

@@ -71,6 +71,8 @@ BOOST_AUTO_TEST_CASE(every_example_scene_round_trips) {
   int seen = 0;
   for (const auto& e : std::filesystem::recursive_directory_iterator(STICKSLIP_EXAMPLES_DIR)) {
     if (e.path().extension() != ".toml") continue;
+    const std::string name = e.path().filename().string();
+    if (name.ends_with(".study.toml")) continue;  // a study (docs/studies.md) names a scene; it is not one
     const Scene a = read_scene(e.path().string());
     require_same_scene(a, parse_scene(scene_toml(a), e.path().string()));
     ++seen;
