@@ -145,13 +145,7 @@ class BranchCurve final : public WeightedCurve {
     at_ = lambda;
     Parameters p = sys_.parameters();
     p.set(param_, lambda);
-    try {
-      sys_.set_parameters(p, false);
-      valid_ = true;
-    } catch (const InputError&) {
-      valid_ = false;
-    }
-    return valid_;
+    return valid_ = sys_.try_set_parameters(p, false);
   }
   const EquationSystem& system() const { return sys_; }
   // The period in time of unknowns u at parameter value λ.

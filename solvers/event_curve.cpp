@@ -206,13 +206,7 @@ class AugmentedSystem final : public WeightedCurve {
     Parameters p = sys_.parameters();
     p.set(w_.x, lx);
     p.set(w_.y, ly);
-    try {
-      sys_.set_parameters(p, false);
-      valid_ = true;
-    } catch (const InputError&) {
-      valid_ = false;
-    }
-    return valid_;
+    return valid_ = sys_.try_set_parameters(p, false);
   }
   // The smooth bifurcation's test function at z (unscaled: u, mu_x, mu_y); NaN outside the valid parameters.
   double test_at(const Eigen::VectorXd& z) {

@@ -18,6 +18,15 @@ EquationSystem::EquationSystem(Structure s, const Parameters& p) : s_(std::move(
   set_parameters(p);
 }
 
+bool EquationSystem::try_set_parameters(const Parameters& p, bool rescale) {
+  try {
+    set_parameters(p, rescale);
+    return true;
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
 void EquationSystem::set_parameters(const Parameters& p, bool rescale) {
   p.validate();
   if ((p.A0 == 0.0) != autonomous_)

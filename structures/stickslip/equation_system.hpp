@@ -39,6 +39,8 @@ class EquationSystem {
   // Validated. With rescale = false the residual scales stay as they were, so that the residual
   // is a smooth function of the parameters (continuation, finite differences).
   void set_parameters(const Parameters& p, bool rescale = true);
+  // set_parameters where p is valid for this system; false (the system unchanged) where it is not.
+  bool try_set_parameters(const Parameters& p, bool rescale = true);
   std::size_t maps() const { return s_.size(); }
   std::size_t size() const { return 2 * s_.size() + (autonomous_ ? 1 : 0); }
 
