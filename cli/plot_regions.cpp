@@ -385,6 +385,18 @@ std::string plot_region_map(const std::string& path, const RegionMap& m, const s
     }
     return it->second;
   };
+  // Every fill of the map known before any is chosen (structure_colours.hpp's prepare).
+  std::vector<std::string> names;
+  auto name = [&](const std::string& key) {
+    if (key.empty() || key == "NM") return;
+    const std::string n = region_colour_name(key);
+    if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
+  };
+  for (std::size_t k : order) {
+    name(regions[k].key);
+    for (const auto& [u, key] : regions[k].mixed) name(key);
+  }
+  colours.prepare(names);
   PlotData cells{"cells.dat", {}};
   for (std::size_t k : order) {
     const Face& face = regions[k];

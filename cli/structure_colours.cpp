@@ -106,7 +106,10 @@ std::size_t StructureColours::slot(const std::string& structure) {
   // that keeps kMinDistance from the figure's colours, else the farthest from them.
   std::vector<std::size_t> free;
   for (std::size_t k = 0; k < std::size(kLines); ++k)
-    if (!is_fixed(k)) free.push_back(k);
+    if (usable(k)) free.push_back(k);
+  if (free.empty())  // every colour is in the figure: the farthest of the non-fixed ones
+    for (std::size_t k = 0; k < std::size(kLines); ++k)
+      if (!is_fixed(k)) free.push_back(k);
   std::uint64_t h = 1469598103934665603ull;
   for (unsigned char c : structure) h = (h ^ c) * 1099511628211ull;
   const auto nearest = [&](std::size_t k) {
@@ -134,6 +137,20 @@ std::size_t StructureColours::slot(const std::string& structure) {
 
 unsigned StructureColours::rgb(const std::string& structure) { return kLines[slot(structure)]; }
 
+bool StructureColours::usable(std::size_t k) const {
+  if (std::any_of(taken_.begin(), taken_.end(), [k](const auto& t) { return t.second == k; })) return false;
+  for (const auto& [name, slot] : kFixed)
+    if (slot == k) return !figure_.empty() && std::find(figure_.begin(), figure_.end(), name) == figure_.end();
+  return true;
+}
+
+void StructureColours::prepare(const std::vector<std::string>& structures) {
+  figure_ = structures;
+  for (const std::string& s : structures)
+    if (std::any_of(std::begin(kFixed), std::end(kFixed), [&](const auto& f) { return s == f.first; })) slot(s);
+  for (const std::string& s : structures) slot(s);
+}
+
 std::string StructureColours::line(const std::string& structure) {
   char buf[8];
   std::snprintf(buf, sizeof buf, "#%06x", rgb(structure));
@@ -147,9 +164,13 @@ unsigned region_fill(StructureColours& colours, const std::string& label) {
   // One structure of period one: its own colour (the paper's structures have fixed slots). Its
   // N-fold orbit and orbits that coexist: colours of their own, kept apart from the figure's
   // others (they border the regions of their first structure).
+  return colours.fill(region_colour_name(label));
+}
+
+std::string region_colour_name(const std::string& label) {
   const std::size_t n = label.find(", N = 1");
   const bool plain = label.find(" or ") == std::string::npos && n != std::string::npos && n + 7 == label.size();
-  return colours.fill(plain ? label.substr(0, n) : label);
+  return plain ? label.substr(0, n) : label;
 }
 
 }  // namespace stickslip::cli

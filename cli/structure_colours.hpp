@@ -38,14 +38,23 @@ class StructureColours {
   std::string line(const std::string& structure);
   unsigned fill(const std::string& structure);
   unsigned rgb(const std::string& structure);
+  // Every entry a figure will draw, given before its colours are asked: the paper's structures
+  // among them take their fixed slots first, and the others may also take the fixed slots of
+  // paper structures the figure does not hold (a figure of many non-paper entries, such as a
+  // region map's coexistence and N-fold regions, has 24 colours to share, not 10).
+  void prepare(const std::vector<std::string>& structures);
 
  private:
   std::size_t slot(const std::string& structure);
+  bool usable(std::size_t k) const;
   std::vector<std::pair<std::string, std::size_t>> taken_;
+  std::vector<std::string> figure_{};  // prepare()'s entries; empty: the figure is not known
 };
 
 // A region map's fill for a label ("0201, N = 1", "0201, N = 1 or 201, N = 1", "NM"): NM light
 // grey, a structure the light version of its line colour, coexisting orbits a colour of their own.
 unsigned region_fill(StructureColours& colours, const std::string& label);
+// The name region_fill colours a label by (the structure of a plain period-one label, else the label).
+std::string region_colour_name(const std::string& label);
 
 }  // namespace stickslip::cli

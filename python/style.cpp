@@ -44,6 +44,14 @@ void bind_style(py::module_& m) {
       }, py::arg("structure"), "'#rrggbb' of a structure's lines (a Structure, or its canonical text)")
       .def("fill", [](cli::StructureColours& c, const std::string& label) { return hex(cli::region_fill(c, label)); }, py::arg("label"),
            "'#rrggbb' of a region map's region labelled '0201, N = 1' (or 'NM')")
+      .def("prepare", [](cli::StructureColours& c, const std::vector<std::string>& labels) {
+        std::vector<std::string> names;
+        for (const std::string& l : labels)
+          if (l != "NM") names.push_back(cli::region_colour_name(l));
+        c.prepare(names);
+      }, py::arg("labels"),
+           "Every region label (or structure text) the figure will draw, before its colours are asked: as the program's "
+           "region maps do, so that many coexistence and N-fold regions keep distinct colours")
       .def("__repr__", [](const cli::StructureColours&) { return std::string("StructureColours()"); });
   m.def("event_marks", [](const py::handle& what) {
     std::vector<Branch> branches;

@@ -127,6 +127,29 @@ BOOST_AUTO_TEST_CASE(coexistence_regions_have_colours_of_their_own) {
       BOOST_TEST(colour_distance(rgb[i], rgb[j]) >= StructureColours::kMinDistance, keys[i] << " vs " << keys[j]);
 }
 
+// The guide's Stribeck region map (bifurcations.png) has 17 fills, most of them coexistence and
+// N-fold regions: with the figure's entries known first (prepare), all stay kMinDistance apart,
+// which the 10 colours left by the paper's fixed slots cannot do.
+BOOST_AUTO_TEST_CASE(a_region_map_of_many_entries_keeps_its_fills_apart) {
+  const std::vector<std::string> labels{
+      "021, N = 1 or 201, N = 1", "201, N = 1", "0201, N = 1", "0201, N = 1 or 201, N = 1", "2(01)^2, N = 1 or 201, N = 1",
+      "(02)^2 01, N = 1", "(02)^2 01, N = 1 or (02)^2 01, N = 2", "(02)^2 01, N = 1 or (02)^3 01, N = 3",
+      "(02)^2 01, N = 1 or 02(0201)^2, N = 2", "(02)^2 01, N = 2", "(02)^2 01, N = 2 or (02)^3 01, N = 3", "(02)^3 01, N = 3",
+      "02(0201)^2, N = 2", "02(0201)^2, N = 2 or 0201, N = 1", "((02)^2 01)^2, N = 2", "02(0201)^3, N = 4", "02(0201)^5, N = 6"};
+  std::vector<std::string> names;
+  for (const std::string& l : labels) names.push_back(region_colour_name(l));
+  StructureColours colours;
+  colours.prepare(names);
+  std::vector<std::pair<unsigned, std::string>> fills;
+  for (const std::string& l : labels) fills.emplace_back(region_fill(colours, l), l);
+  for (std::size_t i = 0; i < fills.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      BOOST_TEST(colour_distance(fills[i].first, fills[j].first) >= StructureColours::kMinDistance, fills[i].second << " vs " << fills[j].second);
+  StructureColours paper;  // the paper's structures keep their colours in a prepared figure
+  BOOST_TEST(region_fill(colours, "0201, N = 1") == region_fill(paper, "0201, N = 1"));
+  BOOST_TEST(region_fill(colours, "201, N = 1") == region_fill(paper, "201, N = 1"));
+}
+
 // The default scene's atlas over a window with (02)^2 01, 0201 and 201 (Table 1), drawn as SVG.
 BOOST_AUTO_TEST_CASE(atlas_figures_label_and_legend_what_they_draw) {
   const fs::path dir = temp_name("figs"), kept = temp_name("kept");

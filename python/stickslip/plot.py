@@ -161,6 +161,7 @@ def regions(ax, regions, colours=None, nx=200, ny=140, legend=True):
     if decided:
         from matplotlib.colors import ListedColormap
         names = list(grid.names)
+        colours.prepare(names)
         cmap = ListedColormap(["#ffffff"] + [colours.fill(n) for n in names])
         ax.pcolormesh(grid.x, grid.y, grid.index + 1, cmap=cmap, vmin=0, vmax=len(names), shading="nearest")
         if legend:
