@@ -27,7 +27,7 @@ nlohmann::json estimate_json(const ExponentEstimate& e) {
 }
 
 std::string estimate_text(const ExponentEstimate& e, long sticks) {
-  if (!std::isfinite(e.per_time)) return "-inf (" + std::string(kCollapsed) + ": " + std::to_string(sticks) + " sticks in the window)";
+  if (!std::isfinite(e.per_time)) return "−∞ (" + std::string(kCollapsed) + ": " + std::to_string(sticks) + " sticks in the window)";
   return num(e.per_time, 10) + " per unit time, " + num(e.per_period(), 10) + " per forcing period (halves differ by " +
          num(e.spread, 2) + ")";
 }

@@ -107,9 +107,6 @@ std::size_t StructureColours::slot(const std::string& structure) {
   std::vector<std::size_t> free;
   for (std::size_t k = 0; k < std::size(kLines); ++k)
     if (usable(k)) free.push_back(k);
-  if (free.empty())  // every colour is in the figure: the farthest of the non-fixed ones
-    for (std::size_t k = 0; k < std::size(kLines); ++k)
-      if (!is_fixed(k)) free.push_back(k);
   std::uint64_t h = 1469598103934665603ull;
   for (unsigned char c : structure) h = (h ^ c) * 1099511628211ull;
   const auto nearest = [&](std::size_t k) {
@@ -137,8 +134,10 @@ std::size_t StructureColours::slot(const std::string& structure) {
 
 unsigned StructureColours::rgb(const std::string& structure) { return kLines[slot(structure)]; }
 
+// A slot another structure may take: a free one (taken ones stay candidates, at distance 0, so the
+// hash's start does not depend on what the figure took before), or, in a prepared figure, a fixed
+// slot of a paper structure the figure does not hold.
 bool StructureColours::usable(std::size_t k) const {
-  if (std::any_of(taken_.begin(), taken_.end(), [k](const auto& t) { return t.second == k; })) return false;
   for (const auto& [name, slot] : kFixed)
     if (slot == k) return !figure_.empty() && std::find(figure_.begin(), figure_.end(), name) == figure_.end();
   return true;

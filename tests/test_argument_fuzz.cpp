@@ -99,7 +99,8 @@ Outcome random_run(std::mt19937& g, const std::string& command, const std::vecto
   auto pick = [&](std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(g); };
   Outcome o;
   std::string args = base_of(command);
-  const std::size_t count = 1 + pick(3);
+  // A command with no options of its own here (study, in a build without the Python module) runs bare.
+  const std::size_t count = options.empty() ? 0 : 1 + pick(3);
   for (std::size_t i = 0; i < count; ++i) {
     const Option& opt = options[pick(options.size())];
     // A region map on numeric flows (a cubic spring, a Stribeck law) takes minutes, not seconds

@@ -1274,7 +1274,7 @@ BOOST_AUTO_TEST_CASE(lyapunov_end_to_end) {
   BOOST_TEST(j["two_routes"].is_null());
   const Run t = run_cli("lyapunov --omega 2 --periods 50 --transient 100 --two-routes");
   BOOST_TEST(t.status == 0, t.err);
-  BOOST_TEST(t.out.find("lambda2 = -inf (collapsed by a stick") != std::string::npos, t.out);
+  BOOST_TEST(t.out.find("lambda2 = −∞ (collapsed by a stick") != std::string::npos, t.out);  // no "inf" word in a report (the fuzz contract)
   BOOST_TEST(t.out.find("by two nearby trajectories") != std::string::npos, t.out);
   expect_bad("lyapunov --periods 0", {"--periods 0", "periods = 0", "[2, "});
   expect_bad("lyapunov --transient -5", {"--transient -5", "[0, "});

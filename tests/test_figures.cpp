@@ -108,7 +108,8 @@ BOOST_AUTO_TEST_CASE(no_two_structures_of_a_figure_share_a_colour) {
   for (const auto& [a, b] : {std::pair{"201", "(20)^6"}, {"201", "(20)^7"}, {"(20)^6", "(20)^7"}, {"0201", "(20)^8"}, {"0201", "(20)^4"},
                              {"(20)^8", "(20)^4"}, {"21", "(02)^3 (01)^2"}, {"20", "(20)^3"}}) {
     StructureColours figure;
-    BOOST_TEST(colour_distance(figure.rgb(a), figure.rgb(b)) >= 20.0, a << " vs " << b);
+    const unsigned first = figure.rgb(a), second = figure.rgb(b);  // asked in this order (a figure's order decides)
+    BOOST_TEST(colour_distance(first, second) >= 20.0, a << " vs " << b);
   }
 }
 
