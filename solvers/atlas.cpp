@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "stickslip/error.hpp"
+#include "stickslip/number_text.hpp"
 #include "stickslip/simulator.hpp"
 #include "stickslip/switching.hpp"
 
@@ -45,13 +46,6 @@ namespace {
 
 // A stretch next to a sample without contact, wider than this share of the range, is still explored.
 constexpr double kWideNoContact = 1.0 / 16.0;
-
-std::string num(double v, int digits = 10) {
-  std::ostringstream os;
-  os.precision(digits);
-  os << v;
-  return os.str();
-}
 
 // Something to continue: a structure's orbit at a parameter value, and, for an orbit born at an
 // event, the direction (scaled tangent hint) to step off in.
@@ -179,9 +173,9 @@ class Mapper {
       budget_spent_ = true;
       return;
     }
-    activity_ = "simulating at " + std::string(param_name(o_.param)) + " = " + num(v, 6) + " (" + why + ")";
+    activity_ = "simulating at " + std::string(param_name(o_.param)) + " = " + number_text(v, 6) + " (" + why + ")";
     const SimulationResult r = run_simulation(q, State{0.0, q.V, 0.0}, o_.simulate_periods);
-    handle_simulation(r, v, "simulation at " + std::string(param_name(o_.param)) + " = " + num(v) + " (" + why + ")");
+    handle_simulation(r, v, "simulation at " + std::string(param_name(o_.param)) + " = " + number_text(v) + " (" + why + ")");
   }
 
   void handle_simulation(const SimulationResult& r, double v, const std::string& origin) {
@@ -205,8 +199,8 @@ class Mapper {
     SolveOptions so;
     if (o_.progress) so.progress = relay();
     const Orbit o = solve(s, at(v), so);
-    if (o.ok()) queue_.push_back(Task{s, o.unknowns, v, std::nullopt, "the given structure solved at " + num(v)});
-    else atlas_.notes.push_back("the given structure " + s.str() + " at " + num(v) + ": " + o.reason);
+    if (o.ok()) queue_.push_back(Task{s, o.unknowns, v, std::nullopt, "the given structure solved at " + number_text(v)});
+    else atlas_.notes.push_back("the given structure " + s.str() + " at " + number_text(v) + ": " + o.reason);
   }
 
   void mark_no_contact(double v) {
@@ -290,7 +284,7 @@ class Mapper {
       return;
     }
     if (!t.hint && covered(t.s, t.value)) return;
-    activity_ = "following " + t.s.str() + " from " + num(t.value, 6);
+    activity_ = "following " + t.s.str() + " from " + number_text(t.value, 6);
     EquationSystem sys(t.s, at(t.value));
     Eigen::VectorXd u = t.u;
     SolveOptions so;
@@ -339,7 +333,7 @@ class Mapper {
           std::abs(b.branch.high() - br.high()) <= 1e-7 * (1 + std::abs(br.high())))
         return;
     atlas_.branches.push_back(AtlasBranch{br, t.origin});
-    news(br.structure.str() + " on [" + num(br.low(), 7) + ", " + num(br.high(), 7) + "]");
+    news(br.structure.str() + " on [" + number_text(br.low(), 7) + ", " + number_text(br.high(), 7) + "]");
     follow(br);
   }
 
@@ -351,7 +345,7 @@ class Mapper {
       EquationSystem sys(br.structure, at(e.value));
       const auto beyond = orbit_beyond(sys, e);
       const std::string origin = "beyond " + std::string(event_kind_name(e.kind)) + " of " + br.structure.str() + " at " +
-                                 num(e.value, 12);
+                                 number_text(e.value, 12);
       if (!beyond) {
         simulate_beyond(br, e, origin);
         continue;
@@ -363,7 +357,7 @@ class Mapper {
     }
     if (o_.follow_period_doubling)
       for (const Event& e : br.events)
-        if (e.kind == EventKind::period_doubling && e.next) simulate_beyond(br, e, "beyond the period doubling of " + br.structure.str() + " at " + num(e.value, 12));
+        if (e.kind == EventKind::period_doubling && e.next) simulate_beyond(br, e, "beyond the period doubling of " + br.structure.str() + " at " + number_text(e.value, 12));
   }
 
   // +1 when the branch lies below the event (so beyond is above), -1 otherwise.
@@ -399,14 +393,14 @@ class Mapper {
       for (double f : {0.5, 1.0, 2.0}) {
         const double w = e.value + f * (side->value - e.value);
         if (w < from_ || w > to_)
-          return searched(br, e, CascadeEnd::window, "the simulation for the doubled orbit at " + p + " = " + num(w, 8) + " would lie beyond the range" +
+          return searched(br, e, CascadeEnd::window, "the simulation for the doubled orbit at " + p + " = " + number_text(w, 8) + " would lie beyond the range" +
                                                          (tried.empty() ? "" : " (at " + tried + " it did not settle)"));
         const int before = atlas_.simulations;
         if (simulate_from(br.structure, e.unknowns, w, origin, 8.0))
-          return searched(br, e, CascadeEnd::not_found, "the simulation at " + p + " = " + num(w, 8) + " settled on " + samples_.back().what);
+          return searched(br, e, CascadeEnd::not_found, "the simulation at " + p + " = " + number_text(w, 8) + " settled on " + samples_.back().what);
         if (atlas_.simulations == before && budget_spent_)
-          return searched(br, e, CascadeEnd::step_limit, "the atlas's budget of " + num(o_.max_simulation_steps, 3) + " simulation steps was spent");
-        tried += (tried.empty() ? "" : ", ") + num(w, 8);
+          return searched(br, e, CascadeEnd::step_limit, "the atlas's budget of " + number_text(o_.max_simulation_steps, 3) + " simulation steps was spent");
+        tried += (tried.empty() ? "" : ", ") + number_text(w, 8);
       }
       return searched(br, e, CascadeEnd::not_found, "the simulations at " + p + " = " + tried + " did not settle");
     }
@@ -437,7 +431,7 @@ class Mapper {
       budget_spent_ = true;
       return false;
     }
-    activity_ = "simulating at " + std::string(param_name(o_.param)) + " = " + num(v, 6) + " (" + origin.substr(0, 40) + ")";
+    activity_ = "simulating at " + std::string(param_name(o_.param)) + " = " + number_text(v, 6) + " (" + origin.substr(0, 40) + ")";
     const SimulationResult r = run_simulation(q, State{u[2 * k], q.V, u[2 * k + 1]}, longer * o_.simulate_periods);
     handle_simulation(r, v, origin);
     return r.steady.kind == SteadyKind::periodic;
@@ -505,7 +499,7 @@ class Mapper {
     const auto cov = merged();
     classify_gaps();
     if (budget_spent_)
-      atlas_.notes.push_back("the budget of " + num(o_.max_simulation_steps, 3) + " simulation steps was spent after " +
+      atlas_.notes.push_back("the budget of " + number_text(o_.max_simulation_steps, 3) + " simulation steps was spent after " +
                              std::to_string(atlas_.simulations) + " simulations: stretches left unsampled are unresolved");
     // Families cut at the maximum word length.
     if (!too_long_.empty()) {
@@ -644,12 +638,12 @@ class Mapper {
           break;
         default: break;
       }
-      parts.push_back(part + " (at " + p + " = " + num(e.v) + ": " + e.what + ")");
+      parts.push_back(part + " (at " + p + " = " + number_text(e.v) + ": " + e.what + ")");
     }
     if (wide > 0 || seen.empty())
-      parts.push_back(std::string(seen.empty() ? "no motion was seen between " + num(u.low) + " and " + num(u.high)
+      parts.push_back(std::string(seen.empty() ? "no motion was seen between " + number_text(u.low) + " and " + number_text(u.high)
                                                : std::to_string(wide) + " stretches were not sampled to the resolution") +
-                      (budget_spent_ ? " (the budget of " + num(o_.max_simulation_steps, 3) + " simulation steps was spent)"
+                      (budget_spent_ ? " (the budget of " + number_text(o_.max_simulation_steps, 3) + " simulation steps was spent)"
                                      : stopped_ ? " (the atlas was stopped)" : ""));
     for (const std::string& part : parts) u.evidence += (u.evidence.empty() ? "" : "; ") + part;
     u.what = u.kind == UnresolvedKind::unsettled ? "not settled" : u.kind == UnresolvedKind::stuck ? "stuck"
@@ -728,7 +722,7 @@ void add_no_contact_branches(const Parameters& p, const AtlasOptions& o, Atlas& 
     q.set(o.param, 0.5 * (lo + hi));
     const NoContactOrbit orbit = solve_no_contact(q);
     if (!orbit.ok()) {
-      a.notes.push_back("no NM orbit solved at " + std::string(param_name(o.param)) + " = " + num(0.5 * (lo + hi)) + ": " + orbit.reason);
+      a.notes.push_back("no NM orbit solved at " + std::string(param_name(o.param)) + " = " + number_text(0.5 * (lo + hi)) + ": " + orbit.reason);
       continue;
     }
     NoContactBranchOptions bo;
@@ -750,13 +744,13 @@ Atlas map_range(const Parameters& p, std::pair<double, double> range, const Atla
   if (!o.is_valid(&why)) throw InputError(why);
   const auto [from, to] = range;
   if (!(std::isfinite(from) && std::isfinite(to) && from < to))
-    throw InputError("atlas: the range from " + num(from) + " to " + num(to) + " must be finite with from < to");
+    throw InputError("atlas: the range from " + number_text(from) + " to " + number_text(to) + " must be finite with from < to");
   for (double v : {from, to}) {
     Parameters q = p;
     q.set(o.param, v);
     q.validate();
     if (!magnitudes_in_range(q, nullptr, &why))
-      throw InputError("atlas: at " + std::string(param_name(o.param)) + " = " + num(v) + ": " + why);
+      throw InputError("atlas: at " + std::string(param_name(o.param)) + " = " + number_text(v) + ": " + why);
   }
   // The simulations at the range's ends always run: each must fit the budget on its own.
   const double eps = 1e-6 * (to - from);
@@ -766,9 +760,9 @@ Atlas map_range(const Parameters& p, std::pair<double, double> range, const Atla
     if (!q.is_valid(nullptr)) continue;
     const double steps = o.simulate_periods * steps_per_period(q);
     if (steps > 0.5 * o.max_simulation_steps)
-      throw InputError("atlas: a simulation of " + num(o.simulate_periods) + " periods at " + std::string(param_name(o.param)) +
-                       " = " + num(v) + " takes " + num(steps, 3) + " steps, more than half the budget of " +
-                       num(o.max_simulation_steps, 3) + " (choose a range whose ends are cheaper to simulate)");
+      throw InputError("atlas: a simulation of " + number_text(o.simulate_periods) + " periods at " + std::string(param_name(o.param)) +
+                       " = " + number_text(v) + " takes " + number_text(steps, 3) + " steps, more than half the budget of " +
+                       number_text(o.max_simulation_steps, 3) + " (choose a range whose ends are cheaper to simulate)");
   }
   if (start && start->size() > o.max_word)
     throw InputError("atlas: the given structure " + start->str() + " has " + std::to_string(start->size()) +

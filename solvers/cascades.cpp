@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "stickslip/atlas.hpp"
+#include "stickslip/number_text.hpp"
 #include "stickslip/rewrite.hpp"
 
 namespace stickslip {
@@ -23,13 +24,6 @@ std::string cascade_end_name(CascadeEnd e) {
 }
 
 namespace {
-
-std::string num(double v, int digits = 12) {
-  std::ostringstream os;
-  os.precision(digits);
-  os << v;
-  return os.str();
-}
 
 class Chains {
  public:
@@ -177,7 +171,7 @@ class Chains {
     for (const BranchEnd& e : br.ends)
       if (!far || std::abs(e.event.value - birth) > std::abs(far->event.value - birth)) far = &e;
     const std::string p(param_name(br.param));
-    const std::string at = far ? " at " + p + " = " + num(far->event.value) : "";
+    const std::string at = far ? " at " + p + " = " + number_text(far->event.value, 12) : "";
     const std::size_t k = c.doublings.size() + 1;  // the member after br
     if (!far || far->cause == BranchEndCause::event) {
       if (far && far->event.kind == EventKind::range_end) {
