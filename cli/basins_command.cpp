@@ -54,6 +54,19 @@ nlohmann::json attractor_json(const Attractor& a) {
   return j;
 }
 
+// The contract's {"<structure>": f, …, "unsettled": f}: an attractor by its structure (with its N
+// where N > 1, by its name where it has none), prefixed "unconfirmed " where solve did not confirm it.
+nlohmann::json fractions_json(const BasinMap& m) {
+  nlohmann::json f = nlohmann::json::object();
+  for (const Attractor& a : m.attractors) {
+    const std::string key = a.structure.empty() || a.steady.periods != 1 ? a.name : a.structure;
+    const std::string name = a.confirmed ? key : "unconfirmed " + key;
+    f[name] = f.value(name, 0.0) + a.fraction;
+  }
+  f["unsettled"] = m.unsettled_fraction;
+  return f;
+}
+
 nlohmann::json basins_json(const BasinMap& m) {
   nlohmann::json j;
   const auto axis = [](const BasinAxis& a) {
@@ -64,6 +77,7 @@ nlohmann::json basins_json(const BasinMap& m) {
   j["attractors"] = nlohmann::json::array();
   for (const Attractor& a : m.attractors) j["attractors"].push_back(attractor_json(a));
   j["unsettled"] = {{"count", m.unsettled}, {"fraction", m.unsettled_fraction}};
+  j["fractions"] = fractions_json(m);
   nlohmann::json rows = nlohmann::json::array();
   for (int r = 0; r < m.y.cells; ++r) {
     nlohmann::json row = nlohmann::json::array();

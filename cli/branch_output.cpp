@@ -249,13 +249,12 @@ LegendSplit split_legend(const std::vector<Branch>& branches, const std::vector<
 const std::vector<MeasureChoice>& measure_choices() {
   static const std::vector<MeasureChoice> choices = {
       {"period", "period T = 2πN/Ω", &OrbitMeasures::period},
-      {"max_abs_x", "max |x|", &OrbitMeasures::max_abs_x},
-      {"max_abs_v", "max |x′|", &OrbitMeasures::max_abs_v},
-      {"peak_to_peak", "peak-to-peak amplitude max x − min x", &OrbitMeasures::peak_to_peak},
-      {"max_friction", "largest friction force max |b_α|", &OrbitMeasures::max_friction},
+      {"max_x", "max |x|", &OrbitMeasures::max_x},
+      {"max_v", "max |x′|", &OrbitMeasures::max_v},
+      {"amplitude", "peak-to-peak amplitude max x − min x", &OrbitMeasures::amplitude},
+      {"max_force", "largest friction force max |b_α|", &OrbitMeasures::max_force},
       {"dissipated", "energy dissipated per period ∫ b_α(w) w dt", &OrbitMeasures::dissipated},
       {"stick_fraction", "stick fraction of the period", &OrbitMeasures::stick_fraction},
-      {"amplitude", "amplitude max x − min x", &OrbitMeasures::peak_to_peak},
   };
   return choices;
 }
@@ -263,7 +262,7 @@ const std::vector<MeasureChoice>& measure_choices() {
 std::string measure_names() {
   std::string out;
   for (const MeasureChoice& m : measure_choices())
-    out += (out.empty() ? "" : ", ") + std::string(m.key) + (std::string(m.key) == "amplitude" ? " (= peak_to_peak)" : "");
+    out += (out.empty() ? "" : ", ") + std::string(m.key);
   return out;
 }
 

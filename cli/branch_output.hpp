@@ -34,10 +34,9 @@ struct MeasureChoice {
   const char* label;
   double OrbitMeasures::* field;
 };
-// The choices, in the JSON's order, and "amplitude" (the peak-to-peak amplitude, as the usual
-// response curve names it).
+// The choices, in the JSON's order (the names of MODELS.md's "measures"; docs/guide.md).
 const std::vector<MeasureChoice>& measure_choices();
-// "period, max_abs_x, ..., amplitude (= peak_to_peak)".
+// "period, max_x, max_v, amplitude, max_force, dissipated, stick_fraction".
 std::string measure_names();
 // The choice named `name`; throws InputError "COMMAND: --measure NAME: ... one of ..." otherwise.
 const MeasureChoice& measure_choice(const std::string& command, const std::string& name);

@@ -20,10 +20,23 @@ namespace {
 
 constexpr const char* kCollapsed = "collapsed by a stick";
 
+// A number, or null where a stick collapsed the direction (JSON has no −∞).
+nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+// The spectrum by the contract's names: "exponents" per unit time (largest first), "per_period",
+// "error" (the convergence estimate: the halves' difference), and which a stick collapsed.
+void spectrum_json(const std::vector<ExponentEstimate>& es, nlohmann::json& j) {
+  j["exponents"] = j["per_period"] = j["error"] = j["collapsed"] = nlohmann::json::array();
+  for (const ExponentEstimate& e : es) {
+    j["exponents"].push_back(finite_or_null(e.per_time));
+    j["per_period"].push_back(finite_or_null(e.per_period()));
+    j["error"].push_back(std::isfinite(e.per_time) ? finite_or_null(e.spread) : nlohmann::json(nullptr));
+    j["collapsed"].push_back(!std::isfinite(e.per_time));
+  }
+}
+
 nlohmann::json estimate_json(const ExponentEstimate& e) {
-  if (!std::isfinite(e.per_time))
-    return {{"per_time", nullptr}, {"per_period", nullptr}, {"spread", nullptr}, {"collapsed", kCollapsed}};
-  return {{"per_time", e.per_time}, {"per_period", e.per_period()}, {"spread", e.spread}};
+  return {{"exponent", finite_or_null(e.per_time)}, {"per_period", finite_or_null(e.per_period())}, {"error", finite_or_null(e.spread)}};
 }
 
 std::string estimate_text(const ExponentEstimate& e, long sticks) {
@@ -81,7 +94,7 @@ class Lyapunov : public Command {
     const bool periodic = r.steady.kind == SteadyKind::periodic;
     if (scene_.json()) {
       nlohmann::json j;
-      j["exponents"] = {estimate_json(r.exponents[0]), estimate_json(r.exponents[1])};
+      spectrum_json({r.exponents[0], r.exponents[1]}, j);
       j["period"] = r.period;
       j["periods"] = o.periods;
       j["transient"] = o.transient;

@@ -150,10 +150,15 @@ class Simulate : public Command {
     }
     if (scene_.json()) {
       nlohmann::json j = simulation_json(p, r, init, periods_, ms);
-      nlohmann::json rows = nlohmann::json::array();
-      for (const SectionPoint& q : pts)
-        rows.push_back({{"t", q.phase / p.omega}, {"x", q.x}, {"y", q.y}, {"phase", phase(q)}, {"map", q.map}});
-      j["section"] = {{"kind", name}, {"count", pts.size()}, {"points", rows}};
+      // The contract's rows [phase, x, v]: the phase Ωt along the run, not reduced (t = phase/Ω).
+      nlohmann::json rows = nlohmann::json::array(), maps = nlohmann::json::array();
+      for (const SectionPoint& q : pts) {
+        rows.push_back({q.phase, q.x, q.y});
+        maps.push_back(q.map);
+      }
+      j["section"] = rows;
+      j["section_kind"] = name;
+      j["section_maps"] = maps;  // the map each point starts (0 a stick)
       std::cout << with_provenance(j, p, options_json(so)).dump(2) << '\n';
       return 0;
     }

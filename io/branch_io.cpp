@@ -89,10 +89,10 @@ OrbitMeasures point_measures(const Branch& b, const BranchPoint& p) {
 
 nlohmann::json measures_json(const OrbitMeasures& m) {
   return {{"period", m.period},
-          {"max_abs_x", m.max_abs_x},
-          {"max_abs_v", m.max_abs_v},
-          {"peak_to_peak", m.peak_to_peak},
-          {"max_friction", m.max_friction},
+          {"max_x", m.max_x},
+          {"max_v", m.max_v},
+          {"amplitude", m.amplitude},
+          {"max_force", m.max_force},
           {"dissipated", m.dissipated},
           {"stick_fraction", m.stick_fraction}};
 }
@@ -148,7 +148,7 @@ void write_branch_csv(std::ostream& out, const Branch& b) {
   out.precision(15);
   out << param_name(b.param) << ",stable,abs_l1,abs_l2,re_l1,re_l2";
   for (std::size_t k = 0; k < b.structure.size(); ++k) out << ",map" << k << ",x" << k << ",phase" << k;
-  out << ",period,max_abs_x,max_abs_v,peak_to_peak,max_friction,dissipated,stick_fraction,label\n";
+  out << ",period,max_x,max_v,amplitude,max_force,dissipated,stick_fraction,label\n";
   const std::vector<BranchLabel> labels = branch_labels(b);
   std::vector<std::string> label(b.points.size());
   for (const BranchLabel& l : labels) label[l.point] = l.label;
@@ -160,7 +160,7 @@ void write_branch_csv(std::ostream& out, const Branch& b) {
     for (std::size_t k = 0; k < b.structure.size(); ++k)
       out << ',' << b.structure.map(k) << ',' << p.unknowns[2 * k] << ',' << reduced_phase(p.unknowns[2 * k + 1]);
     const OrbitMeasures m = point_measures(b, p);
-    out << ',' << m.period << ',' << m.max_abs_x << ',' << m.max_abs_v << ',' << m.peak_to_peak << ',' << m.max_friction << ','
+    out << ',' << m.period << ',' << m.max_x << ',' << m.max_v << ',' << m.amplitude << ',' << m.max_force << ','
         << m.dissipated << ',' << m.stick_fraction << ',' << label[i] << '\n';
   }
 }

@@ -171,19 +171,19 @@ void bind_branch_arrays(py::class_<Branch>& c) {
       }, "parameter intervals where the orbit is unstable, shape (k, 2)")
       .def_property_readonly("measures", [](const Branch& b) {
         const auto m = static_cast<py::ssize_t>(b.points.size());
-        const char* names[] = {"period", "max_abs_x", "max_abs_v", "peak_to_peak", "max_friction", "dissipated", "stick_fraction"};
+        const char* names[] = {"period", "max_x", "max_v", "amplitude", "max_force", "dissipated", "stick_fraction"};
         std::vector<py::array_t<double>> a(7, py::array_t<double>(m));
         for (auto& v : a) v = py::array_t<double>(m);
         for (py::ssize_t i = 0; i < m; ++i) {
           const OrbitMeasures q = point_measures(b, b.points[static_cast<std::size_t>(i)]);
-          const double vals[] = {q.period, q.max_abs_x, q.max_abs_v, q.peak_to_peak, q.max_friction, q.dissipated, q.stick_fraction};
+          const double vals[] = {q.period, q.max_x, q.max_v, q.amplitude, q.max_force, q.dissipated, q.stick_fraction};
           for (int k = 0; k < 7; ++k) a[k].mutable_at(i) = vals[k];
         }
         py::dict d;
         for (int k = 0; k < 7; ++k) d[names[k]] = a[k];
         return d;
       }, "the orbit measures at each point (as continue --json's \"measures\"): a dict of shape (m,) arrays period, "
-         "max_abs_x, max_abs_v, peak_to_peak, max_friction, dissipated (by the friction per period), stick_fraction");
+         "max_x, max_v, amplitude, max_force, dissipated (by the friction per period), stick_fraction");
 }
 
 void bind_branch(py::module_& m) {

@@ -23,7 +23,7 @@ void bind_lyapunov(py::module_& m) {
   py::class_<ExponentEstimate>(m, "ExponentEstimate", "One Lyapunov exponent over the window, and how far its two halves differ.")
       .def_readonly("per_time", &ExponentEstimate::per_time, "per unit time (-inf where a stick collapsed the direction)")
       .def_property_readonly("per_period", &ExponentEstimate::per_period, "per forcing period 2π/Ω")
-      .def_readonly("spread", &ExponentEstimate::spread, "|first half's estimate - second half's|, per unit time (the convergence estimate)")
+      .def_readonly("error", &ExponentEstimate::spread, "|first half's estimate - second half's|, per unit time (the convergence estimate)")
       .def("__repr__", [](const ExponentEstimate& e) { return "ExponentEstimate(" + estimate_repr(e) + " per unit time)"; });
   py::class_<LyapunovResult>(m, "LyapunovResult", "The Lyapunov spectrum of a one-mass scene on its state (x, x').")
       .def_property_readonly("exponents", [](const LyapunovResult& r) { return std::vector<ExponentEstimate>{r.exponents[0], r.exponents[1]}; },

@@ -92,9 +92,7 @@ void bind_style(py::module_& m) {
   m.def("measure_choice", [](const std::string& name) {
     for (const cli::MeasureChoice& c : cli::measure_choices())
       if (name == c.key) {
-        // The JSON key behind the name ("amplitude" is peak_to_peak) and the axis label.
-        for (const cli::MeasureChoice& k : cli::measure_choices())
-          if (k.field == c.field) return std::make_pair(std::string(k.key), std::string(c.label));
+        return std::make_pair(std::string(c.key), std::string(c.label));  // the key of Branch.measures, the axis label
       }
     throw py::value_error("measure: '" + name + "' is not an orbit measure; allowed: " + cli::measure_names());
   }, py::arg("name"),

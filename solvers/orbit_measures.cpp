@@ -82,10 +82,10 @@ OrbitMeasures orbit_measures(const EquationSystem& sys, const Eigen::VectorXd& u
     t.add(x, v, f);
     t.work += simpson(power, h);
   }
-  m.max_abs_x = std::max(std::abs(t.xmin), std::abs(t.xmax));
-  m.max_abs_v = t.vmax;
-  m.peak_to_peak = t.xmax - t.xmin;
-  m.max_friction = t.fmax;
+  m.max_x = std::max(std::abs(t.xmin), std::abs(t.xmax));
+  m.max_v = t.vmax;
+  m.amplitude = t.xmax - t.xmin;
+  m.max_force = t.fmax;
   m.dissipated = t.work;
   m.stick_fraction = m.period > 0.0 ? stuck / m.period : 0.0;
   return m;

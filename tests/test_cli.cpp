@@ -288,7 +288,7 @@ BOOST_AUTO_TEST_CASE(continue_writes_its_plot_and_csv) {
   const Run r = run_cli("continue --structure 21 --from 4 --plot " + png.string() + " --csv " + csv.string());
   BOOST_TEST(r.status == 0, r.err);
   BOOST_TEST(std::filesystem::file_size(png) > 10000u);
-  BOOST_TEST(csv_body(slurp(csv)).rfind("omega,stable,abs_l1,abs_l2,re_l1,re_l2,map0,x0,phase0,map1,x1,phase1,period,max_abs_x,max_abs_v,peak_to_peak,max_friction,dissipated,stick_fraction,label\n", 0) == 0u);
+  BOOST_TEST(csv_body(slurp(csv)).rfind("omega,stable,abs_l1,abs_l2,re_l1,re_l2,map0,x0,phase0,map1,x1,phase1,period,max_x,max_v,amplitude,max_force,dissipated,stick_fraction,label\n", 0) == 0u);
   std::filesystem::remove(png);
   std::filesystem::remove(csv);
 }
@@ -1267,10 +1267,13 @@ BOOST_AUTO_TEST_CASE(lyapunov_end_to_end) {
   BOOST_TEST_REQUIRE(r.status == 0, r.err);
   const auto j = nlohmann::json::parse(r.out);
   BOOST_TEST(j["structure"] == "0201");
-  BOOST_TEST(j["exponents"][0]["per_time"].get<double>() < 0.0);
-  BOOST_TEST(std::abs(j["exponents"][0]["per_period"].get<double>() - j["exponents"][0]["per_time"].get<double>() * j["period"].get<double>()) < 1e-12);
-  BOOST_TEST(j["exponents"][1]["per_time"].is_null());
-  BOOST_TEST(j["exponents"][1]["collapsed"] == "collapsed by a stick");
+  // The contract's names: "exponents" per unit time, "per_period", "error".
+  BOOST_TEST(j["exponents"][0].get<double>() < 0.0);
+  BOOST_TEST(std::abs(j["per_period"][0].get<double>() - j["exponents"][0].get<double>() * j["period"].get<double>()) < 1e-12);
+  BOOST_TEST(j["error"][0].get<double>() >= 0.0);
+  BOOST_TEST(j["exponents"][1].is_null());
+  BOOST_TEST(j["per_period"][1].is_null());
+  BOOST_TEST(j["collapsed"] == nlohmann::json({false, true}));
   BOOST_TEST(j["two_routes"].is_null());
   const Run t = run_cli("lyapunov --omega 2 --periods 50 --transient 100 --two-routes");
   BOOST_TEST(t.status == 0, t.err);
@@ -1289,17 +1292,20 @@ BOOST_AUTO_TEST_CASE(simulate_sections_end_to_end) {
   const Run s = run_cli("simulate --omega 2 --periods 30 --section stroboscopic --json --csv " + csv.string());
   BOOST_TEST_REQUIRE(s.status == 0, s.err);
   const auto j = nlohmann::json::parse(s.out);
-  BOOST_TEST(j["section"]["kind"] == "stroboscopic");
-  BOOST_TEST(j["section"]["count"] == 30);
-  BOOST_TEST(j["section"]["points"].size() == 30u);
+  BOOST_TEST(j["section_kind"] == "stroboscopic");
+  BOOST_TEST_REQUIRE(j["section"].size() == 30u);  // rows [phase, x, v], the phase Ωt along the run
+  for (std::size_t k = 0; k < 30; ++k) {
+    BOOST_TEST(j["section"][k].size() == 3u);
+    BOOST_TEST(j["section"][k][0].get<double>() == 2.0 * M_PI * static_cast<double>(k + 1), boost::test_tools::tolerance(1e-12));
+  }
   BOOST_TEST(lines(csv_body(slurp(csv))) == 31);  // the header and a row per point
   std::filesystem::remove(csv);
   const Run k = run_cli("simulate --omega 2 --periods 30 --section stick --json");
   BOOST_TEST_REQUIRE(k.status == 0, k.err);
   const auto jk = nlohmann::json::parse(k.out);
   std::size_t sticks = 0;
-  for (const auto& q : jk["section"]["points"]) sticks += q["map"] == 0;
-  BOOST_TEST(sticks == jk["section"]["points"].size());
+  for (const auto& m : jk["section_maps"]) sticks += m == 0;
+  BOOST_TEST(sticks == jk["section"].size());
   BOOST_TEST(sticks >= 58u);
   const auto png = temp_name("png");
   const Run v = run_cli("simulate --omega 2 --periods 30 --section V --plot " + png.string());
@@ -1338,6 +1344,12 @@ BOOST_AUTO_TEST_CASE(basins_end_to_end) {
     counted += in_grid;
   }
   BOOST_TEST(counted == 48);
+  // The contract's "fractions" by structure, the label grid's shares.
+  BOOST_TEST(j["fractions"].size() == 3u);
+  BOOST_TEST(j["fractions"]["unsettled"].get<double>() == j["unsettled"]["count"].get<double>() / 48.0);
+  for (std::size_t k = 0; k < 2; ++k)
+    BOOST_TEST(j["fractions"][j["attractors"][k]["structure"].get<std::string>()].get<double>() ==
+               j["attractors"][k]["count"].get<double>() / 48.0, boost::test_tools::tolerance(1e-15));
   BOOST_TEST(lines(csv_body(slurp(csv))) == 49);  // the header and a row per start
   BOOST_TEST(std::filesystem::file_size(png) > 1000u);
   std::filesystem::remove(csv);
@@ -1454,8 +1466,8 @@ BOOST_AUTO_TEST_CASE(plot_measure_draws_the_json_measures) {
                         (dir / "m.png").string() + " --keep-plot-data " + dir.string());
   BOOST_TEST_REQUIRE(r.status == 0, r.err);
   const auto b = nlohmann::json::parse(r.out);
-  std::map<double, double> measure;  // value -> peak_to_peak
-  for (const auto& p : b["points"]) measure[p["value"]] = p["measures"]["peak_to_peak"];
+  std::map<double, double> measure;  // value -> amplitude
+  for (const auto& p : b["points"]) measure[p["value"]] = p["measures"]["amplitude"];
   std::size_t rows = 0;
   for (const char* f : {"b0_ms.dat", "b0_mu.dat"}) {
     if (!std::filesystem::exists(dir / f)) continue;
@@ -1468,12 +1480,12 @@ BOOST_AUTO_TEST_CASE(plot_measure_draws_the_json_measures) {
   }
   BOOST_TEST(rows >= measure.size());
   const std::string gp = slurp(dir / "plot.gp");
-  BOOST_TEST(gp.find("set ylabel \"amplitude max x − min x\"") != std::string::npos);
+  BOOST_TEST(gp.find("set ylabel \"peak-to-peak amplitude max x − min x\"") != std::string::npos);
   BOOST_TEST(!std::filesystem::exists(dir / "b0_0xs.dat"));  // not the switching displacements
   std::filesystem::remove_all(dir);
   expect_bad("continue --structure 201 --from 3 --measure width --plot m.png", {"--measure width", "period", "stick_fraction", "amplitude"});
   expect_bad("continue --structure 201 --from 3 --measure period", {"--measure period", "--plot"});
-  expect_bad("atlas --from 3 --to 3.5 --measure widths --plot d", {"--measure widths", "peak_to_peak"});
+  expect_bad("atlas --from 3 --to 3.5 --measure widths --plot d", {"--measure widths", "amplitude"});
 }
 
 // Issue 23: atlas --cloud K draws fig12 as the stroboscopic section: the sweep's last K section

@@ -197,7 +197,7 @@ BOOST_AUTO_TEST_CASE(a_branch_exports_to_json_and_csv_with_its_stability) {
   std::istringstream in(csv.str());
   std::string line;
   std::getline(in, line);  // the header first: the provenance is written beside the file
-  BOOST_TEST(line == "omega,stable,abs_l1,abs_l2,re_l1,re_l2,map0,x0,phase0,map1,x1,phase1,map2,x2,phase2,period,max_abs_x,max_abs_v,peak_to_peak,max_friction,dissipated,stick_fraction,label");
+  BOOST_TEST(line == "omega,stable,abs_l1,abs_l2,re_l1,re_l2,map0,x0,phase0,map1,x1,phase1,map2,x2,phase2,period,max_x,max_v,amplitude,max_force,dissipated,stick_fraction,label");
   std::size_t rows = 0;
   while (std::getline(in, line)) {
     std::istringstream row(line);

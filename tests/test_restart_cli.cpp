@@ -378,7 +378,7 @@ BOOST_AUTO_TEST_CASE(branch_points_carry_their_orbit_measures_in_json_and_csv) {
   std::getline(in, header);
   std::vector<std::string> names;
   for (std::istringstream h(header); std::getline(h, row, ',');) names.push_back(row);
-  const char* measures[] = {"period", "max_abs_x", "max_abs_v", "peak_to_peak", "max_friction", "dissipated", "stick_fraction"};
+  const char* measures[] = {"period", "max_x", "max_v", "amplitude", "max_force", "dissipated", "stick_fraction"};
   for (const json& p : b["points"]) {
     BOOST_REQUIRE(std::getline(in, row));
     std::vector<std::string> cells;
@@ -386,7 +386,7 @@ BOOST_AUTO_TEST_CASE(branch_points_carry_their_orbit_measures_in_json_and_csv) {
     const json& m = p["measures"];
     BOOST_TEST(near(m["period"].get<double>(), p["period"].get<double>()));
     BOOST_TEST(m["stick_fraction"].get<double>() > 0.0);
-    BOOST_TEST(m["max_abs_x"].get<double>() <= m["peak_to_peak"].get<double>());
+    BOOST_TEST(m["max_x"].get<double>() <= m["amplitude"].get<double>());
     for (const char* name : measures) {
       const auto at = std::find(names.begin(), names.end(), name) - names.begin();
       BOOST_REQUIRE(static_cast<std::size_t>(at) < cells.size());

@@ -455,8 +455,8 @@ OrbitMeasures simulated_measures(const Parameters& p, const Orbit& o, int sample
   for (const TrajectorySample& s : r.samples) {
     if (s.t < t0 - 1e-12 || s.t > t1 + 1e-12) continue;
     xmin = std::min(xmin, s.x), xmax = std::max(xmax, s.x);
-    m.max_abs_v = std::max(m.max_abs_v, std::abs(s.y));
-    m.max_friction = std::max(m.max_friction, std::abs(friction(s)));
+    m.max_v = std::max(m.max_v, std::abs(s.y));
+    m.max_force = std::max(m.max_force, std::abs(friction(s)));
     if (prev && prev->map == s.map) {  // the trapezoid within one map
       const double h = s.t - prev->t;
       if (s.map == 0) stuck += h;
@@ -464,8 +464,8 @@ OrbitMeasures simulated_measures(const Parameters& p, const Orbit& o, int sample
     }
     prev = &s;
   }
-  m.max_abs_x = std::max(std::abs(xmin), std::abs(xmax));
-  m.peak_to_peak = xmax - xmin;
+  m.max_x = std::max(std::abs(xmin), std::abs(xmax));
+  m.amplitude = xmax - xmin;
   m.stick_fraction = stuck / o.period;
   return m;
 }
@@ -479,10 +479,10 @@ void check_measures(const Parameters& p, const char* word) {
     BOOST_TEST(std::abs(a - b) <= rel * (1.0 + std::abs(b)), word << " " << what << ": orbit " << a << ", simulated " << b);
   };
   close(m.period, s.period, 1e-12, "period");
-  close(m.max_abs_x, s.max_abs_x, 1e-6, "max |x|");
-  close(m.max_abs_v, s.max_abs_v, 1e-6, "max |x'|");
-  close(m.peak_to_peak, s.peak_to_peak, 1e-6, "peak to peak");
-  close(m.max_friction, s.max_friction, 1e-6, "max friction");
+  close(m.max_x, s.max_x, 1e-6, "max |x|");
+  close(m.max_v, s.max_v, 1e-6, "max |x'|");
+  close(m.amplitude, s.amplitude, 1e-6, "peak to peak");
+  close(m.max_force, s.max_force, 1e-6, "max friction");
   close(m.dissipated, s.dissipated, 1e-5, "dissipated");
   close(m.stick_fraction, s.stick_fraction, 1e-4, "stick fraction");
   BOOST_TEST(m.dissipated > 0.0);

@@ -93,13 +93,13 @@ nlohmann::json event_json(const Event& e);
 // points with their durations, the eigenvalues and the stability.
 nlohmann::json point_json(const Branch& b, const BranchPoint& p);
 // A branch point's orbit measures (orbit_measures.hpp) at its value, and as JSON: {"period",
-// "max_abs_x", "max_abs_v", "peak_to_peak", "max_friction", "dissipated", "stick_fraction"}.
+// "max_x", "max_v", "amplitude", "max_force", "dissipated", "stick_fraction"}.
 OrbitMeasures point_measures(const Branch& b, const BranchPoint& p);
 nlohmann::json measures_json(const OrbitMeasures& m);
 // `numbers` as for branch_labels: a document of several branches numbers its labels as one run.
 nlohmann::json branch_json(const Branch& b, std::map<std::string, int>* numbers = nullptr);
-// Header "<param>,stable,abs_l1,abs_l2,re_l1,re_l2,map0,x0,phase0,...,period,max_abs_x,max_abs_v,
-// peak_to_peak,max_friction,dissipated,stick_fraction,label" (the measures: point_measures), one row per point,
+// Header "<param>,stable,abs_l1,abs_l2,re_l1,re_l2,map0,x0,phase0,...,period,max_x,max_v,
+// amplitude,max_force,dissipated,stick_fraction,label" (the measures: point_measures), one row per point,
 // in branch order, numbers to 15 digits, the label where the point has one (else empty). The
 // stream is checked by the caller. Nothing but the header and rows, so that numpy, pandas and
 // gnuplot read it as it is; the program writes the provenance beside it (FILE.provenance.json).

@@ -19,7 +19,7 @@ def test_exponents_match_the_multipliers_and_the_program():
     assert "collapsed by a stick" in repr(r) and "λ1 = " in repr(r)
     cli = run_cli("lyapunov", "--omega", "2", "--periods", "50", "--transient", "100", "--json")
     assert cli.status == 0, cli.err
-    assert cli.json()["exponents"][0]["per_time"] == r.exponents[0].per_time  # the same doubles
+    assert cli.json()["exponents"][0] == r.exponents[0].per_time  # the same doubles
 
 
 def test_bad_input_raises_value_error():

@@ -123,7 +123,7 @@ def test_measure_draws_the_branch_measures():
     fig, ax = plt.subplots()
     plot.branch(ax, branch, measure="amplitude")
     ys = np.concatenate([l.get_ydata() for l in ax.get_lines() if len(l.get_ydata())])
-    assert set(ys.tolist()) <= set(np.asarray(branch.measures["peak_to_peak"]).tolist())
+    assert set(ys.tolist()) <= set(np.asarray(branch.measures["amplitude"]).tolist())
     assert len(set(ys.tolist())) == len(branch.values)
     plt.close(fig)
     fig, ax = plt.subplots()

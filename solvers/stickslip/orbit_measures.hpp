@@ -13,10 +13,10 @@ namespace stickslip {
 
 struct OrbitMeasures {
   double period = 0.0;          // in time
-  double max_abs_x = 0.0;       // max |x|
-  double max_abs_v = 0.0;       // max |x'|
-  double peak_to_peak = 0.0;    // max x - min x
-  double max_friction = 0.0;    // max |friction force|: |b_α(w)| in flight, in a stick the force that
+  double max_x = 0.0;       // max |x|
+  double max_v = 0.0;       // max |x'|
+  double amplitude = 0.0;    // max x - min x
+  double max_force = 0.0;    // max |friction force|: |b_α(w)| in flight, in a stick the force that
                                 // holds the mass (S_α + s_α, at most the static limit)
   double dissipated = 0.0;      // ∫ b_α(w) w dt over a period (w = x' - V; a stick dissipates nothing)
   double stick_fraction = 0.0;  // the sticks' share of the period
