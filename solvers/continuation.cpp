@@ -1,6 +1,7 @@
 #include "stickslip/continuation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -631,8 +632,9 @@ bool Trace::end_if_inadmissible(const ArcStep& st) {
   return true;
 }
 
-// The unstable stretches, from the stability of consecutive points.
-std::vector<std::pair<double, double>> unstable_intervals(const std::vector<BranchPoint>& points) {
+// The unstable stretches, from the stability of consecutive points. regular_ends: whether the
+// first and the last point are range ends (a bound, a step limit), where DP is regular.
+std::vector<std::pair<double, double>> unstable_intervals(const std::vector<BranchPoint>& points, std::array<bool, 2> regular_ends) {
   std::vector<std::pair<double, double>> out;
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (points[i].stability.stable) continue;
@@ -640,8 +642,13 @@ std::vector<std::pair<double, double>> unstable_intervals(const std::vector<Bran
     std::size_t j = i;
     while (j + 1 < points.size() && !points[j + 1].stability.stable) ++j;
     // An end point alone is the orbit at its terminal event, where a segment of zero length makes
-    // DP degenerate: not a stretch of instability.
-    if (i == j && (i == 0 || i + 1 == points.size())) continue;
+    // DP degenerate: not a stretch of instability. A range end is regular: next to a located
+    // bifurcation (read stable, its multipliers on the unit circle to rounding) it is one.
+    if (i == j && (i == 0 || i + 1 == points.size())) {
+      const bool first = i == 0;
+      const bool beside = points.size() > 1 && points[first ? 1 : i - 1].bifurcation;
+      if (!(regular_ends[first ? 0 : 1] && beside)) continue;
+    }
     // A bifurcation point alone is where an eigenvalue touches the unit circle, not a stretch.
     if (i == j && points[i].bifurcation) continue;
     // A stretch starts and ends at the located bifurcations next to it.
@@ -766,7 +773,12 @@ Branch continue_from(const EquationSystem& sys0, const Eigen::VectorXd& u0, cons
   br.points.insert(br.points.end(), up.begin(), up.end());
   for (auto it = ev_down.rbegin(); it != ev_down.rend(); ++it) br.events.push_back(*it);
   br.events.insert(br.events.end(), ev_up.begin(), ev_up.end());
-  br.unstable = unstable_intervals(br.points);
+  // The first point is the down end where the branch went down, the last the up end where it went up.
+  auto regular = [&](Direction d) {
+    const BranchEnd* e = br.end(d);
+    return e && e->event.kind == EventKind::range_end;
+  };
+  br.unstable = unstable_intervals(br.points, {regular(Direction::down), regular(Direction::up)});
   br.summary.corrector_iterations = tr.corrector_iterations;
   br.summary.event_solves = tr.point_solves;
   br.summary.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -951,6 +951,55 @@ BOOST_AUTO_TEST_CASE(regions_draw_the_period_doubling_curve_with_its_dash_and_la
   std::filesystem::remove_all(dir);
 }
 
+// The Neimark-Sacker scene (examples/models/neimark-sacker.toml): its region map draws the NS curve
+// of 21 in its own dash and colour with its label, where `continue` on the scene's A0 locates the
+// Neimark-Sacker point; left of it (the torus) the map says NM, right of it P21.
+BOOST_AUTO_TEST_CASE(regions_draw_the_neimark_sacker_curve_with_its_dash_and_label) {
+  const std::string scene = std::string(STICKSLIP_EXAMPLES_DIR) + "/models/neimark-sacker.toml";
+  const auto dir = plot_dir("ns");
+  const Run r = run_cli("regions --scene " + scene + " --threads 1 --json --plot " + (dir / "ns.png").string() + " --keep-plot-data " + dir.string());
+  BOOST_TEST_REQUIRE(r.status == 0, r.err);
+  const auto j = nlohmann::json::parse(r.out);
+  BOOST_TEST_REQUIRE(j["bifurcation_curves"].size() == 1u);
+  const auto& c = j["bifurcation_curves"][0];
+  BOOST_TEST(c["event"] == "neimark-sacker");
+  BOOST_TEST(c["structure"] == "21");
+  BOOST_TEST(c["points"].size() >= 2u);
+  const std::string gp = slurp(dir / "plot.gp");
+  std::smatch key;
+  BOOST_TEST_REQUIRE(std::regex_search(gp, key, std::regex("1/0 w l lw [0-9.]+ (dt [^ ]+) lc rgb '(#[0-9a-f]+)' t \"NS \\(Neimark-Sacker\\)\"")), gp);
+  const std::string dash = key[1], colour = key[2];
+  const std::string quoted = std::regex_replace(dash, std::regex("[()]"), "\\$&");  // dt (14,6)
+  BOOST_TEST(std::regex_search(gp, std::regex("'b0\\.dat' w l lw [0-9.]+ " + quoted + " lc rgb '" + colour + "'")), gp);
+  BOOST_TEST(gp.find("PD (period doubling)") == std::string::npos);
+  BOOST_TEST(gp.find("LP (fold)") == std::string::npos);
+  // The label sits where the map's line (A0 = 90) met the point; continue locates it on its own.
+  std::smatch at;
+  BOOST_TEST_REQUIRE(std::regex_search(gp, at, std::regex("set label \"NS\" at first ([-0-9.e]+), first ([-0-9.e]+) .* tc rgb '" + colour + "'")), gp);
+  const auto branch = json_of("continue --scene " + scene + " --from 7 --to 6 --direction down --json");
+  double ns = NAN;
+  for (const auto& l : branch["labels"])
+    if (l["event"] == "neimark-sacker") ns = l["value"].get<double>();
+  BOOST_TEST(std::abs(std::stod(at[1]) - ns) < 1e-5, "label at " << at[1] << ", continue's point " << ns);
+  BOOST_TEST(std::stod(at[2]) == 90.0);
+  // The cells on A0 = 90 either side of it: NM (no stable periodic orbit) left, P21 right.
+  const std::string nm = colour_of(gp, "NM"), p21 = colour_of(gp, "P_\\{21\\}");
+  BOOST_TEST_REQUIRE((!nm.empty() && !p21.empty()));
+  std::ifstream cells(dir / "cells.dat");
+  int left = 0, right = 0;
+  for (double x, y, x0, x1, y0, y1; cells >> x >> y >> x0 >> x1 >> y0 >> y1;) {
+    long rgb = 0;
+    cells >> rgb;
+    if (!(y0 <= 90.0 && y1 >= 90.0) || std::abs(x - ns) < 0.01) continue;
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "#%06lx", rgb);
+    BOOST_TEST(std::string(hex) == (x < ns ? nm : p21), "cell at omega = " << x);
+    ++(x < ns ? left : right);
+  }
+  BOOST_TEST((left > 0 && right > 0));
+  std::filesystem::remove_all(dir);
+}
+
 // The paper's line code in the script gnuplot runs: on the Duffing scene's P21 branch (unstable
 // between its two folds, a grazing at its lower end, a stick onset at its upper) stable stretches
 // are solid, unstable ones dashed, the GB line dash-dot and the SB line dashed, both inside the

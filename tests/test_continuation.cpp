@@ -264,6 +264,68 @@ BOOST_AUTO_TEST_CASE(neimark_sacker_in_the_damping_above_the_belt) {
   BOOST_TEST(!(below && *below == b.structure));
 }
 
+// Issue 23: the Neimark-Sacker scene (examples/models/neimark-sacker.toml: d2 = -1.5, the falling
+// friction characteristic linearised below the belt). 21 continued in Ω down from 7.5 loses its
+// stable complex pair at Ω ≈ 6.584: the orbits solved on their own 1e-6 either side have complex
+// multipliers inside and outside the unit circle, and |μ| read off them at the located value is 1.
+BOOST_AUTO_TEST_CASE(neimark_sacker_in_the_forcing_frequency_below_negative_damping) {
+  Parameters p = Parameters::paper();
+  p.set(Param::d2, -1.5);
+  ContinuationOptions o;
+  o.direction = Direction::down;
+  o.lower_bound = 6.0;
+  const Branch b = run("21", 7.5, o, p);
+  const Event* ns = nullptr;
+  for (const Event& e : b.events)
+    if (e.kind == EventKind::neimark_sacker) ns = &e;
+  BOOST_REQUIRE(ns);
+  const double h = 1e-6;
+  std::array<double, 2> modulus{};
+  for (int side = 0; side < 2; ++side) {
+    Parameters q = p;
+    q.set(Param::omega, ns->value + (side == 0 ? -h : h));
+    SolveOptions so;
+    so.guess = Eigen::Vector2d(ns->unknowns[0], ns->unknowns[1]);
+    const Orbit orbit = solve(b.structure, q, so);
+    BOOST_REQUIRE_MESSAGE(orbit.ok(), orbit.reason);
+    const auto& mu = orbit.stability.eigenvalues;
+    BOOST_TEST(std::abs(mu[0].imag()) > 0.5, "a complex pair: " << mu[0]);  // arg μ ≈ 69°
+    BOOST_TEST(std::abs(mu[0] - std::conj(mu[1])) < 1e-12);
+    modulus[side] = std::abs(mu[0]);
+  }
+  BOOST_TEST(modulus[0] > 1.0);  // unstable below, stable above
+  BOOST_TEST(modulus[1] < 1.0);
+  BOOST_TEST(std::abs(0.5 * (modulus[0] + modulus[1]) - 1.0) < 1e-8, "|mu| at the located value: " << 0.5 * (modulus[0] + modulus[1]));
+  BOOST_REQUIRE(!b.unstable.empty());
+  BOOST_TEST(b.unstable.back().second == ns->value);
+}
+
+// The same branch ended by a bound 2e-4 below its Neimark-Sacker point: the bound's orbit, regular
+// there, is unstable, and the located point reads stable or unstable as rounding puts |μ| at 1.
+// Read stable, the bound was an unstable end point alone and no unstable stretch was reported
+// (a region map then labelled the torus's side P21). From several starts, each way is met.
+BOOST_AUTO_TEST_CASE(an_unstable_bound_beside_a_located_bifurcation_is_an_unstable_stretch) {
+  Parameters p = Parameters::paper();
+  p.set(Param::d2, -1.5);
+  ContinuationOptions o;
+  o.direction = Direction::down;
+  o.lower_bound = 6.5835;
+  int read_stable = 0;
+  for (int k = 0; k < 24; ++k) {
+    const Branch b = run("21", 6.6 + 0.04 * k, o, p);
+    BOOST_REQUIRE(b.points.size() >= 3u);
+    const BranchPoint &bound = b.points.front(), &ns = b.points[1];
+    BOOST_REQUIRE(ns.bifurcation);
+    BOOST_TEST(!bound.stability.stable);
+    if (ns.stability.stable) ++read_stable;
+    BOOST_REQUIRE_MESSAGE(b.unstable.size() == 1u, "from " << 6.6 + 0.04 * k << ": " << b.unstable.size() << " unstable stretches");
+    BOOST_TEST(b.unstable[0].first == bound.value);
+    BOOST_TEST(b.unstable[0].second == ns.value);
+  }
+  BOOST_TEST_MESSAGE(read_stable << " of 24 starts read the located point stable");
+  BOOST_TEST(read_stable > 0, "no start read the located point stable: the case is not exercised");
+}
+
 BOOST_AUTO_TEST_CASE(period_doubling_in_the_damping_below_the_belt) {
   // 201 at Ω = 3 continued in d2 downwards: an eigenvalue passes -1 at d2 = -1.3878; beyond it
   // the simulator settles on the doubled orbit (201)^2 with N = 2, the structure the event names.

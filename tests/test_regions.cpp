@@ -746,7 +746,7 @@ Parameters stribeck_scene() {
 }
 
 bool smooth_kind_match(EventKind want, EventKind k) {
-  if (want == EventKind::period_doubling) return k == EventKind::period_doubling;
+  if (want == EventKind::period_doubling || want == EventKind::neimark_sacker) return k == want;
   return k == EventKind::fold || k == EventKind::saddle_node;
 }
 
@@ -794,8 +794,8 @@ double located_in_y(const Parameters& p0, const Window& w, const Structure& s, d
 // Points of a smooth bifurcation's curve are that bifurcation of the branch continued in the
 // other parameter: the extended system (orbit + test function of DP, by central differences) and
 // the branch's own event location (a sign change of the test function bisected along it) agree.
-void check_smooth_curve(const Window& w, const char* s, double x0, double lo, double hi, EventKind kind) {
-  const Parameters p = stribeck_scene();
+void check_smooth_curve(const Window& w, const char* s, double x0, double lo, double hi, EventKind kind,
+                        const Parameters& p = stribeck_scene()) {
   const auto [sys, e] = branch_event(p, w, s, x0, lo, hi, kind);
   const auto c = continue_event(sys, e, w);
   BOOST_REQUIRE(c);
@@ -804,7 +804,7 @@ void check_smooth_curve(const Window& w, const char* s, double x0, double lo, do
   BOOST_REQUIRE(c->points.size() >= 5);
   double yspan = 0.0;
   for (const auto& q : c->points) yspan = std::max(yspan, std::abs(q[1] - p.get(w.y)));
-  BOOST_TEST(yspan > 1.0, "the curve stays near its start");
+  BOOST_TEST(yspan > 0.05 * (w.y1 - w.y0), "the curve stays near its start");
   int checked = 0;
   for (double f : {0.15, 0.5, 0.85}) {
     const auto i = static_cast<std::size_t>(f * static_cast<double>(c->points.size() - 1));
@@ -826,6 +826,14 @@ BOOST_AUTO_TEST_CASE(period_doubling_curve_points_are_period_doublings_in_the_ot
 
 BOOST_AUTO_TEST_CASE(fold_curve_points_are_folds_in_the_other_parameter) {
   check_smooth_curve(Window{Param::omega, Param::A0, 2.5, 3.2, 80.0, 100.0}, "0201", 2.6, 2.5, 2.95, EventKind::fold);
+}
+
+// The Neimark-Sacker scene (examples/models/neimark-sacker.toml, d2 = -1.5): 21 loses its
+// complex pair at Ω ≈ 6.584 on A0 = 90; its curve in (Ω, d2) and the branch in d2 agree.
+BOOST_AUTO_TEST_CASE(neimark_sacker_curve_points_are_neimark_sacker_points_in_the_other_parameter) {
+  Parameters p = Parameters::paper();
+  p.set(Param::d2, -1.5);
+  check_smooth_curve(Window{Param::omega, Param::d2, 6.0, 7.5, -1.8, -1.2}, "21", 7.0, 6.0, 7.5, EventKind::neimark_sacker, p);
 }
 
 // Past its fold (LP at Ω ≈ 2.838 on A0 = 90) the 0201 branch of the Stribeck scene turns back,
