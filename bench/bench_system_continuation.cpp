@@ -1,7 +1,9 @@
-// One 2-DOF branch (docs/several-masses.md, "Continuation"): examples/ndof/two-masses-one-belt
-// ([22][21][22][12], N = 1) continued both ways in Ω from 4, with steps capped so that the branch
-// has about 100 points, both ends located to 1e-10 (a stick onset at 3.088, a vanishing segment
-// at 4.562). The seeding simulation and solve are outside the timing.
+// 2-DOF branches (docs/several-masses.md, "Continuation"), both continued both ways in Ω from 4
+// with both ends located to 1e-10; the seeding simulation and solve are outside the timing.
+// BM_TwoDofBranch: examples/ndof/two-masses-one-belt ([22][21][22][12], N = 1, two contacts), steps
+// capped so that the branch has about 100 points (a stick onset at 3.088, a vanishing segment at
+// 4.562). BM_TwoDofOneContactBranch: the bar, one contact (bench::two_masses_one_contact,
+// 21 from a stick onset at 3.095 to one at 34.2), steps capped for about 100 points.
 // Run: build/bench/bench_system_continuation --benchmark_min_time=0.2
 #include <benchmark/benchmark.h>
 
@@ -11,19 +13,21 @@
 using namespace stickslip;
 
 namespace {
-struct TwoMasses {
-  LinearSystem s = bench::two_masses();
-  SystemOrbit start = [this] {
-    const SystemSeed seed = seed_by_simulation(s, SystemState{Eigen::Vector2d::Zero(), Eigen::Vector2d(1, 1), 0.0}, {}, 0);
-    return solve_system_orbit(s, seed.word, seed.periods, seed.points);
-  }();
+struct Start {
+  LinearSystem s;
+  SystemOrbit start;
+  explicit Start(LinearSystem q) : s(std::move(q)) {
+    const int n = s.dofs();
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(n);
+    for (const Contact& c : s.contacts) v[c.dof] = c.V;
+    const SystemSeed seed = seed_by_simulation(s, SystemState{Eigen::VectorXd::Zero(n), v, 0.0}, {}, 0);
+    start = solve_system_orbit(s, seed.word, seed.periods, seed.points);
+  }
 };
-}  // namespace
 
-static void BM_TwoDofBranch(benchmark::State& st) {
-  static const TwoMasses m;
+void branch(benchmark::State& st, const Start& m, double max_step) {
   SystemContinuationOptions o;
-  o.max_step = 0.027;
+  o.max_step = max_step;
   std::size_t points = 0;
   for (auto _ : st) {
     const SystemBranch b = continue_system_orbit(m.s, m.start, system_parameter("omega", m.s), o);
@@ -33,6 +37,18 @@ static void BM_TwoDofBranch(benchmark::State& st) {
   }
   st.counters["points"] = static_cast<double>(points);
 }
+}  // namespace
+
+static void BM_TwoDofBranch(benchmark::State& st) {
+  static const Start m(bench::two_masses());
+  branch(st, m, 0.027);
+}
 BENCHMARK(BM_TwoDofBranch)->Unit(benchmark::kMillisecond);
+
+static void BM_TwoDofOneContactBranch(benchmark::State& st) {
+  static const Start m(bench::two_masses_one_contact());
+  branch(st, m, 0.4);
+}
+BENCHMARK(BM_TwoDofOneContactBranch)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

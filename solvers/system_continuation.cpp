@@ -1,5 +1,6 @@
 #include "stickslip/system_continuation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -86,13 +87,46 @@ SystemParameter system_parameter(const std::string& name, const LinearSystem& sy
                    std::to_string(n) + ")");
 }
 
+SystemEquationsCache::SystemEquationsCache(const LinearSystem& s, const SystemParameter& p, const std::vector<JointDomain>& word,
+                                           int periods, std::size_t keep)
+    : s_(s), p_(p), word_(word), N_(periods), keep_(std::max<std::size_t>(keep, 1)) {}
+
+std::optional<LinearSystem> SystemEquationsCache::system(double value) const {
+  LinearSystem s = s_;
+  p_.set(s, value);
+  if (!std::isfinite(value) || !(s.omega > 0.0)) return std::nullopt;
+  if (p_.kind == SystemParameter::matrix || p_.kind == SystemParameter::forcing) {
+    try {
+      s.validate();
+    } catch (const InputError&) {
+      return std::nullopt;
+    }
+  }
+  return s;
+}
+
+std::shared_ptr<const SystemOrbitEquations> SystemEquationsCache::at(double value) {
+  for (std::size_t k = 0; k < kept_.size(); ++k)
+    if (kept_[k].first == value) {
+      std::rotate(kept_.begin(), kept_.begin() + static_cast<long>(k), kept_.begin() + static_cast<long>(k) + 1);
+      return kept_.front().second;
+    }
+  const auto s = system(value);
+  if (!s) return nullptr;
+  ++builds_;
+  auto eq = std::make_shared<const SystemOrbitEquations>(*s, word_, N_);
+  if (kept_.size() == keep_) kept_.pop_back();
+  kept_.insert(kept_.begin(), {value, eq});
+  return eq;
+}
+
 namespace {
 
 // The branch in scaled coordinates ζ = (z / w, λ / wλ): the orbit equations at the parameter λ.
 class OrbitCurve : public WeightedCurve {
  public:
   OrbitCurve(const LinearSystem& s, const SystemOrbit& o, const SystemParameter& p, const Eigen::VectorXd& z0)
-      : s_(s), word_(o.word), N_(o.periods), p_(p) {
+      : word_(o.word), N_(o.periods), cache_(s, p, o.word, o.periods) {
     w_ = (1.0 + z0.array().abs()).matrix();
     wl_ = std::max(1.0, std::abs(p.get(s)));
   }
@@ -107,42 +141,34 @@ class OrbitCurve : public WeightedCurve {
   // The system at λ, or nullopt where the equations mean nothing (Ω ≤ 0, M not positive
   // definite). The physical edges b ≥ 0, s ≥ b are bounds of the walk instead: a step may cross
   // them, to be located there (the equations hold on either side).
-  std::optional<LinearSystem> system(double lambda) const {
-    LinearSystem s = s_;
-    p_.set(s, lambda);
-    if (!std::isfinite(lambda) || !(s.omega > 0.0)) return std::nullopt;
-    if (p_.kind == SystemParameter::matrix || p_.kind == SystemParameter::forcing) {
-      try {
-        s.validate();
-      } catch (const InputError&) {
-        return std::nullopt;
-      }
-    }
-    return s;
-  }
+  std::optional<LinearSystem> system(double lambda) const { return cache_.system(lambda); }
+  std::shared_ptr<const SystemOrbitEquations> equations(double lambda) const { return cache_.at(lambda); }
+  // The orbit at ζ; the last one kept (a bisection's judge and its next seed ask for the same).
   std::optional<SystemOrbit> orbit(const Eigen::VectorXd& zeta) const {
-    const auto s = system(lambda(zeta));
-    if (!s) return std::nullopt;
-    return system_orbit_at(SystemOrbitEquations(*s, word_, N_), z(zeta));
+    if (last_zeta_.size() == zeta.size() && last_zeta_ == zeta) return last_orbit_;
+    const auto eq = equations(lambda(zeta));
+    last_zeta_ = zeta;
+    last_orbit_ = eq ? std::optional<SystemOrbit>(system_orbit_at(*eq, z(zeta))) : std::nullopt;
+    return last_orbit_;
   }
   // The parameter's column is a central difference (the flows' dependence on Ω enters every
   // exponential; V, b and s enter linearly, but one route for all keeps this short); the
   // unknowns' columns are the closed form's.
   bool evaluate(const Eigen::VectorXd& zeta, Eigen::VectorXd& F, Eigen::MatrixXd* J) override {
     const double l = lambda(zeta);
-    const auto s = system(l);
-    if (!s) return false;
+    const auto eq = equations(l);
+    if (!eq) return false;
     const Eigen::VectorXd zz = z(zeta);
     Eigen::MatrixXd Jz;
-    SystemOrbitEquations(*s, word_, N_).evaluate(zz, F, J ? &Jz : nullptr);
+    eq->evaluate(zz, F, J ? &Jz : nullptr);
     if (!F.allFinite()) return false;
     if (!J) return true;
     const double h = 1e-6 * wl_;
-    const auto sp = system(l + h), sm = system(l - h);
-    if (!sp || !sm) return false;
+    const auto ep = equations(l + h), em = equations(l - h);
+    if (!ep || !em) return false;
     Eigen::VectorXd Fp, Fm;
-    SystemOrbitEquations(*sp, word_, N_).evaluate(zz, Fp, nullptr);
-    SystemOrbitEquations(*sm, word_, N_).evaluate(zz, Fm, nullptr);
+    ep->evaluate(zz, Fp, nullptr);
+    em->evaluate(zz, Fm, nullptr);
     J->resize(F.size(), size());
     J->leftCols(w_.size()) = Jz * w_.asDiagonal();
     J->col(w_.size()) = (Fp - Fm) / (2 * h) * wl_;
@@ -152,10 +178,11 @@ class OrbitCurve : public WeightedCurve {
   const std::vector<JointDomain>& word() const { return word_; }
 
  private:
-  LinearSystem s_;
   std::vector<JointDomain> word_;
   int N_;
-  SystemParameter p_;
+  mutable SystemEquationsCache cache_;
+  mutable Eigen::VectorXd last_zeta_;
+  mutable std::optional<SystemOrbit> last_orbit_;
   Eigen::VectorXd w_;
   double wl_ = 1.0;
 };
@@ -332,20 +359,20 @@ struct Walker {
     auto last = curve.orbit(za);
     while (last && std::abs(br.sr - br.sl) > o.tolerance) {
       const double l = 0.5 * (br.sl + br.sr);
-      const auto sys = curve.system(l);
+      const auto eq = curve.equations(l);
       std::optional<bool> left;
       Eigen::VectorXd z;
-      if (sys) {
+      if (eq) {
         SystemOrbitOptions so;
         so.tolerance = trial_tolerance;
         SystemOrbit t;
         try {
-          t = solve_system_orbit(*sys, last->word, last->periods, last->points, so);
+          t = solve_system_orbit(*eq, last->points, so);
         } catch (const InputError&) {
           return std::nullopt;
         }
         if (t.converged) {
-          z = curve.zeta(SystemOrbitEquations(*sys, t.word, t.periods).unknowns(t.points), l);
+          z = curve.zeta(eq->unknowns(t.points), l);
           left = side(z);
         }
       }

@@ -115,15 +115,15 @@ void SystemOrbitEquations::evaluate(const Eigen::VectorXd& z, Eigen::VectorXd& F
   F.setZero(size_);
   if (size) size->setZero(size_);
   if (J) J->setZero(size_, size_);
-  Eigen::VectorXd u0, ue;
+  Eigen::VectorXd u0, ue, dT;
+  Eigen::MatrixXd E;  // one for all segments: no allocation per segment
   for (int j = 0; j < M_; ++j) {
     const int next = (j + 1) % M_;
     const LinearDomainFlow& f = flow(j);
     const SystemSwitchingPoint p = point(z, j), q = point(z, next);
     const double T = (end_phase(z, j) - p.phase) / s_.omega;
     f.augment(p.x, p.v, p.phase, u0);
-    const Eigen::MatrixXd E = f.exponential(T);
-    ue = E * u0;
+    f.flight(u0, T, ue, E, dT);
     const auto [g, off] = end_event(j);
     // Rows of segment j: point j + 1's x, its free v, the switching condition.
     const int r0 = offset_[next], nf = static_cast<int>(free_[next].size());
@@ -144,7 +144,7 @@ void SystemOrbitEquations::evaluate(const Eigen::VectorXd& z, Eigen::VectorXd& F
       size->segment(r0, n_ + nf + 1) = P.cwiseAbs() * (E.cwiseAbs() * u0.cwiseAbs()) + qv;
     }
     if (!J) continue;
-    const Eigen::VectorXd dT = f.generator() * ue / s_.omega;  // ∂u(T)/∂phase_end
+    dT /= s_.omega;  // ∂u(T)/∂phase_end
     Eigen::VectorXd du0 = Eigen::VectorXd::Zero(f.size());
     du0[2 * n_ + 1] = -std::sin(p.phase);
     du0[2 * n_ + 2] = std::cos(p.phase);
@@ -423,10 +423,21 @@ SystemOrbit solve_system_orbit(const LinearSystem& s, const std::vector<JointDom
   if (periods < 1) throw InputError("solve: N = " + std::to_string(periods) + " must be at least 1");
   if (seed.size() != word.size())
     throw InputError("solve: the seed has " + std::to_string(seed.size()) + " points, the word " + std::to_string(word.size()) + " letters");
-  const OrbitEquations eq(s, word, periods);
+  SystemOrbit r = solve_system_orbit(OrbitEquations(s, word, periods), seed, options);
+  r.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+SystemOrbit solve_system_orbit(const SystemOrbitEquations& eq, const std::vector<SystemSwitchingPoint>& seed,
+                               const SystemOrbitOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  eq.system().validate();  // a continuation's trial beyond b ≤ s is refused here, as by the other overload
+  if (eq.system().forcing.isZero()) throw InputError("solve: the system is unforced (forcing = 0); solve takes forced systems of several masses yet");
+  if (seed.size() != eq.word().size())
+    throw InputError("solve: the seed has " + std::to_string(seed.size()) + " points, the word " + std::to_string(eq.word().size()) + " letters");
   SystemOrbit r;
-  r.word = word;
-  r.periods = periods;
+  r.word = eq.word();
+  r.periods = eq.periods();
   // The forcing is 2π-periodic in phase: the seed's phases (a simulated run's, after many periods)
   // are shifted by whole turns to start in [0, 2π), where cos and sin keep their digits and the
   // residual's scale 1 + |phase| is that of one period.

@@ -502,7 +502,7 @@ BOOST_AUTO_TEST_CASE(a_stiff_coupling_flows_as_the_50_digit_exponential) {
   // and the fast mode rings at ω ≈ 141): every column of e^{S t} (the flow of each unit start)
   // against the 50-digit Taylor series with scaling and squaring (independent code), each entry's
   // error relative to its row's and its column's largest entries of the reference (x rows are
-  // ω² smaller than v rows), over t = 0.1, 1, 3 (up to 67 fast periods). Measured: 7.7e-13 with
+  // ω² smaller than v rows), over t = 0.1, 1, 3 (up to 67 fast periods). Measured: 1.1e-12 with
   // the balancing, 2.1e-9 without (Eigen's exp() of S itself); 5e-12 is asserted.
   LinearSystem s;
   s.mass = Eigen::MatrixXd::Identity(2, 2);
@@ -539,4 +539,45 @@ BOOST_AUTO_TEST_CASE(a_stiff_coupling_flows_as_the_50_digit_exponential) {
       BOOST_TEST(err <= 5e-12, joint_domain_text(d) << " at t = " << t);
     }
   BOOST_TEST_MESSAGE("stiff coupling: largest relative error of the exponential " << worst);
+}
+
+BOOST_AUTO_TEST_CASE(the_exponential_of_every_pade_degree_against_50_digits) {
+  // The flows' own exponential (linear_flow.cpp: Eigen's Padé degrees 3 to 13 by the norm, with
+  // its products and LU written for small matrices) on the two masses' joint domains, at times
+  // from 1e-6 (degree 3) to 3 (degree 13 with squarings), against the 50-digit Taylor series
+  // (independent code); each entry relative to its row's and column's largest (as above). Also
+  // the flight's Jacobian column ∂u/∂t = S u against the reference's S e^{S t} u0.
+  LinearSystem s;
+  s.mass = Eigen::Vector2d(1.0, 2.0).asDiagonal();
+  Eigen::MatrixXd K(2, 2), C(2, 2);
+  K << 25, -5, -5, 5;
+  C << 0.4, -0.1, -0.1, 0.1;
+  s.damping = {C, C};
+  s.stiffness = {K, K};
+  s.forcing = vec({60.0, 0.0});
+  s.omega = 4.0;
+  s.contacts = {Contact{0, 1.0, 20.0, 25.0}, Contact{1, 1.0, 4.0, 5.0}};
+  double worst = 0.0;
+  for (const JointDomain& d : {JointDomain{1, 2}, JointDomain{0, 1}, JointDomain{2, 0}})
+    for (double t : {1e-6, 2e-3, 0.01, 0.05, 0.3, 1.0, 3.0}) {
+      const LinearDomainFlow f(s, d);
+      const M50 ref = exponential50(f.generator() * t);
+      const int N = f.size();
+      Eigen::MatrixXd R(N, N), E;
+      for (int i = 0; i < N; ++i)
+        for (int j = 0; j < N; ++j) R(i, j) = static_cast<double>(ref[i][j]);
+      Eigen::VectorXd u0 = Eigen::VectorXd::LinSpaced(N, -1.0, 2.0), u, du;
+      f.augment(u0.head(2), u0.segment(2, 2), 0.7, u0);
+      f.flight(u0, t, u, E, du);
+      const Eigen::VectorXd row = R.cwiseAbs().rowwise().maxCoeff(), col = R.cwiseAbs().colwise().maxCoeff().transpose();
+      double err = 0.0;
+      for (int i = 0; i < N; ++i)
+        for (int j = 0; j < N; ++j)
+          if (row[i] > 0 && col[j] > 0) err = std::max(err, std::abs(E(i, j) - R(i, j)) / std::min(row[i], col[j]));
+      const Eigen::VectorXd ur = R * u0, dur = f.generator() * ur;
+      err = std::max({err, (u - ur).cwiseAbs().maxCoeff() / ur.cwiseAbs().maxCoeff(), (du - dur).cwiseAbs().maxCoeff() / dur.cwiseAbs().maxCoeff()});
+      worst = std::max(worst, err);
+      BOOST_TEST(err <= 1e-13, joint_domain_text(d) << " at t = " << t << ": " << err);
+    }
+  BOOST_TEST_MESSAGE("every Padé degree: largest relative error of the exponential " << worst);
 }

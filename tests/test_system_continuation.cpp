@@ -284,3 +284,46 @@ BOOST_AUTO_TEST_CASE(the_paper_201_as_a_system_ends_where_the_one_mass_branch_en
     BOOST_TEST(e.beyond.rfind(ref->event.next->describe(), 0) == 0u, e.beyond);
   }
 }
+
+BOOST_AUTO_TEST_CASE(kept_equations_equal_fresh_ones_bit_for_bit) {
+  // The continuation's equations by parameter value (SystemEquationsCache): a value asked again
+  // after others is not rebuilt while kept, and its flows, residual and Jacobian are those of
+  // equations made fresh at that value, bit for bit; also after it was dropped and made again.
+  const Scene scene = read_scene(std::string(STICKSLIP_EXAMPLES_DIR) + "/ndof/two-masses-one-belt.toml");
+  const LinearSystem& s = scene.several->system;
+  const SystemOrbit o = steady_orbit(s, scene.several->initial());
+  const SystemParameter omega = system_parameter("omega", s);
+  const SystemOrbitEquations at4(s, o.word, o.periods);
+  const Eigen::VectorXd z = at4.unknowns(o.points);
+  auto same = [&](const SystemOrbitEquations& a, double value) {
+    LinearSystem q = s;
+    omega.set(q, value);
+    const SystemOrbitEquations fresh(q, o.word, o.periods);
+    Eigen::VectorXd Fa, Ff;
+    Eigen::MatrixXd Ja, Jf;
+    a.evaluate(z, Fa, &Ja);
+    fresh.evaluate(z, Ff, &Jf);
+    bool eq = Fa == Ff && Ja == Jf;
+    for (const JointDomain& d : o.word) {
+      const LinearDomainFlow &fa = a.flow(d), &ff = fresh.flow(d);
+      eq = eq && fa.generator() == ff.generator() && fa.exponential(0.37) == ff.exponential(0.37) &&
+           fa.step_length() == ff.step_length() && fa.relative_velocity(0).c1 == ff.relative_velocity(0).c1;
+    }
+    return eq;
+  };
+  SystemEquationsCache kept(s, omega, o.word, o.periods, 3);
+  const auto first = kept.at(4.0);
+  BOOST_REQUIRE(first);
+  Eigen::VectorXd F;
+  first->evaluate(z, F, nullptr);  // its flows made at 4
+  for (double v : {4.1, 3.9}) BOOST_REQUIRE(kept.at(v));
+  BOOST_TEST(kept.at(4.0) == first);  // kept: the same equations, not rebuilt
+  BOOST_TEST(kept.builds() == 3u);
+  BOOST_TEST(same(*kept.at(4.0), 4.0));
+  BOOST_TEST(same(*kept.at(4.1), 4.1));
+  for (double v : {4.2, 4.3, 4.4}) BOOST_REQUIRE(kept.at(v));  // 4.0 dropped (3 kept)
+  const auto again = kept.at(4.0);
+  BOOST_TEST(kept.builds() == 7u);
+  BOOST_TEST(same(*again, 4.0));
+  BOOST_TEST(!kept.at(-1.0));  // Ω ≤ 0: no equations
+}

@@ -40,6 +40,11 @@ struct LinearFunctional {
   static constexpr double kUlps = 64.0 * std::numeric_limits<double>::epsilon();
 };
 
+// The exponential's workspace (linear_flow.cpp), kept by a flow so that no exponential allocates.
+struct ExpWorkspace {
+  Eigen::MatrixXd Bt, A, A2, A4, A6, A8, U, V, T;
+};
+
 class LinearDomainFlow {
  public:
   LinearDomainFlow(const LinearSystem& system, JointDomain domain);
@@ -48,8 +53,13 @@ class LinearDomainFlow {
   int dofs() const { return n_; }
   int size() const { return 2 * n_ + 3; }
   const Eigen::MatrixXd& generator() const { return S_; }
-  // The walk's step: an eighth of the fastest time scale 1/max(Ω, |λ(S_free)|).
-  double step_length() const { return h_; }
+  // The walk's step: an eighth of the fastest time scale 1/max(Ω, |λ(S_free)|). Made with e^{S h}
+  // when first asked (an eigen-decomposition and an exponential that the orbit equations, which
+  // build flows at every parameter value, never need).
+  double step_length() const {
+    if (h_ == 0.0) make_step();
+    return h_;
+  }
 
   // u = (x, v, 1, cos φ, sin φ); the held DOFs' velocities are set to their belts' speeds.
   void augment(const Eigen::VectorXd& x, const Eigen::VectorXd& v, double phase, Eigen::VectorXd& u) const;
@@ -57,8 +67,14 @@ class LinearDomainFlow {
   void advance(const Eigen::VectorXd& u0, double t, Eigen::VectorXd& u) const;
   // e^{S t} = D e^{B t} D⁻¹, B = D⁻¹ S D balanced (balancing below).
   Eigen::MatrixXd exponential(double t) const;
+  void exponential(double t, Eigen::MatrixXd& E) const;  // into E, no allocation once E has its size
+  // A flight with its Jacobian: u = e^{S t} u0, E = e^{S t} = ∂u/∂u0, du = S u = ∂u/∂t.
+  void flight(const Eigen::VectorXd& u0, double t, Eigen::VectorXd& u, Eigen::MatrixXd& E, Eigen::VectorXd& du) const;
   // u = e^{S h} u0, h = step_length().
-  void step(const Eigen::VectorXd& u0, Eigen::VectorXd& u) const { u.noalias() = step_map_ * u0; }
+  void step(const Eigen::VectorXd& u0, Eigen::VectorXd& u) const {
+    if (h_ == 0.0) make_step();
+    u.noalias() = step_map_ * u0;
+  }
   auto x(const Eigen::VectorXd& u) const { return u.head(n_); }
   auto v(const Eigen::VectorXd& u) const { return u.segment(n_, n_); }
 
@@ -74,16 +90,21 @@ class LinearDomainFlow {
 
   JointDomain domain_;
   int n_ = 0;
+  void make_step() const;
+
   Eigen::MatrixXd S_;
   Eigen::MatrixXd S2_;
-  Eigen::MatrixXd step_map_;
-  double h_ = 0.0;
+  double omega_ = 0.0;
+  mutable Eigen::MatrixXd step_map_;  // with h_, made by make_step (h_ = 0: not yet)
+  mutable double h_ = 0.0;
   std::vector<LinearFunctional> w_;
   std::vector<std::array<LinearFunctional, 2>> force_;
   std::vector<std::pair<int, double>> held_;  // (index of v_k in u, V) of the stuck contacts
   Eigen::VectorXd balance_;  // D: S = D B D⁻¹ with B_ balanced
+  Eigen::VectorXd balance_inverse_;
   Eigen::MatrixXd B_;
   mutable Eigen::MatrixXd work_;
+  mutable ExpWorkspace exp_;  // a flow is used by one thread at a time (as work_)
 };
 
 // Parlett–Reinsch balancing by powers of 2 (so exact): d with D⁻¹ A D (D = diag d) of rows and

@@ -6,6 +6,7 @@
 // until the bracket in the parameter is within the tolerance.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,6 +31,32 @@ struct SystemParameter {
 };
 // Throws InputError naming the allowed names.
 SystemParameter system_parameter(const std::string& name, const LinearSystem& sys);
+
+// The orbit equations of one word on a system at values of one parameter, the last `keep`
+// values' kept with the flows they have made: the corrector evaluates at λ and λ ± h (the
+// parameter's central difference), then describes the accepted point at λ again, and each
+// flow (an exponential's balancing, functionals, a step map) is made once per value. The
+// equations at a value are those a fresh SystemOrbitEquations makes there, bit for bit.
+class SystemEquationsCache {
+ public:
+  SystemEquationsCache(const LinearSystem& s, const SystemParameter& p, const std::vector<JointDomain>& word, int periods,
+                       std::size_t keep = 8);
+  // The system at the value, or nullopt where the equations mean nothing (Ω ≤ 0; M not positive
+  // definite or another invalid matrix). The physical edges b ≥ 0, s ≥ b are no part of it.
+  std::optional<LinearSystem> system(double value) const;
+  // The equations at the value, null where system() is nullopt.
+  std::shared_ptr<const SystemOrbitEquations> at(double value);
+  std::size_t builds() const { return builds_; }  // equations made (not found kept)
+
+ private:
+  LinearSystem s_;
+  SystemParameter p_;
+  std::vector<JointDomain> word_;
+  int N_;
+  std::size_t keep_;
+  std::size_t builds_ = 0;
+  std::vector<std::pair<double, std::shared_ptr<const SystemOrbitEquations>>> kept_;  // most recent first
+};
 
 struct SystemBranchPoint {
   double value = 0.0;

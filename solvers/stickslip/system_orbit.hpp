@@ -125,6 +125,12 @@ SystemOrbit system_orbit_at(const SystemOrbitEquations& eq, const Eigen::VectorX
 SystemOrbit solve_system_orbit(const LinearSystem& s, const std::vector<JointDomain>& word, int periods,
                                const std::vector<SystemSwitchingPoint>& seed, const SystemOrbitOptions& options = {});
 
+// The same on equations already made (their flows kept: a continuation's trial at a parameter
+// value it has evaluated). Throws InputError on an invalid or unforced system or a seed of the
+// wrong size.
+SystemOrbit solve_system_orbit(const SystemOrbitEquations& eq, const std::vector<SystemSwitchingPoint>& seed,
+                               const SystemOrbitOptions& options = {});
+
 // A seed from the simulator from `initial`: its steady state (word empty: whatever it is, in its
 // canonical rotation), or the last stretch of the run whose segments follow `word` over N periods.
 // Empty points with `why` set when there is none.
