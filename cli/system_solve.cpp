@@ -15,6 +15,7 @@
 #include "stickslip/joint_word.hpp"
 #include "stickslip/system_continuation.hpp"
 #include "stickslip/system_orbit.hpp"
+#include "stickslip/system_orbit_measures.hpp"
 
 namespace stickslip::cli {
 
@@ -165,6 +166,20 @@ nlohmann::json branch_labels(const LinearSystem& sys, const SystemBranch& b) {
   return labels;
 }
 
+// The orbit measures of a branch point (per DOF and per contact), from its flows at its value.
+SystemOrbitMeasures point_measures(const LinearSystem& sys, const SystemBranch& b, const SystemBranchPoint& p) {
+  LinearSystem at = sys;
+  b.param.set(at, p.value);
+  return system_orbit_measures(SystemOrbitEquations(at, b.word, b.periods), p.orbit);
+}
+
+// The one-mass "measures" names, each a list per DOF (max_x, max_v, amplitude) or per contact.
+nlohmann::json measures_json(const SystemOrbitMeasures& m) {
+  const auto list = [](const Eigen::VectorXd& v) { return std::vector<double>(v.begin(), v.end()); };
+  return {{"period", m.period}, {"max_x", list(m.max_x)}, {"max_v", list(m.max_v)}, {"amplitude", list(m.amplitude)},
+          {"max_force", list(m.max_force)}, {"dissipated", list(m.dissipated)}, {"stick_fraction", list(m.stick_fraction)}};
+}
+
 // One row per branch point: the parameter, the period 2πN/Ω, each switching point's phase
 // (mod 2π), x's and v's, the stability (1, 0; empty where not transversal) and the multipliers'
 // moduli (empty where not transversal). Its header and rows alone, as every CSV: the provenance
@@ -183,6 +198,11 @@ void write_branch_csv(const std::string& path, const LinearSystem& sys, const Sy
   }
   out << ",stable";
   for (int k = 1; k <= 2 * n; ++k) out << ",mu" << k << "_abs";
+  const int nc = static_cast<int>(sys.contacts.size());
+  for (const char* q : {"max_x", "max_v", "amplitude"})
+    for (int i = 1; i <= n; ++i) out << ',' << q << i;
+  for (const char* q : {"max_force", "dissipated", "stick_fraction"})
+    for (int i = 1; i <= nc; ++i) out << ',' << q << i;
   out << '\n';
   for (const SystemBranchPoint& bp : b.points) {
     LinearSystem at = sys;
@@ -198,6 +218,9 @@ void write_branch_csv(const std::string& path, const LinearSystem& sys, const Sy
       out << ',';
       if (bp.orbit.transversal && k < static_cast<int>(bp.orbit.eigenvalues.size())) out << std::abs(bp.orbit.eigenvalues[k]);
     }
+    const SystemOrbitMeasures m = point_measures(sys, b, bp);
+    for (const Eigen::VectorXd* v : {&m.max_x, &m.max_v, &m.amplitude, &m.max_force, &m.dissipated, &m.stick_fraction})
+      for (double q : *v) out << ',' << q;
     out << '\n';
   }
   f.commit();
@@ -229,7 +252,8 @@ nlohmann::json branch_json(const LinearSystem& sys, const SystemBranch& b, std::
     j["points"].push_back({{"value", p.value}, {"transversal", p.orbit.transversal},
                            {"stable", p.orbit.transversal ? nlohmann::json(p.orbit.stable) : nlohmann::json(nullptr)},
                            {"spectral_radius", p.orbit.transversal ? nlohmann::json(p.orbit.spectral_radius) : nlohmann::json(nullptr)},
-                           {"eigenvalues", eigenvalues_json(p.orbit)}, {"points", points_json(sys, p.orbit)}});
+                           {"eigenvalues", eigenvalues_json(p.orbit)}, {"points", points_json(sys, p.orbit)},
+                           {"measures", measures_json(point_measures(sys, b, p))}});
   j["summary"] = {{"steps", b.steps}, {"rejected", b.rejected}, {"event_solves", b.event_solves}, {"time_ms", b.time_ms}};
   j["labels"] = branch_labels(sys, b);
   j["system"] = system_json(sys);

@@ -23,6 +23,7 @@ add_library(stickslip_solvers
   lyapunov.cpp
   basins.cpp
   orbit_measures.cpp
+  system_orbit_measures.cpp
   switching.cpp)
 add_library(stickslip::solvers ALIAS stickslip_solvers)
 target_include_directories(stickslip_solvers PUBLIC

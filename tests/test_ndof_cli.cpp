@@ -412,7 +412,8 @@ BOOST_AUTO_TEST_CASE(ndof_branch_csv_holds_the_json_points) {
   const auto [names, rows] = read_csv(csv);
   std::filesystem::remove(csv);
   const std::size_t n = 2, M = j["points"][0]["points"].size();
-  BOOST_REQUIRE(names.size() == 2 + M * (1 + 2 * n) + 1 + 2 * n);
+  const std::size_t nc = j["contacts"].get<std::size_t>(), measures = 3 * n + 3 * nc;  // per DOF and per contact
+  BOOST_REQUIRE(names.size() == 2 + M * (1 + 2 * n) + 1 + 2 * n + measures);
   BOOST_TEST(names.front() == "value");
   BOOST_TEST(names[2 + M * (1 + 2 * n)] == "stable");
   BOOST_REQUIRE(rows.size() == j["points"].size());
@@ -435,6 +436,17 @@ BOOST_AUTO_TEST_CASE(ndof_branch_csv_holds_the_json_points) {
     BOOST_TEST(row[s] == (p["stable"].get<bool>() ? 1.0 : 0.0));
     for (std::size_t k = 0; k < 2 * n; ++k)
       BOOST_TEST(same(row[s + 1 + k], std::hypot(p["eigenvalues"][k]["re"].get<double>(), p["eigenvalues"][k]["im"].get<double>())));
+    std::size_t c = s + 1 + 2 * n;  // then the JSON's "measures", each a list per DOF or per contact
+    for (const char* key : {"max_x", "max_v", "amplitude", "max_force", "dissipated", "stick_fraction"}) {
+      const auto& list = p["measures"][key];
+      const bool per_dof = std::string(key) == "max_x" || std::string(key) == "max_v" || std::string(key) == "amplitude";
+      BOOST_TEST(list.size() == (per_dof ? n : nc));
+      for (const auto& v : list) {
+        BOOST_TEST(names[c].rfind(key, 0) == 0u, names[c]);
+        BOOST_TEST(same(row[c++], v.get<double>()));
+      }
+    }
+    BOOST_TEST(c == row.size());
   }
 }
 

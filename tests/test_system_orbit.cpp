@@ -8,6 +8,7 @@
 #include <boost/test/unit_test.hpp>
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <complex>
 #include <numbers>
 
@@ -21,7 +22,9 @@
 #include "stickslip/scene.hpp"
 #include "stickslip/simulator.hpp"
 #include "stickslip/solve.hpp"
+#include "stickslip/orbit_measures.hpp"
 #include "stickslip/system_orbit.hpp"
+#include "stickslip/system_orbit_measures.hpp"
 #include "stickslip/system_simulator.hpp"
 
 using namespace stickslip;
@@ -513,5 +516,82 @@ BOOST_AUTO_TEST_CASE(admissibility_tolerances_scale_with_the_quantities) {
     BOOST_TEST(in.admissible, "scale " << scale << ": " << in.reason);
     BOOST_TEST(!out.admissible, "scale " << scale);
     BOOST_TEST_MESSAGE("21 at omega 60 scaled by " << scale << ": " << out.reason);
+  }
+}
+
+// Orbit measures (system_orbit_measures.hpp) by two routes that share none of its code: for
+// n = 1, the one-mass orbit_measures of the one-mass solve (its own closed forms and stick map);
+// for the examples, the simulator's dense samples over one period from the solved start.
+BOOST_AUTO_TEST_CASE(orbit_measures_are_the_one_mass_ones_and_the_simulators) {
+  int compared = 0;
+  for (const PaperCase& c : paper_cases()) {
+    const SimulationResult sim = simulate(c.p, c.start, SimulateOptions{});
+    if (sim.steady.kind != SteadyKind::periodic) continue;
+    const Orbit one = solve(Structure::from_maps(sim.steady.maps, sim.steady.periods), c.p);
+    if (!one.ok()) continue;
+    const OrbitMeasures m1 = orbit_measures(EquationSystem(one.structure, c.p), one.unknowns);
+    const LinearSystem sys = LinearSystem::one_mass(c.p);
+    const SystemSeed seed = seed_by_simulation(sys, SystemState{Eigen::VectorXd::Constant(1, c.start.x), Eigen::VectorXd::Constant(1, c.start.y), c.start.phase}, {}, 0);
+    BOOST_REQUIRE(!seed.points.empty());
+    const SystemOrbitEquations eq(sys, seed.word, seed.periods);
+    const SystemOrbit o = solve_system_orbit(eq, seed.points);
+    BOOST_REQUIRE(o.converged);
+    const SystemOrbitMeasures m = system_orbit_measures(eq, o);
+    const auto close = [&](double a, double b, const char* what) {
+      BOOST_TEST(std::abs(a - b) <= 1e-8 * (1.0 + std::abs(b)), c.name << ": " << what << " " << std::setprecision(17) << a << " against " << b);
+    };
+    close(m.period, m1.period, "period");
+    close(m.max_x[0], m1.max_x, "max |x|");
+    close(m.max_v[0], m1.max_v, "max |x'|");
+    close(m.amplitude[0], m1.amplitude, "amplitude");
+    close(m.max_force[0], m1.max_force, "max force");
+    // The one-mass dissipation is Simpson's rule on 256 samples a flight (1.8e-8 relative on Table
+    // 2's 17d, whose flights are long); this one is exact, |Δx − V τ| b per slip.
+    BOOST_TEST(std::abs(m.dissipated[0] - m1.dissipated) <= 1e-7 * m1.dissipated, c.name);
+    close(m.stick_fraction[0], m1.stick_fraction, "stick fraction");
+    ++compared;
+  }
+  BOOST_TEST(compared >= 8);
+  for (const char* name : {"two-masses-one-belt", "three-block-chain", "two-belts"}) {
+    const Scene scene = read_scene(std::string(STICKSLIP_EXAMPLES_DIR) + "/ndof/" + name + ".toml");
+    const LinearSystem& s = scene.several->system;
+    const SystemSeed seed = seed_by_simulation(s, default_start(s, *scene.several), {}, 0);
+    BOOST_REQUIRE(!seed.points.empty());
+    const SystemOrbitEquations eq(s, seed.word, seed.periods);
+    const SystemOrbit o = solve_system_orbit(eq, seed.points);
+    BOOST_REQUIRE(o.converged);
+    const SystemOrbitMeasures m = system_orbit_measures(eq, o);
+    SimulateOptions so;
+    so.periods = o.periods;
+    so.samples_per_period = 20000;
+    const SystemSimulation sim = simulate(s, state_of(o.points[0]), so);
+    const int n = s.dofs(), nc = static_cast<int>(s.contacts.size());
+    Eigen::VectorXd xmax = Eigen::VectorXd::Constant(n, -1e300), xmin = -xmax, vmax = Eigen::VectorXd::Zero(n);
+    Eigen::VectorXd dissipated = Eigen::VectorXd::Zero(nc), stuck = Eigen::VectorXd::Zero(nc);
+    for (std::size_t k = 0; k < sim.samples.size(); ++k) {
+      const SystemSample& q = sim.samples[k];
+      xmax = xmax.cwiseMax(q.x), xmin = xmin.cwiseMin(q.x), vmax = vmax.cwiseMax(q.v.cwiseAbs());
+      if (k == 0) continue;
+      const SystemSample& r = sim.samples[k - 1];
+      const double dt = q.t - r.t;
+      for (int i = 0; i < nc; ++i) {  // trapezoids of b |w|; a stick's samples count to its time
+        const Contact& c = s.contacts[i];
+        dissipated[i] += 0.5 * dt * c.b * (std::abs(q.v[c.dof] - c.V) + std::abs(r.v[c.dof] - c.V));
+        stuck[i] += r.domain[i] == 0 ? dt : 0.0;
+      }
+    }
+    const double T = sim.samples.back().t - sim.samples.front().t;
+    BOOST_TEST(std::abs(T - m.period) < 1e-3 * m.period, name);
+    for (int d = 0; d < n; ++d) {
+      BOOST_TEST(std::abs(m.max_x[d] - std::max(xmax[d], -xmin[d])) <= 1e-6 * (1 + m.max_x[d]), name << " max |x" << d + 1 << "|");
+      BOOST_TEST(std::abs(m.amplitude[d] - (xmax[d] - xmin[d])) <= 1e-6 * (1 + m.amplitude[d]), name << " amplitude " << d + 1);
+      BOOST_TEST(std::abs(m.max_v[d] - vmax[d]) <= 1e-6 * (1 + m.max_v[d]), name << " max |v" << d + 1 << "|");
+    }
+    for (int i = 0; i < nc; ++i) {
+      BOOST_TEST(std::abs(m.dissipated[i] - dissipated[i]) <= 1e-5 * (1 + m.dissipated[i]), name << " dissipated " << i + 1);
+      BOOST_TEST(std::abs(m.stick_fraction[i] - stuck[i] / T) <= 2e-4, name << " stick fraction " << i + 1);
+      if (m.stick_fraction[i] < 1.0) BOOST_TEST(m.max_force[i] >= s.contacts[i].b - 1e-12);
+      BOOST_TEST(m.max_force[i] <= s.contacts[i].s * (1.0 + 1e-9), name << " max force " << i + 1);
+    }
   }
 }
