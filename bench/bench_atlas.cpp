@@ -1,5 +1,7 @@
 // Issue bars: the whole atlas of the default scene (Ω in (0.536, 90.33)) under 1 s on one core;
-// the 2000-value brute-force sweep under 10 s on the machine's 2 cores.
+// the 2000-value brute-force sweep under 10 s on the machine's 2 cores. Issue 24's: the atlas of
+// examples/models/stribeck-exponential.toml (the paper's scene with an exponential Stribeck law,
+// s = ±40, vs = 1, δ = 1; numeric flows at rtol 1e-10) over Ω in (0.4, 8) in at most 2 s on one core.
 #include <benchmark/benchmark.h>
 
 #include "stickslip/atlas.hpp"
@@ -17,6 +19,25 @@ static void BM_AtlasDefaultScene(benchmark::State& st) {
   st.counters["branches"] = static_cast<double>(branches);
 }
 BENCHMARK(BM_AtlasDefaultScene)->Unit(benchmark::kMillisecond);
+
+static void BM_StribeckAtlas(benchmark::State& st) {
+  Parameters p = Parameters::paper();
+  p.friction = SlipLaw::exponential;
+  p.set(Param::s, 40.0);
+  p.vs = 1.0;
+  p.delta = 1.0;
+  std::size_t branches = 0;
+  double periods = 0.0;
+  for (auto _ : st) {
+    const Atlas a = map_range(p, {0.4, 8.0});
+    branches = a.branches.size();
+    periods = a.simulated_periods;
+    benchmark::DoNotOptimize(a);
+  }
+  st.counters["branches"] = static_cast<double>(branches);
+  st.counters["simulated_periods"] = periods;
+}
+BENCHMARK(BM_StribeckAtlas)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 static void BM_Sweep2000(benchmark::State& st) {
   SweepOptions o;

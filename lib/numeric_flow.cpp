@@ -180,7 +180,7 @@ constexpr int kMaxFailures = 200;      // rejected steps in a row: the integrato
 struct WalkLimits {
   StateError error;
   double max_step;  // 0: no cap
-  double scale;     // the fastest time scale, for the first step
+  double first_step;  // the first step of a walk (first_step below)
   double escape;    // |x| beyond this ends the walk
 };
 
@@ -191,6 +191,14 @@ struct Tally {
   ~Tally() { to.add(1, steps, rejected); }
 };
 
+// The fastest time scale times min(1, 2 rtol^(1/5)): one pow per rtol, not one per walk (every
+// polish of an event is a walk).
+double first_step(double scale, double rtol) {
+  thread_local double last = -1.0, factor = 0.0;
+  if (rtol != last) last = rtol, factor = std::min(1.0, 2.0 * std::pow(rtol, 0.2));
+  return scale * factor;
+}
+
 // Integrates from z at t = 0 towards t_end (either sign), calling on_step(step) after each
 // accepted step (it returns false to stop); with `land`, the last step ends exactly at t_end.
 template <std::size_t N, class System, class OnStep>
@@ -200,7 +208,7 @@ WalkEnd walk(const System& rhs, StateN<N> z, double t_end, bool land, const Walk
   StateN<N> dz{}, z1{}, dz1{};
   rhs(z, dz, 0.0);
   const double dir = t_end >= 0.0 ? 1.0 : -1.0;
-  double t = 0.0, dt = dir * lim.scale * std::min(1.0, 2.0 * std::pow(lim.error.rtol, 0.2));
+  double t = 0.0, dt = dir * lim.first_step;
   Tally tally{stats};
   int fails = 0;
   for (long n = 0; n < kMaxSteps; ++n) {
@@ -298,6 +306,15 @@ Probe probe(const DomainModel<double>& m, const Step<4>& s, double sigma, double
   return make_probe(m, sigma, t, z, nullptr);
 }
 
+// G alone at t: the dense output's w, without the force (and its slip law).
+double probe_g(const Step<4>& s, double sigma, double t) {
+  if (t == s.t0) return sigma * (*s.z0)[1];
+  if (t == s.t1) return sigma * (*s.z1)[1];
+  StateN<4> z;
+  s.state_at(t, z);
+  return sigma * z[1];
+}
+
 // The state at t by a fresh integration, error-controlled, from the accepted step's start: more
 // accurate than the dense output, which is of fourth order, and than the accepted step itself when
 // it reached past the boundary, a step sized for the far side of the event (the state form is
@@ -338,14 +355,14 @@ double NumericFlow::force_rate(double x, double w, double phase) const {
 SlipState NumericFlow::advance(double x0, double w0, double phase0, double tau) const {
   if (tau == 0.0) return SlipState{x0, w0};
   StateN<4> z = start_state<0, 0>(x0, w0, phase0);
-  const WalkLimits lim{StateError{rtol_, atol_x_, atol_w_}, 0.0, max_step_, escape_};
+  const WalkLimits lim{StateError{rtol_, atol_x_, atol_w_}, 0.0, first_step(max_step_, rtol_), escape_};
   if (land<4>(Rhs<0, 0>{&m_}, z, tau, lim, stats_) != WalkEnd::done) return SlipState{NAN, NAN};
   return SlipState{z[0], z[1]};
 }
 
 SlipState NumericFlow::advance(double x0, double w0, double phase0, double tau, const ParamArray<double>* directions,
                                int count, FlowSensitivities& out, bool with_w0) const {
-  const WalkLimits lim{StateError{rtol_, atol_x_, atol_w_}, 0.0, max_step_, escape_};
+  const WalkLimits lim{StateError{rtol_, atol_x_, atol_w_}, 0.0, first_step(max_step_, rtol_), escape_};
   if (with_w0) {
     if (count == 0) return advance_sensitive<3, 0>(m_, directions, x0, w0, phase0, tau, lim, stats_, out);
     if (count == 1) return advance_sensitive<3, 1>(m_, directions, x0, w0, phase0, tau, lim, stats_, out);
@@ -383,21 +400,22 @@ NumericFlow::Return NumericFlow::first_return(double x0, double w0, double phase
     return out;
   }
   bool found = false;
-  const WalkLimits lim{StateError{rtol_, atol_x_, atol_w_}, max_step_, max_step_, escape_};
+  const WalkLimits lim{StateError{rtol_, atol_x_, atol_w_}, max_step_, first_step(max_step_, rtol_), escape_};
   auto on_step = [&](const Step<4>& s) {
     // From the boundary, the first step's G divided by t^order: positive from t = 0 on.
     const bool divided = boundary && s.t0 == 0.0;
-    auto g_at = [&](double t) {
-      if (divided && t == 0.0) return 1.0;
-      const double g = probe(m_, s, sigma, t).g;
-      return divided ? g / std::pow(t, order) : g;
+    auto divide = [&](double g, double t) {
+      if (!divided) return g;
+      return t == 0.0 ? 1.0 : g / (order == 1 ? t : t * t);
     };
+    auto g_at = [&](double t) { return divide(probe_g(s, sigma, t), t); };
     auto g1_at = [&](double t) { return probe(m_, s, sigma, t).g1; };
     const double ts[3] = {s.t0, 0.5 * (s.t0 + s.t1), s.t1};
     double G[3], G1[3];
-    for (int i = 0; i < 3; ++i) {
-      G[i] = g_at(ts[i]);
-      G1[i] = g1_at(ts[i]);
+    for (int i = 0; i < 3; ++i) {  // one dense-output probe per time gives both
+      const Probe p = probe(m_, s, sigma, ts[i]);
+      G[i] = divide(p.g, ts[i]);
+      G1[i] = p.g1;
     }
     if (divided) G1[0] = std::max(G1[0], 0.0);  // the departure: G' ≥ 0 by the checks above
     for (int i = 0; i < 2; ++i) {
@@ -448,7 +466,7 @@ std::vector<NumericFlow::Minimum> NumericFlow::interior_minima(double x0, double
   std::vector<Minimum> out;
   const double sigma = m_.sigma();
   const Rhs<0, 0> rhs{&m_};
-  const WalkLimits lim{StateError{rtol_, atol_x_, atol_w_}, max_step_, max_step_, escape_};
+  const WalkLimits lim{StateError{rtol_, atol_x_, atol_w_}, max_step_, first_step(max_step_, rtol_), escape_};
   walk<4>(rhs, start_state<0, 0>(x0, w0, phase0), tau, true, lim, stats_, [&](const Step<4>& s) {
     auto g1_at = [&](double t) { return probe(m_, s, sigma, t).g1; };
     const double ts[3] = {s.t0, 0.5 * (s.t0 + s.t1), s.t1};
@@ -481,7 +499,7 @@ std::vector<SlipState> NumericFlow::states_at(double x0, double w0, double phase
   std::size_t i = 0;
   for (; i < times.size() && times[i] <= 0.0; ++i) out.push_back(SlipState{x0, w0});
   if (i == times.size()) return out;
-  const WalkLimits lim{StateError{rtol_, atol_x_, atol_w_}, max_step_, max_step_, escape_};
+  const WalkLimits lim{StateError{rtol_, atol_x_, atol_w_}, max_step_, first_step(max_step_, rtol_), escape_};
   walk<4>(Rhs<0, 0>{&m_}, start_state<0, 0>(x0, w0, phase0), times.back(), true, lim, stats_, [&](const Step<4>& s) {
     for (; i < times.size() && times[i] <= s.t1; ++i) {
       StateN<4> z;

@@ -376,7 +376,9 @@ class Mapper {
     const double away = e.kind == EventKind::period_doubling ? 0.0 : side_of(br, e);
     double v = e.value;
     if (away != 0.0) v += away * 1e-6 * std::max(1.0, std::abs(e.value));
-    else {
+    else if (e.next && e.next->size() > o_.max_word) {
+      return too_deep(br, e, origin);
+    } else {
       // Beyond a period doubling: on the side where the branch is unstable, halfway to the next
       // branch point there, far enough that the slow approach to the doubled orbit settles.
       const BranchPoint* below = nullptr;
@@ -406,6 +408,16 @@ class Mapper {
     }
     if (v < from_ || v > to_) return;
     simulate_from(br.structure, e.unknowns, v, origin);
+  }
+
+  // The doubled orbit is longer than the atlas follows: whatever a simulation found of it, process()
+  // would set it aside, so none is run (in a cascade these were nearly all the atlas's simulated
+  // periods: docs/numerics.md). The word joins the long words; the cascade ends at the depth limit.
+  void too_deep(const Branch& br, const Event& e, const std::string& origin) {
+    too_long_.push_back({*e.next, e.value, origin + ", not sought"});
+    searched(br, e, CascadeEnd::depth_limit, "the doubled orbit " + e.next->describe() + " has " + std::to_string(e.next->size()) +
+                                                 " maps, more than the longest followed (max word = " + std::to_string(o_.max_word) +
+                                                 "): not simulated");
   }
 
   // What the search beyond a doubling found (the cascade's reason where its doubled branch is missing).

@@ -192,6 +192,35 @@ Atlas doubling_atlas() {
 }
 }  // namespace
 
+// Beyond a doubling whose doubled orbit is longer than max_word no simulation is run (its result
+// could only be set aside), and the orbit is still reported: with the long words, as not sought.
+BOOST_AUTO_TEST_CASE(no_simulation_seeks_a_doubled_orbit_longer_than_the_maximum_word) {
+  Parameters p = Parameters::paper();
+  p.omega = 3.0;
+  AtlasOptions o;
+  o.param = Param::d2;
+  o.max_word = 5;  // 201 is followed; its doubled orbit (201)^2 has 6 maps
+  const Atlas a = map_range(p, {-1.45, -1.0}, o);
+  const AtlasBranch* single = nullptr;
+  for (const AtlasBranch& b : a.branches) {
+    BOOST_TEST(b.branch.structure.size() <= 5u);
+    if (b.branch.structure == Structure::parse("201")) single = &b;
+  }
+  BOOST_REQUIRE(single);
+  const Event* pd = nullptr;
+  for (const Event& e : single->branch.events)
+    if (e.kind == EventKind::period_doubling) pd = &e;
+  BOOST_REQUIRE(pd);
+  const auto u = std::find_if(a.unresolved.begin(), a.unresolved.end(), [](const Unresolved& x) { return x.kind == UnresolvedKind::long_words; });
+  BOOST_REQUIRE(u != a.unresolved.end());
+  BOOST_TEST(u->evidence.find("(201)^2 (beyond the period doubling of 201 at") != std::string::npos, u->evidence);
+  BOOST_TEST(u->evidence.find(", not sought)") != std::string::npos, u->evidence);
+  // Sought, the doubled orbit settles from a simulation beyond the doubling: one more.
+  o.max_word = 6;
+  const Atlas sought = map_range(p, {-1.45, -1.0}, o);
+  BOOST_TEST(a.simulations < sought.simulations);
+}
+
 BOOST_AUTO_TEST_CASE(the_doubled_orbit_is_followed_at_a_period_doubling) {
   // 201 at Ω = 3 in d2: period doubling at d2 = -1.3878, beyond which (201)^2 (N = 2) is stable.
   const Atlas a = doubling_atlas();

@@ -230,3 +230,29 @@ BOOST_AUTO_TEST_CASE(threads_sharing_a_flow_count_every_flight) {
   BOOST_TEST(nf.stats().flights.load() == long(kThreads) * kFlights);
   BOOST_TEST(nf.stats().steps.load() >= nf.stats().flights.load());
 }
+
+// Each walk's first step comes from a per-thread cache of rtol^(1/5): flows of two tolerances used
+// in turn return what each returns used alone (a flight and a located return, to the last bit).
+BOOST_AUTO_TEST_CASE(flows_of_two_tolerances_in_turn_return_what_each_returns_alone) {
+  const Parameters p = stribeck(SlipLaw::exponential);
+  const DomainModel<double> m = p.domain_model(1);
+  const double x0 = -1.0, phase0 = 0.3;
+  const auto alone = [&](double rtol) {
+    const NumericFlow f(m, rtol);
+    return std::pair(f.advance(x0, 0.0, phase0, 0.7), f.first_return(x0, 0.0, phase0, 50.0));
+  };
+  const auto fine = alone(1e-10), coarse = alone(1e-6);
+  const NumericFlow a(m, 1e-10), b(m, 1e-6);
+  for (int k = 0; k < 2; ++k) {
+    const SlipState za = a.advance(x0, 0.0, phase0, 0.7), zb = b.advance(x0, 0.0, phase0, 0.7);
+    const NumericFlow::Return ra = a.first_return(x0, 0.0, phase0, 50.0), rb = b.first_return(x0, 0.0, phase0, 50.0);
+    BOOST_TEST(za.x == fine.first.x);
+    BOOST_TEST(za.w == fine.first.w);
+    BOOST_TEST(zb.x == coarse.first.x);
+    BOOST_TEST(ra.t == fine.second.t);
+    BOOST_TEST(rb.t == coarse.second.t);
+    BOOST_TEST(ra.z.x == fine.second.z.x);
+  }
+  BOOST_TEST(fine.first.x != coarse.first.x);  // the two tolerances do differ
+  BOOST_TEST((fine.second.end == NumericFlow::End::returned));
+}
