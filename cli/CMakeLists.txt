@@ -23,6 +23,7 @@ add_executable(stickslip_cli
   atlas_output.cpp
   sweep_command.cpp
   sweep_output.cpp
+  system_sweep.cpp
   regions_command.cpp
   sliding_command.cpp
   lyapunov_command.cpp

@@ -228,7 +228,7 @@ class Simulate : public Command {
       }
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const bool periodic = r.steady.kind == SteadyKind::periodic;
-    const std::vector<SystemSwitchingPoint> points = rotated(r.steady);
+    const std::vector<SystemSwitchingPoint> points = canonical_points(r.steady);
     auto vec = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
     const bool forced = !sys.forcing.isZero(), one = sys.contacts.size() == 1;  // one contact: maps 0, 1, 2 as for one mass
     const std::string unit = forced ? "excitation periods" : "free-oscillation periods";
@@ -319,21 +319,6 @@ class Simulate : public Command {
     return s + "]";
   }
 
-  // One period's points from the canonical rotation's first letter (as joint_word writes it).
-  static std::vector<SystemSwitchingPoint> rotated(const SystemSteadyState& s) {
-    if (s.kind != SteadyKind::periodic || s.points.empty()) return {};
-    const std::vector<JointDomain> canon = joint_parse(joint_word(s.maps), static_cast<int>(s.maps.front().size()));
-    const std::size_t n = s.points.size();
-    for (std::size_t off = 0; off < n; ++off) {
-      bool same = true;
-      for (std::size_t k = 0; k < n && same; ++k) same = s.points[(off + k) % n].domain == canon[k];
-      if (!same) continue;
-      std::vector<SystemSwitchingPoint> out;
-      for (std::size_t k = 0; k < n; ++k) out.push_back(s.points[(off + k) % n]);
-      return out;
-    }
-    return s.points;
-  }
 
   // "400 excitation periods simulated" (unforced: "free-oscillation periods of 6.28"), or how far
   // it got and why it stopped there.

@@ -1,10 +1,26 @@
 #include "simulation_output.hpp"
 
 #include "output.hpp"
+#include "stickslip/joint_word.hpp"
 #include "stickslip/structure.hpp"
 #include "sweep_output.hpp"
 
 namespace stickslip::cli {
+
+std::vector<SystemSwitchingPoint> canonical_points(const SystemSteadyState& s) {
+  if (s.kind != SteadyKind::periodic || s.points.empty()) return {};
+  const std::vector<JointDomain> canon = joint_parse(joint_word(s.maps), static_cast<int>(s.maps.front().size()));
+  const std::size_t n = s.points.size();
+  for (std::size_t off = 0; off < n; ++off) {
+    bool same = true;
+    for (std::size_t k = 0; k < n && same; ++k) same = s.points[(off + k) % n].domain == canon[k];
+    if (!same) continue;
+    std::vector<SystemSwitchingPoint> out;
+    for (std::size_t k = 0; k < n; ++k) out.push_back(s.points[(off + k) % n]);
+    return out;
+  }
+  return s.points;
+}
 
 std::vector<SwitchingPoint> canonical_points(const SteadyState& s) {
   if (s.kind != SteadyKind::periodic) return {};

@@ -6,11 +6,14 @@
 #include <vector>
 
 #include "stickslip/simulator.hpp"
+#include "stickslip/system_simulator.hpp"
 
 namespace stickslip::cli {
 
 // One period's points, rotated so the canonical rotation's first map comes first.
 std::vector<SwitchingPoint> canonical_points(const SteadyState& s);
+// Several masses: one period's points from the canonical rotation's first letter (as joint_word writes it).
+std::vector<SystemSwitchingPoint> canonical_points(const SystemSteadyState& s);
 
 // A switching point of the report: forced by its phase Ωt mod 2π and its duration in phase (the
 // paper's); unforced by its time and its duration in time.

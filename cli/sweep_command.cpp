@@ -15,6 +15,7 @@
 #include "stickslip/structure.hpp"
 #include "stickslip/sweep.hpp"
 #include "sweep_output.hpp"
+#include "system_sweep.hpp"
 
 namespace stickslip::cli {
 
@@ -35,11 +36,16 @@ class Sweep : public Command {
     sub_->add_flag("--lyapunov", lyapunov_, "also the largest Lyapunov exponent per value (lyapunov's default window; the plot's third panel)");
     sub_->add_option("--csv", csv_, "write value, structure, N and the switching points");
     sub_->add_option("--plot", plot_, "draw switching phases and displacements against the parameter (Fig. 12)");
+    sub_->add_option("--measure", measure_, "scenes of several masses: what the plot draws of each DOF at the stroboscopic section, x (default) or v")
+        ->check(CLI::IsMember({"x", "v"}));
     plot_flags_.add_to(*sub_, "the parameter", "the switching displacement");
   }
 
   int run() override {
     if (!sub_->parsed()) return -1;
+    if (scene_.has_file())
+      if (const Scene file = scene_.read(true); file.several) return several(*file.several);
+    if (sub_->count("--measure")) throw InputError("sweep: --measure applies to scenes of several masses ([system]); one mass: the plot draws x");
     const Param param = parameter_option("sweep", "--param", param_);
     const PlotOptions plot = plot_flags_.resolve("sweep");
     const Scene scene = scene_.resolve("sweep", {{param, "--param " + param_ + " --from " + num(from_, 17) + " --to " + num(to_, 17)}});
@@ -96,10 +102,33 @@ class Sweep : public Command {
   }
 
  private:
+  // A scene of several masses: the n-DOF simulator at each value (cli/system_sweep.cpp).
+  int several(const SystemScene& sc) const {
+    if (lyapunov_) throw InputError("sweep: --lyapunov does not apply to a scene of several masses yet");
+    if (const std::string o = scene_.first_override(); !o.empty())
+      throw InputError("sweep: " + o + " does not apply to a scene of several masses (its values are in [system] and [[contact]]; sweep one with --param)");
+    SystemSweepRequest rq;
+    rq.param = param_;
+    rq.from = from_;
+    rq.to = to_;
+    check_option("sweep", "--points", std::to_string(points_), SweepOptions{.points = points_});
+    check_option("sweep", "--threads", std::to_string(threads_), SweepOptions{.threads = threads_});
+    check_option("sweep", "--cloud", std::to_string(cloud_), SweepOptions{.cloud = cloud_});
+    rq.options.points = points_;
+    rq.options.threads = threads_;
+    rq.options.periods = periods_;
+    rq.options.cloud = cloud_;
+    rq.measure = measure_;
+    rq.csv = csv_;
+    rq.plot = plot_;
+    rq.plot_options = plot_flags_.resolve("sweep");
+    return sweep_several(sc, scene_.path(), rq, scene_.json());
+  }
+
   CLI::App* sub_ = nullptr;
   SceneOptions scene_;
   PlotFlags plot_flags_;
-  std::string param_ = "omega", csv_, plot_;
+  std::string param_ = "omega", csv_, plot_, measure_ = "x";
   double from_ = 0.0, to_ = 0.0, periods_ = SweepOptions{}.periods;
   int points_ = SweepOptions{}.points, threads_ = SweepOptions{}.threads, cloud_ = 0;
   bool lyapunov_ = false;

@@ -39,17 +39,30 @@ std::string steady_kind_name(SteadyKind k) {
 }
 
 std::vector<SweepRun> sweep_runs(const std::vector<SweepSample>& samples) {
+  std::vector<std::pair<double, std::string>> labelled;
+  for (const SweepSample& s : samples) labelled.emplace_back(s.value, steady_label(s.steady));
+  return label_runs(labelled);
+}
+
+std::vector<SweepRun> label_runs(const std::vector<std::pair<double, std::string>>& labelled) {
   std::vector<SweepRun> runs;
-  for (const SweepSample& s : samples) {
-    const std::string l = steady_label(s.steady);
+  for (const auto& [value, l] : labelled) {
     if (!runs.empty() && runs.back().label == l) {
-      runs.back().high = s.value;
+      runs.back().high = value;
       ++runs.back().count;
     } else {
-      runs.push_back(SweepRun{s.value, s.value, 1, l});
+      runs.push_back(SweepRun{value, value, 1, l});
     }
   }
   return runs;
+}
+
+void print_sweep_runs(std::ostream& out, const std::string& param, double from, double to, std::size_t simulations, double ms,
+                      const std::vector<SweepRun>& runs) {
+  out << "sweep of " << param << " over [" << num(from) << ", " << num(to) << "]: " << simulations << " simulations in " << fixed(ms, 0)
+      << " ms\n"
+      << "runs of one steady state (value range, samples, structure):\n";
+  for (const SweepRun& r : runs) out << "  [" << num(r.low, 8) << ", " << num(r.high, 8) << "]  " << r.count << "  " << r.label << '\n';
 }
 
 std::string lyapunov_summary(const std::vector<SweepSample>& samples) {
@@ -118,6 +131,18 @@ void write_sweep_csv(const std::string& path, const std::vector<SweepSample>& sa
 
 namespace {
 
+// A word's dots and its legend swatch, larger than its dots.
+std::string dots_style(const std::string& colour, const std::string& legend) {
+  const std::string c = " lc rgb '" + colour + "'";
+  return " w p pt 7 ps 0.35" + c + " t '', keyentry w p pt 7 ps 1.5" + c + " t " + gnuplot_quote(legend);
+}
+
+// The unsettled samples' cloud (cloud.dat, column `col`) with a swatch as large as the words'.
+std::string cloud_clause(int col, const std::string& legend) {
+  const std::string dots = "'cloud.dat' u 1:" + std::to_string(col) + " w p pt 7 ps 0.15 lc rgb '#909090' t ''";
+  return legend.empty() ? dots : dots + ", keyentry w p pt 7 ps 1.5 lc rgb '#909090' t " + gnuplot_quote(legend);
+}
+
 // The lower panel of fig12 with clouds: every sample's cloud under the branches' stroboscopic x,
 // and a legend entry per branch structure. Returns its plot clauses; its data go to `data`.
 std::string cloud_panel(const std::vector<SweepSample>& samples, const std::vector<Branch>& branches, StructureColours& colours,
@@ -168,9 +193,7 @@ std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& 
   int i = 0;
   for (auto& [l, d] : by) {
     d.name = "s" + std::to_string(i) + ".dat";
-    const std::string colour = " lc rgb '" + colours.line(l.str()) + "'", sep = i ? ", " : "";
-    const std::string style = " w p pt 7 ps 0.35" + colour + " t '', keyentry w p pt 7 ps 1.5" + colour + " t " +
-                              gnuplot_quote(structure_text(l));
+    const std::string sep = i ? ", " : "", style = dots_style(colours.line(l.str()), structure_text(l));
     ph << sep << "'" << d.name << "' u 1:2" << style;
     xs << sep << "'" << d.name << "' u 1:3" << style;
     data.push_back(d);
@@ -187,7 +210,7 @@ std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& 
   std::string cloud_plot;
   if (!cloud.rows.empty()) {
     // Its legend swatch as large as the structures' (the cloud's own points are specks).
-    cloud_plot = "'cloud.dat' u 1:2 w p pt 7 ps 0.15 lc rgb '#909090' t '', keyentry w p pt 7 ps 1.5 lc rgb '#909090' t 'unsettled: x at the forcing periods'' ends', ";
+    cloud_plot = cloud_clause(2, "unsettled: x at the forcing periods' ends") + ", ";
     data.push_back(cloud);
   }
   bool unstable = false;
@@ -226,6 +249,45 @@ std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& 
   if (panels == 3)
     gp << key(3) << "set ylabel 'largest Lyapunov exponent λ_1'\nset autoscale y\nset yrange [*:*]\n"
        << "plot 'lyapunov.dat' u 1:2 w lp pt 7 ps 0.5 lc rgb '#000000' t 'λ_1 per unit time', 0 w l dt 2 lc rgb '#c00000' t 'zero'\n";
+  gp << "unset multiplot\n";
+  return run_gnuplot(gp.str(), data, path, po.keep_dir);
+}
+
+std::string plot_sweep_panels(const std::string& path, const std::vector<SweepDots>& words, const std::vector<std::vector<double>>& cloud_rows,
+                              const std::vector<std::string>& ylabels, const std::string& param, const std::string& title,
+                              std::pair<double, double> range, const PlotOptions& po) {
+  if (words.empty() && cloud_rows.empty()) return "no periodic steady state to plot";
+  std::vector<PlotData> data;
+  StructureColours colours;
+  std::vector<std::string> keys;
+  for (const SweepDots& w : words) keys.push_back(w.key);
+  colours.prepare(keys);  // every word known before its colour, so that they keep apart
+  const int panels = 1 + static_cast<int>(ylabels.size());
+  std::vector<std::ostringstream> clauses(panels);
+  std::size_t chars = std::string("unsettled: the last sections").size();
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    data.push_back(PlotData{"s" + std::to_string(i) + ".dat", words[i].rows});
+    const std::string style = dots_style(colours.line(words[i].key), words[i].legend), sep = i ? ", " : "";
+    for (int k = 0; k < panels; ++k) clauses[k] << sep << "'" << data.back().name << "' u 1:" << k + 2 << style;
+    chars = std::max(chars, visible_length(words[i].legend));
+  }
+  if (!cloud_rows.empty()) {
+    data.push_back(PlotData{"cloud.dat", cloud_rows});
+    for (int k = 1; k < panels; ++k)
+      clauses[k] << (words.empty() ? "" : ", ") << cloud_clause(k + 1, k == 1 ? "unsettled: the last sections" : "");
+  }
+  const Axis x = plot_axis(range.first, range.second, po.xrange);
+  const Canvas canvas = figure_canvas(path, 1500, 400 + 260 * panels, po, 0.4 * panels, 0.7 * panels);
+  const PanelLayout layout = panel_layout(canvas, panels, 1, title, chars, words.size() + 2, false);
+  // One legend (the words are the same in every panel): beside the first panel, or below the last.
+  const auto key = [&](int panel) { return panel == (layout.key_below ? panels : 1) ? layout.key : std::string("unset key\n"); };
+  std::ostringstream gp;
+  gp << canvas.terminal << gnuplot_output() << layout.multiplot << "set grid\n" << key(1) << axis_script("x", x) << "set xlabel "
+     << gnuplot_quote(param_text(param)) << "\nset ylabel 'switching phase Ωt mod 2π'\nset yrange [0:6.2832]\nplot "
+     << (words.empty() ? std::string("NaN notitle") : clauses[0].str()) << "\nset offsets 0, 0, graph 0.04, graph 0.04\n";
+  for (int k = 1; k < panels; ++k)
+    gp << key(k + 1) << "set ylabel " << gnuplot_quote(ylabels[k - 1]) << '\n' << range_script("y", po.yrange, "set autoscale y\n")
+       << "plot " << clauses[k].str() << '\n';
   gp << "unset multiplot\n";
   return run_gnuplot(gp.str(), data, path, po.keep_dir);
 }

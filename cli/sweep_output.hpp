@@ -2,7 +2,9 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "plot.hpp"
@@ -23,6 +25,11 @@ struct SweepRun {
   std::string label;
 };
 std::vector<SweepRun> sweep_runs(const std::vector<SweepSample>& samples);
+// Runs of one label along (value, label) pairs in the values' order.
+std::vector<SweepRun> label_runs(const std::vector<std::pair<double, std::string>>& labelled);
+// "sweep of P over [a, b]: M simulations in T ms" and the runs, one a line.
+void print_sweep_runs(std::ostream& out, const std::string& param, double from, double to, std::size_t simulations, double ms,
+                      const std::vector<SweepRun>& runs);
 
 // "largest Lyapunov exponent > 0 at 7 of 20 values (the largest 0.083 at omega = 1.52); 1 not resolved".
 std::string lyapunov_summary(const std::vector<SweepSample>& samples);
@@ -42,5 +49,17 @@ void write_sweep_csv(const std::string& path, const std::vector<SweepSample>& sa
 std::string plot_sweep(const std::string& path, const std::vector<SweepSample>& samples, const std::string& param,
                        const std::string& title, const std::vector<EventMark>& marks = {}, const PlotOptions& plot = {},
                        const std::vector<Branch>* over = nullptr);
+
+// A sweep figure of any dimension (several masses): per word, in legend order, its colour key,
+// legend text and dots (value, switching phase, y_1, ..., y_m; NaN where a row has none of a
+// column); `cloud` (value, y_1, ..., y_m) the unsettled samples' grey dots. The top panel is the
+// switching phase, then one panel per y with its label, drawn as plot_sweep draws its panels.
+struct SweepDots {
+  std::string key, legend;
+  std::vector<std::vector<double>> rows;
+};
+std::string plot_sweep_panels(const std::string& path, const std::vector<SweepDots>& words, const std::vector<std::vector<double>>& cloud,
+                              const std::vector<std::string>& ylabels, const std::string& param, const std::string& title,
+                              std::pair<double, double> range, const PlotOptions& plot = {});
 
 }  // namespace stickslip::cli

@@ -19,8 +19,21 @@
 namespace stickslip::cli {
 
 namespace {
-
 std::vector<double> values(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+}  // namespace
+
+nlohmann::json system_points_json(const LinearSystem& sys, const std::vector<SystemSwitchingPoint>& points) {
+  const bool one = sys.contacts.size() == 1;  // one contact: maps 0, 1, 2 as for one mass
+  nlohmann::json pts = nlohmann::json::array();
+  for (const SystemSwitchingPoint& q : points)
+    pts.push_back({{"map", one ? nlohmann::json(q.domain[0]) : nlohmann::json(joint_domain_text(q.domain))},
+                   {"contact", q.contact + 1}, {"x", values(q.x)}, {"v", values(q.v)},
+                   {"phase", reduced_phase(q.phase)}, {"duration", q.duration}});
+  return pts;
+}
+
+namespace {
 
 std::string multiplier_text(std::complex<double> l) {
   std::string s = num(l.real(), 8);
@@ -28,15 +41,7 @@ std::string multiplier_text(std::complex<double> l) {
   return s;
 }
 
-nlohmann::json points_json(const LinearSystem& sys, const SystemOrbit& o) {
-  const bool one = sys.contacts.size() == 1;  // one contact: maps 0, 1, 2 as for one mass
-  nlohmann::json pts = nlohmann::json::array();
-  for (const SystemSwitchingPoint& q : o.points)
-    pts.push_back({{"map", one ? nlohmann::json(q.domain[0]) : nlohmann::json(joint_domain_text(q.domain))},
-                   {"contact", q.contact + 1}, {"x", values(q.x)}, {"v", values(q.v)},
-                   {"phase", reduced_phase(q.phase)}, {"duration", q.duration}});
-  return pts;
-}
+nlohmann::json points_json(const LinearSystem& sys, const SystemOrbit& o) { return system_points_json(sys, o.points); }
 
 nlohmann::json eigenvalues_json(const SystemOrbit& o) {
   nlohmann::json j = nlohmann::json::array();
@@ -50,7 +55,8 @@ nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
   return j;
 }
 
-// The system as the branch's JSON carries it, so that a restart needs no scene.
+}  // namespace
+
 nlohmann::json system_json(const LinearSystem& sys) {
   nlohmann::json j{{"mass", matrix_json(sys.mass)}, {"damping1", matrix_json(sys.damping[0])}, {"damping2", matrix_json(sys.damping[1])},
                    {"stiffness1", matrix_json(sys.stiffness[0])}, {"stiffness2", matrix_json(sys.stiffness[1])},
@@ -59,6 +65,8 @@ nlohmann::json system_json(const LinearSystem& sys) {
     j["contacts"].push_back({{"dof", c.dof + 1}, {"V", c.V}, {"b", c.b}, {"s", c.s}, {"friction", std::string(slip_law_name(c.friction))}});
   return j;
 }
+
+namespace {
 
 Eigen::MatrixXd matrix_from_json(const nlohmann::json& j) {
   const auto rows = j.get<std::vector<std::vector<double>>>();

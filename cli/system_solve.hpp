@@ -3,12 +3,21 @@
 
 #include <optional>
 #include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "plot.hpp"
 #include "stickslip/events.hpp"
 #include "stickslip/scene.hpp"
+#include "stickslip/system_simulator.hpp"
 
 namespace stickslip::cli {
+
+// Switching points as solve --json writes them (map, contact, x, v, phase mod 2π, duration).
+nlohmann::json system_points_json(const LinearSystem& sys, const std::vector<SystemSwitchingPoint>& points);
+// The system as a branch's JSON carries it (matrices per domain, forcing, omega, contacts).
+nlohmann::json system_json(const LinearSystem& sys);
 
 // The orbit of `structure` (a joint word; empty: the simulated steady state's) with N periods
 // (nullopt: 1, or the steady state's), seeded by the n-DOF simulator from the scene's [initial].

@@ -11,6 +11,7 @@ add_library(stickslip_solvers
   atlas.cpp
   cascades.cpp
   sweep.cpp
+  system_sweep.cpp
   workers.cpp
   event_curve.cpp
   regions.cpp

@@ -23,6 +23,16 @@ bool SweepOptions::is_valid(std::string* why) const {
   return true;
 }
 
+std::vector<double> sweep_values(double a, double b, const SweepOptions& o) {
+  const bool log = o.log_spaced && a > 0.0;
+  std::vector<double> out(static_cast<std::size_t>(o.points));
+  for (int i = 0; i < o.points; ++i) {
+    const double f = o.points == 1 ? 0.5 : double(i) / (o.points - 1);
+    out[i] = log ? a * std::pow(b / a, f) : a + (b - a) * f;
+  }
+  return out;
+}
+
 namespace {
 
 // The forcing periods a Lyapunov estimate simulates (its transient and window).
@@ -48,14 +58,10 @@ void check_range(const Parameters& p, double a, double b, const SweepOptions& o)
   }
 }
 
-// The samples' values over [a, b], evenly or log-spaced.
+// The samples at sweep_values.
 std::vector<SweepSample> samples_over(double a, double b, const SweepOptions& o) {
-  const bool log = o.log_spaced && a > 0.0;
-  std::vector<SweepSample> out(static_cast<std::size_t>(o.points));
-  for (int i = 0; i < o.points; ++i) {
-    const double f = o.points == 1 ? 0.5 : double(i) / (o.points - 1);
-    out[i].value = log ? a * std::pow(b / a, f) : a + (b - a) * f;
-  }
+  std::vector<SweepSample> out;
+  for (double v : sweep_values(a, b, o)) out.push_back(SweepSample{.value = v});
   return out;
 }
 

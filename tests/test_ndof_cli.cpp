@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
@@ -154,7 +155,7 @@ BOOST_AUTO_TEST_CASE(bad_scenes_of_several_masses_exit_2_naming_file_line_and_ke
 BOOST_AUTO_TEST_CASE(other_commands_refuse_several_masses) {
   const std::string file = kExamples + "two-belts.toml";
   for (const std::string cmd : {"atlas --param omega --from 1 --to 2",
-                                "regions --x omega --xrange 1,2 --y A0 --yrange 1,2", "sweep --param omega --from 1 --to 2", "sliding"}) {
+                                "regions --x omega --xrange 1,2 --y A0 --yrange 1,2", "sliding"}) {
     const auto r = run_cli(cmd + " --scene " + file);
     const std::string name = cmd.substr(0, cmd.find(' '));
     BOOST_TEST(r.status == 2, cmd << ": " << r.err);
@@ -385,9 +386,10 @@ bool same(double a, double b) { return std::abs(a - b) <= 1e-14 * (1.0 + std::ab
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(every_ndof_figure_is_drawn_and_names_every_dof) {
-  // simulate and solve draw the motion, continue the branch; the kept script names each DOF.
+  // simulate and solve draw the motion, continue the branch, sweep the sections; the kept script names each DOF.
   const std::string chain = kExamples + "three-block-chain.toml", two = kExamples + "two-masses-one-belt.toml";
-  const std::vector<std::pair<std::string, int>> runs{{"simulate --scene " + chain, 3}, {"solve --scene " + two, 2}, {"continue --scene " + two, 2}};
+  const std::vector<std::pair<std::string, int>> runs{{"simulate --scene " + chain, 3}, {"solve --scene " + two, 2}, {"continue --scene " + two, 2},
+                                                      {"sweep --from 3 --to 3.2 --points 3 --scene " + chain, 3}};
   for (const auto& [command, dofs] : runs) {
     const auto png = stickslip::testing::temp_name("png"), keep = stickslip::testing::temp_name("dir");
     const auto r = run_cli(command + " --plot " + png.string() + " --keep-plot-data " + keep.string());
@@ -465,4 +467,136 @@ BOOST_AUTO_TEST_CASE(ndof_restart_from_ep2_starts_at_the_end_and_continues) {
   BOOST_TEST(std::abs(k["ends"][0]["value"].get<double>() - j["ends"][0]["value"].get<double>()) <= 1e-9);
   BOOST_TEST(missing.status == 2);
   BOOST_TEST(lines(missing.err) == 1, missing.err);
+}
+
+namespace {
+
+// The example of two masses on one belt, as text.
+std::string two_masses() {
+  std::ifstream in(kExamples + "two-masses-one-belt.toml");
+  std::stringstream t;
+  t << in.rdbuf();
+  return t.str();
+}
+
+// That scene at another omega.
+std::string two_at(double omega) {
+  std::string t = two_masses();
+  std::ostringstream v;
+  v.precision(17);
+  v << omega;
+  t.replace(t.find("omega = 4"), 9, "omega = " + v.str());
+  return t;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(sweep_of_several_masses_gives_solves_orbits_and_the_simulators_sections) {
+  // At each swept value the simulated steady word and N are solve's (the equations, seeded
+  // apart), its switching points solve's to 1e-7; each section point is where the simulator's
+  // own dense output (simulate --csv) passes Ωt = 2πk at the end of its run, to 1e-7.
+  const TempScene scene(two_masses());
+  const auto r = run_cli("sweep --json --param omega --from 3.5 --to 4.2 --points 2 --scene " + scene.path.string());
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  BOOST_TEST(j["param"] == "omega");
+  BOOST_REQUIRE_EQUAL(j["samples"].size(), 2u);
+  for (const auto& sample : j["samples"]) {
+    const double omega = sample["value"].get<double>();
+    BOOST_REQUIRE_MESSAGE(sample["steady"] == "periodic", omega << ": " << sample.dump());
+    const TempScene at(two_at(omega));
+    const auto sol = run_cli("solve --json --scene " + at.path.string());
+    BOOST_REQUIRE_MESSAGE(sol.status == 0, omega << ": " << sol.err);
+    const nlohmann::json jo = nlohmann::json::parse(sol.out);
+    BOOST_TEST(jo["structure"] == sample["structure"], omega);
+    BOOST_TEST(jo["periods"] == sample["periods"], omega);
+    BOOST_TEST(jo["admissible"].get<bool>(), omega);
+    BOOST_TEST(points_gap(sample["points"], jo["points"]) <= 1e-7, omega);
+    BOOST_REQUIRE_EQUAL(sample["section"].size(), sample["periods"].get<std::size_t>());
+    const auto csv = stickslip::testing::temp_name("csv");
+    BOOST_REQUIRE(run_cli("simulate --samples 8 --csv " + csv.string() + " --scene " + at.path.string()).status == 0);
+    std::ifstream in(csv);
+    std::string line, last;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      const double k = std::stod(line) * omega / (2.0 * std::numbers::pi);
+      if (std::abs(k - std::round(k)) < 1e-9) last = line;
+    }
+    std::filesystem::remove(csv);
+    std::filesystem::remove(csv.string() + ".provenance.json");
+    BOOST_REQUIRE(!last.empty());
+    std::vector<double> row;
+    std::stringstream ss(last);
+    for (std::string cell; std::getline(ss, cell, ',');) row.push_back(std::atof(cell.c_str()));
+    const nlohmann::json& q = sample["section"][0];
+    for (int i = 0; i < 2; ++i) {
+      BOOST_TEST(std::abs(row[1 + i] - q["x"][i].get<double>()) <= 1e-7, omega << " x" << i + 1);
+      BOOST_TEST(std::abs(row[3 + i] - q["v"][i].get<double>()) <= 1e-7, omega << " v" << i + 1);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(sweep_of_several_masses_takes_continues_parameters_text_csv_and_plot) {
+  // A contact's V and a matrix entry as the parameter: the sample at the scene's own value is
+  // simulate's word; text lists the runs; the CSV's section rows are the JSON's section.
+  const TempScene scene(two_masses());
+  const auto sim = run_cli("simulate --json --scene " + scene.path.string());
+  BOOST_REQUIRE(sim.status == 0);
+  const std::string word = nlohmann::json::parse(sim.out)["structure"];
+  for (const std::string p : {"contact1.V --from 1 --to 1.0001", "stiffness[1,2] --from -5 --to -4.999"}) {
+    const auto r = run_cli("sweep --json --points 2 --param " + p + " --scene " + scene.path.string());
+    BOOST_REQUIRE_MESSAGE(r.status == 0, p << ": " << r.err);
+    BOOST_TEST(nlohmann::json::parse(r.out)["samples"][0]["structure"] == word, p);
+  }
+  const auto csv = stickslip::testing::temp_name("csv");
+  const auto t = run_cli("sweep --points 2 --param b --from 19 --to 20 --csv " + csv.string() + " --scene " + scene.path.string());
+  BOOST_REQUIRE_MESSAGE(t.status == 0, t.err);
+  BOOST_TEST(t.out.find("sweep of b over [19, 20]: 2 simulations") != std::string::npos, t.out);
+  BOOST_TEST(t.out.find(word) != std::string::npos, t.out);
+  const auto j = run_cli("sweep --json --points 2 --param b --from 19 --to 20 --scene " + scene.path.string());
+  const nlohmann::json js = nlohmann::json::parse(j.out);
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  BOOST_TEST(line == "b,structure,N,point,map,phase,x1,x2,v1,v2");
+  std::size_t sections = 0;
+  std::map<double, std::size_t> seen;  // section rows per value so far
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    BOOST_REQUIRE_EQUAL(cells.size(), 10u);
+    if (cells[3] != "section") continue;
+    const double value = std::stod(cells[0]);
+    const auto& sample = js["samples"][std::abs(value - 19.0) < 1e-12 ? 0 : 1];
+    BOOST_TEST(sample["value"].get<double>() == value);
+    const auto& q = sample["section"][seen[value]++];
+    BOOST_TEST(std::stod(cells[6]) == q["x"][0].get<double>());
+    BOOST_TEST(std::stod(cells[9]) == q["v"][1].get<double>());
+    ++sections;
+  }
+  BOOST_TEST(sections == js["samples"][0]["section"].size() + js["samples"][1]["section"].size());
+  std::filesystem::remove(csv);
+  std::filesystem::remove(csv.string() + ".provenance.json");
+}
+
+BOOST_AUTO_TEST_CASE(sweep_of_several_masses_refuses_bad_input) {
+  const std::string two = two_masses();
+  const TempScene scene(two), unforced(std::string(two).replace(two.find("forcing = [60, 0]"), 17, "forcing = [0, 0]"));
+  const std::string f = " --scene " + scene.path.string();
+  const std::vector<std::pair<std::string, std::string>> bad{
+      {"--param nonsense --from 1 --to 2" + f, "nonsense"},
+      {"--param omega --from 5 --to 4" + f, "from < to"},
+      {"--param mass[1,1] --from -1 --to 1" + f, "at mass[1] = -1"},
+      {"--param omega --from 3 --to 4 --lyapunov" + f, "--lyapunov"},
+      {"--param omega --from 3 --to 4 --omega 3" + f, "--omega does not apply"},
+      {"--param omega --from 3 --to 4 --points 0" + f, "--points"},
+      {"--param b --from 19 --to 20 --scene " + unforced.path.string(), "unforced"},
+      {"--param omega --from 3 --to 4 --measure x", "--measure applies to scenes of several masses"}};
+  for (const auto& [args, needle] : bad) {
+    const auto r = run_cli("sweep " + args);
+    BOOST_TEST(r.status == 2, args << ": exit " << r.status << ", " << r.err);
+    BOOST_TEST(lines(r.err) == 1, args << ": " << r.err);
+    BOOST_TEST(r.err.find(needle) != std::string::npos, args << ": " << r.err);
+  }
 }

@@ -50,6 +50,9 @@ struct SweepResult {
 // refused (at about 0.5 µs a step, some 14 hours).
 inline constexpr double kMaxSweepSteps = 1e11;
 
+// The o.points values over [a, b], evenly spaced or, when o.log_spaced and a > 0, log-spaced.
+std::vector<double> sweep_values(double a, double b, const SweepOptions& o);
+
 // Throws InputError for bad parameters, range or options, or a sweep beyond kMaxSweepSteps.
 SweepResult sweep(const Parameters& p, std::pair<double, double> range, const SweepOptions& options = {});
 
