@@ -24,6 +24,7 @@ add_executable(stickslip_cli
   sweep_command.cpp
   sweep_output.cpp
   system_sweep.cpp
+  system_atlas.cpp
   regions_command.cpp
   sliding_command.cpp
   lyapunov_command.cpp

@@ -8,6 +8,7 @@
 #include "atlas_output.hpp"
 #include "branch_output.hpp"
 #include "commands.hpp"
+#include "system_atlas.hpp"
 #include "numbers.hpp"
 #include "output.hpp"
 #include "output_file.hpp"
@@ -51,6 +52,8 @@ class AtlasCommand : public Command {
 
   int run() override {
     if (!sub_->parsed()) return -1;
+    if (scene_.has_file())
+      if (const Scene file = scene_.read(true); file.several) return several(*file.several);
     plot_ = plot_flags_.resolve("atlas");
     if (format_ != "png" && format_ != "svg" && format_ != "pdf")
       throw InputError("atlas: --format " + format_ + ": the figures are png, svg or pdf");
@@ -120,6 +123,24 @@ class AtlasCommand : public Command {
   }
 
  private:
+  // A scene of several masses: n-DOF branches chained over the range (cli/system_atlas.cpp).
+  int several(const SystemScene& sc) const {
+    for (const char* opt : {"--structure", "--max-word", "--format", "--sweep-points", "--cloud", "--no-sweep", "--lambda-range",
+                            "--markdown", "--csv", "--measure", "--compare"})
+      if (sub_->count(opt)) throw InputError(std::string("atlas: ") + opt + " does not apply to a scene of several masses yet (text, --json and --plot FILE do)");
+    if (const std::string o = scene_.first_override(); !o.empty())
+      throw InputError("atlas: " + o + " does not apply to a scene of several masses (its values are in [system] and [[contact]]; map one with --param)");
+    if (!sub_->count("--from") || !sub_->count("--to")) throw InputError("atlas: a scene of several masses needs --from and --to");
+    SystemAtlasRequest rq;
+    rq.param = param_.empty() ? "omega" : param_;
+    rq.from = from_;
+    rq.to = to_;
+    if (sub_->count("--tol")) rq.tolerance = tol_;
+    rq.plot = plot_dir_;  // one figure, a file
+    rq.plot_options = plot_flags_.resolve("atlas");
+    return atlas_several(sc, scene_.path(), rq, scene_.json());
+  }
+
   // The scene with the command's options over the run file's [atlas] table.
   Scene resolve() const {
     Scene file = scene_.read();

@@ -217,6 +217,19 @@ nlohmann::json branch_provenance(const LinearSystem& sys, const SystemBranch& b,
           {"options", {{"system", system_json(sys)}, {"param", b.param.name()}, {"tolerance", rq.tolerance}}}};
 }
 
+}  // namespace
+
+void print_branch_ends(std::ostream& out, const SystemBranch& b) {
+  const std::string p = b.param.name();
+  for (const SystemBranchEnd& e : b.ends) {
+    out << "  " << (e.direction == Direction::up ? "up end:   " : "down end: ") << e.event << " at " << p << " = " << num(e.value, 15);
+    if (e.event != "step-limit" && e.event != "min-step" && e.event != "corrector-failure") out << " (located to " << num(e.bracket, 2) << ")";
+    if (!e.detail.empty()) out << "; " << e.detail;
+    if (!e.beyond.empty()) out << "; beyond: " << e.beyond;
+    out << '\n';
+  }
+}
+
 nlohmann::json branch_json(const LinearSystem& sys, const SystemBranch& b, std::size_t start) {
   nlohmann::json j;
   j["structure"] = joint_word(b.word);
@@ -244,19 +257,15 @@ nlohmann::json branch_json(const LinearSystem& sys, const SystemBranch& b, std::
   return j;
 }
 
+namespace {
+
 void print_branch(const LinearSystem& sys, const SystemBranch& b) {
   const std::string p = b.param.name();
   std::cout << "branch of " << joint_word(b.word) << " (N = " << b.periods << ") in " << p << '\n'
             << "system: " << sys.dofs() << " DOFs, " << sys.contacts.size() << " contact" << (sys.contacts.size() > 1 ? "s" : "")
             << "; " << p << " = " << num(b.param.get(sys), 15) << " at the start\n"
             << "range covered: " << p << " in [" << num(b.points.front().value, 15) << ", " << num(b.points.back().value, 15) << "]\n";
-  for (const SystemBranchEnd& e : b.ends) {
-    std::cout << "  " << (e.direction == Direction::up ? "up end:   " : "down end: ") << e.event << " at " << p << " = " << num(e.value, 15);
-    if (e.event != "step-limit" && e.event != "min-step" && e.event != "corrector-failure") std::cout << " (located to " << num(e.bracket, 2) << ")";
-    if (!e.detail.empty()) std::cout << "; " << e.detail;
-    if (!e.beyond.empty()) std::cout << "; beyond: " << e.beyond;
-    std::cout << '\n';
-  }
+  print_branch_ends(std::cout, b);
   bool all = true;
   for (const SystemBranchPoint& q : b.points) all = all && q.orbit.transversal;
   if (b.unstable.empty() && b.points.size() > 1 && all) std::cout << "stable along the whole branch\n";

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "plot.hpp"
 #include "stickslip/events.hpp"
 #include "stickslip/scene.hpp"
+#include "stickslip/system_continuation.hpp"
 #include "stickslip/system_simulator.hpp"
 
 namespace stickslip::cli {
@@ -18,6 +20,10 @@ namespace stickslip::cli {
 nlohmann::json system_points_json(const LinearSystem& sys, const std::vector<SystemSwitchingPoint>& points);
 // The system as a branch's JSON carries it (matrices per domain, forcing, omega, contacts).
 nlohmann::json system_json(const LinearSystem& sys);
+// A branch as continue --json writes it (`start` the index of its start point), and its ends as
+// continue's text lists them ("  up end:   EVENT at P = V (located to B); DETAIL; beyond: ...").
+nlohmann::json branch_json(const LinearSystem& sys, const SystemBranch& b, std::size_t start);
+void print_branch_ends(std::ostream& out, const SystemBranch& b);
 
 // The orbit of `structure` (a joint word; empty: the simulated steady state's) with N periods
 // (nullopt: 1, or the steady state's), seeded by the n-DOF simulator from the scene's [initial].

@@ -12,6 +12,7 @@ add_library(stickslip_solvers
   cascades.cpp
   sweep.cpp
   system_sweep.cpp
+  system_atlas.cpp
   workers.cpp
   event_curve.cpp
   regions.cpp

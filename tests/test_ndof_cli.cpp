@@ -154,8 +154,7 @@ BOOST_AUTO_TEST_CASE(bad_scenes_of_several_masses_exit_2_naming_file_line_and_ke
 
 BOOST_AUTO_TEST_CASE(other_commands_refuse_several_masses) {
   const std::string file = kExamples + "two-belts.toml";
-  for (const std::string cmd : {"atlas --param omega --from 1 --to 2",
-                                "regions --x omega --xrange 1,2 --y A0 --yrange 1,2", "sliding"}) {
+  for (const std::string cmd : {"regions --x omega --xrange 1,2 --y A0 --yrange 1,2", "sliding"}) {
     const auto r = run_cli(cmd + " --scene " + file);
     const std::string name = cmd.substr(0, cmd.find(' '));
     BOOST_TEST(r.status == 2, cmd << ": " << r.err);
@@ -386,10 +385,11 @@ bool same(double a, double b) { return std::abs(a - b) <= 1e-14 * (1.0 + std::ab
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(every_ndof_figure_is_drawn_and_names_every_dof) {
-  // simulate and solve draw the motion, continue the branch, sweep the sections; the kept script names each DOF.
+  // simulate and solve draw the motion, continue the branch, sweep and atlas the sections; the kept script names each DOF.
   const std::string chain = kExamples + "three-block-chain.toml", two = kExamples + "two-masses-one-belt.toml";
   const std::vector<std::pair<std::string, int>> runs{{"simulate --scene " + chain, 3}, {"solve --scene " + two, 2}, {"continue --scene " + two, 2},
-                                                      {"sweep --from 3 --to 3.2 --points 3 --scene " + chain, 3}};
+                                                      {"sweep --from 3 --to 3.2 --points 3 --scene " + chain, 3},
+                                                      {"atlas --from 3 --to 3.5 --scene " + two, 2}};
   for (const auto& [command, dofs] : runs) {
     const auto png = stickslip::testing::temp_name("png"), keep = stickslip::testing::temp_name("dir");
     const auto r = run_cli(command + " --plot " + png.string() + " --keep-plot-data " + keep.string());
@@ -595,6 +595,108 @@ BOOST_AUTO_TEST_CASE(sweep_of_several_masses_refuses_bad_input) {
       {"--param omega --from 3 --to 4 --measure x", "--measure applies to scenes of several masses"}};
   for (const auto& [args, needle] : bad) {
     const auto r = run_cli("sweep " + args);
+    BOOST_TEST(r.status == 2, args << ": exit " << r.status << ", " << r.err);
+    BOOST_TEST(lines(r.err) == 1, args << ": " << r.err);
+    BOOST_TEST(r.err.find(needle) != std::string::npos, args << ": " << r.err);
+  }
+}
+
+namespace {
+
+// The end of a branch of atlas --json in one direction.
+const nlohmann::json& end_of(const nlohmann::json& branch, const std::string& direction) {
+  for (const auto& e : branch["ends"])
+    if (e["direction"] == direction) return e;
+  BOOST_FAIL("no " + direction + " end");
+  return branch;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(atlas_of_several_masses_chains_branches_that_join_and_cover_the_range) {
+  // The two belts in the second belt's speed: the first branch starts at --from, the last ends
+  // there by range-end, each next one starts where the last ended (within both ends' brackets);
+  // the simulator (sweep, no equations) settles on each branch's word at its middle.
+  const std::string file = kExamples + "two-belts.toml";
+  const auto r = run_cli("atlas --json --param contact2.V --from -1.5 --to -0.1 --scene " + file);
+  BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  BOOST_TEST(j["stopped"].is_null());
+  BOOST_TEST(j["gaps"].empty());
+  const auto& bs = j["branches"];
+  BOOST_REQUIRE(bs.size() >= 2u);
+  BOOST_TEST(end_of(bs[0]["branch"], "down")["event"] == "range-end");
+  BOOST_TEST(end_of(bs[0]["branch"], "down")["value"].get<double>() == -1.5);
+  BOOST_TEST(end_of(bs.back()["branch"], "up")["event"] == "range-end");
+  BOOST_TEST(std::abs(end_of(bs.back()["branch"], "up")["value"].get<double>() + 0.1) <= 1e-9);
+  for (std::size_t k = 0; k < bs.size(); ++k) {
+    const auto& b = bs[k]["branch"];
+    if (k > 0) {
+      const auto &last = end_of(bs[k - 1]["branch"], "up"), &first = end_of(b, "down");
+      BOOST_TEST(last["beyond"].get<std::string>().rfind(b["structure"].get<std::string>(), 0) == 0u, last["beyond"]);
+      BOOST_TEST(std::abs(first["value"].get<double>() - last["value"].get<double>()) <=
+                     first["bracket"].get<double>() + last["bracket"].get<double>(), k);
+    }
+    const double lo = b["range"][0].get<double>(), hi = b["range"][1].get<double>();
+    std::ostringstream args;
+    args.precision(17);
+    args << "sweep --json --points 1 --param contact2.V --from " << lo << " --to " << hi << " --scene " << file;
+    const auto s = run_cli(args.str());
+    BOOST_REQUIRE_MESSAGE(s.status == 0, s.err);
+    BOOST_TEST(nlohmann::json::parse(s.out)["samples"][0]["structure"] == b["structure"], "middle of branch " << k + 1);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(atlas_of_a_decoupled_second_mass_has_the_one_mass_atlas_events) {
+  // The paper's oscillator with a second mass coupled to nothing (2 x'' + 4 x' + 7 x = 5 cos Ωt,
+  // no contact): the n-DOF atlas over Ω in [30, 70] ends its branches at the one-mass atlas's
+  // events (its own equations and events), same kind, same word beyond, to 1e-8.
+  const TempScene scene(R"([system]
+mass = [1, 2]
+stiffness = [30, 7]
+damping1 = [2, 4]
+damping2 = [0, 4]
+forcing = [90, 5]
+omega = 30
+
+[[contact]]
+dof = 1
+V = 1
+b = 30
+)");
+  const auto n = run_cli("atlas --json --from 30 --to 70 --scene " + scene.path.string());
+  const auto one = run_cli("atlas --json --from 30 --to 70");
+  BOOST_REQUIRE_MESSAGE(n.status == 0, n.err);
+  BOOST_REQUIRE_MESSAGE(one.status == 0, one.err);
+  const nlohmann::json jn = nlohmann::json::parse(n.out), j1 = nlohmann::json::parse(one.out);
+  const auto& events = j1["events"];
+  const auto& bs = jn["branches"];
+  BOOST_REQUIRE(!events.empty());
+  BOOST_REQUIRE_EQUAL(bs.size(), events.size() + 1);
+  for (std::size_t k = 0; k < events.size(); ++k) {
+    const auto& e = end_of(bs[k]["branch"], "up");
+    BOOST_TEST(e["event"] == events[k]["event"], k);
+    BOOST_TEST(std::abs(e["value"].get<double>() - events[k]["value"].get<double>()) <= 1e-8, k);
+    BOOST_TEST(bs[k + 1]["branch"]["structure"] == events[k]["next_structure"], k);
+    BOOST_TEST(bs[k]["branch"]["structure"] == j1["branches"][k]["structure"], k);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(atlas_of_several_masses_refuses_bad_input) {
+  const std::string two = two_masses();
+  const TempScene scene(two), unforced(std::string(two).replace(two.find("forcing = [60, 0]"), 17, "forcing = [0, 0]"));
+  const std::string f = " --scene " + scene.path.string();
+  const std::vector<std::pair<std::string, std::string>> bad{
+      {"--param nonsense --from 1 --to 2" + f, "nonsense"},
+      {"--from 5 --to 4" + f, "from < to"},
+      {"--from 3" + f, "--from and --to"},
+      {"--param mass[1,1] --from -1 --to 1" + f, "at mass[1] = -1"},
+      {"--from 3 --to 4 --csv x.csv" + f, "--csv does not apply"},
+      {"--from 3 --to 4 --omega 3" + f, "--omega does not apply"},
+      {"--from 3 --to 4 --tol 1" + f, "--tol"},
+      {"--param b --from 19 --to 20 --scene " + unforced.path.string(), "unforced"}};
+  for (const auto& [args, needle] : bad) {
+    const auto r = run_cli("atlas " + args);
     BOOST_TEST(r.status == 2, args << ": exit " << r.status << ", " << r.err);
     BOOST_TEST(lines(r.err) == 1, args << ": " << r.err);
     BOOST_TEST(r.err.find(needle) != std::string::npos, args << ": " << r.err);
