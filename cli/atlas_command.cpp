@@ -126,8 +126,8 @@ class AtlasCommand : public Command {
   // A scene of several masses: n-DOF branches chained over the range (cli/system_atlas.cpp).
   int several(const SystemScene& sc) const {
     for (const char* opt : {"--structure", "--max-word", "--format", "--sweep-points", "--cloud", "--no-sweep", "--lambda-range",
-                            "--markdown", "--csv", "--measure", "--compare"})
-      if (sub_->count(opt)) throw InputError(std::string("atlas: ") + opt + " does not apply to a scene of several masses yet (text, --json and --plot FILE do)");
+                            "--markdown", "--measure", "--compare"})
+      if (sub_->count(opt)) throw InputError(std::string("atlas: ") + opt + " does not apply to a scene of several masses yet (text, --json, --csv and --plot FILE do)");
     if (const std::string o = scene_.first_override(); !o.empty())
       throw InputError("atlas: " + o + " does not apply to a scene of several masses (its values are in [system] and [[contact]]; map one with --param)");
     if (!sub_->count("--from") || !sub_->count("--to")) throw InputError("atlas: a scene of several masses needs --from and --to");
@@ -136,6 +136,7 @@ class AtlasCommand : public Command {
     rq.from = from_;
     rq.to = to_;
     if (sub_->count("--tol")) rq.tolerance = tol_;
+    rq.csv = csv_;
     rq.plot = plot_dir_;  // one figure, a file
     rq.plot_options = plot_flags_.resolve("atlas");
     return atlas_several(sc, scene_.path(), rq, scene_.json());

@@ -6,6 +6,7 @@
 
 #include "numbers.hpp"
 #include "output.hpp"
+#include "output_file.hpp"
 #include "plot_text.hpp"
 #include "progress.hpp"
 #include "sweep_output.hpp"
@@ -55,6 +56,35 @@ void print_atlas(const LinearSystem& sys, const SystemAtlas& a, const SystemPara
               << ") (a branch ends and the next begins apart: a jump; simulate there)\n";
   if (a.stopped.empty()) std::cout << "range covered" << (a.gaps.empty() ? "" : " but for the above") << ": " << p.name() << " in [" << num(a.range.first) << ", " << num(a.range.second) << "]\n";
   else std::cout << "range covered: " << p.name() << " in [" << num(a.range.first) << ", " << num(a.covered, 12) << "] only; " << a.stopped << '\n';
+}
+
+// One row per switching point of every branch point: the branch (1-based), its word and N,
+// the value, the point (1-based), the joint domain it enters, phase mod 2π, x's, v's, and the
+// orbit's stability (1, 0; empty where not transversal). To 17 digits; the provenance beside it.
+void write_csv(const std::string& path, const LinearSystem& sys, const SystemAtlas& a, const SystemParameter& p) {
+  OutputFile f(path);
+  std::ostream& out = f.stream();
+  out.precision(17);
+  const int n = sys.dofs();
+  out << "branch,structure,N," << p.name() << ",point,map,phase";
+  for (const char* q : {"x", "v"})
+    for (int i = 1; i <= n; ++i) out << ',' << q << i;
+  out << ",stable\n";
+  for (std::size_t k = 0; k < a.branches.size(); ++k) {
+    const SystemBranch& b = a.branches[k].branch;
+    for (const SystemBranchPoint& q : b.points)
+      for (std::size_t j = 0; j < q.orbit.points.size(); ++j) {
+        const SystemSwitchingPoint& sp = q.orbit.points[j];
+        out << k + 1 << ",\"" << joint_word(b.word) << "\"," << b.periods << ',' << q.value << ',' << j + 1 << ",\""
+            << joint_domain_text(sp.domain) << "\"," << reduced_phase(sp.phase);
+        for (int i = 0; i < n; ++i) out << ',' << sp.x[i];
+        for (int i = 0; i < n; ++i) out << ',' << sp.v[i];
+        out << ',' << (q.orbit.transversal ? (q.orbit.stable ? "1" : "0") : "") << '\n';
+      }
+  }
+  f.commit();
+  write_csv_provenance(path, {{"program", "stickslip"}, {"version", std::string(version())}, {"commit", std::string(git_commit())},
+                              {"command", command_line()}, {"options", {{"system", system_json(sys)}, {"param", p.name()}}}});
 }
 
 // Each branch's points as sweep dots (the switching phases, each DOF's stroboscopic x from the
@@ -112,6 +142,7 @@ int atlas_several(const SystemScene& sc, const std::string& path, const SystemAt
   const SystemAtlas a = atlas_system(sys, param, {rq.from, rq.to}, start, o);
   progress.finish();
   if (interrupted()) return report_interrupted("atlas", "after " + std::to_string(a.branches.size()) + " branches");
+  if (!rq.csv.empty()) write_csv(rq.csv, sys, a, param);
   if (!rq.plot.empty())
     if (const std::string why = draw(sys, a, param, rq); !why.empty()) {
       std::cerr << "stickslip atlas: --plot " << rq.plot << ": " << why << '\n';

@@ -12,6 +12,7 @@ struct SystemAtlasRequest {
   std::string param = "omega";
   double from = 0.0, to = 0.0;
   double tolerance = 1e-10;
+  std::string csv{};   // one row per switching point of every branch point
   std::string plot{};  // a PNG (or svg/pdf) file: the branches as the sweep figure draws them
   PlotOptions plot_options{};
 };

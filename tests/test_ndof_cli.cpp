@@ -618,9 +618,30 @@ BOOST_AUTO_TEST_CASE(atlas_of_several_masses_chains_branches_that_join_and_cover
   // there by range-end, each next one starts where the last ended (within both ends' brackets);
   // the simulator (sweep, no equations) settles on each branch's word at its middle.
   const std::string file = kExamples + "two-belts.toml";
-  const auto r = run_cli("atlas --json --param contact2.V --from -1.5 --to -0.1 --scene " + file);
+  const auto csv = stickslip::testing::temp_name("csv");
+  const auto r = run_cli("atlas --json --param contact2.V --from -1.5 --to -0.1 --csv " + csv.string() + " --scene " + file);
   BOOST_REQUIRE_MESSAGE(r.status == 0, r.err);
   const nlohmann::json j = nlohmann::json::parse(r.out);
+  {  // the CSV: one row per switching point of every branch point, the JSON's values
+    std::ifstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    BOOST_TEST(line == "branch,structure,N,contact2.V,point,map,phase,x1,x2,v1,v2,stable");
+    std::size_t rows = 0, expected = 0;
+    for (const auto& b : j["branches"]) expected += b["branch"]["points"].size() * b["branch"]["points"][0]["points"].size();
+    std::getline(in, line);
+    ++rows;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    const auto& first = j["branches"][0]["branch"]["points"][0];
+    BOOST_TEST(std::stod(cells[3]) == first["value"].get<double>());
+    BOOST_TEST(std::stod(cells[7]) == first["points"][0]["x"][0].get<double>());
+    while (std::getline(in, line)) ++rows;
+    BOOST_TEST(rows == expected);
+    std::filesystem::remove(csv);
+    std::filesystem::remove(csv.string() + ".provenance.json");
+  }
   BOOST_TEST(j["stopped"].is_null());
   BOOST_TEST(j["gaps"].empty());
   const auto& bs = j["branches"];
@@ -691,7 +712,7 @@ BOOST_AUTO_TEST_CASE(atlas_of_several_masses_refuses_bad_input) {
       {"--from 5 --to 4" + f, "from < to"},
       {"--from 3" + f, "--from and --to"},
       {"--param mass[1,1] --from -1 --to 1" + f, "at mass[1] = -1"},
-      {"--from 3 --to 4 --csv x.csv" + f, "--csv does not apply"},
+      {"--from 3 --to 4 --markdown x.md" + f, "--markdown does not apply"},
       {"--from 3 --to 4 --omega 3" + f, "--omega does not apply"},
       {"--from 3 --to 4 --tol 1" + f, "--tol"},
       {"--param b --from 19 --to 20 --scene " + unforced.path.string(), "unforced"}};
