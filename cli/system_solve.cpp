@@ -20,8 +20,21 @@
 namespace stickslip::cli {
 
 namespace {
-
 std::vector<double> values(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+}  // namespace
+
+nlohmann::json system_points_json(const LinearSystem& sys, const std::vector<SystemSwitchingPoint>& points) {
+  const bool one = sys.contacts.size() == 1;  // one contact: maps 0, 1, 2 as for one mass
+  nlohmann::json pts = nlohmann::json::array();
+  for (const SystemSwitchingPoint& q : points)
+    pts.push_back({{"map", one ? nlohmann::json(q.domain[0]) : nlohmann::json(joint_domain_text(q.domain))},
+                   {"contact", q.contact + 1}, {"x", values(q.x)}, {"v", values(q.v)},
+                   {"phase", reduced_phase(q.phase)}, {"duration", q.duration}});
+  return pts;
+}
+
+namespace {
 
 std::string multiplier_text(std::complex<double> l) {
   std::string s = num(l.real(), 8);
@@ -29,15 +42,7 @@ std::string multiplier_text(std::complex<double> l) {
   return s;
 }
 
-nlohmann::json points_json(const LinearSystem& sys, const SystemOrbit& o) {
-  const bool one = sys.contacts.size() == 1;  // one contact: maps 0, 1, 2 as for one mass
-  nlohmann::json pts = nlohmann::json::array();
-  for (const SystemSwitchingPoint& q : o.points)
-    pts.push_back({{"map", one ? nlohmann::json(q.domain[0]) : nlohmann::json(joint_domain_text(q.domain))},
-                   {"contact", q.contact + 1}, {"x", values(q.x)}, {"v", values(q.v)},
-                   {"phase", reduced_phase(q.phase)}, {"duration", q.duration}});
-  return pts;
-}
+nlohmann::json points_json(const LinearSystem& sys, const SystemOrbit& o) { return system_points_json(sys, o.points); }
 
 nlohmann::json eigenvalues_json(const SystemOrbit& o) {
   nlohmann::json j = nlohmann::json::array();
@@ -51,7 +56,8 @@ nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
   return j;
 }
 
-// The system as the branch's JSON carries it, so that a restart needs no scene.
+}  // namespace
+
 nlohmann::json system_json(const LinearSystem& sys) {
   nlohmann::json j{{"mass", matrix_json(sys.mass)}, {"damping1", matrix_json(sys.damping[0])}, {"damping2", matrix_json(sys.damping[1])},
                    {"stiffness1", matrix_json(sys.stiffness[0])}, {"stiffness2", matrix_json(sys.stiffness[1])},
@@ -60,6 +66,8 @@ nlohmann::json system_json(const LinearSystem& sys) {
     j["contacts"].push_back({{"dof", c.dof + 1}, {"V", c.V}, {"b", c.b}, {"s", c.s}, {"friction", std::string(slip_law_name(c.friction))}});
   return j;
 }
+
+namespace {
 
 Eigen::MatrixXd matrix_from_json(const nlohmann::json& j) {
   const auto rows = j.get<std::vector<std::vector<double>>>();
@@ -232,6 +240,19 @@ nlohmann::json branch_provenance(const LinearSystem& sys, const SystemBranch& b,
           {"options", {{"system", system_json(sys)}, {"param", b.param.name()}, {"tolerance", rq.tolerance}}}};
 }
 
+}  // namespace
+
+void print_branch_ends(std::ostream& out, const SystemBranch& b) {
+  const std::string p = b.param.name();
+  for (const SystemBranchEnd& e : b.ends) {
+    out << "  " << (e.direction == Direction::up ? "up end:   " : "down end: ") << e.event << " at " << p << " = " << num(e.value, 15);
+    if (e.event != "step-limit" && e.event != "min-step" && e.event != "corrector-failure") out << " (located to " << num(e.bracket, 2) << ")";
+    if (!e.detail.empty()) out << "; " << e.detail;
+    if (!e.beyond.empty()) out << "; beyond: " << e.beyond;
+    out << '\n';
+  }
+}
+
 nlohmann::json branch_json(const LinearSystem& sys, const SystemBranch& b, std::size_t start) {
   nlohmann::json j;
   j["structure"] = joint_word(b.word);
@@ -260,19 +281,15 @@ nlohmann::json branch_json(const LinearSystem& sys, const SystemBranch& b, std::
   return j;
 }
 
+namespace {
+
 void print_branch(const LinearSystem& sys, const SystemBranch& b) {
   const std::string p = b.param.name();
   std::cout << "branch of " << joint_word(b.word) << " (N = " << b.periods << ") in " << p << '\n'
             << "system: " << sys.dofs() << " DOFs, " << sys.contacts.size() << " contact" << (sys.contacts.size() > 1 ? "s" : "")
             << "; " << p << " = " << num(b.param.get(sys), 15) << " at the start\n"
             << "range covered: " << p << " in [" << num(b.points.front().value, 15) << ", " << num(b.points.back().value, 15) << "]\n";
-  for (const SystemBranchEnd& e : b.ends) {
-    std::cout << "  " << (e.direction == Direction::up ? "up end:   " : "down end: ") << e.event << " at " << p << " = " << num(e.value, 15);
-    if (e.event != "step-limit" && e.event != "min-step" && e.event != "corrector-failure") std::cout << " (located to " << num(e.bracket, 2) << ")";
-    if (!e.detail.empty()) std::cout << "; " << e.detail;
-    if (!e.beyond.empty()) std::cout << "; beyond: " << e.beyond;
-    std::cout << '\n';
-  }
+  print_branch_ends(std::cout, b);
   bool all = true;
   for (const SystemBranchPoint& q : b.points) all = all && q.orbit.transversal;
   if (b.unstable.empty() && b.points.size() > 1 && all) std::cout << "stable along the whole branch\n";

@@ -11,6 +11,8 @@ add_library(stickslip_solvers
   atlas.cpp
   cascades.cpp
   sweep.cpp
+  system_sweep.cpp
+  system_atlas.cpp
   workers.cpp
   event_curve.cpp
   regions.cpp
