@@ -7,6 +7,7 @@
 
 #include "stickslip/domain_flow.hpp"
 #include "stickslip/error.hpp"
+#include "stickslip/flow_partials.hpp"
 
 namespace stickslip {
 
@@ -138,6 +139,58 @@ void EquationSystem::map_residual_at(std::size_t k, const double* p0, const doub
       J1[2 * i] = rj[i].v[2];
       J1[2 * i + 1] = rj[i].v[3];
     }
+  }
+}
+
+// Rows (r0, r1) over (x_k, φ_k) into J0 and over (x_{k+1}, φ_{k+1}) into J1, each row-major 2x2
+// as Ceres expects; the durations' phases enter through τ = (φ_{k+1} - φ_k)/Ω.
+void EquationSystem::closed_form_map_jacobian(std::size_t k, const double* p0, const double* p1, double* r,
+                                              double* J0, double* J1) const {
+  if (s_.map(k) != 0 && flows_.numeric(s_.map(k))) {  // no closed form for a numeric flight
+    map_residual_at(k, p0, p1, r, J0, J1);
+    return;
+  }
+  const double W = values_[slot(Param::omega)], V = values_[slot(Param::V)];
+  const double tau = (p1[1] - p0[1]) / W;
+  double a[2][4];  // ∂r_i/∂(x_k, φ_k, x_{k+1}, φ_{k+1})
+  const int m = s_.map(k);
+  if (m == 0) {
+    const DomainModel<double> exit = domain_model(values_, p_.friction, stick_exit(k));
+    r[0] = (p1[0] - p0[0] - V * tau) / xs_;
+    r[1] = exit.static_force(p1[0], p1[1]) / fs_;  // Eq. 52
+    const double dt = V / (W * xs_);
+    a[0][0] = -1.0 / xs_, a[0][1] = dt, a[0][2] = 1.0 / xs_, a[0][3] = -dt;
+    a[1][0] = 0.0, a[1][1] = 0.0;
+    a[1][2] = -(exit.c + 3.0 * exit.cubic * p1[0] * p1[0]) / fs_;
+    a[1][3] = -exit.A0 * std::sin(p1[1]) / fs_;
+  } else {
+    const int order = contact_order(k);
+    const LinearOscillator<double> osc = domain_model(values_, p_.friction, m).linear_oscillator();
+    const FlightPartials f = flight_partials(osc, p0[0], V, p0[1], tau, order);
+    const double rs[2] = {xs_, order == 1 ? fs_ : fs_ * rate_};
+    const double* d[2] = {f.x, f.increment};
+    r[0] = (f.end.x - p1[0]) / xs_;
+    r[1] = f.divided / rs[1];
+    for (int i = 0; i < 2; ++i) {
+      a[i][0] = d[i][0] / rs[i];
+      a[i][1] = (d[i][1] - d[i][2] / W) / rs[i];
+      a[i][2] = 0.0;
+      a[i][3] = d[i][2] / (W * rs[i]);
+    }
+    a[0][2] = -1.0 / xs_;
+  }
+  // The residual as map_residual_at's dual numbers compute its value (a/b as a times 1/b, not the
+  // double route's a/b), so that Newton's iterates differ only through the Jacobian's last bits.
+  using J0T = ceres::Jet<double, 0>;
+  const J0T a0[2] = {J0T(p0[0]), J0T(p0[1])}, a1[2] = {J0T(p1[0]), J0T(p1[1])};
+  ParamArray<J0T> PJ;
+  for (std::size_t i = 0; i < kPrimaryParams; ++i) PJ[i] = J0T(values_[i]);
+  J0T rj[2];
+  evaluate(k, a0, a1, PJ, rj);
+  r[0] = rj[0].a, r[1] = rj[1].a;
+  for (int i = 0; i < 2; ++i) {
+    if (J0) J0[2 * i] = a[i][0], J0[2 * i + 1] = a[i][1];
+    if (J1) J1[2 * i] = a[i][2], J1[2 * i + 1] = a[i][3];
   }
 }
 

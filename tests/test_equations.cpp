@@ -145,3 +145,65 @@ BOOST_AUTO_TEST_CASE(periodicity_closes_the_chain) {
   BOOST_TEST(sys.contact_order(2) == 2);  // P2 after P0: a stick's end
   BOOST_TEST(sys.stick_exit(1) == 2);
 }
+
+// The closed-form Jacobian of sticks and exact flights (flow_partials.hpp) against dual
+// numbers through the templated residual, an independent route (the flow differentiated formula
+// by formula): on random flights and sticks in every damping regime, over tiny to long durations
+// (either side of the Taylor series' range) and low to high forcing frequencies. Each Jacobian
+// entry agrees to 1e-12 of its row's largest, and the residual is the dual numbers' bit for bit.
+BOOST_AUTO_TEST_CASE(closed_form_jacobians_are_the_dual_numbers_ones) {
+  std::mt19937_64 gen(24);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  auto log_uniform = [&](double lo, double hi) { return lo * std::pow(hi / lo, U(gen)); };
+  const char* regimes[] = {"undamped", "underdamped", "critical", "overdamped", "negative"};
+  double worst = 0.0;
+  int cases = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const std::string regime = regimes[trial % 5];
+    Parameters p = Parameters::paper();
+    p.omega = log_uniform(0.05, 200.0);
+    p.A0 = log_uniform(1.0, 300.0);
+    for (int a = 1; a <= 2; ++a) {
+      DomainCoefficients& dc = p.domain[a - 1];
+      dc.c = log_uniform(0.1, 1000.0);
+      const double w = std::sqrt(dc.c);
+      dc.d = regime == "undamped"      ? 0.0
+             : regime == "underdamped" ? w * U(gen)
+             : regime == "critical"    ? w
+             : regime == "overdamped"  ? w * log_uniform(1.0001, 30.0)
+                                       : -0.3 * w * U(gen);
+    }
+    p.domain[1].d = std::min(p.domain[1].d, p.domain[0].d + 25.0);  // K2 - K1 > 0 on y = V
+    if (!p.is_valid(nullptr)) continue;
+    const double rate = p.fastest_rate();
+    for (const char* word : {"21", "0201"}) {  // flights after crossings; sticks both ways, flights after sticks
+      const EquationSystem sys(Structure::parse(word), p);
+      for (std::size_t k = 0; k < sys.maps(); ++k) {
+        // Durations from 1e-9 of the fastest time scale to 20 of its periods, and around the
+        // series' border |τ| rate = 0.5.
+        const double tau = trial % 7 == 0 ? 0.5 / rate * (1.0 + 0.02 * (U(gen) - 0.5)) : log_uniform(1e-9, 120.0) / rate;
+        const double p0[2] = {-3.0 + 6.0 * U(gen), 50.0 * U(gen)};
+        const double p1[2] = {-3.0 + 6.0 * U(gen), p0[1] + p.omega * tau};
+        double r[2], J0[4], J1[4], rd[2], J0d[4], J1d[4];
+        sys.closed_form_map_jacobian(k, p0, p1, r, J0, J1);
+        sys.map_residual_at(k, p0, p1, rd, J0d, J1d);
+        for (int i = 0; i < 2; ++i) {
+          BOOST_TEST(r[i] == rd[i], word << " map " << k << " residual " << i);
+          const double row[4] = {J0d[2 * i], J0d[2 * i + 1], J1d[2 * i], J1d[2 * i + 1]};
+          const double mine[4] = {J0[2 * i], J0[2 * i + 1], J1[2 * i], J1[2 * i + 1]};
+          double big = 0.0;
+          for (double v : row) big = std::max(big, std::abs(v));
+          for (int j = 0; j < 4; ++j) {
+            const double err = std::abs(mine[j] - row[j]) / big;
+            worst = std::max(worst, err);
+            BOOST_TEST(err <= 1e-12, regime << ' ' << word << " map " << k << " tau*rate " << tau * rate << " row " << i
+                                             << " col " << j << ": " << mine[j] << " vs " << row[j]);
+          }
+        }
+        ++cases;
+      }
+    }
+  }
+  BOOST_TEST_MESSAGE(cases << " maps, worst entry error " << worst << " of its row");
+  BOOST_TEST(cases > 1500);
+}

@@ -62,9 +62,16 @@ class EquationSystem {
   // The residual of map k alone, and its 2x4 Jacobian with respect to (x_k, φ_k, x_{k+1}, φ_{k+1}).
   void map_residual(const Eigen::VectorXd& u, std::size_t k, Eigen::Vector2d& r) const;
   void map_jacobian(const Eigen::VectorXd& u, std::size_t k, Eigen::Vector2d& r, Eigen::Matrix<double, 2, 4>& J) const;
-  // The same from explicit end points (used by the Ceres cost functions).
+  // The same from explicit end points (used by the Ceres cost functions), the Jacobian by dual
+  // numbers (ceres::Jet) through the templated residual.
   void map_residual_at(std::size_t k, const double* p0, const double* p1, double* r,
                        double* jacobian0 = nullptr, double* jacobian1 = nullptr) const;
+  // The same residual with the Jacobian in closed form (flow_partials.hpp), for a stick or a flight
+  // in an exact domain. Not the solvers' route yet: its Jacobians differ from the dual numbers' in
+  // their last bits (≤ 1.4e-13 of a row), which moves rounding-sensitive codimension-two points of
+  // the region maps (docs/numerics.md, issue 24's corrector).
+  void closed_form_map_jacobian(std::size_t k, const double* p0, const double* p1, double* r, double* jacobian0,
+                                double* jacobian1) const;
 
   void residual(const Eigen::VectorXd& u, Eigen::VectorXd& r) const;
   // Residual and dense Jacobian.
