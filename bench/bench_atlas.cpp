@@ -30,4 +30,19 @@ static void BM_Sweep2000(benchmark::State& st) {
 }
 BENCHMARK(BM_Sweep2000)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Issue 23's bar: the same sweep keeping each value's last 40 stroboscopic points (the cloud of
+// the guide's fig12 example, `atlas --cloud 40`) within 10 % of BM_Sweep2000.
+static void BM_Sweep2000Cloud(benchmark::State& st) {
+  SweepOptions o;
+  o.points = 2000;
+  o.cloud = 40;
+  o.threads = static_cast<int>(st.range(0));
+  for (auto _ : st) {
+    auto s = sweep(Parameters::paper(), {0.536, 90.33}, o);
+    benchmark::DoNotOptimize(s);
+  }
+  st.SetLabel(std::to_string(o.threads) + " threads");
+}
+BENCHMARK(BM_Sweep2000Cloud)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 BENCHMARK_MAIN();
