@@ -134,11 +134,7 @@ int atlas_several(const SystemScene& sc, const std::string& path, const SystemAt
   o.continuation.tolerance = rq.tolerance;
   ProgressReport progress("atlas");
   o.simulation.progress = progress.callback();
-  const SystemStart start = [&sc](const LinearSystem& at) {
-    SystemScene here = sc;
-    here.system = at;
-    return here.initial();
-  };
+  const SystemStart start = scene_start(sc);
   const SystemAtlas a = atlas_system(sys, param, {rq.from, rq.to}, start, o);
   progress.finish();
   if (interrupted()) return report_interrupted("atlas", "after " + std::to_string(a.branches.size()) + " branches");

@@ -452,4 +452,12 @@ int solve_several(const SystemScene& sc, const std::string& path, const std::str
   return 0;
 }
 
+SystemStart scene_start(const SystemScene& scene) {
+  return [scene](const LinearSystem& at) {
+    SystemScene here = scene;
+    here.system = at;
+    return here.initial();
+  };
+}
+
 }  // namespace stickslip::cli

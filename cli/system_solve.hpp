@@ -1,6 +1,8 @@
 // stickslip solve on a scene of several masses (docs/several-masses.md, "Periodic orbits").
 #pragma once
 
+#include "stickslip/system_sweep.hpp"
+
 #include <optional>
 #include <ostream>
 #include <string>
@@ -24,6 +26,9 @@ nlohmann::json system_json(const LinearSystem& sys);
 // continue's text lists them ("  up end:   EVENT at P = V (located to B); DETAIL; beyond: ...").
 nlohmann::json branch_json(const LinearSystem& sys, const SystemBranch& b, std::size_t start);
 void print_branch_ends(std::ostream& out, const SystemBranch& b);
+
+// The scene's [initial] state at each system a sweep or an atlas visits (its belt speeds at that value).
+SystemStart scene_start(const SystemScene& scene);
 
 // The orbit of `structure` (a joint word; empty: the simulated steady state's) with N periods
 // (nullopt: 1, or the steady state's), seeded by the n-DOF simulator from the scene's [initial].

@@ -141,11 +141,7 @@ int sweep_several(const SystemScene& sc, const std::string& path, const SystemSw
   const auto t0 = std::chrono::steady_clock::now();
   ProgressReport progress("sweep");
   o.progress = progress.callback();
-  const SystemStart start = [&sc](const LinearSystem& at) {
-    SystemScene here = sc;
-    here.system = at;
-    return here.initial();
-  };
+  const SystemStart start = scene_start(sc);
   const SystemSweepResult r = sweep_system(sys, param, {rq.from, rq.to}, start, o);
   progress.finish();
   if (r.end == SweepEnd::stopped)

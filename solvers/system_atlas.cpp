@@ -10,13 +10,6 @@ namespace stickslip {
 
 namespace {
 
-std::string at(const SystemParameter& p, double v) {
-  std::ostringstream os;
-  os.precision(12);
-  os << p.name() << " = " << v;
-  return os.str();
-}
-
 const SystemBranchEnd* end_of(const SystemBranch& b, Direction d) {
   for (const SystemBranchEnd& e : b.ends)
     if (e.direction == d) return &e;
@@ -55,17 +48,7 @@ std::optional<std::pair<std::vector<JointDomain>, int>> named_beyond(const Syste
 SystemAtlas atlas_system(const LinearSystem& s, const SystemParameter& p, std::pair<double, double> range, const SystemStart& start,
                          const SystemAtlasOptions& o) {
   const auto [a, b] = range;
-  if (!(std::isfinite(a) && std::isfinite(b) && a < b)) throw InputError("atlas: the range must be finite with from < to");
-  for (double v : {a, b}) {
-    LinearSystem q = s;
-    p.set(q, v);
-    try {
-      q.validate();
-    } catch (const InputError& e) {
-      throw InputError("atlas: at " + at(p, v) + ": " + e.what());
-    }
-    if (q.forcing.isZero()) throw InputError("atlas: at " + at(p, v) + " the system is unforced (forcing = 0); the atlas takes forced systems");
-  }
+  check_forced_range("atlas", s, p, a, b);
   if (!(o.step_past > 0.0 && o.step_past < 0.5)) throw InputError("atlas: the step past an end must be in (0, 0.5) of the range");
   SystemAtlas atlas{range, {}, a, {}};
   double v = a;
@@ -83,7 +66,7 @@ SystemAtlas atlas_system(const LinearSystem& s, const SystemParameter& p, std::p
       seeded = "the simulated steady state (the word named beyond the last end: " + named + ")";
     }
     if (!orbit) {
-      atlas.stopped = "no orbit at " + at(p, v) + ": " + why;
+      atlas.stopped = "no orbit at " + parameter_value_text(p, v) + ": " + why;
       return atlas;
     }
     SystemContinuationOptions co = o.continuation;
@@ -92,7 +75,7 @@ SystemAtlas atlas_system(const LinearSystem& s, const SystemParameter& p, std::p
     co.upper_bound = b;
     SystemBranch br = continue_system_orbit(q, *orbit, p, co);
     if (!br.ok()) {
-      atlas.stopped = "the branch at " + at(p, v) + " was not continued: " + br.reason;
+      atlas.stopped = "the branch at " + parameter_value_text(p, v) + " was not continued: " + br.reason;
       return atlas;
     }
     const SystemBranchEnd *up = end_of(br, Direction::up), *down = end_of(br, Direction::down);
@@ -102,14 +85,14 @@ SystemAtlas atlas_system(const LinearSystem& s, const SystemParameter& p, std::p
     }
     atlas.branches.push_back({br, v, seeded});
     if (!up || up->value <= atlas.covered) {
-      atlas.stopped = "the branch at " + at(p, v) + " does not go up (" + (up ? up->event + " at " + at(p, up->value) : "no up end") + ")";
+      atlas.stopped = "the branch at " + parameter_value_text(p, v) + " does not go up (" + (up ? up->event + " at " + parameter_value_text(p, up->value) : "no up end") + ")";
       return atlas;
     }
     atlas.covered = up->value;
     if (up->event == "range-end") return atlas;
     v = up->value + o.step_past * (b - a);
     if (v >= b) {
-      atlas.stopped = "the last end (" + up->event + " at " + at(p, up->value) + ") lies within the step past it of the range's end";
+      atlas.stopped = "the last end (" + up->event + " at " + parameter_value_text(p, up->value) + ") lies within the step past it of the range's end";
       return atlas;
     }
     const auto next = named_beyond(*up, static_cast<int>(s.contacts.size()));

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <sstream>
 
 #include "stickslip/arclength.hpp"
 #include "stickslip/error.hpp"
@@ -524,6 +525,29 @@ SystemBranch continue_system_orbit(const LinearSystem& s, const SystemOrbit& sta
   }
   b.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return b;
+}
+
+std::string parameter_value_text(const SystemParameter& p, double v, int digits) {
+  std::ostringstream os;
+  os.precision(digits);
+  os << p.name() << " = " << v;
+  return os.str();
+}
+
+void check_forced_range(const std::string& command, const LinearSystem& s, const SystemParameter& p, double from, double to) {
+  if (!(std::isfinite(from) && std::isfinite(to) && from < to)) throw InputError(command + ": the range must be finite with from < to");
+  for (double v : {from, to}) {
+    LinearSystem q = s;
+    p.set(q, v);
+    try {
+      q.validate();
+    } catch (const InputError& e) {
+      throw InputError(command + ": at " + parameter_value_text(p, v) + ": " + e.what());
+    }
+    if (q.forcing.isZero() || !(q.omega > 0.0))
+      throw InputError(command + ": at " + parameter_value_text(p, v) + " the system is unforced (forcing = 0 or omega <= 0); " + command +
+                       " takes forced systems");
+  }
 }
 
 }  // namespace stickslip

@@ -15,29 +15,6 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-std::string value_text(const SystemParameter& p, double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << p.name() << " = " << v;
-  return os.str();
-}
-
-// Both ends of the range give valid, forced systems.
-void check_range(const LinearSystem& s, const SystemParameter& p, double a, double b) {
-  if (!(std::isfinite(a) && std::isfinite(b) && a < b)) throw InputError("sweep: the range must be finite with from < to");
-  for (double v : {a, b}) {
-    LinearSystem q = s;
-    p.set(q, v);
-    try {
-      q.validate();
-    } catch (const InputError& e) {
-      throw InputError("sweep: at " + value_text(p, v) + ": " + e.what());
-    }
-    if (q.forcing.isZero() || !(q.omega > 0.0))
-      throw InputError("sweep: at " + value_text(p, v) + " the system is unforced (forcing = 0 or omega <= 0); the stroboscopic section needs a forcing period");
-  }
-}
-
 void check_options(const SweepOptions& o, int values) {
   std::string why;
   if (!o.is_valid(&why)) throw InputError(why);
@@ -85,7 +62,7 @@ std::vector<SystemState> stroboscopic_states(const LinearSystem& s, const std::v
 SystemSweepResult sweep_system(const LinearSystem& s, const SystemParameter& param, std::pair<double, double> range,
                                const SystemStart& start, const SweepOptions& o) {
   check_options(o, o.points);
-  check_range(s, param, range.first, range.second);
+  check_forced_range("sweep", s, param, range.first, range.second);
   SystemSweepResult result;
   for (double v : sweep_values(range.first, range.second, o)) result.samples.push_back(SystemSweepSample{.value = v});
   auto simulate_one = [&](int i, const std::atomic<bool>& stop) {

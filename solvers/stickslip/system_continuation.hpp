@@ -31,6 +31,13 @@ struct SystemParameter {
 // Throws InputError naming the allowed names.
 SystemParameter system_parameter(const std::string& name, const LinearSystem& sys);
 
+// "name = value" to `digits` significant digits, for messages.
+std::string parameter_value_text(const SystemParameter& p, double v, int digits = 12);
+
+// Throws InputError "COMMAND: ..." unless from < to are finite and both ends give valid, forced
+// systems (what a sweep or an atlas over the range needs).
+void check_forced_range(const std::string& command, const LinearSystem& s, const SystemParameter& p, double from, double to);
+
 struct SystemBranchPoint {
   double value = 0.0;
   SystemOrbit orbit{};
