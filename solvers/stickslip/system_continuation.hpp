@@ -32,6 +32,13 @@ struct SystemParameter {
 // Throws InputError naming the allowed names.
 SystemParameter system_parameter(const std::string& name, const LinearSystem& sys);
 
+// "name = value" to `digits` significant digits, for messages.
+std::string parameter_value_text(const SystemParameter& p, double v, int digits = 12);
+
+// Throws InputError "COMMAND: ..." unless from < to are finite and both ends give valid, forced
+// systems (what a sweep or an atlas over the range needs).
+void check_forced_range(const std::string& command, const LinearSystem& s, const SystemParameter& p, double from, double to);
+
 // The orbit equations of one word on a system at values of one parameter, the last `keep`
 // values' kept with the flows they have made: the corrector evaluates at λ and λ ± h (the
 // parameter's central difference), then describes the accepted point at λ again, and each
