@@ -420,6 +420,10 @@ struct Walker {
         EventKind kind;
       };
       std::vector<Found> found;
+      // A step over a fold: λ is not monotone along it, so a bisection in λ would close on the
+      // old sheet at the far point's value; every change is then located in arclength (one unit
+      // to compare them by: the fold first, a change on the sheet beyond it later).
+      const bool over_fold = std::find(ch.begin(), ch.end(), -3) != ch.end();
       for (int i : ch) {
         const auto judge = [&](const Eigen::VectorXd& z) -> std::optional<bool> {
           ++b.event_solves;
@@ -429,10 +433,11 @@ struct Walker {
           if (i == -3 && !tracker.tangent(z, tprev, tz)) return std::nullopt;
           return same_side(prev, watch(*oz, tz[tz.size() - 1]), i);
         };
-        const std::optional<ArcBracket> located_at = i == -3 ? locate(zprev, tprev, st.h, st.zeta, judge) : locate_in_lambda(zprev, st.zeta, judge);
+        const bool in_arclength = i == -3 || over_fold;
+        const std::optional<ArcBracket> located_at = in_arclength ? locate(zprev, tprev, st.h, st.zeta, judge) : locate_in_lambda(zprev, st.zeta, judge);
         if (!located_at) continue;
         ArcBracket br = *located_at;
-        if (i != -3) br.sl = std::abs(br.sl - curve.lambda(zprev));  // the distance from the step's start, as for folds
+        if (!in_arclength) br.sl = std::abs(br.sl - curve.lambda(zprev));  // the distance from the step's start
         if (i == -2)
           if (const auto oz = curve.orbit(br.zl); !(oz && on_circle(*oz))) continue;  // a pair met on the real axis outside the circle: no NS
         found.push_back({i, br, i >= 0 ? prev.kinds[i] : i == -1 ? EventKind::period_doubling : i == -2 ? EventKind::neimark_sacker : EventKind::fold});

@@ -327,3 +327,44 @@ BOOST_AUTO_TEST_CASE(kept_equations_equal_fresh_ones_bit_for_bit) {
   BOOST_TEST(same(*again, 4.0));
   BOOST_TEST(!kept.at(-1.0));  // Ω ≤ 0: no equations
 }
+
+BOOST_AUTO_TEST_CASE(a_step_over_a_fold_ends_at_the_fold_not_at_a_vanishing_beyond_it) {
+  // The two masses' [02][22][21][01][02][12] (the steady state at Ω = 2.6) continued up: its
+  // branch turns back in Ω (a saddle-node: a multiplier reaches 1) while its last stick still
+  // lasts ~0.02 in phase; on the sheet beyond the fold that stick's duration passes 0. A step over
+  // both once ended at the vanishing's value as bisected in Ω on the old sheet, named
+  // stick-vanishing with a duration of 0.05. Checked by routes that are not the fold test: the
+  // largest multiplier there, the simulator started on the orbit just inside (it stays) and just
+  // beyond (it leaves the word), and Newton beyond (no admissible orbit of the word).
+  const Scene scene = read_scene(std::string(STICKSLIP_EXAMPLES_DIR) + "/ndof/two-masses-one-belt.toml");
+  LinearSystem s = scene.several->system;
+  const SystemParameter omega = system_parameter("omega", s);
+  omega.set(s, 2.6);
+  const SystemOrbit o = steady_orbit(s, scene.several->initial());
+  const std::string word = joint_describe(o.word, o.periods);
+  BOOST_REQUIRE_EQUAL(o.word.size(), 6u);
+  SystemContinuationOptions co;
+  co.direction = Direction::up;
+  co.upper_bound = 3.0;
+  const SystemBranch b = continue_system_orbit(s, o, omega, co);
+  BOOST_REQUIRE_MESSAGE(b.ok() && b.ends.size() == 1u, b.reason);
+  const SystemBranchEnd& e = b.ends.front();
+  BOOST_TEST_MESSAGE(e.event << " at " << e.value << ": " << e.detail);
+  BOOST_TEST(e.event == "fold", e.event << ": " << e.detail);
+  const SystemOrbit& last = b.points.back().orbit;
+  for (const SystemOrbitCheck& c : last.checks)  // whatever is named: no segment vanishes here
+    if (c.condition == "duration") BOOST_TEST(c.margin * s.omega > 1e-3, c.detail);
+  double mu = 0.0;
+  for (const auto& m : last.eigenvalues) mu = std::max(mu, std::abs(m));
+  BOOST_TEST(std::abs(mu - 1.0) < 1e-3, "largest multiplier " << mu);
+  LinearSystem inside = s;
+  omega.set(inside, e.value - 2e-5);
+  const SystemOrbit near = solve_system_orbit(inside, o.word, o.periods, last.points);
+  BOOST_REQUIRE(near.converged && near.admissible);
+  BOOST_TEST(simulator_follows(inside, near));
+  BOOST_TEST(steady_word(s, omega, e.value + 1e-3, last) != word);
+  LinearSystem out = s;
+  omega.set(out, e.value + 1e-4);
+  const SystemOrbit beyond = solve_system_orbit(out, o.word, o.periods, last.points);
+  BOOST_TEST(!(beyond.converged && beyond.admissible));
+}
