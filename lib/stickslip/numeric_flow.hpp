@@ -153,7 +153,7 @@ SlipStateT<T> numeric_flow(const NumericFlow& f, const T& x0, const T& w0, const
   } else {
     constexpr int N = static_cast<int>(decltype(x0.v)::RowsAtCompileTime);
     ParamArray<double> dirs[NumericFlow::kMaxDirections];
-    int which[N];  // the direction of each Jet component, -1 for none
+    int which[N > 0 ? N : 1];  // the direction of each Jet component, -1 for none (a Jet<double, 0> has none)
     int count = 0;
     for (int j = 0; j < N; ++j) {
       ParamArray<double> d;
