@@ -128,7 +128,7 @@ int atlas_several(const SystemScene& sc, const std::string& path, const SystemAt
   const LinearSystem& sys = sc.system;
   sys.validate();
   (void)path;
-  const SystemParameter param = system_parameter(rq.param, sys);
+  const SystemParameter param = system_parameter(rq.param, sys, "atlas");
   if (!(rq.tolerance >= 1e-13 && rq.tolerance < 1e-2)) throw InputError("atlas: --tol " + num(rq.tolerance) + " must be in [1e-13, 0.01)");
   SystemAtlasOptions o;
   o.continuation.tolerance = rq.tolerance;

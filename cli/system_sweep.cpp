@@ -135,7 +135,7 @@ std::string draw(const LinearSystem& sys, const SystemSweepResult& r, const Syst
 int sweep_several(const SystemScene& sc, const std::string& path, const SystemSweepRequest& rq, bool json) {
   const LinearSystem& sys = sc.system;
   sys.validate();
-  const SystemParameter param = system_parameter(rq.param, sys);
+  const SystemParameter param = system_parameter(rq.param, sys, "sweep");
   if (rq.measure != "x" && rq.measure != "v") throw InputError("sweep: --measure " + rq.measure + " must be x or v (the section's displacements or velocities)");
   SweepOptions o = rq.options;
   const auto t0 = std::chrono::steady_clock::now();

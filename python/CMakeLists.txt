@@ -3,16 +3,14 @@
 # ${PROJECT_BINARY_DIR}/python/stickslip: `PYTHONPATH=build/python /usr/bin/python3 -c "import stickslip"`.
 set(pkg_dir ${PROJECT_BINARY_DIR}/python/stickslip)
 
-# Scene files and the CLI's JSON come from cli/'s formatting sources, compiled in here so that
-# to_dict() is the CLI's JSON by construction (until scene I/O moves into the library).
+# Scene files and the CLI's JSON come from cli/'s formatting sources (stickslip_cli_format, the
+# program's own), so that to_dict() is the CLI's JSON by construction (until scene I/O moves into
+# the library).
 set(cli_dir ${PROJECT_SOURCE_DIR}/cli)
 pybind11_add_module(stickslip_python MODULE NO_EXTRAS  # no LTO: it costs minutes of link on 2 cores
-  module.cpp observer.cpp parameters.cpp structure.cpp simulate.cpp solve.cpp continuation.cpp atlas.cpp regions.cpp self_excited.cpp lyapunov.cpp load.cpp style.cpp basins.cpp
-  ${cli_dir}/scene.cpp ${cli_dir}/numbers.cpp ${cli_dir}/output.cpp ${cli_dir}/output_file.cpp
-  ${cli_dir}/progress.cpp ${cli_dir}/plot.cpp ${cli_dir}/plot_labels.cpp ${cli_dir}/plot_text.cpp ${cli_dir}/structure_colours.cpp ${cli_dir}/branch_output.cpp ${cli_dir}/atlas_output.cpp
-  ${cli_dir}/sweep_output.cpp ${cli_dir}/orbit_output.cpp ${cli_dir}/simulation_output.cpp)
+  module.cpp observer.cpp parameters.cpp structure.cpp simulate.cpp solve.cpp continuation.cpp atlas.cpp regions.cpp self_excited.cpp lyapunov.cpp load.cpp style.cpp basins.cpp)
 target_include_directories(stickslip_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${cli_dir})
-target_link_libraries(stickslip_python PRIVATE stickslip CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+target_link_libraries(stickslip_python PRIVATE stickslip_cli_format)
 target_compile_options(stickslip_python PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>>)
 set_target_properties(stickslip_python PROPERTIES OUTPUT_NAME _stickslip LIBRARY_OUTPUT_DIRECTORY ${pkg_dir})
 configure_file(stickslip/__init__.py ${pkg_dir}/__init__.py COPYONLY)

@@ -7,6 +7,7 @@
 
 #include "stickslip/error.hpp"
 #include "stickslip/lyapunov.hpp"
+#include "stickslip/number_text.hpp"
 #include "stickslip/workers.hpp"
 
 namespace stickslip {
@@ -40,7 +41,8 @@ const long kLyapunovWindow = LyapunovOptions{}.transient + LyapunovOptions{}.per
 
 // Both ends of the range valid parameters with magnitudes the simulator handles.
 void check_range(const Parameters& p, double a, double b, const SweepOptions& o) {
-  if (!(std::isfinite(a) && std::isfinite(b) && a < b)) throw InputError("sweep: the range must be finite with from < to");
+  if (!(std::isfinite(a) && std::isfinite(b) && a < b))
+    throw InputError("sweep: --from " + number_text(a) + " --to " + number_text(b) + ": the range must be finite with from < to");
   std::string why;
   for (double v : {a, b}) {
     Parameters q = p;

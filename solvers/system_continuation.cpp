@@ -50,7 +50,7 @@ void SystemParameter::set(LinearSystem& sys, double value) const {
   else (kind == V ? sys.contacts[contact].V : kind == b ? sys.contacts[contact].b : sys.contacts[contact].s) = value;
 }
 
-SystemParameter system_parameter(const std::string& name, const LinearSystem& sys) {
+SystemParameter system_parameter(const std::string& name, const LinearSystem& sys, const std::string& command) {
   const int nc = static_cast<int>(sys.contacts.size()), n = sys.dofs();
   auto field = [](const std::string& f) -> std::optional<SystemParameter::Kind> {
     if (f == "V") return SystemParameter::V;
@@ -83,7 +83,7 @@ SystemParameter system_parameter(const std::string& name, const LinearSystem& sy
       if (which == m && i >= 0 && j >= 0) return SystemParameter{SystemParameter::matrix, 0, which, i, j};
     if (which == "forcing" && i >= 0 && comma == std::string::npos) return SystemParameter{SystemParameter::forcing, 0, "", i, i};
   }
-  throw InputError("continue: --param " + name + " is not a parameter of this scene; allowed: omega, V, b, s (contact 1), contactK.V, contactK.b, contactK.s (K in 1.." +
+  throw InputError(command + ": --param " + name + " is not a parameter of this scene; allowed: omega, V, b, s (contact 1), contactK.V, contactK.b, contactK.s (K in 1.." +
                    std::to_string(nc) + "), mass[i], mass[i,j], damping[i,j], damping1[i,j], damping2[i,j], stiffness[i,j], stiffness1[i,j], stiffness2[i,j], forcing[i] (i, j in 1.." +
                    std::to_string(n) + ")");
 }
@@ -567,7 +567,8 @@ std::string parameter_value_text(const SystemParameter& p, double v, int digits)
 }
 
 void check_forced_range(const std::string& command, const LinearSystem& s, const SystemParameter& p, double from, double to) {
-  if (!(std::isfinite(from) && std::isfinite(to) && from < to)) throw InputError(command + ": the range must be finite with from < to");
+  if (!(std::isfinite(from) && std::isfinite(to) && from < to))
+    throw InputError(command + ": --from " + number_text(from) + " --to " + number_text(to) + ": the range must be finite with from < to");
   for (double v : {from, to}) {
     LinearSystem q = s;
     p.set(q, v);

@@ -25,12 +25,12 @@ stickslip_test(test_maps)
 stickslip_test(test_grammar)
 stickslip_test(test_simulator)
 stickslip_test(test_self_excited)
-# The figures' label placement, a pure part of cli/ compiled in.
-stickslip_test(test_plot_labels ${PROJECT_SOURCE_DIR}/cli/plot_labels.cpp)
-target_include_directories(test_plot_labels PRIVATE ${PROJECT_SOURCE_DIR}/cli)
-# The progress line on a terminal (cli/progress.cpp).
-stickslip_test(test_progress ${PROJECT_SOURCE_DIR}/cli/progress.cpp)
-target_include_directories(test_progress PRIVATE ${PROJECT_SOURCE_DIR}/cli)
+# The figures' label placement, a pure part of cli/ (stickslip_cli_format).
+stickslip_test(test_plot_labels)
+target_link_libraries(test_plot_labels PRIVATE stickslip_cli_format)
+# The progress line on a terminal (cli/progress.cpp, in stickslip_cli_format).
+stickslip_test(test_progress)
+target_link_libraries(test_progress PRIVATE stickslip_cli_format)
 
 # The libFuzzer targets (structure parser, scene and run files, restart files) are built and run
 # in the sanitized build (STICKSLIP_SANITIZE with clang, scripts/sanitize), for a fixed time each.
@@ -153,9 +153,9 @@ target_compile_definitions(test_ndof_cli PRIVATE STICKSLIP_BINARY="$<TARGET_FILE
 add_dependencies(test_ndof_cli stickslip_cli)
 stickslip_test(test_system_continuation)
 
-# The figures' text and legends, and the atlas's figure options (cli/plot_text.cpp compiled in).
-stickslip_test(test_figures ${PROJECT_SOURCE_DIR}/cli/plot_text.cpp ${PROJECT_SOURCE_DIR}/cli/structure_colours.cpp)
-target_include_directories(test_figures PRIVATE ${PROJECT_SOURCE_DIR}/cli)
+# The figures' text and legends, and the atlas's figure options (cli/plot_text.cpp, in stickslip_cli_format).
+stickslip_test(test_figures)
+target_link_libraries(test_figures PRIVATE stickslip_cli_format)
 target_link_libraries(test_figures PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(test_figures PRIVATE STICKSLIP_BINARY="$<TARGET_FILE:stickslip_cli>")
 add_dependencies(test_figures stickslip_cli)

@@ -597,8 +597,8 @@ BOOST_AUTO_TEST_CASE(sweep_of_several_masses_refuses_bad_input) {
   const TempScene scene(two), unforced(std::string(two).replace(two.find("forcing = [60, 0]"), 17, "forcing = [0, 0]"));
   const std::string f = " --scene " + scene.path.string();
   const std::vector<std::pair<std::string, std::string>> bad{
-      {"--param nonsense --from 1 --to 2" + f, "nonsense"},
-      {"--param omega --from 5 --to 4" + f, "from < to"},
+      {"--param nonsense --from 1 --to 2" + f, "sweep: --param nonsense"},
+      {"--param omega --from 5 --to 4" + f, "--from 5 --to 4: the range must be finite with from < to"},
       {"--param mass[1,1] --from -1 --to 1" + f, "at mass[1] = -1"},
       {"--param omega --from 3 --to 4 --lyapunov" + f, "--lyapunov"},
       {"--param omega --from 3 --to 4 --omega 3" + f, "--omega does not apply"},
@@ -720,8 +720,8 @@ BOOST_AUTO_TEST_CASE(atlas_of_several_masses_refuses_bad_input) {
   const TempScene scene(two), unforced(std::string(two).replace(two.find("forcing = [60, 0]"), 17, "forcing = [0, 0]"));
   const std::string f = " --scene " + scene.path.string();
   const std::vector<std::pair<std::string, std::string>> bad{
-      {"--param nonsense --from 1 --to 2" + f, "nonsense"},
-      {"--from 5 --to 4" + f, "from < to"},
+      {"--param nonsense --from 1 --to 2" + f, "atlas: --param nonsense"},
+      {"--from 5 --to 4" + f, "--from 5 --to 4: the range must be finite with from < to"},
       {"--from 3" + f, "--from and --to"},
       {"--param mass[1,1] --from -1 --to 1" + f, "at mass[1] = -1"},
       {"--from 3 --to 4 --markdown x.md" + f, "--markdown does not apply"},

@@ -30,7 +30,7 @@ struct SystemParameter {
   void set(LinearSystem& sys, double value) const;
 };
 // Throws InputError naming the allowed names.
-SystemParameter system_parameter(const std::string& name, const LinearSystem& sys);
+SystemParameter system_parameter(const std::string& name, const LinearSystem& sys, const std::string& command = "continue");
 
 // "name = value" to `digits` significant digits, for messages.
 std::string parameter_value_text(const SystemParameter& p, double v, int digits = 12);
